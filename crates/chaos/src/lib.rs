@@ -1,0 +1,1 @@
+//! choreo-chaos (under construction).

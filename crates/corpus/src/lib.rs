@@ -1,0 +1,1 @@
+//! choreo-corpus (under construction).

@@ -1,0 +1,1 @@
+//! choreo-eval (under construction).

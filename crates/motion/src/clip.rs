@@ -1,0 +1,165 @@
+//! Poses, clips and forward kinematics.
+
+use crate::quat;
+use crate::skeleton::Skeleton;
+use glam::{DQuat, DVec3};
+use serde::{Deserialize, Serialize};
+
+/// One frame of motion: the root's position and one local rotation per joint.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Pose {
+    /// The root joint's translation (in the skeleton's units).
+    pub root_position: DVec3,
+    /// Each joint's rotation relative to its parent (`parent_from_joint`).
+    pub rotations: Vec<DQuat>,
+    /// Local translations of joints other than the root that have position channels,
+    /// indexed by joint (the root's entry is unused). Empty when no joint but the
+    /// root is translated: then every joint sits at its skeleton offset.
+    pub translations: Vec<DVec3>,
+}
+
+impl Pose {
+    /// The rest pose: identity rotations, the root at its offset.
+    pub fn rest(skeleton: &Skeleton) -> Pose {
+        Pose {
+            root_position: skeleton.joints[0].offset,
+            rotations: vec![DQuat::IDENTITY; skeleton.len()],
+            translations: if skeleton.has_joint_translations() {
+                skeleton.joints.iter().map(|j| j.offset).collect()
+            } else {
+                Vec::new()
+            },
+        }
+    }
+
+    /// Joint `joint`'s translation from its parent in this pose.
+    pub fn local_translation(&self, skeleton: &Skeleton, joint: usize) -> DVec3 {
+        if joint == 0 {
+            self.root_position
+        } else if let Some(t) = self.translations.get(joint) {
+            *t
+        } else {
+            skeleton.joints[joint].offset
+        }
+    }
+
+    /// Whether every number in the pose is finite.
+    pub fn is_finite(&self) -> bool {
+        self.root_position.is_finite()
+            && self.rotations.iter().all(|q| q.is_finite())
+            && self.translations.iter().all(|t| t.is_finite())
+    }
+}
+
+/// A joint's global transform.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GlobalTransform {
+    /// `world_from_joint` rotation.
+    pub rotation: DQuat,
+    /// The joint's position in world space.
+    pub position: DVec3,
+}
+
+/// Forward kinematics: each joint's global rotation and position, in joint order.
+/// `world_from_joint = world_from_parent * translate(local) * rotate(local)`.
+pub fn forward_kinematics(skeleton: &Skeleton, pose: &Pose) -> Vec<GlobalTransform> {
+    let mut out: Vec<GlobalTransform> = Vec::with_capacity(skeleton.len());
+    for (index, joint) in skeleton.joints.iter().enumerate() {
+        let local_rotation = pose.rotations[index];
+        let local_translation = pose.local_translation(skeleton, index);
+        let transform = match joint.parent {
+            None => GlobalTransform {
+                rotation: local_rotation,
+                position: local_translation,
+            },
+            Some(parent) => {
+                let world_from_parent = out[parent];
+                GlobalTransform {
+                    rotation: world_from_parent.rotation * local_rotation,
+                    position: world_from_parent.position
+                        + world_from_parent.rotation * local_translation,
+                }
+            }
+        };
+        out.push(transform);
+    }
+    out
+}
+
+/// Global joint positions of one pose.
+pub fn global_positions(skeleton: &Skeleton, pose: &Pose) -> Vec<DVec3> {
+    forward_kinematics(skeleton, pose)
+        .into_iter()
+        .map(|t| t.position)
+        .collect()
+}
+
+/// A sequence of poses on one skeleton at a fixed frame time.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Clip {
+    pub name: String,
+    pub skeleton: Skeleton,
+    /// Seconds per frame, exactly as the file gave it.
+    pub frame_time: f64,
+    pub poses: Vec<Pose>,
+}
+
+impl Clip {
+    pub fn frames(&self) -> usize {
+        self.poses.len()
+    }
+
+    pub fn fps(&self) -> f64 {
+        1.0 / self.frame_time
+    }
+
+    pub fn duration_s(&self) -> f64 {
+        self.poses.len() as f64 * self.frame_time
+    }
+
+    /// Global joint positions of every frame.
+    pub fn global_positions(&self) -> Vec<Vec<DVec3>> {
+        self.poses
+            .iter()
+            .map(|pose| global_positions(&self.skeleton, pose))
+            .collect()
+    }
+
+    /// The body's size in the skeleton's units: the largest vertical extent of the
+    /// joints over the clip's frames (a standing figure's height, head to ankle), or
+    /// the rest pose's largest extent when the clip has no frames. Tolerances scale by it.
+    pub fn body_size(&self) -> f64 {
+        let extent = |positions: &[DVec3]| -> f64 {
+            let (lo, hi) = positions.iter().fold(
+                (f64::INFINITY, f64::NEG_INFINITY),
+                |(lo, hi), p| (lo.min(p.y), hi.max(p.y)),
+            );
+            hi - lo
+        };
+        let from_frames = self
+            .poses
+            .iter()
+            .map(|pose| extent(&global_positions(&self.skeleton, pose)))
+            .fold(0.0, f64::max);
+        if from_frames > 0.0 {
+            return from_frames;
+        }
+        let rest = global_positions(&self.skeleton, &Pose::rest(&self.skeleton));
+        let (lo, hi) = rest.iter().fold(
+            (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
+            |(lo, hi), p| (lo.min(*p), hi.max(*p)),
+        );
+        (hi - lo).max_element()
+    }
+
+    /// Makes each joint's rotations hemisphere-continuous over time.
+    pub fn make_rotations_continuous(&mut self) {
+        for joint in 0..self.skeleton.len() {
+            let mut sequence: Vec<DQuat> = self.poses.iter().map(|p| p.rotations[joint]).collect();
+            quat::make_hemisphere_continuous(&mut sequence);
+            for (pose, q) in self.poses.iter_mut().zip(sequence) {
+                pose.rotations[joint] = q;
+            }
+        }
+    }
+}

@@ -1,0 +1,59 @@
+//! The one error type of the motion crate: every message names the file, the line
+//! where there is one, and what was expected.
+
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+/// Where an error was found: a file and, for text formats, a 1-based line.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Location {
+    pub path: PathBuf,
+    pub line: Option<usize>,
+}
+
+impl fmt::Display for Location {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.line {
+            Some(line) => write!(f, "{}:{}", self.path.display(), line),
+            None => write!(f, "{}", self.path.display()),
+        }
+    }
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum MotionError {
+    /// A file's content is not what its format promises.
+    #[error("{location}: {expected}")]
+    Parse { location: Location, expected: String },
+    /// A file could not be read or written.
+    #[error("{}: {source}", path.display())]
+    Io {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    /// A request that the data cannot satisfy (an unknown joint, mismatched skeletons, ...).
+    #[error("{0}")]
+    Invalid(String),
+}
+
+impl MotionError {
+    pub fn parse(path: &Path, line: Option<usize>, expected: impl Into<String>) -> Self {
+        MotionError::Parse {
+            location: Location {
+                path: path.to_path_buf(),
+                line,
+            },
+            expected: expected.into(),
+        }
+    }
+
+    pub fn io(path: &Path, source: std::io::Error) -> Self {
+        MotionError::Io {
+            path: path.to_path_buf(),
+            source,
+        }
+    }
+}
+
+pub type Result<T> = std::result::Result<T, MotionError>;

@@ -1,0 +1,32 @@
+//! choreo-motion: skeletons, poses and clips; forward kinematics; quaternion helpers.
+//!
+//! A [`Clip`] is a [`Skeleton`] (joints with parents, offsets and BVH channel layouts),
+//! a frame time, and one [`Pose`] per frame (the root's position and a local rotation
+//! quaternion per joint).
+//!
+//! ```
+//! use choreo_motion::{forward_kinematics, Channel, Joint, Pose, Skeleton};
+//! use glam::{DQuat, DVec3};
+//!
+//! let channels = vec![Channel::Zrotation, Channel::Xrotation, Channel::Yrotation];
+//! let skeleton = Skeleton::new(vec![
+//!     Joint { name: "hip".into(), parent: None, offset: DVec3::ZERO, channels: channels.clone(), end_site: None },
+//!     Joint { name: "knee".into(), parent: Some(0), offset: DVec3::new(0.0, -40.0, 0.0), channels, end_site: None },
+//! ]).unwrap();
+//! let mut pose = Pose::rest(&skeleton);
+//! pose.rotations[0] = DQuat::from_rotation_z(std::f64::consts::FRAC_PI_2);
+//! let world = forward_kinematics(&skeleton, &pose);
+//! assert!((world[1].position - DVec3::new(40.0, 0.0, 0.0)).length() < 1e-9);
+//! ```
+
+pub mod clip;
+pub mod error;
+pub mod main_joints;
+pub mod mocap;
+pub mod quat;
+pub mod skeleton;
+
+pub use clip::{forward_kinematics, global_positions, Clip, GlobalTransform, Pose};
+pub use main_joints::{side_of, MainJoint, Side, MAIN_JOINTS};
+pub use error::{Location, MotionError, Result};
+pub use skeleton::{Channel, Joint, Skeleton};

@@ -1,0 +1,121 @@
+//! The main joints: the body reduced to about two dozen joints, as in the source
+//! paper's 23 quaternions (fingers, toes' knuckles, face and twist bones omitted).
+//!
+//! Every reduced clip names its joints by these canonical roles, whatever the file
+//! called them, so that corpora, models and figures agree across skeleton families.
+//! A skeleton that lacks a role (two spine segments instead of three, no clavicles)
+//! simply has fewer main joints; a role's child then hangs from its nearest kept
+//! ancestor.
+
+/// One canonical role: its name and the role it hangs from in the full set.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct MainJoint {
+    pub name: &'static str,
+    pub parent: Option<&'static str>,
+}
+
+const fn role(name: &'static str, parent: Option<&'static str>) -> MainJoint {
+    MainJoint { name, parent }
+}
+
+/// The default main-joint set, parents first (22 roles).
+pub const MAIN_JOINTS: [MainJoint; 22] = [
+    role("pelvis", None),
+    role("spine", Some("pelvis")),
+    role("spine1", Some("spine")),
+    role("chest", Some("spine1")),
+    role("neck", Some("chest")),
+    role("head", Some("neck")),
+    role("l_clavicle", Some("chest")),
+    role("l_shoulder", Some("l_clavicle")),
+    role("l_elbow", Some("l_shoulder")),
+    role("l_wrist", Some("l_elbow")),
+    role("r_clavicle", Some("chest")),
+    role("r_shoulder", Some("r_clavicle")),
+    role("r_elbow", Some("r_shoulder")),
+    role("r_wrist", Some("r_elbow")),
+    role("l_hip", Some("pelvis")),
+    role("l_knee", Some("l_hip")),
+    role("l_ankle", Some("l_knee")),
+    role("l_toe", Some("l_ankle")),
+    role("r_hip", Some("pelvis")),
+    role("r_knee", Some("r_hip")),
+    role("r_ankle", Some("r_knee")),
+    role("r_toe", Some("r_ankle")),
+];
+
+/// Which side of the body a joint is on, judged from its name (`l_`/`r_` prefixes,
+/// `Left`/`Right`, `_L`/`_R` suffixes and the like).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Side {
+    Left,
+    Right,
+    Centre,
+}
+
+pub fn side_of(name: &str) -> Side {
+    let lower = name.to_ascii_lowercase();
+    let is = |prefixes: &[&str], suffixes: &[&str], words: &[&str]| {
+        prefixes.iter().any(|p| lower.starts_with(p))
+            || suffixes.iter().any(|s| lower.ends_with(s))
+            || words.iter().any(|w| lower.contains(w))
+    };
+    if is(&["l_", "l", "left"], &["_l", ".l"], &["_l_", "left"]) && !lower.starts_with("lower") {
+        // A bare leading 'l' only counts before a body-part word (lfemur, lhumerus).
+        if lower.starts_with("l_")
+            || lower.starts_with("left")
+            || lower.ends_with("_l")
+            || lower.ends_with(".l")
+            || lower.contains("_l_")
+            || lower.contains("left")
+            || BARE_SIDE_PARTS.iter().any(|part| lower[1..].starts_with(part))
+        {
+            return Side::Left;
+        }
+    }
+    if lower.starts_with("r_")
+        || lower.starts_with("right")
+        || lower.ends_with("_r")
+        || lower.ends_with(".r")
+        || lower.contains("_r_")
+        || lower.contains("right")
+        || (lower.starts_with('r') && BARE_SIDE_PARTS.iter().any(|part| lower[1..].starts_with(part)))
+    {
+        return Side::Right;
+    }
+    Side::Centre
+}
+
+/// Body-part words that CMU's ASF prefixes with a bare `l` or `r` (`lfemur`, `rradius`).
+const BARE_SIDE_PARTS: [&str; 13] = [
+    "hip", "femur", "tibia", "foot", "toes", "clavicle", "humerus", "radius", "wrist", "hand",
+    "fingers", "thumb", "shoulder",
+];
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sides_across_families() {
+        for name in ["l_knee", "lfemur", "lhipjoint", "UpperLeg_L", "CC_Base_L_Thigh", "LeftArm"] {
+            assert_eq!(side_of(name), Side::Left, "{name}");
+        }
+        for name in ["r_knee", "rradius", "Hand_R", "CC_Base_R_Clavicle", "RightFoot"] {
+            assert_eq!(side_of(name), Side::Right, "{name}");
+        }
+        for name in ["pelvis", "lowerback", "Spine", "CC_Base_Hip", "head", "root", "thorax"] {
+            assert_eq!(side_of(name), Side::Centre, "{name}");
+        }
+    }
+
+    #[test]
+    fn roles_are_parents_first() {
+        for (index, joint) in MAIN_JOINTS.iter().enumerate() {
+            if let Some(parent) = joint.parent {
+                let parent_index = MAIN_JOINTS.iter().position(|j| j.name == parent).unwrap();
+                assert!(parent_index < index);
+            }
+        }
+    }
+}

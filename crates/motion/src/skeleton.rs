@@ -1,0 +1,171 @@
+//! Skeletons: a tree of joints, each with an offset from its parent and the BVH
+//! channels that animate it.
+
+use glam::DVec3;
+use serde::{Deserialize, Serialize};
+
+/// One animated degree of freedom of a joint, as BVH names them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum Channel {
+    Xposition,
+    Yposition,
+    Zposition,
+    Xrotation,
+    Yrotation,
+    Zrotation,
+}
+
+impl Channel {
+    /// The BVH spelling, `Xposition` ... `Zrotation`.
+    pub fn bvh_name(self) -> &'static str {
+        match self {
+            Channel::Xposition => "Xposition",
+            Channel::Yposition => "Yposition",
+            Channel::Zposition => "Zposition",
+            Channel::Xrotation => "Xrotation",
+            Channel::Yrotation => "Yrotation",
+            Channel::Zrotation => "Zrotation",
+        }
+    }
+
+    /// Parses a BVH channel name (case-insensitive).
+    pub fn from_bvh_name(name: &str) -> Option<Channel> {
+        match name.to_ascii_lowercase().as_str() {
+            "xposition" => Some(Channel::Xposition),
+            "yposition" => Some(Channel::Yposition),
+            "zposition" => Some(Channel::Zposition),
+            "xrotation" => Some(Channel::Xrotation),
+            "yrotation" => Some(Channel::Yrotation),
+            "zrotation" => Some(Channel::Zrotation),
+            _ => None,
+        }
+    }
+
+    pub fn is_rotation(self) -> bool {
+        matches!(
+            self,
+            Channel::Xrotation | Channel::Yrotation | Channel::Zrotation
+        )
+    }
+
+    pub fn is_position(self) -> bool {
+        !self.is_rotation()
+    }
+
+    /// The unit axis of the channel: 0 = X, 1 = Y, 2 = Z.
+    pub fn axis_index(self) -> usize {
+        match self {
+            Channel::Xposition | Channel::Xrotation => 0,
+            Channel::Yposition | Channel::Yrotation => 1,
+            Channel::Zposition | Channel::Zrotation => 2,
+        }
+    }
+}
+
+/// A joint of a skeleton.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Joint {
+    pub name: String,
+    /// Index of the parent joint; `None` for the root. Parents come before children.
+    pub parent: Option<usize>,
+    /// Translation from the parent joint in the parent's frame, at rest.
+    pub offset: DVec3,
+    /// The BVH channels in file order. Rotation channels compose in this order
+    /// (intrinsic): `Zrotation Xrotation Yrotation` is `Rz * Rx * Ry`.
+    pub channels: Vec<Channel>,
+    /// The `End Site` offset of a leaf, if the file gave one.
+    pub end_site: Option<DVec3>,
+}
+
+impl Joint {
+    pub fn has_position_channels(&self) -> bool {
+        self.channels.iter().any(|c| c.is_position())
+    }
+
+    /// The rotation channels in order, as axis indices (0 = X, 1 = Y, 2 = Z).
+    pub fn rotation_order(&self) -> Vec<usize> {
+        self.channels
+            .iter()
+            .filter(|c| c.is_rotation())
+            .map(|c| c.axis_index())
+            .collect()
+    }
+}
+
+/// A tree of joints stored parents-first: `joints[j].parent < j` for every non-root `j`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Skeleton {
+    pub joints: Vec<Joint>,
+}
+
+impl Skeleton {
+    /// Builds a skeleton, checking that there is exactly one root at index 0 and
+    /// that every parent precedes its child.
+    pub fn new(joints: Vec<Joint>) -> Result<Skeleton, String> {
+        if joints.is_empty() {
+            return Err("a skeleton needs at least one joint".into());
+        }
+        for (index, joint) in joints.iter().enumerate() {
+            match (index, joint.parent) {
+                (0, None) => {}
+                (0, Some(_)) => return Err(format!("joint 0 '{}' must be the root", joint.name)),
+                (_, None) => {
+                    return Err(format!(
+                        "joint '{}' has no parent; a skeleton has one root",
+                        joint.name
+                    ))
+                }
+                (_, Some(parent)) if parent >= index => {
+                    return Err(format!("joint '{}' comes before its parent", joint.name))
+                }
+                _ => {}
+            }
+            if !joint.offset.is_finite() {
+                return Err(format!("joint '{}' has a non-finite offset", joint.name));
+            }
+        }
+        Ok(Skeleton { joints })
+    }
+
+    pub fn len(&self) -> usize {
+        self.joints.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.joints.is_empty()
+    }
+
+    pub fn index_of(&self, name: &str) -> Option<usize> {
+        self.joints.iter().position(|j| j.name == name)
+    }
+
+    pub fn parent(&self, joint: usize) -> Option<usize> {
+        self.joints[joint].parent
+    }
+
+    /// The children of each joint, in index order.
+    pub fn children(&self) -> Vec<Vec<usize>> {
+        let mut children = vec![Vec::new(); self.joints.len()];
+        for (index, joint) in self.joints.iter().enumerate() {
+            if let Some(parent) = joint.parent {
+                children[parent].push(index);
+            }
+        }
+        children
+    }
+
+    /// Whether any joint other than the root carries position channels.
+    pub fn has_joint_translations(&self) -> bool {
+        self.joints.iter().skip(1).any(|j| j.has_position_channels())
+    }
+
+    /// Same joint names and parents (offsets and channels may differ).
+    pub fn same_topology(&self, other: &Skeleton) -> bool {
+        self.joints.len() == other.joints.len()
+            && self
+                .joints
+                .iter()
+                .zip(&other.joints)
+                .all(|(a, b)| a.name == b.name && a.parent == b.parent)
+    }
+}

@@ -1,0 +1,63 @@
+//! Writing outputs safely: through a temporary file in the same folder, renamed into
+//! place, so that a killed command leaves the old output or none, never a partial
+//! one; and never onto one of the command's inputs.
+
+use anyhow::{bail, Context, Result};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// Refuses `output` if it names the same file as any of `inputs`.
+pub fn refuse_overwriting_inputs(output: &Path, inputs: &[PathBuf]) -> Result<()> {
+    let canonical_output = canonical_or_absolute(output);
+    for input in inputs {
+        if canonical_or_absolute(input) == canonical_output {
+            bail!(
+                "{}: refusing to write the output onto an input file",
+                output.display()
+            );
+        }
+    }
+    Ok(())
+}
+
+fn canonical_or_absolute(path: &Path) -> PathBuf {
+    if let Ok(canonical) = path.canonicalize() {
+        return canonical;
+    }
+    // The file does not exist yet: canonicalise its folder.
+    let parent = path.parent().filter(|p| !p.as_os_str().is_empty());
+    let folder = parent
+        .and_then(|p| p.canonicalize().ok())
+        .or_else(|| std::env::current_dir().ok())
+        .unwrap_or_default();
+    folder.join(path.file_name().unwrap_or_default())
+}
+
+/// Writes `bytes` to `path` atomically: a temporary file beside it, synced, then renamed.
+pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<()> {
+    let folder = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    std::fs::create_dir_all(&folder)
+        .with_context(|| format!("{}: cannot create the folder", folder.display()))?;
+    let file_name = path
+        .file_name()
+        .with_context(|| format!("{}: expected a file name", path.display()))?;
+    let temporary = folder.join(format!(
+        ".{}.{}.tmp",
+        file_name.to_string_lossy(),
+        std::process::id()
+    ));
+    let result = (|| -> std::io::Result<()> {
+        let mut file = std::fs::File::create(&temporary)?;
+        file.write_all(bytes)?;
+        file.sync_all()?;
+        std::fs::rename(&temporary, path)
+    })();
+    if let Err(error) = result {
+        let _ = std::fs::remove_file(&temporary);
+        return Err(error).with_context(|| format!("{}: cannot write", path.display()));
+    }
+    Ok(())
+}
