@@ -1,0 +1,175 @@
+//! Joint-angle traces over time, boundaries marked, before and after smoothing.
+
+use crate::common::*;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+/// One curve: an angle (degrees) per frame.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AngleCurve {
+    /// e.g. "Z rotation".
+    pub label: String,
+    pub degrees: Vec<f64>,
+    /// Which series colour (the same component keeps its colour before and after).
+    pub colour: usize,
+    /// Drawn solid if smoothed, dashed and lighter if raw.
+    pub smoothed: bool,
+}
+
+/// The curves of one joint.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AnglePanel {
+    pub joint: String,
+    pub curves: Vec<AngleCurve>,
+}
+
+/// Stacked panels of joint-angle traces sharing a time axis.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AngleTracesFigure {
+    pub title: String,
+    /// Seconds per frame.
+    pub frame_time: f64,
+    pub panels: Vec<AnglePanel>,
+    /// Times (seconds) of variation boundaries.
+    pub boundaries_s: Vec<f64>,
+    /// The width and one panel's height in pixels.
+    pub width: u32,
+    pub panel_height: u32,
+}
+
+impl AngleTracesFigure {
+    pub fn new(
+        title: impl Into<String>,
+        frame_time: f64,
+        panels: Vec<AnglePanel>,
+    ) -> AngleTracesFigure {
+        AngleTracesFigure {
+            title: title.into(),
+            frame_time,
+            panels,
+            boundaries_s: Vec::new(),
+            width: 1400,
+            panel_height: 330,
+        }
+    }
+
+    fn duration(&self) -> f64 {
+        let frames = self
+            .panels
+            .iter()
+            .flat_map(|p| p.curves.iter().map(|c| c.degrees.len()))
+            .max()
+            .unwrap_or(1);
+        (frames.max(2) - 1) as f64 * self.frame_time
+    }
+}
+
+impl Figure for AngleTracesFigure {
+    fn size(&self) -> (u32, u32) {
+        (
+            self.width,
+            56 + self.panel_height * self.panels.len().max(1) as u32,
+        )
+    }
+
+    fn validate(&self) -> Result<()> {
+        if !(self.frame_time.is_finite() && self.frame_time > 0.0) {
+            return Err(RenderError::Invalid(
+                "the frame time must be positive".into(),
+            ));
+        }
+        if self.panels.is_empty()
+            || self
+                .panels
+                .iter()
+                .all(|p| p.curves.iter().all(|c| c.degrees.is_empty()))
+        {
+            return Err(RenderError::Invalid("no joint-angle curve to draw".into()));
+        }
+        Ok(())
+    }
+
+    fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> FigureResult<DB> {
+        let body = titled(area, &self.title, 26.0)?;
+        let rows = body.split_evenly((self.panels.len(), 1));
+        let duration = self.duration();
+        for (index, (panel, region)) in self.panels.iter().zip(&rows).enumerate() {
+            let (lo, hi) = extent(panel.curves.iter().flat_map(|c| c.degrees.iter().copied()));
+            let last = index + 1 == self.panels.len();
+            let mut chart = ChartBuilder::on(region)
+                .margin_left(14)
+                .margin_right(20)
+                .margin_top(8)
+                .margin_bottom(4)
+                .x_label_area_size(if last { 52 } else { 26 })
+                .y_label_area_size(80)
+                .build_cartesian_2d(0.0..duration, padded(lo, hi, 0.08))?;
+            let mut mesh = chart.configure_mesh();
+            mesh.light_line_style(RGBColor(250, 250, 250))
+                .bold_line_style(RGBColor(225, 225, 225))
+                .x_label_formatter(&|v| tick(*v))
+                .y_label_formatter(&|v| tick(*v))
+                .y_desc(format!("{} (degrees)", panel.joint))
+                .label_style(font(16.0))
+                .axis_desc_style(font(19.0))
+                .y_labels(6);
+            if last {
+                mesh.x_desc("time (s)");
+            }
+            mesh.draw()?;
+            let range = padded(lo, hi, 0.08);
+            let boundary = BOUNDARY_COLOUR.mix(0.7).stroke_width(2);
+            let mut boundaries =
+                chart.draw_series(self.boundaries_s.iter().map(|&t| {
+                    PathElement::new(vec![(t, range.start), (t, range.end)], boundary)
+                }))?;
+            if !self.boundaries_s.is_empty() {
+                boundaries = boundaries.label("boundary").legend(move |(x, y)| {
+                    PathElement::new(vec![(x + 15, y - 8), (x + 15, y + 8)], boundary)
+                });
+            }
+            let _ = boundaries;
+            for curve in &panel.curves {
+                let colour = SERIES_COLOURS[curve.colour % SERIES_COLOURS.len()];
+                let points: Vec<(f64, f64)> = curve
+                    .degrees
+                    .iter()
+                    .enumerate()
+                    .map(|(i, d)| (i as f64 * self.frame_time, *d))
+                    .collect();
+                let label = format!(
+                    "{} ({})",
+                    curve.label,
+                    if curve.smoothed { "smoothed" } else { "raw" }
+                );
+                if curve.smoothed {
+                    let style = colour.stroke_width(2);
+                    chart
+                        .draw_series(LineSeries::new(points, style))?
+                        .label(label)
+                        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 30, y)], style));
+                } else {
+                    let style = colour.mix(0.75).stroke_width(2);
+                    chart
+                        .draw_series(DashedLineSeries::new(points, 7, 4, style))?
+                        .label(label)
+                        .legend(move |(x, y)| {
+                            EmptyElement::at((x, y))
+                                + PathElement::new(vec![(0, 0), (8, 0)], style)
+                                + PathElement::new(vec![(12, 0), (20, 0)], style)
+                                + PathElement::new(vec![(24, 0), (30, 0)], style)
+                        });
+                }
+            }
+            chart
+                .configure_series_labels()
+                .position(SeriesLabelPosition::UpperRight)
+                .background_style(WHITE.mix(0.85))
+                .border_style(RGBColor(190, 190, 190))
+                .label_font(font(15.0))
+                .legend_area_size(44)
+                .draw()?;
+        }
+        Ok(())
+    }
+}

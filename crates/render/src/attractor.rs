@@ -1,0 +1,291 @@
+//! The attractor: reference and variation trajectories, in 3-D and on the three planes,
+//! with the states that label the source's units coloured by their order.
+
+use crate::common::*;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, VPos};
+
+/// A state that labels one source unit.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LabelledState {
+    /// The unit's index in the source.
+    pub unit: usize,
+    pub state: [f64; 3],
+}
+
+/// Reference and variation trajectories of a 3-D system, and the labelled unit states.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AttractorFigure {
+    pub title: String,
+    pub reference: Vec<[f64; 3]>,
+    pub variation: Vec<[f64; 3]>,
+    pub units: Vec<LabelledState>,
+    /// The variation's sampled states (the ones that chose units), drawn as small marks.
+    pub variation_samples: Vec<[f64; 3]>,
+    pub axis_names: [String; 3],
+    /// The 3-D panel's turn about the vertical axis and tilt (radians).
+    pub yaw: f64,
+    pub pitch: f64,
+    pub size: (u32, u32),
+}
+
+impl AttractorFigure {
+    pub fn new(
+        title: impl Into<String>,
+        reference: Vec<[f64; 3]>,
+        variation: Vec<[f64; 3]>,
+        units: Vec<LabelledState>,
+    ) -> AttractorFigure {
+        AttractorFigure {
+            title: title.into(),
+            reference,
+            variation,
+            units,
+            variation_samples: Vec::new(),
+            axis_names: ["x".into(), "y".into(), "z".into()],
+            yaw: -0.95,
+            pitch: 0.25,
+            size: (1400, 1260),
+        }
+    }
+
+    fn axis_range(&self, axis: usize) -> std::ops::Range<f64> {
+        let (lo, hi) = extent(
+            self.reference
+                .iter()
+                .chain(&self.variation)
+                .chain(self.units.iter().map(|u| &u.state))
+                .map(|s| s[axis]),
+        );
+        padded(lo, hi, 0.04)
+    }
+
+    fn unit_colour(&self, unit: usize) -> RGBColor {
+        let last = self.units.iter().map(|u| u.unit).max().unwrap_or(0).max(1);
+        viridis(unit as f64 / last as f64)
+    }
+
+    /// Which units get a number beside their dot (about a dozen, evenly by order).
+    fn labelled(&self) -> Vec<usize> {
+        let count = self.units.len();
+        let every = count.div_ceil(10).max(1);
+        (0..count)
+            .filter(|i| i % every == 0 || *i + 1 == count)
+            .collect()
+    }
+
+    fn draw_plane<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        (a, b): (usize, usize),
+    ) -> FigureResult<DB> {
+        let caption = format!("{}–{} plane", self.axis_names[a], self.axis_names[b]);
+        let mut chart = ChartBuilder::on(area)
+            .caption(caption, font(22.0))
+            .margin(12)
+            .x_label_area_size(48)
+            .y_label_area_size(62)
+            .build_cartesian_2d(self.axis_range(a), self.axis_range(b))?;
+        chart
+            .configure_mesh()
+            .light_line_style(RGBColor(248, 248, 248))
+            .bold_line_style(RGBColor(225, 225, 225))
+            .x_label_formatter(&|v| tick(*v))
+            .y_label_formatter(&|v| tick(*v))
+            .x_desc(self.axis_names[a].as_str())
+            .y_desc(self.axis_names[b].as_str())
+            .label_style(font(16.0))
+            .axis_desc_style(font(19.0))
+            .x_labels(6)
+            .y_labels(6)
+            .draw()?;
+        let thin = |points: &[[f64; 3]]| {
+            let stride = points.len().div_ceil(20_000).max(1);
+            points
+                .iter()
+                .step_by(stride)
+                .map(|p| (p[a], p[b]))
+                .collect::<Vec<_>>()
+        };
+        chart.draw_series(LineSeries::new(
+            thin(&self.reference),
+            REFERENCE_COLOUR.mix(0.55).stroke_width(1),
+        ))?;
+        chart.draw_series(LineSeries::new(
+            thin(&self.variation),
+            VARIATION_COLOUR.mix(0.8).stroke_width(1),
+        ))?;
+        chart.draw_series(
+            self.variation_samples
+                .iter()
+                .map(|s| Cross::new((s[a], s[b]), 3, VARIATION_COLOUR.stroke_width(1))),
+        )?;
+        chart.draw_series(self.units.iter().map(|u| {
+            Circle::new(
+                (u.state[a], u.state[b]),
+                4,
+                self.unit_colour(u.unit).filled(),
+            )
+        }))?;
+        for i in self.labelled() {
+            let u = &self.units[i];
+            chart.draw_series(std::iter::once(Text::new(
+                format!("{}", u.unit),
+                (u.state[a], u.state[b]),
+                font(14.0).pos(plotters::style::text_anchor::Pos::new(
+                    HPos::Left,
+                    VPos::Bottom,
+                )),
+            )))?;
+        }
+        Ok(())
+    }
+
+    fn draw_3d<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> FigureResult<DB> {
+        // Chart axes: (state x, state z, state y), so the third state variable is up.
+        let mut chart = ChartBuilder::on(area)
+            .caption(format!("3-D ({} up)", self.axis_names[2]), font(22.0))
+            .margin(16)
+            .build_cartesian_3d(self.axis_range(0), self.axis_range(2), self.axis_range(1))?;
+        chart.with_projection(|mut projection| {
+            projection.yaw = self.yaw;
+            projection.pitch = self.pitch;
+            projection.scale = 0.85;
+            projection.into_matrix()
+        });
+        chart
+            .configure_axes()
+            .light_grid_style(RGBColor(246, 246, 246))
+            .bold_grid_style(RGBColor(215, 215, 215))
+            .label_style(font(14.0))
+            .max_light_lines(1)
+            .x_formatter(&|v| tick(*v))
+            .y_formatter(&|v| tick(*v))
+            .z_formatter(&|v| tick(*v))
+            .draw()?;
+        let thin = |points: &[[f64; 3]]| {
+            let stride = points.len().div_ceil(20_000).max(1);
+            points
+                .iter()
+                .step_by(stride)
+                .map(|p| (p[0], p[2], p[1]))
+                .collect::<Vec<_>>()
+        };
+        chart.draw_series(LineSeries::new(
+            thin(&self.reference),
+            REFERENCE_COLOUR.mix(0.55).stroke_width(1),
+        ))?;
+        chart.draw_series(LineSeries::new(
+            thin(&self.variation),
+            VARIATION_COLOUR.mix(0.8).stroke_width(1),
+        ))?;
+        chart.draw_series(self.units.iter().map(|u| {
+            Circle::new(
+                (u.state[0], u.state[2], u.state[1]),
+                4,
+                self.unit_colour(u.unit).filled(),
+            )
+        }))?;
+        Ok(())
+    }
+
+    fn draw_key<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> FigureResult<DB> {
+        let (width, height) = area.dim_in_pixel();
+        let y = height as i32 / 2;
+        let mut x = 30;
+        for (label, colour) in [
+            ("reference trajectory", REFERENCE_COLOUR),
+            ("variation trajectory", VARIATION_COLOUR),
+        ] {
+            area.draw(&PathElement::new(
+                vec![(x, y), (x + 40, y)],
+                colour.stroke_width(3),
+            ))?;
+            draw_text(
+                area,
+                label,
+                (x + 50, y),
+                &font(19.0),
+                (HPos::Left, VPos::Center),
+            )?;
+            x += 300;
+        }
+        if !self.variation_samples.is_empty() {
+            area.draw(&Cross::new(
+                (x + 10, y),
+                5,
+                VARIATION_COLOUR.stroke_width(2),
+            ))?;
+            draw_text(
+                area,
+                "variation samples",
+                (x + 24, y),
+                &font(19.0),
+                (HPos::Left, VPos::Center),
+            )?;
+            x += 230;
+        }
+        draw_text(
+            area,
+            "unit states by order in the source: first",
+            (x, y),
+            &font(19.0),
+            (HPos::Left, VPos::Center),
+        )?;
+        let bar_x = x + 380;
+        let bar_width = (width as i32 - bar_x - 80).clamp(60, 200);
+        for i in 0..bar_width {
+            let colour = viridis(i as f64 / (bar_width - 1) as f64);
+            area.draw(&PathElement::new(
+                vec![(bar_x + i, y - 9), (bar_x + i, y + 9)],
+                colour.stroke_width(1),
+            ))?;
+        }
+        draw_text(
+            area,
+            "last",
+            (bar_x + bar_width + 8, y),
+            &font(19.0),
+            (HPos::Left, VPos::Center),
+        )
+    }
+}
+
+impl Figure for AttractorFigure {
+    fn size(&self) -> (u32, u32) {
+        self.size
+    }
+
+    fn validate(&self) -> Result<()> {
+        if self.reference.is_empty() && self.variation.is_empty() {
+            return Err(RenderError::Invalid(
+                "the attractor has no trajectory".into(),
+            ));
+        }
+        let finite = self
+            .reference
+            .iter()
+            .chain(&self.variation)
+            .chain(self.units.iter().map(|u| &u.state))
+            .all(|s| s.iter().all(|v| v.is_finite()));
+        if !finite {
+            return Err(RenderError::Invalid(
+                "a trajectory has non-finite states".into(),
+            ));
+        }
+        Ok(())
+    }
+
+    fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> FigureResult<DB> {
+        let body = titled(area, &self.title, 26.0)?;
+        let (_, height) = body.dim_in_pixel();
+        let (panels, key) = body.split_vertically(height - 50);
+        let quarters = panels.split_evenly((2, 2));
+        self.draw_3d(&quarters[0])?;
+        self.draw_plane(&quarters[1], (0, 1))?;
+        self.draw_plane(&quarters[2], (0, 2))?;
+        self.draw_plane(&quarters[3], (1, 2))?;
+        self.draw_key(&key)
+    }
+}

@@ -1,0 +1,301 @@
+//! Filmstrips (the paper's Figure 3): rows of numbered postures at one scale.
+
+use crate::common::*;
+use crate::stick::{draw_side_legend, draw_stick_panel, StickPose, StickScale, View};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, VPos};
+
+/// One posture of a filmstrip and the caption under it (e.g. its frame number).
+#[derive(Debug, Clone, PartialEq)]
+pub struct FilmPanel {
+    pub pose: StickPose,
+    pub caption: String,
+}
+
+/// A row of postures with a heading; long rows wrap onto further lines.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FilmRow {
+    pub heading: String,
+    pub panels: Vec<FilmPanel>,
+    /// Spread the panels over the full width (first at the left, last at the right),
+    /// as for a start and an end posture.
+    pub spread: bool,
+    /// Mark a boundary after this panel index (a dashed line between two panels).
+    pub boundary_after: Option<usize>,
+}
+
+/// A filmstrip: rows of postures, every panel at the same scale and size.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Filmstrip {
+    pub title: String,
+    pub rows: Vec<FilmRow>,
+    pub view: View,
+    /// Panels per line before a row wraps.
+    pub columns: usize,
+    /// One panel's size in pixels (without its caption).
+    pub panel: (u32, u32),
+}
+
+const TITLE: u32 = 58;
+const HEADING: u32 = 34;
+const CAPTION: u32 = 26;
+const KEY: u32 = 36;
+const MARGIN: u32 = 16;
+
+impl Filmstrip {
+    /// The paper's Figure 3: start and end postures on top, the tween's frames below,
+    /// numbered from 1.
+    pub fn tween(
+        title: impl Into<String>,
+        start: (StickPose, String),
+        end: (StickPose, String),
+        frames: Vec<StickPose>,
+    ) -> Filmstrip {
+        let count = frames.len();
+        let frames = frames
+            .into_iter()
+            .enumerate()
+            .map(|(i, pose)| FilmPanel {
+                pose,
+                caption: format!("{}", i + 1),
+            })
+            .collect();
+        Filmstrip {
+            title: title.into(),
+            rows: vec![
+                FilmRow {
+                    heading: "start and end postures".into(),
+                    panels: vec![
+                        FilmPanel {
+                            pose: start.0,
+                            caption: start.1,
+                        },
+                        FilmPanel {
+                            pose: end.0,
+                            caption: end.1,
+                        },
+                    ],
+                    spread: true,
+                    boundary_after: None,
+                },
+                FilmRow {
+                    heading: format!("the {count} frames between them"),
+                    panels: frames,
+                    spread: false,
+                    boundary_after: None,
+                },
+            ],
+            view: View::FRONT,
+            columns: 8,
+            panel: (180, 250),
+        }
+    }
+
+    /// Frames around a variation boundary, before (raw) and after smoothing; each row
+    /// has its own captions (frame numbers) and the boundary's place in it.
+    pub fn boundary(
+        title: impl Into<String>,
+        raw: (Vec<FilmPanel>, Option<usize>),
+        smoothed: (Vec<FilmPanel>, Option<usize>),
+    ) -> Filmstrip {
+        Filmstrip {
+            title: title.into(),
+            rows: vec![
+                FilmRow {
+                    heading: "before smoothing (raw variation)".into(),
+                    panels: raw.0,
+                    spread: false,
+                    boundary_after: raw.1,
+                },
+                FilmRow {
+                    heading: "after smoothing".into(),
+                    panels: smoothed.0,
+                    spread: false,
+                    boundary_after: smoothed.1,
+                },
+            ],
+            view: View::FRONT,
+            columns: 10,
+            panel: (160, 230),
+        }
+    }
+
+    fn columns(&self) -> usize {
+        let widest = self.rows.iter().map(|r| r.panels.len()).max().unwrap_or(1);
+        widest.clamp(1, self.columns.max(2))
+    }
+
+    fn lines(&self, row: &FilmRow) -> usize {
+        if row.spread {
+            1
+        } else {
+            row.panels.len().div_ceil(self.columns()).max(1)
+        }
+    }
+
+    /// The scale shared by every panel.
+    pub fn scale(&self) -> StickScale {
+        StickScale::fit(
+            self.rows
+                .iter()
+                .flat_map(|r| r.panels.iter().map(|p| &p.pose)),
+            self.view,
+            self.panel,
+        )
+    }
+
+    /// Each panel's top-left pixel (row, panel index) -> (x, y).
+    fn placements(&self) -> Vec<Vec<(i32, i32)>> {
+        let columns = self.columns();
+        let mut y = TITLE;
+        let mut out = Vec::new();
+        for row in &self.rows {
+            y += HEADING;
+            let count = row.panels.len();
+            let places = (0..count)
+                .map(|i| {
+                    let (line, column) = if row.spread && count > 1 {
+                        (0, i * (columns - 1) / (count - 1))
+                    } else {
+                        (i / columns, i % columns)
+                    };
+                    (
+                        (MARGIN + column as u32 * self.panel.0) as i32,
+                        (y + line as u32 * (self.panel.1 + CAPTION)) as i32,
+                    )
+                })
+                .collect();
+            out.push(places);
+            y += self.lines(row) as u32 * (self.panel.1 + CAPTION);
+        }
+        out
+    }
+}
+
+impl Figure for Filmstrip {
+    fn size(&self) -> (u32, u32) {
+        let lines: u32 = self
+            .rows
+            .iter()
+            .map(|r| HEADING + self.lines(r) as u32 * (self.panel.1 + CAPTION))
+            .sum();
+        (
+            2 * MARGIN + self.columns() as u32 * self.panel.0,
+            TITLE + lines + KEY,
+        )
+    }
+
+    fn validate(&self) -> Result<()> {
+        let panels: Vec<&FilmPanel> = self.rows.iter().flat_map(|r| &r.panels).collect();
+        if panels.is_empty() {
+            return Err(RenderError::Invalid(
+                "a filmstrip needs at least one posture".into(),
+            ));
+        }
+        if panels.iter().any(|p| !p.pose.is_drawable()) {
+            return Err(RenderError::Invalid(
+                "a posture has no joints or non-finite positions".into(),
+            ));
+        }
+        Ok(())
+    }
+
+    fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> FigureResult<DB> {
+        let (width, height) = area.dim_in_pixel();
+        draw_text(
+            area,
+            &self.title,
+            (width as i32 / 2, TITLE as i32 / 2),
+            &bold(26.0),
+            (HPos::Center, VPos::Center),
+        )?;
+        let scale = self.scale();
+        let placements = self.placements();
+        let (pw, ph) = (self.panel.0 as i32, self.panel.1 as i32);
+        for (row, places) in self.rows.iter().zip(&placements) {
+            if let Some(&(_, y)) = places.first() {
+                draw_text(
+                    area,
+                    &row.heading,
+                    (MARGIN as i32, y - HEADING as i32 / 2),
+                    &bold(19.0),
+                    (HPos::Left, VPos::Center),
+                )?;
+                area.draw(&PathElement::new(
+                    vec![
+                        (MARGIN as i32, y - 2),
+                        (width as i32 - MARGIN as i32, y - 2),
+                    ],
+                    ShapeStyle::from(&FLOOR_COLOUR).stroke_width(1),
+                ))?;
+            }
+            for (panel, &(x, y)) in row.panels.iter().zip(places) {
+                let sub = area.clone().shrink((x, y), self.panel);
+                draw_stick_panel(&sub, &panel.pose, &scale)?;
+                draw_text(
+                    area,
+                    &panel.caption,
+                    (x + pw / 2, y + ph + CAPTION as i32 / 2 - 2),
+                    &font(18.0),
+                    (HPos::Center, VPos::Center),
+                )?;
+            }
+            if row.spread && row.panels.len() == 2 {
+                // An arrow from start to end.
+                let (a, b) = (places[0], places[1]);
+                let y = a.1 + ph / 2;
+                let (x0, x1) = (a.0 + pw + 20, b.0 - 20);
+                if x1 > x0 + 40 {
+                    let style = ShapeStyle::from(&REFERENCE_COLOUR).stroke_width(2);
+                    area.draw(&PathElement::new(vec![(x0, y), (x1, y)], style))?;
+                    area.draw(&Polygon::new(
+                        vec![(x1, y), (x1 - 14, y - 7), (x1 - 14, y + 7)],
+                        REFERENCE_COLOUR.filled(),
+                    ))?;
+                    draw_text(
+                        area,
+                        "in-betweening",
+                        ((x0 + x1) / 2, y - 16),
+                        &font(18.0).color(&REFERENCE_COLOUR),
+                        (HPos::Center, VPos::Bottom),
+                    )?;
+                }
+            }
+            if let Some(after) = row.boundary_after {
+                if after + 1 < row.panels.len() {
+                    let (a, b) = (places[after], places[after + 1]);
+                    if a.1 == b.1 {
+                        let x = (a.0 + pw + b.0) / 2;
+                        let style = ShapeStyle::from(&BOUNDARY_COLOUR).stroke_width(2);
+                        let mut y = a.1 + 4;
+                        while y < a.1 + ph {
+                            area.draw(&PathElement::new(
+                                vec![(x, y), (x, (y + 8).min(a.1 + ph))],
+                                style,
+                            ))?;
+                            y += 14;
+                        }
+                        draw_text(
+                            area,
+                            "boundary",
+                            (x, a.1 + ph + 4),
+                            &font(15.0).color(&BOUNDARY_COLOUR),
+                            (HPos::Center, VPos::Top),
+                        )?;
+                    }
+                }
+            }
+        }
+        let key_y = height as i32 - KEY as i32 / 2;
+        draw_side_legend(area, (MARGIN as i32, key_y), 17.0)?;
+        draw_text(
+            area,
+            &format!("{} view, one scale for every panel", self.view.name()),
+            (width as i32 - MARGIN as i32, key_y),
+            &font(17.0),
+            (HPos::Right, VPos::Center),
+        )?;
+        Ok(())
+    }
+}

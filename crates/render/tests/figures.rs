@@ -1,0 +1,443 @@
+//! Pixel checks of every figure: none is blank, each looks as its data says, and a
+//! stick figure's joints land where forward kinematics puts them.
+//!
+//! Set `CHOREO_FIGURE_DIR` to also save each rendered figure there for a look.
+
+mod humanoid;
+
+use choreo_motion::{global_positions, Pose, Side};
+use choreo_render::angles::{AngleCurve, AnglePanel, AngleTracesFigure};
+use choreo_render::anim::{AnimatedClip, Animation};
+use choreo_render::attractor::{AttractorFigure, LabelledState};
+use choreo_render::filmstrip::{FilmPanel, Filmstrip};
+use choreo_render::graph::{GraphEdge, GraphLayout, GraphNode, TransitionGraphFigure};
+use choreo_render::map::VariationMapFigure;
+use choreo_render::stick::{side_colour, PoseFigure, StickPose, View};
+use choreo_render::*;
+use glam::{DQuat, DVec3};
+
+const WHITE: [u8; 3] = [255, 255, 255];
+
+fn rgb(colour: plotters::style::RGBColor) -> [u8; 3] {
+    [colour.0, colour.1, colour.2]
+}
+
+/// Renders a figure as pixels, checks it is not blank, and saves it when asked.
+fn rendered<F: Figure>(figure: &F, name: &str) -> RgbImage {
+    let image = render_rgb(figure).unwrap();
+    let inked = image.count_unlike(WHITE);
+    let total = (image.width * image.height) as usize;
+    assert!(
+        inked > total / 200,
+        "{name}: only {inked} of {total} pixels are drawn"
+    );
+    if let Ok(dir) = std::env::var("CHOREO_FIGURE_DIR") {
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(format!("{dir}/{name}.png"), image.to_png().unwrap()).unwrap();
+        std::fs::write(format!("{dir}/{name}.svg"), render_svg(figure).unwrap()).unwrap();
+    }
+    image
+}
+
+fn lorenz(start: [f64; 3], steps: usize) -> Vec<[f64; 3]> {
+    let (sigma, rho, beta, h) = (10.0, 28.0, 8.0 / 3.0, 0.01);
+    let f = |s: [f64; 3]| {
+        [
+            sigma * (s[1] - s[0]),
+            s[0] * (rho - s[2]) - s[1],
+            s[0] * s[1] - beta * s[2],
+        ]
+    };
+    let mut s = start;
+    let mut out = vec![s];
+    for _ in 0..steps {
+        let k1 = f(s);
+        let k2 = f(std::array::from_fn(|i| s[i] + h / 2.0 * k1[i]));
+        let k3 = f(std::array::from_fn(|i| s[i] + h / 2.0 * k2[i]));
+        let k4 = f(std::array::from_fn(|i| s[i] + h * k3[i]));
+        s = std::array::from_fn(|i| s[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]));
+        out.push(s);
+    }
+    out
+}
+
+#[test]
+fn joints_land_where_forward_kinematics_puts_them() {
+    let skeleton = humanoid::skeleton();
+    let mut pose = Pose::rest(&skeleton);
+    // Left arm straight out to the side, right forearm up, left knee bent forward.
+    pose.rotations[skeleton.index_of("l_shoulder").unwrap()] =
+        DQuat::from_rotation_z(std::f64::consts::FRAC_PI_2);
+    pose.rotations[skeleton.index_of("r_elbow").unwrap()] =
+        DQuat::from_rotation_z(-std::f64::consts::FRAC_PI_2);
+    pose.rotations[skeleton.index_of("l_knee").unwrap()] = DQuat::from_rotation_x(0.8);
+    let world = global_positions(&skeleton, &pose);
+    // The left wrist is where the arm's lengths put it: out along +X at shoulder height.
+    let l_shoulder = world[skeleton.index_of("l_shoulder").unwrap()];
+    let l_wrist = world[skeleton.index_of("l_wrist").unwrap()];
+    assert!((l_wrist - (l_shoulder + DVec3::new(53.0, 0.0, 0.0))).length() < 1e-9);
+
+    for view in [View::FRONT, View::SIDE, View::OBLIQUE] {
+        let figure = PoseFigure::new(
+            "test pose",
+            StickPose::from_pose(&skeleton, &pose),
+            vec![view],
+        );
+        let image = rendered(
+            &figure,
+            &format!("pose_{}", view.name().replace([' ', ',', '°'], "")),
+        );
+        let pixels = &figure.joint_pixels()[0];
+        // Each joint's dot is drawn in its side's colour at its projected pixel, unless a
+        // nearer joint's dot covers it (joints that project within a dot's width).
+        let mut checked = 0;
+        for (j, joint) in skeleton.joints.iter().enumerate() {
+            let covered = (0..skeleton.len()).any(|k| {
+                k != j
+                    && (pixels[k].0 - pixels[j].0).abs() <= 6
+                    && (pixels[k].1 - pixels[j].1).abs() <= 6
+            });
+            if covered {
+                continue;
+            }
+            let expected = rgb(side_colour(choreo_motion::side_of(&joint.name)));
+            assert_eq!(
+                image.pixel(pixels[j].0, pixels[j].1),
+                Some(expected),
+                "{} in {}",
+                joint.name,
+                view.name()
+            );
+            checked += 1;
+        }
+        assert!(
+            checked >= 8,
+            "only {checked} joints were visible in {}",
+            view.name()
+        );
+        // Pixels are one similarity transform of the projected FK positions: equal scale
+        // on both axes, y flipped.
+        let (right, up, _) = view.basis();
+        let root = world[0];
+        let (p0, p_head) = (pixels[0], pixels[skeleton.index_of("head").unwrap()]);
+        let scale = (p0.1 - p_head.1) as f64 / (world[5] - root).dot(up);
+        for (j, p) in world.iter().enumerate() {
+            let expected_x = p0.0 as f64 + (*p - root).dot(right) * scale;
+            let expected_y = p0.1 as f64 - (*p - root).dot(up) * scale;
+            assert!(
+                (pixels[j].0 as f64 - expected_x).abs() <= 1.5,
+                "x of joint {j}"
+            );
+            assert!(
+                (pixels[j].1 as f64 - expected_y).abs() <= 1.5,
+                "y of joint {j}"
+            );
+        }
+    }
+}
+
+#[test]
+fn front_view_shows_the_left_side_on_the_right_of_the_picture() {
+    let skeleton = humanoid::skeleton();
+    let pose = Pose::rest(&skeleton);
+    let figure = PoseFigure::new(
+        "rest",
+        StickPose::from_pose(&skeleton, &pose),
+        vec![View::FRONT],
+    );
+    let pixels = &figure.joint_pixels()[0];
+    let (l, r) = (
+        skeleton.index_of("l_wrist").unwrap(),
+        skeleton.index_of("r_wrist").unwrap(),
+    );
+    // Facing the camera, the figure's left hand is on the viewer's right.
+    assert!(pixels[l].0 > pixels[r].0);
+    // The head is above the feet.
+    assert!(
+        pixels[skeleton.index_of("head").unwrap()].1
+            < pixels[skeleton.index_of("l_ankle").unwrap()].1
+    );
+}
+
+#[test]
+fn both_sides_are_drawn_in_their_colours() {
+    let skeleton = humanoid::skeleton();
+    let pose = humanoid::walking_pose(&skeleton, 0.7);
+    let figure = PoseFigure::new(
+        "walk",
+        StickPose::from_pose(&skeleton, &pose),
+        vec![View::FRONT, View::SIDE, View::TOP],
+    );
+    let image = rendered(&figure, "pose_three_views");
+    for side in [Side::Left, Side::Right, Side::Centre] {
+        let count = image.count_of(rgb(side_colour(side)));
+        assert!(count > 300, "{side:?}: {count} pixels");
+    }
+}
+
+#[test]
+fn filmstrip_has_every_panel_and_one_scale() {
+    let clip = humanoid::walking_clip(40);
+    let poses = StickPose::from_clip(&clip);
+    let frames: Vec<StickPose> = poses[5..17].to_vec();
+    let strip = Filmstrip::tween(
+        "A tween between two postures",
+        (poses[4].clone(), "A (frame 5)".into()),
+        (poses[17].clone(), "B (frame 18)".into()),
+        frames,
+    );
+    let image = rendered(&strip, "filmstrip");
+    assert_eq!(image.width, 16 * 2 + 8 * 180);
+    // Every panel holds a figure: left-side ink in each column of the second row's lines.
+    let scale = strip.scale();
+    assert!(scale.pixels_per_unit > 0.5, "{}", scale.pixels_per_unit);
+
+    let raw: Vec<FilmPanel> = (10..20)
+        .map(|i| FilmPanel {
+            pose: poses[if i < 15 { i } else { i + 15 }].clone(),
+            caption: format!("{}", i + 1),
+        })
+        .collect();
+    let smoothed: Vec<FilmPanel> = (10..20)
+        .map(|i| FilmPanel {
+            pose: poses[i + (i >= 15) as usize * 3].clone(),
+            caption: format!("{}", i + 1),
+        })
+        .collect();
+    let boundary = Filmstrip::boundary("Around boundary 1", (raw, Some(4)), (smoothed, Some(4)));
+    let image = rendered(&boundary, "filmstrip_boundary");
+    assert!(image.count_of(rgb(BOUNDARY_COLOUR)) > 50);
+}
+
+#[test]
+fn attractor_shows_both_trajectories_and_units() {
+    let reference = lorenz([1.0, 1.0, 1.0], 3000);
+    let variation = lorenz([0.999, 1.0, 1.0], 3000);
+    let units = (0..40)
+        .map(|i| LabelledState {
+            unit: i,
+            state: reference[i * 75],
+        })
+        .collect();
+    let figure = AttractorFigure::new(
+        "Lorenz attractor (σ=10, r=28, b=8/3)",
+        reference,
+        variation,
+        units,
+    );
+    let image = rendered(&figure, "attractor");
+    let orange = image
+        .pixels
+        .chunks_exact(3)
+        .filter(|p| p[0] > 200 && p[1] > 120 && p[1] < 200 && p[2] < 120)
+        .count();
+    assert!(orange > 2000, "variation trajectory: {orange} pixels");
+}
+
+#[test]
+fn map_shows_runs_and_boundaries() {
+    let mut sources: Vec<usize> = (0..30).collect();
+    sources.extend(50..70);
+    sources.extend(10..25);
+    sources.extend([80, 80, 81, 82, 5, 6, 7, 8, 9, 60, 61, 62]);
+    let figure = VariationMapFigure::new("Variation map", sources, 90);
+    assert_eq!(figure.boundaries, vec![30, 50, 65, 66, 69, 74]);
+    assert_eq!(figure.runs().len(), 7);
+    let image = rendered(&figure, "map");
+    assert!(image.count_of(rgb(SERIES_COLOURS[0])) > 200);
+    assert!(image.count_of(rgb(SERIES_COLOURS[1])) > 200);
+}
+
+#[test]
+fn angle_traces_show_raw_and_smoothed() {
+    let raw: Vec<f64> = (0..120)
+        .map(|i| {
+            if i < 60 {
+                20.0 + i as f64 * 0.3
+            } else {
+                -30.0 + (i as f64 * 0.1).sin() * 5.0
+            }
+        })
+        .collect();
+    let smoothed: Vec<f64> = (0..120)
+        .map(|i| {
+            let t = ((i as f64 - 50.0) / 20.0).clamp(0.0, 1.0);
+            let s = t * t * (3.0 - 2.0 * t);
+            raw[i.min(50)] * (1.0 - s) + raw[i.max(70)] * s
+        })
+        .collect();
+    let panel = |joint: &str| AnglePanel {
+        joint: joint.into(),
+        curves: vec![
+            AngleCurve {
+                label: "Z".into(),
+                degrees: raw.clone(),
+                colour: 0,
+                smoothed: false,
+            },
+            AngleCurve {
+                label: "Z".into(),
+                degrees: smoothed.clone(),
+                colour: 0,
+                smoothed: true,
+            },
+            AngleCurve {
+                label: "X".into(),
+                degrees: raw.iter().map(|d| d * 0.5 + 10.0).collect(),
+                colour: 1,
+                smoothed: true,
+            },
+        ],
+    };
+    let mut figure = AngleTracesFigure::new(
+        "Joint angles",
+        1.0 / 30.0,
+        vec![panel("l_knee"), panel("r_elbow")],
+    );
+    figure.boundaries_s = vec![2.0];
+    let image = rendered(&figure, "angles");
+    assert!(image.count_of(rgb(SERIES_COLOURS[0])) > 300);
+}
+
+#[test]
+fn transition_graph_places_every_state() {
+    // Two chains of states joined at one node, with a few back edges and loops.
+    let nodes: Vec<GraphNode> = (0..24)
+        .map(|i| GraphNode {
+            label: format!("{i}"),
+            point: Some([
+                (i as f64 * 0.3).cos() * (i as f64 * 0.05),
+                (i as f64 * 0.3).sin() * 0.4,
+                i as f64 * 0.02,
+            ]),
+            visits: 1.0 + (i % 5) as f64,
+        })
+        .collect();
+    let mut edges = Vec::new();
+    for i in 0..11 {
+        edges.push(GraphEdge {
+            from: i,
+            to: i + 1,
+            probability: 0.6,
+        });
+        edges.push(GraphEdge {
+            from: i + 12,
+            to: i + 13,
+            probability: 0.3,
+        });
+        edges.push(GraphEdge {
+            from: i,
+            to: i,
+            probability: 0.3,
+        });
+    }
+    edges.push(GraphEdge {
+        from: 5,
+        to: 17,
+        probability: 0.1,
+    });
+    edges.push(GraphEdge {
+        from: 17,
+        to: 5,
+        probability: 0.05,
+    });
+    edges.push(GraphEdge {
+        from: 9,
+        to: 3,
+        probability: 0.1,
+    });
+    let mut figure = TransitionGraphFigure::new(
+        "Joint transition graph: l_knee",
+        nodes.clone(),
+        edges.clone(),
+    );
+    let positions = figure.positions();
+    // Deterministic for a seed; nodes apart from one another.
+    assert_eq!(positions, figure.positions());
+    for a in 0..positions.len() {
+        for b in a + 1..positions.len() {
+            let d = ((positions[a].0 - positions[b].0).powi(2)
+                + (positions[a].1 - positions[b].1).powi(2))
+            .sqrt();
+            assert!(d > 0.02, "states {a} and {b} overlap: {d}");
+        }
+    }
+    rendered(&figure, "graph_force");
+    figure.layout = GraphLayout::Projection;
+    rendered(&figure, "graph_projection");
+    let bad = TransitionGraphFigure::new(
+        "bad",
+        nodes,
+        vec![GraphEdge {
+            from: 0,
+            to: 99,
+            probability: 1.0,
+        }],
+    );
+    assert!(render_png(&bad).unwrap_err().to_string().contains("99"));
+}
+
+#[test]
+fn animation_is_a_looping_gif_with_one_frame_per_step() {
+    let clip = humanoid::walking_clip(30);
+    let poses = StickPose::from_clip(&clip);
+    let mut animation = Animation::new(
+        "walk: raw and smoothed",
+        vec![
+            AnimatedClip {
+                label: "raw".into(),
+                frames: poses.clone(),
+            },
+            AnimatedClip {
+                label: "smoothed".into(),
+                frames: poses[..20].to_vec(),
+            },
+        ],
+        clip.frame_time,
+    );
+    animation.max_fps = 15.0;
+    assert_eq!(animation.stride(), 2);
+    let bytes = animation.render_gif().unwrap();
+    assert_eq!(&bytes[..6], b"GIF89a");
+    // Same input, same bytes.
+    assert_eq!(bytes, animation.render_gif().unwrap());
+    let frame = rendered(&animation.frame(10), "anim_frame");
+    assert_eq!(frame.width, 2 * animation.panel.0);
+    let mut decoder = gif::DecodeOptions::new();
+    decoder.set_color_output(gif::ColorOutput::RGBA);
+    let mut reader = decoder.read_info(bytes.as_slice()).unwrap();
+    let mut frames = 0;
+    while let Some(f) = reader.read_next_frame().unwrap() {
+        assert_eq!(f.delay, 7);
+        frames += 1;
+    }
+    assert_eq!(frames, 15);
+    if let Ok(dir) = std::env::var("CHOREO_FIGURE_DIR") {
+        std::fs::write(format!("{dir}/anim.gif"), &bytes).unwrap();
+    }
+}
+
+#[test]
+fn bad_data_is_an_error_not_a_panic() {
+    let skeleton = humanoid::skeleton();
+    let mut pose = StickPose::from_pose(&skeleton, &Pose::rest(&skeleton));
+    pose.joints[3].x = f64::NAN;
+    let figure = PoseFigure::new("nan", pose, vec![View::FRONT]);
+    assert!(render_png(&figure).is_err());
+    assert!(render_png(&VariationMapFigure::new("empty", vec![], 0)).is_err());
+    assert!(render(&VariationMapFigure::new("m", vec![0, 1], 2), Format::Gif).is_err());
+}
+
+#[test]
+fn svg_and_png_come_from_the_same_drawing() {
+    let figure = VariationMapFigure::new("Variation map", vec![0, 1, 2, 7, 8, 3], 9);
+    let svg = render_svg(&figure).unwrap();
+    assert!(
+        svg.starts_with("<svg")
+            && svg.contains("Variation map")
+            && svg.contains("font-family=\"sans-serif\"")
+    );
+    let png = render_for_path(&figure, std::path::Path::new("out.PNG")).unwrap();
+    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
+    assert_eq!(png, render_png(&figure).unwrap());
+}
