@@ -19,6 +19,7 @@
 //! assert!((world[1].position - DVec3::new(40.0, 0.0, 0.0)).length() < 1e-9);
 //! ```
 
+pub mod bvh;
 pub mod clip;
 pub mod error;
 pub mod main_joints;
@@ -27,6 +28,6 @@ pub mod quat;
 pub mod skeleton;
 
 pub use clip::{forward_kinematics, global_positions, Clip, GlobalTransform, Pose};
-pub use main_joints::{side_of, MainJoint, Side, MAIN_JOINTS};
 pub use error::{Location, MotionError, Result};
+pub use main_joints::{side_of, MainJoint, Side, MAIN_JOINTS};
 pub use skeleton::{Channel, Joint, Skeleton};
