@@ -26,15 +26,19 @@ pub const MAX_MAGNITUDE: f64 = 1e7;
 
 /// Reads a BVH file. A file that is not UTF-8 text is an error naming the file.
 pub fn read_bvh(path: &Path) -> Result<Clip> {
+    parse_bvh(&read_text(path, "a BVH text file")?, path)
+}
+
+/// Reads a text file; bytes that are not UTF-8 are an error naming the file.
+pub(crate) fn read_text(path: &Path, kind: &str) -> Result<String> {
     let bytes = std::fs::read(path).map_err(|e| MotionError::io(path, e))?;
-    let text = String::from_utf8(bytes).map_err(|_| {
+    String::from_utf8(bytes).map_err(|_| {
         MotionError::parse(
             path,
             None,
-            "a BVH text file (found bytes that are not UTF-8)",
+            format!("{kind} (found bytes that are not UTF-8)"),
         )
-    })?;
-    parse_bvh(&text, path)
+    })
 }
 
 /// Walks whitespace-separated tokens line by line, remembering 1-based line numbers.
