@@ -1,0 +1,294 @@
+//! The evaluation's report: its JSON form, its markdown tables, and the published
+//! LAFAN1 numbers to read ours against (as ratios to interpolation on the same windows).
+
+use serde::{Deserialize, Serialize};
+use std::fmt::Write;
+
+/// How the windows were taken, and from which clips.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ProtocolSummary {
+    pub fps: f64,
+    pub context: usize,
+    pub offset: usize,
+    pub window_frames: usize,
+    /// Test windows (the same for every length).
+    pub windows: usize,
+    /// Training windows the normalisation statistics came from.
+    pub training_windows: usize,
+    pub corpus: Vec<String>,
+    pub test: Vec<String>,
+}
+
+/// One method at one transition length. A metric is None (null in JSON) when the
+/// method succeeded on no window, or the skeleton has nothing to judge it by (no feet).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MethodResult {
+    pub method: String,
+    pub length: usize,
+    pub l2q: Option<f64>,
+    pub l2p: Option<f64>,
+    pub npss: Option<f64>,
+    /// Fraction of transition frames in which a foot skates.
+    pub foot_skate: Option<f64>,
+    /// Mean horizontal slide of skating feet per transition frame, in percent of height.
+    pub foot_slide: Option<f64>,
+    /// Fraction of (frame, non-root joint) pairs outside the corpus's rotation range.
+    pub range_violations: Option<f64>,
+    /// Mean over windows of the larger end jump over the corpus's 99th percentile.
+    pub end_jump_ratio: Option<f64>,
+    /// Fraction of windows for which the method returned a transition.
+    pub success: f64,
+    pub ms_per_transition: f64,
+}
+
+/// The ground truth's own plausibility on the same windows: what real motion scores.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TruthReference {
+    pub length: usize,
+    pub foot_skate: Option<f64>,
+    pub foot_slide: Option<f64>,
+    pub range_violations: Option<f64>,
+    pub end_jump_ratio: Option<f64>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Report {
+    pub protocol: ProtocolSummary,
+    pub results: Vec<MethodResult>,
+    pub reference: Vec<TruthReference>,
+}
+
+/// A published LAFAN1 result: (length, L2Q, L2P, NPSS).
+pub struct Published {
+    pub method: &'static str,
+    pub results: &'static [(usize, f64, f64, f64)],
+}
+
+/// Harvey et al. 2020 and later work, on LAFAN1 (background.md, section 3).
+pub const LAFAN1_PUBLISHED: [Published; 5] = [
+    Published {
+        method: "zero-velocity",
+        results: &[
+            (5, 0.56, 1.52, 0.0053),
+            (15, 1.10, 3.69, 0.0522),
+            (30, 1.51, 6.60, 0.2318),
+        ],
+    },
+    Published {
+        method: "interpolation",
+        results: &[
+            (5, 0.22, 0.37, 0.0023),
+            (15, 0.62, 1.25, 0.0391),
+            (30, 0.98, 2.32, 0.2013),
+        ],
+    },
+    Published {
+        method: "ERD-QV (2020)",
+        results: &[(30, 0.69, 1.28, 0.1328)],
+    },
+    Published {
+        method: "two-stage transformer (2022)",
+        results: &[
+            (5, 0.10, 0.10, 0.0011),
+            (15, 0.28, 0.39, 0.0188),
+            (30, 0.54, 0.89, 0.1124),
+        ],
+    },
+    Published {
+        method: "delta-interpolator (2022)",
+        results: &[
+            (5, 0.11, 0.13, 0.0014),
+            (15, 0.32, 0.47, 0.0217),
+            (30, 0.57, 1.00, 0.1217),
+        ],
+    },
+];
+
+/// Which published row a method of ours corresponds to.
+fn published_name(method: &str) -> Option<&'static str> {
+    match method {
+        "zero" => Some("zero-velocity"),
+        "interp" => Some("interpolation"),
+        _ => None,
+    }
+}
+
+fn published(method: &str, length: usize) -> Option<(f64, f64, f64)> {
+    LAFAN1_PUBLISHED
+        .iter()
+        .find(|p| p.method == method)?
+        .results
+        .iter()
+        .find(|r| r.0 == length)
+        .map(|r| (r.1, r.2, r.3))
+}
+
+fn cell(value: Option<f64>, digits: usize) -> String {
+    match value {
+        Some(v) if v.is_finite() => format!("{v:.digits$}"),
+        _ => "-".into(),
+    }
+}
+
+fn ratio(a: Option<f64>, b: Option<f64>) -> Option<f64> {
+    match (a, b) {
+        (Some(a), Some(b)) if b > 0.0 => Some(a / b),
+        _ => None,
+    }
+}
+
+impl Report {
+    /// The row of one method at one length.
+    pub fn result(&self, method: &str, length: usize) -> Option<&MethodResult> {
+        self.results
+            .iter()
+            .find(|r| r.method == method && r.length == length)
+    }
+
+    /// Lengths in the order measured.
+    pub fn lengths(&self) -> Vec<usize> {
+        let mut lengths: Vec<usize> = Vec::new();
+        for r in &self.results {
+            if !lengths.contains(&r.length) {
+                lengths.push(r.length);
+            }
+        }
+        lengths
+    }
+
+    /// The results table, and, when interpolation was measured, every method's ratio to
+    /// it beside the published LAFAN1 ratios.
+    pub fn markdown(&self) -> String {
+        let mut out = String::new();
+        let p = &self.protocol;
+        let _ = writeln!(
+            out,
+            "{} test windows ({} frames every {} at {} fps, {} context frames); statistics from {} training windows.\n",
+            p.windows, p.window_frames, p.offset, p.fps, p.context, p.training_windows
+        );
+        out.push_str("| method | n | L2Q | L2P | NPSS | foot skate | foot slide (% height/frame) | range violations | end jump / p99 | success | ms/transition |\n");
+        out.push_str("|---|---|---|---|---|---|---|---|---|---|---|\n");
+        for n in self.lengths() {
+            for r in self.results.iter().filter(|r| r.length == n) {
+                let _ = writeln!(
+                    out,
+                    "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.2} | {:.3} |",
+                    r.method,
+                    n,
+                    cell(r.l2q, 3),
+                    cell(r.l2p, 3),
+                    cell(r.npss, 4),
+                    cell(r.foot_skate, 3),
+                    cell(r.foot_slide, 3),
+                    cell(r.range_violations, 4),
+                    cell(r.end_jump_ratio, 2),
+                    r.success,
+                    r.ms_per_transition
+                );
+            }
+            if let Some(t) = self.reference.iter().find(|t| t.length == n) {
+                let _ = writeln!(
+                    out,
+                    "| (ground truth) | {} | - | - | - | {} | {} | {} | {} | - | - |",
+                    n,
+                    cell(t.foot_skate, 3),
+                    cell(t.foot_slide, 3),
+                    cell(t.range_violations, 4),
+                    cell(t.end_jump_ratio, 2)
+                );
+            }
+        }
+        if self.results.iter().any(|r| r.method == "interp") {
+            out.push_str("\nRatios to interpolation on the same windows (ours), beside the published LAFAN1 ratios:\n\n");
+            out.push_str("| method | n | L2Q ours | L2Q LAFAN1 | L2P ours | L2P LAFAN1 | NPSS ours | NPSS LAFAN1 |\n");
+            out.push_str("|---|---|---|---|---|---|---|---|\n");
+            for n in self.lengths() {
+                let Some(base) = self.result("interp", n) else {
+                    continue;
+                };
+                let lafan_base = published("interpolation", n);
+                for r in self.results.iter().filter(|r| r.length == n) {
+                    let lafan = published_name(&r.method).and_then(|name| published(name, n));
+                    let lafan_ratio = |pick: fn((f64, f64, f64)) -> f64| match (lafan, lafan_base) {
+                        (Some(a), Some(b)) => Some(pick(a) / pick(b)),
+                        _ => None,
+                    };
+                    let _ = writeln!(
+                        out,
+                        "| {} | {} | {} | {} | {} | {} | {} | {} |",
+                        r.method,
+                        n,
+                        cell(ratio(r.l2q, base.l2q), 2),
+                        cell(lafan_ratio(|v| v.0), 2),
+                        cell(ratio(r.l2p, base.l2p), 2),
+                        cell(lafan_ratio(|v| v.1), 2),
+                        cell(ratio(r.npss, base.npss), 2),
+                        cell(lafan_ratio(|v| v.2), 2),
+                    );
+                }
+                for entry in LAFAN1_PUBLISHED.iter().skip(2) {
+                    if let (Some(v), Some(b)) = (published(entry.method, n), lafan_base) {
+                        let _ = writeln!(
+                            out,
+                            "| {} (published) | {} | - | {:.2} | - | {:.2} | - | {:.2} |",
+                            entry.method,
+                            n,
+                            v.0 / b.0,
+                            v.1 / b.1,
+                            v.2 / b.2
+                        );
+                    }
+                }
+            }
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn row(method: &str, length: usize, l2p: f64) -> MethodResult {
+        MethodResult {
+            method: method.into(),
+            length,
+            l2q: Some(1.0),
+            l2p: Some(l2p),
+            npss: Some(0.1),
+            foot_skate: None,
+            foot_slide: None,
+            range_violations: Some(0.0),
+            end_jump_ratio: Some(1.0),
+            success: 1.0,
+            ms_per_transition: 0.01,
+        }
+    }
+
+    #[test]
+    fn ratios_beside_lafan1() {
+        let report = Report {
+            protocol: ProtocolSummary {
+                fps: 30.0,
+                context: 10,
+                offset: 40,
+                window_frames: 65,
+                windows: 3,
+                training_windows: 9,
+                corpus: vec![],
+                test: vec![],
+            },
+            results: vec![row("zero", 30, 6.0), row("interp", 30, 2.0)],
+            reference: vec![],
+        };
+        let text = report.markdown();
+        // Ours: 6 / 2 = 3.00; LAFAN1: 6.60 / 2.32 = 2.84.
+        assert!(
+            text.contains("| zero | 30 | 1.00 | 1.54 | 3.00 | 2.84 |"),
+            "{text}"
+        );
+        assert!(text.contains("| two-stage transformer (2022) (published) | 30 | - | 0.55 | - | 0.38 | - | 0.56 |"), "{text}");
+        let json = serde_json::to_value(&report).unwrap();
+        assert!(json["results"][0]["foot_skate"].is_null());
+    }
+}
