@@ -1,6 +1,7 @@
 //! The command line, as clap definitions only: no logic here.
 
-use clap::{Parser, Subcommand};
+use clap::{Args, Parser, Subcommand};
+use std::path::PathBuf;
 
 /// choreo: chaotic variations of dance, and corpus-based in-betweening.
 #[derive(Debug, Parser)]
@@ -11,4 +12,115 @@ pub struct Cli {
 }
 
 #[derive(Debug, Subcommand)]
-pub enum Command {}
+pub enum Command {
+    /// Draw a figure: PNG or SVG by the output's extension (GIF for `anim`).
+    Plot(PlotArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct PlotArgs {
+    #[command(subcommand)]
+    pub figure: PlotFigure,
+}
+
+/// The figures `choreo plot` draws. Frame numbers count from 1.
+#[derive(Debug, Subcommand)]
+pub enum PlotFigure {
+    /// A stick figure of one posture: bones, joints, left and right sides, the floor.
+    Pose(PlotPoseArgs),
+    /// A filmstrip: a tween (--from F --to G) or the frames around a boundary
+    /// (--boundary K, optionally against --smoothed FILE2).
+    Filmstrip(PlotFilmstripArgs),
+    /// Joint-angle traces over time (Euler angles in each joint's channel order).
+    Angles(PlotAnglesArgs),
+    /// A GIF of a clip, or of two side by side (e.g. raw and smoothed).
+    Anim(PlotAnimArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct FigureOutput {
+    /// The output file: .png or .svg (.gif for anim).
+    #[arg(short, long, value_name = "OUT")]
+    pub output: PathBuf,
+    /// The figure's title (default: made from the input).
+    #[arg(long)]
+    pub title: Option<String>,
+}
+
+#[derive(Debug, Args)]
+pub struct PlotPoseArgs {
+    /// The clip and frame, as FILE@FRAME (e.g. dance.bvh@120).
+    #[arg(value_name = "FILE@FRAME")]
+    pub input: String,
+    /// A view: front, side, top, oblique, or AZIMUTH:ELEVATION in degrees; repeat for
+    /// several panels side by side (default: front and side).
+    #[arg(long = "view", value_name = "VIEW")]
+    pub views: Vec<String>,
+    /// The skeleton's length unit, for the scale bar.
+    #[arg(long, default_value = "units")]
+    pub units: String,
+    #[command(flatten)]
+    pub output: FigureOutput,
+}
+
+#[derive(Debug, Args)]
+pub struct PlotFilmstripArgs {
+    /// The clip (BVH).
+    pub input: PathBuf,
+    /// The start posture's frame (a tween filmstrip).
+    #[arg(long, value_name = "F", requires = "to", conflicts_with = "boundary")]
+    pub from: Option<usize>,
+    /// The end posture's frame.
+    #[arg(long, value_name = "G", requires = "from")]
+    pub to: Option<usize>,
+    /// At most this many frames between start and end (sampled evenly).
+    #[arg(long, default_value_t = 16)]
+    pub frames: usize,
+    /// The first frame after a variation boundary: draws the frames around it.
+    #[arg(long, value_name = "K", required_unless_present = "from")]
+    pub boundary: Option<usize>,
+    /// The smoothed clip, drawn below the raw one around the boundary.
+    #[arg(long, value_name = "FILE2", requires = "boundary")]
+    pub smoothed: Option<PathBuf>,
+    /// Frames drawn on each side of the boundary.
+    #[arg(long, default_value_t = 5)]
+    pub around: usize,
+    /// front, side, top, oblique, or AZIMUTH:ELEVATION in degrees.
+    #[arg(long, default_value = "oblique")]
+    pub view: String,
+    #[command(flatten)]
+    pub output: FigureOutput,
+}
+
+#[derive(Debug, Args)]
+pub struct PlotAnglesArgs {
+    /// The clip (BVH).
+    pub input: PathBuf,
+    /// The joints to trace, by name, comma-separated.
+    #[arg(long, value_delimiter = ',', required = true)]
+    pub joints: Vec<String>,
+    /// The same clip after smoothing, traced solid over the raw one (dashed).
+    #[arg(long, value_name = "FILE2")]
+    pub smoothed: Option<PathBuf>,
+    /// A boundary's first frame, marked on the traces; repeat or comma-separate.
+    #[arg(long = "boundary", value_name = "K", value_delimiter = ',')]
+    pub boundaries: Vec<usize>,
+    #[command(flatten)]
+    pub output: FigureOutput,
+}
+
+#[derive(Debug, Args)]
+pub struct PlotAnimArgs {
+    /// The clip (BVH).
+    pub input: PathBuf,
+    /// A second clip shown beside the first (e.g. the smoothed variation).
+    pub second: Option<PathBuf>,
+    /// front, side, top, oblique, or AZIMUTH:ELEVATION in degrees.
+    #[arg(long, default_value = "oblique")]
+    pub view: String,
+    /// At most this many GIF frames per second (frames are skipped evenly above it).
+    #[arg(long, default_value_t = 25.0)]
+    pub fps: f64,
+    #[command(flatten)]
+    pub output: FigureOutput,
+}

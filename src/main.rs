@@ -2,6 +2,7 @@
 
 mod cli;
 mod output;
+mod plot;
 
 use clap::Parser;
 
@@ -16,5 +17,7 @@ fn main() {
 }
 
 fn run(cli: cli::Cli) -> anyhow::Result<()> {
-    match cli.command {}
+    match cli.command {
+        cli::Command::Plot(args) => plot::run(args),
+    }
 }

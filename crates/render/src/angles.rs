@@ -3,6 +3,10 @@
 use crate::common::*;
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, VPos};
+
+/// The room on the right for each panel's legend, in pixels.
+const LEGEND_WIDTH: u32 = 250;
 
 /// One curve: an angle (degrees) per frame.
 #[derive(Debug, Clone, PartialEq)]
@@ -12,8 +16,18 @@ pub struct AngleCurve {
     pub degrees: Vec<f64>,
     /// Which series colour (the same component keeps its colour before and after).
     pub colour: usize,
-    /// Drawn solid if smoothed, dashed and lighter if raw.
-    pub smoothed: bool,
+    pub kind: CurveKind,
+}
+
+/// Whether a curve is the only version, or the raw or smoothed one of a pair.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CurveKind {
+    /// Drawn solid, labelled plainly.
+    Single,
+    /// Drawn dashed and lighter.
+    Raw,
+    /// Drawn solid.
+    Smoothed,
 }
 
 /// The curves of one joint.
@@ -64,6 +78,52 @@ impl AngleTracesFigure {
     }
 }
 
+impl AngleTracesFigure {
+    /// The panel's key, in the room right of its plot.
+    fn draw_legend<DB: DrawingBackend>(
+        &self,
+        region: &DrawingArea<DB, Shift>,
+        panel: &AnglePanel,
+    ) -> FigureResult<DB> {
+        let (width, _) = region.dim_in_pixel();
+        let x = width as i32 - LEGEND_WIDTH as i32 + 16;
+        let mut y = 18;
+        let text = font(16.0);
+        let left = (HPos::Left, VPos::Center);
+        if !self.boundaries_s.is_empty() {
+            let style = BOUNDARY_COLOUR.mix(0.7).stroke_width(2);
+            region.draw(&PathElement::new(
+                vec![(x + 15, y - 8), (x + 15, y + 8)],
+                style,
+            ))?;
+            draw_text(region, "boundary", (x + 40, y), &text, left)?;
+            y += 22;
+        }
+        for curve in &panel.curves {
+            let colour = SERIES_COLOURS[curve.colour % SERIES_COLOURS.len()];
+            let label = match curve.kind {
+                CurveKind::Single => curve.label.clone(),
+                CurveKind::Raw => format!("{} (raw)", curve.label),
+                CurveKind::Smoothed => format!("{} (smoothed)", curve.label),
+            };
+            if curve.kind == CurveKind::Raw {
+                let style = colour.mix(0.75).stroke_width(2);
+                for (a, b) in [(0, 8), (12, 20), (24, 30)] {
+                    region.draw(&PathElement::new(vec![(x + a, y), (x + b, y)], style))?;
+                }
+            } else {
+                region.draw(&PathElement::new(
+                    vec![(x, y), (x + 30, y)],
+                    colour.stroke_width(2),
+                ))?;
+            }
+            draw_text(region, &label, (x + 40, y), &text, left)?;
+            y += 22;
+        }
+        Ok(())
+    }
+}
+
 impl Figure for AngleTracesFigure {
     fn size(&self) -> (u32, u32) {
         (
@@ -98,7 +158,7 @@ impl Figure for AngleTracesFigure {
             let last = index + 1 == self.panels.len();
             let mut chart = ChartBuilder::on(region)
                 .margin_left(14)
-                .margin_right(20)
+                .margin_right(LEGEND_WIDTH)
                 .margin_top(8)
                 .margin_bottom(4)
                 .x_label_area_size(if last { 52 } else { 26 })
@@ -119,16 +179,11 @@ impl Figure for AngleTracesFigure {
             mesh.draw()?;
             let range = padded(lo, hi, 0.08);
             let boundary = BOUNDARY_COLOUR.mix(0.7).stroke_width(2);
-            let mut boundaries =
-                chart.draw_series(self.boundaries_s.iter().map(|&t| {
-                    PathElement::new(vec![(t, range.start), (t, range.end)], boundary)
-                }))?;
-            if !self.boundaries_s.is_empty() {
-                boundaries = boundaries.label("boundary").legend(move |(x, y)| {
-                    PathElement::new(vec![(x + 15, y - 8), (x + 15, y + 8)], boundary)
-                });
-            }
-            let _ = boundaries;
+            chart.draw_series(
+                self.boundaries_s
+                    .iter()
+                    .map(|&t| PathElement::new(vec![(t, range.start), (t, range.end)], boundary)),
+            )?;
             for curve in &panel.curves {
                 let colour = SERIES_COLOURS[curve.colour % SERIES_COLOURS.len()];
                 let points: Vec<(f64, f64)> = curve
@@ -137,38 +192,14 @@ impl Figure for AngleTracesFigure {
                     .enumerate()
                     .map(|(i, d)| (i as f64 * self.frame_time, *d))
                     .collect();
-                let label = format!(
-                    "{} ({})",
-                    curve.label,
-                    if curve.smoothed { "smoothed" } else { "raw" }
-                );
-                if curve.smoothed {
-                    let style = colour.stroke_width(2);
-                    chart
-                        .draw_series(LineSeries::new(points, style))?
-                        .label(label)
-                        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 30, y)], style));
-                } else {
+                if curve.kind == CurveKind::Raw {
                     let style = colour.mix(0.75).stroke_width(2);
-                    chart
-                        .draw_series(DashedLineSeries::new(points, 7, 4, style))?
-                        .label(label)
-                        .legend(move |(x, y)| {
-                            EmptyElement::at((x, y))
-                                + PathElement::new(vec![(0, 0), (8, 0)], style)
-                                + PathElement::new(vec![(12, 0), (20, 0)], style)
-                                + PathElement::new(vec![(24, 0), (30, 0)], style)
-                        });
+                    chart.draw_series(DashedLineSeries::new(points, 7, 4, style))?;
+                } else {
+                    chart.draw_series(LineSeries::new(points, colour.stroke_width(2)))?;
                 }
             }
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::UpperRight)
-                .background_style(WHITE.mix(0.85))
-                .border_style(RGBColor(190, 190, 190))
-                .label_font(font(15.0))
-                .legend_area_size(44)
-                .draw()?;
+            self.draw_legend(region, panel)?;
         }
         Ok(())
     }

@@ -13,6 +13,20 @@ pub struct FilmPanel {
     pub caption: String,
 }
 
+impl FilmPanel {
+    /// Panels numbered 1, 2, ... in order.
+    pub fn numbered(poses: Vec<StickPose>) -> Vec<FilmPanel> {
+        poses
+            .into_iter()
+            .enumerate()
+            .map(|(i, pose)| FilmPanel {
+                pose,
+                caption: format!("{}", i + 1),
+            })
+            .collect()
+    }
+}
+
 /// A row of postures with a heading; long rows wrap onto further lines.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FilmRow {
@@ -44,49 +58,32 @@ const KEY: u32 = 36;
 const MARGIN: u32 = 16;
 
 impl Filmstrip {
-    /// The paper's Figure 3: start and end postures on top, the tween's frames below,
-    /// numbered from 1.
+    /// The paper's Figure 3: start and end postures on top, the tween's frames below
+    /// (see [`FilmPanel::numbered`]).
     pub fn tween(
         title: impl Into<String>,
-        start: (StickPose, String),
-        end: (StickPose, String),
-        frames: Vec<StickPose>,
+        start: FilmPanel,
+        end: FilmPanel,
+        frames: Vec<FilmPanel>,
     ) -> Filmstrip {
         let count = frames.len();
-        let frames = frames
-            .into_iter()
-            .enumerate()
-            .map(|(i, pose)| FilmPanel {
-                pose,
-                caption: format!("{}", i + 1),
-            })
-            .collect();
         Filmstrip {
             title: title.into(),
             rows: vec![
                 FilmRow {
                     heading: "start and end postures".into(),
-                    panels: vec![
-                        FilmPanel {
-                            pose: start.0,
-                            caption: start.1,
-                        },
-                        FilmPanel {
-                            pose: end.0,
-                            caption: end.1,
-                        },
-                    ],
+                    panels: vec![start, end],
                     spread: true,
                     boundary_after: None,
                 },
                 FilmRow {
-                    heading: format!("the {count} frames between them"),
+                    heading: format!("{count} frames between them"),
                     panels: frames,
                     spread: false,
                     boundary_after: None,
                 },
             ],
-            view: View::FRONT,
+            view: View::OBLIQUE,
             columns: 8,
             panel: (180, 250),
         }
@@ -115,7 +112,7 @@ impl Filmstrip {
                     boundary_after: smoothed.1,
                 },
             ],
-            view: View::FRONT,
+            view: View::OBLIQUE,
             columns: 10,
             panel: (160, 230),
         }

@@ -272,6 +272,9 @@ impl PanelFraming {
     }
 }
 
+/// Joints whose bone is shorter than this fraction of the body's size get no dot.
+pub const DOT_MIN_BONE: f64 = 0.04;
+
 /// The colour of a side's bones and joint dots.
 pub fn side_colour(side: Side) -> RGBColor {
     match side {
@@ -319,11 +322,10 @@ pub fn draw_stick_panel<DB: DrawingBackend>(
     let (w, h) = (panel.0 as f64, panel.1 as f64);
     let thickness = (panel.0.min(panel.1) as f64 / 75.0).clamp(1.5, 5.0);
 
-    // Floor: a grid of lines on the floor plane around the root.
+    // Floor: a small grid on the floor plane around the root.
     let root = pose.joints.first().copied().unwrap_or(DVec3::ZERO);
-    let step = nice_step(scale.body_size / 3.0);
-    let reach = (w.max(h) / scale.pixels_per_unit).max(step) * 0.75;
-    let lines = (reach / step).ceil() as i64;
+    let step = nice_step(scale.body_size / 4.0);
+    let lines = ((scale.body_size * 0.6) / step).ceil().max(1.0) as i64;
     let (cx, cz) = (
         (root.x / step).round() * step,
         (root.z / step).round() * step,
@@ -380,7 +382,14 @@ pub fn draw_stick_panel<DB: DrawingBackend>(
         ))?;
     }
 
-    // Joint dots, far ones first.
+    // Joint dots, far ones first; joints very close to their parent (fingers, twist
+    // bones) get none, so that hands do not turn into blobs.
+    let dotted: Vec<bool> = (0..pose.joints.len())
+        .map(|i| match pose.parents[i] {
+            None => true,
+            Some(p) => (pose.joints[i] - pose.joints[p]).length() >= DOT_MIN_BONE * scale.body_size,
+        })
+        .collect();
     let radius = (thickness * 1.3).round().max(2.0) as i32;
     let mut order: Vec<usize> = (0..pose.joints.len()).collect();
     order.sort_by(|&i, &j| {
@@ -389,6 +398,9 @@ pub fn draw_stick_panel<DB: DrawingBackend>(
             .total_cmp(&pose.joints[j].dot(toward))
     });
     for i in order {
+        if !dotted[i] {
+            continue;
+        }
         let colour = side_colour(pose.sides[i]);
         area.draw(&Circle::new(
             framing.pixel(pose.joints[i]),

@@ -6,7 +6,7 @@
 mod humanoid;
 
 use choreo_motion::{global_positions, Pose, Side};
-use choreo_render::angles::{AngleCurve, AnglePanel, AngleTracesFigure};
+use choreo_render::angles::{AngleCurve, AnglePanel, AngleTracesFigure, CurveKind};
 use choreo_render::anim::{AnimatedClip, Animation};
 use choreo_render::attractor::{AttractorFigure, LabelledState};
 use choreo_render::filmstrip::{FilmPanel, Filmstrip};
@@ -179,11 +179,15 @@ fn both_sides_are_drawn_in_their_colours() {
 fn filmstrip_has_every_panel_and_one_scale() {
     let clip = humanoid::walking_clip(40);
     let poses = StickPose::from_clip(&clip);
-    let frames: Vec<StickPose> = poses[5..17].to_vec();
+    let frames = FilmPanel::numbered(poses[5..17].to_vec());
+    let panel = |i: usize, name: &str| FilmPanel {
+        pose: poses[i].clone(),
+        caption: format!("{name} (frame {})", i + 1),
+    };
     let strip = Filmstrip::tween(
         "A tween between two postures",
-        (poses[4].clone(), "A (frame 5)".into()),
-        (poses[17].clone(), "B (frame 18)".into()),
+        panel(4, "A"),
+        panel(17, "B"),
         frames,
     );
     let image = rendered(&strip, "filmstrip");
@@ -273,19 +277,19 @@ fn angle_traces_show_raw_and_smoothed() {
                 label: "Z".into(),
                 degrees: raw.clone(),
                 colour: 0,
-                smoothed: false,
+                kind: CurveKind::Raw,
             },
             AngleCurve {
                 label: "Z".into(),
                 degrees: smoothed.clone(),
                 colour: 0,
-                smoothed: true,
+                kind: CurveKind::Smoothed,
             },
             AngleCurve {
                 label: "X".into(),
                 degrees: raw.iter().map(|d| d * 0.5 + 10.0).collect(),
                 colour: 1,
-                smoothed: true,
+                kind: CurveKind::Smoothed,
             },
         ],
     };

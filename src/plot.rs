@@ -1,0 +1,374 @@
+//! `choreo plot`: load the inputs, build the figure's plain data, render, write.
+
+use crate::cli::{
+    FigureOutput, PlotAnglesArgs, PlotAnimArgs, PlotArgs, PlotFigure, PlotFilmstripArgs,
+    PlotPoseArgs,
+};
+use crate::output;
+use anyhow::{bail, Context, Result};
+use choreo_motion::{quat, Clip};
+use choreo_render::angles::{AngleCurve, AnglePanel, AngleTracesFigure, CurveKind};
+use choreo_render::anim::{AnimatedClip, Animation};
+use choreo_render::filmstrip::{FilmPanel, Filmstrip};
+use choreo_render::stick::{PoseFigure, StickPose, View};
+use choreo_render::{Figure, Format};
+use std::path::{Path, PathBuf};
+
+pub fn run(args: PlotArgs) -> Result<()> {
+    match args.figure {
+        PlotFigure::Pose(args) => pose(args),
+        PlotFigure::Filmstrip(args) => filmstrip(args),
+        PlotFigure::Angles(args) => angles(args),
+        PlotFigure::Anim(args) => anim(args),
+    }
+}
+
+/// Loads a motion clip.
+fn load(path: &Path) -> Result<Clip> {
+    let clip = choreo_motion::bvh::read_bvh(path)?;
+    if clip.poses.is_empty() {
+        bail!("{}: expected at least one frame", path.display());
+    }
+    Ok(clip)
+}
+
+fn clip_name(path: &Path) -> String {
+    path.file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| path.display().to_string())
+}
+
+fn parse_view(text: &str) -> Result<View> {
+    View::parse(text).with_context(|| {
+        format!("--view {text}: expected front, side, top, oblique or AZIMUTH:ELEVATION in degrees (elevation within -90..90)")
+    })
+}
+
+/// A 1-based frame number checked against the clip, as a 0-based index.
+fn frame_index(clip: &Clip, path: &Path, frame: usize) -> Result<usize> {
+    if frame == 0 || frame > clip.frames() {
+        bail!(
+            "{}: frame {frame} is outside the clip's frames 1..{}",
+            path.display(),
+            clip.frames()
+        );
+    }
+    Ok(frame - 1)
+}
+
+/// Checks the output's format, refuses to overwrite inputs, renders and writes.
+fn write_figure<F: Figure>(figure: &F, output: &FigureOutput, inputs: &[PathBuf]) -> Result<()> {
+    output::refuse_overwriting_inputs(&output.output, inputs)?;
+    let bytes = choreo_render::render_for_path(figure, &output.output)?;
+    output::write_atomically(&output.output, &bytes)?;
+    println!("wrote {}", output.output.display());
+    Ok(())
+}
+
+fn check_still_output(output: &FigureOutput) -> Result<()> {
+    Format::still_from_path(&output.output)?;
+    Ok(())
+}
+
+fn pose(args: PlotPoseArgs) -> Result<()> {
+    check_still_output(&args.output)?;
+    let (file, frame) = args
+        .input
+        .rsplit_once('@')
+        .with_context(|| format!("{}: expected FILE@FRAME, e.g. dance.bvh@120", args.input))?;
+    let frame: usize = frame
+        .parse()
+        .with_context(|| format!("{}: expected a frame number after '@'", args.input))?;
+    let path = PathBuf::from(file);
+    let clip = load(&path)?;
+    let index = frame_index(&clip, &path, frame)?;
+    let views = if args.views.is_empty() {
+        vec![View::FRONT, View::SIDE]
+    } else {
+        args.views
+            .iter()
+            .map(|v| parse_view(v))
+            .collect::<Result<_>>()?
+    };
+    let title = args.output.title.clone().unwrap_or_else(|| {
+        format!(
+            "{}, frame {frame} ({:.2} s)",
+            clip_name(&path),
+            index as f64 * clip.frame_time
+        )
+    });
+    let mut figure = PoseFigure::new(
+        title,
+        StickPose::from_pose(&clip.skeleton, &clip.poses[index]),
+        views,
+    );
+    figure.units = args.units.clone();
+    write_figure(&figure, &args.output, &[path])
+}
+
+fn panel(clip: &Clip, index: usize, caption: String) -> FilmPanel {
+    FilmPanel {
+        pose: StickPose::from_pose(&clip.skeleton, &clip.poses[index]),
+        caption,
+    }
+}
+
+fn filmstrip(args: PlotFilmstripArgs) -> Result<()> {
+    check_still_output(&args.output)?;
+    let view = parse_view(&args.view)?;
+    let clip = load(&args.input)?;
+    let name = clip_name(&args.input);
+    let mut inputs = vec![args.input.clone()];
+    let mut strip = if let (Some(from), Some(to)) = (args.from, args.to) {
+        let (a, b) = (
+            frame_index(&clip, &args.input, from)?,
+            frame_index(&clip, &args.input, to)?,
+        );
+        if b <= a + 1 {
+            bail!("--from {from} --to {to}: expected the end at least two frames after the start");
+        }
+        let between = b - a - 1;
+        let shown = between.min(args.frames.max(1));
+        // Evenly spaced frames strictly between a and b.
+        let indices: Vec<usize> = (0..shown)
+            .map(|k| a + 1 + ((k as f64 + 0.5) * between as f64 / shown as f64).floor() as usize)
+            .collect();
+        let frames = indices
+            .iter()
+            .map(|&i| panel(&clip, i, format!("{}", i + 1)))
+            .collect();
+        let title = args
+            .output
+            .title
+            .clone()
+            .unwrap_or_else(|| format!("{name}: frames {from} to {to}"));
+        let mut strip = Filmstrip::tween(
+            title,
+            panel(&clip, a, format!("start: frame {from}")),
+            panel(&clip, b, format!("end: frame {to}")),
+            frames,
+        );
+        strip.rows[1].heading = if shown == between {
+            format!("the {between} frames between them")
+        } else {
+            format!("{shown} of the {between} frames between them, evenly spaced")
+        };
+        strip
+    } else {
+        let boundary = args
+            .boundary
+            .context("expected --from F --to G, or --boundary K")?;
+        let k = frame_index(&clip, &args.input, boundary)?;
+        if k == 0 {
+            bail!("--boundary {boundary}: expected a frame after the first (the first frame of a new run)");
+        }
+        let row = |clip: &Clip, path: &Path| -> Result<(Vec<FilmPanel>, Option<usize>)> {
+            if k >= clip.frames() {
+                bail!(
+                    "{}: frame {boundary} is outside the clip's frames 1..{}",
+                    path.display(),
+                    clip.frames()
+                );
+            }
+            let first = k.saturating_sub(args.around.max(1));
+            let last = (k + args.around.max(1)).min(clip.frames());
+            let panels = (first..last)
+                .map(|i| panel(clip, i, format!("{}", i + 1)))
+                .collect();
+            Ok((panels, Some(k - 1 - first)))
+        };
+        let raw = row(&clip, &args.input)?;
+        let title = args
+            .output
+            .title
+            .clone()
+            .unwrap_or_else(|| format!("{name}: the boundary before frame {boundary}"));
+        match &args.smoothed {
+            Some(path) => {
+                let smoothed_clip = load(path)?;
+                inputs.push(path.clone());
+                let smoothed = row(&smoothed_clip, path)?;
+                Filmstrip::boundary(title, raw, smoothed)
+            }
+            None => {
+                let mut strip = Filmstrip::boundary(title, raw, (Vec::new(), None));
+                strip.rows.truncate(1);
+                let row = &mut strip.rows[0];
+                if let (Some(first), Some(last)) = (row.panels.first(), row.panels.last()) {
+                    row.heading = format!("frames {} to {}", first.caption, last.caption);
+                }
+                strip
+            }
+        }
+    };
+    strip.view = view;
+    write_figure(&strip, &args.output, &inputs)
+}
+
+/// A joint's Euler angles (degrees) over a clip, continuous, in its channel order.
+fn euler_traces(clip: &Clip, joint: usize) -> ([usize; 3], [Vec<f64>; 3]) {
+    let order_list = clip.skeleton.joints[joint].rotation_order();
+    let order = match order_list.as_slice() {
+        [a, b, c] if a != b && b != c && a != c => [*a, *b, *c],
+        _ => [2, 0, 1],
+    };
+    let mut previous = None;
+    let mut traces: [Vec<f64>; 3] = Default::default();
+    for pose in &clip.poses {
+        let angles = quat::euler_from_quat(order, pose.rotations[joint], previous);
+        previous = Some(angles);
+        for (trace, angle) in traces.iter_mut().zip(angles) {
+            trace.push(angle.to_degrees());
+        }
+    }
+    // Continuous angles may wind past a full turn: shift each trace by whole turns so
+    // that its middle value lies within (-180, 180].
+    for trace in &mut traces {
+        let mut sorted = trace.clone();
+        sorted.sort_by(f64::total_cmp);
+        let middle = sorted.get(sorted.len() / 2).copied().unwrap_or(0.0);
+        let turns = (middle / 360.0).round() * 360.0;
+        trace.iter_mut().for_each(|d| *d -= turns);
+    }
+    (order, traces)
+}
+
+fn angles(args: PlotAnglesArgs) -> Result<()> {
+    check_still_output(&args.output)?;
+    let clip = load(&args.input)?;
+    let mut inputs = vec![args.input.clone()];
+    let smoothed = match &args.smoothed {
+        Some(path) => {
+            let smoothed = load(path)?;
+            if !smoothed.skeleton.same_topology(&clip.skeleton) {
+                bail!(
+                    "{}: expected the same skeleton as {}",
+                    path.display(),
+                    args.input.display()
+                );
+            }
+            inputs.push(path.clone());
+            Some(smoothed)
+        }
+        None => None,
+    };
+    const AXES: [&str; 3] = ["X", "Y", "Z"];
+    let mut panels = Vec::new();
+    for name in &args.joints {
+        let joint = clip.skeleton.index_of(name).with_context(|| {
+            let names: Vec<&str> = clip
+                .skeleton
+                .joints
+                .iter()
+                .map(|j| j.name.as_str())
+                .collect();
+            format!(
+                "{}: no joint named '{name}' (the joints are {})",
+                args.input.display(),
+                names.join(", ")
+            )
+        })?;
+        let (order, raw) = euler_traces(&clip, joint);
+        let raw_kind = if smoothed.is_some() {
+            CurveKind::Raw
+        } else {
+            CurveKind::Single
+        };
+        let mut curves: Vec<AngleCurve> = raw
+            .into_iter()
+            .enumerate()
+            .map(|(k, degrees)| AngleCurve {
+                label: format!("{} rotation", AXES[order[k]]),
+                degrees,
+                colour: k,
+                kind: raw_kind,
+            })
+            .collect();
+        if let Some(smoothed) = &smoothed {
+            let (_, traces) = euler_traces(smoothed, joint);
+            curves.extend(
+                traces
+                    .into_iter()
+                    .enumerate()
+                    .map(|(k, degrees)| AngleCurve {
+                        label: format!("{} rotation", AXES[order[k]]),
+                        degrees,
+                        colour: k,
+                        kind: CurveKind::Smoothed,
+                    }),
+            );
+        }
+        panels.push(AnglePanel {
+            joint: name.clone(),
+            curves,
+        });
+    }
+    let title = args.output.title.clone().unwrap_or_else(|| {
+        let what = if smoothed.is_some() {
+            ", before and after smoothing"
+        } else {
+            ""
+        };
+        format!("{}: joint angles{what}", clip_name(&args.input))
+    });
+    let mut figure = AngleTracesFigure::new(title, clip.frame_time, panels);
+    for &boundary in &args.boundaries {
+        let k = frame_index(&clip, &args.input, boundary)?;
+        // Between frame k - 1 and frame k.
+        figure.boundaries_s.push((k as f64 - 0.5) * clip.frame_time);
+    }
+    write_figure(&figure, &args.output, &inputs)
+}
+
+fn anim(args: PlotAnimArgs) -> Result<()> {
+    if Format::from_path(&args.output.output)? != Format::Gif {
+        bail!(
+            "{}: expected an output ending in .gif",
+            args.output.output.display()
+        );
+    }
+    if !(args.fps.is_finite() && args.fps >= 1.0) {
+        bail!("--fps {}: expected at least 1 frame per second", args.fps);
+    }
+    let view = parse_view(&args.view)?;
+    let mut inputs = vec![args.input.clone()];
+    inputs.extend(args.second.clone());
+    let clips: Vec<Clip> = inputs.iter().map(|p| load(p)).collect::<Result<_>>()?;
+    let frame_time = clips[0].frame_time;
+    if let Some(other) = clips
+        .iter()
+        .zip(&inputs)
+        .find(|(c, _)| (c.frame_time - frame_time).abs() > 1e-9)
+    {
+        bail!(
+            "{}: frame time {} s differs from {}'s {} s",
+            other.1.display(),
+            other.0.frame_time,
+            inputs[0].display(),
+            frame_time
+        );
+    }
+    let animated = clips
+        .iter()
+        .zip(&inputs)
+        .map(|(clip, path)| AnimatedClip {
+            label: clip_name(path),
+            frames: StickPose::from_clip(clip),
+        })
+        .collect();
+    let title = args.output.title.clone().unwrap_or_else(|| {
+        inputs
+            .iter()
+            .map(|p| clip_name(p))
+            .collect::<Vec<_>>()
+            .join(" and ")
+    });
+    let mut animation = Animation::new(title, animated, frame_time);
+    animation.view = view;
+    animation.max_fps = args.fps;
+    output::refuse_overwriting_inputs(&args.output.output, &inputs)?;
+    let bytes = animation.render_gif()?;
+    output::write_atomically(&args.output.output, &bytes)?;
+    println!("wrote {}", args.output.output.display());
+    Ok(())
+}
