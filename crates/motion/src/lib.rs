@@ -2,7 +2,8 @@
 //!
 //! A [`Clip`] is a [`Skeleton`] (joints with parents, offsets and BVH channel layouts),
 //! a frame time, and one [`Pose`] per frame (the root's position and a local rotation
-//! quaternion per joint).
+//! quaternion per joint). Files come in through [`bvh`] (read and write), [`asf`]
+//! (ASF/AMC, read) and [`load`] (by extension, folders included).
 //!
 //! ```
 //! use choreo_motion::{forward_kinematics, Channel, Joint, Pose, Skeleton};
@@ -23,6 +24,7 @@ pub mod asf;
 pub mod bvh;
 pub mod clip;
 pub mod error;
+pub mod load;
 pub mod main_joints;
 pub mod mocap;
 pub mod quat;
