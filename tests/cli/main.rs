@@ -1,1 +1,4 @@
-mod cli {}
+//! Integration tests of the `choreo` command, one module per area.
+
+mod convert;
+mod info;

@@ -369,7 +369,7 @@ fn parse_frames(
     if poses.len() < declared_frames {
         return Err(MotionError::parse(
             path,
-            Some(lines.len().max(1)),
+            Some(lines.iter().rposition(|l| !l.trim().is_empty()).map_or(1, |i| i + 1)),
             format!(
                 "{declared_frames} frames as 'Frames:' declares, found {} (the motion is truncated)",
                 poses.len()
