@@ -10,10 +10,6 @@ pub fn choreo(args: &[&str]) -> Output {
         .expect("the choreo binary runs")
 }
 
-pub fn mocap_dir() -> Option<PathBuf> {
-    choreo_motion::mocap::mocap_dir()
-}
-
 /// The frame count a file declares: BVH `Frames:`, or the number of AMC frame lines.
 fn declared_frames(path: &Path) -> usize {
     let text = std::fs::read_to_string(path).unwrap();
