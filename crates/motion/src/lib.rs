@@ -24,9 +24,11 @@ pub mod error;
 pub mod main_joints;
 pub mod mocap;
 pub mod quat;
+pub mod reduce;
+pub mod resample;
 pub mod skeleton;
 
 pub use clip::{forward_kinematics, global_positions, Clip, GlobalTransform, Pose};
-pub use main_joints::{side_of, MainJoint, Side, MAIN_JOINTS};
 pub use error::{Location, MotionError, Result};
+pub use main_joints::{side_of, MainJoint, Side, MAIN_JOINTS};
 pub use skeleton::{Channel, Joint, Skeleton};

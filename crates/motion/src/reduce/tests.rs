@@ -1,0 +1,854 @@
+//! Reduction tests on skeletons built in code, one per naming family. The real
+//! files are tested in `tests/reduce_real.rs`.
+
+use super::*;
+use crate::clip::global_positions;
+use crate::quat;
+
+const ZXY: [Channel; 3] = [Channel::Zrotation, Channel::Xrotation, Channel::Yrotation];
+
+/// A joint list from (name, parent name, offset); every joint rotates (Z X Y), the
+/// root also translates. A name ending in `!` has no rotation channels.
+fn skeleton(spec: &[(&str, Option<&str>, [f64; 3])]) -> Skeleton {
+    let mut joints: Vec<Joint> = Vec::new();
+    for &(name, parent, offset) in spec {
+        let (name, rotates) = match name.strip_suffix('!') {
+            Some(stripped) => (stripped, false),
+            None => (name, true),
+        };
+        let parent = parent.map(|p| joints.iter().position(|j| j.name == p).unwrap());
+        let mut channels = if rotates { ZXY.to_vec() } else { Vec::new() };
+        if parent.is_none() {
+            channels = with_position_channels(channels);
+        }
+        joints.push(Joint {
+            name: name.into(),
+            parent,
+            offset: DVec3::from_array(offset),
+            channels,
+            end_site: None,
+        });
+    }
+    // Leaves get a short end site, as files give them.
+    let children = Skeleton {
+        joints: joints.clone(),
+    }
+    .children();
+    for (joint, kids) in joints.iter_mut().zip(children) {
+        if kids.is_empty() {
+            joint.end_site = Some(DVec3::new(0.0, 3.0, 0.0));
+        }
+    }
+    Skeleton::new(joints).unwrap()
+}
+
+/// A small deterministic generator (no dependency): xorshift64*.
+struct Random(u64);
+impl Random {
+    fn next(&mut self) -> f64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        (self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn signed(&mut self, scale: f64) -> f64 {
+        (self.next() * 2.0 - 1.0) * scale
+    }
+}
+
+/// `frames` random poses: every rotating joint turns by up to ~70 degrees per axis,
+/// smoothly over time; joints named in `constant` hold one fixed rotation.
+fn random_clip(skeleton: Skeleton, frames: usize, constant: &[&str], seed: u64) -> Clip {
+    let mut random = Random(seed);
+    let phases: Vec<[f64; 6]> = (0..skeleton.len())
+        .map(|_| std::array::from_fn(|_| random.signed(3.0)))
+        .collect();
+    let poses = (0..frames)
+        .map(|f| {
+            let t = f as f64 * 0.1;
+            let rotations = skeleton
+                .joints
+                .iter()
+                .zip(&phases)
+                .map(|(joint, p)| {
+                    if !joint.channels.iter().any(|c| c.is_rotation()) {
+                        return DQuat::IDENTITY;
+                    }
+                    let t = if constant.contains(&joint.name.as_str()) {
+                        0.0
+                    } else {
+                        t
+                    };
+                    let angles = [
+                        1.2 * (p[0] + t * p[3]).sin(),
+                        1.2 * (p[1] + t * p[4]).sin(),
+                        1.2 * (p[2] + t * p[5]).sin(),
+                    ];
+                    quat::quat_from_euler(&[2, 0, 1], &angles)
+                })
+                .collect();
+            Pose {
+                root_position: DVec3::new(t.sin() * 50.0, 90.0 + t.cos(), t * 3.0),
+                rotations,
+                translations: Vec::new(),
+            }
+        })
+        .collect();
+    Clip {
+        name: "test".into(),
+        skeleton,
+        frame_time: 1.0 / 30.0,
+        poses,
+    }
+}
+
+/// The largest distance, over frames and kept joints, between a reduced joint and
+/// the source joint it stands for, as a fraction of the body's size.
+fn max_position_error(source: &Clip, reduced: &Clip, source_names: &[&str]) -> f64 {
+    let size = source.body_size();
+    let mut worst = 0.0f64;
+    for (a, b) in source.poses.iter().zip(&reduced.poses) {
+        let pa = global_positions(&source.skeleton, a);
+        let pb = global_positions(&reduced.skeleton, b);
+        for (order, name) in source_names.iter().enumerate() {
+            let j = source.skeleton.index_of(name).unwrap();
+            worst = worst.max((pa[j] - pb[order]).length() / size);
+        }
+    }
+    worst
+}
+
+fn mapped(map: &[(&'static str, usize)], skeleton: &Skeleton) -> Vec<(String, String)> {
+    map.iter()
+        .map(|&(role, j)| (role.to_string(), skeleton.joints[j].name.clone()))
+        .collect()
+}
+
+fn assert_map(skeleton: &Skeleton, expected: &[(&str, &str)]) {
+    let map = main_joint_map(skeleton).unwrap();
+    let got = mapped(&map, skeleton);
+    let expected: Vec<(String, String)> = expected
+        .iter()
+        .map(|(a, b)| (a.to_string(), b.to_string()))
+        .collect();
+    assert_eq!(got, expected);
+}
+
+/// Reduces to the main joints and checks every kept joint against its source joint.
+fn assert_main_reduction_exact(clip: &Clip) -> Clip {
+    let map = main_joint_map(&clip.skeleton).unwrap();
+    let reduced = reduce_to_main_joints(clip).unwrap();
+    assert_eq!(reduced.frames(), clip.frames());
+    assert_eq!(reduced.frame_time, clip.frame_time);
+    let names: Vec<&str> = reduced
+        .skeleton
+        .joints
+        .iter()
+        .map(|j| j.name.as_str())
+        .collect();
+    let source_names: Vec<&str> = names
+        .iter()
+        .map(|role| {
+            let j = map.iter().find(|(r, _)| r == role).unwrap().1;
+            clip.skeleton.joints[j].name.as_str()
+        })
+        .collect();
+    let error = max_position_error(clip, &reduced, &source_names);
+    assert!(error < 1e-4, "position error {error} of body size");
+    reduced
+}
+
+fn bandai() -> Skeleton {
+    skeleton(&[
+        ("joint_Root", None, [0.0, 0.0, 0.0]),
+        ("Hips", Some("joint_Root"), [0.8, 94.0, -4.0]),
+        ("Spine", Some("Hips"), [15.7, 0.0, 0.0]),
+        ("Chest", Some("Spine"), [9.0, -0.4, 0.0]),
+        ("Neck", Some("Chest"), [16.4, 0.0, 0.0]),
+        ("Head", Some("Neck"), [6.5, 0.0, 0.0]),
+        ("Shoulder_L", Some("Chest"), [13.0, -0.2, 5.0]),
+        ("UpperArm_L", Some("Shoulder_L"), [5.3, 0.0, 0.0]),
+        ("LowerArm_L", Some("UpperArm_L"), [24.3, 0.0, 0.0]),
+        ("Hand_L", Some("LowerArm_L"), [22.3, 0.0, 0.0]),
+        ("Shoulder_R", Some("Chest"), [13.0, -0.2, -5.0]),
+        ("UpperArm_R", Some("Shoulder_R"), [-5.3, 0.0, 0.0]),
+        ("LowerArm_R", Some("UpperArm_R"), [-24.3, 0.0, 0.0]),
+        ("Hand_R", Some("LowerArm_R"), [-22.3, 0.0, 0.0]),
+        ("UpperLeg_L", Some("Hips"), [-2.2, -6.5, 0.0]),
+        ("LowerLeg_L", Some("UpperLeg_L"), [39.1, 0.0, 0.0]),
+        ("Foot_L", Some("LowerLeg_L"), [41.0, 0.0, 0.0]),
+        ("Toes_L", Some("Foot_L"), [11.8, 0.0, 0.0]),
+        ("UpperLeg_R", Some("Hips"), [-2.2, 6.5, 0.0]),
+        ("LowerLeg_R", Some("UpperLeg_R"), [-39.1, 0.0, 0.0]),
+        ("Foot_R", Some("LowerLeg_R"), [-41.0, 0.0, 0.0]),
+        ("Toes_R", Some("Foot_R"), [-11.8, 0.0, 0.0]),
+    ])
+}
+
+/// The 100-joint CMU export's layout, abridged: the spine hangs from the root
+/// `CC_Base_Hip`, the legs from `CC_Base_Pelvis` at the same place; twist and
+/// share bones of zero length; fingers and face below hand and head.
+fn character_creator() -> Skeleton {
+    let mut spec: Vec<(String, Option<String>, [f64; 3])> = vec![
+        ("CC_Base_Hip".into(), None, [0.0, 105.2, 0.0]),
+        (
+            "CC_Base_Pelvis".into(),
+            Some("CC_Base_Hip".into()),
+            [0.0, -0.00007, 0.0],
+        ),
+        (
+            "CC_Base_Waist".into(),
+            Some("CC_Base_Hip".into()),
+            [0.0, 7.9, 1.4],
+        ),
+        (
+            "CC_Base_Spine01".into(),
+            Some("CC_Base_Waist".into()),
+            [0.0, 4.65, 1.66],
+        ),
+        (
+            "CC_Base_Spine02".into(),
+            Some("CC_Base_Spine01".into()),
+            [0.0, 14.7, -1.9],
+        ),
+        (
+            "CC_Base_NeckTwist01".into(),
+            Some("CC_Base_Spine02".into()),
+            [0.0, 27.4, -0.13],
+        ),
+        (
+            "CC_Base_NeckTwist02".into(),
+            Some("CC_Base_NeckTwist01".into()),
+            [0.0, 3.8, 0.26],
+        ),
+        (
+            "CC_Base_Head".into(),
+            Some("CC_Base_NeckTwist02".into()),
+            [0.0, 4.1, 0.37],
+        ),
+        (
+            "CC_Base_FacialBone".into(),
+            Some("CC_Base_Head".into()),
+            [0.0, 0.0, 0.0],
+        ),
+        (
+            "CC_Base_R_Eye".into(),
+            Some("CC_Base_FacialBone".into()),
+            [8.2, 8.2, -3.3],
+        ),
+        (
+            "CC_Base_L_Eye".into(),
+            Some("CC_Base_FacialBone".into()),
+            [8.2, 8.2, 3.3],
+        ),
+    ];
+    for (s, x) in [("L", 1.0), ("R", -1.0)] {
+        let j = |n: &str| format!("CC_Base_{s}_{n}");
+        let add = |spec: &mut Vec<_>, name: String, parent: String, o: [f64; 3]| {
+            spec.push((name, Some(parent), o))
+        };
+        add(
+            &mut spec,
+            j("Thigh"),
+            "CC_Base_Pelvis".into(),
+            [9.7 * x, -2.2, 0.16],
+        );
+        add(
+            &mut spec,
+            j("ThighTwist01"),
+            j("Thigh"),
+            [0.0, 0.00002, 0.0],
+        );
+        add(
+            &mut spec,
+            j("ThighTwist02"),
+            j("ThighTwist01"),
+            [-0.1 * x, 23.8, -0.17],
+        );
+        add(&mut spec, j("Calf"), j("Thigh"), [-0.2 * x, 47.7, -0.3]);
+        add(
+            &mut spec,
+            j("KneeShareBone"),
+            j("Calf"),
+            [0.0, 0.00004, 0.0],
+        );
+        add(&mut spec, j("Foot"), j("Calf"), [-0.3 * x, 49.8, 0.33]);
+        add(
+            &mut spec,
+            j("ToeBaseShareBone"),
+            j("Foot"),
+            [-0.16 * x, 13.4, 0.6],
+        );
+        add(&mut spec, j("ToeBase"), j("Foot"), [-0.16 * x, 13.3, 0.55]);
+        add(&mut spec, j("BigToe1"), j("ToeBase"), [3.8 * x, 2.3, 0.0]);
+        add(
+            &mut spec,
+            j("Clavicle"),
+            "CC_Base_Spine02".into(),
+            [5.6 * x, 21.0, 0.02],
+        );
+        add(
+            &mut spec,
+            j("Upperarm"),
+            j("Clavicle"),
+            [0.4 * x, 13.0, 0.77],
+        );
+        add(
+            &mut spec,
+            j("UpperarmTwist01"),
+            j("Upperarm"),
+            [0.00006, 0.0, 0.0],
+        );
+        add(
+            &mut spec,
+            j("Forearm"),
+            j("Upperarm"),
+            [-0.8 * x, 25.2, -0.24],
+        );
+        add(
+            &mut spec,
+            j("ForearmTwist01"),
+            j("Forearm"),
+            [0.0, -0.00006, 0.0],
+        );
+        add(
+            &mut spec,
+            j("ElbowShareBone"),
+            j("Forearm"),
+            [0.0, 0.0, 0.0],
+        );
+        add(&mut spec, j("Hand"), j("Forearm"), [-0.7 * x, 25.7, -0.3]);
+        add(&mut spec, j("Mid1"), j("Hand"), [-0.9 * x, 11.3, 2.3]);
+        add(&mut spec, j("Mid2"), j("Mid1"), [-0.3 * x, 4.2, 0.04]);
+    }
+    let spec: Vec<(&str, Option<&str>, [f64; 3])> = spec
+        .iter()
+        .map(|(n, p, o)| (n.as_str(), p.as_deref(), *o))
+        .collect();
+    skeleton(&spec)
+}
+
+/// A skeleton built from CMU's ASF as the reader builds it: a joint at each bone's
+/// start, named as the bone; `lhipjoint` has no degrees of freedom.
+fn cmu_asf() -> Skeleton {
+    let mut spec: Vec<(String, Option<String>, [f64; 3])> = vec![
+        ("root".into(), None, [0.0, 17.0, 0.0]),
+        ("lowerback".into(), Some("root".into()), [0.0, 0.0, 0.0]),
+        (
+            "upperback".into(),
+            Some("lowerback".into()),
+            [0.0, 2.0, 0.0],
+        ),
+        ("thorax".into(), Some("upperback".into()), [0.0, 2.0, 0.0]),
+        ("lowerneck".into(), Some("thorax".into()), [0.0, 2.0, 0.0]),
+        (
+            "upperneck".into(),
+            Some("lowerneck".into()),
+            [0.0, 1.5, 0.0],
+        ),
+        ("head".into(), Some("upperneck".into()), [0.0, 1.5, 0.0]),
+    ];
+    for (s, x) in [("l", 1.0), ("r", -1.0)] {
+        let j = |n: &str| format!("{s}{n}");
+        let mut add =
+            |name: String, parent: String, o: [f64; 3]| spec.push((name, Some(parent), o));
+        add(format!("{s}hipjoint!"), "root".into(), [0.0, 0.0, 0.0]);
+        add(j("femur"), j("hipjoint"), [1.6 * x, -1.7, 0.8]);
+        add(j("tibia"), j("femur"), [2.2 * x, -6.2, 0.0]);
+        add(j("foot"), j("tibia"), [2.7 * x, -7.5, 0.0]);
+        add(j("toes"), j("foot"), [0.0, -0.4, 2.2]);
+        add(j("clavicle"), "thorax".into(), [0.0, 2.0, 0.0]);
+        add(j("humerus"), j("clavicle"), [3.4 * x, 0.8, -0.3]);
+        add(j("radius"), j("humerus"), [5.0 * x, 0.0, 0.0]);
+        add(j("wrist"), j("radius"), [3.3 * x, 0.0, 0.0]);
+        add(j("hand"), j("wrist"), [1.7 * x, 0.0, 0.0]);
+        add(j("fingers"), j("hand"), [0.7 * x, 0.0, 0.0]);
+        add(j("thumb"), j("wrist"), [0.5 * x, 0.0, 0.5]);
+    }
+    // `lhipjoint!` marks a joint without rotation; children name it plainly.
+    let spec: Vec<(&str, Option<&str>, [f64; 3])> = spec
+        .iter()
+        .map(|(n, p, o)| (n.as_str(), p.as_deref(), *o))
+        .collect();
+    skeleton(&spec)
+}
+
+fn mixamo() -> Skeleton {
+    let mut spec: Vec<(String, Option<String>, [f64; 3])> = vec![
+        ("mixamorig:Hips".into(), None, [0.0, 100.0, 0.0]),
+        (
+            "mixamorig:Spine".into(),
+            Some("mixamorig:Hips".into()),
+            [0.0, 10.0, 0.0],
+        ),
+        (
+            "mixamorig:Spine1".into(),
+            Some("mixamorig:Spine".into()),
+            [0.0, 12.0, 0.0],
+        ),
+        (
+            "mixamorig:Spine2".into(),
+            Some("mixamorig:Spine1".into()),
+            [0.0, 13.0, 0.0],
+        ),
+        (
+            "mixamorig:Neck".into(),
+            Some("mixamorig:Spine2".into()),
+            [0.0, 15.0, 0.0],
+        ),
+        (
+            "mixamorig:Head".into(),
+            Some("mixamorig:Neck".into()),
+            [0.0, 10.0, 0.0],
+        ),
+        (
+            "mixamorig:HeadTop_End".into(),
+            Some("mixamorig:Head".into()),
+            [0.0, 18.0, 0.0],
+        ),
+    ];
+    for (s, x) in [("Left", 1.0), ("Right", -1.0)] {
+        let j = |n: &str| format!("mixamorig:{s}{n}");
+        let mut add =
+            |name: String, parent: String, o: [f64; 3]| spec.push((name, Some(parent), o));
+        add(j("UpLeg"), "mixamorig:Hips".into(), [9.0 * x, -6.0, 0.0]);
+        add(j("Leg"), j("UpLeg"), [0.0, -42.0, 0.0]);
+        add(j("Foot"), j("Leg"), [0.0, -42.0, 0.0]);
+        add(j("ToeBase"), j("Foot"), [0.0, -6.0, 12.0]);
+        add(j("Toe_End"), j("ToeBase"), [0.0, 0.0, 8.0]);
+        add(
+            j("Shoulder"),
+            "mixamorig:Spine2".into(),
+            [6.0 * x, 12.0, 0.0],
+        );
+        add(j("Arm"), j("Shoulder"), [12.0 * x, 0.0, 0.0]);
+        add(j("ForeArm"), j("Arm"), [27.0 * x, 0.0, 0.0]);
+        add(j("Hand"), j("ForeArm"), [26.0 * x, 0.0, 0.0]);
+        add(j("HandIndex1"), j("Hand"), [9.0 * x, 0.0, 2.0]);
+        add(j("HandIndex2"), j("HandIndex1"), [4.0 * x, 0.0, 0.0]);
+    }
+    let spec: Vec<(&str, Option<&str>, [f64; 3])> = spec
+        .iter()
+        .map(|(n, p, o)| (n.as_str(), p.as_deref(), *o))
+        .collect();
+    skeleton(&spec)
+}
+
+#[test]
+fn names_normalise_across_families() {
+    let cases = [
+        ("CC_Base_L_Thigh", Side::Left, "thigh"),
+        ("CC_Base_R_Upperarm", Side::Right, "upperarm"),
+        ("CC_Base_Spine01", Side::Centre, "spine"),
+        ("CC_Base_NeckTwist02", Side::Centre, "necktwist"),
+        ("CC_Base_L_ToeBaseShareBone", Side::Left, "toebaseshare"),
+        ("CC_Base_R_ToeBase", Side::Right, "toebase"),
+        ("Left_Hip_Joint", Side::Left, "hip"),
+        ("mixamorig:LeftUpLeg", Side::Left, "upleg"),
+        ("mixamorig:RightForeArm", Side::Right, "forearm"),
+        ("mixamorig:LeftHandIndex1", Side::Left, "handindex"),
+        ("UpperLeg_L", Side::Left, "upperleg"),
+        ("Hand_R", Side::Right, "hand"),
+        ("joint_Root", Side::Centre, "root"),
+        ("lfemur", Side::Left, "femur"),
+        ("rhipjoint", Side::Right, "hipjoint"),
+        ("lowerback", Side::Centre, "lowerback"),
+        ("root", Side::Centre, "root"),
+        ("Bip01 L Thigh", Side::Left, "thigh"),
+        ("Bip01 R Toe0", Side::Right, "toe"),
+        ("LHipJoint", Side::Left, "hip"),
+        ("l_knee", Side::Left, "knee"),
+        ("spine1", Side::Centre, "spine"),
+        ("thigh.R", Side::Right, "thigh"),
+    ];
+    for (name, side, part) in cases {
+        let normalised = normalise_name(name);
+        assert_eq!(
+            (normalised.side, normalised.part.as_str()),
+            (side, part),
+            "{name}"
+        );
+    }
+}
+
+#[test]
+fn maps_bandai_namco_by_name_and_structure() {
+    assert_map(
+        &bandai(),
+        &[
+            ("pelvis", "Hips"),
+            ("spine", "Spine"),
+            ("chest", "Chest"),
+            ("neck", "Neck"),
+            ("head", "Head"),
+            ("l_clavicle", "Shoulder_L"),
+            ("l_shoulder", "UpperArm_L"),
+            ("l_elbow", "LowerArm_L"),
+            ("l_wrist", "Hand_L"),
+            ("r_clavicle", "Shoulder_R"),
+            ("r_shoulder", "UpperArm_R"),
+            ("r_elbow", "LowerArm_R"),
+            ("r_wrist", "Hand_R"),
+            ("l_hip", "UpperLeg_L"),
+            ("l_knee", "LowerLeg_L"),
+            ("l_ankle", "Foot_L"),
+            ("l_toe", "Toes_L"),
+            ("r_hip", "UpperLeg_R"),
+            ("r_knee", "LowerLeg_R"),
+            ("r_ankle", "Foot_R"),
+            ("r_toe", "Toes_R"),
+        ],
+    );
+}
+
+#[test]
+fn maps_the_100_joint_cmu_export() {
+    let mut expected = vec![
+        ("pelvis", "CC_Base_Hip".to_string()),
+        ("spine", "CC_Base_Waist".into()),
+        ("spine1", "CC_Base_Spine01".into()),
+        ("chest", "CC_Base_Spine02".into()),
+        ("neck", "CC_Base_NeckTwist01".into()),
+        ("head", "CC_Base_Head".into()),
+    ];
+    for s in ["L", "R"] {
+        let side = s.to_lowercase();
+        for (role, part) in [
+            ("clavicle", "Clavicle"),
+            ("shoulder", "Upperarm"),
+            ("elbow", "Forearm"),
+            ("wrist", "Hand"),
+        ] {
+            expected.push((
+                role_name(&format!("{side}_"), role).unwrap(),
+                format!("CC_Base_{s}_{part}"),
+            ));
+        }
+    }
+    for s in ["L", "R"] {
+        let side = s.to_lowercase();
+        for (role, part) in [
+            ("hip", "Thigh"),
+            ("knee", "Calf"),
+            ("ankle", "Foot"),
+            ("toe", "ToeBase"),
+        ] {
+            expected.push((
+                role_name(&format!("{side}_"), role).unwrap(),
+                format!("CC_Base_{s}_{part}"),
+            ));
+        }
+    }
+    let expected: Vec<(&str, &str)> = expected.iter().map(|(r, n)| (*r, n.as_str())).collect();
+    assert_map(&character_creator(), &expected);
+}
+
+#[test]
+fn maps_a_cmu_asf_skeleton() {
+    let skeleton = cmu_asf();
+    let map = mapped(&main_joint_map(&skeleton).unwrap(), &skeleton);
+    let get = |role: &str| map.iter().find(|(r, _)| r == role).map(|(_, n)| n.as_str());
+    assert_eq!(get("pelvis"), Some("root"));
+    assert_eq!(get("spine"), Some("lowerback"));
+    assert_eq!(get("spine1"), Some("upperback"));
+    assert_eq!(get("chest"), Some("thorax"));
+    assert_eq!(get("neck"), Some("lowerneck"));
+    assert_eq!(get("head"), Some("head"));
+    assert_eq!(get("l_hip"), Some("lfemur"));
+    assert_eq!(get("r_knee"), Some("rtibia"));
+    assert_eq!(get("l_ankle"), Some("lfoot"));
+    assert_eq!(get("r_toe"), Some("rtoes"));
+    assert_eq!(get("l_clavicle"), Some("lclavicle"));
+    assert_eq!(get("r_shoulder"), Some("rhumerus"));
+    assert_eq!(get("l_elbow"), Some("lradius"));
+    assert_eq!(get("r_wrist"), Some("rwrist"));
+    assert_eq!(map.len(), 22);
+}
+
+#[test]
+fn maps_mixamo() {
+    let skeleton = mixamo();
+    let map = mapped(&main_joint_map(&skeleton).unwrap(), &skeleton);
+    let get = |role: &str| map.iter().find(|(r, _)| r == role).map(|(_, n)| n.as_str());
+    assert_eq!(get("pelvis"), Some("mixamorig:Hips"));
+    assert_eq!(get("spine"), Some("mixamorig:Spine"));
+    assert_eq!(get("spine1"), Some("mixamorig:Spine1"));
+    assert_eq!(get("chest"), Some("mixamorig:Spine2"));
+    assert_eq!(get("head"), Some("mixamorig:Head"));
+    assert_eq!(get("l_clavicle"), Some("mixamorig:LeftShoulder"));
+    assert_eq!(get("l_shoulder"), Some("mixamorig:LeftArm"));
+    assert_eq!(get("l_elbow"), Some("mixamorig:LeftForeArm"));
+    assert_eq!(get("r_wrist"), Some("mixamorig:RightHand"));
+    assert_eq!(get("l_hip"), Some("mixamorig:LeftUpLeg"));
+    assert_eq!(get("l_knee"), Some("mixamorig:LeftLeg"));
+    assert_eq!(get("r_toe"), Some("mixamorig:RightToeBase"));
+    assert_eq!(map.len(), 22);
+}
+
+#[test]
+fn shoulder_means_upper_arm_below_a_collar() {
+    // An older convention: Collar, Shoulder (upper arm), Elbow, Wrist.
+    let skeleton = skeleton(&[
+        ("Hips", None, [0.0, 90.0, 0.0]),
+        ("Chest", Some("Hips"), [0.0, 30.0, 0.0]),
+        ("Head", Some("Chest"), [0.0, 25.0, 0.0]),
+        ("LeftCollar", Some("Chest"), [5.0, 20.0, 0.0]),
+        ("LeftShoulder", Some("LeftCollar"), [10.0, 0.0, 0.0]),
+        ("LeftElbow", Some("LeftShoulder"), [25.0, 0.0, 0.0]),
+        ("LeftWrist", Some("LeftElbow"), [25.0, 0.0, 0.0]),
+        ("RightCollar", Some("Chest"), [-5.0, 20.0, 0.0]),
+        ("RightShoulder", Some("RightCollar"), [-10.0, 0.0, 0.0]),
+        ("LeftHip", Some("Hips"), [8.0, 0.0, 0.0]),
+        ("LeftKnee", Some("LeftHip"), [0.0, -40.0, 0.0]),
+        ("LeftAnkle", Some("LeftKnee"), [0.0, -40.0, 0.0]),
+    ]);
+    let map = mapped(&main_joint_map(&skeleton).unwrap(), &skeleton);
+    let get = |role: &str| map.iter().find(|(r, _)| r == role).map(|(_, n)| n.as_str());
+    assert_eq!(get("l_clavicle"), Some("LeftCollar"));
+    assert_eq!(get("l_shoulder"), Some("LeftShoulder"));
+    assert_eq!(get("l_elbow"), Some("LeftElbow"));
+    assert_eq!(get("l_wrist"), Some("LeftWrist"));
+    assert_eq!(get("r_shoulder"), Some("RightShoulder"));
+    assert_eq!(get("l_hip"), Some("LeftHip"));
+    assert_eq!(get("chest"), Some("Chest"));
+    assert_eq!(get("spine"), None);
+    assert_eq!(get("neck"), None);
+}
+
+#[test]
+fn unrecognised_skeleton_is_a_clear_error() {
+    let skeleton = skeleton(&[("a", None, [0.0; 3]), ("b", Some("a"), [1.0, 0.0, 0.0])]);
+    let clip = random_clip(skeleton, 3, &[], 1);
+    let error = reduce_to_main_joints(&clip).unwrap_err().to_string();
+    assert!(error.contains("no main joint recognised"), "{error}");
+    assert!(error.contains("'test'"), "{error}");
+}
+
+#[test]
+fn bandai_namco_reduction_is_a_relabelling() {
+    // The file root `joint_Root` is dropped (it rotates too); every other joint is a
+    // main joint, so the reduced figure is the source figure with role names.
+    let clip = random_clip(bandai(), 40, &[], 7);
+    let reduced = assert_main_reduction_exact(&clip);
+    assert_eq!(reduced.skeleton.len(), 21);
+    assert_eq!(reduced.skeleton.joints[0].name, "pelvis");
+    assert!(!reduced.skeleton.has_joint_translations());
+    assert!(reduced.poses.iter().all(|p| p.translations.is_empty()));
+}
+
+#[test]
+fn bandai_namco_translation_noise_becomes_offsets() {
+    // Bandai Namco files give every joint position channels that repeat its offset
+    // to within 1e-5; the reduced figure drops them.
+    let mut clip = random_clip(bandai(), 20, &[], 3);
+    for joint in clip.skeleton.joints.iter_mut() {
+        joint.channels = with_position_channels(ZXY.to_vec());
+    }
+    let mut random = Random(5);
+    for pose in clip.poses.iter_mut() {
+        pose.translations = clip
+            .skeleton
+            .joints
+            .iter()
+            .map(|j| j.offset + DVec3::new(random.signed(1e-5), random.signed(1e-5), 0.0))
+            .collect();
+    }
+    let reduced = assert_main_reduction_exact(&clip);
+    assert!(!reduced.skeleton.has_joint_translations());
+}
+
+#[test]
+fn cmu_export_reduction_keeps_positions_despite_pelvis_tilt() {
+    // `CC_Base_Pelvis` holds one rotation on every frame (an 11.8 degree tilt in the
+    // real files): the hips get constant offsets measured from the frames.
+    // `CC_Base_NeckTwist02` turns and has length after it: the head's translation
+    // is carried exactly.
+    let clip = random_clip(character_creator(), 50, &["CC_Base_Pelvis"], 11);
+    let reduced = assert_main_reduction_exact(&clip);
+    assert_eq!(reduced.skeleton.len(), 22);
+    let carrying: Vec<&str> = reduced
+        .skeleton
+        .joints
+        .iter()
+        .skip(1)
+        .filter(|j| j.has_position_channels())
+        .map(|j| j.name.as_str())
+        .collect();
+    assert_eq!(carrying, ["head"]);
+    // The hips' offsets are not the rest sums (the tilt is in them).
+    let l_hip = reduced.skeleton.index_of("l_hip").unwrap();
+    let rest_sum = DVec3::new(9.7, -2.2 - 0.00007, 0.16);
+    assert!((reduced.skeleton.joints[l_hip].offset - rest_sum).length() > 0.1);
+    // Leaves keep their length: the hand reaches to its fingers, the head to its eyes.
+    let wrist = &reduced.skeleton.joints[reduced.skeleton.index_of("l_wrist").unwrap()];
+    let site = wrist.end_site.unwrap();
+    assert!(
+        (site - DVec3::new(-1.2, 15.5 + 3.0, 2.34)).length() < 1e-9,
+        "{site}"
+    );
+    let head = &reduced.skeleton.joints[reduced.skeleton.index_of("head").unwrap()];
+    assert!(head.end_site.unwrap().length() > 11.0);
+}
+
+#[test]
+fn cmu_asf_reduction_keeps_positions() {
+    // `lhipjoint` has no rotation; `upperneck` is the one joint too many on the
+    // trunk (it turns, so the head carries its translation); hands and thumbs fold
+    // into the wrists.
+    let clip = random_clip(cmu_asf(), 50, &[], 13);
+    let reduced = assert_main_reduction_exact(&clip);
+    assert_eq!(reduced.skeleton.len(), 22);
+    let head = &reduced.skeleton.joints[reduced.skeleton.index_of("head").unwrap()];
+    assert!(head.has_position_channels());
+    let wrist = &reduced.skeleton.joints[reduced.skeleton.index_of("r_wrist").unwrap()];
+    assert!((wrist.end_site.unwrap() - DVec3::new(-2.4, 3.0, 0.0)).length() < 1e-9);
+}
+
+#[test]
+fn mixamo_reduction_keeps_positions() {
+    let clip = random_clip(mixamo(), 30, &[], 17);
+    let reduced = assert_main_reduction_exact(&clip);
+    assert!(!reduced.skeleton.has_joint_translations());
+    let head = &reduced.skeleton.joints[reduced.skeleton.index_of("head").unwrap()];
+    // HeadTop_End and its own end site.
+    assert_eq!(head.end_site, Some(DVec3::new(0.0, 21.0, 0.0)));
+}
+
+#[test]
+fn reducing_twice_changes_nothing() {
+    for skeleton in [bandai(), character_creator(), cmu_asf(), mixamo()] {
+        let clip = random_clip(skeleton, 20, &["CC_Base_Pelvis"], 19);
+        let once = reduce_to_main_joints(&clip).unwrap();
+        let twice = reduce_to_main_joints(&once).unwrap();
+        assert!(twice.skeleton.same_topology(&once.skeleton));
+        let names: Vec<&str> = once
+            .skeleton
+            .joints
+            .iter()
+            .map(|j| j.name.as_str())
+            .collect();
+        assert!(max_position_error(&once, &twice, &names) < 1e-9);
+    }
+}
+
+#[test]
+fn reduced_joints_follow_the_role_order() {
+    let reduced = reduce_to_main_joints(&random_clip(cmu_asf(), 2, &[], 1)).unwrap();
+    let names: Vec<&str> = reduced
+        .skeleton
+        .joints
+        .iter()
+        .map(|j| j.name.as_str())
+        .collect();
+    let roles: Vec<&str> = MAIN_JOINTS.iter().map(|r| r.name).collect();
+    assert_eq!(names, roles);
+}
+
+#[test]
+fn user_list_keeps_the_named_joints_and_the_root() {
+    let clip = random_clip(character_creator(), 30, &[], 23);
+    let names = [
+        "CC_Base_L_Foot",
+        "CC_Base_Head",
+        "CC_Base_R_Hand",
+        "CC_Base_Spine02",
+    ];
+    let reduced = reduce_to_joints(&clip, &names).unwrap();
+    let kept: Vec<&str> = reduced
+        .skeleton
+        .joints
+        .iter()
+        .map(|j| j.name.as_str())
+        .collect();
+    assert_eq!(
+        kept,
+        [
+            "CC_Base_Hip",
+            "CC_Base_Spine02",
+            "CC_Base_Head",
+            "CC_Base_L_Foot",
+            "CC_Base_R_Hand"
+        ]
+    );
+    assert!(max_position_error(&clip, &reduced, &kept) < 1e-4);
+    // Joints whose dropped ancestors turn with length after them carry translations.
+    assert!(reduced.skeleton.joints[3].has_position_channels());
+}
+
+#[test]
+fn user_list_of_every_joint_is_the_same_figure() {
+    let clip = random_clip(cmu_asf(), 10, &[], 29);
+    let names: Vec<&str> = clip
+        .skeleton
+        .joints
+        .iter()
+        .map(|j| j.name.as_str())
+        .collect();
+    let reduced = reduce_to_joints(&clip, &names).unwrap();
+    assert!(reduced.skeleton.same_topology(&clip.skeleton));
+    assert!(!reduced.skeleton.has_joint_translations());
+    for (a, b) in reduced.skeleton.joints.iter().zip(&clip.skeleton.joints) {
+        assert_eq!(a.channels, b.channels, "{}", a.name);
+        assert!((a.offset - b.offset).length() < 1e-12);
+    }
+    assert!(max_position_error(&clip, &reduced, &names) < 1e-9);
+}
+
+#[test]
+fn unknown_joint_names_it_and_lists_the_joints() {
+    let clip = random_clip(bandai(), 2, &[], 1);
+    let error = reduce_to_joints(&clip, &["Hips", "Tail"])
+        .unwrap_err()
+        .to_string();
+    assert!(error.contains("'Tail'"), "{error}");
+    assert!(error.contains("joint_Root, Hips, Spine"), "{error}");
+}
+
+#[test]
+fn empty_list_keeps_the_root_only() {
+    let clip = random_clip(mixamo(), 5, &[], 31);
+    let reduced = reduce_to_joints(&clip, &[]).unwrap();
+    assert_eq!(reduced.skeleton.len(), 1);
+    assert!(max_position_error(&clip, &reduced, &["mixamorig:Hips"]) < 1e-12);
+    // The whole body hangs below as the root's end site.
+    assert!(reduced.skeleton.joints[0].end_site.unwrap().length() > 50.0);
+}
+
+#[test]
+fn clip_without_frames_reduces_to_rest_offsets() {
+    let clip = random_clip(character_creator(), 0, &[], 1);
+    let reduced = reduce_to_main_joints(&clip).unwrap();
+    assert_eq!(reduced.frames(), 0);
+    let l_hip = reduced.skeleton.index_of("l_hip").unwrap();
+    let rest_sum = DVec3::new(9.7, -2.2 - 0.00007, 0.16);
+    assert!((reduced.skeleton.joints[l_hip].offset - rest_sum).length() < 1e-9);
+}
+
+#[test]
+fn one_axis_joint_gets_three_channels_when_rotation_folds_into_it() {
+    let mut clip = random_clip(cmu_asf(), 10, &[], 37);
+    let radius = clip.skeleton.index_of("lradius").unwrap();
+    clip.skeleton.joints[radius].channels = vec![Channel::Xrotation];
+    // Unfolded, it keeps its one channel.
+    let reduced = reduce_to_main_joints(&clip).unwrap();
+    let elbow = reduced.skeleton.index_of("l_elbow").unwrap();
+    assert_eq!(
+        reduced.skeleton.joints[elbow].channels,
+        [Channel::Xrotation]
+    );
+    // With the upper arm dropped, the elbow's rotation is any rotation.
+    let names = ["lclavicle", "lradius"];
+    let reduced = reduce_to_joints(&clip, &names).unwrap();
+    let elbow = reduced.skeleton.index_of("lradius").unwrap();
+    assert_eq!(
+        reduced.skeleton.joints[elbow].channels,
+        [
+            Channel::Xposition,
+            Channel::Yposition,
+            Channel::Zposition,
+            Channel::Zrotation,
+            Channel::Xrotation,
+            Channel::Yrotation
+        ]
+    );
+}
