@@ -71,6 +71,49 @@ pub fn reduce_to_joints(clip: &Clip, names: &[&str]) -> Result<Clip> {
     reduce(clip, &kept)
 }
 
+/// Which joints to keep, as `choreo convert --joints` takes it: `main`, `all`, or a
+/// comma-separated list of the file's joint names.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum JointSelection {
+    All,
+    Main,
+    Names(Vec<String>),
+}
+
+impl std::str::FromStr for JointSelection {
+    type Err = String;
+
+    fn from_str(text: &str) -> std::result::Result<Self, String> {
+        match text.trim() {
+            "all" => Ok(JointSelection::All),
+            "main" => Ok(JointSelection::Main),
+            list => {
+                let names: Vec<String> = list.split(',').map(|n| n.trim().to_string()).collect();
+                if names.iter().any(|n| n.is_empty()) {
+                    return Err(format!(
+                        "expected 'main', 'all' or joint names separated by commas, got '{text}'"
+                    ));
+                }
+                Ok(JointSelection::Names(names))
+            }
+        }
+    }
+}
+
+impl JointSelection {
+    /// The clip reduced to the selection (`All` gives the clip unchanged).
+    pub fn apply(&self, clip: &Clip) -> Result<Clip> {
+        match self {
+            JointSelection::All => Ok(clip.clone()),
+            JointSelection::Main => reduce_to_main_joints(clip),
+            JointSelection::Names(names) => {
+                let names: Vec<&str> = names.iter().map(String::as_str).collect();
+                reduce_to_joints(clip, &names)
+            }
+        }
+    }
+}
+
 fn in_clip(clip: &Clip, error: MotionError) -> MotionError {
     match error {
         MotionError::Invalid(message) => {

@@ -852,3 +852,32 @@ fn one_axis_joint_gets_three_channels_when_rotation_folds_into_it() {
         ]
     );
 }
+
+#[test]
+fn joint_selection_parses_and_applies() {
+    use std::str::FromStr;
+    assert_eq!(JointSelection::from_str("main"), Ok(JointSelection::Main));
+    assert_eq!(JointSelection::from_str("all"), Ok(JointSelection::All));
+    assert_eq!(
+        JointSelection::from_str("Hips, Head,Hand_L"),
+        Ok(JointSelection::Names(vec![
+            "Hips".into(),
+            "Head".into(),
+            "Hand_L".into()
+        ]))
+    );
+    let error = JointSelection::from_str("Hips,,Head").unwrap_err();
+    assert!(error.contains("'Hips,,Head'"), "{error}");
+    assert!(JointSelection::from_str("").is_err());
+
+    let clip = random_clip(bandai(), 5, &[], 41);
+    assert_eq!(JointSelection::All.apply(&clip).unwrap(), clip);
+    assert_eq!(
+        JointSelection::Main.apply(&clip).unwrap().skeleton.len(),
+        21
+    );
+    let names = JointSelection::Names(vec!["Head".into()]);
+    let kept = names.apply(&clip).unwrap();
+    assert_eq!(kept.skeleton.joints[1].name, "Head");
+    assert_eq!(kept.skeleton.len(), 2);
+}
