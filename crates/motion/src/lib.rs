@@ -28,6 +28,8 @@ pub mod load;
 pub mod main_joints;
 pub mod mocap;
 pub mod quat;
+pub mod reduce;
+pub mod resample;
 pub mod skeleton;
 
 pub use clip::{forward_kinematics, global_positions, Clip, GlobalTransform, Pose};
