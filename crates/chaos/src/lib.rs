@@ -1,1 +1,48 @@
-//! choreo-chaos (under construction).
+//! choreo-chaos: chaotic variations of a sequence of movement units.
+//!
+//! The source's N units (frames, moves or chunks) are laid along a reference
+//! trajectory of a chaotic system (unit `i` labels the state at step `i * stride`); a
+//! second trajectory from a nearby initial condition, sampled at the same stride, picks
+//! a source unit for each of its samples through a [`Mapping`]. The result, a
+//! [`Variation`], opens like the source and then departs from it, reordering runs of
+//! the source with repeats and omissions. See `docs/variation.md` for the method and
+//! every default.
+//!
+//! ```
+//! use choreo_chaos::{default_variation_ic, Mapping, System, Varier, Wrapping};
+//!
+//! let units = 400;
+//! let wrapping = Wrapping::new(System::default(), units); // Lorenz 10, 28, 8/3; RK4, h = 0.01
+//! let varier = Varier::new(wrapping, units, Mapping::Nearest)?;
+//!
+//! // The reference's own initial condition replays the source exactly...
+//! let same = varier.vary(wrapping.reference_ic, units)?;
+//! assert_eq!(same.chosen, (0..units).collect::<Vec<_>>());
+//! assert!(same.boundaries.is_empty());
+//!
+//! // ...and Dabby's (0.999, 1, 1) opens like it, then departs.
+//! let varied = varier.vary(default_variation_ic(wrapping.reference_ic), units)?;
+//! let analysis = varied.analyse(units);
+//! assert!(analysis.opening > 0 && analysis.opening < units);
+//! assert!(analysis.boundaries > 0);
+//! # Ok::<(), choreo_chaos::ChaosError>(())
+//! ```
+
+pub mod error;
+pub mod integrate;
+pub mod mapping;
+pub mod system;
+pub mod units;
+pub mod variation;
+
+pub use error::{ChaosError, Result};
+pub use integrate::{sample_trajectory, Integrator, Sampling};
+pub use mapping::{nearest_brute_force, Mapping, Picker};
+pub use system::{DynamicalSystem, Lorenz, Rossler, System};
+pub use units::{
+    angular_speed, assemble, segment_moves, units_of, Assembled, MoveSegmentation, UnitKind,
+};
+pub use variation::{
+    default_stride, default_variation_ic, Analysis, SweepRow, Variation, Varier, Wrapping,
+    DEFAULT_X_OFFSET,
+};

@@ -130,10 +130,11 @@ impl Clip {
     /// the rest pose's largest extent when the clip has no frames. Tolerances scale by it.
     pub fn body_size(&self) -> f64 {
         let extent = |positions: &[DVec3]| -> f64 {
-            let (lo, hi) = positions.iter().fold(
-                (f64::INFINITY, f64::NEG_INFINITY),
-                |(lo, hi), p| (lo.min(p.y), hi.max(p.y)),
-            );
+            let (lo, hi) = positions
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                    (lo.min(p.y), hi.max(p.y))
+                });
             hi - lo
         };
         let from_frames = self

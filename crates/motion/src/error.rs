@@ -24,7 +24,10 @@ impl fmt::Display for Location {
 pub enum MotionError {
     /// A file's content is not what its format promises.
     #[error("{location}: {expected}")]
-    Parse { location: Location, expected: String },
+    Parse {
+        location: Location,
+        expected: String,
+    },
     /// A file could not be read or written.
     #[error("{}: {source}", path.display())]
     Io {

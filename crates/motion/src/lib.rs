@@ -27,6 +27,6 @@ pub mod quat;
 pub mod skeleton;
 
 pub use clip::{forward_kinematics, global_positions, Clip, GlobalTransform, Pose};
-pub use main_joints::{side_of, MainJoint, Side, MAIN_JOINTS};
 pub use error::{Location, MotionError, Result};
+pub use main_joints::{side_of, MainJoint, Side, MAIN_JOINTS};
 pub use skeleton::{Channel, Joint, Skeleton};

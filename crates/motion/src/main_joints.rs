@@ -68,7 +68,9 @@ pub fn side_of(name: &str) -> Side {
             || lower.ends_with(".l")
             || lower.contains("_l_")
             || lower.contains("left")
-            || BARE_SIDE_PARTS.iter().any(|part| lower[1..].starts_with(part))
+            || BARE_SIDE_PARTS
+                .iter()
+                .any(|part| lower[1..].starts_with(part))
         {
             return Side::Left;
         }
@@ -79,7 +81,10 @@ pub fn side_of(name: &str) -> Side {
         || lower.ends_with(".r")
         || lower.contains("_r_")
         || lower.contains("right")
-        || (lower.starts_with('r') && BARE_SIDE_PARTS.iter().any(|part| lower[1..].starts_with(part)))
+        || (lower.starts_with('r')
+            && BARE_SIDE_PARTS
+                .iter()
+                .any(|part| lower[1..].starts_with(part)))
     {
         return Side::Right;
     }
@@ -98,13 +103,34 @@ mod tests {
 
     #[test]
     fn sides_across_families() {
-        for name in ["l_knee", "lfemur", "lhipjoint", "UpperLeg_L", "CC_Base_L_Thigh", "LeftArm"] {
+        for name in [
+            "l_knee",
+            "lfemur",
+            "lhipjoint",
+            "UpperLeg_L",
+            "CC_Base_L_Thigh",
+            "LeftArm",
+        ] {
             assert_eq!(side_of(name), Side::Left, "{name}");
         }
-        for name in ["r_knee", "rradius", "Hand_R", "CC_Base_R_Clavicle", "RightFoot"] {
+        for name in [
+            "r_knee",
+            "rradius",
+            "Hand_R",
+            "CC_Base_R_Clavicle",
+            "RightFoot",
+        ] {
             assert_eq!(side_of(name), Side::Right, "{name}");
         }
-        for name in ["pelvis", "lowerback", "Spine", "CC_Base_Hip", "head", "root", "thorax"] {
+        for name in [
+            "pelvis",
+            "lowerback",
+            "Spine",
+            "CC_Base_Hip",
+            "head",
+            "root",
+            "thorax",
+        ] {
             assert_eq!(side_of(name), Side::Centre, "{name}");
         }
     }

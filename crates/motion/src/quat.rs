@@ -187,7 +187,10 @@ mod tests {
             let angles = euler_from_quat(order, q, previous);
             if let Some(p) = previous {
                 for (a, b) in angles.iter().zip(p) {
-                    assert!((a - b).abs() < 0.2, "jump at step {step}: {angles:?} after {p:?}");
+                    assert!(
+                        (a - b).abs() < 0.2,
+                        "jump at step {step}: {angles:?} after {p:?}"
+                    );
                 }
             }
             previous = Some(angles);

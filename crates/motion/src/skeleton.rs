@@ -156,7 +156,10 @@ impl Skeleton {
 
     /// Whether any joint other than the root carries position channels.
     pub fn has_joint_translations(&self) -> bool {
-        self.joints.iter().skip(1).any(|j| j.has_position_channels())
+        self.joints
+            .iter()
+            .skip(1)
+            .any(|j| j.has_position_channels())
     }
 
     /// Same joint names and parents (offsets and channels may differ).
