@@ -13,8 +13,47 @@ pub struct Cli {
 
 #[derive(Debug, Subcommand)]
 pub enum Command {
+    /// Print each clip's joints, frames, frame rate and duration.
+    Info(InfoArgs),
+    /// Convert a BVH or AMC clip to BVH.
+    Convert(ConvertArgs),
     /// Draw a figure: PNG or SVG by the output's extension (GIF for `anim`).
     Plot(PlotArgs),
+}
+
+/// How to read AMC files (shared by every command that loads clips).
+#[derive(Debug, Args)]
+pub struct AmcArgs {
+    /// The ASF skeleton for AMC files that have none beside them.
+    #[arg(long, value_name = "FILE")]
+    pub asf: Option<PathBuf>,
+    /// The frame rate AMC files are read at (they do not say; CMU recorded at 120).
+    #[arg(long, value_name = "N", default_value_t = 120.0)]
+    pub amc_fps: f64,
+}
+
+#[derive(Debug, Args)]
+pub struct InfoArgs {
+    /// Motion files (.bvh, .amc) or folders to search for them.
+    #[arg(required = true, value_name = "FILE|DIR")]
+    pub paths: Vec<PathBuf>,
+    /// Print a JSON array of {path, name, joints, frames, fps, duration_s}.
+    #[arg(long)]
+    pub json: bool,
+    #[command(flatten)]
+    pub amc: AmcArgs,
+}
+
+#[derive(Debug, Args)]
+pub struct ConvertArgs {
+    /// The clip to convert (.bvh or .amc).
+    #[arg(value_name = "IN")]
+    pub input: PathBuf,
+    /// The BVH file to write.
+    #[arg(short, long, value_name = "OUT.bvh")]
+    pub output: PathBuf,
+    #[command(flatten)]
+    pub amc: AmcArgs,
 }
 
 #[derive(Debug, Args)]
@@ -61,11 +100,13 @@ pub struct PlotPoseArgs {
     pub units: String,
     #[command(flatten)]
     pub output: FigureOutput,
+    #[command(flatten)]
+    pub amc: AmcArgs,
 }
 
 #[derive(Debug, Args)]
 pub struct PlotFilmstripArgs {
-    /// The clip (BVH).
+    /// The clip (.bvh or .amc).
     pub input: PathBuf,
     /// The start posture's frame (a tween filmstrip).
     #[arg(long, value_name = "F", requires = "to", conflicts_with = "boundary")]
@@ -90,11 +131,13 @@ pub struct PlotFilmstripArgs {
     pub view: String,
     #[command(flatten)]
     pub output: FigureOutput,
+    #[command(flatten)]
+    pub amc: AmcArgs,
 }
 
 #[derive(Debug, Args)]
 pub struct PlotAnglesArgs {
-    /// The clip (BVH).
+    /// The clip (.bvh or .amc).
     pub input: PathBuf,
     /// The joints to trace, by name, comma-separated.
     #[arg(long, value_delimiter = ',', required = true)]
@@ -107,11 +150,13 @@ pub struct PlotAnglesArgs {
     pub boundaries: Vec<usize>,
     #[command(flatten)]
     pub output: FigureOutput,
+    #[command(flatten)]
+    pub amc: AmcArgs,
 }
 
 #[derive(Debug, Args)]
 pub struct PlotAnimArgs {
-    /// The clip (BVH).
+    /// The clip (.bvh or .amc).
     pub input: PathBuf,
     /// A second clip shown beside the first (e.g. the smoothed variation).
     pub second: Option<PathBuf>,
@@ -123,4 +168,6 @@ pub struct PlotAnimArgs {
     pub fps: f64,
     #[command(flatten)]
     pub output: FigureOutput,
+    #[command(flatten)]
+    pub amc: AmcArgs,
 }

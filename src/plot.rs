@@ -1,7 +1,7 @@
 //! `choreo plot`: load the inputs, build the figure's plain data, render, write.
 
 use crate::cli::{
-    FigureOutput, PlotAnglesArgs, PlotAnimArgs, PlotArgs, PlotFigure, PlotFilmstripArgs,
+    AmcArgs, FigureOutput, PlotAnglesArgs, PlotAnimArgs, PlotArgs, PlotFigure, PlotFilmstripArgs,
     PlotPoseArgs,
 };
 use crate::output;
@@ -23,9 +23,9 @@ pub fn run(args: PlotArgs) -> Result<()> {
     }
 }
 
-/// Loads a motion clip.
-fn load(path: &Path) -> Result<Clip> {
-    let clip = choreo_motion::bvh::read_bvh(path)?;
+/// Loads a motion clip (BVH, or AMC with its ASF).
+fn load(path: &Path, amc: &AmcArgs) -> Result<Clip> {
+    let clip = choreo_motion::load::load_clip(path, &crate::load_options(amc))?;
     if clip.poses.is_empty() {
         bail!("{}: expected at least one frame", path.display());
     }
@@ -65,13 +65,14 @@ fn write_figure<F: Figure>(figure: &F, output: &FigureOutput, inputs: &[PathBuf]
     Ok(())
 }
 
-fn check_still_output(output: &FigureOutput) -> Result<()> {
+/// Before any work: the output is a PNG or SVG and names none of the inputs.
+fn check_still_output(output: &FigureOutput, inputs: &[&Path]) -> Result<()> {
     Format::still_from_path(&output.output)?;
-    Ok(())
+    let inputs: Vec<PathBuf> = inputs.iter().map(|p| p.to_path_buf()).collect();
+    output::refuse_overwriting_inputs(&output.output, &inputs)
 }
 
 fn pose(args: PlotPoseArgs) -> Result<()> {
-    check_still_output(&args.output)?;
     let (file, frame) = args
         .input
         .rsplit_once('@')
@@ -80,7 +81,8 @@ fn pose(args: PlotPoseArgs) -> Result<()> {
         .parse()
         .with_context(|| format!("{}: expected a frame number after '@'", args.input))?;
     let path = PathBuf::from(file);
-    let clip = load(&path)?;
+    check_still_output(&args.output, &[&path])?;
+    let clip = load(&path, &args.amc)?;
     let index = frame_index(&clip, &path, frame)?;
     let views = if args.views.is_empty() {
         vec![View::FRONT, View::SIDE]
@@ -114,9 +116,11 @@ fn panel(clip: &Clip, index: usize, caption: String) -> FilmPanel {
 }
 
 fn filmstrip(args: PlotFilmstripArgs) -> Result<()> {
-    check_still_output(&args.output)?;
+    let mut all_inputs = vec![args.input.as_path()];
+    all_inputs.extend(args.smoothed.as_deref());
+    check_still_output(&args.output, &all_inputs)?;
     let view = parse_view(&args.view)?;
-    let clip = load(&args.input)?;
+    let clip = load(&args.input, &args.amc)?;
     let name = clip_name(&args.input);
     let mut inputs = vec![args.input.clone()];
     let mut strip = if let (Some(from), Some(to)) = (args.from, args.to) {
@@ -185,7 +189,7 @@ fn filmstrip(args: PlotFilmstripArgs) -> Result<()> {
             .unwrap_or_else(|| format!("{name}: the boundary before frame {boundary}"));
         match &args.smoothed {
             Some(path) => {
-                let smoothed_clip = load(path)?;
+                let smoothed_clip = load(path, &args.amc)?;
                 inputs.push(path.clone());
                 let smoothed = row(&smoothed_clip, path)?;
                 Filmstrip::boundary(title, raw, smoothed)
@@ -234,12 +238,14 @@ fn euler_traces(clip: &Clip, joint: usize) -> ([usize; 3], [Vec<f64>; 3]) {
 }
 
 fn angles(args: PlotAnglesArgs) -> Result<()> {
-    check_still_output(&args.output)?;
-    let clip = load(&args.input)?;
+    let mut all_inputs = vec![args.input.as_path()];
+    all_inputs.extend(args.smoothed.as_deref());
+    check_still_output(&args.output, &all_inputs)?;
+    let clip = load(&args.input, &args.amc)?;
     let mut inputs = vec![args.input.clone()];
     let smoothed = match &args.smoothed {
         Some(path) => {
-            let smoothed = load(path)?;
+            let smoothed = load(path, &args.amc)?;
             if !smoothed.skeleton.same_topology(&clip.skeleton) {
                 bail!(
                     "{}: expected the same skeleton as {}",
@@ -333,7 +339,11 @@ fn anim(args: PlotAnimArgs) -> Result<()> {
     let view = parse_view(&args.view)?;
     let mut inputs = vec![args.input.clone()];
     inputs.extend(args.second.clone());
-    let clips: Vec<Clip> = inputs.iter().map(|p| load(p)).collect::<Result<_>>()?;
+    output::refuse_overwriting_inputs(&args.output.output, &inputs)?;
+    let clips: Vec<Clip> = inputs
+        .iter()
+        .map(|p| load(p, &args.amc))
+        .collect::<Result<_>>()?;
     let frame_time = clips[0].frame_time;
     if let Some(other) = clips
         .iter()
@@ -366,7 +376,6 @@ fn anim(args: PlotAnimArgs) -> Result<()> {
     let mut animation = Animation::new(title, animated, frame_time);
     animation.view = view;
     animation.max_fps = args.fps;
-    output::refuse_overwriting_inputs(&args.output.output, &inputs)?;
     let bytes = animation.render_gif()?;
     output::write_atomically(&args.output.output, &bytes)?;
     println!("wrote {}", args.output.output.display());

@@ -1,2 +1,5 @@
-mod cli {}
+//! Integration tests of the `choreo` command, one module per area.
+
+mod convert;
+mod info;
 mod plot;
