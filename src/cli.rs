@@ -74,6 +74,31 @@ pub enum PlotFigure {
     Angles(PlotAnglesArgs),
     /// A GIF of a clip, or of two side by side (e.g. raw and smoothed).
     Anim(PlotAnimArgs),
+    /// The variation map (from `choreo vary --map`): output position against the chosen
+    /// source unit, runs and boundaries.
+    Map(PlotMapArgs),
+    /// The attractor of a variation map: the reference and variation trajectories,
+    /// recomputed from the map's system, parameters and initial conditions, in 3-D and
+    /// on the three planes, with the labelled unit states.
+    Attractor(PlotAttractorArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct PlotMapArgs {
+    /// The variation map (JSON).
+    #[arg(value_name = "MAP.json")]
+    pub map: PathBuf,
+    #[command(flatten)]
+    pub output: FigureOutput,
+}
+
+#[derive(Debug, Args)]
+pub struct PlotAttractorArgs {
+    /// The variation map (JSON).
+    #[arg(value_name = "MAP.json")]
+    pub map: PathBuf,
+    #[command(flatten)]
+    pub output: FigureOutput,
 }
 
 #[derive(Debug, Args)]
@@ -148,6 +173,9 @@ pub struct PlotAnglesArgs {
     /// A boundary's first frame, marked on the traces; repeat or comma-separate.
     #[arg(long = "boundary", value_name = "K", value_delimiter = ',')]
     pub boundaries: Vec<usize>,
+    /// A variation map whose boundaries are marked on the traces.
+    #[arg(long, value_name = "MAP.json")]
+    pub map: Option<PathBuf>,
     #[command(flatten)]
     pub output: FigureOutput,
     #[command(flatten)]

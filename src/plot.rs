@@ -1,17 +1,21 @@
 //! `choreo plot`: load the inputs, build the figure's plain data, render, write.
 
 use crate::cli::{
-    AmcArgs, FigureOutput, PlotAnglesArgs, PlotAnimArgs, PlotArgs, PlotFigure, PlotFilmstripArgs,
-    PlotPoseArgs,
+    AmcArgs, FigureOutput, PlotAnglesArgs, PlotAnimArgs, PlotArgs, PlotAttractorArgs, PlotFigure,
+    PlotFilmstripArgs, PlotMapArgs, PlotPoseArgs,
 };
 use crate::output;
 use anyhow::{bail, Context, Result};
+use choreo_chaos::{sample_trajectory, Mapping, Sampling, System, Varier, Wrapping};
 use choreo_motion::{quat, Clip};
 use choreo_render::angles::{AngleCurve, AnglePanel, AngleTracesFigure, CurveKind};
 use choreo_render::anim::{AnimatedClip, Animation};
+use choreo_render::attractor::{AttractorFigure, LabelledState};
 use choreo_render::filmstrip::{FilmPanel, Filmstrip};
+use choreo_render::map::VariationMapFigure;
 use choreo_render::stick::{PoseFigure, StickPose, View};
-use choreo_render::{Figure, Format};
+use choreo_render::{tick, Figure, Format};
+use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
 pub fn run(args: PlotArgs) -> Result<()> {
@@ -20,7 +24,139 @@ pub fn run(args: PlotArgs) -> Result<()> {
         PlotFigure::Filmstrip(args) => filmstrip(args),
         PlotFigure::Angles(args) => angles(args),
         PlotFigure::Anim(args) => anim(args),
+        PlotFigure::Map(args) => map(args),
+        PlotFigure::Attractor(args) => attractor(args),
     }
+}
+
+/// A variation map as `choreo vary --map` writes it.
+#[derive(Debug, Deserialize)]
+struct MapFile {
+    #[serde(default)]
+    source: String,
+    system: String,
+    params: [f64; 3],
+    ref_ic: [f64; 3],
+    ic: [f64; 3],
+    mapping: String,
+    unit: String,
+    /// Each source unit as [start, end) frames of the source.
+    units: Vec<[usize; 2]>,
+    /// The source unit at each output position.
+    chosen: Vec<usize>,
+    /// Output frames where a new run starts.
+    boundaries: Vec<usize>,
+    /// The trajectories' sampling, when the map records it (else the defaults).
+    #[serde(default)]
+    sampling: Option<Sampling>,
+}
+
+fn read_map(path: &Path) -> Result<MapFile> {
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("{}: cannot read the variation map", path.display()))?;
+    let map: MapFile = serde_json::from_str(&text).map_err(|e| {
+        anyhow::anyhow!(
+            "{}:{}: expected a variation map as `choreo vary --map` writes it ({e})",
+            path.display(),
+            e.line()
+        )
+    })?;
+    if map.units.is_empty() || map.chosen.is_empty() {
+        bail!(
+            "{}: expected a variation map with units and chosen units",
+            path.display()
+        );
+    }
+    if let Some(bad) = map.chosen.iter().find(|&&c| c >= map.units.len()) {
+        bail!(
+            "{}: chosen unit {bad} is beyond the map's {} units",
+            path.display(),
+            map.units.len()
+        );
+    }
+    Ok(map)
+}
+
+fn map(args: PlotMapArgs) -> Result<()> {
+    check_still_output(&args.output, &[&args.map])?;
+    let map = read_map(&args.map)?;
+    let title = args.output.title.clone().unwrap_or_else(|| {
+        format!(
+            "Variation map: {} ({} from ({}), {} mapping)",
+            source_name(&map, &args.map),
+            map.system,
+            map.ic.map(tick).join(", "),
+            map.mapping
+        )
+    });
+    let mut figure = VariationMapFigure::new(title, map.chosen.clone(), map.units.len());
+    figure.unit_name = map.unit.clone();
+    write_figure(&figure, &args.output, std::slice::from_ref(&args.map))
+}
+
+fn source_name(map: &MapFile, path: &Path) -> String {
+    if map.source.is_empty() {
+        clip_name(path)
+    } else {
+        clip_name(Path::new(&map.source))
+    }
+}
+
+fn attractor(args: PlotAttractorArgs) -> Result<()> {
+    check_still_output(&args.output, &[&args.map])?;
+    let map = read_map(&args.map)?;
+    let where_ = || format!("{}", args.map.display());
+    let system = System::from_name(&map.system, Some(map.params)).with_context(where_)?;
+    let mapping = Mapping::from_name(&map.mapping).with_context(where_)?;
+    let units = map.units.len();
+    let mut wrapping = Wrapping::new(system, units);
+    wrapping.reference_ic = map.ref_ic;
+    if let Some(sampling) = map.sampling {
+        wrapping.sampling = sampling;
+    }
+    let varier = Varier::new(wrapping, units, mapping).with_context(where_)?;
+    let variation = varier.vary(map.ic, map.chosen.len()).with_context(where_)?;
+    if variation.chosen != map.chosen {
+        bail!(
+            "{}: the map's system, parameters and initial conditions do not give its chosen units again (was it made with another --step or --stride? the map does not record them)",
+            args.map.display()
+        );
+    }
+    // The continuous trajectories: every integration step over the same span.
+    let stride = wrapping.sampling.stride;
+    let fine = Sampling {
+        stride: 1,
+        ..wrapping.sampling
+    };
+    let reference = sample_trajectory(&system, map.ref_ic, &fine, (units - 1) * stride + 1)
+        .with_context(where_)?;
+    let variation_path =
+        sample_trajectory(&system, map.ic, &fine, (map.chosen.len() - 1) * stride + 1)
+            .with_context(where_)?;
+    let samples = sample_trajectory(&system, map.ic, &wrapping.sampling, map.chosen.len())
+        .with_context(where_)?;
+    let labelled = varier
+        .labels()
+        .iter()
+        .enumerate()
+        .map(|(unit, state)| LabelledState {
+            unit,
+            state: *state,
+        })
+        .collect();
+    let triple = |v: [f64; 3]| v.map(tick).join(", ");
+    let title = args.output.title.clone().unwrap_or_else(|| {
+        format!(
+            "{} ({}): reference from ({}), variation from ({})",
+            map.system,
+            triple(map.params),
+            triple(map.ref_ic),
+            triple(map.ic)
+        )
+    });
+    let mut figure = AttractorFigure::new(title, reference, variation_path, labelled);
+    figure.variation_samples = samples;
+    write_figure(&figure, &args.output, std::slice::from_ref(&args.map))
 }
 
 /// Loads a motion clip (BVH, or AMC with its ASF).
@@ -240,9 +376,11 @@ fn euler_traces(clip: &Clip, joint: usize) -> ([usize; 3], [Vec<f64>; 3]) {
 fn angles(args: PlotAnglesArgs) -> Result<()> {
     let mut all_inputs = vec![args.input.as_path()];
     all_inputs.extend(args.smoothed.as_deref());
+    all_inputs.extend(args.map.as_deref());
     check_still_output(&args.output, &all_inputs)?;
     let clip = load(&args.input, &args.amc)?;
     let mut inputs = vec![args.input.clone()];
+    inputs.extend(args.map.clone());
     let smoothed = match &args.smoothed {
         Some(path) => {
             let smoothed = load(path, &args.amc)?;
@@ -322,6 +460,20 @@ fn angles(args: PlotAnglesArgs) -> Result<()> {
         let k = frame_index(&clip, &args.input, boundary)?;
         // Between frame k - 1 and frame k.
         figure.boundaries_s.push((k as f64 - 0.5) * clip.frame_time);
+    }
+    if let Some(path) = &args.map {
+        // The map's boundaries are 0-based output frames where a new run starts.
+        for &k in &read_map(path)?.boundaries {
+            if k == 0 || k >= clip.frames() {
+                bail!(
+                    "{}: boundary frame {k} is outside {}'s {} frames (is it this clip's map?)",
+                    path.display(),
+                    args.input.display(),
+                    clip.frames()
+                );
+            }
+            figure.boundaries_s.push((k as f64 - 0.5) * clip.frame_time);
+        }
     }
     write_figure(&figure, &args.output, &inputs)
 }

@@ -253,3 +253,89 @@ fn plot_help_lists_the_figures() {
         assert!(help.contains(figure), "{help}");
     }
 }
+
+/// A variation map in the format `choreo vary --map` writes, made through choreo-chaos
+/// with its defaults (Lorenz, Dabby's initial conditions, nearest state in 3-D).
+fn write_variation_map(path: &Path, units: usize) -> Vec<usize> {
+    use choreo_chaos::{default_variation_ic, Mapping, System, Varier, Wrapping};
+    let system = System::default();
+    let wrapping = Wrapping::new(system, units);
+    let varier = Varier::new(wrapping, units, Mapping::Nearest).unwrap();
+    let ic = default_variation_ic(wrapping.reference_ic);
+    let variation = varier.vary(ic, units).unwrap();
+    let map = serde_json::json!({
+        "source": "piece.bvh",
+        "system": "lorenz",
+        "params": [10.0, 28.0, 8.0 / 3.0],
+        "ref_ic": wrapping.reference_ic,
+        "ic": ic,
+        "mapping": Mapping::Nearest.name(),
+        "unit": "frame",
+        "units": (0..units).map(|i| [i, i + 1]).collect::<Vec<_>>(),
+        "chosen": variation.chosen,
+        "boundaries": variation.boundaries,
+    });
+    std::fs::write(path, map.to_string()).unwrap();
+    variation.boundaries
+}
+
+#[test]
+fn plot_map_and_attractor_from_a_variation_map() {
+    let dir = tempfile::tempdir().unwrap();
+    let map = out(&dir, "map.json");
+    let boundaries = write_variation_map(&map, 400);
+    assert!(!boundaries.is_empty());
+    for (figure, name) in [("map", "map.png"), ("attractor", "attractor.png")] {
+        let output = out(&dir, name);
+        let result = choreo(&[
+            "plot",
+            figure,
+            map.to_str().unwrap(),
+            "-o",
+            output.to_str().unwrap(),
+        ]);
+        assert!(
+            result.status.success(),
+            "{figure}: {}",
+            String::from_utf8_lossy(&result.stderr)
+        );
+        assert_drawn_png(&output);
+        if let Ok(keep) = std::env::var("CHOREO_FIGURE_DIR") {
+            std::fs::copy(&output, Path::new(&keep).join(name)).unwrap();
+        }
+    }
+    // A map whose chosen units name a unit it does not have.
+    let bad = out(&dir, "bad.json");
+    std::fs::write(
+        &bad,
+        r#"{"system":"lorenz","params":[10,28,2.6667],"ref_ic":[1,1,1],"ic":[0.999,1,1],"mapping":"nearest","unit":"frame","units":[[0,1]],"chosen":[0,5],"boundaries":[1]}"#,
+    )
+    .unwrap();
+    let result = choreo(&[
+        "plot",
+        "map",
+        bad.to_str().unwrap(),
+        "-o",
+        out(&dir, "x.png").to_str().unwrap(),
+    ]);
+    let stderr = String::from_utf8_lossy(&result.stderr);
+    assert_eq!(result.status.code(), Some(2));
+    assert!(
+        stderr.contains("bad.json: chosen unit 5 is beyond the map's 1 units"),
+        "{stderr}"
+    );
+    // Not JSON at all: the file and line are named.
+    std::fs::write(&bad, "{\n  \"system\": lorenz\n}").unwrap();
+    let result = choreo(&[
+        "plot",
+        "attractor",
+        bad.to_str().unwrap(),
+        "-o",
+        out(&dir, "x.png").to_str().unwrap(),
+    ]);
+    let stderr = String::from_utf8_lossy(&result.stderr);
+    assert!(
+        stderr.contains("bad.json:2: expected a variation map"),
+        "{stderr}"
+    );
+}

@@ -66,6 +66,15 @@ impl AttractorFigure {
         viridis(unit as f64 / last as f64)
     }
 
+    /// The radius of a unit state's dot: smaller when there are many.
+    fn dot_radius(&self) -> i32 {
+        match self.units.len() {
+            0..=150 => 4,
+            151..=600 => 3,
+            _ => 2,
+        }
+    }
+
     /// Which units get a number beside their dot (about a dozen, evenly by order).
     fn labelled(&self) -> Vec<usize> {
         let count = self.units.len();
@@ -119,12 +128,12 @@ impl AttractorFigure {
         chart.draw_series(
             self.variation_samples
                 .iter()
-                .map(|s| Cross::new((s[a], s[b]), 3, VARIATION_COLOUR.stroke_width(1))),
+                .map(|s| Cross::new((s[a], s[b]), 2, VARIATION_COLOUR.stroke_width(1))),
         )?;
         chart.draw_series(self.units.iter().map(|u| {
             Circle::new(
                 (u.state[a], u.state[b]),
-                4,
+                self.dot_radius(),
                 self.unit_colour(u.unit).filled(),
             )
         }))?;
@@ -183,7 +192,7 @@ impl AttractorFigure {
         chart.draw_series(self.units.iter().map(|u| {
             Circle::new(
                 (u.state[0], u.state[2], u.state[1]),
-                4,
+                self.dot_radius(),
                 self.unit_colour(u.unit).filled(),
             )
         }))?;
