@@ -119,11 +119,11 @@ impl AttractorFigure {
         };
         chart.draw_series(LineSeries::new(
             thin(&self.reference),
-            REFERENCE_COLOUR.mix(0.55).stroke_width(1),
+            RGBColor(175, 175, 175).stroke_width(1),
         ))?;
         chart.draw_series(LineSeries::new(
             thin(&self.variation),
-            VARIATION_COLOUR.mix(0.8).stroke_width(1),
+            RGBColor(236, 178, 51).stroke_width(1),
         ))?;
         chart.draw_series(
             self.variation_samples
@@ -183,11 +183,11 @@ impl AttractorFigure {
         };
         chart.draw_series(LineSeries::new(
             thin(&self.reference),
-            REFERENCE_COLOUR.mix(0.55).stroke_width(1),
+            RGBColor(175, 175, 175).stroke_width(1),
         ))?;
         chart.draw_series(LineSeries::new(
             thin(&self.variation),
-            VARIATION_COLOUR.mix(0.8).stroke_width(1),
+            RGBColor(236, 178, 51).stroke_width(1),
         ))?;
         chart.draw_series(self.units.iter().map(|u| {
             Circle::new(
