@@ -123,7 +123,7 @@ impl RgbImage {
             let mut encoder = png::Encoder::new(&mut bytes, self.width, self.height);
             encoder.set_color(png::ColorType::Rgb);
             encoder.set_depth(png::BitDepth::Eight);
-            encoder.set_compression(png::Compression::Best);
+            encoder.set_compression(png::Compression::Default);
             encoder.set_adaptive_filter(png::AdaptiveFilterType::Adaptive);
             let mut writer = encoder.write_header().map_err(encode_error)?;
             writer
