@@ -808,13 +808,21 @@ pub fn parse_amc(text: &str, path: &Path, asf: &Asf) -> Result<Amc> {
             let number: usize = first
                 .parse()
                 .map_err(|_| fail(line_number, format!("a frame number, found '{first}'")))?;
-            let expected_number = current.as_ref().map(|(_, previous, ..)| previous + 1);
-            if let Some(expected) = expected_number {
-                if number != expected {
-                    return Err(fail(
-                        line_number,
-                        format!("frame number {expected}, found {number}"),
-                    ));
+            if let Some((_, previous, ..)) = &current {
+                match previous.checked_add(1) {
+                    Some(expected) if expected == number => {}
+                    Some(expected) => {
+                        return Err(fail(
+                            line_number,
+                            format!("frame number {expected}, found {number}"),
+                        ))
+                    }
+                    None => {
+                        return Err(fail(
+                            line_number,
+                            format!("a frame number after {previous}, found {number}"),
+                        ))
+                    }
                 }
             }
             if let Some(done) = current.take() {
@@ -1244,7 +1252,31 @@ shin 0
         assert!(asf_error(&text).contains("cycle"), "{}", asf_error(&text));
     }
 
+    #[test]
+    fn huge_frame_numbers_do_not_overflow() {
+        let max = usize::MAX;
+        let text = format!("{max}\nroot 0 0 0 0 0 0\nthigh 0 0 0\nshin 0\n{max}\nshin 1\n");
+        assert!(amc_error(&text).contains(&format!("a frame number after {max}, found {max}")));
+        let text = "99999999999999999999999\nroot 0 0 0 0 0 0\n";
+        assert!(amc_error(text).contains("a frame number, found"));
+    }
+
     proptest::proptest! {
+        #[test]
+        fn garbled_lines_never_panic(line in 0usize..60, junk in "[a-z0-9 .:()#-]{0,12}") {
+            for source in [ASF, AMC] {
+                let mut lines: Vec<&str> = source.lines().collect();
+                let at = line % lines.len();
+                lines[at] = &junk;
+                let text = lines.join("\n");
+                if source == ASF {
+                    let _ = parse_asf(&text, Path::new("t.asf"));
+                } else {
+                    let _ = parse_amc(&text, Path::new("t_01.amc"), &asf());
+                }
+            }
+        }
+
         #[test]
         fn truncated_files_never_panic(cut in 0usize..ASF.len(), amc_cut in 0usize..AMC.len()) {
             let _ = parse_asf(&ASF[..cut], Path::new("t.asf"));

@@ -891,6 +891,15 @@ Frame Time: 0.0333333
         }
 
         #[test]
+        fn garbled_tokens_never_panic(index in 0usize..200, junk in "[A-Za-z0-9{}.:+-]{0,8}") {
+            let mut tokens: Vec<&str> = SMALL.split_whitespace().collect();
+            let at = index % tokens.len();
+            tokens[at] = &junk;
+            let _ = parse(&tokens.join(" "));
+            let _ = parse(&tokens.join("\n"));
+        }
+
+        #[test]
         fn truncations_never_panic(cut in 0usize..SMALL.len()) {
             let _ = parse(&SMALL[..cut]);
         }
