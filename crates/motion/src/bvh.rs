@@ -189,28 +189,38 @@ pub fn parse_bvh(text: &str, path: &Path) -> Result<Clip> {
     })
 }
 
-fn parse_hierarchy<'t>(tokens: &mut Tokens<'t>) -> Result<Skeleton> {
+fn parse_hierarchy(tokens: &mut Tokens) -> Result<Skeleton> {
     tokens.expect_word("HIERARCHY")?;
     tokens.expect_word("ROOT")?;
     let mut joints: Vec<Joint> = Vec::new();
     // Open joints and, for each, whether OFFSET has been seen.
     let mut open: Vec<(usize, bool)> = Vec::new();
-    fn begin_joint<'t>(
-        tokens: &mut Tokens<'t>,
+    fn begin_joint(
+        tokens: &mut Tokens,
         joints: &mut Vec<Joint>,
-        names: &mut HashSet<&'t str>,
+        names: &mut HashSet<String>,
         parent: Option<usize>,
     ) -> Result<usize> {
-        let name = tokens.expect_any("a joint name")?;
-        if name == "{" || name == "}" {
-            return Err(tokens.error(format!("a joint name, found '{name}'")));
+        let first = tokens.expect_any("a joint name")?;
+        if first == "{" || first == "}" {
+            return Err(tokens.error(format!("a joint name, found '{first}'")));
         }
-        if !names.insert(name) {
+        // A name may hold spaces (the rest of its line), and the brace may end the line.
+        let mut words = vec![first];
+        words.extend(tokens.current.by_ref());
+        let brace_on_line = words.len() > 1 && words.last() == Some(&"{");
+        if brace_on_line {
+            words.pop();
+        }
+        let name = words.join(" ");
+        if !names.insert(name.clone()) {
             return Err(tokens.error(format!("a unique joint name, found a second '{name}'")));
         }
-        tokens.expect_word("{")?;
+        if !brace_on_line {
+            tokens.expect_word("{")?;
+        }
         joints.push(Joint {
-            name: name.to_string(),
+            name,
             parent,
             offset: DVec3::ZERO,
             channels: Vec::new(),
@@ -674,6 +684,15 @@ Frame Time: 0.0333333
         assert!(quat::angle_between(clip.poses[0].rotations[0], expected) < 1e-12);
         let head = quat::axis_rotation(0, (-15f64).to_radians());
         assert!(quat::angle_between(clip.poses[1].rotations[3], head) < 1e-12);
+    }
+
+    #[test]
+    fn joint_names_may_hold_spaces_and_braces_may_end_the_line() {
+        let text = SMALL.replace("JOINT head\n    {", "JOINT left head {");
+        let clip = parse(&text).unwrap();
+        assert_eq!(clip.skeleton.joints[3].name, "left head");
+        let back = parse(&write_bvh(&clip)).unwrap();
+        assert_eq!(back.skeleton, clip.skeleton);
     }
 
     #[test]
