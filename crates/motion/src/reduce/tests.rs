@@ -881,3 +881,55 @@ fn joint_selection_parses_and_applies() {
     assert_eq!(kept.skeleton.joints[1].name, "Head");
     assert_eq!(kept.skeleton.len(), 2);
 }
+
+#[test]
+fn maps_the_cmu_bvh_conversion_convention() {
+    // The widely used BVH conversion of the CMU database: LHipJoint at the pelvis,
+    // LowerBack/Spine/Spine1, Neck/Neck1, LeftShoulder as the clavicle.
+    let mut spec: Vec<(String, Option<String>, [f64; 3])> = vec![
+        ("Hips".into(), None, [0.0, 17.0, 0.0]),
+        ("LowerBack".into(), Some("Hips".into()), [0.0, 0.0, 0.0]),
+        ("Spine".into(), Some("LowerBack".into()), [0.0, 2.0, 0.0]),
+        ("Spine1".into(), Some("Spine".into()), [0.0, 2.0, 0.0]),
+        ("Neck".into(), Some("Spine1".into()), [0.0, 2.0, 0.0]),
+        ("Neck1".into(), Some("Neck".into()), [0.0, 1.5, 0.0]),
+        ("Head".into(), Some("Neck1".into()), [0.0, 1.5, 0.0]),
+    ];
+    for (s, x) in [("Left", 1.0), ("Right", -1.0)] {
+        let j = |n: &str| format!("{s}{n}");
+        let short = &s[..1];
+        let mut add =
+            |name: String, parent: String, o: [f64; 3]| spec.push((name, Some(parent), o));
+        add(format!("{short}HipJoint"), "Hips".into(), [0.0, 0.0, 0.0]);
+        add(j("UpLeg"), format!("{short}HipJoint"), [1.6 * x, -1.7, 0.8]);
+        add(j("Leg"), j("UpLeg"), [2.2 * x, -6.2, 0.0]);
+        add(j("Foot"), j("Leg"), [2.7 * x, -7.5, 0.0]);
+        add(j("ToeBase"), j("Foot"), [0.0, -0.4, 2.2]);
+        add(j("Shoulder"), "Spine1".into(), [0.0, 2.0, 0.0]);
+        add(j("Arm"), j("Shoulder"), [3.4 * x, 0.8, -0.3]);
+        add(j("ForeArm"), j("Arm"), [5.0 * x, 0.0, 0.0]);
+        add(j("Hand"), j("ForeArm"), [3.3 * x, 0.0, 0.0]);
+        add(j("FingerBase"), j("Hand"), [1.7 * x, 0.0, 0.0]);
+        add(format!("{short}Thumb"), j("Hand"), [0.5 * x, 0.0, 0.5]);
+    }
+    let spec: Vec<(&str, Option<&str>, [f64; 3])> = spec
+        .iter()
+        .map(|(n, p, o)| (n.as_str(), p.as_deref(), *o))
+        .collect();
+    let skeleton = skeleton(&spec);
+    let map = mapped(&main_joint_map(&skeleton).unwrap(), &skeleton);
+    let get = |role: &str| map.iter().find(|(r, _)| r == role).map(|(_, n)| n.as_str());
+    assert_eq!(get("pelvis"), Some("Hips"));
+    assert_eq!(get("spine"), Some("LowerBack"));
+    assert_eq!(get("spine1"), Some("Spine"));
+    assert_eq!(get("chest"), Some("Spine1"));
+    assert_eq!(get("neck"), Some("Neck"));
+    assert_eq!(get("l_hip"), Some("LeftUpLeg"));
+    assert_eq!(get("r_knee"), Some("RightLeg"));
+    assert_eq!(get("l_clavicle"), Some("LeftShoulder"));
+    assert_eq!(get("r_shoulder"), Some("RightArm"));
+    assert_eq!(get("l_wrist"), Some("LeftHand"));
+    assert_eq!(map.len(), 22);
+    let clip = random_clip(skeleton, 20, &[], 43);
+    assert_main_reduction_exact(&clip);
+}
