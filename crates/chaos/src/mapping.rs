@@ -9,6 +9,7 @@
 
 use crate::error::{ChaosError, Result};
 use kiddo::{ImmutableKdTree, SquaredEuclidean};
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 /// How a variation's sample picks a source unit.
@@ -113,10 +114,26 @@ impl Picker {
         }
         let index = match mapping {
             Mapping::Nearest => {
-                let key = |i: usize| labels[i].map(|v| canonical(v).to_bits());
-                let (points, groups) = group_by(labels.len(), |a, b| key(a).cmp(&key(b)));
-                let points: Vec<[f64; 3]> =
-                    points.iter().map(|&i| labels[i].map(canonical)).collect();
+                // Sort by exact bits (then unit) and keep one point per distinct state.
+                let mut keyed: Vec<([u64; 3], usize)> = labels
+                    .iter()
+                    .enumerate()
+                    .map(|(unit, label)| (label.map(|v| canonical(v).to_bits()), unit))
+                    .collect();
+                keyed.par_sort_unstable();
+                let mut points = Vec::new();
+                let mut starts = Vec::new();
+                for (position, (key, _)) in keyed.iter().enumerate() {
+                    if position == 0 || keyed[position - 1].0 != *key {
+                        points.push(key.map(f64::from_bits));
+                        starts.push(position);
+                    }
+                }
+                starts.push(keyed.len());
+                let groups = Groups {
+                    starts,
+                    members: keyed.into_iter().map(|(_, unit)| unit).collect(),
+                };
                 let tree = ImmutableKdTree::new_from_slice(&points)
                     .map_err(|e| ChaosError::Tree(e.to_string()))?;
                 Index::Tree { tree, groups }
@@ -137,27 +154,50 @@ impl Picker {
     }
 
     /// The source unit of each sample, in order (ties favour continuing the run).
+    /// The searches run in parallel; the tie rule, which looks at the previous
+    /// choice, runs after them in order, so the result does not depend on threads.
     pub fn pick(&self, samples: &[[f64; 3]]) -> Vec<usize> {
         let mut chosen = Vec::with_capacity(samples.len());
         let mut preferred = 0;
-        for sample in samples {
-            let unit = self.pick_one(sample, preferred);
-            chosen.push(unit);
-            preferred = unit + 1;
+        match &self.index {
+            Index::Tree { tree, groups } => {
+                let nearest: Vec<u32> = samples
+                    .par_iter()
+                    .with_min_len(1024)
+                    .map(|sample| Self::nearest_point(tree, sample))
+                    .collect();
+                for point in nearest {
+                    let unit = break_tie(groups.units(point as usize), preferred);
+                    chosen.push(unit);
+                    preferred = unit + 1;
+                }
+            }
+            Index::SortedX { .. } => {
+                for sample in samples {
+                    let unit = self.pick_one(sample, preferred);
+                    chosen.push(unit);
+                    preferred = unit + 1;
+                }
+            }
         }
         chosen
+    }
+
+    /// The distinct labelled point nearest `sample`.
+    fn nearest_point(tree: &ImmutableKdTree<f64, 3>, sample: &[f64; 3]) -> u32 {
+        tree.query(&sample.map(canonical))
+            .nearest_one::<SquaredEuclidean<f64>>()
+            .execute()
+            .item
     }
 
     /// The unit for one sample; `preferred` wins a tie it is part of.
     pub fn pick_one(&self, sample: &[f64; 3], preferred: usize) -> usize {
         match &self.index {
-            Index::Tree { tree, groups } => {
-                let nearest = tree
-                    .query(&sample.map(canonical))
-                    .nearest_one::<SquaredEuclidean<f64>>()
-                    .execute();
-                break_tie(groups.units(nearest.item as usize), preferred)
-            }
+            Index::Tree { tree, groups } => break_tie(
+                groups.units(Self::nearest_point(tree, sample) as usize),
+                preferred,
+            ),
             Index::SortedX { xs, groups } => {
                 let x = canonical(sample[0]);
                 let ceiling = xs.partition_point(|&v| v < x);
@@ -287,5 +327,64 @@ mod tests {
             Picker::new(Mapping::Nearest, &[]),
             Err(ChaosError::EmptySource(_))
         ));
+    }
+
+    #[test]
+    fn nearest_agrees_with_brute_force_on_ten_thousand_random_queries() {
+        use crate::integrate::{sample_trajectory, Sampling};
+        use crate::system::Lorenz;
+        use rand::{Rng, SeedableRng};
+        let sampling = Sampling {
+            stride: 2,
+            ..Sampling::default()
+        };
+        let labels =
+            sample_trajectory(&Lorenz::default(), [1.0, 1.0, 1.0], &sampling, 5000).unwrap();
+        let picker = Picker::new(Mapping::Nearest, &labels).unwrap();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(4);
+        let mut agreed = 0;
+        for q in 0..10_000 {
+            let query = if q % 2 == 0 {
+                // Anywhere in and around the attractor's box.
+                [
+                    rng.gen_range(-30.0..30.0),
+                    rng.gen_range(-35.0..35.0),
+                    rng.gen_range(-5.0..60.0),
+                ]
+            } else {
+                // Close to a labelled state: the hard case between near neighbours.
+                let near = labels[rng.gen_range(0..labels.len())];
+                near.map(|v| v + rng.gen_range(-0.5..0.5))
+            };
+            let unit = picker.pick_one(&query, usize::MAX);
+            let (best, best_distance) = nearest_brute_force(&labels, &query).unwrap();
+            let distance: f64 = (0..3).map(|a| (labels[unit][a] - query[a]).powi(2)).sum();
+            assert!(
+                distance <= best_distance * (1.0 + 1e-12),
+                "query {query:?}: {unit} vs {best}"
+            );
+            agreed += usize::from(unit == best);
+        }
+        assert_eq!(agreed, 10_000);
+    }
+
+    #[test]
+    fn nearest_on_a_grid_with_duplicates_and_ties_finds_a_nearest() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        let labels: Vec<[f64; 3]> = (0..2000)
+            .map(|_| [0; 3].map(|_: i32| f64::from(rng.gen_range(-5..=5))))
+            .collect();
+        let picker = Picker::new(Mapping::Nearest, &labels).unwrap();
+        for _ in 0..10_000 {
+            let query = [0; 3].map(|_: i32| f64::from(rng.gen_range(-14..=14)) * 0.5);
+            let unit = picker.pick_one(&query, 0);
+            let (best, best_distance) = nearest_brute_force(&labels, &query).unwrap();
+            let distance: f64 = (0..3).map(|a| (labels[unit][a] - query[a]).powi(2)).sum();
+            assert_eq!(distance, best_distance, "query {query:?}: {unit} vs {best}");
+            // Among repeated labels, the lowest unit (the preferred 0 is one unit only).
+            let lowest_same = labels.iter().position(|l| *l == labels[unit]).unwrap();
+            assert!(unit == lowest_same || unit == 0);
+        }
     }
 }
