@@ -1,0 +1,776 @@
+//! Expanding a piece into a clip at 30 frames a second.
+//!
+//! 1. The steps become keyframes: each beat's postures (mirrored for the left side),
+//!    its time in seconds from the tempo, the facing after its turn, each foot's
+//!    contact and the weight. A seeded generator perturbs each keyframe a little
+//!    (angles by about a degree, arms by two, beat times by a few per cent) so that
+//!    no two repetitions are the same.
+//! 2. The frames between two keyframes ease in and out (a half cosine) from the pose
+//!    actually reached at the first to the keyframe's angles at the second.
+//! 3. Each frame is placed on the floor. A foot planted at both ends of an interval
+//!    keeps its ball (the toe joint) where it was put down and its sole's heading; its
+//!    ankle and toe are solved so the sole stays flat (or on demi-pointe: the heel
+//!    lifts about the ball), and its hip and knee by two-bone inverse kinematics so the
+//!    ankle reaches the planted foot. The root goes where the planted feet put it
+//!    (weighted by the weight), lowered if a leg could not reach; jumps between
+//!    contacts follow a ballistic arc (height g T^2 / 8 for a flight of T seconds);
+//!    jumps between one root estimate and another when the feet change decay away in
+//!    0.12 s. A turn on one planted foot pivots the body about its ball. Free feet are
+//!    kept above the floor, and pointed feet (tendu) touch it.
+
+use crate::anatomy::{angles_from_quat, clamp_to_range, quat_from_angles, root_quat, Angles};
+use crate::error::CorpusError;
+use crate::skeleton::{ballet_skeleton, BALL_HEIGHT, FOOT, LEGS, SHIN, THIGH};
+use crate::vocabulary::{Contact, Corpus, Part, PartPosture, Piece, Side, Weight};
+use choreo_motion::{forward_kinematics, Clip, Pose, Skeleton};
+use glam::{DQuat, DVec2, DVec3};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+/// Frames per second of the expanded clips.
+pub const FPS: f64 = 30.0;
+/// The corpus's keyframe rate: one posture every third frame.
+pub const POSTURE_RATE: f64 = 10.0;
+/// Gravity, cm/s^2.
+const GRAVITY: f64 = 981.0;
+/// How fast a jump in the root's estimate decays, seconds.
+const ROOT_SETTLE: f64 = 0.12;
+/// The lowest a free foot's tip, ball and ankle may go, cm above the floor.
+const FLOOR_TIP: f64 = 0.0;
+const FLOOR_BALL: f64 = 1.0;
+const FLOOR_ANKLE: f64 = 5.0;
+
+/// The default seed of the corpus build.
+pub const DEFAULT_SEED: u64 = 1998;
+
+/// A piece's clip, with what the expansion knows about it.
+#[derive(Debug, Clone)]
+pub struct ExpandedPiece {
+    pub clip: Clip,
+    /// For each frame, whether the left and the right foot are planted.
+    pub planted: Vec<[bool; 2]>,
+    /// The piece's length in counts.
+    pub counts: f64,
+    /// Keyframe times, seconds.
+    pub keyframe_times: Vec<f64>,
+}
+
+/// Postures sampled at [`POSTURE_RATE`]: the clip's frames every `FPS / POSTURE_RATE`.
+pub fn posture_count(clip: &Clip) -> usize {
+    let stride = (FPS / POSTURE_RATE).round() as usize;
+    clip.frames().div_ceil(stride)
+}
+
+#[derive(Debug, Clone)]
+struct Keyframe {
+    time: f64,
+    angles: [Angles; 22],
+    facing: f64,
+    contact: [Contact; 2],
+    weight_right: f64,
+    travel: DVec2,
+    label: String,
+}
+
+fn mirror_joint(index: usize) -> usize {
+    match index {
+        6..=9 => index + 4,
+        10..=13 => index - 4,
+        14..=17 => index + 4,
+        18..=21 => index - 4,
+        other => other,
+    }
+}
+
+fn apply_posture(angles: &mut [Angles; 22], part: Part, posture: &PartPosture, side: Side) {
+    for joint in part.joints() {
+        angles[joint] = [0.0; 3];
+    }
+    for &(joint, value) in &posture.joints {
+        match side {
+            Side::Right => angles[joint] = value,
+            Side::Left => {
+                let target = mirror_joint(joint);
+                angles[target] = if target == joint {
+                    [value[0], -value[1], -value[2]]
+                } else {
+                    value
+                };
+            }
+        }
+    }
+}
+
+fn legs_contact(posture: &PartPosture, side: Side) -> ([Contact; 2], f64) {
+    let weight_right = match posture.weight {
+        Weight::Left => 0.0,
+        Weight::Right => 1.0,
+        Weight::Both => 0.5,
+    };
+    match side {
+        Side::Right => (posture.contact, weight_right),
+        Side::Left => ([posture.contact[1], posture.contact[0]], 1.0 - weight_right),
+    }
+}
+
+fn fnv1a(text: &str) -> u64 {
+    text.bytes().fold(0xcbf2_9ce4_8422_2325, |hash, byte| {
+        (hash ^ byte as u64).wrapping_mul(0x0100_0000_01b3)
+    })
+}
+
+/// A symmetric triangular variate in `[-amplitude, amplitude]`.
+fn jitter(rng: &mut ChaCha8Rng, amplitude: f64) -> f64 {
+    amplitude * (rng.gen::<f64>() - rng.gen::<f64>())
+}
+
+fn keyframes(
+    corpus: &Corpus,
+    piece: &Piece,
+    seed: u64,
+) -> Result<(Vec<Keyframe>, f64), CorpusError> {
+    let vocabulary = &corpus.vocabulary;
+    let invalid = |message: String| CorpusError::Invalid {
+        path: corpus.folder.join(crate::vocabulary::PIECES_FILE),
+        context: format!("piece '{}'", piece.name),
+        message,
+    };
+    let posture = |part: Part, name: &str| {
+        vocabulary
+            .posture(part, name)
+            .ok_or_else(|| invalid(format!("no posture named '{name}'")))
+    };
+    let seconds_per_count = 60.0 / piece.tempo;
+    let mut angles = [[0.0; 3]; 22];
+    apply_posture(
+        &mut angles,
+        Part::Legs,
+        posture(Part::Legs, &piece.legs)?,
+        Side::Right,
+    );
+    apply_posture(
+        &mut angles,
+        Part::Arms,
+        posture(Part::Arms, &piece.arms)?,
+        Side::Right,
+    );
+    apply_posture(
+        &mut angles,
+        Part::Torso,
+        posture(Part::Torso, &piece.torso)?,
+        Side::Right,
+    );
+    let (contact, weight_right) = legs_contact(posture(Part::Legs, &piece.legs)?, Side::Right);
+    let mut frames = vec![Keyframe {
+        time: 0.0,
+        angles,
+        facing: piece.facing,
+        contact,
+        weight_right,
+        travel: DVec2::ZERO,
+        label: "the start".into(),
+    }];
+    let mut time = 0.0;
+    let mut counts = 0.0;
+    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ fnv1a(&piece.name));
+    for (index, step) in piece.steps.iter().enumerate() {
+        let held;
+        let beats = match &step.movement {
+            Some(name) => {
+                &vocabulary
+                    .movements
+                    .get(name)
+                    .ok_or_else(|| invalid(format!("no movement named '{name}'")))?
+                    .beats
+            }
+            None => {
+                held = vec![crate::vocabulary::Beat {
+                    counts: 1.0,
+                    legs: None,
+                    arms: None,
+                    torso: None,
+                    turn: 0.0,
+                    turning: false,
+                    travel: [0.0; 2],
+                }];
+                &held
+            }
+        };
+        let own_counts: f64 = beats.iter().map(|b| b.counts).sum();
+        let scale = step.counts.map_or(1.0, |c| c / own_counts);
+        let turning_beats = beats.iter().filter(|b| b.turning).count().max(1) as f64;
+        let mirror = if step.side == Side::Left { -1.0 } else { 1.0 };
+        for _ in 0..step.repeat {
+            for beat in beats {
+                let previous = frames.last().expect("the start keyframe");
+                let mut keyframe = Keyframe {
+                    label: format!(
+                        "step {} ({})",
+                        index + 1,
+                        step.movement.as_deref().unwrap_or("held postures")
+                    ),
+                    travel: DVec2::new(mirror * beat.travel[0], beat.travel[1]),
+                    ..previous.clone()
+                };
+                let legs = beat.legs.as_deref().or(if step.movement.is_none() {
+                    step.legs.as_deref()
+                } else {
+                    None
+                });
+                if let Some(name) = legs {
+                    let p = posture(Part::Legs, name)?;
+                    apply_posture(&mut keyframe.angles, Part::Legs, p, step.side);
+                    (keyframe.contact, keyframe.weight_right) = legs_contact(p, step.side);
+                }
+                if let Some(name) = beat.arms.as_deref().or(step.arms.as_deref()) {
+                    apply_posture(
+                        &mut keyframe.angles,
+                        Part::Arms,
+                        posture(Part::Arms, name)?,
+                        step.side,
+                    );
+                }
+                if let Some(name) = beat.torso.as_deref().or(step.torso.as_deref()) {
+                    apply_posture(
+                        &mut keyframe.angles,
+                        Part::Torso,
+                        posture(Part::Torso, name)?,
+                        step.side,
+                    );
+                }
+                let turn = match (beat.turning, step.turn) {
+                    (true, Some(total)) => total / turning_beats,
+                    _ => beat.turn,
+                };
+                if turn != 0.0 {
+                    keyframe.facing += mirror * turn * (1.0 + jitter(&mut rng, 0.02));
+                }
+                counts += beat.counts * scale;
+                time += beat.counts * scale * seconds_per_count;
+                keyframe.time = time;
+                // Human variability: no two repetitions alike.
+                for (joint, value) in keyframe.angles.iter_mut().enumerate() {
+                    let amplitude = match joint {
+                        0 => 0.6,
+                        1..=5 => 1.0,
+                        6..=13 => 2.0,
+                        _ => 1.0,
+                    };
+                    for angle in value.iter_mut().take(if joint == 0 { 2 } else { 3 }) {
+                        *angle += jitter(&mut rng, amplitude);
+                    }
+                    if joint != 0 {
+                        *value = clamp_to_range(joint, *value, 0.5);
+                    }
+                }
+                frames.push(keyframe);
+            }
+        }
+    }
+    // Beat times vary by a few per cent of the shorter neighbouring interval.
+    for k in 1..frames.len().saturating_sub(1) {
+        let shorter =
+            (frames[k].time - frames[k - 1].time).min(frames[k + 1].time - frames[k].time);
+        frames[k].time += jitter(&mut rng, 0.04 * shorter);
+    }
+    Ok((frames, counts))
+}
+
+fn ease(u: f64) -> f64 {
+    0.5 - 0.5 * (std::f64::consts::PI * u.clamp(0.0, 1.0)).cos()
+}
+
+fn lerp_angles(a: &[Angles; 22], b: &[Angles; 22], s: f64) -> [Angles; 22] {
+    let mut out = *a;
+    for (o, (x, y)) in out.iter_mut().zip(a.iter().zip(b)) {
+        for axis in 0..3 {
+            o[axis] = x[axis] + (y[axis] - x[axis]) * s;
+        }
+    }
+    out
+}
+
+/// Where a planted foot is: its ball (toe joint) and its sole's heading.
+#[derive(Debug, Clone, Copy)]
+struct Spot {
+    ball: DVec3,
+    yaw: f64,
+    facing: f64,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Flight {
+    start: f64,
+    end: f64,
+    from: DVec3,
+    to: DVec3,
+}
+
+/// One solved frame.
+#[derive(Debug, Clone)]
+struct Solved {
+    root: DVec3,
+    rotations: Vec<DQuat>,
+}
+
+struct Solver {
+    skeleton: Skeleton,
+}
+
+fn yaw_of(rotation: DQuat) -> f64 {
+    let forward = rotation * DVec3::Z;
+    forward.x.atan2(forward.z).to_degrees()
+}
+
+fn foot_rotation(yaw: f64, heel: f64) -> DQuat {
+    DQuat::from_rotation_y(yaw.to_radians()) * DQuat::from_rotation_x(heel.to_radians())
+}
+
+impl Solver {
+    fn pose(&self, root: DVec3, rotations: &[DQuat]) -> Pose {
+        Pose {
+            root_position: root,
+            rotations: rotations.to_vec(),
+            translations: Vec::new(),
+        }
+    }
+
+    /// Local rotations from angles. Hip angles are taken relative to a level pelvis:
+    /// the pelvis's tilt is taken out of them, so that tipping the pelvis (a forward
+    /// bend, an arabesque) leaves the legs where the legs posture puts them.
+    fn rotations(&self, angles: &[Angles; 22], facing: f64) -> Vec<DQuat> {
+        let untilt = pelvis_tilt(angles[0]).inverse();
+        (0..22)
+            .map(|j| match j {
+                0 => root_quat(facing, angles[0]),
+                14 | 18 => untilt * quat_from_angles(j, angles[j]),
+                _ => quat_from_angles(j, angles[j]),
+            })
+            .collect()
+    }
+
+    /// Sets a planted leg's ankle and toe so the foot has the world rotation of `yaw`
+    /// and `heel`, given the hip and knee already in `rotations`.
+    fn set_foot(&self, rotations: &mut [DQuat], leg: usize, yaw: f64, heel: f64) {
+        let l = LEGS[leg];
+        let shin_world = rotations[0] * rotations[l.hip] * rotations[l.knee];
+        let foot = foot_rotation(yaw, heel);
+        rotations[l.ankle] = (shin_world.inverse() * foot).normalize();
+        rotations[l.toe] = DQuat::from_rotation_x((-heel).to_radians());
+    }
+
+    /// Two-bone IK: hip and knee so that the ankle reaches `ankle_target`, keeping the
+    /// knee's direction as near the given posture as the reach allows.
+    fn reach(&self, root: DVec3, rotations: &mut [DQuat], leg: usize, ankle_target: DVec3) {
+        let l = LEGS[leg];
+        let hip = root + rotations[0] * self.skeleton.joints[l.hip].offset;
+        let distance = (ankle_target - hip)
+            .length()
+            .clamp((THIGH - SHIN).abs() + 1.0, THIGH + SHIN - 1e-9);
+        let cos_knee = ((distance * distance - THIGH * THIGH - SHIN * SHIN) / (2.0 * THIGH * SHIN))
+            .clamp(-1.0, 1.0);
+        let knee_angle = cos_knee.acos();
+        let authored = angles_from_quat(l.knee, rotations[l.knee]);
+        rotations[l.knee] = quat_from_angles(l.knee, [knee_angle.to_degrees(), 0.0, authored[2]]);
+        let hip_world = rotations[0] * rotations[l.hip];
+        let ankle_local =
+            DVec3::new(0.0, -THIGH, 0.0) + rotations[l.knee] * DVec3::new(0.0, -SHIN, 0.0);
+        let current = hip_world * ankle_local;
+        let wanted = ankle_target - hip;
+        let swing = DQuat::from_rotation_arc(current.normalize(), wanted.normalize());
+        rotations[l.hip] = (rotations[0].inverse() * swing * hip_world).normalize();
+    }
+
+    /// Turns a free leg about its hip so that `point`'s height becomes `height`.
+    fn lift_leg(
+        &self,
+        root: DVec3,
+        rotations: &mut [DQuat],
+        leg: usize,
+        point: DVec3,
+        height: f64,
+    ) {
+        let l = LEGS[leg];
+        let hip = root + rotations[0] * self.skeleton.joints[l.hip].offset;
+        let v = point - hip;
+        let length = v.length();
+        let drop = hip.y - height;
+        if length < 1e-6 || drop.abs() > length {
+            return;
+        }
+        let current = (-v.y / length).clamp(-1.0, 1.0).acos();
+        let wanted = (drop / length).acos();
+        let mut axis = DVec3::NEG_Y.cross(v);
+        if axis.length() < 1e-6 {
+            axis = rotations[0] * DVec3::X;
+        }
+        let turn = DQuat::from_axis_angle(axis.normalize(), wanted - current);
+        let hip_world = rotations[0] * rotations[l.hip];
+        rotations[l.hip] = (rotations[0].inverse() * turn * hip_world).normalize();
+    }
+
+    /// The ankle, ball and tip of a foot, world positions.
+    fn foot_points(&self, root: DVec3, rotations: &[DQuat], leg: usize) -> [DVec3; 3] {
+        let world = forward_kinematics(&self.skeleton, &self.pose(root, rotations));
+        let l = LEGS[leg];
+        let tip = self.skeleton.joints[l.toe].end_site.unwrap_or(DVec3::ZERO);
+        [
+            world[l.ankle].position,
+            world[l.toe].position,
+            world[l.toe].position + world[l.toe].rotation * tip,
+        ]
+    }
+
+    /// How far below its floor limit a free foot's lowest point is (positive = below).
+    fn floor_deficit(&self, root: DVec3, rotations: &[DQuat], leg: usize) -> (f64, usize) {
+        let points = self.foot_points(root, rotations, leg);
+        let limits = [FLOOR_ANKLE, FLOOR_BALL, FLOOR_TIP];
+        (0..3)
+            .map(|i| (limits[i] - points[i].y, i))
+            .fold((f64::NEG_INFINITY, 0), |a, b| if b.0 > a.0 { b } else { a })
+    }
+}
+
+struct Interval<'a> {
+    start: &'a Keyframe,
+    end: &'a Keyframe,
+    start_angles: [Angles; 22],
+    spots: [Option<Spot>; 2],
+    flight: Option<Flight>,
+    offset: DVec3,
+}
+
+impl Solver {
+    /// The pose at time `t` within an interval, and the root before settling.
+    fn solve(&self, interval: &Interval, t: f64) -> (Solved, DVec3) {
+        let (a, b) = (interval.start, interval.end);
+        let u = if b.time > a.time {
+            ((t - a.time) / (b.time - a.time)).clamp(0.0, 1.0)
+        } else {
+            1.0
+        };
+        let s = ease(u);
+        let angles = lerp_angles(&interval.start_angles, &b.angles, s);
+        let facing = a.facing + (b.facing - a.facing) * s;
+        let mut rotations = self.rotations(&angles, facing);
+        let planted_count = interval.spots.iter().flatten().count();
+        let mut targets = [None; 2];
+        for leg in 0..2 {
+            if let Some(spot) = interval.spots[leg] {
+                let heel = a.contact[leg].heel_lift()
+                    + (b.contact[leg].heel_lift() - a.contact[leg].heel_lift()) * s;
+                let yaw = if planted_count == 1 {
+                    spot.yaw + facing - spot.facing
+                } else {
+                    spot.yaw
+                };
+                self.set_foot(&mut rotations, leg, yaw, heel);
+                targets[leg] = Some((spot.ball, foot_rotation(yaw, heel), yaw, heel));
+            }
+        }
+        let weight_right = a.weight_right + (b.weight_right - a.weight_right) * s;
+        let raw = if let Some(flight) = interval.flight {
+            let span = (flight.end - flight.start).max(1e-9);
+            let f = ((t - flight.start) / span).clamp(0.0, 1.0);
+            let height = GRAVITY * span * span / 8.0;
+            flight.from + (flight.to - flight.from) * f + DVec3::Y * (4.0 * height * f * (1.0 - f))
+        } else {
+            let at_origin = forward_kinematics(&self.skeleton, &self.pose(DVec3::ZERO, &rotations));
+            let mut sum = DVec3::ZERO;
+            let mut total = 0.0;
+            for leg in 0..2 {
+                if let Some((ball, ..)) = targets[leg] {
+                    let w = if leg == 1 {
+                        weight_right
+                    } else {
+                        1.0 - weight_right
+                    }
+                    .max(1e-3);
+                    sum += (ball - at_origin[LEGS[leg].toe].position) * w;
+                    total += w;
+                }
+            }
+            sum / total
+        };
+        let mut root = raw + interval.offset * (-(t - a.time) / ROOT_SETTLE).exp();
+        // Lower the body where a planted leg could not reach its foot.
+        let reach = THIGH + SHIN - 0.002;
+        for leg in 0..2 {
+            if let Some((ball, foot, ..)) = targets[leg] {
+                let ankle = ball - foot * FOOT;
+                let v = ankle - (root + rotations[0] * self.skeleton.joints[LEGS[leg].hip].offset);
+                let horizontal = v.x * v.x + v.z * v.z;
+                if v.length() > reach && horizontal < reach * reach {
+                    root.y -= -v.y - (reach * reach - horizontal).sqrt();
+                }
+            }
+        }
+        for leg in 0..2 {
+            if let Some((ball, foot, yaw, heel)) = targets[leg] {
+                self.reach(root, &mut rotations, leg, ball - foot * FOOT);
+                self.set_foot(&mut rotations, leg, yaw, heel);
+            }
+        }
+        // Free feet stay above the floor; pointed feet touch it.
+        for leg in 0..2 {
+            if targets[leg].is_some() {
+                continue;
+            }
+            if interval.flight.is_some() {
+                let (deficit, _) = self.floor_deficit(root, &rotations, leg);
+                if deficit > 0.0 {
+                    root.y += deficit;
+                }
+                continue;
+            }
+            let touching = a.contact[leg] == Contact::Point && b.contact[leg] == Contact::Point;
+            for _ in 0..3 {
+                let points = self.foot_points(root, &rotations, leg);
+                let (deficit, which) = self.floor_deficit(root, &rotations, leg);
+                if touching && which == 2 {
+                    if deficit.abs() < 1e-3 {
+                        break;
+                    }
+                    self.lift_leg(root, &mut rotations, leg, points[2], FLOOR_TIP);
+                } else if deficit > 1e-3 {
+                    let limit = [FLOOR_ANKLE, FLOOR_BALL, FLOOR_TIP][which];
+                    self.lift_leg(root, &mut rotations, leg, points[which], limit);
+                } else {
+                    break;
+                }
+            }
+        }
+        (Solved { root, rotations }, raw)
+    }
+}
+
+/// The pelvis's tilt without the facing.
+fn pelvis_tilt(pelvis: Angles) -> DQuat {
+    quat_from_angles(0, [pelvis[0], pelvis[1], 0.0])
+}
+
+/// The angles of solved local rotations (hips relative to a level pelvis).
+fn angles_of(rotations: &[DQuat], facing: f64) -> [Angles; 22] {
+    let mut out = [[0.0; 3]; 22];
+    let tilt = crate::anatomy::root_angles(rotations[0]);
+    // The root's yaw less the facing, wrapped: the pelvis's own small rotation.
+    out[0] = [
+        tilt[0],
+        tilt[1],
+        (tilt[2] - facing + 540.0).rem_euclid(360.0) - 180.0,
+    ];
+    let level = pelvis_tilt(out[0]);
+    for (joint, value) in out.iter_mut().enumerate().skip(1) {
+        *value = match joint {
+            14 | 18 => angles_from_quat(joint, level * rotations[joint]),
+            _ => angles_from_quat(joint, rotations[joint]),
+        };
+    }
+    out
+}
+
+/// Expands one piece of a corpus into a clip at 30 fps.
+pub fn expand_piece(
+    corpus: &Corpus,
+    piece: &Piece,
+    seed: u64,
+) -> Result<ExpandedPiece, CorpusError> {
+    let (mut keys, counts) = keyframes(corpus, piece, seed)?;
+    let skeleton = ballet_skeleton();
+    let solver = Solver {
+        skeleton: skeleton.clone(),
+    };
+    let invalid = |label: &str, message: String| CorpusError::Invalid {
+        path: corpus.folder.join(crate::vocabulary::PIECES_FILE),
+        context: format!("piece '{}', {label}", piece.name),
+        message,
+    };
+    // Planted feet at each keyframe get the ankle and toe that keep the sole on the
+    // floor, so that the frames ease towards the pose they will reach.
+    for key in keys.iter_mut() {
+        let mut rotations = solver.rotations(&key.angles, key.facing);
+        for leg in 0..2 {
+            if key.contact[leg].is_planted() {
+                let l = LEGS[leg];
+                // The sole's heading follows the shin and the ankle's own rotation,
+                // not the pointed foot's (which may point straight down).
+                let ankle_turn = quat_from_angles(l.ankle, [0.0, 0.0, key.angles[l.ankle][2]]);
+                let heading = rotations[0] * rotations[l.hip] * rotations[l.knee] * ankle_turn;
+                solver.set_foot(
+                    &mut rotations,
+                    leg,
+                    yaw_of(heading),
+                    key.contact[leg].heel_lift(),
+                );
+                for joint in [l.ankle, l.toe] {
+                    key.angles[joint] = angles_from_quat(joint, rotations[joint]);
+                }
+            }
+        }
+    }
+    let planted_through = |k: usize, leg: usize| {
+        keys[k].contact[leg].is_planted() && keys[k + 1].contact[leg].is_planted()
+    };
+    let total_time = keys.last().map_or(0.0, |k| k.time);
+    let frame_count = (total_time * FPS).round() as usize + 1;
+    let mut poses = Vec::with_capacity(frame_count);
+    let mut planted_frames = Vec::with_capacity(frame_count);
+
+    // The start: planted feet on the floor at the origin.
+    let first = &keys[0];
+    let mut start_root = {
+        let rotations = solver.rotations(&first.angles, first.facing);
+        let world = forward_kinematics(&skeleton, &solver.pose(DVec3::ZERO, &rotations));
+        let lowest = (0..2)
+            .filter(|&leg| first.contact[leg].is_planted())
+            .map(|leg| world[LEGS[leg].toe].position.y)
+            .fold(f64::INFINITY, f64::min);
+        if !lowest.is_finite() {
+            return Err(invalid(
+                "the start",
+                "a piece starts standing on at least one foot".into(),
+            ));
+        }
+        DVec3::new(0.0, BALL_HEIGHT - lowest, 0.0)
+    };
+    let mut start_angles = first.angles;
+    let mut start_rotations = solver.rotations(&first.angles, first.facing);
+    let mut spots: [Option<Spot>; 2] = [None; 2];
+    let mut flight: Option<Flight> = None;
+    let mut next_frame = 0usize;
+    for k in 0..keys.len() - 1 {
+        let (a, b) = (&keys[k], &keys[k + 1]);
+        let world = forward_kinematics(&skeleton, &solver.pose(start_root, &start_rotations));
+        let mut new_spots = [None; 2];
+        for (leg, new_spot) in new_spots.iter_mut().enumerate() {
+            if planted_through(k, leg) {
+                *new_spot = Some(match spots[leg] {
+                    Some(spot) => spot,
+                    None => {
+                        let ball = world[LEGS[leg].toe].position;
+                        if (ball.y - BALL_HEIGHT).abs() > 3.0 {
+                            return Err(invalid(
+                                &a.label,
+                                format!("a foot is put down {:.0} cm off the floor; the legs postures disagree", ball.y - BALL_HEIGHT),
+                            ));
+                        }
+                        Spot {
+                            ball: DVec3::new(ball.x, BALL_HEIGHT, ball.z),
+                            yaw: yaw_of(world[LEGS[leg].toe].rotation),
+                            facing: a.facing,
+                        }
+                    }
+                });
+            }
+        }
+        spots = new_spots;
+        let planted_count = spots.iter().flatten().count();
+        if planted_count == 2 && (b.facing - a.facing).abs() > 1e-9 {
+            return Err(invalid(
+                &b.label,
+                "turns on both feet would slide a foot; turn on one foot or in the air".into(),
+            ));
+        }
+        if planted_count > 0 {
+            flight = None;
+        } else if flight.is_none() {
+            // A new flight: find the landing and its root.
+            let landing =
+                (k + 1..keys.len() - 1).find(|&j| (0..2).any(|leg| planted_through(j, leg)));
+            let Some(landing) = landing else {
+                return Err(invalid(
+                    &b.label,
+                    "expected the piece to end standing on a foot".into(),
+                ));
+            };
+            let span = keys[landing].time - a.time;
+            if span > 0.7 {
+                return Err(invalid(
+                    &b.label,
+                    format!("a flight of {span:.2} s is longer than a dancer's jump (0.7 s)"),
+                ));
+            }
+            let land = &keys[landing];
+            let rotations = solver.rotations(&land.angles, land.facing);
+            let world = forward_kinematics(&skeleton, &solver.pose(DVec3::ZERO, &rotations));
+            let lowest = (0..2)
+                .filter(|&leg| planted_through(landing, leg))
+                .map(|leg| world[LEGS[leg].toe].position.y)
+                .fold(f64::INFINITY, f64::min);
+            let heading = DQuat::from_rotation_y(land.facing.to_radians());
+            let travel = heading * DVec3::new(land.travel.x, 0.0, land.travel.y);
+            flight = Some(Flight {
+                start: a.time,
+                end: land.time,
+                from: start_root,
+                to: DVec3::new(
+                    start_root.x + travel.x,
+                    BALL_HEIGHT - lowest,
+                    start_root.z + travel.z,
+                ),
+            });
+        }
+        let mut interval = Interval {
+            start: a,
+            end: b,
+            start_angles,
+            spots,
+            flight,
+            offset: DVec3::ZERO,
+        };
+        let (_, raw_start) = solver.solve(&interval, a.time);
+        interval.offset = start_root - raw_start;
+        let end_time = b.time;
+        let last = k + 2 == keys.len();
+        while next_frame < frame_count {
+            let t = next_frame as f64 / FPS;
+            if t >= end_time && !last {
+                break;
+            }
+            let (solved, _) = solver.solve(&interval, t.min(end_time));
+            poses.push(solver.pose(solved.root, &solved.rotations));
+            planted_frames.push([spots[0].is_some(), spots[1].is_some()]);
+            next_frame += 1;
+        }
+        let (end, _) = solver.solve(&interval, end_time);
+        // The authored pose must not ask a planted foot to move.
+        for leg in 0..2 {
+            if let Some(spot) = spots[leg] {
+                let authored = solver.rotations(&b.angles, b.facing);
+                let free = forward_kinematics(&skeleton, &solver.pose(end.root, &authored));
+                let drift = (free[LEGS[leg].toe].position - spot.ball).length();
+                if drift > 12.0 {
+                    return Err(invalid(
+                        &b.label,
+                        format!("the postures move a planted foot by {drift:.0} cm; lift or point it first"),
+                    ));
+                }
+            }
+        }
+        start_root = end.root;
+        start_angles = angles_of(&end.rotations, b.facing);
+        start_rotations = end.rotations;
+    }
+    let mut clip = Clip {
+        name: piece.name.clone(),
+        skeleton,
+        frame_time: 1.0 / FPS,
+        poses,
+    };
+    clip.make_rotations_continuous();
+    Ok(ExpandedPiece {
+        clip,
+        planted: planted_frames,
+        counts,
+        keyframe_times: keys.iter().map(|k| k.time).collect(),
+    })
+}
+
+/// Expands every piece of a corpus, in the order of its pieces file.
+pub fn expand_corpus(corpus: &Corpus, seed: u64) -> Result<Vec<ExpandedPiece>, CorpusError> {
+    corpus
+        .pieces
+        .iter()
+        .map(|piece| expand_piece(corpus, piece, seed))
+        .collect()
+}
