@@ -17,6 +17,33 @@ pub enum Command {
     Info(InfoArgs),
     /// Convert a BVH or AMC clip to BVH.
     Convert(ConvertArgs),
+    /// Build and study corpora.
+    Corpus(CorpusArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct CorpusArgs {
+    #[command(subcommand)]
+    pub command: CorpusCommand,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum CorpusCommand {
+    /// Expand an authored corpus (vocabulary.toml and pieces.toml) into one BVH per piece.
+    Build(CorpusBuildArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct CorpusBuildArgs {
+    /// The corpus folder, e.g. corpus/ballet.
+    #[arg(value_name = "DIR")]
+    pub folder: PathBuf,
+    /// The folder to write the BVH files to (created if missing).
+    #[arg(short, long, value_name = "DIR")]
+    pub output: PathBuf,
+    /// The seed of the human variability (the committed corpus uses the default).
+    #[arg(long, default_value_t = choreo_corpus::DEFAULT_SEED)]
+    pub seed: u64,
 }
 
 /// How to read AMC files (shared by every command that loads clips).

@@ -516,14 +516,7 @@ impl Solver {
             if targets[leg].is_some() {
                 continue;
             }
-            if interval.flight.is_some() {
-                let (deficit, _) = self.floor_deficit(root, &rotations, leg);
-                if deficit > 0.0 {
-                    root.y += deficit;
-                }
-                continue;
-            }
-            let touching = a.contact[leg] == Contact::Point && b.contact[leg] == Contact::Point;
+            let touching = interval.flight.is_none() && a.contact[leg] == Contact::Point && b.contact[leg] == Contact::Point;
             for _ in 0..3 {
                 let points = self.foot_points(root, &rotations, leg);
                 let (deficit, which) = self.floor_deficit(root, &rotations, leg);
@@ -773,4 +766,27 @@ pub fn expand_corpus(corpus: &Corpus, seed: u64) -> Result<Vec<ExpandedPiece>, C
         .iter()
         .map(|piece| expand_piece(corpus, piece, seed))
         .collect()
+}
+
+/// One piece's BVH file, ready to write.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BvhFile {
+    /// `NAME.bvh`, from the piece's name.
+    pub file_name: String,
+    pub text: String,
+    pub duration_s: f64,
+    pub postures: usize,
+}
+
+/// Every piece of a corpus as BVH text (through `choreo_motion::bvh::write_bvh`).
+pub fn bvh_files(corpus: &Corpus, seed: u64) -> Result<Vec<BvhFile>, CorpusError> {
+    Ok(expand_corpus(corpus, seed)?
+        .into_iter()
+        .map(|piece| BvhFile {
+            file_name: format!("{}.bvh", piece.clip.name),
+            text: choreo_motion::bvh::write_bvh(&piece.clip),
+            duration_s: piece.clip.duration_s(),
+            postures: posture_count(&piece.clip),
+        })
+        .collect())
 }
