@@ -316,7 +316,7 @@ fn check_clips(corpus: &[Clip], test: &[Clip], protocol: &Protocol) -> Result<()
                 clip.name, first.name
             )));
         }
-        if (clip.fps() - protocol.fps).abs() > 1e-6 * protocol.fps {
+        if !protocol.same_rate(clip.fps()) {
             return Err(EvalError::Invalid(format!(
                 "{}: {} fps, expected {} fps (prepare clips with prepare_clip first)",
                 clip.name,

@@ -70,6 +70,12 @@ impl Protocol {
         Ok(())
     }
 
+    /// Whether a clip at `fps` is at the protocol's rate: within 0.01%, since files
+    /// round their frame time (BVH's `0.033333` is 30.00003 fps).
+    pub fn same_rate(&self, fps: f64) -> bool {
+        (fps - self.fps).abs() <= 1e-4 * self.fps
+    }
+
     /// The longest transition a window holds.
     pub fn longest_transition(&self) -> usize {
         self.window_frames.saturating_sub(self.context + 1)
