@@ -1,0 +1,43 @@
+//! Typed errors of choreo-tween.
+
+use std::path::PathBuf;
+
+/// Everything that can go wrong learning, loading or using a model.
+#[derive(Debug, thiserror::Error)]
+pub enum TweenError {
+    /// The corpus gave nothing to learn from.
+    #[error("empty corpus: {0}")]
+    EmptyCorpus(String),
+    /// Clips or poses whose skeletons do not match the model's.
+    #[error("skeleton mismatch: {0}")]
+    SkeletonMismatch(String),
+    /// A parameter out of its range.
+    #[error("invalid parameter: {0}")]
+    InvalidParameter(String),
+    /// A model file written by another format version.
+    #[error("{path}: model format version {found}, expected {expected}")]
+    Version {
+        path: PathBuf,
+        found: u32,
+        expected: u32,
+    },
+    /// A model file that ends early.
+    #[error("{path}: the model file is truncated (it ends before the model does)")]
+    Truncated { path: PathBuf },
+    /// A model file that is not a model.
+    #[error("{path}:{line}: expected a choreo-tween model ({message})")]
+    Malformed {
+        path: PathBuf,
+        line: usize,
+        message: String,
+    },
+    /// Reading or writing failed.
+    #[error("{path}: {source}")]
+    Io {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+}
+
+pub type Result<T> = std::result::Result<T, TweenError>;

@@ -1,0 +1,362 @@
+//! Learning a [`Model`] from corpus clips.
+
+use crate::error::{Result, TweenError};
+use crate::model::{
+    ConditionalTable, DurationPrior, Edge, JointModel, Model, State, FORMAT_VERSION,
+};
+use choreo_motion::quat::{align_to, angle_between, log_map, slerp};
+use choreo_motion::Clip;
+use glam::{DQuat, DVec3, DVec4};
+use indicatif::{ProgressBar, ProgressStyle};
+use std::collections::BTreeMap;
+
+/// Learning parameters. See `docs/algorithms.md` for where each default comes from.
+#[derive(Debug, Clone)]
+pub struct LearnOptions {
+    /// Postures per second sampled from the clips (default 10 Hz).
+    pub posture_rate: f64,
+    /// Grid cell size on each joint's log map, in degrees (default 10).
+    pub cell_degrees: f64,
+    /// Additive smoothing of transition counts (default 0.5).
+    pub transition_smoothing: f64,
+    /// Additive smoothing of the network's co-occurrence counts (default 0.1).
+    pub network_smoothing: f64,
+    /// Show a progress bar on standard error.
+    pub progress: bool,
+}
+
+impl Default for LearnOptions {
+    fn default() -> Self {
+        LearnOptions {
+            posture_rate: 10.0,
+            cell_degrees: 10.0,
+            transition_smoothing: 0.5,
+            network_smoothing: 0.1,
+            progress: false,
+        }
+    }
+}
+
+/// Mean of unit quaternions, each aligned to the first's hemisphere.
+pub(crate) fn mean_rotation(rotations: impl IntoIterator<Item = DQuat>) -> DQuat {
+    let mut sum = DVec4::ZERO;
+    let mut first: Option<DQuat> = None;
+    for q in rotations {
+        let reference = *first.get_or_insert(q);
+        sum += DVec4::from(align_to(q, reference));
+    }
+    if sum.length() < 1e-12 {
+        return first.unwrap_or(DQuat::IDENTITY);
+    }
+    DQuat::from_vec4(sum.normalize())
+}
+
+/// The mean joint angle between two poses' rotations (radians).
+pub fn pose_distance(a: &[DQuat], b: &[DQuat]) -> f64 {
+    if a.is_empty() {
+        return 0.0;
+    }
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| angle_between(*x, *y))
+        .sum::<f64>()
+        / a.len() as f64
+}
+
+/// The rotations of `clip` at time `t` seconds (slerp between frames).
+fn rotations_at(clip: &Clip, t: f64) -> Vec<DQuat> {
+    let position = (t / clip.frame_time).max(0.0);
+    let last = clip.frames() - 1;
+    let i = (position.floor() as usize).min(last);
+    let j = (i + 1).min(last);
+    let f = (position - i as f64).clamp(0.0, 1.0);
+    clip.poses[i]
+        .rotations
+        .iter()
+        .zip(&clip.poses[j].rotations)
+        .map(|(a, b)| slerp(*a, *b, f))
+        .collect()
+}
+
+fn percentile(values: &mut [f64], p: f64) -> f64 {
+    if values.is_empty() {
+        return 0.0;
+    }
+    let index = ((values.len() - 1) as f64 * p).round() as usize;
+    let (_, value, _) = values.select_nth_unstable_by(index, f64::total_cmp);
+    *value
+}
+
+/// Learns a model from clips reduced to the main joints (all on one skeleton
+/// topology). Clips shorter than two frames are skipped.
+pub fn learn(clips: &[Clip], options: &LearnOptions) -> Result<Model> {
+    if !(options.posture_rate > 0.0 && options.posture_rate.is_finite()) {
+        return Err(TweenError::InvalidParameter(format!(
+            "posture rate {} Hz must be positive",
+            options.posture_rate
+        )));
+    }
+    if !(options.cell_degrees > 0.0 && options.cell_degrees <= 180.0) {
+        return Err(TweenError::InvalidParameter(format!(
+            "cell size {} degrees must be in (0, 180]",
+            options.cell_degrees
+        )));
+    }
+    let clips: Vec<&Clip> = clips
+        .iter()
+        .filter(|c| c.frames() >= 2 && c.frame_time > 0.0)
+        .collect();
+    let Some(first) = clips.first() else {
+        return Err(TweenError::EmptyCorpus(
+            "no clip with two frames or more".into(),
+        ));
+    };
+    let skeleton = first.skeleton.clone();
+    let joint_count = skeleton.len();
+    for clip in &clips {
+        let same = clip.skeleton.len() == joint_count
+            && clip
+                .skeleton
+                .joints
+                .iter()
+                .zip(&skeleton.joints)
+                .all(|(a, b)| a.name == b.name && a.parent == b.parent);
+        if !same {
+            return Err(TweenError::SkeletonMismatch(format!(
+                "clip {} has other joints than clip {}",
+                clip.name, first.name
+            )));
+        }
+        if clip.poses.iter().any(|p| !p.is_finite() || p.rotations.len() != joint_count) {
+            return Err(TweenError::SkeletonMismatch(format!(
+                "clip {} has a pose with missing or non-finite rotations",
+                clip.name
+            )));
+        }
+    }
+    let bar = if options.progress {
+        let bar = ProgressBar::new(clips.len() as u64 * 2);
+        bar.set_style(
+            ProgressStyle::with_template("{msg} [{bar:30}] {pos}/{len}")
+                .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        );
+        bar.set_message("learning");
+        bar
+    } else {
+        ProgressBar::hidden()
+    };
+    let searched = |joint: usize, q: DQuat| Model::searched_rotation(joint, q);
+
+    // Postures at the posture rate, and per-frame speeds at the clips' own rate.
+    let mut postures: Vec<Vec<Vec<DQuat>>> = Vec::with_capacity(clips.len());
+    let mut joint_speeds: Vec<Vec<f64>> = vec![Vec::new(); joint_count];
+    let mut frame_speeds: Vec<f64> = Vec::new();
+    let mut prior_samples: Vec<(f64, f64)> = Vec::new();
+    for clip in &clips {
+        let count = (clip.duration_s() - clip.frame_time).max(0.0) * options.posture_rate;
+        let sequence: Vec<Vec<DQuat>> = (0..=count.floor() as usize)
+            .map(|k| {
+                rotations_at(clip, k as f64 / options.posture_rate)
+                    .into_iter()
+                    .enumerate()
+                    .map(|(j, q)| searched(j, q))
+                    .collect()
+            })
+            .collect();
+        postures.push(sequence);
+        for pair in clip.poses.windows(2) {
+            let mut largest: f64 = 0.0;
+            for (joint, speeds) in joint_speeds.iter_mut().enumerate() {
+                let speed = angle_between(pair[0].rotations[joint], pair[1].rotations[joint])
+                    / clip.frame_time;
+                speeds.push(speed);
+                largest = largest.max(speed);
+            }
+            frame_speeds.push(largest);
+        }
+        // Duration prior samples: anchors every 50 ms, gaps on a geometric ladder up to 2 s.
+        let anchor_stride = ((0.05 / clip.frame_time).round() as usize).max(1);
+        let max_gap = ((2.0 / clip.frame_time).round() as usize).max(1);
+        let mut gaps = vec![];
+        let mut gap = 1usize;
+        while gap <= max_gap {
+            gaps.push(gap);
+            gap = (gap + 1).max((gap as f64 * 1.5) as usize);
+        }
+        for start in (0..clip.frames()).step_by(anchor_stride) {
+            for &gap in &gaps {
+                let Some(end) = clip.poses.get(start + gap) else {
+                    break;
+                };
+                let distance = pose_distance(&clip.poses[start].rotations, &end.rotations);
+                if distance > 1e-4 {
+                    prior_samples.push((distance.ln(), (gap as f64 * clip.frame_time).ln()));
+                }
+            }
+        }
+        bar.inc(1);
+    }
+
+    let cell = options.cell_degrees.to_radians();
+    let mut joints = Vec::with_capacity(joint_count);
+    let mut state_sequences: Vec<Vec<Vec<u32>>> = vec![Vec::new(); joint_count];
+    for joint in 0..joint_count {
+        let reference = mean_rotation(postures.iter().flatten().map(|p| p[joint]));
+        let coordinates = |q: DQuat| log_map(reference.inverse() * align_to(q, reference));
+        let cell_of = |v: DVec3| {
+            [
+                (v.x / cell).floor() as i32,
+                (v.y / cell).floor() as i32,
+                (v.z / cell).floor() as i32,
+            ]
+        };
+        let mut cells: BTreeMap<[i32; 3], (DVec4, u32)> = BTreeMap::new();
+        for q in postures.iter().flatten().map(|p| p[joint]) {
+            let entry = cells.entry(cell_of(coordinates(q))).or_insert((DVec4::ZERO, 0));
+            entry.0 += DVec4::from(align_to(q, reference));
+            entry.1 += 1;
+        }
+        let index: BTreeMap<[i32; 3], u32> =
+            cells.keys().enumerate().map(|(i, c)| (*c, i as u32)).collect();
+        let states: Vec<State> = cells
+            .iter()
+            .map(|(c, (sum, count))| {
+                let representative = DQuat::from_vec4(sum.normalize());
+                State {
+                    cell: *c,
+                    representative,
+                    coordinates: coordinates(representative),
+                    count: *count,
+                }
+            })
+            .collect();
+        let mut counts: BTreeMap<(u32, u32), u32> = BTreeMap::new();
+        for sequence in &postures {
+            let ids: Vec<u32> = sequence
+                .iter()
+                .map(|p| index[&cell_of(coordinates(p[joint]))])
+                .collect();
+            for pair in ids.windows(2) {
+                *counts.entry((pair[0], pair[1])).or_insert(0) += 1;
+            }
+            state_sequences[joint].push(ids);
+        }
+        let mut out: Vec<BTreeMap<u32, u32>> = vec![BTreeMap::new(); states.len()];
+        for ((from, to), count) in counts {
+            out[from as usize].insert(to, count);
+        }
+        let alpha = options.transition_smoothing;
+        let mut unseen_cost = Vec::with_capacity(states.len());
+        let edges: Vec<Vec<Edge>> = out
+            .into_iter()
+            .enumerate()
+            .map(|(from, mut targets)| {
+                targets.entry(from as u32).or_insert(0);
+                let total: u32 = targets.values().sum();
+                let denominator = total as f64 + alpha * (targets.len() as f64 + 1.0);
+                unseen_cost.push(-(alpha / denominator).ln());
+                targets
+                    .into_iter()
+                    .map(|(to, count)| Edge {
+                        to,
+                        count,
+                        cost: -((count as f64 + alpha) / denominator).ln(),
+                    })
+                    .collect()
+            })
+            .collect();
+        let (mut range_min, mut range_max) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
+        for clip in &clips {
+            for pose in &clip.poses {
+                let v = coordinates(searched(joint, pose.rotations[joint]));
+                range_min = range_min.min(v);
+                range_max = range_max.max(v);
+            }
+        }
+        joints.push(JointModel {
+            name: skeleton.joints[joint].name.clone(),
+            parent: skeleton.joints[joint].parent,
+            reference,
+            states,
+            edges,
+            unseen_cost,
+            range_min,
+            range_max,
+            speed_p99: percentile(&mut joint_speeds[joint], 0.99),
+        });
+        bar.set_position(clips.len() as u64 + (joint as u64 + 1) * clips.len() as u64 / joint_count as u64);
+    }
+
+    let network = (0..joint_count)
+        .map(|child| {
+            let parent = joints[child].parent?;
+            let parent_states = joints[parent].states.len();
+            let mut rows: Vec<BTreeMap<u32, u32>> = vec![BTreeMap::new(); parent_states];
+            for (p_seq, c_seq) in state_sequences[parent].iter().zip(&state_sequences[child]) {
+                for (p, c) in p_seq.iter().zip(c_seq) {
+                    *rows[*p as usize].entry(*c).or_insert(0) += 1;
+                }
+            }
+            let totals = rows.iter().map(|r| r.values().sum()).collect();
+            Some(ConditionalTable {
+                parent,
+                child,
+                rows: rows.into_iter().map(|r| r.into_iter().collect()).collect(),
+                totals,
+                smoothing: options.network_smoothing,
+                child_states: joints[child].states.len(),
+            })
+        })
+        .collect();
+
+    let duration = fit_duration_prior(&prior_samples, 1.0 / options.posture_rate);
+    bar.finish_and_clear();
+    Ok(Model {
+        format_version: FORMAT_VERSION,
+        skeleton,
+        posture_rate: options.posture_rate,
+        cell_degrees: options.cell_degrees,
+        transition_smoothing: options.transition_smoothing,
+        joints,
+        network,
+        duration,
+        frame_change_p99: percentile(&mut frame_speeds, 0.99),
+        postures: postures.iter().map(Vec::len).sum(),
+        clips: clips.len(),
+    })
+}
+
+/// Least squares of ln(duration) on ln(distance).
+fn fit_duration_prior(samples: &[(f64, f64)], posture_step_s: f64) -> DurationPrior {
+    let n = samples.len() as f64;
+    if samples.len() < 3 {
+        return DurationPrior {
+            intercept: 0.0,
+            slope: 1.0,
+            sigma: 1.0,
+            min_s: posture_step_s,
+            max_s: 2.0,
+        };
+    }
+    let mean_x = samples.iter().map(|s| s.0).sum::<f64>() / n;
+    let mean_y = samples.iter().map(|s| s.1).sum::<f64>() / n;
+    let sxx: f64 = samples.iter().map(|s| (s.0 - mean_x).powi(2)).sum();
+    let sxy: f64 = samples.iter().map(|s| (s.0 - mean_x) * (s.1 - mean_y)).sum();
+    let slope = if sxx > 1e-12 { sxy / sxx } else { 0.0 };
+    let intercept = mean_y - slope * mean_x;
+    let residual: f64 = samples
+        .iter()
+        .map(|s| (s.1 - intercept - slope * s.0).powi(2))
+        .sum::<f64>()
+        / n;
+    let durations = samples.iter().map(|s| s.1.exp());
+    let min_s = durations.clone().fold(f64::INFINITY, f64::min);
+    let max_s = durations.fold(0.0, f64::max);
+    DurationPrior {
+        intercept,
+        slope,
+        sigma: residual.sqrt().max(0.05),
+        min_s,
+        max_s,
+    }
+}

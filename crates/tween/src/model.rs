@@ -1,0 +1,277 @@
+//! The learned model: per-joint quantizers and transition graphs, the body's Bayesian
+//! network, the duration prior and the corpus's ranges and per-frame change.
+
+use crate::error::{Result, TweenError};
+use choreo_motion::quat::{align_to, log_map};
+use choreo_motion::Skeleton;
+use glam::{DQuat, DVec3};
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// The model file format version; loading any other version is refused.
+pub const FORMAT_VERSION: u32 = 1;
+
+/// One discrete joint state: an occupied grid cell.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct State {
+    /// The cell's integer coordinates on the joint's log map.
+    pub cell: [i32; 3],
+    /// The mean of the corpus rotations that fell in the cell (searched part: for the
+    /// pelvis the heading-free tilt, for other joints the local rotation).
+    pub representative: DQuat,
+    /// `log_map(reference^-1 * representative)`, the point the nearest-state tree holds.
+    pub coordinates: DVec3,
+    /// How many corpus postures fell in the cell.
+    pub count: u32,
+}
+
+/// One directed edge of a joint transition graph.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq)]
+pub struct Edge {
+    pub to: u32,
+    /// Observed transitions from the source state to `to`.
+    pub count: u32,
+    /// `-ln P(to | from)` with additive smoothing.
+    pub cost: f64,
+}
+
+/// A joint's quantizer and transition graph.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct JointModel {
+    pub name: String,
+    pub parent: Option<usize>,
+    /// The corpus's mean rotation of the joint: the origin of its log-map grid.
+    pub reference: DQuat,
+    pub states: Vec<State>,
+    /// Outgoing edges per state, sorted by target; every state has a self-loop.
+    pub edges: Vec<Vec<Edge>>,
+    /// `-ln` of the smoothed probability of a transition never observed, per state.
+    pub unseen_cost: Vec<f64>,
+    /// The corpus's range of the joint: per log-map coordinate, minimum and maximum.
+    pub range_min: DVec3,
+    pub range_max: DVec3,
+    /// 99th percentile of the joint's angular speed in the corpus (radians per second,
+    /// at the corpus's own frame rate).
+    pub speed_p99: f64,
+}
+
+/// `P(child state | parent state)` for one (parent, child) pair, smoothed.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct ConditionalTable {
+    pub parent: usize,
+    pub child: usize,
+    /// Per parent state: the child states seen with it and their counts, sorted.
+    pub rows: Vec<Vec<(u32, u32)>>,
+    /// Per parent state: the number of postures.
+    pub totals: Vec<u32>,
+    /// The additive smoothing constant.
+    pub smoothing: f64,
+    /// The number of child states (the smoothing's denominator).
+    pub child_states: usize,
+}
+
+impl ConditionalTable {
+    /// `-ln P(child | parent)`.
+    pub fn cost(&self, parent_state: usize, child_state: usize) -> f64 {
+        let row = &self.rows[parent_state];
+        let count = match row.binary_search_by_key(&(child_state as u32), |e| e.0) {
+            Ok(i) => row[i].1 as f64,
+            Err(_) => 0.0,
+        };
+        let total = self.totals[parent_state] as f64;
+        -((count + self.smoothing) / (total + self.smoothing * self.child_states as f64)).ln()
+    }
+
+    /// The number of stored (parent, child) entries.
+    pub fn entries(&self) -> usize {
+        self.rows.iter().map(Vec::len).sum()
+    }
+}
+
+/// The duration prior: `ln(duration_s) ~ N(intercept + slope * ln(distance), sigma^2)`,
+/// fitted on corpus posture pairs, where distance is the mean joint angle between them.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
+pub struct DurationPrior {
+    pub intercept: f64,
+    pub slope: f64,
+    pub sigma: f64,
+    /// The shortest and longest duration the fit saw (seconds).
+    pub min_s: f64,
+    pub max_s: f64,
+}
+
+impl DurationPrior {
+    /// The most likely duration in seconds for a pose distance (mean joint angle, radians).
+    pub fn expected_s(&self, distance: f64) -> f64 {
+        (self.intercept + self.slope * distance.max(1e-4).ln())
+            .exp()
+            .clamp(self.min_s, self.max_s)
+    }
+
+    /// `-ln p(duration)` up to a constant.
+    pub fn cost(&self, distance: f64, duration_s: f64) -> f64 {
+        let mean = self.intercept + self.slope * distance.max(1e-4).ln();
+        let z = (duration_s.max(1e-6).ln() - mean) / self.sigma;
+        0.5 * z * z + duration_s.max(1e-6).ln()
+    }
+}
+
+/// Everything learned from a corpus.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Model {
+    pub format_version: u32,
+    /// The reduced skeleton of the corpus's first clip (names and tree of the joints).
+    pub skeleton: Skeleton,
+    /// Postures per second the graphs were learned at.
+    pub posture_rate: f64,
+    /// Grid cell size in degrees.
+    pub cell_degrees: f64,
+    /// Transition smoothing constant.
+    pub transition_smoothing: f64,
+    pub joints: Vec<JointModel>,
+    /// One table per non-root joint, indexed by the child joint (`None` for the root).
+    pub network: Vec<Option<ConditionalTable>>,
+    pub duration: DurationPrior,
+    /// 99th percentile over corpus frames of the largest joint's angular speed
+    /// (radians per second): a per-frame change threshold once times a frame time.
+    pub frame_change_p99: f64,
+    /// Corpus postures and clips learned from.
+    pub postures: usize,
+    pub clips: usize,
+}
+
+/// Splits a pelvis rotation into heading (a rotation about the vertical Y) and tilt:
+/// `q = heading * tilt`.
+pub fn split_heading(q: DQuat) -> (DQuat, DQuat) {
+    let q = if q.w < 0.0 { -q } else { q };
+    let twist = DQuat::from_xyzw(0.0, q.y, 0.0, q.w);
+    let heading = if twist.length() < 1e-9 {
+        DQuat::IDENTITY
+    } else {
+        twist.normalize()
+    };
+    (heading, (heading.inverse() * q).normalize())
+}
+
+impl JointModel {
+    /// The grid coordinates of a (searched) rotation.
+    pub fn coordinates_of(&self, q: DQuat) -> DVec3 {
+        log_map(self.reference.inverse() * align_to(q, self.reference))
+    }
+}
+
+impl Model {
+    /// The searched part of joint `joint`'s rotation (the tilt for the root).
+    pub fn searched_rotation(joint: usize, q: DQuat) -> DQuat {
+        if joint == 0 {
+            split_heading(q).1
+        } else {
+            q
+        }
+    }
+
+    /// Writes the model as JSON.
+    pub fn to_json(&self) -> String {
+        serde_json::to_string(self).unwrap_or_default()
+    }
+
+    /// Reads a model from JSON text; `path` names it in errors.
+    pub fn from_json(text: &str, path: &Path) -> Result<Model> {
+        #[derive(Deserialize)]
+        struct Header {
+            format_version: u32,
+        }
+        // The version first, so that another version's layout is reported as such.
+        match serde_json::from_str::<Header>(text) {
+            Ok(header) if header.format_version != FORMAT_VERSION => {
+                return Err(TweenError::Version {
+                    path: path.to_path_buf(),
+                    found: header.format_version,
+                    expected: FORMAT_VERSION,
+                })
+            }
+            Err(error) if error.is_eof() => {
+                return Err(TweenError::Truncated {
+                    path: path.to_path_buf(),
+                })
+            }
+            _ => {}
+        }
+        let model: Model = serde_json::from_str(text).map_err(|error| {
+            if error.is_eof() {
+                TweenError::Truncated {
+                    path: path.to_path_buf(),
+                }
+            } else {
+                TweenError::Malformed {
+                    path: path.to_path_buf(),
+                    line: error.line(),
+                    message: error.to_string(),
+                }
+            }
+        })?;
+        model.validate(path)?;
+        Ok(model)
+    }
+
+    /// Reads a model file.
+    pub fn load(path: &Path) -> Result<Model> {
+        let text = std::fs::read_to_string(path).map_err(|source| TweenError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Model::from_json(&text, path)
+    }
+
+    /// Checks the indices inside a deserialised model so that later use cannot panic.
+    fn validate(&self, path: &Path) -> Result<()> {
+        let bad = |message: String| TweenError::Malformed {
+            path: path.to_path_buf(),
+            line: 1,
+            message,
+        };
+        if self.joints.is_empty() || self.joints.len() != self.skeleton.len() {
+            return Err(bad("joints do not match the skeleton".into()));
+        }
+        if self.network.len() != self.joints.len() {
+            return Err(bad("network does not match the joints".into()));
+        }
+        if !(self.posture_rate > 0.0 && self.cell_degrees > 0.0) {
+            return Err(bad("posture rate and cell size must be positive".into()));
+        }
+        for (index, joint) in self.joints.iter().enumerate() {
+            let states = joint.states.len();
+            if states == 0 || joint.edges.len() != states || joint.unseen_cost.len() != states {
+                return Err(bad(format!("joint {} has inconsistent states", joint.name)));
+            }
+            if joint.parent != self.skeleton.parent(index) {
+                return Err(bad(format!("joint {} has the wrong parent", joint.name)));
+            }
+            if joint.edges.iter().flatten().any(|e| e.to as usize >= states) {
+                return Err(bad(format!("joint {} has an edge to no state", joint.name)));
+            }
+        }
+        for (child, table) in self.network.iter().enumerate() {
+            match (table, self.joints[child].parent) {
+                (None, None) => {}
+                (Some(table), Some(parent)) => {
+                    let ok = table.parent == parent
+                        && table.child == child
+                        && table.rows.len() == self.joints[parent].states.len()
+                        && table.totals.len() == table.rows.len()
+                        && table.child_states == self.joints[child].states.len()
+                        && table
+                            .rows
+                            .iter()
+                            .flatten()
+                            .all(|e| (e.0 as usize) < table.child_states);
+                    if !ok {
+                        return Err(bad(format!("the table of joint {child} is inconsistent")));
+                    }
+                }
+                _ => return Err(bad(format!("joint {child} has a table mismatch"))),
+            }
+        }
+        Ok(())
+    }
+}
