@@ -1,0 +1,93 @@
+//! Every input that made a fuzz target (`fuzz/`) fail, replayed with the target's own
+//! checks: the reader returns a value or an error, never panics, and what it accepts
+//! writes as BVH that reads back. The inputs live in `tests/regressions/<target>/`.
+
+use choreo_motion::asf::{max_conversion_error, parse_amc, parse_asf, Asf};
+use choreo_motion::bvh::{parse_bvh, write_bvh};
+use choreo_motion::Skeleton;
+use std::path::{Path, PathBuf};
+
+/// The fixed skeleton the AMC target reads its inputs against.
+const AMC_TARGET_SKELETON: &str = include_str!("../../../fuzz/seeds/asf/small.asf");
+
+fn inputs(target: &str) -> Vec<(PathBuf, Vec<u8>)> {
+    let folder = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/regressions")
+        .join(target);
+    let mut paths: Vec<PathBuf> = std::fs::read_dir(&folder)
+        .map(|entries| entries.filter_map(|e| e.ok().map(|e| e.path())).collect())
+        .unwrap_or_default();
+    paths.sort();
+    paths
+        .into_iter()
+        .filter(|p| p.is_file())
+        .map(|p| {
+            let bytes = std::fs::read(&p).expect("a regression input");
+            (p, bytes)
+        })
+        .collect()
+}
+
+#[track_caller]
+fn assert_reads_back(written: &str, what: &Path) {
+    if let Err(error) = parse_bvh(written, Path::new("written.bvh")) {
+        panic!("{}: the written BVH does not read back: {error}", what.display());
+    }
+}
+
+fn check_bvh(text: &str, input: &Path) {
+    let Ok(clip) = parse_bvh(text, input) else {
+        return;
+    };
+    assert!(clip.poses.iter().all(|pose| pose.is_finite()));
+    assert_reads_back(&write_bvh(&clip), input);
+}
+
+fn check_asf(text: &str, input: &Path) {
+    let Ok(asf) = parse_asf(text, input) else {
+        return;
+    };
+    let (skeleton, _) = asf.skeleton();
+    assert!(Skeleton::new(skeleton.joints).is_ok(), "{}", input.display());
+    let amc = parse_amc("1\n", Path::new("rest.amc"), &asf).expect("a one-frame AMC");
+    let clip = asf.clip(&amc, 120.0, "rest").expect("a clip");
+    assert_reads_back(&write_bvh(&clip), input);
+}
+
+fn check_amc(text: &str, input: &Path, asf: &Asf) {
+    let Ok(amc) = parse_amc(text, input, asf) else {
+        return;
+    };
+    let clip = asf.clip(&amc, 120.0, "fuzz").expect("a clip");
+    assert!(clip.poses.iter().all(|pose| pose.is_finite()));
+    assert!(max_conversion_error(asf, &amc, &clip).is_finite());
+    assert_reads_back(&write_bvh(&clip), input);
+}
+
+#[test]
+fn bvh_inputs_that_found_bugs() {
+    for (path, bytes) in inputs("bvh") {
+        if let Ok(text) = std::str::from_utf8(&bytes) {
+            check_bvh(text, &path);
+        }
+    }
+}
+
+#[test]
+fn asf_inputs_that_found_bugs() {
+    for (path, bytes) in inputs("asf") {
+        if let Ok(text) = std::str::from_utf8(&bytes) {
+            check_asf(text, &path);
+        }
+    }
+}
+
+#[test]
+fn amc_inputs_that_found_bugs() {
+    let asf = parse_asf(AMC_TARGET_SKELETON, Path::new("small.asf")).expect("the target ASF");
+    for (path, bytes) in inputs("amc") {
+        if let Ok(text) = std::str::from_utf8(&bytes) {
+            check_amc(text, &path, &asf);
+        }
+    }
+}
