@@ -11,7 +11,7 @@
 //! rotation `C * M * C^-1` (C from the bone's `axis`, M from the frame's values). Lengths
 //! stay in the file's units (see [`Asf::meters_per_unit`]). See `docs/formats.md`.
 
-use crate::bvh::{parse_number, read_text};
+use crate::bvh::{parse_number, read_text, MAX_MAGNITUDE};
 use crate::clip::{forward_kinematics, Clip, Pose};
 use crate::error::{MotionError, Result};
 use crate::quat;
@@ -618,6 +618,10 @@ pub fn parse_asf(text: &str, path: &Path) -> Result<Asf> {
                         }
                         let direction = done.direction.ok_or_else(|| fail("a direction"))?;
                         let length = done.length.ok_or_else(|| fail("a length"))?;
+                        // The bone becomes a BVH offset, which readers bound like any number.
+                        if (direction * length).abs().max_element() > MAX_MAGNITUDE {
+                            return Err(fail(&format!("a bone vector (direction * length) within {MAX_MAGNITUDE:e}")));
+                        }
                         let (axis, axis_order) = done.axis.ok_or_else(|| fail("an axis"))?;
                         if !done.limits.is_empty() && done.limits.len() != 2 * done.dofs.len() {
                             return Err(parser.error(format!(

@@ -31,7 +31,10 @@ fn inputs(target: &str) -> Vec<(PathBuf, Vec<u8>)> {
 #[track_caller]
 fn assert_reads_back(written: &str, what: &Path) {
     if let Err(error) = parse_bvh(written, Path::new("written.bvh")) {
-        panic!("{}: the written BVH does not read back: {error}", what.display());
+        panic!(
+            "{}: the written BVH does not read back: {error}",
+            what.display()
+        );
     }
 }
 
@@ -48,7 +51,11 @@ fn check_asf(text: &str, input: &Path) {
         return;
     };
     let (skeleton, _) = asf.skeleton();
-    assert!(Skeleton::new(skeleton.joints).is_ok(), "{}", input.display());
+    assert!(
+        Skeleton::new(skeleton.joints).is_ok(),
+        "{}",
+        input.display()
+    );
     let amc = parse_amc("1\n", Path::new("rest.amc"), &asf).expect("a one-frame AMC");
     let clip = asf.clip(&amc, 120.0, "rest").expect("a clip");
     assert_reads_back(&write_bvh(&clip), input);
@@ -90,4 +97,20 @@ fn amc_inputs_that_found_bugs() {
             check_amc(text, &path, &asf);
         }
     }
+}
+
+#[test]
+fn a_bone_vector_beyond_the_bvh_bound_is_refused_naming_its_bone() {
+    let text = include_str!("regressions/asf/huge_bone_vector.asf");
+    let error = parse_asf(text, Path::new("huge.asf"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        error.starts_with("huge.asf:12: a bone vector (direction * length) within 1e7"),
+        "{error}"
+    );
+    // Just inside the bound, the skeleton is read and its BVH reads back.
+    let text = text.replace("length 7000", "length 5000");
+    check_asf(&text, Path::new("inside.asf"));
+    assert!(parse_asf(&text, Path::new("inside.asf")).is_ok());
 }
