@@ -1,5 +1,6 @@
 //! The command line, as clap definitions only: no logic here.
 
+use choreo_motion::reduce::JointSelection;
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 
@@ -50,6 +51,14 @@ pub struct ConvertArgs {
     /// The BVH file to write.
     #[arg(short, long, value_name = "OUT.bvh")]
     pub output: PathBuf,
+    /// Joints to keep: `main` (the main-joint roles, named by role), `all`, or the
+    /// file's joint names separated by commas (the root is always kept). Dropped
+    /// joints fold into the kept ones; kept joints keep their global positions.
+    #[arg(long, value_name = "main|all|NAME,...", default_value = "all")]
+    pub joints: JointSelection,
+    /// Resample to N frames per second (slerp; the duration is kept).
+    #[arg(long, value_name = "N")]
+    pub fps: Option<f64>,
     #[command(flatten)]
     pub amc: AmcArgs,
 }

@@ -1,10 +1,12 @@
-//! `choreo convert`: AMC or BVH in, BVH out.
+//! `choreo convert`: AMC or BVH in, BVH out, optionally reduced to fewer joints
+//! (`--joints`) and resampled (`--fps`).
 
 use crate::cli::ConvertArgs;
 use crate::output::{refuse_overwriting_inputs, write_atomically};
-use anyhow::Result;
+use anyhow::{Context, Result};
 use choreo_motion::bvh::write_bvh;
 use choreo_motion::load::{clip_format, find_asf, load_clip, ClipFormat};
+use choreo_motion::resample::resample;
 
 pub fn run(args: &ConvertArgs) -> Result<()> {
     let options = crate::load_options(&args.amc);
@@ -16,7 +18,10 @@ pub fn run(args: &ConvertArgs) -> Result<()> {
     }
     refuse_overwriting_inputs(&args.output, &inputs)?;
     let clip = load_clip(&args.input, &options)?;
-    // Transformations of the loaded clip (joint reduction, resampling) go here,
-    // between loading and writing.
+    let in_file = || args.input.display().to_string();
+    let mut clip = args.joints.apply(&clip).with_context(in_file)?;
+    if let Some(fps) = args.fps {
+        clip = resample(&clip, fps).with_context(in_file)?;
+    }
     write_atomically(&args.output, write_bvh(&clip).as_bytes())
 }

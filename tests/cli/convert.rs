@@ -98,3 +98,167 @@ fn refuses_to_write_onto_its_input() {
     assert_eq!(output.status.code(), Some(2));
     assert!(!out.exists());
 }
+
+/// Runs `choreo convert` and returns the written clip, failing with stderr if it fails.
+fn convert_ok(args: &[&str], out: &std::path::Path) -> choreo_motion::Clip {
+    let mut full = vec!["convert"];
+    full.extend_from_slice(args);
+    full.extend_from_slice(&["-o", out.to_str().unwrap()]);
+    let output = choreo(&full);
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    read_bvh(out).unwrap()
+}
+
+/// The largest distance over frames between each written joint and the source
+/// joint `source_of` names for it, as a fraction of the source's height.
+fn max_error(
+    source: &choreo_motion::Clip,
+    written: &choreo_motion::Clip,
+    source_of: impl Fn(&str) -> usize,
+) -> f64 {
+    let joints: Vec<usize> = written
+        .skeleton
+        .joints
+        .iter()
+        .map(|j| source_of(&j.name))
+        .collect();
+    let height = source.body_size();
+    source
+        .global_positions()
+        .iter()
+        .zip(written.global_positions())
+        .flat_map(|(a, b)| {
+            joints
+                .iter()
+                .zip(b)
+                .map(|(&j, p)| (a[j] - p).length() / height)
+                .collect::<Vec<_>>()
+        })
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn joints_main_reduces_the_100_joint_export_keeping_positions() {
+    let dir = choreo_motion::require_mocap!();
+    let work = tempfile::tempdir().unwrap();
+    let input = dir.join("cmu-ballet-bvh/005_03.bvh");
+    let out = work.path().join("main.bvh");
+    let written = convert_ok(&[input.to_str().unwrap(), "--joints", "main"], &out);
+    let source = read_bvh(&input).unwrap();
+    let roles: Vec<&str> = choreo_motion::MAIN_JOINTS.iter().map(|r| r.name).collect();
+    let names: Vec<&str> = written
+        .skeleton
+        .joints
+        .iter()
+        .map(|j| j.name.as_str())
+        .collect();
+    assert_eq!(names, roles);
+    assert_eq!(written.frames(), source.frames());
+    assert_eq!(written.frame_time, source.frame_time);
+    let map = choreo_motion::reduce::main_joint_map(&source.skeleton).unwrap();
+    let error = max_error(&source, &written, |role| {
+        map.iter().find(|(r, _)| *r == role).unwrap().1
+    });
+    assert!(error < 1e-4, "{error} of height");
+}
+
+#[test]
+fn joints_main_and_fps_on_an_amc_take() {
+    let dir = choreo_motion::require_mocap!();
+    let work = tempfile::tempdir().unwrap();
+    let take = dir.join("cmu-ballet/05_02.amc");
+    let out = work.path().join("05_02_main_30.bvh");
+    let written = convert_ok(
+        &[take.to_str().unwrap(), "--joints", "main", "--fps", "30"],
+        &out,
+    );
+    let source = load_clip(&take, &LoadOptions::default()).unwrap();
+    assert_eq!(written.skeleton.len(), 22);
+    assert_eq!(written.frame_time, 1.0 / 30.0);
+    let expected = (source.duration_s() * 30.0).round() as usize;
+    assert_eq!(written.frames(), expected);
+    // 120 fps to 30: every fourth source frame, so positions match those frames.
+    let map = choreo_motion::reduce::main_joint_map(&source.skeleton).unwrap();
+    let every_fourth = choreo_motion::Clip {
+        poses: source.poses.iter().step_by(4).cloned().collect(),
+        ..source.clone()
+    };
+    let error = max_error(&every_fourth, &written, |role| {
+        map.iter().find(|(r, _)| *r == role).unwrap().1
+    });
+    assert!(error < 1e-4, "{error} of height");
+}
+
+#[test]
+fn joints_list_keeps_the_named_joints() {
+    let dir = choreo_motion::require_mocap!();
+    let work = tempfile::tempdir().unwrap();
+    let input = dir.join("bandai-namco-1/data/dataset-1_dance-short_normal_001.bvh");
+    let out = work.path().join("three.bvh");
+    let written = convert_ok(
+        &[input.to_str().unwrap(), "--joints", "Head,Hand_L,Foot_R"],
+        &out,
+    );
+    let names: Vec<&str> = written
+        .skeleton
+        .joints
+        .iter()
+        .map(|j| j.name.as_str())
+        .collect();
+    assert_eq!(names, ["joint_Root", "Head", "Hand_L", "Foot_R"]);
+    let source = read_bvh(&input).unwrap();
+    let error = max_error(&source, &written, |name| {
+        source.skeleton.index_of(name).unwrap()
+    });
+    assert!(error < 1e-4, "{error} of height");
+}
+
+#[test]
+fn bad_joints_and_rates_exit_2_with_one_line() {
+    let dir = choreo_motion::require_mocap!();
+    let work = tempfile::tempdir().unwrap();
+    let input = dir.join("bandai-namco-1/data/dataset-1_dance-short_normal_001.bvh");
+    let out = work.path().join("never.bvh");
+    let run = |extra: &[&str]| {
+        let mut args = vec![
+            "convert",
+            input.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        let output = choreo(&args);
+        assert_eq!(output.status.code(), Some(2), "{extra:?}");
+        String::from_utf8(output.stderr).unwrap()
+    };
+    let stderr = run(&["--joints", "Head,Tail"]);
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    assert!(stderr.starts_with("choreo: error: "), "{stderr}");
+    assert!(
+        stderr.contains("dataset-1_dance-short_normal_001.bvh"),
+        "{stderr}"
+    );
+    assert!(
+        stderr.contains("'Tail'") && stderr.contains("Hand_L"),
+        "{stderr}"
+    );
+    for fps in ["--fps=0", "--fps=-24", "--fps=nan", "--fps=inf"] {
+        let stderr = run(&[fps]);
+        assert!(
+            stderr.contains("frame rate must be a positive number"),
+            "{fps}: {stderr}"
+        );
+        assert!(
+            stderr.contains("dataset-1_dance-short_normal_001.bvh"),
+            "{stderr}"
+        );
+    }
+    // Not a number, or an empty name: refused before anything is read.
+    assert!(run(&["--fps", "fast"]).contains("--fps"));
+    assert!(run(&["--joints", "Head,,Hand_L"]).contains("--joints"));
+    assert!(!out.exists());
+}

@@ -188,17 +188,11 @@ fn reduce(clip: &Clip, kept: &[(usize, String)]) -> Result<Clip> {
         kept_parent.push(ancestor);
     }
 
-    let rest_positions: Vec<DVec3> = forward_kinematics(source, &Pose::rest(source))
-        .iter()
-        .map(|t| t.position)
-        .collect();
-    let rest_offset = |order: usize| -> DVec3 {
-        let joint = kept[order].0;
-        match kept_parent[order] {
-            None => rest_positions[joint],
-            Some(parent) => rest_positions[joint] - rest_positions[parent],
-        }
-    };
+    // Rest offsets as sums of the source offsets along the path (at rest every
+    // rotation is the identity), summed from the joint up so that a kept joint whose
+    // parent is kept gets its source offset exactly.
+    let rest_offset =
+        |order: usize| -> DVec3 { offset_from(source, kept_parent[order], kept[order].0) };
 
     // Local transforms of the kept joints on every frame, from the source's globals.
     let locals: Vec<Vec<Local>> = clip
@@ -267,7 +261,7 @@ fn reduce(clip: &Clip, kept: &[(usize, String)]) -> Result<Clip> {
             parent: kept_parent[order].and_then(|p| new_index[p]),
             offset,
             channels,
-            end_site: end_site(source, &new_index, &rest_positions, *joint, tolerance),
+            end_site: end_site(source, &new_index, *joint, tolerance),
         });
     }
     let skeleton = Skeleton::new(joints)
@@ -354,7 +348,6 @@ fn with_position_channels(rotations: Vec<Channel>) -> Vec<Channel> {
 fn end_site(
     source: &Skeleton,
     new_index: &[Option<usize>],
-    rest_positions: &[DVec3],
     joint: usize,
     tolerance: f64,
 ) -> Option<DVec3> {
@@ -364,22 +357,35 @@ fn end_site(
     if descendants.iter().any(|&d| new_index[d].is_some()) {
         return None;
     }
-    let origin = rest_positions[joint];
     let own = source.joints[joint].end_site;
     let farthest = descendants
         .iter()
         .flat_map(|&d| {
-            let at = rest_positions[d];
+            let at = offset_from(source, Some(joint), d);
             [Some(at), source.joints[d].end_site.map(|e| at + e)]
         })
         .flatten()
-        .map(|p| p - origin)
         .chain(own)
         .max_by(|a, b| a.length().total_cmp(&b.length()));
     match farthest {
         Some(site) if site.length() > tolerance => Some(site),
         _ => own,
     }
+}
+
+/// The rest-pose translation from `ancestor` (a proper ancestor, or `None` for the
+/// world) to `joint`: the sum of the offsets along the path.
+fn offset_from(skeleton: &Skeleton, ancestor: Option<usize>, joint: usize) -> DVec3 {
+    let mut sum = DVec3::ZERO;
+    let mut current = Some(joint);
+    while let Some(c) = current {
+        if Some(c) == ancestor {
+            break;
+        }
+        sum += skeleton.joints[c].offset;
+        current = skeleton.joints[c].parent;
+    }
+    sum
 }
 
 /// Whether `ancestor` is a proper ancestor of `joint`.
