@@ -933,3 +933,74 @@ fn maps_the_cmu_bvh_conversion_convention() {
     let clip = random_clip(skeleton, 20, &[], 43);
     assert_main_reduction_exact(&clip);
 }
+
+mod properties {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// A random tree: each joint's parent an earlier joint, offsets of which some are
+    /// zero, some joints without rotation channels.
+    fn random_skeleton(parents: &[usize], seed: u64) -> Skeleton {
+        let mut random = Random(seed | 1);
+        let mut joints = vec![Joint {
+            name: "j0".into(),
+            parent: None,
+            offset: DVec3::new(0.0, 50.0, 0.0),
+            channels: with_position_channels(ZXY.to_vec()),
+            end_site: None,
+        }];
+        for (index, &parent) in parents.iter().enumerate() {
+            let zero_length = random.next() < 0.25;
+            let offset = if zero_length {
+                DVec3::ZERO
+            } else {
+                DVec3::new(
+                    random.signed(20.0),
+                    random.signed(20.0),
+                    random.signed(20.0),
+                )
+            };
+            let rotates = random.next() > 0.2;
+            joints.push(Joint {
+                name: format!("j{}", index + 1),
+                parent: Some(parent % (index + 1)),
+                offset,
+                channels: if rotates { ZXY.to_vec() } else { Vec::new() },
+                end_site: None,
+            });
+        }
+        Skeleton::new(joints).unwrap()
+    }
+
+    proptest! {
+        #[test]
+        fn any_kept_subset_keeps_global_positions(
+            parents in proptest::collection::vec(0usize..1000, 1..30),
+            keep in proptest::collection::vec(any::<bool>(), 30),
+            seed in any::<u64>(),
+        ) {
+            let skeleton = random_skeleton(&parents, seed);
+            let clip = random_clip(skeleton, 12, &[], seed ^ 0x9e37);
+            let names: Vec<&str> = clip
+                .skeleton
+                .joints
+                .iter()
+                .zip(&keep)
+                .filter(|(_, k)| **k)
+                .map(|(j, _)| j.name.as_str())
+                .collect();
+            let reduced = reduce_to_joints(&clip, &names).unwrap();
+            let kept: Vec<&str> = reduced.skeleton.joints.iter().map(|j| j.name.as_str()).collect();
+            prop_assert!(max_position_error(&clip, &reduced, &kept) < 1e-9);
+            // And through the global rotations: every kept joint keeps its own.
+            for (a, b) in clip.poses.iter().zip(&reduced.poses) {
+                let ga = forward_kinematics(&clip.skeleton, a);
+                let gb = forward_kinematics(&reduced.skeleton, b);
+                for (order, name) in kept.iter().enumerate() {
+                    let j = clip.skeleton.index_of(name).unwrap();
+                    prop_assert!(quat::angle_between(ga[j].rotation, gb[order].rotation) < 1e-9);
+                }
+            }
+        }
+    }
+}
