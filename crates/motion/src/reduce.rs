@@ -13,6 +13,33 @@
 //! The main-joint mapping avoids carried translations where the structure allows it
 //! (it drops zero-length and rotation-free joints first); `docs/formats.md`, section
 //! "Main joints", lists the mapping of each skeleton family.
+//!
+//! ```
+//! use choreo_motion::reduce::reduce_to_joints;
+//! use choreo_motion::{global_positions, Channel, Clip, Joint, Pose, Skeleton};
+//! use glam::{DQuat, DVec3};
+//!
+//! let joint = |name: &str, parent, y| Joint {
+//!     name: String::from(name), parent, offset: DVec3::new(0.0, y, 0.0),
+//!     channels: vec![Channel::Zrotation, Channel::Xrotation, Channel::Yrotation], end_site: None,
+//! };
+//! let skeleton = Skeleton::new(vec![
+//!     joint("hip", None, 90.0), joint("knee", Some(0), -45.0), joint("ankle", Some(1), -45.0),
+//! ]).unwrap();
+//! let straight = Pose::rest(&skeleton);
+//! let mut bent = straight.clone();
+//! bent.rotations[1] = DQuat::from_rotation_x(1.0); // the knee bends
+//! let poses = vec![straight, bent];
+//! let clip = Clip { name: "step".into(), skeleton, frame_time: 1.0 / 30.0, poses };
+//!
+//! // Drop the knee: its bend cannot be a constant offset, so the ankle carries it.
+//! let reduced = reduce_to_joints(&clip, &["ankle"]).unwrap();
+//! assert_eq!(reduced.skeleton.len(), 2);
+//! let before = global_positions(&clip.skeleton, &clip.poses[1])[2];
+//! let after = global_positions(&reduced.skeleton, &reduced.poses[1])[1];
+//! assert!((before - after).length() < 1e-9);
+//! assert!(reduced.skeleton.joints[1].has_position_channels());
+//! ```
 
 use crate::clip::{forward_kinematics, Clip, Pose};
 use crate::error::{MotionError, Result};
