@@ -4,6 +4,7 @@ mod cli;
 mod convert;
 mod info;
 mod output;
+mod vary;
 
 use clap::Parser;
 
@@ -32,6 +33,7 @@ fn run(cli: cli::Cli) -> anyhow::Result<()> {
     match cli.command {
         cli::Command::Info(args) => info::run(&args),
         cli::Command::Convert(args) => convert::run(&args),
+        cli::Command::Vary(args) => vary::run(&args),
     }
 }
 

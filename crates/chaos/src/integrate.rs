@@ -4,8 +4,9 @@
 //! Sample `k` is always computed the same way whatever the number of samples asked
 //! for, so a reference and a variation from the same initial condition agree bit for
 //! bit: RK4 is autonomous and fixed-step, so cutting it into chunks changes nothing;
-//! Dopri5 runs in windows of [`DOPRI5_WINDOW_SAMPLES`] sample intervals that always
-//! end at the same times (a shorter request is cut from full windows).
+//! Dopri5 runs in windows of whole sample intervals (about [`DOPRI5_WINDOW_TIME`], at
+//! most [`DOPRI5_WINDOW_SAMPLES`]) that always end at the same times, each restarted
+//! from the state at the end of the last (a shorter request is cut from full windows).
 
 use crate::error::{require_finite, ChaosError, Result};
 use crate::system::DynamicalSystem;
@@ -58,8 +59,13 @@ impl Integrator {
 pub const DEFAULT_STEP: f64 = 0.01;
 /// A state farther than this from the origin, or not finite, means divergence.
 pub const DEFAULT_ESCAPE_RADIUS: f64 = 1e6;
-/// Sample intervals per Dopri5 window.
+/// At most this many sample intervals per Dopri5 window.
 pub const DOPRI5_WINDOW_SAMPLES: usize = 64;
+/// Dopri5 steps are at most this many times `h` (its error estimate alone can accept
+/// one huge first step over a long window).
+pub const DOPRI5_MAX_STEP_IN_H: f64 = 10.0;
+/// A Dopri5 window spans about this much time (at least one sample interval).
+pub const DOPRI5_WINDOW_TIME: f64 = 10.0;
 /// RK4 steps per ode_solvers call (bounds the memory of its stored output).
 const RK4_CHUNK_STEPS: usize = 1 << 16;
 
@@ -227,9 +233,17 @@ pub fn sample_trajectory(
         }
         Integrator::Dopri5 { rtol, atol } => {
             let interval = sampling.sample_interval();
-            let window_end = interval * DOPRI5_WINDOW_SAMPLES as f64;
+            // Windows of about DOPRI5_WINDOW_TIME time units, whole sample intervals,
+            // with a step budget that grows with the window.
+            let window_samples =
+                ((DOPRI5_WINDOW_TIME / interval).floor() as usize).clamp(1, DOPRI5_WINDOW_SAMPLES);
+            // The window runs half an interval past its last sample: ode_solvers' dense
+            // output extrapolates a sample that falls exactly on the window's end.
+            let window_end = interval * (window_samples as f64 + 0.5);
+            let step_budget =
+                (window_end / DOPRI5_WINDOW_TIME).ceil().clamp(1.0, 4e4) as u32 * 100_000;
             while out.len() < samples {
-                let mut solver = Dopri5::new(
+                let mut solver = Dopri5::from_param(
                     Flow {
                         system,
                         escape_radius: sampling.escape_radius,
@@ -240,6 +254,15 @@ pub fn sample_trajectory(
                     state,
                     rtol,
                     atol,
+                    0.9,
+                    0.04,
+                    0.2,
+                    10.0,
+                    window_end.min(DOPRI5_MAX_STEP_IN_H * sampling.step),
+                    0.0,
+                    step_budget,
+                    1000,
+                    ode_solvers::OutputType::Dense,
                 );
                 if let Err(error) = solver.integrate() {
                     // An escaping state makes the step size collapse before solout sees it.
@@ -255,8 +278,8 @@ pub fn sample_trajectory(
                     };
                 }
                 let states = solver.y_out();
-                // Dense output at 0, dt, ..., W dt (the last at the window's end).
-                for k in 1..=DOPRI5_WINDOW_SAMPLES {
+                // Dense output at 0, dt, ..., W dt; the next window starts from W dt.
+                for k in 1..=window_samples {
                     let sample = match states.get(k) {
                         Some(y) if !flow.escaped(y) => [y[0], y[1], y[2]],
                         _ => return Err(diverged(out.len())),
@@ -265,7 +288,7 @@ pub fn sample_trajectory(
                         out.push(sample);
                     }
                 }
-                state = states[DOPRI5_WINDOW_SAMPLES];
+                state = states[window_samples];
             }
         }
     }
@@ -314,22 +337,35 @@ mod tests {
 
     #[test]
     fn rk4_and_dopri5_agree_over_a_short_span() {
-        let lorenz = Lorenz::default();
-        let sampling = Sampling {
-            step: 0.001,
-            stride: 10,
-            ..Sampling::default()
-        };
-        let a = sample_trajectory(&lorenz, [1.0, 1.0, 1.0], &sampling, 200).unwrap();
-        let dopri = Sampling {
-            integrator: Integrator::default_dopri5(),
-            ..sampling
-        };
-        let b = sample_trajectory(&lorenz, [1.0, 1.0, 1.0], &dopri, 200).unwrap();
-        // Two time units: both are accurate to far better than 1e-4 here.
-        for (p, q) in a.iter().zip(&b) {
-            for axis in 0..3 {
-                assert!((p[axis] - q[axis]).abs() < 1e-4, "{p:?} vs {q:?}");
+        // Sample intervals of 0.01 (several per Dopri5 step) and of 0.5 (many steps per
+        // interval, one sample per window), and Rossler over one interval of 54.55.
+        let cases: [(&dyn DynamicalSystem, usize, usize); 3] = [
+            (&Lorenz::default(), 10, 200),
+            (&Lorenz::default(), 500, 5),
+            (&Rossler::default(), 54_550, 3),
+        ];
+        for (system, stride, samples) in cases {
+            let sampling = Sampling {
+                step: 0.001,
+                stride,
+                ..Sampling::default()
+            };
+            let a = sample_trajectory(system, [-1.0, 0.5, 0.2], &sampling, samples).unwrap();
+            let dopri = Sampling {
+                integrator: Integrator::default_dopri5(),
+                ..sampling
+            };
+            let b = sample_trajectory(system, [-1.0, 0.5, 0.2], &dopri, samples).unwrap();
+            assert_eq!(b.len(), samples);
+            // A couple of Lorenz time units, or Rossler's slower chaos: both integrators
+            // are accurate to far better than 1e-4 here.
+            for (p, q) in a.iter().zip(&b) {
+                for axis in 0..3 {
+                    assert!(
+                        (p[axis] - q[axis]).abs() < 1e-4,
+                        "stride {stride}: {p:?} vs {q:?}"
+                    );
+                }
             }
         }
     }

@@ -4,9 +4,8 @@ use choreo_chaos::{assemble, units_of, Mapping, System, UnitKind, Varier, Wrappi
 use choreo_motion::Clip;
 
 fn ballet_take(dir: &std::path::Path) -> Clip {
-    let folder = dir.join("cmu-ballet");
-    choreo_motion::asf::read_asf_amc(&folder.join("05.asf"), &folder.join("05_02.amc"), 120.0)
-        .expect("the CMU take loads")
+    let take = dir.join("cmu-ballet/05_02.amc");
+    choreo_motion::load::load_clip(&take, &Default::default()).expect("the CMU take loads")
 }
 
 #[test]

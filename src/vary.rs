@@ -1,0 +1,233 @@
+//! `choreo vary`: a chaotic variation of a clip, written as BVH, with its map and
+//! analysis on request.
+
+use crate::cli::VaryArgs;
+use crate::output::{refuse_overwriting_inputs, write_atomically};
+use anyhow::{bail, Context, Result};
+use choreo_chaos::{
+    assemble, default_stride, default_variation_ic, units_of, Analysis, DynamicalSystem,
+    Integrator, Mapping, System, UnitKind, Varier, Wrapping,
+};
+use choreo_motion::bvh::write_bvh;
+use choreo_motion::load::{clip_format, find_asf, load_clip, ClipFormat};
+use serde::Serialize;
+use std::path::PathBuf;
+
+/// The map of a variation, as `--map` writes it.
+#[derive(Serialize)]
+struct VariationMap<'a> {
+    source: String,
+    system: &'static str,
+    params: [f64; 3],
+    ref_ic: [f64; 3],
+    ic: [f64; 3],
+    mapping: &'static str,
+    unit: String,
+    /// Each source unit as `[start_frame, end_frame)` of the source.
+    units: Vec<[usize; 2]>,
+    /// The source unit at each output position.
+    chosen: &'a [usize],
+    /// Output frames where a new run starts.
+    boundaries: &'a [usize],
+}
+
+/// Three comma-separated numbers.
+fn parse_triple(flag: &str, text: &str) -> Result<[f64; 3]> {
+    let values = parse_numbers(flag, text)?;
+    match values[..] {
+        [a, b, c] => Ok([a, b, c]),
+        _ => bail!(
+            "{flag} {text:?}: expected three comma-separated numbers, got {}",
+            values.len()
+        ),
+    }
+}
+
+/// Comma-separated numbers (NaN and infinities pass here and are refused later, by name).
+fn parse_numbers(flag: &str, text: &str) -> Result<Vec<f64>> {
+    text.split(',')
+        .map(|part| {
+            part.trim().parse::<f64>().with_context(|| {
+                format!("{flag} {text:?}: expected comma-separated numbers, got {part:?}")
+            })
+        })
+        .collect()
+}
+
+pub fn run(args: &VaryArgs) -> Result<()> {
+    let options = crate::load_options(&args.amc);
+    let mut inputs = vec![args.source.clone()];
+    if clip_format(&args.source) == Some(ClipFormat::Amc) {
+        if let Ok(asf) = find_asf(&args.source, &options) {
+            inputs.push(asf);
+        }
+    }
+    let outputs: Vec<&PathBuf> = args.output.iter().chain(&args.map).collect();
+    for output in &outputs {
+        refuse_overwriting_inputs(output, &inputs)?;
+    }
+    if let (Some(bvh), Some(map)) = (&args.output, &args.map) {
+        refuse_overwriting_inputs(map, std::slice::from_ref(bvh))
+            .context("--map and -o name the same file")?;
+    }
+
+    // Parse everything before the (possibly long) work.
+    let params = match &args.params {
+        Some(text) => Some(parse_triple("--params", text)?),
+        None => None,
+    };
+    let system = System::from_name(&args.system, params)?;
+    let mapping = Mapping::from_name(&args.mapping)?;
+    let unit_kind = UnitKind::parse(&args.unit)?;
+    let integrator = Integrator::from_name(&args.integrator)?;
+    let ref_ic = match &args.ref_ic {
+        Some(text) => parse_triple("--ref-ic", text)?,
+        None => system.default_initial_condition(),
+    };
+    let ic = match &args.ic {
+        Some(text) => parse_triple("--ic", text)?,
+        None => default_variation_ic(ref_ic),
+    };
+    let offsets = match &args.sweep {
+        Some(text) => Some(parse_numbers("--sweep", text)?),
+        None => None,
+    };
+
+    let clip = load_clip(&args.source, &options)?;
+    let units = units_of(&clip, &unit_kind)
+        .with_context(|| format!("{}: nothing to vary", args.source.display()))?;
+    let source_units = units.len();
+    let length = args.length.unwrap_or(source_units);
+
+    let mut wrapping = Wrapping::new(system, source_units);
+    wrapping.reference_ic = ref_ic;
+    wrapping.sampling.integrator = integrator;
+    if let Some(step) = args.step {
+        wrapping.sampling.step = step;
+        wrapping.sampling.stride = default_stride(&system, step, source_units);
+    }
+    if let Some(stride) = args.stride {
+        wrapping.sampling.stride = stride;
+    }
+    let varier = Varier::new(wrapping, source_units, mapping)?;
+
+    if let Some(offsets) = offsets {
+        println!(
+            "{}",
+            describe(&args.source, &wrapping, mapping, &unit_kind, source_units)
+        );
+        println!("| x offset | fraction kept | opening (units) | boundaries | distinct units | longest run |");
+        println!("|---|---|---|---|---|---|");
+        for row in varier.sweep(&offsets, length)? {
+            let a = row.analysis;
+            println!(
+                "| {} | {:.3} | {} | {} | {} | {} |",
+                row.x_offset,
+                a.fraction_kept,
+                a.opening,
+                a.boundaries,
+                a.distinct_units,
+                a.longest_run
+            );
+        }
+        if args.output.is_none() {
+            return Ok(());
+        }
+    }
+
+    let variation = varier.vary(ic, length)?;
+    let assembled = assemble(&clip, &units, &variation)?;
+    // Boundary smoothing (`--smooth --corpus`) belongs here: it takes
+    // `assembled.clip` and `assembled.boundary_frames` and returns the smoothed clip.
+    let output_clip = assembled.clip;
+
+    if let Some(path) = &args.output {
+        write_atomically(path, write_bvh(&output_clip).as_bytes())?;
+    }
+    if let Some(path) = &args.map {
+        let map = VariationMap {
+            source: args.source.display().to_string(),
+            system: system.name(),
+            params: system.params(),
+            ref_ic,
+            ic,
+            mapping: mapping.name(),
+            unit: unit_kind.name(),
+            units: units.iter().map(|r| [r.start, r.end]).collect(),
+            chosen: &variation.chosen,
+            boundaries: &assembled.boundary_frames,
+        };
+        let mut json = serde_json::to_string(&map)?;
+        json.push('\n');
+        write_atomically(path, json.as_bytes())?;
+    }
+    if args.report {
+        println!(
+            "{}",
+            describe(&args.source, &wrapping, mapping, &unit_kind, source_units)
+        );
+        let analysis = variation.analyse(source_units);
+        let opening_frames = assembled
+            .unit_start_frames
+            .get(analysis.opening)
+            .copied()
+            .unwrap_or(output_clip.frames());
+        print_report(
+            &analysis,
+            ic,
+            output_clip.frames(),
+            opening_frames,
+            clip.frame_time,
+        );
+    }
+    Ok(())
+}
+
+fn describe(
+    source: &std::path::Path,
+    wrapping: &Wrapping,
+    mapping: Mapping,
+    unit_kind: &UnitKind,
+    source_units: usize,
+) -> String {
+    let [a, b, c] = wrapping.system.params();
+    let [x, y, z] = wrapping.reference_ic;
+    let sampling = &wrapping.sampling;
+    format!(
+        "{}: {source_units} {} units; {} ({a}, {b}, {c}) from ({x}, {y}, {z}), {} h = {}, stride {} ({} time units); mapping {}",
+        source.display(),
+        unit_kind.name(),
+        wrapping.system.name(),
+        sampling.integrator.name(),
+        sampling.step,
+        sampling.stride,
+        source_units as f64 * sampling.sample_interval(),
+        mapping.name()
+    )
+}
+
+fn print_report(
+    analysis: &Analysis,
+    ic: [f64; 3],
+    output_frames: usize,
+    opening_frames: usize,
+    frame_time: f64,
+) {
+    let [x, y, z] = ic;
+    println!(
+        "variation from ({x}, {y}, {z}): {} units, {output_frames} frames",
+        analysis.units
+    );
+    println!("fraction kept: {:.3}", analysis.fraction_kept);
+    println!(
+        "opening equal to the source: {} units ({opening_frames} frames, {:.3} s)",
+        analysis.opening,
+        opening_frames as f64 * frame_time
+    );
+    println!("boundaries: {}", analysis.boundaries);
+    println!(
+        "distinct source units: {} of {}",
+        analysis.distinct_units, analysis.source_units
+    );
+    println!("longest run: {} units", analysis.longest_run);
+}
