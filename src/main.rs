@@ -6,6 +6,7 @@ mod corpus;
 mod info;
 mod output;
 mod plot;
+mod vary;
 
 use clap::Parser;
 
@@ -36,6 +37,7 @@ fn run(cli: cli::Cli) -> anyhow::Result<()> {
         cli::Command::Convert(args) => convert::run(&args),
         cli::Command::Corpus(args) => corpus::run(&args),
         cli::Command::Plot(args) => plot::run(args),
+        cli::Command::Vary(args) => vary::run(&args),
     }
 }
 

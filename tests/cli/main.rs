@@ -3,3 +3,4 @@
 mod convert;
 mod info;
 mod plot;
+mod vary;
