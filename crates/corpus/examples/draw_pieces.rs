@@ -24,15 +24,22 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
         let expanded = expand_piece(&corpus, piece, DEFAULT_SEED)?;
         let clip = &expanded.clip;
-        let panels = 12usize;
-        let (cell_w, cell_h) = (200u32, 240u32);
+        // One panel per keyframe (at most 16), where the postures are reached.
+        let times: Vec<f64> = expanded
+            .keyframe_times
+            .iter()
+            .copied()
+            .step_by(expanded.keyframe_times.len().div_ceil(16))
+            .collect();
+        let panels = times.len();
+        let (cell_w, cell_h) = (170u32, 240u32);
         let path = out.join(format!("{}.png", piece.name));
         let root =
             BitMapBackend::new(&path, (cell_w * panels as u32, cell_h * 2)).into_drawing_area();
         root.fill(&WHITE)?;
         let rows = root.split_evenly((2, panels));
         for panel in 0..panels {
-            let frame = panel * (clip.frames() - 1) / (panels - 1);
+            let frame = ((times[panel] * 30.0).round() as usize).min(clip.frames() - 1);
             let positions = global_positions(&clip.skeleton, &clip.poses[frame]);
             let centre = positions[0];
             for (view, area) in [(0, &rows[panel]), (1, &rows[panels + panel])] {

@@ -18,6 +18,9 @@
 //!    0.12 s. A turn on one planted foot pivots the body about its ball. Free feet are
 //!    kept above the floor, and pointed feet (tendu) touch it.
 
+// Legs are indexed 0 (left) and 1 (right) across several parallel arrays.
+#![allow(clippy::needless_range_loop)]
+
 use crate::anatomy::{angles_from_quat, clamp_to_range, quat_from_angles, root_quat, Angles};
 use crate::error::CorpusError;
 use crate::skeleton::{ballet_skeleton, BALL_HEIGHT, FOOT, LEGS, SHIN, THIGH};
@@ -516,7 +519,9 @@ impl Solver {
             if targets[leg].is_some() {
                 continue;
             }
-            let touching = interval.flight.is_none() && a.contact[leg] == Contact::Point && b.contact[leg] == Contact::Point;
+            let touching = interval.flight.is_none()
+                && a.contact[leg] == Contact::Point
+                && b.contact[leg] == Contact::Point;
             for _ in 0..3 {
                 let points = self.foot_points(root, &rotations, leg);
                 let (deficit, which) = self.floor_deficit(root, &rotations, leg);

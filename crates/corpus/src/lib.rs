@@ -26,7 +26,8 @@ pub mod vocabulary;
 
 pub use error::CorpusError;
 pub use expand::{
-    expand_corpus, expand_piece, posture_count, ExpandedPiece, DEFAULT_SEED, FPS, POSTURE_RATE,
+    bvh_files, expand_corpus, expand_piece, posture_count, BvhFile, ExpandedPiece, DEFAULT_SEED,
+    FPS, POSTURE_RATE,
 };
 pub use skeleton::ballet_skeleton;
 pub use vocabulary::{load_corpus, Corpus};

@@ -191,3 +191,50 @@ fn repetitions_of_a_step_differ() {
         "the repetitions differ by {largest} degrees: more than a human variation"
     );
 }
+
+#[test]
+fn the_committed_bvh_files_are_what_the_sources_generate() {
+    let corpus = load_corpus(&folder()).unwrap();
+    let files = choreo_corpus::bvh_files(&corpus, DEFAULT_SEED).unwrap();
+    let committed = folder().join("bvh");
+    let mut on_disk: Vec<String> = std::fs::read_dir(&committed)
+        .expect("corpus/ballet/bvh exists")
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|name| name.ends_with(".bvh"))
+        .collect();
+    on_disk.sort();
+    let mut generated: Vec<String> = files.iter().map(|f| f.file_name.clone()).collect();
+    generated.sort();
+    assert_eq!(
+        on_disk, generated,
+        "regenerate with `choreo corpus build corpus/ballet -o corpus/ballet/bvh`"
+    );
+    for file in &files {
+        let text = std::fs::read_to_string(committed.join(&file.file_name)).unwrap();
+        assert!(
+            text == file.text,
+            "{} differs from what the sources generate; regenerate with `choreo corpus build corpus/ballet -o corpus/ballet/bvh`",
+            file.file_name
+        );
+    }
+}
+
+#[test]
+fn the_committed_bvh_files_read_back_as_the_clips() {
+    // What other tools see: the files parse to the same skeleton, frame count and
+    // poses (to the file's six decimals), and keep the planted feet planted.
+    for piece in pieces().iter().take(6) {
+        let path = folder()
+            .join("bvh")
+            .join(format!("{}.bvh", piece.clip.name));
+        let read = choreo_motion::bvh::read_bvh(&path).unwrap();
+        assert_eq!(read.frames(), piece.clip.frames());
+        assert!(read.skeleton.same_topology(&piece.clip.skeleton));
+        for (a, b) in read.poses.iter().zip(&piece.clip.poses) {
+            assert!((a.root_position - b.root_position).length() < 1e-5);
+            for (qa, qb) in a.rotations.iter().zip(&b.rotations) {
+                assert!(choreo_motion::quat::angle_between(*qa, *qb) < 1e-5);
+            }
+        }
+    }
+}

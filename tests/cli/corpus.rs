@@ -1,0 +1,105 @@
+//! `choreo corpus build` on the default corpus, and its errors on bad sources.
+
+use crate::info::choreo;
+use std::path::PathBuf;
+
+fn ballet() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("corpus/ballet")
+}
+
+#[test]
+fn corpus_build_writes_the_committed_bvh_files_and_info_lists_them() {
+    let out = tempfile::tempdir().unwrap();
+    let output = choreo(&[
+        "corpus",
+        "build",
+        ballet().to_str().unwrap(),
+        "-o",
+        out.path().to_str().unwrap(),
+    ]);
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let committed = ballet().join("bvh");
+    let mut count = 0;
+    for entry in std::fs::read_dir(&committed).unwrap() {
+        let path = entry.unwrap().path();
+        let built = std::fs::read(out.path().join(path.file_name().unwrap())).unwrap();
+        assert!(
+            built == std::fs::read(&path).unwrap(),
+            "{} differs",
+            path.display()
+        );
+        count += 1;
+    }
+    assert!(count >= 38);
+    let info = choreo(&["info", "--json", committed.to_str().unwrap()]);
+    assert!(
+        info.status.success(),
+        "{}",
+        String::from_utf8_lossy(&info.stderr)
+    );
+    let clips: Vec<serde_json::Value> = serde_json::from_slice(&info.stdout).unwrap();
+    let seconds: f64 = clips
+        .iter()
+        .map(|c| c["duration_s"].as_f64().unwrap())
+        .sum();
+    assert!(clips.len() >= 38, "{} clips", clips.len());
+    assert!(seconds >= 180.0, "{seconds} s");
+    assert!(clips
+        .iter()
+        .all(|c| c["joints"] == 22 && c["fps"].as_f64().unwrap() == 30.0));
+}
+
+#[test]
+fn corpus_build_names_the_file_and_line_of_a_bad_source() {
+    let folder = tempfile::tempdir().unwrap();
+    std::fs::copy(
+        ballet().join("vocabulary.toml"),
+        folder.path().join("vocabulary.toml"),
+    )
+    .unwrap();
+    std::fs::write(
+        folder.path().join("pieces.toml"),
+        "[[piece]]\nname = \"x\"\ntempo = 60\nlegs = \"first\"\narms = \"bras_bas\"\nsteps = [ { do = \"tendu_devant\", counts = } ]\n",
+    )
+    .unwrap();
+    let out = tempfile::tempdir().unwrap();
+    let output = choreo(&[
+        "corpus",
+        "build",
+        folder.path().to_str().unwrap(),
+        "-o",
+        out.path().to_str().unwrap(),
+    ]);
+    assert_eq!(output.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    assert!(stderr.contains("pieces.toml:6"), "{stderr}");
+
+    std::fs::write(
+        folder.path().join("pieces.toml"),
+        "[[piece]]\nname = \"x\"\ntempo = 60\nlegs = \"first\"\narms = \"bras_bas\"\nsteps = [ { do = \"tendu_sideways\", counts = 8 } ]\n",
+    )
+    .unwrap();
+    let output = choreo(&[
+        "corpus",
+        "build",
+        folder.path().to_str().unwrap(),
+        "-o",
+        out.path().to_str().unwrap(),
+    ]);
+    assert_eq!(output.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(
+        stderr.contains("pieces.toml") && stderr.contains("tendu_sideways"),
+        "{stderr}"
+    );
+    assert_eq!(
+        std::fs::read_dir(out.path()).unwrap().count(),
+        0,
+        "nothing written on error"
+    );
+}
