@@ -5,6 +5,7 @@ mod convert;
 mod corpus;
 mod info;
 mod output;
+mod plot;
 
 use clap::Parser;
 
@@ -34,6 +35,7 @@ fn run(cli: cli::Cli) -> anyhow::Result<()> {
         cli::Command::Info(args) => info::run(&args),
         cli::Command::Convert(args) => convert::run(&args),
         cli::Command::Corpus(args) => corpus::run(&args),
+        cli::Command::Plot(args) => plot::run(args),
     }
 }
 

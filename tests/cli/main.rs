@@ -3,3 +3,4 @@
 mod convert;
 mod corpus;
 mod info;
+mod plot;
