@@ -1,6 +1,7 @@
 //! Integration tests of the `choreo` command, one module per area.
 
 mod convert;
+mod corpus;
 mod info;
 mod plot;
 mod vary;
