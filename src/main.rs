@@ -2,6 +2,7 @@
 
 mod cli;
 mod convert;
+mod eval;
 mod info;
 mod output;
 
@@ -32,6 +33,7 @@ fn run(cli: cli::Cli) -> anyhow::Result<()> {
     match cli.command {
         cli::Command::Info(args) => info::run(&args),
         cli::Command::Convert(args) => convert::run(&args),
+        cli::Command::Eval(args) => eval::run(args),
     }
 }
 

@@ -1,4 +1,5 @@
 //! Integration tests of the `choreo` command, one module per area.
 
 mod convert;
+mod eval;
 mod info;

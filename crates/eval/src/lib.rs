@@ -63,5 +63,5 @@ pub use method::{
     check_method_names, method_by_name, InbetweenMethod, Interpolation, Window, ZeroVelocity,
     KNOWN_METHODS,
 };
-pub use protocol::Protocol;
+pub use protocol::{prepare_clip, Protocol};
 pub use report::{MethodResult, ProtocolSummary, Report, TruthReference, LAFAN1_PUBLISHED};

@@ -92,6 +92,20 @@ impl Protocol {
     }
 }
 
+/// Reduces a clip to the main joints, resamples it to the protocol's rate (unless it
+/// is already within 0.01% of it) and makes its rotations hemisphere-continuous: the
+/// form every clip is evaluated in.
+pub fn prepare_clip(clip: &Clip, protocol: &Protocol) -> Result<Clip> {
+    let reduced = choreo_motion::reduce::reduce_to_main_joints(clip)?;
+    let mut prepared = if protocol.same_rate(reduced.fps()) {
+        reduced
+    } else {
+        choreo_motion::resample::resample(&reduced, protocol.fps)?
+    };
+    prepared.make_rotations_continuous();
+    Ok(prepared)
+}
+
 /// Horizontal facing of a pose: the unit forward direction on the floor (Y up).
 ///
 /// Forward is perpendicular to the body's left-right axis: the sum of the unit

@@ -1,0 +1,128 @@
+//! `choreo eval inbetween` on a small real split of the CMU ballet takes.
+
+use std::process::Command;
+
+fn choreo() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_choreo"))
+}
+
+#[test]
+fn baselines_on_real_ballet_rank_as_on_lafan1() {
+    let dir = choreo_motion::require_mocap!();
+    let ballet = dir.join("cmu-ballet");
+    let out = tempfile::tempdir().unwrap();
+    let json = out.path().join("report.json");
+    let output = choreo()
+        .args(["eval", "inbetween", "--corpus"])
+        .args(["05_02.amc", "05_03.amc"].map(|f| ballet.join(f)))
+        .arg("--test")
+        .arg(ballet.join("05_11.amc"))
+        .args(["--asf"])
+        .arg(ballet.join("05.asf"))
+        .arg("--json")
+        .arg(&json)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    assert!(
+        stdout.contains("| method | n | L2Q | L2P | NPSS |"),
+        "{stdout}"
+    );
+    assert!(stdout.contains("L2P LAFAN1"), "{stdout}");
+
+    let report: serde_json::Value = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
+    let protocol = &report["protocol"];
+    assert_eq!(protocol["fps"], 30.0);
+    assert_eq!(protocol["context"], 10);
+    assert_eq!(protocol["offset"], 40);
+    let windows = protocol["windows"].as_u64().unwrap();
+    assert!(windows >= 5, "{windows} windows");
+    assert_eq!(protocol["corpus"].as_array().unwrap().len(), 2);
+    assert!(protocol["test"][0].as_str().unwrap().ends_with("05_11.amc"));
+
+    let results = report["results"].as_array().unwrap();
+    assert_eq!(results.len(), 6, "two methods times three lengths");
+    let row = |method: &str, length: u64| {
+        results
+            .iter()
+            .find(|r| r["method"] == method && r["length"] == length)
+            .unwrap_or_else(|| panic!("no row for {method} at {length}"))
+    };
+    for length in [5, 15, 30] {
+        let (zero, interp) = (row("zero", length), row("interp", length));
+        for key in [
+            "l2q",
+            "l2p",
+            "npss",
+            "foot_skate",
+            "range_violations",
+            "end_jump_ratio",
+            "success",
+            "ms_per_transition",
+        ] {
+            assert!(
+                zero[key].is_number() && interp[key].is_number(),
+                "{key} at {length}"
+            );
+        }
+        assert_eq!(zero["success"], 1.0);
+        for key in ["l2p", "npss"] {
+            let (z, i) = (zero[key].as_f64().unwrap(), interp[key].as_f64().unwrap());
+            assert!(
+                z > i,
+                "{key} at {length}: zero {z} is not worse than interp {i}"
+            );
+        }
+    }
+}
+
+#[test]
+fn unknown_method_lists_the_known_ones() {
+    let output = choreo()
+        .args([
+            "eval",
+            "inbetween",
+            "--corpus",
+            "nowhere",
+            "--test",
+            "nowhere",
+            "--methods",
+            "zero,magic",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(output.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(
+        stderr.trim(),
+        "choreo: error: unknown method 'magic'; known methods: zero, interp"
+    );
+}
+
+#[test]
+fn refuses_to_write_the_report_onto_an_input() {
+    let dir = choreo_motion::require_mocap!();
+    let take = dir.join("cmu-ballet-bvh/005_03.bvh");
+    let out = tempfile::tempdir().unwrap();
+    let copy = out.path().join("take.bvh");
+    std::fs::copy(&take, &copy).unwrap();
+    let before = std::fs::read(&copy).unwrap();
+    let output = choreo()
+        .args(["eval", "inbetween", "--corpus"])
+        .arg(&copy)
+        .arg("--test")
+        .arg(&copy)
+        .arg("--json")
+        .arg(&copy)
+        .output()
+        .unwrap();
+    assert_eq!(output.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&output.stderr)
+        .contains("refusing to write the output onto an input file"));
+    assert_eq!(std::fs::read(&copy).unwrap(), before);
+}
