@@ -16,7 +16,7 @@ fn baselines_on_real_ballet_rank_as_on_lafan1() {
         .args(["eval", "inbetween", "--corpus"])
         .args(["05_02.amc", "05_03.amc"].map(|f| ballet.join(f)))
         .arg("--test")
-        .arg(ballet.join("05_11.amc"))
+        .args(["05_11.amc", "05_12.amc"].map(|f| ballet.join(f)))
         .args(["--asf"])
         .arg(ballet.join("05.asf"))
         .arg("--json")
@@ -41,9 +41,9 @@ fn baselines_on_real_ballet_rank_as_on_lafan1() {
     assert_eq!(protocol["context"], 10);
     assert_eq!(protocol["offset"], 40);
     let windows = protocol["windows"].as_u64().unwrap();
-    assert!(windows >= 5, "{windows} windows");
+    assert!(windows >= 8, "{windows} windows");
     assert_eq!(protocol["corpus"].as_array().unwrap().len(), 2);
-    assert!(protocol["test"][0].as_str().unwrap().ends_with("05_11.amc"));
+    assert!(protocol["test"][1].as_str().unwrap().ends_with("05_12.amc"));
 
     let results = report["results"].as_array().unwrap();
     assert_eq!(results.len(), 6, "two methods times three lengths");
