@@ -3,6 +3,7 @@
 mod cli;
 mod convert;
 mod corpus;
+mod eval;
 mod info;
 mod output;
 mod plot;
@@ -38,6 +39,7 @@ fn run(cli: cli::Cli) -> anyhow::Result<()> {
         cli::Command::Corpus(args) => corpus::run(&args),
         cli::Command::Plot(args) => plot::run(args),
         cli::Command::Vary(args) => vary::run(&args),
+        cli::Command::Eval(args) => eval::run(args),
     }
 }
 
