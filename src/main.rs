@@ -2,8 +2,11 @@
 
 mod cli;
 mod convert;
+mod corpus;
 mod info;
 mod output;
+mod smooth;
+mod tween;
 
 use clap::Parser;
 
@@ -32,6 +35,9 @@ fn run(cli: cli::Cli) -> anyhow::Result<()> {
     match cli.command {
         cli::Command::Info(args) => info::run(&args),
         cli::Command::Convert(args) => convert::run(&args),
+        cli::Command::Corpus(command) => corpus::run(&command),
+        cli::Command::Tween(args) => tween::run(&args),
+        cli::Command::Smooth(args) => smooth::run(&args),
     }
 }
 

@@ -94,15 +94,18 @@ impl InbetweenMethod for Interpolation {
 }
 
 /// The names [`method_by_name`] knows, in the order reports list them.
-pub const KNOWN_METHODS: [&str; 2] = ["zero", "interp"];
+pub const KNOWN_METHODS: [&str; 3] = ["zero", "interp", "motionmind"];
 
 /// Builds a method by its command-line name. `corpus` holds the prepared training
 /// clips, for methods that learn from them (the baselines learn nothing).
 pub fn method_by_name(name: &str, corpus: &[Clip]) -> Result<Box<dyn InbetweenMethod>> {
-    let _ = corpus;
     match name {
         "zero" => Ok(Box::new(ZeroVelocity)),
         "interp" => Ok(Box::new(Interpolation)),
+        "motionmind" => Ok(Box::new(
+            crate::motionmind::MotionMind::learn(corpus)
+                .map_err(|e| EvalError::Invalid(format!("motionmind: {e}")))?,
+        )),
         _ => Err(EvalError::UnknownMethod {
             name: name.to_string(),
             known: KNOWN_METHODS.iter().map(|s| s.to_string()).collect(),

@@ -10,6 +10,10 @@ use glam::{DQuat, DVec3, DVec4};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::collections::BTreeMap;
 
+/// The rate (frames per second) at which the corpus's per-frame change is measured:
+/// the evaluation protocol's 30 fps.
+pub const CHANGE_RATE: f64 = 30.0;
+
 /// Learning parameters. See `docs/algorithms.md` for where each default comes from.
 #[derive(Debug, Clone)]
 pub struct LearnOptions {
@@ -127,7 +131,11 @@ pub fn learn(clips: &[Clip], options: &LearnOptions) -> Result<Model> {
                 clip.name, first.name
             )));
         }
-        if clip.poses.iter().any(|p| !p.is_finite() || p.rotations.len() != joint_count) {
+        if clip
+            .poses
+            .iter()
+            .any(|p| !p.is_finite() || p.rotations.len() != joint_count)
+        {
             return Err(TweenError::SkeletonMismatch(format!(
                 "clip {} has a pose with missing or non-finite rotations",
                 clip.name
@@ -164,15 +172,19 @@ pub fn learn(clips: &[Clip], options: &LearnOptions) -> Result<Model> {
             })
             .collect();
         postures.push(sequence);
-        for pair in clip.poses.windows(2) {
-            let mut largest: f64 = 0.0;
+        // Per-frame change measured at one common rate, so that capture noise at high
+        // frame rates does not inflate it.
+        let change_step = 1.0 / CHANGE_RATE;
+        let samples = ((clip.duration_s() - clip.frame_time) / change_step).floor() as usize + 1;
+        let sampled: Vec<Vec<DQuat>> = (0..samples)
+            .map(|k| rotations_at(clip, k as f64 * change_step))
+            .collect();
+        for pair in sampled.windows(2) {
             for (joint, speeds) in joint_speeds.iter_mut().enumerate() {
-                let speed = angle_between(pair[0].rotations[joint], pair[1].rotations[joint])
-                    / clip.frame_time;
+                let speed = angle_between(pair[0][joint], pair[1][joint]) / change_step;
                 speeds.push(speed);
-                largest = largest.max(speed);
+                frame_speeds.push(speed);
             }
-            frame_speeds.push(largest);
         }
         // Duration prior samples: anchors every 50 ms, gaps on a geometric ladder up to 2 s.
         let anchor_stride = ((0.05 / clip.frame_time).round() as usize).max(1);
@@ -212,12 +224,17 @@ pub fn learn(clips: &[Clip], options: &LearnOptions) -> Result<Model> {
         };
         let mut cells: BTreeMap<[i32; 3], (DVec4, u32)> = BTreeMap::new();
         for q in postures.iter().flatten().map(|p| p[joint]) {
-            let entry = cells.entry(cell_of(coordinates(q))).or_insert((DVec4::ZERO, 0));
+            let entry = cells
+                .entry(cell_of(coordinates(q)))
+                .or_insert((DVec4::ZERO, 0));
             entry.0 += DVec4::from(align_to(q, reference));
             entry.1 += 1;
         }
-        let index: BTreeMap<[i32; 3], u32> =
-            cells.keys().enumerate().map(|(i, c)| (*c, i as u32)).collect();
+        let index: BTreeMap<[i32; 3], u32> = cells
+            .keys()
+            .enumerate()
+            .map(|(i, c)| (*c, i as u32))
+            .collect();
         let states: Vec<State> = cells
             .iter()
             .map(|(c, (sum, count))| {
@@ -265,10 +282,11 @@ pub fn learn(clips: &[Clip], options: &LearnOptions) -> Result<Model> {
                     .collect()
             })
             .collect();
-        let (mut range_min, mut range_max) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
+        let (mut range_min, mut range_max) =
+            (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
         for clip in &clips {
             for pose in &clip.poses {
-                let v = coordinates(searched(joint, pose.rotations[joint]));
+                let v = log_map(searched(joint, pose.rotations[joint]));
                 range_min = range_min.min(v);
                 range_max = range_max.max(v);
             }
@@ -284,7 +302,9 @@ pub fn learn(clips: &[Clip], options: &LearnOptions) -> Result<Model> {
             range_max,
             speed_p99: percentile(&mut joint_speeds[joint], 0.99),
         });
-        bar.set_position(clips.len() as u64 + (joint as u64 + 1) * clips.len() as u64 / joint_count as u64);
+        bar.set_position(
+            clips.len() as u64 + (joint as u64 + 1) * clips.len() as u64 / joint_count as u64,
+        );
     }
 
     let network = (0..joint_count)
@@ -341,7 +361,10 @@ fn fit_duration_prior(samples: &[(f64, f64)], posture_step_s: f64) -> DurationPr
     let mean_x = samples.iter().map(|s| s.0).sum::<f64>() / n;
     let mean_y = samples.iter().map(|s| s.1).sum::<f64>() / n;
     let sxx: f64 = samples.iter().map(|s| (s.0 - mean_x).powi(2)).sum();
-    let sxy: f64 = samples.iter().map(|s| (s.0 - mean_x) * (s.1 - mean_y)).sum();
+    let sxy: f64 = samples
+        .iter()
+        .map(|s| (s.0 - mean_x) * (s.1 - mean_y))
+        .sum();
     let slope = if sxx > 1e-12 { sxy / sxx } else { 0.0 };
     let intercept = mean_y - slope * mean_x;
     let residual: f64 = samples

@@ -39,6 +39,8 @@ pub mod error;
 pub mod learn;
 pub mod model;
 pub mod search;
+pub mod smooth;
+pub mod stats;
 pub mod synthetic;
 pub mod tween;
 

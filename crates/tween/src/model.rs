@@ -47,11 +47,12 @@ pub struct JointModel {
     pub edges: Vec<Vec<Edge>>,
     /// `-ln` of the smoothed probability of a transition never observed, per state.
     pub unseen_cost: Vec<f64>,
-    /// The corpus's range of the joint: per log-map coordinate, minimum and maximum.
+    /// The corpus's range of the joint: per coordinate of `log_map(q)` (of the searched
+    /// rotation, not centred, as the evaluation judges joint limits), minimum and maximum.
     pub range_min: DVec3,
     pub range_max: DVec3,
     /// 99th percentile of the joint's angular speed in the corpus (radians per second,
-    /// at the corpus's own frame rate).
+    /// measured between frames sampled at [`crate::learn::CHANGE_RATE`]).
     pub speed_p99: f64,
 }
 
@@ -132,8 +133,9 @@ pub struct Model {
     /// One table per non-root joint, indexed by the child joint (`None` for the root).
     pub network: Vec<Option<ConditionalTable>>,
     pub duration: DurationPrior,
-    /// 99th percentile over corpus frames of the largest joint's angular speed
-    /// (radians per second): a per-frame change threshold once times a frame time.
+    /// 99th percentile of every joint's angular speed between frames (radians per
+    /// second, all joints pooled, sampled at [`crate::learn::CHANGE_RATE`]): times a
+    /// frame time, the corpus's 99th percentile of per-frame change.
     pub frame_change_p99: f64,
     /// Corpus postures and clips learned from.
     pub postures: usize,
@@ -247,7 +249,12 @@ impl Model {
             if joint.parent != self.skeleton.parent(index) {
                 return Err(bad(format!("joint {} has the wrong parent", joint.name)));
             }
-            if joint.edges.iter().flatten().any(|e| e.to as usize >= states) {
+            if joint
+                .edges
+                .iter()
+                .flatten()
+                .any(|e| e.to as usize >= states)
+            {
                 return Err(bad(format!("joint {} has an edge to no state", joint.name)));
             }
         }

@@ -31,11 +31,14 @@ pub struct TweenOptions {
     pub node_limit: usize,
     /// Coordinate-descent sweeps re-solving each joint given parent and children (default 2).
     pub sweeps: usize,
-    /// Weight of the searched path's offset from the straight path (default 1).
+    /// Weight of the best path's offset from the straight path (default 0: measured
+    /// worse than none on CMU ballet, see `docs/evaluation.md`).
     pub residual_weight: f64,
+    /// Weight of a sampled path's offset (default 0.5): sampling is for variety.
+    pub sample_residual_weight: f64,
     /// Gain on the context's velocity at A (default 1).
     pub velocity_gain: f64,
-    /// Exponent of the velocity term's decay, at least 2 (default 2).
+    /// Exponent of the velocity term's decay, at least 2 (default 3).
     pub velocity_decay: i32,
     /// Temperature of `sample` (default 1).
     pub temperature: f64,
@@ -54,9 +57,10 @@ impl Default for TweenOptions {
             jump_penalty: 8.0,
             node_limit: 20_000,
             sweeps: 2,
-            residual_weight: 1.0,
+            residual_weight: 0.0,
+            sample_residual_weight: 0.5,
             velocity_gain: 1.0,
-            velocity_decay: 2,
+            velocity_decay: 3,
             temperature: 1.0,
             duration_cost_weight: 1.0,
         }
@@ -117,7 +121,12 @@ pub struct Tweener {
     children: Vec<Vec<usize>>,
 }
 
-fn nearest_states(joint: &JointModel, tree: Option<&ImmutableKdTree<f64, 3>>, v: DVec3, count: usize) -> Vec<u32> {
+fn nearest_states(
+    joint: &JointModel,
+    tree: Option<&ImmutableKdTree<f64, 3>>,
+    v: DVec3,
+    count: usize,
+) -> Vec<u32> {
     let point = [v.x, v.y, v.z];
     if let (Some(tree), Some(n)) = (tree, NonZero::new(count)) {
         return tree
@@ -252,12 +261,26 @@ impl Tweener {
     }
 
     /// One joint's search given the other joints' paths (`None` where not yet known).
-    pub fn joint_problem(&self, joint: usize, start: usize, goal: usize, steps: usize, paths: &[Option<Vec<usize>>]) -> JointProblem<'_> {
+    pub fn joint_problem(
+        &self,
+        joint: usize,
+        start: usize,
+        goal: usize,
+        steps: usize,
+        paths: &[Option<Vec<usize>>],
+    ) -> JointProblem<'_> {
         let unary = self.unary(joint, steps, paths);
         self.problem(joint, start, goal, steps, unary)
     }
 
-    fn problem(&self, joint: usize, start: usize, goal: usize, steps: usize, unary: Vec<Vec<f64>>) -> JointProblem<'_> {
+    fn problem(
+        &self,
+        joint: usize,
+        start: usize,
+        goal: usize,
+        steps: usize,
+        unary: Vec<Vec<f64>>,
+    ) -> JointProblem<'_> {
         let moves = &self.index[joint].moves;
         let n = moves.len();
         // Reverse Dijkstra from the goal over the move set, every state also able to jump.
@@ -363,13 +386,22 @@ impl Tweener {
     pub fn score(&self, paths: &[Vec<usize>], goals: &[usize]) -> f64 {
         let mut total = 0.0;
         for (joint, path) in paths.iter().enumerate() {
-            total += self.path_costs(joint, path, goals[joint], paths).iter().sum::<f64>();
+            total += self
+                .path_costs(joint, path, goals[joint], paths)
+                .iter()
+                .sum::<f64>();
         }
         total
     }
 
     /// (transition cost, network cost) of one joint's path.
-    fn path_costs(&self, joint: usize, path: &[usize], goal: usize, paths: &[Vec<usize>]) -> [f64; 2] {
+    fn path_costs(
+        &self,
+        joint: usize,
+        path: &[usize],
+        goal: usize,
+        paths: &[Vec<usize>],
+    ) -> [f64; 2] {
         let transitions = path
             .windows(2)
             .map(|w| self.transition_cost(joint, goal, w[0], w[1]))
@@ -418,10 +450,16 @@ impl Tweener {
             }
         }
         if !(request.frame_time > 0.0 && request.frame_time.is_finite()) {
-            return Err(TweenError::InvalidParameter("frame time must be positive".into()));
+            return Err(TweenError::InvalidParameter(
+                "frame time must be positive".into(),
+            ));
         }
-        let starts: Vec<usize> = (0..joints).map(|j| self.state_of(j, a.rotations[j])).collect();
-        let goals: Vec<usize> = (0..joints).map(|j| self.state_of(j, b.rotations[j])).collect();
+        let starts: Vec<usize> = (0..joints)
+            .map(|j| self.state_of(j, a.rotations[j]))
+            .collect();
+        let goals: Vec<usize> = (0..joints)
+            .map(|j| self.state_of(j, b.rotations[j]))
+            .collect();
         let frames = match request.frames {
             Some(n) => n,
             None => self.choose_frames(a, b, &starts, &goals, request.frame_time),
@@ -429,7 +467,12 @@ impl Tweener {
         let steps = self.steps_for(frames, request.frame_time);
         let mut rng = request.sample_seed.map(ChaCha8Rng::seed_from_u64);
         let (paths, cost) = self.search(&starts, &goals, steps, self.options.sweeps, rng.as_mut());
-        let poses = self.reconstruct(request, &paths, frames);
+        let residual = if request.sample_seed.is_some() {
+            self.options.sample_residual_weight
+        } else {
+            self.options.residual_weight
+        };
+        let poses = self.reconstruct(request, &paths, frames, residual);
         let joint_paths = paths
             .iter()
             .enumerate()
@@ -453,7 +496,14 @@ impl Tweener {
 
     /// The free length: the frame count minimising the duration prior's cost plus the
     /// search cost per joint.
-    fn choose_frames(&self, a: &Pose, b: &Pose, starts: &[usize], goals: &[usize], frame_time: f64) -> usize {
+    fn choose_frames(
+        &self,
+        a: &Pose,
+        b: &Pose,
+        starts: &[usize],
+        goals: &[usize],
+        frame_time: f64,
+    ) -> usize {
         let distance = pose_distance(&a.rotations, &b.rotations);
         let prior = &self.model.duration;
         let expected = prior.expected_s(distance);
@@ -468,8 +518,8 @@ impl Tweener {
                 .entry(steps)
                 .or_insert_with(|| self.search(starts, goals, steps, 0, None).1);
             let duration = (frames + 1) as f64 * frame_time;
-            let score = prior.cost(distance, duration)
-                + self.options.duration_cost_weight * cost / joints;
+            let score =
+                prior.cost(distance, duration) + self.options.duration_cost_weight * cost / joints;
             if score < best.0 {
                 best = (score, frames);
             }
@@ -480,10 +530,24 @@ impl Tweener {
     /// Frames from paths: a velocity-aware interpolation from A to B, plus the searched
     /// path's offset from the straight path between its end states, clamped to the
     /// corpus's range; the first frame is A and the last B exactly.
-    fn reconstruct(&self, request: &TweenRequest, paths: &[Vec<usize>], frames: usize) -> Vec<Pose> {
-        let a = request.context.last().cloned().unwrap_or_else(|| request.target.clone());
+    fn reconstruct(
+        &self,
+        request: &TweenRequest,
+        paths: &[Vec<usize>],
+        frames: usize,
+        residual: f64,
+    ) -> Vec<Pose> {
+        let a = request
+            .context
+            .last()
+            .cloned()
+            .unwrap_or_else(|| request.target.clone());
         let b = request.target;
-        let previous = request.context.len().checked_sub(2).map(|i| &request.context[i]);
+        let previous = request
+            .context
+            .len()
+            .checked_sub(2)
+            .map(|i| &request.context[i]);
         let ft = request.frame_time;
         let duration = (frames + 1) as f64 * ft;
         let gain = self.options.velocity_gain;
@@ -491,7 +555,8 @@ impl Tweener {
         let shape = |u: f64| u * (1.0 - u).powi(decay);
         let mut poses = Vec::with_capacity(frames + 2);
         poses.push(a.clone());
-        let root_velocity = previous.map_or(DVec3::ZERO, |p| (a.root_position - p.root_position) / ft) * gain;
+        let root_velocity =
+            previous.map_or(DVec3::ZERO, |p| (a.root_position - p.root_position) / ft) * gain;
         let joint_data: Vec<(DQuat, DVec3, DVec3, Vec<DVec3>)> = (0..a.rotations.len())
             .map(|j| {
                 let qa = a.rotations[j];
@@ -510,7 +575,8 @@ impl Tweener {
                     .iter()
                     .enumerate()
                     .map(|(k, &rep)| {
-                        let straight = slerp(reps[0], reps[reps.len() - 1], k as f64 / steps as f64);
+                        let straight =
+                            slerp(reps[0], reps[reps.len() - 1], k as f64 / steps as f64);
                         log_map(straight.inverse() * align_to(rep, straight))
                     })
                     .collect();
@@ -527,11 +593,15 @@ impl Tweener {
             for (j, (qa, chord, omega, offsets)) in joint_data.iter().enumerate() {
                 let tangent = *chord * u + (*omega * duration - *chord) * shape(u);
                 let base = *qa * exp_map(tangent);
-                let offset = catmull_rom(offsets, u) * self.options.residual_weight;
+                let offset = catmull_rom(offsets, u) * residual;
                 let q = (base * exp_map(offset)).normalize();
                 pose.rotations[j] = self.clamp_to_range(j, q, a.rotations[j], b.rotations[j]);
             }
-            for (t, (ta, tb)) in pose.translations.iter_mut().zip(a.translations.iter().zip(&b.translations)) {
+            for (t, (ta, tb)) in pose
+                .translations
+                .iter_mut()
+                .zip(a.translations.iter().zip(&b.translations))
+            {
                 *t = ta.lerp(*tb, u);
             }
             poses.push(pose);
@@ -549,16 +619,16 @@ impl Tweener {
         } else {
             (DQuat::IDENTITY, q)
         };
-        let va = model.coordinates_of(Model::searched_rotation(joint, qa));
-        let vb = model.coordinates_of(Model::searched_rotation(joint, qb));
+        let va = log_map(Model::searched_rotation(joint, qa));
+        let vb = log_map(Model::searched_rotation(joint, qb));
         let lo = model.range_min.min(va).min(vb);
         let hi = model.range_max.max(va).max(vb);
-        let v = model.coordinates_of(searched);
+        let v = log_map(searched);
         let clamped = v.clamp(lo, hi);
         if clamped == v {
             return q;
         }
-        let inside = model.reference * exp_map(clamped);
+        let inside = exp_map(clamped);
         align_to((heading * inside).normalize(), q)
     }
 
@@ -566,9 +636,9 @@ impl Tweener {
     pub fn within_range(&self, pose: &Pose, a: &Pose, b: &Pose, tolerance: f64) -> bool {
         (0..self.model.joints.len()).all(|j| {
             let model = &self.model.joints[j];
-            let v = model.coordinates_of(Model::searched_rotation(j, pose.rotations[j]));
-            let va = model.coordinates_of(Model::searched_rotation(j, a.rotations[j]));
-            let vb = model.coordinates_of(Model::searched_rotation(j, b.rotations[j]));
+            let v = log_map(Model::searched_rotation(j, pose.rotations[j]));
+            let va = log_map(Model::searched_rotation(j, a.rotations[j]));
+            let vb = log_map(Model::searched_rotation(j, b.rotations[j]));
             let lo = model.range_min.min(va).min(vb) - DVec3::splat(tolerance);
             let hi = model.range_max.max(va).max(vb) + DVec3::splat(tolerance);
             v.cmpge(lo).all() && v.cmple(hi).all()
@@ -598,7 +668,10 @@ fn catmull_rom(values: &[DVec3], u: f64) -> DVec3 {
     let (p0, p1, m0, m1) = (values[k], values[k + 1], tangent(k), tangent(k + 1));
     let s2 = s * s;
     let s3 = s2 * s;
-    p0 * (2.0 * s3 - 3.0 * s2 + 1.0) + m0 * (s3 - 2.0 * s2 + s) + p1 * (-2.0 * s3 + 3.0 * s2) + m1 * (s3 - s2)
+    p0 * (2.0 * s3 - 3.0 * s2 + 1.0)
+        + m0 * (s3 - 2.0 * s2 + s)
+        + p1 * (-2.0 * s3 + 3.0 * s2)
+        + m1 * (s3 - s2)
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -646,7 +719,10 @@ impl SearchSpace for JointProblem<'_> {
             }
         }
         let to_goal = reaches_goal.min(self.jump[state as usize]);
-        out.push(((self.goal as u32, next as u32), to_goal + self.unary[next][self.goal]));
+        out.push((
+            (self.goal as u32, next as u32),
+            to_goal + self.unary[next][self.goal],
+        ));
     }
     fn heuristic(&self, &(state, step): &(u32, u32)) -> f64 {
         let step = step as usize;

@@ -1,0 +1,55 @@
+//! The `motionmind` method: choreo-tween's corpus-based in-betweening under the harness.
+
+use crate::method::{InbetweenMethod, Window};
+use choreo_motion::Clip;
+use choreo_tween::learn::{learn, LearnOptions};
+use choreo_tween::{TweenError, TweenOptions, TweenRequest, Tweener};
+
+/// MotionMind learned from the training clips (reduced to the main joints, one topology).
+pub struct MotionMind {
+    tweener: Tweener,
+}
+
+impl MotionMind {
+    /// Learns the model from the prepared training clips with the default options.
+    pub fn learn(corpus: &[Clip]) -> Result<MotionMind, TweenError> {
+        Self::learn_with(corpus, &LearnOptions::default(), TweenOptions::default())
+    }
+
+    pub fn learn_with(
+        corpus: &[Clip],
+        learn_options: &LearnOptions,
+        options: TweenOptions,
+    ) -> Result<MotionMind, TweenError> {
+        let model = learn(corpus, learn_options)?;
+        Ok(MotionMind {
+            tweener: Tweener::new(model, options),
+        })
+    }
+
+    pub fn tweener(&self) -> &Tweener {
+        &self.tweener
+    }
+}
+
+impl InbetweenMethod for MotionMind {
+    fn name(&self) -> &str {
+        "motionmind"
+    }
+
+    fn inbetween(&self, window: &Window) -> Option<Vec<choreo_motion::Pose>> {
+        let n = window.transition_frames;
+        let tween = self
+            .tweener
+            .tween(&TweenRequest {
+                skeleton: window.skeleton,
+                frame_time: window.frame_time,
+                context: window.context,
+                target: window.target,
+                frames: Some(n),
+                sample_seed: None,
+            })
+            .ok()?;
+        Some(tween.poses[1..=n].to_vec())
+    }
+}

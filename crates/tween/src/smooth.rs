@@ -1,0 +1,143 @@
+//! Smoothing jarring boundaries: each is replaced by a tween between the frames on
+//! either side of a window around it.
+
+use crate::error::{Result, TweenError};
+use crate::tween::{TweenRequest, Tweener};
+use choreo_motion::quat::angle_between;
+use choreo_motion::{Clip, Pose};
+
+/// Without a map, a boundary is a frame whose largest joint change exceeds the corpus's
+/// 99th percentile (at the clip's frame time) by this factor.
+pub const DETECTION_FACTOR: f64 = 2.0;
+
+/// The most frames a window grows to on each side when its size is free.
+pub const MAX_HALF_WINDOW: usize = 45;
+
+/// One boundary's jump before and after.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct BoundaryReport {
+    /// The frame whose change from the one before is the jump.
+    pub frame: usize,
+    /// Largest joint angle change (radians) at the boundary before smoothing.
+    pub before: f64,
+    /// Largest joint angle change over the replaced window after smoothing.
+    pub after: f64,
+    /// The corpus's 99th percentile of per-frame change at the clip's frame time.
+    pub threshold: f64,
+    /// Frames replaced: `first..=last`.
+    pub first: usize,
+    pub last: usize,
+}
+
+/// The largest joint angle change between two poses (radians).
+pub fn largest_joint_change(a: &Pose, b: &Pose) -> f64 {
+    a.rotations
+        .iter()
+        .zip(&b.rotations)
+        .map(|(x, y)| angle_between(*x, *y))
+        .fold(0.0, f64::max)
+}
+
+/// The boundaries found by the corpus's per-frame change.
+pub fn detect_boundaries(tweener: &Tweener, clip: &Clip) -> Vec<usize> {
+    let threshold = tweener.model.frame_change_p99 * clip.frame_time * DETECTION_FACTOR;
+    (1..clip.frames())
+        .filter(|&i| largest_joint_change(&clip.poses[i - 1], &clip.poses[i]) > threshold)
+        .collect()
+}
+
+/// Smooths `clip` at `boundaries` (frame indices; `None` detects them). `half_window`
+/// fixes the frames replaced on each side; `None` grows it until the window's largest
+/// per-frame change is within the corpus's 99th percentile (or [`MAX_HALF_WINDOW`]).
+pub fn smooth(
+    tweener: &Tweener,
+    clip: &Clip,
+    boundaries: Option<&[usize]>,
+    half_window: Option<usize>,
+) -> Result<(Clip, Vec<BoundaryReport>)> {
+    if clip.frames() < 3 {
+        return Err(TweenError::InvalidParameter(format!(
+            "clip {} has {} frames; smoothing needs 3 or more",
+            clip.name,
+            clip.frames()
+        )));
+    }
+    let mut boundaries: Vec<usize> = match boundaries {
+        Some(b) => b.to_vec(),
+        None => detect_boundaries(tweener, clip),
+    };
+    boundaries.sort_unstable();
+    boundaries.dedup();
+    if let Some(&bad) = boundaries.iter().find(|&&b| b == 0 || b >= clip.frames()) {
+        return Err(TweenError::InvalidParameter(format!(
+            "boundary {bad} is not between two frames of {} (1..{})",
+            clip.name,
+            clip.frames()
+        )));
+    }
+    let threshold = tweener.model.frame_change_p99 * clip.frame_time;
+    let mut out = clip.clone();
+    let mut reports = Vec::new();
+    let mut done_until = 0usize; // frames before this are settled
+    let last_frame = clip.frames() - 1;
+    for (i, &b) in boundaries.iter().enumerate() {
+        let before = largest_joint_change(&clip.poses[b - 1], &clip.poses[b]);
+        if b < done_until {
+            continue; // inside an earlier window
+        }
+        let next = boundaries.get(i + 1).copied();
+        let sizes: Vec<usize> = match half_window {
+            Some(k) => vec![k.max(1)],
+            None => (2..=MAX_HALF_WINDOW).collect(),
+        };
+        let mut best: Option<(f64, usize, usize, Vec<Pose>)> = None;
+        for k in sizes {
+            // Keep frames ..=left and right.. ; the tween replaces those between.
+            let left = (b - 1).saturating_sub(k).max(done_until.saturating_sub(1));
+            let mut right = (b + k).min(last_frame);
+            if let Some(n) = next {
+                // Leave the next boundary's own window some room unless it merges.
+                if n > b && n <= right && half_window.is_some() {
+                    right = right.max(n.min(last_frame));
+                }
+            }
+            let context_start = left.saturating_sub(9);
+            let frames = right - left - 1;
+            let tween = tweener.tween(&TweenRequest {
+                skeleton: &out.skeleton,
+                frame_time: out.frame_time,
+                context: &out.poses[context_start..=left],
+                target: &out.poses[right],
+                frames: Some(frames),
+                sample_seed: None,
+            })?;
+            let after = tween
+                .poses
+                .windows(2)
+                .map(|w| largest_joint_change(&w[0], &w[1]))
+                .fold(0.0, f64::max);
+            let better = best.as_ref().is_none_or(|(a, ..)| after < *a);
+            if better {
+                best = Some((after, left, right, tween.poses));
+            }
+            if after <= threshold || (left == 0 && right == last_frame) {
+                break;
+            }
+        }
+        if let Some((after, left, right, poses)) = best {
+            for (offset, pose) in poses.into_iter().enumerate() {
+                out.poses[left + offset] = pose;
+            }
+            reports.push(BoundaryReport {
+                frame: b,
+                before,
+                after,
+                threshold,
+                first: left + 1,
+                last: right - 1,
+            });
+            done_until = right;
+        }
+    }
+    Ok((out, reports))
+}

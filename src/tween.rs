@@ -1,0 +1,84 @@
+//! `choreo tween`: corpus-based in-betweening from FILE@FRAME to FILE@FRAME.
+
+use crate::cli::TweenArgs;
+use crate::output::{refuse_overwriting_inputs, write_atomically};
+use anyhow::{bail, Context, Result};
+use choreo_motion::bvh::write_bvh;
+use choreo_motion::load::{load_clip, LoadOptions};
+use choreo_motion::reduce::reduce_to_main_joints;
+use choreo_motion::Clip;
+use choreo_tween::{TweenOptions, TweenRequest, Tweener};
+use std::path::PathBuf;
+
+/// Splits `FILE@FRAME`.
+pub fn parse_posture(text: &str) -> Result<(PathBuf, usize)> {
+    let Some((file, frame)) = text.rsplit_once('@') else {
+        bail!("{text}: expected FILE@FRAME (a frame number counted from 0)");
+    };
+    let frame: usize = frame.parse().with_context(|| {
+        format!("{text}: expected FILE@FRAME with FRAME a whole number, not {frame:?}")
+    })?;
+    Ok((PathBuf::from(file), frame))
+}
+
+fn load_posture(text: &str, options: &LoadOptions) -> Result<(Clip, usize, PathBuf)> {
+    let (path, frame) = parse_posture(text)?;
+    let clip = reduce_to_main_joints(&load_clip(&path, options)?)
+        .with_context(|| format!("{}: cannot reduce to the main joints", path.display()))?;
+    if frame >= clip.frames() {
+        bail!(
+            "{}: frame {frame} is past the clip's last frame {}",
+            path.display(),
+            clip.frames().saturating_sub(1)
+        );
+    }
+    Ok((clip, frame, path))
+}
+
+pub fn run(args: &TweenArgs) -> Result<()> {
+    let options = crate::load_options(&args.amc);
+    let (from, a, from_path) = load_posture(&args.from, &options)?;
+    let (to, b, to_path) = load_posture(&args.to, &options)?;
+    let mut inputs = args.corpus.clone();
+    inputs.extend([from_path, to_path]);
+    refuse_overwriting_inputs(&args.output, &inputs)?;
+    let model = crate::corpus::model_from(&args.corpus, &options, true)?;
+    let tweener = Tweener::new(model, TweenOptions::default());
+    let tween = tweener
+        .tween(&TweenRequest {
+            skeleton: &from.skeleton,
+            frame_time: from.frame_time,
+            context: &from.poses[a.saturating_sub(9)..=a],
+            target: &to.poses[b],
+            frames: args.frames,
+            sample_seed: if args.sample { args.seed } else { None },
+        })
+        .context("cannot tween")?;
+    if args.explain {
+        println!(
+            "T = {} posture steps at {} Hz; {} frames between A and B at {:.3} fps; score {:.3}",
+            tween.steps,
+            tweener.model.posture_rate,
+            tween.poses.len() - 2,
+            from.fps(),
+            tween.cost
+        );
+        for path in &tween.paths {
+            let states: Vec<String> = path.states.iter().map(|s| s.to_string()).collect();
+            println!(
+                "{:<12} transitions {:>7.3}  network {:>7.3}  states {}",
+                path.name,
+                path.transition_cost,
+                path.network_cost,
+                states.join(" ")
+            );
+        }
+    }
+    let clip = Clip {
+        name: "tween".into(),
+        skeleton: from.skeleton.clone(),
+        frame_time: from.frame_time,
+        poses: tween.poses,
+    };
+    write_atomically(&args.output, write_bvh(&clip).as_bytes())
+}
