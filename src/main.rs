@@ -5,8 +5,12 @@ mod convert;
 mod corpus;
 mod eval;
 mod info;
+mod info;
+mod output;
 mod output;
 mod plot;
+mod smooth;
+mod tween;
 mod vary;
 
 use clap::Parser;
@@ -40,6 +44,8 @@ fn run(cli: cli::Cli) -> anyhow::Result<()> {
         cli::Command::Plot(args) => plot::run(args),
         cli::Command::Vary(args) => vary::run(&args),
         cli::Command::Eval(args) => eval::run(args),
+        cli::Command::Tween(args) => tween::run(&args),
+        cli::Command::Smooth(args) => smooth::run(&args),
     }
 }
 
