@@ -703,7 +703,8 @@ pub fn parse_asf(text: &str, path: &Path) -> Result<Asf> {
             .chunks(2)
             .map(|pair| (angle.to_radians(pair[0]), angle.to_radians(pair[1])))
             .collect();
-        bone.parent = parents[index].ok_or_else(|| {
+        // A bone defined after :hierarchy is not in it.
+        bone.parent = parents.get(index).copied().flatten().ok_or_else(|| {
             MotionError::parse(path, None, format!("bone '{}' in :hierarchy", bone.name))
         })?;
     }

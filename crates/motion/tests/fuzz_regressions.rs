@@ -114,3 +114,12 @@ fn a_bone_vector_beyond_the_bvh_bound_is_refused_naming_its_bone() {
     check_asf(&text, Path::new("inside.asf"));
     assert!(parse_asf(&text, Path::new("inside.asf")).is_ok());
 }
+
+#[test]
+fn a_bone_defined_after_the_hierarchy_is_reported_missing_from_it() {
+    let text = include_str!("regressions/asf/bonedata_after_hierarchy.asf");
+    let error = parse_asf(text, Path::new("late.asf"))
+        .unwrap_err()
+        .to_string();
+    assert_eq!(error, "late.asf: bone 'thigh' in :hierarchy");
+}
