@@ -29,9 +29,30 @@ pub fn read_bvh(path: &Path) -> Result<Clip> {
     parse_bvh(&read_text(path, "a BVH text file")?, path)
 }
 
+/// The largest motion file the readers take (2 GiB): about 10^6 frames of a
+/// 22-joint, 132-channel BVH or of a 31-bone CMU AMC. Larger files (or endless ones,
+/// like a device) are refused before they can exhaust memory.
+pub const MAX_FILE_BYTES: u64 = 2 << 30;
+
 /// Reads a text file; bytes that are not UTF-8 are an error naming the file.
 pub(crate) fn read_text(path: &Path, kind: &str) -> Result<String> {
-    let bytes = std::fs::read(path).map_err(|e| MotionError::io(path, e))?;
+    read_text_at_most(path, kind, MAX_FILE_BYTES)
+}
+
+fn read_text_at_most(path: &Path, kind: &str, max_bytes: u64) -> Result<String> {
+    use std::io::Read as _;
+    let file = std::fs::File::open(path).map_err(|e| MotionError::io(path, e))?;
+    let mut bytes = Vec::new();
+    file.take(max_bytes + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| MotionError::io(path, e))?;
+    if bytes.len() as u64 > max_bytes {
+        return Err(MotionError::parse(
+            path,
+            None,
+            format!("{kind} of at most {max_bytes} bytes (the file is larger)"),
+        ));
+    }
     String::from_utf8(bytes).map_err(|_| {
         MotionError::parse(
             path,
@@ -39,6 +60,31 @@ pub(crate) fn read_text(path: &Path, kind: &str) -> Result<String> {
             format!("{kind} (found bytes that are not UTF-8)"),
         )
     })
+}
+
+#[cfg(test)]
+mod file_size_tests {
+    use super::*;
+
+    #[test]
+    fn files_beyond_the_size_limit_are_refused_naming_the_file() {
+        let dir = std::env::temp_dir().join(format!("choreo-size-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("big.bvh");
+        std::fs::write(&path, "HIERARCHY\n").unwrap();
+        let error = read_text_at_most(&path, "a BVH text file", 9).unwrap_err();
+        assert!(
+            error
+                .to_string()
+                .ends_with("big.bvh: a BVH text file of at most 9 bytes (the file is larger)"),
+            "{error}"
+        );
+        assert_eq!(
+            read_text_at_most(&path, "a BVH text file", 10).unwrap(),
+            "HIERARCHY\n"
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }
 
 /// Walks whitespace-separated tokens line by line, remembering 1-based line numbers.
