@@ -5,8 +5,6 @@ mod convert;
 mod corpus;
 mod eval;
 mod info;
-mod info;
-mod output;
 mod output;
 mod plot;
 mod smooth;
