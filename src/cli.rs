@@ -1,5 +1,6 @@
 //! The command line, as clap definitions only: no logic here.
 
+use choreo_motion::reduce::JointSelection;
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 
@@ -17,8 +18,131 @@ pub enum Command {
     Info(InfoArgs),
     /// Convert a BVH or AMC clip to BVH.
     Convert(ConvertArgs),
+    /// Build, learn and study corpora.
+    Corpus(CorpusArgs),
     /// Draw a figure: PNG or SVG by the output's extension (GIF for `anim`).
     Plot(PlotArgs),
+    /// Make a chaotic variation of a clip: its units replayed in the order a chaotic
+    /// trajectory picks them (see docs/variation.md).
+    Vary(Box<VaryArgs>),
+    /// Measure methods under the LAFAN1 protocol.
+    Eval(EvalArgs),
+    /// Corpus-based in-betweening from one posture to another (MotionMind).
+    Tween(TweenArgs),
+    /// Replace the jarring boundaries of a clip by corpus-based tweens.
+    Smooth(SmoothArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct CorpusArgs {
+    #[command(subcommand)]
+    pub command: CorpusCommand,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum CorpusCommand {
+    /// Expand an authored corpus (vocabulary.toml and pieces.toml) into one BVH per piece.
+    Build(CorpusBuildArgs),
+    /// Learn a MotionMind model (graphs, network, priors) from motion files.
+    Learn(CorpusLearnArgs),
+    /// Print each joint's states, edges, strongly connected components, mean
+    /// out-degree and conditional table size.
+    Stats(CorpusStatsArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct CorpusBuildArgs {
+    /// The corpus folder, e.g. corpus/ballet.
+    #[arg(value_name = "DIR")]
+    pub folder: PathBuf,
+    /// The folder to write the BVH files to (created if missing).
+    #[arg(short, long, value_name = "DIR")]
+    pub output: PathBuf,
+    /// The seed of the human variability (the committed corpus uses the default).
+    #[arg(long, default_value_t = choreo_corpus::DEFAULT_SEED)]
+    pub seed: u64,
+}
+
+#[derive(Debug, Args)]
+pub struct CorpusLearnArgs {
+    /// Motion files (.bvh, .amc) or folders of them.
+    #[arg(required = true, value_name = "FILES|DIRS")]
+    pub paths: Vec<PathBuf>,
+    /// The model file to write (JSON).
+    #[arg(short, long, value_name = "MODEL.json")]
+    pub output: PathBuf,
+    /// Postures per second sampled from the clips.
+    #[arg(long, value_name = "HZ", default_value_t = 10.0)]
+    pub rate: f64,
+    /// Grid cell size on each joint's log map, in degrees.
+    #[arg(long, value_name = "DEG", default_value_t = 10.0)]
+    pub cell: f64,
+    #[command(flatten)]
+    pub amc: AmcArgs,
+}
+
+#[derive(Debug, Args)]
+pub struct CorpusStatsArgs {
+    /// A model file (.json), or motion files or folders to learn one from.
+    #[arg(required = true, value_name = "MODEL|FILES|DIRS")]
+    pub paths: Vec<PathBuf>,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    pub json: bool,
+    #[command(flatten)]
+    pub amc: AmcArgs,
+}
+
+#[derive(Debug, Args)]
+pub struct TweenArgs {
+    /// A model file (.json), or motion files or folders to learn one from.
+    #[arg(long, required = true, num_args = 1.., value_name = "MODEL|FILES|DIRS")]
+    pub corpus: Vec<PathBuf>,
+    /// Posture A: FILE@FRAME (frames from 0; the frames before it are the context).
+    #[arg(long, value_name = "FILE@FRAME")]
+    pub from: String,
+    /// Posture B: FILE@FRAME.
+    #[arg(long, value_name = "FILE@FRAME")]
+    pub to: String,
+    /// Frames strictly between A and B (default: chosen from the corpus).
+    #[arg(long, value_name = "N")]
+    pub frames: Option<usize>,
+    /// Draw the path at a temperature instead of taking the most probable one.
+    #[arg(long, requires = "seed")]
+    pub sample: bool,
+    /// The seed of --sample.
+    #[arg(long, value_name = "S")]
+    pub seed: Option<u64>,
+    /// Print T and each joint's path of states and its cost.
+    #[arg(long)]
+    pub explain: bool,
+    /// The BVH file to write (A, the tween, B).
+    #[arg(short, long, value_name = "OUT.bvh")]
+    pub output: PathBuf,
+    #[command(flatten)]
+    pub amc: AmcArgs,
+}
+
+#[derive(Debug, Args)]
+pub struct SmoothArgs {
+    /// The clip to smooth (.bvh or .amc).
+    #[arg(value_name = "IN")]
+    pub input: PathBuf,
+    /// A model file (.json), or motion files or folders to learn one from.
+    #[arg(long, required = true, num_args = 1.., value_name = "MODEL|FILES|DIRS")]
+    pub corpus: Vec<PathBuf>,
+    /// The BVH file to write.
+    #[arg(short, long, value_name = "OUT.bvh")]
+    pub output: PathBuf,
+    /// The map `choreo vary` wrote; its `boundaries` (output frame indices) are smoothed.
+    #[arg(long, value_name = "MAP.json")]
+    pub map: Option<PathBuf>,
+    /// Frames replaced on each side of a boundary (default: grown until the jump is
+    /// within the corpus's 99th percentile).
+    #[arg(long, value_name = "K")]
+    pub window: Option<usize>,
+    #[command(flatten)]
+    pub amc: AmcArgs,
 }
 
 /// How to read AMC files (shared by every command that loads clips).
@@ -52,6 +176,14 @@ pub struct ConvertArgs {
     /// The BVH file to write.
     #[arg(short, long, value_name = "OUT.bvh")]
     pub output: PathBuf,
+    /// Joints to keep: `main` (the main-joint roles, named by role), `all`, or the
+    /// file's joint names separated by commas (the root is always kept). Dropped
+    /// joints fold into the kept ones; kept joints keep their global positions.
+    #[arg(long, value_name = "main|all|NAME,...", default_value = "all")]
+    pub joints: JointSelection,
+    /// Resample to N frames per second (slerp; the duration is kept).
+    #[arg(long, value_name = "N")]
+    pub fps: Option<f64>,
     #[command(flatten)]
     pub amc: AmcArgs,
 }
@@ -196,6 +328,109 @@ pub struct PlotAnimArgs {
     pub fps: f64,
     #[command(flatten)]
     pub output: FigureOutput,
+    #[command(flatten)]
+    pub amc: AmcArgs,
+}
+
+#[derive(Debug, Args)]
+pub struct VaryArgs {
+    /// The clip to vary (.bvh or .amc).
+    #[arg(value_name = "SOURCE")]
+    pub source: PathBuf,
+    /// The BVH file to write (not needed with --sweep).
+    #[arg(short, long, value_name = "OUT.bvh", required_unless_present = "sweep")]
+    pub output: Option<PathBuf>,
+    /// The dynamical system.
+    #[arg(long, value_name = "lorenz|rossler", default_value = "lorenz")]
+    pub system: String,
+    /// The system's parameters (Lorenz sigma,r,b default 10,28,8/3; Rossler a,b,c default 0.2,0.2,5.7).
+    #[arg(long, value_name = "A,B,C", allow_hyphen_values = true)]
+    pub params: Option<String>,
+    /// The reference trajectory's initial condition (default 1,1,1).
+    #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]
+    pub ref_ic: Option<String>,
+    /// The variation's initial condition (default: the reference's with x - 0.001).
+    #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]
+    pub ic: Option<String>,
+    /// How a variation state picks a source unit.
+    #[arg(
+        long,
+        value_name = "nearest|dabby|nearest-x",
+        default_value = "nearest"
+    )]
+    pub mapping: String,
+    /// What a unit is: one frame, one move (cut at the body's stillest moments; move:S
+    /// sets the shortest move in seconds, default 0.5), or chunks of K frames.
+    #[arg(long, value_name = "frame|move|chunk:K", default_value = "frame")]
+    pub unit: String,
+    /// The variation's length in units (default: the source's number of units).
+    #[arg(long, value_name = "M")]
+    pub length: Option<usize>,
+    /// Also write the map of the variation as JSON.
+    #[arg(long, value_name = "MAP.json")]
+    pub map: Option<PathBuf>,
+    /// Print the analysis: fraction kept, opening, boundaries, distinct units, longest run.
+    #[arg(long)]
+    pub report: bool,
+    /// Print the analysis for each of these offsets of the x initial condition
+    /// (comma-separated, e.g. 1e-4,1e-3,1e-2,0.1,1) instead of writing a variation.
+    #[arg(long, value_name = "OFFSETS", allow_hyphen_values = true)]
+    pub sweep: Option<String>,
+    /// The integrator: fixed-step RK4, or adaptive Dopri5 sampled at the same times.
+    #[arg(long, value_name = "rk4|dopri5", default_value = "rk4")]
+    pub integrator: String,
+    /// The step h (default 0.01).
+    #[arg(long, value_name = "H")]
+    pub step: Option<f64>,
+    /// Steps between two units' states (default: the units spread over 40 time units
+    /// of Lorenz, 600 of Rossler).
+    #[arg(long, value_name = "STEPS")]
+    pub stride: Option<usize>,
+    #[command(flatten)]
+    pub amc: AmcArgs,
+}
+
+#[derive(Debug, Args)]
+pub struct EvalArgs {
+    #[command(subcommand)]
+    pub command: EvalCommand,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum EvalCommand {
+    /// In-betweening methods on the windows of the test clips, against the baselines:
+    /// L2Q, L2P, NPSS, foot skating, range violations, end jumps and time.
+    Inbetween(InbetweenArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct InbetweenArgs {
+    /// Training clips or folders: what methods learn from, and the normalisation
+    /// statistics, joint ranges and per-frame change percentiles.
+    #[arg(long, required = true, num_args = 1.., value_name = "FILE|DIR")]
+    pub corpus: Vec<PathBuf>,
+    /// Test clips or folders: the windows to measure on.
+    #[arg(long, required = true, num_args = 1.., value_name = "FILE|DIR")]
+    pub test: Vec<PathBuf>,
+    /// Transition lengths n, in frames at 30 fps.
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "5,15,30",
+        value_name = "N,N,..."
+    )]
+    pub lengths: Vec<usize>,
+    /// Methods to measure.
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "zero,interp",
+        value_name = "NAME,..."
+    )]
+    pub methods: Vec<String>,
+    /// Write the report as JSON here.
+    #[arg(long, value_name = "OUT.json")]
+    pub json: Option<PathBuf>,
     #[command(flatten)]
     pub amc: AmcArgs,
 }

@@ -70,6 +70,12 @@ impl Protocol {
         Ok(())
     }
 
+    /// Whether a clip at `fps` is at the protocol's rate: within 0.01%, since files
+    /// round their frame time (BVH's `0.033333` is 30.00003 fps).
+    pub fn same_rate(&self, fps: f64) -> bool {
+        (fps - self.fps).abs() <= 1e-4 * self.fps
+    }
+
     /// The longest transition a window holds.
     pub fn longest_transition(&self) -> usize {
         self.window_frames.saturating_sub(self.context + 1)
@@ -84,6 +90,20 @@ impl Protocol {
             .step_by(self.offset)
             .collect()
     }
+}
+
+/// Reduces a clip to the main joints, resamples it to the protocol's rate (unless it
+/// is already within 0.01% of it) and makes its rotations hemisphere-continuous: the
+/// form every clip is evaluated in.
+pub fn prepare_clip(clip: &Clip, protocol: &Protocol) -> Result<Clip> {
+    let reduced = choreo_motion::reduce::reduce_to_main_joints(clip)?;
+    let mut prepared = if protocol.same_rate(reduced.fps()) {
+        reduced
+    } else {
+        choreo_motion::resample::resample(&reduced, protocol.fps)?
+    };
+    prepared.make_rotations_continuous();
+    Ok(prepared)
 }
 
 /// Horizontal facing of a pose: the unit forward direction on the floor (Y up).
