@@ -194,7 +194,7 @@ pub struct PlotArgs {
     pub figure: PlotFigure,
 }
 
-/// The figures `choreo plot` draws. Frame numbers count from 1.
+/// The figures `choreo plot` draws. Frame numbers count from 0, as in `choreo tween`.
 #[derive(Debug, Subcommand)]
 pub enum PlotFigure {
     /// A stick figure of one posture: bones, joints, left and right sides, the floor.
@@ -213,6 +213,9 @@ pub enum PlotFigure {
     /// recomputed from the map's system, parameters and initial conditions, in 3-D and
     /// on the three planes, with the labelled unit states.
     Attractor(PlotAttractorArgs),
+    /// A joint transition graph of a tween model (`choreo corpus learn`): states as
+    /// numbered nodes, transitions shaded and widened by probability.
+    Graph(PlotGraphArgs),
 }
 
 #[derive(Debug, Args)]
@@ -433,4 +436,35 @@ pub struct InbetweenArgs {
     pub json: Option<PathBuf>,
     #[command(flatten)]
     pub amc: AmcArgs,
+}
+
+#[derive(Debug, Args)]
+pub struct PlotGraphArgs {
+    /// The tween model (JSON, from `choreo corpus learn`).
+    #[arg(value_name = "MODEL.json")]
+    pub model: PathBuf,
+    /// The joint whose transition graph is drawn.
+    #[arg(long)]
+    pub joint: String,
+    /// Draw at most this many states, the most visited ones (edges among them).
+    #[arg(long, default_value_t = 40)]
+    pub max_states: usize,
+    /// Also draw each state's self-loop (every state has one).
+    #[arg(long)]
+    pub self_loops: bool,
+    /// Leave out transitions less probable than this.
+    #[arg(long, value_name = "P", default_value_t = 0.05)]
+    pub min_probability: f64,
+    /// Also draw states left with no edge to another drawn state.
+    #[arg(long)]
+    pub isolated: bool,
+    /// Node placement: force (a force layout started from the log-map projection) or
+    /// projection (the principal axes of the states' log maps).
+    #[arg(long, default_value = "force")]
+    pub layout: String,
+    /// The force layout's seed.
+    #[arg(long, default_value_t = 7)]
+    pub seed: u64,
+    #[command(flatten)]
+    pub output: FigureOutput,
 }

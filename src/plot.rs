@@ -2,7 +2,7 @@
 
 use crate::cli::{
     AmcArgs, FigureOutput, PlotAnglesArgs, PlotAnimArgs, PlotArgs, PlotAttractorArgs, PlotFigure,
-    PlotFilmstripArgs, PlotMapArgs, PlotPoseArgs,
+    PlotFilmstripArgs, PlotGraphArgs, PlotMapArgs, PlotPoseArgs,
 };
 use crate::output;
 use anyhow::{bail, Context, Result};
@@ -12,6 +12,7 @@ use choreo_render::angles::{AngleCurve, AnglePanel, AngleTracesFigure, CurveKind
 use choreo_render::anim::{AnimatedClip, Animation};
 use choreo_render::attractor::{AttractorFigure, LabelledState};
 use choreo_render::filmstrip::{FilmPanel, Filmstrip};
+use choreo_render::graph::{GraphEdge, GraphLayout, GraphNode, TransitionGraphFigure};
 use choreo_render::map::VariationMapFigure;
 use choreo_render::stick::{PoseFigure, StickPose, View};
 use choreo_render::{tick, Figure, Format};
@@ -26,6 +27,7 @@ pub fn run(args: PlotArgs) -> Result<()> {
         PlotFigure::Anim(args) => anim(args),
         PlotFigure::Map(args) => map(args),
         PlotFigure::Attractor(args) => attractor(args),
+        PlotFigure::Graph(args) => graph(args),
     }
 }
 
@@ -180,16 +182,16 @@ fn parse_view(text: &str) -> Result<View> {
     })
 }
 
-/// A 1-based frame number checked against the clip, as a 0-based index.
+/// A frame number (from 0, as everywhere in choreo) checked against the clip.
 fn frame_index(clip: &Clip, path: &Path, frame: usize) -> Result<usize> {
-    if frame == 0 || frame > clip.frames() {
+    if frame >= clip.frames() {
         bail!(
-            "{}: frame {frame} is outside the clip's frames 1..{}",
+            "{}: frame {frame} is outside the clip's frames 0..{}",
             path.display(),
-            clip.frames()
+            clip.frames() - 1
         );
     }
-    Ok(frame - 1)
+    Ok(frame)
 }
 
 /// Checks the output's format, refuses to overwrite inputs, renders and writes.
@@ -275,7 +277,7 @@ fn filmstrip(args: PlotFilmstripArgs) -> Result<()> {
             .collect();
         let frames = indices
             .iter()
-            .map(|&i| panel(&clip, i, format!("{}", i + 1)))
+            .map(|&i| panel(&clip, i, format!("{i}")))
             .collect();
         let title = args
             .output
@@ -305,15 +307,15 @@ fn filmstrip(args: PlotFilmstripArgs) -> Result<()> {
         let row = |clip: &Clip, path: &Path| -> Result<(Vec<FilmPanel>, Option<usize>)> {
             if k >= clip.frames() {
                 bail!(
-                    "{}: frame {boundary} is outside the clip's frames 1..{}",
+                    "{}: frame {boundary} is outside the clip's frames 0..{}",
                     path.display(),
-                    clip.frames()
+                    clip.frames() - 1
                 );
             }
             let first = k.saturating_sub(args.around.max(1));
             let last = (k + args.around.max(1)).min(clip.frames());
             let panels = (first..last)
-                .map(|i| panel(clip, i, format!("{}", i + 1)))
+                .map(|i| panel(clip, i, format!("{i}")))
                 .collect();
             Ok((panels, Some(k - 1 - first)))
         };
@@ -532,4 +534,107 @@ fn anim(args: PlotAnimArgs) -> Result<()> {
     output::write_atomically(&args.output.output, &bytes)?;
     println!("wrote {}", args.output.output.display());
     Ok(())
+}
+
+fn graph(args: PlotGraphArgs) -> Result<()> {
+    check_still_output(&args.output, &[&args.model])?;
+    let layout = match args.layout.as_str() {
+        "force" => GraphLayout::Force {
+            seed: args.seed,
+            iterations: 300,
+        },
+        "projection" => GraphLayout::Projection,
+        other => bail!("--layout {other}: expected force or projection"),
+    };
+    if !(0.0..=1.0).contains(&args.min_probability) {
+        bail!(
+            "--min-probability {}: expected a probability in 0..1",
+            args.min_probability
+        );
+    }
+    if args.max_states < 2 {
+        bail!("--max-states {}: expected at least 2", args.max_states);
+    }
+    let model = choreo_tween::Model::load(&args.model)?;
+    let joint = model
+        .joints
+        .iter()
+        .find(|j| j.name == args.joint)
+        .with_context(|| {
+            let names: Vec<&str> = model.joints.iter().map(|j| j.name.as_str()).collect();
+            format!(
+                "{}: no joint named '{}' (the model's joints are {})",
+                args.model.display(),
+                args.joint,
+                names.join(", ")
+            )
+        })?;
+    // The most visited states, in the model's numbering.
+    let mut kept: Vec<usize> = (0..joint.states.len()).collect();
+    kept.sort_by(|&a, &b| {
+        joint.states[b]
+            .count
+            .cmp(&joint.states[a].count)
+            .then(a.cmp(&b))
+    });
+    kept.truncate(args.max_states);
+    kept.sort_unstable();
+    let position_of = |state: usize| kept.binary_search(&state).ok();
+    let nodes = kept
+        .iter()
+        .map(|&s| GraphNode {
+            label: format!("{s}"),
+            point: Some(joint.states[s].coordinates.to_array()),
+            visits: joint.states[s].count as f64,
+        })
+        .collect();
+    let mut edges = Vec::new();
+    let mut weak = 0;
+    for (from, outgoing) in joint.edges.iter().enumerate() {
+        let Some(a) = position_of(from) else { continue };
+        for edge in outgoing {
+            let Some(b) = position_of(edge.to as usize) else {
+                continue;
+            };
+            if a == b && !args.self_loops {
+                continue;
+            }
+            let probability = (-edge.cost).exp().clamp(0.0, 1.0);
+            if probability < args.min_probability {
+                weak += 1;
+                continue;
+            }
+            edges.push(GraphEdge {
+                from: a,
+                to: b,
+                probability,
+            });
+        }
+    }
+    let title = args.output.title.clone().unwrap_or_else(|| {
+        format!(
+            "Joint transition graph: {} ({} of {} states, cells of {}°)",
+            joint.name,
+            kept.len(),
+            joint.states.len(),
+            tick(model.cell_degrees)
+        )
+    });
+    let mut figure = TransitionGraphFigure::new(title, nodes, edges);
+    figure.layout = layout;
+    figure.show_isolated = args.isolated;
+    let mut left_out = Vec::new();
+    if weak > 0 {
+        left_out.push(format!(
+            "{weak} transitions below p = {}",
+            tick(args.min_probability)
+        ));
+    }
+    if !args.self_loops {
+        left_out.push("self-loops".to_string());
+    }
+    if !left_out.is_empty() {
+        figure.note = format!("not drawn: {}", left_out.join(", "));
+    }
+    write_figure(&figure, &args.output, std::slice::from_ref(&args.model))
 }

@@ -147,8 +147,13 @@ fn plot_errors_name_the_problem_and_exit_2() {
     let disguised = disguised.display().to_string();
     let cases: Vec<(Vec<String>, &str)> = vec![
         (
-            vec!["pose".into(), format!("{clip}@0"), "-o".into(), png.into()],
-            "outside the clip's frames 1..216",
+            vec![
+                "pose".into(),
+                format!("{clip}@216"),
+                "-o".into(),
+                png.into(),
+            ],
+            "outside the clip's frames 0..215",
         ),
         (
             vec![
@@ -249,7 +254,15 @@ fn plot_errors_name_the_problem_and_exit_2() {
 fn plot_help_lists_the_figures() {
     let result = choreo(&["plot", "--help"]);
     let help = String::from_utf8_lossy(&result.stdout);
-    for figure in ["pose", "filmstrip", "angles", "anim"] {
+    for figure in [
+        "pose",
+        "filmstrip",
+        "angles",
+        "anim",
+        "map",
+        "attractor",
+        "graph",
+    ] {
         assert!(help.contains(figure), "{help}");
     }
 }
@@ -336,6 +349,83 @@ fn plot_map_and_attractor_from_a_variation_map() {
     let stderr = String::from_utf8_lossy(&result.stderr);
     assert!(
         stderr.contains("bad.json:2: expected a variation map"),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn plot_graph_of_a_model_learned_from_the_authored_corpus() {
+    let dir = tempfile::tempdir().unwrap();
+    let corpus_dir = out(&dir, "ballet");
+    let model = out(&dir, "model.json");
+    let corpus = concat!(env!("CARGO_MANIFEST_DIR"), "/corpus/ballet");
+    let built = choreo(&[
+        "corpus",
+        "build",
+        corpus,
+        "-o",
+        corpus_dir.to_str().unwrap(),
+    ]);
+    assert!(
+        built.status.success(),
+        "{}",
+        String::from_utf8_lossy(&built.stderr)
+    );
+    let learned = choreo(&[
+        "corpus",
+        "learn",
+        corpus_dir.to_str().unwrap(),
+        "-o",
+        model.to_str().unwrap(),
+    ]);
+    assert!(
+        learned.status.success(),
+        "{}",
+        String::from_utf8_lossy(&learned.stderr)
+    );
+    for (layout, name) in [
+        ("force", "graph.png"),
+        ("projection", "graph_projection.svg"),
+    ] {
+        let output = out(&dir, name);
+        let result = choreo(&[
+            "plot",
+            "graph",
+            model.to_str().unwrap(),
+            "--joint",
+            "l_knee",
+            "--layout",
+            layout,
+            "-o",
+            output.to_str().unwrap(),
+        ]);
+        assert!(
+            result.status.success(),
+            "{}",
+            String::from_utf8_lossy(&result.stderr)
+        );
+        if name.ends_with(".png") {
+            assert_drawn_png(&output);
+            if let Ok(keep) = std::env::var("CHOREO_FIGURE_DIR") {
+                std::fs::copy(&output, Path::new(&keep).join(name)).unwrap();
+            }
+        } else {
+            assert!(std::fs::read_to_string(&output).unwrap().contains("l_knee"));
+        }
+    }
+    let result = choreo(&[
+        "plot",
+        "graph",
+        model.to_str().unwrap(),
+        "--joint",
+        "tail",
+        "-o",
+        out(&dir, "x.png").to_str().unwrap(),
+    ]);
+    let stderr = String::from_utf8_lossy(&result.stderr);
+    assert_eq!(result.status.code(), Some(2));
+    assert!(
+        stderr.contains("no joint named 'tail'") && stderr.contains("l_knee"),
         "{stderr}"
     );
 }

@@ -258,7 +258,7 @@ impl Figure for AnimationFrame<'_> {
                 &format!(
                     "{}: frame {}, {:.2} s",
                     clip.label,
-                    index + 1,
+                    index,
                     index as f64 * a.frame_time
                 ),
                 (

@@ -44,6 +44,8 @@ pub struct TransitionGraphFigure {
     pub layout: GraphLayout,
     /// Draw nodes with no edge.
     pub show_isolated: bool,
+    /// A note for the subtitle (e.g. which edges were left out).
+    pub note: String,
     pub size: (u32, u32),
 }
 
@@ -62,6 +64,7 @@ impl TransitionGraphFigure {
                 iterations: 300,
             },
             show_isolated: false,
+            note: String::new(),
             size: (1300, 1200),
         }
     }
@@ -101,7 +104,12 @@ impl TransitionGraphFigure {
                 force_layout(start, &self.edges, &self.shown(), iterations)
             }
         };
-        normalise(positions, &self.shown())
+        // A projection keeps its metric; a force layout fills the square.
+        normalise(
+            positions,
+            &self.shown(),
+            self.layout == GraphLayout::Projection,
+        )
     }
 }
 
@@ -181,7 +189,7 @@ fn force_layout(
     if positions_shown.len() < 2 {
         return positions;
     }
-    positions = normalise(positions, shown);
+    positions = normalise(positions, shown, true);
     let k = (1.0 / positions_shown.len() as f64).sqrt();
     let mut temperature = 0.1;
     for _ in 0..iterations {
@@ -234,8 +242,8 @@ fn force_layout(
     positions
 }
 
-/// Scales the shown nodes' positions into [0, 1]^2, keeping the aspect ratio.
-fn normalise(positions: Vec<(f64, f64)>, shown: &[bool]) -> Vec<(f64, f64)> {
+/// Scales the shown nodes' positions into [0, 1]^2, keeping the aspect ratio or not.
+fn normalise(positions: Vec<(f64, f64)>, shown: &[bool], keep_aspect: bool) -> Vec<(f64, f64)> {
     let chosen = || {
         positions
             .iter()
@@ -248,11 +256,19 @@ fn normalise(positions: Vec<(f64, f64)>, shown: &[bool]) -> Vec<(f64, f64)> {
     if !x_lo.is_finite() {
         return positions;
     }
-    let span = (x_hi - x_lo).max(y_hi - y_lo).max(1e-12);
-    let (x_pad, y_pad) = ((span - (x_hi - x_lo)) / 2.0, (span - (y_hi - y_lo)) / 2.0);
+    let (x_span, y_span) = if keep_aspect {
+        let span = (x_hi - x_lo).max(y_hi - y_lo).max(1e-12);
+        (span, span)
+    } else {
+        ((x_hi - x_lo).max(1e-12), (y_hi - y_lo).max(1e-12))
+    };
+    let (x_pad, y_pad) = (
+        (x_span - (x_hi - x_lo)) / 2.0,
+        (y_span - (y_hi - y_lo)) / 2.0,
+    );
     positions
         .iter()
-        .map(|p| ((p.0 - x_lo + x_pad) / span, (p.1 - y_lo + y_pad) / span))
+        .map(|p| ((p.0 - x_lo + x_pad) / x_span, (p.1 - y_lo + y_pad) / y_span))
         .collect()
 }
 
@@ -303,8 +319,18 @@ impl Figure for TransitionGraphFigure {
             }
             GraphLayout::Force { seed, .. } => format!("force layout (seed {seed})"),
         };
+        let loops_text = if loops > 0 {
+            format!(" ({loops} self-loops, drawn as rings)")
+        } else {
+            String::new()
+        };
+        let note = if self.note.is_empty() {
+            String::new()
+        } else {
+            format!("; {}", self.note)
+        };
         let subtitle = format!(
-            "{shown_count} states, {} transitions ({loops} self-loops, drawn as rings); {layout_name}",
+            "{shown_count} states, {} transitions{loops_text}; {layout_name}{note}",
             self.edges.len()
         );
         let (width, height) = body.dim_in_pixel();
@@ -315,7 +341,7 @@ impl Figure for TransitionGraphFigure {
             &font(18.0),
             (HPos::Center, VPos::Center),
         )?;
-        let plot = body.margin(40, 70, 40, 40);
+        let plot = body.margin(64, 96, 40, 40);
         let (pw, ph) = plot.dim_in_pixel();
         let side = pw.min(ph) as f64;
         let offset = ((pw as f64 - side) / 2.0, (ph as f64 - side) / 2.0);
