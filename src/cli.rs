@@ -329,6 +329,12 @@ pub struct PlotAnimArgs {
     /// At most this many GIF frames per second (frames are skipped evenly above it).
     #[arg(long, default_value_t = 25.0)]
     pub fps: f64,
+    /// The first frame shown.
+    #[arg(long, value_name = "F")]
+    pub from: Option<usize>,
+    /// The last frame shown.
+    #[arg(long, value_name = "G")]
+    pub to: Option<usize>,
     #[command(flatten)]
     pub output: FigureOutput,
     #[command(flatten)]

@@ -512,12 +512,28 @@ fn anim(args: PlotAnimArgs) -> Result<()> {
             frame_time
         );
     }
+    let longest = clips.iter().map(|c| c.frames()).max().unwrap_or(0);
+    let first = args.from.unwrap_or(0);
+    let last = args.to.unwrap_or(longest - 1);
+    if first > last || last >= longest {
+        bail!(
+            "--from {first} --to {last}: expected frames within 0..{} with the first not after the last",
+            longest - 1
+        );
+    }
     let animated = clips
         .iter()
         .zip(&inputs)
         .map(|(clip, path)| AnimatedClip {
             label: clip_name(path),
-            frames: StickPose::from_clip(clip),
+            frames: clip
+                .poses
+                .iter()
+                .enumerate()
+                .skip(first)
+                .take(last + 1 - first)
+                .map(|(_, pose)| StickPose::from_pose(&clip.skeleton, pose))
+                .collect(),
         })
         .collect();
     let title = args.output.title.clone().unwrap_or_else(|| {
@@ -528,6 +544,7 @@ fn anim(args: PlotAnimArgs) -> Result<()> {
             .join(" and ")
     });
     let mut animation = Animation::new(title, animated, frame_time);
+    animation.first_frame = first;
     animation.view = view;
     animation.max_fps = args.fps;
     let bytes = animation.render_gif()?;

@@ -91,7 +91,7 @@ impl AngleTracesFigure {
         let text = font(16.0);
         let left = (HPos::Left, VPos::Center);
         if !self.boundaries_s.is_empty() {
-            let style = BOUNDARY_COLOUR.mix(0.7).stroke_width(2);
+            let style = BOUNDARY_COLOUR.mix(0.45).stroke_width(1);
             region.draw(&PathElement::new(
                 vec![(x + 15, y - 8), (x + 15, y + 8)],
                 style,
@@ -178,7 +178,7 @@ impl Figure for AngleTracesFigure {
             }
             mesh.draw()?;
             let range = padded(lo, hi, 0.08);
-            let boundary = BOUNDARY_COLOUR.mix(0.7).stroke_width(2);
+            let boundary = BOUNDARY_COLOUR.mix(0.45).stroke_width(1);
             chart.draw_series(
                 self.boundaries_s
                     .iter()

@@ -26,6 +26,8 @@ pub struct Animation {
     pub panel: (u32, u32),
     /// At most this many GIF frames per second (frames are skipped evenly above it).
     pub max_fps: f64,
+    /// The clip frame number of the first frame (for captions, when a part is shown).
+    pub first_frame: usize,
 }
 
 const TITLE: u32 = 44;
@@ -48,6 +50,7 @@ impl Animation {
             view: View::OBLIQUE,
             panel: (420, 460),
             max_fps: 25.0,
+            first_frame: 0,
         }
     }
 
@@ -258,8 +261,8 @@ impl Figure for AnimationFrame<'_> {
                 &format!(
                     "{}: frame {}, {:.2} s",
                     clip.label,
-                    index,
-                    index as f64 * a.frame_time
+                    a.first_frame + index,
+                    (a.first_frame + index) as f64 * a.frame_time
                 ),
                 (
                     x0 + a.panel.0 as i32 / 2,
