@@ -22,6 +22,9 @@ pub enum Command {
     Corpus(CorpusArgs),
     /// Draw a figure: PNG or SVG by the output's extension (GIF for `anim`).
     Plot(PlotArgs),
+    /// The main job on the authored corpus: build it, learn a model, vary a piece, smooth
+    /// its boundaries, and draw a figure of each kind.
+    Demo(DemoArgs),
     /// Make a chaotic variation of a clip: its units replayed in the order a chaotic
     /// trajectory picks them (see docs/variation.md).
     Vary(Box<VaryArgs>),
@@ -473,4 +476,17 @@ pub struct PlotGraphArgs {
     pub seed: u64,
     #[command(flatten)]
     pub output: FigureOutput,
+}
+
+#[derive(Debug, Args)]
+pub struct DemoArgs {
+    /// The folder to write everything to (created if missing).
+    #[arg(long, value_name = "DIR", default_value = "choreo-demo")]
+    pub out: PathBuf,
+    /// The authored corpus.
+    #[arg(long, value_name = "DIR", default_value = "corpus/ballet")]
+    pub corpus: PathBuf,
+    /// The piece to vary (its file name without .bvh).
+    #[arg(long, default_value = "18_adagio_attitude")]
+    pub piece: String,
 }

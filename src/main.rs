@@ -3,6 +3,7 @@
 mod cli;
 mod convert;
 mod corpus;
+mod demo;
 mod eval;
 mod info;
 mod output;
@@ -40,6 +41,7 @@ fn run(cli: cli::Cli) -> anyhow::Result<()> {
         cli::Command::Convert(args) => convert::run(&args),
         cli::Command::Corpus(args) => corpus::run(&args),
         cli::Command::Plot(args) => plot::run(args),
+        cli::Command::Demo(args) => demo::run(&args),
         cli::Command::Vary(args) => vary::run(&args),
         cli::Command::Eval(args) => eval::run(args),
         cli::Command::Tween(args) => tween::run(&args),
