@@ -12,14 +12,8 @@ fn step(words: &[String]) -> Result<()> {
     let cli =
         Cli::try_parse_from(std::iter::once("choreo".to_string()).chain(words.iter().cloned()))
             .map_err(|e| {
-                anyhow::anyhow!(
-                    "{}",
-                    e.to_string()
-                        .lines()
-                        .next()
-                        .unwrap_or("bad arguments")
-                        .to_string()
-                )
+                let text = e.to_string();
+                anyhow::anyhow!("{}", text.lines().next().unwrap_or("bad arguments"))
             })?;
     crate::run(cli)
 }
