@@ -96,14 +96,20 @@ pub fn l2p(truth: &[Vec<DVec3>], predicted: &[Vec<DVec3>], statistics: &Position
 /// (N is a transition's length, a few dozen frames at most).
 pub fn power_spectrum(signal: &[f64]) -> Vec<f64> {
     let n = signal.len();
+    // The n twiddle factors once; k*t is reduced mod n to index them.
+    let twiddles: Vec<(f64, f64)> = (0..n)
+        .map(|m| {
+            let phase = -2.0 * std::f64::consts::PI * m as f64 / n as f64;
+            (phase.cos(), phase.sin())
+        })
+        .collect();
     (0..n)
         .map(|k| {
             let (mut re, mut im) = (0.0, 0.0);
             for (t, &x) in signal.iter().enumerate() {
-                // Reduce k*t mod n first so the angle stays small and exact.
-                let phase = -2.0 * std::f64::consts::PI * ((k * t) % n) as f64 / n as f64;
-                re += x * phase.cos();
-                im += x * phase.sin();
+                let (cos, sin) = twiddles[(k * t) % n];
+                re += x * cos;
+                im += x * sin;
             }
             re * re + im * im
         })
