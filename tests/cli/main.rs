@@ -1,5 +1,8 @@
 //! Integration tests of the `choreo` command, one module per area.
 
 mod convert;
+mod corpus;
 mod eval;
 mod info;
+mod plot;
+mod vary;
