@@ -103,6 +103,7 @@ struct Tally {
     attempted: usize,
     succeeded: usize,
     seconds: f64,
+    call_seconds: Vec<f64>,
     l2q: f64,
     l2p: f64,
     npss: NpssAccumulator,
@@ -216,7 +217,9 @@ pub fn evaluate_with(
                 tally.attempted += 1;
                 let began = Instant::now();
                 let generated = method.inbetween(&window);
-                tally.seconds += began.elapsed().as_secs_f64();
+                let elapsed = began.elapsed().as_secs_f64();
+                tally.seconds += elapsed;
+                tally.call_seconds.push(elapsed);
                 let Some(generated) =
                     generated.filter(|f| plausibility::frames_fit(skeleton, f, n))
                 else {
@@ -259,6 +262,7 @@ pub fn evaluate_with(
                 end_jump_ratio: tally.mean(tally.jump_ratio),
                 success: tally.succeeded as f64 / tally.attempted.max(1) as f64,
                 ms_per_transition: 1000.0 * tally.seconds / tally.attempted.max(1) as f64,
+                ms_median: 1000.0 * plausibility::quantile(tally.call_seconds.clone(), 0.5),
             });
         }
         let t = &truth_tally;

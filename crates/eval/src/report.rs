@@ -38,7 +38,10 @@ pub struct MethodResult {
     pub end_jump_ratio: Option<f64>,
     /// Fraction of windows for which the method returned a transition.
     pub success: f64,
+    /// Mean wall time of one `inbetween` call, in milliseconds.
     pub ms_per_transition: f64,
+    /// Median wall time of one call: robust to the odd call preempted by other work.
+    pub ms_median: f64,
 }
 
 /// The ground truth's own plausibility on the same windows: what real motion scores.
@@ -262,6 +265,7 @@ mod tests {
             end_jump_ratio: Some(1.0),
             success: 1.0,
             ms_per_transition: 0.01,
+            ms_median: 0.01,
         }
     }
 
