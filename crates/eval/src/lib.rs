@@ -51,6 +51,7 @@ pub mod error;
 pub mod evaluate;
 pub mod method;
 pub mod metrics;
+pub mod motionmind;
 pub mod plausibility;
 pub mod protocol;
 pub mod report;
@@ -63,5 +64,5 @@ pub use method::{
     check_method_names, method_by_name, InbetweenMethod, Interpolation, Window, ZeroVelocity,
     KNOWN_METHODS,
 };
-pub use protocol::Protocol;
+pub use protocol::{prepare_clip, Protocol};
 pub use report::{MethodResult, ProtocolSummary, Report, TruthReference, LAFAN1_PUBLISHED};

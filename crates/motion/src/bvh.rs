@@ -29,9 +29,30 @@ pub fn read_bvh(path: &Path) -> Result<Clip> {
     parse_bvh(&read_text(path, "a BVH text file")?, path)
 }
 
+/// The largest motion file the readers take (2 GiB): about 10^6 frames of a
+/// 22-joint, 132-channel BVH or of a 31-bone CMU AMC. Larger files (or endless ones,
+/// like a device) are refused before they can exhaust memory.
+pub const MAX_FILE_BYTES: u64 = 2 << 30;
+
 /// Reads a text file; bytes that are not UTF-8 are an error naming the file.
 pub(crate) fn read_text(path: &Path, kind: &str) -> Result<String> {
-    let bytes = std::fs::read(path).map_err(|e| MotionError::io(path, e))?;
+    read_text_at_most(path, kind, MAX_FILE_BYTES)
+}
+
+fn read_text_at_most(path: &Path, kind: &str, max_bytes: u64) -> Result<String> {
+    use std::io::Read as _;
+    let file = std::fs::File::open(path).map_err(|e| MotionError::io(path, e))?;
+    let mut bytes = Vec::new();
+    file.take(max_bytes + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| MotionError::io(path, e))?;
+    if bytes.len() as u64 > max_bytes {
+        return Err(MotionError::parse(
+            path,
+            None,
+            format!("{kind} of at most {max_bytes} bytes (the file is larger)"),
+        ));
+    }
     String::from_utf8(bytes).map_err(|_| {
         MotionError::parse(
             path,
@@ -39,6 +60,31 @@ pub(crate) fn read_text(path: &Path, kind: &str) -> Result<String> {
             format!("{kind} (found bytes that are not UTF-8)"),
         )
     })
+}
+
+#[cfg(test)]
+mod file_size_tests {
+    use super::*;
+
+    #[test]
+    fn files_beyond_the_size_limit_are_refused_naming_the_file() {
+        let dir = std::env::temp_dir().join(format!("choreo-size-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("big.bvh");
+        std::fs::write(&path, "HIERARCHY\n").unwrap();
+        let error = read_text_at_most(&path, "a BVH text file", 9).unwrap_err();
+        assert!(
+            error
+                .to_string()
+                .ends_with("big.bvh: a BVH text file of at most 9 bytes (the file is larger)"),
+            "{error}"
+        );
+        assert_eq!(
+            read_text_at_most(&path, "a BVH text file", 10).unwrap(),
+            "HIERARCHY\n"
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }
 
 /// Walks whitespace-separated tokens line by line, remembering 1-based line numbers.
@@ -189,28 +235,38 @@ pub fn parse_bvh(text: &str, path: &Path) -> Result<Clip> {
     })
 }
 
-fn parse_hierarchy<'t>(tokens: &mut Tokens<'t>) -> Result<Skeleton> {
+fn parse_hierarchy(tokens: &mut Tokens) -> Result<Skeleton> {
     tokens.expect_word("HIERARCHY")?;
     tokens.expect_word("ROOT")?;
     let mut joints: Vec<Joint> = Vec::new();
     // Open joints and, for each, whether OFFSET has been seen.
     let mut open: Vec<(usize, bool)> = Vec::new();
-    fn begin_joint<'t>(
-        tokens: &mut Tokens<'t>,
+    fn begin_joint(
+        tokens: &mut Tokens,
         joints: &mut Vec<Joint>,
-        names: &mut HashSet<&'t str>,
+        names: &mut HashSet<String>,
         parent: Option<usize>,
     ) -> Result<usize> {
-        let name = tokens.expect_any("a joint name")?;
-        if name == "{" || name == "}" {
-            return Err(tokens.error(format!("a joint name, found '{name}'")));
+        let first = tokens.expect_any("a joint name")?;
+        if first == "{" || first == "}" {
+            return Err(tokens.error(format!("a joint name, found '{first}'")));
         }
-        if !names.insert(name) {
+        // A name may hold spaces (the rest of its line), and the brace may end the line.
+        let mut words = vec![first];
+        words.extend(tokens.current.by_ref());
+        let brace_on_line = words.len() > 1 && words.last() == Some(&"{");
+        if brace_on_line {
+            words.pop();
+        }
+        let name = words.join(" ");
+        if !names.insert(name.clone()) {
             return Err(tokens.error(format!("a unique joint name, found a second '{name}'")));
         }
-        tokens.expect_word("{")?;
+        if !brace_on_line {
+            tokens.expect_word("{")?;
+        }
         joints.push(Joint {
-            name: name.to_string(),
+            name,
             parent,
             offset: DVec3::ZERO,
             channels: Vec::new(),
@@ -677,6 +733,15 @@ Frame Time: 0.0333333
     }
 
     #[test]
+    fn joint_names_may_hold_spaces_and_braces_may_end_the_line() {
+        let text = SMALL.replace("JOINT head\n    {", "JOINT left head {");
+        let clip = parse(&text).unwrap();
+        assert_eq!(clip.skeleton.joints[3].name, "left head");
+        let back = parse(&write_bvh(&clip)).unwrap();
+        assert_eq!(back.skeleton, clip.skeleton);
+    }
+
+    #[test]
     fn crlf_and_tabs_read_the_same() {
         let crlf = SMALL.replace('\n', "\r\n").replace("  ", "\t");
         assert_eq!(parse(&crlf).unwrap(), parse(SMALL).unwrap());
@@ -888,6 +953,15 @@ Frame Time: 0.0333333
         #[test]
         fn arbitrary_text_never_panics(text in "(HIERARCHY|ROOT|JOINT|End|Site|OFFSET|CHANNELS|MOTION|Frames:|Frame|Time:|[{}]|[0-9.e-]{1,6}|Xrotation|Yposition| |\n){0,80}") {
             let _ = parse(&text);
+        }
+
+        #[test]
+        fn garbled_tokens_never_panic(index in 0usize..200, junk in "[A-Za-z0-9{}.:+-]{0,8}") {
+            let mut tokens: Vec<&str> = SMALL.split_whitespace().collect();
+            let at = index % tokens.len();
+            tokens[at] = &junk;
+            let _ = parse(&tokens.join(" "));
+            let _ = parse(&tokens.join("\n"));
         }
 
         #[test]
