@@ -346,7 +346,7 @@ pub struct VaryArgs {
     /// The system's parameters (Lorenz sigma,r,b default 10,28,8/3; Rossler a,b,c default 0.2,0.2,5.7).
     #[arg(long, value_name = "A,B,C", allow_hyphen_values = true)]
     pub params: Option<String>,
-    /// The reference trajectory's initial condition (default 1,1,1).
+    /// The reference trajectory's initial condition (default 10,10,10 for Lorenz, 1,1,1 for Rossler).
     #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]
     pub ref_ic: Option<String>,
     /// The variation's initial condition (default: the reference's with x - 0.001).

@@ -11,6 +11,7 @@ use choreo_chaos::{
 use choreo_motion::bvh::write_bvh;
 use choreo_motion::load::{clip_format, find_asf, load_clip, ClipFormat};
 use serde::Serialize;
+use std::fmt::Write as _;
 use std::path::PathBuf;
 
 /// The map of a variation, as `--map` writes it.
@@ -112,15 +113,12 @@ pub fn run(args: &VaryArgs) -> Result<()> {
     let varier = Varier::new(wrapping, source_units, mapping)?;
 
     if let Some(offsets) = offsets {
-        println!(
-            "{}",
-            describe(&args.source, &wrapping, mapping, &unit_kind, source_units)
-        );
-        println!("| x offset | fraction kept | opening (units) | boundaries | distinct units | longest run |");
-        println!("|---|---|---|---|---|---|");
+        let mut text = describe(&args.source, &wrapping, mapping, &unit_kind, source_units);
+        text.push_str("\n| x offset | fraction kept | opening (units) | boundaries | distinct units | longest run |\n|---|---|---|---|---|---|\n");
         for row in varier.sweep(&offsets, length)? {
             let a = row.analysis;
-            println!(
+            writeln!(
+                text,
                 "| {} | {:.3} | {} | {} | {} | {} |",
                 row.x_offset,
                 a.fraction_kept,
@@ -128,8 +126,9 @@ pub fn run(args: &VaryArgs) -> Result<()> {
                 a.boundaries,
                 a.distinct_units,
                 a.longest_run
-            );
+            )?;
         }
+        print_out(&text)?;
         if args.output.is_none() {
             return Ok(());
         }
@@ -162,23 +161,23 @@ pub fn run(args: &VaryArgs) -> Result<()> {
         write_atomically(path, json.as_bytes())?;
     }
     if args.report {
-        println!(
-            "{}",
-            describe(&args.source, &wrapping, mapping, &unit_kind, source_units)
-        );
+        let mut text = describe(&args.source, &wrapping, mapping, &unit_kind, source_units);
+        text.push('\n');
         let analysis = variation.analyse(source_units);
         let opening_frames = assembled
             .unit_start_frames
             .get(analysis.opening)
             .copied()
             .unwrap_or(output_clip.frames());
-        print_report(
+        report(
+            &mut text,
             &analysis,
             ic,
             output_clip.frames(),
             opening_frames,
             clip.frame_time,
-        );
+        )?;
+        print_out(&text)?;
     }
     Ok(())
 }
@@ -206,28 +205,43 @@ fn describe(
     )
 }
 
-fn print_report(
+/// Writes `text` to standard output (an error, not a panic, if it is closed).
+fn print_out(text: &str) -> Result<()> {
+    use std::io::Write as _;
+    let mut stdout = std::io::stdout().lock();
+    stdout
+        .write_all(text.as_bytes())
+        .and_then(|()| stdout.flush())
+        .context("cannot write to standard output")
+}
+
+fn report(
+    text: &mut String,
     analysis: &Analysis,
     ic: [f64; 3],
     output_frames: usize,
     opening_frames: usize,
     frame_time: f64,
-) {
+) -> Result<()> {
     let [x, y, z] = ic;
-    println!(
+    writeln!(
+        text,
         "variation from ({x}, {y}, {z}): {} units, {output_frames} frames",
         analysis.units
-    );
-    println!("fraction kept: {:.3}", analysis.fraction_kept);
-    println!(
+    )?;
+    writeln!(text, "fraction kept: {:.3}", analysis.fraction_kept)?;
+    writeln!(
+        text,
         "opening equal to the source: {} units ({opening_frames} frames, {:.3} s)",
         analysis.opening,
         opening_frames as f64 * frame_time
-    );
-    println!("boundaries: {}", analysis.boundaries);
-    println!(
+    )?;
+    writeln!(text, "boundaries: {}", analysis.boundaries)?;
+    writeln!(
+        text,
         "distinct source units: {} of {}",
         analysis.distinct_units, analysis.source_units
-    );
-    println!("longest run: {} units", analysis.longest_run);
+    )?;
+    writeln!(text, "longest run: {} units", analysis.longest_run)?;
+    Ok(())
 }

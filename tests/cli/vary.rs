@@ -161,7 +161,7 @@ fn a_small_offset_on_a_ballet_take_opens_like_it_then_departs() {
         "--map",
         map_path.to_str().unwrap(),
         "--ic",
-        "1.001,1,1",
+        "10.001,10,10",
         "--report",
     ]);
     assert!(report.contains("fraction kept:"), "{report}");

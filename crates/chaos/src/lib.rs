@@ -20,7 +20,7 @@
 //! assert_eq!(same.chosen, (0..units).collect::<Vec<_>>());
 //! assert!(same.boundaries.is_empty());
 //!
-//! // ...and Dabby's (0.999, 1, 1) opens like it, then departs.
+//! // ...and an x offset of -0.001 opens like it, then departs.
 //! let varied = varier.vary(default_variation_ic(wrapping.reference_ic), units)?;
 //! let analysis = varied.analyse(units);
 //! assert!(analysis.opening > 0 && analysis.opening < units);

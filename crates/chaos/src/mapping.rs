@@ -79,8 +79,8 @@ fn break_tie(candidates: &[usize], preferred: usize) -> usize {
 }
 
 /// kiddo's immutable k-d tree, built once from a slice, with flat leaves of 32 points:
-/// on trajectory data its nearest searches took 20-30% less time than those of the
-/// `ImmutableKdTree` alias (whose leaves are arenas) in our measurements.
+/// on trajectory data its nearest searches were faster than those of the
+/// `ImmutableKdTree` alias (whose leaves are arenas) in a probe (docs/benchmarks.md).
 type StateTree = KdTree<f64, u32, Eytzinger, FlatVec<f64, u32, 3, 32>, 3, 32>;
 
 /// A mapping prepared over the labelled reference states.

@@ -51,8 +51,12 @@ impl DynamicalSystem for Lorenz {
             x * y - self.b * z,
         ]
     }
+    /// (10, 10, 10): from Dabby's (1, 1, 1) the trajectory first spirals out slowly on
+    /// one wing (on a 1123-unit source, 326 units in one stretch without a change of
+    /// wing); from (10, 10, 10) it changes wing within 10 units and never stays on one
+    /// wing for more than 73 (see docs/variation.md).
     fn default_initial_condition(&self) -> [f64; 3] {
-        [1.0, 1.0, 1.0]
+        [10.0, 10.0, 10.0]
     }
     fn default_duration(&self) -> f64 {
         LORENZ_DEFAULT_DURATION

@@ -7,8 +7,8 @@ use crate::mapping::{Mapping, Picker};
 use crate::system::{DynamicalSystem, System};
 use serde::{Deserialize, Serialize};
 
-/// The default variation starts here relative to the reference: Dabby's
-/// (0.999, 1, 1) against (1, 1, 1), an x offset of -0.001.
+/// The default variation starts here relative to the reference: an x offset of
+/// -0.001, as Dabby's (0.999, 1, 1) against (1, 1, 1).
 pub const DEFAULT_X_OFFSET: f64 = -1e-3;
 
 /// The reference trajectory the source's units are laid along: the system, its

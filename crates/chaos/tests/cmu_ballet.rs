@@ -52,7 +52,8 @@ fn a_small_offset_opens_like_the_take_then_departs_and_larger_offsets_keep_less(
         small.opening < n && small.fraction_kept < 1.0 && small.boundaries > 0,
         "{small:?}"
     );
-    let variation = varier.vary([1.001, 1.0, 1.0], n).unwrap();
+    let [x, y, z] = varier.wrapping().reference_ic;
+    let variation = varier.vary([x + 1e-3, y, z], n).unwrap();
     assert_ne!(variation.chosen[small.opening], small.opening);
     // Less of the source is kept as the offset grows.
     assert!(
