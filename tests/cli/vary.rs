@@ -268,3 +268,40 @@ fn bad_parameters_exit_2_with_a_clear_error() {
     assert_eq!(output.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&output.stderr).contains("refusing"));
 }
+
+#[test]
+fn length_sets_the_number_of_output_units() {
+    let dir = choreo_motion::require_mocap!();
+    let work = tempfile::tempdir().unwrap();
+    let take = dir.join("cmu-ballet/05_03.amc");
+    let (out, map) = (work.path().join("v.bvh"), work.path().join("v.json"));
+    run_ok(&[
+        "vary",
+        take.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--map",
+        map.to_str().unwrap(),
+        "--unit",
+        "chunk:8",
+        "--length",
+        "100",
+    ]);
+    let map = read_map(&map);
+    let chosen = numbers(&map["chosen"]);
+    assert_eq!(chosen.len(), 100);
+    let units = map["units"].as_array().unwrap();
+    let frames: u64 = chosen
+        .iter()
+        .map(|&u| {
+            let range = numbers(&units[u as usize]);
+            range[1] - range[0]
+        })
+        .sum();
+    let varied = choreo_motion::bvh::read_bvh(&out).unwrap();
+    assert_eq!(varied.frames() as u64, frames);
+    // Boundaries are output frames: each starts a unit.
+    for b in numbers(&map["boundaries"]) {
+        assert!(b > 0 && b < frames);
+    }
+}
