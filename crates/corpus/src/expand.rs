@@ -412,6 +412,36 @@ impl Solver {
         rotations[l.hip] = (rotations[0].inverse() * turn * hip_world).normalize();
     }
 
+    /// Turns a free foot up about its ankle so that `point` rises to `height`.
+    fn flex_foot(
+        &self,
+        root: DVec3,
+        rotations: &mut [DQuat],
+        leg: usize,
+        ankle: DVec3,
+        point: DVec3,
+        height: f64,
+    ) {
+        let l = LEGS[leg];
+        let u = point - ankle;
+        let length = u.length();
+        let axis = u.cross(DVec3::Y);
+        if length < 1e-6 || axis.length() < 1e-6 {
+            return;
+        }
+        let current = (u.y / length).clamp(-1.0, 1.0).asin();
+        let wanted = ((height - ankle.y) / length).clamp(-1.0, 1.0).asin();
+        if wanted <= current {
+            return;
+        }
+        let turn = DQuat::from_axis_angle(axis.normalize(), wanted - current);
+        let shin = rotations[0] * rotations[l.hip] * rotations[l.knee];
+        let foot = shin * rotations[l.ankle];
+        let flexed = angles_from_quat(l.ankle, shin.inverse() * turn * foot);
+        rotations[l.ankle] = quat_from_angles(l.ankle, clamp_to_range(l.ankle, flexed, 1.0));
+        let _ = root;
+    }
+
     /// The ankle, ball and tip of a foot, world positions.
     fn foot_points(&self, root: DVec3, rotations: &[DQuat], leg: usize) -> [DVec3; 3] {
         let world = forward_kinematics(&self.skeleton, &self.pose(root, rotations));
@@ -495,7 +525,14 @@ impl Solver {
             }
             sum / total
         };
-        let mut root = raw + interval.offset * (-(t - a.time) / ROOT_SETTLE).exp();
+        // A jump in the root's estimate decays; in the air it is gone by the interval's
+        // end, so that a landing comes down where the flight put it.
+        let settle = if interval.flight.is_some() {
+            1.0 - u
+        } else {
+            (-(t - a.time) / ROOT_SETTLE).exp()
+        };
+        let mut root = raw + interval.offset * settle;
         // Lower the body where a planted leg could not reach its foot.
         let reach = THIGH + SHIN - 0.002;
         for leg in 0..2 {
@@ -519,9 +556,13 @@ impl Solver {
             if targets[leg].is_some() {
                 continue;
             }
+            // Landing feet come down where the flight puts them, flexing so that a
+            // pointed foot does not dig into the floor before it is flat.
+            let landing = interval.flight.is_some() && b.contact[leg].is_planted();
             let touching = interval.flight.is_none()
                 && a.contact[leg] == Contact::Point
                 && b.contact[leg] == Contact::Point;
+            let mut flexed = false;
             for _ in 0..3 {
                 let points = self.foot_points(root, &rotations, leg);
                 let (deficit, which) = self.floor_deficit(root, &rotations, leg);
@@ -532,7 +573,28 @@ impl Solver {
                     self.lift_leg(root, &mut rotations, leg, points[2], FLOOR_TIP);
                 } else if deficit > 1e-3 {
                     let limit = [FLOOR_ANKLE, FLOOR_BALL, FLOOR_TIP][which];
-                    self.lift_leg(root, &mut rotations, leg, points[which], limit);
+                    if landing {
+                        if which > 0 && !flexed {
+                            flexed = true;
+                            self.flex_foot(
+                                root,
+                                &mut rotations,
+                                leg,
+                                points[0],
+                                points[which],
+                                limit,
+                            );
+                        } else {
+                            break;
+                        }
+                    } else if which > 0 && points[0].y > FLOOR_ANKLE && !flexed {
+                        flexed = true;
+                        // A foot passing under the body (through first position) flexes
+                        // at the ankle rather than swinging the leg aside.
+                        self.flex_foot(root, &mut rotations, leg, points[0], points[which], limit);
+                    } else {
+                        self.lift_leg(root, &mut rotations, leg, points[which], limit);
+                    }
                 } else {
                     break;
                 }
@@ -697,15 +759,33 @@ pub fn expand_piece(
                 .fold(f64::INFINITY, f64::min);
             let heading = DQuat::from_rotation_y(land.facing.to_radians());
             let travel = heading * DVec3::new(land.travel.x, 0.0, land.travel.y);
+            // The landing feet's centre lands `travel` from the take-off feet's centre.
+            let centre = |world: &[choreo_motion::GlobalTransform], legs: Vec<usize>| {
+                let count = legs.len() as f64;
+                let sum: DVec3 = legs.iter().map(|&leg| world[LEGS[leg].toe].position).sum();
+                (count > 0.0).then(|| sum / count)
+            };
+            let take_off_world =
+                forward_kinematics(&skeleton, &solver.pose(start_root, &start_rotations));
+            let take_off = centre(
+                &take_off_world,
+                (0..2).filter(|&leg| a.contact[leg].is_planted()).collect(),
+            );
+            let landing_feet = centre(
+                &world,
+                (0..2)
+                    .filter(|&leg| planted_through(landing, leg))
+                    .collect(),
+            );
+            let to = match (take_off, landing_feet) {
+                (Some(from_feet), Some(to_feet)) => from_feet + travel - to_feet,
+                _ => start_root + travel,
+            };
             flight = Some(Flight {
                 start: a.time,
                 end: land.time,
                 from: start_root,
-                to: DVec3::new(
-                    start_root.x + travel.x,
-                    BALL_HEIGHT - lowest,
-                    start_root.z + travel.z,
-                ),
+                to: DVec3::new(to.x, BALL_HEIGHT - lowest, to.z),
             });
         }
         let mut interval = Interval {

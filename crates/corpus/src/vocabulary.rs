@@ -119,7 +119,8 @@ pub struct Beat {
     /// Whether a step's `turn` is spent in this beat.
     #[serde(default)]
     pub turning: bool,
-    /// For a landing: the body's travel since the take-off, cm in the dancer's frame
+    /// For a landing: how far the feet travel from the take-off (the centre of the feet
+    /// that push off to the centre of the feet that land), cm in the dancer's frame
     /// (`[to the left, forward]`, for the right side).
     #[serde(default)]
     pub travel: [f64; 2],

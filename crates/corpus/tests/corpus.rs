@@ -238,3 +238,45 @@ fn the_committed_bvh_files_read_back_as_the_clips() {
         }
     }
 }
+
+#[test]
+fn the_body_moves_continuously() {
+    // The root never jumps: at most 10 cm a frame (3 m/s), even in jumps and turns;
+    // and no joint more than 50 cm a frame (a double pirouette's knee peaks near 40).
+    let mut worst_root = (0.0f64, String::new());
+    let mut worst_joint = (0.0f64, String::new());
+    for piece in pieces() {
+        let positions = piece.clip.global_positions();
+        for frame in 1..positions.len() {
+            let root = (positions[frame][0] - positions[frame - 1][0]).length();
+            if root > worst_root.0 {
+                worst_root = (root, format!("{} frame {frame}", piece.clip.name));
+            }
+            for joint in 0..positions[frame].len() {
+                let step = (positions[frame][joint] - positions[frame - 1][joint]).length();
+                if step > worst_joint.0 {
+                    worst_joint = (
+                        step,
+                        format!("{} frame {frame} joint {joint}", piece.clip.name),
+                    );
+                }
+            }
+        }
+    }
+    println!(
+        "fastest root {:.2} cm/frame at {}; fastest joint {:.2} cm/frame at {}",
+        worst_root.0, worst_root.1, worst_joint.0, worst_joint.1
+    );
+    assert!(
+        worst_root.0 < 10.0,
+        "the root moves {:.1} cm in a frame at {}",
+        worst_root.0,
+        worst_root.1
+    );
+    assert!(
+        worst_joint.0 < 50.0,
+        "a joint moves {:.1} cm in a frame at {}",
+        worst_joint.0,
+        worst_joint.1
+    );
+}

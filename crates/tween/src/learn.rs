@@ -127,7 +127,11 @@ pub fn learn(clips: &[Clip], options: &LearnOptions) -> Result<Model> {
                 clip.name, first.name
             )));
         }
-        if clip.poses.iter().any(|p| !p.is_finite() || p.rotations.len() != joint_count) {
+        if clip
+            .poses
+            .iter()
+            .any(|p| !p.is_finite() || p.rotations.len() != joint_count)
+        {
             return Err(TweenError::SkeletonMismatch(format!(
                 "clip {} has a pose with missing or non-finite rotations",
                 clip.name
@@ -212,12 +216,17 @@ pub fn learn(clips: &[Clip], options: &LearnOptions) -> Result<Model> {
         };
         let mut cells: BTreeMap<[i32; 3], (DVec4, u32)> = BTreeMap::new();
         for q in postures.iter().flatten().map(|p| p[joint]) {
-            let entry = cells.entry(cell_of(coordinates(q))).or_insert((DVec4::ZERO, 0));
+            let entry = cells
+                .entry(cell_of(coordinates(q)))
+                .or_insert((DVec4::ZERO, 0));
             entry.0 += DVec4::from(align_to(q, reference));
             entry.1 += 1;
         }
-        let index: BTreeMap<[i32; 3], u32> =
-            cells.keys().enumerate().map(|(i, c)| (*c, i as u32)).collect();
+        let index: BTreeMap<[i32; 3], u32> = cells
+            .keys()
+            .enumerate()
+            .map(|(i, c)| (*c, i as u32))
+            .collect();
         let states: Vec<State> = cells
             .iter()
             .map(|(c, (sum, count))| {
@@ -265,7 +274,8 @@ pub fn learn(clips: &[Clip], options: &LearnOptions) -> Result<Model> {
                     .collect()
             })
             .collect();
-        let (mut range_min, mut range_max) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
+        let (mut range_min, mut range_max) =
+            (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
         for clip in &clips {
             for pose in &clip.poses {
                 let v = coordinates(searched(joint, pose.rotations[joint]));
@@ -284,7 +294,9 @@ pub fn learn(clips: &[Clip], options: &LearnOptions) -> Result<Model> {
             range_max,
             speed_p99: percentile(&mut joint_speeds[joint], 0.99),
         });
-        bar.set_position(clips.len() as u64 + (joint as u64 + 1) * clips.len() as u64 / joint_count as u64);
+        bar.set_position(
+            clips.len() as u64 + (joint as u64 + 1) * clips.len() as u64 / joint_count as u64,
+        );
     }
 
     let network = (0..joint_count)
@@ -341,7 +353,10 @@ fn fit_duration_prior(samples: &[(f64, f64)], posture_step_s: f64) -> DurationPr
     let mean_x = samples.iter().map(|s| s.0).sum::<f64>() / n;
     let mean_y = samples.iter().map(|s| s.1).sum::<f64>() / n;
     let sxx: f64 = samples.iter().map(|s| (s.0 - mean_x).powi(2)).sum();
-    let sxy: f64 = samples.iter().map(|s| (s.0 - mean_x) * (s.1 - mean_y)).sum();
+    let sxy: f64 = samples
+        .iter()
+        .map(|s| (s.0 - mean_x) * (s.1 - mean_y))
+        .sum();
     let slope = if sxx > 1e-12 { sxy / sxx } else { 0.0 };
     let intercept = mean_y - slope * mean_x;
     let residual: f64 = samples

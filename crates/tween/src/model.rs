@@ -247,7 +247,12 @@ impl Model {
             if joint.parent != self.skeleton.parent(index) {
                 return Err(bad(format!("joint {} has the wrong parent", joint.name)));
             }
-            if joint.edges.iter().flatten().any(|e| e.to as usize >= states) {
+            if joint
+                .edges
+                .iter()
+                .flatten()
+                .any(|e| e.to as usize >= states)
+            {
                 return Err(bad(format!("joint {} has an edge to no state", joint.name)));
             }
         }

@@ -277,8 +277,12 @@ pub fn sma_star<P: SearchSpace>(
         // Children take at least this node's backed-up f (pathmax), so that values
         // learned before forgetting survive regeneration.
         let own_f = f.max(g + problem.heuristic(&state));
-        let live_children: Vec<P::State> =
-            sma.node(id).children.iter().map(|&c| sma.node(c).state).collect();
+        let live_children: Vec<P::State> = sma
+            .node(id)
+            .children
+            .iter()
+            .map(|&c| sma.node(c).state)
+            .collect();
         let mut candidates: Vec<(P::State, f64, f64)> = successors
             .iter()
             .filter(|(s, _)| !live_children.contains(s))
@@ -289,7 +293,8 @@ pub fn sma_star<P: SearchSpace>(
             // A live copy of the state reached as cheaply makes this one redundant.
             .filter(|(s, g_child, _)| {
                 sma.by_state.get(s).is_none_or(|ids| {
-                    ids.iter().all(|&other| sma.node(other).g > *g_child + 1e-12)
+                    ids.iter()
+                        .all(|&other| sma.node(other).g > *g_child + 1e-12)
                 })
             })
             .collect();
@@ -380,9 +385,21 @@ mod tests {
     impl SearchSpace for Grid {
         type State = (i32, i32);
         fn successors(&self, s: &(i32, i32), out: &mut Vec<((i32, i32), f64)>) {
-            for (dx, dy, c) in [(1, 0, 1.0), (-1, 0, 1.0), (0, 1, 1.0), (0, -1, 1.0), (1, 1, 1.4), (-1, 1, 1.4)] {
+            for (dx, dy, c) in [
+                (1, 0, 1.0),
+                (-1, 0, 1.0),
+                (0, 1, 1.0),
+                (0, -1, 1.0),
+                (1, 1, 1.4),
+                (-1, 1, 1.4),
+            ] {
                 let n = (s.0 + dx, s.1 + dy);
-                if n.0 >= 0 && n.1 >= 0 && n.0 < self.size && n.1 < self.size && !self.walls.contains(&n) {
+                if n.0 >= 0
+                    && n.1 >= 0
+                    && n.0 < self.size
+                    && n.1 < self.size
+                    && !self.walls.contains(&n)
+                {
                     out.push((n, c));
                 }
             }
@@ -396,8 +413,15 @@ mod tests {
     }
 
     fn grid() -> Grid {
-        let walls = (0..7).map(|y| (4, y)).chain((2..9).map(|y| (7, y))).collect();
-        Grid { size: 10, walls, goal: (9, 0) }
+        let walls = (0..7)
+            .map(|y| (4, y))
+            .chain((2..9).map(|y| (7, y)))
+            .collect();
+        Grid {
+            size: 10,
+            walls,
+            goal: (9, 0),
+        }
     }
 
     fn valid(grid: &Grid, path: &[(i32, i32)]) -> bool {
@@ -415,7 +439,12 @@ mod tests {
         let grid = grid();
         let plain = astar(&grid, (0, 0)).unwrap();
         let bounded = sma_star(&grid, (0, 0), 100_000).unwrap();
-        assert!((plain.cost - bounded.cost).abs() < 1e-9, "{} vs {}", plain.cost, bounded.cost);
+        assert!(
+            (plain.cost - bounded.cost).abs() < 1e-9,
+            "{} vs {}",
+            plain.cost,
+            bounded.cost
+        );
         assert!(valid(&grid, &bounded.path));
     }
 
@@ -426,7 +455,11 @@ mod tests {
         for limit in [40, 60, 100] {
             let bounded = sma_star(&grid, (0, 0), limit).unwrap();
             assert!(valid(&grid, &bounded.path), "limit {limit}");
-            assert!(bounded.peak_nodes <= limit, "{} > {limit}", bounded.peak_nodes);
+            assert!(
+                bounded.peak_nodes <= limit,
+                "{} > {limit}",
+                bounded.peak_nodes
+            );
             assert!(bounded.cost >= plain.cost - 1e-9);
         }
     }

@@ -61,12 +61,20 @@ pub fn dance_clip(variant: u64, frames: usize, fps: f64) -> Clip {
                     let x = amplitude * (w * t + phase).sin();
                     let y = 0.5 * amplitude * (0.5 * w * t + 2.0 * phase).cos();
                     let z = 0.3 * amplitude * (w * t).sin();
-                    let heading = if j == 0 { DQuat::from_rotation_y(0.3 * t) } else { DQuat::IDENTITY };
+                    let heading = if j == 0 {
+                        DQuat::from_rotation_y(0.3 * t)
+                    } else {
+                        DQuat::IDENTITY
+                    };
                     heading * DQuat::from_euler(glam::EulerRot::ZXY, z, x, y)
                 })
                 .collect();
             Pose {
-                root_position: DVec3::new(20.0 * t, 95.0 + 3.0 * (4.0 * t).sin(), 5.0 * (t + variant as f64).sin()),
+                root_position: DVec3::new(
+                    20.0 * t,
+                    95.0 + 3.0 * (4.0 * t).sin(),
+                    5.0 * (t + variant as f64).sin(),
+                ),
                 rotations,
                 translations: Vec::new(),
             }

@@ -117,7 +117,12 @@ pub struct Tweener {
     children: Vec<Vec<usize>>,
 }
 
-fn nearest_states(joint: &JointModel, tree: Option<&ImmutableKdTree<f64, 3>>, v: DVec3, count: usize) -> Vec<u32> {
+fn nearest_states(
+    joint: &JointModel,
+    tree: Option<&ImmutableKdTree<f64, 3>>,
+    v: DVec3,
+    count: usize,
+) -> Vec<u32> {
     let point = [v.x, v.y, v.z];
     if let (Some(tree), Some(n)) = (tree, NonZero::new(count)) {
         return tree
@@ -252,12 +257,26 @@ impl Tweener {
     }
 
     /// One joint's search given the other joints' paths (`None` where not yet known).
-    pub fn joint_problem(&self, joint: usize, start: usize, goal: usize, steps: usize, paths: &[Option<Vec<usize>>]) -> JointProblem<'_> {
+    pub fn joint_problem(
+        &self,
+        joint: usize,
+        start: usize,
+        goal: usize,
+        steps: usize,
+        paths: &[Option<Vec<usize>>],
+    ) -> JointProblem<'_> {
         let unary = self.unary(joint, steps, paths);
         self.problem(joint, start, goal, steps, unary)
     }
 
-    fn problem(&self, joint: usize, start: usize, goal: usize, steps: usize, unary: Vec<Vec<f64>>) -> JointProblem<'_> {
+    fn problem(
+        &self,
+        joint: usize,
+        start: usize,
+        goal: usize,
+        steps: usize,
+        unary: Vec<Vec<f64>>,
+    ) -> JointProblem<'_> {
         let moves = &self.index[joint].moves;
         let n = moves.len();
         // Reverse Dijkstra from the goal over the move set, every state also able to jump.
@@ -363,13 +382,22 @@ impl Tweener {
     pub fn score(&self, paths: &[Vec<usize>], goals: &[usize]) -> f64 {
         let mut total = 0.0;
         for (joint, path) in paths.iter().enumerate() {
-            total += self.path_costs(joint, path, goals[joint], paths).iter().sum::<f64>();
+            total += self
+                .path_costs(joint, path, goals[joint], paths)
+                .iter()
+                .sum::<f64>();
         }
         total
     }
 
     /// (transition cost, network cost) of one joint's path.
-    fn path_costs(&self, joint: usize, path: &[usize], goal: usize, paths: &[Vec<usize>]) -> [f64; 2] {
+    fn path_costs(
+        &self,
+        joint: usize,
+        path: &[usize],
+        goal: usize,
+        paths: &[Vec<usize>],
+    ) -> [f64; 2] {
         let transitions = path
             .windows(2)
             .map(|w| self.transition_cost(joint, goal, w[0], w[1]))
@@ -418,10 +446,16 @@ impl Tweener {
             }
         }
         if !(request.frame_time > 0.0 && request.frame_time.is_finite()) {
-            return Err(TweenError::InvalidParameter("frame time must be positive".into()));
+            return Err(TweenError::InvalidParameter(
+                "frame time must be positive".into(),
+            ));
         }
-        let starts: Vec<usize> = (0..joints).map(|j| self.state_of(j, a.rotations[j])).collect();
-        let goals: Vec<usize> = (0..joints).map(|j| self.state_of(j, b.rotations[j])).collect();
+        let starts: Vec<usize> = (0..joints)
+            .map(|j| self.state_of(j, a.rotations[j]))
+            .collect();
+        let goals: Vec<usize> = (0..joints)
+            .map(|j| self.state_of(j, b.rotations[j]))
+            .collect();
         let frames = match request.frames {
             Some(n) => n,
             None => self.choose_frames(a, b, &starts, &goals, request.frame_time),
@@ -453,7 +487,14 @@ impl Tweener {
 
     /// The free length: the frame count minimising the duration prior's cost plus the
     /// search cost per joint.
-    fn choose_frames(&self, a: &Pose, b: &Pose, starts: &[usize], goals: &[usize], frame_time: f64) -> usize {
+    fn choose_frames(
+        &self,
+        a: &Pose,
+        b: &Pose,
+        starts: &[usize],
+        goals: &[usize],
+        frame_time: f64,
+    ) -> usize {
         let distance = pose_distance(&a.rotations, &b.rotations);
         let prior = &self.model.duration;
         let expected = prior.expected_s(distance);
@@ -468,8 +509,8 @@ impl Tweener {
                 .entry(steps)
                 .or_insert_with(|| self.search(starts, goals, steps, 0, None).1);
             let duration = (frames + 1) as f64 * frame_time;
-            let score = prior.cost(distance, duration)
-                + self.options.duration_cost_weight * cost / joints;
+            let score =
+                prior.cost(distance, duration) + self.options.duration_cost_weight * cost / joints;
             if score < best.0 {
                 best = (score, frames);
             }
@@ -480,10 +521,23 @@ impl Tweener {
     /// Frames from paths: a velocity-aware interpolation from A to B, plus the searched
     /// path's offset from the straight path between its end states, clamped to the
     /// corpus's range; the first frame is A and the last B exactly.
-    fn reconstruct(&self, request: &TweenRequest, paths: &[Vec<usize>], frames: usize) -> Vec<Pose> {
-        let a = request.context.last().cloned().unwrap_or_else(|| request.target.clone());
+    fn reconstruct(
+        &self,
+        request: &TweenRequest,
+        paths: &[Vec<usize>],
+        frames: usize,
+    ) -> Vec<Pose> {
+        let a = request
+            .context
+            .last()
+            .cloned()
+            .unwrap_or_else(|| request.target.clone());
         let b = request.target;
-        let previous = request.context.len().checked_sub(2).map(|i| &request.context[i]);
+        let previous = request
+            .context
+            .len()
+            .checked_sub(2)
+            .map(|i| &request.context[i]);
         let ft = request.frame_time;
         let duration = (frames + 1) as f64 * ft;
         let gain = self.options.velocity_gain;
@@ -491,7 +545,8 @@ impl Tweener {
         let shape = |u: f64| u * (1.0 - u).powi(decay);
         let mut poses = Vec::with_capacity(frames + 2);
         poses.push(a.clone());
-        let root_velocity = previous.map_or(DVec3::ZERO, |p| (a.root_position - p.root_position) / ft) * gain;
+        let root_velocity =
+            previous.map_or(DVec3::ZERO, |p| (a.root_position - p.root_position) / ft) * gain;
         let joint_data: Vec<(DQuat, DVec3, DVec3, Vec<DVec3>)> = (0..a.rotations.len())
             .map(|j| {
                 let qa = a.rotations[j];
@@ -510,7 +565,8 @@ impl Tweener {
                     .iter()
                     .enumerate()
                     .map(|(k, &rep)| {
-                        let straight = slerp(reps[0], reps[reps.len() - 1], k as f64 / steps as f64);
+                        let straight =
+                            slerp(reps[0], reps[reps.len() - 1], k as f64 / steps as f64);
                         log_map(straight.inverse() * align_to(rep, straight))
                     })
                     .collect();
@@ -531,7 +587,11 @@ impl Tweener {
                 let q = (base * exp_map(offset)).normalize();
                 pose.rotations[j] = self.clamp_to_range(j, q, a.rotations[j], b.rotations[j]);
             }
-            for (t, (ta, tb)) in pose.translations.iter_mut().zip(a.translations.iter().zip(&b.translations)) {
+            for (t, (ta, tb)) in pose
+                .translations
+                .iter_mut()
+                .zip(a.translations.iter().zip(&b.translations))
+            {
                 *t = ta.lerp(*tb, u);
             }
             poses.push(pose);
@@ -598,7 +658,10 @@ fn catmull_rom(values: &[DVec3], u: f64) -> DVec3 {
     let (p0, p1, m0, m1) = (values[k], values[k + 1], tangent(k), tangent(k + 1));
     let s2 = s * s;
     let s3 = s2 * s;
-    p0 * (2.0 * s3 - 3.0 * s2 + 1.0) + m0 * (s3 - 2.0 * s2 + s) + p1 * (-2.0 * s3 + 3.0 * s2) + m1 * (s3 - s2)
+    p0 * (2.0 * s3 - 3.0 * s2 + 1.0)
+        + m0 * (s3 - 2.0 * s2 + s)
+        + p1 * (-2.0 * s3 + 3.0 * s2)
+        + m1 * (s3 - s2)
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -646,7 +709,10 @@ impl SearchSpace for JointProblem<'_> {
             }
         }
         let to_goal = reaches_goal.min(self.jump[state as usize]);
-        out.push(((self.goal as u32, next as u32), to_goal + self.unary[next][self.goal]));
+        out.push((
+            (self.goal as u32, next as u32),
+            to_goal + self.unary[next][self.goal],
+        ));
     }
     fn heuristic(&self, &(state, step): &(u32, u32)) -> f64 {
         let step = step as usize;

@@ -49,14 +49,19 @@ fn model_round_trips_and_refuses_other_versions_and_truncation() {
     let other = json.replacen("\"format_version\":1", "\"format_version\":7", 1);
     assert!(matches!(
         Model::from_json(&other, Path::new("m.json")),
-        Err(TweenError::Version { found: 7, expected: 1, .. })
+        Err(TweenError::Version {
+            found: 7,
+            expected: 1,
+            ..
+        })
     ));
     let truncated = &json[..json.len() / 2];
     assert!(matches!(
         Model::from_json(truncated, Path::new("m.json")),
         Err(TweenError::Truncated { .. })
     ));
-    let error = Model::from_json("{\"format_version\":1,\"skeleton\":3}", Path::new("m.json")).unwrap_err();
+    let error =
+        Model::from_json("{\"format_version\":1,\"skeleton\":3}", Path::new("m.json")).unwrap_err();
     assert!(error.to_string().starts_with("m.json:1:"), "{error}");
 }
 
@@ -70,9 +75,14 @@ fn joint_search_sma_matches_the_optimum_and_respects_a_tight_limit() {
         let goal = tweener.state_of(joint, clip.poses[frames.1].rotations[joint]);
         let problem = tweener.joint_problem(joint, start, goal, 12, &vec![None; joints]);
         let optimum = problem.optimum();
-        let generous = choreo_tween::search::sma_star(&problem, (start as u32, 0), 1_000_000).unwrap();
+        let generous =
+            choreo_tween::search::sma_star(&problem, (start as u32, 0), 1_000_000).unwrap();
         let plain = choreo_tween::search::astar(&problem, (start as u32, 0)).unwrap();
-        assert!((generous.cost - optimum).abs() < 1e-6, "{} vs {optimum}", generous.cost);
+        assert!(
+            (generous.cost - optimum).abs() < 1e-6,
+            "{} vs {optimum}",
+            generous.cost
+        );
         assert!((plain.cost - optimum).abs() < 1e-6);
         let limit = 40;
         let tight = choreo_tween::search::sma_star(&problem, (start as u32, 0), limit).unwrap();
@@ -108,7 +118,9 @@ fn tweens_end_exactly_at_a_and_b_and_stay_in_range_both_ways() {
     let two = dance_clip(12, 300, 60.0);
     for (x, y, a, b) in [(&one, &two, 50, 200), (&two, &one, 200, 50)] {
         for frames in [Some(5), Some(30), None] {
-            let tween = tweener.tween(&request(&tweener, x, a, &y.poses[b], frames)).unwrap();
+            let tween = tweener
+                .tween(&request(&tweener, x, a, &y.poses[b], frames))
+                .unwrap();
             if let Some(n) = frames {
                 assert_eq!(tween.poses.len(), n + 2);
             }
@@ -136,6 +148,10 @@ fn sampling_is_seeded_and_varies() {
     assert_eq!(first.poses, again.poses);
     req.sample_seed = Some(6);
     let other = tweener.tween(&req).unwrap();
-    let differs = first.paths.iter().zip(&other.paths).any(|(a, b)| a.states != b.states);
+    let differs = first
+        .paths
+        .iter()
+        .zip(&other.paths)
+        .any(|(a, b)| a.states != b.states);
     assert!(differs);
 }
