@@ -252,8 +252,12 @@ fn the_body_moves_continuously() {
             if root > worst_root.0 {
                 worst_root = (root, format!("{} frame {frame}", piece.clip.name));
             }
-            for joint in 0..positions[frame].len() {
-                let step = (positions[frame][joint] - positions[frame - 1][joint]).length();
+            for (joint, (now, before)) in positions[frame]
+                .iter()
+                .zip(&positions[frame - 1])
+                .enumerate()
+            {
+                let step = (*now - *before).length();
                 if step > worst_joint.0 {
                     worst_joint = (
                         step,
