@@ -82,7 +82,7 @@ fn planted_feet_neither_slide_nor_leave_the_floor() {
             }
         }
     }
-    println!("planted foot-frames: {planted_frames}; largest slide {:.4} cm/frame at {}; largest height off the floor {:.4} cm at {}",
+    println!("planted foot-frames: {planted_frames}; largest slide {:.2e} cm/frame at {}; largest height off the floor {:.2e} cm at {}",
         worst_slide.0, worst_slide.1, worst_height.0, worst_height.1);
     assert!(planted_frames > 0);
     assert!(
@@ -283,4 +283,30 @@ fn the_body_moves_continuously() {
         worst_joint.0,
         worst_joint.1
     );
+}
+
+#[test]
+fn the_readme_documents_the_ranges_the_frames_are_checked_against() {
+    let readme = std::fs::read_to_string(folder().join("README.md")).unwrap();
+    for range in &RANGES {
+        let prefix = format!("| {} |", range.name);
+        let row = readme
+            .lines()
+            .find(|l| l.starts_with(&prefix) && l.contains(" to "))
+            .unwrap_or_else(|| panic!("README.md has no range row for {}", range.name));
+        let cells: Vec<&str> = row
+            .trim_matches('|')
+            .split('|')
+            .map(str::trim)
+            .skip(1)
+            .collect();
+        for (axis, cell) in cells.iter().enumerate() {
+            if range.name == "pelvis" && axis == 2 {
+                continue;
+            }
+            let [lo, hi] = range.limits[axis];
+            let expected = format!("{} {} to {}", range.angles[axis], lo, hi);
+            assert_eq!(*cell, expected, "README.md row {}", range.name);
+        }
+    }
 }
