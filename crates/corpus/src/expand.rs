@@ -262,8 +262,18 @@ fn keyframes(
                     for angle in value.iter_mut().take(if joint == 0 { 2 } else { 3 }) {
                         *angle += jitter(&mut rng, amplitude);
                     }
-                    if joint != 0 {
-                        *value = clamp_to_range(joint, *value, 0.5);
+                }
+                // Hips are written relative to a level pelvis: their flexion is the
+                // joint's own less the pelvis's forward tilt.
+                let tilt = keyframe.angles[0][0];
+                for (joint, value) in keyframe.angles.iter_mut().enumerate().skip(1) {
+                    let is_hip = matches!(joint, 14 | 18);
+                    if is_hip {
+                        value[0] += tilt;
+                    }
+                    *value = clamp_to_range(joint, *value, 0.5);
+                    if is_hip {
+                        value[0] -= tilt;
                     }
                 }
                 frames.push(keyframe);
