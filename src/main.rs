@@ -3,9 +3,13 @@
 mod cli;
 mod convert;
 mod corpus;
+mod eval;
 mod info;
 mod output;
 mod plot;
+mod smooth;
+mod tween;
+mod vary;
 
 use clap::Parser;
 
@@ -36,6 +40,10 @@ fn run(cli: cli::Cli) -> anyhow::Result<()> {
         cli::Command::Convert(args) => convert::run(&args),
         cli::Command::Corpus(args) => corpus::run(&args),
         cli::Command::Plot(args) => plot::run(args),
+        cli::Command::Vary(args) => vary::run(&args),
+        cli::Command::Eval(args) => eval::run(args),
+        cli::Command::Tween(args) => tween::run(&args),
+        cli::Command::Smooth(args) => smooth::run(&args),
     }
 }
 

@@ -10,6 +10,10 @@ use glam::{DQuat, DVec3, DVec4};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::collections::BTreeMap;
 
+/// The rate (frames per second) at which the corpus's per-frame change is measured:
+/// the evaluation protocol's 30 fps.
+pub const CHANGE_RATE: f64 = 30.0;
+
 /// Learning parameters. See `docs/algorithms.md` for where each default comes from.
 #[derive(Debug, Clone)]
 pub struct LearnOptions {
@@ -168,15 +172,19 @@ pub fn learn(clips: &[Clip], options: &LearnOptions) -> Result<Model> {
             })
             .collect();
         postures.push(sequence);
-        for pair in clip.poses.windows(2) {
-            let mut largest: f64 = 0.0;
+        // Per-frame change measured at one common rate, so that capture noise at high
+        // frame rates does not inflate it.
+        let change_step = 1.0 / CHANGE_RATE;
+        let samples = ((clip.duration_s() - clip.frame_time) / change_step).floor() as usize + 1;
+        let sampled: Vec<Vec<DQuat>> = (0..samples)
+            .map(|k| rotations_at(clip, k as f64 * change_step))
+            .collect();
+        for pair in sampled.windows(2) {
             for (joint, speeds) in joint_speeds.iter_mut().enumerate() {
-                let speed = angle_between(pair[0].rotations[joint], pair[1].rotations[joint])
-                    / clip.frame_time;
+                let speed = angle_between(pair[0][joint], pair[1][joint]) / change_step;
                 speeds.push(speed);
-                largest = largest.max(speed);
+                frame_speeds.push(speed);
             }
-            frame_speeds.push(largest);
         }
         // Duration prior samples: anchors every 50 ms, gaps on a geometric ladder up to 2 s.
         let anchor_stride = ((0.05 / clip.frame_time).round() as usize).max(1);
@@ -278,7 +286,7 @@ pub fn learn(clips: &[Clip], options: &LearnOptions) -> Result<Model> {
             (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
         for clip in &clips {
             for pose in &clip.poses {
-                let v = coordinates(searched(joint, pose.rotations[joint]));
+                let v = log_map(searched(joint, pose.rotations[joint]));
                 range_min = range_min.min(v);
                 range_max = range_max.max(v);
             }

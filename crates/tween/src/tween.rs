@@ -31,11 +31,14 @@ pub struct TweenOptions {
     pub node_limit: usize,
     /// Coordinate-descent sweeps re-solving each joint given parent and children (default 2).
     pub sweeps: usize,
-    /// Weight of the searched path's offset from the straight path (default 1).
+    /// Weight of the best path's offset from the straight path (default 0: measured
+    /// worse than none on CMU ballet, see `docs/evaluation.md`).
     pub residual_weight: f64,
+    /// Weight of a sampled path's offset (default 0.5): sampling is for variety.
+    pub sample_residual_weight: f64,
     /// Gain on the context's velocity at A (default 1).
     pub velocity_gain: f64,
-    /// Exponent of the velocity term's decay, at least 2 (default 2).
+    /// Exponent of the velocity term's decay, at least 2 (default 3).
     pub velocity_decay: i32,
     /// Temperature of `sample` (default 1).
     pub temperature: f64,
@@ -54,9 +57,10 @@ impl Default for TweenOptions {
             jump_penalty: 8.0,
             node_limit: 20_000,
             sweeps: 2,
-            residual_weight: 1.0,
+            residual_weight: 0.0,
+            sample_residual_weight: 0.5,
             velocity_gain: 1.0,
-            velocity_decay: 2,
+            velocity_decay: 3,
             temperature: 1.0,
             duration_cost_weight: 1.0,
         }
@@ -463,7 +467,12 @@ impl Tweener {
         let steps = self.steps_for(frames, request.frame_time);
         let mut rng = request.sample_seed.map(ChaCha8Rng::seed_from_u64);
         let (paths, cost) = self.search(&starts, &goals, steps, self.options.sweeps, rng.as_mut());
-        let poses = self.reconstruct(request, &paths, frames);
+        let residual = if request.sample_seed.is_some() {
+            self.options.sample_residual_weight
+        } else {
+            self.options.residual_weight
+        };
+        let poses = self.reconstruct(request, &paths, frames, residual);
         let joint_paths = paths
             .iter()
             .enumerate()
@@ -526,6 +535,7 @@ impl Tweener {
         request: &TweenRequest,
         paths: &[Vec<usize>],
         frames: usize,
+        residual: f64,
     ) -> Vec<Pose> {
         let a = request
             .context
@@ -583,7 +593,7 @@ impl Tweener {
             for (j, (qa, chord, omega, offsets)) in joint_data.iter().enumerate() {
                 let tangent = *chord * u + (*omega * duration - *chord) * shape(u);
                 let base = *qa * exp_map(tangent);
-                let offset = catmull_rom(offsets, u) * self.options.residual_weight;
+                let offset = catmull_rom(offsets, u) * residual;
                 let q = (base * exp_map(offset)).normalize();
                 pose.rotations[j] = self.clamp_to_range(j, q, a.rotations[j], b.rotations[j]);
             }
@@ -609,16 +619,16 @@ impl Tweener {
         } else {
             (DQuat::IDENTITY, q)
         };
-        let va = model.coordinates_of(Model::searched_rotation(joint, qa));
-        let vb = model.coordinates_of(Model::searched_rotation(joint, qb));
+        let va = log_map(Model::searched_rotation(joint, qa));
+        let vb = log_map(Model::searched_rotation(joint, qb));
         let lo = model.range_min.min(va).min(vb);
         let hi = model.range_max.max(va).max(vb);
-        let v = model.coordinates_of(searched);
+        let v = log_map(searched);
         let clamped = v.clamp(lo, hi);
         if clamped == v {
             return q;
         }
-        let inside = model.reference * exp_map(clamped);
+        let inside = exp_map(clamped);
         align_to((heading * inside).normalize(), q)
     }
 
@@ -626,9 +636,9 @@ impl Tweener {
     pub fn within_range(&self, pose: &Pose, a: &Pose, b: &Pose, tolerance: f64) -> bool {
         (0..self.model.joints.len()).all(|j| {
             let model = &self.model.joints[j];
-            let v = model.coordinates_of(Model::searched_rotation(j, pose.rotations[j]));
-            let va = model.coordinates_of(Model::searched_rotation(j, a.rotations[j]));
-            let vb = model.coordinates_of(Model::searched_rotation(j, b.rotations[j]));
+            let v = log_map(Model::searched_rotation(j, pose.rotations[j]));
+            let va = log_map(Model::searched_rotation(j, a.rotations[j]));
+            let vb = log_map(Model::searched_rotation(j, b.rotations[j]));
             let lo = model.range_min.min(va).min(vb) - DVec3::splat(tolerance);
             let hi = model.range_max.max(va).max(vb) + DVec3::splat(tolerance);
             v.cmpge(lo).all() && v.cmple(hi).all()

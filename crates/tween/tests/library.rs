@@ -154,4 +154,8 @@ fn sampling_is_seeded_and_varies() {
         .zip(&other.paths)
         .any(|(a, b)| a.states != b.states);
     assert!(differs);
+    assert_ne!(
+        first.poses, other.poses,
+        "a different draw moves differently"
+    );
 }
