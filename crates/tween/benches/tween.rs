@@ -1,1 +1,67 @@
-fn main() {}
+//! A 30-frame tween at 30 fps on a model of synthetic takes, and on the CMU ballet
+//! takes when the shared motion capture is present.
+
+use choreo_motion::Clip;
+use choreo_tween::learn::{learn, LearnOptions};
+use choreo_tween::synthetic::dance_clip;
+use choreo_tween::{TweenOptions, TweenRequest, Tweener};
+use criterion::{criterion_group, criterion_main, Criterion};
+
+fn cmu() -> Option<Vec<Clip>> {
+    let dir = choreo_motion::mocap::mocap_dir()?;
+    let options = choreo_motion::load::LoadOptions {
+        asf: None,
+        amc_fps: 120.0,
+    };
+    let clips = choreo_motion::load::load_clips(&[dir.join("cmu-ballet")], &options).ok()?;
+    clips
+        .iter()
+        .map(|c| {
+            let reduced = choreo_motion::reduce::reduce_to_main_joints(c).ok()?;
+            choreo_motion::resample::resample(&reduced, 30.0).ok()
+        })
+        .collect()
+}
+
+fn bench_tween(c: &mut Criterion) {
+    let synthetic: Vec<Clip> = (0..6).map(|v| dance_clip(v, 900, 30.0)).collect();
+    let mut sets = vec![("synthetic", synthetic)];
+    if let Some(takes) = cmu() {
+        sets.push(("cmu-ballet", takes));
+    }
+    for (name, clips) in sets {
+        let tweener = Tweener::new(
+            learn(&clips, &LearnOptions::default()).unwrap(),
+            TweenOptions::default(),
+        );
+        let (x, y) = (&clips[0], &clips[clips.len() - 1]);
+        let a = x.frames() / 2;
+        let b = y.frames() / 3;
+        c.bench_function(&format!("tween 30 frames ({name})"), |bench| {
+            bench.iter(|| {
+                tweener
+                    .tween(&TweenRequest {
+                        skeleton: &x.skeleton,
+                        frame_time: x.frame_time,
+                        context: &x.poses[a - 9..=a],
+                        target: &y.poses[b],
+                        frames: Some(30),
+                        sample_seed: None,
+                    })
+                    .unwrap()
+            })
+        });
+    }
+    if let Some(takes) = cmu() {
+        c.bench_function("learn 14 CMU takes (reduced, 30 fps)", |bench| {
+            bench.iter(|| learn(&takes, &LearnOptions::default()).unwrap())
+        });
+    }
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().sample_size(20);
+    targets = bench_tween
+}
+criterion_main!(benches);

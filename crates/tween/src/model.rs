@@ -109,11 +109,13 @@ impl DurationPrior {
             .clamp(self.min_s, self.max_s)
     }
 
-    /// `-ln p(duration)` up to a constant.
+    /// `-ln p(ln duration)` up to a constant: a normal in log-duration, whose mode is
+    /// the fitted median duration (the density in seconds would favour shorter ones
+    /// by a factor `exp(-sigma^2)`).
     pub fn cost(&self, distance: f64, duration_s: f64) -> f64 {
         let mean = self.intercept + self.slope * distance.max(1e-4).ln();
         let z = (duration_s.max(1e-6).ln() - mean) / self.sigma;
-        0.5 * z * z + duration_s.max(1e-6).ln()
+        0.5 * z * z
     }
 }
 

@@ -43,7 +43,8 @@ pub struct TweenOptions {
     /// Temperature of `sample` (default 1).
     pub temperature: f64,
     /// Weight of the search cost (per joint) against the duration prior when the length
-    /// is free (default 1).
+    /// is free (default 0.05: larger weights made free-length tweens of nearby
+    /// postures about 0.7 times as long as the real motion, see `docs/algorithms.md`).
     pub duration_cost_weight: f64,
 }
 
@@ -62,7 +63,7 @@ impl Default for TweenOptions {
             velocity_gain: 1.0,
             velocity_decay: 3,
             temperature: 1.0,
-            duration_cost_weight: 1.0,
+            duration_cost_weight: 0.05,
         }
     }
 }

@@ -1,0 +1,175 @@
+//! On the shared CMU ballet takes: every pair tweens, ends exactly, stays in range;
+//! free-length tweens take about as long as the real motion; smoothing a reordered take
+//! brings every boundary within the corpus's 99th percentile.
+
+use choreo_motion::load::{load_clips, LoadOptions};
+use choreo_motion::reduce::reduce_to_main_joints;
+use choreo_motion::resample::resample;
+use choreo_motion::Clip;
+use choreo_tween::learn::{learn, LearnOptions};
+use choreo_tween::smooth::{largest_joint_change, smooth};
+use choreo_tween::{TweenOptions, TweenRequest, Tweener};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+fn cmu_takes(dir: &std::path::Path) -> Vec<Clip> {
+    let options = LoadOptions {
+        asf: None,
+        amc_fps: 120.0,
+    };
+    load_clips(&[dir.join("cmu-ballet")], &options)
+        .unwrap()
+        .iter()
+        .map(|c| resample(&reduce_to_main_joints(c).unwrap(), 30.0).unwrap())
+        .collect()
+}
+
+#[test]
+fn two_hundred_pairs_from_different_takes_and_reversed_all_tween_exactly_in_range() {
+    let dir = choreo_motion::require_mocap!();
+    let takes = cmu_takes(&dir);
+    assert_eq!(takes.len(), 14);
+    let tweener = Tweener::new(
+        learn(&takes, &LearnOptions::default()).unwrap(),
+        TweenOptions::default(),
+    );
+    let mut rng = ChaCha8Rng::seed_from_u64(2024);
+    for pair in 0..200 {
+        let x = rng.gen_range(0..takes.len());
+        let mut y = rng.gen_range(0..takes.len() - 1);
+        if y >= x {
+            y += 1;
+        }
+        let a = rng.gen_range(0..takes[x].frames());
+        let b = rng.gen_range(0..takes[y].frames());
+        let frames = if pair % 2 == 0 {
+            Some(rng.gen_range(1..=30))
+        } else {
+            None
+        };
+        for (from, fa, to, fb) in [(x, a, y, b), (y, b, x, a)] {
+            let context = &takes[from].poses[fa.saturating_sub(9)..=fa];
+            let target = &takes[to].poses[fb];
+            let tween = tweener
+                .tween(&TweenRequest {
+                    skeleton: &takes[from].skeleton,
+                    frame_time: takes[from].frame_time,
+                    context,
+                    target,
+                    frames,
+                    sample_seed: None,
+                })
+                .unwrap_or_else(|e| panic!("pair {pair}: {e}"));
+            assert_eq!(&tween.poses[0], context.last().unwrap(), "pair {pair}");
+            assert_eq!(tween.poses.last().unwrap(), target, "pair {pair}");
+            if let Some(n) = frames {
+                assert_eq!(tween.poses.len(), n + 2);
+            }
+            for pose in &tween.poses {
+                assert!(pose.is_finite());
+                assert!(
+                    tweener.within_range(pose, context.last().unwrap(), target, 1e-9),
+                    "pair {pair} leaves the corpus's range"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn free_length_tweens_take_about_as_long_as_the_real_motion() {
+    let dir = choreo_motion::require_mocap!();
+    let takes = cmu_takes(&dir);
+    let tweener = Tweener::new(
+        learn(&takes, &LearnOptions::default()).unwrap(),
+        TweenOptions::default(),
+    );
+    let mut rng = ChaCha8Rng::seed_from_u64(7);
+    let mut ratios = Vec::new();
+    for _ in 0..100 {
+        let take = &takes[rng.gen_range(0..takes.len())];
+        let gap = rng.gen_range(3..=15);
+        let a = rng.gen_range(10..take.frames() - gap);
+        let tween = tweener
+            .tween(&TweenRequest {
+                skeleton: &take.skeleton,
+                frame_time: take.frame_time,
+                context: &take.poses[a - 9..=a],
+                target: &take.poses[a + gap],
+                frames: None,
+                sample_seed: None,
+            })
+            .unwrap();
+        ratios.push((tween.poses.len() - 1) as f64 / gap as f64);
+    }
+    ratios.sort_by(f64::total_cmp);
+    let median = ratios[ratios.len() / 2];
+    let geometric_mean = (ratios.iter().map(|r| r.ln()).sum::<f64>() / ratios.len() as f64).exp();
+    println!(
+        "detour ratio (tween duration / real duration) over {} pairs 3-15 frames apart: median {median:.2}, geometric mean {geometric_mean:.2}, 10th {:.2}, 90th {:.2}",
+        ratios.len(),
+        ratios[ratios.len() / 10],
+        ratios[ratios.len() * 9 / 10]
+    );
+    assert!((0.5..=2.0).contains(&median), "median ratio {median}");
+    assert!(
+        ratios[ratios.len() * 9 / 10] < 4.0,
+        "no long detours: {ratios:?}"
+    );
+}
+
+#[test]
+fn smoothing_a_reordered_take_brings_every_boundary_within_the_corpus_p99() {
+    let dir = choreo_motion::require_mocap!();
+    let takes = cmu_takes(&dir);
+    let tweener = Tweener::new(
+        learn(&takes, &LearnOptions::default()).unwrap(),
+        TweenOptions::default(),
+    );
+    // A variation of take 05_06: its chunks of 40 frames in a shuffled order.
+    let take = &takes[5];
+    let chunks: Vec<&[choreo_motion::Pose]> =
+        take.poses.chunks(40).filter(|c| c.len() == 40).collect();
+    let order = [3, 0, 5, 1, 4, 2, 6];
+    let order: Vec<usize> = order
+        .iter()
+        .copied()
+        .filter(|&i| i < chunks.len())
+        .collect();
+    assert!(order.len() >= 4);
+    let mut variation = take.clone();
+    variation.poses = order
+        .iter()
+        .flat_map(|&i| chunks[i].iter().cloned())
+        .collect();
+    let boundaries: Vec<usize> = (1..order.len()).map(|k| k * 40).collect();
+    let threshold = tweener.model.frame_change_p99 * variation.frame_time;
+    let jumps: Vec<f64> = boundaries
+        .iter()
+        .map(|&b| largest_joint_change(&variation.poses[b - 1], &variation.poses[b]))
+        .collect();
+    assert!(
+        jumps.iter().any(|&j| j > threshold),
+        "the variation has jarring boundaries"
+    );
+    let (smoothed, reports) = smooth(&tweener, &variation, Some(&boundaries), None).unwrap();
+    assert_eq!(reports.len(), boundaries.len());
+    assert_eq!(smoothed.frames(), variation.frames());
+    for report in &reports {
+        let actual = (report.first..=report.last + 1)
+            .map(|i| largest_joint_change(&smoothed.poses[i - 1], &smoothed.poses[i]))
+            .fold(0.0, f64::max);
+        println!(
+            "boundary {}: before {:.1} deg, after {:.1} deg, corpus p99 {:.1} deg",
+            report.frame,
+            report.before.to_degrees(),
+            actual.to_degrees(),
+            threshold.to_degrees()
+        );
+        assert!(
+            actual <= threshold + 1e-9,
+            "boundary {} still jumps {actual} > {threshold}",
+            report.frame
+        );
+    }
+}
