@@ -1,0 +1,193 @@
+//! `choreo corpus learn`, `choreo corpus stats`, `choreo tween`, `choreo smooth`.
+
+use crate::info::choreo;
+use choreo_motion::bvh::read_bvh;
+use choreo_motion::load::{load_clip, LoadOptions};
+use choreo_motion::reduce::reduce_to_main_joints;
+
+fn ok(output: &std::process::Output) -> String {
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    String::from_utf8_lossy(&output.stdout).into_owned()
+}
+
+fn one_line_error(output: &std::process::Output) -> String {
+    assert_eq!(output.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&output.stderr).into_owned();
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    assert!(stderr.starts_with("choreo: error: "), "{stderr}");
+    stderr
+}
+
+#[test]
+fn learns_prints_stats_and_tweens_on_cmu_ballet() {
+    let dir = choreo_motion::require_mocap!();
+    let work = tempfile::tempdir().unwrap();
+    let model = work.path().join("cmu.json");
+    let m = model.to_str().unwrap();
+    let corpus = dir.join("cmu-ballet");
+    let learned = ok(&choreo(&[
+        "corpus",
+        "learn",
+        corpus.to_str().unwrap(),
+        "-o",
+        m,
+        "--rate",
+        "10",
+        "--cell",
+        "10",
+    ]));
+    assert!(learned.contains("14 clips"), "{learned}");
+    let stats = ok(&choreo(&["corpus", "stats", m]));
+    for joint in ["pelvis", "l_knee", "r_wrist"] {
+        assert!(stats.lines().any(|l| l.starts_with(joint)), "{stats}");
+    }
+    assert!(
+        stats.contains("sccs") && stats.contains("out-deg"),
+        "{stats}"
+    );
+
+    let from = format!("{}@300", dir.join("cmu-ballet/05_11.amc").display());
+    let to = format!("{}@500", dir.join("cmu-ballet/05_13.amc").display());
+    let out = work.path().join("tween.bvh");
+    let explained = ok(&choreo(&[
+        "tween",
+        "--corpus",
+        m,
+        "--from",
+        &from,
+        "--to",
+        &to,
+        "--frames",
+        "24",
+        "--explain",
+        "-o",
+        out.to_str().unwrap(),
+    ]));
+    assert!(explained.starts_with("T = "), "{explained}");
+    assert!(explained.contains("l_knee"), "{explained}");
+    let tween = read_bvh(&out).unwrap();
+    assert_eq!(tween.frames(), 26);
+    let options = LoadOptions::default();
+    let a = reduce_to_main_joints(&load_clip(&dir.join("cmu-ballet/05_11.amc"), &options).unwrap())
+        .unwrap();
+    let b = reduce_to_main_joints(&load_clip(&dir.join("cmu-ballet/05_13.amc"), &options).unwrap())
+        .unwrap();
+    let height = a.body_size();
+    let pa = choreo_motion::global_positions(&a.skeleton, &a.poses[300]);
+    let pb = choreo_motion::global_positions(&b.skeleton, &b.poses[500]);
+    let first = choreo_motion::global_positions(&tween.skeleton, &tween.poses[0]);
+    let last = choreo_motion::global_positions(&tween.skeleton, &tween.poses[25]);
+    for (x, y) in pa.iter().zip(&first).chain(pb.iter().zip(&last)) {
+        assert!((*x - *y).length() < 1e-4 * height, "ends are A and B");
+    }
+
+    // Sampling: same seed, same bytes; another seed, another tween.
+    let s1 = work.path().join("s1.bvh");
+    let s2 = work.path().join("s2.bvh");
+    let s3 = work.path().join("s3.bvh");
+    for (path, seed) in [(&s1, "1"), (&s2, "1"), (&s3, "2")] {
+        ok(&choreo(&[
+            "tween",
+            "--corpus",
+            m,
+            "--from",
+            &from,
+            "--to",
+            &to,
+            "--sample",
+            "--seed",
+            seed,
+            "-o",
+            path.to_str().unwrap(),
+        ]));
+    }
+    assert_eq!(std::fs::read(&s1).unwrap(), std::fs::read(&s2).unwrap());
+    assert_ne!(std::fs::read(&s1).unwrap(), std::fs::read(&s3).unwrap());
+}
+
+#[test]
+fn smooth_reports_boundaries_within_the_corpus_p99() {
+    let dir = choreo_motion::require_mocap!();
+    let work = tempfile::tempdir().unwrap();
+    // A jarring clip: take 05_06 with its second half played first.
+    let take = reduce_to_main_joints(
+        &load_clip(&dir.join("cmu-ballet/05_06.amc"), &LoadOptions::default()).unwrap(),
+    )
+    .unwrap();
+    let half = take.frames() / 2;
+    let mut jarring = take.clone();
+    jarring.poses = take.poses[half..]
+        .iter()
+        .chain(&take.poses[..half])
+        .cloned()
+        .collect();
+    let input = work.path().join("jarring.bvh");
+    std::fs::write(&input, choreo_motion::bvh::write_bvh(&jarring)).unwrap();
+    let map = work.path().join("map.json");
+    std::fs::write(
+        &map,
+        format!("{{\"boundaries\": [{}]}}", take.frames() - half),
+    )
+    .unwrap();
+    let out = work.path().join("smooth.bvh");
+    let report = ok(&choreo(&[
+        "smooth",
+        input.to_str().unwrap(),
+        "--corpus",
+        dir.join("cmu-ballet").to_str().unwrap(),
+        "--map",
+        map.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ]));
+    assert!(report.contains("1 boundaries"), "{report}");
+    assert!(report.contains("within p99"), "{report}");
+    assert_eq!(read_bvh(&out).unwrap().frames(), jarring.frames());
+}
+
+#[test]
+fn bad_inputs_give_one_line_errors() {
+    let work = tempfile::tempdir().unwrap();
+    let truncated = work.path().join("model.json");
+    std::fs::write(
+        &truncated,
+        "{\"format_version\":1,\"skeleton\":{\"joints\":[",
+    )
+    .unwrap();
+    let out = work.path().join("o.bvh");
+    let o = out.to_str().unwrap();
+    let error = one_line_error(&choreo(&["corpus", "stats", truncated.to_str().unwrap()]));
+    assert!(
+        error.contains("model.json") && error.contains("truncated"),
+        "{error}"
+    );
+    let other = work.path().join("other.json");
+    std::fs::write(&other, "{\"format_version\":99}").unwrap();
+    let error = one_line_error(&choreo(&["corpus", "stats", other.to_str().unwrap()]));
+    assert!(error.contains("version 99"), "{error}");
+    let error = one_line_error(&choreo(&[
+        "tween",
+        "--corpus",
+        other.to_str().unwrap(),
+        "--from",
+        "nofile",
+        "--to",
+        "x@1",
+        "-o",
+        o,
+    ]));
+    assert!(error.contains("FILE@FRAME"), "{error}");
+    let error = one_line_error(&choreo(&[
+        "smooth",
+        "missing.bvh",
+        "--corpus",
+        other.to_str().unwrap(),
+        "-o",
+        o,
+    ]));
+    assert!(error.contains("missing.bvh"), "{error}");
+}
