@@ -92,15 +92,8 @@ fn run_stats(args: &CorpusStatsArgs) -> Result<()> {
         model.frame_change_p99.to_degrees()
     );
     println!(
-        "{:<12} {:>6} {:>6} {:>5} {:>8} {:>9}  {:<24} {}",
-        "joint",
-        "states",
-        "edges",
-        "sccs",
-        "largest",
-        "out-deg",
-        "table P(joint|parent)",
-        "components (sizes)"
+        "{:<12} {:>6} {:>6} {:>5} {:>8} {:>9}  {:<24} components (sizes)",
+        "joint", "states", "edges", "sccs", "largest", "out-deg", "table P(joint|parent)",
     );
     for s in &stats {
         let table = s.table.as_ref().map_or("-".to_string(), |t| {

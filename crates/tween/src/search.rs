@@ -363,9 +363,7 @@ pub fn sma_star<P: SearchSpace>(
         // A node that can never lead anywhere is forgotten at once (unless it is the root).
         let node = sma.node(id);
         if node.children.is_empty() && !node.f.is_finite() {
-            if node.parent.is_none() {
-                return None;
-            }
+            node.parent?;
             sma.forget(id);
         }
     }

@@ -55,7 +55,7 @@ pub fn dance_clip(variant: u64, frames: usize, fps: f64) -> Clip {
             let t = i as f64 / fps;
             let rotations = (0..skeleton.len())
                 .map(|j| {
-                    let phase = (j as f64 * 0.7 + variant as f64 * 1.3) % 6.283;
+                    let phase = (j as f64 * 0.7 + variant as f64 * 1.3) % std::f64::consts::TAU;
                     let amplitude = if j == 0 { 0.25 } else { 0.6 };
                     let w = std::f64::consts::TAU * tempo * (1.0 + 0.1 * (j % 3) as f64);
                     let x = amplitude * (w * t + phase).sin();

@@ -160,7 +160,6 @@ impl Tweener {
                     .map(|s| [s.coordinates.x, s.coordinates.y, s.coordinates.z])
                     .collect();
                 let tree = ImmutableKdTree::<f64, 3>::new_from_slice(&points).ok();
-                let n = joint.states.len();
                 let mut moves: Vec<Vec<(u32, f64)>> = joint
                     .edges
                     .iter()
@@ -175,7 +174,7 @@ impl Tweener {
                         }
                     }
                 }
-                for from in 0..n {
+                for (from, list) in moves.iter_mut().enumerate() {
                     let near = nearest_states(
                         joint,
                         tree.as_ref(),
@@ -183,9 +182,9 @@ impl Tweener {
                         options.nearby_count + 1,
                     );
                     for to in near {
-                        if !moves[from].iter().any(|m| m.0 == to) {
+                        if !list.iter().any(|m| m.0 == to) {
                             let cost = joint.unseen_cost[from] + options.nearby_penalty;
-                            moves[from].push((to, cost));
+                            list.push((to, cost));
                         }
                     }
                 }
