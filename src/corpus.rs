@@ -1,6 +1,6 @@
-//! `choreo corpus learn` and `choreo corpus stats`, and loading a `--corpus` argument.
+//! `choreo corpus build|learn|stats`, and loading a `--corpus` argument.
 
-use crate::cli::{CorpusCommand, CorpusLearnArgs, CorpusStatsArgs};
+use crate::cli::{CorpusArgs, CorpusBuildArgs, CorpusCommand, CorpusLearnArgs, CorpusStatsArgs};
 use crate::output::{refuse_overwriting_inputs, write_atomically};
 use anyhow::{Context, Result};
 use choreo_motion::load::{find_clip_files, load_clips, LoadOptions};
@@ -11,8 +11,9 @@ use choreo_tween::stats::joint_stats;
 use choreo_tween::Model;
 use std::path::PathBuf;
 
-pub fn run(command: &CorpusCommand) -> Result<()> {
-    match command {
+pub fn run(args: &CorpusArgs) -> Result<()> {
+    match &args.command {
+        CorpusCommand::Build(args) => run_build(args),
         CorpusCommand::Learn(args) => run_learn(args),
         CorpusCommand::Stats(args) => run_stats(args),
     }
@@ -121,5 +122,31 @@ fn run_stats(args: &CorpusStatsArgs) -> Result<()> {
             more
         );
     }
+    Ok(())
+}
+
+fn run_build(args: &CorpusBuildArgs) -> Result<()> {
+    let corpus = choreo_corpus::load_corpus(&args.folder)?;
+    let files = choreo_corpus::bvh_files(&corpus, args.seed)?;
+    let inputs = [
+        args.folder.join(choreo_corpus::vocabulary::VOCABULARY_FILE),
+        args.folder.join(choreo_corpus::vocabulary::PIECES_FILE),
+    ];
+    let mut seconds = 0.0;
+    let mut postures = 0;
+    for file in &files {
+        let path = args.output.join(&file.file_name);
+        refuse_overwriting_inputs(&path, &inputs)?;
+        write_atomically(&path, file.text.as_bytes())?;
+        seconds += file.duration_s;
+        postures += file.postures;
+    }
+    println!(
+        "{}: {} clips, {postures} postures at {} Hz, {seconds:.1} s at {} fps",
+        args.output.display(),
+        files.len(),
+        choreo_corpus::POSTURE_RATE,
+        choreo_corpus::FPS
+    );
     Ok(())
 }
