@@ -386,6 +386,13 @@ pub struct VaryArgs {
     /// of Lorenz, 600 of Rossler).
     #[arg(long, value_name = "STEPS")]
     pub stride: Option<usize>,
+    /// Smooth every boundary of the variation by corpus-based tweens (the output is
+    /// then on the main-joint skeleton, as `choreo smooth` writes it).
+    #[arg(long, requires = "corpus")]
+    pub smooth: bool,
+    /// The corpus for --smooth: a model file (.json), or motion files or folders.
+    #[arg(long, num_args = 1.., value_name = "MODEL|FILES|DIRS")]
+    pub corpus: Vec<PathBuf>,
     #[command(flatten)]
     pub amc: AmcArgs,
 }

@@ -4,11 +4,12 @@ use crate::cli::SmoothArgs;
 use crate::output::{refuse_overwriting_inputs, write_atomically};
 use anyhow::{bail, Context, Result};
 use choreo_motion::bvh::write_bvh;
-use choreo_motion::load::load_clip;
+use choreo_motion::load::{load_clip, LoadOptions};
 use choreo_motion::reduce::reduce_to_main_joints;
+use choreo_motion::Clip;
 use choreo_tween::smooth::smooth;
 use choreo_tween::{TweenOptions, Tweener};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// The `boundaries` of a variation map (output frame indices).
 pub fn read_boundaries(path: &Path) -> Result<Vec<usize>> {
@@ -40,21 +41,38 @@ pub fn run(args: &SmoothArgs) -> Result<()> {
     inputs.push(args.input.clone());
     inputs.extend(args.map.clone());
     refuse_overwriting_inputs(&args.output, &inputs)?;
-    let clip = reduce_to_main_joints(&load_clip(&args.input, &options)?)
-        .with_context(|| format!("{}: cannot reduce to the main joints", args.input.display()))?;
+    let clip = load_clip(&args.input, &options)?;
     let boundaries = args.map.as_deref().map(read_boundaries).transpose()?;
-    let model = crate::corpus::model_from(&args.corpus, &options, true)?;
+    let smoothed = smooth_with_corpus(
+        &clip,
+        &args.corpus,
+        &options,
+        boundaries.as_deref(),
+        args.window,
+    )
+    .with_context(|| format!("{}: cannot smooth", args.input.display()))?;
+    write_atomically(&args.output, write_bvh(&smoothed).as_bytes())
+}
+
+/// Reduces `clip` to the main joints, smooths it at `boundaries` (or the detected ones)
+/// with a model from `corpus`, and prints each boundary's jump before and after.
+pub fn smooth_with_corpus(
+    clip: &Clip,
+    corpus: &[PathBuf],
+    options: &LoadOptions,
+    boundaries: Option<&[usize]>,
+    window: Option<usize>,
+) -> Result<Clip> {
+    let clip = reduce_to_main_joints(clip)
+        .with_context(|| format!("{}: cannot reduce to the main joints", clip.name))?;
+    let model = crate::corpus::model_from(corpus, options, true)?;
     let tweener = Tweener::new(model, TweenOptions::default());
-    let (smoothed, reports) = smooth(&tweener, &clip, boundaries.as_deref(), args.window)
-        .with_context(|| format!("{}: cannot smooth", args.input.display()))?;
+    let (smoothed, reports) = smooth(&tweener, &clip, boundaries, window)?;
+    let threshold = tweener.model.frame_change_p99 * clip.frame_time;
     println!(
         "{} boundaries; jumps in degrees (largest joint change per frame), corpus p99 {:.2}",
         reports.len(),
-        reports
-            .first()
-            .map_or(tweener.model.frame_change_p99 * clip.frame_time, |r| r
-                .threshold)
-            .to_degrees()
+        threshold.to_degrees()
     );
     for r in &reports {
         println!(
@@ -71,5 +89,5 @@ pub fn run(args: &SmoothArgs) -> Result<()> {
             r.last
         );
     }
-    write_atomically(&args.output, write_bvh(&smoothed).as_bytes())
+    Ok(smoothed)
 }

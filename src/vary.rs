@@ -62,6 +62,7 @@ pub fn run(args: &VaryArgs) -> Result<()> {
             inputs.push(asf);
         }
     }
+    inputs.extend(args.corpus.iter().cloned());
     let outputs: Vec<&PathBuf> = args.output.iter().chain(&args.map).collect();
     for output in &outputs {
         refuse_overwriting_inputs(output, &inputs)?;
@@ -137,9 +138,17 @@ pub fn run(args: &VaryArgs) -> Result<()> {
 
     let variation = varier.vary(ic, length)?;
     let assembled = assemble(&clip, &units, &variation)?;
-    // Boundary smoothing (`--smooth --corpus`) belongs here: it takes
-    // `assembled.clip` and `assembled.boundary_frames` and returns the smoothed clip.
-    let output_clip = assembled.clip;
+    let output_clip = if args.smooth {
+        crate::smooth::smooth_with_corpus(
+            &assembled.clip,
+            &args.corpus,
+            &options,
+            Some(&assembled.boundary_frames),
+            None,
+        )?
+    } else {
+        assembled.clip
+    };
 
     if let Some(path) = &args.output {
         write_atomically(path, write_bvh(&output_clip).as_bytes())?;

@@ -191,3 +191,32 @@ fn bad_inputs_give_one_line_errors() {
     ]));
     assert!(error.contains("missing.bvh"), "{error}");
 }
+
+#[test]
+fn vary_smooth_brings_every_boundary_within_the_corpus_p99() {
+    let dir = choreo_motion::require_mocap!();
+    let work = tempfile::tempdir().unwrap();
+    let out = work.path().join("v.bvh");
+    let map = work.path().join("v.json");
+    let report = ok(&choreo(&[
+        "vary",
+        dir.join("cmu-ballet/05_06.amc").to_str().unwrap(),
+        "--unit",
+        "chunk:40",
+        "-o",
+        out.to_str().unwrap(),
+        "--map",
+        map.to_str().unwrap(),
+        "--smooth",
+        "--corpus",
+        dir.join("cmu-ballet").to_str().unwrap(),
+    ]));
+    let boundaries: Vec<&str> = report.lines().filter(|l| l.starts_with("frame ")).collect();
+    assert!(!boundaries.is_empty(), "{report}");
+    assert!(
+        boundaries.iter().all(|l| l.contains("within p99")),
+        "{report}"
+    );
+    let smoothed = read_bvh(&out).unwrap();
+    assert_eq!(smoothed.skeleton.len(), 22, "main joints");
+}
