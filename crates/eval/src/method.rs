@@ -169,7 +169,10 @@ mod tests {
     #[test]
     fn unknown_names_list_the_known_ones() {
         let error = method_by_name("magic", &[]).err().unwrap().to_string();
-        assert_eq!(error, "unknown method 'magic'; known methods: zero, interp");
+        assert_eq!(
+            error,
+            "unknown method 'magic'; known methods: zero, interp, motionmind"
+        );
         assert!(check_method_names(&["interp".into(), "zero".into()]).is_ok());
         assert!(check_method_names(&["interp".into(), "zer".into()]).is_err());
     }

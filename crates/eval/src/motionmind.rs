@@ -53,3 +53,28 @@ impl InbetweenMethod for MotionMind {
         Some(tween.poses[1..=n].to_vec())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use choreo_tween::synthetic::dance_clip;
+
+    #[test]
+    fn makes_the_asked_number_of_frames_between_a_and_b() {
+        let corpus: Vec<Clip> = (0..3).map(|v| dance_clip(v, 300, 30.0)).collect();
+        let method = crate::method::method_by_name("motionmind", &corpus).unwrap();
+        assert_eq!(method.name(), "motionmind");
+        let take = dance_clip(8, 100, 30.0);
+        let window = Window {
+            skeleton: &take.skeleton,
+            frame_time: take.frame_time,
+            context: &take.poses[0..10],
+            target: &take.poses[40],
+            transition_frames: 30,
+        };
+        let frames = method.inbetween(&window).unwrap();
+        assert_eq!(frames.len(), 30);
+        assert_ne!(frames[0], take.poses[9]);
+        assert!(frames.iter().all(|p| p.is_finite()));
+    }
+}
