@@ -24,16 +24,14 @@ fn cmu_takes(dir: &std::path::Path) -> Vec<Clip> {
         .collect()
 }
 
-#[test]
-fn two_hundred_pairs_from_different_takes_and_reversed_all_tween_exactly_in_range() {
-    let dir = choreo_motion::require_mocap!();
-    let takes = cmu_takes(&dir);
-    assert_eq!(takes.len(), 14);
+/// 200 random pairs from different takes and the same pairs reversed: every one tweens,
+/// ends exactly at A and B and stays in the corpus's range.
+fn check_pairs(takes: &[Clip], seed: u64) {
     let tweener = Tweener::new(
-        learn(&takes, &LearnOptions::default()).unwrap(),
+        learn(takes, &LearnOptions::default()).unwrap(),
         TweenOptions::default(),
     );
-    let mut rng = ChaCha8Rng::seed_from_u64(2024);
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
     for pair in 0..200 {
         let x = rng.gen_range(0..takes.len());
         let mut y = rng.gen_range(0..takes.len() - 1);
@@ -74,6 +72,42 @@ fn two_hundred_pairs_from_different_takes_and_reversed_all_tween_exactly_in_rang
             }
         }
     }
+}
+
+#[test]
+fn two_hundred_pairs_from_different_takes_and_reversed_all_tween_exactly_in_range() {
+    let dir = choreo_motion::require_mocap!();
+    let takes = cmu_takes(&dir);
+    assert_eq!(takes.len(), 14);
+    check_pairs(&takes, 2024);
+}
+
+#[test]
+fn two_hundred_bandai_namco_pairs_and_reversed_all_tween_exactly_in_range() {
+    let dir = choreo_motion::require_mocap!();
+    // A Bandai Namco split: the first 30 takes of styles other than "normal" (sorted
+    // names; every content), to keep the test's time down.
+    let data = dir.join("bandai-namco-1/data");
+    let mut files: Vec<std::path::PathBuf> = std::fs::read_dir(&data)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "bvh"))
+        .filter(|p| !p.to_string_lossy().contains("_normal_"))
+        .collect();
+    files.sort();
+    let step = (files.len() / 30).max(1);
+    let chosen: Vec<std::path::PathBuf> = files.into_iter().step_by(step).take(30).collect();
+    let options = LoadOptions {
+        asf: None,
+        amc_fps: 120.0,
+    };
+    let takes: Vec<Clip> = load_clips(&chosen, &options)
+        .unwrap()
+        .iter()
+        .map(|c| resample(&reduce_to_main_joints(c).unwrap(), 30.0).unwrap())
+        .collect();
+    assert_eq!(takes.len(), 30);
+    check_pairs(&takes, 77);
 }
 
 #[test]
