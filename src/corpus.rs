@@ -62,7 +62,7 @@ fn run_learn(args: &CorpusLearnArgs) -> Result<()> {
         ..LearnOptions::default()
     };
     let model = learn(&clips, &learn_options)?;
-    write_atomically(&args.output, model.to_json().as_bytes())?;
+    write_atomically(&args.output, model.to_json()?.as_bytes())?;
     let states: usize = model.joints.iter().map(|j| j.states.len()).sum();
     println!(
         "{}: {} clips, {} postures at {} Hz, {} joints, {} states ({} degree cells)",

@@ -174,9 +174,10 @@ impl Model {
         }
     }
 
-    /// Writes the model as JSON.
-    pub fn to_json(&self) -> String {
-        serde_json::to_string(self).unwrap_or_default()
+    /// Writes the model as JSON (an error only if a number is not finite).
+    pub fn to_json(&self) -> Result<String> {
+        serde_json::to_string(self)
+            .map_err(|e| TweenError::InvalidParameter(format!("the model cannot be written: {e}")))
     }
 
     /// Reads a model from JSON text; `path` names it in errors.

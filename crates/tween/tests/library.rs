@@ -43,7 +43,7 @@ fn learned_graphs_have_states_self_loops_and_tables() {
 #[test]
 fn model_round_trips_and_refuses_other_versions_and_truncation() {
     let model = model();
-    let json = model.to_json();
+    let json = model.to_json().unwrap();
     let back = Model::from_json(&json, Path::new("m.json")).unwrap();
     assert_eq!(back.joints[3].states.len(), model.joints[3].states.len());
     let other = json.replacen("\"format_version\":1", "\"format_version\":7", 1);
