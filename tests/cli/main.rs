@@ -5,4 +5,5 @@ mod corpus;
 mod eval;
 mod info;
 mod plot;
+mod tween;
 mod vary;
