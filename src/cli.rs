@@ -152,7 +152,7 @@ pub struct AmcArgs {
     #[arg(long, value_name = "FILE")]
     pub asf: Option<PathBuf>,
     /// The frame rate AMC files are read at (they do not say; CMU recorded at 120).
-    #[arg(long, value_name = "N", default_value_t = 120.0)]
+    #[arg(long, value_name = "N", default_value_t = 120.0, value_parser = positive_rate)]
     pub amc_fps: f64,
 }
 
@@ -433,4 +433,13 @@ pub struct InbetweenArgs {
     pub json: Option<PathBuf>,
     #[command(flatten)]
     pub amc: AmcArgs,
+}
+
+/// A frame rate: a finite number above 0 and at most 10^6 frames per second.
+fn positive_rate(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(rate) if rate.is_finite() && rate > 0.0 && rate <= 1e6 => Ok(rate),
+        Ok(_) => Err("expected a frame rate above 0 and at most 1e6".into()),
+        Err(_) => Err("expected a number of frames per second".into()),
+    }
 }

@@ -5,8 +5,6 @@ mod convert;
 mod corpus;
 mod eval;
 mod info;
-mod info;
-mod output;
 mod output;
 mod plot;
 mod smooth;
@@ -16,7 +14,7 @@ mod vary;
 use clap::Parser;
 
 fn main() {
-    let cli = cli::Cli::parse();
+    let cli = parse_command_line();
     if let Err(error) = run(cli) {
         // One line: the chain of causes joined by ": ", each said once (an error
         // that already shows its cause is not followed by it again).
@@ -54,5 +52,29 @@ fn load_options(args: &cli::AmcArgs) -> choreo_motion::load::LoadOptions {
     choreo_motion::load::LoadOptions {
         asf: args.asf.clone(),
         amc_fps: args.amc_fps,
+    }
+}
+
+/// Parses the command line. A usage error (an unknown flag, a value that does not
+/// parse) is reported like every other error: one line, exit code 2. Help and the
+/// version still print in full.
+fn parse_command_line() -> cli::Cli {
+    match cli::Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(error) if !error.use_stderr() => error.exit(),
+        Err(error) => {
+            if error.kind() == clap::error::ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
+                eprintln!("choreo: error: expected a subcommand (see 'choreo --help')");
+                std::process::exit(2);
+            }
+            // Clap's first paragraph, on one line; the usage that follows is left out.
+            let rendered = error.render().to_string();
+            let paragraph = rendered.split("\n\n").next().unwrap_or_default();
+            let words: Vec<&str> = paragraph.split_whitespace().collect();
+            let message = words.join(" ");
+            let message = message.strip_prefix("error: ").unwrap_or(&message);
+            eprintln!("choreo: error: {message} (see 'choreo --help')");
+            std::process::exit(2);
+        }
     }
 }

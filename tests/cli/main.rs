@@ -1,8 +1,10 @@
 //! Integration tests of the `choreo` command, one module per area.
 
+mod bad_input;
 mod convert;
 mod corpus;
 mod eval;
+mod faults;
 mod info;
 mod plot;
 mod vary;

@@ -1,0 +1,813 @@
+//! Bad input of every kind the commands can be given. Each case asserts what a user
+//! relies on: exit code 2, one line on stderr starting `choreo: error: ` that names
+//! the file (and the line, where there is one), no panic, and no output written.
+
+use std::ffi::OsStr;
+use std::path::{Path, PathBuf};
+use std::process::Output;
+
+/// A valid two-joint BVH: 9 channels, 2 frames; frame lines are 15 and 16.
+const BVH: &str = "HIERARCHY
+ROOT hips
+{
+  OFFSET 0 0 0
+  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation
+  JOINT knee
+  {
+    OFFSET 0 -40 0
+    CHANNELS 3 Zrotation Xrotation Yrotation
+    End Site
+    {
+      OFFSET 0 -40 0
+    }
+  }
+}
+MOTION
+Frames: 2
+Frame Time: 0.04
+0 90 0 0 0 0 10 0 0
+1 90 0 5 0 0 20 0 0
+";
+/// The 1-based line of the first BVH frame.
+const BVH_FIRST_FRAME_LINE: usize = 19;
+
+/// A valid ASF: a root and two bones.
+const ASF: &str = ":units
+  length 1
+  angle deg
+:root
+  order TX TY TZ RX RY RZ
+  axis XYZ
+  position 0 0 0
+  orientation 0 0 0
+:bonedata
+  begin
+    name thigh
+    direction 0 -1 0
+    length 5
+    axis 0 0 0 XYZ
+    dof rx ry rz
+  end
+  begin
+    name shin
+    direction 0 -1 0
+    length 5
+    axis 0 0 0 XYZ
+    dof rx
+  end
+:hierarchy
+  begin
+    root thigh
+    thigh shin
+  end
+";
+
+/// A valid AMC for [`ASF`]: 2 frames, lines 1 to 9.
+const AMC: &str = ":FULLY-SPECIFIED
+:DEGREES
+1
+root 0 5 0 0 0 0
+thigh 10 0 0
+shin 5
+2
+root 0 5 0 0 0 0
+thigh 20 0 0
+shin 6
+";
+
+fn choreo<S: AsRef<OsStr>>(args: &[S]) -> Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_choreo"))
+        .args(args)
+        .env("RAYON_NUM_THREADS", "1")
+        .output()
+        .expect("the choreo binary runs")
+}
+
+/// Asserts the command refused its input the way every command must.
+#[track_caller]
+fn assert_refused(output: &Output, names: &str, line: Option<usize>) -> String {
+    let stderr = String::from_utf8_lossy(&output.stderr).into_owned();
+    assert_eq!(
+        output.status.code(),
+        Some(2),
+        "exit code; stderr: {stderr}; stdout: {}",
+        String::from_utf8_lossy(&output.stdout)
+    );
+    assert!(!stderr.contains("panicked"), "a panic: {stderr}");
+    assert!(
+        stderr.ends_with('\n') && stderr.trim_end().lines().count() == 1,
+        "one line on stderr, found: {stderr:?}"
+    );
+    assert!(stderr.starts_with("choreo: error: "), "{stderr}");
+    match line {
+        Some(line) => assert!(
+            stderr.contains(&format!("{names}:{line}:")),
+            "names {names}:{line}: {stderr}"
+        ),
+        None => assert!(stderr.contains(names), "names {names}: {stderr}"),
+    }
+    stderr
+}
+
+/// A scratch folder with the given files.
+fn folder_with(files: &[(&str, &[u8])]) -> tempfile::TempDir {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    for (name, bytes) in files {
+        std::fs::write(dir.path().join(name), bytes).expect("writing a test file");
+    }
+    dir
+}
+
+/// Every command that reads a clip, run on `input`, each with its outputs in `out`.
+fn reader_commands(input: &Path, out: &Path) -> Vec<Vec<std::ffi::OsString>> {
+    let file = input.as_os_str().to_owned();
+    let at = |frame: usize| {
+        let mut text = input.as_os_str().to_owned();
+        text.push(format!("@{frame}"));
+        text
+    };
+    let output = |name: &str| out.join(name).into_os_string();
+    let args = |list: &[&OsStr]| list.iter().map(|a| a.to_os_string()).collect::<Vec<_>>();
+    vec![
+        args(&[OsStr::new("info"), &file]),
+        args(&[
+            OsStr::new("convert"),
+            &file,
+            OsStr::new("-o"),
+            &output("out.bvh"),
+        ]),
+        args(&[
+            OsStr::new("vary"),
+            &file,
+            OsStr::new("-o"),
+            &output("vary.bvh"),
+        ]),
+        args(&[
+            OsStr::new("corpus"),
+            OsStr::new("learn"),
+            &file,
+            OsStr::new("-o"),
+            &output("model.json"),
+        ]),
+        args(&[OsStr::new("corpus"), OsStr::new("stats"), &file]),
+        args(&[
+            OsStr::new("tween"),
+            OsStr::new("--corpus"),
+            &file,
+            OsStr::new("--from"),
+            &at(0),
+            OsStr::new("--to"),
+            &at(1),
+            OsStr::new("-o"),
+            &output("tween.bvh"),
+        ]),
+        args(&[
+            OsStr::new("smooth"),
+            &file,
+            OsStr::new("--corpus"),
+            &file,
+            OsStr::new("-o"),
+            &output("smooth.bvh"),
+        ]),
+        args(&[
+            OsStr::new("eval"),
+            OsStr::new("inbetween"),
+            OsStr::new("--corpus"),
+            &file,
+            OsStr::new("--test"),
+            &file,
+            OsStr::new("--json"),
+            &output("eval.json"),
+        ]),
+        args(&[
+            OsStr::new("plot"),
+            OsStr::new("pose"),
+            &at(0),
+            OsStr::new("-o"),
+            &output("pose.png"),
+        ]),
+        args(&[
+            OsStr::new("plot"),
+            OsStr::new("angles"),
+            &file,
+            OsStr::new("--joints"),
+            OsStr::new("knee"),
+            OsStr::new("-o"),
+            &output("angles.png"),
+        ]),
+        args(&[
+            OsStr::new("plot"),
+            OsStr::new("filmstrip"),
+            &file,
+            OsStr::new("--boundary"),
+            OsStr::new("1"),
+            OsStr::new("-o"),
+            &output("strip.png"),
+        ]),
+        args(&[
+            OsStr::new("plot"),
+            OsStr::new("anim"),
+            &file,
+            OsStr::new("-o"),
+            &output("anim.gif"),
+        ]),
+    ]
+}
+
+/// Runs every command that reads a clip on `clip` (in `dir`), asserting each refuses
+/// it naming `names` (and `line`) and writes nothing.
+#[track_caller]
+fn assert_every_reader_refuses(dir: &Path, clip: &str, names: &str, line: Option<usize>) {
+    let out = tempfile::tempdir().expect("a temporary folder");
+    for args in reader_commands(&dir.join(clip), out.path()) {
+        let output = choreo(&args);
+        let stderr = String::from_utf8_lossy(&output.stderr).into_owned();
+        let command = format!("{:?} {:?}", args[0], args.get(1));
+        assert_eq!(output.status.code(), Some(2), "{command}: {stderr}");
+        assert_refused(&output, names, line);
+    }
+    let written: Vec<_> = std::fs::read_dir(out.path()).unwrap().collect();
+    assert!(written.is_empty(), "a refused input wrote {written:?}");
+}
+
+/// A BVH with line `line` (1-based) replaced.
+fn bvh_with_line(line: usize, replacement: &str) -> String {
+    BVH.lines()
+        .enumerate()
+        .map(|(i, l)| if i + 1 == line { replacement } else { l })
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+/// Deterministic pseudo-random bytes (xorshift64*), so a failure can be reproduced.
+fn random_bytes(seed: u64, len: usize) -> Vec<u8> {
+    let mut state = seed.max(1);
+    (0..len)
+        .map(|_| {
+            state ^= state >> 12;
+            state ^= state << 25;
+            state ^= state >> 27;
+            (state.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 56) as u8
+        })
+        .collect()
+}
+
+#[test]
+fn the_valid_files_of_these_tests_are_accepted() {
+    let dir = folder_with(&[
+        ("a.bvh", BVH.as_bytes()),
+        ("07.asf", ASF.as_bytes()),
+        ("07_01.amc", AMC.as_bytes()),
+    ]);
+    for clip in ["a.bvh", "07_01.amc"] {
+        let output = choreo(&[OsStr::new("info"), dir.path().join(clip).as_os_str()]);
+        assert!(
+            output.status.success(),
+            "{clip}: {}",
+            String::from_utf8_lossy(&output.stderr)
+        );
+    }
+}
+
+#[test]
+fn empty_files() {
+    let dir = folder_with(&[
+        ("empty.bvh", b""),
+        ("blank.bvh", b"  \n\n\t\n"),
+        ("07.asf", ASF.as_bytes()),
+        ("07_01.amc", b""),
+    ]);
+    assert_every_reader_refuses(dir.path(), "empty.bvh", "empty.bvh", Some(1));
+    assert_every_reader_refuses(dir.path(), "blank.bvh", "blank.bvh", Some(1));
+    assert_every_reader_refuses(dir.path(), "07_01.amc", "07_01.amc", Some(1));
+    let dir = folder_with(&[("07.asf", b""), ("07_01.amc", AMC.as_bytes())]);
+    assert_every_reader_refuses(dir.path(), "07_01.amc", "07.asf", Some(1));
+}
+
+#[test]
+fn truncated_bvh_files() {
+    // Cut inside the hierarchy, inside the header, and inside the last frame.
+    let in_hierarchy = &BVH[..BVH.find("JOINT knee").unwrap() + 6];
+    let in_header = &BVH[..BVH.find("Frame Time").unwrap()];
+    let in_frame = &BVH[..BVH.len() - 8];
+    let dir = folder_with(&[
+        ("hierarchy.bvh", in_hierarchy.as_bytes()),
+        ("header.bvh", in_header.as_bytes()),
+        ("frame.bvh", in_frame.as_bytes()),
+    ]);
+    assert_every_reader_refuses(dir.path(), "hierarchy.bvh", "hierarchy.bvh", Some(6));
+    // The file ends after line 17's line break: the reader is on line 18.
+    assert_every_reader_refuses(dir.path(), "header.bvh", "header.bvh", Some(18));
+    let last_frame = BVH_FIRST_FRAME_LINE + 1;
+    assert_every_reader_refuses(dir.path(), "frame.bvh", "frame.bvh", Some(last_frame));
+    // A whole frame missing: 'Frames: 2' with one frame line.
+    let one_frame = bvh_with_line(last_frame, "");
+    let dir = folder_with(&[("missing.bvh", one_frame.as_bytes())]);
+    let stderr = assert_refused(
+        &choreo(&[
+            OsStr::new("info"),
+            dir.path().join("missing.bvh").as_os_str(),
+        ]),
+        "missing.bvh",
+        None,
+    );
+    assert!(stderr.contains("truncated"), "{stderr}");
+}
+
+#[test]
+fn truncated_amc_files() {
+    // Cut inside a bone line: too few values on the last line.
+    let cut = &AMC[..AMC.len() - 3];
+    let dir = folder_with(&[("07.asf", ASF.as_bytes()), ("07_01.amc", cut.as_bytes())]);
+    assert_every_reader_refuses(dir.path(), "07_01.amc", "07_01.amc", Some(10));
+    // Cut after a frame number: the last frame lacks its bones.
+    let cut = &AMC[..AMC.find("root 0 5 0 0 0 0\nthigh 20").unwrap()];
+    let dir = folder_with(&[("07.asf", ASF.as_bytes()), ("07_01.amc", cut.as_bytes())]);
+    assert_every_reader_refuses(dir.path(), "07_01.amc", "07_01.amc", Some(7));
+    // A truncated skeleton.
+    let cut = &ASF[..ASF.find(":hierarchy").unwrap()];
+    let dir = folder_with(&[("07.asf", cut.as_bytes()), ("07_01.amc", AMC.as_bytes())]);
+    assert_every_reader_refuses(dir.path(), "07_01.amc", "07.asf", None);
+}
+
+#[test]
+fn a_header_promising_more_channels_than_a_frame_gives() {
+    let text = bvh_with_line(BVH_FIRST_FRAME_LINE, "0 90 0 0 0 0 10 0");
+    let dir = folder_with(&[("short.bvh", text.as_bytes())]);
+    assert_every_reader_refuses(
+        dir.path(),
+        "short.bvh",
+        "short.bvh",
+        Some(BVH_FIRST_FRAME_LINE),
+    );
+    // And more values than channels.
+    let text = bvh_with_line(BVH_FIRST_FRAME_LINE, "0 90 0 0 0 0 10 0 0 7");
+    let dir = folder_with(&[("long.bvh", text.as_bytes())]);
+    assert_every_reader_refuses(
+        dir.path(),
+        "long.bvh",
+        "long.bvh",
+        Some(BVH_FIRST_FRAME_LINE),
+    );
+    // An AMC bone line with fewer values than the ASF's dofs.
+    let text = AMC.replace("thigh 10 0 0", "thigh 10 0");
+    let dir = folder_with(&[("07.asf", ASF.as_bytes()), ("07_01.amc", text.as_bytes())]);
+    assert_every_reader_refuses(dir.path(), "07_01.amc", "07_01.amc", Some(5));
+}
+
+#[test]
+fn text_in_a_number_field() {
+    let cases = [
+        (BVH_FIRST_FRAME_LINE, "0 90 zero 0 0 0 10 0 0"),
+        (4, "  OFFSET 0 x 0"),
+        (17, "Frames: two"),
+        (18, "Frame Time: fast"),
+    ];
+    for (line, replacement) in cases {
+        let text = bvh_with_line(line, replacement);
+        let dir = folder_with(&[("text.bvh", text.as_bytes())]);
+        assert_every_reader_refuses(dir.path(), "text.bvh", "text.bvh", Some(line));
+    }
+    let text = AMC.replace("shin 5", "shin five");
+    let dir = folder_with(&[("07.asf", ASF.as_bytes()), ("07_01.amc", text.as_bytes())]);
+    assert_every_reader_refuses(dir.path(), "07_01.amc", "07_01.amc", Some(6));
+    let text = ASF.replace(
+        "length 5\n    axis 0 0 0 XYZ\n    dof rx\n",
+        "length five\n    axis 0 0 0 XYZ\n    dof rx\n",
+    );
+    let dir = folder_with(&[("07.asf", text.as_bytes()), ("07_01.amc", AMC.as_bytes())]);
+    assert_every_reader_refuses(dir.path(), "07_01.amc", "07.asf", Some(20));
+}
+
+#[test]
+fn non_finite_and_huge_numbers_in_a_channel() {
+    for value in [
+        "NaN", "nan", "inf", "-inf", "infinity", "1e308", "-1e308", "1e400",
+    ] {
+        let text = bvh_with_line(BVH_FIRST_FRAME_LINE, &format!("0 90 0 {value} 0 0 10 0 0"));
+        let dir = folder_with(&[("bad.bvh", text.as_bytes())]);
+        let stderr = assert_every_reader_refuses_once(dir.path(), "bad.bvh", BVH_FIRST_FRAME_LINE);
+        assert!(stderr.contains(value), "names the value {value}: {stderr}");
+        let text = AMC.replace("thigh 20 0 0", &format!("thigh 20 {value} 0"));
+        let dir = folder_with(&[("07.asf", ASF.as_bytes()), ("07_01.amc", text.as_bytes())]);
+        assert_every_reader_refuses(dir.path(), "07_01.amc", "07_01.amc", Some(9));
+    }
+}
+
+/// Like [`assert_every_reader_refuses`] for `clip` at `line`; returns `info`'s stderr.
+#[track_caller]
+fn assert_every_reader_refuses_once(dir: &Path, clip: &str, line: usize) -> String {
+    assert_every_reader_refuses(dir, clip, clip, Some(line));
+    assert_refused(
+        &choreo(&[OsStr::new("info"), dir.join(clip).as_os_str()]),
+        clip,
+        Some(line),
+    )
+}
+
+#[test]
+fn bytes_that_are_not_utf8() {
+    let mut bvh = BVH.as_bytes().to_vec();
+    bvh.splice(40..40, [0xff, 0xfe, 0x80]);
+    let mut amc = AMC.as_bytes().to_vec();
+    amc.splice(30..30, [0xc3, 0x28]);
+    let dir = folder_with(&[
+        ("latin.bvh", &bvh),
+        ("07.asf", ASF.as_bytes()),
+        ("07_01.amc", &amc),
+    ]);
+    assert_every_reader_refuses(dir.path(), "latin.bvh", "latin.bvh", None);
+    assert_every_reader_refuses(dir.path(), "07_01.amc", "07_01.amc", None);
+    let mut asf = ASF.as_bytes().to_vec();
+    asf.push(0xff);
+    let dir = folder_with(&[("07.asf", &asf), ("07_01.amc", AMC.as_bytes())]);
+    assert_every_reader_refuses(dir.path(), "07_01.amc", "07.asf", None);
+}
+
+#[test]
+fn a_large_file_of_random_bytes() {
+    // 16 MiB of seeded random bytes, and the same bytes folded into printable text
+    // with line breaks (which passes the UTF-8 check and reaches the parsers).
+    let bytes = random_bytes(20_261_213, 16 << 20);
+    let text: Vec<u8> = bytes
+        .iter()
+        .map(|b| match b % 64 {
+            0..=5 => b'\n',
+            6..=15 => b' ',
+            n => b'!' + (n - 16) * 2,
+        })
+        .collect();
+    let dir = folder_with(&[
+        ("random.bvh", &bytes),
+        ("text.bvh", &text),
+        ("07.asf", ASF.as_bytes()),
+        ("07_01.amc", &text),
+    ]);
+    assert_every_reader_refuses(dir.path(), "random.bvh", "random.bvh", None);
+    assert_every_reader_refuses(dir.path(), "text.bvh", "text.bvh", None);
+    assert_every_reader_refuses(dir.path(), "07_01.amc", "07_01.amc", None);
+    let dir = folder_with(&[("07.asf", &text), ("07_01.amc", AMC.as_bytes())]);
+    assert_every_reader_refuses(dir.path(), "07_01.amc", "07.asf", None);
+}
+
+#[test]
+fn an_amc_naming_a_bone_its_asf_lacks() {
+    let text = AMC.replace("shin 6", "tail 6");
+    let dir = folder_with(&[("07.asf", ASF.as_bytes()), ("07_01.amc", text.as_bytes())]);
+    let input = dir.path().join("07_01.amc");
+    let stderr = assert_refused(
+        &choreo(&[OsStr::new("info"), input.as_os_str()]),
+        "07_01.amc",
+        Some(10),
+    );
+    assert!(
+        stderr.contains("tail") && stderr.contains("07.asf"),
+        "{stderr}"
+    );
+    assert_every_reader_refuses(dir.path(), "07_01.amc", "07_01.amc", Some(10));
+}
+
+#[test]
+fn an_amc_without_its_asf() {
+    let dir = folder_with(&[("07_01.amc", AMC.as_bytes())]);
+    assert_every_reader_refuses(dir.path(), "07_01.amc", "07_01.amc", None);
+}
+
+#[test]
+fn a_folder_with_no_clips() {
+    let dir = folder_with(&[("notes.txt", b"no motion here"), ("07.asf", ASF.as_bytes())]);
+    std::fs::create_dir(dir.path().join("empty")).unwrap();
+    for folder in [dir.path().to_path_buf(), dir.path().join("empty")] {
+        let output = choreo(&[OsStr::new("info"), folder.as_os_str()]);
+        let name = folder.display().to_string();
+        let stderr = assert_refused(&output, &name, None);
+        assert!(stderr.contains("no clips"), "{stderr}");
+    }
+    let missing: PathBuf = dir.path().join("nowhere");
+    assert_refused(
+        &choreo(&[OsStr::new("info"), missing.as_os_str()]),
+        "nowhere",
+        None,
+    );
+}
+
+#[test]
+fn a_file_that_is_not_a_clip() {
+    let dir = folder_with(&[("notes.txt", b"no motion here")]);
+    assert_every_reader_refuses(dir.path(), "notes.txt", "notes.txt", None);
+}
+
+#[test]
+fn nonsense_parameters() {
+    let dir = folder_with(&[
+        ("a.bvh", BVH.as_bytes()),
+        ("07.asf", ASF.as_bytes()),
+        ("07_01.amc", AMC.as_bytes()),
+    ]);
+    let amc = dir.path().join("07_01.amc");
+    let amc = amc.to_str().expect("a UTF-8 temporary path");
+    let bvh = dir.path().join("a.bvh");
+    let bvh = bvh.to_str().expect("a UTF-8 temporary path");
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (vec!["info", "--amc-fps=-5", amc], "--amc-fps"),
+        (vec!["info", "--amc-fps", "0", amc], "--amc-fps"),
+        (vec!["info", "--amc-fps", "nan", amc], "--amc-fps"),
+        (vec!["info", "--amc-fps", "inf", amc], "--amc-fps"),
+        (vec!["info", "--amc-fps", "1e308", amc], "--amc-fps"),
+        (vec!["info", "--amc-fps", "fast", amc], "--amc-fps"),
+        (vec!["info", "--bogus", bvh], "--bogus"),
+        (vec!["convert", bvh], "--output"),
+        (vec!["frobnicate", bvh], "frobnicate"),
+        (vec!["info"], "<FILE|DIR>"),
+        (vec![], "subcommand"),
+        (vec!["corpus"], "subcommand"),
+    ];
+    for (args, names) in cases {
+        let stderr = assert_refused(&choreo(&args), names, None);
+        assert!(!stderr.contains("Usage"), "{args:?}: {stderr}");
+    }
+    // Help and version still print in full, on stdout, with success.
+    let help = choreo(&["--help"]);
+    assert!(help.status.success());
+    assert!(String::from_utf8_lossy(&help.stdout).contains("Usage"));
+}
+
+#[test]
+fn outputs_that_cannot_be_written() {
+    let dir = folder_with(&[("a.bvh", BVH.as_bytes())]);
+    std::fs::create_dir(dir.path().join("folder")).unwrap();
+    let input = dir.path().join("a.bvh");
+    // Onto a folder, and inside a "folder" that is a file.
+    for (output, names) in [
+        (dir.path().join("folder"), "folder"),
+        (dir.path().join("a.bvh").join("out.bvh"), "a.bvh"),
+    ] {
+        let result = choreo(&[
+            OsStr::new("convert"),
+            input.as_os_str(),
+            OsStr::new("-o"),
+            output.as_os_str(),
+        ]);
+        assert_refused(&result, names, None);
+    }
+    assert_eq!(std::fs::read_to_string(&input).unwrap(), BVH);
+    assert!(dir.path().join("folder").is_dir());
+}
+
+/// A small real model: learned from one shared Bandai Namco clip, coarsely.
+fn learn_small_model(mocap: &Path, dir: &Path) -> (PathBuf, PathBuf) {
+    let clip = mocap.join("bandai-namco-1/data/dataset-1_walk_normal_001.bvh");
+    let model = dir.join("model.json");
+    let output = choreo(&[
+        OsStr::new("corpus"),
+        OsStr::new("learn"),
+        clip.as_os_str(),
+        OsStr::new("--rate"),
+        OsStr::new("5"),
+        OsStr::new("--cell"),
+        OsStr::new("30"),
+        OsStr::new("-o"),
+        model.as_os_str(),
+    ]);
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    (model, clip)
+}
+
+/// The commands that read a model, given `model` as their corpus.
+fn model_commands(model: &Path, clip: &Path, out: &Path) -> Vec<Vec<std::ffi::OsString>> {
+    let at = |frame: usize| format!("{}@{frame}", clip.display());
+    let strings = |list: &[&str]| list.iter().map(|a| (*a).into()).collect::<Vec<_>>();
+    let model = model.to_str().expect("a UTF-8 path");
+    let clip_text = clip.to_str().expect("a UTF-8 path");
+    let output = out.join("out.bvh");
+    let output = output.to_str().expect("a UTF-8 path");
+    vec![
+        strings(&["corpus", "stats", model]),
+        strings(&[
+            "tween",
+            "--corpus",
+            model,
+            "--from",
+            &at(20),
+            "--to",
+            &at(60),
+            "-o",
+            output,
+        ]),
+        strings(&["smooth", clip_text, "--corpus", model, "-o", output]),
+    ]
+}
+
+#[test]
+fn model_files_of_another_version_truncated_or_malformed() {
+    let mocap = choreo_motion::require_mocap!();
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let (model, clip) = learn_small_model(&mocap, dir.path());
+    let text = std::fs::read_to_string(&model).expect("the learned model");
+    assert!(text.contains("\"format_version\":1"), "{}", &text[..80]);
+    let cases = [
+        (
+            "version.json",
+            text.replacen("\"format_version\":1", "\"format_version\":99", 1),
+            "version 99",
+        ),
+        (
+            "truncated.json",
+            text[..text.len() / 2].to_string(),
+            "truncated",
+        ),
+        ("empty.json", String::new(), "truncated"),
+        (
+            "garbage.json",
+            format!("{{\"format_version\":1,\n{}", "x".repeat(10)),
+            "model",
+        ),
+        ("array.json", "[1, 2, 3]\n".to_string(), "model"),
+    ];
+    for (name, content, says) in cases {
+        let path = dir.path().join(name);
+        std::fs::write(&path, content).expect("writing a bad model");
+        let out = tempfile::tempdir().expect("a temporary folder");
+        for args in model_commands(&path, &clip, out.path()) {
+            let stderr = assert_refused(&choreo(&args), name, None);
+            assert!(stderr.contains(says), "{args:?}: {stderr}");
+        }
+        assert_eq!(std::fs::read_dir(out.path()).unwrap().count(), 0);
+    }
+}
+
+#[test]
+fn a_posture_beyond_the_clip() {
+    let mocap = choreo_motion::require_mocap!();
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let (model, clip) = learn_small_model(&mocap, dir.path());
+    let model = model.to_str().unwrap();
+    let clip_text = clip.to_str().unwrap();
+    let out = dir.path().join("out.bvh");
+    let out = out.to_str().unwrap();
+    let pose_png = dir.path().join("pose.png");
+    let pose_png = pose_png.to_str().unwrap();
+    let frames = {
+        let info = choreo(&["info", "--json", clip_text]);
+        let report: serde_json::Value = serde_json::from_slice(&info.stdout).unwrap();
+        report[0]["frames"].as_u64().unwrap() as usize
+    };
+    let beyond = format!("{clip_text}@{frames}");
+    let far = format!("{clip_text}@18446744073709551615");
+    let inside = format!("{clip_text}@10");
+    let cases: Vec<Vec<&str>> = vec![
+        vec![
+            "tween", "--corpus", model, "--from", &beyond, "--to", &inside, "-o", out,
+        ],
+        vec![
+            "tween", "--corpus", model, "--from", &inside, "--to", &far, "-o", out,
+        ],
+        vec!["plot", "pose", &beyond, "-o", pose_png],
+        vec!["plot", "pose", &far, "-o", pose_png],
+    ];
+    let name = clip.file_name().unwrap().to_str().unwrap();
+    for args in cases {
+        let stderr = assert_refused(&choreo(&args), name, None);
+        assert!(stderr.contains("frame"), "{args:?}: {stderr}");
+    }
+    // Not a frame number at all.
+    for posture in [
+        format!("{clip_text}@ten"),
+        clip_text.to_string(),
+        format!("{clip_text}@-1"),
+    ] {
+        let args = [
+            "tween", "--corpus", model, "--from", &posture, "--to", &inside, "-o", out,
+        ];
+        assert_refused(&choreo(&args), name, None);
+    }
+    assert!(!Path::new(out).exists());
+}
+
+#[test]
+fn a_corpus_whose_clips_have_different_skeletons() {
+    let mocap = choreo_motion::require_mocap!();
+    let bandai = mocap.join("bandai-namco-1/data/dataset-1_walk_normal_001.bvh");
+    // A two-joint figure has none of the main joints a corpus is learned on.
+    let dir = folder_with(&[("two_joints.bvh", BVH.as_bytes())]);
+    let other = dir.path().join("two_joints.bvh");
+    let model = dir.path().join("model.json");
+    for paths in [[&bandai, &other], [&other, &bandai]] {
+        let output = choreo(&[
+            OsStr::new("corpus"),
+            OsStr::new("learn"),
+            paths[0].as_os_str(),
+            paths[1].as_os_str(),
+            OsStr::new("-o"),
+            model.as_os_str(),
+        ]);
+        let stderr = assert_refused(&output, "two_joints", None);
+        assert!(stderr.contains("joint"), "{stderr}");
+        assert!(!model.exists());
+    }
+}
+
+#[test]
+fn nonsense_parameters_of_the_working_commands() {
+    let mocap = choreo_motion::require_mocap!();
+    let clip = mocap.join("bandai-namco-1/data/dataset-1_walk_normal_001.bvh");
+    let clip = clip.to_str().unwrap();
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let out = dir.path().join("out.bvh");
+    let out = out.to_str().unwrap();
+    let png = dir.path().join("out.png");
+    let png = png.to_str().unwrap();
+    let gif = dir.path().join("a.gif");
+    let gif = gif.to_str().unwrap();
+    let txt = dir.path().join("figure.txt");
+    let txt = txt.to_str().unwrap();
+    let first_frame = format!("{clip}@1");
+    // Each case: the arguments, and a word the one-line message must contain.
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (vec!["vary", clip, "-o", out, "--system", "chua"], "chua"),
+        (vec!["vary", clip, "-o", out, "--params", "10,28"], "10,28"),
+        (vec!["vary", clip, "-o", out, "--params", "a,b,c"], "a,b,c"),
+        (vec!["vary", clip, "-o", out, "--params", "nan,28,2"], "nan"),
+        (vec!["vary", clip, "-o", out, "--ic", "1,1"], "1,1"),
+        (
+            vec!["vary", clip, "-o", out, "--mapping", "random"],
+            "random",
+        ),
+        (vec!["vary", clip, "-o", out, "--unit", "chunk:0"], "chunk"),
+        (vec!["vary", clip, "-o", out, "--unit", "bar"], "bar"),
+        (vec!["vary", clip, "-o", out, "--length", "0"], "length"),
+        (vec!["vary", clip, "-o", out, "--step", "0"], "step"),
+        (vec!["vary", clip, "-o", out, "--step", "-0.01"], "step"),
+        (vec!["vary", clip, "-o", out, "--stride", "0"], "stride"),
+        (
+            vec!["vary", clip, "-o", out, "--integrator", "euler"],
+            "euler",
+        ),
+        (vec!["vary", clip, "--sweep", "a,b"], "a,b"),
+        (
+            vec!["corpus", "learn", clip, "-o", out, "--rate", "0"],
+            "rate",
+        ),
+        (
+            vec!["corpus", "learn", clip, "-o", out, "--rate", "nan"],
+            "rate",
+        ),
+        (
+            vec!["corpus", "learn", clip, "-o", out, "--cell", "0"],
+            "cell",
+        ),
+        (
+            vec!["corpus", "learn", clip, "-o", out, "--cell", "-5"],
+            "cell",
+        ),
+        (vec!["plot", "anim", clip, "-o", gif, "--fps", "0"], "fps"),
+        (
+            vec!["plot", "angles", clip, "--joints", "nose", "-o", png],
+            "nose",
+        ),
+        (
+            vec!["plot", "pose", &first_frame, "--view", "upside", "-o", png],
+            "upside",
+        ),
+        (vec!["plot", "pose", &first_frame, "-o", txt], "figure.txt"),
+        (
+            vec![
+                "eval",
+                "inbetween",
+                "--corpus",
+                clip,
+                "--test",
+                clip,
+                "--methods",
+                "magic",
+            ],
+            "magic",
+        ),
+        (
+            vec![
+                "eval",
+                "inbetween",
+                "--corpus",
+                clip,
+                "--test",
+                clip,
+                "--lengths",
+                "0",
+            ],
+            "0",
+        ),
+    ];
+    for (args, says) in cases {
+        let stderr = assert_refused(&choreo(&args), says, None);
+        assert!(!stderr.contains("Usage"), "{args:?}: {stderr}");
+    }
+    assert_eq!(
+        std::fs::read_dir(dir.path()).unwrap().count(),
+        0,
+        "nothing written"
+    );
+}
