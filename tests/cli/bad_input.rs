@@ -656,7 +656,10 @@ fn a_posture_beyond_the_clip() {
         let report: serde_json::Value = serde_json::from_slice(&info.stdout).unwrap();
         report[0]["frames"].as_u64().unwrap() as usize
     };
+    // tween counts frames from 0, plot pose from 1: one past the end for each.
     let beyond = format!("{clip_text}@{frames}");
+    let beyond_plot = format!("{clip_text}@{}", frames + 1);
+    let before_plot = format!("{clip_text}@0");
     let far = format!("{clip_text}@18446744073709551615");
     let inside = format!("{clip_text}@10");
     let cases: Vec<Vec<&str>> = vec![
@@ -666,7 +669,8 @@ fn a_posture_beyond_the_clip() {
         vec![
             "tween", "--corpus", model, "--from", &inside, "--to", &far, "-o", out,
         ],
-        vec!["plot", "pose", &beyond, "-o", pose_png],
+        vec!["plot", "pose", &beyond_plot, "-o", pose_png],
+        vec!["plot", "pose", &before_plot, "-o", pose_png],
         vec!["plot", "pose", &far, "-o", pose_png],
     ];
     let name = clip.file_name().unwrap().to_str().unwrap();
@@ -731,7 +735,10 @@ fn nonsense_parameters_of_the_working_commands() {
         (vec!["vary", clip, "-o", out, "--system", "chua"], "chua"),
         (vec!["vary", clip, "-o", out, "--params", "10,28"], "10,28"),
         (vec!["vary", clip, "-o", out, "--params", "a,b,c"], "a,b,c"),
-        (vec!["vary", clip, "-o", out, "--params", "nan,28,2"], "nan"),
+        (
+            vec!["vary", clip, "-o", out, "--params", "nan,28,2"],
+            "finite",
+        ),
         (vec!["vary", clip, "-o", out, "--ic", "1,1"], "1,1"),
         (
             vec!["vary", clip, "-o", out, "--mapping", "random"],
@@ -741,7 +748,7 @@ fn nonsense_parameters_of_the_working_commands() {
         (vec!["vary", clip, "-o", out, "--unit", "bar"], "bar"),
         (vec!["vary", clip, "-o", out, "--length", "0"], "length"),
         (vec!["vary", clip, "-o", out, "--step", "0"], "step"),
-        (vec!["vary", clip, "-o", out, "--step", "-0.01"], "step"),
+        (vec!["vary", clip, "-o", out, "--step=-0.01"], "step"),
         (vec!["vary", clip, "-o", out, "--stride", "0"], "stride"),
         (
             vec!["vary", clip, "-o", out, "--integrator", "euler"],
@@ -761,7 +768,7 @@ fn nonsense_parameters_of_the_working_commands() {
             "cell",
         ),
         (
-            vec!["corpus", "learn", clip, "-o", out, "--cell", "-5"],
+            vec!["corpus", "learn", clip, "-o", out, "--cell=-5"],
             "cell",
         ),
         (vec!["plot", "anim", clip, "-o", gif, "--fps", "0"], "fps"),

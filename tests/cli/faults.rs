@@ -242,10 +242,20 @@ fn assert_deterministic(args_with_output: impl Fn(&Path) -> Vec<std::ffi::OsStri
             "{}",
             String::from_utf8_lossy(&result.stderr)
         );
-        outputs.push((std::fs::read(&output).expect("the output"), result.stdout));
+        // What is printed may name the output file; the rest must be the same.
+        let stdout = String::from_utf8_lossy(&result.stdout)
+            .replace(&output.display().to_string(), "OUTPUT");
+        outputs.push((std::fs::read(&output).expect("the output"), stdout));
     }
     for (run, output) in outputs.iter().enumerate().skip(1) {
-        assert!(output == &outputs[0], "run {run} differs from run 0");
+        assert!(
+            output.0 == outputs[0].0,
+            "run {run}'s output differs from run 0's"
+        );
+        assert_eq!(
+            output.1, outputs[0].1,
+            "run {run} printed otherwise than run 0"
+        );
     }
 }
 
