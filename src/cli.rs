@@ -155,7 +155,7 @@ pub struct AmcArgs {
     #[arg(long, value_name = "FILE")]
     pub asf: Option<PathBuf>,
     /// The frame rate AMC files are read at (they do not say; CMU recorded at 120).
-    #[arg(long, value_name = "N", default_value_t = 120.0)]
+    #[arg(long, value_name = "N", default_value_t = 120.0, value_parser = positive_rate)]
     pub amc_fps: f64,
 }
 
@@ -358,7 +358,7 @@ pub struct VaryArgs {
     /// The system's parameters (Lorenz sigma,r,b default 10,28,8/3; Rossler a,b,c default 0.2,0.2,5.7).
     #[arg(long, value_name = "A,B,C", allow_hyphen_values = true)]
     pub params: Option<String>,
-    /// The reference trajectory's initial condition (default 1,1,1).
+    /// The reference trajectory's initial condition (default 10,10,10 for Lorenz, 1,1,1 for Rossler).
     #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]
     pub ref_ic: Option<String>,
     /// The variation's initial condition (default: the reference's with x - 0.001).
@@ -398,6 +398,13 @@ pub struct VaryArgs {
     /// of Lorenz, 600 of Rossler).
     #[arg(long, value_name = "STEPS")]
     pub stride: Option<usize>,
+    /// Smooth every boundary of the variation by corpus-based tweens (the output is
+    /// then on the main-joint skeleton, as `choreo smooth` writes it).
+    #[arg(long, requires = "corpus")]
+    pub smooth: bool,
+    /// The corpus for --smooth: a model file (.json), or motion files or folders.
+    #[arg(long, num_args = 1.., value_name = "MODEL|FILES|DIRS")]
+    pub corpus: Vec<PathBuf>,
     #[command(flatten)]
     pub amc: AmcArgs,
 }
@@ -489,4 +496,13 @@ pub struct DemoArgs {
     /// The piece to vary (its file name without .bvh).
     #[arg(long, default_value = "18_adagio_attitude")]
     pub piece: String,
+}
+
+/// A frame rate: a finite number above 0 and at most 10^6 frames per second.
+fn positive_rate(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(rate) if rate.is_finite() && rate > 0.0 && rate <= 1e6 => Ok(rate),
+        Ok(_) => Err("expected a frame rate above 0 and at most 1e6".into()),
+        Err(_) => Err("expected a number of frames per second".into()),
+    }
 }

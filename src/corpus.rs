@@ -62,7 +62,7 @@ fn run_learn(args: &CorpusLearnArgs) -> Result<()> {
         ..LearnOptions::default()
     };
     let model = learn(&clips, &learn_options)?;
-    write_atomically(&args.output, model.to_json().as_bytes())?;
+    write_atomically(&args.output, model.to_json()?.as_bytes())?;
     let states: usize = model.joints.iter().map(|j| j.states.len()).sum();
     println!(
         "{}: {} clips, {} postures at {} Hz, {} joints, {} states ({} degree cells)",
@@ -93,15 +93,8 @@ fn run_stats(args: &CorpusStatsArgs) -> Result<()> {
         model.frame_change_p99.to_degrees()
     );
     println!(
-        "{:<12} {:>6} {:>6} {:>5} {:>8} {:>9}  {:<24} {}",
-        "joint",
-        "states",
-        "edges",
-        "sccs",
-        "largest",
-        "out-deg",
-        "table P(joint|parent)",
-        "components (sizes)"
+        "{:<12} {:>6} {:>6} {:>5} {:>8} {:>9}  {:<24} components (sizes)",
+        "joint", "states", "edges", "sccs", "largest", "out-deg", "table P(joint|parent)",
     );
     for s in &stats {
         let table = s.table.as_ref().map_or("-".to_string(), |t| {
