@@ -363,15 +363,6 @@ fn euler_traces(clip: &Clip, joint: usize) -> ([usize; 3], [Vec<f64>; 3]) {
             trace.push(angle.to_degrees());
         }
     }
-    // Continuous angles may wind past a full turn: shift each trace by whole turns so
-    // that its middle value lies within (-180, 180].
-    for trace in &mut traces {
-        let mut sorted = trace.clone();
-        sorted.sort_by(f64::total_cmp);
-        let middle = sorted.get(sorted.len() / 2).copied().unwrap_or(0.0);
-        let turns = (middle / 360.0).round() * 360.0;
-        trace.iter_mut().for_each(|d| *d -= turns);
-    }
     (order, traces)
 }
 
