@@ -14,6 +14,7 @@ mod vary;
 use clap::Parser;
 
 fn main() {
+    exit_quietly_when_stdout_closes();
     let cli = parse_command_line();
     if let Err(error) = run(cli) {
         // One line: the chain of causes joined by ": ", each said once (an error
@@ -32,6 +33,25 @@ fn main() {
         eprintln!("choreo: error: {message}");
         std::process::exit(2);
     }
+}
+
+/// A reader that stops early (`choreo info DIR | head`) closes our stdout; `println!`
+/// then panics with a broken pipe. That is the reader's choice, not an error: end
+/// quietly, as command-line tools do.
+fn exit_quietly_when_stdout_closes() {
+    let default_hook = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        let payload = info.payload();
+        let message = payload
+            .downcast_ref::<String>()
+            .map(String::as_str)
+            .or_else(|| payload.downcast_ref::<&str>().copied())
+            .unwrap_or("");
+        if message.starts_with("failed printing to stdout") && message.contains("Broken pipe") {
+            std::process::exit(0);
+        }
+        default_hook(info);
+    }));
 }
 
 fn run(cli: cli::Cli) -> anyhow::Result<()> {

@@ -169,3 +169,28 @@ fn truncated_bvh_and_unknown_amc_bone_on_real_files() {
         ),
     );
 }
+
+#[test]
+fn a_reader_that_stops_early_ends_the_command_quietly() {
+    use std::io::{BufRead, BufReader};
+    let dir = choreo_motion::require_mocap!();
+    let bandai = dir.join("bandai-namco-1/data");
+    // Five times the folder: more output than a pipe holds, so writes meet a closed pipe.
+    let bandai = bandai.to_str().unwrap();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_choreo"))
+        .args(["info", bandai, bandai, bandai, bandai, bandai])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut first_line = String::new();
+    BufReader::new(child.stdout.take().unwrap())
+        .read_line(&mut first_line)
+        .unwrap();
+    assert!(first_line.contains("22 joints"), "{first_line}");
+    // The reader is gone: the pipe is closed.
+    let output = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert_eq!(output.status.code(), Some(0), "{stderr}");
+}
