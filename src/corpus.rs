@@ -2,8 +2,8 @@
 
 use crate::cli::{CorpusArgs, CorpusBuildArgs, CorpusCommand, CorpusLearnArgs, CorpusStatsArgs};
 use crate::output::{refuse_overwriting_inputs, write_atomically};
-use anyhow::{Context, Result};
-use choreo_motion::load::{find_clip_files, load_clips, LoadOptions};
+use anyhow::{bail, Context, Result};
+use choreo_motion::load::{find_clip_files, load_clip, LoadOptions};
 use choreo_motion::reduce::reduce_to_main_joints;
 use choreo_motion::Clip;
 use choreo_tween::learn::{learn, LearnOptions};
@@ -19,16 +19,29 @@ pub fn run(args: &CorpusArgs) -> Result<()> {
     }
 }
 
-/// Loads motion files and reduces them to the main joints.
+/// Loads motion files and reduces them to the main joints. Errors name the file: one
+/// that cannot be reduced, or whose main joints differ from the first file's.
 pub fn load_reduced(paths: &[PathBuf], options: &LoadOptions) -> Result<Vec<Clip>> {
-    let clips = load_clips(paths, options)?;
-    clips
-        .iter()
-        .map(|clip| {
-            reduce_to_main_joints(clip)
-                .with_context(|| format!("{}: cannot reduce to the main joints", clip.name))
-        })
-        .collect()
+    let files = find_clip_files(paths)?;
+    let mut clips: Vec<Clip> = Vec::with_capacity(files.len());
+    for file in &files {
+        let clip = load_clip(file, options)?;
+        let reduced = reduce_to_main_joints(&clip)
+            .with_context(|| format!("{}: cannot reduce to the main joints", file.display()))?;
+        if let Some(first) = clips.first() {
+            if !reduced.skeleton.same_topology(&first.skeleton) {
+                bail!(
+                    "{}: its main joints ({}) differ from those of {} ({}); a corpus needs one skeleton",
+                    file.display(),
+                    reduced.skeleton.len(),
+                    files[0].display(),
+                    first.skeleton.len()
+                );
+            }
+        }
+        clips.push(reduced);
+    }
+    Ok(clips)
 }
 
 /// A model from a `--corpus` argument: one `.json` model file, or motion files and

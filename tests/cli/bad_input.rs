@@ -700,6 +700,19 @@ fn a_corpus_whose_clips_have_different_skeletons() {
     let dir = folder_with(&[("two_joints.bvh", BVH.as_bytes())]);
     let other = dir.path().join("two_joints.bvh");
     let model = dir.path().join("model.json");
+    // And two real families whose main joints differ: a CMU AMC take after a Bandai Namco clip.
+    let amc = mocap.join("cmu-ballet/05_02.amc");
+    let output = choreo(&[
+        OsStr::new("corpus"),
+        OsStr::new("learn"),
+        bandai.as_os_str(),
+        amc.as_os_str(),
+        OsStr::new("-o"),
+        model.as_os_str(),
+    ]);
+    let stderr = assert_refused(&output, "05_02.amc", None);
+    assert!(stderr.contains("dataset-1_walk_normal_001.bvh"), "{stderr}");
+    assert!(!model.exists());
     for paths in [[&bandai, &other], [&other, &bandai]] {
         let output = choreo(&[
             OsStr::new("corpus"),
@@ -709,8 +722,8 @@ fn a_corpus_whose_clips_have_different_skeletons() {
             OsStr::new("-o"),
             model.as_os_str(),
         ]);
-        let stderr = assert_refused(&output, "two_joints", None);
-        assert!(stderr.contains("joint"), "{stderr}");
+        let stderr = assert_refused(&output, "two_joints.bvh", None);
+        assert!(stderr.contains("joints"), "{stderr}");
         assert!(!model.exists());
     }
 }
