@@ -13,7 +13,8 @@ static SKELETON: &str = include_str!("../seeds/asf/small.asf");
 
 fuzz_target!(|data: &[u8]| {
     static ASF: OnceLock<choreo_motion::asf::Asf> = OnceLock::new();
-    let asf = ASF.get_or_init(|| parse_asf(SKELETON, Path::new("small.asf")).expect("the seed ASF"));
+    let asf =
+        ASF.get_or_init(|| parse_asf(SKELETON, Path::new("small.asf")).expect("the seed ASF"));
     let Ok(text) = std::str::from_utf8(data) else {
         return;
     };
