@@ -232,6 +232,11 @@ impl Model {
             line: 1,
             message,
         };
+        // The skeleton is deserialised as is: check it is a tree, parents first, before
+        // anything below indexes by its parents.
+        if let Err(problem) = Skeleton::new(self.skeleton.joints.clone()) {
+            return Err(bad(format!("a skeleton with parents first: {problem}")));
+        }
         if self.joints.is_empty() || self.joints.len() != self.skeleton.len() {
             return Err(bad("joints do not match the skeleton".into()));
         }
