@@ -609,7 +609,13 @@ fn model_files_of_another_version_truncated_or_malformed() {
     let (model, clip) = learn_small_model(&mocap, dir.path());
     let text = std::fs::read_to_string(&model).expect("the learned model");
     assert!(text.contains("\"format_version\":1"), "{}", &text[..80]);
+    // A parent past the joints, consistent across the skeleton, the joint and its table.
+    let mut json: serde_json::Value = serde_json::from_str(&text).expect("JSON");
+    json["skeleton"]["joints"][1]["parent"] = 99.into();
+    json["joints"][1]["parent"] = 99.into();
+    json["network"][1]["parent"] = 99.into();
     let cases = [
+        ("parent.json", json.to_string(), "parents first"),
         (
             "version.json",
             text.replacen("\"format_version\":1", "\"format_version\":99", 1),
