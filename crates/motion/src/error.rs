@@ -41,13 +41,15 @@ pub enum MotionError {
 }
 
 impl MotionError {
+    /// `expected` beyond [`MAX_MESSAGE_CHARS`] (a huge quoted token from a corrupt file)
+    /// is shortened in the middle, keeping what was expected and how it ends.
     pub fn parse(path: &Path, line: Option<usize>, expected: impl Into<String>) -> Self {
         MotionError::Parse {
             location: Location {
                 path: path.to_path_buf(),
                 line,
             },
-            expected: expected.into(),
+            expected: shorten(expected.into()),
         }
     }
 
@@ -60,3 +62,16 @@ impl MotionError {
 }
 
 pub type Result<T> = std::result::Result<T, MotionError>;
+
+/// The longest "what was expected" part of a parse error, in characters.
+pub const MAX_MESSAGE_CHARS: usize = 300;
+
+fn shorten(text: String) -> String {
+    let count = text.chars().count();
+    if count <= MAX_MESSAGE_CHARS {
+        return text;
+    }
+    let head: String = text.chars().take(200).collect();
+    let tail: String = text.chars().skip(count - 80).collect();
+    format!("{head}[... {} characters ...]{tail}", count - 280)
+}

@@ -123,3 +123,24 @@ fn a_bone_defined_after_the_hierarchy_is_reported_missing_from_it() {
         .to_string();
     assert_eq!(error, "late.asf: bone 'thigh' in :hierarchy");
 }
+
+#[test]
+fn a_huge_token_is_shortened_in_the_message() {
+    // A file of one 4 MB word: the message quotes it, shortened in the middle.
+    let text = format!("{}x", "A".repeat(4_000_000));
+    let error = parse_bvh(&text, Path::new("word.bvh"))
+        .unwrap_err()
+        .to_string();
+    assert!(error.len() < 400, "{} bytes", error.len());
+    assert!(
+        error.starts_with("word.bvh:1: 'HIERARCHY', found 'AAAA"),
+        "{error}"
+    );
+    assert!(error.ends_with("AAAx'"), "{error}");
+    assert!(error.contains("[... 3999742 characters ...]"), "{error}");
+    // Short messages are untouched.
+    let error = parse_bvh("HIERARCHY\nROOT", Path::new("s.bvh"))
+        .unwrap_err()
+        .to_string();
+    assert_eq!(error, "s.bvh:2: a joint name (the file ends early)");
+}
