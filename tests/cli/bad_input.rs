@@ -448,6 +448,16 @@ fn a_large_file_of_random_bytes() {
     assert_every_reader_refuses(dir.path(), "07_01.amc", "07_01.amc", None);
     let dir = folder_with(&[("07.asf", &text), ("07_01.amc", AMC.as_bytes())]);
     assert_every_reader_refuses(dir.path(), "07_01.amc", "07.asf", None);
+    // One 16 MiB word: the message quotes it, shortened, not the whole file.
+    let word = vec![b'A'; 16 << 20];
+    let dir = folder_with(&[("word.bvh", &word)]);
+    let input = dir.path().join("word.bvh");
+    let stderr = assert_refused(
+        &choreo(&[OsStr::new("info"), input.as_os_str()]),
+        "word.bvh",
+        Some(1),
+    );
+    assert!(stderr.len() < 1000, "a message of {} bytes", stderr.len());
 }
 
 #[test]
