@@ -7,4 +7,5 @@ mod eval;
 mod faults;
 mod info;
 mod plot;
+mod tween;
 mod vary;
