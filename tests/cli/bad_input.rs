@@ -448,6 +448,16 @@ fn a_large_file_of_random_bytes() {
     assert_every_reader_refuses(dir.path(), "07_01.amc", "07_01.amc", None);
     let dir = folder_with(&[("07.asf", &text), ("07_01.amc", AMC.as_bytes())]);
     assert_every_reader_refuses(dir.path(), "07_01.amc", "07.asf", None);
+    // One 16 MiB word: the message quotes it, shortened, not the whole file.
+    let word = vec![b'A'; 16 << 20];
+    let dir = folder_with(&[("word.bvh", &word)]);
+    let input = dir.path().join("word.bvh");
+    let stderr = assert_refused(
+        &choreo(&[OsStr::new("info"), input.as_os_str()]),
+        "word.bvh",
+        Some(1),
+    );
+    assert!(stderr.len() < 1000, "a message of {} bytes", stderr.len());
 }
 
 #[test]
@@ -609,7 +619,13 @@ fn model_files_of_another_version_truncated_or_malformed() {
     let (model, clip) = learn_small_model(&mocap, dir.path());
     let text = std::fs::read_to_string(&model).expect("the learned model");
     assert!(text.contains("\"format_version\":1"), "{}", &text[..80]);
+    // A parent past the joints, consistent across the skeleton, the joint and its table.
+    let mut json: serde_json::Value = serde_json::from_str(&text).expect("JSON");
+    json["skeleton"]["joints"][1]["parent"] = 99.into();
+    json["joints"][1]["parent"] = 99.into();
+    json["network"][1]["parent"] = 99.into();
     let cases = [
+        ("parent.json", json.to_string(), "parents first"),
         (
             "version.json",
             text.replacen("\"format_version\":1", "\"format_version\":99", 1),
@@ -697,6 +713,19 @@ fn a_corpus_whose_clips_have_different_skeletons() {
     let dir = folder_with(&[("two_joints.bvh", BVH.as_bytes())]);
     let other = dir.path().join("two_joints.bvh");
     let model = dir.path().join("model.json");
+    // And two real families whose main joints differ: a CMU AMC take after a Bandai Namco clip.
+    let amc = mocap.join("cmu-ballet/05_02.amc");
+    let output = choreo(&[
+        OsStr::new("corpus"),
+        OsStr::new("learn"),
+        bandai.as_os_str(),
+        amc.as_os_str(),
+        OsStr::new("-o"),
+        model.as_os_str(),
+    ]);
+    let stderr = assert_refused(&output, "05_02.amc", None);
+    assert!(stderr.contains("dataset-1_walk_normal_001.bvh"), "{stderr}");
+    assert!(!model.exists());
     for paths in [[&bandai, &other], [&other, &bandai]] {
         let output = choreo(&[
             OsStr::new("corpus"),
@@ -706,8 +735,8 @@ fn a_corpus_whose_clips_have_different_skeletons() {
             OsStr::new("-o"),
             model.as_os_str(),
         ]);
-        let stderr = assert_refused(&output, "two_joints", None);
-        assert!(stderr.contains("joint"), "{stderr}");
+        let stderr = assert_refused(&output, "two_joints.bvh", None);
+        assert!(stderr.contains("joints"), "{stderr}");
         assert!(!model.exists());
     }
 }
