@@ -31,6 +31,25 @@ pub enum Command {
     Tween(TweenArgs),
     /// Replace the jarring boundaries of a clip by corpus-based tweens.
     Smooth(SmoothArgs),
+    /// The main job on the authored corpus: vary a piece, smooth it with the corpus's
+    /// model, and write the BVH files, the map, the model and a figure of each kind.
+    Demo(DemoArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct DemoArgs {
+    /// The folder to write into (created if missing).
+    #[arg(long, value_name = "DIR", default_value = "choreo-demo")]
+    pub out: PathBuf,
+    /// The corpus folder: one BVH file per piece.
+    #[arg(long, value_name = "DIR", default_value = "corpus/ballet/bvh")]
+    pub corpus: PathBuf,
+    /// The piece to vary: a file name in the corpus folder, without `.bvh`.
+    #[arg(long, value_name = "NAME", default_value = "41_enchainement_croise")]
+    pub piece: String,
+    /// Print how long each step took (on standard error).
+    #[arg(long)]
+    pub timings: bool,
 }
 
 #[derive(Debug, Args)]

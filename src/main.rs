@@ -3,6 +3,7 @@
 mod cli;
 mod convert;
 mod corpus;
+mod demo;
 mod eval;
 mod info;
 mod output;
@@ -44,6 +45,7 @@ fn run(cli: cli::Cli) -> anyhow::Result<()> {
         cli::Command::Eval(args) => eval::run(args),
         cli::Command::Tween(args) => tween::run(&args),
         cli::Command::Smooth(args) => smooth::run(&args),
+        cli::Command::Demo(args) => demo::run(&args),
     }
 }
 

@@ -346,7 +346,7 @@ fn filmstrip(args: PlotFilmstripArgs) -> Result<()> {
 }
 
 /// A joint's Euler angles (degrees) over a clip, continuous, in its channel order.
-fn euler_traces(clip: &Clip, joint: usize) -> ([usize; 3], [Vec<f64>; 3]) {
+pub(crate) fn euler_traces(clip: &Clip, joint: usize) -> ([usize; 3], [Vec<f64>; 3]) {
     let order_list = clip.skeleton.joints[joint].rotation_order();
     let order = match order_list.as_slice() {
         [a, b, c] if a != b && b != c && a != c => [*a, *b, *c],

@@ -15,20 +15,20 @@ use std::path::PathBuf;
 
 /// The map of a variation, as `--map` writes it.
 #[derive(Serialize)]
-struct VariationMap<'a> {
-    source: String,
-    system: &'static str,
-    params: [f64; 3],
-    ref_ic: [f64; 3],
-    ic: [f64; 3],
-    mapping: &'static str,
-    unit: String,
+pub(crate) struct VariationMap<'a> {
+    pub(crate) source: String,
+    pub(crate) system: &'static str,
+    pub(crate) params: [f64; 3],
+    pub(crate) ref_ic: [f64; 3],
+    pub(crate) ic: [f64; 3],
+    pub(crate) mapping: &'static str,
+    pub(crate) unit: String,
     /// Each source unit as `[start_frame, end_frame)` of the source.
-    units: Vec<[usize; 2]>,
+    pub(crate) units: Vec<[usize; 2]>,
     /// The source unit at each output position.
-    chosen: &'a [usize],
+    pub(crate) chosen: &'a [usize],
     /// Output frames where a new run starts.
-    boundaries: &'a [usize],
+    pub(crate) boundaries: &'a [usize],
 }
 
 /// Three comma-separated numbers.

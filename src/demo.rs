@@ -1,0 +1,526 @@
+//! `choreo demo`: the main job on the authored corpus. A piece is varied by the Lorenz
+//! attractor (nearest mapping, move units), its boundaries are smoothed with the model
+//! learned from the other pieces, and the BVH files, the map, the model and a figure of
+//! every kind are written into one folder.
+
+use crate::cli::DemoArgs;
+use crate::output::{refuse_overwriting_inputs, write_atomically};
+use crate::plot::euler_traces;
+use crate::vary::VariationMap;
+use anyhow::{bail, Context, Result};
+use choreo_chaos::{
+    assemble, default_variation_ic, sample_trajectory, units_of, DynamicalSystem, Mapping,
+    Sampling, System, UnitKind, Varier, Wrapping,
+};
+use choreo_motion::bvh::{read_bvh, write_bvh};
+use choreo_motion::load::find_clip_files;
+use choreo_motion::reduce::reduce_to_main_joints;
+use choreo_motion::Clip;
+use choreo_render::angles::{AngleCurve, AnglePanel, AngleTracesFigure, CurveKind};
+use choreo_render::anim::{AnimatedClip, Animation};
+use choreo_render::attractor::{AttractorFigure, LabelledState};
+use choreo_render::filmstrip::{FilmPanel, Filmstrip};
+use choreo_render::graph::{GraphEdge, GraphNode, TransitionGraphFigure};
+use choreo_render::map::VariationMapFigure;
+use choreo_render::stick::{PoseFigure, StickPose, View};
+use choreo_render::{render_png, tick, Figure};
+use choreo_tween::learn::{learn, LearnOptions};
+use choreo_tween::smooth::{smooth, BoundaryReport};
+use choreo_tween::{TweenOptions, TweenRequest, Tweener};
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// The joint whose transition graph is drawn: a near-hinge, so the graph shows a chain.
+const GRAPH_JOINT: &str = "r_knee";
+/// Joints traced in the angle figure: the ones that jump most at the boundaries.
+const TRACED_JOINTS: usize = 3;
+/// Frames shown on each side of the boundary in its filmstrip.
+const BOUNDARY_AROUND: usize = 5;
+/// Most in-between frames shown in the tween's filmstrip.
+const TWEEN_PANELS: usize = 16;
+/// The GIF's rate and the seconds it shows.
+const GIF_FPS: f64 = 10.0;
+const GIF_SECONDS: f64 = 8.0;
+
+/// The folder's files, in the order they are written and printed.
+struct Outputs {
+    folder: PathBuf,
+    inputs: Vec<PathBuf>,
+    written: Vec<PathBuf>,
+}
+
+impl Outputs {
+    fn write(&mut self, name: &str, bytes: &[u8]) -> Result<()> {
+        let path = self.folder.join(name);
+        refuse_overwriting_inputs(&path, &self.inputs)?;
+        write_atomically(&path, bytes)?;
+        println!("wrote {}", path.display());
+        self.written.push(path);
+        Ok(())
+    }
+
+    fn figure<F: Figure>(&mut self, name: &str, figure: &F) -> Result<()> {
+        let bytes = render_png(figure).with_context(|| format!("cannot draw {name}"))?;
+        self.write(name, &bytes)
+    }
+}
+
+/// Step timings on standard error, when asked for.
+struct Timer {
+    enabled: bool,
+    start: Instant,
+    step: Instant,
+}
+
+impl Timer {
+    fn lap(&mut self, what: &str) {
+        if self.enabled {
+            let now = Instant::now();
+            eprintln!(
+                "{what:<28} {:>7.2} s  (total {:.2} s)",
+                (now - self.step).as_secs_f64(),
+                (now - self.start).as_secs_f64()
+            );
+            self.step = now;
+        }
+    }
+}
+
+pub fn run(args: &DemoArgs) -> Result<()> {
+    let mut timer = Timer {
+        enabled: args.timings,
+        start: Instant::now(),
+        step: Instant::now(),
+    };
+    let files = find_clip_files(std::slice::from_ref(&args.corpus))?;
+    let piece_path = files
+        .iter()
+        .find(|f| f.file_stem().is_some_and(|s| s == args.piece.as_str()))
+        .cloned()
+        .with_context(|| {
+            format!(
+                "{}: no piece named '{}' (expected a file {}.bvh there)",
+                args.corpus.display(),
+                args.piece,
+                args.piece
+            )
+        })?;
+    let mut outputs = Outputs {
+        folder: args.out.clone(),
+        inputs: files.clone(),
+        written: Vec::new(),
+    };
+
+    // The corpus: every other piece, reduced to the main joints (the piece itself is
+    // left out, so the model smooths motion it has not seen).
+    let mut source = None;
+    let mut corpus = Vec::new();
+    for file in &files {
+        let clip = reduce_to_main_joints(&read_bvh(file)?)
+            .with_context(|| format!("{}: cannot reduce to the main joints", file.display()))?;
+        if *file == piece_path {
+            source = Some(clip);
+        } else {
+            corpus.push(clip);
+        }
+    }
+    let Some(source) = source else {
+        bail!("{}: cannot read the piece", piece_path.display());
+    };
+    if corpus.is_empty() {
+        bail!(
+            "{}: expected other pieces beside {} to learn from",
+            args.corpus.display(),
+            args.piece
+        );
+    }
+    timer.lap("read the corpus");
+    let model = learn(&corpus, &LearnOptions::default())?;
+    let model_json = model.to_json();
+    let tweener = Tweener::new(model, TweenOptions::default());
+    timer.lap("learn the model");
+
+    // The variation: Lorenz, nearest mapping, move units, the default initial conditions.
+    let system = System::from_name("lorenz", None)?;
+    let mapping = Mapping::Nearest;
+    let unit_kind = UnitKind::parse("move")?;
+    let units = units_of(&source, &unit_kind)
+        .with_context(|| format!("{}: nothing to vary", piece_path.display()))?;
+    let wrapping = Wrapping::new(system, units.len());
+    let ref_ic = wrapping.reference_ic;
+    let ic = default_variation_ic(ref_ic);
+    let varier = Varier::new(wrapping, units.len(), mapping)?;
+    let variation = varier.vary(ic, units.len())?;
+    let assembled = assemble(&source, &units, &variation)?;
+    let raw = assembled.clip;
+    let boundaries = assembled.boundary_frames;
+    timer.lap("vary");
+    let (smoothed, reports) = smooth(&tweener, &raw, Some(&boundaries), None)
+        .with_context(|| format!("cannot smooth the variation of {}", args.piece))?;
+    timer.lap("smooth");
+
+    outputs.write("source.bvh", write_bvh(&source).as_bytes())?;
+    outputs.write("variation.bvh", write_bvh(&raw).as_bytes())?;
+    outputs.write("smoothed.bvh", write_bvh(&smoothed).as_bytes())?;
+    let map = VariationMap {
+        source: piece_path.display().to_string(),
+        system: system.name(),
+        params: system.params(),
+        ref_ic,
+        ic,
+        mapping: mapping.name(),
+        unit: unit_kind.name(),
+        units: units.iter().map(|r| [r.start, r.end]).collect(),
+        chosen: &variation.chosen,
+        boundaries: &boundaries,
+    };
+    let mut map_json = serde_json::to_string(&map)?;
+    map_json.push('\n');
+    outputs.write("map.json", map_json.as_bytes())?;
+    outputs.write("model.json", model_json.as_bytes())?;
+    timer.lap("write BVH and JSON");
+
+    // The boundary shown in figures: the largest jump.
+    let largest = reports
+        .iter()
+        .max_by(|a, b| a.before.total_cmp(&b.before))
+        .cloned();
+
+    outputs.figure(
+        "filmstrip_tween.png",
+        &tween_filmstrip(&tweener, &source, &args.piece)?,
+    )?;
+    timer.lap("filmstrip of a tween");
+    if let Some(report) = &largest {
+        outputs.figure(
+            "filmstrip_boundary.png",
+            &boundary_filmstrip(&raw, &smoothed, report.frame, &args.piece),
+        )?;
+    }
+    timer.lap("filmstrip of a boundary");
+    let middle = source.frames() / 2;
+    outputs.figure(
+        "pose.png",
+        &PoseFigure::new(
+            format!(
+                "{}, frame {} ({:.2} s)",
+                args.piece,
+                middle + 1,
+                middle as f64 * source.frame_time
+            ),
+            StickPose::from_pose(&source.skeleton, &source.poses[middle]),
+            vec![View::FRONT, View::SIDE, View::TOP],
+        ),
+    )?;
+    timer.lap("pose");
+    outputs.figure(
+        "attractor.png",
+        &attractor_figure(&varier, &wrapping, ic, variation.len())?,
+    )?;
+    timer.lap("attractor");
+    let mut map_figure = VariationMapFigure::new(
+        format!(
+            "Variation map: {} (lorenz from ({}), nearest mapping)",
+            args.piece,
+            ic.map(tick).join(", ")
+        ),
+        variation.chosen.clone(),
+        units.len(),
+    );
+    map_figure.unit_name = unit_kind.name();
+    outputs.figure("map.png", &map_figure)?;
+    timer.lap("map");
+    outputs.figure(
+        "angles.png",
+        &angle_figure(&raw, &smoothed, &boundaries, &reports, &args.piece),
+    )?;
+    timer.lap("angles");
+    outputs.figure("graph.png", &graph_figure(&tweener, GRAPH_JOINT)?)?;
+    timer.lap("graph");
+    let gif = animation(&raw, &smoothed, largest.as_ref().map(|r| r.frame), &args.piece)
+        .render_gif()?;
+    outputs.write("anim.gif", &gif)?;
+    timer.lap("animation");
+
+    // The summary, against the corpus's 99th percentile of per-frame change.
+    let threshold = tweener.model.frame_change_p99 * raw.frame_time;
+    let before = reports.iter().map(|r| r.before).fold(0.0, f64::max);
+    let after = reports.iter().map(|r| r.after).fold(0.0, f64::max);
+    let within = reports.iter().filter(|r| r.after <= r.threshold).count();
+    println!(
+        "{}: {} move units, variation of {} frames ({:.1} s) with {} boundaries",
+        args.piece,
+        units.len(),
+        raw.frames(),
+        raw.duration_s(),
+        boundaries.len()
+    );
+    println!(
+        "model: {} postures from {} other pieces at {} Hz; corpus p99 per-frame change {:.2} degrees",
+        tweener.model.postures,
+        tweener.model.clips,
+        tweener.model.posture_rate,
+        threshold.to_degrees()
+    );
+    println!(
+        "largest joint jump at a boundary: before smoothing {:.2} degrees ({:.2} x p99), after {:.2} degrees ({:.2} x p99); {within} of {} boundaries within p99",
+        before.to_degrees(),
+        before / threshold,
+        after.to_degrees(),
+        after / threshold,
+        reports.len()
+    );
+    println!(
+        "{} files in {}",
+        outputs.written.len(),
+        outputs.folder.display()
+    );
+    Ok(())
+}
+
+fn panel(clip: &Clip, index: usize, caption: String) -> FilmPanel {
+    FilmPanel {
+        pose: StickPose::from_pose(&clip.skeleton, &clip.poses[index]),
+        caption,
+    }
+}
+
+/// The paper's Figure 3: a free-length tween between two postures of the piece, a
+/// second and a half apart.
+fn tween_filmstrip(tweener: &Tweener, source: &Clip, piece: &str) -> Result<Filmstrip> {
+    let frames = source.frames();
+    if frames < 20 {
+        bail!("{piece}: {frames} frames is too short to tween within");
+    }
+    let a = frames / 4;
+    let b = (a + (1.5 / source.frame_time).round() as usize).min(frames - 1);
+    let tween = tweener.tween(&TweenRequest {
+        skeleton: &source.skeleton,
+        frame_time: source.frame_time,
+        context: &source.poses[a.saturating_sub(9)..=a],
+        target: &source.poses[b],
+        frames: None,
+        sample_seed: None,
+    })?;
+    let between = &tween.poses[1..tween.poses.len() - 1];
+    let shown = between.len().min(TWEEN_PANELS);
+    let panels = (0..shown)
+        .map(|k| {
+            let i = (k * between.len()) / shown.max(1);
+            FilmPanel {
+                pose: StickPose::from_pose(&source.skeleton, &between[i]),
+                caption: format!("{}", i + 1),
+            }
+        })
+        .collect();
+    let mut strip = Filmstrip::tween(
+        format!(
+            "Tween from {piece} frame {} to frame {} (cost {:.1}, {} posture steps)",
+            a + 1,
+            b + 1,
+            tween.cost,
+            tween.steps
+        ),
+        panel(source, a, format!("start: frame {}", a + 1)),
+        panel(source, b, format!("end: frame {}", b + 1)),
+        panels,
+    );
+    strip.rows[1].heading = if shown == between.len() {
+        format!("the tween's {} frames", between.len())
+    } else {
+        format!(
+            "{shown} of the tween's {} frames, evenly spaced",
+            between.len()
+        )
+    };
+    Ok(strip)
+}
+
+/// The frames around boundary `k` (the first frame of a new run), raw and smoothed.
+fn boundary_filmstrip(raw: &Clip, smoothed: &Clip, k: usize, piece: &str) -> Filmstrip {
+    let first = k.saturating_sub(BOUNDARY_AROUND);
+    let last = (k + BOUNDARY_AROUND).min(raw.frames());
+    let row = |clip: &Clip| {
+        let panels = (first..last)
+            .map(|i| panel(clip, i, format!("{}", i + 1)))
+            .collect();
+        (panels, Some(k - 1 - first))
+    };
+    Filmstrip::boundary(
+        format!(
+            "Variation of {piece}: the boundary before frame {}, the largest jump",
+            k + 1
+        ),
+        row(raw),
+        row(smoothed),
+    )
+}
+
+fn attractor_figure(
+    varier: &Varier,
+    wrapping: &Wrapping,
+    ic: [f64; 3],
+    length: usize,
+) -> Result<AttractorFigure> {
+    let system = wrapping.system;
+    let units = varier.source_units();
+    let stride = wrapping.sampling.stride;
+    let fine = Sampling {
+        stride: 1,
+        ..wrapping.sampling
+    };
+    let reference = sample_trajectory(
+        &system,
+        wrapping.reference_ic,
+        &fine,
+        (units - 1) * stride + 1,
+    )?;
+    let variation = sample_trajectory(&system, ic, &fine, (length - 1) * stride + 1)?;
+    let samples = sample_trajectory(&system, ic, &wrapping.sampling, length)?;
+    let labelled = varier
+        .labels()
+        .iter()
+        .enumerate()
+        .map(|(unit, state)| LabelledState {
+            unit,
+            state: *state,
+        })
+        .collect();
+    let triple = |v: [f64; 3]| v.map(tick).join(", ");
+    let mut figure = AttractorFigure::new(
+        format!(
+            "lorenz ({}): reference from ({}), variation from ({})",
+            triple(system.params()),
+            triple(wrapping.reference_ic),
+            triple(ic)
+        ),
+        reference,
+        variation,
+        labelled,
+    );
+    figure.variation_samples = samples;
+    Ok(figure)
+}
+
+/// The joints that jump most at the boundaries, traced raw and smoothed.
+fn angle_figure(
+    raw: &Clip,
+    smoothed: &Clip,
+    boundaries: &[usize],
+    reports: &[BoundaryReport],
+    piece: &str,
+) -> AngleTracesFigure {
+    let joints = raw.skeleton.joints.len();
+    let mut jump = vec![0.0f64; joints];
+    for r in reports {
+        let (a, b) = (&raw.poses[r.frame - 1], &raw.poses[r.frame]);
+        for (j, total) in jump.iter_mut().enumerate() {
+            *total += choreo_motion::quat::angle_between(a.rotations[j], b.rotations[j]);
+        }
+    }
+    let mut order: Vec<usize> = (1..joints).collect(); // the root's heading aside
+    order.sort_by(|&x, &y| jump[y].total_cmp(&jump[x]).then(x.cmp(&y)));
+    const AXES: [&str; 3] = ["X", "Y", "Z"];
+    let panels = order
+        .iter()
+        .take(TRACED_JOINTS)
+        .map(|&joint| {
+            let mut curves = Vec::new();
+            for (clip, kind) in [(raw, CurveKind::Raw), (smoothed, CurveKind::Smoothed)] {
+                let (axes, traces) = euler_traces(clip, joint);
+                curves.extend(traces.into_iter().enumerate().map(|(k, degrees)| {
+                    AngleCurve {
+                        label: format!("{} rotation", AXES[axes[k]]),
+                        degrees,
+                        colour: k,
+                        kind,
+                    }
+                }));
+            }
+            AnglePanel {
+                joint: raw.skeleton.joints[joint].name.clone(),
+                curves,
+            }
+        })
+        .collect();
+    let mut figure = AngleTracesFigure::new(
+        format!("Variation of {piece}: joint angles before and after smoothing"),
+        raw.frame_time,
+        panels,
+    );
+    figure.boundaries_s = boundaries
+        .iter()
+        .map(|&k| (k as f64 - 0.5) * raw.frame_time)
+        .collect();
+    figure
+}
+
+/// The paper's Figure 1: one joint's states and observed transitions.
+fn graph_figure(tweener: &Tweener, joint_name: &str) -> Result<TransitionGraphFigure> {
+    let model = &tweener.model;
+    let Some(joint) = model.joints.iter().find(|j| j.name == joint_name) else {
+        bail!("the model has no joint named {joint_name}");
+    };
+    let nodes = joint
+        .states
+        .iter()
+        .enumerate()
+        .map(|(i, state)| GraphNode {
+            label: format!("{i}"),
+            point: Some(state.coordinates.to_array()),
+            visits: f64::from(state.count),
+        })
+        .collect();
+    let edges = joint
+        .edges
+        .iter()
+        .enumerate()
+        .flat_map(|(from, out)| {
+            out.iter().map(move |e| GraphEdge {
+                from,
+                to: e.to as usize,
+                probability: (-e.cost).exp(),
+            })
+        })
+        .collect();
+    Ok(TransitionGraphFigure::new(
+        format!(
+            "Transition graph of {joint_name}: {} states at {} degree cells, {} Hz postures",
+            joint.states.len(),
+            model.cell_degrees,
+            model.posture_rate
+        ),
+        nodes,
+        edges,
+    ))
+}
+
+/// Raw and smoothed side by side, a few seconds around the largest boundary.
+fn animation(raw: &Clip, smoothed: &Clip, around: Option<usize>, piece: &str) -> Animation {
+    let span = ((GIF_SECONDS / raw.frame_time).round() as usize).clamp(1, raw.frames());
+    let centre = around.unwrap_or(raw.frames() / 2);
+    let start = centre.saturating_sub(span / 2).min(raw.frames() - span);
+    let frames = |clip: &Clip| StickPose::from_clip(clip)[start..start + span].to_vec();
+    let mut animation = Animation::new(
+        format!(
+            "Variation of {piece}, {:.1} to {:.1} s",
+            start as f64 * raw.frame_time,
+            (start + span) as f64 * raw.frame_time
+        ),
+        vec![
+            AnimatedClip {
+                label: "raw".into(),
+                frames: frames(raw),
+            },
+            AnimatedClip {
+                label: "smoothed".into(),
+                frames: frames(smoothed),
+            },
+        ],
+        raw.frame_time,
+    );
+    animation.view = View::OBLIQUE;
+    animation.panel = (320, 360);
+    animation.max_fps = GIF_FPS;
+    animation
+}
