@@ -24,7 +24,7 @@ use choreo_render::graph::{GraphEdge, GraphNode, TransitionGraphFigure};
 use choreo_render::map::VariationMapFigure;
 use choreo_render::stick::{PoseFigure, StickPose, View};
 use choreo_render::{render_png, tick, Figure};
-use choreo_tween::learn::{learn, LearnOptions};
+use choreo_tween::learn::{learn, pose_distance, LearnOptions};
 use choreo_tween::smooth::{smooth, BoundaryReport};
 use choreo_tween::{TweenOptions, TweenRequest, Tweener};
 use std::path::PathBuf;
@@ -36,6 +36,9 @@ const GRAPH_JOINT: &str = "r_knee";
 const TRACED_JOINTS: usize = 3;
 /// Frames shown on each side of the boundary in its filmstrip.
 const BOUNDARY_AROUND: usize = 5;
+/// The tween's in-between frames (half a second at 30 fps: the free length the duration
+/// prior picks for a single leg gesture is a few frames, too few to show the path).
+const TWEEN_FRAMES: usize = 15;
 /// Most in-between frames shown in the tween's filmstrip.
 const TWEEN_PANELS: usize = 16;
 /// The GIF's rate and the seconds it shows.
@@ -285,21 +288,27 @@ fn panel(clip: &Clip, index: usize, caption: String) -> FilmPanel {
     }
 }
 
-/// The paper's Figure 3: a free-length tween between two postures of the piece, a
-/// second and a half apart.
+/// The paper's Figure 3: a tween from a posture a quarter into the piece to
+/// the posture most unlike it in the following three seconds.
 fn tween_filmstrip(tweener: &Tweener, source: &Clip, piece: &str) -> Result<Filmstrip> {
     let frames = source.frames();
     if frames < 20 {
         bail!("{piece}: {frames} frames is too short to tween within");
     }
     let a = frames / 4;
-    let b = (a + (1.5 / source.frame_time).round() as usize).min(frames - 1);
+    let reach = (3.0 / source.frame_time).round() as usize;
+    let b = (a + 2..(a + reach).min(frames))
+        .max_by(|&x, &y| {
+            let distance = |i: usize| pose_distance(&source.poses[a].rotations, &source.poses[i].rotations);
+            distance(x).total_cmp(&distance(y)).then(y.cmp(&x))
+        })
+        .unwrap_or(frames - 1);
     let tween = tweener.tween(&TweenRequest {
         skeleton: &source.skeleton,
         frame_time: source.frame_time,
         context: &source.poses[a.saturating_sub(9)..=a],
         target: &source.poses[b],
-        frames: None,
+        frames: Some(TWEEN_FRAMES),
         sample_seed: None,
     })?;
     let between = &tween.poses[1..tween.poses.len() - 1];
@@ -314,25 +323,20 @@ fn tween_filmstrip(tweener: &Tweener, source: &Clip, piece: &str) -> Result<Film
         })
         .collect();
     let mut strip = Filmstrip::tween(
-        format!(
-            "Tween from {piece} frame {} to frame {} (cost {:.1}, {} posture steps)",
-            a + 1,
-            b + 1,
-            tween.cost,
-            tween.steps
-        ),
+        format!("A corpus tween in {piece}: frame {} to frame {}", a + 1, b + 1),
         panel(source, a, format!("start: frame {}", a + 1)),
         panel(source, b, format!("end: frame {}", b + 1)),
         panels,
     );
-    strip.rows[1].heading = if shown == between.len() {
+    let shown_text = if shown == between.len() {
         format!("the tween's {} frames", between.len())
     } else {
-        format!(
-            "{shown} of the tween's {} frames, evenly spaced",
-            between.len()
-        )
+        format!("{shown} of the tween's {} frames, evenly spaced", between.len())
     };
+    strip.rows[1].heading = format!(
+        "{shown_text} ({} posture steps; cost {:.1})",
+        tween.steps, tween.cost
+    );
     Ok(strip)
 }
 
