@@ -240,8 +240,13 @@ pub fn run(args: &DemoArgs) -> Result<()> {
     timer.lap("angles");
     outputs.figure("graph.png", &graph_figure(&tweener, GRAPH_JOINT)?)?;
     timer.lap("graph");
-    let gif = animation(&raw, &smoothed, largest.as_ref().map(|r| r.frame), &args.piece)
-        .render_gif()?;
+    let gif = animation(
+        &raw,
+        &smoothed,
+        largest.as_ref().map(|r| r.frame),
+        &args.piece,
+    )
+    .render_gif()?;
     outputs.write("anim.gif", &gif)?;
     timer.lap("animation");
 
@@ -299,7 +304,8 @@ fn tween_filmstrip(tweener: &Tweener, source: &Clip, piece: &str) -> Result<Film
     let reach = (3.0 / source.frame_time).round() as usize;
     let b = (a + 2..(a + reach).min(frames))
         .max_by(|&x, &y| {
-            let distance = |i: usize| pose_distance(&source.poses[a].rotations, &source.poses[i].rotations);
+            let distance =
+                |i: usize| pose_distance(&source.poses[a].rotations, &source.poses[i].rotations);
             distance(x).total_cmp(&distance(y)).then(y.cmp(&x))
         })
         .unwrap_or(frames - 1);
@@ -323,7 +329,11 @@ fn tween_filmstrip(tweener: &Tweener, source: &Clip, piece: &str) -> Result<Film
         })
         .collect();
     let mut strip = Filmstrip::tween(
-        format!("A corpus tween in {piece}: frame {} to frame {}", a + 1, b + 1),
+        format!(
+            "A corpus tween in {piece}: frame {} to frame {}",
+            a + 1,
+            b + 1
+        ),
         panel(source, a, format!("start: frame {}", a + 1)),
         panel(source, b, format!("end: frame {}", b + 1)),
         panels,
@@ -331,7 +341,10 @@ fn tween_filmstrip(tweener: &Tweener, source: &Clip, piece: &str) -> Result<Film
     let shown_text = if shown == between.len() {
         format!("the tween's {} frames", between.len())
     } else {
-        format!("{shown} of the tween's {} frames, evenly spaced", between.len())
+        format!(
+            "{shown} of the tween's {} frames, evenly spaced",
+            between.len()
+        )
     };
     strip.rows[1].heading = format!(
         "{shown_text} ({} posture steps; cost {:.1})",
@@ -432,14 +445,17 @@ fn angle_figure(
             let mut curves = Vec::new();
             for (clip, kind) in [(raw, CurveKind::Raw), (smoothed, CurveKind::Smoothed)] {
                 let (axes, traces) = euler_traces(clip, joint);
-                curves.extend(traces.into_iter().enumerate().map(|(k, degrees)| {
-                    AngleCurve {
-                        label: format!("{} rotation", AXES[axes[k]]),
-                        degrees,
-                        colour: k,
-                        kind,
-                    }
-                }));
+                curves.extend(
+                    traces
+                        .into_iter()
+                        .enumerate()
+                        .map(|(k, degrees)| AngleCurve {
+                            label: format!("{} rotation", AXES[axes[k]]),
+                            degrees,
+                            colour: k,
+                            kind,
+                        }),
+                );
             }
             AnglePanel {
                 joint: raw.skeleton.joints[joint].name.clone(),

@@ -2,6 +2,7 @@
 
 mod convert;
 mod corpus;
+mod demo;
 mod eval;
 mod info;
 mod plot;

@@ -1,0 +1,173 @@
+//! `choreo demo`: the main job on the authored corpus writes every file, its figures
+//! are drawn, smoothing shrinks the boundary jumps, and a second run is byte-identical.
+
+use crate::info::choreo;
+use choreo_motion::bvh::read_bvh;
+use choreo_tween::smooth::largest_joint_change;
+use std::path::{Path, PathBuf};
+
+const FILES: [&str; 13] = [
+    "source.bvh",
+    "variation.bvh",
+    "smoothed.bvh",
+    "map.json",
+    "model.json",
+    "filmstrip_tween.png",
+    "filmstrip_boundary.png",
+    "pose.png",
+    "attractor.png",
+    "map.png",
+    "angles.png",
+    "graph.png",
+    "anim.gif",
+];
+
+fn run_demo(out: &Path) -> String {
+    let corpus = Path::new(env!("CARGO_MANIFEST_DIR")).join("corpus/ballet/bvh");
+    let output = choreo(&[
+        "demo",
+        "--out",
+        out.to_str().unwrap(),
+        "--corpus",
+        corpus.to_str().unwrap(),
+    ]);
+    assert!(
+        output.status.success(),
+        "choreo demo: {}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    String::from_utf8(output.stdout).unwrap()
+}
+
+/// Decoded RGB(A) pixels: at least 1% differ from the background (the first pixel).
+fn assert_drawn_png(path: &Path) {
+    let bytes = std::fs::read(path).unwrap();
+    let mut reader = png::Decoder::new(bytes.as_slice()).read_info().unwrap();
+    let mut pixels = vec![0; reader.output_buffer_size()];
+    let info = reader.next_frame(&mut pixels).unwrap();
+    let channels = info.color_type.samples();
+    let pixels: Vec<&[u8]> = pixels[..info.buffer_size()]
+        .chunks_exact(channels)
+        .collect();
+    let background = pixels[0];
+    let inked = pixels.iter().filter(|p| **p != background).count();
+    assert!(
+        inked > pixels.len() / 100,
+        "{}: {inked} of {} pixels drawn",
+        path.display(),
+        pixels.len()
+    );
+}
+
+/// The GIF has many frames, each drawn.
+fn assert_animated_gif(path: &Path) {
+    let file = std::fs::File::open(path).unwrap();
+    let mut options = gif::DecodeOptions::new();
+    options.set_color_output(gif::ColorOutput::RGBA);
+    let mut decoder = options.read_info(file).unwrap();
+    let mut frames = 0;
+    while let Some(frame) = decoder.read_next_frame().unwrap() {
+        let background = &frame.buffer[..4];
+        let inked = frame
+            .buffer
+            .chunks_exact(4)
+            .filter(|p| *p != background)
+            .count();
+        assert!(inked > 500, "{}: frame {frames} is blank", path.display());
+        frames += 1;
+    }
+    assert!(frames >= 20, "{}: {frames} frames", path.display());
+}
+
+#[test]
+fn demo_writes_every_file_smooths_the_boundaries_and_repeats_byte_for_byte() {
+    let first = tempfile::tempdir().unwrap();
+    let stdout = run_demo(first.path());
+    let path = |name: &str| -> PathBuf { first.path().join(name) };
+    for name in FILES {
+        let bytes = std::fs::read(path(name)).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert!(!bytes.is_empty(), "{name} is empty");
+        assert!(
+            stdout.contains(name),
+            "the demo does not say it wrote {name}"
+        );
+        if name.ends_with(".png") {
+            assert_drawn_png(&path(name));
+        }
+    }
+    assert_animated_gif(&path("anim.gif"));
+    assert!(stdout.contains("boundaries"), "no summary: {stdout}");
+
+    // The map's boundaries: every jump is smaller after smoothing, and the largest
+    // after is below the smallest before.
+    let map: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(path("map.json")).unwrap()).unwrap();
+    for field in [
+        "source", "system", "params", "ref_ic", "ic", "mapping", "unit", "units", "chosen",
+    ] {
+        assert!(map.get(field).is_some(), "map.json has no {field}");
+    }
+    let boundaries: Vec<usize> = map["boundaries"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_u64().unwrap() as usize)
+        .collect();
+    assert!(
+        !boundaries.is_empty(),
+        "the default variation has boundaries"
+    );
+    let raw = read_bvh(&path("variation.bvh")).unwrap();
+    let smoothed = read_bvh(&path("smoothed.bvh")).unwrap();
+    assert_eq!(raw.frames(), smoothed.frames());
+    let jump = |clip: &choreo_motion::Clip, k: usize| {
+        largest_joint_change(&clip.poses[k - 1], &clip.poses[k])
+    };
+    let mut largest_after = 0.0f64;
+    let mut smallest_before = f64::INFINITY;
+    for &k in &boundaries {
+        let (before, after) = (jump(&raw, k), jump(&smoothed, k));
+        assert!(
+            after < before,
+            "boundary {k}: {:.2} degrees after smoothing, {:.2} before",
+            after.to_degrees(),
+            before.to_degrees()
+        );
+        largest_after = largest_after.max(after);
+        smallest_before = smallest_before.min(before);
+    }
+    assert!(
+        largest_after < smallest_before,
+        "largest jump after {:.2} degrees, smallest before {:.2}",
+        largest_after.to_degrees(),
+        smallest_before.to_degrees()
+    );
+
+    // Determinism: a second run into another folder writes the same bytes.
+    let second = tempfile::tempdir().unwrap();
+    run_demo(second.path());
+    for name in FILES {
+        let a = std::fs::read(path(name)).unwrap();
+        let b = std::fs::read(second.path().join(name)).unwrap();
+        assert!(a == b, "{name} differs between two runs");
+    }
+}
+
+#[test]
+fn demo_names_an_unknown_piece() {
+    let out = tempfile::tempdir().unwrap();
+    let corpus = Path::new(env!("CARGO_MANIFEST_DIR")).join("corpus/ballet/bvh");
+    let output = choreo(&[
+        "demo",
+        "--out",
+        out.path().to_str().unwrap(),
+        "--corpus",
+        corpus.to_str().unwrap(),
+        "--piece",
+        "no_such_piece",
+    ]);
+    assert_eq!(output.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(stderr.contains("no_such_piece"), "{stderr}");
+    assert!(std::fs::read_dir(out.path()).unwrap().next().is_none());
+}
