@@ -11,6 +11,7 @@ use choreo_chaos::{
 use choreo_motion::bvh::write_bvh;
 use choreo_motion::load::{clip_format, find_asf, load_clip, ClipFormat};
 use serde::Serialize;
+use std::fmt::Write as _;
 use std::path::PathBuf;
 
 /// The map of a variation, as `--map` writes it.
@@ -62,6 +63,7 @@ pub fn run(args: &VaryArgs) -> Result<()> {
             inputs.push(asf);
         }
     }
+    inputs.extend(args.corpus.iter().cloned());
     let outputs: Vec<&PathBuf> = args.output.iter().chain(&args.map).collect();
     for output in &outputs {
         refuse_overwriting_inputs(output, &inputs)?;
@@ -112,15 +114,12 @@ pub fn run(args: &VaryArgs) -> Result<()> {
     let varier = Varier::new(wrapping, source_units, mapping)?;
 
     if let Some(offsets) = offsets {
-        println!(
-            "{}",
-            describe(&args.source, &wrapping, mapping, &unit_kind, source_units)
-        );
-        println!("| x offset | fraction kept | opening (units) | boundaries | distinct units | longest run |");
-        println!("|---|---|---|---|---|---|");
+        let mut text = describe(&args.source, &wrapping, mapping, &unit_kind, source_units);
+        text.push_str("\n| x offset | fraction kept | opening (units) | boundaries | distinct units | longest run |\n|---|---|---|---|---|---|\n");
         for row in varier.sweep(&offsets, length)? {
             let a = row.analysis;
-            println!(
+            writeln!(
+                text,
                 "| {} | {:.3} | {} | {} | {} | {} |",
                 row.x_offset,
                 a.fraction_kept,
@@ -128,8 +127,9 @@ pub fn run(args: &VaryArgs) -> Result<()> {
                 a.boundaries,
                 a.distinct_units,
                 a.longest_run
-            );
+            )?;
         }
+        print_out(&text)?;
         if args.output.is_none() {
             return Ok(());
         }
@@ -137,9 +137,17 @@ pub fn run(args: &VaryArgs) -> Result<()> {
 
     let variation = varier.vary(ic, length)?;
     let assembled = assemble(&clip, &units, &variation)?;
-    // Boundary smoothing (`--smooth --corpus`) belongs here: it takes
-    // `assembled.clip` and `assembled.boundary_frames` and returns the smoothed clip.
-    let output_clip = assembled.clip;
+    let output_clip = if args.smooth {
+        crate::smooth::smooth_with_corpus(
+            &assembled.clip,
+            &args.corpus,
+            &options,
+            Some(&assembled.boundary_frames),
+            None,
+        )?
+    } else {
+        assembled.clip
+    };
 
     if let Some(path) = &args.output {
         write_atomically(path, write_bvh(&output_clip).as_bytes())?;
@@ -162,23 +170,23 @@ pub fn run(args: &VaryArgs) -> Result<()> {
         write_atomically(path, json.as_bytes())?;
     }
     if args.report {
-        println!(
-            "{}",
-            describe(&args.source, &wrapping, mapping, &unit_kind, source_units)
-        );
+        let mut text = describe(&args.source, &wrapping, mapping, &unit_kind, source_units);
+        text.push('\n');
         let analysis = variation.analyse(source_units);
         let opening_frames = assembled
             .unit_start_frames
             .get(analysis.opening)
             .copied()
             .unwrap_or(output_clip.frames());
-        print_report(
+        report(
+            &mut text,
             &analysis,
             ic,
             output_clip.frames(),
             opening_frames,
             clip.frame_time,
-        );
+        )?;
+        print_out(&text)?;
     }
     Ok(())
 }
@@ -206,28 +214,43 @@ fn describe(
     )
 }
 
-fn print_report(
+/// Writes `text` to standard output (an error, not a panic, if it is closed).
+fn print_out(text: &str) -> Result<()> {
+    use std::io::Write as _;
+    let mut stdout = std::io::stdout().lock();
+    stdout
+        .write_all(text.as_bytes())
+        .and_then(|()| stdout.flush())
+        .context("cannot write to standard output")
+}
+
+fn report(
+    text: &mut String,
     analysis: &Analysis,
     ic: [f64; 3],
     output_frames: usize,
     opening_frames: usize,
     frame_time: f64,
-) {
+) -> Result<()> {
     let [x, y, z] = ic;
-    println!(
+    writeln!(
+        text,
         "variation from ({x}, {y}, {z}): {} units, {output_frames} frames",
         analysis.units
-    );
-    println!("fraction kept: {:.3}", analysis.fraction_kept);
-    println!(
+    )?;
+    writeln!(text, "fraction kept: {:.3}", analysis.fraction_kept)?;
+    writeln!(
+        text,
         "opening equal to the source: {} units ({opening_frames} frames, {:.3} s)",
         analysis.opening,
         opening_frames as f64 * frame_time
-    );
-    println!("boundaries: {}", analysis.boundaries);
-    println!(
+    )?;
+    writeln!(text, "boundaries: {}", analysis.boundaries)?;
+    writeln!(
+        text,
         "distinct source units: {} of {}",
         analysis.distinct_units, analysis.source_units
-    );
-    println!("longest run: {} units", analysis.longest_run);
+    )?;
+    writeln!(text, "longest run: {} units", analysis.longest_run)?;
+    Ok(())
 }

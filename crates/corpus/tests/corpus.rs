@@ -82,7 +82,7 @@ fn planted_feet_neither_slide_nor_leave_the_floor() {
             }
         }
     }
-    println!("planted foot-frames: {planted_frames}; largest slide {:.4} cm/frame at {}; largest height off the floor {:.4} cm at {}",
+    println!("planted foot-frames: {planted_frames}; largest slide {:.2e} cm/frame at {}; largest height off the floor {:.2e} cm at {}",
         worst_slide.0, worst_slide.1, worst_height.0, worst_height.1);
     assert!(planted_frames > 0);
     assert!(
@@ -235,6 +235,78 @@ fn the_committed_bvh_files_read_back_as_the_clips() {
             for (qa, qb) in a.rotations.iter().zip(&b.rotations) {
                 assert!(choreo_motion::quat::angle_between(*qa, *qb) < 1e-5);
             }
+        }
+    }
+}
+
+#[test]
+fn the_body_moves_continuously() {
+    // The root never jumps: at most 10 cm a frame (3 m/s), even in jumps and turns;
+    // and no joint more than 50 cm a frame (a double pirouette's knee peaks near 40).
+    let mut worst_root = (0.0f64, String::new());
+    let mut worst_joint = (0.0f64, String::new());
+    for piece in pieces() {
+        let positions = piece.clip.global_positions();
+        for frame in 1..positions.len() {
+            let root = (positions[frame][0] - positions[frame - 1][0]).length();
+            if root > worst_root.0 {
+                worst_root = (root, format!("{} frame {frame}", piece.clip.name));
+            }
+            for (joint, (now, before)) in positions[frame]
+                .iter()
+                .zip(&positions[frame - 1])
+                .enumerate()
+            {
+                let step = (*now - *before).length();
+                if step > worst_joint.0 {
+                    worst_joint = (
+                        step,
+                        format!("{} frame {frame} joint {joint}", piece.clip.name),
+                    );
+                }
+            }
+        }
+    }
+    println!(
+        "fastest root {:.2} cm/frame at {}; fastest joint {:.2} cm/frame at {}",
+        worst_root.0, worst_root.1, worst_joint.0, worst_joint.1
+    );
+    assert!(
+        worst_root.0 < 10.0,
+        "the root moves {:.1} cm in a frame at {}",
+        worst_root.0,
+        worst_root.1
+    );
+    assert!(
+        worst_joint.0 < 50.0,
+        "a joint moves {:.1} cm in a frame at {}",
+        worst_joint.0,
+        worst_joint.1
+    );
+}
+
+#[test]
+fn the_readme_documents_the_ranges_the_frames_are_checked_against() {
+    let readme = std::fs::read_to_string(folder().join("README.md")).unwrap();
+    for range in &RANGES {
+        let prefix = format!("| {} |", range.name);
+        let row = readme
+            .lines()
+            .find(|l| l.starts_with(&prefix) && l.contains(" to "))
+            .unwrap_or_else(|| panic!("README.md has no range row for {}", range.name));
+        let cells: Vec<&str> = row
+            .trim_matches('|')
+            .split('|')
+            .map(str::trim)
+            .skip(1)
+            .collect();
+        for (axis, cell) in cells.iter().enumerate() {
+            if range.name == "pelvis" && axis == 2 {
+                continue;
+            }
+            let [lo, hi] = range.limits[axis];
+            let expected = format!("{} {} to {}", range.angles[axis], lo, hi);
+            assert_eq!(*cell, expected, "README.md row {}", range.name);
         }
     }
 }

@@ -43,7 +43,8 @@ pub struct TweenOptions {
     /// Temperature of `sample` (default 1).
     pub temperature: f64,
     /// Weight of the search cost (per joint) against the duration prior when the length
-    /// is free (default 1).
+    /// is free (default 0.05: larger weights made free-length tweens of nearby
+    /// postures about 0.7 times as long as the real motion, see `docs/algorithms.md`).
     pub duration_cost_weight: f64,
 }
 
@@ -62,7 +63,7 @@ impl Default for TweenOptions {
             velocity_gain: 1.0,
             velocity_decay: 3,
             temperature: 1.0,
-            duration_cost_weight: 1.0,
+            duration_cost_weight: 0.05,
         }
     }
 }
@@ -159,7 +160,6 @@ impl Tweener {
                     .map(|s| [s.coordinates.x, s.coordinates.y, s.coordinates.z])
                     .collect();
                 let tree = ImmutableKdTree::<f64, 3>::new_from_slice(&points).ok();
-                let n = joint.states.len();
                 let mut moves: Vec<Vec<(u32, f64)>> = joint
                     .edges
                     .iter()
@@ -174,7 +174,7 @@ impl Tweener {
                         }
                     }
                 }
-                for from in 0..n {
+                for (from, list) in moves.iter_mut().enumerate() {
                     let near = nearest_states(
                         joint,
                         tree.as_ref(),
@@ -182,9 +182,9 @@ impl Tweener {
                         options.nearby_count + 1,
                     );
                     for to in near {
-                        if !moves[from].iter().any(|m| m.0 == to) {
+                        if !list.iter().any(|m| m.0 == to) {
                             let cost = joint.unseen_cost[from] + options.nearby_penalty;
-                            moves[from].push((to, cost));
+                            list.push((to, cost));
                         }
                     }
                 }
