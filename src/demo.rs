@@ -139,7 +139,7 @@ pub fn run(args: &DemoArgs) -> Result<()> {
     }
     timer.lap("read the corpus");
     let model = learn(&corpus, &LearnOptions::default())?;
-    let model_json = model.to_json();
+    let model_json = model.to_json()?;
     let tweener = Tweener::new(model, TweenOptions::default());
     timer.lap("learn the model");
 
