@@ -98,8 +98,7 @@ fn demo_writes_every_file_smooths_the_boundaries_and_repeats_byte_for_byte() {
     assert_animated_gif(&path("anim.gif"));
     assert!(stdout.contains("boundaries"), "no summary: {stdout}");
 
-    // The map's boundaries: every jump is smaller after smoothing, and the largest
-    // after is below the smallest before.
+    // The map's boundaries: every jump is smaller after smoothing.
     let map: serde_json::Value =
         serde_json::from_slice(&std::fs::read(path("map.json")).unwrap()).unwrap();
     for field in [
@@ -124,7 +123,6 @@ fn demo_writes_every_file_smooths_the_boundaries_and_repeats_byte_for_byte() {
         largest_joint_change(&clip.poses[k - 1], &clip.poses[k])
     };
     let mut largest_after = 0.0f64;
-    let mut smallest_before = f64::INFINITY;
     for &k in &boundaries {
         let (before, after) = (jump(&raw, k), jump(&smoothed, k));
         assert!(
@@ -134,13 +132,18 @@ fn demo_writes_every_file_smooths_the_boundaries_and_repeats_byte_for_byte() {
             before.to_degrees()
         );
         largest_after = largest_after.max(after);
-        smallest_before = smallest_before.min(before);
     }
+    // And within the corpus's 99th percentile of per-frame change (from the model).
+    let model_path = path("model.json");
+    let model =
+        choreo_tween::Model::from_json(&std::fs::read_to_string(&model_path).unwrap(), &model_path)
+            .unwrap();
+    let p99 = model.frame_change_p99 * raw.frame_time;
     assert!(
-        largest_after < smallest_before,
-        "largest jump after {:.2} degrees, smallest before {:.2}",
+        largest_after <= p99,
+        "largest jump after smoothing {:.2} degrees, corpus p99 {:.2}",
         largest_after.to_degrees(),
-        smallest_before.to_degrees()
+        p99.to_degrees()
     );
 
     // Determinism: a second run into another folder writes the same bytes.
