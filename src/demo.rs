@@ -199,6 +199,8 @@ pub fn run(args: &DemoArgs) -> Result<()> {
             "filmstrip_boundary.png",
             &boundary_filmstrip(&raw, &smoothed, report.frame, &args.piece),
         )?;
+    } else {
+        println!("no boundaries in the variation: no filmstrip_boundary.png");
     }
     timer.lap("filmstrip of a boundary");
     let middle = source.frames() / 2;
