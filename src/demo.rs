@@ -477,44 +477,73 @@ fn angle_figure(
     figure
 }
 
-/// The paper's Figure 1: one joint's states and observed transitions.
+/// The paper's Figure 1: one joint's states and observed transitions, pruned as
+/// `choreo plot graph` does by default (the most visited states, no self-loops, no
+/// transitions below p = 0.05) so that the structure shows.
 fn graph_figure(tweener: &Tweener, joint_name: &str) -> Result<TransitionGraphFigure> {
+    const MAX_STATES: usize = 40;
+    const MIN_PROBABILITY: f64 = 0.05;
     let model = &tweener.model;
     let Some(joint) = model.joints.iter().find(|j| j.name == joint_name) else {
         bail!("the model has no joint named {joint_name}");
     };
-    let nodes = joint
-        .states
+    let mut kept: Vec<usize> = (0..joint.states.len()).collect();
+    kept.sort_by(|&a, &b| {
+        joint.states[b]
+            .count
+            .cmp(&joint.states[a].count)
+            .then(a.cmp(&b))
+    });
+    kept.truncate(MAX_STATES);
+    kept.sort_unstable();
+    let position_of = |state: usize| kept.binary_search(&state).ok();
+    let nodes = kept
         .iter()
-        .enumerate()
-        .map(|(i, state)| GraphNode {
-            label: format!("{i}"),
-            point: Some(state.coordinates.to_array()),
-            visits: f64::from(state.count),
+        .map(|&s| GraphNode {
+            label: format!("{s}"),
+            point: Some(joint.states[s].coordinates.to_array()),
+            visits: f64::from(joint.states[s].count),
         })
         .collect();
-    let edges = joint
-        .edges
-        .iter()
-        .enumerate()
-        .flat_map(|(from, out)| {
-            out.iter().map(move |e| GraphEdge {
-                from,
-                to: e.to as usize,
-                probability: (-e.cost).exp(),
-            })
-        })
-        .collect();
-    Ok(TransitionGraphFigure::new(
+    let mut edges = Vec::new();
+    let mut weak = 0;
+    for (from, outgoing) in joint.edges.iter().enumerate() {
+        let Some(a) = position_of(from) else { continue };
+        for edge in outgoing {
+            let Some(b) = position_of(edge.to as usize) else {
+                continue;
+            };
+            let probability = (-edge.cost).exp().clamp(0.0, 1.0);
+            if a == b {
+                continue;
+            }
+            if probability < MIN_PROBABILITY {
+                weak += 1;
+                continue;
+            }
+            edges.push(GraphEdge {
+                from: a,
+                to: b,
+                probability,
+            });
+        }
+    }
+    let mut figure = TransitionGraphFigure::new(
         format!(
-            "Transition graph of {joint_name}: {} states at {} degree cells, {} Hz postures",
+            "Joint transition graph: {joint_name} ({} of {} states, cells of {}°, {} Hz postures)",
+            kept.len(),
             joint.states.len(),
-            model.cell_degrees,
-            model.posture_rate
+            tick(model.cell_degrees),
+            tick(model.posture_rate)
         ),
         nodes,
         edges,
-    ))
+    );
+    figure.note = format!(
+        "not drawn: {weak} transitions below p = {}, self-loops",
+        tick(MIN_PROBABILITY)
+    );
+    Ok(figure)
 }
 
 /// Raw and smoothed side by side, a few seconds around the largest boundary.

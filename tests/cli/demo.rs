@@ -157,7 +157,7 @@ fn demo_writes_every_file_smooths_the_boundaries_and_repeats_byte_for_byte() {
 }
 
 #[test]
-fn demo_names_an_unknown_piece() {
+fn demo_names_an_unknown_piece_and_a_missing_corpus() {
     let out = tempfile::tempdir().unwrap();
     let corpus = Path::new(env!("CARGO_MANIFEST_DIR")).join("corpus/ballet/bvh");
     let output = choreo(&[
@@ -173,4 +173,16 @@ fn demo_names_an_unknown_piece() {
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert!(stderr.contains("no_such_piece"), "{stderr}");
     assert!(std::fs::read_dir(out.path()).unwrap().next().is_none());
+
+    // Without the corpus folder: a clear error naming it.
+    let output = choreo(&[
+        "demo",
+        "--out",
+        out.path().to_str().unwrap(),
+        "--corpus",
+        "/nonexistent/ballet/bvh",
+    ]);
+    assert_eq!(output.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(stderr.contains("/nonexistent/ballet/bvh"), "{stderr}");
 }
