@@ -22,9 +22,6 @@ pub enum Command {
     Corpus(CorpusArgs),
     /// Draw a figure: PNG or SVG by the output's extension (GIF for `anim`).
     Plot(PlotArgs),
-    /// The main job on the authored corpus: build it, learn a model, vary a piece, smooth
-    /// its boundaries, and draw a figure of each kind.
-    Demo(DemoArgs),
     /// Make a chaotic variation of a clip: its units replayed in the order a chaotic
     /// trajectory picks them (see docs/variation.md).
     Vary(Box<VaryArgs>),
@@ -34,6 +31,25 @@ pub enum Command {
     Tween(TweenArgs),
     /// Replace the jarring boundaries of a clip by corpus-based tweens.
     Smooth(SmoothArgs),
+    /// The main job on the authored corpus: vary a piece, smooth it with the corpus's
+    /// model, and write the BVH files, the map, the model and a figure of each kind.
+    Demo(DemoArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct DemoArgs {
+    /// The folder to write into (created if missing).
+    #[arg(long, value_name = "DIR", default_value = "choreo-demo")]
+    pub out: PathBuf,
+    /// The corpus folder: one BVH file per piece.
+    #[arg(long, value_name = "DIR", default_value = "corpus/ballet/bvh")]
+    pub corpus: PathBuf,
+    /// The piece to vary: a file name in the corpus folder, without `.bvh`.
+    #[arg(long, value_name = "NAME", default_value = "41_enchainement_croise")]
+    pub piece: String,
+    /// Print how long each step took (on standard error).
+    #[arg(long)]
+    pub timings: bool,
 }
 
 #[derive(Debug, Args)]
@@ -483,19 +499,6 @@ pub struct PlotGraphArgs {
     pub seed: u64,
     #[command(flatten)]
     pub output: FigureOutput,
-}
-
-#[derive(Debug, Args)]
-pub struct DemoArgs {
-    /// The folder to write everything to (created if missing).
-    #[arg(long, value_name = "DIR", default_value = "choreo-demo")]
-    pub out: PathBuf,
-    /// The authored corpus.
-    #[arg(long, value_name = "DIR", default_value = "corpus/ballet")]
-    pub corpus: PathBuf,
-    /// The piece to vary (its file name without .bvh).
-    #[arg(long, default_value = "18_adagio_attitude")]
-    pub piece: String,
 }
 
 /// A frame rate: a finite number above 0 and at most 10^6 frames per second.

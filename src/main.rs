@@ -61,11 +61,11 @@ fn run(cli: cli::Cli) -> anyhow::Result<()> {
         cli::Command::Convert(args) => convert::run(&args),
         cli::Command::Corpus(args) => corpus::run(&args),
         cli::Command::Plot(args) => plot::run(args),
-        cli::Command::Demo(args) => demo::run(&args),
         cli::Command::Vary(args) => vary::run(&args),
         cli::Command::Eval(args) => eval::run(args),
         cli::Command::Tween(args) => tween::run(&args),
         cli::Command::Smooth(args) => smooth::run(&args),
+        cli::Command::Demo(args) => demo::run(&args),
     }
 }
 

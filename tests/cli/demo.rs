@@ -1,73 +1,188 @@
-//! `choreo demo`: the main flow on the authored corpus writes every figure kind.
+//! `choreo demo`: the main job on the authored corpus writes every file, its figures
+//! are drawn, smoothing shrinks the boundary jumps, and a second run is byte-identical.
 
-use std::process::Command;
+use crate::info::choreo;
+use choreo_motion::bvh::read_bvh;
+use choreo_tween::smooth::largest_joint_change;
+use std::path::{Path, PathBuf};
+
+const FILES: [&str; 13] = [
+    "source.bvh",
+    "variation.bvh",
+    "smoothed.bvh",
+    "map.json",
+    "model.json",
+    "filmstrip_tween.png",
+    "filmstrip_boundary.png",
+    "pose.png",
+    "attractor.png",
+    "map.png",
+    "angles.png",
+    "graph.png",
+    "anim.gif",
+];
+
+fn run_demo(out: &Path) -> String {
+    let corpus = Path::new(env!("CARGO_MANIFEST_DIR")).join("corpus/ballet/bvh");
+    let output = choreo(&[
+        "demo",
+        "--out",
+        out.to_str().unwrap(),
+        "--corpus",
+        corpus.to_str().unwrap(),
+    ]);
+    assert!(
+        output.status.success(),
+        "choreo demo: {}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    String::from_utf8(output.stdout).unwrap()
+}
+
+/// Decoded RGB(A) pixels: at least 1% differ from the background (the first pixel).
+fn assert_drawn_png(path: &Path) {
+    let bytes = std::fs::read(path).unwrap();
+    let mut reader = png::Decoder::new(bytes.as_slice()).read_info().unwrap();
+    let mut pixels = vec![0; reader.output_buffer_size()];
+    let info = reader.next_frame(&mut pixels).unwrap();
+    let channels = info.color_type.samples();
+    let pixels: Vec<&[u8]> = pixels[..info.buffer_size()]
+        .chunks_exact(channels)
+        .collect();
+    let background = pixels[0];
+    let inked = pixels.iter().filter(|p| **p != background).count();
+    assert!(
+        inked > pixels.len() / 100,
+        "{}: {inked} of {} pixels drawn",
+        path.display(),
+        pixels.len()
+    );
+}
+
+/// The GIF has many frames, each drawn.
+fn assert_animated_gif(path: &Path) {
+    let file = std::fs::File::open(path).unwrap();
+    let mut options = gif::DecodeOptions::new();
+    options.set_color_output(gif::ColorOutput::RGBA);
+    let mut decoder = options.read_info(file).unwrap();
+    let mut frames = 0;
+    while let Some(frame) = decoder.read_next_frame().unwrap() {
+        let background = &frame.buffer[..4];
+        let inked = frame
+            .buffer
+            .chunks_exact(4)
+            .filter(|p| *p != background)
+            .count();
+        assert!(inked > 500, "{}: frame {frames} is blank", path.display());
+        frames += 1;
+    }
+    assert!(frames >= 20, "{}: {frames} frames", path.display());
+}
 
 #[test]
-fn demo_writes_the_clips_the_map_and_every_figure_and_a_summary() {
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("demo");
-    let result = Command::new(env!("CARGO_BIN_EXE_choreo"))
-        .args(["demo", "--out", out.to_str().unwrap(), "--corpus"])
-        .arg(concat!(env!("CARGO_MANIFEST_DIR"), "/corpus/ballet"))
-        .output()
-        .unwrap();
-    let stdout = String::from_utf8_lossy(&result.stdout);
-    assert!(
-        result.status.success(),
-        "{}",
-        String::from_utf8_lossy(&result.stderr)
-    );
-    for name in [
-        "varied.bvh",
-        "smoothed.bvh",
-        "map.json",
-        "model.json",
-        "pose.png",
-        "filmstrip.png",
-        "filmstrip_boundary.png",
-        "angles.png",
-        "map.png",
-        "attractor.png",
-        "graph.png",
-        "anim.gif",
-    ] {
-        let file = out.join(name);
+fn demo_writes_every_file_smooths_the_boundaries_and_repeats_byte_for_byte() {
+    let first = tempfile::tempdir().unwrap();
+    let stdout = run_demo(first.path());
+    let path = |name: &str| -> PathBuf { first.path().join(name) };
+    for name in FILES {
+        let bytes = std::fs::read(path(name)).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert!(!bytes.is_empty(), "{name} is empty");
         assert!(
-            file.is_file() && std::fs::metadata(&file).unwrap().len() > 1000,
-            "{name}"
+            stdout.contains(name),
+            "the demo does not say it wrote {name}"
         );
-        assert!(
-            stdout.contains(&file.display().to_string()),
-            "{name} not reported: {stdout}"
-        );
+        if name.ends_with(".png") {
+            assert_drawn_png(&path(name));
+        }
     }
-    let summary = stdout
-        .lines()
-        .find(|l| l.starts_with("summary: "))
-        .expect("a summary line");
-    // "summary: N boundaries; the largest joint jump at a boundary: X degrees before smoothing, Y after"
-    let numbers: Vec<f64> = summary
-        .split(|c: char| !(c.is_ascii_digit() || c == '.'))
-        .filter_map(|w| w.parse().ok())
+    assert_animated_gif(&path("anim.gif"));
+    assert!(stdout.contains("boundaries"), "no summary: {stdout}");
+
+    // The map's boundaries: every jump is smaller after smoothing.
+    let map: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(path("map.json")).unwrap()).unwrap();
+    for field in [
+        "source", "system", "params", "ref_ic", "ic", "mapping", "unit", "units", "chosen",
+    ] {
+        assert!(map.get(field).is_some(), "map.json has no {field}");
+    }
+    let boundaries: Vec<usize> = map["boundaries"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_u64().unwrap() as usize)
         .collect();
-    assert!(numbers[0] >= 1.0, "{summary}");
     assert!(
-        numbers[2] < numbers[1],
-        "smoothing should shrink the largest jump: {summary}"
+        !boundaries.is_empty(),
+        "the default variation has boundaries"
+    );
+    let raw = read_bvh(&path("variation.bvh")).unwrap();
+    let smoothed = read_bvh(&path("smoothed.bvh")).unwrap();
+    assert_eq!(raw.frames(), smoothed.frames());
+    let jump = |clip: &choreo_motion::Clip, k: usize| {
+        largest_joint_change(&clip.poses[k - 1], &clip.poses[k])
+    };
+    let mut largest_after = 0.0f64;
+    for &k in &boundaries {
+        let (before, after) = (jump(&raw, k), jump(&smoothed, k));
+        assert!(
+            after < before,
+            "boundary {k}: {:.2} degrees after smoothing, {:.2} before",
+            after.to_degrees(),
+            before.to_degrees()
+        );
+        largest_after = largest_after.max(after);
+    }
+    // And within the corpus's 99th percentile of per-frame change (from the model).
+    let model_path = path("model.json");
+    let model =
+        choreo_tween::Model::from_json(&std::fs::read_to_string(&model_path).unwrap(), &model_path)
+            .unwrap();
+    let p99 = model.frame_change_p99 * raw.frame_time;
+    assert!(
+        largest_after <= p99,
+        "largest jump after smoothing {:.2} degrees, corpus p99 {:.2}",
+        largest_after.to_degrees(),
+        p99.to_degrees()
     );
 
-    // Without the corpus: a clear error.
-    let result = Command::new(env!("CARGO_BIN_EXE_choreo"))
-        .args([
-            "demo",
-            "--out",
-            out.to_str().unwrap(),
-            "--corpus",
-            "/nonexistent/ballet",
-        ])
-        .output()
-        .unwrap();
-    assert_eq!(result.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&result.stderr)
-        .contains("/nonexistent/ballet: expected the authored corpus folder"));
+    // Determinism: a second run into another folder writes the same bytes.
+    let second = tempfile::tempdir().unwrap();
+    run_demo(second.path());
+    for name in FILES {
+        let a = std::fs::read(path(name)).unwrap();
+        let b = std::fs::read(second.path().join(name)).unwrap();
+        assert!(a == b, "{name} differs between two runs");
+    }
+}
+
+#[test]
+fn demo_names_an_unknown_piece_and_a_missing_corpus() {
+    let out = tempfile::tempdir().unwrap();
+    let corpus = Path::new(env!("CARGO_MANIFEST_DIR")).join("corpus/ballet/bvh");
+    let output = choreo(&[
+        "demo",
+        "--out",
+        out.path().to_str().unwrap(),
+        "--corpus",
+        corpus.to_str().unwrap(),
+        "--piece",
+        "no_such_piece",
+    ]);
+    assert_eq!(output.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(stderr.contains("no_such_piece"), "{stderr}");
+    assert!(std::fs::read_dir(out.path()).unwrap().next().is_none());
+
+    // Without the corpus folder: a clear error naming it.
+    let output = choreo(&[
+        "demo",
+        "--out",
+        out.path().to_str().unwrap(),
+        "--corpus",
+        "/nonexistent/ballet/bvh",
+    ]);
+    assert_eq!(output.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(stderr.contains("/nonexistent/ballet/bvh"), "{stderr}");
 }
