@@ -18,7 +18,11 @@ fuzz_target!(|data: &[u8]| {
         return;
     };
     let _ = joint_stats(&model);
-    if let Err(error) = Model::from_json(&model.to_json(), path) {
+    let written = match model.to_json() {
+        Ok(written) => written,
+        Err(error) => panic!("a loaded model cannot be written: {error}"),
+    };
+    if let Err(error) = Model::from_json(&written, path) {
         panic!("a loaded model does not read back after writing: {error}");
     }
     let skeleton = model.skeleton.clone();

@@ -9,7 +9,7 @@ use std::path::Path;
 fn learned_model_json() -> serde_json::Value {
     let corpus: Vec<_> = (0..2).map(|v| dance_clip(v, 120, 30.0)).collect();
     let model = learn(&corpus, &LearnOptions::default()).expect("a model");
-    serde_json::from_str(&model.to_json()).expect("the model's JSON")
+    serde_json::from_str(&model.to_json().expect("the model writes")).expect("the model JSON")
 }
 
 #[test]
