@@ -354,10 +354,23 @@ pub(crate) fn euler_traces(clip: &Clip, joint: usize) -> ([usize; 3], [Vec<f64>;
         [a, b, c] if a != b && b != c && a != c => [*a, *b, *c],
         _ => [2, 0, 1],
     };
-    let mut previous = None;
+    // The principal branch (middle angle within +-90 degrees), unwrapped by whole turns
+    // only through small steps: after a jump (a boundary, or a pass near gimbal lock)
+    // an angle returns to its principal value in (-180, 180], so a trace never stays
+    // on a mirrored branch or winds up through a run of jumps.
+    let mut previous: Option<[f64; 3]> = None;
     let mut traces: [Vec<f64>; 3] = Default::default();
     for pose in &clip.poses {
-        let angles = quat::euler_from_quat(order, pose.rotations[joint], previous);
+        let mut angles = quat::euler_from_quat(order, pose.rotations[joint], None);
+        if let Some(previous) = previous {
+            for (angle, before) in angles.iter_mut().zip(previous) {
+                let turns = ((before - *angle) / std::f64::consts::TAU).round();
+                let unwrapped = *angle + turns * std::f64::consts::TAU;
+                if (unwrapped - before).abs() < std::f64::consts::FRAC_PI_2 {
+                    *angle = unwrapped;
+                }
+            }
+        }
         previous = Some(angles);
         for (trace, angle) in traces.iter_mut().zip(angles) {
             trace.push(angle.to_degrees());
@@ -645,4 +658,66 @@ fn graph(args: PlotGraphArgs) -> Result<()> {
         figure.note = format!("not drawn: {}", left_out.join(", "));
     }
     write_figure(&figure, &args.output, std::slice::from_ref(&args.model))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::euler_traces;
+    use choreo_motion::{Channel, Clip, Joint, Pose, Skeleton};
+    use glam::DQuat;
+
+    fn one_joint_clip(rotations: &[DQuat]) -> Clip {
+        let skeleton = Skeleton::new(vec![Joint {
+            name: "pelvis".into(),
+            parent: None,
+            offset: glam::DVec3::ZERO,
+            channels: vec![Channel::Zrotation, Channel::Xrotation, Channel::Yrotation],
+            end_site: None,
+        }])
+        .unwrap();
+        let poses = rotations
+            .iter()
+            .map(|q| Pose {
+                rotations: vec![*q],
+                ..Pose::rest(&skeleton)
+            })
+            .collect();
+        Clip {
+            name: "test".into(),
+            skeleton,
+            frame_time: 1.0 / 30.0,
+            poses,
+        }
+    }
+
+    #[test]
+    fn a_steady_turn_unwraps_and_a_jump_returns_to_the_principal_angles() {
+        // Y turns steadily past 180 degrees: the trace keeps growing.
+        let turn: Vec<DQuat> = (0..40)
+            .map(|i| DQuat::from_rotation_y((150.0 + i as f64).to_radians()))
+            .collect();
+        let (_, traces) = euler_traces(&one_joint_clip(&turn), 0);
+        assert!((traces[2][39] - 189.0).abs() < 1e-6, "{}", traces[2][39]);
+
+        // A jump to a rotation near the mirrored branch: the trace reads its principal
+        // angles (Z 10, X 20, Y 30), not an equivalent triple beyond a half turn.
+        let target = DQuat::from_euler(
+            glam::EulerRot::ZXY,
+            10f64.to_radians(),
+            20f64.to_radians(),
+            30f64.to_radians(),
+        );
+        // Before it, Z 170, X 10, Y 170: the closest triple to that is the mirrored one.
+        let before = DQuat::from_euler(
+            glam::EulerRot::ZXY,
+            170f64.to_radians(),
+            10f64.to_radians(),
+            170f64.to_radians(),
+        );
+        let jump = [before, target, target];
+        let (_, traces) = euler_traces(&one_joint_clip(&jump), 0);
+        for (trace, expected) in traces.iter().zip([10.0, 20.0, 30.0]) {
+            assert!((trace[2] - expected).abs() < 1e-6, "{trace:?}");
+        }
+    }
 }
