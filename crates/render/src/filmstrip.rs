@@ -170,6 +170,10 @@ impl Filmstrip {
     }
 }
 
+/// The narrowest figure whose key row (the sides' legend and the view note) and title
+/// fit without overlapping; a strip of few panels is widened to it.
+const MIN_WIDTH: u32 = 820;
+
 impl Figure for Filmstrip {
     fn size(&self) -> (u32, u32) {
         let lines: u32 = self
@@ -178,7 +182,7 @@ impl Figure for Filmstrip {
             .map(|r| HEADING + self.lines(r) as u32 * (self.panel.1 + CAPTION))
             .sum();
         (
-            2 * MARGIN + self.columns() as u32 * self.panel.0,
+            (2 * MARGIN + self.columns() as u32 * self.panel.0).max(MIN_WIDTH),
             TITLE + lines + KEY,
         )
     }
