@@ -3,6 +3,7 @@
 //!
 //! Set `CHOREO_FIGURE_DIR` to also save each rendered figure there for a look.
 
+#[path = "common/humanoid.rs"]
 mod humanoid;
 
 use choreo_motion::{global_positions, Pose, Side};
