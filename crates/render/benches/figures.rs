@@ -7,7 +7,7 @@ use choreo_render::stick::StickPose;
 use choreo_render::{render_png, render_svg};
 use criterion::{criterion_group, criterion_main, Criterion};
 
-#[path = "../tests/humanoid.rs"]
+#[path = "../tests/common/humanoid.rs"]
 mod humanoid;
 
 fn figures(c: &mut Criterion) {

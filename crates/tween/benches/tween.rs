@@ -1,5 +1,6 @@
-//! A 30-frame tween at 30 fps on a model of synthetic takes, and on the CMU ballet
-//! takes when the shared motion capture is present.
+//! A 30-frame tween at 30 fps on a model of synthetic takes, and, when the shared
+//! motion capture is present, on the CMU ballet takes and on the Bandai Namco split of
+//! the evaluation (learned from every style but "normal", tweening "normal" takes).
 
 use choreo_motion::Clip;
 use choreo_tween::learn::{learn, LearnOptions};
@@ -9,11 +10,25 @@ use criterion::{criterion_group, criterion_main, Criterion};
 
 fn cmu() -> Option<Vec<Clip>> {
     let dir = choreo_motion::mocap::mocap_dir()?;
+    reduced_at_30_fps(&[dir.join("cmu-ballet")])
+}
+
+/// The Bandai Namco split: (every style but "normal", the "normal" takes).
+fn bandai() -> Option<(Vec<Clip>, Vec<Clip>)> {
+    let dir = choreo_motion::mocap::mocap_dir()?.join("bandai-namco-1/data");
+    let files = choreo_motion::load::find_clip_files(&[dir]).ok()?;
+    let (normal, styled): (Vec<_>, Vec<_>) = files
+        .into_iter()
+        .partition(|f| f.to_string_lossy().contains("_normal_"));
+    Some((reduced_at_30_fps(&styled)?, reduced_at_30_fps(&normal)?))
+}
+
+fn reduced_at_30_fps(paths: &[std::path::PathBuf]) -> Option<Vec<Clip>> {
     let options = choreo_motion::load::LoadOptions {
         asf: None,
         amc_fps: 120.0,
     };
-    let clips = choreo_motion::load::load_clips(&[dir.join("cmu-ballet")], &options).ok()?;
+    let clips = choreo_motion::load::load_clips(paths, &options).ok()?;
     clips
         .iter()
         .map(|c| {
@@ -25,16 +40,20 @@ fn cmu() -> Option<Vec<Clip>> {
 
 fn bench_tween(c: &mut Criterion) {
     let synthetic: Vec<Clip> = (0..6).map(|v| dance_clip(v, 900, 30.0)).collect();
-    let mut sets = vec![("synthetic", synthetic)];
+    // (name, the corpus, the takes A and B come from)
+    let mut sets = vec![("synthetic", synthetic.clone(), synthetic)];
     if let Some(takes) = cmu() {
-        sets.push(("cmu-ballet", takes));
+        sets.push(("cmu-ballet", takes.clone(), takes));
     }
-    for (name, clips) in sets {
+    if let Some((styled, normal)) = bandai() {
+        sets.push(("bandai-namco, styles -> normal", styled, normal));
+    }
+    for (name, corpus, tested) in sets {
         let tweener = Tweener::new(
-            learn(&clips, &LearnOptions::default()).unwrap(),
+            learn(&corpus, &LearnOptions::default()).unwrap(),
             TweenOptions::default(),
         );
-        let (x, y) = (&clips[0], &clips[clips.len() - 1]);
+        let (x, y) = (&tested[0], &tested[tested.len() - 1]);
         let a = x.frames() / 2;
         let b = y.frames() / 3;
         c.bench_function(&format!("tween 30 frames ({name})"), |bench| {
