@@ -5,12 +5,12 @@
 
 use crate::cli::DemoArgs;
 use crate::output::{refuse_overwriting_inputs, write_atomically};
-use crate::plot::euler_traces;
+use crate::plot::{attractor_figure, euler_traces};
 use crate::vary::VariationMap;
 use anyhow::{bail, Context, Result};
 use choreo_chaos::{
-    assemble, default_variation_ic, sample_trajectory, units_of, DynamicalSystem, Mapping,
-    Sampling, System, UnitKind, Varier, Wrapping,
+    assemble, default_variation_ic, units_of, DynamicalSystem, Mapping, System, UnitKind, Varier,
+    Wrapping,
 };
 use choreo_motion::bvh::{read_bvh, write_bvh};
 use choreo_motion::load::find_clip_files;
@@ -18,7 +18,6 @@ use choreo_motion::reduce::reduce_to_main_joints;
 use choreo_motion::Clip;
 use choreo_render::angles::{AngleCurve, AnglePanel, AngleTracesFigure, CurveKind};
 use choreo_render::anim::{AnimatedClip, Animation};
-use choreo_render::attractor::{AttractorFigure, LabelledState};
 use choreo_render::filmstrip::{FilmPanel, Filmstrip};
 use choreo_render::graph::{GraphEdge, GraphNode, TransitionGraphFigure};
 use choreo_render::map::VariationMapFigure;
@@ -373,52 +372,6 @@ fn boundary_filmstrip(raw: &Clip, smoothed: &Clip, k: usize, piece: &str) -> Fil
         row(raw),
         row(smoothed),
     )
-}
-
-fn attractor_figure(
-    varier: &Varier,
-    wrapping: &Wrapping,
-    ic: [f64; 3],
-    length: usize,
-) -> Result<AttractorFigure> {
-    let system = wrapping.system;
-    let units = varier.source_units();
-    let stride = wrapping.sampling.stride;
-    let fine = Sampling {
-        stride: 1,
-        ..wrapping.sampling
-    };
-    let reference = sample_trajectory(
-        &system,
-        wrapping.reference_ic,
-        &fine,
-        (units - 1) * stride + 1,
-    )?;
-    let variation = sample_trajectory(&system, ic, &fine, (length - 1) * stride + 1)?;
-    let samples = sample_trajectory(&system, ic, &wrapping.sampling, length)?;
-    let labelled = varier
-        .labels()
-        .iter()
-        .enumerate()
-        .map(|(unit, state)| LabelledState {
-            unit,
-            state: *state,
-        })
-        .collect();
-    let triple = |v: [f64; 3]| v.map(tick).join(", ");
-    let mut figure = AttractorFigure::new(
-        format!(
-            "lorenz ({}): reference from ({}), variation from ({})",
-            triple(system.params()),
-            triple(wrapping.reference_ic),
-            triple(ic)
-        ),
-        reference,
-        variation,
-        labelled,
-    );
-    figure.variation_samples = samples;
-    Ok(figure)
 }
 
 /// The joints that jump most at the boundaries, traced raw and smoothed.

@@ -6,7 +6,9 @@ use crate::cli::{
 };
 use crate::output;
 use anyhow::{bail, Context, Result};
-use choreo_chaos::{sample_trajectory, Mapping, Sampling, System, Varier, Wrapping};
+use choreo_chaos::{
+    sample_trajectory, DynamicalSystem, Mapping, Sampling, System, Varier, Wrapping,
+};
 use choreo_motion::{quat, Clip};
 use choreo_render::angles::{AngleCurve, AnglePanel, AngleTracesFigure, CurveKind};
 use choreo_render::anim::{AnimatedClip, Animation};
@@ -124,19 +126,39 @@ fn attractor(args: PlotAttractorArgs) -> Result<()> {
             args.map.display()
         );
     }
-    // The continuous trajectories: every integration step over the same span.
+    let mut figure =
+        attractor_figure(&varier, &wrapping, map.ic, map.chosen.len()).with_context(where_)?;
+    if let Some(title) = args.output.title.clone() {
+        figure.title = title;
+    }
+    write_figure(&figure, &args.output, std::slice::from_ref(&args.map))
+}
+
+/// The attractor figure of a variation: the reference and variation trajectories at
+/// every integration step over the same span, the variation's samples, and the
+/// labelled unit states, titled by the system, its parameters and both initial
+/// conditions.
+pub(crate) fn attractor_figure(
+    varier: &Varier,
+    wrapping: &Wrapping,
+    ic: [f64; 3],
+    length: usize,
+) -> Result<AttractorFigure> {
+    let system = wrapping.system;
+    let units = varier.source_units();
     let stride = wrapping.sampling.stride;
     let fine = Sampling {
         stride: 1,
         ..wrapping.sampling
     };
-    let reference = sample_trajectory(&system, map.ref_ic, &fine, (units - 1) * stride + 1)
-        .with_context(where_)?;
-    let variation_path =
-        sample_trajectory(&system, map.ic, &fine, (map.chosen.len() - 1) * stride + 1)
-            .with_context(where_)?;
-    let samples = sample_trajectory(&system, map.ic, &wrapping.sampling, map.chosen.len())
-        .with_context(where_)?;
+    let reference = sample_trajectory(
+        &system,
+        wrapping.reference_ic,
+        &fine,
+        (units - 1) * stride + 1,
+    )?;
+    let variation = sample_trajectory(&system, ic, &fine, (length - 1) * stride + 1)?;
+    let samples = sample_trajectory(&system, ic, &wrapping.sampling, length)?;
     let labelled = varier
         .labels()
         .iter()
@@ -147,18 +169,20 @@ fn attractor(args: PlotAttractorArgs) -> Result<()> {
         })
         .collect();
     let triple = |v: [f64; 3]| v.map(tick).join(", ");
-    let title = args.output.title.clone().unwrap_or_else(|| {
+    let mut figure = AttractorFigure::new(
         format!(
             "{} ({}): reference from ({}), variation from ({})",
-            map.system,
-            triple(map.params),
-            triple(map.ref_ic),
-            triple(map.ic)
-        )
-    });
-    let mut figure = AttractorFigure::new(title, reference, variation_path, labelled);
+            system.name(),
+            triple(system.params()),
+            triple(wrapping.reference_ic),
+            triple(ic)
+        ),
+        reference,
+        variation,
+        labelled,
+    );
     figure.variation_samples = samples;
-    write_figure(&figure, &args.output, std::slice::from_ref(&args.map))
+    Ok(figure)
 }
 
 /// Loads a motion clip (BVH, or AMC with its ASF).
