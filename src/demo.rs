@@ -5,7 +5,7 @@
 
 use crate::cli::DemoArgs;
 use crate::output::{refuse_overwriting_inputs, write_atomically};
-use crate::plot::{attractor_figure, euler_traces};
+use crate::plot::{angle_curves, attractor_figure};
 use crate::vary::VariationMap;
 use anyhow::{bail, Context, Result};
 use choreo_chaos::{
@@ -16,7 +16,7 @@ use choreo_motion::bvh::{read_bvh, write_bvh};
 use choreo_motion::load::find_clip_files;
 use choreo_motion::reduce::reduce_to_main_joints;
 use choreo_motion::Clip;
-use choreo_render::angles::{AngleCurve, AnglePanel, AngleTracesFigure, CurveKind};
+use choreo_render::angles::{AnglePanel, AngleTracesFigure, CurveKind};
 use choreo_render::anim::{AnimatedClip, Animation};
 use choreo_render::filmstrip::{FilmPanel, Filmstrip};
 use choreo_render::graph::{GraphEdge, GraphNode, TransitionGraphFigure};
@@ -392,26 +392,12 @@ fn angle_figure(
     }
     let mut order: Vec<usize> = (1..joints).collect(); // the root's heading aside
     order.sort_by(|&x, &y| jump[y].total_cmp(&jump[x]).then(x.cmp(&y)));
-    const AXES: [&str; 3] = ["X", "Y", "Z"];
     let panels = order
         .iter()
         .take(TRACED_JOINTS)
         .map(|&joint| {
-            let mut curves = Vec::new();
-            for (clip, kind) in [(raw, CurveKind::Raw), (smoothed, CurveKind::Smoothed)] {
-                let (axes, traces) = euler_traces(clip, joint);
-                curves.extend(
-                    traces
-                        .into_iter()
-                        .enumerate()
-                        .map(|(k, degrees)| AngleCurve {
-                            label: format!("{} rotation", AXES[axes[k]]),
-                            degrees,
-                            colour: k,
-                            kind,
-                        }),
-                );
-            }
+            let mut curves = angle_curves(raw, joint, CurveKind::Raw);
+            curves.extend(angle_curves(smoothed, joint, CurveKind::Smoothed));
             AnglePanel {
                 joint: raw.skeleton.joints[joint].name.clone(),
                 curves,

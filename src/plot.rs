@@ -371,6 +371,22 @@ fn filmstrip(args: PlotFilmstripArgs) -> Result<()> {
     write_figure(&strip, &args.output, &inputs)
 }
 
+/// A joint's three Euler-angle curves of one clip, labelled by axis and drawn as `kind`.
+pub(crate) fn angle_curves(clip: &Clip, joint: usize, kind: CurveKind) -> Vec<AngleCurve> {
+    const AXES: [&str; 3] = ["X", "Y", "Z"];
+    let (order, traces) = euler_traces(clip, joint);
+    traces
+        .into_iter()
+        .enumerate()
+        .map(|(k, degrees)| AngleCurve {
+            label: format!("{} rotation", AXES[order[k]]),
+            degrees,
+            colour: k,
+            kind,
+        })
+        .collect()
+}
+
 /// A joint's Euler angles (degrees) over a clip, continuous, in its channel order.
 pub(crate) fn euler_traces(clip: &Clip, joint: usize) -> ([usize; 3], [Vec<f64>; 3]) {
     let order_list = clip.skeleton.joints[joint].rotation_order();
@@ -426,7 +442,6 @@ fn angles(args: PlotAnglesArgs) -> Result<()> {
         }
         None => None,
     };
-    const AXES: [&str; 3] = ["X", "Y", "Z"];
     let mut panels = Vec::new();
     for name in &args.joints {
         let joint = clip.skeleton.index_of(name).with_context(|| {
@@ -442,35 +457,14 @@ fn angles(args: PlotAnglesArgs) -> Result<()> {
                 names.join(", ")
             )
         })?;
-        let (order, raw) = euler_traces(&clip, joint);
         let raw_kind = if smoothed.is_some() {
             CurveKind::Raw
         } else {
             CurveKind::Single
         };
-        let mut curves: Vec<AngleCurve> = raw
-            .into_iter()
-            .enumerate()
-            .map(|(k, degrees)| AngleCurve {
-                label: format!("{} rotation", AXES[order[k]]),
-                degrees,
-                colour: k,
-                kind: raw_kind,
-            })
-            .collect();
+        let mut curves = angle_curves(&clip, joint, raw_kind);
         if let Some(smoothed) = &smoothed {
-            let (_, traces) = euler_traces(smoothed, joint);
-            curves.extend(
-                traces
-                    .into_iter()
-                    .enumerate()
-                    .map(|(k, degrees)| AngleCurve {
-                        label: format!("{} rotation", AXES[order[k]]),
-                        degrees,
-                        colour: k,
-                        kind: CurveKind::Smoothed,
-                    }),
-            );
+            curves.extend(angle_curves(smoothed, joint, CurveKind::Smoothed));
         }
         panels.push(AnglePanel {
             joint: name.clone(),
