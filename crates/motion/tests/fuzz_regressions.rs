@@ -14,18 +14,38 @@ fn inputs(target: &str) -> Vec<(PathBuf, Vec<u8>)> {
     let folder = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("tests/regressions")
         .join(target);
-    let mut paths: Vec<PathBuf> = std::fs::read_dir(&folder)
-        .map(|entries| entries.filter_map(|e| e.ok().map(|e| e.path())).collect())
-        .unwrap_or_default();
+    let entries =
+        std::fs::read_dir(&folder).unwrap_or_else(|error| panic!("{}: {error}", folder.display()));
+    let mut paths: Vec<PathBuf> = entries
+        .map(|entry| entry.expect("a folder entry").path())
+        .filter(|path| path.is_file())
+        .collect();
     paths.sort();
+    assert!(
+        !paths.is_empty(),
+        "{}: no regression inputs",
+        folder.display()
+    );
     paths
         .into_iter()
-        .filter(|p| p.is_file())
         .map(|p| {
             let bytes = std::fs::read(&p).expect("a regression input");
             (p, bytes)
         })
         .collect()
+}
+
+/// A refused input gets the one-line message every reader promises, of bounded length
+/// (messages quote what they found, shortened in the middle).
+#[track_caller]
+fn assert_one_short_line(error: &impl std::fmt::Display, input: &Path) {
+    let message = error.to_string();
+    assert!(
+        !message.contains('\n') && message.len() < 1000,
+        "{}: {} bytes: {message:.300}",
+        input.display(),
+        message.len()
+    );
 }
 
 #[track_caller]
@@ -39,16 +59,18 @@ fn assert_reads_back(written: &str, what: &Path) {
 }
 
 fn check_bvh(text: &str, input: &Path) {
-    let Ok(clip) = parse_bvh(text, input) else {
-        return;
+    let clip = match parse_bvh(text, input) {
+        Ok(clip) => clip,
+        Err(error) => return assert_one_short_line(&error, input),
     };
     assert!(clip.poses.iter().all(|pose| pose.is_finite()));
     assert_reads_back(&write_bvh(&clip), input);
 }
 
 fn check_asf(text: &str, input: &Path) {
-    let Ok(asf) = parse_asf(text, input) else {
-        return;
+    let asf = match parse_asf(text, input) {
+        Ok(asf) => asf,
+        Err(error) => return assert_one_short_line(&error, input),
     };
     let (skeleton, _) = asf.skeleton();
     assert!(
@@ -62,8 +84,9 @@ fn check_asf(text: &str, input: &Path) {
 }
 
 fn check_amc(text: &str, input: &Path, asf: &Asf) {
-    let Ok(amc) = parse_amc(text, input, asf) else {
-        return;
+    let amc = match parse_amc(text, input, asf) {
+        Ok(amc) => amc,
+        Err(error) => return assert_one_short_line(&error, input),
     };
     let clip = asf.clip(&amc, 120.0, "fuzz").expect("a clip");
     assert!(clip.poses.iter().all(|pose| pose.is_finite()));
@@ -97,6 +120,20 @@ fn amc_inputs_that_found_bugs() {
             check_amc(text, &path, &asf);
         }
     }
+}
+
+#[test]
+fn a_frame_number_at_usize_max_is_refused_without_overflow() {
+    let asf = parse_asf(AMC_TARGET_SKELETON, Path::new("small.asf")).expect("the target ASF");
+    let text = include_str!("regressions/amc/frame_number_at_usize_max.amc");
+    let error = parse_amc(text, Path::new("max.amc"), &asf)
+        .unwrap_err()
+        .to_string();
+    let max = usize::MAX;
+    assert_eq!(
+        error,
+        format!("max.amc:12: a frame number after {max}, found {max}")
+    );
 }
 
 #[test]
