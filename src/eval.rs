@@ -3,9 +3,8 @@
 use crate::cli::{EvalArgs, EvalCommand, InbetweenArgs};
 use crate::output;
 use anyhow::{Context, Result};
-use choreo_eval::{
-    check_method_names, evaluate, method_by_name, prepare_clip, InbetweenMethod, Protocol,
-};
+use choreo_eval::{evaluate, prepare_clip, MethodRegistry, Protocol};
+use choreo_motion::inbetween::{Inbetween, InbetweenError};
 use choreo_motion::load::{find_clip_files, load_clip, LoadOptions};
 use choreo_motion::Clip;
 use std::path::PathBuf;
@@ -16,8 +15,24 @@ pub fn run(args: EvalArgs) -> Result<()> {
     }
 }
 
+/// The baselines and choreo-tween's methods, by name.
+pub fn methods() -> MethodRegistry {
+    let mut registry = MethodRegistry::with_baselines();
+    for name in choreo_tween::method::METHOD_NAMES {
+        registry.register(
+            name,
+            Box::new(move |corpus: &[Clip]| {
+                choreo_tween::method::learn_method(name, corpus)
+                    .map_err(|error| InbetweenError::Method(Box::new(error)))
+            }),
+        );
+    }
+    registry
+}
+
 fn inbetween(args: InbetweenArgs) -> Result<()> {
-    check_method_names(&args.methods)?;
+    let registry = methods();
+    registry.check(&args.methods)?;
     let protocol = Protocol {
         lengths: args.lengths.clone(),
         ..Protocol::default()
@@ -33,12 +48,12 @@ fn inbetween(args: InbetweenArgs) -> Result<()> {
     let corpus = load_and_prepare(&corpus_files, &options, &protocol)?;
     let test = load_and_prepare(&test_files, &options, &protocol)?;
 
-    let methods: Vec<Box<dyn InbetweenMethod>> = args
+    let methods: Vec<Box<dyn Inbetween>> = args
         .methods
         .iter()
-        .map(|name| method_by_name(name, &corpus))
+        .map(|name| registry.learn(name, &corpus))
         .collect::<Result<_, _>>()?;
-    let method_refs: Vec<&dyn InbetweenMethod> = methods.iter().map(|m| m.as_ref()).collect();
+    let method_refs: Vec<&dyn Inbetween> = methods.iter().map(|m| m.as_ref()).collect();
     let mut report = evaluate(&method_refs, &corpus, &test, &protocol)?;
     report.protocol.corpus = corpus_files
         .iter()

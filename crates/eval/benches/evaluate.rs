@@ -3,8 +3,7 @@
 //! lengths. Loading and preparing the clips is outside the timings.
 
 use choreo_eval::{
-    evaluate_with, protocol::prepare_clip, CorpusStatistics, InbetweenMethod, Interpolation,
-    Protocol, ZeroVelocity,
+    evaluate_with, protocol::prepare_clip, CorpusStatistics, Interpolation, Protocol, ZeroVelocity,
 };
 use choreo_motion::load::{load_clip, LoadOptions};
 use choreo_motion::Clip;
@@ -43,7 +42,7 @@ fn bench(c: &mut Criterion) {
         b.iter(|| CorpusStatistics::learn(&corpus, &protocol).expect("statistics"))
     });
     let statistics = CorpusStatistics::learn(&corpus, &protocol).expect("statistics");
-    let methods: [&dyn InbetweenMethod; 2] = [&ZeroVelocity, &Interpolation];
+    let methods: [&dyn choreo_motion::inbetween::Inbetween; 2] = [&ZeroVelocity, &Interpolation];
     group.bench_function("evaluate_zero_interp_5_15_30", |b| {
         b.iter(|| {
             evaluate_with(&methods, &corpus, &test, &protocol, &statistics).expect("a report")

@@ -9,6 +9,13 @@ pub enum EvalError {
     /// Clips that cannot be evaluated together, or a protocol that makes no sense.
     #[error("{0}")]
     Invalid(String),
+    /// A method that could not be learned.
+    #[error("{method}: {source}")]
+    Learn {
+        method: String,
+        #[source]
+        source: choreo_motion::inbetween::InbetweenError,
+    },
     /// An error from the motion crate (loading, reducing, resampling).
     #[error(transparent)]
     Motion(#[from] choreo_motion::MotionError),

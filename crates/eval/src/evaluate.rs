@@ -2,11 +2,11 @@
 //! every method at every length on the same test windows.
 
 use crate::error::{EvalError, Result};
-use crate::method::{InbetweenMethod, Window};
 use crate::metrics::{self, NpssAccumulator, PositionStatistics};
 use crate::plausibility::{self, FootContact, JointRanges, Skating, SkatingThresholds};
 use crate::protocol::{extract_windows, ExtractedWindow, Protocol};
 use crate::report::{MethodResult, ProtocolSummary, Report, TruthReference};
+use choreo_motion::inbetween::{Inbetween, Window};
 use choreo_motion::{forward_kinematics, Clip, Pose, Skeleton};
 use glam::{DQuat, DVec3};
 use serde::{Deserialize, Serialize};
@@ -152,7 +152,7 @@ impl Tally {
 /// `corpus`. Both sets must be prepared ([`crate::prepare_clip`]): on one skeleton
 /// topology and at the protocol's rate.
 pub fn evaluate(
-    methods: &[&dyn InbetweenMethod],
+    methods: &[&dyn Inbetween],
     corpus: &[Clip],
     test: &[Clip],
     protocol: &Protocol,
@@ -165,7 +165,7 @@ pub fn evaluate(
 /// As [`evaluate`], with statistics already learned (to tune a method without
 /// relearning them each time).
 pub fn evaluate_with(
-    methods: &[&dyn InbetweenMethod],
+    methods: &[&dyn Inbetween],
     corpus: &[Clip],
     test: &[Clip],
     protocol: &Protocol,
@@ -216,7 +216,7 @@ pub fn evaluate_with(
             for (method, tally) in methods.iter().zip(&mut tallies) {
                 tally.attempted += 1;
                 let began = Instant::now();
-                let generated = method.inbetween(&window);
+                let generated = method.inbetween(&window).ok();
                 let elapsed = began.elapsed().as_secs_f64();
                 tally.seconds += elapsed;
                 tally.call_seconds.push(elapsed);
@@ -337,36 +337,38 @@ mod tests {
     use super::*;
     use crate::method::{Interpolation, ZeroVelocity};
     use crate::testing::walking_clip;
+    use choreo_motion::inbetween::InbetweenError;
 
     /// The truth itself as a method: every accuracy metric must be zero.
     struct Oracle(Vec<Clip>);
 
-    impl InbetweenMethod for Oracle {
+    impl Inbetween for Oracle {
         fn name(&self) -> &str {
             "oracle"
         }
-        fn inbetween(&self, window: &Window) -> Option<Vec<Pose>> {
+        fn inbetween(&self, window: &Window) -> std::result::Result<Vec<Pose>, InbetweenError> {
             // Find the window by its A frame among the normalised test windows.
             let protocol = Protocol::default();
             let windows = extract_windows(&self.0, &protocol);
-            let start = window.start()?;
+            let start = window.start().ok_or(InbetweenError::NoStart)?;
             let found = windows
                 .iter()
-                .find(|w| w.frames[protocol.context - 1] == *start)?;
+                .find(|w| w.frames[protocol.context - 1] == *start)
+                .ok_or_else(|| InbetweenError::Method("not a test window".into()))?;
             let n = window.transition_frames;
-            Some(found.frames[protocol.context..protocol.context + n].to_vec())
+            Ok(found.frames[protocol.context..protocol.context + n].to_vec())
         }
     }
 
     /// A method that always fails.
     struct Refuses;
 
-    impl InbetweenMethod for Refuses {
+    impl Inbetween for Refuses {
         fn name(&self) -> &str {
             "refuses"
         }
-        fn inbetween(&self, _: &Window) -> Option<Vec<Pose>> {
-            None
+        fn inbetween(&self, _: &Window) -> std::result::Result<Vec<Pose>, InbetweenError> {
+            Err(InbetweenError::Method("refused".into()))
         }
     }
 
@@ -376,7 +378,7 @@ mod tests {
         let test = vec![walking_clip(190, -1.0)];
         let protocol = Protocol::default();
         let oracle = Oracle(test.clone());
-        let methods: [&dyn InbetweenMethod; 4] = [&ZeroVelocity, &Interpolation, &oracle, &Refuses];
+        let methods: [&dyn Inbetween; 4] = [&ZeroVelocity, &Interpolation, &oracle, &Refuses];
         let report = evaluate(&methods, &corpus, &test, &protocol).unwrap();
         assert_eq!(report.protocol.windows, 4); // starts 0, 40, 80, 120
         assert_eq!(report.results.len(), 12);
@@ -418,7 +420,7 @@ mod tests {
         let mut slow = walking_clip(200, 0.0);
         slow.frame_time = 1.0 / 120.0;
         slow.name = "slow".into();
-        let methods: [&dyn InbetweenMethod; 1] = [&ZeroVelocity];
+        let methods: [&dyn Inbetween; 1] = [&ZeroVelocity];
         let error = evaluate(&methods, &corpus, &[slow], &Protocol::default())
             .unwrap_err()
             .to_string();

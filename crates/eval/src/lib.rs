@@ -7,13 +7,16 @@
 //!   over the n transition frames after forward kinematics.
 //! - [`plausibility`]: foot skating, joint-range violations against the corpus, and
 //!   the jumps at the transition's two ends against the corpus's per-frame change.
-//! - [`method`]: the [`InbetweenMethod`] trait every method runs under, and the two
-//!   baselines, zero-velocity and interpolation.
+//! - [`method`]: the two baselines, zero-velocity and interpolation, and the
+//!   [`MethodRegistry`] that makes methods by name. Every method implements
+//!   [`choreo_motion::inbetween::Inbetween`]; this crate depends on none of them (the
+//!   binary registers choreo-tween's).
 //! - [`evaluate()`]: every method at every length on the same windows, timed, into a
 //!   [`Report`] (JSON through serde, markdown tables beside the published LAFAN1 ratios).
 //!
 //! ```
-//! use choreo_eval::{evaluate, InbetweenMethod, Interpolation, Protocol, ZeroVelocity};
+//! use choreo_eval::{evaluate, Interpolation, Protocol, ZeroVelocity};
+//! use choreo_motion::inbetween::Inbetween;
 //! use choreo_motion::{Channel, Clip, Joint, Pose, Skeleton};
 //! use glam::{DQuat, DVec3};
 //!
@@ -39,7 +42,7 @@
 //!         pose
 //!     }).collect(),
 //! };
-//! let methods: [&dyn InbetweenMethod; 2] = [&ZeroVelocity, &Interpolation];
+//! let methods: [&dyn Inbetween; 2] = [&ZeroVelocity, &Interpolation];
 //! let report = evaluate(&methods, &[clip(0.0)], &[clip(1.0)], &Protocol::default()).unwrap();
 //! let zero = report.result("zero", 30).unwrap();
 //! let interp = report.result("interp", 30).unwrap();
@@ -51,7 +54,6 @@ pub mod error;
 pub mod evaluate;
 pub mod method;
 pub mod metrics;
-pub mod motionmind;
 pub mod plausibility;
 pub mod protocol;
 pub mod report;
@@ -60,9 +62,6 @@ mod testing;
 
 pub use error::{EvalError, Result};
 pub use evaluate::{evaluate, evaluate_with, CorpusStatistics};
-pub use method::{
-    check_method_names, method_by_name, InbetweenMethod, Interpolation, Window, ZeroVelocity,
-    KNOWN_METHODS,
-};
+pub use method::{Interpolation, Learner, MethodRegistry, ZeroVelocity};
 pub use protocol::{prepare_clip, Protocol};
 pub use report::{MethodResult, ProtocolSummary, Report, TruthReference, LAFAN1_PUBLISHED};

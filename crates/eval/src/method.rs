@@ -1,51 +1,26 @@
-//! The in-betweening method trait, and the two baselines of the LAFAN1 protocol.
+//! The two baselines of the LAFAN1 protocol, and the registry that turns method names
+//! into methods.
+//!
+//! The interface every method implements ([`Inbetween`], [`Window`]) lives in
+//! `choreo_motion::inbetween`, so that this harness depends on no method: the binary
+//! registers the learned ones (choreo-tween's) by name in a [`MethodRegistry`].
 
 use crate::error::{EvalError, Result};
-use choreo_motion::{quat, Clip, Pose, Skeleton};
-
-/// One in-betweening problem, as a method sees it: the context frames (the last one is
-/// the transition's start A), the target frame B, and how many frames to make between
-/// them. The poses are already centred and turned to face +Z at A (see
-/// [`crate::protocol`]).
-pub struct Window<'a> {
-    pub skeleton: &'a Skeleton,
-    /// Seconds per frame (1/30 under the default protocol).
-    pub frame_time: f64,
-    /// The context frames, oldest first; `context.last()` is A. Ten under the protocol.
-    pub context: &'a [Pose],
-    /// The target frame B, which follows the last transition frame.
-    pub target: &'a Pose,
-    /// n: the number of frames to generate strictly between A and B.
-    pub transition_frames: usize,
-}
-
-impl Window<'_> {
-    /// The transition's start pose A (the last context frame).
-    pub fn start(&self) -> Option<&Pose> {
-        self.context.last()
-    }
-}
-
-/// An in-betweening method run under the harness.
-pub trait InbetweenMethod: Send + Sync {
-    /// The name the command line and reports use.
-    fn name(&self) -> &str;
-    /// The n transition frames between `context.last()` and `target`, or None if it failed.
-    fn inbetween(&self, window: &Window) -> Option<Vec<Pose>>;
-}
+use choreo_motion::inbetween::{Inbetween, InbetweenError, Window};
+use choreo_motion::{quat, Clip, Pose};
 
 /// Zero-velocity: every transition frame holds the last context frame A.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct ZeroVelocity;
 
-impl InbetweenMethod for ZeroVelocity {
+impl Inbetween for ZeroVelocity {
     fn name(&self) -> &str {
         "zero"
     }
 
-    fn inbetween(&self, window: &Window) -> Option<Vec<Pose>> {
-        let start = window.start()?;
-        Some(vec![start.clone(); window.transition_frames])
+    fn inbetween(&self, window: &Window) -> std::result::Result<Vec<Pose>, InbetweenError> {
+        let start = window.start().ok_or(InbetweenError::NoStart)?;
+        Ok(vec![start.clone(); window.transition_frames])
     }
 }
 
@@ -55,18 +30,18 @@ impl InbetweenMethod for ZeroVelocity {
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Interpolation;
 
-impl InbetweenMethod for Interpolation {
+impl Inbetween for Interpolation {
     fn name(&self) -> &str {
         "interp"
     }
 
-    fn inbetween(&self, window: &Window) -> Option<Vec<Pose>> {
-        let start = window.start()?;
+    fn inbetween(&self, window: &Window) -> std::result::Result<Vec<Pose>, InbetweenError> {
+        let start = window.start().ok_or(InbetweenError::NoStart)?;
         let target = window.target;
         if start.rotations.len() != target.rotations.len()
             || start.translations.len() != target.translations.len()
         {
-            return None;
+            return Err(InbetweenError::MismatchedPoses);
         }
         let n = window.transition_frames;
         let frames = (0..n)
@@ -89,41 +64,79 @@ impl InbetweenMethod for Interpolation {
                 }
             })
             .collect();
-        Some(frames)
+        Ok(frames)
     }
 }
 
-/// The names [`method_by_name`] knows, in the order reports list them.
-pub const KNOWN_METHODS: [&str; 3] = ["zero", "interp", "motionmind"];
+/// Learns a method from the prepared training clips (the baselines learn nothing).
+pub type Learner =
+    Box<dyn Fn(&[Clip]) -> std::result::Result<Box<dyn Inbetween>, InbetweenError> + Send + Sync>;
 
-/// Builds a method by its command-line name. `corpus` holds the prepared training
-/// clips, for methods that learn from them (the baselines learn nothing).
-pub fn method_by_name(name: &str, corpus: &[Clip]) -> Result<Box<dyn InbetweenMethod>> {
-    match name {
-        "zero" => Ok(Box::new(ZeroVelocity)),
-        "interp" => Ok(Box::new(Interpolation)),
-        "motionmind" => Ok(Box::new(
-            crate::motionmind::MotionMind::learn(corpus)
-                .map_err(|e| EvalError::Invalid(format!("motionmind: {e}")))?,
-        )),
-        _ => Err(EvalError::UnknownMethod {
-            name: name.to_string(),
-            known: KNOWN_METHODS.iter().map(|s| s.to_string()).collect(),
-        }),
-    }
+/// Method names and how to make each, in the order reports list them.
+pub struct MethodRegistry {
+    entries: Vec<(String, Learner)>,
 }
 
-/// Checks names before any data is loaded, so that a typo fails at once.
-pub fn check_method_names(names: &[String]) -> Result<()> {
-    for name in names {
-        if !KNOWN_METHODS.contains(&name.as_str()) {
-            return Err(EvalError::UnknownMethod {
-                name: name.clone(),
-                known: KNOWN_METHODS.iter().map(|s| s.to_string()).collect(),
-            });
+impl MethodRegistry {
+    /// The two baselines, `zero` and `interp`.
+    pub fn with_baselines() -> MethodRegistry {
+        let mut registry = MethodRegistry {
+            entries: Vec::new(),
+        };
+        registry.register(
+            "zero",
+            Box::new(|_: &[Clip]| Ok(Box::new(ZeroVelocity) as _)),
+        );
+        registry.register(
+            "interp",
+            Box::new(|_: &[Clip]| Ok(Box::new(Interpolation) as _)),
+        );
+        registry
+    }
+
+    /// Adds (or replaces) the method called `name`.
+    pub fn register(&mut self, name: &str, learner: Learner) {
+        match self.entries.iter_mut().find(|(known, _)| known == name) {
+            Some(entry) => entry.1 = learner,
+            None => self.entries.push((name.to_string(), learner)),
         }
     }
-    Ok(())
+
+    /// The registered names, in registration order.
+    pub fn names(&self) -> Vec<&str> {
+        self.entries.iter().map(|(name, _)| name.as_str()).collect()
+    }
+
+    /// Checks names before any data is loaded, so that a typo fails at once.
+    pub fn check(&self, names: &[String]) -> Result<()> {
+        match names.iter().find(|name| self.find(name).is_none()) {
+            Some(unknown) => Err(self.unknown(unknown)),
+            None => Ok(()),
+        }
+    }
+
+    /// Makes the method called `name`, learning it from `corpus` where it learns.
+    pub fn learn(&self, name: &str, corpus: &[Clip]) -> Result<Box<dyn Inbetween>> {
+        let learner = self.find(name).ok_or_else(|| self.unknown(name))?;
+        learner(corpus).map_err(|source| EvalError::Learn {
+            method: name.to_string(),
+            source,
+        })
+    }
+
+    fn find(&self, name: &str) -> Option<&Learner> {
+        self.entries
+            .iter()
+            .find(|(known, _)| known == name)
+            .map(|(_, learner)| learner)
+    }
+
+    fn unknown(&self, name: &str) -> EvalError {
+        EvalError::UnknownMethod {
+            name: name.to_string(),
+            known: self.names().iter().map(|s| s.to_string()).collect(),
+        }
+    }
 }
 
 #[cfg(test)]
@@ -168,12 +181,30 @@ mod tests {
 
     #[test]
     fn unknown_names_list_the_known_ones() {
-        let error = method_by_name("magic", &[]).err().unwrap().to_string();
+        let mut registry = MethodRegistry::with_baselines();
+        registry.register(
+            "held",
+            Box::new(|_: &[Clip]| Ok(Box::new(ZeroVelocity) as _)),
+        );
+        let error = registry.learn("magic", &[]).err().unwrap().to_string();
         assert_eq!(
             error,
-            "unknown method 'magic'; known methods: zero, interp, motionmind"
+            "unknown method 'magic'; known methods: zero, interp, held"
         );
-        assert!(check_method_names(&["interp".into(), "zero".into()]).is_ok());
-        assert!(check_method_names(&["interp".into(), "zer".into()]).is_err());
+        assert!(registry.check(&["interp".into(), "held".into()]).is_ok());
+        assert!(registry.check(&["interp".into(), "zer".into()]).is_err());
+        assert_eq!(registry.learn("interp", &[]).unwrap().name(), "interp");
+    }
+
+    #[test]
+    fn a_learner_that_fails_keeps_its_error() {
+        let mut registry = MethodRegistry::with_baselines();
+        registry.register(
+            "broken",
+            Box::new(|_: &[Clip]| Err(InbetweenError::Method("empty corpus".into()))),
+        );
+        let error = registry.learn("broken", &[]).err().unwrap();
+        assert_eq!(error.to_string(), "broken: empty corpus");
+        assert!(std::error::Error::source(&error).is_some());
     }
 }

@@ -31,6 +31,9 @@ pub enum TweenError {
         line: usize,
         message: String,
     },
+    /// An in-betweening method's own error (smoothing with any method).
+    #[error(transparent)]
+    Inbetween(#[from] choreo_motion::inbetween::InbetweenError),
     /// Reading or writing failed.
     #[error("{path}: {source}")]
     Io {

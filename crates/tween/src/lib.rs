@@ -9,7 +9,9 @@
 //! A [`Tweener`] searches, for every joint, a path of states from A's to B's of one
 //! common length (SMA* on a time-expanded graph, coupled through the network by
 //! coordinate descent), and turns the paths into frames that start exactly at A and end
-//! exactly at B. [`smooth`] replaces jarring boundaries of a clip by tweens.
+//! exactly at B; it is also an [`Inbetween`](choreo_motion::inbetween::Inbetween)
+//! method ([`method`]). [`smooth`] replaces jarring boundaries of a clip by tweens, or
+//! by any method's in-betweens.
 //!
 //! ```
 //! use choreo_tween::learn::{learn, LearnOptions};
@@ -37,6 +39,7 @@
 
 pub mod error;
 pub mod learn;
+pub mod method;
 pub mod model;
 pub mod search;
 pub mod smooth;

@@ -2,7 +2,8 @@
 //! either side of a window around it.
 
 use crate::error::{Result, TweenError};
-use crate::tween::{TweenRequest, Tweener};
+use crate::tween::Tweener;
+use choreo_motion::inbetween::{Inbetween, Window};
 use choreo_motion::quat::angle_between;
 use choreo_motion::{Clip, Pose};
 
@@ -55,6 +56,29 @@ pub fn smooth(
     boundaries: Option<&[usize]>,
     half_window: Option<usize>,
 ) -> Result<(Clip, Vec<BoundaryReport>)> {
+    let boundaries = match boundaries {
+        Some(b) => b.to_vec(),
+        None => detect_boundaries(tweener, clip),
+    };
+    smooth_with(
+        tweener,
+        tweener.model.frame_change_p99,
+        clip,
+        &boundaries,
+        half_window,
+    )
+}
+
+/// As [`smooth`], with any in-betweening `method` making the replaced frames, at the
+/// given `boundaries`. `change_p99` is the corpus's 99th percentile of per-frame joint
+/// change in radians per second: a free window grows until it is within it.
+pub fn smooth_with(
+    method: &dyn Inbetween,
+    change_p99: f64,
+    clip: &Clip,
+    boundaries: &[usize],
+    half_window: Option<usize>,
+) -> Result<(Clip, Vec<BoundaryReport>)> {
     if clip.frames() < 3 {
         return Err(TweenError::InvalidParameter(format!(
             "clip {} has {} frames; smoothing needs 3 or more",
@@ -62,10 +86,7 @@ pub fn smooth(
             clip.frames()
         )));
     }
-    let mut boundaries: Vec<usize> = match boundaries {
-        Some(b) => b.to_vec(),
-        None => detect_boundaries(tweener, clip),
-    };
+    let mut boundaries = boundaries.to_vec();
     boundaries.sort_unstable();
     boundaries.dedup();
     if let Some(&bad) = boundaries.iter().find(|&&b| b == 0 || b >= clip.frames()) {
@@ -75,7 +96,7 @@ pub fn smooth(
             clip.frames()
         )));
     }
-    let threshold = tweener.model.frame_change_p99 * clip.frame_time;
+    let threshold = change_p99 * clip.frame_time;
     let mut out = clip.clone();
     let mut reports = Vec::new();
     let mut done_until = 0usize; // frames before this are settled
@@ -103,22 +124,32 @@ pub fn smooth(
             }
             let context_start = left.saturating_sub(9);
             let frames = right - left - 1;
-            let tween = tweener.tween(&TweenRequest {
+            let between = method.inbetween(&Window {
                 skeleton: &out.skeleton,
                 frame_time: out.frame_time,
                 context: &out.poses[context_start..=left],
                 target: &out.poses[right],
-                frames: Some(frames),
-                sample_seed: None,
+                transition_frames: frames,
             })?;
-            let after = tween
-                .poses
+            if between.len() != frames {
+                return Err(TweenError::InvalidParameter(format!(
+                    "{} made {} frames where {frames} were asked",
+                    method.name(),
+                    between.len()
+                )));
+            }
+            // The replaced span, both kept ends included.
+            let mut poses = Vec::with_capacity(frames + 2);
+            poses.push(out.poses[left].clone());
+            poses.extend(between);
+            poses.push(out.poses[right].clone());
+            let after = poses
                 .windows(2)
                 .map(|w| largest_joint_change(&w[0], &w[1]))
                 .fold(0.0, f64::max);
             let better = best.as_ref().is_none_or(|(a, ..)| after < *a);
             if better {
-                best = Some((after, left, right, tween.poses));
+                best = Some((after, left, right, poses));
             }
             if after <= threshold || (left == 0 && right == last_frame) {
                 break;

@@ -1,17 +1,17 @@
 //! Measures `motionmind` beside `zero` and `interp` on a corpus/test split.
 //!
-//! `cargo run --release -p choreo-eval --example motionmind -- CORPUS,FILES TEST,FILES [KEY=VALUE...]`
+//! `cargo run --release --example evaluate_motionmind -- CORPUS,FILES TEST,FILES [KEY=VALUE...]`
 //! where the lists are comma-separated files or folders and the optional settings
 //! override tween options (residual, gain, decay, network, cell, rate, sweeps).
 
-use choreo_eval::motionmind::MotionMind;
-use choreo_eval::{evaluate, InbetweenMethod, Interpolation, Protocol, ZeroVelocity};
+use choreo_eval::{evaluate, Interpolation, Protocol, ZeroVelocity};
+use choreo_motion::inbetween::Inbetween;
 use choreo_motion::load::{load_clips, LoadOptions};
 use choreo_motion::reduce::reduce_to_main_joints;
 use choreo_motion::resample::resample;
 use choreo_motion::Clip;
-use choreo_tween::learn::LearnOptions;
-use choreo_tween::TweenOptions;
+use choreo_tween::learn::{learn, LearnOptions};
+use choreo_tween::{TweenOptions, Tweener};
 use std::path::PathBuf;
 
 fn prepared(list: &str) -> Vec<Clip> {
@@ -49,9 +49,9 @@ fn main() {
         }
     }
     let began = std::time::Instant::now();
-    let motionmind = MotionMind::learn_with(&corpus, &learn_options, options).expect("learns");
+    let motionmind = Tweener::new(learn(&corpus, &learn_options).expect("learns"), options);
     eprintln!("learned in {:.2} s", began.elapsed().as_secs_f64());
-    let methods: [&dyn InbetweenMethod; 3] = [&ZeroVelocity, &Interpolation, &motionmind];
+    let methods: [&dyn Inbetween; 3] = [&ZeroVelocity, &Interpolation, &motionmind];
     let report = evaluate(&methods, &corpus, &test, &Protocol::default()).expect("evaluates");
     println!("{}", report.markdown());
 }
