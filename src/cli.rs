@@ -1,6 +1,7 @@
 //! The command line, as clap definitions only: no logic here.
 
 use choreo_motion::reduce::JointSelection;
+use choreo_motion::root::RootPath;
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 
@@ -160,6 +161,11 @@ pub struct SmoothArgs {
     /// within the corpus's 99th percentile).
     #[arg(long, value_name = "K")]
     pub window: Option<usize>,
+    /// The root across each boundary of --map: `continue` moves each run on the floor (turned
+    /// about the vertical) to carry on from where the previous one ended; `recorded`
+    /// keeps the source's stage positions, jumps included.
+    #[arg(long, value_name = "continue|recorded", default_value_t = RootPath::Continue)]
+    pub root: RootPath,
     #[command(flatten)]
     pub amc: AmcArgs,
 }
@@ -421,6 +427,11 @@ pub struct VaryArgs {
     /// The corpus for --smooth: a model file (.json), or motion files or folders.
     #[arg(long, num_args = 1.., value_name = "MODEL|FILES|DIRS")]
     pub corpus: Vec<PathBuf>,
+    /// The root across each boundary: `continue` moves each run on the floor (turned
+    /// about the vertical) to carry on from where the previous one ended; `recorded`
+    /// keeps the source's stage positions, jumps included.
+    #[arg(long, value_name = "continue|recorded", default_value_t = RootPath::Continue)]
+    pub root: RootPath,
     #[command(flatten)]
     pub amc: AmcArgs,
 }

@@ -41,8 +41,12 @@ pub fn run(args: &SmoothArgs) -> Result<()> {
     inputs.push(args.input.clone());
     inputs.extend(args.map.clone());
     refuse_overwriting_inputs(&args.output, &inputs)?;
-    let clip = load_clip(&args.input, &options)?;
+    let mut clip = load_clip(&args.input, &options)?;
     let boundaries = args.map.as_deref().map(read_boundaries).transpose()?;
+    if let Some(boundaries) = &boundaries {
+        // The rule vary applies: a clip it already continued is left as it is.
+        args.root.apply(&clip.skeleton, &mut clip.poses, boundaries);
+    }
     let smoothed = smooth_with_corpus(
         &clip,
         &args.corpus,

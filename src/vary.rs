@@ -5,7 +5,7 @@ use crate::cli::VaryArgs;
 use crate::output::{refuse_overwriting_inputs, write_atomically};
 use anyhow::{bail, Context, Result};
 use choreo_chaos::{
-    assemble, default_stride, default_variation_ic, units_of, Analysis, DynamicalSystem,
+    assemble_with_root, default_stride, default_variation_ic, units_of, Analysis, DynamicalSystem,
     Integrator, Mapping, System, UnitKind, Varier, Wrapping,
 };
 use choreo_motion::bvh::write_bvh;
@@ -136,7 +136,7 @@ pub fn run(args: &VaryArgs) -> Result<()> {
     }
 
     let variation = varier.vary(ic, length)?;
-    let assembled = assemble(&clip, &units, &variation)?;
+    let assembled = assemble_with_root(&clip, &units, &variation, args.root)?;
     let output_clip = if args.smooth {
         crate::smooth::smooth_with_corpus(
             &assembled.clip,

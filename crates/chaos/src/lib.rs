@@ -40,7 +40,8 @@ pub use integrate::{sample_trajectory, Integrator, Sampling};
 pub use mapping::{nearest_brute_force, Mapping, Picker};
 pub use system::{DynamicalSystem, Lorenz, Rossler, System};
 pub use units::{
-    angular_speed, assemble, segment_moves, units_of, Assembled, MoveSegmentation, UnitKind,
+    angular_speed, assemble, assemble_with_root, segment_moves, units_of, Assembled,
+    MoveSegmentation, UnitKind,
 };
 pub use variation::{
     default_stride, default_variation_ic, Analysis, SweepRow, Variation, Varier, Wrapping,

@@ -16,6 +16,7 @@
 
 use crate::error::{ChaosError, Result};
 use crate::variation::Variation;
+use choreo_motion::root::RootPath;
 use choreo_motion::{quat, Clip};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeSet;
@@ -202,7 +203,7 @@ pub fn segment_moves(clip: &Clip, segmentation: &MoveSegmentation) -> Vec<Range<
 #[derive(Debug, Clone, PartialEq)]
 pub struct Assembled {
     /// The variation's clip: the source's frames of each chosen unit in turn, on the
-    /// source's skeleton and frame time, root positions as recorded.
+    /// source's skeleton and frame time, each run's root placed by a [`RootPath`].
     pub clip: Clip,
     /// The output frames where a new run starts (each of the variation's boundaries).
     pub boundary_frames: Vec<usize>,
@@ -210,8 +211,19 @@ pub struct Assembled {
     pub unit_start_frames: Vec<usize>,
 }
 
-/// Plays `variation` over `source`, whose units are `units`.
+/// Plays `variation` over `source`, whose units are `units`, each run continuing on
+/// the floor from where the previous one ended ([`RootPath::Continue`]).
 pub fn assemble(source: &Clip, units: &[Range<usize>], variation: &Variation) -> Result<Assembled> {
+    assemble_with_root(source, units, variation, RootPath::default())
+}
+
+/// [`assemble`] with the root's path across each boundary chosen.
+pub fn assemble_with_root(
+    source: &Clip,
+    units: &[Range<usize>],
+    variation: &Variation,
+    root: RootPath,
+) -> Result<Assembled> {
     let mut poses = Vec::new();
     let mut unit_start_frames = Vec::with_capacity(variation.len());
     for &unit in &variation.chosen {
@@ -235,7 +247,8 @@ pub fn assemble(source: &Clip, units: &[Range<usize>], variation: &Variation) ->
         .boundaries
         .iter()
         .map(|&j| unit_start_frames[j])
-        .collect();
+        .collect::<Vec<usize>>();
+    root.apply(&source.skeleton, &mut poses, &boundary_frames);
     Ok(Assembled {
         clip: Clip {
             name: source.name.clone(),
