@@ -47,6 +47,7 @@
 //! println!("{}", report.markdown());
 //! ```
 
+pub mod dance;
 pub mod error;
 pub mod evaluate;
 pub mod method;
@@ -57,6 +58,7 @@ pub mod protocol;
 pub mod report;
 #[cfg(test)]
 mod testing;
+pub mod variation;
 
 pub use error::{EvalError, Result};
 pub use evaluate::{evaluate, evaluate_with, CorpusStatistics};

@@ -167,6 +167,17 @@ impl Normalisation {
         }
         out
     }
+
+    /// The inverse of [`Normalisation::apply`]: a normalised pose moved back.
+    pub fn undo(&self, pose: &Pose) -> Pose {
+        let mut out = pose.clone();
+        let back = self.turn.conjugate();
+        out.root_position = back * pose.root_position + self.floor_origin;
+        if let Some(root) = out.rotations.first_mut() {
+            *root = (back * *root).normalize();
+        }
+        out
+    }
 }
 
 /// A window's frames, normalised at its last context frame.
