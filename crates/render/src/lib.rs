@@ -38,6 +38,7 @@ pub mod attractor;
 pub mod filmstrip;
 pub mod graph;
 pub mod map;
+pub mod measures;
 pub mod stick;
 
 pub use common::*;
