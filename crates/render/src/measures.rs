@@ -116,10 +116,10 @@ impl MeasuresFigure {
         let (width, _) = area.dim_in_pixel();
         let mut x = 20;
         let mut y = 16;
-        let mut entries: Vec<(String, Option<(usize, bool)>, bool)> = self
+        let mut entries: Vec<(String, LegendLook)> = self
             .legend()
             .into_iter()
-            .map(|(label, colour, dashed)| (label, Some((colour, dashed)), false))
+            .map(|(label, colour, dashed)| (label, LegendLook::Curve { colour, dashed }))
             .collect();
         let mut references: Vec<(String, bool)> = Vec::new();
         for line in self
@@ -132,15 +132,19 @@ impl MeasuresFigure {
                 references.push((line.label.clone(), line.dotted));
             }
         }
-        entries.extend(references.into_iter().map(|(l, d)| (l, None, d)));
-        for (label, look, dotted) in entries {
+        entries.extend(
+            references
+                .into_iter()
+                .map(|(label, dotted)| (label, LegendLook::Reference { dotted })),
+        );
+        for (label, look) in entries {
             let item_width = 50 + 9 * label.len() as i32;
             if x + item_width > width as i32 - 10 {
                 x = 20;
                 y += 24;
             }
             match look {
-                Some((colour, dashed)) => {
+                LegendLook::Curve { colour, dashed } => {
                     let colour = SERIES_COLOURS[colour % SERIES_COLOURS.len()];
                     if dashed {
                         for (a, b) in [(0, 8), (12, 20), (24, 30)] {
@@ -156,13 +160,19 @@ impl MeasuresFigure {
                         ))?;
                     }
                 }
-                None => draw_reference_sample(area, (x, y), dotted)?,
+                LegendLook::Reference { dotted } => draw_reference_sample(area, (x, y), dotted)?,
             }
             draw_text(area, &label, (x + 38, y), &text, left)?;
             x += item_width;
         }
         Ok(())
     }
+}
+
+/// How a legend entry is drawn.
+enum LegendLook {
+    Curve { colour: usize, dashed: bool },
+    Reference { dotted: bool },
 }
 
 fn reference_style(dotted: bool) -> ShapeStyle {
