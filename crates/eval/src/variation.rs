@@ -12,7 +12,6 @@ use crate::dance::{
     Segmentation, Standardiser,
 };
 use crate::error::{EvalError, Result};
-use choreo_motion::inbetween::{Inbetween, Window};
 use crate::plausibility::{
     foot_skating, largest_joint_change, per_frame_changes, quantile, FootContact, JointRanges,
     Skating, SkatingThresholds,
@@ -21,6 +20,7 @@ use crate::protocol::Normalisation;
 use choreo_chaos::{
     assemble, units_of, DynamicalSystem, Mapping, System, UnitKind, Variation, Varier, Wrapping,
 };
+use choreo_motion::inbetween::{Inbetween, Window};
 use choreo_motion::{Clip, Pose};
 use rand::seq::SliceRandom;
 use rand::{Rng, SeedableRng};
