@@ -6,11 +6,10 @@
 use crate::cli::DemoArgs;
 use crate::output::{refuse_overwriting_inputs, write_atomically};
 use crate::plot::{angle_curves, attractor_figure};
-use crate::vary::VariationMap;
 use anyhow::{bail, Context, Result};
+use choreo_chaos::map::VariationMap;
 use choreo_chaos::{
-    assemble, default_variation_ic, units_of, DynamicalSystem, Mapping, System, UnitKind, Varier,
-    Wrapping,
+    assemble, default_variation_ic, units_of, Mapping, System, UnitKind, Varier, Wrapping,
 };
 use choreo_motion::bvh::{read_bvh, write_bvh};
 use choreo_motion::load::find_clip_files;
@@ -164,21 +163,17 @@ pub fn run(args: &DemoArgs) -> Result<()> {
     outputs.write("source.bvh", write_bvh(&source).as_bytes())?;
     outputs.write("variation.bvh", write_bvh(&raw).as_bytes())?;
     outputs.write("smoothed.bvh", write_bvh(&smoothed).as_bytes())?;
-    let map = VariationMap {
-        source: piece_path.display().to_string(),
-        system: system.name(),
-        params: system.params(),
-        ref_ic,
+    let map = VariationMap::new(
+        &piece_path,
+        &wrapping,
         ic,
-        mapping: mapping.name(),
-        unit: unit_kind.name(),
-        units: units.iter().map(|r| [r.start, r.end]).collect(),
-        chosen: &variation.chosen,
-        boundaries: &boundaries,
-    };
-    let mut map_json = serde_json::to_string(&map)?;
-    map_json.push('\n');
-    outputs.write("map.json", map_json.as_bytes())?;
+        mapping,
+        &unit_kind,
+        &units,
+        &variation,
+        &boundaries,
+    );
+    outputs.write("map.json", map.to_json().as_bytes())?;
     outputs.write("model.json", model_json.as_bytes())?;
     timer.lap("write BVH and JSON");
 

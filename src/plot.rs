@@ -6,6 +6,7 @@ use crate::cli::{
 };
 use crate::output;
 use anyhow::{bail, Context, Result};
+use choreo_chaos::map::VariationMap;
 use choreo_chaos::{
     sample_trajectory, DynamicalSystem, Mapping, Sampling, System, Varier, Wrapping,
 };
@@ -18,7 +19,6 @@ use choreo_render::graph::{GraphEdge, GraphLayout, GraphNode, TransitionGraphFig
 use choreo_render::map::VariationMapFigure;
 use choreo_render::stick::{PoseFigure, StickPose, View};
 use choreo_render::{tick, Figure, Format};
-use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
 pub fn run(args: PlotArgs) -> Result<()> {
@@ -33,57 +33,9 @@ pub fn run(args: PlotArgs) -> Result<()> {
     }
 }
 
-/// A variation map as `choreo vary --map` writes it.
-#[derive(Debug, Deserialize)]
-struct MapFile {
-    #[serde(default)]
-    source: String,
-    system: String,
-    params: [f64; 3],
-    ref_ic: [f64; 3],
-    ic: [f64; 3],
-    mapping: String,
-    unit: String,
-    /// Each source unit as [start, end) frames of the source.
-    units: Vec<[usize; 2]>,
-    /// The source unit at each output position.
-    chosen: Vec<usize>,
-    /// Output frames where a new run starts.
-    boundaries: Vec<usize>,
-    /// The trajectories' sampling, when the map records it (else the defaults).
-    #[serde(default)]
-    sampling: Option<Sampling>,
-}
-
-fn read_map(path: &Path) -> Result<MapFile> {
-    let text = std::fs::read_to_string(path)
-        .with_context(|| format!("{}: cannot read the variation map", path.display()))?;
-    let map: MapFile = serde_json::from_str(&text).map_err(|e| {
-        anyhow::anyhow!(
-            "{}:{}: expected a variation map as `choreo vary --map` writes it ({e})",
-            path.display(),
-            e.line()
-        )
-    })?;
-    if map.units.is_empty() || map.chosen.is_empty() {
-        bail!(
-            "{}: expected a variation map with units and chosen units",
-            path.display()
-        );
-    }
-    if let Some(bad) = map.chosen.iter().find(|&&c| c >= map.units.len()) {
-        bail!(
-            "{}: chosen unit {bad} is beyond the map's {} units",
-            path.display(),
-            map.units.len()
-        );
-    }
-    Ok(map)
-}
-
 fn map(args: PlotMapArgs) -> Result<()> {
     check_still_output(&args.output, &[&args.map])?;
-    let map = read_map(&args.map)?;
+    let map = VariationMap::read(&args.map)?;
     let title = args.output.title.clone().unwrap_or_else(|| {
         format!(
             "Variation map: {} ({} from ({}), {} mapping)",
@@ -98,7 +50,7 @@ fn map(args: PlotMapArgs) -> Result<()> {
     write_figure(&figure, &args.output, std::slice::from_ref(&args.map))
 }
 
-fn source_name(map: &MapFile, path: &Path) -> String {
+fn source_name(map: &VariationMap, path: &Path) -> String {
     if map.source.is_empty() {
         clip_name(path)
     } else {
@@ -108,21 +60,19 @@ fn source_name(map: &MapFile, path: &Path) -> String {
 
 fn attractor(args: PlotAttractorArgs) -> Result<()> {
     check_still_output(&args.output, &[&args.map])?;
-    let map = read_map(&args.map)?;
+    let map = VariationMap::read(&args.map)?;
     let where_ = || format!("{}", args.map.display());
     let system = System::from_name(&map.system, Some(map.params)).with_context(where_)?;
     let mapping = Mapping::from_name(&map.mapping).with_context(where_)?;
     let units = map.units.len();
     let mut wrapping = Wrapping::new(system, units);
     wrapping.reference_ic = map.ref_ic;
-    if let Some(sampling) = map.sampling {
-        wrapping.sampling = sampling;
-    }
+    wrapping.sampling = map.sampling_or(wrapping.sampling);
     let varier = Varier::new(wrapping, units, mapping).with_context(where_)?;
     let variation = varier.vary(map.ic, map.chosen.len()).with_context(where_)?;
     if variation.chosen != map.chosen {
         bail!(
-            "{}: the map's system, parameters and initial conditions do not give its chosen units again (was it made with another --step or --stride? the map does not record them)",
+            "{}: the map's system, parameters and initial conditions do not give its chosen units again (a map before format version 1 does not record --step or --stride: was it made with others?)",
             args.map.display()
         );
     }
@@ -487,7 +437,7 @@ fn angles(args: PlotAnglesArgs) -> Result<()> {
     }
     if let Some(path) = &args.map {
         // The map's boundaries are 0-based output frames where a new run starts.
-        for &k in &read_map(path)?.boundaries {
+        for &k in &VariationMap::read(path)?.boundaries {
             if k == 0 || k >= clip.frames() {
                 bail!(
                     "{}: boundary frame {k} is outside {}'s {} frames (is it this clip's map?)",

@@ -2,38 +2,15 @@
 
 use crate::cli::SmoothArgs;
 use crate::output::{refuse_overwriting_inputs, write_atomically};
-use anyhow::{bail, Context, Result};
+use anyhow::{Context, Result};
+use choreo_chaos::map::VariationMap;
 use choreo_motion::bvh::write_bvh;
 use choreo_motion::load::{load_clip, LoadOptions};
 use choreo_motion::reduce::reduce_to_main_joints;
 use choreo_motion::Clip;
 use choreo_tween::smooth::smooth;
 use choreo_tween::{TweenOptions, Tweener};
-use std::path::{Path, PathBuf};
-
-/// The `boundaries` of a variation map (output frame indices).
-pub fn read_boundaries(path: &Path) -> Result<Vec<usize>> {
-    let text = std::fs::read_to_string(path)
-        .with_context(|| format!("{}: cannot read", path.display()))?;
-    let value: serde_json::Value = serde_json::from_str(&text)
-        .with_context(|| format!("{}: expected a JSON variation map", path.display()))?;
-    let Some(list) = value.get("boundaries").and_then(|b| b.as_array()) else {
-        bail!(
-            "{}: expected a field \"boundaries\" holding a list of frame indices",
-            path.display()
-        );
-    };
-    list.iter()
-        .map(|v| {
-            v.as_u64().map(|n| n as usize).with_context(|| {
-                format!(
-                    "{}: expected frame indices in \"boundaries\", found {v}",
-                    path.display()
-                )
-            })
-        })
-        .collect()
-}
+use std::path::PathBuf;
 
 pub fn run(args: &SmoothArgs) -> Result<()> {
     let options = crate::load_options(&args.amc);
@@ -42,7 +19,11 @@ pub fn run(args: &SmoothArgs) -> Result<()> {
     inputs.extend(args.map.clone());
     refuse_overwriting_inputs(&args.output, &inputs)?;
     let clip = load_clip(&args.input, &options)?;
-    let boundaries = args.map.as_deref().map(read_boundaries).transpose()?;
+    let boundaries = args
+        .map
+        .as_deref()
+        .map(|path| VariationMap::read(path).map(|map| map.boundaries))
+        .transpose()?;
     let smoothed = smooth_with_corpus(
         &clip,
         &args.corpus,

@@ -4,33 +4,15 @@
 use crate::cli::VaryArgs;
 use crate::output::{refuse_overwriting_inputs, write_atomically};
 use anyhow::{bail, Context, Result};
+use choreo_chaos::map::VariationMap;
 use choreo_chaos::{
     assemble, default_stride, default_variation_ic, units_of, Analysis, DynamicalSystem,
     Integrator, Mapping, System, UnitKind, Varier, Wrapping,
 };
 use choreo_motion::bvh::write_bvh;
 use choreo_motion::load::{clip_format, find_asf, load_clip, ClipFormat};
-use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::PathBuf;
-
-/// The map of a variation, as `--map` writes it.
-#[derive(Serialize)]
-pub(crate) struct VariationMap<'a> {
-    pub(crate) source: String,
-    pub(crate) system: &'static str,
-    pub(crate) params: [f64; 3],
-    pub(crate) ref_ic: [f64; 3],
-    pub(crate) ic: [f64; 3],
-    pub(crate) mapping: &'static str,
-    pub(crate) unit: String,
-    /// Each source unit as `[start_frame, end_frame)` of the source.
-    pub(crate) units: Vec<[usize; 2]>,
-    /// The source unit at each output position.
-    pub(crate) chosen: &'a [usize],
-    /// Output frames where a new run starts.
-    pub(crate) boundaries: &'a [usize],
-}
 
 /// Three comma-separated numbers.
 fn parse_triple(flag: &str, text: &str) -> Result<[f64; 3]> {
@@ -153,21 +135,17 @@ pub fn run(args: &VaryArgs) -> Result<()> {
         write_atomically(path, write_bvh(&output_clip).as_bytes())?;
     }
     if let Some(path) = &args.map {
-        let map = VariationMap {
-            source: args.source.display().to_string(),
-            system: system.name(),
-            params: system.params(),
-            ref_ic,
+        let map = VariationMap::new(
+            &args.source,
+            &wrapping,
             ic,
-            mapping: mapping.name(),
-            unit: unit_kind.name(),
-            units: units.iter().map(|r| [r.start, r.end]).collect(),
-            chosen: &variation.chosen,
-            boundaries: &assembled.boundary_frames,
-        };
-        let mut json = serde_json::to_string(&map)?;
-        json.push('\n');
-        write_atomically(path, json.as_bytes())?;
+            mapping,
+            &unit_kind,
+            &units,
+            &variation,
+            &assembled.boundary_frames,
+        );
+        write_atomically(path, map.to_json().as_bytes())?;
     }
     if args.report {
         let mut text = describe(&args.source, &wrapping, mapping, &unit_kind, source_units);

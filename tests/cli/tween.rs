@@ -128,11 +128,20 @@ fn smooth_reports_boundaries_within_the_corpus_p99() {
     let input = work.path().join("jarring.bvh");
     std::fs::write(&input, choreo_motion::bvh::write_bvh(&jarring)).unwrap();
     let map = work.path().join("map.json");
-    std::fs::write(
-        &map,
-        format!("{{\"boundaries\": [{}]}}", take.frames() - half),
-    )
-    .unwrap();
+    // Its map: two units, the second played first.
+    let variation_map = serde_json::json!({
+        "version": 1,
+        "system": "lorenz",
+        "params": [10.0, 28.0, 8.0 / 3.0],
+        "ref_ic": [1.0, 1.0, 1.0],
+        "ic": [0.999, 1.0, 1.0],
+        "mapping": "nearest",
+        "unit": "half",
+        "units": [[0, half], [half, take.frames()]],
+        "chosen": [1, 0],
+        "boundaries": [take.frames() - half],
+    });
+    std::fs::write(&map, variation_map.to_string()).unwrap();
     let out = work.path().join("smooth.bvh");
     let report = ok(&choreo(&[
         "smooth",

@@ -130,6 +130,7 @@ fn the_same_inputs_give_byte_identical_outputs() {
     let map: serde_json::Value = serde_json::from_slice(&outputs[0].1).unwrap();
     assert!(!map["boundaries"].as_array().unwrap().is_empty());
     for field in [
+        "version",
         "source",
         "system",
         "params",
@@ -140,10 +141,11 @@ fn the_same_inputs_give_byte_identical_outputs() {
         "units",
         "chosen",
         "boundaries",
+        "sampling",
     ] {
         assert!(map.get(field).is_some(), "the map lacks {field}");
     }
-    assert_eq!(map.as_object().unwrap().len(), 10);
+    assert_eq!(map.as_object().unwrap().len(), 12);
 }
 
 #[test]
@@ -304,4 +306,33 @@ fn length_sets_the_number_of_output_units() {
     for b in numbers(&map["boundaries"]) {
         assert!(b > 0 && b < frames);
     }
+}
+
+#[test]
+fn a_map_records_its_sampling_so_plot_redraws_a_variation_made_with_another_stride() {
+    let dir = choreo_motion::require_mocap!();
+    let work = tempfile::tempdir().unwrap();
+    let take = dir.join("cmu-ballet/05_02.amc");
+    let map = work.path().join("v.json");
+    let figure = work.path().join("attractor.png");
+    run_ok(&[
+        "vary",
+        take.to_str().unwrap(),
+        "--stride",
+        "7",
+        "-o",
+        work.path().join("v.bvh").to_str().unwrap(),
+        "--map",
+        map.to_str().unwrap(),
+    ]);
+    let written: serde_json::Value = serde_json::from_slice(&std::fs::read(&map).unwrap()).unwrap();
+    assert_eq!(written["sampling"]["stride"], 7);
+    run_ok(&[
+        "plot",
+        "attractor",
+        map.to_str().unwrap(),
+        "-o",
+        figure.to_str().unwrap(),
+    ]);
+    assert!(figure.exists());
 }

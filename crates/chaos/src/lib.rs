@@ -30,6 +30,7 @@
 
 pub mod error;
 pub mod integrate;
+pub mod map;
 pub mod mapping;
 pub mod system;
 pub mod units;

@@ -1,0 +1,246 @@
+//! The variation map: what a variation was made from and what it chose, as JSON.
+//!
+//! `choreo vary --map` and the demo write it; `choreo smooth --map` and `choreo plot map|attractor`
+//! read it. One type for both sides, with a format [`version`](VariationMap::version).
+//! Maps written before the version field existed (version 0, without `sampling`) still
+//! read: their trajectories were sampled with the defaults.
+
+use crate::integrate::Sampling;
+use crate::mapping::Mapping;
+use crate::units::UnitKind;
+use crate::variation::{Variation, Wrapping};
+use crate::DynamicalSystem;
+use serde::{Deserialize, Serialize};
+use std::ops::Range;
+use std::path::{Path, PathBuf};
+
+/// The format version this crate writes. Version 0 is a map without the field.
+pub const MAP_VERSION: u32 = 1;
+
+/// A variation map, as `choreo vary --map` writes it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct VariationMap {
+    /// The format version ([`MAP_VERSION`] when written; 0 for maps that predate it).
+    #[serde(default)]
+    pub version: u32,
+    /// The source clip's path, as given on the command line.
+    #[serde(default)]
+    pub source: String,
+    /// The dynamical system's name.
+    pub system: String,
+    /// Its three parameters.
+    pub params: [f64; 3],
+    /// The reference trajectory's initial condition (the one wrapped around the source).
+    pub ref_ic: [f64; 3],
+    /// The variation trajectory's initial condition.
+    pub ic: [f64; 3],
+    /// The mapping's name.
+    pub mapping: String,
+    /// The unit kind's name.
+    pub unit: String,
+    /// Each source unit as `[start_frame, end_frame)` of the source.
+    pub units: Vec<[usize; 2]>,
+    /// The source unit at each output position.
+    pub chosen: Vec<usize>,
+    /// Output frames where a new run starts.
+    pub boundaries: Vec<usize>,
+    /// How both trajectories were sampled (absent before version 1: the defaults).
+    #[serde(default)]
+    pub sampling: Option<Sampling>,
+}
+
+/// Why a map could not be read or written. Each names the file.
+#[derive(Debug, thiserror::Error)]
+pub enum MapError {
+    /// Reading or writing the file failed.
+    #[error("{path}: cannot {action} the variation map: {source}")]
+    Io {
+        path: PathBuf,
+        action: &'static str,
+        #[source]
+        source: std::io::Error,
+    },
+    /// Not JSON, or JSON that is not a map.
+    #[error(
+        "{path}:{line}: expected a variation map as `choreo vary --map` writes it ({message})"
+    )]
+    Malformed {
+        path: PathBuf,
+        line: usize,
+        message: String,
+    },
+    /// A map from a newer choreo.
+    #[error("{path}: variation map format version {found}; this choreo reads versions up to {MAP_VERSION}")]
+    Version { path: PathBuf, found: u32 },
+    /// A map that parses but contradicts itself.
+    #[error("{path}: {message}")]
+    Invalid { path: PathBuf, message: String },
+}
+
+impl VariationMap {
+    /// The map of `variation`, made from `source` (its `units`, of kind `unit`) wrapped
+    /// by `wrapping`, started at `ic`, with `mapping`; `boundaries` are the assembled
+    /// clip's output frames where a new run starts.
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        source: &Path,
+        wrapping: &Wrapping,
+        ic: [f64; 3],
+        mapping: Mapping,
+        unit: &UnitKind,
+        units: &[Range<usize>],
+        variation: &Variation,
+        boundaries: &[usize],
+    ) -> VariationMap {
+        VariationMap {
+            version: MAP_VERSION,
+            source: source.display().to_string(),
+            system: wrapping.system.name().to_string(),
+            params: wrapping.system.params(),
+            ref_ic: wrapping.reference_ic,
+            ic,
+            mapping: mapping.name().to_string(),
+            unit: unit.name(),
+            units: units.iter().map(|r| [r.start, r.end]).collect(),
+            chosen: variation.chosen.clone(),
+            boundaries: boundaries.to_vec(),
+            sampling: Some(wrapping.sampling),
+        }
+    }
+
+    /// The map as one line of JSON (with a final newline), as it is written.
+    pub fn to_json(&self) -> String {
+        let mut json = serde_json::to_string(self).expect("a map of numbers and strings");
+        json.push('\n');
+        json
+    }
+
+    /// Parses and checks a map's text; `path` names it in errors.
+    pub fn from_json(text: &str, path: &Path) -> Result<VariationMap, MapError> {
+        let map: VariationMap = serde_json::from_str(text).map_err(|e| MapError::Malformed {
+            path: path.to_path_buf(),
+            line: e.line(),
+            message: e.to_string(),
+        })?;
+        map.check(path)?;
+        Ok(map)
+    }
+
+    /// Reads and checks the map at `path`.
+    pub fn read(path: &Path) -> Result<VariationMap, MapError> {
+        let text = std::fs::read_to_string(path).map_err(|source| MapError::Io {
+            path: path.to_path_buf(),
+            action: "read",
+            source,
+        })?;
+        Self::from_json(&text, path)
+    }
+
+    /// Writes the map to `path` (directly; the binary writes through a temporary file
+    /// with [`to_json`](Self::to_json)).
+    pub fn write(&self, path: &Path) -> Result<(), MapError> {
+        std::fs::write(path, self.to_json()).map_err(|source| MapError::Io {
+            path: path.to_path_buf(),
+            action: "write",
+            source,
+        })
+    }
+
+    /// The sampling the map's trajectories used: recorded, or the defaults for a map
+    /// that predates the record.
+    pub fn sampling_or(&self, defaults: Sampling) -> Sampling {
+        self.sampling.unwrap_or(defaults)
+    }
+
+    fn check(&self, path: &Path) -> Result<(), MapError> {
+        let invalid = |message: String| MapError::Invalid {
+            path: path.to_path_buf(),
+            message,
+        };
+        if self.version > MAP_VERSION {
+            return Err(MapError::Version {
+                path: path.to_path_buf(),
+                found: self.version,
+            });
+        }
+        if self.units.is_empty() || self.chosen.is_empty() {
+            return Err(invalid(
+                "expected a variation map with units and chosen units".into(),
+            ));
+        }
+        if let Some(bad) = self.chosen.iter().find(|&&c| c >= self.units.len()) {
+            return Err(invalid(format!(
+                "chosen unit {bad} is beyond the map's {} units",
+                self.units.len()
+            )));
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{default_variation_ic, System, Varier};
+
+    fn made() -> VariationMap {
+        let wrapping = Wrapping::new(System::default(), 40);
+        let varier = Varier::new(wrapping, 40, Mapping::Nearest).unwrap();
+        let ic = default_variation_ic(wrapping.reference_ic);
+        let variation = varier.vary(ic, 40).unwrap();
+        let units: Vec<Range<usize>> = (0..40).map(|i| i..i + 1).collect();
+        VariationMap::new(
+            Path::new("piece.bvh"),
+            &wrapping,
+            ic,
+            Mapping::Nearest,
+            &UnitKind::Frame,
+            &units,
+            &variation,
+            &variation.boundaries,
+        )
+    }
+
+    #[test]
+    fn a_written_map_reads_back_the_same() {
+        let dir = std::env::temp_dir().join(format!("choreo-map-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("map.json");
+        let map = made();
+        map.write(&path).unwrap();
+        let read = VariationMap::read(&path).unwrap();
+        std::fs::remove_dir_all(&dir).unwrap();
+        assert_eq!(read, map);
+        assert_eq!(read.version, MAP_VERSION);
+        assert!(read.sampling.is_some());
+    }
+
+    #[test]
+    fn a_map_without_version_or_sampling_reads_with_the_defaults() {
+        let old = r#"{"source":"piece.bvh","system":"lorenz","params":[10.0,28.0,2.6666666666666665],"ref_ic":[1.0,1.0,1.0],"ic":[0.999,1.0,1.0],"mapping":"nearest","unit":"frame","units":[[0,1],[1,2]],"chosen":[1,0],"boundaries":[1]}"#;
+        let map = VariationMap::from_json(old, Path::new("old.json")).unwrap();
+        assert_eq!(map.version, 0);
+        assert_eq!(map.chosen, [1, 0]);
+        assert_eq!(map.sampling_or(Sampling::default()), Sampling::default());
+    }
+
+    #[test]
+    fn bad_maps_name_the_file_and_what_is_wrong() {
+        let path = Path::new("bad.json");
+        let error = |text: &str| VariationMap::from_json(text, path).unwrap_err().to_string();
+        let mut map = made();
+        map.chosen[3] = 99;
+        assert_eq!(
+            error(&map.to_json()),
+            "bad.json: chosen unit 99 is beyond the map's 40 units"
+        );
+        map.version = MAP_VERSION + 1;
+        assert!(error(&map.to_json()).starts_with("bad.json: variation map format version 2"));
+        assert!(error("{\n  \"system\": lorenz\n}")
+            .starts_with("bad.json:2: expected a variation map as `choreo vary --map` writes it"));
+        assert!(VariationMap::read(Path::new("/nonexistent/map.json"))
+            .unwrap_err()
+            .to_string()
+            .starts_with("/nonexistent/map.json: cannot read the variation map"));
+    }
+}
