@@ -96,8 +96,28 @@ pub struct CorpusLearnArgs {
     /// Grid cell size on each joint's log map, in degrees.
     #[arg(long, value_name = "DEG", default_value_t = 10.0)]
     pub cell: f64,
+    /// The model to learn: the whole-pose motion graph, or the per-joint graphs that
+    /// `hermite` and `motionmind-literal` search.
+    #[arg(long, value_enum, default_value_t = TweenMethodName::MotionGraph)]
+    pub method: TweenMethodName,
+    /// The motion graph's working rate (frames per second the corpus is resampled to).
+    #[arg(long, value_name = "FPS", default_value_t = 30.0, value_parser = positive_rate)]
+    pub fps: f64,
     #[command(flatten)]
     pub amc: AmcArgs,
+}
+
+/// The corpus-based tweening methods.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum TweenMethodName {
+    /// Exact-length A* on the whole-pose motion graph, warped onto A and B, feet held.
+    #[default]
+    MotionGraph,
+    /// The velocity-aware Hermite curve with the per-joint MotionMind search.
+    Hermite,
+    /// The seed's per-joint MotionMind graphs read literally (the paths' offsets
+    /// weighted 1, no context velocity), for papers that reproduce the seed.
+    MotionmindLiteral,
 }
 
 #[derive(Debug, Args)]
@@ -108,6 +128,9 @@ pub struct CorpusStatsArgs {
     /// Print JSON instead of a table.
     #[arg(long)]
     pub json: bool,
+    /// The model to learn from motion files (a model file says what it is).
+    #[arg(long, value_enum, default_value_t = TweenMethodName::MotionGraph)]
+    pub method: TweenMethodName,
     #[command(flatten)]
     pub amc: AmcArgs,
 }
@@ -132,9 +155,13 @@ pub struct TweenArgs {
     /// The seed of --sample.
     #[arg(long, value_name = "S")]
     pub seed: Option<u64>,
-    /// Print T and each joint's path of states and its cost.
+    /// Print which corpus clips and frame ranges the tween borrowed (motion-graph), or
+    /// T and each joint's path of states and its cost (hermite, motionmind-literal).
     #[arg(long)]
     pub explain: bool,
+    /// The tweening method.
+    #[arg(long, value_enum, default_value_t = TweenMethodName::MotionGraph)]
+    pub method: TweenMethodName,
     /// The BVH file to write (A, the tween, B).
     #[arg(short, long, value_name = "OUT.bvh")]
     pub output: PathBuf,
@@ -160,6 +187,9 @@ pub struct SmoothArgs {
     /// within the corpus's 99th percentile).
     #[arg(long, value_name = "K")]
     pub window: Option<usize>,
+    /// The tweening method.
+    #[arg(long, value_enum, default_value_t = TweenMethodName::MotionGraph)]
+    pub method: TweenMethodName,
     #[command(flatten)]
     pub amc: AmcArgs,
 }

@@ -1,14 +1,19 @@
 //! `choreo corpus build|learn|stats`, and loading a `--corpus` argument.
 
-use crate::cli::{CorpusArgs, CorpusBuildArgs, CorpusCommand, CorpusLearnArgs, CorpusStatsArgs};
+use crate::cli::{
+    CorpusArgs, CorpusBuildArgs, CorpusCommand, CorpusLearnArgs, CorpusStatsArgs, TweenMethodName,
+};
 use crate::output::{refuse_overwriting_inputs, write_atomically};
 use anyhow::{bail, Context, Result};
 use choreo_motion::load::{find_clip_files, load_clip, LoadOptions};
 use choreo_motion::reduce::reduce_to_main_joints;
 use choreo_motion::Clip;
+use choreo_tween::graph::{EdgeKind, GraphOptions};
 use choreo_tween::learn::{learn, LearnOptions};
 use choreo_tween::stats::joint_stats;
-use choreo_tween::Model;
+use choreo_tween::{
+    GraphTweenOptions, GraphTweener, Model, MotionGraph, TweenMethod, TweenOptions, Tweener,
+};
 use std::path::PathBuf;
 
 pub fn run(args: &CorpusArgs) -> Result<()> {
@@ -63,10 +68,99 @@ pub fn model_from(paths: &[PathBuf], options: &LoadOptions, progress: bool) -> R
     Ok(learn(&clips, &learn_options)?)
 }
 
+/// A prepared tweening method of either kind.
+pub enum Tweening {
+    Graph(Box<GraphTweener>),
+    PerJoint(Box<Tweener>),
+}
+
+impl Tweening {
+    pub fn as_method(&self) -> &dyn TweenMethod {
+        match self {
+            Tweening::Graph(t) => t.as_ref(),
+            Tweening::PerJoint(t) => t.as_ref(),
+        }
+    }
+}
+
+/// A motion graph from a `--corpus` argument: one motion-graph `.json` file, or motion
+/// files and folders resampled to `fps` and learned with the default options.
+pub fn graph_from(paths: &[PathBuf], options: &LoadOptions, fps: f64) -> Result<MotionGraph> {
+    if let [single] = paths {
+        if single
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("json"))
+        {
+            let text = std::fs::read_to_string(single)
+                .with_context(|| format!("{}: cannot read", single.display()))?;
+            if !MotionGraph::is_graph_json(&text) {
+                bail!(
+                    "{}: a per-joint model, not a motion graph; use --method hermite with it, or learn a graph with `choreo corpus learn`",
+                    single.display()
+                );
+            }
+            return Ok(MotionGraph::from_json(&text, single)?);
+        }
+    }
+    let clips = load_reduced(paths, options)?
+        .into_iter()
+        .map(|clip| {
+            if (clip.fps() - fps).abs() <= 1e-4 * fps {
+                Ok(clip)
+            } else {
+                choreo_motion::resample::resample(&clip, fps)
+                    .with_context(|| format!("{}: cannot resample to {fps} fps", clip.name))
+            }
+        })
+        .collect::<Result<Vec<_>>>()?;
+    Ok(MotionGraph::learn(&clips, &GraphOptions::default())?)
+}
+
+/// The tweening method `method` from a `--corpus` argument; a motion graph is learned
+/// at `fps` (the clip's rate when smoothing or tweening).
+pub fn tweening_from(
+    paths: &[PathBuf],
+    options: &LoadOptions,
+    method: TweenMethodName,
+    fps: f64,
+) -> Result<Tweening> {
+    Ok(match method {
+        TweenMethodName::MotionGraph => Tweening::Graph(Box::new(GraphTweener::new(
+            graph_from(paths, options, fps)?,
+            GraphTweenOptions::default(),
+        ))),
+        TweenMethodName::Hermite => Tweening::PerJoint(Box::new(Tweener::new(
+            model_from(paths, options, true)?,
+            TweenOptions::default(),
+        ))),
+        TweenMethodName::MotionmindLiteral => Tweening::PerJoint(Box::new(Tweener::new(
+            model_from(paths, options, true)?,
+            TweenOptions {
+                residual_weight: 1.0,
+                velocity_gain: 0.0,
+                ..TweenOptions::default()
+            },
+        ))),
+    })
+}
+
 fn run_learn(args: &CorpusLearnArgs) -> Result<()> {
     let options = crate::load_options(&args.amc);
     let inputs = find_clip_files(&args.paths)?;
     refuse_overwriting_inputs(&args.output, &inputs)?;
+    if args.method == TweenMethodName::MotionGraph {
+        let graph = graph_from(&args.paths, &options, args.fps)?;
+        write_atomically(&args.output, graph.to_json()?.as_bytes())?;
+        println!(
+            "{}: motion graph of {} clips, {} frames at {} fps, {} edges",
+            args.output.display(),
+            graph.clips.len(),
+            graph.nodes(),
+            1.0 / graph.frame_time,
+            graph.edges.iter().map(Vec::len).sum::<usize>()
+        );
+        return Ok(());
+    }
     let clips = load_reduced(&args.paths, &options)?;
     let learn_options = LearnOptions {
         posture_rate: args.rate,
@@ -90,8 +184,93 @@ fn run_learn(args: &CorpusLearnArgs) -> Result<()> {
     Ok(())
 }
 
+/// `corpus stats` of a motion graph: its size, its edges by kind and their costs.
+fn graph_stats(graph: &MotionGraph, json: bool) -> Result<()> {
+    let kinds = [
+        EdgeKind::Successor,
+        EdgeKind::Hold,
+        EdgeKind::Skip,
+        EdgeKind::Transition,
+    ];
+    let mut rows = Vec::new();
+    for kind in kinds {
+        let costs: Vec<f64> = graph
+            .edges
+            .iter()
+            .flatten()
+            .filter(|e| e.kind == kind)
+            .map(|e| e.cost as f64)
+            .collect();
+        let mean = if costs.is_empty() {
+            0.0
+        } else {
+            costs.iter().sum::<f64>() / costs.len() as f64
+        };
+        rows.push(serde_json::json!({"kind": format!("{kind:?}").to_lowercase(), "edges": costs.len(), "mean_cost": mean}));
+    }
+    let planted: Vec<f64> = (0..graph.contacts.first().map_or(0, Vec::len))
+        .map(|l| graph.contacts.iter().filter(|c| c[l]).count() as f64 / graph.nodes() as f64)
+        .collect();
+    if json {
+        let value = serde_json::json!({
+            "format": graph.format, "format_version": graph.format_version,
+            "clips": graph.clips.len(), "nodes": graph.nodes(), "fps": 1.0 / graph.frame_time,
+            "body_height": graph.body_height, "successor_step": graph.successor_step,
+            "frame_change_p99_deg": graph.frame_change_p99.to_degrees(),
+            "root_speed_p99": graph.root_speed_p99, "planted_fraction": planted, "edges": rows,
+        });
+        println!("{}", serde_json::to_string_pretty(&value)?);
+        return Ok(());
+    }
+    println!(
+        "motion graph (format {} v{}): {} clips, {} frames at {:.3} fps; body height {:.1}; corpus p99 per-frame change {:.2} deg; root speed p99 {:.1}/s",
+        graph.format,
+        graph.format_version,
+        graph.clips.len(),
+        graph.nodes(),
+        1.0 / graph.frame_time,
+        graph.body_height,
+        graph.frame_change_p99.to_degrees(),
+        graph.root_speed_p99
+    );
+    let planted: Vec<String> = planted.iter().map(|p| format!("{:.2}", p)).collect();
+    println!(
+        "feet planted in fractions {} of frames (left, right)",
+        planted.join(", ")
+    );
+    println!(
+        "{:<11} {:>8} {:>10}  (costs in median successor steps, {:.4})",
+        "edges", "count", "mean cost", graph.successor_step
+    );
+    for row in rows {
+        println!(
+            "{:<11} {:>8} {:>10.3}",
+            row["kind"].as_str().unwrap_or(""),
+            row["edges"],
+            row["mean_cost"].as_f64().unwrap_or(0.0)
+        );
+    }
+    Ok(())
+}
+
 fn run_stats(args: &CorpusStatsArgs) -> Result<()> {
-    let model = model_from(&args.paths, &crate::load_options(&args.amc), false)?;
+    let options = crate::load_options(&args.amc);
+    let is_graph_file = match args.paths.as_slice() {
+        [single]
+            if single
+                .extension()
+                .is_some_and(|e| e.eq_ignore_ascii_case("json")) =>
+        {
+            let text = std::fs::read_to_string(single)
+                .with_context(|| format!("{}: cannot read", single.display()))?;
+            MotionGraph::is_graph_json(&text)
+        }
+        _ => args.method == TweenMethodName::MotionGraph,
+    };
+    if is_graph_file {
+        return graph_stats(&graph_from(&args.paths, &options, 30.0)?, args.json);
+    }
+    let model = model_from(&args.paths, &options, false)?;
     let stats = joint_stats(&model);
     if args.json {
         println!("{}", serde_json::to_string_pretty(&stats)?);

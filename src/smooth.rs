@@ -8,7 +8,6 @@ use choreo_motion::load::{load_clip, LoadOptions};
 use choreo_motion::reduce::reduce_to_main_joints;
 use choreo_motion::Clip;
 use choreo_tween::smooth::smooth;
-use choreo_tween::{TweenOptions, Tweener};
 use std::path::{Path, PathBuf};
 
 /// The `boundaries` of a variation map (output frame indices).
@@ -49,6 +48,7 @@ pub fn run(args: &SmoothArgs) -> Result<()> {
         &options,
         boundaries.as_deref(),
         args.window,
+        args.method,
     )
     .with_context(|| format!("{}: cannot smooth", args.input.display()))?;
     write_atomically(&args.output, write_bvh(&smoothed).as_bytes())
@@ -62,13 +62,14 @@ pub fn smooth_with_corpus(
     options: &LoadOptions,
     boundaries: Option<&[usize]>,
     window: Option<usize>,
+    method: crate::cli::TweenMethodName,
 ) -> Result<Clip> {
     let clip = reduce_to_main_joints(clip)
         .with_context(|| format!("{}: cannot reduce to the main joints", clip.name))?;
-    let model = crate::corpus::model_from(corpus, options, true)?;
-    let tweener = Tweener::new(model, TweenOptions::default());
-    let (smoothed, reports) = smooth(&tweener, &clip, boundaries, window)?;
-    let threshold = tweener.model.frame_change_p99 * clip.frame_time;
+    let tweening = crate::corpus::tweening_from(corpus, options, method, clip.fps())?;
+    let tweener = tweening.as_method();
+    let (smoothed, reports) = smooth(tweener, &clip, boundaries, window)?;
+    let threshold = tweener.frame_change_p99() * clip.frame_time;
     println!(
         "{} boundaries; jumps in degrees (largest joint change per frame), corpus p99 {:.2}",
         reports.len(),

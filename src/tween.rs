@@ -1,13 +1,14 @@
 //! `choreo tween`: corpus-based in-betweening from FILE@FRAME to FILE@FRAME.
 
 use crate::cli::TweenArgs;
+use crate::corpus::Tweening;
 use crate::output::{refuse_overwriting_inputs, write_atomically};
 use anyhow::{bail, Context, Result};
 use choreo_motion::bvh::write_bvh;
 use choreo_motion::load::{load_clip, LoadOptions};
 use choreo_motion::reduce::reduce_to_main_joints;
 use choreo_motion::Clip;
-use choreo_tween::{TweenOptions, TweenRequest, Tweener};
+use choreo_tween::TweenRequest;
 use std::path::PathBuf;
 
 /// Splits `FILE@FRAME`.
@@ -42,43 +43,71 @@ pub fn run(args: &TweenArgs) -> Result<()> {
     let mut inputs = args.corpus.clone();
     inputs.extend([from_path, to_path]);
     refuse_overwriting_inputs(&args.output, &inputs)?;
-    let model = crate::corpus::model_from(&args.corpus, &options, true)?;
-    let tweener = Tweener::new(model, TweenOptions::default());
-    let tween = tweener
-        .tween(&TweenRequest {
-            skeleton: &from.skeleton,
-            frame_time: from.frame_time,
-            context: &from.poses[a.saturating_sub(9)..=a],
-            target: &to.poses[b],
-            frames: args.frames,
-            sample_seed: if args.sample { args.seed } else { None },
-        })
-        .context("cannot tween")?;
-    if args.explain {
-        println!(
-            "T = {} posture steps at {} Hz; {} frames between A and B at {:.3} fps; score {:.3}",
-            tween.steps,
-            tweener.model.posture_rate,
-            tween.poses.len() - 2,
-            from.fps(),
-            tween.cost
-        );
-        for path in &tween.paths {
-            let states: Vec<String> = path.states.iter().map(|s| s.to_string()).collect();
-            println!(
-                "{:<12} transitions {:>7.3}  network {:>7.3}  states {}",
-                path.name,
-                path.transition_cost,
-                path.network_cost,
-                states.join(" ")
-            );
+    let tweening = crate::corpus::tweening_from(&args.corpus, &options, args.method, from.fps())?;
+    let request = TweenRequest {
+        skeleton: &from.skeleton,
+        frame_time: from.frame_time,
+        context: &from.poses[a.saturating_sub(9)..=a],
+        target: &to.poses[b],
+        frames: args.frames,
+        sample_seed: if args.sample { args.seed } else { None },
+    };
+    let poses = match &tweening {
+        Tweening::Graph(tweener) => {
+            let tween = tweener.tween(&request).context("cannot tween")?;
+            if args.explain {
+                println!(
+                    "{} frames between A and B at {:.3} fps; path of {} corpus frames at {:.3} fps, cost {:.3}{}",
+                    tween.poses.len() - 2,
+                    from.fps(),
+                    tween.path.nodes.len(),
+                    1.0 / tweener.graph.frame_time,
+                    tween.path.cost,
+                    if tween.path.fallback {
+                        " (the memory bound was hit: the best start played on)"
+                    } else {
+                        ""
+                    }
+                );
+                for run in &tween.borrowed {
+                    println!(
+                        "path frames {:>3}..={:<3} borrow {} frames {}..={}",
+                        run.from_frame, run.to_frame, run.clip, run.first, run.last
+                    );
+                }
+            }
+            tween.poses
         }
-    }
+        Tweening::PerJoint(tweener) => {
+            let tween = tweener.tween(&request).context("cannot tween")?;
+            if args.explain {
+                println!(
+                    "T = {} posture steps at {} Hz; {} frames between A and B at {:.3} fps; score {:.3}",
+                    tween.steps,
+                    tweener.model.posture_rate,
+                    tween.poses.len() - 2,
+                    from.fps(),
+                    tween.cost
+                );
+                for path in &tween.paths {
+                    let states: Vec<String> = path.states.iter().map(|s| s.to_string()).collect();
+                    println!(
+                        "{:<12} transitions {:>7.3}  network {:>7.3}  states {}",
+                        path.name,
+                        path.transition_cost,
+                        path.network_cost,
+                        states.join(" ")
+                    );
+                }
+            }
+            tween.poses
+        }
+    };
     let clip = Clip {
         name: "tween".into(),
         skeleton: from.skeleton.clone(),
         frame_time: from.frame_time,
-        poses: tween.poses,
+        poses,
     };
     write_atomically(&args.output, write_bvh(&clip).as_bytes())
 }

@@ -144,6 +144,7 @@ pub fn run(args: &VaryArgs) -> Result<()> {
             &options,
             Some(&assembled.boundary_frames),
             None,
+            crate::cli::TweenMethodName::default(),
         )?
     } else {
         assembled.clip

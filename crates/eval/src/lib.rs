@@ -51,6 +51,7 @@ pub mod error;
 pub mod evaluate;
 pub mod method;
 pub mod metrics;
+pub mod motion_graph;
 pub mod motionmind;
 pub mod plausibility;
 pub mod protocol;

@@ -93,18 +93,73 @@ impl InbetweenMethod for Interpolation {
     }
 }
 
-/// The names [`method_by_name`] knows, in the order reports list them.
-pub const KNOWN_METHODS: [&str; 3] = ["zero", "interp", "motionmind"];
+/// The names [`method_by_name`] knows, in the order reports list them: the baselines,
+/// the motion-graph tween (the default) and its ablations (`-no-ik`: the path without
+/// foot IK; `-ik-only`: foot IK without the path; `-sampled`: one of the K = 8 best
+/// distinct paths drawn with a fixed seed instead of the best), the Hermite tween with
+/// the per-joint search (`hermite`, the former `motionmind`) and the seed's per-joint
+/// graphs read literally (`motionmind-literal`: the searched paths' offsets weighted 1,
+/// no context velocity).
+pub const KNOWN_METHODS: [&str; 8] = [
+    "zero",
+    "interp",
+    "motion-graph",
+    "motion-graph-no-ik",
+    "motion-graph-ik-only",
+    "motion-graph-sampled",
+    "hermite",
+    "motionmind-literal",
+];
 
 /// Builds a method by its command-line name. `corpus` holds the prepared training
 /// clips, for methods that learn from them (the baselines learn nothing).
 pub fn method_by_name(name: &str, corpus: &[Clip]) -> Result<Box<dyn InbetweenMethod>> {
+    use crate::motion_graph::MotionGraphMethod;
+    use choreo_tween::graph::GraphOptions;
+    use choreo_tween::graph_tween::{GraphTweenOptions, PathSource};
+    let failed = |e: choreo_tween::TweenError| EvalError::Invalid(format!("{name}: {e}"));
+    let graph =
+        |options: GraphTweenOptions, seed: Option<u64>| -> Result<Box<dyn InbetweenMethod>> {
+            Ok(Box::new(
+                MotionGraphMethod::learn_with(name, corpus, &GraphOptions::default(), options)
+                    .map_err(failed)?
+                    .with_sample_seed(seed),
+            ))
+        };
     match name {
         "zero" => Ok(Box::new(ZeroVelocity)),
         "interp" => Ok(Box::new(Interpolation)),
-        "motionmind" => Ok(Box::new(
-            crate::motionmind::MotionMind::learn(corpus)
-                .map_err(|e| EvalError::Invalid(format!("motionmind: {e}")))?,
+        "motion-graph" => graph(GraphTweenOptions::default(), None),
+        "motion-graph-no-ik" => graph(
+            GraphTweenOptions {
+                foot_ik: false,
+                ..GraphTweenOptions::default()
+            },
+            None,
+        ),
+        "motion-graph-ik-only" => graph(
+            GraphTweenOptions {
+                source: PathSource::HeldStart,
+                ..GraphTweenOptions::default()
+            },
+            None,
+        ),
+        "motion-graph-sampled" => graph(GraphTweenOptions::default(), Some(1998)),
+        "hermite" => Ok(Box::new(
+            crate::motionmind::MotionMind::learn(corpus).map_err(failed)?,
+        )),
+        "motionmind-literal" => Ok(Box::new(
+            crate::motionmind::MotionMind::learn_named(
+                "motionmind-literal",
+                corpus,
+                &choreo_tween::learn::LearnOptions::default(),
+                choreo_tween::TweenOptions {
+                    residual_weight: 1.0,
+                    velocity_gain: 0.0,
+                    ..choreo_tween::TweenOptions::default()
+                },
+            )
+            .map_err(failed)?,
         )),
         _ => Err(EvalError::UnknownMethod {
             name: name.to_string(),
@@ -171,7 +226,7 @@ mod tests {
         let error = method_by_name("magic", &[]).err().unwrap().to_string();
         assert_eq!(
             error,
-            "unknown method 'magic'; known methods: zero, interp, motionmind"
+            "unknown method 'magic'; known methods: zero, interp, motion-graph, motion-graph-no-ik, motion-graph-ik-only, motion-graph-sampled, hermite, motionmind-literal"
         );
         assert!(check_method_names(&["interp".into(), "zero".into()]).is_ok());
         assert!(check_method_names(&["interp".into(), "zer".into()]).is_err());

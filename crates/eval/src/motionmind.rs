@@ -1,4 +1,5 @@
-//! The `motionmind` method: choreo-tween's corpus-based in-betweening under the harness.
+//! The `hermite` method (and `motionmind-literal`): choreo-tween's per-joint
+//! MotionMind search under the harness.
 
 use crate::method::{InbetweenMethod, Window};
 use choreo_motion::Clip;
@@ -7,6 +8,7 @@ use choreo_tween::{TweenError, TweenOptions, TweenRequest, Tweener};
 
 /// MotionMind learned from the training clips (reduced to the main joints, one topology).
 pub struct MotionMind {
+    name: String,
     tweener: Tweener,
 }
 
@@ -21,8 +23,19 @@ impl MotionMind {
         learn_options: &LearnOptions,
         options: TweenOptions,
     ) -> Result<MotionMind, TweenError> {
+        Self::learn_named("hermite", corpus, learn_options, options)
+    }
+
+    /// As [`MotionMind::learn_with`], reported under `name`.
+    pub fn learn_named(
+        name: &str,
+        corpus: &[Clip],
+        learn_options: &LearnOptions,
+        options: TweenOptions,
+    ) -> Result<MotionMind, TweenError> {
         let model = learn(corpus, learn_options)?;
         Ok(MotionMind {
+            name: name.to_string(),
             tweener: Tweener::new(model, options),
         })
     }
@@ -34,7 +47,7 @@ impl MotionMind {
 
 impl InbetweenMethod for MotionMind {
     fn name(&self) -> &str {
-        "motionmind"
+        &self.name
     }
 
     fn inbetween(&self, window: &Window) -> Option<Vec<choreo_motion::Pose>> {
@@ -62,8 +75,8 @@ mod tests {
     #[test]
     fn makes_the_asked_number_of_frames_between_a_and_b() {
         let corpus: Vec<Clip> = (0..3).map(|v| dance_clip(v, 300, 30.0)).collect();
-        let method = crate::method::method_by_name("motionmind", &corpus).unwrap();
-        assert_eq!(method.name(), "motionmind");
+        let method = crate::method::method_by_name("hermite", &corpus).unwrap();
+        assert_eq!(method.name(), "hermite");
         let take = dance_clip(8, 100, 30.0);
         let window = Window {
             skeleton: &take.skeleton,

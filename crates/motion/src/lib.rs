@@ -24,6 +24,7 @@ pub mod asf;
 pub mod bvh;
 pub mod clip;
 pub mod error;
+pub mod ik;
 pub mod load;
 pub mod main_joints;
 pub mod mocap;

@@ -36,6 +36,9 @@
 //! ```
 
 pub mod error;
+pub mod graph;
+pub mod graph_search;
+pub mod graph_tween;
 pub mod learn;
 pub mod model;
 pub mod search;
@@ -45,5 +48,34 @@ pub mod synthetic;
 pub mod tween;
 
 pub use error::{Result, TweenError};
+pub use graph::MotionGraph;
+pub use graph_tween::{GraphTween, GraphTweenOptions, GraphTweener};
 pub use model::Model;
 pub use tween::{Tween, TweenOptions, TweenRequest, Tweener};
+
+/// A tweening method as smoothing uses it: the poses from A to B for a request, and
+/// the corpus's 99th percentile of per-frame change.
+pub trait TweenMethod {
+    /// A, the in-between frames, B.
+    fn tween_poses(&self, request: &TweenRequest) -> Result<Vec<choreo_motion::Pose>>;
+    /// The corpus's 99th percentile of any joint's angular speed (radians per second).
+    fn frame_change_p99(&self) -> f64;
+}
+
+impl TweenMethod for Tweener {
+    fn tween_poses(&self, request: &TweenRequest) -> Result<Vec<choreo_motion::Pose>> {
+        Ok(self.tween(request)?.poses)
+    }
+    fn frame_change_p99(&self) -> f64 {
+        self.model.frame_change_p99
+    }
+}
+
+impl TweenMethod for GraphTweener {
+    fn tween_poses(&self, request: &TweenRequest) -> Result<Vec<choreo_motion::Pose>> {
+        Ok(self.tween(request)?.poses)
+    }
+    fn frame_change_p99(&self) -> f64 {
+        self.graph.frame_change_p99 / self.graph.frame_time
+    }
+}

@@ -2,7 +2,8 @@
 //! either side of a window around it.
 
 use crate::error::{Result, TweenError};
-use crate::tween::{TweenRequest, Tweener};
+use crate::tween::TweenRequest;
+use crate::TweenMethod;
 use choreo_motion::quat::angle_between;
 use choreo_motion::{Clip, Pose};
 
@@ -39,8 +40,8 @@ pub fn largest_joint_change(a: &Pose, b: &Pose) -> f64 {
 }
 
 /// The boundaries found by the corpus's per-frame change.
-pub fn detect_boundaries(tweener: &Tweener, clip: &Clip) -> Vec<usize> {
-    let threshold = tweener.model.frame_change_p99 * clip.frame_time * DETECTION_FACTOR;
+pub fn detect_boundaries(tweener: &dyn TweenMethod, clip: &Clip) -> Vec<usize> {
+    let threshold = tweener.frame_change_p99() * clip.frame_time * DETECTION_FACTOR;
     (1..clip.frames())
         .filter(|&i| largest_joint_change(&clip.poses[i - 1], &clip.poses[i]) > threshold)
         .collect()
@@ -50,7 +51,7 @@ pub fn detect_boundaries(tweener: &Tweener, clip: &Clip) -> Vec<usize> {
 /// fixes the frames replaced on each side; `None` grows it until the window's largest
 /// per-frame change is within the corpus's 99th percentile (or [`MAX_HALF_WINDOW`]).
 pub fn smooth(
-    tweener: &Tweener,
+    tweener: &dyn TweenMethod,
     clip: &Clip,
     boundaries: Option<&[usize]>,
     half_window: Option<usize>,
@@ -75,7 +76,7 @@ pub fn smooth(
             clip.frames()
         )));
     }
-    let threshold = tweener.model.frame_change_p99 * clip.frame_time;
+    let threshold = tweener.frame_change_p99() * clip.frame_time;
     let mut out = clip.clone();
     let mut reports = Vec::new();
     let mut done_until = 0usize; // frames before this are settled
@@ -103,7 +104,7 @@ pub fn smooth(
             }
             let context_start = left.saturating_sub(9);
             let frames = right - left - 1;
-            let tween = tweener.tween(&TweenRequest {
+            let poses = tweener.tween_poses(&TweenRequest {
                 skeleton: &out.skeleton,
                 frame_time: out.frame_time,
                 context: &out.poses[context_start..=left],
@@ -111,14 +112,13 @@ pub fn smooth(
                 frames: Some(frames),
                 sample_seed: None,
             })?;
-            let after = tween
-                .poses
+            let after = poses
                 .windows(2)
                 .map(|w| largest_joint_change(&w[0], &w[1]))
                 .fold(0.0, f64::max);
             let better = best.as_ref().is_none_or(|(a, ..)| after < *a);
             if better {
-                best = Some((after, left, right, tween.poses));
+                best = Some((after, left, right, poses));
             }
             if after <= threshold || (left == 0 && right == last_frame) {
                 break;

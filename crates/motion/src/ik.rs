@@ -1,0 +1,246 @@
+//! Leg inverse kinematics and foot contacts, shared by the corpus expander and the
+//! tweener: the local rotation that gives a joint a wanted world rotation, the swing
+//! of a limb towards a point, two-bone IK on any skeleton's hip, knee and ankle, and
+//! planted-foot detection on a clip's frames.
+
+use crate::clip::{forward_kinematics, Pose};
+use crate::skeleton::Skeleton;
+use glam::{DQuat, DVec3};
+
+/// The local rotation of a joint whose parent's world rotation is `parent_world`, so
+/// that the joint's world rotation is `wanted_world`.
+pub fn local_for_world(parent_world: DQuat, wanted_world: DQuat) -> DQuat {
+    (parent_world.inverse() * wanted_world).normalize()
+}
+
+/// A joint's local rotation after turning it in the world by the shortest rotation
+/// that takes the direction `current` to `wanted`: `parent_world^-1 * swing * world`.
+pub fn swing_local(parent_world: DQuat, world: DQuat, current: DVec3, wanted: DVec3) -> DQuat {
+    let swing = DQuat::from_rotation_arc(current.normalize(), wanted.normalize());
+    (parent_world.inverse() * swing * world).normalize()
+}
+
+/// The three joints of a leg, and the toe below the ankle where there is one.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Leg {
+    pub hip: usize,
+    pub knee: usize,
+    pub ankle: usize,
+    pub toe: Option<usize>,
+}
+
+impl Leg {
+    /// The legs of a main-joint skeleton (`l_hip`, `l_knee`, `l_ankle`, `l_toe` and the
+    /// right side), each present only if its hip, knee and ankle are a parent chain.
+    pub fn main_legs(skeleton: &Skeleton) -> Vec<Leg> {
+        ["l_", "r_"]
+            .iter()
+            .filter_map(|side| {
+                let find = |name: &str| skeleton.index_of(&format!("{side}{name}"));
+                let (hip, knee, ankle) = (find("hip")?, find("knee")?, find("ankle")?);
+                let chain =
+                    skeleton.parent(knee) == Some(hip) && skeleton.parent(ankle) == Some(knee);
+                let toe = find("toe").filter(|&t| skeleton.parent(t) == Some(ankle));
+                chain.then_some(Leg {
+                    hip,
+                    knee,
+                    ankle,
+                    toe,
+                })
+            })
+            .collect()
+    }
+}
+
+/// Two-bone IK: turns the knee (about the leg's own bending axis) and then the hip so
+/// that the ankle reaches `target` as nearly as the leg's length allows, and, if
+/// `foot_world` is given, sets the ankle's local rotation so that the foot has that
+/// world rotation. The rest of the pose is unchanged.
+pub fn solve_leg(
+    skeleton: &Skeleton,
+    pose: &mut Pose,
+    leg: Leg,
+    target: DVec3,
+    foot_world: Option<DQuat>,
+) {
+    let world = forward_kinematics(skeleton, pose);
+    let parent_world = skeleton
+        .parent(leg.hip)
+        .map_or(DQuat::IDENTITY, |p| world[p].rotation);
+    let (hip, knee, ankle) = (
+        world[leg.hip].position,
+        world[leg.knee].position,
+        world[leg.ankle].position,
+    );
+    let thigh = (knee - hip).length();
+    let shin = (ankle - knee).length();
+    if thigh < 1e-9 || shin < 1e-9 {
+        return;
+    }
+    let reach = (target - hip).length().clamp(
+        (thigh - shin).abs() + 1e-6 * (thigh + shin),
+        (thigh + shin) * (1.0 - 1e-6),
+    );
+    // The knee's interior angle now and the one that puts the ankle at `reach`.
+    let to_hip = (hip - knee) / thigh;
+    let to_ankle = (ankle - knee) / shin;
+    let current = to_hip.dot(to_ankle).clamp(-1.0, 1.0).acos();
+    let wanted = ((thigh * thigh + shin * shin - reach * reach) / (2.0 * thigh * shin))
+        .clamp(-1.0, 1.0)
+        .acos();
+    let mut axis = to_hip.cross(to_ankle);
+    if axis.length() < 1e-9 {
+        // A straight leg: bend about the hip's own sideways axis.
+        axis = world[leg.hip].rotation * DVec3::X;
+    }
+    let axis = axis.normalize();
+    // A positive turn about `to_hip x to_ankle` takes the shin away from the thigh, so
+    // turning by `wanted - current` changes the interior angle from `current` to `wanted`.
+    let bend = DQuat::from_axis_angle(axis, wanted - current);
+    let knee_world = bend * world[leg.knee].rotation;
+    pose.rotations[leg.knee] = local_for_world(world[leg.hip].rotation, knee_world);
+    let bent_ankle = knee + bend * (ankle - knee);
+    let hip_local = swing_local(
+        parent_world,
+        world[leg.hip].rotation,
+        bent_ankle - hip,
+        target - hip,
+    );
+    pose.rotations[leg.hip] = hip_local;
+    if let Some(foot) = foot_world {
+        let hip_world = parent_world * hip_local;
+        let knee_world = hip_world * pose.rotations[leg.knee];
+        pose.rotations[leg.ankle] = local_for_world(knee_world, foot);
+    }
+}
+
+/// Planted-foot thresholds, as fractions of the body's height.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactThresholds {
+    /// Highest a foot joint may be above its floor level (default 0.03 body heights).
+    pub height: f64,
+    /// Fastest a planted foot joint may move horizontally (default 0.25 body heights/s).
+    pub speed: f64,
+}
+
+impl Default for ContactThresholds {
+    fn default() -> Self {
+        ContactThresholds {
+            height: 0.03,
+            speed: 0.25,
+        }
+    }
+}
+
+/// Per frame and leg: whether the foot is planted (its ankle or toe near its floor level,
+/// the 5th percentile of its height over the frames, and slow). `positions` are the
+/// frames' global joint positions; speeds are backward differences (the first frame's
+/// forward).
+pub fn planted_feet(
+    positions: &[Vec<DVec3>],
+    legs: &[Leg],
+    frame_time: f64,
+    body_height: f64,
+    thresholds: ContactThresholds,
+) -> Vec<Vec<bool>> {
+    let frames = positions.len();
+    let mut planted = vec![vec![false; legs.len()]; frames];
+    if frames < 2 || frame_time <= 0.0 {
+        return planted;
+    }
+    for (l, leg) in legs.iter().enumerate() {
+        let joints: Vec<usize> = std::iter::once(leg.ankle).chain(leg.toe).collect();
+        for &joint in &joints {
+            let mut heights: Vec<f64> = positions.iter().map(|p| p[joint].y).collect();
+            heights.sort_by(f64::total_cmp);
+            let floor = heights[((frames - 1) as f64 * 0.05).round() as usize];
+            for t in 0..frames {
+                let (a, b) = if t == 0 { (0, 1) } else { (t - 1, t) };
+                let step = positions[b][joint] - positions[a][joint];
+                let speed = step.with_y(0.0).length() / frame_time;
+                let low = positions[t][joint].y - floor < thresholds.height * body_height;
+                if low && speed < thresholds.speed * body_height {
+                    planted[t][l] = true;
+                }
+            }
+        }
+    }
+    planted
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::skeleton::{Channel, Joint};
+
+    fn leg_skeleton() -> Skeleton {
+        let joint = |name: &str, parent, offset| Joint {
+            name: String::from(name),
+            parent,
+            offset,
+            end_site: None,
+            channels: vec![Channel::Zrotation, Channel::Xrotation, Channel::Yrotation],
+        };
+        Skeleton::new(vec![
+            joint("pelvis", None, DVec3::new(0.0, 90.0, 0.0)),
+            joint("l_hip", Some(0), DVec3::new(10.0, 0.0, 0.0)),
+            joint("l_knee", Some(1), DVec3::new(0.0, -45.0, 0.0)),
+            joint("l_ankle", Some(2), DVec3::new(0.0, -42.0, 0.0)),
+            joint("l_toe", Some(3), DVec3::new(0.0, -3.0, 12.0)),
+        ])
+        .unwrap()
+    }
+
+    #[test]
+    fn the_ankle_reaches_a_reachable_target_and_the_foot_keeps_its_rotation() {
+        let skeleton = leg_skeleton();
+        let legs = Leg::main_legs(&skeleton);
+        assert_eq!(legs.len(), 1);
+        let mut pose = Pose::rest(&skeleton);
+        pose.rotations[0] = DQuat::from_rotation_y(0.4) * DQuat::from_rotation_x(0.2);
+        pose.rotations[2] = DQuat::from_rotation_x(0.3);
+        for target in [
+            DVec3::new(15.0, 20.0, 10.0),
+            DVec3::new(0.0, 10.0, -20.0),
+            DVec3::new(25.0, 30.0, 30.0),
+        ] {
+            let foot = DQuat::from_rotation_y(0.7);
+            let mut solved = pose.clone();
+            solve_leg(&skeleton, &mut solved, legs[0], target, Some(foot));
+            let world = forward_kinematics(&skeleton, &solved);
+            assert!((world[3].position - target).length() < 1e-6, "{target}");
+            assert!(world[3].rotation.angle_between(foot) < 1e-6);
+            assert_eq!(solved.rotations[0], pose.rotations[0]);
+        }
+    }
+
+    #[test]
+    fn an_unreachable_target_stretches_the_leg_towards_it() {
+        let skeleton = leg_skeleton();
+        let leg = Leg::main_legs(&skeleton)[0];
+        let mut pose = Pose::rest(&skeleton);
+        let target = DVec3::new(10.0, -200.0, 0.0);
+        solve_leg(&skeleton, &mut pose, leg, target, None);
+        let world = forward_kinematics(&skeleton, &pose);
+        let direction = (world[3].position - world[1].position).normalize();
+        assert!(direction.dot((target - world[1].position).normalize()) > 0.9999);
+    }
+
+    #[test]
+    fn a_still_low_foot_is_planted_and_a_moving_one_is_not() {
+        let skeleton = leg_skeleton();
+        let leg = Leg::main_legs(&skeleton)[0];
+        let positions: Vec<Vec<DVec3>> = (0..40)
+            .map(|t| {
+                let x = if t < 20 { 0.0 } else { 3.0 * (t - 20) as f64 };
+                let mut frame = vec![DVec3::ZERO; 5];
+                frame[3] = DVec3::new(x, 8.0, 0.0);
+                frame[4] = DVec3::new(x, 2.0, 12.0);
+                frame
+            })
+            .collect();
+        let planted = planted_feet(&positions, &[leg], 1.0 / 30.0, 170.0, Default::default());
+        assert!(planted[..20].iter().all(|p| p[0]));
+        assert!(planted[21..].iter().all(|p| !p[0]));
+    }
+}

@@ -1,0 +1,712 @@
+//! The `motion-graph` tween: an exact-length A* path on the whole-pose
+//! [`MotionGraph`] (see [`crate::graph_search`]), played as motion (the root carried
+//! on from A, each transition blended out over a few frames), warped onto A and B by a
+//! displacement map (Witkin and Popovic 1995: a cubic offset per joint that makes the
+//! first frame A with A's velocity from the context, and the last frame B, keeping the
+//! path's own detail), then its planted feet held still (Kovar, Schreiner and Gleicher
+//! 2002: each foot's contacts from the path's corpus frames, the foot held where A or B
+//! has it or where the path puts it, the leg solved by two-bone IK, blended in and out).
+
+use crate::error::{Result, TweenError};
+use crate::graph::{distance, features_of, FeatureJoints, MotionGraph, FEATURE_DIMS, POSE_DIMS};
+use crate::graph_search::{distinct_paths, ExactLengthSearch, GraphPath, ReverseEdges};
+use crate::model::split_heading;
+use crate::tween::TweenRequest;
+use choreo_motion::ik::{planted_feet, solve_leg, ContactThresholds, Leg};
+use choreo_motion::quat::{align_to, exp_map, log_map, slerp};
+use choreo_motion::{forward_kinematics, Pose};
+use glam::{DQuat, DVec3};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+/// Where the motion before the warp comes from (the ablations' switch).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PathSource {
+    /// The searched corpus path (the method).
+    Graph,
+    /// No path: the velocity-aware cubic from A to B alone, its contacts found on its
+    /// own frames (the "foot IK without the path" ablation).
+    HeldStart,
+}
+
+/// Parameters of the motion-graph tween. Defaults are discussed in `docs/algorithms.md`.
+#[derive(Debug, Clone)]
+pub struct GraphTweenOptions {
+    /// Start nodes considered: those of lowest start cost (default 32).
+    pub start_candidates: usize,
+    /// Size of the heuristic's goal set (default 64).
+    pub goal_candidates: usize,
+    /// Weight of A's feature distance (pose and velocity) in the start cost (default 1).
+    pub start_weight: f64,
+    /// Weight of B's pose distance in the end cost (default 2).
+    pub end_weight: f64,
+    /// States A* may hold (default 200000), the memory bound.
+    pub node_limit: usize,
+    /// Distinct best paths drawn from when sampling (default 8).
+    pub sample_paths: usize,
+    /// Seconds over which a transition's jump is blended out (default 0.25 s).
+    pub transition_blend_s: f64,
+    /// Weight of the warped path against the velocity-aware cubic from A to B (the
+XX
+    pub path_weight: f64,
+    /// Hold planted feet with two-bone IK (default true).
+    pub foot_ik: bool,
+    /// Seconds over which a held foot is blended in and out (default 0.15 s).
+    pub contact_blend_s: f64,
+    pub source: PathSource,
+}
+
+impl Default for GraphTweenOptions {
+    fn default() -> Self {
+        GraphTweenOptions {
+            start_candidates: 32,
+            goal_candidates: 64,
+            start_weight: 1.0,
+            end_weight: 2.0,
+            node_limit: 200_000,
+            sample_paths: 8,
+            transition_blend_s: 0.25,
+            path_weight: 0.25,
+            foot_ik: true,
+            contact_blend_s: 0.15,
+            source: PathSource::Graph,
+        }
+    }
+}
+
+/// A run of consecutive frames of one corpus clip that a tween borrowed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Borrowed {
+    pub clip: String,
+    /// Frames of the clip, inclusive.
+    pub first: usize,
+    pub last: usize,
+    /// Tween frames (0 = A) that play it.
+    pub from_frame: usize,
+    pub to_frame: usize,
+}
+
+/// A motion-graph tween: A, the in-between frames, B; and what it borrowed.
+#[derive(Debug, Clone)]
+pub struct GraphTween {
+    pub poses: Vec<Pose>,
+    pub path: GraphPath,
+    pub borrowed: Vec<Borrowed>,
+}
+
+/// A motion graph prepared for tweening.
+pub struct GraphTweener {
+    pub graph: MotionGraph,
+    pub options: GraphTweenOptions,
+    features: Vec<f64>,
+    reverse: ReverseEdges,
+    joints: FeatureJoints,
+    legs: Vec<Leg>,
+}
+
+/// A cubic from `p0` (slope `m0`) to `p1` (slope 0); the slope's term decays as
+/// `u (1 - u)^3`, as the `hermite` method's velocity term does, so that the context's
+/// velocity carries on briefly rather than overshooting.
+fn hermite(p0: DVec3, m0: DVec3, p1: DVec3, u: f64) -> DVec3 {
+    let u2 = u * u;
+    let u3 = u2 * u;
+    p0 * (2.0 * u3 - 3.0 * u2 + 1.0) + m0 * (u * (1.0 - u).powi(3)) + p1 * (-2.0 * u3 + 3.0 * u2)
+}
+
+impl GraphTweener {
+    pub fn new(graph: MotionGraph, options: GraphTweenOptions) -> GraphTweener {
+        let features = graph.features();
+        let reverse = ReverseEdges::of(&graph);
+        let joints = FeatureJoints::of(&graph.skeleton);
+        let legs = Leg::main_legs(&graph.skeleton);
+        GraphTweener {
+            graph,
+            options,
+            features,
+            reverse,
+            joints,
+            legs,
+        }
+    }
+
+    fn feature(&self, node: usize) -> &[f64] {
+        &self.features[node * FEATURE_DIMS..(node + 1) * FEATURE_DIMS]
+    }
+
+    fn check(&self, request: &TweenRequest) -> Result<()> {
+        let skeleton = &self.graph.skeleton;
+        if !request.skeleton.same_topology(skeleton) {
+            return Err(TweenError::SkeletonMismatch(format!(
+                "the poses have {} joints, the motion graph {} (or other names)",
+                request.skeleton.len(),
+                skeleton.len()
+            )));
+        }
+        if request.context.is_empty() {
+            return Err(TweenError::InvalidParameter(
+                "the context needs at least A".into(),
+            ));
+        }
+        for pose in request.context.iter().chain([request.target]) {
+            if pose.rotations.len() != skeleton.len() || !pose.is_finite() {
+                return Err(TweenError::SkeletonMismatch(
+                    "a pose has missing or non-finite values".into(),
+                ));
+            }
+        }
+        if !(request.frame_time > 0.0 && request.frame_time.is_finite()) {
+            return Err(TweenError::InvalidParameter(
+                "frame time must be positive".into(),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Tweens from the context's last frame A to the target B.
+    pub fn tween(&self, request: &TweenRequest) -> Result<GraphTween> {
+        self.check(request)?;
+        let a = request
+            .context
+            .last()
+            .cloned()
+            .unwrap_or_else(|| request.target.clone());
+        let previous = request
+            .context
+            .len()
+            .checked_sub(2)
+            .map(|i| request.context[i].clone());
+        let b = request.target;
+        let graph_time = self.graph.frame_time;
+        // A's feature, its velocity at the graph's rate.
+        let prev = previous.clone().unwrap_or_else(|| a.clone());
+        let context_feature = {
+            let pair = [prev.clone(), a.clone()];
+            let f = features_of(
+                &self.joints,
+                &self.graph.skeleton,
+                &pair,
+                request.frame_time,
+                self.graph.body_height,
+                self.graph.options.velocity_seconds,
+            );
+            f[FEATURE_DIMS..].to_vec()
+        };
+        let target_feature = features_of(
+            &self.joints,
+            &self.graph.skeleton,
+            std::slice::from_ref(b),
+            graph_time,
+            self.graph.body_height,
+            self.graph.options.velocity_seconds,
+        );
+        let unit = 1.0 / self.graph.successor_step;
+        let nodes = self.graph.nodes();
+        let mut start_costs = Vec::with_capacity(nodes);
+        let mut end_costs = Vec::with_capacity(nodes);
+        for node in 0..nodes {
+            let f = self.feature(node);
+            start_costs.push(self.options.start_weight * distance(f, &context_feature) * unit);
+            end_costs.push(
+                self.options.end_weight
+                    * distance(&f[..POSE_DIMS], &target_feature[..POSE_DIMS])
+                    * unit,
+            );
+        }
+        let mut order: Vec<usize> = (0..nodes).collect();
+        let keep = self.options.start_candidates.clamp(1, nodes);
+        if keep < nodes {
+            order.select_nth_unstable_by(keep, |&x, &y| start_costs[x].total_cmp(&start_costs[y]));
+        }
+        let starts: Vec<(usize, f64)> =
+            order[..keep].iter().map(|&s| (s, start_costs[s])).collect();
+
+        let frames = match request.frames {
+            Some(n) => n,
+            None => self.choose_frames(&starts, &end_costs, request.frame_time),
+        };
+        let steps =
+            (((frames + 1) as f64 * request.frame_time / graph_time).round() as usize).max(1);
+        let search = ExactLengthSearch {
+            graph: &self.graph,
+            reverse: &self.reverse,
+            starts: &starts,
+            end_costs: &end_costs,
+            steps,
+            goal_candidates: self.options.goal_candidates,
+            node_limit: self.options.node_limit,
+        };
+        let path = match (self.options.source, request.sample_seed) {
+            (PathSource::HeldStart, _) => search.run(),
+            (PathSource::Graph, None) => search.run(),
+            (PathSource::Graph, Some(seed)) => {
+                let paths = distinct_paths(&search, self.options.sample_paths.max(1), 15);
+                let mut rng = ChaCha8Rng::seed_from_u64(seed);
+                let best = paths.iter().map(|p| p.cost).fold(f64::INFINITY, f64::min);
+                let weights: Vec<f64> = paths.iter().map(|p| (best - p.cost).exp()).collect();
+                let mut draw = rng.gen::<f64>() * weights.iter().sum::<f64>();
+                let mut chosen = paths.len() - 1;
+                for (i, w) in weights.iter().enumerate() {
+                    if draw < *w {
+                        chosen = i;
+                        break;
+                    }
+                    draw -= w;
+                }
+                paths[chosen].clone()
+            }
+        };
+        let velocity_scale = graph_time / request.frame_time;
+        let motion = match self.options.source {
+            PathSource::Graph => self.play(&path.nodes, &a),
+            PathSource::HeldStart => velocity_cubic(&prev, &a, b, steps, velocity_scale),
+        };
+        let mut motion = self.warp(motion, &prev, &a, b, velocity_scale);
+        let base = velocity_cubic(&prev, &a, b, steps, velocity_scale);
+        let w = self.options.path_weight.clamp(0.0, 1.0);
+        for (pose, base) in motion.iter_mut().zip(&base) {
+            pose.root_position = base.root_position.lerp(pose.root_position, w);
+            for (q, qb) in pose.rotations.iter_mut().zip(&base.rotations) {
+                *q = slerp(*qb, align_to(*q, *qb), w);
+            }
+        }
+        for pose in motion.iter_mut() {
+            self.clamp_to_range(pose, &a, b);
+        }
+        if self.options.foot_ik {
+            let contacts = match self.options.source {
+                PathSource::Graph => path
+                    .nodes
+                    .iter()
+                    .map(|&n| self.graph.contacts[n].clone())
+                    .collect(),
+                PathSource::HeldStart => {
+                    let positions: Vec<Vec<DVec3>> = motion
+                        .iter()
+                        .map(|p| choreo_motion::global_positions(&self.graph.skeleton, p))
+                        .collect();
+                    let thresholds = ContactThresholds {
+                        height: self.graph.options.contact_height,
+                        speed: self.graph.options.contact_speed,
+                    };
+                    planted_feet(
+                        &positions,
+                        &self.legs,
+                        graph_time,
+                        self.graph.body_height,
+                        thresholds,
+                    )
+                }
+            };
+            self.hold_feet(&mut motion, &contacts);
+        }
+        let mut poses = resample(&motion, frames + 2);
+        poses[0] = a.clone();
+        let last = poses.len() - 1;
+        poses[last] = b.clone();
+        let borrowed = match self.options.source {
+            PathSource::Graph => self.borrowed(&path.nodes),
+            PathSource::HeldStart => Vec::new(),
+        };
+        Ok(GraphTween {
+            poses,
+            path,
+            borrowed,
+        })
+    }
+
+    /// The free length: among lengths around the corpus's typical time between poses
+    /// as far apart as A and B, the one whose best path costs least.
+    fn choose_frames(&self, starts: &[(usize, f64)], end_costs: &[f64], frame_time: f64) -> usize {
+        let best_start = starts.iter().map(|s| s.1).fold(f64::INFINITY, f64::min);
+        let best_end = end_costs.iter().copied().fold(f64::INFINITY, f64::min);
+        let _ = (best_start, best_end);
+        let graph_time = self.graph.frame_time;
+        let mut best = (f64::INFINITY, 1usize);
+        for seconds in [0.3, 0.5, 0.7, 1.0, 1.4, 2.0] {
+            let steps = ((seconds / graph_time).round() as usize).max(1);
+            let search = ExactLengthSearch {
+                graph: &self.graph,
+                reverse: &self.reverse,
+                starts,
+                end_costs,
+                steps,
+                goal_candidates: self.options.goal_candidates,
+                node_limit: self.options.node_limit,
+            };
+            let path = search.run();
+            if path.cost < best.0 {
+                best = (
+                    path.cost,
+                    ((seconds / frame_time).round() as usize)
+                        .saturating_sub(1)
+                        .max(1),
+                );
+            }
+        }
+        best.1
+    }
+
+    /// The path's corpus frames played as motion: the root carried on from A by each
+    /// frame's own step in the corpus, each transition's jump blended out.
+    fn play(&self, nodes: &[usize], a: &Pose) -> Vec<Pose> {
+        let graph = &self.graph;
+        let (mut heading, _) = split_heading(a.rotations[0]);
+        let mut floor = a.root_position.with_y(0.0);
+        let mut motion: Vec<Pose> = Vec::with_capacity(nodes.len());
+        let arrival = |node: usize| -> (DQuat, DVec3) {
+            match graph.predecessor(node) {
+                Some(p) => {
+                    let (hp, _) = split_heading(graph.poses[p].rotations[0]);
+                    let (hn, _) = split_heading(graph.poses[node].rotations[0]);
+                    let step = graph.poses[node].root_position - graph.poses[p].root_position;
+                    (
+                        (hp.inverse() * hn).normalize(),
+                        hp.inverse() * step.with_y(0.0),
+                    )
+                }
+                None => (DQuat::IDENTITY, DVec3::ZERO),
+            }
+        };
+        let blend = ((self.options.transition_blend_s / graph.frame_time).round() as usize).max(1);
+        // Per frame, per joint: the blended-out offsets of the transitions before it.
+        let joints = graph.skeleton.len();
+        let mut offsets = vec![vec![DVec3::ZERO; joints]; nodes.len()];
+        let mut height_offsets = vec![0.0; nodes.len()];
+        for (k, &node) in nodes.iter().enumerate() {
+            if k > 0 {
+                let before = nodes[k - 1];
+                let natural = graph.successor(before);
+                let steps: Vec<(DQuat, DVec3)> = if node == before {
+                    vec![]
+                } else if Some(node) == natural {
+                    vec![arrival(node)]
+                } else if natural.and_then(|s| graph.successor(s)) == Some(node) {
+                    vec![arrival(node - 1), arrival(node)]
+                } else {
+                    vec![arrival(node)]
+                };
+                for (turn, step) in steps {
+                    floor += heading * step;
+                    heading = (heading * turn).normalize();
+                }
+                let jumped = node != before
+                    && Some(node) != natural
+                    && natural.and_then(|s| graph.successor(s)) != Some(node);
+                if jumped {
+                    let expected = &graph.poses[natural.unwrap_or(before)];
+                    let landed = &graph.poses[node];
+                    for j in 0..joints {
+                        let (e, l) = if j == 0 {
+                            (
+                                split_heading(expected.rotations[0]).1,
+                                split_heading(landed.rotations[0]).1,
+                            )
+                        } else {
+                            (expected.rotations[j], landed.rotations[j])
+                        };
+                        let delta = log_map(l.inverse() * align_to(e, l));
+                        let dy = expected.root_position.y - landed.root_position.y;
+                        for (d, offset) in offsets.iter_mut().skip(k).take(blend).enumerate() {
+                            let w = 0.5
+                                * (1.0 + (std::f64::consts::PI * d as f64 / blend as f64).cos());
+                            offset[j] += delta * w;
+                            if j == 0 {
+                                height_offsets[k + d] += dy * w;
+                            }
+                        }
+                    }
+                }
+            }
+            let source = &graph.poses[node];
+            let mut pose = source.clone();
+            let (_, tilt) = split_heading(source.rotations[0]);
+            pose.rotations[0] = (heading * tilt).normalize();
+            pose.root_position = floor + DVec3::Y * source.root_position.y;
+            motion.push(pose);
+        }
+        for (k, pose) in motion.iter_mut().enumerate() {
+            pose.root_position.y += height_offsets[k];
+            for j in 0..joints {
+                if offsets[k][j] != DVec3::ZERO {
+                    if j == 0 {
+                        let (h, tilt) = split_heading(pose.rotations[0]);
+                        pose.rotations[0] = (h * tilt * exp_map(offsets[k][0])).normalize();
+                    } else {
+                        pose.rotations[j] =
+                            (pose.rotations[j] * exp_map(offsets[k][j])).normalize();
+                    }
+                }
+            }
+        }
+        motion
+    }
+
+    /// The displacement map: per joint a cubic offset, in the joint's own frame, that
+    /// is A's offset with the context's velocity at the start and B's offset with zero
+    /// rate at the end (the path's own velocity arrives at B); the root's position the
+    /// same way. `velocity_scale` turns the context's per-frame change into the graph's.
+    fn warp(
+        &self,
+        mut motion: Vec<Pose>,
+        previous: &Pose,
+        a: &Pose,
+        b: &Pose,
+        velocity_scale: f64,
+    ) -> Vec<Pose> {
+        let m = motion.len() - 1;
+        if m == 0 {
+            return motion;
+        }
+        let joints = a.rotations.len();
+        let mut ends = Vec::with_capacity(joints);
+        for j in 0..joints {
+            let first = motion[0].rotations[j];
+            let second = motion[1].rotations[j];
+            let last = motion[m].rotations[j];
+            let d0 = log_map(first.inverse() * align_to(a.rotations[j], first));
+            let d1 = log_map(last.inverse() * align_to(b.rotations[j], last));
+            let context =
+                log_map(align_to(previous.rotations[j], a.rotations[j]).inverse() * a.rotations[j])
+                    * velocity_scale;
+            let own = log_map(first.inverse() * align_to(second, first));
+            ends.push((d0, (context - own) * m as f64, d1));
+        }
+        let p0 = a.root_position - motion[0].root_position;
+        let p1 = b.root_position - motion[m].root_position;
+        let context = (a.root_position - previous.root_position) * velocity_scale;
+        let own = motion[1].root_position - motion[0].root_position;
+        let pm = (context - own) * m as f64;
+        for (k, pose) in motion.iter_mut().enumerate() {
+            let u = k as f64 / m as f64;
+            for (j, &(d0, m0, d1)) in ends.iter().enumerate() {
+                let offset = hermite(d0, m0, d1, u);
+                pose.rotations[j] = (pose.rotations[j] * exp_map(offset)).normalize();
+            }
+            pose.root_position += hermite(p0, pm, p1, u);
+            for (t, (ta, tb)) in pose
+                .translations
+                .iter_mut()
+                .zip(a.translations.iter().zip(&b.translations))
+            {
+                *t = ta.lerp(*tb, u);
+            }
+        }
+        motion
+    }
+
+    /// Clamps every joint's log-map components (the root's tilt) into the corpus's
+    /// range widened to include A's and B's.
+    fn clamp_to_range(&self, pose: &mut Pose, a: &Pose, b: &Pose) {
+        for j in 0..pose.rotations.len() {
+            let searched = |q: DQuat| {
+                if j == 0 {
+                    split_heading(q)
+                } else {
+                    (DQuat::IDENTITY, q)
+                }
+            };
+            let (heading, q) = searched(pose.rotations[j]);
+            let va = log_map(searched(a.rotations[j]).1);
+            let vb = log_map(searched(b.rotations[j]).1);
+            let lo = self.graph.range_min[j].min(va).min(vb);
+            let hi = self.graph.range_max[j].max(va).max(vb);
+            let v = log_map(q);
+            let clamped = v.clamp(lo, hi);
+            if clamped != v {
+                pose.rotations[j] =
+                    align_to((heading * exp_map(clamped)).normalize(), pose.rotations[j]);
+            }
+        }
+    }
+
+    /// Holds each planted foot still through each of its contacts (two-bone IK),
+    /// blended in and out; the first and last frames (A and B) are left as they are.
+    fn hold_feet(&self, motion: &mut [Pose], contacts: &[Vec<bool>]) {
+        let m = motion.len() - 1;
+        if m < 2 {
+            return;
+        }
+        let skeleton = &self.graph.skeleton;
+        let ramp = ((self.options.contact_blend_s / self.graph.frame_time).round() as usize).max(1);
+        let world: Vec<_> = motion
+            .iter()
+            .map(|p| forward_kinematics(skeleton, p))
+            .collect();
+        for (l, leg) in self.legs.iter().enumerate() {
+            // Per frame: (weight, anchor position, anchor rotation).
+            let mut holds: Vec<Option<(f64, DVec3, DQuat)>> = vec![None; m + 1];
+            let mut k = 0;
+            while k <= m {
+                if !contacts[k][l] {
+                    k += 1;
+                    continue;
+                }
+                let s = k;
+                while k < m && contacts[k + 1][l] {
+                    k += 1;
+                }
+                let e = k;
+                k += 1;
+                let at = |frame: usize| {
+                    (
+                        world[frame][leg.ankle].position,
+                        world[frame][leg.ankle].rotation,
+                    )
+                };
+                let anchor = if s == 0 && e == m {
+                    let (pa, _) = at(0);
+                    let (pb, _) = at(m);
+                    if (pa - pb).with_y(0.0).length() > 0.02 * self.graph.body_height {
+                        continue; // A and B plant it in different places: nothing to hold.
+                    }
+                    at(0)
+                } else if s == 0 {
+                    at(0)
+                } else if e == m {
+                    at(m)
+                } else {
+                    let mean = (s..=e).map(|f| at(f).0).sum::<DVec3>() / (e - s + 1) as f64;
+                    (mean, at((s + e) / 2).1)
+                };
+                let first = s.saturating_sub(ramp).max(1);
+                let last = (e + ramp).min(m - 1);
+                for (frame, hold) in holds.iter_mut().enumerate().take(last + 1).skip(first) {
+                    let gap = if frame < s {
+                        s - frame
+                    } else {
+                        frame.saturating_sub(e)
+                    };
+                    let w = if gap == 0 {
+                        1.0
+                    } else {
+                        0.5 * (1.0 + (std::f64::consts::PI * gap as f64 / (ramp + 1) as f64).cos())
+                    };
+                    if hold.is_none_or(|h| h.0 < w) {
+                        *hold = Some((w, anchor.0, anchor.1));
+                    }
+                }
+            }
+            for (frame, hold) in holds.into_iter().enumerate() {
+                if let Some((w, position, rotation)) = hold {
+                    let (current, current_rotation) = (
+                        world[frame][leg.ankle].position,
+                        world[frame][leg.ankle].rotation,
+                    );
+                    let target = current.lerp(position, w);
+                    let foot = slerp(current_rotation, align_to(rotation, current_rotation), w);
+                    solve_leg(skeleton, &mut motion[frame], *leg, target, Some(foot));
+                }
+            }
+        }
+    }
+
+    /// The runs of consecutive corpus frames the path plays.
+    fn borrowed(&self, nodes: &[usize]) -> Vec<Borrowed> {
+        let mut runs: Vec<Borrowed> = Vec::new();
+        for (k, &node) in nodes.iter().enumerate() {
+            let (clip, frame) = self.graph.locate(node);
+            let name = &self.graph.clips[clip].name;
+            if let Some(run) = runs.last_mut() {
+                if &run.clip == name && frame >= run.last && frame <= run.last + 2 {
+                    run.last = frame;
+                    run.to_frame = k;
+                    continue;
+                }
+            }
+            runs.push(Borrowed {
+                clip: name.clone(),
+                first: frame,
+                last: frame,
+                from_frame: k,
+                to_frame: k,
+            });
+        }
+        runs
+    }
+}
+
+/// The `hermite` method's curve from A to B over `steps` steps: per joint (and the
+/// root's position) the chord from A to B plus A's velocity from the context minus the
+/// chord, weighted by `u (1 - u)^3`, so that it leaves A at the context's velocity and
+/// arrives at B along the chord.
+fn velocity_cubic(
+    previous: &Pose,
+    a: &Pose,
+    b: &Pose,
+    steps: usize,
+    velocity_scale: f64,
+) -> Vec<Pose> {
+    let m = steps as f64;
+    let shape = |u: f64| u * (1.0 - u).powi(3);
+    let joints: Vec<(DQuat, DVec3, DVec3)> = (0..a.rotations.len())
+        .map(|j| {
+            let qa = a.rotations[j];
+            let chord = log_map(qa.inverse() * align_to(b.rotations[j], qa));
+            let omega =
+                log_map(align_to(previous.rotations[j], qa).inverse() * qa) * velocity_scale * m;
+            (qa, chord, omega)
+        })
+        .collect();
+    let root_chord = b.root_position - a.root_position;
+    let root_velocity = (a.root_position - previous.root_position) * velocity_scale * m;
+    (0..=steps)
+        .map(|k| {
+            let u = k as f64 / m;
+            let mut pose = a.clone();
+            pose.root_position =
+                a.root_position + root_chord * u + (root_velocity - root_chord) * shape(u);
+            for (j, &(qa, chord, omega)) in joints.iter().enumerate() {
+                pose.rotations[j] =
+                    (qa * exp_map(chord * u + (omega - chord) * shape(u))).normalize();
+            }
+            for (t, (ta, tb)) in pose
+                .translations
+                .iter_mut()
+                .zip(a.translations.iter().zip(&b.translations))
+            {
+                *t = ta.lerp(*tb, u);
+            }
+            pose
+        })
+        .collect()
+}
+
+/// `count` poses sampled evenly from `motion` (first and last kept), slerped between
+/// neighbouring frames.
+fn resample(motion: &[Pose], count: usize) -> Vec<Pose> {
+    let m = motion.len() - 1;
+    if count == motion.len() {
+        return motion.to_vec();
+    }
+    (0..count)
+        .map(|i| {
+            let x = if count > 1 {
+                i as f64 * m as f64 / (count - 1) as f64
+            } else {
+                0.0
+            };
+            let k = (x.floor() as usize).min(m.saturating_sub(1));
+            let s = if m == 0 {
+                0.0
+            } else {
+                (x - k as f64).clamp(0.0, 1.0)
+            };
+            let (p, q) = (&motion[k], &motion[(k + 1).min(m)]);
+            Pose {
+                root_position: p.root_position.lerp(q.root_position, s),
+                rotations: p
+                    .rotations
+                    .iter()
+                    .zip(&q.rotations)
+                    .map(|(x, y)| slerp(*x, *y, s))
+                    .collect(),
+                translations: p
+                    .translations
+                    .iter()
+                    .zip(&q.translations)
+                    .map(|(x, y)| x.lerp(*y, s))
+                    .collect(),
+            }
+        })
+        .collect()
+}
