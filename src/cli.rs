@@ -1,6 +1,7 @@
 //! The command line, as clap definitions only: no logic here.
 
 use choreo_motion::reduce::JointSelection;
+use choreo_motion::root::RootPath;
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 
@@ -190,6 +191,11 @@ pub struct SmoothArgs {
     /// The tweening method.
     #[arg(long, value_enum, default_value_t = TweenMethodName::MotionGraph)]
     pub method: TweenMethodName,
+    /// The root across each boundary of --map: `continue` moves each run on the floor (turned
+    /// about the vertical) to carry on from where the previous one ended; `recorded`
+    /// keeps the source's stage positions, jumps included.
+    #[arg(long, value_name = "continue|recorded", default_value_t = RootPath::Continue)]
+    pub root: RootPath,
     #[command(flatten)]
     pub amc: AmcArgs,
 }
@@ -451,6 +457,11 @@ pub struct VaryArgs {
     /// The corpus for --smooth: a model file (.json), or motion files or folders.
     #[arg(long, num_args = 1.., value_name = "MODEL|FILES|DIRS")]
     pub corpus: Vec<PathBuf>,
+    /// The root across each boundary: `continue` moves each run on the floor (turned
+    /// about the vertical) to carry on from where the previous one ended; `recorded`
+    /// keeps the source's stage positions, jumps included.
+    #[arg(long, value_name = "continue|recorded", default_value_t = RootPath::Continue)]
+    pub root: RootPath,
     #[command(flatten)]
     pub amc: AmcArgs,
 }

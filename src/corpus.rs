@@ -5,15 +5,14 @@ use crate::cli::{
 };
 use crate::output::{refuse_overwriting_inputs, write_atomically};
 use anyhow::{bail, Context, Result};
+use choreo_motion::inbetween::Inbetween;
 use choreo_motion::load::{find_clip_files, load_clip, LoadOptions};
 use choreo_motion::reduce::reduce_to_main_joints;
 use choreo_motion::Clip;
 use choreo_tween::graph::{EdgeKind, GraphOptions};
 use choreo_tween::learn::{learn, LearnOptions};
 use choreo_tween::stats::joint_stats;
-use choreo_tween::{
-    GraphTweenOptions, GraphTweener, Model, MotionGraph, TweenMethod, TweenOptions, Tweener,
-};
+use choreo_tween::{GraphTweenOptions, GraphTweener, Model, MotionGraph, TweenOptions, Tweener};
 use std::path::PathBuf;
 
 pub fn run(args: &CorpusArgs) -> Result<()> {
@@ -75,10 +74,18 @@ pub enum Tweening {
 }
 
 impl Tweening {
-    pub fn as_method(&self) -> &dyn TweenMethod {
+    pub fn as_method(&self) -> &dyn Inbetween {
         match self {
             Tweening::Graph(t) => t.as_ref(),
             Tweening::PerJoint(t) => t.as_ref(),
+        }
+    }
+
+    /// The corpus's 99th percentile of any joint's angular speed (radians per second).
+    pub fn change_p99(&self) -> f64 {
+        match self {
+            Tweening::Graph(t) => t.graph.frame_change_p99 / t.graph.frame_time,
+            Tweening::PerJoint(t) => t.model.frame_change_p99,
         }
     }
 }
@@ -135,11 +142,7 @@ pub fn tweening_from(
         ))),
         TweenMethodName::MotionmindLiteral => Tweening::PerJoint(Box::new(Tweener::new(
             model_from(paths, options, true)?,
-            TweenOptions {
-                residual_weight: 1.0,
-                velocity_gain: 0.0,
-                ..TweenOptions::default()
-            },
+            choreo_tween::method::literal_options(),
         ))),
     })
 }

@@ -47,7 +47,7 @@ pub struct GraphTweenOptions {
     /// Seconds over which a transition's jump is blended out (default 0.25 s).
     pub transition_blend_s: f64,
     /// Weight of the warped path against the velocity-aware cubic from A to B (the
-XX
+    /// `hermite` method's curve), per joint by slerp (default 0.25; 1 is the path alone).
     pub path_weight: f64,
     /// Hold planted feet with two-bone IK (default true).
     pub foot_ik: bool,

@@ -9,7 +9,9 @@
 //! A [`Tweener`] searches, for every joint, a path of states from A's to B's of one
 //! common length (SMA* on a time-expanded graph, coupled through the network by
 //! coordinate descent), and turns the paths into frames that start exactly at A and end
-//! exactly at B. [`smooth`] replaces jarring boundaries of a clip by tweens.
+//! exactly at B; it is also an [`Inbetween`](choreo_motion::inbetween::Inbetween)
+//! method ([`method`]). [`smooth`] replaces jarring boundaries of a clip by tweens, or
+//! by any method's in-betweens.
 //!
 //! ```
 //! use choreo_tween::learn::{learn, LearnOptions};
@@ -40,6 +42,7 @@ pub mod graph;
 pub mod graph_search;
 pub mod graph_tween;
 pub mod learn;
+pub mod method;
 pub mod model;
 pub mod search;
 pub mod smooth;
@@ -52,30 +55,3 @@ pub use graph::MotionGraph;
 pub use graph_tween::{GraphTween, GraphTweenOptions, GraphTweener};
 pub use model::Model;
 pub use tween::{Tween, TweenOptions, TweenRequest, Tweener};
-
-/// A tweening method as smoothing uses it: the poses from A to B for a request, and
-/// the corpus's 99th percentile of per-frame change.
-pub trait TweenMethod {
-    /// A, the in-between frames, B.
-    fn tween_poses(&self, request: &TweenRequest) -> Result<Vec<choreo_motion::Pose>>;
-    /// The corpus's 99th percentile of any joint's angular speed (radians per second).
-    fn frame_change_p99(&self) -> f64;
-}
-
-impl TweenMethod for Tweener {
-    fn tween_poses(&self, request: &TweenRequest) -> Result<Vec<choreo_motion::Pose>> {
-        Ok(self.tween(request)?.poses)
-    }
-    fn frame_change_p99(&self) -> f64 {
-        self.model.frame_change_p99
-    }
-}
-
-impl TweenMethod for GraphTweener {
-    fn tween_poses(&self, request: &TweenRequest) -> Result<Vec<choreo_motion::Pose>> {
-        Ok(self.tween(request)?.poses)
-    }
-    fn frame_change_p99(&self) -> f64 {
-        self.graph.frame_change_p99 / self.graph.frame_time
-    }
-}

@@ -2,8 +2,8 @@
 //! either side of a window around it.
 
 use crate::error::{Result, TweenError};
-use crate::tween::TweenRequest;
-use crate::TweenMethod;
+use crate::tween::Tweener;
+use choreo_motion::inbetween::{Inbetween, Window};
 use choreo_motion::quat::angle_between;
 use choreo_motion::{Clip, Pose};
 
@@ -40,8 +40,14 @@ pub fn largest_joint_change(a: &Pose, b: &Pose) -> f64 {
 }
 
 /// The boundaries found by the corpus's per-frame change.
-pub fn detect_boundaries(tweener: &dyn TweenMethod, clip: &Clip) -> Vec<usize> {
-    let threshold = tweener.frame_change_p99() * clip.frame_time * DETECTION_FACTOR;
+pub fn detect_boundaries(tweener: &Tweener, clip: &Clip) -> Vec<usize> {
+    detect_boundaries_at(tweener.model.frame_change_p99, clip)
+}
+
+/// The boundaries found by a per-frame change percentile `change_p99` (radians per
+/// second), for any method.
+pub fn detect_boundaries_at(change_p99: f64, clip: &Clip) -> Vec<usize> {
+    let threshold = change_p99 * clip.frame_time * DETECTION_FACTOR;
     (1..clip.frames())
         .filter(|&i| largest_joint_change(&clip.poses[i - 1], &clip.poses[i]) > threshold)
         .collect()
@@ -51,9 +57,32 @@ pub fn detect_boundaries(tweener: &dyn TweenMethod, clip: &Clip) -> Vec<usize> {
 /// fixes the frames replaced on each side; `None` grows it until the window's largest
 /// per-frame change is within the corpus's 99th percentile (or [`MAX_HALF_WINDOW`]).
 pub fn smooth(
-    tweener: &dyn TweenMethod,
+    tweener: &Tweener,
     clip: &Clip,
     boundaries: Option<&[usize]>,
+    half_window: Option<usize>,
+) -> Result<(Clip, Vec<BoundaryReport>)> {
+    let boundaries = match boundaries {
+        Some(b) => b.to_vec(),
+        None => detect_boundaries(tweener, clip),
+    };
+    smooth_with(
+        tweener,
+        tweener.model.frame_change_p99,
+        clip,
+        &boundaries,
+        half_window,
+    )
+}
+
+/// As [`smooth`], with any in-betweening `method` making the replaced frames, at the
+/// given `boundaries`. `change_p99` is the corpus's 99th percentile of per-frame joint
+/// change in radians per second: a free window grows until it is within it.
+pub fn smooth_with(
+    method: &dyn Inbetween,
+    change_p99: f64,
+    clip: &Clip,
+    boundaries: &[usize],
     half_window: Option<usize>,
 ) -> Result<(Clip, Vec<BoundaryReport>)> {
     if clip.frames() < 3 {
@@ -63,10 +92,7 @@ pub fn smooth(
             clip.frames()
         )));
     }
-    let mut boundaries: Vec<usize> = match boundaries {
-        Some(b) => b.to_vec(),
-        None => detect_boundaries(tweener, clip),
-    };
+    let mut boundaries = boundaries.to_vec();
     boundaries.sort_unstable();
     boundaries.dedup();
     if let Some(&bad) = boundaries.iter().find(|&&b| b == 0 || b >= clip.frames()) {
@@ -76,7 +102,7 @@ pub fn smooth(
             clip.frames()
         )));
     }
-    let threshold = tweener.frame_change_p99() * clip.frame_time;
+    let threshold = change_p99 * clip.frame_time;
     let mut out = clip.clone();
     let mut reports = Vec::new();
     let mut done_until = 0usize; // frames before this are settled
@@ -104,14 +130,25 @@ pub fn smooth(
             }
             let context_start = left.saturating_sub(9);
             let frames = right - left - 1;
-            let poses = tweener.tween_poses(&TweenRequest {
+            let between = method.inbetween(&Window {
                 skeleton: &out.skeleton,
                 frame_time: out.frame_time,
                 context: &out.poses[context_start..=left],
                 target: &out.poses[right],
-                frames: Some(frames),
-                sample_seed: None,
+                transition_frames: frames,
             })?;
+            if between.len() != frames {
+                return Err(TweenError::InvalidParameter(format!(
+                    "{} made {} frames where {frames} were asked",
+                    method.name(),
+                    between.len()
+                )));
+            }
+            // The replaced span, both kept ends included.
+            let mut poses = Vec::with_capacity(frames + 2);
+            poses.push(out.poses[left].clone());
+            poses.extend(between);
+            poses.push(out.poses[right].clone());
             let after = poses
                 .windows(2)
                 .map(|w| largest_joint_change(&w[0], &w[1]))

@@ -1,19 +1,19 @@
 //! Measures `motion-graph` with changed settings beside `interp` on a corpus/test split.
 //!
-//! `cargo run --release -p choreo-eval --example motion_graph -- CORPUS,FILES TEST,FILES [KEY=VALUE...]`
+//! `cargo run --release --example motion_graph -- CORPUS,FILES TEST,FILES [KEY=VALUE...]`
 //! where the lists are comma-separated files or folders (AMC read at 120 fps) and the
 //! settings override options: path (path weight), ik (0/1), start, end (cost weights),
 //! starts, goals (candidates), neighbours, transition, hold, skip (penalties), blend,
 //! contact (seconds), velocity (seconds).
 
-use choreo_eval::motion_graph::MotionGraphMethod;
-use choreo_eval::{evaluate, InbetweenMethod, Interpolation, Protocol};
+use choreo_eval::{evaluate, Interpolation, Protocol};
+use choreo_motion::inbetween::Inbetween;
 use choreo_motion::load::{load_clips, LoadOptions};
 use choreo_motion::reduce::reduce_to_main_joints;
 use choreo_motion::resample::resample;
 use choreo_motion::Clip;
-use choreo_tween::graph::GraphOptions;
-use choreo_tween::graph_tween::GraphTweenOptions;
+use choreo_tween::graph::{GraphOptions, MotionGraph};
+use choreo_tween::graph_tween::{GraphTweenOptions, GraphTweener};
 use std::path::PathBuf;
 
 fn prepared(list: &str) -> Vec<Clip> {
@@ -56,10 +56,12 @@ fn main() {
         }
     }
     let began = std::time::Instant::now();
-    let method = MotionGraphMethod::learn_with("motion-graph", &corpus, &graph_options, options)
-        .expect("learns");
+    let method = GraphTweener::new(
+        MotionGraph::learn(&corpus, &graph_options).expect("learns"),
+        options,
+    );
     eprintln!("learned in {:.2} s", began.elapsed().as_secs_f64());
-    let methods: [&dyn InbetweenMethod; 2] = [&Interpolation, &method];
+    let methods: [&dyn Inbetween; 2] = [&Interpolation, &method];
     let report = evaluate(&methods, &corpus, &test, &Protocol::default()).expect("evaluates");
     println!("{}", report.markdown());
 }
