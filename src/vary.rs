@@ -126,6 +126,7 @@ pub fn run(args: &VaryArgs) -> Result<()> {
             &options,
             Some(&assembled.boundary_frames),
             None,
+            crate::cli::TweenMethodName::default(),
         )?
     } else {
         assembled.clip
