@@ -436,6 +436,80 @@ pub enum EvalCommand {
     /// In-betweening methods on the windows of the test clips, against the baselines:
     /// L2Q, L2P, NPSS, foot skating, range violations, end jumps and time.
     Inbetween(InbetweenArgs),
+    /// Whole variations of each source, raw and smoothed, beside the source and a random
+    /// shuffle: FID_k, FID_g, Div_k, Div_g, PFC, foot skating, range violations, boundary
+    /// jumps, units kept, opening and longest held pose (see docs/evaluation.md).
+    Variation(VariationArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct VariationArgs {
+    /// The source clips or folders to vary.
+    #[arg(required = true, num_args = 1.., value_name = "SOURCE")]
+    pub sources: Vec<PathBuf>,
+    /// The corpus clips or folders: the real dance the measures compare with, and what
+    /// the smoothing methods learn from.
+    #[arg(long, required = true, num_args = 1.., value_name = "FILES|DIRS")]
+    pub corpus: Vec<PathBuf>,
+    /// Distances of the variation's initial condition from the reference's.
+    #[arg(long, default_value = "1e-4,1e-3,1e-2,1e-1,1", value_name = "X,X,...")]
+    pub offsets: String,
+    /// Chaotic systems (lorenz, rossler).
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "lorenz",
+        value_name = "NAME,..."
+    )]
+    pub systems: Vec<String>,
+    /// Mappings (nearest, dabby, nearest-x).
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "nearest",
+        value_name = "NAME,..."
+    )]
+    pub mappings: Vec<String>,
+    /// Units (frame, move, move:SECONDS, chunk:K).
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "frame",
+        value_name = "UNIT,..."
+    )]
+    pub units: Vec<String>,
+    /// In-betweening methods that smooth each boundary.
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "interp",
+        value_name = "NAME,..."
+    )]
+    pub smooth_methods: Vec<String>,
+    /// Variations per setting (seed 0 moves the initial condition along -x, the others
+    /// along seeded random directions).
+    #[arg(long, default_value_t = 1, value_name = "N")]
+    pub seeds: usize,
+    /// Seconds a feature segment lasts.
+    #[arg(long, default_value_t = 5.0, value_name = "S")]
+    pub segment: f64,
+    /// Seconds between feature segments.
+    #[arg(long, default_value_t = 0.5, value_name = "S")]
+    pub hop: f64,
+    /// Frames replaced on each side of a boundary when smoothing.
+    #[arg(long, default_value_t = 8, value_name = "N")]
+    pub half_window: usize,
+    /// Write every number and the protocol as JSON here.
+    #[arg(long, value_name = "OUT.json")]
+    pub json: Option<PathBuf>,
+    /// Draw the measures against the offset here (PNG or SVG).
+    #[arg(long, value_name = "OUT.png|svg")]
+    pub plot: Option<PathBuf>,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+    #[command(flatten)]
+    pub amc: AmcArgs,
 }
 
 #[derive(Debug, Args)]

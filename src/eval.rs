@@ -1,18 +1,30 @@
-//! `choreo eval inbetween`: in-betweening methods measured under the LAFAN1 protocol.
+//! `choreo eval inbetween`: in-betweening methods measured under the LAFAN1 protocol;
+//! `choreo eval variation`: whole variations measured with the dance-generation measures.
 
-use crate::cli::{EvalArgs, EvalCommand, InbetweenArgs};
+use crate::cli::{EvalArgs, EvalCommand, InbetweenArgs, VariationArgs};
 use crate::output;
-use anyhow::{Context, Result};
+use anyhow::{bail, Context, Result};
+use choreo_chaos::{Mapping, System, UnitKind};
+use choreo_eval::dance::Segmentation;
+use choreo_eval::variation::{
+    evaluate_variations, VariationProgress, VariationProtocol, VariationReport, VariationRow,
+};
 use choreo_eval::{
     check_method_names, evaluate, method_by_name, prepare_clip, InbetweenMethod, Protocol,
 };
 use choreo_motion::load::{find_clip_files, load_clip, LoadOptions};
 use choreo_motion::Clip;
+use choreo_render::measures::{
+    MeasureCurve, MeasurePanel, MeasureRow, MeasuresFigure, ReferenceLine,
+};
+use choreo_render::Format;
+use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;
 
 pub fn run(args: EvalArgs) -> Result<()> {
     match args.command {
         EvalCommand::Inbetween(args) => inbetween(args),
+        EvalCommand::Variation(args) => variation(args),
     }
 }
 
@@ -71,4 +83,217 @@ fn load_and_prepare(
             })
         })
         .collect()
+}
+
+fn variation(args: VariationArgs) -> Result<()> {
+    check_method_names(&args.smooth_methods)?;
+    let offsets = parse_offsets(&args.offsets)?;
+    let protocol = VariationProtocol {
+        offsets,
+        systems: args
+            .systems
+            .iter()
+            .map(|name| System::from_name(name, None))
+            .collect::<Result<_, _>>()?,
+        mappings: args
+            .mappings
+            .iter()
+            .map(|name| Mapping::from_name(name))
+            .collect::<Result<_, _>>()?,
+        units: args
+            .units
+            .iter()
+            .map(|name| UnitKind::parse(name))
+            .collect::<Result<_, _>>()?,
+        seeds: args.seeds,
+        segmentation: Segmentation {
+            length_s: args.segment,
+            hop_s: args.hop,
+        },
+        half_window: args.half_window,
+        ..VariationProtocol::default()
+    };
+    protocol.validate()?;
+    let options = crate::load_options(&args.amc);
+    let source_files = find_clip_files(&args.sources)?;
+    let corpus_files = find_clip_files(&args.corpus)?;
+    let inputs: Vec<PathBuf> = corpus_files.iter().chain(&source_files).cloned().collect();
+    for output in args.json.iter().chain(&args.plot) {
+        output::refuse_overwriting_inputs(output, &inputs)?;
+    }
+    let figure_format = args
+        .plot
+        .as_deref()
+        .map(Format::still_from_path)
+        .transpose()?;
+    let prepare = Protocol {
+        fps: protocol.fps,
+        ..Protocol::default()
+    };
+    let corpus = load_and_prepare(&corpus_files, &options, &prepare)?;
+    let sources = load_and_prepare(&source_files, &options, &prepare)?;
+    let names: Vec<String> = source_files
+        .iter()
+        .map(|p| p.display().to_string())
+        .collect();
+
+    let methods: Vec<Box<dyn InbetweenMethod>> = args
+        .smooth_methods
+        .iter()
+        .map(|name| method_by_name(name, &corpus))
+        .collect::<Result<_, _>>()?;
+    let method_refs: Vec<&dyn InbetweenMethod> = methods.iter().map(|m| m.as_ref()).collect();
+    let bar = if args.quiet {
+        ProgressBar::hidden()
+    } else {
+        ProgressBar::new(0).with_style(
+            ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} takes, {eta} left")
+                .expect("a valid template")
+                .progress_chars("=> "),
+        )
+    };
+    bar.set_message("measuring variations");
+    let mut report = evaluate_variations(
+        &sources,
+        &names,
+        &corpus,
+        &method_refs,
+        &protocol,
+        &mut |p: VariationProgress| {
+            bar.set_length(p.total as u64);
+            bar.set_position(p.done as u64);
+        },
+    )?;
+    bar.finish_and_clear();
+    report.corpus_files = corpus_files
+        .iter()
+        .map(|p| p.display().to_string())
+        .collect();
+
+    print!("{}", report.markdown());
+    if let Some(json) = &args.json {
+        let mut text =
+            serde_json::to_string_pretty(&report).context("cannot write the report as JSON")?;
+        text.push('\n');
+        output::write_atomically(json, text.as_bytes())?;
+    }
+    if let (Some(path), Some(format)) = (&args.plot, figure_format) {
+        let bytes = choreo_render::render(&measures_figure(&report), format)?;
+        output::write_atomically(path, &bytes)?;
+    }
+    Ok(())
+}
+
+/// Comma-separated offsets, at least one, each a finite number.
+fn parse_offsets(text: &str) -> Result<Vec<f64>> {
+    let parts: Vec<&str> = text
+        .split(',')
+        .map(str::trim)
+        .filter(|p| !p.is_empty())
+        .collect();
+    if parts.is_empty() {
+        bail!("--offsets {text:?}: expected at least one comma-separated number");
+    }
+    parts
+        .iter()
+        .map(|part| match part.parse::<f64>() {
+            Ok(value) if value.is_finite() => Ok(value),
+            _ => bail!("--offsets {text:?}: expected finite numbers, got {part:?}"),
+        })
+        .collect()
+}
+
+/// The measures against the offset: a row per (system, mapping, unit), a column per
+/// measure, a curve per (chaos or shuffle, method); the source and the corpus as lines.
+fn measures_figure(report: &VariationReport) -> MeasuresFigure {
+    type Pick = fn(&VariationRow) -> Option<f64>;
+    let measures: [(&str, Pick, Option<f64>); 6] = [
+        ("FID_k", |r| r.fid_k, None),
+        ("FID_g", |r| r.fid_g, None),
+        ("Div_k", |r| r.div_k, report.corpus.div_k),
+        ("Div_g", |r| r.div_g, report.corpus.div_g),
+        ("PFC", |r| r.pfc, report.corpus.pfc),
+        ("boundary jump p99 / corpus p99", |r| r.jump_p99_ratio, None),
+    ];
+    let source = report.rows.iter().find(|r| r.kind == "source");
+    let mut versions = vec!["raw".to_string()];
+    versions.extend(report.methods.iter().cloned());
+    let mut groups: Vec<(String, String, String)> = Vec::new();
+    for row in report.rows.iter().filter(|r| r.kind == "chaos") {
+        let key = (
+            row.system.clone().unwrap_or_default(),
+            row.mapping.clone().unwrap_or_default(),
+            row.unit.clone().unwrap_or_default(),
+        );
+        if !groups.contains(&key) {
+            groups.push(key);
+        }
+    }
+    let rows = groups
+        .iter()
+        .map(|(system, mapping, unit)| {
+            let in_group = |r: &&VariationRow| {
+                r.system.as_deref() == Some(system)
+                    && r.mapping.as_deref() == Some(mapping)
+                    && r.unit.as_deref() == Some(unit)
+            };
+            let panels = measures
+                .iter()
+                .map(|(name, pick, corpus)| {
+                    let mut curves = Vec::new();
+                    for kind in ["chaos", "shuffle"] {
+                        for (colour, version) in versions.iter().enumerate() {
+                            let points = report
+                                .rows
+                                .iter()
+                                .filter(in_group)
+                                .filter(|r| r.kind == kind && &r.method == version)
+                                .filter_map(|r| Some((r.offset?, pick(r)?)))
+                                .collect();
+                            curves.push(MeasureCurve {
+                                label: format!("{kind}, {version}"),
+                                colour,
+                                dashed: kind == "shuffle",
+                                points,
+                            });
+                        }
+                    }
+                    let mut references = Vec::new();
+                    if let Some(value) = source.and_then(pick) {
+                        references.push(ReferenceLine {
+                            label: "source".into(),
+                            value,
+                            dotted: false,
+                        });
+                    }
+                    if let Some(value) = corpus {
+                        references.push(ReferenceLine {
+                            label: "corpus".into(),
+                            value: *value,
+                            dotted: true,
+                        });
+                    }
+                    MeasurePanel {
+                        measure: name.to_string(),
+                        curves,
+                        references,
+                    }
+                })
+                .collect();
+            MeasureRow {
+                label: format!("{system}, {unit}"),
+                panels,
+            }
+        })
+        .collect();
+    MeasuresFigure::new(
+        format!(
+            "Variations of {} source(s) against a corpus of {} clips ({} seed(s))",
+            report.sources.len(),
+            report.corpus.clips,
+            report.protocol.seeds
+        ),
+        "initial-condition offset",
+        rows,
+    )
 }
