@@ -12,7 +12,6 @@ use crate::dance::{
     Segmentation, Standardiser,
 };
 use crate::error::{EvalError, Result};
-use crate::method::{InbetweenMethod, Window};
 use crate::plausibility::{
     foot_skating, largest_joint_change, per_frame_changes, quantile, FootContact, JointRanges,
     Skating, SkatingThresholds,
@@ -21,6 +20,7 @@ use crate::protocol::Normalisation;
 use choreo_chaos::{
     assemble, units_of, DynamicalSystem, Mapping, System, UnitKind, Variation, Varier, Wrapping,
 };
+use choreo_motion::inbetween::{Inbetween, Window};
 use choreo_motion::{Clip, Pose};
 use rand::seq::SliceRandom;
 use rand::{Rng, SeedableRng};
@@ -202,7 +202,7 @@ pub fn random_shuffle(units: usize, boundaries: usize, seed: u64) -> Variation {
 pub fn smooth_boundaries(
     clip: &Clip,
     boundaries: &[usize],
-    method: &dyn InbetweenMethod,
+    method: &dyn Inbetween,
     half_window: usize,
 ) -> (Clip, usize) {
     let frames = clip.frames();
@@ -243,7 +243,7 @@ pub fn smooth_boundaries(
             transition_frames: n,
         };
         match method.inbetween(&window) {
-            Some(poses) if crate::plausibility::frames_fit(&out.skeleton, &poses, n) => {
+            Ok(poses) if crate::plausibility::frames_fit(&out.skeleton, &poses, n) => {
                 for (slot, pose) in out.poses[first..=last].iter_mut().zip(poses) {
                     *slot = normalisation.undo(&pose);
                 }
@@ -615,7 +615,7 @@ pub fn evaluate_variations(
     sources: &[Clip],
     source_names: &[String],
     corpus: &[Clip],
-    methods: &[&dyn InbetweenMethod],
+    methods: &[&dyn Inbetween],
     protocol: &VariationProtocol,
     progress: &mut dyn FnMut(VariationProgress),
 ) -> Result<VariationReport> {
@@ -857,7 +857,7 @@ mod tests {
     fn the_source_against_itself_is_at_distance_zero_and_kept_whole() {
         let source = walking_clip(300, 0.4);
         let names = vec!["walk".to_string()];
-        let methods: [&dyn InbetweenMethod; 1] = [&Interpolation];
+        let methods: [&dyn Inbetween; 1] = [&Interpolation];
         let report = evaluate_variations(
             std::slice::from_ref(&source),
             &names,
