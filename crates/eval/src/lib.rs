@@ -13,6 +13,11 @@
 //!   binary registers choreo-tween's).
 //! - [`evaluate()`]: every method at every length on the same windows, timed, into a
 //!   [`Report`] (JSON through serde, markdown tables beside the published LAFAN1 ratios).
+//! - [`dance`]: whole clips judged as dance-generation papers do: kinetic and geometric
+//!   features of fixed-length segments, FID_k, FID_g, Div_k, Div_g and EDGE's PFC.
+//! - [`variation`]: chaotic variations of each source over offsets, systems, mappings,
+//!   units and seeds, raw and smoothed by the methods handed in, beside the source and
+//!   a random shuffle with as many boundaries ([`variation::evaluate_variations`]).
 //!
 //! ```
 //! use choreo_eval::{evaluate, Interpolation, Protocol, ZeroVelocity};
