@@ -34,6 +34,25 @@ pub enum Command {
     /// The main job on the authored corpus: vary a piece, smooth it with the corpus's
     /// model, and write the BVH files, the map, the model and a figure of each kind.
     Demo(DemoArgs),
+    /// The workstation: a local web page to make, audition, hand-shuffle, smooth and
+    /// export variations (see docs/studio.md).
+    Studio(StudioArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct StudioArgs {
+    /// The corpus: a model file (.json) and/or motion files and folders. Its folders
+    /// and files are the only ones the page can open; the model smooths and tweens.
+    #[arg(long, num_args = 1.., value_name = "MODEL|FILES|DIRS", default_value = "corpus/ballet/bvh")]
+    pub corpus: Vec<PathBuf>,
+    /// The address to listen on (loopback unless given; port 0 picks a free one).
+    #[arg(long, value_name = "IP:PORT", default_value = "127.0.0.1:8421")]
+    pub addr: std::net::SocketAddr,
+    /// Open the page in the desktop's browser.
+    #[arg(long)]
+    pub open: bool,
+    #[command(flatten)]
+    pub amc: AmcArgs,
 }
 
 #[derive(Debug, Args)]

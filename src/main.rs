@@ -9,6 +9,7 @@ mod info;
 mod output;
 mod plot;
 mod smooth;
+mod studio;
 mod tween;
 mod vary;
 
@@ -66,6 +67,7 @@ fn run(cli: cli::Cli) -> anyhow::Result<()> {
         cli::Command::Tween(args) => tween::run(&args),
         cli::Command::Smooth(args) => smooth::run(&args),
         cli::Command::Demo(args) => demo::run(&args),
+        cli::Command::Studio(args) => studio::run(&args),
     }
 }
 

@@ -1,0 +1,694 @@
+// choreo studio: the page only draws; every action is a call to the JSON API.
+"use strict";
+
+const LEFT = "#0072b2", RIGHT = "#d55e00", CENTRE = "#404040"; // the render crate's sides
+const $ = (id) => document.getElementById(id);
+
+const state = {
+  overview: null,
+  piece: null,        // the loaded piece (PieceAnswer)
+  pieces: new Map(),  // id -> PieceAnswer, every piece loaded so far
+  result: null,       // the present variation or sequence answer
+  resultKind: null,   // "variation" | "shuffle"
+  smoothed: null,     // SmoothAnswer of the present result
+  tween: null,        // TweenAnswer
+  cards: [],          // [{piece, move}]
+  time: 0, playing: false, lastTick: null,
+  yaw: -0.6, pitch: 0.3, zoom: 1,
+  highlight: null,    // [startFrame, endFrame) of the run pointed at
+};
+
+// ---- the API ----
+
+let busy = 0;
+function setBusy(delta) {
+  busy += delta;
+  document.body.dataset.busy = String(busy);
+  $("status").textContent = busy > 0 ? "working..." : "ready";
+}
+
+async function api(method, path, body) {
+  setBusy(1);
+  try {
+    const response = await fetch(path, {
+      method,
+      headers: body ? { "Content-Type": "application/json" } : {},
+      body: body ? JSON.stringify(body) : undefined,
+    });
+    const answer = await response.json();
+    if (!response.ok) throw new Error(answer.error || response.statusText);
+    clearError();
+    return answer;
+  } finally {
+    setBusy(-1);
+  }
+}
+
+function showError(error) {
+  const box = $("error");
+  box.textContent = "choreo: error: " + (error && error.message ? error.message : String(error));
+  box.hidden = false;
+}
+function clearError() { $("error").hidden = true; $("error").textContent = ""; }
+
+// Runs `work` now, or once more after the call in flight (settings regenerate as they change).
+function coalesced(work) {
+  let running = false, again = false;
+  return async function run() {
+    if (running) { again = true; return; }
+    running = true;
+    try { await work(); } catch (error) { showError(error); }
+    running = false;
+    if (again) { again = false; run(); }
+  };
+}
+
+// ---- pieces ----
+
+function pieceKey(p) { return p.root + "/" + p.path; }
+
+function fillPieceSelects() {
+  const options = state.overview.pieces.map((p) => {
+    const root = state.overview.roots[p.root];
+    return `<option value="${escapeHtml(pieceKey(p))}">${escapeHtml(p.path || root)}</option>`;
+  }).join("");
+  $("piece-select").innerHTML = options;
+  $("palette-piece").innerHTML = `<option value="">(a piece)</option>` + options;
+}
+
+function fillLoadedSelects() {
+  const options = [...state.pieces.values()].map((p) =>
+    `<option value="${escapeHtml(p.id)}">${escapeHtml(p.name)}</option>`).join("");
+  for (const id of ["tween-from-piece", "tween-to-piece"]) {
+    const select = $(id), keep = select.value;
+    select.innerHTML = options;
+    if ([...select.options].some((o) => o.value === keep)) select.value = keep;
+    else if (state.piece) select.value = state.piece.id;
+  }
+}
+
+async function loadListed(key) {
+  const [root, ...rest] = key.split("/");
+  const piece = await api("POST", "/api/piece", { root: Number(root), path: rest.join("/") });
+  state.pieces.set(piece.id, piece);
+  fillLoadedSelects();
+  return piece;
+}
+
+async function usePiece(piece) {
+  state.piece = piece;
+  state.result = null; state.smoothed = null; state.tween = null;
+  state.cards = piece.moves.map((_, k) => ({ piece: piece.id, move: k }));
+  $("piece-name").textContent = `${piece.name}: ${piece.clip.frames} frames at ${piece.clip.fps.toFixed(1)} fps, ${piece.moves.length} moves`;
+  $("tween-from-piece").value = piece.id;
+  $("tween-to-piece").value = piece.id;
+  $("tween-to-frame").value = Math.min(60, piece.clip.frames - 1);
+  state.time = 0;
+  renderCards();
+  await regenerate();
+}
+
+async function uploadFiles(files) {
+  const list = [...files];
+  const motion = list.find((f) => /\.(bvh|amc)$/i.test(f.name));
+  if (!motion) throw new Error("expected a .bvh file, or an .amc file with its .asf");
+  const body = { name: motion.name, text: await motion.text() };
+  if (/\.amc$/i.test(motion.name)) {
+    const asf = list.find((f) => /\.asf$/i.test(f.name));
+    if (asf) body.asf = await asf.text();
+  }
+  const piece = await api("POST", "/api/upload", body);
+  state.pieces.set(piece.id, piece);
+  fillLoadedSelects();
+  await usePiece(piece);
+}
+
+// ---- the variation ----
+
+function triple(prefix) { return [0, 1, 2].map((k) => Number($(prefix + k).value)); }
+function setTriple(prefix, values) { values.forEach((v, k) => { $(prefix + k).value = v; }); }
+
+function offsetValue() { return Math.pow(10, Number($("offset").value)); }
+
+function showOffset() {
+  const v = offsetValue();
+  $("offset-value").textContent = v.toExponential(2);
+}
+
+// The varied initial condition follows the slider: the reference's x minus the offset.
+function icFromOffset() {
+  const ref = triple("r");
+  setTriple("i", [+(ref[0] - offsetValue()).toPrecision(12), ref[1], ref[2]]);
+}
+
+function systemDefaults() {
+  const info = state.overview.systems.find((s) => s.name === $("system").value);
+  setTriple("p", info.params);
+  setTriple("r", info.ref_ic);
+  icFromOffset();
+}
+
+const regenerate = coalesced(async () => {
+  if (!state.piece) return;
+  const length = $("length").value ? Number($("length").value) : null;
+  const answer = await api("POST", "/api/vary", {
+    piece: state.piece.id,
+    system: $("system").value,
+    params: triple("p"),
+    ref_ic: triple("r"),
+    ic: triple("i"),
+    mapping: $("mapping").value,
+    unit: $("unit").value,
+    length,
+  });
+  state.result = answer; state.resultKind = "variation"; state.smoothed = null;
+  const a = answer.analysis;
+  $("analysis").textContent = `${a.units} units; opening ${a.opening} as the source, ${a.boundaries} boundaries, ` +
+    `fraction kept ${a.fraction_kept.toFixed(3)}, ${a.distinct_units} of ${a.source_units} units played, longest run ${a.longest_run}`;
+  afterResult();
+});
+
+const playSequence = coalesced(async () => {
+  if (!state.cards.length) return;
+  const answer = await api("POST", "/api/shuffle", { cards: state.cards });
+  state.result = answer; state.resultKind = "shuffle"; state.smoothed = null;
+  afterResult();
+});
+
+function afterResult() {
+  renderMeasures(); renderReports(); renderExports(); renderCards();
+  drawFigures(); drawTimeline(); drawStage();
+}
+
+// ---- smoothing and tweens ----
+
+async function smoothNow() {
+  if (!state.result) throw new Error("make a variation or a sequence first");
+  const window = $("window").value ? Number($("window").value) : null;
+  state.smoothed = await api("POST", "/api/smooth", { result: state.result.result, method: $("method").value, window });
+  renderMeasures(); renderReports(); renderExports(); drawStage();
+}
+
+async function tweenNow() {
+  const frames = $("tween-frames").value ? Number($("tween-frames").value) : null;
+  state.tween = await api("POST", "/api/tween", {
+    from: { piece: $("tween-from-piece").value, frame: Number($("tween-from-frame").value) },
+    to: { piece: $("tween-to-piece").value, frame: Number($("tween-to-frame").value) },
+    frames,
+  });
+  $("explain").textContent = state.tween.explain;
+  renderExports(); drawStage();
+}
+
+// ---- panels ----
+
+function renderMeasures() {
+  const m = (state.smoothed || state.result || {}).measures;
+  if (!m) { $("measures").innerHTML = ""; return; }
+  const after = m.largest_jump_after_deg;
+  const mark = (v) => (v > m.corpus_p99_deg ? ' class="above"' : "");
+  $("measures").innerHTML =
+    `<tr><th>boundaries</th><td id="measure-boundaries">${m.boundaries}</td></tr>` +
+    `<tr><th>largest jump before</th><td id="measure-before"${mark(m.largest_jump_before_deg)}>${m.largest_jump_before_deg.toFixed(2)}&deg;</td></tr>` +
+    `<tr><th>largest jump after</th><td id="measure-after"${after == null ? "" : mark(after)}>${after == null ? "not smoothed" : after.toFixed(2) + "&deg;"}</td></tr>` +
+    `<tr><th>corpus p99 per frame</th><td>${m.corpus_p99_deg.toFixed(2)}&deg;</td></tr>` +
+    `<tr><th>length</th><td>${m.frames} frames, ${m.duration_s.toFixed(2)} s</td></tr>`;
+}
+
+function renderReports() {
+  const s = state.smoothed;
+  $("reports").textContent = s ? s.reports.map((r) =>
+    `frame ${r.frame}: before ${deg(r.before)} after ${deg(r.after)} (${r.after <= r.threshold ? "within p99" : "above p99"}) frames ${r.first}..=${r.last}`).join("\n") : "";
+}
+function deg(radians) { return (radians * 180 / Math.PI).toFixed(2); }
+
+function renderExports() {
+  const links = [];
+  const r = state.result;
+  const link = (id, result, kind, label) =>
+    links.push(`<a id="${id}" href="/api/export/${encodeURIComponent(result)}/${kind}" download>${label}</a>`);
+  if (r) {
+    link("export-raw", r.result, "raw.bvh", "raw BVH");
+    if (state.smoothed) link("export-smoothed", r.result, "smoothed.bvh", "smoothed BVH");
+    if (state.resultKind === "variation") {
+      link("export-map-json", r.result, "map.json", "map JSON");
+      for (const f of ["map", "attractor"]) for (const ext of ["png", "svg"]) link(`export-${f}-${ext}`, r.result, `${f}.${ext}`, `${f} ${ext.toUpperCase()}`);
+    }
+    link("export-command", r.result, "command.txt", "command");
+  }
+  if (state.tween) link("export-tween", state.tween.result, "raw.bvh", "tween BVH");
+  $("export-links").innerHTML = links.join(" ");
+  const commands = [];
+  if (state.smoothed) commands.push(state.smoothed.command); else if (r) commands.push(r.command);
+  if (state.tween) commands.push(state.tween.command);
+  $("command").textContent = commands.join("\n");
+}
+
+// ---- cards ----
+
+function cardContinues(k) {
+  if (k === 0) return true;
+  const a = state.cards[k - 1], b = state.cards[k];
+  return a.piece === b.piece && b.move === a.move + 1;
+}
+
+function renderCards() {
+  const box = $("cards");
+  box.innerHTML = "";
+  const playing = playingCard();
+  state.cards.forEach((card, k) => {
+    const piece = state.pieces.get(card.piece);
+    const range = piece.moves[card.move];
+    const div = document.createElement("div");
+    div.className = "card" + (cardContinues(k) ? "" : " boundary") + (k === playing ? " playing" : "");
+    div.dataset.index = k;
+    div.dataset.label = `${piece.name}@move:${card.move}`;
+    div.innerHTML = `${escapeHtml(piece.name)} <b>${card.move}</b> <span class="quiet">${range[0]}-${range[1]}</span>` +
+      `<button data-act="dup" title="duplicate">&#x29c9;</button><button data-act="del" title="delete">&times;</button>`;
+    box.appendChild(div);
+  });
+}
+
+function playingCard() {
+  if (state.resultKind !== "shuffle" || !state.result) return -1;
+  const frame = frameOf(state.result.clip);
+  const starts = state.result.card_start_frames;
+  let k = -1;
+  for (let i = 0; i < starts.length; i++) if (starts[i] <= frame) k = i;
+  return k;
+}
+
+function setupCards() {
+  const box = $("cards");
+  let drag = null;
+  box.addEventListener("click", (event) => {
+    const button = event.target.closest("button");
+    if (!button) return;
+    const k = Number(button.parentElement.dataset.index);
+    if (button.dataset.act === "del") state.cards.splice(k, 1);
+    else state.cards.splice(k + 1, 0, { ...state.cards[k] });
+    renderCards(); playSequence();
+  });
+  box.addEventListener("pointerdown", (event) => {
+    const card = event.target.closest(".card");
+    if (!card || event.target.closest("button")) return;
+    drag = { from: Number(card.dataset.index), element: card };
+    card.classList.add("dragging");
+    box.setPointerCapture(event.pointerId);
+    event.preventDefault();
+  });
+  box.addEventListener("pointerup", (event) => {
+    if (!drag) return;
+    const to = dropIndex(event.clientX, event.clientY, drag.from);
+    const from = drag.from;
+    drag.element.classList.remove("dragging");
+    drag = null;
+    if (to === from) return;
+    const [card] = state.cards.splice(from, 1);
+    state.cards.splice(to, 0, card);
+    renderCards(); playSequence();
+  });
+  box.addEventListener("pointercancel", () => { if (drag) drag.element.classList.remove("dragging"); drag = null; });
+}
+
+// The position a card dropped at (x, y) takes: before the first card whose centre is past it.
+function dropIndex(x, y, from) {
+  const cards = [...$("cards").querySelectorAll(".card")];
+  let index = cards.length - 1;
+  for (let k = 0; k < cards.length; k++) {
+    const r = cards[k].getBoundingClientRect();
+    const sameRow = y >= r.top && y <= r.bottom;
+    if ((sameRow && x < r.left + r.width / 2) || y < r.top) { index = k; break; }
+  }
+  return index > from && index !== cards.length - 1 ? index - 1 : index;
+}
+
+async function showPalette(key) {
+  if (!key) { $("palette").innerHTML = ""; return; }
+  const piece = await loadListed(key);
+  $("palette").innerHTML = piece.moves.map((m, k) =>
+    `<button data-piece="${escapeHtml(piece.id)}" data-move="${k}">+ ${escapeHtml(piece.name)} ${k} <span class="quiet">(${m[1] - m[0]} fr)</span></button>`).join("");
+}
+
+// ---- the player ----
+
+function shownClips() {
+  const list = [];
+  if (state.piece && $("show-source").checked) list.push({ label: "source", clip: state.piece.clip, alpha: 0.45 });
+  if (state.result && $("show-raw").checked) list.push({ label: state.resultKind === "shuffle" ? "sequence (raw)" : "variation (raw)", clip: state.result.clip, alpha: 1 });
+  if (state.smoothed && $("show-smoothed").checked) list.push({ label: "smoothed", clip: state.smoothed.clip, alpha: 1, wide: true });
+  if (state.tween && $("show-tween").checked) list.push({ label: "tween", clip: state.tween.clip, alpha: 1 });
+  return list;
+}
+
+function duration() {
+  return Math.max(0.001, ...shownClips().map((c) => c.clip.frames / c.clip.fps));
+}
+
+function frameOf(clip) {
+  let f = Math.floor(state.time * clip.fps + 1e-6);
+  if ($("loop").checked) f %= clip.frames;
+  return Math.max(0, Math.min(clip.frames - 1, f));
+}
+
+// Each clip's framing: the centre of its joints over all frames, and the floor height.
+const framings = new WeakMap();
+function framing(clip) {
+  let f = framings.get(clip);
+  if (f) return f;
+  const p = clip.positions;
+  let sx = 0, sz = 0, minY = Infinity, maxY = -Infinity, n = 0;
+  for (let i = 0; i < p.length; i += 3) { sx += p[i]; sz += p[i + 2]; minY = Math.min(minY, p[i + 1]); maxY = Math.max(maxY, p[i + 1]); n++; }
+  f = { cx: sx / n, cz: sz / n, floor: minY, cy: (minY + maxY) / 2, size: Math.max(clip.body_size, 1e-6) };
+  framings.set(clip, f);
+  return f;
+}
+
+function projector(f, pane) {
+  const cy = Math.cos(state.yaw), sy = Math.sin(state.yaw), cp = Math.cos(state.pitch), sp = Math.sin(state.pitch);
+  const distance = 3.2 * f.size / state.zoom, focal = Math.min(pane.w, pane.h) * 1.1;
+  return (x, y, z) => {
+    x -= f.cx; y -= f.cy; z -= f.cz;
+    const x1 = cy * x + sy * z, z1 = -sy * x + cy * z;
+    const y2 = cp * y - sp * z1, z2 = sp * y + cp * z1;
+    const depth = distance - z2;
+    const s = focal / Math.max(depth, 1e-6);
+    return [pane.x + pane.w / 2 + x1 * s, pane.y + pane.h / 2 - y2 * s, depth];
+  };
+}
+
+function drawFloor(g, f, project) {
+  g.strokeStyle = "#ddd"; g.lineWidth = 1;
+  const half = f.size * 1.5, step = f.size / 4;
+  for (let t = -half; t <= half + 1e-9; t += step) {
+    line(g, project(f.cx + t, f.floor, f.cz - half), project(f.cx + t, f.floor, f.cz + half));
+    line(g, project(f.cx - half, f.floor, f.cz + t), project(f.cx + half, f.floor, f.cz + t));
+  }
+}
+
+function line(g, a, b) { g.beginPath(); g.moveTo(a[0], a[1]); g.lineTo(b[0], b[1]); g.stroke(); }
+
+function drawFigure(g, clip, frame, project, alpha, wide) {
+  const n = clip.parents.length, p = clip.positions, base = frame * n * 3;
+  const at = (j) => project(p[base + 3 * j], p[base + 3 * j + 1], p[base + 3 * j + 2]);
+  const points = []; for (let j = 0; j < n; j++) points.push(at(j));
+  const colour = (j) => (clip.sides[j] === "L" ? LEFT : clip.sides[j] === "R" ? RIGHT : CENTRE);
+  g.globalAlpha = alpha; g.lineCap = "round";
+  const bones = [];
+  for (let j = 0; j < n; j++) if (clip.parents[j] != null) bones.push(j);
+  bones.sort((a, b) => points[b][2] - points[a][2]); // far to near
+  for (const j of bones) {
+    g.strokeStyle = colour(j); g.lineWidth = wide ? 4 : 3;
+    line(g, points[clip.parents[j]], points[j]);
+  }
+  for (let j = 0; j < n; j++) {
+    g.fillStyle = colour(j); g.beginPath(); g.arc(points[j][0], points[j][1], 2.5, 0, 2 * Math.PI); g.fill();
+  }
+  g.globalAlpha = 1;
+}
+
+function drawStage() {
+  const canvas = $("stage"), g = canvas.getContext("2d");
+  g.clearRect(0, 0, canvas.width, canvas.height);
+  const clips = shownClips();
+  if (!clips.length) return;
+  const overlay = $("layout").value === "overlay";
+  const panes = overlay ? 1 : clips.length;
+  const w = canvas.width / panes;
+  clips.forEach((c, k) => {
+    const pane = { x: overlay ? 0 : k * w, y: 18, w, h: canvas.height - 18 };
+    const f = framing(overlay ? clips[0].clip : c.clip);
+    const project = projector(f, pane);
+    if (!overlay || k === 0) drawFloor(g, f, project);
+    const frame = frameOf(c.clip);
+    drawFigure(g, c.clip, frame, project, overlay && k > 0 ? 0.85 : c.alpha, c.wide);
+    g.fillStyle = "#333"; g.font = "13px sans-serif";
+    const boundary = c.clip.boundaries.includes(frame) ? "  | boundary" : "";
+    g.fillText(`${c.label}: frame ${frame}${boundary}`, overlay ? 8 : pane.x + 8, overlay ? 14 + 15 * k : 14);
+  });
+  const total = duration();
+  $("scrub").value = Math.round(1000 * Math.min(state.time, total) / total);
+  $("time").textContent = `${state.time.toFixed(2)} s / ${total.toFixed(2)} s`;
+  if (state.resultKind === "shuffle") markPlayingCard();
+  drawCursor();
+}
+
+function markPlayingCard() {
+  const k = playingCard();
+  document.querySelectorAll("#cards .card").forEach((el, i) => el.classList.toggle("playing", i === k));
+}
+
+function tick(now) {
+  if (state.playing) {
+    if (state.lastTick != null) {
+      state.time += (now - state.lastTick) / 1000 * Number($("speed").value);
+      const total = duration();
+      if (state.time >= total) {
+        if ($("loop").checked) state.time %= total;
+        else { state.time = total; togglePlay(false); }
+      }
+    }
+    state.lastTick = now;
+    drawStage();
+  }
+  requestAnimationFrame(tick);
+}
+
+function togglePlay(play) {
+  state.playing = play ?? !state.playing;
+  state.lastTick = null;
+  $("play").textContent = state.playing ? "Pause" : "Play";
+}
+
+function setupStage() {
+  const canvas = $("stage");
+  let orbit = null;
+  canvas.addEventListener("pointerdown", (e) => { orbit = { x: e.clientX, y: e.clientY }; canvas.setPointerCapture(e.pointerId); });
+  canvas.addEventListener("pointermove", (e) => {
+    if (!orbit) return;
+    state.yaw += (e.clientX - orbit.x) * 0.01;
+    state.pitch = Math.max(-1.4, Math.min(1.4, state.pitch + (e.clientY - orbit.y) * 0.01));
+    orbit = { x: e.clientX, y: e.clientY };
+    drawStage();
+  });
+  canvas.addEventListener("pointerup", () => { orbit = null; });
+  canvas.addEventListener("wheel", (e) => {
+    e.preventDefault();
+    state.zoom = Math.max(0.2, Math.min(8, state.zoom * Math.exp(-e.deltaY * 0.001)));
+    drawStage();
+  }, { passive: false });
+  $("scrub").addEventListener("input", () => { state.time = Number($("scrub").value) / 1000 * duration(); drawStage(); });
+  $("play").addEventListener("click", () => togglePlay());
+  for (const id of ["layout", "show-source", "show-raw", "show-smoothed", "show-tween"]) $(id).addEventListener("change", drawStage);
+}
+
+// ---- timeline, map, attractor ----
+
+function timelineClip() { return state.result ? state.result.clip : state.piece ? state.piece.clip : null; }
+
+function drawTimeline() {
+  const canvas = $("timeline"), g = canvas.getContext("2d");
+  g.clearRect(0, 0, canvas.width, canvas.height);
+  const clip = timelineClip();
+  if (!clip) return;
+  const x = (frame) => frame / clip.frames * canvas.width;
+  g.fillStyle = "#eef"; g.fillRect(0, 8, canvas.width, 20);
+  if (state.highlight) { g.fillStyle = "rgba(0,114,178,0.35)"; g.fillRect(x(state.highlight[0]), 4, Math.max(2, x(state.highlight[1]) - x(state.highlight[0])), 28); }
+  g.fillStyle = "#d55e00";
+  for (const b of clip.boundaries) g.fillRect(x(b) - 0.5, 6, 1.5, 24);
+  drawCursor();
+}
+
+function drawCursor() {
+  const canvas = $("timeline"), g = canvas.getContext("2d"), clip = timelineClip();
+  if (!clip) return;
+  // Redraw lightly: the cursor is a thin line at the present frame.
+  const frame = frameOf(clip);
+  const x = frame / clip.frames * canvas.width;
+  if (drawCursor.last != null) {
+    const lx = drawCursor.last;
+    g.clearRect(lx - 2, 0, 4, 4); g.clearRect(lx - 2, 32, 4, 4);
+  }
+  g.fillStyle = "#000"; g.fillRect(x - 1, 0, 2, 4); g.fillRect(x - 1, 32, 2, 4);
+  drawCursor.last = x;
+  if (state.resultKind === "variation") drawAttractorMarker();
+}
+
+function runs(chosen) {
+  const list = []; let start = 0;
+  for (let i = 1; i <= chosen.length; i++) if (i === chosen.length || chosen[i] !== chosen[i - 1] + 1) { list.push([start, i]); start = i; }
+  return list;
+}
+
+function runFrames(run) {
+  const r = state.result, starts = r.unit_start_frames;
+  return [starts[run[0]], run[1] < starts.length ? starts[run[1]] : r.clip.frames];
+}
+
+function drawFigures() {
+  drawMap(); drawAttractor();
+}
+
+function signature(values) {
+  let h = 2166136261;
+  for (const v of values) { h ^= v; h = Math.imul(h, 16777619) >>> 0; }
+  return h.toString(16);
+}
+
+function drawMap() {
+  const canvas = $("map"), g = canvas.getContext("2d");
+  g.clearRect(0, 0, canvas.width, canvas.height);
+  if (state.resultKind !== "variation") { canvas.dataset.signature = ""; return; }
+  const map = state.result.map, chosen = map.chosen, units = map.units.length;
+  canvas.dataset.signature = signature(chosen);
+  canvas.dataset.boundaries = String(map.boundaries.length);
+  const pad = 30, w = canvas.width - pad - 8, h = canvas.height - pad - 20;
+  const px = (i) => pad + i / Math.max(1, chosen.length - 1) * w;
+  const py = (u) => 12 + h - u / Math.max(1, units - 1) * h;
+  g.strokeStyle = "#ccc"; g.strokeRect(pad, 12, w, h);
+  g.fillStyle = "#555"; g.font = "11px sans-serif";
+  g.fillText(`output position (${map.unit})`, pad, canvas.height - 4);
+  g.save(); g.translate(10, 12 + h); g.rotate(-Math.PI / 2); g.fillText("source unit", 0, 0); g.restore();
+  runs(chosen).forEach((run, k) => {
+    const hot = state.highlight && runFrames(run)[0] === state.highlight[0];
+    g.strokeStyle = hot ? "#000" : ["#0072b2", "#009e73", "#cc79a7", "#e69f00"][k % 4];
+    g.lineWidth = hot ? 3 : 1.5;
+    g.beginPath(); g.moveTo(px(run[0]), py(chosen[run[0]]));
+    g.lineTo(px(run[1] - 1), py(chosen[run[1] - 1])); g.stroke();
+    if (run[1] - run[0] === 1) { g.fillStyle = g.strokeStyle; g.fillRect(px(run[0]) - 1, py(chosen[run[0]]) - 1, 2, 2); }
+  });
+  g.fillStyle = "#d55e00";
+  g.fillText(`${map.boundaries.length} boundaries`, canvas.width - 90, 10);
+}
+
+let attractorProjection = null;
+function drawAttractor() {
+  const canvas = $("attractor"), g = canvas.getContext("2d");
+  g.clearRect(0, 0, canvas.width, canvas.height);
+  if (state.resultKind !== "variation") { attractorProjection = null; return; }
+  const a = state.result.attractor;
+  const all = a.reference.concat(a.variation);
+  let minX = Infinity, maxX = -Infinity, minZ = Infinity, maxZ = -Infinity;
+  for (const p of all) { minX = Math.min(minX, p[0]); maxX = Math.max(maxX, p[0]); minZ = Math.min(minZ, p[2]); maxZ = Math.max(maxZ, p[2]); }
+  const s = Math.min((canvas.width - 20) / (maxX - minX || 1), (canvas.height - 30) / (maxZ - minZ || 1));
+  const project = (p) => [10 + (p[0] - minX) * s, canvas.height - 10 - (p[2] - minZ) * s];
+  attractorProjection = project;
+  const path = (points, colour, width) => {
+    g.strokeStyle = colour; g.lineWidth = width; g.beginPath();
+    points.forEach((p, i) => { const q = project(p); if (i) g.lineTo(q[0], q[1]); else g.moveTo(q[0], q[1]); });
+    g.stroke();
+  };
+  path(a.reference, "rgba(120,120,120,0.7)", 1);
+  path(a.variation, "rgba(230,120,0,0.8)", 1);
+  g.fillStyle = "#333"; g.font = "11px sans-serif";
+  g.fillText(`${state.result.map.system}: reference (grey), variation (orange); x against z`, 10, 12);
+  drawAttractorMarker();
+}
+
+function drawAttractorMarker() {
+  if (!attractorProjection || !state.result || !state.result.attractor) return;
+  const canvas = $("attractor"), g = canvas.getContext("2d");
+  const starts = state.result.unit_start_frames, frame = frameOf(state.result.clip);
+  let position = 0;
+  for (let i = 0; i < starts.length; i++) if (starts[i] <= frame) position = i;
+  const q = attractorProjection(state.result.attractor.samples[position]);
+  if (drawAttractorMarker.last) {
+    // Repaint the whole figure only when the marker moves far enough to matter.
+    const [lx, ly] = drawAttractorMarker.last;
+    if (Math.hypot(lx - q[0], ly - q[1]) < 1) return;
+    drawAttractorMarker.last = null;
+    drawAttractor();
+    return;
+  }
+  g.fillStyle = "#000"; g.beginPath(); g.arc(q[0], q[1], 4, 0, 2 * Math.PI); g.fill();
+  drawAttractorMarker.last = q;
+}
+
+function highlightRunAt(position) {
+  const chosen = state.result.map.chosen;
+  const run = runs(chosen).find((r) => position >= r[0] && position < r[1]);
+  state.highlight = run ? runFrames(run) : null;
+  drawTimeline(); drawMap();
+}
+
+function setupFigures() {
+  const map = $("map");
+  const positionAt = (e) => {
+    const r = map.getBoundingClientRect(), pad = 30, w = map.width - pad - 8;
+    const x = (e.clientX - r.left) * map.width / r.width;
+    const n = state.result.map.chosen.length;
+    return Math.max(0, Math.min(n - 1, Math.round((x - pad) / w * (n - 1))));
+  };
+  map.addEventListener("mousemove", (e) => { if (state.resultKind === "variation") highlightRunAt(positionAt(e)); });
+  map.addEventListener("click", (e) => {
+    if (state.resultKind !== "variation") return;
+    highlightRunAt(positionAt(e));
+    if (state.highlight) { state.time = state.highlight[0] / state.result.clip.fps; drawStage(); }
+  });
+  const attractor = $("attractor");
+  attractor.addEventListener("mousemove", (e) => {
+    if (!attractorProjection) return;
+    const r = attractor.getBoundingClientRect();
+    const x = (e.clientX - r.left) * attractor.width / r.width, y = (e.clientY - r.top) * attractor.height / r.height;
+    let best = 0, bestDistance = Infinity;
+    state.result.attractor.samples.forEach((p, i) => {
+      const q = attractorProjection(p), d = Math.hypot(q[0] - x, q[1] - y);
+      if (d < bestDistance) { bestDistance = d; best = i; }
+    });
+    if (bestDistance < 12) highlightRunAt(best);
+  });
+  $("timeline").addEventListener("click", (e) => {
+    const r = $("timeline").getBoundingClientRect(), clip = timelineClip();
+    if (!clip) return;
+    state.time = (e.clientX - r.left) / r.width * clip.frames / clip.fps;
+    drawStage();
+  });
+}
+
+// ---- start ----
+
+function escapeHtml(text) {
+  return String(text).replace(/[&<>"']/g, (c) => ({ "&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;", "'": "&#39;" }[c]));
+}
+
+function guard(work) { return (...args) => Promise.resolve().then(() => work(...args)).catch(showError); }
+
+async function start() {
+  state.overview = await api("GET", "/api/overview");
+  $("system").innerHTML = state.overview.systems.map((s) => `<option>${s.name}</option>`).join("");
+  $("mapping").innerHTML = state.overview.mappings.map((m) => `<option>${m}</option>`).join("");
+  $("method").innerHTML = state.overview.tween_methods.map((m) => `<option>${m}</option>`).join("");
+  fillPieceSelects();
+  systemDefaults(); showOffset();
+  setupStage(); setupCards(); setupFigures();
+  $("load-piece").addEventListener("click", guard(async () => usePiece(await loadListed($("piece-select").value))));
+  $("upload").addEventListener("change", guard(async (e) => { await uploadFiles(e.target.files); e.target.value = ""; }));
+  $("system").addEventListener("change", () => { systemDefaults(); regenerate(); });
+  $("offset").addEventListener("input", () => { showOffset(); icFromOffset(); regenerate(); });
+  for (const id of ["mapping", "unit", "length", "p0", "p1", "p2", "i0", "i1", "i2"]) $(id).addEventListener("change", () => regenerate());
+  for (const id of ["r0", "r1", "r2"]) $(id).addEventListener("change", () => { icFromOffset(); regenerate(); });
+  $("palette-piece").addEventListener("change", guard(() => showPalette($("palette-piece").value)));
+  $("palette").addEventListener("click", (e) => {
+    const button = e.target.closest("button");
+    if (!button) return;
+    state.cards.push({ piece: button.dataset.piece, move: Number(button.dataset.move) });
+    renderCards(); playSequence();
+  });
+  $("smooth").addEventListener("click", guard(smoothNow));
+  $("tween").addEventListener("click", guard(tweenNow));
+  $("tween-from-now").addEventListener("click", () => { if (state.piece) $("tween-from-frame").value = frameOf(state.piece.clip); });
+  $("tween-to-now").addEventListener("click", () => { if (state.piece) $("tween-to-frame").value = frameOf(state.piece.clip); });
+  requestAnimationFrame(tick);
+  $("status").textContent = state.overview.pieces.length ? "ready: choose a piece" : "ready: upload a piece";
+  // A link can name a piece and settings: ?piece=0/NAME.bvh&unit=move&offset=-1&smooth=1
+  const query = new URLSearchParams(location.search);
+  if (query.get("unit")) $("unit").value = query.get("unit");
+  if (query.get("offset")) { $("offset").value = query.get("offset"); showOffset(); icFromOffset(); }
+  if (query.get("piece")) {
+    $("piece-select").value = query.get("piece");
+    await usePiece(await loadListed(query.get("piece")));
+    if (query.get("smooth")) await smoothNow();
+  }
+}
+
+start().catch(showError);

@@ -1,0 +1,52 @@
+//! The studio's one error type: every message is the one line the CLI would print.
+
+use axum::http::StatusCode;
+use axum::response::{IntoResponse, Response};
+
+#[derive(Debug, thiserror::Error)]
+pub enum StudioError {
+    /// A file, setting or upload the crates refused (the crate's own message).
+    #[error(transparent)]
+    Motion(#[from] choreo_motion::MotionError),
+    #[error(transparent)]
+    Chaos(#[from] choreo_chaos::ChaosError),
+    #[error(transparent)]
+    Tween(#[from] choreo_tween::TweenError),
+    #[error(transparent)]
+    Render(#[from] choreo_render::RenderError),
+    /// A request the studio refuses: a path outside the corpus roots, a bad setting.
+    #[error("{0}")]
+    Refused(String),
+    /// Something the request names that the studio does not hold (a piece, a result).
+    #[error("{0}")]
+    NotFound(String),
+    /// An upload beyond the limits.
+    #[error("{0}")]
+    TooLarge(String),
+}
+
+pub type Result<T, E = StudioError> = std::result::Result<T, E>;
+
+impl StudioError {
+    /// The HTTP status of this error.
+    pub fn status(&self) -> StatusCode {
+        match self {
+            StudioError::NotFound(_) => StatusCode::NOT_FOUND,
+            StudioError::TooLarge(_) => StatusCode::PAYLOAD_TOO_LARGE,
+            StudioError::Refused(_) => StatusCode::FORBIDDEN,
+            _ => StatusCode::UNPROCESSABLE_ENTITY,
+        }
+    }
+
+    /// The message on one line, as `choreo` prints it after `choreo: error: `.
+    pub fn one_line(&self) -> String {
+        self.to_string().replace('\n', " ")
+    }
+}
+
+impl IntoResponse for StudioError {
+    fn into_response(self) -> Response {
+        let body = serde_json::json!({ "error": self.one_line() });
+        (self.status(), axum::Json(body)).into_response()
+    }
+}

@@ -1,0 +1,1077 @@
+//! The studio's work, without HTTP: pieces, variations, hand-shuffles, smoothing,
+//! tweens and exports, each over the same crate functions the `choreo` commands use.
+//! The HTTP layer ([`crate::http`]) only decodes requests and encodes these answers.
+
+use crate::error::{Result, StudioError};
+use crate::roots::{ListedPiece, Roots};
+use crate::store::Store;
+use crate::view::{clip_view, ClipView};
+use choreo_chaos::{
+    assemble, default_variation_ic, sample_trajectory, units_of, Analysis, DynamicalSystem,
+    Mapping, Sampling, System, UnitKind, Variation, Varier, Wrapping,
+};
+use choreo_motion::asf::{parse_amc, parse_asf};
+use choreo_motion::bvh::{parse_bvh, write_bvh};
+use choreo_motion::load::{clip_format, find_clip_files, load_clip, ClipFormat, LoadOptions};
+use choreo_motion::reduce::reduce_to_main_joints;
+use choreo_motion::Clip;
+use choreo_render::attractor::{AttractorFigure, LabelledState};
+use choreo_render::map::VariationMapFigure;
+use choreo_render::{render, tick, Format};
+use choreo_tween::learn::{learn, LearnOptions};
+use choreo_tween::smooth::{largest_joint_change, smooth, BoundaryReport};
+use choreo_tween::{Model, TweenOptions, TweenRequest, Tweener};
+use serde::{Deserialize, Serialize};
+use std::ops::Range;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::{Arc, Mutex};
+
+/// The largest upload accepted, in bytes (BVH text, or AMC and ASF together).
+pub const MAX_UPLOAD_BYTES: usize = 48 * 1024 * 1024;
+/// The most frames an uploaded clip may hold (about 14 minutes at 120 fps).
+pub const MAX_UPLOAD_FRAMES: usize = 100_000;
+/// The most output units a variation may ask for.
+pub const MAX_VARIATION_UNITS: usize = 200_000;
+/// The most cards a hand-shuffled sequence may hold.
+pub const MAX_CARDS: usize = 500;
+/// Pieces and results kept in memory (the oldest go first).
+pub const KEPT_PIECES: usize = 48;
+pub const KEPT_RESULTS: usize = 64;
+/// The most states of a trajectory in the attractor figure.
+const MAX_FIGURE_STATES: usize = 200_000;
+/// The most points of a trajectory sent to the page for drawing.
+const MAX_DRAWN_POINTS: usize = 6000;
+
+/// How the studio is set up.
+#[derive(Debug, Clone)]
+pub struct StudioConfig {
+    /// `--corpus`: a model file (.json) and/or motion files and folders. Folders and
+    /// files are the roots pieces may be read from; a model without clips serves none.
+    pub corpus: Vec<PathBuf>,
+    /// How AMC files are read.
+    pub load: LoadOptions,
+}
+
+/// A loaded piece: a corpus file or an upload, with its moves.
+#[derive(Debug)]
+pub struct Piece {
+    pub id: String,
+    pub name: String,
+    /// How a command line names it (the path as given under its root, or the upload's name).
+    pub command_path: String,
+    pub clip: Clip,
+    pub moves: Vec<Range<usize>>,
+}
+
+/// What a result holds besides its clip, for figures and exports.
+#[derive(Debug, Clone, Serialize)]
+pub struct VariationMap {
+    pub source: String,
+    pub system: &'static str,
+    pub params: [f64; 3],
+    pub ref_ic: [f64; 3],
+    pub ic: [f64; 3],
+    pub mapping: &'static str,
+    pub unit: String,
+    pub units: Vec<[usize; 2]>,
+    pub chosen: Vec<usize>,
+    pub boundaries: Vec<usize>,
+}
+
+/// A made result: a variation, a hand-shuffled sequence or a tween.
+#[derive(Debug)]
+struct Outcome {
+    name: String,
+    raw: Clip,
+    boundaries: Vec<usize>,
+    map: Option<VariationMap>,
+    attractor: Option<AttractorFigure>,
+    smoothed: Option<Clip>,
+    command: String,
+    raw_file: String,
+}
+
+/// The studio: its corpus roots, its tween model and what the page has made.
+pub struct Studio {
+    roots: Roots,
+    corpus_args: Vec<PathBuf>,
+    load: LoadOptions,
+    tweener: Arc<Tweener>,
+    pieces: Mutex<Store<Arc<Piece>>>,
+    results: Mutex<Store<Arc<Mutex<Outcome>>>>,
+    next_id: AtomicU64,
+}
+
+// ---- requests and answers (JSON) ----
+
+#[derive(Debug, Serialize)]
+pub struct Overview {
+    pub roots: Vec<String>,
+    pub pieces: Vec<ListedPiece>,
+    pub model: ModelSummary,
+    pub systems: Vec<SystemInfo>,
+    pub mappings: Vec<&'static str>,
+    pub tween_methods: Vec<&'static str>,
+    pub limits: Limits,
+}
+
+#[derive(Debug, Serialize)]
+pub struct ModelSummary {
+    pub clips: usize,
+    pub postures: usize,
+    pub posture_rate: f64,
+    /// The corpus's 99th percentile of the largest joint change, degrees per second.
+    pub frame_change_p99_deg_per_s: f64,
+}
+
+#[derive(Debug, Serialize)]
+pub struct SystemInfo {
+    pub name: &'static str,
+    pub params: [f64; 3],
+    pub ref_ic: [f64; 3],
+}
+
+#[derive(Debug, Serialize)]
+pub struct Limits {
+    pub upload_bytes: usize,
+    pub upload_frames: usize,
+}
+
+#[derive(Debug, Deserialize)]
+pub struct PieceRequest {
+    pub root: usize,
+    pub path: String,
+}
+
+#[derive(Debug, Deserialize)]
+pub struct UploadRequest {
+    /// The uploaded file's name (its extension says BVH or AMC).
+    pub name: String,
+    /// The BVH or AMC text.
+    pub text: String,
+    /// The ASF text, for an AMC.
+    #[serde(default)]
+    pub asf: Option<String>,
+    /// The AMC's frame rate (default 120).
+    #[serde(default)]
+    pub amc_fps: Option<f64>,
+}
+
+#[derive(Debug, Serialize)]
+pub struct PieceAnswer {
+    pub id: String,
+    pub name: String,
+    pub command_path: String,
+    pub clip: ClipView,
+    /// Each move as `[start, end)` frames (`--unit move`).
+    pub moves: Vec<[usize; 2]>,
+}
+
+#[derive(Debug, Deserialize)]
+pub struct VaryRequest {
+    pub piece: String,
+    #[serde(default = "default_system")]
+    pub system: String,
+    pub params: Option<[f64; 3]>,
+    pub ref_ic: Option<[f64; 3]>,
+    pub ic: Option<[f64; 3]>,
+    #[serde(default = "default_mapping")]
+    pub mapping: String,
+    #[serde(default = "default_unit")]
+    pub unit: String,
+    pub length: Option<usize>,
+}
+
+fn default_system() -> String {
+    "lorenz".into()
+}
+fn default_mapping() -> String {
+    "nearest".into()
+}
+fn default_unit() -> String {
+    "frame".into()
+}
+
+#[derive(Debug, Serialize)]
+pub struct VaryAnswer {
+    pub result: String,
+    pub clip: ClipView,
+    pub map: VariationMap,
+    /// The output frame where each output position's unit starts.
+    pub unit_start_frames: Vec<usize>,
+    pub attractor: AttractorView,
+    pub analysis: Analysis,
+    pub measures: Measures,
+    pub command: String,
+}
+
+/// Trajectories for drawing (thinned evenly to at most a few thousand points).
+#[derive(Debug, Serialize)]
+pub struct AttractorView {
+    pub reference: Vec<[f32; 3]>,
+    pub variation: Vec<[f32; 3]>,
+    /// The variation's sample at each output position (the state that chose its unit).
+    pub samples: Vec<[f32; 3]>,
+    /// The reference state labelling each source unit.
+    pub labels: Vec<[f32; 3]>,
+}
+
+#[derive(Debug, Serialize, Default)]
+pub struct Measures {
+    pub boundaries: usize,
+    /// The largest joint change at a boundary, before smoothing (degrees per frame).
+    pub largest_jump_before_deg: f64,
+    /// The same after smoothing, over the replaced windows.
+    pub largest_jump_after_deg: Option<f64>,
+    /// The corpus's p99 of the largest joint change at the clip's frame time (degrees).
+    pub corpus_p99_deg: f64,
+    pub frames: usize,
+    pub duration_s: f64,
+}
+
+#[derive(Debug, Deserialize)]
+pub struct Card {
+    pub piece: String,
+    /// The move's index in the piece (`FILE@move:K`).
+    #[serde(rename = "move")]
+    pub move_index: usize,
+}
+
+#[derive(Debug, Deserialize)]
+pub struct ShuffleRequest {
+    pub cards: Vec<Card>,
+}
+
+#[derive(Debug, Serialize)]
+pub struct ShuffleAnswer {
+    pub result: String,
+    pub clip: ClipView,
+    /// Output frames where a card does not continue the previous one.
+    pub boundaries: Vec<usize>,
+    /// The output frame where each card starts.
+    pub card_start_frames: Vec<usize>,
+    pub measures: Measures,
+    pub command: String,
+}
+
+#[derive(Debug, Deserialize)]
+pub struct SmoothRequest {
+    pub result: String,
+    /// The tween method (`motionmind`, the corpus-learned default).
+    #[serde(default)]
+    pub method: Option<String>,
+    /// Frames replaced on each side of a boundary (default: grown until within p99).
+    pub window: Option<usize>,
+}
+
+#[derive(Debug, Serialize)]
+pub struct SmoothAnswer {
+    pub result: String,
+    pub clip: ClipView,
+    pub reports: Vec<BoundaryReport>,
+    pub measures: Measures,
+    pub command: String,
+}
+
+#[derive(Debug, Deserialize)]
+pub struct Posture {
+    pub piece: String,
+    pub frame: usize,
+}
+
+#[derive(Debug, Deserialize)]
+pub struct TweenRequestBody {
+    pub from: Posture,
+    pub to: Posture,
+    /// Frames strictly between A and B (default: chosen from the corpus).
+    pub frames: Option<usize>,
+}
+
+#[derive(Debug, Serialize)]
+pub struct TweenAnswer {
+    pub result: String,
+    pub clip: ClipView,
+    /// What `choreo tween --explain` prints about it.
+    pub explain: String,
+    pub command: String,
+}
+
+/// The tween methods the studio offers (the model's own search).
+pub const TWEEN_METHODS: [&str; 1] = ["motionmind"];
+
+/// An export: bytes, their media type and a file name.
+pub struct Export {
+    pub bytes: Vec<u8>,
+    pub content_type: &'static str,
+    pub file_name: String,
+}
+
+impl Studio {
+    /// Opens the corpus: learns the tween model from its clips (or loads a `.json` model).
+    pub fn open(config: StudioConfig) -> Result<Studio> {
+        let (models, clips): (Vec<&PathBuf>, Vec<&PathBuf>) = config.corpus.iter().partition(|p| {
+            p.extension()
+                .is_some_and(|e| e.eq_ignore_ascii_case("json"))
+        });
+        if models.len() > 1 {
+            return Err(StudioError::Refused(
+                "--corpus: expected at most one model file (.json)".into(),
+            ));
+        }
+        let clip_paths: Vec<PathBuf> = clips.into_iter().cloned().collect();
+        let roots = Roots::new(&clip_paths)?;
+        let model = match models.first() {
+            Some(path) => Model::load(path)?,
+            None => learn_corpus(&clip_paths, &config.load)?,
+        };
+        Ok(Studio {
+            roots,
+            corpus_args: config.corpus,
+            load: config.load,
+            tweener: Arc::new(Tweener::new(model, TweenOptions::default())),
+            pieces: Mutex::new(Store::new(KEPT_PIECES)),
+            results: Mutex::new(Store::new(KEPT_RESULTS)),
+            next_id: AtomicU64::new(1),
+        })
+    }
+
+    fn fresh_id(&self, prefix: &str) -> String {
+        format!("{prefix}{}", self.next_id.fetch_add(1, Ordering::Relaxed))
+    }
+
+    /// The roots, the pieces under them, the model and the choices the page offers.
+    pub fn overview(&self) -> Overview {
+        let model = &self.tweener.model;
+        let systems = ["lorenz", "rossler"]
+            .iter()
+            .filter_map(|name| System::from_name(name, None).ok())
+            .map(|system| SystemInfo {
+                name: system.name(),
+                params: system.params(),
+                ref_ic: system.default_initial_condition(),
+            })
+            .collect();
+        Overview {
+            roots: self
+                .roots
+                .roots()
+                .iter()
+                .map(|r| r.given.display().to_string())
+                .collect(),
+            pieces: self.roots.list(),
+            model: ModelSummary {
+                clips: model.clips,
+                postures: model.postures,
+                posture_rate: model.posture_rate,
+                frame_change_p99_deg_per_s: model.frame_change_p99.to_degrees(),
+            },
+            systems,
+            mappings: vec!["nearest", "dabby", "nearest-x"],
+            tween_methods: TWEEN_METHODS.to_vec(),
+            limits: Limits {
+                upload_bytes: MAX_UPLOAD_BYTES,
+                upload_frames: MAX_UPLOAD_FRAMES,
+            },
+        }
+    }
+
+    /// Loads a clip file under a corpus root.
+    pub fn load_piece(&self, request: &PieceRequest) -> Result<PieceAnswer> {
+        let path = self.roots.resolve(request.root, &request.path)?;
+        let id = format!("corpus:{}:{}", request.root, request.path);
+        if let Some(piece) = self.pieces.lock().expect("piece store").get(&id) {
+            return Ok(piece_answer(&piece));
+        }
+        let clip = load_clip(&path, &self.load)?;
+        let piece = self.keep_piece(id, path.display().to_string(), clip)?;
+        Ok(piece_answer(&piece))
+    }
+
+    /// Reads an uploaded BVH, or an AMC with its ASF.
+    pub fn upload(&self, request: &UploadRequest) -> Result<PieceAnswer> {
+        let size = request.text.len() + request.asf.as_ref().map_or(0, String::len);
+        if size > MAX_UPLOAD_BYTES {
+            return Err(StudioError::TooLarge(format!(
+                "{}: {size} bytes, expected at most {MAX_UPLOAD_BYTES}",
+                request.name
+            )));
+        }
+        let name = Path::new(&request.name)
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let path = Path::new(&name);
+        let mut clip = match clip_format(path) {
+            Some(ClipFormat::Bvh) => parse_bvh(&request.text, path)?,
+            Some(ClipFormat::Amc) => {
+                let Some(asf_text) = &request.asf else {
+                    return Err(StudioError::Refused(format!(
+                        "{name}: an AMC needs its ASF skeleton; upload both files"
+                    )));
+                };
+                let asf = parse_asf(asf_text, Path::new("uploaded.asf"))?;
+                let amc = parse_amc(&request.text, path, &asf)?;
+                asf.clip(&amc, request.amc_fps.unwrap_or(self.load.amc_fps), "")?
+            }
+            None => {
+                return Err(StudioError::Refused(format!(
+                    "{name:?}: expected a motion file ending in .bvh or .amc"
+                )))
+            }
+        };
+        if clip.frames() > MAX_UPLOAD_FRAMES {
+            return Err(StudioError::TooLarge(format!(
+                "{name}: {} frames, expected at most {MAX_UPLOAD_FRAMES}",
+                clip.frames()
+            )));
+        }
+        clip.name = path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let id = self.fresh_id("upload:");
+        let piece = self.keep_piece(id, name, clip)?;
+        Ok(piece_answer(&piece))
+    }
+
+    fn keep_piece(&self, id: String, command_path: String, clip: Clip) -> Result<Arc<Piece>> {
+        if clip.poses.is_empty() {
+            return Err(StudioError::Refused(format!(
+                "{command_path}: expected at least one frame"
+            )));
+        }
+        let moves = units_of(&clip, &UnitKind::parse("move")?)?;
+        let piece = Arc::new(Piece {
+            name: clip.name.clone(),
+            id: id.clone(),
+            command_path,
+            clip,
+            moves,
+        });
+        self.pieces
+            .lock()
+            .expect("piece store")
+            .insert(id, piece.clone());
+        Ok(piece)
+    }
+
+    fn piece(&self, id: &str) -> Result<Arc<Piece>> {
+        self.pieces
+            .lock()
+            .expect("piece store")
+            .get(id)
+            .ok_or_else(|| {
+                StudioError::NotFound(format!("piece {id:?}: not loaded (load it first)"))
+            })
+    }
+
+    fn outcome(&self, id: &str) -> Result<Arc<Mutex<Outcome>>> {
+        self.results
+            .lock()
+            .expect("result store")
+            .get(id)
+            .ok_or_else(|| {
+                StudioError::NotFound(format!("result {id:?}: not found (make it again)"))
+            })
+    }
+
+    fn keep_outcome(&self, outcome: Outcome) -> String {
+        let id = self.fresh_id("r");
+        self.results
+            .lock()
+            .expect("result store")
+            .insert(id.clone(), Arc::new(Mutex::new(outcome)));
+        id
+    }
+
+    /// A chaotic variation of a piece with its map and attractor, as `choreo vary` makes it.
+    pub fn vary(&self, request: &VaryRequest) -> Result<VaryAnswer> {
+        let piece = self.piece(&request.piece)?;
+        let system = System::from_name(&request.system, request.params)?;
+        let mapping = Mapping::from_name(&request.mapping)?;
+        let unit_kind = UnitKind::parse(&request.unit)?;
+        let ref_ic = request
+            .ref_ic
+            .unwrap_or_else(|| system.default_initial_condition());
+        let ic = request.ic.unwrap_or_else(|| default_variation_ic(ref_ic));
+        let units = units_of(&piece.clip, &unit_kind)?;
+        let source_units = units.len();
+        let length = request.length.unwrap_or(source_units);
+        if length == 0 || length > MAX_VARIATION_UNITS {
+            return Err(StudioError::Refused(format!(
+                "length {length}: expected 1 to {MAX_VARIATION_UNITS} units"
+            )));
+        }
+        let mut wrapping = Wrapping::new(system, source_units);
+        wrapping.reference_ic = ref_ic;
+        let varier = Varier::new(wrapping, source_units, mapping)?;
+        let variation = varier.vary(ic, length)?;
+        let assembled = assemble(&piece.clip, &units, &variation)?;
+        let attractor = attractor_figure(&varier, ic, length, &piece.name)?;
+        let map = VariationMap {
+            source: piece.command_path.clone(),
+            system: system.name(),
+            params: system.params(),
+            ref_ic,
+            ic,
+            mapping: mapping.name(),
+            unit: unit_kind.name(),
+            units: units.iter().map(|r| [r.start, r.end]).collect(),
+            chosen: variation.chosen.clone(),
+            boundaries: assembled.boundary_frames.clone(),
+        };
+        let triple = |v: [f64; 3]| v.map(|x| x.to_string()).join(",");
+        let stem = file_stem_of(&piece.name);
+        let command = format!(
+            "choreo vary {} --system {} --params {} --ref-ic {} --ic {} --mapping {} --unit {}{} -o {stem}_variation.bvh --map {stem}_variation.json",
+            quote(&piece.command_path),
+            system.name(),
+            triple(system.params()),
+            triple(ref_ic),
+            triple(ic),
+            mapping.name(),
+            unit_kind.name(),
+            request.length.map_or(String::new(), |l| format!(" --length {l}")),
+        );
+        let measures = self.measures(&assembled.clip, &assembled.boundary_frames, None);
+        let clip = clip_view(&assembled.clip, &assembled.boundary_frames);
+        let attractor_view = AttractorView {
+            reference: thin(&attractor.reference),
+            variation: thin(&attractor.variation),
+            samples: attractor
+                .variation_samples
+                .iter()
+                .map(|s| to_f32(*s))
+                .collect(),
+            labels: attractor.units.iter().map(|u| to_f32(u.state)).collect(),
+        };
+        let analysis = variation.analyse(source_units);
+        let result = self.keep_outcome(Outcome {
+            name: format!("{stem}_variation"),
+            raw: assembled.clip,
+            boundaries: assembled.boundary_frames,
+            map: Some(map.clone()),
+            attractor: Some(attractor),
+            smoothed: None,
+            command: command.clone(),
+            raw_file: format!("{stem}_variation.bvh"),
+        });
+        Ok(VaryAnswer {
+            result,
+            clip,
+            map,
+            unit_start_frames: assembled.unit_start_frames,
+            attractor: attractor_view,
+            analysis,
+            measures,
+            command,
+        })
+    }
+
+    /// A hand-shuffled sequence of moves (from one piece or several on one skeleton).
+    pub fn shuffle(&self, request: &ShuffleRequest) -> Result<ShuffleAnswer> {
+        if request.cards.is_empty() || request.cards.len() > MAX_CARDS {
+            return Err(StudioError::Refused(format!(
+                "{} cards: expected 1 to {MAX_CARDS}",
+                request.cards.len()
+            )));
+        }
+        // The distinct pieces, in order of first use.
+        let mut pieces: Vec<Arc<Piece>> = Vec::new();
+        let mut chosen_piece = Vec::with_capacity(request.cards.len());
+        for card in &request.cards {
+            let index = match pieces.iter().position(|p| p.id == card.piece) {
+                Some(index) => index,
+                None => {
+                    pieces.push(self.piece(&card.piece)?);
+                    pieces.len() - 1
+                }
+            };
+            let piece = &pieces[index];
+            if card.move_index >= piece.moves.len() {
+                return Err(StudioError::Refused(format!(
+                    "{}@move:{}: the piece has {} moves (0 to {})",
+                    piece.command_path,
+                    card.move_index,
+                    piece.moves.len(),
+                    piece.moves.len().saturating_sub(1)
+                )));
+            }
+            chosen_piece.push(index);
+        }
+        // One source: the pieces end to end (on their main joints when there are
+        // several), and every piece's moves as units of it.
+        let (source, units) = if pieces.len() == 1 {
+            (pieces[0].clip.clone(), pieces[0].moves.clone())
+        } else {
+            concatenate(&pieces)?
+        };
+        let mut first_unit = Vec::with_capacity(pieces.len());
+        let mut count = 0;
+        for piece in &pieces {
+            first_unit.push(count);
+            count += piece.moves.len();
+        }
+        let chosen: Vec<usize> = request
+            .cards
+            .iter()
+            .zip(&chosen_piece)
+            .map(|(card, &p)| first_unit[p] + card.move_index)
+            .collect();
+        let assembled = assemble(&source, &units, &Variation::from_chosen(chosen))?;
+        let segments: Vec<String> = request
+            .cards
+            .iter()
+            .zip(&chosen_piece)
+            .map(|(card, &p)| {
+                format!(
+                    "{}@move:{}",
+                    quote(&pieces[p].command_path),
+                    card.move_index
+                )
+            })
+            .collect();
+        let command = format!("choreo splice {} -o shuffle.bvh", segments.join(" "));
+        let measures = self.measures(&assembled.clip, &assembled.boundary_frames, None);
+        let clip = clip_view(&assembled.clip, &assembled.boundary_frames);
+        let result = self.keep_outcome(Outcome {
+            name: "shuffle".into(),
+            raw: assembled.clip,
+            boundaries: assembled.boundary_frames.clone(),
+            map: None,
+            attractor: None,
+            smoothed: None,
+            command: command.clone(),
+            raw_file: "shuffle.bvh".into(),
+        });
+        Ok(ShuffleAnswer {
+            result,
+            clip,
+            boundaries: assembled.boundary_frames,
+            card_start_frames: assembled.unit_start_frames,
+            measures,
+            command,
+        })
+    }
+
+    /// Smooths a result's boundaries by corpus-based tweens, as `choreo smooth --map` does.
+    pub fn smooth(&self, request: &SmoothRequest) -> Result<SmoothAnswer> {
+        if let Some(method) = &request.method {
+            if !TWEEN_METHODS.contains(&method.as_str()) {
+                return Err(StudioError::Refused(format!(
+                    "tween method {method:?}: expected one of {}",
+                    TWEEN_METHODS.join(", ")
+                )));
+            }
+        }
+        let outcome = self.outcome(&request.result)?;
+        let (raw, boundaries, raw_file) = {
+            let outcome = outcome.lock().expect("result");
+            (
+                outcome.raw.clone(),
+                outcome.boundaries.clone(),
+                outcome.raw_file.clone(),
+            )
+        };
+        let reduced = reduce_to_main_joints(&raw)?;
+        let (smoothed, reports) =
+            smooth(&self.tweener, &reduced, Some(&boundaries), request.window)?;
+        let measures = self.measures(&raw, &boundaries, Some(&reports));
+        let clip = clip_view(&smoothed, &boundaries);
+        let corpus: Vec<String> = self
+            .corpus_args
+            .iter()
+            .map(|p| quote(&p.display().to_string()))
+            .collect();
+        let stem = raw_file.trim_end_matches(".bvh").to_string();
+        let map_flag = if raw_file.ends_with("_variation.bvh") {
+            format!(" --map {stem}.json")
+        } else {
+            String::new()
+        };
+        let mut outcome = outcome.lock().expect("result");
+        let command = format!(
+            "{}\nchoreo smooth {raw_file} --corpus {}{map_flag}{} -o {stem}_smoothed.bvh",
+            outcome.command,
+            corpus.join(" "),
+            request
+                .window
+                .map_or(String::new(), |k| format!(" --window {k}")),
+        );
+        outcome.smoothed = Some(smoothed);
+        Ok(SmoothAnswer {
+            result: request.result.clone(),
+            clip,
+            reports,
+            measures,
+            command,
+        })
+    }
+
+    /// A tween from one posture to another, as `choreo tween --explain` makes it.
+    pub fn tween(&self, request: &TweenRequestBody) -> Result<TweenAnswer> {
+        let from_piece = self.piece(&request.from.piece)?;
+        let to_piece = self.piece(&request.to.piece)?;
+        let from = reduce_to_main_joints(&from_piece.clip)?;
+        let to = reduce_to_main_joints(&to_piece.clip)?;
+        for (clip, piece, frame) in [
+            (&from, &from_piece, request.from.frame),
+            (&to, &to_piece, request.to.frame),
+        ] {
+            if frame >= clip.frames() {
+                return Err(StudioError::Refused(format!(
+                    "{}: frame {frame} is past the clip's last frame {}",
+                    piece.command_path,
+                    clip.frames().saturating_sub(1)
+                )));
+            }
+        }
+        if !from.skeleton.same_topology(&to.skeleton) {
+            return Err(StudioError::Refused(format!(
+                "{} and {}: their main joints differ; a tween needs one skeleton",
+                from_piece.command_path, to_piece.command_path
+            )));
+        }
+        if request.frames.is_some_and(|n| n > 10_000) {
+            return Err(StudioError::Refused(
+                "frames: expected at most 10000 between A and B".into(),
+            ));
+        }
+        let a = request.from.frame;
+        let tween = self.tweener.tween(&TweenRequest {
+            skeleton: &from.skeleton,
+            frame_time: from.frame_time,
+            context: &from.poses[a.saturating_sub(9)..=a],
+            target: &to.poses[request.to.frame],
+            frames: request.frames,
+            sample_seed: None,
+        })?;
+        let mut explain = format!(
+            "T = {} posture steps at {} Hz; {} frames between A and B at {:.3} fps; score {:.3}\n",
+            tween.steps,
+            self.tweener.model.posture_rate,
+            tween.poses.len() - 2,
+            from.fps(),
+            tween.cost
+        );
+        for path in &tween.paths {
+            let states: Vec<String> = path.states.iter().map(|s| s.to_string()).collect();
+            explain.push_str(&format!(
+                "{:<12} transitions {:>7.3}  network {:>7.3}  states {}\n",
+                path.name,
+                path.transition_cost,
+                path.network_cost,
+                states.join(" ")
+            ));
+        }
+        let corpus: Vec<String> = self
+            .corpus_args
+            .iter()
+            .map(|p| quote(&p.display().to_string()))
+            .collect();
+        let command = format!(
+            "choreo tween --corpus {} --from {}@{} --to {}@{}{} --explain -o tween.bvh",
+            corpus.join(" "),
+            quote(&from_piece.command_path),
+            request.from.frame,
+            quote(&to_piece.command_path),
+            request.to.frame,
+            request
+                .frames
+                .map_or(String::new(), |n| format!(" --frames {n}")),
+        );
+        let clip = Clip {
+            name: "tween".into(),
+            skeleton: from.skeleton.clone(),
+            frame_time: from.frame_time,
+            poses: tween.poses,
+        };
+        let view = clip_view(&clip, &[]);
+        let result = self.keep_outcome(Outcome {
+            name: "tween".into(),
+            raw: clip,
+            boundaries: Vec::new(),
+            map: None,
+            attractor: None,
+            smoothed: None,
+            command: command.clone(),
+            raw_file: "tween.bvh".into(),
+        });
+        Ok(TweenAnswer {
+            result,
+            clip: view,
+            explain,
+            command,
+        })
+    }
+
+    /// A result as a file: `raw.bvh`, `smoothed.bvh`, `map.json`, `map.png|svg`,
+    /// `attractor.png|svg`, or `command.txt`.
+    pub fn export(&self, result: &str, kind: &str) -> Result<Export> {
+        let outcome = self.outcome(result)?;
+        let outcome = outcome.lock().expect("result");
+        let missing = |what: &str| StudioError::NotFound(format!("result {result:?}: {what}"));
+        let figure_format = |ext: &str| match ext {
+            "png" => Ok((Format::Png, "image/png")),
+            "svg" => Ok((Format::Svg, "image/svg+xml")),
+            _ => Err(StudioError::Refused(format!(
+                "{kind:?}: expected .png or .svg"
+            ))),
+        };
+        let name = &outcome.name;
+        match kind {
+            "raw.bvh" => Ok(Export {
+                bytes: write_bvh(&outcome.raw).into_bytes(),
+                content_type: "text/plain; charset=utf-8",
+                file_name: outcome.raw_file.clone(),
+            }),
+            "smoothed.bvh" => {
+                let smoothed = outcome
+                    .smoothed
+                    .as_ref()
+                    .ok_or_else(|| missing("not smoothed yet"))?;
+                Ok(Export {
+                    bytes: write_bvh(smoothed).into_bytes(),
+                    content_type: "text/plain; charset=utf-8",
+                    file_name: format!("{name}_smoothed.bvh"),
+                })
+            }
+            "map.json" => {
+                let map = outcome
+                    .map
+                    .as_ref()
+                    .ok_or_else(|| missing("has no variation map"))?;
+                let mut json =
+                    serde_json::to_string(map).map_err(|e| StudioError::Refused(e.to_string()))?;
+                json.push('\n');
+                Ok(Export {
+                    bytes: json.into_bytes(),
+                    content_type: "application/json",
+                    file_name: format!("{name}.json"),
+                })
+            }
+            "command.txt" => Ok(Export {
+                bytes: format!("{}\n", outcome.command).into_bytes(),
+                content_type: "text/plain; charset=utf-8",
+                file_name: format!("{name}.sh"),
+            }),
+            _ => {
+                let Some((figure, ext)) = kind.split_once('.') else {
+                    return Err(StudioError::NotFound(format!("export {kind:?}: unknown")));
+                };
+                let (format, content_type) = figure_format(ext)?;
+                let bytes = match figure {
+                    "map" => {
+                        let map = outcome
+                            .map
+                            .as_ref()
+                            .ok_or_else(|| missing("has no variation map"))?;
+                        let mut figure = VariationMapFigure::new(
+                            format!(
+                                "{} ({}, {} units): variation map",
+                                outcome.name, map.mapping, map.unit
+                            ),
+                            map.chosen.clone(),
+                            map.units.len(),
+                        );
+                        figure.unit_name = map.unit.clone();
+                        render(&figure, format)?
+                    }
+                    "attractor" => {
+                        let figure = outcome
+                            .attractor
+                            .as_ref()
+                            .ok_or_else(|| missing("has no attractor"))?;
+                        render(figure, format)?
+                    }
+                    _ => {
+                        return Err(StudioError::NotFound(format!(
+                            "export {kind:?}: unknown figure"
+                        )))
+                    }
+                };
+                Ok(Export {
+                    bytes,
+                    content_type,
+                    file_name: format!("{name}_{figure}.{ext}"),
+                })
+            }
+        }
+    }
+
+    /// Boundaries, the largest jump at them before (and after) smoothing, and the p99.
+    fn measures(
+        &self,
+        raw: &Clip,
+        boundaries: &[usize],
+        reports: Option<&[BoundaryReport]>,
+    ) -> Measures {
+        let before = boundaries
+            .iter()
+            .filter(|&&b| b > 0 && b < raw.frames())
+            .map(|&b| largest_joint_change(&raw.poses[b - 1], &raw.poses[b]))
+            .fold(0.0, f64::max);
+        Measures {
+            boundaries: boundaries.len(),
+            largest_jump_before_deg: before.to_degrees(),
+            largest_jump_after_deg: reports
+                .map(|r| r.iter().map(|r| r.after).fold(0.0, f64::max).to_degrees()),
+            corpus_p99_deg: (self.tweener.model.frame_change_p99 * raw.frame_time).to_degrees(),
+            frames: raw.frames(),
+            duration_s: raw.duration_s(),
+        }
+    }
+}
+
+/// A model learned from the corpus's clips (main joints), as `choreo corpus learn` does.
+fn learn_corpus(paths: &[PathBuf], options: &LoadOptions) -> Result<Model> {
+    let files = find_clip_files(paths)?;
+    let mut clips: Vec<Clip> = Vec::with_capacity(files.len());
+    for file in &files {
+        let reduced = reduce_to_main_joints(&load_clip(file, options)?)?;
+        if let Some(first) = clips.first() {
+            if !reduced.skeleton.same_topology(&first.skeleton) {
+                return Err(StudioError::Refused(format!(
+                    "{}: its main joints ({}) differ from those of {} ({}); a corpus needs one skeleton",
+                    file.display(),
+                    reduced.skeleton.len(),
+                    files[0].display(),
+                    first.skeleton.len()
+                )));
+            }
+        }
+        clips.push(reduced);
+    }
+    Ok(learn(&clips, &LearnOptions::default())?)
+}
+
+/// Several pieces end to end on their main joints, with every piece's moves as units.
+fn concatenate(pieces: &[Arc<Piece>]) -> Result<(Clip, Vec<Range<usize>>)> {
+    let mut reduced: Vec<Clip> = Vec::with_capacity(pieces.len());
+    for piece in pieces {
+        let clip = reduce_to_main_joints(&piece.clip)?;
+        if let Some(first) = reduced.first() {
+            if !clip.skeleton.same_topology(&first.skeleton) {
+                return Err(StudioError::Refused(format!(
+                    "{}: its main joints differ from those of {}; a sequence needs one skeleton",
+                    piece.command_path, pieces[0].command_path
+                )));
+            }
+        }
+        reduced.push(clip);
+    }
+    let mut source = reduced[0].clone();
+    source.poses.clear();
+    let mut units = Vec::new();
+    for (piece, clip) in pieces.iter().zip(&reduced) {
+        let offset = source.poses.len();
+        units.extend(piece.moves.iter().map(|m| m.start + offset..m.end + offset));
+        source.poses.extend_from_slice(&clip.poses);
+    }
+    Ok((source, units))
+}
+
+/// The attractor figure of a variation: both trajectories finely sampled, the labelled
+/// unit states and the variation's samples (as `choreo plot attractor` draws it).
+fn attractor_figure(
+    varier: &Varier,
+    ic: [f64; 3],
+    length: usize,
+    name: &str,
+) -> Result<AttractorFigure> {
+    let wrapping = varier.wrapping();
+    let system = wrapping.system;
+    let stride = wrapping.sampling.stride;
+    let units = varier.source_units();
+    // Every integration step, or every k-th when that would exceed MAX_FIGURE_STATES.
+    let steps = (units.max(length) - 1) * stride + 1;
+    let every = steps.div_ceil(MAX_FIGURE_STATES).max(1);
+    let fine = Sampling {
+        stride: every,
+        ..wrapping.sampling
+    };
+    let reference = sample_trajectory(
+        &system,
+        wrapping.reference_ic,
+        &fine,
+        ((units - 1) * stride) / every + 1,
+    )?;
+    let variation = sample_trajectory(&system, ic, &fine, ((length - 1) * stride) / every + 1)?;
+    let samples = sample_trajectory(&system, ic, &wrapping.sampling, length)?;
+    let labelled = varier
+        .labels()
+        .iter()
+        .enumerate()
+        .map(|(unit, state)| LabelledState {
+            unit,
+            state: *state,
+        })
+        .collect();
+    let triple = |v: [f64; 3]| v.map(tick).join(", ");
+    let mut figure = AttractorFigure::new(
+        format!(
+            "{name}: {} ({}), reference from ({}), variation from ({})",
+            system.name(),
+            triple(system.params()),
+            triple(wrapping.reference_ic),
+            triple(ic)
+        ),
+        reference,
+        variation,
+        labelled,
+    );
+    figure.variation_samples = samples;
+    Ok(figure)
+}
+
+fn piece_answer(piece: &Piece) -> PieceAnswer {
+    PieceAnswer {
+        id: piece.id.clone(),
+        name: piece.name.clone(),
+        command_path: piece.command_path.clone(),
+        clip: clip_view(&piece.clip, &[]),
+        moves: piece.moves.iter().map(|m| [m.start, m.end]).collect(),
+    }
+}
+
+fn to_f32(v: [f64; 3]) -> [f32; 3] {
+    v.map(|x| x as f32)
+}
+
+/// At most [`MAX_DRAWN_POINTS`] evenly spaced points of a trajectory.
+fn thin(points: &[[f64; 3]]) -> Vec<[f32; 3]> {
+    let step = points.len().div_ceil(MAX_DRAWN_POINTS).max(1);
+    points.iter().step_by(step).map(|p| to_f32(*p)).collect()
+}
+
+fn file_stem_of(name: &str) -> String {
+    let cleaned: String = name
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '_' || c == '-' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    if cleaned.is_empty() {
+        "piece".into()
+    } else {
+        cleaned
+    }
+}
+
+/// A path quoted for a POSIX shell when it needs it.
+fn quote(text: &str) -> String {
+    if !text.is_empty()
+        && text
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || "/._-+:@,".contains(c))
+    {
+        text.to_string()
+    } else {
+        format!("'{}'", text.replace('\'', r"'\''"))
+    }
+}

@@ -1,0 +1,571 @@
+//! The studio's JSON API against a real server on an ephemeral loopback port, over
+//! plain HTTP/1.1, as the page (or any client) talks to it. The corpus is the repository's
+//! authored ballet corpus.
+
+use choreo_studio::http::serve;
+use choreo_studio::{Studio, StudioConfig};
+use serde_json::{json, Value};
+use std::io::{Read, Write};
+use std::net::{SocketAddr, TcpStream};
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, OnceLock};
+
+fn corpus_folder() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../corpus/ballet/bvh")
+}
+
+/// Starts a server over `corpus` on its own runtime thread; returns its address.
+fn start(corpus: Vec<PathBuf>) -> SocketAddr {
+    let studio = Studio::open(StudioConfig {
+        corpus,
+        load: Default::default(),
+    })
+    .expect("the studio opens its corpus");
+    let (sender, receiver) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let runtime = tokio::runtime::Builder::new_multi_thread()
+            .worker_threads(2)
+            .enable_all()
+            .build()
+            .unwrap();
+        runtime.block_on(async move {
+            let listener = tokio::net::TcpListener::bind("127.0.0.1:0").await.unwrap();
+            sender.send(listener.local_addr().unwrap()).unwrap();
+            serve(Arc::new(studio), listener, std::future::pending())
+                .await
+                .unwrap();
+        });
+    });
+    receiver.recv().unwrap()
+}
+
+/// One server over the ballet corpus for every test of this file.
+fn server() -> SocketAddr {
+    static SERVER: OnceLock<SocketAddr> = OnceLock::new();
+    *SERVER.get_or_init(|| start(vec![corpus_folder()]))
+}
+
+struct Reply {
+    status: u16,
+    headers: String,
+    body: Vec<u8>,
+}
+
+impl Reply {
+    fn json(&self) -> Value {
+        serde_json::from_slice(&self.body).unwrap_or_else(|e| {
+            panic!(
+                "expected JSON ({e}), got {:?}",
+                String::from_utf8_lossy(&self.body)
+            )
+        })
+    }
+    fn text(&self) -> String {
+        String::from_utf8_lossy(&self.body).into_owned()
+    }
+}
+
+/// A request with `Connection: close`; the reply read to its end.
+fn request(addr: SocketAddr, method: &str, path: &str, host: &str, body: &[u8]) -> Reply {
+    let mut stream = TcpStream::connect(addr).unwrap();
+    let head = format!(
+        "{method} {path} HTTP/1.1\r\nHost: {host}\r\nContent-Type: application/json\r\nContent-Length: {}\r\nConnection: close\r\n\r\n",
+        body.len()
+    );
+    stream.write_all(head.as_bytes()).unwrap();
+    stream.write_all(body).unwrap();
+    let mut raw = Vec::new();
+    stream.read_to_end(&mut raw).unwrap();
+    let split = raw
+        .windows(4)
+        .position(|w| w == b"\r\n\r\n")
+        .expect("a complete HTTP head");
+    let headers = String::from_utf8_lossy(&raw[..split]).into_owned();
+    let status = headers.split(' ').nth(1).unwrap().parse().unwrap();
+    let mut body = raw[split + 4..].to_vec();
+    if headers
+        .to_ascii_lowercase()
+        .contains("transfer-encoding: chunked")
+    {
+        body = dechunk(&body);
+    }
+    Reply {
+        status,
+        headers,
+        body,
+    }
+}
+
+fn dechunk(mut data: &[u8]) -> Vec<u8> {
+    let mut out = Vec::new();
+    loop {
+        let line_end = data.windows(2).position(|w| w == b"\r\n").unwrap();
+        let size =
+            usize::from_str_radix(std::str::from_utf8(&data[..line_end]).unwrap().trim(), 16)
+                .unwrap();
+        if size == 0 {
+            return out;
+        }
+        out.extend_from_slice(&data[line_end + 2..line_end + 2 + size]);
+        data = &data[line_end + 4 + size..];
+    }
+}
+
+fn get(path: &str) -> Reply {
+    let addr = server();
+    request(addr, "GET", path, &addr.to_string(), b"")
+}
+
+fn post(path: &str, body: Value) -> Reply {
+    let addr = server();
+    request(
+        addr,
+        "POST",
+        path,
+        &addr.to_string(),
+        body.to_string().as_bytes(),
+    )
+}
+
+fn ok(reply: Reply) -> Value {
+    assert_eq!(reply.status, 200, "{}", reply.text());
+    reply.json()
+}
+
+/// The one-line error of a refused call.
+fn error_of(reply: &Reply) -> String {
+    assert!(
+        reply.status >= 400,
+        "expected an error, got {}",
+        reply.status
+    );
+    let message = reply.json()["error"]
+        .as_str()
+        .expect("an error message")
+        .to_string();
+    assert!(!message.contains('\n'), "one line: {message}");
+    message
+}
+
+fn load(path: &str) -> Value {
+    ok(post("/api/piece", json!({"root": 0, "path": path})))
+}
+
+fn vary(piece: &str, ic: [f64; 3], unit: &str) -> Value {
+    ok(post(
+        "/api/vary",
+        json!({"piece": piece, "system": "lorenz", "ic": ic, "mapping": "nearest", "unit": unit}),
+    ))
+}
+
+#[test]
+fn the_page_and_its_assets_come_from_the_binary_and_load_nothing_from_elsewhere() {
+    let page = get("/");
+    assert_eq!(page.status, 200);
+    assert!(page.headers.contains("text/html"));
+    let html = page.text();
+    for id in [
+        "stage",
+        "offset",
+        "cards",
+        "smooth",
+        "tween",
+        "map",
+        "attractor",
+        "export-links",
+    ] {
+        assert!(html.contains(&format!("id=\"{id}\"")), "the page has #{id}");
+    }
+    for asset in ["/studio.js", "/studio.css"] {
+        let reply = get(asset);
+        assert_eq!(reply.status, 200, "{asset}");
+        let text = reply.text();
+        assert!(
+            !text.contains("http://") && !text.contains("https://"),
+            "{asset} names no other host"
+        );
+    }
+    assert!(!html.contains("http://") && !html.contains("https://"));
+    let missing = get("/nothing-here");
+    assert_eq!(missing.status, 404);
+    error_of(&missing);
+}
+
+#[test]
+fn the_overview_lists_the_corpus_pieces_and_the_choices() {
+    let overview = ok(get("/api/overview"));
+    let pieces = overview["pieces"].as_array().unwrap();
+    let on_disk = std::fs::read_dir(corpus_folder()).unwrap().count();
+    assert_eq!(pieces.len(), on_disk);
+    assert!(pieces.iter().any(|p| p["path"] == "01_plies_first.bvh"));
+    assert_eq!(overview["model"]["clips"], on_disk);
+    assert!(
+        overview["model"]["frame_change_p99_deg_per_s"]
+            .as_f64()
+            .unwrap()
+            > 0.0
+    );
+    let systems: Vec<&str> = overview["systems"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(systems, ["lorenz", "rossler"]);
+}
+
+#[test]
+fn a_variation_opens_like_the_source_then_departs_and_its_exports_are_readable() {
+    let piece = load("41_enchainement_croise.bvh");
+    let id = piece["id"].as_str().unwrap();
+    let frames = piece["clip"]["frames"].as_u64().unwrap() as usize;
+    let joints = piece["clip"]["parents"].as_array().unwrap().len();
+    assert_eq!(
+        piece["clip"]["positions"].as_array().unwrap().len(),
+        frames * joints * 3
+    );
+
+    // The reference's own initial condition replays the source: no boundary.
+    let same = vary(id, [10.0, 10.0, 10.0], "frame");
+    let chosen: Vec<u64> = serde_json::from_value(same["map"]["chosen"].clone()).unwrap();
+    assert_eq!(chosen, (0..frames as u64).collect::<Vec<_>>());
+    assert_eq!(same["measures"]["boundaries"], 0);
+
+    let varied = vary(id, [9.99, 10.0, 10.0], "frame");
+    let boundaries = varied["map"]["boundaries"].as_array().unwrap();
+    assert!(!boundaries.is_empty());
+    assert_eq!(varied["clip"]["boundaries"], varied["map"]["boundaries"]);
+    let opening = varied["analysis"]["opening"].as_u64().unwrap();
+    assert!(opening > 0 && (opening as usize) < frames);
+    assert!(
+        varied["measures"]["largest_jump_before_deg"]
+            .as_f64()
+            .unwrap()
+            > 0.0
+    );
+    assert_eq!(
+        varied["attractor"]["samples"].as_array().unwrap().len(),
+        frames
+    );
+    let command = varied["command"].as_str().unwrap();
+    assert!(
+        command.starts_with("choreo vary corpus/")
+            || command.contains("corpus/ballet/bvh/41_enchainement_croise.bvh"),
+        "{command}"
+    );
+    assert!(command.contains("--ic 9.99,10,10"), "{command}");
+
+    // Exports: a BVH the motion crate reads back with the variation's frames, the map
+    // JSON in `vary --map`'s form, and both figures in both formats.
+    let result = varied["result"].as_str().unwrap();
+    let bvh = get(&format!("/api/export/{result}/raw.bvh"));
+    assert_eq!(bvh.status, 200);
+    assert!(bvh
+        .headers
+        .contains("attachment; filename=\"41_enchainement_croise_variation.bvh\""));
+    let clip = choreo_motion::bvh::parse_bvh(&bvh.text(), Path::new("export.bvh")).unwrap();
+    assert_eq!(
+        clip.frames(),
+        varied["clip"]["frames"].as_u64().unwrap() as usize
+    );
+    let map = ok(get(&format!("/api/export/{result}/map.json")));
+    assert_eq!(map["chosen"], varied["map"]["chosen"]);
+    assert_eq!(map["boundaries"], varied["map"]["boundaries"]);
+    for figure in ["map", "attractor"] {
+        let png = get(&format!("/api/export/{result}/{figure}.png"));
+        assert_eq!(png.status, 200);
+        assert_eq!(&png.body[1..4], b"PNG", "{figure}.png");
+        let svg = get(&format!("/api/export/{result}/{figure}.svg")).text();
+        assert!(svg.contains("<svg"), "{figure}.svg");
+    }
+    assert!(get(&format!("/api/export/{result}/command.txt"))
+        .text()
+        .starts_with("choreo vary "));
+    // Not smoothed yet: the smoothed BVH is not there, said on one line.
+    let missing = get(&format!("/api/export/{result}/smoothed.bvh"));
+    assert_eq!(missing.status, 404);
+    assert!(error_of(&missing).contains("not smoothed"));
+}
+
+#[test]
+fn smoothing_brings_the_largest_jump_down_and_exports_the_smoothed_bvh() {
+    let piece = load("41_enchainement_croise.bvh");
+    let varied = vary(piece["id"].as_str().unwrap(), [9.0, 10.0, 10.0], "move");
+    let result = varied["result"].as_str().unwrap();
+    assert!(varied["measures"]["boundaries"].as_u64().unwrap() > 0);
+    let smoothed = ok(post(
+        "/api/smooth",
+        json!({"result": result, "method": "motionmind"}),
+    ));
+    let before = smoothed["measures"]["largest_jump_before_deg"]
+        .as_f64()
+        .unwrap();
+    let after = smoothed["measures"]["largest_jump_after_deg"]
+        .as_f64()
+        .unwrap();
+    assert!(after < before, "after {after} < before {before}");
+    assert!(!smoothed["reports"].as_array().unwrap().is_empty());
+    assert!(smoothed["command"]
+        .as_str()
+        .unwrap()
+        .contains("\nchoreo smooth "));
+    let bvh = get(&format!("/api/export/{result}/smoothed.bvh"));
+    assert_eq!(bvh.status, 200);
+    let clip = choreo_motion::bvh::parse_bvh(&bvh.text(), Path::new("smoothed.bvh")).unwrap();
+    assert_eq!(
+        clip.frames(),
+        varied["clip"]["frames"].as_u64().unwrap() as usize
+    );
+    let unknown = post("/api/smooth", json!({"result": result, "method": "magic"}));
+    assert!(error_of(&unknown).contains("tween method \"magic\""));
+}
+
+#[test]
+fn a_hand_shuffled_sequence_marks_a_boundary_where_a_card_does_not_continue() {
+    let first = load("01_plies_first.bvh");
+    let other = load("10_degages.bvh");
+    let (a, b) = (first["id"].as_str().unwrap(), other["id"].as_str().unwrap());
+    let moves = first["moves"].as_array().unwrap();
+    assert!(moves.len() >= 3, "the piece has moves to shuffle");
+    let cards = json!([{"piece": a, "move": 0}, {"piece": a, "move": 1}, {"piece": a, "move": 0}, {"piece": b, "move": 0}]);
+    let sequence = ok(post("/api/shuffle", json!({"cards": cards})));
+    let starts: Vec<usize> = serde_json::from_value(sequence["card_start_frames"].clone()).unwrap();
+    let boundaries: Vec<usize> = serde_json::from_value(sequence["boundaries"].clone()).unwrap();
+    // Cards 0 and 1 continue each other; 2 and 3 jump.
+    assert_eq!(boundaries, vec![starts[2], starts[3]]);
+    let length = |m: &Value| (m[1].as_u64().unwrap() - m[0].as_u64().unwrap()) as usize;
+    let expected = length(&moves[0]) * 2 + length(&moves[1]) + length(&other["moves"][0]);
+    assert_eq!(
+        sequence["clip"]["frames"].as_u64().unwrap() as usize,
+        expected
+    );
+    assert!(sequence["command"]
+        .as_str()
+        .unwrap()
+        .contains("01_plies_first.bvh@move:1"));
+
+    let past = post(
+        "/api/shuffle",
+        json!({"cards": [{"piece": a, "move": 999}]}),
+    );
+    assert!(error_of(&past).contains("@move:999: the piece has"));
+    let unknown = post(
+        "/api/shuffle",
+        json!({"cards": [{"piece": "corpus:0:nothing.bvh", "move": 0}]}),
+    );
+    assert_eq!(unknown.status, 404);
+    error_of(&unknown);
+}
+
+#[test]
+fn a_tween_has_the_asked_length_and_says_what_explain_says() {
+    let piece = load("05_tendus_seconde.bvh");
+    let id = piece["id"].as_str().unwrap();
+    let tween = ok(post(
+        "/api/tween",
+        json!({"from": {"piece": id, "frame": 20}, "to": {"piece": id, "frame": 120}, "frames": 15}),
+    ));
+    assert_eq!(tween["clip"]["frames"], 17);
+    let explain = tween["explain"].as_str().unwrap();
+    assert!(explain.starts_with("T = "), "{explain}");
+    assert!(explain.contains("15 frames between A and B"), "{explain}");
+    assert!(tween["command"].as_str().unwrap().contains("--frames 15"));
+    let past = post(
+        "/api/tween",
+        json!({"from": {"piece": id, "frame": 20}, "to": {"piece": id, "frame": 100000}}),
+    );
+    assert!(error_of(&past).contains("past the clip's last frame"));
+}
+
+#[test]
+fn paths_outside_the_corpus_roots_are_refused() {
+    for path in [
+        "../pieces.toml",
+        "../../Cargo.toml",
+        "/etc/passwd",
+        "./../README.md",
+        "a/../../x.bvh",
+        "",
+        "..\\x.bvh",
+    ] {
+        let reply = post("/api/piece", json!({"root": 0, "path": path}));
+        assert!(
+            reply.status == 403 || reply.status == 404,
+            "{path}: {}",
+            reply.status
+        );
+        error_of(&reply);
+    }
+    let reply = post(
+        "/api/piece",
+        json!({"root": 7, "path": "01_plies_first.bvh"}),
+    );
+    assert_eq!(reply.status, 404);
+
+    // Links are not followed, in the listing or on the way to a file.
+    let folder = tempfile::tempdir().unwrap();
+    let root = folder.path().join("root");
+    std::fs::create_dir(&root).unwrap();
+    std::fs::copy(
+        corpus_folder().join("01_plies_first.bvh"),
+        root.join("kept.bvh"),
+    )
+    .unwrap();
+    let outside = folder.path().join("outside");
+    std::fs::create_dir(&outside).unwrap();
+    std::fs::copy(
+        corpus_folder().join("02_plies_second.bvh"),
+        outside.join("secret.bvh"),
+    )
+    .unwrap();
+    std::os::unix::fs::symlink(outside.join("secret.bvh"), root.join("link.bvh")).unwrap();
+    std::os::unix::fs::symlink(&outside, root.join("linked-folder")).unwrap();
+    let addr = start(vec![root.clone()]);
+    let host = addr.to_string();
+    let overview: Value =
+        serde_json::from_slice(&request(addr, "GET", "/api/overview", &host, b"").body).unwrap();
+    let listed: Vec<&str> = overview["pieces"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p["path"].as_str().unwrap())
+        .collect();
+    assert_eq!(listed, ["kept.bvh"]);
+    for path in ["link.bvh", "linked-folder/secret.bvh"] {
+        let reply = request(
+            addr,
+            "POST",
+            "/api/piece",
+            &host,
+            json!({"root": 0, "path": path}).to_string().as_bytes(),
+        );
+        assert_eq!(reply.status, 403, "{path}");
+        assert!(error_of(&reply).contains("symbolic links"), "{path}");
+    }
+    let kept = request(
+        addr,
+        "POST",
+        "/api/piece",
+        &host,
+        json!({"root": 0, "path": "kept.bvh"})
+            .to_string()
+            .as_bytes(),
+    );
+    assert_eq!(kept.status, 200);
+}
+
+#[test]
+fn bad_uploads_and_settings_get_one_line_and_the_server_stays_up() {
+    // A truncated BVH: the motion crate's message, naming the upload and a line.
+    let text = std::fs::read_to_string(corpus_folder().join("01_plies_first.bvh")).unwrap();
+    let truncated = &text[..text.find("MOTION").unwrap() + 20];
+    let reply = post("/api/upload", json!({"name": "cut.bvh", "text": truncated}));
+    assert_eq!(reply.status, 422);
+    let message = error_of(&reply);
+    assert!(message.starts_with("cut.bvh:"), "{message}");
+
+    let reply = post("/api/upload", json!({"name": "take.amc", "text": "1\n"}));
+    assert!(error_of(&reply).contains("needs its ASF"));
+    let reply = post("/api/upload", json!({"name": "notes.txt", "text": "hello"}));
+    assert!(error_of(&reply).contains("expected a motion file"));
+    let addr = server();
+    let reply = request(addr, "POST", "/api/upload", &addr.to_string(), b"{not json");
+    assert!(error_of(&reply).starts_with("request body: expected the call's JSON"));
+
+    // Beyond the frame limit (a one-joint skeleton keeps the text small).
+    let mut long = String::from("HIERARCHY\nROOT hip\n{\n  OFFSET 0 0 0\n  CHANNELS 3 Zrotation Xrotation Yrotation\n  End Site\n  {\n    OFFSET 0 1 0\n  }\n}\nMOTION\n");
+    let frames = choreo_studio::MAX_UPLOAD_FRAMES + 1;
+    long.push_str(&format!("Frames: {frames}\nFrame Time: 0.01\n"));
+    for _ in 0..frames {
+        long.push_str("0 0 0\n");
+    }
+    let reply = post("/api/upload", json!({"name": "long.bvh", "text": long}));
+    assert_eq!(reply.status, 413);
+    assert!(error_of(&reply).contains("expected at most"));
+
+    // A body announced beyond the limit is refused before it is read.
+    let mut stream = TcpStream::connect(addr).unwrap();
+    let head = format!(
+        "POST /api/upload HTTP/1.1\r\nHost: {addr}\r\nContent-Type: application/json\r\nContent-Length: {}\r\nConnection: close\r\n\r\n{{",
+        choreo_studio::http::MAX_BODY_BYTES + 1
+    );
+    stream.write_all(head.as_bytes()).unwrap();
+    let mut raw = Vec::new();
+    let _ = stream.read_to_end(&mut raw);
+    assert!(
+        String::from_utf8_lossy(&raw).starts_with("HTTP/1.1 413"),
+        "{}",
+        String::from_utf8_lossy(&raw)
+    );
+
+    let piece = load("01_plies_first.bvh");
+    let id = piece["id"].as_str().unwrap();
+    for (body, expected) in [
+        (json!({"piece": id, "system": "chua"}), "system"),
+        (json!({"piece": id, "mapping": "closest"}), "mapping"),
+        (json!({"piece": id, "unit": "bar"}), "unit"),
+        (json!({"piece": id, "params": [1e308, 1e308, 1e308]}), ""),
+        (json!({"piece": id, "length": 0}), "length 0"),
+        (json!({"piece": "upload:999"}), "not loaded"),
+    ] {
+        let reply = post("/api/vary", body.clone());
+        let message = error_of(&reply);
+        assert!(message.contains(expected), "{body}: {message}");
+    }
+    // Still up, still right.
+    assert_eq!(get("/api/overview").status, 200);
+    let upload = ok(post(
+        "/api/upload",
+        json!({"name": "take.bvh", "text": text}),
+    ));
+    assert_eq!(upload["clip"]["frames"], piece["clip"]["frames"]);
+    assert_eq!(upload["command_path"], "take.bvh");
+}
+
+#[test]
+fn requests_addressed_to_another_host_are_refused() {
+    let addr = server();
+    let reply = request(addr, "GET", "/api/overview", "studio.example.com", b"");
+    assert_eq!(reply.status, 403);
+    assert!(error_of(&reply).contains("Host"));
+    assert_eq!(
+        request(
+            addr,
+            "GET",
+            "/api/overview",
+            &format!("localhost:{}", addr.port()),
+            b""
+        )
+        .status,
+        200
+    );
+}
+
+#[test]
+fn ten_clients_at_once_get_the_answers_one_client_gets() {
+    let piece = load("03_plies_fifth.bvh");
+    let id = piece["id"].as_str().unwrap().to_string();
+    let offsets: Vec<f64> = (0..10).map(|k| 10f64.powf(-4.0 + 0.4 * k as f64)).collect();
+    let alone: Vec<Value> = offsets
+        .iter()
+        .map(|o| vary(&id, [10.0 - o, 10.0, 10.0], "frame")["map"].clone())
+        .collect();
+    let threads: Vec<_> = offsets
+        .iter()
+        .map(|&o| {
+            let id = id.clone();
+            std::thread::spawn(move || {
+                (0..3)
+                    .map(|_| vary(&id, [10.0 - o, 10.0, 10.0], "frame")["map"].clone())
+                    .collect::<Vec<_>>()
+            })
+        })
+        .collect();
+    for (k, thread) in threads.into_iter().enumerate() {
+        for map in thread.join().unwrap() {
+            assert_eq!(map, alone[k], "client {k}");
+        }
+    }
+    // The offsets differ, and so do their variations.
+    assert_ne!(alone[0]["chosen"], alone[9]["chosen"]);
+}

@@ -1,0 +1,42 @@
+//! `choreo studio`: opens the corpus, serves the page, prints its URL, stops on Ctrl-C.
+
+use crate::cli::StudioArgs;
+use anyhow::{Context, Result};
+use choreo_studio::http::run_until_ctrl_c;
+use choreo_studio::{Studio, StudioConfig};
+
+pub fn run(args: &StudioArgs) -> Result<()> {
+    if !args.addr.ip().is_loopback() {
+        eprintln!(
+            "choreo: warning: {} is not a loopback address; anyone who can reach it can use the studio and read the corpus",
+            args.addr
+        );
+    }
+    let studio = Studio::open(StudioConfig {
+        corpus: args.corpus.clone(),
+        load: crate::load_options(&args.amc),
+    })
+    .context("cannot open the studio's corpus")?;
+    run_until_ctrl_c(studio, args.addr, |addr| {
+        let url = format!("http://{addr}/");
+        println!("choreo studio: {url} (Ctrl-C stops it)");
+        if args.open {
+            open_in_browser(&url);
+        }
+    })
+    .with_context(|| format!("cannot serve on {}", args.addr))?;
+    println!("choreo studio: stopped");
+    Ok(())
+}
+
+/// Asks the desktop to open `url`; says so when it cannot (the URL is printed anyway).
+fn open_in_browser(url: &str) {
+    let opened = std::process::Command::new("xdg-open")
+        .arg(url)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn();
+    if opened.is_err() {
+        eprintln!("choreo: warning: cannot open a browser (xdg-open); open {url} yourself");
+    }
+}

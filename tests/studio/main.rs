@@ -1,0 +1,454 @@
+//! `choreo studio` as a person uses it: the binary started on an ephemeral loopback
+//! port, stopped by Ctrl-C, and driven in headless Chromium over WebDriver.
+
+use std::io::{BufRead, BufReader, Read, Write};
+use std::net::TcpStream;
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+fn repository() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// A running `choreo studio`, killed if a test fails before stopping it.
+struct Server {
+    child: Child,
+    url: String,
+    stdout: BufReader<std::process::ChildStdout>,
+}
+
+impl Drop for Server {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+fn start_studio(addr: &str) -> (Server, String) {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_choreo"))
+        .args(["studio", "--corpus", "corpus/ballet/bvh", "--addr", addr])
+        .current_dir(repository())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("choreo studio starts");
+    let mut stdout = BufReader::new(child.stdout.take().unwrap());
+    let mut line = String::new();
+    stdout.read_line(&mut line).unwrap();
+    let url = line
+        .split_whitespace()
+        .find(|w| w.starts_with("http://"))
+        .unwrap_or_else(|| panic!("expected the URL on the first line, got {line:?}"))
+        .to_string();
+    let mut stderr = String::new();
+    if addr.starts_with("0.0.0.0") {
+        // The warning comes before the URL; read what is there.
+        let mut err = child.stderr.take().unwrap();
+        let mut buffer = [0u8; 4096];
+        let n = err.read(&mut buffer).unwrap_or(0);
+        stderr = String::from_utf8_lossy(&buffer[..n]).into_owned();
+    }
+    (Server { child, url, stdout }, stderr)
+}
+
+/// GET over plain HTTP/1.1: (status, body).
+fn http_get(url: &str) -> (u16, Vec<u8>) {
+    let rest = url.strip_prefix("http://").unwrap();
+    let (host, path) = rest.split_at(rest.find('/').unwrap_or(rest.len()));
+    let path = if path.is_empty() { "/" } else { path };
+    let mut stream = TcpStream::connect(host).unwrap();
+    write!(
+        stream,
+        "GET {path} HTTP/1.1\r\nHost: {host}\r\nConnection: close\r\n\r\n"
+    )
+    .unwrap();
+    let mut raw = Vec::new();
+    stream.read_to_end(&mut raw).unwrap();
+    let split = raw.windows(4).position(|w| w == b"\r\n\r\n").unwrap();
+    let head = String::from_utf8_lossy(&raw[..split]).into_owned();
+    let status = head.split(' ').nth(1).unwrap().parse().unwrap();
+    (status, raw[split + 4..].to_vec())
+}
+
+fn interrupt(child: &Child) {
+    let status = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(status.success());
+}
+
+fn wait_for_exit(child: &mut Child, limit: Duration) -> std::process::ExitStatus {
+    let start = Instant::now();
+    loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            return status;
+        }
+        assert!(
+            start.elapsed() < limit,
+            "the studio did not stop within {limit:?}"
+        );
+        std::thread::sleep(Duration::from_millis(50));
+    }
+}
+
+#[test]
+fn the_studio_prints_its_loopback_url_serves_and_stops_cleanly_on_ctrl_c() {
+    let (mut server, _) = start_studio("127.0.0.1:0");
+    assert!(
+        server.url.starts_with("http://127.0.0.1:"),
+        "{}",
+        server.url
+    );
+    let (status, body) = http_get(&format!("{}api/overview", server.url));
+    assert_eq!(status, 200);
+    assert!(String::from_utf8_lossy(&body).contains("01_plies_first.bvh"));
+    interrupt(&server.child);
+    let status = wait_for_exit(&mut server.child, Duration::from_secs(10));
+    assert!(status.success(), "Ctrl-C is a clean stop: {status}");
+    let mut rest = String::new();
+    server.stdout.read_to_string(&mut rest).unwrap();
+    assert!(rest.contains("choreo studio: stopped"), "{rest}");
+}
+
+#[test]
+fn the_studio_warns_when_it_listens_beyond_loopback() {
+    let (mut server, stderr) = start_studio("0.0.0.0:0");
+    assert!(stderr.contains("is not a loopback address"), "{stderr}");
+    interrupt(&server.child);
+    assert!(wait_for_exit(&mut server.child, Duration::from_secs(10)).success());
+}
+
+#[test]
+fn a_bad_corpus_is_one_line_and_exit_2() {
+    let output = Command::new(env!("CARGO_BIN_EXE_choreo"))
+        .args([
+            "studio",
+            "--corpus",
+            "no/such/folder",
+            "--addr",
+            "127.0.0.1:0",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(output.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    assert!(stderr.contains("no/such/folder"), "{stderr}");
+}
+
+// ---- the browser ----
+
+/// Chromium and its driver, or None (the test then says it skipped; CI must have them).
+fn browser() -> Option<(PathBuf, PathBuf)> {
+    let find = |names: &[&str]| {
+        names.iter().find_map(|name| {
+            std::env::var_os("PATH").and_then(|paths| {
+                std::env::split_paths(&paths)
+                    .map(|dir| dir.join(name))
+                    .find(|path| path.is_file())
+            })
+        })
+    };
+    let chromium = find(&["chromium", "chromium-browser"]);
+    let driver = find(&["chromedriver"]);
+    match (chromium, driver) {
+        (Some(c), Some(d)) => Some((c, d)),
+        _ => {
+            if std::env::var("CI").is_ok_and(|v| v == "true") {
+                panic!("CI needs chromium and chromedriver (.ci/run installs them)");
+            }
+            eprintln!(
+                "SKIPPED studio browser test: chromium and chromedriver not found (apt-get install chromium chromium-driver)"
+            );
+            None
+        }
+    }
+}
+
+struct Driver(Child);
+
+impl Drop for Driver {
+    fn drop(&mut self) {
+        let _ = self.0.kill();
+        let _ = self.0.wait();
+    }
+}
+
+fn free_port() -> u16 {
+    std::net::TcpListener::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .port()
+}
+
+fn start_driver(driver: &Path) -> (Driver, u16) {
+    let port = free_port();
+    let child = Command::new(driver)
+        .arg(format!("--port={port}"))
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("chromedriver starts");
+    let start = Instant::now();
+    while TcpStream::connect(("127.0.0.1", port)).is_err() {
+        assert!(
+            start.elapsed() < Duration::from_secs(20),
+            "chromedriver did not listen"
+        );
+        std::thread::sleep(Duration::from_millis(100));
+    }
+    (Driver(child), port)
+}
+
+/// POST JSON to the driver (for the browser log, which fantoccini does not wrap).
+fn driver_post(port: u16, path: &str, body: &str) -> String {
+    let mut stream = TcpStream::connect(("127.0.0.1", port)).unwrap();
+    write!(
+        stream,
+        "POST {path} HTTP/1.1\r\nHost: 127.0.0.1:{port}\r\nContent-Type: application/json\r\nContent-Length: {}\r\nConnection: close\r\n\r\n{body}",
+        body.len()
+    )
+    .unwrap();
+    let mut raw = String::new();
+    stream.read_to_string(&mut raw).unwrap();
+    raw
+}
+
+#[test]
+fn in_a_browser_a_choreographer_varies_shuffles_smooths_and_exports() {
+    let Some((chromium, driver)) = browser() else {
+        return;
+    };
+    let (server, _) = start_studio("127.0.0.1:0");
+    let (_driver, port) = start_driver(&driver);
+    let profile = tempfile::tempdir().unwrap();
+    let downloads = tempfile::tempdir().unwrap();
+    let runtime = tokio::runtime::Builder::new_current_thread()
+        .enable_all()
+        .build()
+        .unwrap();
+    runtime.block_on(drive(
+        &server.url,
+        port,
+        &chromium,
+        profile.path(),
+        downloads.path(),
+    ));
+}
+
+async fn drive(url: &str, port: u16, chromium: &Path, profile: &Path, downloads: &Path) {
+    use fantoccini::actions::{InputSource, MouseActions, PointerAction, MOUSE_BUTTON_LEFT};
+    use fantoccini::{ClientBuilder, Locator};
+    use serde_json::json;
+
+    let mut capabilities = serde_json::Map::new();
+    capabilities.insert(
+        "goog:chromeOptions".into(),
+        json!({
+            "binary": chromium,
+            "args": ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+                     "--disable-background-networking", "--disable-component-update", "--disable-sync",
+                     "--disable-dev-shm-usage", "--window-size=1500,1200",
+                     format!("--user-data-dir={}", profile.display())],
+        }),
+    );
+    capabilities.insert("goog:loggingPrefs".into(), json!({"browser": "ALL"}));
+    let client = ClientBuilder::new(hyper_util::client::legacy::connect::HttpConnector::new())
+        .capabilities(capabilities)
+        .connect(&format!("http://127.0.0.1:{port}"))
+        .await
+        .expect("a WebDriver session");
+    let _ = downloads;
+
+    let eval = |script: &'static str| {
+        let client = client.clone();
+        async move { client.execute(script, vec![]).await.unwrap() }
+    };
+    // Waits until no call is in flight and `condition` (a JS expression) holds.
+    let wait_until = |condition: &'static str, what: &'static str| {
+        let client = client.clone();
+        async move {
+            let script = format!("return document.body.dataset.busy === '0' && !!({condition});");
+            let start = Instant::now();
+            loop {
+                if client.execute(&script, vec![]).await.unwrap() == json!(true) {
+                    return;
+                }
+                let error = client
+                    .execute(
+                        "return document.getElementById('error').textContent;",
+                        vec![],
+                    )
+                    .await
+                    .unwrap();
+                assert!(
+                    start.elapsed() < Duration::from_secs(60),
+                    "waited for {what}; page error: {error}"
+                );
+                tokio::time::sleep(Duration::from_millis(100)).await;
+            }
+        }
+    };
+
+    client.goto(url).await.unwrap();
+    wait_until(
+        "document.querySelectorAll('#piece-select option').length > 0",
+        "the piece list",
+    )
+    .await;
+
+    // Load a corpus piece: its moves become cards and its variation is drawn.
+    let select = client.find(Locator::Id("piece-select")).await.unwrap();
+    select
+        .select_by_value("0/41_enchainement_croise.bvh")
+        .await
+        .unwrap();
+    client
+        .find(Locator::Id("load-piece"))
+        .await
+        .unwrap()
+        .click()
+        .await
+        .unwrap();
+    wait_until(
+        "document.getElementById('map').dataset.signature",
+        "the variation map",
+    )
+    .await;
+    let first_map = eval("return document.getElementById('map').dataset.signature;").await;
+    let cards = eval("return document.querySelectorAll('#cards .card').length;").await;
+    assert!(cards.as_u64().unwrap() >= 3, "cards: {cards}");
+
+    // Move the offset slider up a decade: a new map.
+    let slider = client.find(Locator::Id("offset")).await.unwrap();
+    slider.send_keys(&"\u{e014}".repeat(20)).await.unwrap();
+    wait_until("document.getElementById('offset').value > -3", "the slider").await;
+    wait_until(
+        "document.getElementById('map').dataset.signature",
+        "the new map",
+    )
+    .await;
+    tokio::time::sleep(Duration::from_millis(300)).await;
+    wait_until("true", "the last regeneration").await;
+    let second_map = eval("return document.getElementById('map').dataset.signature;").await;
+    assert_ne!(
+        first_map, second_map,
+        "moving the offset slider changes the map"
+    );
+
+    // Drag the first move card after the third: the sequence plays in the new order.
+    let before =
+        eval("return [...document.querySelectorAll('#cards .card')].map(c => c.dataset.label);")
+            .await;
+    let card_elements = client.find_all(Locator::Css("#cards .card")).await.unwrap();
+    let drag = MouseActions::new("mouse".into())
+        .then(PointerAction::MoveToElement {
+            element: card_elements[0].clone(),
+            duration: None,
+            x: 0.0,
+            y: 0.0,
+        })
+        .then(PointerAction::Down {
+            button: MOUSE_BUTTON_LEFT,
+        })
+        .then(PointerAction::MoveToElement {
+            element: card_elements[2].clone(),
+            duration: Some(Duration::from_millis(200)),
+            x: 20.0,
+            y: 0.0,
+        })
+        .then(PointerAction::Up {
+            button: MOUSE_BUTTON_LEFT,
+        });
+    client.perform_actions(drag).await.unwrap();
+    wait_until("document.getElementById('export-raw') && document.getElementById('export-raw').href.includes('/api/export/')", "the sequence").await;
+    let after =
+        eval("return [...document.querySelectorAll('#cards .card')].map(c => c.dataset.label);")
+            .await;
+    let (before, after) = (before.as_array().unwrap(), after.as_array().unwrap());
+    assert_eq!(before.len(), after.len());
+    assert_ne!(before, after, "the drag reorders the cards");
+    assert_eq!(after[0], before[1], "the second card now leads: {after:?}");
+    assert!(
+        after[1..=2].contains(&before[0]),
+        "the dragged card sits after the third: {after:?}"
+    );
+    let boundaries =
+        eval("return document.querySelectorAll('#cards .card.boundary').length;").await;
+    assert!(
+        boundaries.as_u64().unwrap() >= 1,
+        "the reordered cards show boundaries"
+    );
+
+    // Smooth: the measures show before and after.
+    client
+        .find(Locator::Id("smooth"))
+        .await
+        .unwrap()
+        .click()
+        .await
+        .unwrap();
+    wait_until("document.getElementById('export-smoothed')", "smoothing").await;
+    let after_text = client
+        .find(Locator::Id("measure-after"))
+        .await
+        .unwrap()
+        .text()
+        .await
+        .unwrap();
+    assert!(after_text.ends_with('°'), "after: {after_text}");
+
+    // Export the smoothed BVH; `choreo info` reads it.
+    let href = client
+        .find(Locator::Id("export-smoothed"))
+        .await
+        .unwrap()
+        .prop("href")
+        .await
+        .unwrap()
+        .unwrap();
+    let (status, bvh) = http_get(&href);
+    assert_eq!(status, 200);
+    let folder = tempfile::tempdir().unwrap();
+    let file = folder.path().join("smoothed.bvh");
+    std::fs::write(&file, bvh).unwrap();
+    let info = Command::new(env!("CARGO_BIN_EXE_choreo"))
+        .arg("info")
+        .arg(&file)
+        .output()
+        .unwrap();
+    assert!(
+        info.status.success(),
+        "{}",
+        String::from_utf8_lossy(&info.stderr)
+    );
+    assert!(String::from_utf8_lossy(&info.stdout).contains("22 joints"));
+
+    if let Ok(path) = std::env::var("CHOREO_STUDIO_SCREENSHOT") {
+        std::fs::write(path, client.screenshot().await.unwrap()).unwrap();
+    }
+
+    // No error in the browser's console, and none shown in the page.
+    let page_error = eval("return document.getElementById('error').textContent;").await;
+    assert_eq!(page_error, json!(""));
+    let session = client.session_id().await.unwrap().unwrap();
+    let log = driver_post(
+        port,
+        &format!("/session/{session}/se/log"),
+        r#"{"type":"browser"}"#,
+    );
+    assert!(log.starts_with("HTTP/1.1 200"), "the browser log: {log}");
+    let body = &log[log.find("\r\n\r\n").unwrap() + 4..];
+    let entries: serde_json::Value = serde_json::from_str(body.trim()).expect("the log as JSON");
+    let severe: Vec<&serde_json::Value> = entries["value"]
+        .as_array()
+        .expect("a list of log entries")
+        .iter()
+        .filter(|e| e["level"] == "SEVERE")
+        .collect();
+    assert!(severe.is_empty(), "browser console errors: {severe:?}");
+    client.close().await.unwrap();
+}
