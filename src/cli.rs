@@ -32,6 +32,9 @@ pub enum Command {
     Tween(TweenArgs),
     /// Replace the jarring boundaries of a clip by corpus-based tweens.
     Smooth(SmoothArgs),
+    /// A hand-shuffled sequence: segments of one or several clips in the order given,
+    /// each continuing on the floor from where the previous one ended.
+    Splice(SpliceArgs),
     /// The main job on the authored corpus: vary a piece, smooth it with the corpus's
     /// model, and write the BVH files, the map, the model and a figure of each kind.
     Demo(DemoArgs),
@@ -164,6 +167,38 @@ pub struct SmoothArgs {
     /// The root across each boundary of --map: `continue` moves each run on the floor (turned
     /// about the vertical) to carry on from where the previous one ended; `recorded`
     /// keeps the source's stage positions, jumps included.
+    #[arg(long, value_name = "continue|recorded", default_value_t = RootPath::Continue)]
+    pub root: RootPath,
+    #[command(flatten)]
+    pub amc: AmcArgs,
+}
+
+#[derive(Debug, Args)]
+pub struct SpliceArgs {
+    /// Segments in the order played: FILE@START..END (frames from 0, END excluded;
+    /// times as 1.5s..3s; START.. runs to the end), FILE@move:K (the K-th move from
+    /// 0, as `--unit move` cuts the clip) or FILE (all of it). Clips on different
+    /// skeletons are reduced to the main joints; other frame rates are resampled to
+    /// the first segment's.
+    #[arg(required = true, value_name = "SEG")]
+    pub segments: Vec<String>,
+    /// The BVH file to write.
+    #[arg(short, long, value_name = "OUT.bvh")]
+    pub output: PathBuf,
+    /// Also write the map of the sequence (as `choreo vary --map` does), for
+    /// `choreo smooth --map` and `choreo plot map`.
+    #[arg(long, value_name = "MAP.json")]
+    pub map: Option<PathBuf>,
+    /// Smooth every boundary by corpus-based tweens (the output is then on the
+    /// main-joint skeleton, as `choreo smooth` writes it).
+    #[arg(long, requires = "corpus")]
+    pub smooth: bool,
+    /// The corpus for --smooth: a model file (.json), or motion files or folders.
+    #[arg(long, num_args = 1.., value_name = "MODEL|FILES|DIRS")]
+    pub corpus: Vec<PathBuf>,
+    /// The root across each boundary: `continue` moves each segment on the floor
+    /// (turned about the vertical) to carry on from where the previous one ended;
+    /// `recorded` keeps the clips' stage positions, jumps included.
     #[arg(long, value_name = "continue|recorded", default_value_t = RootPath::Continue)]
     pub root: RootPath,
     #[command(flatten)]

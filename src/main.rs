@@ -9,6 +9,7 @@ mod info;
 mod output;
 mod plot;
 mod smooth;
+mod splice;
 mod tween;
 mod vary;
 
@@ -65,6 +66,7 @@ fn run(cli: cli::Cli) -> anyhow::Result<()> {
         cli::Command::Eval(args) => eval::run(args),
         cli::Command::Tween(args) => tween::run(&args),
         cli::Command::Smooth(args) => smooth::run(&args),
+        cli::Command::Splice(args) => splice::run(&args),
         cli::Command::Demo(args) => demo::run(&args),
     }
 }

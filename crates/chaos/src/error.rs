@@ -44,6 +44,12 @@ pub enum ChaosError {
         got: String,
         expected: &'static str,
     },
+    /// A splice segment that does not parse or does not fit its clip.
+    #[error("{segment}: {problem}")]
+    Segment { segment: String, problem: String },
+    /// Clips that cannot be brought onto one skeleton and frame time.
+    #[error("{0}")]
+    Skeletons(String),
     /// The k-d tree could not be built.
     #[error("the k-d tree could not be built: {0}")]
     Tree(String),

@@ -31,6 +31,7 @@
 pub mod error;
 pub mod integrate;
 pub mod mapping;
+pub mod splice;
 pub mod system;
 pub mod units;
 pub mod variation;

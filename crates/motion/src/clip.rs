@@ -164,3 +164,91 @@ impl Clip {
         }
     }
 }
+
+/// A frame of a clip, given as a frame number from 0 (`120`) or as a time in seconds
+/// (`1.5s`, the frame at or nearest that time).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum FrameRef {
+    Frame(usize),
+    Seconds(f64),
+}
+
+impl FrameRef {
+    /// The frame number at `frame_time` seconds per frame (a time is rounded to the
+    /// nearest frame).
+    pub fn frame(self, frame_time: f64) -> usize {
+        match self {
+            FrameRef::Frame(frame) => frame,
+            FrameRef::Seconds(seconds) => {
+                let frame = (seconds / frame_time).round();
+                if frame.is_finite() && frame >= 0.0 {
+                    frame.min(usize::MAX as f64) as usize
+                } else {
+                    usize::MAX
+                }
+            }
+        }
+    }
+
+    /// The frame number in `clip`, or an error saying what the clip holds (frames
+    /// `0..frames`, end exclusive).
+    pub fn frame_in(self, clip: &Clip) -> crate::Result<usize> {
+        let frame = self.frame(clip.frame_time);
+        if frame < clip.frames() {
+            return Ok(frame);
+        }
+        Err(crate::MotionError::Invalid(format!(
+            "{self} is past the end of {}: it has {} frames (0..{} end exclusive, {:.3} s)",
+            clip.name,
+            clip.frames(),
+            clip.frames(),
+            clip.duration_s()
+        )))
+    }
+}
+
+impl std::fmt::Display for FrameRef {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            FrameRef::Frame(frame) => write!(f, "frame {frame}"),
+            FrameRef::Seconds(seconds) => write!(f, "{seconds}s"),
+        }
+    }
+}
+
+impl std::str::FromStr for FrameRef {
+    type Err = String;
+
+    fn from_str(text: &str) -> Result<Self, Self::Err> {
+        let text = text.trim();
+        let expected = || {
+            format!("{text:?}: expected a frame number from 0 (e.g. 120) or a time in seconds (e.g. 1.5s)")
+        };
+        if let Some(seconds) = text.strip_suffix('s') {
+            return match seconds.trim().parse::<f64>() {
+                Ok(s) if s.is_finite() && s >= 0.0 => Ok(FrameRef::Seconds(s)),
+                _ => Err(expected()),
+            };
+        }
+        text.parse::<usize>()
+            .map(FrameRef::Frame)
+            .map_err(|_| expected())
+    }
+}
+
+#[cfg(test)]
+mod frame_ref_tests {
+    use super::FrameRef;
+
+    #[test]
+    fn frames_and_seconds_parse_and_resolve() {
+        assert_eq!("120".parse(), Ok(FrameRef::Frame(120)));
+        assert_eq!("1.5s".parse(), Ok(FrameRef::Seconds(1.5)));
+        assert_eq!("1.5s".parse::<FrameRef>().unwrap().frame(1.0 / 120.0), 180);
+        assert_eq!("0.04s".parse::<FrameRef>().unwrap().frame(1.0 / 30.0), 1);
+        for bad in ["-1", "1.5", "s", "-2s", "NaNs", "infs", "x"] {
+            let error = bad.parse::<FrameRef>().unwrap_err();
+            assert!(error.contains("1.5s"), "{bad}: {error}");
+        }
+    }
+}

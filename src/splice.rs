@@ -1,0 +1,79 @@
+//! `choreo splice`: a hand-shuffled sequence from segments of one or several clips.
+
+use crate::cli::SpliceArgs;
+use crate::output::{refuse_overwriting_inputs, write_atomically};
+use anyhow::{Context, Result};
+use choreo_chaos::splice::{on_one_skeleton, splice, Segment, SegmentSpec};
+use choreo_motion::bvh::write_bvh;
+use choreo_motion::load::{clip_format, find_asf, load_clip, ClipFormat};
+use std::path::PathBuf;
+
+pub fn run(args: &SpliceArgs) -> Result<()> {
+    let options = crate::load_options(&args.amc);
+    let specs = args
+        .segments
+        .iter()
+        .map(|text| text.parse::<SegmentSpec>())
+        .collect::<Result<Vec<_>, _>>()?;
+
+    // Each file once, in the order first named.
+    let mut files: Vec<PathBuf> = Vec::new();
+    for spec in &specs {
+        if !files.contains(&spec.file) {
+            files.push(spec.file.clone());
+        }
+    }
+    let mut inputs = files.clone();
+    for file in &files {
+        if clip_format(file) == Some(ClipFormat::Amc) {
+            inputs.extend(find_asf(file, &options).ok());
+        }
+    }
+    inputs.extend(args.corpus.iter().cloned());
+    refuse_overwriting_inputs(&args.output, &inputs)?;
+    if let Some(map) = &args.map {
+        refuse_overwriting_inputs(map, &inputs)?;
+        refuse_overwriting_inputs(map, std::slice::from_ref(&args.output))
+            .context("--map and -o name the same file")?;
+    }
+
+    let clips = files
+        .iter()
+        .map(|file| load_clip(file, &options))
+        .collect::<Result<Vec<_>, _>>()?;
+    let clips = on_one_skeleton(clips)?;
+    let segments = specs
+        .iter()
+        .map(|spec| {
+            let clip = files.iter().position(|f| *f == spec.file).unwrap_or(0);
+            Ok(Segment {
+                clip,
+                frames: spec.frames_in(&clips[clip])?,
+            })
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let spliced = splice(&clips, &segments, args.root)?;
+
+    println!(
+        "{} segments, {} frames ({:.3} s), {} boundaries at frames {:?}",
+        segments.len(),
+        spliced.clip.frames(),
+        spliced.clip.duration_s(),
+        spliced.boundary_frames.len(),
+        spliced.boundary_frames
+    );
+    let output_clip = if args.smooth {
+        crate::smooth::smooth_with_corpus(
+            &spliced.clip,
+            &args.corpus,
+            &options,
+            Some(&spliced.boundary_frames),
+            None,
+        )?
+    } else {
+        spliced.clip
+    };
+    write_atomically(&args.output, write_bvh(&output_clip).as_bytes())?;
+    println!("wrote {}", args.output.display());
+    Ok(())
+}
