@@ -2,6 +2,7 @@
 
 use choreo_motion::reduce::JointSelection;
 use choreo_motion::root::RootPath;
+use choreo_motion::FrameRef;
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 
@@ -121,10 +122,11 @@ pub struct TweenArgs {
     /// A model file (.json), or motion files or folders to learn one from.
     #[arg(long, required = true, num_args = 1.., value_name = "MODEL|FILES|DIRS")]
     pub corpus: Vec<PathBuf>,
-    /// Posture A: FILE@FRAME (frames from 0; the frames before it are the context).
+    /// Posture A: FILE@FRAME (frames from 0, or a time such as FILE@1.5s; the frames
+    /// before it are the context).
     #[arg(long, value_name = "FILE@FRAME")]
     pub from: String,
-    /// Posture B: FILE@FRAME.
+    /// Posture B: FILE@FRAME (or FILE@1.5s).
     #[arg(long, value_name = "FILE@FRAME")]
     pub to: String,
     /// Frames strictly between A and B (default: chosen from the corpus).
@@ -308,7 +310,7 @@ pub struct FigureOutput {
 
 #[derive(Debug, Args)]
 pub struct PlotPoseArgs {
-    /// The clip and frame, as FILE@FRAME (e.g. dance.bvh@120).
+    /// The clip and frame, as FILE@FRAME (e.g. dance.bvh@120, or a time: dance.bvh@1.5s).
     #[arg(value_name = "FILE@FRAME")]
     pub input: String,
     /// A view: front, side, top, oblique, or AZIMUTH:ELEVATION in degrees; repeat for
@@ -328,18 +330,19 @@ pub struct PlotPoseArgs {
 pub struct PlotFilmstripArgs {
     /// The clip (.bvh or .amc).
     pub input: PathBuf,
-    /// The start posture's frame (a tween filmstrip).
+    /// The start posture's frame (a tween filmstrip; a frame from 0 or a time such as 1.5s).
     #[arg(long, value_name = "F", requires = "to", conflicts_with = "boundary")]
-    pub from: Option<usize>,
-    /// The end posture's frame.
+    pub from: Option<FrameRef>,
+    /// The end posture's frame (or time).
     #[arg(long, value_name = "G", requires = "from")]
-    pub to: Option<usize>,
+    pub to: Option<FrameRef>,
     /// At most this many frames between start and end (sampled evenly).
     #[arg(long, default_value_t = 16)]
     pub frames: usize,
-    /// The first frame after a variation boundary: draws the frames around it.
+    /// The first frame after a variation boundary (or its time, e.g. 1.5s): draws the
+    /// frames around it.
     #[arg(long, value_name = "K", required_unless_present = "from")]
-    pub boundary: Option<usize>,
+    pub boundary: Option<FrameRef>,
     /// The smoothed clip, drawn below the raw one around the boundary.
     #[arg(long, value_name = "FILE2", requires = "boundary")]
     pub smoothed: Option<PathBuf>,
@@ -365,9 +368,10 @@ pub struct PlotAnglesArgs {
     /// The same clip after smoothing, traced solid over the raw one (dashed).
     #[arg(long, value_name = "FILE2")]
     pub smoothed: Option<PathBuf>,
-    /// A boundary's first frame, marked on the traces; repeat or comma-separate.
+    /// A boundary's first frame (or time, e.g. 1.5s), marked on the traces; repeat or
+    /// comma-separate.
     #[arg(long = "boundary", value_name = "K", value_delimiter = ',')]
-    pub boundaries: Vec<usize>,
+    pub boundaries: Vec<FrameRef>,
     /// A variation map whose boundaries are marked on the traces.
     #[arg(long, value_name = "MAP.json")]
     pub map: Option<PathBuf>,
@@ -389,12 +393,12 @@ pub struct PlotAnimArgs {
     /// At most this many GIF frames per second (frames are skipped evenly above it).
     #[arg(long, default_value_t = 25.0)]
     pub fps: f64,
-    /// The first frame shown.
+    /// The first frame shown (or its time, e.g. 1.5s).
     #[arg(long, value_name = "F")]
-    pub from: Option<usize>,
-    /// The last frame shown.
+    pub from: Option<FrameRef>,
+    /// The last frame shown, included (or its time).
     #[arg(long, value_name = "G")]
-    pub to: Option<usize>,
+    pub to: Option<FrameRef>,
     #[command(flatten)]
     pub output: FigureOutput,
     #[command(flatten)]
@@ -421,6 +425,19 @@ pub struct VaryArgs {
     /// The variation's initial condition (default: the reference's with x - 0.001).
     #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]
     pub ic: Option<String>,
+    /// Make N variations, written as OUT_1.bvh ... OUT_N.bvh (and MAP_1.json ...),
+    /// from N x offsets of the reference initial condition: --offsets, or spread on
+    /// a log scale from -1e-4 to -1e-1.
+    #[arg(long, value_name = "N", conflicts_with_all = ["ic", "sweep"], value_parser = clap::value_parser!(u64).range(1..=1000))]
+    pub count: Option<u64>,
+    /// The x offsets of --count's variations, comma-separated (e.g. 1e-3,-1e-3,0.05).
+    #[arg(
+        long,
+        value_name = "OFFSETS",
+        requires = "count",
+        allow_hyphen_values = true
+    )]
+    pub offsets: Option<String>,
     /// How a variation state picks a source unit.
     #[arg(
         long,

@@ -56,7 +56,6 @@ impl Outputs {
         let path = self.folder.join(name);
         refuse_overwriting_inputs(&path, &self.inputs)?;
         write_atomically(&path, bytes)?;
-        println!("wrote {}", path.display());
         self.written.push(path);
         Ok(())
     }

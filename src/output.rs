@@ -33,7 +33,9 @@ fn canonical_or_absolute(path: &Path) -> PathBuf {
     folder.join(path.file_name().unwrap_or_default())
 }
 
-/// Writes `bytes` to `path` atomically: a temporary file beside it, synced, then renamed.
+/// Writes `bytes` to `path` atomically: a temporary file beside it, synced, then
+/// renamed; then says `wrote PATH` on standard output (every command that writes a
+/// file says so, through here).
 pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<()> {
     let folder = match path.parent() {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
@@ -59,5 +61,6 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<()> {
         let _ = std::fs::remove_file(&temporary);
         return Err(error).with_context(|| format!("{}: cannot write", path.display()));
     }
+    println!("wrote {}", path.display());
     Ok(())
 }

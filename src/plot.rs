@@ -9,7 +9,7 @@ use anyhow::{bail, Context, Result};
 use choreo_chaos::{
     sample_trajectory, DynamicalSystem, Mapping, Sampling, System, Varier, Wrapping,
 };
-use choreo_motion::{quat, Clip};
+use choreo_motion::{quat, Clip, FrameRef};
 use choreo_render::angles::{AngleCurve, AnglePanel, AngleTracesFigure, CurveKind};
 use choreo_render::anim::{AnimatedClip, Animation};
 use choreo_render::attractor::{AttractorFigure, LabelledState};
@@ -206,8 +206,9 @@ fn parse_view(text: &str) -> Result<View> {
     })
 }
 
-/// A frame number (from 0, as everywhere in choreo) checked against the clip.
-fn frame_index(clip: &Clip, path: &Path, frame: usize) -> Result<usize> {
+/// A frame (a number from 0, as everywhere in choreo, or a time) checked against the clip.
+fn frame_index(clip: &Clip, path: &Path, frame: FrameRef) -> Result<usize> {
+    let frame = frame.frame(clip.frame_time);
     if frame >= clip.frames() {
         bail!(
             "{}: frame {frame} is outside the clip's frames 0..{}",
@@ -223,7 +224,6 @@ fn write_figure<F: Figure>(figure: &F, output: &FigureOutput, inputs: &[PathBuf]
     output::refuse_overwriting_inputs(&output.output, inputs)?;
     let bytes = choreo_render::render_for_path(figure, &output.output)?;
     output::write_atomically(&output.output, &bytes)?;
-    println!("wrote {}", output.output.display());
     Ok(())
 }
 
@@ -239,9 +239,9 @@ fn pose(args: PlotPoseArgs) -> Result<()> {
         .input
         .rsplit_once('@')
         .with_context(|| format!("{}: expected FILE@FRAME, e.g. dance.bvh@120", args.input))?;
-    let frame: usize = frame
+    let frame: FrameRef = frame
         .parse()
-        .with_context(|| format!("{}: expected a frame number after '@'", args.input))?;
+        .map_err(|e: String| anyhow::anyhow!("{}: expected FILE@FRAME: {e}", args.input))?;
     let path = PathBuf::from(file);
     check_still_output(&args.output, &[&path])?;
     let clip = load(&path, &args.amc)?;
@@ -256,7 +256,7 @@ fn pose(args: PlotPoseArgs) -> Result<()> {
     };
     let title = args.output.title.clone().unwrap_or_else(|| {
         format!(
-            "{}, frame {frame} ({:.2} s)",
+            "{}, frame {index} ({:.2} s)",
             clip_name(&path),
             index as f64 * clip.frame_time
         )
@@ -307,11 +307,11 @@ fn filmstrip(args: PlotFilmstripArgs) -> Result<()> {
             .output
             .title
             .clone()
-            .unwrap_or_else(|| format!("{name}: frames {from} to {to}"));
+            .unwrap_or_else(|| format!("{name}: frames {a} to {b}"));
         let mut strip = Filmstrip::tween(
             title,
-            panel(&clip, a, format!("start: frame {from}")),
-            panel(&clip, b, format!("end: frame {to}")),
+            panel(&clip, a, format!("start: frame {a}")),
+            panel(&clip, b, format!("end: frame {b}")),
             frames,
         );
         strip.rows[1].heading = if shown == between {
@@ -331,7 +331,7 @@ fn filmstrip(args: PlotFilmstripArgs) -> Result<()> {
         let row = |clip: &Clip, path: &Path| -> Result<(Vec<FilmPanel>, Option<usize>)> {
             if k >= clip.frames() {
                 bail!(
-                    "{}: frame {boundary} is outside the clip's frames 0..{}",
+                    "{}: frame {k} is outside the clip's frames 0..{}",
                     path.display(),
                     clip.frames() - 1
                 );
@@ -348,7 +348,7 @@ fn filmstrip(args: PlotFilmstripArgs) -> Result<()> {
             .output
             .title
             .clone()
-            .unwrap_or_else(|| format!("{name}: the boundary before frame {boundary}"));
+            .unwrap_or_else(|| format!("{name}: the boundary before frame {k}"));
         match &args.smoothed {
             Some(path) => {
                 let smoothed_clip = load(path, &args.amc)?;
@@ -535,8 +535,8 @@ fn anim(args: PlotAnimArgs) -> Result<()> {
         );
     }
     let longest = clips.iter().map(|c| c.frames()).max().unwrap_or(0);
-    let first = args.from.unwrap_or(0);
-    let last = args.to.unwrap_or(longest - 1);
+    let first = args.from.map_or(0, |f| f.frame(frame_time));
+    let last = args.to.map_or(longest - 1, |f| f.frame(frame_time));
     if first > last || last >= longest {
         bail!(
             "--from {first} --to {last}: expected frames within 0..{} with the first not after the last",
@@ -571,7 +571,6 @@ fn anim(args: PlotAnimArgs) -> Result<()> {
     animation.max_fps = args.fps;
     let bytes = animation.render_gif()?;
     output::write_atomically(&args.output.output, &bytes)?;
-    println!("wrote {}", args.output.output.display());
     Ok(())
 }
 

@@ -74,6 +74,5 @@ pub fn run(args: &SpliceArgs) -> Result<()> {
         spliced.clip
     };
     write_atomically(&args.output, write_bvh(&output_clip).as_bytes())?;
-    println!("wrote {}", args.output.display());
     Ok(())
 }

@@ -6,18 +6,20 @@ use anyhow::{bail, Context, Result};
 use choreo_motion::bvh::write_bvh;
 use choreo_motion::load::{load_clip, LoadOptions};
 use choreo_motion::reduce::reduce_to_main_joints;
-use choreo_motion::Clip;
+use choreo_motion::{Clip, FrameRef};
 use choreo_tween::{TweenOptions, TweenRequest, Tweener};
 use std::path::PathBuf;
 
-/// Splits `FILE@FRAME`.
-pub fn parse_posture(text: &str) -> Result<(PathBuf, usize)> {
+/// Splits `FILE@FRAME` (FRAME a frame number from 0 or a time such as `1.5s`).
+pub fn parse_posture(text: &str) -> Result<(PathBuf, FrameRef)> {
     let Some((file, frame)) = text.rsplit_once('@') else {
-        bail!("{text}: expected FILE@FRAME (a frame number counted from 0)");
+        bail!(
+            "{text}: expected FILE@FRAME (a frame number counted from 0, or a time such as 1.5s)"
+        );
     };
-    let frame: usize = frame.parse().with_context(|| {
-        format!("{text}: expected FILE@FRAME with FRAME a whole number, not {frame:?}")
-    })?;
+    let frame: FrameRef = frame
+        .parse()
+        .map_err(|e: String| anyhow::anyhow!("{text}: expected FILE@FRAME: {e}"))?;
     Ok((PathBuf::from(file), frame))
 }
 
@@ -25,13 +27,9 @@ fn load_posture(text: &str, options: &LoadOptions) -> Result<(Clip, usize, PathB
     let (path, frame) = parse_posture(text)?;
     let clip = reduce_to_main_joints(&load_clip(&path, options)?)
         .with_context(|| format!("{}: cannot reduce to the main joints", path.display()))?;
-    if frame >= clip.frames() {
-        bail!(
-            "{}: frame {frame} is past the clip's last frame {}",
-            path.display(),
-            clip.frames().saturating_sub(1)
-        );
-    }
+    let frame = frame
+        .frame_in(&clip)
+        .with_context(|| format!("{}: no posture there", path.display()))?;
     Ok((clip, frame, path))
 }
 

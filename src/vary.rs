@@ -5,8 +5,8 @@ use crate::cli::VaryArgs;
 use crate::output::{refuse_overwriting_inputs, write_atomically};
 use anyhow::{bail, Context, Result};
 use choreo_chaos::{
-    assemble_with_root, default_stride, default_variation_ic, units_of, Analysis, DynamicalSystem,
-    Integrator, Mapping, System, UnitKind, Varier, Wrapping,
+    assemble_with_root, default_stride, default_variation_ic, spread_offsets, units_of, Analysis,
+    DynamicalSystem, Integrator, Mapping, System, UnitKind, Varier, Wrapping,
 };
 use choreo_motion::bvh::write_bvh;
 use choreo_motion::load::{clip_format, find_asf, load_clip, ClipFormat};
@@ -64,8 +64,18 @@ pub fn run(args: &VaryArgs) -> Result<()> {
         }
     }
     inputs.extend(args.corpus.iter().cloned());
-    let outputs: Vec<&PathBuf> = args.output.iter().chain(&args.map).collect();
-    for output in &outputs {
+    let count_arg = args.count.map(|n| n as usize);
+    let count = count_arg.unwrap_or(1);
+    let named = |path: &Option<PathBuf>| -> Vec<Option<PathBuf>> {
+        (1..=count)
+            .map(|k| match count_arg {
+                Some(_) => path.as_deref().map(|p| numbered(p, k)),
+                None => path.clone(),
+            })
+            .collect()
+    };
+    let (bvh_paths, map_paths) = (named(&args.output), named(&args.map));
+    for output in bvh_paths.iter().chain(&map_paths).flatten() {
         refuse_overwriting_inputs(output, &inputs)?;
     }
     if let (Some(bvh), Some(map)) = (&args.output, &args.map) {
@@ -86,9 +96,23 @@ pub fn run(args: &VaryArgs) -> Result<()> {
         Some(text) => parse_triple("--ref-ic", text)?,
         None => system.default_initial_condition(),
     };
-    let ic = match &args.ic {
-        Some(text) => parse_triple("--ic", text)?,
-        None => default_variation_ic(ref_ic),
+    let ics: Vec<[f64; 3]> = match (&args.ic, count_arg, &args.offsets) {
+        (Some(text), _, _) => vec![parse_triple("--ic", text)?],
+        (None, Some(count), Some(text)) => {
+            let offsets = parse_numbers("--offsets", text)?;
+            if offsets.len() != count {
+                bail!(
+                    "--offsets {text:?}: expected {count} offsets for --count {count}, got {}",
+                    offsets.len()
+                );
+            }
+            offsets.iter().map(|dx| offset_ic(ref_ic, *dx)).collect()
+        }
+        (None, Some(count), None) => spread_offsets(count)
+            .into_iter()
+            .map(|dx| offset_ic(ref_ic, dx))
+            .collect(),
+        (None, None, _) => vec![default_variation_ic(ref_ic)],
     };
     let offsets = match &args.sweep {
         Some(text) => Some(parse_numbers("--sweep", text)?),
@@ -135,60 +159,77 @@ pub fn run(args: &VaryArgs) -> Result<()> {
         }
     }
 
-    let variation = varier.vary(ic, length)?;
-    let assembled = assemble_with_root(&clip, &units, &variation, args.root)?;
-    let output_clip = if args.smooth {
-        crate::smooth::smooth_with_corpus(
-            &assembled.clip,
-            &args.corpus,
-            &options,
-            Some(&assembled.boundary_frames),
-            None,
-        )?
-    } else {
-        assembled.clip
-    };
-
-    if let Some(path) = &args.output {
-        write_atomically(path, write_bvh(&output_clip).as_bytes())?;
-    }
-    if let Some(path) = &args.map {
-        let map = VariationMap {
-            source: args.source.display().to_string(),
-            system: system.name(),
-            params: system.params(),
-            ref_ic,
-            ic,
-            mapping: mapping.name(),
-            unit: unit_kind.name(),
-            units: units.iter().map(|r| [r.start, r.end]).collect(),
-            chosen: &variation.chosen,
-            boundaries: &assembled.boundary_frames,
+    for ((ic, bvh_path), map_path) in ics.iter().copied().zip(&bvh_paths).zip(&map_paths) {
+        let variation = varier.vary(ic, length)?;
+        let assembled = assemble_with_root(&clip, &units, &variation, args.root)?;
+        let output_clip = if args.smooth {
+            crate::smooth::smooth_with_corpus(
+                &assembled.clip,
+                &args.corpus,
+                &options,
+                Some(&assembled.boundary_frames),
+                None,
+            )?
+        } else {
+            assembled.clip
         };
-        let mut json = serde_json::to_string(&map)?;
-        json.push('\n');
-        write_atomically(path, json.as_bytes())?;
-    }
-    if args.report {
-        let mut text = describe(&args.source, &wrapping, mapping, &unit_kind, source_units);
-        text.push('\n');
-        let analysis = variation.analyse(source_units);
-        let opening_frames = assembled
-            .unit_start_frames
-            .get(analysis.opening)
-            .copied()
-            .unwrap_or(output_clip.frames());
-        report(
-            &mut text,
-            &analysis,
-            ic,
-            output_clip.frames(),
-            opening_frames,
-            clip.frame_time,
-        )?;
-        print_out(&text)?;
+
+        if let Some(path) = bvh_path {
+            write_atomically(path, write_bvh(&output_clip).as_bytes())?;
+        }
+        if let Some(path) = map_path {
+            let map = VariationMap {
+                source: args.source.display().to_string(),
+                system: system.name(),
+                params: system.params(),
+                ref_ic,
+                ic,
+                mapping: mapping.name(),
+                unit: unit_kind.name(),
+                units: units.iter().map(|r| [r.start, r.end]).collect(),
+                chosen: &variation.chosen,
+                boundaries: &assembled.boundary_frames,
+            };
+            let mut json = serde_json::to_string(&map)?;
+            json.push('\n');
+            write_atomically(path, json.as_bytes())?;
+        }
+        if args.report {
+            let mut text = describe(&args.source, &wrapping, mapping, &unit_kind, source_units);
+            text.push('\n');
+            let analysis = variation.analyse(source_units);
+            let opening_frames = assembled
+                .unit_start_frames
+                .get(analysis.opening)
+                .copied()
+                .unwrap_or(output_clip.frames());
+            report(
+                &mut text,
+                &analysis,
+                ic,
+                output_clip.frames(),
+                opening_frames,
+                clip.frame_time,
+            )?;
+            print_out(&text)?;
+        }
     }
     Ok(())
+}
+
+/// `path` with `_K` after its stem: `out.bvh` -> `out_3.bvh`.
+fn numbered(path: &std::path::Path, k: usize) -> PathBuf {
+    let stem = path.file_stem().unwrap_or_default().to_string_lossy();
+    let name = match path.extension() {
+        Some(ext) => format!("{stem}_{k}.{}", ext.to_string_lossy()),
+        None => format!("{stem}_{k}"),
+    };
+    path.with_file_name(name)
+}
+
+/// The reference initial condition with x moved by `dx`.
+fn offset_ic(reference: [f64; 3], dx: f64) -> [f64; 3] {
+    [reference[0] + dx, reference[1], reference[2]]
 }
 
 fn describe(

@@ -8,5 +8,6 @@ mod eval;
 mod faults;
 mod info;
 mod plot;
+mod splice;
 mod tween;
 mod vary;

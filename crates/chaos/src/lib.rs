@@ -45,6 +45,6 @@ pub use units::{
     MoveSegmentation, UnitKind,
 };
 pub use variation::{
-    default_stride, default_variation_ic, Analysis, SweepRow, Variation, Varier, Wrapping,
-    DEFAULT_X_OFFSET,
+    default_stride, default_variation_ic, spread_offsets, Analysis, SweepRow, Variation, Varier,
+    Wrapping, DEFAULT_X_OFFSET, SPREAD_OFFSETS,
 };

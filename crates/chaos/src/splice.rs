@@ -56,17 +56,11 @@ pub struct SegmentSpec {
 impl fmt::Display for SegmentSpec {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "{}", self.file.display())?;
-        let at = |f: &mut fmt::Formatter<'_>, frame: &FrameRef| match frame {
-            FrameRef::Frame(n) => write!(f, "{n}"),
-            FrameRef::Seconds(s) => write!(f, "{s}s"),
-        };
         match &self.frames {
             SegmentFrames::Range { start, end } => {
-                write!(f, "@")?;
-                at(f, start)?;
-                write!(f, "..")?;
+                write!(f, "@{start}..")?;
                 match end {
-                    Some(end) => at(f, end),
+                    Some(end) => write!(f, "{end}"),
                     None => Ok(()),
                 }
             }
@@ -147,8 +141,7 @@ impl SegmentSpec {
                 let end_frame = end.map_or(frames, |end| end.frame(clip.frame_time));
                 if end_frame > frames {
                     return Err(bad(format!(
-                        "the end {} is past the clip's end: it has {frames} frames (0..{frames}, end excluded, {:.3} s)",
-                        end.map_or_else(String::new, |e| e.to_string()),
+                        "the end (frame {end_frame}) is past the clip's end: it has {frames} frames (0..{frames}, end excluded, {:.3} s)",
                         clip.duration_s()
                     )));
                 }

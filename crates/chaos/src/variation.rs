@@ -58,6 +58,25 @@ pub fn default_variation_ic(reference_ic: [f64; 3]) -> [f64; 3] {
     ]
 }
 
+/// The smallest and largest x offsets of [`spread_offsets`].
+pub const SPREAD_OFFSETS: [f64; 2] = [1e-4, 1e-1];
+
+/// `count` x offsets for as many variations, spread evenly on a log scale from
+/// `SPREAD_OFFSETS[0]` (close to the source) to `SPREAD_OFFSETS[1]` (far from it),
+/// with the sign of [`DEFAULT_X_OFFSET`]; one variation gets the default offset.
+pub fn spread_offsets(count: usize) -> Vec<f64> {
+    if count == 1 {
+        return vec![DEFAULT_X_OFFSET];
+    }
+    let [low, high] = SPREAD_OFFSETS.map(f64::log10);
+    (0..count)
+        .map(|k| {
+            let exponent = low + (high - low) * k as f64 / (count - 1) as f64;
+            DEFAULT_X_OFFSET.signum() * 10f64.powf(exponent)
+        })
+        .collect()
+}
+
 /// A chaotic variation: the source unit at each output position, and the positions
 /// where a new run starts (`chosen[j] != chosen[j - 1] + 1`, for `j >= 1`).
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
@@ -270,6 +289,17 @@ mod tests {
             "{analysis:?}"
         );
         assert!(analysis.boundaries > 0);
+    }
+
+    #[test]
+    fn spread_offsets_run_from_near_to_far_on_a_log_scale() {
+        assert_eq!(spread_offsets(1), vec![DEFAULT_X_OFFSET]);
+        assert!(spread_offsets(0).is_empty());
+        let four = spread_offsets(4);
+        let expected = [-1e-4, -1e-3, -1e-2, -1e-1];
+        for (got, want) in four.iter().zip(expected) {
+            assert!((got / want - 1.0).abs() < 1e-12, "{four:?}");
+        }
     }
 
     #[test]

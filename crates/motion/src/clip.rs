@@ -166,7 +166,7 @@ impl Clip {
 }
 
 /// A frame of a clip, given as a frame number from 0 (`120`) or as a time in seconds
-/// (`1.5s`, the frame at or nearest that time).
+/// (`1.5s`, the frame nearest that time). Displayed as written.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum FrameRef {
     Frame(usize),
@@ -197,8 +197,12 @@ impl FrameRef {
         if frame < clip.frames() {
             return Ok(frame);
         }
+        let what = match self {
+            FrameRef::Frame(_) => format!("frame {frame}"),
+            FrameRef::Seconds(_) => format!("{self} (frame {frame})"),
+        };
         Err(crate::MotionError::Invalid(format!(
-            "{self} is past the end of {}: it has {} frames (0..{} end exclusive, {:.3} s)",
+            "{what} is past the end of {}: it has {} frames (0..{} end exclusive, {:.3} s)",
             clip.name,
             clip.frames(),
             clip.frames(),
@@ -210,7 +214,7 @@ impl FrameRef {
 impl std::fmt::Display for FrameRef {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            FrameRef::Frame(frame) => write!(f, "frame {frame}"),
+            FrameRef::Frame(frame) => write!(f, "{frame}"),
             FrameRef::Seconds(seconds) => write!(f, "{seconds}s"),
         }
     }
