@@ -50,6 +50,7 @@
 //! println!("{}", report.markdown());
 //! ```
 
+pub mod dance;
 pub mod error;
 pub mod evaluate;
 pub mod method;
@@ -59,6 +60,7 @@ pub mod protocol;
 pub mod report;
 #[cfg(test)]
 mod testing;
+pub mod variation;
 
 pub use error::{EvalError, Result};
 pub use evaluate::{evaluate, evaluate_with, CorpusStatistics};
