@@ -25,7 +25,7 @@ use choreo_render::{render_png, tick, Figure};
 use choreo_tween::learn::{learn, pose_distance, LearnOptions};
 use choreo_tween::smooth::{smooth, BoundaryReport};
 use choreo_tween::{TweenOptions, TweenRequest, Tweener};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 /// The joint whose transition graph is drawn: a near-hinge, so the graph shows a chain.
@@ -171,7 +171,8 @@ pub fn run(args: &DemoArgs) -> Result<()> {
         &units,
         &variation,
         &boundaries,
-    );
+    )
+    .describing(Path::new("variation.bvh"), raw.frames());
     outputs.write("map.json", map.to_json().as_bytes())?;
     outputs.write("model.json", model_json.as_bytes())?;
     timer.lap("write BVH and JSON");

@@ -37,6 +37,20 @@ fn map(args: PlotMapArgs) -> Result<()> {
     check_still_output(&args.output, &[&args.map])?;
     let map = VariationMap::read(&args.map)?;
     let title = args.output.title.clone().unwrap_or_else(|| {
+        if map.is_splice() {
+            let mut clips: Vec<String> = Vec::new();
+            for source in &map.sources {
+                let name = clip_name(Path::new(source));
+                if !clips.contains(&name) {
+                    clips.push(name);
+                }
+            }
+            return format!(
+                "Splice map: {} segments of {}",
+                map.chosen.len(),
+                clips.join(", ")
+            );
+        }
         format!(
             "Variation map: {} ({} from ({}), {} mapping)",
             source_name(&map, &args.map),
@@ -47,6 +61,15 @@ fn map(args: PlotMapArgs) -> Result<()> {
     });
     let mut figure = VariationMapFigure::new(title, map.chosen.clone(), map.units.len());
     figure.unit_name = map.unit.clone();
+    if map.is_splice() {
+        // Segments carry on only within one clip, where one ends and the next starts.
+        let carries_on = |a: usize, b: usize| {
+            map.sources[a] == map.sources[b] && map.units[a][1] == map.units[b][0]
+        };
+        figure.boundaries = (1..map.chosen.len())
+            .filter(|&i| !carries_on(map.chosen[i - 1], map.chosen[i]))
+            .collect();
+    }
     write_figure(&figure, &args.output, std::slice::from_ref(&args.map))
 }
 
@@ -61,6 +84,12 @@ fn source_name(map: &VariationMap, path: &Path) -> String {
 fn attractor(args: PlotAttractorArgs) -> Result<()> {
     check_still_output(&args.output, &[&args.map])?;
     let map = VariationMap::read(&args.map)?;
+    if map.is_splice() {
+        bail!(
+            "{}: a splice's map (choreo splice --map) has no attractor: its order was chosen by hand",
+            args.map.display()
+        );
+    }
     let where_ = || format!("{}", args.map.display());
     let system = System::from_name(&map.system, Some(map.params)).with_context(where_)?;
     let mapping = Mapping::from_name(&map.mapping).with_context(where_)?;
@@ -437,7 +466,9 @@ fn angles(args: PlotAnglesArgs) -> Result<()> {
     }
     if let Some(path) = &args.map {
         // The map's boundaries are 0-based output frames where a new run starts.
-        for &k in &VariationMap::read(path)?.boundaries {
+        let map = VariationMap::read(path)?;
+        map.check_clip(path, &args.input, clip.frames())?;
+        for &k in &map.boundaries {
             if k == 0 || k >= clip.frames() {
                 bail!(
                     "{}: boundary frame {k} is outside {}'s {} frames (is it this clip's map?)",

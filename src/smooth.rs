@@ -19,11 +19,14 @@ pub fn run(args: &SmoothArgs) -> Result<()> {
     inputs.extend(args.map.clone());
     refuse_overwriting_inputs(&args.output, &inputs)?;
     let mut clip = load_clip(&args.input, &options)?;
-    let boundaries = args
-        .map
-        .as_deref()
-        .map(|path| VariationMap::read(path).map(|map| map.boundaries))
-        .transpose()?;
+    let boundaries = match args.map.as_deref() {
+        Some(path) => {
+            let map = VariationMap::read(path)?;
+            map.check_clip(path, &args.input, clip.frames())?;
+            Some(map.boundaries)
+        }
+        None => None,
+    };
     if let Some(boundaries) = &boundaries {
         // The rule vary applies: a clip it already continued is left as it is.
         args.root.apply(&clip.skeleton, &mut clip.poses, boundaries);

@@ -3,6 +3,7 @@
 use crate::cli::SpliceArgs;
 use crate::output::{refuse_overwriting_inputs, write_atomically};
 use anyhow::{Context, Result};
+use choreo_chaos::map::VariationMap;
 use choreo_chaos::splice::{on_one_skeleton, splice, Segment, SegmentSpec};
 use choreo_motion::bvh::write_bvh;
 use choreo_motion::load::{clip_format, find_asf, load_clip, ClipFormat};
@@ -53,6 +54,7 @@ pub fn run(args: &SpliceArgs) -> Result<()> {
         })
         .collect::<Result<Vec<_>>>()?;
     let spliced = splice(&clips, &segments, args.root)?;
+    let boundary_frames = spliced.boundary_frames.clone();
 
     println!(
         "{} segments, {} frames ({:.3} s), {} boundaries at frames {:?}",
@@ -74,5 +76,31 @@ pub fn run(args: &SpliceArgs) -> Result<()> {
         spliced.clip
     };
     write_atomically(&args.output, write_bvh(&output_clip).as_bytes())?;
+    if let Some(path) = &args.map {
+        // The units: each distinct segment, by clip (in the order first named) then
+        // frames, so that the map shows the order played against the clips' own.
+        let mut units: Vec<&Segment> = Vec::new();
+        for segment in &segments {
+            if !units.contains(&segment) {
+                units.push(segment);
+            }
+        }
+        units.sort_by_key(|s| (s.clip, s.frames.start, s.frames.end));
+        let chosen = segments
+            .iter()
+            .map(|s| units.iter().position(|u| *u == s).unwrap_or(0))
+            .collect();
+        let map = VariationMap::of_splice(
+            units
+                .iter()
+                .map(|u| files[u.clip].display().to_string())
+                .collect(),
+            &units.iter().map(|u| u.frames.clone()).collect::<Vec<_>>(),
+            chosen,
+            &boundary_frames,
+        )
+        .describing(&args.output, output_clip.frames());
+        write_atomically(path, map.to_json().as_bytes())?;
+    }
     Ok(())
 }

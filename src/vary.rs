@@ -170,6 +170,10 @@ pub fn run(args: &VaryArgs) -> Result<()> {
                 &variation,
                 &assembled.boundary_frames,
             );
+            let map = match bvh_path {
+                Some(bvh) => map.describing(bvh, output_clip.frames()),
+                None => map,
+            };
             write_atomically(path, map.to_json().as_bytes())?;
         }
         if args.report {

@@ -337,3 +337,111 @@ fn times_in_seconds_pick_the_nearest_frame_wherever_a_frame_is_taken() {
     ]);
     assert!(error.contains("outside"), "{error}");
 }
+
+#[test]
+fn a_splice_map_is_read_by_smooth_and_plot_map_and_a_map_refuses_another_clip() {
+    let dir = choreo_motion::require_mocap!();
+    let work = tempfile::tempdir().unwrap();
+    let path = |name: &str| work.path().join(name);
+    let (a, b) = (
+        dir.join("cmu-ballet/05_02.amc"),
+        dir.join("cmu-ballet/05_03.amc"),
+    );
+    let segments = [
+        format!("{}@move:3", a.display()),
+        format!("{}@move:1", b.display()),
+        format!("{}@move:0", a.display()),
+    ];
+    let (out, map) = (path("s.bvh"), path("s.json"));
+    let said = ok(&[
+        "splice",
+        &segments[0],
+        &segments[1],
+        &segments[2],
+        "-o",
+        text(&out),
+        "--map",
+        text(&map),
+    ]);
+    assert!(said.contains(&format!("wrote {}", map.display())), "{said}");
+    let value: serde_json::Value = serde_json::from_slice(&std::fs::read(&map).unwrap()).unwrap();
+    let boundaries: Vec<u64> = value["boundaries"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_u64().unwrap())
+        .collect();
+    assert_eq!(boundaries.len(), 2);
+    // Units by clip then frames: a's move 0, a's move 3, b's move 1; played 1, 2, 0.
+    assert_eq!(value["chosen"], serde_json::json!([1, 2, 0]));
+    assert_eq!(
+        value["frames"].as_u64(),
+        Some(read_bvh(&out).unwrap().frames() as u64)
+    );
+
+    let corpus = dir.join("cmu-ballet/05_04.amc");
+    let smoothed = path("smoothed.bvh");
+    let report = ok(&[
+        "smooth",
+        text(&out),
+        "--corpus",
+        text(&corpus),
+        "--map",
+        text(&map),
+        "-o",
+        text(&smoothed),
+    ]);
+    assert!(report.starts_with("2 boundaries"), "{report}");
+    for b in &boundaries {
+        assert!(report.contains(&format!("frame {b:>6}:")), "{b}: {report}");
+    }
+    let figure = path("map.svg");
+    ok(&["plot", "map", text(&map), "-o", text(&figure)]);
+    assert!(std::fs::read_to_string(&figure)
+        .unwrap()
+        .contains("Splice map"));
+    let error = one_line_error(&["plot", "attractor", text(&map), "-o", text(&path("a.svg"))]);
+    assert!(error.contains("no attractor"), "{error}");
+
+    // Another clip's map: refused, by frame count and by name.
+    let (v, v_map) = (path("v.bvh"), path("v.json"));
+    ok(&["vary", text(&a), "-o", text(&v), "--map", text(&v_map)]);
+    let error = one_line_error(&[
+        "smooth",
+        text(&out),
+        "--corpus",
+        text(&corpus),
+        "--map",
+        text(&v_map),
+        "-o",
+        text(&path("x.bvh")),
+    ]);
+    assert!(
+        error.contains("v.json: this map describes v.bvh"),
+        "{error}"
+    );
+    let error = one_line_error(&[
+        "plot",
+        "angles",
+        text(&out),
+        "--joints",
+        "lfemur",
+        "--map",
+        text(&v_map),
+        "-o",
+        text(&path("angles.svg")),
+    ]);
+    assert!(error.contains("frame counts differ"), "{error}");
+    std::fs::copy(&v, path("w.bvh")).unwrap();
+    let error = one_line_error(&[
+        "smooth",
+        text(&path("w.bvh")),
+        "--corpus",
+        text(&corpus),
+        "--map",
+        text(&v_map),
+        "-o",
+        text(&path("x.bvh")),
+    ]);
+    assert!(error.contains("the file names differ"), "{error}");
+}

@@ -111,8 +111,9 @@ fn the_same_inputs_give_byte_identical_outputs() {
     let take = dir.join("cmu-ballet/05_02.amc");
     let mut outputs = Vec::new();
     for run in 0..2 {
-        let out = work.path().join(format!("{run}.bvh"));
-        let map = work.path().join(format!("{run}.json"));
+        // Same names in two folders: the map records its clip's file name.
+        let folder = work.path().join(run.to_string());
+        let (out, map) = (folder.join("v.bvh"), folder.join("v.json"));
         run_ok(&[
             "vary",
             take.to_str().unwrap(),
@@ -142,10 +143,13 @@ fn the_same_inputs_give_byte_identical_outputs() {
         "chosen",
         "boundaries",
         "sampling",
+        "output",
+        "frames",
     ] {
         assert!(map.get(field).is_some(), "the map lacks {field}");
     }
-    assert_eq!(map.as_object().unwrap().len(), 12);
+    assert_eq!(map.as_object().unwrap().len(), 14);
+    assert_eq!(map["output"], "v.bvh");
 }
 
 #[test]

@@ -3,7 +3,10 @@
 //! `choreo vary --map` and the demo write it; `choreo smooth --map` and `choreo plot map|attractor`
 //! read it. One type for both sides, with a format [`version`](VariationMap::version).
 //! Maps written before the version field existed (version 0, without `sampling`) still
-//! read: their trajectories were sampled with the defaults.
+//! read: their trajectories were sampled with the defaults. Version 2 adds the clip the
+//! map describes (`output`, `frames`: [`VariationMap::check_clip`] refuses another
+//! clip) and splice maps (`choreo splice --map`: `sources` names each unit's clip, and
+//! there is no system).
 
 use crate::integrate::Sampling;
 use crate::mapping::Mapping;
@@ -15,7 +18,7 @@ use std::ops::Range;
 use std::path::{Path, PathBuf};
 
 /// The format version this crate writes. Version 0 is a map without the field.
-pub const MAP_VERSION: u32 = 1;
+pub const MAP_VERSION: u32 = 2;
 
 /// A variation map, as `choreo vary --map` writes it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -26,15 +29,20 @@ pub struct VariationMap {
     /// The source clip's path, as given on the command line.
     #[serde(default)]
     pub source: String,
-    /// The dynamical system's name.
+    /// The dynamical system's name (empty in a splice map).
+    #[serde(default, skip_serializing_if = "String::is_empty")]
     pub system: String,
     /// Its three parameters.
+    #[serde(default, skip_serializing_if = "is_splice_default")]
     pub params: [f64; 3],
     /// The reference trajectory's initial condition (the one wrapped around the source).
+    #[serde(default, skip_serializing_if = "is_splice_default")]
     pub ref_ic: [f64; 3],
     /// The variation trajectory's initial condition.
+    #[serde(default, skip_serializing_if = "is_splice_default")]
     pub ic: [f64; 3],
-    /// The mapping's name.
+    /// The mapping's name (empty in a splice map).
+    #[serde(default, skip_serializing_if = "String::is_empty")]
     pub mapping: String,
     /// The unit kind's name.
     pub unit: String,
@@ -45,8 +53,23 @@ pub struct VariationMap {
     /// Output frames where a new run starts.
     pub boundaries: Vec<usize>,
     /// How both trajectories were sampled (absent before version 1: the defaults).
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sampling: Option<Sampling>,
+    /// The file name of the clip the map describes, as written (from version 2).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub output: Option<String>,
+    /// That clip's frames (from version 2; before, the chosen units' frames add up to it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub frames: Option<usize>,
+    /// A splice map's clip of each unit, as given on the command line (empty for a
+    /// variation, whose units are all the source's).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub sources: Vec<String>,
+}
+
+/// Zero triples are left out of a splice map, which has no system.
+fn is_splice_default(values: &[f64; 3]) -> bool {
+    *values == [0.0; 3]
 }
 
 /// Why a map could not be read or written. Each names the file.
@@ -72,6 +95,9 @@ pub enum MapError {
     /// A map from a newer choreo.
     #[error("{path}: variation map format version {found}; this choreo reads versions up to {MAP_VERSION}")]
     Version { path: PathBuf, found: u32 },
+    /// A map given with a clip it does not describe.
+    #[error("{path}: {message}")]
+    OtherClip { path: PathBuf, message: String },
     /// A map that parses but contradicts itself.
     #[error("{path}: {message}")]
     Invalid { path: PathBuf, message: String },
@@ -105,7 +131,88 @@ impl VariationMap {
             chosen: variation.chosen.clone(),
             boundaries: boundaries.to_vec(),
             sampling: Some(wrapping.sampling),
+            output: None,
+            frames: None,
+            sources: Vec::new(),
         }
+    }
+
+    /// The map of a hand-shuffled sequence: `units[i]` frames of clip `sources[i]`,
+    /// played in the order `chosen`; `boundaries` are the output frames where a
+    /// segment does not carry on from the one before.
+    pub fn of_splice(
+        sources: Vec<String>,
+        units: &[Range<usize>],
+        chosen: Vec<usize>,
+        boundaries: &[usize],
+    ) -> VariationMap {
+        VariationMap {
+            version: MAP_VERSION,
+            source: sources.first().cloned().unwrap_or_default(),
+            system: String::new(),
+            params: [0.0; 3],
+            ref_ic: [0.0; 3],
+            ic: [0.0; 3],
+            mapping: String::new(),
+            unit: "segment".into(),
+            units: units.iter().map(|r| [r.start, r.end]).collect(),
+            chosen,
+            boundaries: boundaries.to_vec(),
+            sampling: None,
+            output: None,
+            frames: None,
+            sources,
+        }
+    }
+
+    /// The map with the clip it describes recorded: its file and frame count.
+    pub fn describing(mut self, clip: &Path, frames: usize) -> VariationMap {
+        self.output = clip.file_name().map(|n| n.to_string_lossy().into_owned());
+        self.frames = Some(frames);
+        self
+    }
+
+    /// Whether `choreo splice` wrote it (no system: units from the clips of `sources`).
+    pub fn is_splice(&self) -> bool {
+        !self.sources.is_empty()
+    }
+
+    /// The frames of the clip the map describes: recorded, or the chosen units' frames.
+    pub fn clip_frames(&self) -> usize {
+        self.frames.unwrap_or_else(|| {
+            self.chosen
+                .iter()
+                .filter_map(|&c| self.units.get(c))
+                .map(|[start, end]| end.saturating_sub(*start))
+                .sum()
+        })
+    }
+
+    /// Refuses the map (read from `map_path`) for `clip` of `frames` frames when it
+    /// describes another clip: another frame count, or another file name where the map
+    /// records one.
+    pub fn check_clip(&self, map_path: &Path, clip: &Path, frames: usize) -> Result<(), MapError> {
+        let clip_name = clip.file_name().map(|n| n.to_string_lossy().into_owned());
+        let described = self.output.clone().unwrap_or_else(|| "its clip".into());
+        let other = |why: String| {
+            MapError::OtherClip {
+            path: map_path.to_path_buf(),
+            message: format!(
+                "this map describes {described} ({} frames), not {} ({frames} frames): {why}; give the map written with this clip",
+                self.clip_frames(),
+                clip.display()
+            ),
+        }
+        };
+        if self.clip_frames() != frames {
+            return Err(other("the frame counts differ".into()));
+        }
+        if let (Some(output), Some(name)) = (&self.output, &clip_name) {
+            if output != name {
+                return Err(other("the file names differ".into()));
+            }
+        }
+        Ok(())
     }
 
     /// The map as one line of JSON (with a final newline), as it is written.
@@ -168,6 +275,18 @@ impl VariationMap {
                 "expected a variation map with units and chosen units".into(),
             ));
         }
+        if self.is_splice() && self.sources.len() != self.units.len() {
+            return Err(invalid(format!(
+                "expected a clip in \"sources\" for each of the {} units, found {}",
+                self.units.len(),
+                self.sources.len()
+            )));
+        }
+        if !self.is_splice() && self.system.is_empty() {
+            return Err(invalid(
+                "expected a \"system\" (a variation map) or \"sources\" (a splice map)".into(),
+            ));
+        }
         if let Some(bad) = self.chosen.iter().find(|&&c| c >= self.units.len()) {
             return Err(invalid(format!(
                 "chosen unit {bad} is beyond the map's {} units",
@@ -225,6 +344,51 @@ mod tests {
     }
 
     #[test]
+    fn a_map_refuses_a_clip_it_does_not_describe() {
+        let map = made().describing(Path::new("out/piece_var.bvh"), 40);
+        let read = VariationMap::from_json(&map.to_json(), Path::new("m.json")).unwrap();
+        assert_eq!(read, map);
+        let at = Path::new("m.json");
+        read.check_clip(at, Path::new("elsewhere/piece_var.bvh"), 40)
+            .unwrap();
+        let error = read
+            .check_clip(at, Path::new("piece_var.bvh"), 41)
+            .unwrap_err()
+            .to_string();
+        assert!(error.starts_with("m.json: this map describes piece_var.bvh (40 frames), not piece_var.bvh (41 frames)"), "{error}");
+        let error = read
+            .check_clip(at, Path::new("other.bvh"), 40)
+            .unwrap_err()
+            .to_string();
+        assert!(error.contains("the file names differ"), "{error}");
+        // A map without the record: the chosen units' frames.
+        made().check_clip(at, Path::new("any.bvh"), 40).unwrap();
+        assert!(made().check_clip(at, Path::new("any.bvh"), 39).is_err());
+    }
+
+    #[test]
+    fn a_splice_map_has_sources_and_no_system() {
+        let map = VariationMap::of_splice(
+            vec!["a.bvh".into(), "b.bvh".into()],
+            &[0..10, 5..25],
+            vec![1, 0],
+            &[20],
+        )
+        .describing(Path::new("s.bvh"), 30);
+        let json = map.to_json();
+        assert!(
+            !json.contains("system") && !json.contains("ref_ic"),
+            "{json}"
+        );
+        let read = VariationMap::from_json(&json, Path::new("s.json")).unwrap();
+        assert!(read.is_splice());
+        assert_eq!(read, map);
+        let mut broken = map.clone();
+        broken.sources.pop();
+        assert!(VariationMap::from_json(&broken.to_json(), Path::new("s.json")).is_err());
+    }
+
+    #[test]
     fn bad_maps_name_the_file_and_what_is_wrong() {
         let path = Path::new("bad.json");
         let error = |text: &str| VariationMap::from_json(text, path).unwrap_err().to_string();
@@ -235,7 +399,10 @@ mod tests {
             "bad.json: chosen unit 99 is beyond the map's 40 units"
         );
         map.version = MAP_VERSION + 1;
-        assert!(error(&map.to_json()).starts_with("bad.json: variation map format version 2"));
+        assert!(error(&map.to_json()).starts_with(&format!(
+            "bad.json: variation map format version {}",
+            MAP_VERSION + 1
+        )));
         assert!(error("{\n  \"system\": lorenz\n}")
             .starts_with("bad.json:2: expected a variation map as `choreo vary --map` writes it"));
         assert!(VariationMap::read(Path::new("/nonexistent/map.json"))
