@@ -71,6 +71,7 @@ pub fn run(args: &SpliceArgs) -> Result<()> {
             &options,
             Some(&spliced.boundary_frames),
             None,
+            args.method,
         )?
     } else {
         spliced.clip

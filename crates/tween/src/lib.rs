@@ -38,6 +38,9 @@
 //! ```
 
 pub mod error;
+pub mod graph;
+pub mod graph_search;
+pub mod graph_tween;
 pub mod learn;
 pub mod method;
 pub mod model;
@@ -48,5 +51,7 @@ pub mod synthetic;
 pub mod tween;
 
 pub use error::{Result, TweenError};
+pub use graph::MotionGraph;
+pub use graph_tween::{GraphTween, GraphTweenOptions, GraphTweener};
 pub use model::Model;
 pub use tween::{Tween, TweenOptions, TweenRequest, Tweener};
