@@ -10,7 +10,7 @@ use choreo_chaos::map::VariationMap;
 use choreo_chaos::{
     sample_trajectory, DynamicalSystem, Mapping, Sampling, System, Varier, Wrapping,
 };
-use choreo_motion::{quat, Clip};
+use choreo_motion::{quat, Clip, FrameRef};
 use choreo_render::angles::{AngleCurve, AnglePanel, AngleTracesFigure, CurveKind};
 use choreo_render::anim::{AnimatedClip, Animation};
 use choreo_render::attractor::{AttractorFigure, LabelledState};
@@ -37,6 +37,20 @@ fn map(args: PlotMapArgs) -> Result<()> {
     check_still_output(&args.output, &[&args.map])?;
     let map = VariationMap::read(&args.map)?;
     let title = args.output.title.clone().unwrap_or_else(|| {
+        if map.is_splice() {
+            let mut clips: Vec<String> = Vec::new();
+            for source in &map.sources {
+                let name = clip_name(Path::new(source));
+                if !clips.contains(&name) {
+                    clips.push(name);
+                }
+            }
+            return format!(
+                "Splice map: {} segments of {}",
+                map.chosen.len(),
+                clips.join(", ")
+            );
+        }
         format!(
             "Variation map: {} ({} from ({}), {} mapping)",
             source_name(&map, &args.map),
@@ -47,6 +61,15 @@ fn map(args: PlotMapArgs) -> Result<()> {
     });
     let mut figure = VariationMapFigure::new(title, map.chosen.clone(), map.units.len());
     figure.unit_name = map.unit.clone();
+    if map.is_splice() {
+        // Segments carry on only within one clip, where one ends and the next starts.
+        let carries_on = |a: usize, b: usize| {
+            map.sources[a] == map.sources[b] && map.units[a][1] == map.units[b][0]
+        };
+        figure.boundaries = (1..map.chosen.len())
+            .filter(|&i| !carries_on(map.chosen[i - 1], map.chosen[i]))
+            .collect();
+    }
     write_figure(&figure, &args.output, std::slice::from_ref(&args.map))
 }
 
@@ -61,6 +84,12 @@ fn source_name(map: &VariationMap, path: &Path) -> String {
 fn attractor(args: PlotAttractorArgs) -> Result<()> {
     check_still_output(&args.output, &[&args.map])?;
     let map = VariationMap::read(&args.map)?;
+    if map.is_splice() {
+        bail!(
+            "{}: a splice's map (choreo splice --map) has no attractor: its order was chosen by hand",
+            args.map.display()
+        );
+    }
     let where_ = || format!("{}", args.map.display());
     let system = System::from_name(&map.system, Some(map.params)).with_context(where_)?;
     let mapping = Mapping::from_name(&map.mapping).with_context(where_)?;
@@ -156,8 +185,9 @@ fn parse_view(text: &str) -> Result<View> {
     })
 }
 
-/// A frame number (from 0, as everywhere in choreo) checked against the clip.
-fn frame_index(clip: &Clip, path: &Path, frame: usize) -> Result<usize> {
+/// A frame (a number from 0, as everywhere in choreo, or a time) checked against the clip.
+fn frame_index(clip: &Clip, path: &Path, frame: FrameRef) -> Result<usize> {
+    let frame = frame.frame(clip.frame_time);
     if frame >= clip.frames() {
         bail!(
             "{}: frame {frame} is outside the clip's frames 0..{}",
@@ -173,7 +203,6 @@ fn write_figure<F: Figure>(figure: &F, output: &FigureOutput, inputs: &[PathBuf]
     output::refuse_overwriting_inputs(&output.output, inputs)?;
     let bytes = choreo_render::render_for_path(figure, &output.output)?;
     output::write_atomically(&output.output, &bytes)?;
-    println!("wrote {}", output.output.display());
     Ok(())
 }
 
@@ -189,9 +218,9 @@ fn pose(args: PlotPoseArgs) -> Result<()> {
         .input
         .rsplit_once('@')
         .with_context(|| format!("{}: expected FILE@FRAME, e.g. dance.bvh@120", args.input))?;
-    let frame: usize = frame
+    let frame: FrameRef = frame
         .parse()
-        .with_context(|| format!("{}: expected a frame number after '@'", args.input))?;
+        .map_err(|e: String| anyhow::anyhow!("{}: expected FILE@FRAME: {e}", args.input))?;
     let path = PathBuf::from(file);
     check_still_output(&args.output, &[&path])?;
     let clip = load(&path, &args.amc)?;
@@ -206,7 +235,7 @@ fn pose(args: PlotPoseArgs) -> Result<()> {
     };
     let title = args.output.title.clone().unwrap_or_else(|| {
         format!(
-            "{}, frame {frame} ({:.2} s)",
+            "{}, frame {index} ({:.2} s)",
             clip_name(&path),
             index as f64 * clip.frame_time
         )
@@ -257,11 +286,11 @@ fn filmstrip(args: PlotFilmstripArgs) -> Result<()> {
             .output
             .title
             .clone()
-            .unwrap_or_else(|| format!("{name}: frames {from} to {to}"));
+            .unwrap_or_else(|| format!("{name}: frames {a} to {b}"));
         let mut strip = Filmstrip::tween(
             title,
-            panel(&clip, a, format!("start: frame {from}")),
-            panel(&clip, b, format!("end: frame {to}")),
+            panel(&clip, a, format!("start: frame {a}")),
+            panel(&clip, b, format!("end: frame {b}")),
             frames,
         );
         strip.rows[1].heading = if shown == between {
@@ -281,7 +310,7 @@ fn filmstrip(args: PlotFilmstripArgs) -> Result<()> {
         let row = |clip: &Clip, path: &Path| -> Result<(Vec<FilmPanel>, Option<usize>)> {
             if k >= clip.frames() {
                 bail!(
-                    "{}: frame {boundary} is outside the clip's frames 0..{}",
+                    "{}: frame {k} is outside the clip's frames 0..{}",
                     path.display(),
                     clip.frames() - 1
                 );
@@ -298,7 +327,7 @@ fn filmstrip(args: PlotFilmstripArgs) -> Result<()> {
             .output
             .title
             .clone()
-            .unwrap_or_else(|| format!("{name}: the boundary before frame {boundary}"));
+            .unwrap_or_else(|| format!("{name}: the boundary before frame {k}"));
         match &args.smoothed {
             Some(path) => {
                 let smoothed_clip = load(path, &args.amc)?;
@@ -437,7 +466,9 @@ fn angles(args: PlotAnglesArgs) -> Result<()> {
     }
     if let Some(path) = &args.map {
         // The map's boundaries are 0-based output frames where a new run starts.
-        for &k in &VariationMap::read(path)?.boundaries {
+        let map = VariationMap::read(path)?;
+        map.check_clip(path, &args.input, clip.frames())?;
+        for &k in &map.boundaries {
             if k == 0 || k >= clip.frames() {
                 bail!(
                     "{}: boundary frame {k} is outside {}'s {} frames (is it this clip's map?)",
@@ -485,8 +516,8 @@ fn anim(args: PlotAnimArgs) -> Result<()> {
         );
     }
     let longest = clips.iter().map(|c| c.frames()).max().unwrap_or(0);
-    let first = args.from.unwrap_or(0);
-    let last = args.to.unwrap_or(longest - 1);
+    let first = args.from.map_or(0, |f| f.frame(frame_time));
+    let last = args.to.map_or(longest - 1, |f| f.frame(frame_time));
     if first > last || last >= longest {
         bail!(
             "--from {first} --to {last}: expected frames within 0..{} with the first not after the last",
@@ -521,7 +552,6 @@ fn anim(args: PlotAnimArgs) -> Result<()> {
     animation.max_fps = args.fps;
     let bytes = animation.render_gif()?;
     output::write_atomically(&args.output.output, &bytes)?;
-    println!("wrote {}", args.output.output.display());
     Ok(())
 }
 

@@ -32,6 +32,7 @@ pub mod error;
 pub mod integrate;
 pub mod map;
 pub mod mapping;
+pub mod splice;
 pub mod system;
 pub mod units;
 pub mod variation;
@@ -45,6 +46,6 @@ pub use units::{
     MoveSegmentation, UnitKind,
 };
 pub use variation::{
-    default_stride, default_variation_ic, Analysis, SweepRow, Variation, Varier, Wrapping,
-    DEFAULT_X_OFFSET,
+    default_stride, default_variation_ic, spread_offsets, Analysis, SweepRow, Variation, Varier,
+    Wrapping, DEFAULT_X_OFFSET, SPREAD_OFFSETS,
 };
