@@ -150,7 +150,9 @@ pub struct SmoothArgs {
     /// A model file (.json), or motion files or folders to learn one from.
     #[arg(long, required = true, num_args = 1.., value_name = "MODEL|FILES|DIRS")]
     pub corpus: Vec<PathBuf>,
-    /// The BVH file to write.
+    /// The BVH file to write: on the input's skeleton where the main joints then stay
+    /// within 1 % of the body's size of where the smoothing put them, else on the main
+    /// joints, with the input on the same joints beside it as OUT.raw.bvh.
     #[arg(short, long, value_name = "OUT.bvh")]
     pub output: PathBuf,
     /// The map `choreo vary` wrote; its `boundaries` (output frame indices) are smoothed.
@@ -414,8 +416,9 @@ pub struct VaryArgs {
     /// of Lorenz, 600 of Rossler).
     #[arg(long, value_name = "STEPS")]
     pub stride: Option<usize>,
-    /// Smooth every boundary of the variation by corpus-based tweens (the output is
-    /// then on the main-joint skeleton, as `choreo smooth` writes it).
+    /// Smooth every boundary of the variation by corpus-based tweens (as `choreo
+    /// smooth` does: on the source's skeleton where that is faithful, else on the
+    /// main joints).
     #[arg(long, requires = "corpus")]
     pub smooth: bool,
     /// The corpus for --smooth: a model file (.json), or motion files or folders.

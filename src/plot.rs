@@ -9,6 +9,7 @@ use anyhow::{bail, Context, Result};
 use choreo_chaos::{
     sample_trajectory, DynamicalSystem, Mapping, Sampling, System, Varier, Wrapping,
 };
+use choreo_motion::reduce::{main_joint_map, reduce_to_main_joints};
 use choreo_motion::{quat, Clip};
 use choreo_render::angles::{AngleCurve, AnglePanel, AngleTracesFigure, CurveKind};
 use choreo_render::anim::{AnimatedClip, Animation};
@@ -427,14 +428,47 @@ fn angles(args: PlotAnglesArgs) -> Result<()> {
     let clip = load(&args.input, &args.amc)?;
     let mut inputs = vec![args.input.clone()];
     inputs.extend(args.map.clone());
+    let mut clip = clip;
+    // Joint names of the input, and the main-joint role each plays when the two clips
+    // are drawn on the main joints.
+    let mut roles: Vec<(String, &'static str)> = Vec::new();
     let smoothed = match &args.smoothed {
         Some(path) => {
-            let smoothed = load(path, &args.amc)?;
+            let mut smoothed = load(path, &args.amc)?;
             if !smoothed.skeleton.same_topology(&clip.skeleton) {
-                bail!(
-                    "{}: expected the same skeleton as {}",
-                    path.display(),
-                    args.input.display()
+                // `choreo smooth` may write the main joints only: compare on those.
+                let on_main = |clip: &Clip, path: &Path| {
+                    reduce_to_main_joints(clip).with_context(|| {
+                        format!(
+                            "{}: the two clips have different skeletons ({} and {} joints), and this one cannot be reduced to the main joints to compare them",
+                            path.display(),
+                            clip.skeleton.len(),
+                            smoothed.skeleton.len()
+                        )
+                    })
+                };
+                roles = main_joint_map(&clip.skeleton)
+                    .map(|map| {
+                        map.into_iter()
+                            .map(|(role, j)| (clip.skeleton.joints[j].name.clone(), role))
+                            .collect()
+                    })
+                    .unwrap_or_default();
+                let (raw_joints, smoothed_joints) = (clip.skeleton.len(), smoothed.skeleton.len());
+                clip = on_main(&clip, &args.input)?;
+                smoothed = on_main(&smoothed, path)?;
+                if !smoothed.skeleton.same_topology(&clip.skeleton) {
+                    bail!(
+                        "{}: expected the same skeleton as {} (even on the main joints they differ)",
+                        path.display(),
+                        args.input.display()
+                    );
+                }
+                println!(
+                    "drawn on the {} main joints: {} has {raw_joints} joints, {} {smoothed_joints}",
+                    clip.skeleton.len(),
+                    args.input.display(),
+                    path.display()
                 );
             }
             inputs.push(path.clone());
@@ -444,19 +478,23 @@ fn angles(args: PlotAnglesArgs) -> Result<()> {
     };
     let mut panels = Vec::new();
     for name in &args.joints {
-        let joint = clip.skeleton.index_of(name).with_context(|| {
-            let names: Vec<&str> = clip
-                .skeleton
-                .joints
-                .iter()
-                .map(|j| j.name.as_str())
-                .collect();
-            format!(
-                "{}: no joint named '{name}' (the joints are {})",
-                args.input.display(),
-                names.join(", ")
-            )
-        })?;
+        let role = roles.iter().find(|(n, _)| n == name).map(|(_, role)| *role);
+        let joint = clip
+            .skeleton
+            .index_of(role.unwrap_or(name))
+            .with_context(|| {
+                let names: Vec<&str> = clip
+                    .skeleton
+                    .joints
+                    .iter()
+                    .map(|j| j.name.as_str())
+                    .collect();
+                format!(
+                    "{}: no joint named '{name}' (the joints are {})",
+                    args.input.display(),
+                    names.join(", ")
+                )
+            })?;
         let raw_kind = if smoothed.is_some() {
             CurveKind::Raw
         } else {
@@ -467,7 +505,10 @@ fn angles(args: PlotAnglesArgs) -> Result<()> {
             curves.extend(angle_curves(smoothed, joint, CurveKind::Smoothed));
         }
         panels.push(AnglePanel {
-            joint: name.clone(),
+            joint: match role {
+                Some(role) if role != name => format!("{name} ({role})"),
+                _ => name.clone(),
+            },
             curves,
         });
     }

@@ -6,9 +6,11 @@ use anyhow::{bail, Context, Result};
 use choreo_motion::bvh::write_bvh;
 use choreo_motion::load::{load_clip, LoadOptions};
 use choreo_motion::reduce::reduce_to_main_joints;
+use choreo_motion::restore::restore_main_joints;
 use choreo_motion::Clip;
-use choreo_tween::smooth::smooth;
+use choreo_tween::smooth::{detect_boundaries, smooth, BoundaryReport};
 use choreo_tween::{TweenOptions, Tweener};
+use std::ops::Range;
 use std::path::{Path, PathBuf};
 
 /// The `boundaries` of a variation map (output frame indices).
@@ -41,6 +43,8 @@ pub fn run(args: &SmoothArgs) -> Result<()> {
     inputs.push(args.input.clone());
     inputs.extend(args.map.clone());
     refuse_overwriting_inputs(&args.output, &inputs)?;
+    let beside = raw_beside(&args.output);
+    refuse_overwriting_inputs(&beside, &inputs)?;
     let clip = load_clip(&args.input, &options)?;
     let boundaries = args.map.as_deref().map(read_boundaries).transpose()?;
     let smoothed = smooth_with_corpus(
@@ -51,32 +55,146 @@ pub fn run(args: &SmoothArgs) -> Result<()> {
         args.window,
     )
     .with_context(|| format!("{}: cannot smooth", args.input.display()))?;
-    write_atomically(&args.output, write_bvh(&smoothed).as_bytes())
+    write_atomically(&args.output, write_bvh(&smoothed.clip).as_bytes())?;
+    println!("wrote {}", args.output.display());
+    if let Some(raw) = &smoothed.raw_on_main_joints {
+        write_atomically(&beside, write_bvh(raw).as_bytes())?;
+        println!(
+            "wrote {} (the input on the same {} main joints, to compare with)",
+            beside.display(),
+            raw.skeleton.len()
+        );
+    }
+    Ok(())
 }
 
+/// Where the input reduced to the main joints is written when the smoothed clip
+/// cannot keep the input's skeleton: `OUT.raw.bvh` beside `OUT.bvh`.
+fn raw_beside(output: &Path) -> PathBuf {
+    let stem = output
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    output.with_file_name(format!("{stem}.raw.bvh"))
+}
+
+/// A smoothed clip, on the input's skeleton where that is faithful.
+pub struct Smoothed {
+    pub clip: Clip,
+    /// When `clip` is on the main joints instead of the input's skeleton: the input
+    /// reduced to the same joints, so that the two can be compared frame by frame.
+    pub raw_on_main_joints: Option<Clip>,
+}
+
+/// A restored clip whose main joints move by more than this fraction of the body's
+/// size (1.7 cm on a 1.7 m dancer) from where the smoothing put them is not faithful
+/// (two dropped joints in a row between main joints rotate and have length); the
+/// main-joint clip is written instead. CMU takes (two neck joints) move by 0.004.
+const RESTORE_TOLERANCE: f64 = 1e-2;
+
 /// Reduces `clip` to the main joints, smooths it at `boundaries` (or the detected ones)
-/// with a model from `corpus`, and prints each boundary's jump before and after.
+/// with a model from `corpus`, prints the summary, and puts the result back on the
+/// input's skeleton where the main joints then stay where the smoothing put them.
 pub fn smooth_with_corpus(
     clip: &Clip,
     corpus: &[PathBuf],
     options: &LoadOptions,
     boundaries: Option<&[usize]>,
     window: Option<usize>,
-) -> Result<Clip> {
-    let clip = reduce_to_main_joints(clip)
+) -> Result<Smoothed> {
+    let reduced = reduce_to_main_joints(clip)
         .with_context(|| format!("{}: cannot reduce to the main joints", clip.name))?;
     let model = crate::corpus::model_from(corpus, options, true)?;
     let tweener = Tweener::new(model, TweenOptions::default());
-    let (smoothed, reports) = smooth(&tweener, &clip, boundaries, window)?;
-    let threshold = tweener.model.frame_change_p99 * clip.frame_time;
-    println!(
-        "{} boundaries; jumps in degrees (largest joint change per frame), corpus p99 {:.2}",
-        reports.len(),
-        threshold.to_degrees()
+    let (smoothed, reports) = smooth(&tweener, &reduced, boundaries, window)?;
+    let threshold = tweener.model.frame_change_p99 * reduced.frame_time;
+    let considered = match boundaries {
+        Some(given) => {
+            let mut given = given.to_vec();
+            given.sort_unstable();
+            given.dedup();
+            given
+        }
+        None => detect_boundaries(&tweener, &reduced),
+    };
+    print!(
+        "{}",
+        summary(&considered, &reports, threshold, boundaries.is_some())
     );
-    for r in &reports {
+    if reduced.skeleton.same_topology(&clip.skeleton) {
+        return Ok(Smoothed {
+            clip: smoothed,
+            raw_on_main_joints: None,
+        });
+    }
+    let windows: Vec<Range<usize>> = reports.iter().map(|r| r.first..r.last + 1).collect();
+    let (restored, displacement) = restore_main_joints(clip, &smoothed, &windows)?;
+    if displacement <= RESTORE_TOLERANCE * clip.body_size() {
         println!(
-            "frame {:>6}: before {:>7.2}  after {:>6.2}  ({}) frames {}..={}",
+            "kept the input's skeleton ({} joints): the {} main joints take the smoothed rotations, the others are interpolated across each replaced window",
+            clip.skeleton.len(),
+            reduced.skeleton.len()
+        );
+        Ok(Smoothed {
+            clip: restored,
+            raw_on_main_joints: None,
+        })
+    } else {
+        println!(
+            "written on the {} main joints: on the input's {} joints the smoothed joints would move by up to {:.3} of the body's size",
+            reduced.skeleton.len(),
+            clip.skeleton.len(),
+            displacement / clip.body_size()
+        );
+        Ok(Smoothed {
+            clip: smoothed,
+            raw_on_main_joints: Some(reduced),
+        })
+    }
+}
+
+/// The smoothing summary: how many boundaries there were and what became of each,
+/// then one line per tween window.
+fn summary(
+    considered: &[usize],
+    reports: &[BoundaryReport],
+    threshold: f64,
+    from_map: bool,
+) -> String {
+    let merged: usize = reports.iter().map(|r| r.merged.len()).sum();
+    let unchanged = considered.len() - reports.len() - merged;
+    let mut text = if from_map {
+        format!(
+            "{} boundaries in the map (as `choreo vary --report` counts them)",
+            considered.len()
+        )
+    } else {
+        format!(
+            "{} boundaries found (a change above {} times the corpus p99)",
+            considered.len(),
+            choreo_tween::smooth::DETECTION_FACTOR
+        )
+    };
+    text.push_str(&format!(": {} smoothed by one tween each", reports.len()));
+    if merged > 0 {
+        text.push_str(&format!(
+            ", {merged} inside the window of an earlier one and smoothed by its tween"
+        ));
+    }
+    if unchanged > 0 {
+        text.push_str(&format!(
+            ", {unchanged} with no jump above the corpus p99 that a tween would soften, left as they are"
+        ));
+    }
+    text.push('\n');
+    text.push_str(&format!(
+        "jumps in degrees: the largest change between two frames of each window, before and after smoothing (corpus p99 {:.2})\n",
+        threshold.to_degrees()
+    ));
+    for r in reports {
+        let replaced = r.last + 1 - r.first;
+        text.push_str(&format!(
+            "frame {:>6}: before {:>7.2}  after {:>6.2}  ({}) frames {} to {} replaced ({replaced} frame{})",
             r.frame,
             r.before.to_degrees(),
             r.after.to_degrees(),
@@ -86,8 +204,17 @@ pub fn smooth_with_corpus(
                 "above p99"
             },
             r.first,
-            r.last
-        );
+            r.last,
+            if replaced == 1 { "" } else { "s" }
+        ));
+        if !r.merged.is_empty() {
+            let list: Vec<String> = r.merged.iter().map(|b| b.to_string()).collect();
+            text.push_str(&format!(
+                "; also smooths the boundaries at {}",
+                list.join(", ")
+            ));
+        }
+        text.push('\n');
     }
-    Ok(smoothed)
+    text
 }

@@ -145,6 +145,7 @@ pub fn run(args: &VaryArgs) -> Result<()> {
             Some(&assembled.boundary_frames),
             None,
         )?
+        .clip
     } else {
         assembled.clip
     };

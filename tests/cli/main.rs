@@ -6,6 +6,7 @@ mod corpus;
 mod demo;
 mod eval;
 mod faults;
+mod first_hour;
 mod info;
 mod plot;
 mod tween;

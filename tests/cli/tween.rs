@@ -217,6 +217,7 @@ fn vary_smooth_brings_every_boundary_within_the_corpus_p99() {
         boundaries.iter().all(|l| l.contains("within p99")),
         "{report}"
     );
+    // The CMU take's own skeleton (31 joints), kept.
     let smoothed = read_bvh(&out).unwrap();
-    assert_eq!(smoothed.skeleton.len(), 22, "main joints");
+    assert_eq!(smoothed.skeleton.len(), 31, "the input's joints");
 }

@@ -30,6 +30,7 @@ pub mod mocap;
 pub mod quat;
 pub mod reduce;
 pub mod resample;
+pub mod restore;
 pub mod skeleton;
 
 pub use clip::{forward_kinematics, global_positions, Clip, GlobalTransform, Pose};

@@ -18,15 +18,19 @@ pub const MAX_HALF_WINDOW: usize = 45;
 pub struct BoundaryReport {
     /// The frame whose change from the one before is the jump.
     pub frame: usize,
-    /// Largest joint angle change (radians) at the boundary before smoothing.
+    /// Largest joint angle change (radians) between two frames of the replaced window
+    /// before smoothing (the boundary's jump, or a larger one nearby).
     pub before: f64,
     /// Largest joint angle change over the replaced window after smoothing.
     pub after: f64,
     /// The corpus's 99th percentile of per-frame change at the clip's frame time.
     pub threshold: f64,
-    /// Frames replaced: `first..=last`.
+    /// Frames replaced: `first..=last` (never empty).
     pub first: usize,
     pub last: usize,
+    /// Later boundaries that fell inside this window (or at its end, where the tween
+    /// joins the clip), smoothed by the same tween.
+    pub merged: Vec<usize>,
 }
 
 /// The largest joint angle change between two poses (radians).
@@ -49,6 +53,10 @@ pub fn detect_boundaries(tweener: &Tweener, clip: &Clip) -> Vec<usize> {
 /// Smooths `clip` at `boundaries` (frame indices; `None` detects them). `half_window`
 /// fixes the frames replaced on each side; `None` grows it until the window's largest
 /// per-frame change is within the corpus's 99th percentile (or [`MAX_HALF_WINDOW`]).
+/// A boundary inside an earlier window is listed in that window's
+/// [`BoundaryReport::merged`]; one whose jump is already within the 99th percentile and
+/// whose tween would change no more gently than the frames it replaces (a new run that
+/// continues smoothly) is left as it is and has no report.
 pub fn smooth(
     tweener: &Tweener,
     clip: &Clip,
@@ -77,14 +85,18 @@ pub fn smooth(
     }
     let threshold = tweener.model.frame_change_p99 * clip.frame_time;
     let mut out = clip.clone();
-    let mut reports = Vec::new();
+    let mut reports: Vec<BoundaryReport> = Vec::new();
     let mut done_until = 0usize; // frames before this are settled
     let last_frame = clip.frames() - 1;
     for (i, &b) in boundaries.iter().enumerate() {
-        let before = largest_joint_change(&clip.poses[b - 1], &clip.poses[b]);
-        if b < done_until {
-            continue; // inside an earlier window
+        if b <= done_until {
+            // Inside an earlier window, or the frame its tween ends on.
+            if let Some(report) = reports.last_mut() {
+                report.merged.push(b);
+            }
+            continue;
         }
+        let jump = largest_joint_change(&clip.poses[b - 1], &clip.poses[b]);
         let next = boundaries.get(i + 1).copied();
         let sizes: Vec<usize> = match half_window {
             Some(k) => vec![k.max(1)],
@@ -125,16 +137,24 @@ pub fn smooth(
             }
         }
         if let Some((after, left, right, poses)) = best {
+            let unsmoothed = out.poses[left..=right]
+                .windows(2)
+                .map(|w| largest_joint_change(&w[0], &w[1]))
+                .fold(0.0, f64::max);
+            if jump <= threshold && after >= unsmoothed {
+                continue; // no jump, and the tween would not move more gently
+            }
             for (offset, pose) in poses.into_iter().enumerate() {
                 out.poses[left + offset] = pose;
             }
             reports.push(BoundaryReport {
                 frame: b,
-                before,
+                before: unsmoothed.max(jump),
                 after,
                 threshold,
                 first: left + 1,
                 last: right - 1,
+                merged: Vec::new(),
             });
             done_until = right;
         }

@@ -1,0 +1,157 @@
+//! Putting a clip edited on the main joints back on its original skeleton.
+//!
+//! `choreo smooth` edits a clip reduced to the main joints ([`reduce_to_main_joints`]).
+//! [`restore_main_joints`] writes the edited frames back onto the original skeleton:
+//! every main joint takes the edited global rotation, every other joint's local
+//! rotation is interpolated (slerp) across the edited frames between the original
+//! frames on either side, and the root takes its edited position. Frames that were not
+//! edited are copied from the original unchanged. Where an intermediate joint that the
+//! reduction dropped both rotates and has length, its original rotation moves the main
+//! joints below it a little; the largest such displacement is returned so that the
+//! caller can decide whether the restored clip is faithful.
+//!
+//! [`reduce_to_main_joints`]: crate::reduce::reduce_to_main_joints
+//!
+//! ```
+//! use choreo_motion::reduce::reduce_to_main_joints;
+//! use choreo_motion::restore::restore_main_joints;
+//! use choreo_motion::{Channel, Clip, Joint, Pose, Skeleton};
+//! use glam::{DQuat, DVec3};
+//!
+//! let joint = |name: &str, parent, y| Joint {
+//!     name: String::from(name), parent, offset: DVec3::new(0.0, y, 0.0),
+//!     channels: vec![Channel::Zrotation, Channel::Xrotation, Channel::Yrotation], end_site: None,
+//! };
+//! let mut joints = vec![joint("Hips", None, 90.0)];
+//! joints[0].channels.splice(0..0, [Channel::Xposition, Channel::Yposition, Channel::Zposition]);
+//! joints.push(joint("RightUpLeg", Some(0), -10.0));
+//! joints.push(joint("RightLeg", Some(1), -40.0));
+//! joints.push(joint("RightFoot", Some(2), -40.0));
+//! let skeleton = Skeleton::new(joints).unwrap();
+//! let poses = vec![Pose::rest(&skeleton); 3];
+//! let clip = Clip { name: "stand".into(), skeleton, frame_time: 1.0 / 30.0, poses };
+//!
+//! // Bend the knee on the middle frame of the reduced clip, then restore.
+//! let mut edited = reduce_to_main_joints(&clip).unwrap();
+//! let knee = edited.skeleton.index_of("r_knee").unwrap();
+//! edited.poses[1].rotations[knee] = DQuat::from_rotation_x(0.5);
+//! let (restored, displacement) = restore_main_joints(&clip, &edited, &[1..2]).unwrap();
+//! assert_eq!(restored.skeleton, clip.skeleton);
+//! assert!(restored.poses[1].rotations[2].angle_between(DQuat::from_rotation_x(0.5)) < 1e-9);
+//! assert!(displacement < 1e-9);
+//! ```
+
+use crate::clip::{forward_kinematics, Clip};
+use crate::error::{MotionError, Result};
+use crate::quat;
+use crate::reduce::main_joint_map;
+use glam::{DQuat, DVec3};
+use std::ops::Range;
+
+/// Writes the frames `edited_frames` of `edited` (the main-joint reduction of
+/// `original`, edited) back onto `original`'s skeleton. Returns the restored clip and
+/// the largest distance (in the skeleton's units) between a main joint's restored
+/// position and its position in `edited` over those frames.
+pub fn restore_main_joints(
+    original: &Clip,
+    edited: &Clip,
+    edited_frames: &[Range<usize>],
+) -> Result<(Clip, f64)> {
+    if edited.frames() != original.frames() {
+        return Err(MotionError::Invalid(format!(
+            "clip '{}': the edited clip has {} frames, the original {}",
+            original.name,
+            edited.frames(),
+            original.frames()
+        )));
+    }
+    let skeleton = &original.skeleton;
+    // The edited joint (by role name) that each original joint is, if any.
+    let mut edited_joint: Vec<Option<usize>> = vec![None; skeleton.len()];
+    for (role, source) in main_joint_map(skeleton)? {
+        let index = edited.skeleton.index_of(role).ok_or_else(|| {
+            MotionError::Invalid(format!(
+                "clip '{}': the edited clip has no joint '{role}'",
+                original.name
+            ))
+        })?;
+        edited_joint[source] = Some(index);
+    }
+    // Each dropped joint's first child that is a main joint, with its edited index.
+    let mut aimed_child: Vec<Option<(usize, usize)>> = vec![None; skeleton.len()];
+    for (child, spec) in skeleton.joints.iter().enumerate().rev() {
+        if let (Some(parent), Some(e)) = (spec.parent, edited_joint[child]) {
+            if edited_joint[parent].is_none() {
+                aimed_child[parent] = Some((child, e));
+            }
+        }
+    }
+    let mut restored = original.clone();
+    let mut displacement: f64 = 0.0;
+    let last = original.frames().saturating_sub(1);
+    let frames = edited_frames.iter().flat_map(|range| {
+        // The original frames on either side of the edited run.
+        let before = range.start.saturating_sub(1);
+        let after = range.end.min(last);
+        range.clone().map(move |frame| (frame, before, after))
+    });
+    for (frame, before, after) in frames {
+        let Some(edited_pose) = edited.poses.get(frame) else {
+            continue;
+        };
+        let t = if after > before {
+            (frame as f64 - before as f64) / (after - before) as f64
+        } else {
+            0.0
+        };
+        let edited_world = forward_kinematics(&edited.skeleton, edited_pose);
+        let pose = &mut restored.poses[frame];
+        if let Some(root) = edited_joint[0] {
+            pose.root_position = edited_world[root].position;
+        }
+        let mut world_rotation: Vec<DQuat> = Vec::with_capacity(skeleton.len());
+        let mut world_position: Vec<DVec3> = Vec::with_capacity(skeleton.len());
+        for (joint, spec) in skeleton.joints.iter().enumerate() {
+            let (parent_rotation, parent_position) =
+                spec.parent.map_or((DQuat::IDENTITY, DVec3::ZERO), |p| {
+                    (world_rotation[p], world_position[p])
+                });
+            let position =
+                parent_position + parent_rotation * pose.local_translation(skeleton, joint);
+            let global = match edited_joint[joint] {
+                Some(e) => edited_world[e].rotation,
+                None => {
+                    let from = original.poses[before].rotations[joint];
+                    let to = original.poses[after].rotations[joint];
+                    let interpolated = parent_rotation * quat::slerp(from, to, t.clamp(0.0, 1.0));
+                    // A dropped joint between two main joints turns, least, so that
+                    // the main joint below it lands where the edit put it.
+                    match aimed_child[joint] {
+                        Some((child, e)) => {
+                            let have = interpolated * pose.local_translation(skeleton, child);
+                            let want = edited_world[e].position - position;
+                            if have.length() > 0.0 && want.length() > 0.0 {
+                                DQuat::from_rotation_arc(have.normalize(), want.normalize())
+                                    * interpolated
+                            } else {
+                                interpolated
+                            }
+                        }
+                        None => interpolated,
+                    }
+                }
+            };
+            pose.rotations[joint] = (parent_rotation.inverse() * global).normalize();
+            world_rotation.push(global);
+            world_position.push(position);
+        }
+        let world = forward_kinematics(skeleton, pose);
+        for (joint, e) in edited_joint.iter().enumerate() {
+            if let Some(e) = e {
+                displacement =
+                    displacement.max((world[joint].position - edited_world[*e].position).length());
+            }
+        }
+    }
+    Ok((restored, displacement))
+}

@@ -1,0 +1,207 @@
+//! A choreographer's first hour (issue 15): commands that hand off to each other
+//! cleanly, summaries that add up, figures ready for a paper, errors that say where.
+
+use choreo_motion::bvh::read_bvh;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn choreo<S: AsRef<std::ffi::OsStr>>(args: &[S]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_choreo"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+fn ok<S: AsRef<std::ffi::OsStr>>(args: &[S]) -> String {
+    let output = choreo(args);
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    String::from_utf8_lossy(&output.stdout).into_owned()
+}
+
+/// The one-line error of a refused command (exit code 2).
+fn refused<S: AsRef<std::ffi::OsStr>>(args: &[S]) -> String {
+    let output = choreo(args);
+    let stderr = String::from_utf8_lossy(&output.stderr).into_owned();
+    assert_eq!(output.status.code(), Some(2), "{stderr}");
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    stderr
+}
+
+fn path(dir: &Path, name: &str) -> String {
+    dir.join(name).display().to_string()
+}
+
+/// The authored corpus, read by the tests from the repository.
+fn ballet_corpus() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("corpus/ballet/bvh")
+}
+
+/// A model learned from the authored corpus (fast: 42 small clips).
+fn ballet_model(dir: &Path) -> String {
+    let model = path(dir, "model.json");
+    ok(&[
+        "corpus",
+        "learn",
+        ballet_corpus().to_str().unwrap(),
+        "-o",
+        &model,
+    ]);
+    model
+}
+
+/// The number after `label` on the line of `text` that starts with it.
+fn number_after(text: &str, label: &str) -> usize {
+    let line = text
+        .lines()
+        .find(|l| l.starts_with(label))
+        .unwrap_or_else(|| panic!("no line '{label}' in {text}"));
+    line[label.len()..].trim().parse().unwrap()
+}
+
+/// The count before `what` in the first line of a smoothing summary, 0 if absent.
+fn count_before(summary: &str, what: &str) -> usize {
+    let first = summary.lines().next().unwrap();
+    match first.find(what) {
+        Some(end) => first[..end]
+            .split(|c: char| !c.is_ascii_digit())
+            .rfind(|w| !w.is_empty())
+            .unwrap()
+            .parse()
+            .unwrap(),
+        None => 0,
+    }
+}
+
+#[test]
+fn smooth_keeps_a_cmu_takes_skeleton_and_its_summary_adds_up_to_vary_report() {
+    let mocap = choreo_motion::require_mocap!();
+    let work = tempfile::tempdir().unwrap();
+    let dir = work.path();
+    let take = mocap.join("cmu-ballet/05_02.amc");
+    let (var, map, smoothed) = (
+        path(dir, "var.bvh"),
+        path(dir, "var.json"),
+        path(dir, "smooth.bvh"),
+    );
+    let report = ok(&[
+        "vary",
+        take.to_str().unwrap(),
+        "-o",
+        &var,
+        "--map",
+        &map,
+        "--report",
+    ]);
+    let boundaries = number_after(&report, "boundaries:");
+    let model = ballet_model(dir);
+    let summary = ok(&[
+        "smooth", &var, "--corpus", &model, "--map", &map, "-o", &smoothed,
+    ]);
+    // The counts: every boundary of the map is smoothed, merged or left (no jump).
+    assert!(
+        summary.starts_with(&format!("{boundaries} boundaries in the map")),
+        "{summary}"
+    );
+    let windows = summary.lines().filter(|l| l.starts_with("frame ")).count();
+    let (tweens, merged, left) = (
+        count_before(&summary, "smoothed by one tween each"),
+        count_before(&summary, "inside the window"),
+        count_before(&summary, "with no jump"),
+    );
+    assert_eq!(tweens, windows, "{summary}");
+    assert_eq!(tweens + merged + left, boundaries, "{summary}");
+    let listed_merged: usize = summary
+        .lines()
+        .filter_map(|l| l.split("also smooths the boundaries at ").nth(1))
+        .map(|list| list.split(", ").count())
+        .sum();
+    assert_eq!(listed_merged, merged, "{summary}");
+    for line in summary.lines().filter(|l| l.starts_with("frame ")) {
+        // No empty range, and every window had a jump to smooth.
+        let range = line.split(") frames ").nth(1).unwrap();
+        let words: Vec<&str> = range.split_whitespace().collect();
+        let (first, last): (usize, usize) = (words[0].parse().unwrap(), words[2].parse().unwrap());
+        assert!(first <= last, "{line}");
+        let before: f64 = line
+            .split("before")
+            .nth(1)
+            .unwrap()
+            .split_whitespace()
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap();
+        assert!(before > 1.0, "{line}");
+    }
+    // The smoothed take keeps the input's 31-joint skeleton and its frames.
+    assert!(summary.contains("kept the input's skeleton"), "{summary}");
+    let (raw, out) = (
+        read_bvh(Path::new(&var)).unwrap(),
+        read_bvh(Path::new(&smoothed)).unwrap(),
+    );
+    assert!(out.skeleton.same_topology(&raw.skeleton));
+    assert_eq!(out.frames(), raw.frames());
+    // ... so the two draw together, with the input's joint names.
+    let figure = path(dir, "angles.png");
+    ok(&[
+        "plot",
+        "angles",
+        &var,
+        "--smoothed",
+        &smoothed,
+        "--joints",
+        "rtibia,lfemur",
+        "--map",
+        &map,
+        "-o",
+        &figure,
+    ]);
+}
+
+#[test]
+fn plot_angles_reduces_to_the_main_joints_when_the_smoothed_clip_has_only_those() {
+    let mocap = choreo_motion::require_mocap!();
+    let work = tempfile::tempdir().unwrap();
+    let dir = work.path();
+    let take = mocap.join("cmu-ballet-bvh/005_02.bvh");
+    let main = path(dir, "main.bvh");
+    ok(&[
+        "convert",
+        take.to_str().unwrap(),
+        "--joints",
+        "main",
+        "-o",
+        &main,
+    ]);
+    let figure = path(dir, "angles.png");
+    let said = ok(&[
+        "plot",
+        "angles",
+        take.to_str().unwrap(),
+        "--smoothed",
+        &main,
+        "--joints",
+        "CC_Base_R_Calf",
+        "-o",
+        &figure,
+    ]);
+    assert!(said.contains("drawn on the 22 main joints"), "{said}");
+    assert!(Path::new(&figure).exists());
+    // A joint the main joints lack is named with the joints there are.
+    let error = refused(&[
+        "plot",
+        "angles",
+        take.to_str().unwrap(),
+        "--smoothed",
+        &main,
+        "--joints",
+        "CC_Base_R_Index1",
+        "-o",
+        &figure,
+    ]);
+    assert!(error.contains("r_knee"), "{error}");
+}
