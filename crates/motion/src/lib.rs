@@ -24,6 +24,7 @@ pub mod asf;
 pub mod bvh;
 pub mod clip;
 pub mod error;
+pub mod inbetween;
 pub mod load;
 pub mod main_joints;
 pub mod mocap;
@@ -31,6 +32,7 @@ pub mod quat;
 pub mod reduce;
 pub mod resample;
 pub mod restore;
+pub mod root;
 pub mod skeleton;
 
 pub use clip::{forward_kinematics, global_positions, Clip, GlobalTransform, Pose};
