@@ -42,9 +42,10 @@ pub struct DemoArgs {
     /// The folder to write into (created if missing).
     #[arg(long, value_name = "DIR", default_value = "choreo-demo")]
     pub out: PathBuf,
-    /// The corpus folder: one BVH file per piece.
-    #[arg(long, value_name = "DIR", default_value = "corpus/ballet/bvh")]
-    pub corpus: PathBuf,
+    /// A corpus folder: one BVH file per piece (default: the authored ballet corpus,
+    /// built into choreo, the same as corpus/ballet/bvh).
+    #[arg(long, value_name = "DIR")]
+    pub corpus: Option<PathBuf>,
     /// The piece to vary: a file name in the corpus folder, without `.bvh`.
     #[arg(long, value_name = "NAME", default_value = "41_enchainement_croise")]
     pub piece: String,

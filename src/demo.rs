@@ -12,7 +12,8 @@ use choreo_chaos::{
     assemble, default_variation_ic, units_of, DynamicalSystem, Mapping, System, UnitKind, Varier,
     Wrapping,
 };
-use choreo_motion::bvh::{read_bvh, write_bvh};
+use choreo_corpus::{bvh_files, corpus_from_sources, DEFAULT_SEED};
+use choreo_motion::bvh::{parse_bvh, read_bvh, write_bvh};
 use choreo_motion::load::find_clip_files;
 use choreo_motion::reduce::reduce_to_main_joints;
 use choreo_motion::Clip;
@@ -26,7 +27,7 @@ use choreo_render::{render_png, tick, Figure};
 use choreo_tween::learn::{learn, pose_distance, LearnOptions};
 use choreo_tween::smooth::{smooth, BoundaryReport};
 use choreo_tween::{TweenOptions, TweenRequest, Tweener};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 /// The joint whose transition graph is drawn: a near-hinge, so the graph shows a chain.
@@ -88,28 +89,71 @@ impl Timer {
     }
 }
 
+/// The authored ballet corpus's sources, built into the program so that the demo
+/// runs from any folder (and after `cargo install`).
+const BALLET_VOCABULARY: &str = include_str!("../corpus/ballet/vocabulary.toml");
+const BALLET_PIECES: &str = include_str!("../corpus/ballet/pieces.toml");
+/// Where the repository keeps the built-in corpus expanded (the names in maps).
+const BALLET_FOLDER: &str = "corpus/ballet";
+
+/// The corpus's pieces (path, clip), the files read and the corpus's name.
+type Pieces = (Vec<(PathBuf, Clip)>, Vec<PathBuf>, String);
+
+/// The pieces, each with its path (its name), the files read (to refuse writing onto
+/// them) and the corpus's name for messages: from `--corpus DIR`, else the built-in
+/// sources expanded as `choreo corpus build` writes them (the same BVH text, read
+/// back, so the clips equal the committed `corpus/ballet/bvh` files).
+fn read_pieces(args: &DemoArgs) -> Result<Pieces> {
+    match &args.corpus {
+        Some(folder) => {
+            let files = find_clip_files(std::slice::from_ref(folder))?;
+            let pieces = files
+                .iter()
+                .map(|file| Ok((file.clone(), read_bvh(file)?)))
+                .collect::<Result<_>>()?;
+            Ok((pieces, files, folder.display().to_string()))
+        }
+        None => {
+            let folder = Path::new(BALLET_FOLDER);
+            let corpus = corpus_from_sources(folder, BALLET_VOCABULARY, BALLET_PIECES)?;
+            let bvh = folder.join("bvh");
+            let pieces = bvh_files(&corpus, DEFAULT_SEED)?
+                .into_iter()
+                .map(|file| {
+                    let path = bvh.join(&file.file_name);
+                    let clip = parse_bvh(&file.text, &path)?;
+                    Ok((path, clip))
+                })
+                .collect::<Result<_>>()?;
+            Ok((
+                pieces,
+                Vec::new(),
+                format!("the built-in corpus ({})", bvh.display()),
+            ))
+        }
+    }
+}
+
 pub fn run(args: &DemoArgs) -> Result<()> {
     let mut timer = Timer {
         enabled: args.timings,
         start: Instant::now(),
         step: Instant::now(),
     };
-    let files = find_clip_files(std::slice::from_ref(&args.corpus))?;
-    let piece_path = files
+    let (pieces, files, corpus_label) = read_pieces(args)?;
+    let piece_path = pieces
         .iter()
-        .find(|f| f.file_stem().is_some_and(|s| s == args.piece.as_str()))
-        .cloned()
+        .find(|(path, _)| path.file_stem().is_some_and(|s| s == args.piece.as_str()))
+        .map(|(path, _)| path.clone())
         .with_context(|| {
             format!(
-                "{}: no piece named '{}' (expected a file {}.bvh there)",
-                args.corpus.display(),
-                args.piece,
-                args.piece
+                "{corpus_label}: no piece named '{}' (expected a file {}.bvh there)",
+                args.piece, args.piece
             )
         })?;
     let mut outputs = Outputs {
         folder: args.out.clone(),
-        inputs: files.clone(),
+        inputs: files,
         written: Vec::new(),
     };
 
@@ -117,8 +161,8 @@ pub fn run(args: &DemoArgs) -> Result<()> {
     // left out, so the model smooths motion it has not seen).
     let mut source = None;
     let mut corpus = Vec::new();
-    for file in &files {
-        let clip = reduce_to_main_joints(&read_bvh(file)?)
+    for (file, clip) in &pieces {
+        let clip = reduce_to_main_joints(clip)
             .with_context(|| format!("{}: cannot reduce to the main joints", file.display()))?;
         if *file == piece_path {
             source = Some(clip);
@@ -131,8 +175,7 @@ pub fn run(args: &DemoArgs) -> Result<()> {
     };
     if corpus.is_empty() {
         bail!(
-            "{}: expected other pieces beside {} to learn from",
-            args.corpus.display(),
+            "{corpus_label}: expected other pieces beside {} to learn from",
             args.piece
         );
     }

@@ -89,6 +89,10 @@ fn parse_command_line() -> cli::Cli {
                 eprintln!("choreo: error: expected a subcommand (see 'choreo --help')");
                 std::process::exit(2);
             }
+            if let Some(message) = triple_with_spaces(std::env::args().collect()) {
+                eprintln!("choreo: error: {message}");
+                std::process::exit(2);
+            }
             // Clap's first paragraph, on one line; the usage that follows is left out.
             let rendered = error.render().to_string();
             let paragraph = rendered.split("\n\n").next().unwrap_or_default();
@@ -99,4 +103,26 @@ fn parse_command_line() -> cli::Cli {
             std::process::exit(2);
         }
     }
+}
+
+/// `--ic 9.99 10 10` (a triple given with spaces): the advice clap cannot give.
+fn triple_with_spaces(args: Vec<String>) -> Option<String> {
+    const TRIPLES: [&str; 3] = ["--ic", "--ref-ic", "--params"];
+    let is_number = |text: &String| !text.contains(',') && text.parse::<f64>().is_ok();
+    let flag = args.iter().position(|a| TRIPLES.contains(&a.as_str()))?;
+    let numbers: Vec<&String> = args[flag + 1..]
+        .iter()
+        .take(3)
+        .take_while(|a| is_number(a))
+        .collect();
+    (numbers.len() >= 2).then(|| {
+        let spaced: Vec<&str> = numbers.iter().map(|n| n.as_str()).collect();
+        format!(
+            "{} {}: expected the three numbers joined by commas, without spaces, e.g. {} {}",
+            args[flag],
+            spaced.join(" "),
+            args[flag],
+            spaced.join(",")
+        )
+    })
 }

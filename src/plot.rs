@@ -211,7 +211,7 @@ fn parse_view(text: &str) -> Result<View> {
 fn frame_index(clip: &Clip, path: &Path, frame: usize) -> Result<usize> {
     if frame >= clip.frames() {
         bail!(
-            "{}: frame {frame} is outside the clip's frames 0..{}",
+            "{}: frame {frame} is outside the clip's frames 0 to {} (both included)",
             path.display(),
             clip.frames() - 1
         );
@@ -332,7 +332,7 @@ fn filmstrip(args: PlotFilmstripArgs) -> Result<()> {
         let row = |clip: &Clip, path: &Path| -> Result<(Vec<FilmPanel>, Option<usize>)> {
             if k >= clip.frames() {
                 bail!(
-                    "{}: frame {boundary} is outside the clip's frames 0..{}",
+                    "{}: frame {boundary} is outside the clip's frames 0 to {} (both included)",
                     path.display(),
                     clip.frames() - 1
                 );
@@ -580,7 +580,7 @@ fn anim(args: PlotAnimArgs) -> Result<()> {
     let last = args.to.unwrap_or(longest - 1);
     if first > last || last >= longest {
         bail!(
-            "--from {first} --to {last}: expected frames within 0..{} with the first not after the last",
+            "--from {first} --to {last}: expected frames within 0 to {} (both included) with the first not after the last",
             longest - 1
         );
     }

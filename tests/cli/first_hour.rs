@@ -205,3 +205,177 @@ fn plot_angles_reduces_to_the_main_joints_when_the_smoothed_clip_has_only_those(
     ]);
     assert!(error.contains("r_knee"), "{error}");
 }
+
+#[test]
+fn demo_runs_from_any_folder_on_its_built_in_corpus() {
+    let work = tempfile::tempdir().unwrap();
+    let out = work.path().join("demo");
+    // From a folder with no corpus/ in it, without --corpus.
+    let output = Command::new(env!("CARGO_BIN_EXE_choreo"))
+        .args(["demo", "--out", out.to_str().unwrap()])
+        .current_dir(work.path())
+        .output()
+        .unwrap();
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    // The built-in piece is the committed one: its main joints as convert writes them.
+    let piece = ballet_corpus().join("41_enchainement_croise.bvh");
+    let converted = path(work.path(), "converted.bvh");
+    ok(&[
+        "convert",
+        piece.to_str().unwrap(),
+        "--joints",
+        "main",
+        "-o",
+        &converted,
+    ]);
+    assert_eq!(
+        std::fs::read(out.join("source.bvh")).unwrap(),
+        std::fs::read(&converted).unwrap()
+    );
+    for name in ["variation.bvh", "smoothed.bvh", "map.json", "anim.gif"] {
+        assert!(out.join(name).is_file(), "{name}");
+    }
+}
+
+/// A small valid BVH, indented as exporters write it, for hierarchy faults.
+const TWO_LEGS: &str = "HIERARCHY
+ROOT Hips
+{
+  OFFSET 0 90 0
+  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation
+  JOINT LeftUpLeg
+  {
+    OFFSET 10 0 0
+    CHANNELS 3 Zrotation Xrotation Yrotation
+    End Site
+    {
+      OFFSET 0 -40 0
+    }
+  }
+  JOINT RightUpLeg
+  {
+    OFFSET -10 0 0
+    CHANNELS 3 Zrotation Xrotation Yrotation
+    End Site
+    {
+      OFFSET 0 -40 0
+    }
+  }
+}
+MOTION
+Frames: 1
+Frame Time: 0.033333
+0 90 0 0 0 0 0 0 0 0 0 0
+";
+
+#[test]
+fn errors_name_where_the_fault_is_and_what_was_looked_for() {
+    let work = tempfile::tempdir().unwrap();
+    let dir = work.path();
+    let out = path(dir, "out.bvh");
+    // A missing '}' (the left leg's, line 14): reported at the line it is missing
+    // before (the right leg's JOINT, now line 14), not at MOTION.
+    let lines: Vec<&str> = TWO_LEGS.lines().collect();
+    assert_eq!(lines[13], "  }");
+    let broken: Vec<&str> = lines
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| *i != 13)
+        .map(|(_, l)| *l)
+        .collect();
+    let bad = path(dir, "missing_brace.bvh");
+    std::fs::write(&bad, broken.join("\n") + "\n").unwrap();
+    let good = path(dir, "good.bvh");
+    std::fs::write(&good, TWO_LEGS).unwrap();
+    ok(&["info", &good]);
+    let error = refused(&["info", &bad]);
+    assert!(error.contains("missing_brace.bvh:14:"), "{error}");
+    assert!(error.contains("'LeftUpLeg'"), "{error}");
+
+    // --ic with spaces: the advice to join them by commas.
+    let error = refused(&["vary", &good, "--ic", "9.99", "10", "10", "-o", &out]);
+    assert!(error.contains("9.99,10,10"), "{error}");
+
+    // A frame beyond the clip: the range says its end is included.
+    let error = refused(&[
+        "plot",
+        "pose",
+        &format!("{good}@5"),
+        "-o",
+        &path(dir, "p.png"),
+    ]);
+    assert!(error.contains("0 to 0 (both included)"), "{error}");
+}
+
+#[test]
+fn amc_errors_name_the_asf_looked_for_and_an_amc_given_as_asf() {
+    let mocap = choreo_motion::require_mocap!();
+    let work = tempfile::tempdir().unwrap();
+    let dir = work.path();
+    let take = mocap.join("cmu-ballet/05_02.amc");
+    // An AMC alone in a folder: the message names the 05.asf it looked for.
+    let alone = dir.join("05_02.amc");
+    std::fs::copy(&take, &alone).unwrap();
+    let error = refused(&["info", alone.to_str().unwrap()]);
+    assert!(error.contains("05.asf"), "{error}");
+    // --asf given the AMC itself: said so, not a parse error deep in the file.
+    let error = refused(&[
+        "info",
+        alone.to_str().unwrap(),
+        "--asf",
+        take.to_str().unwrap(),
+    ]);
+    assert!(error.contains("not an AMC motion file"), "{error}");
+    assert!(!error.contains(":33693:"), "{error}");
+}
+
+#[test]
+fn smoothing_with_a_model_of_other_main_joints_does_not_suggest_reducing() {
+    let mocap = choreo_motion::require_mocap!();
+    let work = tempfile::tempdir().unwrap();
+    let dir = work.path();
+    // The Bandai Namco takes have main joints the authored corpus's model lacks, or the
+    // other way round; both are on the main joints already.
+    let model = ballet_model(dir);
+    let bandai = mocap.join("bandai-namco-1/data/dataset-1_bow_active_001.bvh");
+    let main = path(dir, "bandai_main.bvh");
+    ok(&[
+        "convert",
+        bandai.to_str().unwrap(),
+        "--joints",
+        "main",
+        "-o",
+        &main,
+    ]);
+    let clip = read_bvh(Path::new(&main)).unwrap();
+    let joints = clip.skeleton.len();
+    assert_ne!(
+        joints, 22,
+        "the take has other main joints than the ballet model"
+    );
+    let map = path(dir, "map.json");
+    std::fs::write(&map, format!("{{\"boundaries\": [{}]}}", clip.frames() / 2)).unwrap();
+    let output = choreo(&[
+        "smooth",
+        &main,
+        "--corpus",
+        &model,
+        "--map",
+        &map,
+        "-o",
+        &path(dir, "s.bvh"),
+    ]);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(
+        output.status.code(),
+        Some(2),
+        "{stderr}{}",
+        String::from_utf8_lossy(&output.stdout)
+    );
+    assert!(stderr.contains(&format!("{joints} joints")), "{stderr}");
+    assert!(!stderr.contains("reduce both"), "{stderr}");
+}

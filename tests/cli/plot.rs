@@ -153,7 +153,7 @@ fn plot_errors_name_the_problem_and_exit_2() {
                 "-o".into(),
                 png.into(),
             ],
-            "outside the clip's frames 0..215",
+            "outside the clip's frames 0 to 215 (both included)",
         ),
         (
             vec![

@@ -30,4 +30,4 @@ pub use expand::{
     FPS, POSTURE_RATE,
 };
 pub use skeleton::ballet_skeleton;
-pub use vocabulary::{load_corpus, Corpus};
+pub use vocabulary::{corpus_from_sources, load_corpus, Corpus};

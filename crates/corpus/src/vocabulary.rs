@@ -239,12 +239,16 @@ pub const VOCABULARY_FILE: &str = "vocabulary.toml";
 /// The pieces file's name in a corpus folder.
 pub const PIECES_FILE: &str = "pieces.toml";
 
-fn read_toml<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T, CorpusError> {
-    let text = std::fs::read_to_string(path).map_err(|source| CorpusError::Io {
+fn read_text(path: &Path) -> Result<String, CorpusError> {
+    std::fs::read_to_string(path).map_err(|source| CorpusError::Io {
         path: path.to_path_buf(),
         source,
-    })?;
-    toml::from_str(&text).map_err(|error| {
+    })
+}
+
+/// Parses `text`, the contents of `path`, reporting the line of a syntax error.
+fn parse_toml<T: serde::de::DeserializeOwned>(path: &Path, text: &str) -> Result<T, CorpusError> {
+    toml::from_str(text).map_err(|error| {
         let line = error
             .span()
             .map(|span| text[..span.start.min(text.len())].lines().count().max(1));
@@ -326,8 +330,21 @@ fn convert_posture(
 /// Reads `vocabulary.toml` and `pieces.toml` from a corpus folder and checks that every
 /// name they use exists and every angle lies in its range.
 pub fn load_corpus(folder: &Path) -> Result<Corpus, CorpusError> {
+    let vocabulary = read_text(&folder.join(VOCABULARY_FILE))?;
+    let pieces = read_text(&folder.join(PIECES_FILE))?;
+    corpus_from_sources(folder, &vocabulary, &pieces)
+}
+
+/// The corpus whose `vocabulary.toml` and `pieces.toml` hold `vocabulary` and
+/// `pieces` (e.g. sources built into a program), checked as [`load_corpus`] checks
+/// them; errors name the files in `folder`.
+pub fn corpus_from_sources(
+    folder: &Path,
+    vocabulary: &str,
+    pieces: &str,
+) -> Result<Corpus, CorpusError> {
     let vocabulary_path = folder.join(VOCABULARY_FILE);
-    let raw: RawVocabulary = read_toml(&vocabulary_path)?;
+    let raw: RawVocabulary = parse_toml(&vocabulary_path, vocabulary)?;
     let mut vocabulary = Vocabulary {
         legs: BTreeMap::new(),
         arms: BTreeMap::new(),
@@ -374,7 +391,7 @@ pub fn load_corpus(folder: &Path) -> Result<Corpus, CorpusError> {
         }
     }
     let pieces_path = folder.join(PIECES_FILE);
-    let raw: RawPieces = read_toml(&pieces_path)?;
+    let raw: RawPieces = parse_toml(&pieces_path, pieces)?;
     let mut seen = std::collections::BTreeSet::new();
     for piece in &raw.piece {
         let invalid = |message: String| CorpusError::Invalid {

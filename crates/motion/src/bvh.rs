@@ -108,6 +108,12 @@ impl<'a> Tokens<'a> {
         }
     }
 
+    /// The leading white space of the line being read, in characters.
+    fn indentation(&self) -> usize {
+        let line = self.lines.get(self.line).copied().unwrap_or("");
+        line.len() - line.trim_start().len()
+    }
+
     /// The 1-based number of the line being read (the last line at the end).
     fn line_number(&self) -> usize {
         self.line.min(self.lines.len().saturating_sub(1)) + 1
@@ -275,12 +281,29 @@ fn parse_hierarchy(tokens: &mut Tokens) -> Result<Skeleton> {
         Ok(joints.len() - 1)
     }
     let mut names = HashSet::new();
+    let root_indentation = tokens.indentation();
     let root = begin_joint(tokens, &mut joints, &mut names, None)?;
     open.push((root, false));
+    // Each open joint's indentation, and the first line whose indentation says a '}'
+    // is missing before it (a JOINT, or a '}', no deeper than the open joint's line),
+    // with that joint: where the fault is, when the braces only notice it at MOTION.
+    let mut indentations = vec![root_indentation];
+    let mut missing_brace: Option<(usize, usize)> = None;
 
     while let Some(&(joint, has_offset)) = open.last() {
         let token = tokens.expect_any("'}' closing the hierarchy")?;
-        match token.to_ascii_uppercase().as_str() {
+        let upper = token.to_ascii_uppercase();
+        let top_indentation = indentations.last().copied().unwrap_or(0);
+        let shallow = match upper.as_str() {
+            "JOINT" => tokens.indentation() <= top_indentation,
+            "}" => tokens.indentation() < top_indentation,
+            _ => false,
+        };
+        let indented = indentations.get(1).is_some_and(|&i| i > root_indentation);
+        if shallow && indented && missing_brace.is_none() && open.len() > 1 {
+            missing_brace = Some((tokens.line_number(), joint));
+        }
+        match upper.as_str() {
             "OFFSET" => {
                 let offset = read_vec3(tokens, "an OFFSET coordinate")?;
                 joints[joint].offset = offset;
@@ -324,8 +347,10 @@ fn parse_hierarchy(tokens: &mut Tokens) -> Result<Skeleton> {
                         joints[joint].name
                     )));
                 }
+                let indentation = tokens.indentation();
                 let child = begin_joint(tokens, &mut joints, &mut names, Some(joint))?;
                 open.push((child, false));
+                indentations.push(indentation);
             }
             "END" => {
                 tokens.expect_word("Site")?;
@@ -347,12 +372,24 @@ fn parse_hierarchy(tokens: &mut Tokens) -> Result<Skeleton> {
                     );
                 }
                 open.pop();
+                indentations.pop();
             }
             "MOTION" => {
+                if let Some((line, unclosed)) = missing_brace {
+                    return Err(MotionError::parse(
+                        tokens.path,
+                        Some(line),
+                        format!(
+                            "'}}' closing joint '{}' before this line (by the indentation; the braces stay open until MOTION at line {})",
+                            joints[unclosed].name,
+                            tokens.line_number()
+                        ),
+                    ));
+                }
                 return Err(tokens.error(format!(
                     "'}}' closing joint '{}' before MOTION (the hierarchy is truncated)",
                     joints[joint].name
-                )))
+                )));
             }
             _ => {
                 return Err(tokens.error(format!(

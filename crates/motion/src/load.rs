@@ -47,6 +47,13 @@ pub fn load_clip(path: &Path, options: &LoadOptions) -> Result<Clip> {
         Some(ClipFormat::Bvh) => read_bvh(path)?,
         Some(ClipFormat::Amc) => {
             let asf_path = find_asf(path, options)?;
+            if clip_format(&asf_path) == Some(ClipFormat::Amc) {
+                return Err(MotionError::parse(
+                    &asf_path,
+                    None,
+                    "an ASF skeleton for --asf, not an AMC motion file (the skeleton is the .asf file, e.g. 05.asf for 05_02.amc)",
+                ));
+            }
             let asf = read_asf(&asf_path)?;
             let amc = read_amc(path, &asf)?;
             asf.clip(&amc, options.amc_fps, "")?
@@ -78,13 +85,17 @@ pub fn find_asf(amc: &Path, options: &LoadOptions) -> Result<PathBuf> {
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_default();
-    if let Some((prefix, _)) = stem.split_once('_') {
-        for extension in ["asf", "ASF"] {
-            let candidate = folder.join(format!("{prefix}.{extension}"));
-            if candidate.is_file() {
-                return Ok(candidate);
-            }
+    let by_prefix = stem.split_once('_').map(|(prefix, _)| {
+        let candidate = folder.join(format!("{prefix}.asf"));
+        let upper = folder.join(format!("{prefix}.ASF"));
+        if upper.is_file() && !candidate.is_file() {
+            upper
+        } else {
+            candidate
         }
+    });
+    if let Some(candidate) = by_prefix.as_ref().filter(|c| c.is_file()) {
+        return Ok(candidate.clone());
     }
     let mut in_folder: Vec<PathBuf> = std::fs::read_dir(&folder)
         .map(|entries| {
@@ -107,10 +118,14 @@ pub fn find_asf(amc: &Path, options: &LoadOptions) -> Result<PathBuf> {
     } else {
         format!("its folder has {} ASF files", in_folder.len())
     };
+    let looked_for = match &by_prefix {
+        Some(candidate) => format!("there is no {} (named by its prefix)", candidate.display()),
+        None => "its name has no prefix before '_' to name one".to_string(),
+    };
     Err(MotionError::parse(
         amc,
         None,
-        format!("an ASF skeleton for this AMC: none is named by its prefix and {found}; pass --asf FILE"),
+        format!("an ASF skeleton for this AMC: {looked_for} and {found}; pass --asf FILE"),
     ))
 }
 

@@ -99,9 +99,9 @@ pub fn smooth_with(
     boundaries.dedup();
     if let Some(&bad) = boundaries.iter().find(|&&b| b == 0 || b >= clip.frames()) {
         return Err(TweenError::InvalidParameter(format!(
-            "boundary {bad} is not between two frames of {} (1..{})",
+            "boundary {bad} is not between two frames of {} (expected 1 to {}, both included)",
             clip.name,
-            clip.frames()
+            clip.frames() - 1
         )));
     }
     let threshold = change_p99 * clip.frame_time;

@@ -434,9 +434,10 @@ impl Tweener {
                 .zip(&self.model.skeleton.joints)
                 .all(|(a, b)| a.name == b.name && a.parent == b.parent);
         if !same {
-            return Err(TweenError::SkeletonMismatch(
-                "the poses' joints are not the model's (reduce both to the main joints)".into(),
-            ));
+            return Err(TweenError::SkeletonMismatch(skeleton_difference(
+                request.skeleton,
+                &self.model.skeleton,
+            )));
         }
         let Some(a) = request.context.last() else {
             return Err(TweenError::InvalidParameter("no frame A given".into()));
@@ -830,4 +831,45 @@ fn log_sum_exp(terms: &[f64]) -> f64 {
         return f64::NEG_INFINITY;
     }
     top + terms.iter().map(|t| (t - top).exp()).sum::<f64>().ln()
+}
+
+/// Why a clip's skeleton is not the model's, in words: the joint counts and the
+/// joints only one of them has (both are usually on the main joints already, so the
+/// advice is about the skeletons they came from).
+fn skeleton_difference(clip: &choreo_motion::Skeleton, model: &choreo_motion::Skeleton) -> String {
+    let names = |s: &choreo_motion::Skeleton| -> Vec<String> {
+        s.joints.iter().map(|j| j.name.clone()).collect()
+    };
+    let (ours, theirs) = (names(clip), names(model));
+    let only = |a: &[String], b: &[String]| -> Vec<String> {
+        a.iter().filter(|n| !b.contains(n)).cloned().collect()
+    };
+    let (clip_only, model_only) = (only(&ours, &theirs), only(&theirs, &ours));
+    let mut text = format!(
+        "the clip's {} joints are not the model's {}",
+        ours.len(),
+        theirs.len()
+    );
+    if !model_only.is_empty() {
+        text.push_str(&format!("; the clip lacks {}", model_only.join(", ")));
+    }
+    if !clip_only.is_empty() {
+        text.push_str(&format!("; the model lacks {}", clip_only.join(", ")));
+    }
+    if clip_only.is_empty() && model_only.is_empty() {
+        text.push_str("; the same joints hang from other parents");
+    }
+    let main = |names: &[String]| {
+        names.iter().all(|n| {
+            choreo_motion::MAIN_JOINTS
+                .iter()
+                .any(|m| m.name == n.as_str())
+        })
+    };
+    if main(&ours) && main(&theirs) {
+        text.push_str(" (both are on the main joints: learn the model from clips with the same joints, or smooth clips of the skeleton it was learned from)");
+    } else {
+        text.push_str(" (reduce both to the main joints)");
+    }
+    text
 }
