@@ -339,10 +339,22 @@ pub struct PlotAnglesArgs {
     /// A variation map whose boundaries are marked on the traces.
     #[arg(long, value_name = "MAP.json")]
     pub map: Option<PathBuf>,
+    /// How boundaries are marked: none, lines across the panels, or ticks at their top
+    /// (default: lines for up to 40 boundaries, else ticks).
+    #[arg(long = "boundaries", value_enum, value_name = "none|lines|ticks")]
+    pub boundaries_as: Option<BoundaryMarksArg>,
     #[command(flatten)]
     pub output: FigureOutput,
     #[command(flatten)]
     pub amc: AmcArgs,
+}
+
+/// `plot angles --boundaries-as`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum BoundaryMarksArg {
+    None,
+    Lines,
+    Ticks,
 }
 
 #[derive(Debug, Args)]

@@ -1,8 +1,8 @@
 //! `choreo plot`: load the inputs, build the figure's plain data, render, write.
 
 use crate::cli::{
-    AmcArgs, FigureOutput, PlotAnglesArgs, PlotAnimArgs, PlotArgs, PlotAttractorArgs, PlotFigure,
-    PlotFilmstripArgs, PlotGraphArgs, PlotMapArgs, PlotPoseArgs,
+    AmcArgs, BoundaryMarksArg, FigureOutput, PlotAnglesArgs, PlotAnimArgs, PlotArgs,
+    PlotAttractorArgs, PlotFigure, PlotFilmstripArgs, PlotGraphArgs, PlotMapArgs, PlotPoseArgs,
 };
 use crate::output;
 use anyhow::{bail, Context, Result};
@@ -11,7 +11,7 @@ use choreo_chaos::{
 };
 use choreo_motion::reduce::{main_joint_map, reduce_to_main_joints};
 use choreo_motion::{quat, Clip};
-use choreo_render::angles::{AngleCurve, AnglePanel, AngleTracesFigure, CurveKind};
+use choreo_render::angles::{AngleCurve, AnglePanel, AngleTracesFigure, BoundaryMarks, CurveKind};
 use choreo_render::anim::{AnimatedClip, Animation};
 use choreo_render::attractor::{AttractorFigure, LabelledState};
 use choreo_render::filmstrip::{FilmPanel, Filmstrip};
@@ -521,6 +521,11 @@ fn angles(args: PlotAnglesArgs) -> Result<()> {
         format!("{}: joint angles{what}", clip_name(&args.input))
     });
     let mut figure = AngleTracesFigure::new(title, clip.frame_time, panels);
+    figure.boundary_marks = args.boundaries_as.map(|marks| match marks {
+        BoundaryMarksArg::None => BoundaryMarks::None,
+        BoundaryMarksArg::Lines => BoundaryMarks::Lines,
+        BoundaryMarksArg::Ticks => BoundaryMarks::Ticks,
+    });
     for &boundary in &args.boundaries {
         let k = frame_index(&clip, &args.input, boundary)?;
         // Between frame k - 1 and frame k.

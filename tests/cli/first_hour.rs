@@ -379,3 +379,92 @@ fn smoothing_with_a_model_of_other_main_joints_does_not_suggest_reducing() {
     assert!(stderr.contains(&format!("{joints} joints")), "{stderr}");
     assert!(!stderr.contains("reduce both"), "{stderr}");
 }
+
+/// Each frame's delay (centiseconds) of a GIF, and its first frame's RGBA pixels.
+fn gif_delays(path: &Path) -> Vec<u16> {
+    let file = std::fs::File::open(path).unwrap();
+    let mut decoder = gif::DecodeOptions::new().read_info(file).unwrap();
+    let mut delays = Vec::new();
+    while let Some(frame) = decoder.read_next_frame().unwrap() {
+        delays.push(frame.delay);
+    }
+    delays
+}
+
+#[test]
+fn a_gif_of_a_30_fps_take_plays_at_the_takes_speed() {
+    let mocap = choreo_motion::require_mocap!();
+    let work = tempfile::tempdir().unwrap();
+    let take = mocap.join("bandai-namco-1/data/dataset-1_bow_active_001.bvh");
+    let clip = read_bvh(&take).unwrap();
+    assert!((clip.fps() - 30.0).abs() < 1e-2);
+    let gif = path(work.path(), "take.gif");
+    ok(&["plot", "anim", take.to_str().unwrap(), "-o", &gif]);
+    let delays = gif_delays(Path::new(&gif));
+    // 25 frames a second at most: every second frame, 1/15 s each; the delays add up
+    // to the take's time to within one centisecond instead of drifting by 5 %.
+    assert_eq!(delays.len(), clip.frames().div_ceil(2));
+    let played: u32 = delays.iter().map(|&d| d as u32).sum();
+    let expected = delays.len() as f64 * 2.0 * clip.frame_time * 100.0;
+    assert!(
+        (played as f64 - expected).abs() <= 1.0,
+        "{played} cs against {expected:.1}"
+    );
+}
+
+/// The share of pixels of `path` (a PNG) close to `colour`.
+fn share_of_colour(path: &Path, colour: [u8; 3]) -> f64 {
+    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap()));
+    let mut reader = decoder.read_info().unwrap();
+    let mut pixels = vec![0; reader.output_buffer_size()];
+    let info = reader.next_frame(&mut pixels).unwrap();
+    let near = pixels[..info.buffer_size()]
+        .chunks_exact(info.color_type.samples())
+        .filter(|p| (0..3).all(|c| (p[c] as i32 - colour[c] as i32).abs() <= 24))
+        .count();
+    near as f64 / (info.width * info.height) as f64
+}
+
+#[test]
+fn many_boundaries_are_ticks_in_a_grey_of_their_own_and_can_be_lines_or_none() {
+    let mocap = choreo_motion::require_mocap!();
+    let work = tempfile::tempdir().unwrap();
+    let dir = work.path();
+    let take = mocap.join("cmu-ballet/05_02.amc");
+    let (var, map) = (path(dir, "var.bvh"), path(dir, "var.json"));
+    ok(&["vary", take.to_str().unwrap(), "-o", &var, "--map", &map]);
+    let figure = |marks: Option<&str>| -> PathBuf {
+        let out = dir.join(format!("angles_{}.png", marks.unwrap_or("default")));
+        let mut args = vec![
+            "plot",
+            "angles",
+            &var,
+            "--joints",
+            "rtibia",
+            "--map",
+            &map,
+            "-o",
+            out.to_str().unwrap(),
+        ]
+        .into_iter()
+        .map(String::from)
+        .collect::<Vec<_>>();
+        if let Some(marks) = marks {
+            args.extend(["--boundaries".to_string(), marks.to_string()]);
+        }
+        ok(&args);
+        out
+    };
+    let grey = [96, 96, 96];
+    let (default, lines, ticks, none) = (
+        share_of_colour(&figure(None), grey),
+        share_of_colour(&figure(Some("lines")), [164, 164, 164]),
+        share_of_colour(&figure(Some("ticks")), grey),
+        share_of_colour(&figure(Some("none")), grey),
+    );
+    // A map of 100+ boundaries: ticks by default, not a barcode of lines.
+    assert_eq!(default, ticks);
+    assert!(ticks > none, "ticks {ticks} none {none}");
+    let lines_none = share_of_colour(&figure(Some("none")), [164, 164, 164]);
+    assert!(lines > 5.0 * lines_none, "lines {lines} none {lines_none}");
+}

@@ -30,6 +30,34 @@ pub enum CurveKind {
     Smoothed,
 }
 
+/// How boundaries are marked on the traces.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BoundaryMarks {
+    /// Not drawn.
+    None,
+    /// A thin line across each panel.
+    Lines,
+    /// A short tick at the top of each panel (a rug: many boundaries stay readable).
+    Ticks,
+}
+
+impl BoundaryMarks {
+    /// Lines for a few boundaries, ticks above this many (lines would hide the traces).
+    pub const MOST_LINES: usize = 40;
+
+    /// Lines for up to [`Self::MOST_LINES`] boundaries, else ticks.
+    pub fn for_count(boundaries: usize) -> BoundaryMarks {
+        if boundaries > Self::MOST_LINES {
+            BoundaryMarks::Ticks
+        } else {
+            BoundaryMarks::Lines
+        }
+    }
+}
+
+/// The boundary marks' colour: a neutral grey that no trace colour is near.
+pub const BOUNDARY_MARK_COLOUR: RGBColor = RGBColor(96, 96, 96);
+
 /// The curves of one joint.
 #[derive(Debug, Clone, PartialEq)]
 pub struct AnglePanel {
@@ -46,6 +74,8 @@ pub struct AngleTracesFigure {
     pub panels: Vec<AnglePanel>,
     /// Times (seconds) of variation boundaries.
     pub boundaries_s: Vec<f64>,
+    /// How they are marked (default: [`BoundaryMarks::for_count`] when drawn).
+    pub boundary_marks: Option<BoundaryMarks>,
     /// The width and one panel's height in pixels.
     pub width: u32,
     pub panel_height: u32,
@@ -62,6 +92,7 @@ impl AngleTracesFigure {
             frame_time,
             panels,
             boundaries_s: Vec::new(),
+            boundary_marks: None,
             width: 1400,
             panel_height: 330,
         }
@@ -75,6 +106,15 @@ impl AngleTracesFigure {
             .max()
             .unwrap_or(1);
         (frames.max(2) - 1) as f64 * self.frame_time
+    }
+
+    /// How the boundaries are marked, if at all.
+    fn marks(&self) -> BoundaryMarks {
+        if self.boundaries_s.is_empty() {
+            return BoundaryMarks::None;
+        }
+        self.boundary_marks
+            .unwrap_or_else(|| BoundaryMarks::for_count(self.boundaries_s.len()))
     }
 }
 
@@ -90,13 +130,18 @@ impl AngleTracesFigure {
         let mut y = 18;
         let text = font(16.0);
         let left = (HPos::Left, VPos::Center);
-        if !self.boundaries_s.is_empty() {
-            let style = BOUNDARY_COLOUR.mix(0.45).stroke_width(1);
+        let marks = self.marks();
+        if marks != BoundaryMarks::None {
+            let (style, bottom) = match marks {
+                BoundaryMarks::Ticks => (BOUNDARY_MARK_COLOUR.stroke_width(2), y - 1),
+                _ => (BOUNDARY_MARK_COLOUR.mix(0.6).stroke_width(1), y + 8),
+            };
             region.draw(&PathElement::new(
-                vec![(x + 15, y - 8), (x + 15, y + 8)],
+                vec![(x + 15, y - 8), (x + 15, bottom)],
                 style,
             ))?;
-            draw_text(region, "boundary", (x + 40, y), &text, left)?;
+            let label = format!("boundary ({})", self.boundaries_s.len());
+            draw_text(region, &label, (x + 40, y), &text, left)?;
             y += 22;
         }
         for curve in &panel.curves {
@@ -178,12 +223,23 @@ impl Figure for AngleTracesFigure {
             }
             mesh.draw()?;
             let range = padded(lo, hi, 0.08);
-            let boundary = BOUNDARY_COLOUR.mix(0.45).stroke_width(1);
-            chart.draw_series(
-                self.boundaries_s
-                    .iter()
-                    .map(|&t| PathElement::new(vec![(t, range.start), (t, range.end)], boundary)),
-            )?;
+            let (bottom, boundary) = match self.marks() {
+                BoundaryMarks::None => (range.end, BOUNDARY_MARK_COLOUR.stroke_width(0)),
+                BoundaryMarks::Lines => {
+                    (range.start, BOUNDARY_MARK_COLOUR.mix(0.6).stroke_width(1))
+                }
+                BoundaryMarks::Ticks => (
+                    range.end - 0.07 * (range.end - range.start),
+                    BOUNDARY_MARK_COLOUR.stroke_width(2),
+                ),
+            };
+            if self.marks() != BoundaryMarks::None {
+                chart.draw_series(
+                    self.boundaries_s
+                        .iter()
+                        .map(|&t| PathElement::new(vec![(t, bottom), (t, range.end)], boundary)),
+                )?;
+            }
             for curve in &panel.curves {
                 let colour = SERIES_COLOURS[curve.colour % SERIES_COLOURS.len()];
                 let points: Vec<(f64, f64)> = curve

@@ -110,9 +110,12 @@ impl Animation {
         ensure_fonts()?;
         let scale = self.scale();
         let stride = self.stride();
-        let delay_cs = (self.frame_time * stride as f64 * 100.0)
-            .round()
-            .clamp(2.0, 65535.0) as u16;
+        // GIF delays are whole centiseconds: each frame's delay is the rounded time of
+        // the next frame less that of this one, so the delays add up to the clip's
+        // time exactly (a 30 fps clip at stride 2 alternates 7, 7, 6 cs) instead of
+        // drifting by the rounding of every frame.
+        let shown_at_cs = |k: usize| (k as f64 * stride as f64 * self.frame_time * 100.0).round();
+        let delay_cs = |k: usize| (shown_at_cs(k + 1) - shown_at_cs(k)).clamp(2.0, 65535.0) as u16;
         let first = AnimationFrame {
             animation: self,
             scale,
@@ -132,7 +135,7 @@ impl Animation {
             encoder
                 .set_repeat(gif::Repeat::Infinite)
                 .map_err(encode_error)?;
-            for frame in (0..self.frames()).step_by(stride) {
+            for (k, frame) in (0..self.frames()).step_by(stride).enumerate() {
                 let image = render_rgb(&AnimationFrame {
                     animation: self,
                     scale,
@@ -141,7 +144,7 @@ impl Animation {
                 let indices = palette.index_image(&image.pixels);
                 let mut gif_frame =
                     gif::Frame::from_indexed_pixels(width as u16, height as u16, &indices, None);
-                gif_frame.delay = delay_cs;
+                gif_frame.delay = delay_cs(k);
                 encoder.write_frame(&gif_frame).map_err(encode_error)?;
             }
         }
