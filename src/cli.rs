@@ -65,9 +65,10 @@ pub struct DemoArgs {
     /// The folder to write into (created if missing).
     #[arg(long, value_name = "DIR", default_value = "choreo-demo")]
     pub out: PathBuf,
-    /// The corpus folder: one BVH file per piece.
-    #[arg(long, value_name = "DIR", default_value = "corpus/ballet/bvh")]
-    pub corpus: PathBuf,
+    /// A corpus folder: one BVH file per piece (default: the authored ballet corpus,
+    /// built into choreo, the same as corpus/ballet/bvh).
+    #[arg(long, value_name = "DIR")]
+    pub corpus: Option<PathBuf>,
     /// The piece to vary: a file name in the corpus folder, without `.bvh`.
     #[arg(long, value_name = "NAME", default_value = "41_enchainement_croise")]
     pub piece: String,
@@ -202,7 +203,9 @@ pub struct SmoothArgs {
     /// A model file (.json), or motion files or folders to learn one from.
     #[arg(long, required = true, num_args = 1.., value_name = "MODEL|FILES|DIRS")]
     pub corpus: Vec<PathBuf>,
-    /// The BVH file to write.
+    /// The BVH file to write: on the input's skeleton where the main joints then stay
+    /// within 1 % of the body's size of where the smoothing put them, else on the main
+    /// joints, with the input on the same joints beside it as OUT.raw.bvh.
     #[arg(short, long, value_name = "OUT.bvh")]
     pub output: PathBuf,
     /// The map `choreo vary` wrote; its `boundaries` (output frame indices) are smoothed.
@@ -427,10 +430,22 @@ pub struct PlotAnglesArgs {
     /// A variation map whose boundaries are marked on the traces.
     #[arg(long, value_name = "MAP.json")]
     pub map: Option<PathBuf>,
+    /// How boundaries are marked: none, lines across the panels, or ticks at their top
+    /// (default: lines for up to 40 boundaries, else ticks).
+    #[arg(long = "boundaries", value_enum, value_name = "none|lines|ticks")]
+    pub boundaries_as: Option<BoundaryMarksArg>,
     #[command(flatten)]
     pub output: FigureOutput,
     #[command(flatten)]
     pub amc: AmcArgs,
+}
+
+/// `plot angles --boundaries-as`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum BoundaryMarksArg {
+    None,
+    Lines,
+    Ticks,
 }
 
 #[derive(Debug, Args)]
@@ -524,8 +539,9 @@ pub struct VaryArgs {
     /// of Lorenz, 600 of Rossler).
     #[arg(long, value_name = "STEPS")]
     pub stride: Option<usize>,
-    /// Smooth every boundary of the variation by corpus-based tweens (the output is
-    /// then on the main-joint skeleton, as `choreo smooth` writes it).
+    /// Smooth every boundary of the variation by corpus-based tweens (as `choreo
+    /// smooth` does: on the source's skeleton where that is faithful, else on the
+    /// main joints).
     #[arg(long, requires = "corpus")]
     pub smooth: bool,
     /// The corpus for --smooth: a model file (.json), or motion files or folders.

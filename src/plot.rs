@@ -1,8 +1,8 @@
 //! `choreo plot`: load the inputs, build the figure's plain data, render, write.
 
 use crate::cli::{
-    AmcArgs, FigureOutput, PlotAnglesArgs, PlotAnimArgs, PlotArgs, PlotAttractorArgs, PlotFigure,
-    PlotFilmstripArgs, PlotGraphArgs, PlotMapArgs, PlotPoseArgs,
+    AmcArgs, BoundaryMarksArg, FigureOutput, PlotAnglesArgs, PlotAnimArgs, PlotArgs,
+    PlotAttractorArgs, PlotFigure, PlotFilmstripArgs, PlotGraphArgs, PlotMapArgs, PlotPoseArgs,
 };
 use crate::output;
 use anyhow::{bail, Context, Result};
@@ -10,8 +10,9 @@ use choreo_chaos::map::VariationMap;
 use choreo_chaos::{
     sample_trajectory, DynamicalSystem, Mapping, Sampling, System, Varier, Wrapping,
 };
+use choreo_motion::reduce::{main_joint_map, reduce_to_main_joints};
 use choreo_motion::{quat, Clip, FrameRef};
-use choreo_render::angles::{AngleCurve, AnglePanel, AngleTracesFigure, CurveKind};
+use choreo_render::angles::{AngleCurve, AnglePanel, AngleTracesFigure, BoundaryMarks, CurveKind};
 use choreo_render::anim::{AnimatedClip, Animation};
 use choreo_render::attractor::{AttractorFigure, LabelledState};
 use choreo_render::filmstrip::{FilmPanel, Filmstrip};
@@ -190,7 +191,7 @@ fn frame_index(clip: &Clip, path: &Path, frame: FrameRef) -> Result<usize> {
     let frame = frame.frame(clip.frame_time);
     if frame >= clip.frames() {
         bail!(
-            "{}: frame {frame} is outside the clip's frames 0..{}",
+            "{}: frame {frame} is outside the clip's frames 0 to {} (both included)",
             path.display(),
             clip.frames() - 1
         );
@@ -310,7 +311,7 @@ fn filmstrip(args: PlotFilmstripArgs) -> Result<()> {
         let row = |clip: &Clip, path: &Path| -> Result<(Vec<FilmPanel>, Option<usize>)> {
             if k >= clip.frames() {
                 bail!(
-                    "{}: frame {k} is outside the clip's frames 0..{}",
+                    "{}: frame {k} is outside the clip's frames 0 to {} (both included)",
                     path.display(),
                     clip.frames() - 1
                 );
@@ -406,14 +407,47 @@ fn angles(args: PlotAnglesArgs) -> Result<()> {
     let clip = load(&args.input, &args.amc)?;
     let mut inputs = vec![args.input.clone()];
     inputs.extend(args.map.clone());
+    let mut clip = clip;
+    // Joint names of the input, and the main-joint role each plays when the two clips
+    // are drawn on the main joints.
+    let mut roles: Vec<(String, &'static str)> = Vec::new();
     let smoothed = match &args.smoothed {
         Some(path) => {
-            let smoothed = load(path, &args.amc)?;
+            let mut smoothed = load(path, &args.amc)?;
             if !smoothed.skeleton.same_topology(&clip.skeleton) {
-                bail!(
-                    "{}: expected the same skeleton as {}",
-                    path.display(),
-                    args.input.display()
+                // `choreo smooth` may write the main joints only: compare on those.
+                let on_main = |clip: &Clip, path: &Path| {
+                    reduce_to_main_joints(clip).with_context(|| {
+                        format!(
+                            "{}: the two clips have different skeletons ({} and {} joints), and this one cannot be reduced to the main joints to compare them",
+                            path.display(),
+                            clip.skeleton.len(),
+                            smoothed.skeleton.len()
+                        )
+                    })
+                };
+                roles = main_joint_map(&clip.skeleton)
+                    .map(|map| {
+                        map.into_iter()
+                            .map(|(role, j)| (clip.skeleton.joints[j].name.clone(), role))
+                            .collect()
+                    })
+                    .unwrap_or_default();
+                let (raw_joints, smoothed_joints) = (clip.skeleton.len(), smoothed.skeleton.len());
+                clip = on_main(&clip, &args.input)?;
+                smoothed = on_main(&smoothed, path)?;
+                if !smoothed.skeleton.same_topology(&clip.skeleton) {
+                    bail!(
+                        "{}: expected the same skeleton as {} (even on the main joints they differ)",
+                        path.display(),
+                        args.input.display()
+                    );
+                }
+                println!(
+                    "drawn on the {} main joints: {} has {raw_joints} joints, {} {smoothed_joints}",
+                    clip.skeleton.len(),
+                    args.input.display(),
+                    path.display()
                 );
             }
             inputs.push(path.clone());
@@ -423,19 +457,23 @@ fn angles(args: PlotAnglesArgs) -> Result<()> {
     };
     let mut panels = Vec::new();
     for name in &args.joints {
-        let joint = clip.skeleton.index_of(name).with_context(|| {
-            let names: Vec<&str> = clip
-                .skeleton
-                .joints
-                .iter()
-                .map(|j| j.name.as_str())
-                .collect();
-            format!(
-                "{}: no joint named '{name}' (the joints are {})",
-                args.input.display(),
-                names.join(", ")
-            )
-        })?;
+        let role = roles.iter().find(|(n, _)| n == name).map(|(_, role)| *role);
+        let joint = clip
+            .skeleton
+            .index_of(role.unwrap_or(name))
+            .with_context(|| {
+                let names: Vec<&str> = clip
+                    .skeleton
+                    .joints
+                    .iter()
+                    .map(|j| j.name.as_str())
+                    .collect();
+                format!(
+                    "{}: no joint named '{name}' (the joints are {})",
+                    args.input.display(),
+                    names.join(", ")
+                )
+            })?;
         let raw_kind = if smoothed.is_some() {
             CurveKind::Raw
         } else {
@@ -446,7 +484,10 @@ fn angles(args: PlotAnglesArgs) -> Result<()> {
             curves.extend(angle_curves(smoothed, joint, CurveKind::Smoothed));
         }
         panels.push(AnglePanel {
-            joint: name.clone(),
+            joint: match role {
+                Some(role) if role != name => format!("{name} ({role})"),
+                _ => name.clone(),
+            },
             curves,
         });
     }
@@ -459,6 +500,11 @@ fn angles(args: PlotAnglesArgs) -> Result<()> {
         format!("{}: joint angles{what}", clip_name(&args.input))
     });
     let mut figure = AngleTracesFigure::new(title, clip.frame_time, panels);
+    figure.boundary_marks = args.boundaries_as.map(|marks| match marks {
+        BoundaryMarksArg::None => BoundaryMarks::None,
+        BoundaryMarksArg::Lines => BoundaryMarks::Lines,
+        BoundaryMarksArg::Ticks => BoundaryMarks::Ticks,
+    });
     for &boundary in &args.boundaries {
         let k = frame_index(&clip, &args.input, boundary)?;
         // Between frame k - 1 and frame k.
@@ -520,7 +566,7 @@ fn anim(args: PlotAnimArgs) -> Result<()> {
     let last = args.to.map_or(longest - 1, |f| f.frame(frame_time));
     if first > last || last >= longest {
         bail!(
-            "--from {first} --to {last}: expected frames within 0..{} with the first not after the last",
+            "--from {first} --to {last}: expected frames within 0 to {} (both included) with the first not after the last",
             longest - 1
         );
     }

@@ -73,6 +73,7 @@ pub fn run(args: &SpliceArgs) -> Result<()> {
             None,
             args.method,
         )?
+        .clip
     } else {
         spliced.clip
     };

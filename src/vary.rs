@@ -153,6 +153,7 @@ pub fn run(args: &VaryArgs) -> Result<()> {
                 None,
                 crate::cli::TweenMethodName::default(),
             )?
+            .clip
         } else {
             assembled.clip
         };

@@ -32,6 +32,7 @@ pub mod mocap;
 pub mod quat;
 pub mod reduce;
 pub mod resample;
+pub mod restore;
 pub mod root;
 pub mod skeleton;
 
