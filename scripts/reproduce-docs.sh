@@ -110,12 +110,13 @@ run_block() {
 reproduce_file() {
   local file="$1" name="${1#"$repo"/}" out="$scratch/new.md" i j end slow command
   local -a lines
+  local marker='^<!-- reproduce( slow)?: (.*) -->$'
   mapfile -t lines <"$file"
   : >"$out"
   i=0
   while [ "$i" -lt "${#lines[@]}" ]; do
     printf '%s\n' "${lines[i]}" >>"$out"
-    if ! [[ "${lines[i]}" =~ ^\<!--\ reproduce(\ slow)?:\ (.*)\ --\>$ ]]; then
+    if ! [[ "${lines[i]}" =~ $marker ]]; then
       i=$((i + 1))
       continue
     fi
@@ -169,6 +170,7 @@ done
 # The gallery's figures, from the commands shown beside them.
 if ! $fast; then
   work="$scratch/gallery"
+  figures=0
   mkdir -p "$work/docs/gallery"
   ln -s "$repo/corpus" "$work/corpus"
   commands="$(awk '/^```/ { inside = !inside; next } inside && /^choreo / { print }' "$repo/docs/gallery.md")"
@@ -179,6 +181,12 @@ if ! $fast; then
       failed=1
     fi
   done <<<"$commands"
+  for committed in "$repo"/docs/gallery/*; do
+    if [ ! -e "$work/docs/gallery/$(basename "$committed")" ]; then
+      echo "reproduce-docs.sh: docs/gallery/$(basename "$committed"): no command of docs/gallery.md draws it" >&2
+      failed=1
+    fi
+  done
   for figure in "$work"/docs/gallery/*; do
     name="docs/gallery/$(basename "$figure")"
     if $check; then
@@ -189,7 +197,9 @@ if ! $fast; then
     else
       cp "$figure" "$repo/$name"
     fi
+    figures=$((figures + 1))
   done
+  echo "reproduce-docs.sh: docs/gallery.md: $figures figures drawn" >&2
 fi
 
 if [ "$failed" -ne 0 ]; then

@@ -122,12 +122,28 @@ fn demo_writes_every_file_smooths_the_boundaries_and_repeats_byte_for_byte() {
     let jump = |clip: &choreo_motion::Clip, k: usize| {
         largest_joint_change(&clip.poses[k - 1], &clip.poses[k])
     };
+    // Each boundary's replaced window: the frames around it that smoothing changed. As
+    // the smoother's own test does, every step into, across and out of the window is
+    // judged, not only the step at the boundary.
+    let replaced = |i: usize| largest_joint_change(&raw.poses[i], &smoothed.poses[i]) > 1e-6;
     let mut largest_after = 0.0f64;
     for &k in &boundaries {
-        let (before, after) = (jump(&raw, k), jump(&smoothed, k));
+        let mut first = k;
+        while first > 1 && replaced(first - 1) {
+            first -= 1;
+        }
+        let mut last = k;
+        while last + 2 < raw.frames() && replaced(last + 1) {
+            last += 1;
+        }
+        assert!(replaced(k) || replaced(k - 1), "boundary {k} was not smoothed");
+        let before = jump(&raw, k);
+        let after = (first..=last + 1)
+            .map(|i| jump(&smoothed, i))
+            .fold(0.0, f64::max);
         assert!(
             after < before,
-            "boundary {k}: {:.2} degrees after smoothing, {:.2} before",
+            "boundary {k}: {:.2} degrees over frames {first}..={last} after smoothing, {:.2} at the boundary before",
             after.to_degrees(),
             before.to_degrees()
         );
@@ -141,7 +157,7 @@ fn demo_writes_every_file_smooths_the_boundaries_and_repeats_byte_for_byte() {
     let p99 = model.frame_change_p99 * raw.frame_time;
     assert!(
         largest_after <= p99,
-        "largest jump after smoothing {:.2} degrees, corpus p99 {:.2}",
+        "largest step over a replaced window after smoothing {:.2} degrees, corpus p99 {:.2}",
         largest_after.to_degrees(),
         p99.to_degrees()
     );

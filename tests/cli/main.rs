@@ -4,6 +4,7 @@ mod bad_input;
 mod convert;
 mod corpus;
 mod demo;
+mod docs;
 mod eval;
 mod faults;
 mod info;

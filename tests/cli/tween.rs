@@ -22,6 +22,41 @@ fn one_line_error(output: &std::process::Output) -> String {
     stderr
 }
 
+/// Checks the smoothing report against the written clip rather than trusting its
+/// verdict: over each reported window `first..=last`, every step into, across and out
+/// of it is within the corpus p99 the report gives (both printed to 0.01 degrees).
+/// Returns how many windows were judged.
+fn assert_windows_within_p99(report: &str, smoothed: &choreo_motion::Clip) -> usize {
+    let p99: f64 = report
+        .split("corpus p99 ")
+        .nth(1)
+        .and_then(|rest| rest.split_whitespace().next())
+        .and_then(|value| value.trim_end_matches(|c: char| !c.is_ascii_digit()).parse().ok())
+        .unwrap_or_else(|| panic!("no corpus p99 in the report: {report}"));
+    let mut windows = 0;
+    for line in report.lines().filter(|l| l.starts_with("frame ")) {
+        let Some((first, last)) = line.split_whitespace().find_map(|word| {
+            let (first, last) = word.split_once("..=")?;
+            Some((first.parse::<usize>().ok()?, last.parse::<usize>().ok()?))
+        }) else {
+            continue;
+        };
+        let steps = first.max(1)..=(last + 1).min(smoothed.frames() - 1);
+        let largest = steps
+            .map(|i| {
+                choreo_tween::smooth::largest_joint_change(&smoothed.poses[i - 1], &smoothed.poses[i])
+            })
+            .fold(0.0, f64::max)
+            .to_degrees();
+        assert!(
+            largest <= p99 + 0.01,
+            "{line}: the written clip steps {largest:.3} degrees there, above the corpus p99 {p99}"
+        );
+        windows += 1;
+    }
+    windows
+}
+
 #[test]
 fn learns_prints_stats_and_tweens_on_cmu_ballet() {
     let dir = choreo_motion::require_mocap!();
@@ -146,7 +181,9 @@ fn smooth_reports_boundaries_within_the_corpus_p99() {
     ]));
     assert!(report.contains("1 boundaries"), "{report}");
     assert!(report.contains("within p99"), "{report}");
-    assert_eq!(read_bvh(&out).unwrap().frames(), jarring.frames());
+    let smoothed = read_bvh(&out).unwrap();
+    assert_eq!(smoothed.frames(), jarring.frames());
+    assert_eq!(assert_windows_within_p99(&report, &smoothed), 1, "{report}");
 }
 
 #[test]
@@ -219,4 +256,9 @@ fn vary_smooth_brings_every_boundary_within_the_corpus_p99() {
     );
     let smoothed = read_bvh(&out).unwrap();
     assert_eq!(smoothed.skeleton.len(), 22, "main joints");
+    assert_eq!(
+        assert_windows_within_p99(&report, &smoothed),
+        boundaries.len(),
+        "{report}"
+    );
 }

@@ -357,8 +357,29 @@ fn transition_graph_places_every_state() {
         edges.clone(),
     );
     let positions = figure.positions();
-    // Deterministic for a seed; nodes apart from one another.
-    assert_eq!(positions, figure.positions());
+    // The same states and transitions give the same layout in a figure built anew.
+    let rebuilt = TransitionGraphFigure::new("another title", nodes.clone(), edges.clone());
+    assert_eq!(positions, rebuilt.positions());
+    // States without points start from seeded positions: one seed, one layout
+    // (figures built apart); another seed, another layout.
+    let pointless: Vec<GraphNode> = nodes
+        .iter()
+        .map(|node| GraphNode {
+            point: None,
+            ..node.clone()
+        })
+        .collect();
+    let seeded = |seed| {
+        let mut figure = TransitionGraphFigure::new("seeded", pointless.clone(), edges.clone());
+        figure.layout = GraphLayout::Force {
+            seed,
+            iterations: 300,
+        };
+        figure.positions()
+    };
+    assert_eq!(seeded(3), seeded(3));
+    assert_ne!(seeded(3), seeded(4));
+    // Nodes apart from one another.
     for a in 0..positions.len() {
         for b in a + 1..positions.len() {
             let d = ((positions[a].0 - positions[b].0).powi(2)
@@ -442,7 +463,45 @@ fn svg_and_png_come_from_the_same_drawing() {
             && svg.contains("Variation map")
             && svg.contains("font-family=\"sans-serif\"")
     );
+    // The output's extension picks the format, whatever its case.
     let png = render_for_path(&figure, std::path::Path::new("out.PNG")).unwrap();
     assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
     assert_eq!(png, render_png(&figure).unwrap());
+    assert_eq!(
+        render_for_path(&figure, std::path::Path::new("out.svg")).unwrap(),
+        svg.as_bytes()
+    );
+    // One drawing: the same size, and every colour the SVG draws with is in the PNG's
+    // pixels (the boundaries' red and the runs' colours included).
+    let image = render_rgb(&figure).unwrap();
+    let (width, height) = figure.size();
+    assert_eq!((image.width, image.height), (width, height));
+    assert!(
+        svg.contains(&format!("width=\"{width}\"")) && svg.contains(&format!("height=\"{height}\"")),
+        "{}",
+        &svg[..200]
+    );
+    let mut svg_colours: Vec<[u8; 3]> = svg
+        .match_indices("=\"#")
+        .filter_map(|(at, _)| {
+            let hex = svg.get(at + 3..at + 9)?;
+            let value = u32::from_str_radix(hex, 16).ok()?;
+            Some([(value >> 16) as u8, (value >> 8) as u8, value as u8])
+        })
+        .collect();
+    svg_colours.sort();
+    svg_colours.dedup();
+    assert!(svg_colours.contains(&rgb(BOUNDARY_COLOUR)), "{svg_colours:?}");
+    assert!(svg_colours.len() >= 4, "{svg_colours:?}");
+    let png_colours: std::collections::HashSet<[u8; 3]> = image
+        .pixels
+        .chunks_exact(3)
+        .map(|p| [p[0], p[1], p[2]])
+        .collect();
+    for colour in &svg_colours {
+        assert!(
+            png_colours.contains(colour),
+            "the SVG draws with {colour:?}, the PNG has no pixel of it"
+        );
+    }
 }
