@@ -24,12 +24,14 @@ pub mod asf;
 pub mod bvh;
 pub mod clip;
 pub mod error;
+pub mod inbetween;
 pub mod load;
 pub mod main_joints;
 pub mod mocap;
 pub mod quat;
 pub mod reduce;
 pub mod resample;
+pub mod root;
 pub mod skeleton;
 
 pub use clip::{forward_kinematics, global_positions, Clip, GlobalTransform, Pose};
