@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Prints an ablation table of docs/evaluation.md: each row one run of the motionmind
-# example (`cargo run --release -p choreo-eval --example motionmind`) on a split of
+# Prints an ablation table of docs/evaluation.md: each row one run of the example
+# `evaluate_motionmind` (`cargo run --release --example evaluate_motionmind`) on a split of
 # docs/evaluation.md, as ratios to interp at n = 5 / 15 / 30 (L2P, NPSS) and motionmind's
 # foot skate, with interp's foot skate in the header.
 #
@@ -29,8 +29,12 @@ esac
 shift
 corpus="${corpus%,}"
 test="${test%,}"
-(cd "$repo" && cargo build --release --quiet -p choreo-eval --example motionmind)
-example="${CARGO_TARGET_DIR:-$repo/target}/release/examples/motionmind"
+# ABLATION_PROFILE=dev uses the test build instead (the tables hold no timings).
+profile="${ABLATION_PROFILE:-release}"
+(cd "$repo" && cargo build --profile "$profile" --quiet --example evaluate_motionmind)
+folder="$profile"
+[ "$profile" = dev ] && folder=debug
+example="${CARGO_TARGET_DIR:-$repo/target}/$folder/examples/evaluate_motionmind"
 
 rows=""
 header=""

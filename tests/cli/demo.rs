@@ -136,7 +136,10 @@ fn demo_writes_every_file_smooths_the_boundaries_and_repeats_byte_for_byte() {
         while last + 2 < raw.frames() && replaced(last + 1) {
             last += 1;
         }
-        assert!(replaced(k) || replaced(k - 1), "boundary {k} was not smoothed");
+        assert!(
+            replaced(k) || replaced(k - 1),
+            "boundary {k} was not smoothed"
+        );
         let before = jump(&raw, k);
         let after = (first..=last + 1)
             .map(|i| jump(&smoothed, i))

@@ -57,14 +57,16 @@ const TABLE: &str = "v=1.204 t=0.004; printf '| method | L2P | ms/transition |\\
 
 #[test]
 fn the_reproduce_script_fills_a_new_table_and_checks_all_but_timings() {
-    let (dir, script) = scratch_docs(&format!(
-        "# T\n\n<!-- reproduce: {TABLE} -->\n\nAfter.\n"
-    ));
+    let (dir, script) = scratch_docs(&format!("# T\n\n<!-- reproduce: {TABLE} -->\n\nAfter.\n"));
     let mocap = fake_mocap(dir.path());
     let doc = dir.path().join("docs/t.md");
     // Adding a table is adding its first line: the script fills in the rest.
     let output = run_script(&script, &["--fast"], &mocap);
-    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
     let filled = std::fs::read_to_string(&doc).unwrap();
     assert_eq!(
         filled,
@@ -72,16 +74,26 @@ fn the_reproduce_script_fills_a_new_table_and_checks_all_but_timings() {
             "# T\n\n<!-- reproduce: {TABLE} -->\n| method | L2P | ms/transition |\n|---|---|---|\n| interp | 1.204 | 0.004 |\n<!-- /reproduce -->\n\nAfter.\n"
         )
     );
-    assert!(run_script(&script, &["--check", "--fast"], &mocap).status.success());
+    assert!(run_script(&script, &["--check", "--fast"], &mocap)
+        .status
+        .success());
     // Another timing passes the check; another measured value fails it, with a diff.
     std::fs::write(&doc, filled.replace("| 0.004 |", "| 9.999 |")).unwrap();
-    assert!(run_script(&script, &["--check", "--fast"], &mocap).status.success());
+    assert!(run_script(&script, &["--check", "--fast"], &mocap)
+        .status
+        .success());
     std::fs::write(&doc, filled.replace("| 1.204 |", "| 1.205 |")).unwrap();
     let output = run_script(&script, &["--check", "--fast"], &mocap);
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert_eq!(output.status.code(), Some(1), "{stderr}");
-    assert!(stderr.contains("-| interp | 1.205 | (timing) |"), "{stderr}");
-    assert!(stderr.contains("+| interp | 1.204 | (timing) |"), "{stderr}");
+    assert!(
+        stderr.contains("-| interp | 1.205 | (timing) |"),
+        "{stderr}"
+    );
+    assert!(
+        stderr.contains("+| interp | 1.204 | (timing) |"),
+        "{stderr}"
+    );
     // --check changed nothing; a run without it restores the table.
     assert!(std::fs::read_to_string(&doc).unwrap().contains("| 1.205 |"));
     assert!(run_script(&script, &["--fast"], &mocap).status.success());
@@ -90,14 +102,21 @@ fn the_reproduce_script_fills_a_new_table_and_checks_all_but_timings() {
 
 #[test]
 fn a_failing_table_command_fails_the_script_and_keeps_the_table() {
-    let text = "<!-- reproduce: choreo no-such-command -->\n| a |\n|---|\n| 1 |\n<!-- /reproduce -->\n";
+    let text =
+        "<!-- reproduce: choreo no-such-command -->\n| a |\n|---|\n| 1 |\n<!-- /reproduce -->\n";
     let (dir, script) = scratch_docs(text);
     let mocap = fake_mocap(dir.path());
     let output = run_script(&script, &["--fast"], &mocap);
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert_eq!(output.status.code(), Some(1), "{stderr}");
-    assert!(stderr.contains("the command failed: choreo no-such-command"), "{stderr}");
-    assert_eq!(std::fs::read_to_string(dir.path().join("docs/t.md")).unwrap(), text);
+    assert!(
+        stderr.contains("the command failed: choreo no-such-command"),
+        "{stderr}"
+    );
+    assert_eq!(
+        std::fs::read_to_string(dir.path().join("docs/t.md")).unwrap(),
+        text
+    );
 }
 
 #[test]
@@ -107,8 +126,16 @@ fn the_long_benchmark_clip_is_made_by_the_script_as_documented() {
     let out = dir.path().join("long.bvh");
     let script = Path::new(REPO).join("scripts/make-long-clip.sh");
     let frames = 2 * 1901 + 7;
-    let output = run_script(&script, &[out.to_str().unwrap(), &frames.to_string()], &mocap);
-    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let output = run_script(
+        &script,
+        &[out.to_str().unwrap(), &frames.to_string()],
+        &mocap,
+    );
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
     let clip = choreo_motion::bvh::read_bvh(&out).expect("the long clip reads");
     let source = mocap.join("bandai-namco-1/data/dataset-1_dance-short_normal_001.bvh");
     let original = choreo_motion::bvh::read_bvh(&source).unwrap();
@@ -126,16 +153,24 @@ fn the_long_benchmark_clip_is_made_by_the_script_as_documented() {
     let header_bytes = written[..header].len() + "Frames: 1000000\n".len();
     let text = std::fs::read_to_string(&source).unwrap();
     let lines: Vec<&str> = text.lines().collect();
-    let first_frame = lines.iter().position(|l| l.starts_with("Frame Time:")).unwrap();
+    let first_frame = lines
+        .iter()
+        .position(|l| l.starts_with("Frame Time:"))
+        .unwrap();
     let frame_time_line = lines[first_frame].len() + 1;
     let frame_lines: Vec<usize> = lines[first_frame + 1..]
         .iter()
         .filter(|l| !l.trim().is_empty())
         .map(|l| l.len() + 1)
         .collect();
-    let million: usize = (0..1_000_000).map(|i| frame_lines[i % frame_lines.len()]).sum();
+    let million: usize = (0..1_000_000)
+        .map(|i| frame_lines[i % frame_lines.len()])
+        .sum();
     let gigabytes = (header_bytes + frame_time_line + million) as f64 / 1e9;
     let benchmarks = std::fs::read_to_string(Path::new(REPO).join("docs/benchmarks.md")).unwrap();
     let claim = format!("({gigabytes:.2} GB, `scripts/make-long-clip.sh million22.bvh`");
-    assert!(benchmarks.contains(&claim), "docs/benchmarks.md should say {claim}");
+    assert!(
+        benchmarks.contains(&claim),
+        "docs/benchmarks.md should say {claim}"
+    );
 }

@@ -31,7 +31,12 @@ fn assert_windows_within_p99(report: &str, smoothed: &choreo_motion::Clip) -> us
         .split("corpus p99 ")
         .nth(1)
         .and_then(|rest| rest.split_whitespace().next())
-        .and_then(|value| value.trim_end_matches(|c: char| !c.is_ascii_digit()).parse().ok())
+        .and_then(|value| {
+            value
+                .trim_end_matches(|c: char| !c.is_ascii_digit())
+                .parse()
+                .ok()
+        })
         .unwrap_or_else(|| panic!("no corpus p99 in the report: {report}"));
     let mut windows = 0;
     for line in report.lines().filter(|l| l.starts_with("frame ")) {
@@ -44,7 +49,10 @@ fn assert_windows_within_p99(report: &str, smoothed: &choreo_motion::Clip) -> us
         let steps = first.max(1)..=(last + 1).min(smoothed.frames() - 1);
         let largest = steps
             .map(|i| {
-                choreo_tween::smooth::largest_joint_change(&smoothed.poses[i - 1], &smoothed.poses[i])
+                choreo_tween::smooth::largest_joint_change(
+                    &smoothed.poses[i - 1],
+                    &smoothed.poses[i],
+                )
             })
             .fold(0.0, f64::max)
             .to_degrees();

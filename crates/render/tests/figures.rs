@@ -477,7 +477,8 @@ fn svg_and_png_come_from_the_same_drawing() {
     let (width, height) = figure.size();
     assert_eq!((image.width, image.height), (width, height));
     assert!(
-        svg.contains(&format!("width=\"{width}\"")) && svg.contains(&format!("height=\"{height}\"")),
+        svg.contains(&format!("width=\"{width}\""))
+            && svg.contains(&format!("height=\"{height}\"")),
         "{}",
         &svg[..200]
     );
@@ -491,7 +492,10 @@ fn svg_and_png_come_from_the_same_drawing() {
         .collect();
     svg_colours.sort();
     svg_colours.dedup();
-    assert!(svg_colours.contains(&rgb(BOUNDARY_COLOUR)), "{svg_colours:?}");
+    assert!(
+        svg_colours.contains(&rgb(BOUNDARY_COLOUR)),
+        "{svg_colours:?}"
+    );
     assert!(svg_colours.len() >= 4, "{svg_colours:?}");
     let png_colours: std::collections::HashSet<[u8; 3]> = image
         .pixels
