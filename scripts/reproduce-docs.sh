@@ -7,6 +7,7 @@
 #                                       figure whose deterministic content differs
 #   --fast                              only the tables not marked slow, no figures
 #                                       (what `cargo test --test cli docs` checks)
+#   --gallery                           only the figures
 #
 # Environment: CHOREO_MOCAP (default ../shared/mocap beside the repository), CHOREO_BIN
 # (default: build and use target/release/choreo).
@@ -38,10 +39,12 @@ set -euo pipefail
 repo="$(cd "$(dirname "$0")/.." && pwd)"
 check=false
 fast=false
+gallery_only=false
 for arg in "$@"; do
   case "$arg" in
     --check) check=true ;;
     --fast) fast=true ;;
+    --gallery) gallery_only=true ;;
     -h | --help)
       sed -n '2,/^set -euo/p' "$0" | sed '$d' | sed 's/^# \{0,1\}//'
       exit 0
@@ -162,7 +165,7 @@ reproduce_file() {
 }
 
 for file in "$repo"/docs/*.md; do
-  if grep -q '^<!-- reproduce' "$file"; then
+  if ! $gallery_only && grep -q '^<!-- reproduce' "$file"; then
     reproduce_file "$file"
   fi
 done
