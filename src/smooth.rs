@@ -2,38 +2,14 @@
 
 use crate::cli::SmoothArgs;
 use crate::output::{refuse_overwriting_inputs, write_atomically};
-use anyhow::{bail, Context, Result};
+use anyhow::{Context, Result};
+use choreo_chaos::map::VariationMap;
 use choreo_motion::bvh::write_bvh;
 use choreo_motion::load::{load_clip, LoadOptions};
 use choreo_motion::reduce::reduce_to_main_joints;
 use choreo_motion::Clip;
-use choreo_tween::smooth::smooth;
-use choreo_tween::{TweenOptions, Tweener};
-use std::path::{Path, PathBuf};
-
-/// The `boundaries` of a variation map (output frame indices).
-pub fn read_boundaries(path: &Path) -> Result<Vec<usize>> {
-    let text = std::fs::read_to_string(path)
-        .with_context(|| format!("{}: cannot read", path.display()))?;
-    let value: serde_json::Value = serde_json::from_str(&text)
-        .with_context(|| format!("{}: expected a JSON variation map", path.display()))?;
-    let Some(list) = value.get("boundaries").and_then(|b| b.as_array()) else {
-        bail!(
-            "{}: expected a field \"boundaries\" holding a list of frame indices",
-            path.display()
-        );
-    };
-    list.iter()
-        .map(|v| {
-            v.as_u64().map(|n| n as usize).with_context(|| {
-                format!(
-                    "{}: expected frame indices in \"boundaries\", found {v}",
-                    path.display()
-                )
-            })
-        })
-        .collect()
-}
+use choreo_tween::smooth::{detect_boundaries_at, smooth_with};
+use std::path::PathBuf;
 
 pub fn run(args: &SmoothArgs) -> Result<()> {
     let options = crate::load_options(&args.amc);
@@ -42,7 +18,14 @@ pub fn run(args: &SmoothArgs) -> Result<()> {
     inputs.extend(args.map.clone());
     refuse_overwriting_inputs(&args.output, &inputs)?;
     let mut clip = load_clip(&args.input, &options)?;
-    let boundaries = args.map.as_deref().map(read_boundaries).transpose()?;
+    let boundaries = match args.map.as_deref() {
+        Some(path) => {
+            let map = VariationMap::read(path)?;
+            map.check_clip(path, &args.input, clip.frames())?;
+            Some(map.boundaries)
+        }
+        None => None,
+    };
     if let Some(boundaries) = &boundaries {
         // The rule vary applies: a clip it already continued is left as it is.
         args.root.apply(&clip.skeleton, &mut clip.poses, boundaries);
@@ -53,6 +36,7 @@ pub fn run(args: &SmoothArgs) -> Result<()> {
         &options,
         boundaries.as_deref(),
         args.window,
+        args.method,
     )
     .with_context(|| format!("{}: cannot smooth", args.input.display()))?;
     write_atomically(&args.output, write_bvh(&smoothed).as_bytes())
@@ -66,13 +50,19 @@ pub fn smooth_with_corpus(
     options: &LoadOptions,
     boundaries: Option<&[usize]>,
     window: Option<usize>,
+    method: crate::cli::TweenMethodName,
 ) -> Result<Clip> {
     let clip = reduce_to_main_joints(clip)
         .with_context(|| format!("{}: cannot reduce to the main joints", clip.name))?;
-    let model = crate::corpus::model_from(corpus, options, true)?;
-    let tweener = Tweener::new(model, TweenOptions::default());
-    let (smoothed, reports) = smooth(&tweener, &clip, boundaries, window)?;
-    let threshold = tweener.model.frame_change_p99 * clip.frame_time;
+    let tweening = crate::corpus::tweening_from(corpus, options, method, clip.fps())?;
+    let change_p99 = tweening.change_p99();
+    let boundaries = match boundaries {
+        Some(b) => b.to_vec(),
+        None => detect_boundaries_at(change_p99, &clip),
+    };
+    let (smoothed, reports) =
+        smooth_with(tweening.as_method(), change_p99, &clip, &boundaries, window)?;
+    let threshold = change_p99 * clip.frame_time;
     println!(
         "{} boundaries; jumps in degrees (largest joint change per frame), corpus p99 {:.2}",
         reports.len(),

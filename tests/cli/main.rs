@@ -9,5 +9,6 @@ mod eval;
 mod faults;
 mod info;
 mod plot;
+mod splice;
 mod tween;
 mod vary;

@@ -24,6 +24,7 @@ pub mod asf;
 pub mod bvh;
 pub mod clip;
 pub mod error;
+pub mod ik;
 pub mod inbetween;
 pub mod load;
 pub mod main_joints;
@@ -34,7 +35,7 @@ pub mod resample;
 pub mod root;
 pub mod skeleton;
 
-pub use clip::{forward_kinematics, global_positions, Clip, GlobalTransform, Pose};
+pub use clip::{forward_kinematics, global_positions, Clip, FrameRef, GlobalTransform, Pose};
 pub use error::{Location, MotionError, Result};
 pub use main_joints::{side_of, MainJoint, Side, MAIN_JOINTS};
 pub use skeleton::{Channel, Joint, Skeleton};
