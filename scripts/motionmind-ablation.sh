@@ -43,12 +43,13 @@ for row in "$@"; do
   settings="${row##*:}"
   IFS=',' read -r -a keys <<<"$settings"
   report="$("$example" "$corpus" "$test" ${keys[@]+"${keys[@]}"} 2>/dev/null)"
-  # Results rows have 11 cells (foot skate the 6th), ratio rows 8 (L2P ours the 5th,
+  # The example's third method (motionmind, now named hermite). Results rows have 11 cells (foot skate the 6th), ratio rows 8 (L2P ours the 5th,
   # NPSS ours the 7th); awk's fields count the empty one before the first '|'.
   line="$(awk -F' *[|] *' -v label="$label" '
-    NF == 13 && $2 == "motionmind" { skate[$3] = $7 }
+    function tweened(name) { return name != "zero" && name != "interp" && name !~ /^\(|^---|^method$|published/ }
+    NF == 13 && tweened($2) { skate[$3] = $7 }
     NF == 13 && $2 == "interp" { interp[$3] = $7 }
-    NF == 10 && $2 == "motionmind" { l2p[$3] = $6; npss[$3] = $8 }
+    NF == 10 && tweened($2) { l2p[$3] = $6; npss[$3] = $8 }
     END {
       printf "%s\t| %s | %s / %s / %s | %s / %s / %s | %s / %s / %s |\n", \
         interp[5] " / " interp[15] " / " interp[30], label, l2p[5], l2p[15], l2p[30], \
