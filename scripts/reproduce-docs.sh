@@ -7,6 +7,7 @@
 #                                       figure whose deterministic content differs
 #   --fast                              only the tables not marked slow, no figures
 #                                       (what `cargo test --test cli docs` checks)
+#   --gallery                           only the figures
 #
 # Environment: CHOREO_MOCAP (default ../shared/mocap beside the repository), CHOREO_BIN
 # (default: build and use target/release/choreo).
@@ -38,10 +39,12 @@ set -euo pipefail
 repo="$(cd "$(dirname "$0")/.." && pwd)"
 check=false
 fast=false
+gallery_only=false
 for arg in "$@"; do
   case "$arg" in
     --check) check=true ;;
     --fast) fast=true ;;
+    --gallery) gallery_only=true ;;
     -h | --help)
       sed -n '2,/^set -euo/p' "$0" | sed '$d' | sed 's/^# \{0,1\}//'
       exit 0
@@ -110,12 +113,13 @@ run_block() {
 reproduce_file() {
   local file="$1" name="${1#"$repo"/}" out="$scratch/new.md" i j end slow command
   local -a lines
+  local marker='^<!-- reproduce( slow)?: (.*) -->$'
   mapfile -t lines <"$file"
   : >"$out"
   i=0
   while [ "$i" -lt "${#lines[@]}" ]; do
     printf '%s\n' "${lines[i]}" >>"$out"
-    if ! [[ "${lines[i]}" =~ ^\<!--\ reproduce(\ slow)?:\ (.*)\ --\>$ ]]; then
+    if ! [[ "${lines[i]}" =~ $marker ]]; then
       i=$((i + 1))
       continue
     fi
@@ -161,7 +165,7 @@ reproduce_file() {
 }
 
 for file in "$repo"/docs/*.md; do
-  if grep -q '^<!-- reproduce' "$file"; then
+  if ! $gallery_only && grep -q '^<!-- reproduce' "$file"; then
     reproduce_file "$file"
   fi
 done
@@ -169,6 +173,7 @@ done
 # The gallery's figures, from the commands shown beside them.
 if ! $fast; then
   work="$scratch/gallery"
+  figures=0
   mkdir -p "$work/docs/gallery"
   ln -s "$repo/corpus" "$work/corpus"
   commands="$(awk '/^```/ { inside = !inside; next } inside && /^choreo / { print }' "$repo/docs/gallery.md")"
@@ -179,6 +184,12 @@ if ! $fast; then
       failed=1
     fi
   done <<<"$commands"
+  for committed in "$repo"/docs/gallery/*; do
+    if [ ! -e "$work/docs/gallery/$(basename "$committed")" ]; then
+      echo "reproduce-docs.sh: docs/gallery/$(basename "$committed"): no command of docs/gallery.md draws it" >&2
+      failed=1
+    fi
+  done
   for figure in "$work"/docs/gallery/*; do
     name="docs/gallery/$(basename "$figure")"
     if $check; then
@@ -189,7 +200,9 @@ if ! $fast; then
     else
       cp "$figure" "$repo/$name"
     fi
+    figures=$((figures + 1))
   done
+  echo "reproduce-docs.sh: docs/gallery.md: $figures figures drawn" >&2
 fi
 
 if [ "$failed" -ne 0 ]; then
