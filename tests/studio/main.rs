@@ -212,9 +212,24 @@ fn driver_post(port: u16, path: &str, body: &str) -> String {
         body.len()
     )
     .unwrap();
-    let mut raw = String::new();
-    stream.read_to_string(&mut raw).unwrap();
-    raw
+    // Read the head, then exactly the announced body (the driver may keep the connection).
+    let mut reader = BufReader::new(stream);
+    let mut head = String::new();
+    let mut length = 0;
+    loop {
+        let mut line = String::new();
+        reader.read_line(&mut line).unwrap();
+        if let Some(value) = line.to_ascii_lowercase().strip_prefix("content-length:") {
+            length = value.trim().parse().unwrap();
+        }
+        head.push_str(&line);
+        if line == "\r\n" || line.is_empty() {
+            break;
+        }
+    }
+    let mut body = vec![0u8; length];
+    reader.read_exact(&mut body).unwrap();
+    head + &String::from_utf8_lossy(&body)
 }
 
 #[test]
@@ -364,7 +379,7 @@ async fn drive(url: &str, port: u16, chromium: &Path, profile: &Path, downloads:
             button: MOUSE_BUTTON_LEFT,
         });
     client.perform_actions(drag).await.unwrap();
-    wait_until("document.getElementById('export-raw') && document.getElementById('export-raw').href.includes('/api/export/')", "the sequence").await;
+    wait_until("document.body.dataset.result === 'shuffle'", "the sequence").await;
     let after =
         eval("return [...document.querySelectorAll('#cards .card')].map(c => c.dataset.label);")
             .await;

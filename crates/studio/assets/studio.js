@@ -176,6 +176,7 @@ const playSequence = coalesced(async () => {
 });
 
 function afterResult() {
+  document.body.dataset.result = state.resultKind;
   renderMeasures(); renderReports(); renderExports(); renderCards();
   drawFigures(); drawTimeline(); drawStage();
 }
@@ -264,7 +265,7 @@ function renderCards() {
     div.dataset.index = k;
     div.dataset.label = `${piece.name}@move:${card.move}`;
     div.innerHTML = `${escapeHtml(piece.name)} <b>${card.move}</b> <span class="quiet">${range[0]}-${range[1]}</span>` +
-      `<button data-act="dup" title="duplicate">&#x29c9;</button><button data-act="del" title="delete">&times;</button>`;
+      `<button data-act="dup" title="duplicate">+1</button><button data-act="del" title="delete">&times;</button>`;
     box.appendChild(div);
   });
 }
@@ -366,7 +367,7 @@ function framing(clip) {
 
 function projector(f, pane) {
   const cy = Math.cos(state.yaw), sy = Math.sin(state.yaw), cp = Math.cos(state.pitch), sp = Math.sin(state.pitch);
-  const distance = 3.2 * f.size / state.zoom, focal = Math.min(pane.w, pane.h) * 1.1;
+  const distance = 2.2 * f.size / state.zoom, focal = Math.min(pane.w, pane.h) * 1.6;
   return (x, y, z) => {
     x -= f.cx; y -= f.cy; z -= f.cz;
     const x1 = cy * x + sy * z, z1 = -sy * x + cy * z;
@@ -555,7 +556,9 @@ function drawMap() {
     g.lineWidth = hot ? 3 : 1.5;
     g.beginPath(); g.moveTo(px(run[0]), py(chosen[run[0]]));
     g.lineTo(px(run[1] - 1), py(chosen[run[1] - 1])); g.stroke();
-    if (run[1] - run[0] === 1) { g.fillStyle = g.strokeStyle; g.fillRect(px(run[0]) - 1, py(chosen[run[0]]) - 1, 2, 2); }
+    g.fillStyle = g.strokeStyle;
+    const dot = chosen.length > 200 ? 1 : 2.5;
+    for (let i = run[0]; i < run[1]; i++) { g.beginPath(); g.arc(px(i), py(chosen[i]), hot ? dot + 1 : dot, 0, 2 * Math.PI); g.fill(); }
   });
   g.fillStyle = "#d55e00";
   g.fillText(`${map.boundaries.length} boundaries`, canvas.width - 90, 10);
