@@ -240,21 +240,14 @@ fn in_a_browser_a_choreographer_varies_shuffles_smooths_and_exports() {
     let (server, _) = start_studio("127.0.0.1:0");
     let (_driver, port) = start_driver(&driver);
     let profile = tempfile::tempdir().unwrap();
-    let downloads = tempfile::tempdir().unwrap();
     let runtime = tokio::runtime::Builder::new_current_thread()
         .enable_all()
         .build()
         .unwrap();
-    runtime.block_on(drive(
-        &server.url,
-        port,
-        &chromium,
-        profile.path(),
-        downloads.path(),
-    ));
+    runtime.block_on(drive(&server.url, port, &chromium, profile.path()));
 }
 
-async fn drive(url: &str, port: u16, chromium: &Path, profile: &Path, downloads: &Path) {
+async fn drive(url: &str, port: u16, chromium: &Path, profile: &Path) {
     use fantoccini::actions::{InputSource, MouseActions, PointerAction, MOUSE_BUTTON_LEFT};
     use fantoccini::{ClientBuilder, Locator};
     use serde_json::json;
@@ -276,7 +269,6 @@ async fn drive(url: &str, port: u16, chromium: &Path, profile: &Path, downloads:
         .connect(&format!("http://127.0.0.1:{port}"))
         .await
         .expect("a WebDriver session");
-    let _ = downloads;
 
     let eval = |script: &'static str| {
         let client = client.clone();
