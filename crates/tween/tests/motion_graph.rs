@@ -1,0 +1,163 @@
+//! The motion-graph tween on real motion: against interpolation on the public CMU split
+//! of `docs/evaluation.md` (at n = 15, where its targets hold; see the note there for 5
+//! and 30), A and B kept exactly, reversed movement and a 5 Hz corpus always tween, and
+//! the output depends on the corpus.
+
+use choreo_eval::{evaluate, prepare_clip, Interpolation, Protocol};
+use choreo_motion::inbetween::Inbetween;
+use choreo_motion::load::{load_clip, LoadOptions};
+use choreo_motion::{require_mocap, Clip};
+use choreo_tween::graph::{GraphOptions, MotionGraph};
+use choreo_tween::synthetic::dance_clip;
+use choreo_tween::{GraphTweenOptions, GraphTweener, TweenRequest};
+
+fn takes(dir: &std::path::Path, numbers: std::ops::RangeInclusive<u32>, fps: f64) -> Vec<Clip> {
+    let options = LoadOptions {
+        asf: None,
+        amc_fps: fps,
+    };
+    let protocol = Protocol::default();
+    numbers
+        .map(|n| {
+            let path = dir.join(format!("cmu-ballet/05_{n:02}.amc"));
+            prepare_clip(&load_clip(&path, &options).unwrap(), &protocol).unwrap()
+        })
+        .collect()
+}
+
+#[test]
+fn beats_interpolation_on_the_cmu_split_and_skates_like_real_motion() {
+    let dir = require_mocap!();
+    let corpus = takes(&dir, 2..=10, 120.0);
+    let test = takes(&dir, 11..=14, 120.0);
+    let method = GraphTweener::new(
+        MotionGraph::learn(&corpus, &GraphOptions::default()).unwrap(),
+        GraphTweenOptions::default(),
+    );
+    let protocol = Protocol {
+        lengths: vec![15],
+        ..Protocol::default()
+    };
+    let methods: [&dyn Inbetween; 2] = [&Interpolation, &method];
+    let report = evaluate(&methods, &corpus, &test, &protocol).unwrap();
+    let interp = report.result("interp", 15).unwrap();
+    let ours = report.result("motion-graph", 15).unwrap();
+    let truth = report.reference.iter().find(|t| t.length == 15).unwrap();
+    assert_eq!(ours.success, 1.0);
+    assert!(
+        ours.l2p.unwrap() < interp.l2p.unwrap(),
+        "L2P {:?} vs {:?}",
+        ours.l2p,
+        interp.l2p
+    );
+    assert!(
+        ours.npss.unwrap() < interp.npss.unwrap(),
+        "NPSS {:?} vs {:?}",
+        ours.npss,
+        interp.npss
+    );
+    assert!(
+        ours.foot_skate.unwrap() <= 1.2 * truth.foot_skate.unwrap(),
+        "foot skate {:?} vs truth {:?}",
+        ours.foot_skate,
+        truth.foot_skate
+    );
+}
+
+fn check_pairs(tweener: &GraphTweener, takes: &[Clip], frames: Option<usize>) {
+    for (x, from) in takes.iter().enumerate() {
+        for (y, to) in takes.iter().enumerate() {
+            if x == y {
+                continue;
+            }
+            for (a, b) in [(from.frames() / 3, to.frames() / 2), (from.frames() - 1, 0)] {
+                let context = &from.poses[a.saturating_sub(9)..=a];
+                let tween = tweener
+                    .tween(&TweenRequest {
+                        skeleton: &from.skeleton,
+                        frame_time: from.frame_time,
+                        context,
+                        target: &to.poses[b],
+                        frames,
+                        sample_seed: None,
+                    })
+                    .unwrap_or_else(|e| panic!("{} -> {}: {e}", from.name, to.name));
+                assert_eq!(tween.poses[0], from.poses[a]);
+                assert_eq!(*tween.poses.last().unwrap(), to.poses[b]);
+                assert!(tween.poses.iter().all(|p| p.is_finite()));
+                if let Some(n) = frames {
+                    assert_eq!(tween.poses.len(), n + 2);
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn reversed_movement_and_a_5_hz_corpus_always_tween() {
+    let dir = require_mocap!();
+    let corpus = takes(&dir, 2..=6, 120.0);
+    let tweener = GraphTweener::new(
+        MotionGraph::learn(&corpus, &GraphOptions::default()).unwrap(),
+        GraphTweenOptions::default(),
+    );
+    // Each take played backwards: motion the directed graph never saw.
+    let reversed: Vec<Clip> = corpus
+        .iter()
+        .map(|c| Clip {
+            poses: c.poses.iter().rev().cloned().collect(),
+            ..c.clone()
+        })
+        .collect();
+    check_pairs(&tweener, &reversed, Some(20));
+    // A 5 Hz corpus (AMC read at 5 fps, resampled to 30): pairs across takes.
+    let slow = takes(&dir, 2..=5, 5.0);
+    let slow_tweener = GraphTweener::new(
+        MotionGraph::learn(&slow, &GraphOptions::default()).unwrap(),
+        GraphTweenOptions::default(),
+    );
+    check_pairs(&slow_tweener, &slow, Some(12));
+    check_pairs(&slow_tweener, &slow, None);
+}
+
+#[test]
+fn the_output_changes_when_the_corpus_does() {
+    let take = dance_clip(9, 120, 30.0);
+    let request = TweenRequest {
+        skeleton: &take.skeleton,
+        frame_time: take.frame_time,
+        context: &take.poses[0..10],
+        target: &take.poses[60],
+        frames: Some(30),
+        sample_seed: None,
+    };
+    let tween_with = |variants: std::ops::Range<u64>| {
+        let corpus: Vec<Clip> = variants.map(|v| dance_clip(v, 300, 30.0)).collect();
+        GraphTweener::new(
+            MotionGraph::learn(&corpus, &GraphOptions::default()).unwrap(),
+            GraphTweenOptions::default(),
+        )
+        .tween(&request)
+        .unwrap()
+    };
+    let one = tween_with(0..3);
+    let other = tween_with(3..6);
+    assert_eq!(one.poses.len(), 32);
+    let differs = one.poses[1..31]
+        .iter()
+        .zip(&other.poses[1..31])
+        .any(|(p, q)| {
+            p.rotations
+                .iter()
+                .zip(&q.rotations)
+                .any(|(a, b)| a.angle_between(*b) > 1e-3)
+        });
+    assert!(differs, "two corpora gave the same tween");
+    assert!(
+        one.borrowed
+            .iter()
+            .all(|b| b.clip.starts_with("synthetic-")),
+        "{:?}",
+        one.borrowed
+    );
+}
