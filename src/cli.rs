@@ -99,7 +99,7 @@ pub struct CorpusLearnArgs {
     pub cell: f64,
     /// The model to learn: the whole-pose motion graph, or the per-joint graphs that
     /// `hermite` and `motionmind-literal` search.
-    #[arg(long, value_enum, default_value_t = TweenMethodName::MotionGraph)]
+    #[arg(long, value_enum, default_value_t = TweenMethodName::Hermite)]
     pub method: TweenMethodName,
     /// The motion graph's working rate (frames per second the corpus is resampled to).
     #[arg(long, value_name = "FPS", default_value_t = 30.0, value_parser = positive_rate)]
@@ -112,9 +112,10 @@ pub struct CorpusLearnArgs {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
 pub enum TweenMethodName {
     /// Exact-length A* on the whole-pose motion graph, warped onto A and B, feet held.
-    #[default]
     MotionGraph,
-    /// The velocity-aware Hermite curve with the per-joint MotionMind search.
+    /// The velocity-aware Hermite curve with the per-joint MotionMind search (the
+    /// command line's default until motion-graph passes the smoothing checks).
+    #[default]
     Hermite,
     /// The seed's per-joint MotionMind graphs read literally (the paths' offsets
     /// weighted 1, no context velocity), for papers that reproduce the seed.
@@ -130,7 +131,7 @@ pub struct CorpusStatsArgs {
     #[arg(long)]
     pub json: bool,
     /// The model to learn from motion files (a model file says what it is).
-    #[arg(long, value_enum, default_value_t = TweenMethodName::MotionGraph)]
+    #[arg(long, value_enum, default_value_t = TweenMethodName::Hermite)]
     pub method: TweenMethodName,
     #[command(flatten)]
     pub amc: AmcArgs,
@@ -161,7 +162,7 @@ pub struct TweenArgs {
     #[arg(long)]
     pub explain: bool,
     /// The tweening method.
-    #[arg(long, value_enum, default_value_t = TweenMethodName::MotionGraph)]
+    #[arg(long, value_enum, default_value_t = TweenMethodName::Hermite)]
     pub method: TweenMethodName,
     /// The BVH file to write (A, the tween, B).
     #[arg(short, long, value_name = "OUT.bvh")]
@@ -189,7 +190,7 @@ pub struct SmoothArgs {
     #[arg(long, value_name = "K")]
     pub window: Option<usize>,
     /// The tweening method.
-    #[arg(long, value_enum, default_value_t = TweenMethodName::MotionGraph)]
+    #[arg(long, value_enum, default_value_t = TweenMethodName::Hermite)]
     pub method: TweenMethodName,
     /// The root across each boundary of --map: `continue` moves each run on the floor (turned
     /// about the vertical) to carry on from where the previous one ended; `recorded`
