@@ -1,16 +1,18 @@
 //! `choreo plot`: load the inputs, build the figure's plain data, render, write.
 
 use crate::cli::{
-    AmcArgs, FigureOutput, PlotAnglesArgs, PlotAnimArgs, PlotArgs, PlotAttractorArgs, PlotFigure,
-    PlotFilmstripArgs, PlotGraphArgs, PlotMapArgs, PlotPoseArgs,
+    AmcArgs, BoundaryMarksArg, FigureOutput, PlotAnglesArgs, PlotAnimArgs, PlotArgs,
+    PlotAttractorArgs, PlotFigure, PlotFilmstripArgs, PlotGraphArgs, PlotMapArgs, PlotPoseArgs,
 };
 use crate::output;
 use anyhow::{bail, Context, Result};
+use choreo_chaos::map::VariationMap;
 use choreo_chaos::{
     sample_trajectory, DynamicalSystem, Mapping, Sampling, System, Varier, Wrapping,
 };
-use choreo_motion::{quat, Clip};
-use choreo_render::angles::{AngleCurve, AnglePanel, AngleTracesFigure, CurveKind};
+use choreo_motion::reduce::{main_joint_map, reduce_to_main_joints};
+use choreo_motion::{quat, Clip, FrameRef};
+use choreo_render::angles::{AngleCurve, AnglePanel, AngleTracesFigure, BoundaryMarks, CurveKind};
 use choreo_render::anim::{AnimatedClip, Animation};
 use choreo_render::attractor::{AttractorFigure, LabelledState};
 use choreo_render::filmstrip::{FilmPanel, Filmstrip};
@@ -18,7 +20,6 @@ use choreo_render::graph::{GraphEdge, GraphLayout, GraphNode, TransitionGraphFig
 use choreo_render::map::VariationMapFigure;
 use choreo_render::stick::{PoseFigure, StickPose, View};
 use choreo_render::{tick, Figure, Format};
-use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
 pub fn run(args: PlotArgs) -> Result<()> {
@@ -33,58 +34,24 @@ pub fn run(args: PlotArgs) -> Result<()> {
     }
 }
 
-/// A variation map as `choreo vary --map` writes it.
-#[derive(Debug, Deserialize)]
-struct MapFile {
-    #[serde(default)]
-    source: String,
-    system: String,
-    params: [f64; 3],
-    ref_ic: [f64; 3],
-    ic: [f64; 3],
-    mapping: String,
-    unit: String,
-    /// Each source unit as [start, end) frames of the source.
-    units: Vec<[usize; 2]>,
-    /// The source unit at each output position.
-    chosen: Vec<usize>,
-    /// Output frames where a new run starts.
-    boundaries: Vec<usize>,
-    /// The trajectories' sampling, when the map records it (else the defaults).
-    #[serde(default)]
-    sampling: Option<Sampling>,
-}
-
-fn read_map(path: &Path) -> Result<MapFile> {
-    let text = std::fs::read_to_string(path)
-        .with_context(|| format!("{}: cannot read the variation map", path.display()))?;
-    let map: MapFile = serde_json::from_str(&text).map_err(|e| {
-        anyhow::anyhow!(
-            "{}:{}: expected a variation map as `choreo vary --map` writes it ({e})",
-            path.display(),
-            e.line()
-        )
-    })?;
-    if map.units.is_empty() || map.chosen.is_empty() {
-        bail!(
-            "{}: expected a variation map with units and chosen units",
-            path.display()
-        );
-    }
-    if let Some(bad) = map.chosen.iter().find(|&&c| c >= map.units.len()) {
-        bail!(
-            "{}: chosen unit {bad} is beyond the map's {} units",
-            path.display(),
-            map.units.len()
-        );
-    }
-    Ok(map)
-}
-
 fn map(args: PlotMapArgs) -> Result<()> {
     check_still_output(&args.output, &[&args.map])?;
-    let map = read_map(&args.map)?;
+    let map = VariationMap::read(&args.map)?;
     let title = args.output.title.clone().unwrap_or_else(|| {
+        if map.is_splice() {
+            let mut clips: Vec<String> = Vec::new();
+            for source in &map.sources {
+                let name = clip_name(Path::new(source));
+                if !clips.contains(&name) {
+                    clips.push(name);
+                }
+            }
+            return format!(
+                "Splice map: {} segments of {}",
+                map.chosen.len(),
+                clips.join(", ")
+            );
+        }
         format!(
             "Variation map: {} ({} from ({}), {} mapping)",
             source_name(&map, &args.map),
@@ -95,10 +62,19 @@ fn map(args: PlotMapArgs) -> Result<()> {
     });
     let mut figure = VariationMapFigure::new(title, map.chosen.clone(), map.units.len());
     figure.unit_name = map.unit.clone();
+    if map.is_splice() {
+        // Segments carry on only within one clip, where one ends and the next starts.
+        let carries_on = |a: usize, b: usize| {
+            map.sources[a] == map.sources[b] && map.units[a][1] == map.units[b][0]
+        };
+        figure.boundaries = (1..map.chosen.len())
+            .filter(|&i| !carries_on(map.chosen[i - 1], map.chosen[i]))
+            .collect();
+    }
     write_figure(&figure, &args.output, std::slice::from_ref(&args.map))
 }
 
-fn source_name(map: &MapFile, path: &Path) -> String {
+fn source_name(map: &VariationMap, path: &Path) -> String {
     if map.source.is_empty() {
         clip_name(path)
     } else {
@@ -108,21 +84,25 @@ fn source_name(map: &MapFile, path: &Path) -> String {
 
 fn attractor(args: PlotAttractorArgs) -> Result<()> {
     check_still_output(&args.output, &[&args.map])?;
-    let map = read_map(&args.map)?;
+    let map = VariationMap::read(&args.map)?;
+    if map.is_splice() {
+        bail!(
+            "{}: a splice's map (choreo splice --map) has no attractor: its order was chosen by hand",
+            args.map.display()
+        );
+    }
     let where_ = || format!("{}", args.map.display());
     let system = System::from_name(&map.system, Some(map.params)).with_context(where_)?;
     let mapping = Mapping::from_name(&map.mapping).with_context(where_)?;
     let units = map.units.len();
     let mut wrapping = Wrapping::new(system, units);
     wrapping.reference_ic = map.ref_ic;
-    if let Some(sampling) = map.sampling {
-        wrapping.sampling = sampling;
-    }
+    wrapping.sampling = map.sampling_or(wrapping.sampling);
     let varier = Varier::new(wrapping, units, mapping).with_context(where_)?;
     let variation = varier.vary(map.ic, map.chosen.len()).with_context(where_)?;
     if variation.chosen != map.chosen {
         bail!(
-            "{}: the map's system, parameters and initial conditions do not give its chosen units again (was it made with another --step or --stride? the map does not record them)",
+            "{}: the map's system, parameters and initial conditions do not give its chosen units again (a map before format version 1 does not record --step or --stride: was it made with others?)",
             args.map.display()
         );
     }
@@ -206,11 +186,12 @@ fn parse_view(text: &str) -> Result<View> {
     })
 }
 
-/// A frame number (from 0, as everywhere in choreo) checked against the clip.
-fn frame_index(clip: &Clip, path: &Path, frame: usize) -> Result<usize> {
+/// A frame (a number from 0, as everywhere in choreo, or a time) checked against the clip.
+fn frame_index(clip: &Clip, path: &Path, frame: FrameRef) -> Result<usize> {
+    let frame = frame.frame(clip.frame_time);
     if frame >= clip.frames() {
         bail!(
-            "{}: frame {frame} is outside the clip's frames 0..{}",
+            "{}: frame {frame} is outside the clip's frames 0 to {} (both included)",
             path.display(),
             clip.frames() - 1
         );
@@ -223,7 +204,6 @@ fn write_figure<F: Figure>(figure: &F, output: &FigureOutput, inputs: &[PathBuf]
     output::refuse_overwriting_inputs(&output.output, inputs)?;
     let bytes = choreo_render::render_for_path(figure, &output.output)?;
     output::write_atomically(&output.output, &bytes)?;
-    println!("wrote {}", output.output.display());
     Ok(())
 }
 
@@ -239,9 +219,9 @@ fn pose(args: PlotPoseArgs) -> Result<()> {
         .input
         .rsplit_once('@')
         .with_context(|| format!("{}: expected FILE@FRAME, e.g. dance.bvh@120", args.input))?;
-    let frame: usize = frame
+    let frame: FrameRef = frame
         .parse()
-        .with_context(|| format!("{}: expected a frame number after '@'", args.input))?;
+        .map_err(|e: String| anyhow::anyhow!("{}: expected FILE@FRAME: {e}", args.input))?;
     let path = PathBuf::from(file);
     check_still_output(&args.output, &[&path])?;
     let clip = load(&path, &args.amc)?;
@@ -256,7 +236,7 @@ fn pose(args: PlotPoseArgs) -> Result<()> {
     };
     let title = args.output.title.clone().unwrap_or_else(|| {
         format!(
-            "{}, frame {frame} ({:.2} s)",
+            "{}, frame {index} ({:.2} s)",
             clip_name(&path),
             index as f64 * clip.frame_time
         )
@@ -307,11 +287,11 @@ fn filmstrip(args: PlotFilmstripArgs) -> Result<()> {
             .output
             .title
             .clone()
-            .unwrap_or_else(|| format!("{name}: frames {from} to {to}"));
+            .unwrap_or_else(|| format!("{name}: frames {a} to {b}"));
         let mut strip = Filmstrip::tween(
             title,
-            panel(&clip, a, format!("start: frame {from}")),
-            panel(&clip, b, format!("end: frame {to}")),
+            panel(&clip, a, format!("start: frame {a}")),
+            panel(&clip, b, format!("end: frame {b}")),
             frames,
         );
         strip.rows[1].heading = if shown == between {
@@ -331,7 +311,7 @@ fn filmstrip(args: PlotFilmstripArgs) -> Result<()> {
         let row = |clip: &Clip, path: &Path| -> Result<(Vec<FilmPanel>, Option<usize>)> {
             if k >= clip.frames() {
                 bail!(
-                    "{}: frame {boundary} is outside the clip's frames 0..{}",
+                    "{}: frame {k} is outside the clip's frames 0 to {} (both included)",
                     path.display(),
                     clip.frames() - 1
                 );
@@ -348,7 +328,7 @@ fn filmstrip(args: PlotFilmstripArgs) -> Result<()> {
             .output
             .title
             .clone()
-            .unwrap_or_else(|| format!("{name}: the boundary before frame {boundary}"));
+            .unwrap_or_else(|| format!("{name}: the boundary before frame {k}"));
         match &args.smoothed {
             Some(path) => {
                 let smoothed_clip = load(path, &args.amc)?;
@@ -427,14 +407,47 @@ fn angles(args: PlotAnglesArgs) -> Result<()> {
     let clip = load(&args.input, &args.amc)?;
     let mut inputs = vec![args.input.clone()];
     inputs.extend(args.map.clone());
+    let mut clip = clip;
+    // Joint names of the input, and the main-joint role each plays when the two clips
+    // are drawn on the main joints.
+    let mut roles: Vec<(String, &'static str)> = Vec::new();
     let smoothed = match &args.smoothed {
         Some(path) => {
-            let smoothed = load(path, &args.amc)?;
+            let mut smoothed = load(path, &args.amc)?;
             if !smoothed.skeleton.same_topology(&clip.skeleton) {
-                bail!(
-                    "{}: expected the same skeleton as {}",
-                    path.display(),
-                    args.input.display()
+                // `choreo smooth` may write the main joints only: compare on those.
+                let on_main = |clip: &Clip, path: &Path| {
+                    reduce_to_main_joints(clip).with_context(|| {
+                        format!(
+                            "{}: the two clips have different skeletons ({} and {} joints), and this one cannot be reduced to the main joints to compare them",
+                            path.display(),
+                            clip.skeleton.len(),
+                            smoothed.skeleton.len()
+                        )
+                    })
+                };
+                roles = main_joint_map(&clip.skeleton)
+                    .map(|map| {
+                        map.into_iter()
+                            .map(|(role, j)| (clip.skeleton.joints[j].name.clone(), role))
+                            .collect()
+                    })
+                    .unwrap_or_default();
+                let (raw_joints, smoothed_joints) = (clip.skeleton.len(), smoothed.skeleton.len());
+                clip = on_main(&clip, &args.input)?;
+                smoothed = on_main(&smoothed, path)?;
+                if !smoothed.skeleton.same_topology(&clip.skeleton) {
+                    bail!(
+                        "{}: expected the same skeleton as {} (even on the main joints they differ)",
+                        path.display(),
+                        args.input.display()
+                    );
+                }
+                println!(
+                    "drawn on the {} main joints: {} has {raw_joints} joints, {} {smoothed_joints}",
+                    clip.skeleton.len(),
+                    args.input.display(),
+                    path.display()
                 );
             }
             inputs.push(path.clone());
@@ -444,19 +457,23 @@ fn angles(args: PlotAnglesArgs) -> Result<()> {
     };
     let mut panels = Vec::new();
     for name in &args.joints {
-        let joint = clip.skeleton.index_of(name).with_context(|| {
-            let names: Vec<&str> = clip
-                .skeleton
-                .joints
-                .iter()
-                .map(|j| j.name.as_str())
-                .collect();
-            format!(
-                "{}: no joint named '{name}' (the joints are {})",
-                args.input.display(),
-                names.join(", ")
-            )
-        })?;
+        let role = roles.iter().find(|(n, _)| n == name).map(|(_, role)| *role);
+        let joint = clip
+            .skeleton
+            .index_of(role.unwrap_or(name))
+            .with_context(|| {
+                let names: Vec<&str> = clip
+                    .skeleton
+                    .joints
+                    .iter()
+                    .map(|j| j.name.as_str())
+                    .collect();
+                format!(
+                    "{}: no joint named '{name}' (the joints are {})",
+                    args.input.display(),
+                    names.join(", ")
+                )
+            })?;
         let raw_kind = if smoothed.is_some() {
             CurveKind::Raw
         } else {
@@ -467,7 +484,10 @@ fn angles(args: PlotAnglesArgs) -> Result<()> {
             curves.extend(angle_curves(smoothed, joint, CurveKind::Smoothed));
         }
         panels.push(AnglePanel {
-            joint: name.clone(),
+            joint: match role {
+                Some(role) if role != name => format!("{name} ({role})"),
+                _ => name.clone(),
+            },
             curves,
         });
     }
@@ -480,6 +500,11 @@ fn angles(args: PlotAnglesArgs) -> Result<()> {
         format!("{}: joint angles{what}", clip_name(&args.input))
     });
     let mut figure = AngleTracesFigure::new(title, clip.frame_time, panels);
+    figure.boundary_marks = args.boundaries_as.map(|marks| match marks {
+        BoundaryMarksArg::None => BoundaryMarks::None,
+        BoundaryMarksArg::Lines => BoundaryMarks::Lines,
+        BoundaryMarksArg::Ticks => BoundaryMarks::Ticks,
+    });
     for &boundary in &args.boundaries {
         let k = frame_index(&clip, &args.input, boundary)?;
         // Between frame k - 1 and frame k.
@@ -487,7 +512,9 @@ fn angles(args: PlotAnglesArgs) -> Result<()> {
     }
     if let Some(path) = &args.map {
         // The map's boundaries are 0-based output frames where a new run starts.
-        for &k in &read_map(path)?.boundaries {
+        let map = VariationMap::read(path)?;
+        map.check_clip(path, &args.input, clip.frames())?;
+        for &k in &map.boundaries {
             if k == 0 || k >= clip.frames() {
                 bail!(
                     "{}: boundary frame {k} is outside {}'s {} frames (is it this clip's map?)",
@@ -535,11 +562,11 @@ fn anim(args: PlotAnimArgs) -> Result<()> {
         );
     }
     let longest = clips.iter().map(|c| c.frames()).max().unwrap_or(0);
-    let first = args.from.unwrap_or(0);
-    let last = args.to.unwrap_or(longest - 1);
+    let first = args.from.map_or(0, |f| f.frame(frame_time));
+    let last = args.to.map_or(longest - 1, |f| f.frame(frame_time));
     if first > last || last >= longest {
         bail!(
-            "--from {first} --to {last}: expected frames within 0..{} with the first not after the last",
+            "--from {first} --to {last}: expected frames within 0 to {} (both included) with the first not after the last",
             longest - 1
         );
     }
@@ -571,7 +598,6 @@ fn anim(args: PlotAnimArgs) -> Result<()> {
     animation.max_fps = args.fps;
     let bytes = animation.render_gif()?;
     output::write_atomically(&args.output.output, &bytes)?;
-    println!("wrote {}", args.output.output.display());
     Ok(())
 }
 
