@@ -5,7 +5,7 @@
 
 use crate::cli::DemoArgs;
 use crate::output::{refuse_overwriting_inputs, write_atomically};
-use crate::plot::{angle_curves, attractor_figure};
+use crate::plot::{angle_curves, attractor_figure, graph_parts};
 use anyhow::{bail, Context, Result};
 use choreo_chaos::map::VariationMap;
 use choreo_chaos::{
@@ -18,10 +18,11 @@ use choreo_motion::Clip;
 use choreo_render::angles::{AnglePanel, AngleTracesFigure, CurveKind};
 use choreo_render::anim::{AnimatedClip, Animation};
 use choreo_render::filmstrip::{FilmPanel, Filmstrip};
-use choreo_render::graph::{GraphEdge, GraphNode, TransitionGraphFigure};
+use choreo_render::graph::TransitionGraphFigure;
 use choreo_render::map::VariationMapFigure;
 use choreo_render::stick::{PoseFigure, StickPose, View};
 use choreo_render::{render_png, tick, Figure};
+use choreo_tween::graph::Pruning;
 use choreo_tween::learn::{learn, pose_distance, LearnOptions};
 use choreo_tween::smooth::{smooth, BoundaryReport};
 use choreo_tween::{TweenOptions, TweenRequest, Tweener};
@@ -282,13 +283,6 @@ pub fn run(args: &DemoArgs) -> Result<()> {
     Ok(())
 }
 
-fn panel(clip: &Clip, index: usize, caption: String) -> FilmPanel {
-    FilmPanel {
-        pose: StickPose::from_pose(&clip.skeleton, &clip.poses[index]),
-        caption,
-    }
-}
-
 /// The paper's Figure 3: a tween from a posture a quarter into the piece to
 /// the posture most unlike it in the following three seconds.
 fn tween_filmstrip(tweener: &Tweener, source: &Clip, piece: &str) -> Result<Filmstrip> {
@@ -330,8 +324,8 @@ fn tween_filmstrip(tweener: &Tweener, source: &Clip, piece: &str) -> Result<Film
             a + 1,
             b + 1
         ),
-        panel(source, a, format!("start: frame {}", a + 1)),
-        panel(source, b, format!("end: frame {}", b + 1)),
+        FilmPanel::of_frame(source, a, format!("start: frame {}", a + 1)),
+        FilmPanel::of_frame(source, b, format!("end: frame {}", b + 1)),
         panels,
     );
     let shown_text = if shown == between.len() {
@@ -355,7 +349,7 @@ fn boundary_filmstrip(raw: &Clip, smoothed: &Clip, k: usize, piece: &str) -> Fil
     let last = (k + BOUNDARY_AROUND).min(raw.frames());
     let row = |clip: &Clip| {
         let panels = (first..last)
-            .map(|i| panel(clip, i, format!("{}", i + 1)))
+            .map(|i| FilmPanel::of_frame(clip, i, format!("{}", i + 1)))
             .collect();
         (panels, Some(k - 1 - first))
     };
@@ -421,51 +415,17 @@ fn graph_figure(tweener: &Tweener, joint_name: &str) -> Result<TransitionGraphFi
     let Some(joint) = model.joints.iter().find(|j| j.name == joint_name) else {
         bail!("the model has no joint named {joint_name}");
     };
-    let mut kept: Vec<usize> = (0..joint.states.len()).collect();
-    kept.sort_by(|&a, &b| {
-        joint.states[b]
-            .count
-            .cmp(&joint.states[a].count)
-            .then(a.cmp(&b))
+    let pruned = joint.pruned_graph(&Pruning {
+        max_states: MAX_STATES,
+        min_probability: MIN_PROBABILITY,
+        self_loops: false,
     });
-    kept.truncate(MAX_STATES);
-    kept.sort_unstable();
-    let position_of = |state: usize| kept.binary_search(&state).ok();
-    let nodes = kept
-        .iter()
-        .map(|&s| GraphNode {
-            label: format!("{s}"),
-            point: Some(joint.states[s].coordinates.to_array()),
-            visits: f64::from(joint.states[s].count),
-        })
-        .collect();
-    let mut edges = Vec::new();
-    let mut weak = 0;
-    for (from, outgoing) in joint.edges.iter().enumerate() {
-        let Some(a) = position_of(from) else { continue };
-        for edge in outgoing {
-            let Some(b) = position_of(edge.to as usize) else {
-                continue;
-            };
-            let probability = (-edge.cost).exp().clamp(0.0, 1.0);
-            if a == b {
-                continue;
-            }
-            if probability < MIN_PROBABILITY {
-                weak += 1;
-                continue;
-            }
-            edges.push(GraphEdge {
-                from: a,
-                to: b,
-                probability,
-            });
-        }
-    }
+    let (nodes, edges) = graph_parts(joint, &pruned);
+    let weak = pruned.weak;
     let mut figure = TransitionGraphFigure::new(
         format!(
             "Joint transition graph: {joint_name} ({} of {} states, cells of {}°, {} Hz postures)",
-            kept.len(),
+            pruned.states.len(),
             joint.states.len(),
             tick(model.cell_degrees),
             tick(model.posture_rate)

@@ -10,7 +10,7 @@ use choreo_chaos::map::VariationMap;
 use choreo_chaos::{
     sample_trajectory, DynamicalSystem, Mapping, Sampling, System, Varier, Wrapping,
 };
-use choreo_motion::{quat, Clip};
+use choreo_motion::Clip;
 use choreo_render::angles::{AngleCurve, AnglePanel, AngleTracesFigure, CurveKind};
 use choreo_render::anim::{AnimatedClip, Animation};
 use choreo_render::attractor::{AttractorFigure, LabelledState};
@@ -19,6 +19,8 @@ use choreo_render::graph::{GraphEdge, GraphLayout, GraphNode, TransitionGraphFig
 use choreo_render::map::VariationMapFigure;
 use choreo_render::stick::{PoseFigure, StickPose, View};
 use choreo_render::{tick, Figure, Format};
+use choreo_tween::graph::{PrunedGraph, Pruning};
+use choreo_tween::model::JointModel;
 use std::path::{Path, PathBuf};
 
 pub fn run(args: PlotArgs) -> Result<()> {
@@ -220,13 +222,6 @@ fn pose(args: PlotPoseArgs) -> Result<()> {
     write_figure(&figure, &args.output, &[path])
 }
 
-fn panel(clip: &Clip, index: usize, caption: String) -> FilmPanel {
-    FilmPanel {
-        pose: StickPose::from_pose(&clip.skeleton, &clip.poses[index]),
-        caption,
-    }
-}
-
 fn filmstrip(args: PlotFilmstripArgs) -> Result<()> {
     let mut all_inputs = vec![args.input.as_path()];
     all_inputs.extend(args.smoothed.as_deref());
@@ -251,7 +246,7 @@ fn filmstrip(args: PlotFilmstripArgs) -> Result<()> {
             .collect();
         let frames = indices
             .iter()
-            .map(|&i| panel(&clip, i, format!("{i}")))
+            .map(|&i| FilmPanel::of_frame(&clip, i, format!("{i}")))
             .collect();
         let title = args
             .output
@@ -260,8 +255,8 @@ fn filmstrip(args: PlotFilmstripArgs) -> Result<()> {
             .unwrap_or_else(|| format!("{name}: frames {from} to {to}"));
         let mut strip = Filmstrip::tween(
             title,
-            panel(&clip, a, format!("start: frame {from}")),
-            panel(&clip, b, format!("end: frame {to}")),
+            FilmPanel::of_frame(&clip, a, format!("start: frame {from}")),
+            FilmPanel::of_frame(&clip, b, format!("end: frame {to}")),
             frames,
         );
         strip.rows[1].heading = if shown == between {
@@ -289,7 +284,7 @@ fn filmstrip(args: PlotFilmstripArgs) -> Result<()> {
             let first = k.saturating_sub(args.around.max(1));
             let last = (k + args.around.max(1)).min(clip.frames());
             let panels = (first..last)
-                .map(|i| panel(clip, i, format!("{i}")))
+                .map(|i| FilmPanel::of_frame(clip, i, format!("{i}")))
                 .collect();
             Ok((panels, Some(k - 1 - first)))
         };
@@ -324,7 +319,7 @@ fn filmstrip(args: PlotFilmstripArgs) -> Result<()> {
 /// A joint's three Euler-angle curves of one clip, labelled by axis and drawn as `kind`.
 pub(crate) fn angle_curves(clip: &Clip, joint: usize, kind: CurveKind) -> Vec<AngleCurve> {
     const AXES: [&str; 3] = ["X", "Y", "Z"];
-    let (order, traces) = euler_traces(clip, joint);
+    let (order, traces) = clip.euler_traces(joint);
     traces
         .into_iter()
         .enumerate()
@@ -335,38 +330,6 @@ pub(crate) fn angle_curves(clip: &Clip, joint: usize, kind: CurveKind) -> Vec<An
             kind,
         })
         .collect()
-}
-
-/// A joint's Euler angles (degrees) over a clip, continuous, in its channel order.
-pub(crate) fn euler_traces(clip: &Clip, joint: usize) -> ([usize; 3], [Vec<f64>; 3]) {
-    let order_list = clip.skeleton.joints[joint].rotation_order();
-    let order = match order_list.as_slice() {
-        [a, b, c] if a != b && b != c && a != c => [*a, *b, *c],
-        _ => [2, 0, 1],
-    };
-    // The principal branch (middle angle within +-90 degrees), unwrapped by whole turns
-    // only through small steps: after a jump (a boundary, or a pass near gimbal lock)
-    // an angle returns to its principal value in (-180, 180], so a trace never stays
-    // on a mirrored branch or winds up through a run of jumps.
-    let mut previous: Option<[f64; 3]> = None;
-    let mut traces: [Vec<f64>; 3] = Default::default();
-    for pose in &clip.poses {
-        let mut angles = quat::euler_from_quat(order, pose.rotations[joint], None);
-        if let Some(previous) = previous {
-            for (angle, before) in angles.iter_mut().zip(previous) {
-                let turns = ((before - *angle) / std::f64::consts::TAU).round();
-                let unwrapped = *angle + turns * std::f64::consts::TAU;
-                if (unwrapped - before).abs() < std::f64::consts::FRAC_PI_2 {
-                    *angle = unwrapped;
-                }
-            }
-        }
-        previous = Some(angles);
-        for (trace, angle) in traces.iter_mut().zip(angles) {
-            trace.push(angle.to_degrees());
-        }
-    }
-    (order, traces)
 }
 
 fn angles(args: PlotAnglesArgs) -> Result<()> {
@@ -525,6 +488,32 @@ fn anim(args: PlotAnimArgs) -> Result<()> {
     Ok(())
 }
 
+/// A pruned graph's states and transitions as the figure draws them.
+pub(crate) fn graph_parts(
+    joint: &JointModel,
+    pruned: &PrunedGraph,
+) -> (Vec<GraphNode>, Vec<GraphEdge>) {
+    let nodes = pruned
+        .states
+        .iter()
+        .map(|&s| GraphNode {
+            label: format!("{s}"),
+            point: Some(joint.states[s].coordinates.to_array()),
+            visits: f64::from(joint.states[s].count),
+        })
+        .collect();
+    let edges = pruned
+        .transitions
+        .iter()
+        .map(|&(from, to, probability)| GraphEdge {
+            from,
+            to,
+            probability,
+        })
+        .collect();
+    (nodes, edges)
+}
+
 fn graph(args: PlotGraphArgs) -> Result<()> {
     check_still_output(&args.output, &[&args.model])?;
     let layout = match args.layout.as_str() {
@@ -558,53 +547,18 @@ fn graph(args: PlotGraphArgs) -> Result<()> {
                 names.join(", ")
             )
         })?;
-    // The most visited states, in the model's numbering.
-    let mut kept: Vec<usize> = (0..joint.states.len()).collect();
-    kept.sort_by(|&a, &b| {
-        joint.states[b]
-            .count
-            .cmp(&joint.states[a].count)
-            .then(a.cmp(&b))
+    let pruned = joint.pruned_graph(&Pruning {
+        max_states: args.max_states,
+        min_probability: args.min_probability,
+        self_loops: args.self_loops,
     });
-    kept.truncate(args.max_states);
-    kept.sort_unstable();
-    let position_of = |state: usize| kept.binary_search(&state).ok();
-    let nodes = kept
-        .iter()
-        .map(|&s| GraphNode {
-            label: format!("{s}"),
-            point: Some(joint.states[s].coordinates.to_array()),
-            visits: joint.states[s].count as f64,
-        })
-        .collect();
-    let mut edges = Vec::new();
-    let mut weak = 0;
-    for (from, outgoing) in joint.edges.iter().enumerate() {
-        let Some(a) = position_of(from) else { continue };
-        for edge in outgoing {
-            let Some(b) = position_of(edge.to as usize) else {
-                continue;
-            };
-            if a == b && !args.self_loops {
-                continue;
-            }
-            let probability = (-edge.cost).exp().clamp(0.0, 1.0);
-            if probability < args.min_probability {
-                weak += 1;
-                continue;
-            }
-            edges.push(GraphEdge {
-                from: a,
-                to: b,
-                probability,
-            });
-        }
-    }
+    let (nodes, edges) = graph_parts(joint, &pruned);
+    let weak = pruned.weak;
     let title = args.output.title.clone().unwrap_or_else(|| {
         format!(
             "Joint transition graph: {} ({} of {} states, cells of {}°)",
             joint.name,
-            kept.len(),
+            pruned.states.len(),
             joint.states.len(),
             tick(model.cell_degrees)
         )
@@ -626,66 +580,4 @@ fn graph(args: PlotGraphArgs) -> Result<()> {
         figure.note = format!("not drawn: {}", left_out.join(", "));
     }
     write_figure(&figure, &args.output, std::slice::from_ref(&args.model))
-}
-
-#[cfg(test)]
-mod tests {
-    use super::euler_traces;
-    use choreo_motion::{Channel, Clip, Joint, Pose, Skeleton};
-    use glam::DQuat;
-
-    fn one_joint_clip(rotations: &[DQuat]) -> Clip {
-        let skeleton = Skeleton::new(vec![Joint {
-            name: "pelvis".into(),
-            parent: None,
-            offset: glam::DVec3::ZERO,
-            channels: vec![Channel::Zrotation, Channel::Xrotation, Channel::Yrotation],
-            end_site: None,
-        }])
-        .unwrap();
-        let poses = rotations
-            .iter()
-            .map(|q| Pose {
-                rotations: vec![*q],
-                ..Pose::rest(&skeleton)
-            })
-            .collect();
-        Clip {
-            name: "test".into(),
-            skeleton,
-            frame_time: 1.0 / 30.0,
-            poses,
-        }
-    }
-
-    #[test]
-    fn a_steady_turn_unwraps_and_a_jump_returns_to_the_principal_angles() {
-        // Y turns steadily past 180 degrees: the trace keeps growing.
-        let turn: Vec<DQuat> = (0..40)
-            .map(|i| DQuat::from_rotation_y((150.0 + i as f64).to_radians()))
-            .collect();
-        let (_, traces) = euler_traces(&one_joint_clip(&turn), 0);
-        assert!((traces[2][39] - 189.0).abs() < 1e-6, "{}", traces[2][39]);
-
-        // A jump to a rotation near the mirrored branch: the trace reads its principal
-        // angles (Z 10, X 20, Y 30), not an equivalent triple beyond a half turn.
-        let target = DQuat::from_euler(
-            glam::EulerRot::ZXY,
-            10f64.to_radians(),
-            20f64.to_radians(),
-            30f64.to_radians(),
-        );
-        // Before it, Z 170, X 10, Y 170: the closest triple to that is the mirrored one.
-        let before = DQuat::from_euler(
-            glam::EulerRot::ZXY,
-            170f64.to_radians(),
-            10f64.to_radians(),
-            170f64.to_radians(),
-        );
-        let jump = [before, target, target];
-        let (_, traces) = euler_traces(&one_joint_clip(&jump), 0);
-        for (trace, expected) in traces.iter().zip([10.0, 20.0, 30.0]) {
-            assert!((trace[2] - expected).abs() < 1e-6, "{trace:?}");
-        }
-    }
 }

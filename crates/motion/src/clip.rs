@@ -153,6 +153,21 @@ impl Clip {
         (hi - lo).max_element()
     }
 
+    /// A joint's Euler angles (degrees) over the clip in its channel order
+    /// ([`Joint::euler_order`](crate::Joint::euler_order)), one trace per axis, unwrapped
+    /// as [`quat::unwrapped_euler_angles`] does.
+    pub fn euler_traces(&self, joint: usize) -> ([usize; 3], [Vec<f64>; 3]) {
+        let order = self.skeleton.joints[joint].euler_order();
+        let mut traces: [Vec<f64>; 3] = Default::default();
+        let rotations = self.poses.iter().map(|pose| pose.rotations[joint]);
+        for angles in quat::unwrapped_euler_angles(order, rotations) {
+            for (trace, angle) in traces.iter_mut().zip(angles) {
+                trace.push(angle.to_degrees());
+            }
+        }
+        (order, traces)
+    }
+
     /// Makes each joint's rotations hemisphere-continuous over time.
     pub fn make_rotations_continuous(&mut self) {
         for joint in 0..self.skeleton.len() {

@@ -125,6 +125,35 @@ pub fn euler_from_quat(order: [usize; 3], q: DQuat, previous: Option<[f64; 3]>) 
     }
 }
 
+/// Euler angles (radians, in `order`) of a sequence of rotations, for plotting: each
+/// on the principal branch (middle angle within +-90 degrees), unwrapped by whole turns
+/// only through small steps. After a jump (a boundary, or a pass near gimbal lock) an
+/// angle returns to its principal value in (-180, 180], so a trace never stays on a
+/// mirrored branch or winds up through a run of jumps.
+pub fn unwrapped_euler_angles(
+    order: [usize; 3],
+    rotations: impl IntoIterator<Item = DQuat>,
+) -> Vec<[f64; 3]> {
+    let mut previous: Option<[f64; 3]> = None;
+    rotations
+        .into_iter()
+        .map(|q| {
+            let mut angles = euler_from_quat(order, q, None);
+            if let Some(previous) = previous {
+                for (angle, before) in angles.iter_mut().zip(previous) {
+                    let turns = ((before - *angle) / std::f64::consts::TAU).round();
+                    let unwrapped = *angle + turns * std::f64::consts::TAU;
+                    if (unwrapped - before).abs() < std::f64::consts::FRAC_PI_2 {
+                        *angle = unwrapped;
+                    }
+                }
+            }
+            previous = Some(angles);
+            angles
+        })
+        .collect()
+}
+
 /// Spherical interpolation the short way.
 pub fn slerp(a: DQuat, b: DQuat, t: f64) -> DQuat {
     a.slerp(align_to(b, a), t)
@@ -134,6 +163,32 @@ pub fn slerp(a: DQuat, b: DQuat, t: f64) -> DQuat {
 mod tests {
     use super::*;
     use proptest::prelude::*;
+
+    #[test]
+    fn a_steady_turn_unwraps_and_a_jump_returns_to_the_principal_angles() {
+        const ZXY: [usize; 3] = [2, 0, 1];
+        // Y turns steadily past 180 degrees: the trace keeps growing.
+        let turn = (0..40).map(|i| DQuat::from_rotation_y((150.0 + i as f64).to_radians()));
+        let angles = unwrapped_euler_angles(ZXY, turn);
+        assert!((angles[39][2].to_degrees() - 189.0).abs() < 1e-6);
+
+        // A jump to a rotation near the mirrored branch: the trace reads its principal
+        // angles (Z 10, X 20, Y 30), not an equivalent triple beyond a half turn.
+        let degrees = |z: f64, x: f64, y: f64| {
+            DQuat::from_euler(
+                glam::EulerRot::ZXY,
+                z.to_radians(),
+                x.to_radians(),
+                y.to_radians(),
+            )
+        };
+        // Before it, Z 170, X 10, Y 170: the closest triple to that is the mirrored one.
+        let target = degrees(10.0, 20.0, 30.0);
+        let angles = unwrapped_euler_angles(ZXY, [degrees(170.0, 10.0, 170.0), target, target]);
+        for (angle, expected) in angles[2].iter().zip([10.0, 20.0, 30.0]) {
+            assert!((angle.to_degrees() - expected).abs() < 1e-6, "{angles:?}");
+        }
+    }
 
     const ORDERS: [[usize; 3]; 6] = [
         [0, 1, 2],

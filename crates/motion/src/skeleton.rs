@@ -90,6 +90,15 @@ impl Joint {
             .map(|c| c.axis_index())
             .collect()
     }
+
+    /// The order of the joint's three rotation channels as axis indices, or Z, X, Y
+    /// (the BVH convention) when it has not three distinct ones.
+    pub fn euler_order(&self) -> [usize; 3] {
+        match self.rotation_order()[..] {
+            [a, b, c] if a != b && b != c && a != c => [a, b, c],
+            _ => [2, 0, 1],
+        }
+    }
 }
 
 /// A tree of joints stored parents-first: `joints[j].parent < j` for every non-root `j`.

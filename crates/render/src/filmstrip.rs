@@ -14,6 +14,14 @@ pub struct FilmPanel {
 }
 
 impl FilmPanel {
+    /// Frame `index` of `clip` with `caption` under it.
+    pub fn of_frame(clip: &choreo_motion::Clip, index: usize, caption: String) -> FilmPanel {
+        FilmPanel {
+            pose: StickPose::from_pose(&clip.skeleton, &clip.poses[index]),
+            caption,
+        }
+    }
+
     /// Panels numbered 1, 2, ... in order.
     pub fn numbered(poses: Vec<StickPose>) -> Vec<FilmPanel> {
         poses

@@ -38,6 +38,7 @@
 //! ```
 
 pub mod error;
+pub mod graph;
 pub mod learn;
 pub mod method;
 pub mod model;
