@@ -1,0 +1,131 @@
+#!/usr/bin/env bash
+# Checks that two commits behave the same: builds `choreo` at each, runs the demo and
+# every command of the README's tour (taken from the BASE commit's README, so that both
+# binaries know them) into two folders, and compares the folders byte for byte.
+#
+#   scripts/check-identical.sh BASE [HEAD]      (HEAD defaults to the working tree's HEAD)
+#
+# Compared: every file written, and each command's standard output (transcript.txt).
+# Two things are taken out before comparing, and only these:
+#   - wall times: the `ms/transition` column of `choreo eval inbetween`'s tables and the
+#     `ms_per_transition`/`ms_median` fields of its JSON (they differ from run to run);
+#   - in variation maps (JSON with "chosen"), the fields "version" and "sampling", which
+#     the versioned map added (every other field must be equal).
+# Real data: ../shared/mocap from the repository, or $CHOREO_MOCAP. Builds use
+# $CARGO_TARGET_DIR (or target/) with the dev profile; KEEP=1 keeps the work folder.
+set -euo pipefail
+
+if [[ $# -lt 1 || $# -gt 2 ]]; then
+    echo "usage: $0 BASE [HEAD]" >&2
+    exit 2
+fi
+repo=$(git rev-parse --show-toplevel)
+base=$(git -C "$repo" rev-parse --verify "$1^{commit}")
+head=$(git -C "$repo" rev-parse --verify "${2:-HEAD}^{commit}")
+mocap=$(realpath "${CHOREO_MOCAP:-$repo/../shared/mocap}")
+target=${CARGO_TARGET_DIR:-$repo/target}
+work=$(mktemp -d "${TMPDIR:-/tmp}/check-identical.XXXXXX")
+if [[ "${KEEP:-0}" != 1 ]]; then
+    trap 'rm -rf "$work"' EXIT
+fi
+mkdir -p "$work/shared"
+ln -s "$mocap" "$work/shared/mocap"
+
+# The tour: the ```sh blocks after the README's "## A tour" heading.
+git -C "$repo" show "$base:README.md" | awk '
+    /^## / { in_tour = ($0 ~ /^## A tour/) }
+    in_tour && /^```sh/ { in_block = 1; next }
+    in_block && /^```/ { in_block = 0; next }
+    in_tour && in_block { print }
+' >"$work/tour.sh"
+if ! grep -q '^choreo ' "$work/tour.sh"; then
+    echo "no tour found in $base's README.md" >&2
+    exit 1
+fi
+
+build() { # side commit
+    local side=$1 commit=$2
+    mkdir -p "$work/$side"
+    # -m: files dated now, so that cargo rebuilds what the other side built from older ones.
+    git -C "$repo" archive "$commit" | tar -x -m -C "$work/$side"
+    echo "building $side = $(git -C "$repo" log -1 --format='%h %s' "$commit")" >&2
+    (cd "$work/$side" && CARGO_TARGET_DIR=$target cargo build --quiet --bin choreo)
+    cp "$target/debug/choreo" "$work/choreo-$side"
+}
+
+run() { # side
+    local side=$1
+    local tree=$work/$side
+    mkdir -p "$tree/out"
+    # Each command's standard output goes to out/transcript.txt after its command line.
+    cat >"$work/run-$side.sh" <<EOF
+set -euo pipefail
+choreo() {
+    printf '\$ choreo %s\n' "\$*" >>out/transcript.txt
+    "$work/choreo-$side" "\$@" >>out/transcript.txt
+}
+choreo demo --out out/demo
+$(cat "$work/tour.sh")
+EOF
+    echo "running the demo and the tour with $side" >&2
+    (cd "$tree" && bash "$work/run-$side.sh" 2>"$work/stderr-$side.txt") || {
+        echo "$side failed; its errors:" >&2
+        cat "$work/stderr-$side.txt" >&2
+        exit 1
+    }
+}
+
+normalise() { # folder
+    python3 - "$1" <<'EOF'
+import json, re, sys, pathlib
+root = pathlib.Path(sys.argv[1])
+for path in root.rglob("*"):
+    if path.suffix == ".json":
+        try:
+            value = json.loads(path.read_text())
+        except (UnicodeDecodeError, ValueError):
+            continue
+        if not isinstance(value, dict):
+            continue
+        # Both sides' files go through the same writer (compact, keys in file order).
+        if "chosen" in value:
+            for key in ("version", "sampling"):
+                value.pop(key, None)
+            path.write_text(json.dumps(value, separators=(",", ":")) + "\n")
+        if "results" in value:
+            for result in value["results"]:
+                for key in ("ms_per_transition", "ms_median"):
+                    result.pop(key, None)
+            path.write_text(json.dumps(value, indent=2) + "\n")
+transcript = root / "transcript.txt"
+lines = transcript.read_text().splitlines(keepends=True)
+timed = False
+for i, line in enumerate(lines):
+    if line.startswith("| method | n |"):
+        timed = line.rstrip().endswith("| ms/transition |")
+    elif not line.startswith("|"):
+        timed = False
+    elif timed:
+        lines[i] = re.sub(r"\| [0-9.]+ \|\s*$", "| (time) |\n", line)
+transcript.write_text("".join(lines))
+EOF
+}
+
+build a "$base"
+build b "$head"
+run a
+run b
+normalise "$work/a/out"
+normalise "$work/b/out"
+
+files=$(cd "$work/a/out" && find . -type f | wc -l)
+if diff -r "$work/a/out" "$work/b/out" >"$work/diff.txt"; then
+    echo "identical: $files files and the transcript of $(grep -c '^choreo ' "$work/tour.sh") tour commands and the demo," \
+        "$(git -C "$repo" log -1 --format=%h "$base") vs $(git -C "$repo" log -1 --format=%h "$head")"
+    grep -A12 '^\$ choreo eval inbetween' "$work/b/out/transcript.txt" | grep '^| \(zero\|interp\|motionmind\)' || true
+else
+    echo "DIFFERENT:" >&2
+    diff -rq "$work/a/out" "$work/b/out" >&2 || true
+    head -20 "$work/diff.txt" | cut -c1-300 >&2
+    exit 1
+fi
