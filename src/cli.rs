@@ -1,6 +1,7 @@
 //! The command line, as clap definitions only: no logic here.
 
 use choreo_motion::reduce::JointSelection;
+use choreo_motion::root::RootPath;
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 
@@ -96,8 +97,28 @@ pub struct CorpusLearnArgs {
     /// Grid cell size on each joint's log map, in degrees.
     #[arg(long, value_name = "DEG", default_value_t = 10.0)]
     pub cell: f64,
+    /// The model to learn: the whole-pose motion graph, or the per-joint graphs that
+    /// `hermite` and `motionmind-literal` search.
+    #[arg(long, value_enum, default_value_t = TweenMethodName::MotionGraph)]
+    pub method: TweenMethodName,
+    /// The motion graph's working rate (frames per second the corpus is resampled to).
+    #[arg(long, value_name = "FPS", default_value_t = 30.0, value_parser = positive_rate)]
+    pub fps: f64,
     #[command(flatten)]
     pub amc: AmcArgs,
+}
+
+/// The corpus-based tweening methods.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum TweenMethodName {
+    /// Exact-length A* on the whole-pose motion graph, warped onto A and B, feet held.
+    #[default]
+    MotionGraph,
+    /// The velocity-aware Hermite curve with the per-joint MotionMind search.
+    Hermite,
+    /// The seed's per-joint MotionMind graphs read literally (the paths' offsets
+    /// weighted 1, no context velocity), for papers that reproduce the seed.
+    MotionmindLiteral,
 }
 
 #[derive(Debug, Args)]
@@ -108,6 +129,9 @@ pub struct CorpusStatsArgs {
     /// Print JSON instead of a table.
     #[arg(long)]
     pub json: bool,
+    /// The model to learn from motion files (a model file says what it is).
+    #[arg(long, value_enum, default_value_t = TweenMethodName::MotionGraph)]
+    pub method: TweenMethodName,
     #[command(flatten)]
     pub amc: AmcArgs,
 }
@@ -132,9 +156,13 @@ pub struct TweenArgs {
     /// The seed of --sample.
     #[arg(long, value_name = "S")]
     pub seed: Option<u64>,
-    /// Print T and each joint's path of states and its cost.
+    /// Print which corpus clips and frame ranges the tween borrowed (motion-graph), or
+    /// T and each joint's path of states and its cost (hermite, motionmind-literal).
     #[arg(long)]
     pub explain: bool,
+    /// The tweening method.
+    #[arg(long, value_enum, default_value_t = TweenMethodName::MotionGraph)]
+    pub method: TweenMethodName,
     /// The BVH file to write (A, the tween, B).
     #[arg(short, long, value_name = "OUT.bvh")]
     pub output: PathBuf,
@@ -160,6 +188,14 @@ pub struct SmoothArgs {
     /// within the corpus's 99th percentile).
     #[arg(long, value_name = "K")]
     pub window: Option<usize>,
+    /// The tweening method.
+    #[arg(long, value_enum, default_value_t = TweenMethodName::MotionGraph)]
+    pub method: TweenMethodName,
+    /// The root across each boundary of --map: `continue` moves each run on the floor (turned
+    /// about the vertical) to carry on from where the previous one ended; `recorded`
+    /// keeps the source's stage positions, jumps included.
+    #[arg(long, value_name = "continue|recorded", default_value_t = RootPath::Continue)]
+    pub root: RootPath,
     #[command(flatten)]
     pub amc: AmcArgs,
 }
@@ -421,6 +457,11 @@ pub struct VaryArgs {
     /// The corpus for --smooth: a model file (.json), or motion files or folders.
     #[arg(long, num_args = 1.., value_name = "MODEL|FILES|DIRS")]
     pub corpus: Vec<PathBuf>,
+    /// The root across each boundary: `continue` moves each run on the floor (turned
+    /// about the vertical) to carry on from where the previous one ended; `recorded`
+    /// keeps the source's stage positions, jumps included.
+    #[arg(long, value_name = "continue|recorded", default_value_t = RootPath::Continue)]
+    pub root: RootPath,
     #[command(flatten)]
     pub amc: AmcArgs,
 }
@@ -436,6 +477,80 @@ pub enum EvalCommand {
     /// In-betweening methods on the windows of the test clips, against the baselines:
     /// L2Q, L2P, NPSS, foot skating, range violations, end jumps and time.
     Inbetween(InbetweenArgs),
+    /// Whole variations of each source, raw and smoothed, beside the source and a random
+    /// shuffle: FID_k, FID_g, Div_k, Div_g, PFC, foot skating, range violations, boundary
+    /// jumps, units kept, opening and longest held pose (see docs/evaluation.md).
+    Variation(VariationArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct VariationArgs {
+    /// The source clips or folders to vary.
+    #[arg(required = true, num_args = 1.., value_name = "SOURCE")]
+    pub sources: Vec<PathBuf>,
+    /// The corpus clips or folders: the real dance the measures compare with, and what
+    /// the smoothing methods learn from.
+    #[arg(long, required = true, num_args = 1.., value_name = "FILES|DIRS")]
+    pub corpus: Vec<PathBuf>,
+    /// Distances of the variation's initial condition from the reference's.
+    #[arg(long, default_value = "1e-4,1e-3,1e-2,1e-1,1", value_name = "X,X,...")]
+    pub offsets: String,
+    /// Chaotic systems (lorenz, rossler).
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "lorenz",
+        value_name = "NAME,..."
+    )]
+    pub systems: Vec<String>,
+    /// Mappings (nearest, dabby, nearest-x).
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "nearest",
+        value_name = "NAME,..."
+    )]
+    pub mappings: Vec<String>,
+    /// Units (frame, move, move:SECONDS, chunk:K).
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "frame",
+        value_name = "UNIT,..."
+    )]
+    pub units: Vec<String>,
+    /// In-betweening methods that smooth each boundary.
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "interp",
+        value_name = "NAME,..."
+    )]
+    pub smooth_methods: Vec<String>,
+    /// Variations per setting (seed 0 moves the initial condition along -x, the others
+    /// along seeded random directions).
+    #[arg(long, default_value_t = 1, value_name = "N")]
+    pub seeds: usize,
+    /// Seconds a feature segment lasts.
+    #[arg(long, default_value_t = 5.0, value_name = "S")]
+    pub segment: f64,
+    /// Seconds between feature segments.
+    #[arg(long, default_value_t = 0.5, value_name = "S")]
+    pub hop: f64,
+    /// Frames replaced on each side of a boundary when smoothing.
+    #[arg(long, default_value_t = 8, value_name = "N")]
+    pub half_window: usize,
+    /// Write every number and the protocol as JSON here.
+    #[arg(long, value_name = "OUT.json")]
+    pub json: Option<PathBuf>,
+    /// Draw the measures against the offset here (PNG or SVG).
+    #[arg(long, value_name = "OUT.png|svg")]
+    pub plot: Option<PathBuf>,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+    #[command(flatten)]
+    pub amc: AmcArgs,
 }
 
 #[derive(Debug, Args)]

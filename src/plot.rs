@@ -19,8 +19,8 @@ use choreo_render::graph::{GraphEdge, GraphLayout, GraphNode, TransitionGraphFig
 use choreo_render::map::VariationMapFigure;
 use choreo_render::stick::{PoseFigure, StickPose, View};
 use choreo_render::{tick, Figure, Format};
-use choreo_tween::graph::{PrunedGraph, Pruning};
 use choreo_tween::model::JointModel;
+use choreo_tween::pruning::{PrunedGraph, Pruning};
 use std::path::{Path, PathBuf};
 
 pub fn run(args: PlotArgs) -> Result<()> {

@@ -8,8 +8,7 @@ use choreo_motion::bvh::write_bvh;
 use choreo_motion::load::{load_clip, LoadOptions};
 use choreo_motion::reduce::reduce_to_main_joints;
 use choreo_motion::Clip;
-use choreo_tween::smooth::smooth;
-use choreo_tween::{TweenOptions, Tweener};
+use choreo_tween::smooth::{detect_boundaries_at, smooth_with};
 use std::path::PathBuf;
 
 pub fn run(args: &SmoothArgs) -> Result<()> {
@@ -18,18 +17,23 @@ pub fn run(args: &SmoothArgs) -> Result<()> {
     inputs.push(args.input.clone());
     inputs.extend(args.map.clone());
     refuse_overwriting_inputs(&args.output, &inputs)?;
-    let clip = load_clip(&args.input, &options)?;
+    let mut clip = load_clip(&args.input, &options)?;
     let boundaries = args
         .map
         .as_deref()
         .map(|path| VariationMap::read(path).map(|map| map.boundaries))
         .transpose()?;
+    if let Some(boundaries) = &boundaries {
+        // The rule vary applies: a clip it already continued is left as it is.
+        args.root.apply(&clip.skeleton, &mut clip.poses, boundaries);
+    }
     let smoothed = smooth_with_corpus(
         &clip,
         &args.corpus,
         &options,
         boundaries.as_deref(),
         args.window,
+        args.method,
     )
     .with_context(|| format!("{}: cannot smooth", args.input.display()))?;
     write_atomically(&args.output, write_bvh(&smoothed).as_bytes())
@@ -43,13 +47,19 @@ pub fn smooth_with_corpus(
     options: &LoadOptions,
     boundaries: Option<&[usize]>,
     window: Option<usize>,
+    method: crate::cli::TweenMethodName,
 ) -> Result<Clip> {
     let clip = reduce_to_main_joints(clip)
         .with_context(|| format!("{}: cannot reduce to the main joints", clip.name))?;
-    let model = crate::corpus::model_from(corpus, options, true)?;
-    let tweener = Tweener::new(model, TweenOptions::default());
-    let (smoothed, reports) = smooth(&tweener, &clip, boundaries, window)?;
-    let threshold = tweener.model.frame_change_p99 * clip.frame_time;
+    let tweening = crate::corpus::tweening_from(corpus, options, method, clip.fps())?;
+    let change_p99 = tweening.change_p99();
+    let boundaries = match boundaries {
+        Some(b) => b.to_vec(),
+        None => detect_boundaries_at(change_p99, &clip),
+    };
+    let (smoothed, reports) =
+        smooth_with(tweening.as_method(), change_p99, &clip, &boundaries, window)?;
+    let threshold = change_p99 * clip.frame_time;
     println!(
         "{} boundaries; jumps in degrees (largest joint change per frame), corpus p99 {:.2}",
         reports.len(),

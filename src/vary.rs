@@ -6,7 +6,7 @@ use crate::output::{refuse_overwriting_inputs, write_atomically};
 use anyhow::{bail, Context, Result};
 use choreo_chaos::map::VariationMap;
 use choreo_chaos::{
-    assemble, default_stride, default_variation_ic, units_of, Analysis, DynamicalSystem,
+    assemble_with_root, default_stride, default_variation_ic, units_of, Analysis, DynamicalSystem,
     Integrator, Mapping, System, UnitKind, Varier, Wrapping,
 };
 use choreo_motion::bvh::write_bvh;
@@ -118,7 +118,7 @@ pub fn run(args: &VaryArgs) -> Result<()> {
     }
 
     let variation = varier.vary(ic, length)?;
-    let assembled = assemble(&clip, &units, &variation)?;
+    let assembled = assemble_with_root(&clip, &units, &variation, args.root)?;
     let output_clip = if args.smooth {
         crate::smooth::smooth_with_corpus(
             &assembled.clip,
@@ -126,6 +126,7 @@ pub fn run(args: &VaryArgs) -> Result<()> {
             &options,
             Some(&assembled.boundary_frames),
             None,
+            crate::cli::TweenMethodName::default(),
         )?
     } else {
         assembled.clip
