@@ -10,7 +10,7 @@ use choreo_motion::load::{find_clip_files, load_clip, LoadOptions};
 use choreo_motion::reduce::reduce_to_main_joints;
 use choreo_motion::Clip;
 use choreo_tween::graph::{EdgeKind, GraphOptions};
-use choreo_tween::learn::{learn, LearnOptions};
+use choreo_tween::learn::{learn_with_progress, LearnOptions, LearnProgress};
 use choreo_tween::stats::joint_stats;
 use choreo_tween::{GraphTweenOptions, GraphTweener, Model, MotionGraph, TweenOptions, Tweener};
 use std::path::PathBuf;
@@ -60,11 +60,17 @@ pub fn model_from(paths: &[PathBuf], options: &LoadOptions, progress: bool) -> R
         }
     }
     let clips = load_reduced(paths, options)?;
-    let learn_options = LearnOptions {
-        progress,
-        ..LearnOptions::default()
-    };
-    Ok(learn(&clips, &learn_options)?)
+    learn_showing_progress(&clips, &LearnOptions::default(), progress)
+}
+
+/// Learns a model, with a bar on standard error when `show` is true.
+fn learn_showing_progress(clips: &[Clip], options: &LearnOptions, show: bool) -> Result<Model> {
+    let bar = crate::progress::bar("learning", show);
+    let model = learn_with_progress(clips, options, &mut |p: LearnProgress| {
+        crate::progress::advance(&bar, p.done, p.total)
+    });
+    bar.finish_and_clear();
+    Ok(model?)
 }
 
 /// A prepared tweening method of either kind.
@@ -168,10 +174,9 @@ fn run_learn(args: &CorpusLearnArgs) -> Result<()> {
     let learn_options = LearnOptions {
         posture_rate: args.rate,
         cell_degrees: args.cell,
-        progress: true,
         ..LearnOptions::default()
     };
-    let model = learn(&clips, &learn_options)?;
+    let model = learn_showing_progress(&clips, &learn_options, true)?;
     write_atomically(&args.output, model.to_json()?.as_bytes())?;
     let states: usize = model.joints.iter().map(|j| j.states.len()).sum();
     println!(

@@ -8,6 +8,7 @@ mod eval;
 mod info;
 mod output;
 mod plot;
+mod progress;
 mod smooth;
 mod tween;
 mod vary;

@@ -7,7 +7,6 @@ use crate::model::{
 use choreo_motion::quat::{align_to, angle_between, log_map, slerp};
 use choreo_motion::Clip;
 use glam::{DQuat, DVec3, DVec4};
-use indicatif::{ProgressBar, ProgressStyle};
 use std::collections::BTreeMap;
 
 /// The rate (frames per second) at which the corpus's per-frame change is measured:
@@ -25,8 +24,6 @@ pub struct LearnOptions {
     pub transition_smoothing: f64,
     /// Additive smoothing of the network's co-occurrence counts (default 0.1).
     pub network_smoothing: f64,
-    /// Show a progress bar on standard error.
-    pub progress: bool,
 }
 
 impl Default for LearnOptions {
@@ -36,7 +33,6 @@ impl Default for LearnOptions {
             cell_degrees: 10.0,
             transition_smoothing: 0.5,
             network_smoothing: 0.1,
-            progress: false,
         }
     }
 }
@@ -94,6 +90,23 @@ fn percentile(values: &mut [f64], p: f64) -> f64 {
 /// Learns a model from clips reduced to the main joints (all on one skeleton
 /// topology). Clips shorter than two frames are skipped.
 pub fn learn(clips: &[Clip], options: &LearnOptions) -> Result<Model> {
+    learn_with_progress(clips, options, &mut |_| {})
+}
+
+/// How far learning has got: `done` of `total` steps (two per clip: its postures, then
+/// its share of the joints' states and graphs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct LearnProgress {
+    pub done: usize,
+    pub total: usize,
+}
+
+/// As [`learn`], calling `progress` as the work advances (the binary draws a bar).
+pub fn learn_with_progress(
+    clips: &[Clip],
+    options: &LearnOptions,
+    progress: &mut dyn FnMut(LearnProgress),
+) -> Result<Model> {
     if !(options.posture_rate > 0.0 && options.posture_rate.is_finite()) {
         return Err(TweenError::InvalidParameter(format!(
             "posture rate {} Hz must be positive",
@@ -142,17 +155,8 @@ pub fn learn(clips: &[Clip], options: &LearnOptions) -> Result<Model> {
             )));
         }
     }
-    let bar = if options.progress {
-        let bar = ProgressBar::new(clips.len() as u64 * 2);
-        bar.set_style(
-            ProgressStyle::with_template("{msg} [{bar:30}] {pos}/{len}")
-                .unwrap_or_else(|_| ProgressStyle::default_bar()),
-        );
-        bar.set_message("learning");
-        bar
-    } else {
-        ProgressBar::hidden()
-    };
+    let total = clips.len() * 2;
+    let mut done = 0;
     let searched = |joint: usize, q: DQuat| Model::searched_rotation(joint, q);
 
     // Postures at the posture rate, and per-frame speeds at the clips' own rate.
@@ -206,7 +210,8 @@ pub fn learn(clips: &[Clip], options: &LearnOptions) -> Result<Model> {
                 }
             }
         }
-        bar.inc(1);
+        done += 1;
+        progress(LearnProgress { done, total });
     }
 
     let cell = options.cell_degrees.to_radians();
@@ -302,9 +307,8 @@ pub fn learn(clips: &[Clip], options: &LearnOptions) -> Result<Model> {
             range_max,
             speed_p99: percentile(&mut joint_speeds[joint], 0.99),
         });
-        bar.set_position(
-            clips.len() as u64 + (joint as u64 + 1) * clips.len() as u64 / joint_count as u64,
-        );
+        done = clips.len() + (joint + 1) * clips.len() / joint_count;
+        progress(LearnProgress { done, total });
     }
 
     let network = (0..joint_count)
@@ -330,7 +334,6 @@ pub fn learn(clips: &[Clip], options: &LearnOptions) -> Result<Model> {
         .collect();
 
     let duration = fit_duration_prior(&prior_samples, 1.0 / options.posture_rate);
-    bar.finish_and_clear();
     Ok(Model {
         format_version: FORMAT_VERSION,
         skeleton,
