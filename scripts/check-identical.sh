@@ -12,7 +12,8 @@
 #   - in variation maps (JSON with "chosen"), the fields "version" and "sampling", which
 #     the versioned map added (every other field must be equal).
 # Real data: ../shared/mocap from the repository, or $CHOREO_MOCAP. Builds use
-# $CARGO_TARGET_DIR (or target/) with the dev profile; KEEP=1 keeps the work folder.
+# $CARGO_TARGET_DIR (or target/) with the dev profile; KEEP=1 keeps the work folder;
+# TOUR=FILE takes the tour from FILE (a README) instead of BASE's README.
 set -euo pipefail
 
 if [[ $# -lt 1 || $# -gt 2 ]]; then
@@ -31,8 +32,12 @@ fi
 mkdir -p "$work/shared"
 ln -s "$mocap" "$work/shared/mocap"
 
-# The tour: the ```sh blocks after the README's "## A tour" heading.
-git -C "$repo" show "$base:README.md" | awk '
+# The tour: the ```sh blocks after the README's "## A tour" heading (or the file $TOUR).
+if [[ -n "${TOUR:-}" ]]; then
+    cat "$TOUR"
+else
+    git -C "$repo" show "$base:README.md"
+fi | awk '
     /^## / { in_tour = ($0 ~ /^## A tour/) }
     in_tour && /^```sh/ { in_block = 1; next }
     in_block && /^```/ { in_block = 0; next }

@@ -60,11 +60,7 @@ fn inbetween(args: InbetweenArgs) -> Result<()> {
     let corpus = load_and_prepare(&corpus_files, &options, &protocol)?;
     let test = load_and_prepare(&test_files, &options, &protocol)?;
 
-    let methods: Vec<Box<dyn Inbetween>> = args
-        .methods
-        .iter()
-        .map(|name| registry.learn(name, &corpus))
-        .collect::<Result<_, _>>()?;
+    let methods = registry.learn_all(&args.methods, &corpus)?;
     let method_refs: Vec<&dyn Inbetween> = methods.iter().map(|m| m.as_ref()).collect();
     let mut report = evaluate(&method_refs, &corpus, &test, &protocol)?;
     report.protocol.corpus = corpus_files
@@ -153,11 +149,7 @@ fn variation(args: VariationArgs) -> Result<()> {
         .map(|p| p.display().to_string())
         .collect();
 
-    let methods: Vec<Box<dyn Inbetween>> = args
-        .smooth_methods
-        .iter()
-        .map(|name| registry.learn(name, &corpus))
-        .collect::<Result<_, _>>()?;
+    let methods = registry.learn_all(&args.smooth_methods, &corpus)?;
     let method_refs: Vec<&dyn Inbetween> = methods.iter().map(|m| m.as_ref()).collect();
     let bar = if args.quiet {
         ProgressBar::hidden()

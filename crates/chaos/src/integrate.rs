@@ -55,6 +55,19 @@ impl Integrator {
     }
 }
 
+impl std::str::FromStr for Integrator {
+    type Err = ChaosError;
+    fn from_str(name: &str) -> Result<Integrator> {
+        Integrator::from_name(name)
+    }
+}
+
+impl std::fmt::Display for Integrator {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 /// The step `h` (default 0.01, Dabby's).
 pub const DEFAULT_STEP: f64 = 0.01;
 /// A state farther than this from the origin, or not finite, means divergence.

@@ -181,7 +181,7 @@ impl VariationMap {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::{default_variation_ic, System, Varier};
+    use crate::{default_variation_ic, Integrator, System, Varier};
 
     fn made() -> VariationMap {
         let wrapping = Wrapping::new(System::default(), 40);
@@ -199,6 +199,21 @@ mod tests {
             &variation,
             &variation.boundaries,
         )
+    }
+
+    #[test]
+    fn named_choices_read_back_what_they_display() {
+        for mapping in Mapping::ALL {
+            assert_eq!(mapping.to_string().parse::<Mapping>().unwrap(), mapping);
+        }
+        for name in ["rk4", "dopri5"] {
+            assert_eq!(name.parse::<Integrator>().unwrap().to_string(), name);
+        }
+        for name in ["frame", "move", "move:0.5", "chunk:4"] {
+            assert_eq!(name.parse::<UnitKind>().unwrap().to_string(), name);
+        }
+        assert!("sideways".parse::<Mapping>().is_err());
+        assert!("chunk:0".parse::<UnitKind>().is_err());
     }
 
     #[test]

@@ -55,6 +55,19 @@ impl Mapping {
     }
 }
 
+impl std::str::FromStr for Mapping {
+    type Err = ChaosError;
+    fn from_str(name: &str) -> Result<Mapping> {
+        Mapping::from_name(name)
+    }
+}
+
+impl std::fmt::Display for Mapping {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 /// Unit indices grouped by equal key: `members[starts[g]..starts[g + 1]]` are group
 /// `g`'s units, ascending.
 #[derive(Debug, Clone)]

@@ -93,6 +93,19 @@ impl UnitKind {
     }
 }
 
+impl std::str::FromStr for UnitKind {
+    type Err = ChaosError;
+    fn from_str(text: &str) -> Result<UnitKind> {
+        UnitKind::parse(text)
+    }
+}
+
+impl std::fmt::Display for UnitKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.name())
+    }
+}
+
 /// The source's units as `[start, end)` frame ranges, in order, covering every frame.
 pub fn units_of(clip: &Clip, kind: &UnitKind) -> Result<Vec<Range<usize>>> {
     let frames = clip.frames();

@@ -124,6 +124,11 @@ impl MethodRegistry {
         })
     }
 
+    /// Makes each method of `names`, in order (see [`learn`](Self::learn)).
+    pub fn learn_all(&self, names: &[String], corpus: &[Clip]) -> Result<Vec<Box<dyn Inbetween>>> {
+        names.iter().map(|name| self.learn(name, corpus)).collect()
+    }
+
     fn find(&self, name: &str) -> Option<&Learner> {
         self.entries
             .iter()
@@ -194,6 +199,13 @@ mod tests {
         assert!(registry.check(&["interp".into(), "held".into()]).is_ok());
         assert!(registry.check(&["interp".into(), "zer".into()]).is_err());
         assert_eq!(registry.learn("interp", &[]).unwrap().name(), "interp");
+        let both = registry
+            .learn_all(&["held".into(), "zero".into()], &[])
+            .unwrap();
+        assert_eq!(both.len(), 2);
+        assert!(registry
+            .learn_all(&["zero".into(), "magic".into()], &[])
+            .is_err());
     }
 
     #[test]
