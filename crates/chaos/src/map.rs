@@ -209,7 +209,7 @@ mod tests {
         for name in ["rk4", "dopri5"] {
             assert_eq!(name.parse::<Integrator>().unwrap().to_string(), name);
         }
-        for name in ["frame", "move", "move:0.5", "chunk:4"] {
+        for name in ["frame", "move", "move:1.25", "chunk:4"] {
             assert_eq!(name.parse::<UnitKind>().unwrap().to_string(), name);
         }
         assert!("sideways".parse::<Mapping>().is_err());
