@@ -44,6 +44,7 @@ pub mod graph_tween;
 pub mod learn;
 pub mod method;
 pub mod model;
+pub mod pruning;
 pub mod search;
 pub mod smooth;
 pub mod stats;
