@@ -2,40 +2,16 @@
 
 use crate::cli::SmoothArgs;
 use crate::output::{refuse_overwriting_inputs, write_atomically};
-use anyhow::{bail, Context, Result};
+use anyhow::{Context, Result};
+use choreo_chaos::map::VariationMap;
 use choreo_motion::bvh::write_bvh;
 use choreo_motion::load::{load_clip, LoadOptions};
 use choreo_motion::reduce::reduce_to_main_joints;
 use choreo_motion::restore::restore_main_joints;
 use choreo_motion::Clip;
-use choreo_tween::smooth::{detect_boundaries, smooth, BoundaryReport};
-use choreo_tween::{TweenOptions, Tweener};
+use choreo_tween::smooth::{detect_boundaries_at, smooth_with, BoundaryReport, DETECTION_FACTOR};
 use std::ops::Range;
 use std::path::{Path, PathBuf};
-
-/// The `boundaries` of a variation map (output frame indices).
-pub fn read_boundaries(path: &Path) -> Result<Vec<usize>> {
-    let text = std::fs::read_to_string(path)
-        .with_context(|| format!("{}: cannot read", path.display()))?;
-    let value: serde_json::Value = serde_json::from_str(&text)
-        .with_context(|| format!("{}: expected a JSON variation map", path.display()))?;
-    let Some(list) = value.get("boundaries").and_then(|b| b.as_array()) else {
-        bail!(
-            "{}: expected a field \"boundaries\" holding a list of frame indices",
-            path.display()
-        );
-    };
-    list.iter()
-        .map(|v| {
-            v.as_u64().map(|n| n as usize).with_context(|| {
-                format!(
-                    "{}: expected frame indices in \"boundaries\", found {v}",
-                    path.display()
-                )
-            })
-        })
-        .collect()
-}
 
 pub fn run(args: &SmoothArgs) -> Result<()> {
     let options = crate::load_options(&args.amc);
@@ -46,7 +22,11 @@ pub fn run(args: &SmoothArgs) -> Result<()> {
     let beside = raw_beside(&args.output);
     refuse_overwriting_inputs(&beside, &inputs)?;
     let mut clip = load_clip(&args.input, &options)?;
-    let boundaries = args.map.as_deref().map(read_boundaries).transpose()?;
+    let boundaries = args
+        .map
+        .as_deref()
+        .map(|path| VariationMap::read(path).map(|map| map.boundaries))
+        .transpose()?;
     if let Some(boundaries) = &boundaries {
         // The rule vary applies: a clip it already continued is left as it is.
         args.root.apply(&clip.skeleton, &mut clip.poses, boundaries);
@@ -57,6 +37,7 @@ pub fn run(args: &SmoothArgs) -> Result<()> {
         &options,
         boundaries.as_deref(),
         args.window,
+        args.method,
     )
     .with_context(|| format!("{}: cannot smooth", args.input.display()))?;
     write_atomically(&args.output, write_bvh(&smoothed.clip).as_bytes())?;
@@ -105,22 +86,29 @@ pub fn smooth_with_corpus(
     options: &LoadOptions,
     boundaries: Option<&[usize]>,
     window: Option<usize>,
+    method: crate::cli::TweenMethodName,
 ) -> Result<Smoothed> {
     let reduced = reduce_to_main_joints(clip)
         .with_context(|| format!("{}: cannot reduce to the main joints", clip.name))?;
-    let model = crate::corpus::model_from(corpus, options, true)?;
-    let tweener = Tweener::new(model, TweenOptions::default());
-    let (smoothed, reports) = smooth(&tweener, &reduced, boundaries, window)?;
-    let threshold = tweener.model.frame_change_p99 * reduced.frame_time;
+    let tweening = crate::corpus::tweening_from(corpus, options, method, reduced.fps())?;
+    let change_p99 = tweening.change_p99();
     let considered = match boundaries {
-        Some(given) => {
-            let mut given = given.to_vec();
+        Some(b) => {
+            let mut given = b.to_vec();
             given.sort_unstable();
             given.dedup();
             given
         }
-        None => detect_boundaries(&tweener, &reduced),
+        None => detect_boundaries_at(change_p99, &reduced),
     };
+    let (smoothed, reports) = smooth_with(
+        tweening.as_method(),
+        change_p99,
+        &reduced,
+        &considered,
+        window,
+    )?;
+    let threshold = change_p99 * reduced.frame_time;
     print!(
         "{}",
         summary(&considered, &reports, threshold, boundaries.is_some())
@@ -176,7 +164,7 @@ fn summary(
         format!(
             "{} boundaries found (a change above {} times the corpus p99)",
             considered.len(),
-            choreo_tween::smooth::DETECTION_FACTOR
+            DETECTION_FACTOR
         )
     };
     text.push_str(&format!(": {} smoothed by one tween each", reports.len()));

@@ -357,11 +357,14 @@ fn smoothing_with_a_model_of_other_main_joints_does_not_suggest_reducing() {
         joints, 22,
         "the take has other main joints than the ballet model"
     );
-    let map = path(dir, "map.json");
-    std::fs::write(&map, format!("{{\"boundaries\": [{}]}}", clip.frames() / 2)).unwrap();
+    // A variation of it, with its map: boundaries to smooth.
+    let (var, map) = (path(dir, "var.bvh"), path(dir, "var.json"));
+    ok(&[
+        "vary", &main, "--unit", "chunk:20", "-o", &var, "--map", &map,
+    ]);
     let output = choreo(&[
         "smooth",
-        &main,
+        &var,
         "--corpus",
         &model,
         "--map",

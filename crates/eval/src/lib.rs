@@ -13,6 +13,11 @@
 //!   binary registers choreo-tween's).
 //! - [`evaluate()`]: every method at every length on the same windows, timed, into a
 //!   [`Report`] (JSON through serde, markdown tables beside the published LAFAN1 ratios).
+//! - [`dance`]: whole clips judged as dance-generation papers do: kinetic and geometric
+//!   features of fixed-length segments, FID_k, FID_g, Div_k, Div_g and EDGE's PFC.
+//! - [`variation`]: chaotic variations of each source over offsets, systems, mappings,
+//!   units and seeds, raw and smoothed by the methods handed in, beside the source and
+//!   a random shuffle with as many boundaries ([`variation::evaluate_variations`]).
 //!
 //! ```
 //! use choreo_eval::{evaluate, Interpolation, Protocol, ZeroVelocity};
@@ -50,6 +55,7 @@
 //! println!("{}", report.markdown());
 //! ```
 
+pub mod dance;
 pub mod error;
 pub mod evaluate;
 pub mod method;
@@ -59,6 +65,7 @@ pub mod protocol;
 pub mod report;
 #[cfg(test)]
 mod testing;
+pub mod variation;
 
 pub use error::{EvalError, Result};
 pub use evaluate::{evaluate, evaluate_with, CorpusStatistics};

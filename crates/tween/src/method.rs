@@ -5,49 +5,164 @@
 //! [`METHOD_NAMES`] with [`learn_method`].
 
 use crate::error::{Result, TweenError};
+use crate::graph::{GraphOptions, MotionGraph};
+use crate::graph_tween::{GraphTweenOptions, GraphTweener, PathSource};
 use crate::learn::{learn, LearnOptions};
 use crate::tween::{TweenOptions, TweenRequest, Tweener};
 use choreo_motion::inbetween::{Inbetween, InbetweenError, Window};
 use choreo_motion::{Clip, Pose};
 
-/// The names of the methods this crate makes, in the order reports list them.
-pub const METHOD_NAMES: [&str; 1] = ["motionmind"];
+/// The names of the methods this crate makes, in the order reports list them: the
+/// motion-graph tween (the default) and its ablations (`-no-ik`: the path without foot
+/// IK; `-ik-only`: foot IK on the velocity-aware cubic, without the path; `-sampled`:
+/// one of the K = 8 best distinct paths drawn with a fixed seed instead of the best),
+/// the velocity-aware Hermite curve with the per-joint search (`hermite`, formerly
+/// `motionmind`), and the seed's per-joint graphs read literally (`motionmind-literal`:
+/// the searched paths' offsets weighted 1, no context velocity).
+pub const METHOD_NAMES: [&str; 6] = [
+    "motion-graph",
+    "motion-graph-no-ik",
+    "motion-graph-ik-only",
+    "motion-graph-sampled",
+    "hermite",
+    "motionmind-literal",
+];
+
+/// The options of `motionmind-literal`.
+pub fn literal_options() -> TweenOptions {
+    TweenOptions {
+        residual_weight: 1.0,
+        velocity_gain: 0.0,
+        ..TweenOptions::default()
+    }
+}
+
+/// A method under another name, or drawing its path with a seed.
+struct Named {
+    name: &'static str,
+    tweener: Box<dyn Tween>,
+    sample_seed: Option<u64>,
+}
+
+/// What [`Named`] needs of a tweener: the poses A..=B of a request.
+trait Tween: Send + Sync {
+    fn poses(&self, request: &TweenRequest) -> Result<Vec<Pose>>;
+}
+
+impl Tween for Tweener {
+    fn poses(&self, request: &TweenRequest) -> Result<Vec<Pose>> {
+        Ok(self.tween(request)?.poses)
+    }
+}
+
+impl Tween for GraphTweener {
+    fn poses(&self, request: &TweenRequest) -> Result<Vec<Pose>> {
+        Ok(self.tween(request)?.poses)
+    }
+}
+
+fn between(
+    tweener: &dyn Tween,
+    window: &Window,
+    sample_seed: Option<u64>,
+) -> std::result::Result<Vec<Pose>, InbetweenError> {
+    let n = window.transition_frames;
+    let poses = tweener
+        .poses(&TweenRequest {
+            skeleton: window.skeleton,
+            frame_time: window.frame_time,
+            context: window.context,
+            target: window.target,
+            frames: Some(n),
+            sample_seed,
+        })
+        .map_err(|error| InbetweenError::Method(Box::new(error)))?;
+    Ok(poses[1..=n].to_vec())
+}
+
+impl Inbetween for Named {
+    fn name(&self) -> &str {
+        self.name
+    }
+
+    fn inbetween(&self, window: &Window) -> std::result::Result<Vec<Pose>, InbetweenError> {
+        between(self.tweener.as_ref(), window, self.sample_seed)
+    }
+}
 
 /// Learns the method called `name` from the prepared training clips (reduced to the
-/// main joints, one topology) with its default options.
+/// main joints, one topology, one frame rate) with its default options.
 pub fn learn_method(name: &str, corpus: &[Clip]) -> Result<Box<dyn Inbetween>> {
-    match name {
-        "motionmind" => Ok(Box::new(Tweener::new(
-            learn(corpus, &LearnOptions::default())?,
-            TweenOptions::default(),
-        ))),
-        _ => Err(TweenError::InvalidParameter(format!(
+    let Some(&name) = METHOD_NAMES.iter().find(|&&known| known == name) else {
+        return Err(TweenError::InvalidParameter(format!(
             "no tween method is called '{name}' (known: {})",
             METHOD_NAMES.join(", ")
-        ))),
-    }
+        )));
+    };
+    let graph = |options: GraphTweenOptions| -> Result<Box<dyn Tween>> {
+        let graph = MotionGraph::learn(corpus, &GraphOptions::default())?;
+        Ok(Box::new(GraphTweener::new(graph, options)))
+    };
+    let defaults = GraphTweenOptions::default;
+    let (tweener, sample_seed): (Box<dyn Tween>, Option<u64>) = match name {
+        "motion-graph" => (graph(defaults())?, None),
+        "motion-graph-no-ik" => (
+            graph(GraphTweenOptions {
+                foot_ik: false,
+                ..defaults()
+            })?,
+            None,
+        ),
+        "motion-graph-ik-only" => (
+            graph(GraphTweenOptions {
+                source: PathSource::HeldStart,
+                ..defaults()
+            })?,
+            None,
+        ),
+        "motion-graph-sampled" => (graph(defaults())?, Some(1998)),
+        "hermite" => (
+            Box::new(Tweener::new(
+                learn(corpus, &LearnOptions::default())?,
+                TweenOptions::default(),
+            )),
+            None,
+        ),
+        _ => (
+            Box::new(Tweener::new(
+                learn(corpus, &LearnOptions::default())?,
+                literal_options(),
+            )),
+            None,
+        ),
+    };
+    Ok(Box::new(Named {
+        name,
+        tweener,
+        sample_seed,
+    }))
 }
 
 /// The MotionMind search as an in-betweening method: the `n` frames strictly between A
 /// and B of a tween of that length.
 impl Inbetween for Tweener {
     fn name(&self) -> &str {
-        "motionmind"
+        "hermite"
     }
 
     fn inbetween(&self, window: &Window) -> std::result::Result<Vec<Pose>, InbetweenError> {
-        let n = window.transition_frames;
-        let tween = self
-            .tween(&TweenRequest {
-                skeleton: window.skeleton,
-                frame_time: window.frame_time,
-                context: window.context,
-                target: window.target,
-                frames: Some(n),
-                sample_seed: None,
-            })
-            .map_err(|error| InbetweenError::Method(Box::new(error)))?;
-        Ok(tween.poses[1..=n].to_vec())
+        between(self, window, None)
+    }
+}
+
+/// The motion-graph tween as an in-betweening method.
+impl Inbetween for GraphTweener {
+    fn name(&self) -> &str {
+        "motion-graph"
+    }
+
+    fn inbetween(&self, window: &Window) -> std::result::Result<Vec<Pose>, InbetweenError> {
+        between(self, window, None)
     }
 }
 
@@ -59,25 +174,27 @@ mod tests {
     #[test]
     fn makes_the_asked_number_of_frames_between_a_and_b() {
         let corpus: Vec<Clip> = (0..3).map(|v| dance_clip(v, 300, 30.0)).collect();
-        let method = learn_method("motionmind", &corpus).unwrap();
-        assert_eq!(method.name(), "motionmind");
-        let take = dance_clip(8, 100, 30.0);
-        let window = Window {
-            skeleton: &take.skeleton,
-            frame_time: take.frame_time,
-            context: &take.poses[0..10],
-            target: &take.poses[40],
-            transition_frames: 30,
-        };
-        let frames = method.inbetween(&window).unwrap();
-        assert_eq!(frames.len(), 30);
-        assert_ne!(frames[0], take.poses[9]);
-        assert!(frames.iter().all(|p| p.is_finite()));
+        for name in METHOD_NAMES {
+            let method = learn_method(name, &corpus).unwrap();
+            assert_eq!(method.name(), name);
+            let take = dance_clip(8, 100, 30.0);
+            let window = Window {
+                skeleton: &take.skeleton,
+                frame_time: take.frame_time,
+                context: &take.poses[0..10],
+                target: &take.poses[40],
+                transition_frames: 30,
+            };
+            let frames = method.inbetween(&window).unwrap();
+            assert_eq!(frames.len(), 30);
+            assert_ne!(frames[0], take.poses[9]);
+            assert!(frames.iter().all(|p| p.is_finite()));
+        }
     }
 
     #[test]
     fn learning_from_nothing_says_so() {
-        let error = learn_method("motionmind", &[]).err().unwrap();
+        let error = learn_method("motion-graph", &[]).err().unwrap();
         assert!(matches!(error, TweenError::EmptyCorpus(_)), "{error}");
         assert!(learn_method("magic", &[]).is_err());
     }

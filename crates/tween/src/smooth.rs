@@ -45,7 +45,13 @@ pub fn largest_joint_change(a: &Pose, b: &Pose) -> f64 {
 
 /// The boundaries found by the corpus's per-frame change.
 pub fn detect_boundaries(tweener: &Tweener, clip: &Clip) -> Vec<usize> {
-    let threshold = tweener.model.frame_change_p99 * clip.frame_time * DETECTION_FACTOR;
+    detect_boundaries_at(tweener.model.frame_change_p99, clip)
+}
+
+/// The boundaries found by a per-frame change percentile `change_p99` (radians per
+/// second), for any method.
+pub fn detect_boundaries_at(change_p99: f64, clip: &Clip) -> Vec<usize> {
+    let threshold = change_p99 * clip.frame_time * DETECTION_FACTOR;
     (1..clip.frames())
         .filter(|&i| largest_joint_change(&clip.poses[i - 1], &clip.poses[i]) > threshold)
         .collect()
