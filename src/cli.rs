@@ -302,6 +302,10 @@ pub struct FigureOutput {
     /// The figure's title (default: made from the input).
     #[arg(long)]
     pub title: Option<String>,
+    /// Record this resolution in a PNG (dots per inch), so that a document places the
+    /// figure at its width in pixels / DPI inches.
+    #[arg(long, value_name = "DPI", value_parser = clap::value_parser!(u32).range(1..=10000))]
+    pub dpi: Option<u32>,
 }
 
 #[derive(Debug, Args)]

@@ -172,7 +172,13 @@ fn frame_index(clip: &Clip, path: &Path, frame: usize) -> Result<usize> {
 /// Checks the output's format, refuses to overwrite inputs, renders and writes.
 fn write_figure<F: Figure>(figure: &F, output: &FigureOutput, inputs: &[PathBuf]) -> Result<()> {
     output::refuse_overwriting_inputs(&output.output, inputs)?;
-    let bytes = choreo_render::render_for_path(figure, &output.output)?;
+    let bytes = match (output.dpi, Format::still_from_path(&output.output)?) {
+        (Some(dpi), Format::Png) => choreo_render::render_png_at(figure, dpi)?,
+        (Some(dpi), _) => {
+            bail!("--dpi {dpi}: expected a .png output (an SVG has no pixels to count)")
+        }
+        (None, _) => choreo_render::render_for_path(figure, &output.output)?,
+    };
     output::write_atomically(&output.output, &bytes)?;
     println!("wrote {}", output.output.display());
     Ok(())
@@ -504,6 +510,9 @@ fn anim(args: PlotAnimArgs) -> Result<()> {
             "{}: expected an output ending in .gif",
             args.output.output.display()
         );
+    }
+    if let Some(dpi) = args.output.dpi {
+        bail!("--dpi {dpi}: expected a .png output (a GIF records no resolution)");
     }
     if !(args.fps.is_finite() && args.fps >= 1.0) {
         bail!("--fps {}: expected at least 1 frame per second", args.fps);

@@ -471,3 +471,31 @@ fn many_boundaries_are_ticks_in_a_grey_of_their_own_and_can_be_lines_or_none() {
     let lines_none = share_of_colour(&figure(Some("none")), [164, 164, 164]);
     assert!(lines > 5.0 * lines_none, "lines {lines} none {lines_none}");
 }
+
+#[test]
+fn a_png_records_the_dpi_asked_for() {
+    let mocap = choreo_motion::require_mocap!();
+    let work = tempfile::tempdir().unwrap();
+    let take = mocap.join("cmu-ballet-bvh/005_02.bvh");
+    let png_path = path(work.path(), "pose.png");
+    let pose = format!("{}@100", take.display());
+    ok(&["plot", "pose", &pose, "--dpi", "300", "-o", &png_path]);
+    let decoder = png::Decoder::new(std::io::BufReader::new(
+        std::fs::File::open(&png_path).unwrap(),
+    ));
+    let reader = decoder.read_info().unwrap();
+    let dims = reader.info().pixel_dims.expect("a pHYs chunk");
+    assert_eq!(dims.unit, png::Unit::Meter);
+    assert_eq!(dims.xppu, 11811); // 300 dots per inch
+                                  // Where there are no pixels to count, --dpi is refused, not ignored.
+    let error = refused(&[
+        "plot",
+        "pose",
+        &pose,
+        "--dpi",
+        "300",
+        "-o",
+        &path(work.path(), "pose.svg"),
+    ]);
+    assert!(error.contains("--dpi"), "{error}");
+}

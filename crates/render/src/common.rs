@@ -114,6 +114,12 @@ impl RgbImage {
 
     /// The image encoded as PNG.
     pub fn to_png(&self) -> Result<Vec<u8>> {
+        self.to_png_at(None)
+    }
+
+    /// PNG bytes that record `dpi` dots per inch (the pHYs chunk), so that a figure
+    /// placed in a document takes `width / dpi` inches.
+    pub fn to_png_at(&self, dpi: Option<u32>) -> Result<Vec<u8>> {
         let encode_error = |e: png::EncodingError| RenderError::Encode {
             format: "PNG",
             message: e.to_string(),
@@ -125,6 +131,15 @@ impl RgbImage {
             encoder.set_depth(png::BitDepth::Eight);
             encoder.set_compression(png::Compression::Default);
             encoder.set_adaptive_filter(png::AdaptiveFilterType::Adaptive);
+            if let Some(dpi) = dpi {
+                // Dots per metre, as PNG records them.
+                let per_metre = (dpi as f64 / 0.0254).round() as u32;
+                encoder.set_pixel_dims(Some(png::PixelDimensions {
+                    xppu: per_metre,
+                    yppu: per_metre,
+                    unit: png::Unit::Meter,
+                }));
+            }
             let mut writer = encoder.write_header().map_err(encode_error)?;
             writer
                 .write_image_data(&self.pixels)
@@ -198,6 +213,11 @@ pub fn render_svg<F: Figure>(figure: &F) -> Result<String> {
         area.present().map_err(draw_error)?;
     }
     Ok(document)
+}
+
+/// Renders `figure` as a PNG recording `dpi` dots per inch.
+pub fn render_png_at<F: Figure>(figure: &F, dpi: u32) -> Result<Vec<u8>> {
+    render_rgb(figure)?.to_png_at(Some(dpi))
 }
 
 /// Renders `figure` in `format` (PNG or SVG) as bytes, for the caller to write.
