@@ -256,10 +256,8 @@ fn filmstrip(args: PlotFilmstripArgs) -> Result<()> {
         let indices: Vec<usize> = (0..shown)
             .map(|k| a + 1 + ((k as f64 + 0.5) * between as f64 / shown as f64).floor() as usize)
             .collect();
-        let frames = indices
-            .iter()
-            .map(|&i| panel(&clip, i, format!("{i}")))
-            .collect();
+        let at = |i: usize| format!("{i} · {:.2} s", i as f64 * clip.frame_time);
+        let frames = indices.iter().map(|&i| panel(&clip, i, at(i))).collect();
         let title = args
             .output
             .title
@@ -267,10 +265,12 @@ fn filmstrip(args: PlotFilmstripArgs) -> Result<()> {
             .unwrap_or_else(|| format!("{name}: frames {from} to {to}"));
         let mut strip = Filmstrip::tween(
             title,
-            panel(&clip, a, format!("start: frame {from}")),
-            panel(&clip, b, format!("end: frame {to}")),
+            panel(&clip, a, format!("start: {}", at(a))),
+            panel(&clip, b, format!("end: {}", at(b))),
             frames,
         );
+        // Any clip's frames, not necessarily a tween: the arrow says how long between.
+        strip.arrow_label = Some(format!("{:.2} s later", (b - a) as f64 * clip.frame_time));
         strip.rows[1].heading = if shown == between {
             format!("the {between} frames between them")
         } else {

@@ -499,3 +499,33 @@ fn a_png_records_the_dpi_asked_for() {
     ]);
     assert!(error.contains("--dpi"), "{error}");
 }
+
+#[test]
+fn a_plain_clips_filmstrip_says_times_not_in_betweening() {
+    let mocap = choreo_motion::require_mocap!();
+    let work = tempfile::tempdir().unwrap();
+    let take = mocap.join("cmu-ballet-bvh/005_02.bvh");
+    let strip = path(work.path(), "strip.svg");
+    ok(&[
+        "plot",
+        "filmstrip",
+        take.to_str().unwrap(),
+        "--from",
+        "180",
+        "--to",
+        "240",
+        "--frames",
+        "4",
+        "-o",
+        &strip,
+    ]);
+    let svg = std::fs::read_to_string(&strip).unwrap();
+    assert!(
+        !svg.contains("in-betweening"),
+        "a plain clip is not a tween"
+    );
+    let fps = read_bvh(&take).unwrap().fps();
+    let seconds = format!("{:.2} s later", 60.0 / fps);
+    assert!(svg.contains(&seconds), "no '{seconds}' in the figure");
+    assert!(svg.contains(&format!("start: 180 · {:.2} s", 180.0 / fps)));
+}

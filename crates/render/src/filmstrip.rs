@@ -49,6 +49,9 @@ pub struct Filmstrip {
     pub columns: usize,
     /// One panel's size in pixels (without its caption).
     pub panel: (u32, u32),
+    /// The label of the arrow from a spread row's start to its end (no arrow if None):
+    /// "in-betweening" for a tween, the time between them for frames of a plain clip.
+    pub arrow_label: Option<String>,
 }
 
 const TITLE: u32 = 58;
@@ -86,6 +89,7 @@ impl Filmstrip {
             view: View::OBLIQUE,
             columns: 8,
             panel: (180, 250),
+            arrow_label: Some("in-betweening".into()),
         }
     }
 
@@ -115,6 +119,7 @@ impl Filmstrip {
             view: View::OBLIQUE,
             columns: 10,
             panel: (160, 230),
+            arrow_label: None,
         }
     }
 
@@ -242,7 +247,9 @@ impl Figure for Filmstrip {
                     (HPos::Center, VPos::Center),
                 )?;
             }
-            if row.spread && row.panels.len() == 2 {
+            if let (true, 2, Some(label)) =
+                (row.spread, row.panels.len(), self.arrow_label.as_deref())
+            {
                 // An arrow from start to end.
                 let (a, b) = (places[0], places[1]);
                 let y = a.1 + ph / 2;
@@ -256,7 +263,7 @@ impl Figure for Filmstrip {
                     ))?;
                     draw_text(
                         area,
-                        "in-betweening",
+                        label,
                         ((x0 + x1) / 2, y - 16),
                         &font(18.0).color(&REFERENCE_COLOUR),
                         (HPos::Center, VPos::Bottom),
