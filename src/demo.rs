@@ -56,7 +56,6 @@ impl Outputs {
         let path = self.folder.join(name);
         refuse_overwriting_inputs(&path, &self.inputs)?;
         write_atomically(&path, bytes)?;
-        println!("wrote {}", path.display());
         self.written.push(path);
         Ok(())
     }
@@ -215,7 +214,8 @@ pub fn run(args: &DemoArgs) -> Result<()> {
         &units,
         &variation,
         &boundaries,
-    );
+    )
+    .describing(Path::new("variation.bvh"), raw.frames());
     outputs.write("map.json", map.to_json().as_bytes())?;
     outputs.write("model.json", model_json.as_bytes())?;
     timer.lap("write BVH and JSON");

@@ -9,6 +9,8 @@ mod info;
 mod output;
 mod plot;
 mod smooth;
+mod splice;
+mod studio;
 mod tween;
 mod vary;
 
@@ -65,7 +67,9 @@ fn run(cli: cli::Cli) -> anyhow::Result<()> {
         cli::Command::Eval(args) => eval::run(args),
         cli::Command::Tween(args) => tween::run(&args),
         cli::Command::Smooth(args) => smooth::run(&args),
+        cli::Command::Splice(args) => splice::run(&args),
         cli::Command::Demo(args) => demo::run(&args),
+        cli::Command::Studio(args) => studio::run(&args),
     }
 }
 

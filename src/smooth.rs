@@ -9,7 +9,7 @@ use choreo_motion::load::{load_clip, LoadOptions};
 use choreo_motion::reduce::reduce_to_main_joints;
 use choreo_motion::restore::restore_main_joints;
 use choreo_motion::Clip;
-use choreo_tween::smooth::{detect_boundaries_at, smooth_with, BoundaryReport, DETECTION_FACTOR};
+use choreo_tween::smooth::{detect_boundaries_at, smooth_with, BoundaryReport};
 use std::ops::Range;
 use std::path::{Path, PathBuf};
 
@@ -22,11 +22,14 @@ pub fn run(args: &SmoothArgs) -> Result<()> {
     let beside = raw_beside(&args.output);
     refuse_overwriting_inputs(&beside, &inputs)?;
     let mut clip = load_clip(&args.input, &options)?;
-    let boundaries = args
-        .map
-        .as_deref()
-        .map(|path| VariationMap::read(path).map(|map| map.boundaries))
-        .transpose()?;
+    let boundaries = match args.map.as_deref() {
+        Some(path) => {
+            let map = VariationMap::read(path)?;
+            map.check_clip(path, &args.input, clip.frames())?;
+            Some(map.boundaries)
+        }
+        None => None,
+    };
     if let Some(boundaries) = &boundaries {
         // The rule vary applies: a clip it already continued is left as it is.
         args.root.apply(&clip.skeleton, &mut clip.poses, boundaries);
@@ -164,7 +167,7 @@ fn summary(
         format!(
             "{} boundaries found (a change above {} times the corpus p99)",
             considered.len(),
-            DETECTION_FACTOR
+            choreo_tween::smooth::DETECTION_FACTOR
         )
     };
     text.push_str(&format!(": {} smoothed by one tween each", reports.len()));
