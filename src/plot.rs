@@ -204,7 +204,13 @@ fn frame_index(clip: &Clip, path: &Path, frame: FrameRef) -> Result<usize> {
 /// Checks the output's format, refuses to overwrite inputs, renders and writes.
 fn write_figure<F: Figure>(figure: &F, output: &FigureOutput, inputs: &[PathBuf]) -> Result<()> {
     output::refuse_overwriting_inputs(&output.output, inputs)?;
-    let bytes = choreo_render::render_for_path(figure, &output.output)?;
+    let bytes = match (output.dpi, Format::still_from_path(&output.output)?) {
+        (Some(dpi), Format::Png) => choreo_render::render_png_at(figure, dpi)?,
+        (Some(dpi), _) => {
+            bail!("--dpi {dpi}: expected a .png output (an SVG has no pixels to count)")
+        }
+        (None, _) => choreo_render::render_for_path(figure, &output.output)?,
+    };
     output::write_atomically(&output.output, &bytes)?;
     Ok(())
 }
@@ -274,9 +280,10 @@ fn filmstrip(args: PlotFilmstripArgs) -> Result<()> {
         let indices: Vec<usize> = (0..shown)
             .map(|k| a + 1 + ((k as f64 + 0.5) * between as f64 / shown as f64).floor() as usize)
             .collect();
+        let at = |i: usize| format!("{i} · {:.2} s", i as f64 * clip.frame_time);
         let frames = indices
             .iter()
-            .map(|&i| FilmPanel::of_frame(&clip, i, format!("{i}")))
+            .map(|&i| FilmPanel::of_frame(&clip, i, at(i)))
             .collect();
         let title = args
             .output
@@ -285,10 +292,12 @@ fn filmstrip(args: PlotFilmstripArgs) -> Result<()> {
             .unwrap_or_else(|| format!("{name}: frames {a} to {b}"));
         let mut strip = Filmstrip::tween(
             title,
-            FilmPanel::of_frame(&clip, a, format!("start: frame {a}")),
-            FilmPanel::of_frame(&clip, b, format!("end: frame {b}")),
+            FilmPanel::of_frame(&clip, a, format!("start: {}", at(a))),
+            FilmPanel::of_frame(&clip, b, format!("end: {}", at(b))),
             frames,
         );
+        // Any clip's frames, not necessarily a tween: the arrow says how long between.
+        strip.arrow_label = Some(format!("{:.2} s later", (b - a) as f64 * clip.frame_time));
         strip.rows[1].heading = if shown == between {
             format!("the {between} frames between them")
         } else {
@@ -498,6 +507,9 @@ fn anim(args: PlotAnimArgs) -> Result<()> {
             "{}: expected an output ending in .gif",
             args.output.output.display()
         );
+    }
+    if let Some(dpi) = args.output.dpi {
+        bail!("--dpi {dpi}: expected a .png output (a GIF records no resolution)");
     }
     if !(args.fps.is_finite() && args.fps >= 1.0) {
         bail!("--fps {}: expected at least 1 frame per second", args.fps);

@@ -96,8 +96,8 @@ pub fn smooth_with_corpus(
     let tweening = crate::corpus::tweening_from(corpus, options, method, reduced.fps())?;
     let change_p99 = tweening.change_p99();
     let considered = match boundaries {
-        Some(given) => {
-            let mut given = given.to_vec();
+        Some(b) => {
+            let mut given = b.to_vec();
             given.sort_unstable();
             given.dedup();
             given

@@ -357,11 +357,14 @@ fn smoothing_with_a_model_of_other_main_joints_does_not_suggest_reducing() {
         joints, 22,
         "the take has other main joints than the ballet model"
     );
-    let map = path(dir, "map.json");
-    std::fs::write(&map, format!("{{\"boundaries\": [{}]}}", clip.frames() / 2)).unwrap();
+    // A variation of it, with its map: boundaries to smooth.
+    let (var, map) = (path(dir, "var.bvh"), path(dir, "var.json"));
+    ok(&[
+        "vary", &main, "--unit", "chunk:20", "-o", &var, "--map", &map,
+    ]);
     let output = choreo(&[
         "smooth",
-        &main,
+        &var,
         "--corpus",
         &model,
         "--map",
@@ -467,4 +470,62 @@ fn many_boundaries_are_ticks_in_a_grey_of_their_own_and_can_be_lines_or_none() {
     assert!(ticks > none, "ticks {ticks} none {none}");
     let lines_none = share_of_colour(&figure(Some("none")), [164, 164, 164]);
     assert!(lines > 5.0 * lines_none, "lines {lines} none {lines_none}");
+}
+
+#[test]
+fn a_png_records_the_dpi_asked_for() {
+    let mocap = choreo_motion::require_mocap!();
+    let work = tempfile::tempdir().unwrap();
+    let take = mocap.join("cmu-ballet-bvh/005_02.bvh");
+    let png_path = path(work.path(), "pose.png");
+    let pose = format!("{}@100", take.display());
+    ok(&["plot", "pose", &pose, "--dpi", "300", "-o", &png_path]);
+    let decoder = png::Decoder::new(std::io::BufReader::new(
+        std::fs::File::open(&png_path).unwrap(),
+    ));
+    let reader = decoder.read_info().unwrap();
+    let dims = reader.info().pixel_dims.expect("a pHYs chunk");
+    assert_eq!(dims.unit, png::Unit::Meter);
+    assert_eq!(dims.xppu, 11811); // 300 dots per inch
+                                  // Where there are no pixels to count, --dpi is refused, not ignored.
+    let error = refused(&[
+        "plot",
+        "pose",
+        &pose,
+        "--dpi",
+        "300",
+        "-o",
+        &path(work.path(), "pose.svg"),
+    ]);
+    assert!(error.contains("--dpi"), "{error}");
+}
+
+#[test]
+fn a_plain_clips_filmstrip_says_times_not_in_betweening() {
+    let mocap = choreo_motion::require_mocap!();
+    let work = tempfile::tempdir().unwrap();
+    let take = mocap.join("cmu-ballet-bvh/005_02.bvh");
+    let strip = path(work.path(), "strip.svg");
+    ok(&[
+        "plot",
+        "filmstrip",
+        take.to_str().unwrap(),
+        "--from",
+        "180",
+        "--to",
+        "240",
+        "--frames",
+        "4",
+        "-o",
+        &strip,
+    ]);
+    let svg = std::fs::read_to_string(&strip).unwrap();
+    assert!(
+        !svg.contains("in-betweening"),
+        "a plain clip is not a tween"
+    );
+    let fps = read_bvh(&take).unwrap().fps();
+    let seconds = format!("{:.2} s later", 60.0 / fps);
+    assert!(svg.contains(&seconds), "no '{seconds}' in the figure");
+    assert!(svg.contains(&format!("start: 180 · {:.2} s", 180.0 / fps)));
 }

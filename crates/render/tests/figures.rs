@@ -432,12 +432,20 @@ fn animation_is_a_looping_gif_with_one_frame_per_step() {
     let mut decoder = gif::DecodeOptions::new();
     decoder.set_color_output(gif::ColorOutput::RGBA);
     let mut reader = decoder.read_info(bytes.as_slice()).unwrap();
-    let mut frames = 0;
+    // Whole centiseconds that add up to the clip's time: 2 frames of 1/30 s each
+    // step, 6.67 cs, as 7, 7, 6, ... (not 7 every time, 5 % slow).
+    let mut delays = Vec::new();
     while let Some(f) = reader.read_next_frame().unwrap() {
-        assert_eq!(f.delay, 7);
-        frames += 1;
+        delays.push(f.delay);
     }
-    assert_eq!(frames, 15);
+    assert_eq!(delays.len(), 15);
+    assert!(delays.iter().all(|&d| d == 6 || d == 7), "{delays:?}");
+    let played: u32 = delays.iter().map(|&d| d as u32).sum();
+    let expected = 15.0 * 2.0 * clip.frame_time * 100.0;
+    assert!(
+        (played as f64 - expected).abs() <= 1.0,
+        "{played} cs against {expected}"
+    );
     if let Ok(dir) = std::env::var("CHOREO_FIGURE_DIR") {
         std::fs::write(format!("{dir}/anim.gif"), &bytes).unwrap();
     }
