@@ -5,6 +5,7 @@ mod convert;
 mod corpus;
 mod demo;
 mod eval;
+mod eval_variation;
 mod faults;
 mod info;
 mod plot;

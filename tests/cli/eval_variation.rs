@@ -1,0 +1,135 @@
+//! `choreo eval variation` on real ballet takes, and its refusals.
+
+use std::process::{Command, Output};
+
+fn choreo(args: &[&std::ffi::OsStr]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_choreo"))
+        .args(["eval", "variation"])
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+fn os<S: AsRef<std::ffi::OsStr> + ?Sized>(s: &S) -> &std::ffi::OsStr {
+    s.as_ref()
+}
+
+#[test]
+fn a_real_take_varied_measured_and_drawn() {
+    let dir = choreo_motion::require_mocap!();
+    let ballet = dir.join("cmu-ballet");
+    let source = ballet.join("05_02.amc");
+    let out = tempfile::tempdir().unwrap();
+    let json = out.path().join("variation.json");
+    let plot = out.path().join("variation.png");
+    let run = |json: &std::path::Path| {
+        choreo(&[
+            os(&source),
+            os("--corpus"),
+            os(&ballet),
+            os("--offsets"),
+            os("1e-3,1"),
+            os("--units"),
+            os("move"),
+            os("--seeds"),
+            os("2"),
+            os("--quiet"),
+            os("--json"),
+            os(json),
+            os("--plot"),
+            os(&plot),
+        ])
+    };
+    let output = run(&json);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(output.status.success(), "{stderr}");
+    assert!(stderr.is_empty(), "--quiet wrote {stderr}");
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert!(
+        stdout.contains("| kind | system | mapping | unit | offset | method | FID_k |"),
+        "{stdout}"
+    );
+    let report: serde_json::Value = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
+    assert_eq!(
+        report["protocol"]["offsets"],
+        serde_json::json!([1e-3, 1.0])
+    );
+    assert_eq!(report["corpus"]["clips"], 14);
+    let rows = report["rows"].as_array().unwrap();
+    // The source, then per offset chaos and shuffle, each raw and interpolated.
+    assert_eq!(rows.len(), 1 + 2 * 2 * 2);
+    let source = &rows[0];
+    assert_eq!(source["kind"], "source");
+    assert_eq!(source["fraction_kept"], 1.0);
+    for row in &rows[1..] {
+        assert_eq!(row["takes"], 2, "two seeds: {row}");
+        assert!(
+            row["fid_k"].as_f64().unwrap() >= 0.0 && row["pfc"].is_number(),
+            "{row}"
+        );
+    }
+    let png = std::fs::read(&plot).unwrap();
+    assert_eq!(&png[1..4], b"PNG");
+    // Deterministic for the same seeds.
+    let again = out.path().join("again.json");
+    assert!(run(&again).status.success());
+    assert_eq!(
+        std::fs::read(&json).unwrap(),
+        std::fs::read(&again).unwrap()
+    );
+}
+
+fn one_line_exit_2(output: &Output, expected: &str) {
+    assert_eq!(output.status.code(), Some(2), "{output:?}");
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    assert!(stderr.starts_with("choreo: error: "), "{stderr}");
+    assert!(stderr.contains(expected), "{stderr} lacks {expected:?}");
+}
+
+#[test]
+fn bad_requests_are_one_line_and_exit_2() {
+    let dir = choreo_motion::require_mocap!();
+    let ballet = dir.join("cmu-ballet");
+    let source = ballet.join("05_02.amc");
+    let empty = tempfile::tempdir().unwrap();
+    // No corpus: a folder with no motion in it.
+    one_line_exit_2(
+        &choreo(&[os(&source), os("--corpus"), os(empty.path())]),
+        "found no clips",
+    );
+    // An empty list of offsets.
+    one_line_exit_2(
+        &choreo(&[
+            os(&source),
+            os("--corpus"),
+            os(&ballet),
+            os("--offsets"),
+            os(""),
+        ]),
+        "--offsets",
+    );
+    // A source on another skeleton (Bandai Namco's 21 main joints against CMU's 22).
+    let namco = dir.join("bandai-namco-1/data/dataset-1_bow_active_001.bvh");
+    one_line_exit_2(
+        &choreo(&[
+            os(&namco),
+            os("--corpus"),
+            os(&ballet),
+            os("--offsets"),
+            os("1"),
+        ]),
+        "its skeleton",
+    );
+    // An unknown smoothing method, before anything is loaded.
+    one_line_exit_2(
+        &choreo(&[
+            os(&source),
+            os("--corpus"),
+            os(&ballet),
+            os("--smooth-methods"),
+            os("magic"),
+        ]),
+        "unknown method 'magic'",
+    );
+}
