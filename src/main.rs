@@ -9,6 +9,8 @@ mod info;
 mod output;
 mod plot;
 mod smooth;
+mod splice;
+mod studio;
 mod tween;
 mod vary;
 
@@ -65,7 +67,9 @@ fn run(cli: cli::Cli) -> anyhow::Result<()> {
         cli::Command::Eval(args) => eval::run(args),
         cli::Command::Tween(args) => tween::run(&args),
         cli::Command::Smooth(args) => smooth::run(&args),
+        cli::Command::Splice(args) => splice::run(&args),
         cli::Command::Demo(args) => demo::run(&args),
+        cli::Command::Studio(args) => studio::run(&args),
     }
 }
 
@@ -89,6 +93,10 @@ fn parse_command_line() -> cli::Cli {
                 eprintln!("choreo: error: expected a subcommand (see 'choreo --help')");
                 std::process::exit(2);
             }
+            if let Some(message) = triple_with_spaces(std::env::args().collect()) {
+                eprintln!("choreo: error: {message}");
+                std::process::exit(2);
+            }
             // Clap's first paragraph, on one line; the usage that follows is left out.
             let rendered = error.render().to_string();
             let paragraph = rendered.split("\n\n").next().unwrap_or_default();
@@ -99,4 +107,26 @@ fn parse_command_line() -> cli::Cli {
             std::process::exit(2);
         }
     }
+}
+
+/// `--ic 9.99 10 10` (a triple given with spaces): the advice clap cannot give.
+fn triple_with_spaces(args: Vec<String>) -> Option<String> {
+    const TRIPLES: [&str; 3] = ["--ic", "--ref-ic", "--params"];
+    let is_number = |text: &String| !text.contains(',') && text.parse::<f64>().is_ok();
+    let flag = args.iter().position(|a| TRIPLES.contains(&a.as_str()))?;
+    let numbers: Vec<&String> = args[flag + 1..]
+        .iter()
+        .take(3)
+        .take_while(|a| is_number(a))
+        .collect();
+    (numbers.len() >= 2).then(|| {
+        let spaced: Vec<&str> = numbers.iter().map(|n| n.as_str()).collect();
+        format!(
+            "{} {}: expected the three numbers joined by commas, without spaces, e.g. {} {}",
+            args[flag],
+            spaced.join(" "),
+            args[flag],
+            spaced.join(",")
+        )
+    })
 }
