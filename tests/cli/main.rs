@@ -6,6 +6,7 @@ mod corpus;
 mod demo;
 mod docs;
 mod eval;
+mod eval_variation;
 mod faults;
 mod first_hour;
 mod info;
