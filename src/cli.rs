@@ -252,7 +252,7 @@ pub struct SpliceArgs {
     #[arg(long, num_args = 1.., value_name = "MODEL|FILES|DIRS")]
     pub corpus: Vec<PathBuf>,
     /// The tweening method of --smooth.
-    #[arg(long, value_enum, default_value_t = TweenMethodName::MotionGraph)]
+    #[arg(long, value_enum, default_value_t = TweenMethodName::Hermite)]
     pub method: TweenMethodName,
     /// The root across each boundary: `continue` moves each segment on the floor
     /// (turned about the vertical) to carry on from where the previous one ended;

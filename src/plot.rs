@@ -292,8 +292,8 @@ fn filmstrip(args: PlotFilmstripArgs) -> Result<()> {
             .unwrap_or_else(|| format!("{name}: frames {a} to {b}"));
         let mut strip = Filmstrip::tween(
             title,
-            FilmPanel::of_frame(&clip, a, format!("start: {}", at(a))),
-            FilmPanel::of_frame(&clip, b, format!("end: {}", at(b))),
+            FilmPanel::of_frame(&clip, a, format!("start: frame {}", at(a))),
+            FilmPanel::of_frame(&clip, b, format!("end: frame {}", at(b))),
             frames,
         );
         // Any clip's frames, not necessarily a tween: the arrow says how long between.

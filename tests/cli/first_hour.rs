@@ -527,5 +527,5 @@ fn a_plain_clips_filmstrip_says_times_not_in_betweening() {
     let fps = read_bvh(&take).unwrap().fps();
     let seconds = format!("{:.2} s later", 60.0 / fps);
     assert!(svg.contains(&seconds), "no '{seconds}' in the figure");
-    assert!(svg.contains(&format!("start: 180 · {:.2} s", 180.0 / fps)));
+    assert!(svg.contains(&format!("start: frame 180 · {:.2} s", 180.0 / fps)));
 }
