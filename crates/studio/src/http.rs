@@ -219,9 +219,17 @@ pub fn run_until_ctrl_c(
         .build()?;
     runtime.block_on(async move {
         let listener = tokio::net::TcpListener::bind(addr).await?;
+        // The handler is installed before the URL is printed, so that a Ctrl-C sent as
+        // soon as the URL is seen stops the server cleanly instead of killing it.
+        #[cfg(unix)]
+        let mut interrupt =
+            tokio::signal::unix::signal(tokio::signal::unix::SignalKind::interrupt())?;
         ready(listener.local_addr()?);
-        serve(Arc::new(studio), listener, async {
+        serve(Arc::new(studio), listener, async move {
+            #[cfg(unix)]
+            interrupt.recv().await;
             // If the signal cannot be watched the server still stops with the process.
+            #[cfg(not(unix))]
             let _ = tokio::signal::ctrl_c().await;
         })
         .await
