@@ -545,38 +545,8 @@ impl MotionGraph {
 
     /// Reads a motion graph from JSON text; `path` names it in errors.
     pub fn from_json(text: &str, path: &Path) -> Result<MotionGraph> {
-        #[derive(Deserialize)]
-        struct Header {
-            format_version: u32,
-        }
-        match serde_json::from_str::<Header>(text) {
-            Ok(header) if header.format_version != GRAPH_FORMAT_VERSION => {
-                return Err(TweenError::Version {
-                    path: path.to_path_buf(),
-                    found: header.format_version,
-                    expected: GRAPH_FORMAT_VERSION,
-                })
-            }
-            Err(error) if error.is_eof() => {
-                return Err(TweenError::Truncated {
-                    path: path.to_path_buf(),
-                })
-            }
-            _ => {}
-        }
-        let graph: MotionGraph = serde_json::from_str(text).map_err(|error| {
-            if error.is_eof() {
-                TweenError::Truncated {
-                    path: path.to_path_buf(),
-                }
-            } else {
-                TweenError::Malformed {
-                    path: path.to_path_buf(),
-                    line: error.line(),
-                    message: error.to_string(),
-                }
-            }
-        })?;
+        let graph: MotionGraph =
+            crate::model::read_versioned_json(text, path, GRAPH_FORMAT_VERSION)?;
         graph.validate(path)?;
         Ok(graph)
     }

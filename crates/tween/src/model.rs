@@ -182,39 +182,7 @@ impl Model {
 
     /// Reads a model from JSON text; `path` names it in errors.
     pub fn from_json(text: &str, path: &Path) -> Result<Model> {
-        #[derive(Deserialize)]
-        struct Header {
-            format_version: u32,
-        }
-        // The version first, so that another version's layout is reported as such.
-        match serde_json::from_str::<Header>(text) {
-            Ok(header) if header.format_version != FORMAT_VERSION => {
-                return Err(TweenError::Version {
-                    path: path.to_path_buf(),
-                    found: header.format_version,
-                    expected: FORMAT_VERSION,
-                })
-            }
-            Err(error) if error.is_eof() => {
-                return Err(TweenError::Truncated {
-                    path: path.to_path_buf(),
-                })
-            }
-            _ => {}
-        }
-        let model: Model = serde_json::from_str(text).map_err(|error| {
-            if error.is_eof() {
-                TweenError::Truncated {
-                    path: path.to_path_buf(),
-                }
-            } else {
-                TweenError::Malformed {
-                    path: path.to_path_buf(),
-                    line: error.line(),
-                    message: error.to_string(),
-                }
-            }
-        })?;
+        let model: Model = read_versioned_json(text, path, FORMAT_VERSION)?;
         model.validate(path)?;
         Ok(model)
     }
@@ -289,4 +257,46 @@ impl Model {
         }
         Ok(())
     }
+}
+
+/// Reads a JSON file whose `format_version` must be `expected`: the version is checked
+/// first, so that another version's layout is reported as such; a file cut short is
+/// `Truncated`, anything else unreadable `Malformed` at its line. `path` names it.
+pub(crate) fn read_versioned_json<T: serde::de::DeserializeOwned>(
+    text: &str,
+    path: &Path,
+    expected: u32,
+) -> Result<T> {
+    #[derive(Deserialize)]
+    struct Header {
+        format_version: u32,
+    }
+    match serde_json::from_str::<Header>(text) {
+        Ok(header) if header.format_version != expected => {
+            return Err(TweenError::Version {
+                path: path.to_path_buf(),
+                found: header.format_version,
+                expected,
+            })
+        }
+        Err(error) if error.is_eof() => {
+            return Err(TweenError::Truncated {
+                path: path.to_path_buf(),
+            })
+        }
+        _ => {}
+    }
+    serde_json::from_str(text).map_err(|error| {
+        if error.is_eof() {
+            TweenError::Truncated {
+                path: path.to_path_buf(),
+            }
+        } else {
+            TweenError::Malformed {
+                path: path.to_path_buf(),
+                line: error.line(),
+                message: error.to_string(),
+            }
+        }
+    })
 }
