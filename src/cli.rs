@@ -209,7 +209,10 @@ pub struct SmoothArgs {
     /// joints, with the input on the same joints beside it as OUT.raw.bvh.
     #[arg(short, long, value_name = "OUT.bvh")]
     pub output: PathBuf,
-    /// The map `choreo vary` wrote; its `boundaries` (output frame indices) are smoothed.
+    /// The map `choreo vary` or `choreo splice` wrote; its `boundaries` (output frame
+    /// indices) are smoothed. Without one, only seams are: frames that put 6 or more
+    /// joints beyond the clip's own range of change at once, with a jump above the
+    /// corpus p99; the clip's own quick moves are left as they are.
     #[arg(long, value_name = "MAP.json")]
     pub map: Option<PathBuf>,
     /// Frames replaced on each side of a boundary (default: grown until the jump is

@@ -165,9 +165,9 @@ fn summary(
         )
     } else {
         format!(
-            "{} boundaries found (a change above {} times the corpus p99)",
+            "{} seams found (frames that put {} or more joints beyond the clip's own range of change at once, with a jump above the corpus p99)",
             considered.len(),
-            choreo_tween::smooth::DETECTION_FACTOR
+            choreo_tween::seams::MIN_JOINTS
         )
     };
     text.push_str(&format!(": {} smoothed by one tween each", reports.len()));

@@ -285,3 +285,82 @@ fn vary_smooth_brings_every_boundary_within_the_corpus_p99() {
         "{report}"
     );
 }
+
+#[test]
+fn smooth_without_a_map_leaves_every_authored_piece_unchanged() {
+    let work = tempfile::tempdir().unwrap();
+    let corpus = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("corpus/ballet/bvh");
+    let model = work.path().join("model.json");
+    ok(&choreo(&[
+        "corpus",
+        "learn",
+        corpus.to_str().unwrap(),
+        "-o",
+        model.to_str().unwrap(),
+    ]));
+    let mut pieces: Vec<_> = std::fs::read_dir(&corpus)
+        .unwrap()
+        .map(|entry| entry.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "bvh"))
+        .collect();
+    pieces.sort();
+    assert!(pieces.len() >= 40, "{pieces:?}");
+    let out = work.path().join("smoothed.bvh");
+    for piece in &pieces {
+        let report = ok(&choreo(&[
+            "smooth",
+            piece.to_str().unwrap(),
+            "--corpus",
+            model.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+        ]));
+        assert!(
+            report.starts_with("0 seams found"),
+            "{}: {report}",
+            piece.display()
+        );
+        let (before, after) = (read_bvh(piece).unwrap(), read_bvh(&out).unwrap());
+        assert_eq!(before.frames(), after.frames());
+        for (a, b) in before.poses.iter().zip(&after.poses) {
+            assert!((a.root_position - b.root_position).length() < 1e-6);
+            for (p, q) in a.rotations.iter().zip(&b.rotations) {
+                assert!(
+                    choreo_motion::quat::angle_between(*p, *q) < 1e-6,
+                    "{}: a frame changed",
+                    piece.display()
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn smooth_without_a_map_finds_the_seam_of_a_splice_of_two_cmu_takes() {
+    let dir = choreo_motion::require_mocap!();
+    let work = tempfile::tempdir().unwrap();
+    let spliced = work.path().join("spliced.bvh");
+    let first = format!("{}@200..400", dir.join("cmu-ballet/05_02.amc").display());
+    let second = format!("{}@300..500", dir.join("cmu-ballet/05_09.amc").display());
+    ok(&choreo(&[
+        "splice",
+        &first,
+        &second,
+        "-o",
+        spliced.to_str().unwrap(),
+    ]));
+    let out = work.path().join("smoothed.bvh");
+    let report = ok(&choreo(&[
+        "smooth",
+        spliced.to_str().unwrap(),
+        "--corpus",
+        dir.join("cmu-ballet").to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ]));
+    // The one seam is where the second segment starts, frame 200.
+    assert!(report.starts_with("1 seams found"), "{report}");
+    assert!(report.contains("frame    200:"), "{report}");
+    let smoothed = reduce_to_main_joints(&read_bvh(&out).unwrap()).unwrap();
+    assert_eq!(assert_windows_within_p99(&report, &smoothed), 1, "{report}");
+}

@@ -45,6 +45,7 @@ pub mod learn;
 pub mod method;
 pub mod model;
 pub mod pruning;
+pub mod seams;
 pub mod search;
 pub mod smooth;
 pub mod stats;

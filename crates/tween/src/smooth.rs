@@ -7,10 +7,6 @@ use choreo_motion::inbetween::{Inbetween, Window};
 use choreo_motion::quat::angle_between;
 use choreo_motion::{Clip, Pose};
 
-/// Without a map, a boundary is a frame whose largest joint change exceeds the corpus's
-/// 99th percentile (at the clip's frame time) by this factor.
-pub const DETECTION_FACTOR: f64 = 2.0;
-
 /// The most frames a window grows to on each side when its size is free.
 pub const MAX_HALF_WINDOW: usize = 45;
 
@@ -43,17 +39,19 @@ pub fn largest_joint_change(a: &Pose, b: &Pose) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// The boundaries found by the corpus's per-frame change.
+/// The boundaries of a clip without a map: its seams ([`crate::seams`]) against the
+/// model's corpus.
 pub fn detect_boundaries(tweener: &Tweener, clip: &Clip) -> Vec<usize> {
     detect_boundaries_at(tweener.model.frame_change_p99, clip)
 }
 
-/// The boundaries found by a per-frame change percentile `change_p99` (radians per
-/// second), for any method.
+/// The boundaries of a clip without a map against a corpus whose 99th percentile of
+/// per-frame joint change is `change_p99` (radians per second), for any method: the
+/// clip's seams, never its own quick moves ([`crate::seams::find_seams`]).
 pub fn detect_boundaries_at(change_p99: f64, clip: &Clip) -> Vec<usize> {
-    let threshold = change_p99 * clip.frame_time * DETECTION_FACTOR;
-    (1..clip.frames())
-        .filter(|&i| largest_joint_change(&clip.poses[i - 1], &clip.poses[i]) > threshold)
+    crate::seams::find_seams(change_p99, clip)
+        .into_iter()
+        .map(|seam| seam.frame)
         .collect()
 }
 

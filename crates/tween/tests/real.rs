@@ -207,3 +207,46 @@ fn smoothing_a_reordered_take_brings_every_boundary_within_the_corpus_p99() {
         );
     }
 }
+
+#[test]
+fn seams_of_spliced_takes_are_found_and_the_takes_own_moves_are_not() {
+    let dir = choreo_motion::require_mocap!();
+    let takes = cmu_takes(&dir);
+    let model = learn(&takes, &LearnOptions::default()).unwrap();
+    let p99 = model.frame_change_p99;
+    let (mut jarring, mut found_jarring, mut found, mut found_at_boundaries) = (0, 0, 0, 0);
+    for pair in takes.windows(2) {
+        // Chunks of 40 frames (1.3 s) of two takes, alternated: every chunk a new run.
+        let chunks = |take: &Clip| -> Vec<Vec<choreo_motion::Pose>> {
+            take.poses
+                .chunks(40)
+                .filter(|c| c.len() == 40)
+                .map(<[_]>::to_vec)
+                .collect()
+        };
+        let (a, b) = (chunks(&pair[0]), chunks(&pair[1]));
+        let mut variation = pair[0].clone();
+        variation.poses = a
+            .iter()
+            .zip(&b)
+            .flat_map(|(x, y)| x.iter().chain(y).cloned())
+            .collect();
+        let boundaries: Vec<usize> = (1..variation.frames() / 40).map(|k| k * 40).collect();
+        let seams = choreo_tween::smooth::detect_boundaries_at(p99, &variation);
+        for &b in &boundaries {
+            let jump = largest_joint_change(&variation.poses[b - 1], &variation.poses[b]);
+            if jump > 2.0 * p99 * variation.frame_time {
+                jarring += 1;
+                found_jarring += usize::from(seams.contains(&b));
+            }
+        }
+        found += seams.len();
+        found_at_boundaries += seams.iter().filter(|s| boundaries.contains(s)).count();
+    }
+    println!(
+        "{found_jarring} of {jarring} jarring boundaries found; {found_at_boundaries} of {found} seams at boundaries"
+    );
+    assert!(jarring >= 40, "{jarring}");
+    assert!(found_jarring as f64 >= 0.9 * jarring as f64);
+    assert!(found_at_boundaries as f64 >= 0.9 * found as f64);
+}
