@@ -30,7 +30,11 @@
 # cells only (and in nothing else if the code has not changed what it measures).
 TIMING_COLUMNS=("ms/transition")
 #
-# Figures: every `choreo ...` line of a ``` block of docs/gallery.md is run in order in
+# A block's command may also draw figures: it writes them into "$FIGURES" (a scratch
+# folder; in its output the folder's path reads `$FIGURES`), and each one is then compared
+# with, or copied over, docs/figures/ of the same name (byte for byte).
+#
+# Gallery figures: every `choreo ...` line of a ``` block of docs/gallery.md is run in order in
 # a scratch folder where `corpus/` is the repository's and `docs/gallery/` is fresh, with
 # `$M` the CMU ballet BVH folder; each written docs/gallery/ file is then compared with,
 # or copied over, the committed one (byte for byte: the figures are deterministic).
@@ -76,6 +80,8 @@ export CHOREO_BIN
 scratch="$(mktemp -d)"
 trap 'rm -rf "$scratch"' EXIT
 failed=0
+export FIGURES="$scratch/figures"
+drawn_figures=()
 
 # The table rows of a block with the timing columns' cells replaced by "(timing)".
 mask_timings() {
@@ -104,9 +110,31 @@ mask_timings() {
   '
 }
 
-# Runs one block's command from the repository's root, `choreo` being the binary.
+# Runs one block's command from the repository's root, `choreo` being the binary and
+# "$FIGURES" an empty scratch folder for the figures it draws.
 run_block() {
-  (cd "$repo" && bash -c 'set -euo pipefail; choreo() { "$CHOREO_BIN" "$@"; }; '"$1")
+  rm -rf "$FIGURES" && mkdir -p "$FIGURES"
+  (cd "$repo" && bash -c 'set -euo pipefail; choreo() { "$CHOREO_BIN" "$@"; }; '"$1") |
+    sed "s#$FIGURES#\$FIGURES#g"
+}
+
+# Compares (or copies) the figures the last block drew with docs/figures/.
+take_figures() {
+  local figure name
+  for figure in "$FIGURES"/*; do
+    [ -e "$figure" ] || continue
+    name="docs/figures/$(basename "$figure")"
+    drawn_figures+=("$name")
+    if $check; then
+      if ! cmp -s "$figure" "$repo/$name"; then
+        echo "reproduce-docs.sh: $name differs from what its block's command draws" >&2
+        failed=1
+      fi
+    else
+      mkdir -p "$repo/docs/figures"
+      cp "$figure" "$repo/$name"
+    fi
+  done
 }
 
 # Rewrites (or checks) the reproduce blocks of one Markdown file.
@@ -144,6 +172,7 @@ reproduce_file() {
     else
       echo "reproduce-docs.sh: $name: $command" >&2
       if run_block "$command" >"$scratch/table"; then
+        take_figures
         if $check && ! diff -u --label "$name (committed)" --label "$name (reproduced)" \
           <(mask_timings <"$scratch/old") <(mask_timings <"$scratch/table") >&2; then
           echo "reproduce-docs.sh: $name: the table of '$command' is not what the command gives (diff above, timing cells masked)" >&2
@@ -169,6 +198,19 @@ for file in "$repo"/docs/*.md; do
     reproduce_file "$file"
   fi
 done
+
+# Every committed docs/figures/ file is drawn by some block (a full run only: --fast
+# skips the slow blocks).
+if ! $fast && ! $gallery_only; then
+  for committed in "$repo"/docs/figures/*; do
+    [ -e "$committed" ] || continue
+    name="docs/figures/$(basename "$committed")"
+    if ! printf '%s\n' "${drawn_figures[@]}" | grep -qxF "$name"; then
+      echo "reproduce-docs.sh: $name: no reproduce block's command draws it" >&2
+      failed=1
+    fi
+  done
+fi
 
 # The gallery's figures, from the commands shown beside them.
 if ! $fast; then

@@ -101,6 +101,41 @@ fn the_reproduce_script_fills_a_new_table_and_checks_all_but_timings() {
 }
 
 #[test]
+fn a_figure_drawn_by_a_table_command_is_kept_in_docs_figures_and_checked() {
+    let command =
+        r#"printf 'drawing %s' $((6 * 7)) > "$FIGURES/f.png"; echo "wrote $FIGURES/f.png""#;
+    let (dir, script) = scratch_docs(&format!("<!-- reproduce: {command} -->\n"));
+    let mocap = fake_mocap(dir.path());
+    let output = run_script(&script, &["--fast"], &mocap);
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let figure = dir.path().join("docs/figures/f.png");
+    assert_eq!(std::fs::read_to_string(&figure).unwrap(), "drawing 42");
+    // The scratch folder's path is not in the table: it reads `$FIGURES`.
+    let doc = std::fs::read_to_string(dir.path().join("docs/t.md")).unwrap();
+    assert!(
+        doc.contains("\nwrote $FIGURES/f.png\n<!-- /reproduce -->"),
+        "{doc}"
+    );
+    assert!(run_script(&script, &["--check", "--fast"], &mocap)
+        .status
+        .success());
+    // A committed figure that is not what the command draws fails the check, unchanged.
+    std::fs::write(&figure, "drawing 41").unwrap();
+    let output = run_script(&script, &["--check", "--fast"], &mocap);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("docs/figures/f.png differs from what its block's command draws"),
+        "{stderr}"
+    );
+    assert_eq!(std::fs::read_to_string(&figure).unwrap(), "drawing 41");
+}
+
+#[test]
 fn a_failing_table_command_fails_the_script_and_keeps_the_table() {
     let text =
         "<!-- reproduce: choreo no-such-command -->\n| a |\n|---|\n| 1 |\n<!-- /reproduce -->\n";
