@@ -68,7 +68,7 @@ for set in bandai-namco-1 cmu-ballet cmu-ballet-bvh; do
   fi
 done
 MOCAP="$(cd "$MOCAP" && pwd)"
-export MOCAP
+export MOCAP CHOREO_MOCAP="$MOCAP"
 
 if [ -z "${CHOREO_BIN:-}" ]; then
   (cd "$repo" && cargo build --release --quiet --bin choreo)

@@ -184,12 +184,10 @@ fn variation(args: VariationArgs) -> Result<()> {
             serde_json::to_string_pretty(&report).context("cannot write the report as JSON")?;
         text.push('\n');
         output::write_atomically(json, text.as_bytes())?;
-        println!("wrote {}", json.display());
     }
     if let (Some(path), Some(format)) = (&args.plot, figure_format) {
         let bytes = choreo_render::render(&measures_figure(&report), format)?;
         output::write_atomically(path, &bytes)?;
-        println!("wrote {}", path.display());
     }
     Ok(())
 }

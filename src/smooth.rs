@@ -44,11 +44,10 @@ pub fn run(args: &SmoothArgs) -> Result<()> {
     )
     .with_context(|| format!("{}: cannot smooth", args.input.display()))?;
     write_atomically(&args.output, write_bvh(&smoothed.clip).as_bytes())?;
-    println!("wrote {}", args.output.display());
     if let Some(raw) = &smoothed.raw_on_main_joints {
         write_atomically(&beside, write_bvh(raw).as_bytes())?;
         println!(
-            "wrote {} (the input on the same {} main joints, to compare with)",
+            "({} is the input on the same {} main joints, to compare with)",
             beside.display(),
             raw.skeleton.len()
         );

@@ -282,6 +282,25 @@ fn every_writing_command_says_what_it_wrote() {
         "{said}"
     );
     assert_eq!(read_bvh(&tween).unwrap().frames(), 12);
+    // Once each: a command that prints its own summary does not say it twice.
+    let smoothed = path("s.bvh");
+    let said = ok(&[
+        "smooth",
+        text(&path("v.bvh")),
+        "--corpus",
+        text(&model),
+        "-o",
+        text(&smoothed),
+    ]);
+    for written in [&smoothed, &work.path().join("s.raw.bvh")] {
+        let line = format!("wrote {}", written.display());
+        assert_eq!(
+            said.lines().filter(|said| said.starts_with(&line)).count(),
+            usize::from(written.exists()),
+            "{said}"
+        );
+    }
+    assert!(smoothed.exists(), "{said}");
 }
 
 #[test]
