@@ -250,3 +250,97 @@ fn seams_of_spliced_takes_are_found_and_the_takes_own_moves_are_not() {
     assert!(found_jarring as f64 >= 0.9 * jarring as f64);
     assert!(found_at_boundaries as f64 >= 0.9 * found as f64);
 }
+
+/// The longest run of frames in which no joint turns faster than 0.25 rad/s (seconds),
+/// as `choreo eval variation` measures a held pose.
+fn longest_hold_s(clip: &Clip) -> f64 {
+    let limit = 0.25 * clip.frame_time;
+    let (mut longest, mut current) = (0usize, 0usize);
+    for pair in clip.poses.windows(2) {
+        if largest_joint_change(&pair[0], &pair[1]) <= limit {
+            current += 1;
+            longest = longest.max(current);
+        } else {
+            current = 0;
+        }
+    }
+    longest as f64 * clip.frame_time
+}
+
+/// The root's horizontal speed from frame `i - 1` to `i` (units a second).
+fn root_speed(clip: &Clip, i: usize) -> f64 {
+    let step = clip.poses[i].root_position - clip.poses[i - 1].root_position;
+    step.with_y(0.0).length() / clip.frame_time
+}
+
+#[test]
+fn smoothing_a_variation_brings_every_boundary_within_the_corpus_p99_even_at_the_ends() {
+    let dir = choreo_motion::require_mocap!();
+    let mut takes = cmu_takes(&dir);
+    // Take 05_06 is varied; the model learns the other 13.
+    let source = takes.remove(5);
+    let tweener = Tweener::new(
+        learn(&takes, &LearnOptions::default()).unwrap(),
+        TweenOptions::default(),
+    );
+    let threshold = tweener.model.frame_change_p99 * source.frame_time;
+    let mut speeds: Vec<f64> = takes
+        .iter()
+        .flat_map(|t| (1..t.frames()).map(move |i| root_speed(t, i)))
+        .collect();
+    speeds.sort_by(f64::total_cmp);
+    let speed_p99 = speeds[speeds.len() * 99 / 100];
+
+    // Runs: 3 frames first, chunks of 20 in a shuffled order, 2 frames last.
+    let mut runs: Vec<std::ops::Range<usize>> = vec![180..183];
+    runs.extend([3, 0, 5, 1, 4, 2].iter().map(|&k| 40 + k * 20..60 + k * 20));
+    runs.push(10..12);
+    let mut variation = source.clone();
+    variation.poses = runs
+        .iter()
+        .flat_map(|r| source.poses[r.clone()].iter().cloned())
+        .collect();
+    let mut boundaries = Vec::new();
+    let mut start = 0;
+    for run in &runs[..runs.len() - 1] {
+        start += run.len();
+        boundaries.push(start);
+    }
+    choreo_motion::root::RootPath::Continue.apply(
+        &variation.skeleton,
+        &mut variation.poses,
+        &boundaries,
+    );
+    let (smoothed, reports) = smooth(&tweener, &variation, Some(&boundaries), None).unwrap();
+    assert_eq!(smoothed.frames(), variation.frames());
+    // Every boundary is smoothed by a tween, its own or an earlier one's.
+    let covered = |b: usize| reports.iter().any(|r| r.first <= b && b <= r.last + 1);
+    assert!(boundaries.iter().all(|&b| covered(b)), "{reports:?}");
+    for r in &reports {
+        for i in r.first.max(1)..=(r.last + 1).min(smoothed.frames() - 1) {
+            let change = largest_joint_change(&smoothed.poses[i - 1], &smoothed.poses[i]);
+            assert!(
+                change <= threshold + 1e-9,
+                "boundary {}: frame {i} changes {:.2} degrees > p99 {:.2}",
+                r.frame,
+                change.to_degrees(),
+                threshold.to_degrees()
+            );
+            let speed = root_speed(&smoothed, i);
+            assert!(
+                speed <= speed_p99,
+                "boundary {}: the root moves {speed:.3} a second at frame {i}, above the corpus p99 {speed_p99:.3}",
+                r.frame
+            );
+        }
+    }
+    // The first and last runs are absorbed: the clip still starts and ends on them.
+    assert_eq!(smoothed.poses[0], variation.poses[0]);
+    assert_eq!(smoothed.poses.last(), variation.poses.last());
+    assert!(
+        longest_hold_s(&smoothed) <= longest_hold_s(&source) + 1e-9,
+        "held {} s, the source at most {} s",
+        longest_hold_s(&smoothed),
+        longest_hold_s(&source)
+    );
+}
