@@ -292,9 +292,11 @@ fn smoothing_a_variation_brings_every_boundary_within_the_corpus_p99_even_at_the
     let speed_p99 = speeds[speeds.len() * 99 / 100];
 
     // Runs: 3 frames first, chunks of 20 in a shuffled order, 2 frames last.
-    let mut runs: Vec<std::ops::Range<usize>> = Vec::from([180..183]);
-    runs.extend([3, 0, 5, 1, 4, 2].iter().map(|&k| 40 + k * 20..60 + k * 20));
-    runs.push(10..12);
+    let chunks = [3, 0, 5, 1, 4, 2].map(|k| 40 + k * 20..60 + k * 20);
+    let runs: Vec<std::ops::Range<usize>> = std::iter::once(180..183)
+        .chain(chunks)
+        .chain(std::iter::once(10..12))
+        .collect();
     let mut variation = source.clone();
     variation.poses = runs
         .iter()
