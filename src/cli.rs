@@ -123,7 +123,7 @@ pub struct CorpusLearnArgs {
     pub cell: f64,
     /// The model to learn: the whole-pose motion graph, or the per-joint graphs that
     /// `hermite` and `motionmind-literal` search.
-    #[arg(long, value_enum, default_value_t = TweenMethodName::Hermite)]
+    #[arg(long, value_enum, default_value_t = DEFAULT_TWEEN_METHOD)]
     pub method: TweenMethodName,
     /// The motion graph's working rate (frames per second the corpus is resampled to).
     #[arg(long, value_name = "FPS", default_value_t = 30.0, value_parser = positive_rate)]
@@ -132,14 +132,19 @@ pub struct CorpusLearnArgs {
     pub amc: AmcArgs,
 }
 
+/// The tweening method of every command (`tween`, `smooth`, `splice --smooth`, `vary
+/// --smooth`, `corpus learn|stats`) when `--method` is not given: `hermite`, until
+/// `motion-graph` brings every boundary of a smoothed variation within the corpus p99
+/// (it leaves single-frame jumps of its path and its foot IK; docs/algorithms.md).
+pub const DEFAULT_TWEEN_METHOD: TweenMethodName = TweenMethodName::Hermite;
+
 /// The corpus-based tweening methods.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum TweenMethodName {
     /// Exact-length A* on the whole-pose motion graph, warped onto A and B, feet held.
     MotionGraph,
     /// The velocity-aware Hermite curve with the per-joint MotionMind search (the
-    /// command line's default until motion-graph passes the smoothing checks).
-    #[default]
+    /// command line's default, [`DEFAULT_TWEEN_METHOD`]).
     Hermite,
     /// The seed's per-joint MotionMind graphs read literally (the paths' offsets
     /// weighted 1, no context velocity), for papers that reproduce the seed.
@@ -155,7 +160,7 @@ pub struct CorpusStatsArgs {
     #[arg(long)]
     pub json: bool,
     /// The model to learn from motion files (a model file says what it is).
-    #[arg(long, value_enum, default_value_t = TweenMethodName::Hermite)]
+    #[arg(long, value_enum, default_value_t = DEFAULT_TWEEN_METHOD)]
     pub method: TweenMethodName,
     #[command(flatten)]
     pub amc: AmcArgs,
@@ -187,7 +192,7 @@ pub struct TweenArgs {
     #[arg(long)]
     pub explain: bool,
     /// The tweening method.
-    #[arg(long, value_enum, default_value_t = TweenMethodName::Hermite)]
+    #[arg(long, value_enum, default_value_t = DEFAULT_TWEEN_METHOD)]
     pub method: TweenMethodName,
     /// The BVH file to write (A, the tween, B).
     #[arg(short, long, value_name = "OUT.bvh")]
@@ -216,11 +221,13 @@ pub struct SmoothArgs {
     #[arg(long, value_name = "MAP.json")]
     pub map: Option<PathBuf>,
     /// Frames replaced on each side of a boundary (default: grown until the jump is
-    /// within the corpus's 99th percentile).
+    /// within the corpus's 99th percentile). A run at the clip's start or end shorter
+    /// than that is absorbed: the tween starts on the clip's first frame or ends on its
+    /// last, replacing the rest of the run.
     #[arg(long, value_name = "K")]
     pub window: Option<usize>,
     /// The tweening method.
-    #[arg(long, value_enum, default_value_t = TweenMethodName::Hermite)]
+    #[arg(long, value_enum, default_value_t = DEFAULT_TWEEN_METHOD)]
     pub method: TweenMethodName,
     /// The root across each boundary of --map: `continue` moves each run on the floor (turned
     /// about the vertical) to carry on from where the previous one ended; `recorded`
@@ -255,7 +262,7 @@ pub struct SpliceArgs {
     #[arg(long, num_args = 1.., value_name = "MODEL|FILES|DIRS")]
     pub corpus: Vec<PathBuf>,
     /// The tweening method of --smooth.
-    #[arg(long, value_enum, default_value_t = TweenMethodName::Hermite)]
+    #[arg(long, value_enum, default_value_t = DEFAULT_TWEEN_METHOD)]
     pub method: TweenMethodName,
     /// The root across each boundary: `continue` moves each segment on the floor
     /// (turned about the vertical) to carry on from where the previous one ended;
@@ -548,13 +555,17 @@ pub struct VaryArgs {
     #[arg(long, value_name = "STEPS")]
     pub stride: Option<usize>,
     /// Smooth every boundary of the variation by corpus-based tweens (as `choreo
-    /// smooth` does: on the source's skeleton where that is faithful, else on the
-    /// main joints).
+    /// smooth --map` does: on the source's skeleton where that is faithful, else on the
+    /// main joints; a run at either end too short to tween into is absorbed by the
+    /// tween, which starts on the first frame or ends on the last).
     #[arg(long, requires = "corpus")]
     pub smooth: bool,
     /// The corpus for --smooth: a model file (.json), or motion files or folders.
     #[arg(long, num_args = 1.., value_name = "MODEL|FILES|DIRS")]
     pub corpus: Vec<PathBuf>,
+    /// The tweening method of --smooth.
+    #[arg(long, value_enum, default_value_t = DEFAULT_TWEEN_METHOD)]
+    pub method: TweenMethodName,
     /// The root across each boundary: `continue` moves each run on the floor (turned
     /// about the vertical) to carry on from where the previous one ended; `recorded`
     /// keeps the source's stage positions, jumps included.

@@ -151,7 +151,7 @@ pub fn run(args: &VaryArgs) -> Result<()> {
                 &options,
                 Some(&assembled.boundary_frames),
                 None,
-                crate::cli::TweenMethodName::default(),
+                args.method,
             )?
             .clip
         } else {
