@@ -51,7 +51,7 @@ trait Tween: Send + Sync {
 
 impl Tween for Tweener {
     fn poses(&self, request: &TweenRequest) -> Result<Vec<Pose>> {
-        Ok(self.tween(request)?.poses)
+        Tweener::poses(self, request)
     }
 }
 

@@ -10,6 +10,25 @@ use choreo_motion::{Clip, Pose};
 /// The most frames a window grows to on each side when its size is free.
 pub const MAX_HALF_WINDOW: usize = 45;
 
+/// The half-window sizes a free window tries in turn, each about a quarter more than
+/// the one before (every size from 2 to 45 would tween up to 44 times a boundary).
+pub const FREE_HALF_WINDOWS: [usize; 14] = [
+    2,
+    3,
+    4,
+    5,
+    6,
+    8,
+    10,
+    12,
+    15,
+    19,
+    24,
+    30,
+    37,
+    MAX_HALF_WINDOW,
+];
+
 /// One boundary's jump before and after.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct BoundaryReport {
@@ -36,6 +55,34 @@ pub fn largest_joint_change(a: &Pose, b: &Pose) -> f64 {
         .iter()
         .zip(&b.rotations)
         .map(|(x, y)| angle_between(*x, *y))
+        .fold(0.0, f64::max)
+}
+
+/// The root's horizontal speed from frame `i - 1` to frame `i` (units a second).
+pub fn root_speed(clip: &Clip, i: usize) -> f64 {
+    let step = clip.poses[i].root_position - clip.poses[i - 1].root_position;
+    step.with_y(0.0).length() / clip.frame_time
+}
+
+/// The `q` quantile of the root's horizontal speed over every step of `clips` (units a
+/// second; 0 for clips of one frame).
+pub fn root_speed_quantile(clips: &[Clip], q: f64) -> f64 {
+    let mut speeds: Vec<f64> = clips
+        .iter()
+        .flat_map(|c| (1..c.frames()).map(move |i| root_speed(c, i)))
+        .collect();
+    if speeds.is_empty() {
+        return 0.0;
+    }
+    speeds.sort_by(f64::total_cmp);
+    speeds[((speeds.len() - 1) as f64 * q.clamp(0.0, 1.0)).round() as usize]
+}
+
+/// The root's fastest horizontal speed over the steps into, across and out of a
+/// boundary's replaced frames (units a second).
+pub fn fastest_root_speed(clip: &Clip, report: &BoundaryReport) -> f64 {
+    (report.first.max(1)..=(report.last + 1).min(clip.frames() - 1))
+        .map(|i| root_speed(clip, i))
         .fold(0.0, f64::max)
 }
 
@@ -125,7 +172,7 @@ pub fn smooth_with(
         let next = boundaries.get(i + 1).copied();
         let sizes: Vec<usize> = match half_window {
             Some(k) => vec![k.max(1)],
-            None => (2..=MAX_HALF_WINDOW).collect(),
+            None => FREE_HALF_WINDOWS.to_vec(),
         };
         let mut best: Option<(f64, usize, usize, Vec<Pose>)> = None;
         for k in sizes {

@@ -423,8 +423,9 @@ impl Tweener {
         ((duration * self.model.posture_rate).round() as usize).max(1)
     }
 
-    /// Tweens between the request's A (the context's last frame) and B.
-    pub fn tween(&self, request: &TweenRequest) -> Result<Tween> {
+    /// Refuses a request on another skeleton, without A, with non-finite poses or a bad
+    /// frame time; returns A.
+    fn check<'r>(&self, request: &'r TweenRequest) -> Result<&'r Pose> {
         let joints = self.model.joints.len();
         let same = request.skeleton.len() == joints
             && request
@@ -455,6 +456,40 @@ impl Tweener {
                 "frame time must be positive".into(),
             ));
         }
+        Ok(a)
+    }
+
+    /// The poses of [`Tweener::tween`] alone. When the searched paths are weighted 0
+    /// (fixed length, not sampled: the default, and every boundary smoothing) the
+    /// frames are the velocity-aware curve from A to B whatever the paths, so the search
+    /// is skipped; the frames are the same.
+    pub fn poses(&self, request: &TweenRequest) -> Result<Vec<Pose>> {
+        let residual = if request.sample_seed.is_some() {
+            self.options.sample_residual_weight
+        } else {
+            self.options.residual_weight
+        };
+        let Some(frames) = request.frames.filter(|_| residual == 0.0) else {
+            return Ok(self.tween(request)?.poses);
+        };
+        let a = self.check(request)?;
+        let b = request.target;
+        let paths: Vec<Vec<usize>> = (0..self.model.joints.len())
+            .map(|j| {
+                vec![
+                    self.state_of(j, a.rotations[j]),
+                    self.state_of(j, b.rotations[j]),
+                ]
+            })
+            .collect();
+        Ok(self.reconstruct(request, &paths, frames, 0.0))
+    }
+
+    /// Tweens between the request's A (the context's last frame) and B.
+    pub fn tween(&self, request: &TweenRequest) -> Result<Tween> {
+        let joints = self.model.joints.len();
+        let a = self.check(request)?;
+        let b = request.target;
         let starts: Vec<usize> = (0..joints)
             .map(|j| self.state_of(j, a.rotations[j]))
             .collect();

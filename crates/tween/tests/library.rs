@@ -159,3 +159,25 @@ fn sampling_is_seeded_and_varies() {
         "a different draw moves differently"
     );
 }
+
+#[test]
+fn the_poses_alone_are_the_tweens_frames_with_or_without_the_search() {
+    let tweener = Tweener::new(model(), TweenOptions::default());
+    let take = dance_clip(9, 300, 60.0);
+    for (a, b, frames) in [(40, 100, Some(30)), (120, 140, Some(5)), (10, 250, None)] {
+        for sample_seed in [None, Some(3)] {
+            let request = TweenRequest {
+                skeleton: &take.skeleton,
+                frame_time: take.frame_time,
+                context: &take.poses[a - 9..=a],
+                target: &take.poses[b],
+                frames,
+                sample_seed,
+            };
+            assert_eq!(
+                tweener.poses(&request).unwrap(),
+                tweener.tween(&request).unwrap().poses
+            );
+        }
+    }
+}

@@ -7,7 +7,7 @@ use choreo_motion::reduce::reduce_to_main_joints;
 use choreo_motion::resample::resample;
 use choreo_motion::Clip;
 use choreo_tween::learn::{learn, LearnOptions};
-use choreo_tween::smooth::{largest_joint_change, smooth};
+use choreo_tween::smooth::{fastest_root_speed, largest_joint_change, root_speed_quantile, smooth};
 use choreo_tween::{TweenOptions, TweenRequest, Tweener};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -267,12 +267,6 @@ fn longest_hold_s(clip: &Clip) -> f64 {
     longest as f64 * clip.frame_time
 }
 
-/// The root's horizontal speed from frame `i - 1` to `i` (units a second).
-fn root_speed(clip: &Clip, i: usize) -> f64 {
-    let step = clip.poses[i].root_position - clip.poses[i - 1].root_position;
-    step.with_y(0.0).length() / clip.frame_time
-}
-
 #[test]
 fn smoothing_a_variation_brings_every_boundary_within_the_corpus_p99_even_at_the_ends() {
     let dir = choreo_motion::require_mocap!();
@@ -284,12 +278,7 @@ fn smoothing_a_variation_brings_every_boundary_within_the_corpus_p99_even_at_the
         TweenOptions::default(),
     );
     let threshold = tweener.model.frame_change_p99 * source.frame_time;
-    let mut speeds: Vec<f64> = takes
-        .iter()
-        .flat_map(|t| (1..t.frames()).map(move |i| root_speed(t, i)))
-        .collect();
-    speeds.sort_by(f64::total_cmp);
-    let speed_p99 = speeds[speeds.len() * 99 / 100];
+    let speed_p99 = root_speed_quantile(&takes, 0.99);
 
     // Runs: 3 frames first, chunks of 20 in a shuffled order, 2 frames last.
     let chunks = [3, 0, 5, 1, 4, 2].map(|k| 40 + k * 20..60 + k * 20);
@@ -328,13 +317,13 @@ fn smoothing_a_variation_brings_every_boundary_within_the_corpus_p99_even_at_the
                 change.to_degrees(),
                 threshold.to_degrees()
             );
-            let speed = root_speed(&smoothed, i);
-            assert!(
-                speed <= speed_p99,
-                "boundary {}: the root moves {speed:.3} a second at frame {i}, above the corpus p99 {speed_p99:.3}",
-                r.frame
-            );
         }
+        let speed = fastest_root_speed(&smoothed, r);
+        assert!(
+            speed <= speed_p99,
+            "boundary {}: the root moves {speed:.3} a second, above the corpus p99 {speed_p99:.3}",
+            r.frame
+        );
     }
     // The first and last runs are absorbed: the clip still starts and ends on them.
     assert_eq!(smoothed.poses[0], variation.poses[0]);
