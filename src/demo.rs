@@ -295,13 +295,16 @@ pub fn run(args: &DemoArgs) -> Result<()> {
     let before = reports.iter().map(|r| r.before).fold(0.0, f64::max);
     let after = reports.iter().map(|r| r.after).fold(0.0, f64::max);
     let within = reports.iter().filter(|r| r.after <= r.threshold).count();
+    let merged: usize = reports.iter().map(|r| r.merged.len()).sum();
+    let left = boundaries.len() - reports.len() - merged;
     println!(
-        "{}: {} move units, variation of {} frames ({:.1} s) with {} boundaries",
+        "{}: {} move units, variation of {} frames ({:.1} s) with {} boundaries (as `choreo vary --report` counts them): {} smoothed by one tween each, {merged} merged into an earlier one's tween, {left} left as they are (no jump a tween would soften)",
         args.piece,
         units.len(),
         raw.frames(),
         raw.duration_s(),
-        boundaries.len()
+        boundaries.len(),
+        reports.len(),
     );
     println!(
         "model: {} postures from {} other pieces at {} Hz; corpus p99 per-frame change {:.2} degrees",
@@ -317,6 +320,21 @@ pub fn run(args: &DemoArgs) -> Result<()> {
         after.to_degrees(),
         after / threshold,
         reports.len()
+    );
+    let speed_p99 = choreo_tween::smooth::root_speed_quantile(&corpus, 0.99);
+    let fastest = reports
+        .iter()
+        .map(|r| choreo_tween::smooth::fastest_root_speed(&smoothed, r))
+        .fold(0.0, f64::max);
+    println!(
+        "root's horizontal speed across the boundaries: at most {fastest:.3} units/s (corpus p99 {speed_p99:.3})"
+    );
+    let hold = |clip: &Clip| choreo_eval::dance::longest_hold_s(&clip.poses, clip.frame_time, 0.25);
+    println!(
+        "longest held pose (no joint above 0.25 rad/s): smoothed {:.2} s, variation {:.2} s, source {:.2} s",
+        hold(&smoothed),
+        hold(&raw),
+        hold(&source)
     );
     println!(
         "{} files in {}",

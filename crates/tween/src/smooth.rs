@@ -10,25 +10,6 @@ use choreo_motion::{Clip, Pose};
 /// The most frames a window grows to on each side when its size is free.
 pub const MAX_HALF_WINDOW: usize = 45;
 
-/// The half-window sizes a free window tries in turn, each about a quarter more than
-/// the one before (every size from 2 to 45 would tween up to 44 times a boundary).
-pub const FREE_HALF_WINDOWS: [usize; 14] = [
-    2,
-    3,
-    4,
-    5,
-    6,
-    8,
-    10,
-    12,
-    15,
-    19,
-    24,
-    30,
-    37,
-    MAX_HALF_WINDOW,
-];
-
 /// One boundary's jump before and after.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct BoundaryReport {
@@ -172,7 +153,7 @@ pub fn smooth_with(
         let next = boundaries.get(i + 1).copied();
         let sizes: Vec<usize> = match half_window {
             Some(k) => vec![k.max(1)],
-            None => FREE_HALF_WINDOWS.to_vec(),
+            None => (2..=MAX_HALF_WINDOW).collect(),
         };
         let mut best: Option<(f64, usize, usize, Vec<Pose>)> = None;
         for k in sizes {
