@@ -19,6 +19,7 @@ use crate::skeleton::{Channel, Joint, Skeleton};
 use glam::{DQuat, DVec3};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
+use std::str::SplitWhitespace;
 
 /// The frame rate AMC files are read at unless told otherwise (the CMU capture rate).
 pub const DEFAULT_AMC_FPS: f64 = 120.0;
@@ -427,289 +428,415 @@ struct BoneDraft {
     begin_line: usize,
 }
 
-/// Parses ASF text; `path` names the file in errors.
-pub fn parse_asf(text: &str, path: &Path) -> Result<Asf> {
-    let mut parser = AsfParser { path, line: 1 };
-    if text.trim().is_empty() {
-        return Err(parser.error("an ASF skeleton (the file is empty)"));
+/// The `:keyword` section an ASF line belongs to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum AsfSection {
+    /// Before the first keyword, or in a section whose lines are not read
+    /// (`:name`, `:version`, `:documentation`, unknown ones).
+    Unread,
+    Units,
+    Root,
+    BoneData,
+    Hierarchy,
+}
+
+impl AsfSection {
+    /// The section a `:keyword` line opens (`keyword` in lower case, without the colon).
+    fn opened_by(keyword: &str) -> AsfSection {
+        match keyword {
+            "units" => AsfSection::Units,
+            "root" => AsfSection::Root,
+            "bonedata" => AsfSection::BoneData,
+            "hierarchy" => AsfSection::Hierarchy,
+            _ => AsfSection::Unread,
+        }
     }
-    let mut section = String::new();
-    let mut name = String::new();
-    let mut units = Units {
-        mass: 1.0,
-        length: 1.0,
-        angle: AngleUnit::Degrees,
-    };
-    let mut root: Option<Root> = None;
-    let root_draft = Root {
+}
+
+/// The root before its lines are read: no dofs, XYZ, at the origin.
+fn unread_root() -> Root {
+    Root {
         order: Vec::new(),
         axis_order: [0, 1, 2],
         position: DVec3::ZERO,
         orientation: DVec3::ZERO,
-    };
-    let mut root_orientation_raw = DVec3::ZERO;
-    let mut bones: Vec<Bone> = Vec::new();
-    let mut bone_axis_raw: Vec<DVec3> = Vec::new();
-    let mut limits_raw: Vec<Vec<f64>> = Vec::new();
-    let mut draft: Option<BoneDraft> = None;
-    let mut in_limits = false;
-    let mut hierarchy_open = false;
-    let mut hierarchy_done = false;
-    let mut parents: Vec<Option<Option<usize>>> = Vec::new();
-    let mut index_of: HashMap<String, usize> = HashMap::new();
+    }
+}
 
-    for (line_number, line) in content_lines(text) {
-        parser.line = line_number;
-        let mut words = line.split_whitespace();
-        let Some(first) = words.next() else { continue };
-        if let Some(keyword) = first.strip_prefix(':') {
-            if draft.is_some() {
-                return Err(parser.error("'end' closing the bone before the next section"));
-            }
-            section = keyword.to_ascii_lowercase();
-            match section.as_str() {
-                "name" => name = words.collect::<Vec<_>>().join(" "),
-                "root" => root = Some(root_draft.clone()),
-                "hierarchy" => parents = vec![None; bones.len()],
-                _ => {}
-            }
-            continue;
+/// What has been read of an ASF file: one method per section, then [`AsfReader::finish`].
+/// Angles are kept as written until the end, since `:units` may come after them.
+struct AsfReader<'a> {
+    at: AsfParser<'a>,
+    section: AsfSection,
+    name: String,
+    units: Units,
+    root: Option<Root>,
+    root_orientation_raw: DVec3,
+    bones: Vec<Bone>,
+    bone_axis_raw: Vec<DVec3>,
+    limits_raw: Vec<Vec<f64>>,
+    /// The bone between its `begin` and `end`.
+    draft: Option<BoneDraft>,
+    /// Whether the previous line was a bone's `limits` (continued by `(min max)` lines).
+    in_limits: bool,
+    hierarchy_open: bool,
+    hierarchy_done: bool,
+    /// Per bone: `None` until :hierarchy names it, then its parent (`None` for the root).
+    parents: Vec<Option<Option<usize>>>,
+    index_of: HashMap<String, usize>,
+}
+
+impl<'a> AsfReader<'a> {
+    fn new(path: &'a Path) -> Self {
+        AsfReader {
+            at: AsfParser { path, line: 1 },
+            section: AsfSection::Unread,
+            name: String::new(),
+            units: Units {
+                mass: 1.0,
+                length: 1.0,
+                angle: AngleUnit::Degrees,
+            },
+            root: None,
+            root_orientation_raw: DVec3::ZERO,
+            bones: Vec::new(),
+            bone_axis_raw: Vec::new(),
+            limits_raw: Vec::new(),
+            draft: None,
+            in_limits: false,
+            hierarchy_open: false,
+            hierarchy_done: false,
+            parents: Vec::new(),
+            index_of: HashMap::new(),
         }
-        match section.as_str() {
-            "units" => {
-                let value = words.next();
-                match first.to_ascii_lowercase().as_str() {
-                    "mass" => units.mass = parser.number(value, "a mass unit")?,
-                    "length" => {
-                        units.length = parser.number(value, "a length scale")?;
-                        if units.length <= 0.0 {
-                            return Err(parser.error(format!(
-                                "a positive length scale, found {}",
-                                units.length
-                            )));
-                        }
-                    }
-                    "angle" => {
-                        units.angle = match value.map(|v| v.to_ascii_lowercase()).as_deref() {
-                            Some("deg") | Some("degrees") => AngleUnit::Degrees,
-                            Some("rad") | Some("radians") => AngleUnit::Radians,
-                            _ => return Err(parser.error("'angle deg' or 'angle rad'")),
-                        }
-                    }
-                    _ => {}
+    }
+
+    /// A `:keyword` line: closes the section before it and opens the next.
+    fn open_section(&mut self, keyword: &str, words: SplitWhitespace<'_>) -> Result<()> {
+        if self.draft.is_some() {
+            return Err(self
+                .at
+                .error("'end' closing the bone before the next section"));
+        }
+        let keyword = keyword.to_ascii_lowercase();
+        match keyword.as_str() {
+            "name" => self.name = words.collect::<Vec<_>>().join(" "),
+            "root" => self.root = Some(unread_root()),
+            "hierarchy" => self.parents = vec![None; self.bones.len()],
+            _ => {}
+        }
+        self.section = AsfSection::opened_by(&keyword);
+        Ok(())
+    }
+
+    /// A line inside the current section, whose first word is `first`.
+    fn read_line<'t>(&mut self, first: &'t str, words: SplitWhitespace<'t>) -> Result<()> {
+        match self.section {
+            AsfSection::Unread => Ok(()),
+            AsfSection::Units => self.units_line(first, words),
+            AsfSection::Root => self.root_line(first, words),
+            AsfSection::BoneData => self.bone_line(first, words),
+            AsfSection::Hierarchy => self.hierarchy_line(first, words),
+        }
+    }
+
+    fn units_line(&mut self, first: &str, mut words: SplitWhitespace<'_>) -> Result<()> {
+        let value = words.next();
+        match first.to_ascii_lowercase().as_str() {
+            "mass" => self.units.mass = self.at.number(value, "a mass unit")?,
+            "length" => {
+                self.units.length = self.at.number(value, "a length scale")?;
+                if self.units.length <= 0.0 {
+                    return Err(self.at.error(format!(
+                        "a positive length scale, found {}",
+                        self.units.length
+                    )));
                 }
             }
-            "root" => {
-                let root = root.get_or_insert_with(|| root_draft.clone());
-                match first.to_ascii_lowercase().as_str() {
-                    "order" => {
-                        let mut order = Vec::new();
-                        for word in words {
-                            let dof = Dof::parse(word).ok_or_else(|| {
-                                parser.error(format!(
-                                    "a root dof (TX TY TZ RX RY RZ), found '{word}'"
-                                ))
-                            })?;
-                            if order.contains(&dof) {
-                                return Err(parser.error(format!(
-                                    "each root dof once, found a second '{word}'"
-                                )));
-                            }
-                            order.push(dof);
-                        }
-                        root.order = order;
-                    }
-                    "axis" => {
-                        let word = words.next().unwrap_or("");
-                        root.axis_order = axis_order(word).ok_or_else(|| {
-                            parser.error(format!("a root axis order like XYZ, found '{word}'"))
-                        })?;
-                    }
-                    "position" => {
-                        root.position = parser.vec3(&mut words, "a root position coordinate")?
-                    }
-                    "orientation" => {
-                        root_orientation_raw =
-                            parser.vec3(&mut words, "a root orientation angle")?;
-                    }
-                    other => {
-                        return Err(parser.error(format!(
-                            "order, axis, position or orientation in :root, found '{other}'"
-                        )))
-                    }
-                }
-            }
-            "bonedata" => {
-                let keyword = first.to_ascii_lowercase();
-                if keyword == "begin" {
-                    if draft.is_some() {
-                        return Err(parser.error("'end' before the next 'begin'"));
-                    }
-                    draft = Some(BoneDraft {
-                        begin_line: line_number,
-                        ..BoneDraft::default()
-                    });
-                    in_limits = false;
-                    continue;
-                }
-                let Some(bone) = draft.as_mut() else {
-                    return Err(parser.error(format!("'begin' opening a bone, found '{first}'")));
-                };
-                if in_limits && first.starts_with('(') {
-                    for word in std::iter::once(first).chain(words) {
-                        for part in word.split(['(', ')', ',']).filter(|p| !p.is_empty()) {
-                            bone.limits.push(parser.limit(part)?);
-                        }
-                    }
-                    continue;
-                }
-                in_limits = false;
-                match keyword.as_str() {
-                    "id" | "bodymass" | "cofmass" => {}
-                    "name" => {
-                        let bone_name = words
-                            .next()
-                            .ok_or_else(|| parser.error("a bone name after 'name'"))?;
-                        if bone_name.eq_ignore_ascii_case("root") {
-                            return Err(parser.error("a bone name other than 'root'"));
-                        }
-                        bone.name = Some(bone_name.to_string());
-                    }
-                    "direction" => bone.direction = Some(parser.vec3(&mut words, "a direction component")?),
-                    "length" => {
-                        let length = parser.number(words.next(), "a bone length")?;
-                        if length < 0.0 {
-                            return Err(parser.error(format!("a bone length of 0 or more, found {length}")));
-                        }
-                        bone.length = Some(length);
-                    }
-                    "axis" => {
-                        let angles = parser.vec3(&mut words, "an axis angle")?;
-                        let word = words.next().unwrap_or("");
-                        let order = axis_order(word)
-                            .ok_or_else(|| parser.error(format!("an axis order like XYZ after the axis angles, found '{word}'")))?;
-                        bone.axis = Some((angles, order));
-                    }
-                    "dof" => {
-                        for word in words {
-                            let dof = Dof::parse(word)
-                                .filter(|d| d.is_rotation())
-                                .ok_or_else(|| parser.error(format!("a rotational dof (rx, ry, rz), found '{word}' (bone translation dofs are not supported)")))?;
-                            if bone.dofs.contains(&dof) {
-                                return Err(parser.error(format!("each dof once, found a second '{word}'")));
-                            }
-                            bone.dofs.push(dof);
-                        }
-                    }
-                    "limits" => {
-                        in_limits = true;
-                        for word in words {
-                            for part in word.split(['(', ')', ',']).filter(|p| !p.is_empty()) {
-                                bone.limits.push(parser.limit(part)?);
-                            }
-                        }
-                    }
-                    "end" => {
-                        let Some(done) = draft.take() else { continue };
-                        let fail = |what: &str| MotionError::parse(path, Some(done.begin_line), format!("{what} in the bone that begins here"));
-                        let bone_name = done.name.ok_or_else(|| fail("a name"))?;
-                        if index_of.contains_key(&bone_name) {
-                            return Err(MotionError::parse(path, Some(done.begin_line), format!("a unique bone name, found a second '{bone_name}'")));
-                        }
-                        let direction = done.direction.ok_or_else(|| fail("a direction"))?;
-                        let length = done.length.ok_or_else(|| fail("a length"))?;
-                        // The bone becomes a BVH offset, which readers bound like any number.
-                        if (direction * length).abs().max_element() > MAX_MAGNITUDE {
-                            return Err(fail(&format!("a bone vector (direction * length) within {MAX_MAGNITUDE:e}")));
-                        }
-                        let (axis, axis_order) = done.axis.ok_or_else(|| fail("an axis"))?;
-                        if !done.limits.is_empty() && done.limits.len() != 2 * done.dofs.len() {
-                            return Err(parser.error(format!(
-                                "one (min max) limit per dof in bone '{bone_name}': {} dofs, {} numbers",
-                                done.dofs.len(),
-                                done.limits.len()
-                            )));
-                        }
-                        index_of.insert(bone_name.clone(), bones.len());
-                        bone_axis_raw.push(axis);
-                        limits_raw.push(done.limits);
-                        bones.push(Bone {
-                            name: bone_name,
-                            direction,
-                            length,
-                            axis: DVec3::ZERO,
-                            axis_order,
-                            dofs: done.dofs,
-                            limits: Vec::new(),
-                            parent: None,
-                        });
-                    }
-                    other => return Err(parser.error(format!("a bone field (id, name, direction, length, axis, dof, limits, end), found '{other}'"))),
-                }
-            }
-            "hierarchy" => {
-                let keyword = first.to_ascii_lowercase();
-                if keyword == "begin" {
-                    hierarchy_open = true;
-                    continue;
-                }
-                if keyword == "end" {
-                    hierarchy_open = false;
-                    hierarchy_done = true;
-                    continue;
-                }
-                if !hierarchy_open {
-                    return Err(
-                        parser.error(format!("'begin' opening the hierarchy, found '{first}'"))
-                    );
-                }
-                let parent = if first.eq_ignore_ascii_case("root") {
-                    None
-                } else {
-                    Some(*index_of.get(first).ok_or_else(|| {
-                        parser.error(format!("a bone defined in :bonedata, found '{first}'"))
-                    })?)
-                };
-                for child in words {
-                    let child_index = *index_of.get(child).ok_or_else(|| {
-                        parser.error(format!("a bone defined in :bonedata, found '{child}'"))
-                    })?;
-                    if parents[child_index].is_some() {
-                        return Err(
-                            parser.error(format!("one parent for bone '{child}', found a second"))
-                        );
-                    }
-                    parents[child_index] = Some(parent);
+            "angle" => {
+                self.units.angle = match value.map(|v| v.to_ascii_lowercase()).as_deref() {
+                    Some("deg") | Some("degrees") => AngleUnit::Degrees,
+                    Some("rad") | Some("radians") => AngleUnit::Radians,
+                    _ => return Err(self.at.error("'angle deg' or 'angle rad'")),
                 }
             }
             _ => {}
         }
+        Ok(())
     }
-    if draft.is_some() {
-        return Err(parser.error("'end' closing the last bone (the file is truncated)"));
+
+    fn root_line(&mut self, first: &str, mut words: SplitWhitespace<'_>) -> Result<()> {
+        let at = &self.at;
+        let root = self.root.get_or_insert_with(unread_root);
+        match first.to_ascii_lowercase().as_str() {
+            "order" => {
+                let mut order = Vec::new();
+                for word in words {
+                    let dof = Dof::parse(word).ok_or_else(|| {
+                        at.error(format!("a root dof (TX TY TZ RX RY RZ), found '{word}'"))
+                    })?;
+                    if order.contains(&dof) {
+                        return Err(
+                            at.error(format!("each root dof once, found a second '{word}'"))
+                        );
+                    }
+                    order.push(dof);
+                }
+                root.order = order;
+            }
+            "axis" => {
+                let word = words.next().unwrap_or("");
+                root.axis_order = axis_order(word).ok_or_else(|| {
+                    at.error(format!("a root axis order like XYZ, found '{word}'"))
+                })?;
+            }
+            "position" => root.position = at.vec3(&mut words, "a root position coordinate")?,
+            "orientation" => {
+                self.root_orientation_raw = at.vec3(&mut words, "a root orientation angle")?;
+            }
+            other => {
+                return Err(at.error(format!(
+                    "order, axis, position or orientation in :root, found '{other}'"
+                )))
+            }
+        }
+        Ok(())
     }
-    let mut root = root.ok_or_else(|| parser.error("a :root section"))?;
-    if root.order.is_empty() {
-        return Err(parser.error("an 'order' line in :root"));
+
+    fn bone_line<'t>(&mut self, first: &'t str, mut words: SplitWhitespace<'t>) -> Result<()> {
+        let keyword = first.to_ascii_lowercase();
+        if keyword == "begin" {
+            if self.draft.is_some() {
+                return Err(self.at.error("'end' before the next 'begin'"));
+            }
+            self.draft = Some(BoneDraft {
+                begin_line: self.at.line,
+                ..BoneDraft::default()
+            });
+            self.in_limits = false;
+            return Ok(());
+        }
+        let at = &self.at;
+        let Some(bone) = self.draft.as_mut() else {
+            return Err(at.error(format!("'begin' opening a bone, found '{first}'")));
+        };
+        if self.in_limits && first.starts_with('(') {
+            for word in std::iter::once(first).chain(words) {
+                for part in word.split(['(', ')', ',']).filter(|p| !p.is_empty()) {
+                    bone.limits.push(at.limit(part)?);
+                }
+            }
+            return Ok(());
+        }
+        self.in_limits = false;
+        match keyword.as_str() {
+            "id" | "bodymass" | "cofmass" => {}
+            "name" => {
+                let bone_name = words
+                    .next()
+                    .ok_or_else(|| at.error("a bone name after 'name'"))?;
+                if bone_name.eq_ignore_ascii_case("root") {
+                    return Err(at.error("a bone name other than 'root'"));
+                }
+                bone.name = Some(bone_name.to_string());
+            }
+            "direction" => bone.direction = Some(at.vec3(&mut words, "a direction component")?),
+            "length" => {
+                let length = at.number(words.next(), "a bone length")?;
+                if length < 0.0 {
+                    return Err(at.error(format!("a bone length of 0 or more, found {length}")));
+                }
+                bone.length = Some(length);
+            }
+            "axis" => {
+                let angles = at.vec3(&mut words, "an axis angle")?;
+                let word = words.next().unwrap_or("");
+                let order = axis_order(word).ok_or_else(|| {
+                    at.error(format!(
+                        "an axis order like XYZ after the axis angles, found '{word}'"
+                    ))
+                })?;
+                bone.axis = Some((angles, order));
+            }
+            "dof" => {
+                for word in words {
+                    let dof = Dof::parse(word)
+                        .filter(|d| d.is_rotation())
+                        .ok_or_else(|| {
+                            at.error(format!(
+                                "a rotational dof (rx, ry, rz), found '{word}' \
+                                 (bone translation dofs are not supported)"
+                            ))
+                        })?;
+                    if bone.dofs.contains(&dof) {
+                        return Err(at.error(format!("each dof once, found a second '{word}'")));
+                    }
+                    bone.dofs.push(dof);
+                }
+            }
+            "limits" => {
+                self.in_limits = true;
+                for word in words {
+                    for part in word.split(['(', ')', ',']).filter(|p| !p.is_empty()) {
+                        bone.limits.push(at.limit(part)?);
+                    }
+                }
+            }
+            "end" => return self.end_bone(),
+            other => {
+                return Err(at.error(format!(
+                    "a bone field (id, name, direction, length, axis, dof, limits, end), \
+                     found '{other}'"
+                )))
+            }
+        }
+        Ok(())
     }
-    if !hierarchy_done {
-        return Err(parser.error("a :hierarchy section closed by 'end' (the file is truncated)"));
+
+    /// A bone's `end`: checks the draft and adds the bone.
+    fn end_bone(&mut self) -> Result<()> {
+        let Some(done) = self.draft.take() else {
+            return Ok(());
+        };
+        let path = self.at.path;
+        let fail = |what: &str| {
+            MotionError::parse(
+                path,
+                Some(done.begin_line),
+                format!("{what} in the bone that begins here"),
+            )
+        };
+        let bone_name = done.name.clone().ok_or_else(|| fail("a name"))?;
+        if self.index_of.contains_key(&bone_name) {
+            return Err(MotionError::parse(
+                path,
+                Some(done.begin_line),
+                format!("a unique bone name, found a second '{bone_name}'"),
+            ));
+        }
+        let direction = done.direction.ok_or_else(|| fail("a direction"))?;
+        let length = done.length.ok_or_else(|| fail("a length"))?;
+        // The bone becomes a BVH offset, which readers bound like any number.
+        if (direction * length).abs().max_element() > MAX_MAGNITUDE {
+            return Err(fail(&format!(
+                "a bone vector (direction * length) within {MAX_MAGNITUDE:e}"
+            )));
+        }
+        let (axis, axis_order) = done.axis.ok_or_else(|| fail("an axis"))?;
+        if !done.limits.is_empty() && done.limits.len() != 2 * done.dofs.len() {
+            return Err(self.at.error(format!(
+                "one (min max) limit per dof in bone '{bone_name}': {} dofs, {} numbers",
+                done.dofs.len(),
+                done.limits.len()
+            )));
+        }
+        self.index_of.insert(bone_name.clone(), self.bones.len());
+        self.bone_axis_raw.push(axis);
+        self.limits_raw.push(done.limits);
+        self.bones.push(Bone {
+            name: bone_name,
+            direction,
+            length,
+            axis: DVec3::ZERO,
+            axis_order,
+            dofs: done.dofs,
+            limits: Vec::new(),
+            parent: None,
+        });
+        Ok(())
     }
-    let angle = units.angle;
-    root.orientation = root_orientation_raw.map(|a| angle.to_radians(a));
-    for (index, bone) in bones.iter_mut().enumerate() {
-        bone.axis = bone_axis_raw[index].map(|a| angle.to_radians(a));
-        bone.limits = limits_raw[index]
-            .chunks(2)
-            .map(|pair| (angle.to_radians(pair[0]), angle.to_radians(pair[1])))
-            .collect();
-        // A bone defined after :hierarchy is not in it.
-        bone.parent = parents.get(index).copied().flatten().ok_or_else(|| {
-            MotionError::parse(path, None, format!("bone '{}' in :hierarchy", bone.name))
-        })?;
+
+    fn hierarchy_line(&mut self, first: &str, words: SplitWhitespace<'_>) -> Result<()> {
+        let keyword = first.to_ascii_lowercase();
+        if keyword == "begin" {
+            self.hierarchy_open = true;
+            return Ok(());
+        }
+        if keyword == "end" {
+            self.hierarchy_open = false;
+            self.hierarchy_done = true;
+            return Ok(());
+        }
+        let at = &self.at;
+        if !self.hierarchy_open {
+            return Err(at.error(format!("'begin' opening the hierarchy, found '{first}'")));
+        }
+        let bone_index = |name: &str| {
+            self.index_of
+                .get(name)
+                .copied()
+                .ok_or_else(|| at.error(format!("a bone defined in :bonedata, found '{name}'")))
+        };
+        let parent = if first.eq_ignore_ascii_case("root") {
+            None
+        } else {
+            Some(bone_index(first)?)
+        };
+        for child in words {
+            let child_index = bone_index(child)?;
+            if self.parents[child_index].is_some() {
+                return Err(at.error(format!("one parent for bone '{child}', found a second")));
+            }
+            self.parents[child_index] = Some(parent);
+        }
+        Ok(())
     }
-    // Every bone must reach the root (no cycles).
-    for (index, bone) in bones.iter().enumerate() {
+
+    /// The end of the file: checks that nothing is left open or missing, converts the
+    /// angles to radians and links the bones to their parents.
+    fn finish(self) -> Result<Asf> {
+        let AsfReader {
+            at,
+            name,
+            units,
+            root,
+            root_orientation_raw,
+            mut bones,
+            bone_axis_raw,
+            limits_raw,
+            draft,
+            hierarchy_done,
+            parents,
+            ..
+        } = self;
+        let path = at.path;
+        if draft.is_some() {
+            return Err(at.error("'end' closing the last bone (the file is truncated)"));
+        }
+        let mut root = root.ok_or_else(|| at.error("a :root section"))?;
+        if root.order.is_empty() {
+            return Err(at.error("an 'order' line in :root"));
+        }
+        if !hierarchy_done {
+            return Err(at.error("a :hierarchy section closed by 'end' (the file is truncated)"));
+        }
+        let angle = units.angle;
+        root.orientation = root_orientation_raw.map(|a| angle.to_radians(a));
+        for (index, bone) in bones.iter_mut().enumerate() {
+            bone.axis = bone_axis_raw[index].map(|a| angle.to_radians(a));
+            bone.limits = limits_raw[index]
+                .chunks(2)
+                .map(|pair| (angle.to_radians(pair[0]), angle.to_radians(pair[1])))
+                .collect();
+            // A bone defined after :hierarchy is not in it.
+            bone.parent = parents.get(index).copied().flatten().ok_or_else(|| {
+                MotionError::parse(path, None, format!("bone '{}' in :hierarchy", bone.name))
+            })?;
+        }
+        check_reaches_root(&bones, path)?;
+        Ok(Asf {
+            path: path.to_path_buf(),
+            name,
+            units,
+            root,
+            bones,
+        })
+    }
+}
+
+/// Every bone must reach the root (no cycles).
+fn check_reaches_root(bones: &[Bone], path: &Path) -> Result<()> {
+    for bone in bones {
         let mut steps = 0;
         let mut current = bone.parent;
         while let Some(parent) = current {
@@ -718,22 +845,31 @@ pub fn parse_asf(text: &str, path: &Path) -> Result<Asf> {
                 return Err(MotionError::parse(
                     path,
                     None,
-                    format!(
-                        "a tree in :hierarchy (bone '{}' is in a cycle)",
-                        bones[index].name
-                    ),
+                    format!("a tree in :hierarchy (bone '{}' is in a cycle)", bone.name),
                 ));
             }
             current = bones[parent].parent;
         }
     }
-    Ok(Asf {
-        path: path.to_path_buf(),
-        name,
-        units,
-        root,
-        bones,
-    })
+    Ok(())
+}
+
+/// Parses ASF text; `path` names the file in errors.
+pub fn parse_asf(text: &str, path: &Path) -> Result<Asf> {
+    let mut reader = AsfReader::new(path);
+    if text.trim().is_empty() {
+        return Err(reader.at.error("an ASF skeleton (the file is empty)"));
+    }
+    for (line_number, line) in content_lines(text) {
+        reader.at.line = line_number;
+        let mut words = line.split_whitespace();
+        let Some(first) = words.next() else { continue };
+        match first.strip_prefix(':') {
+            Some(keyword) => reader.open_section(keyword, words)?,
+            None => reader.read_line(first, words)?,
+        }
+    }
+    reader.finish()
 }
 
 /// Parses AMC text against its skeleton; `path` names the file in errors.
