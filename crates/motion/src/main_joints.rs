@@ -7,6 +7,12 @@
 //! simply has fewer main joints; a role's child then hangs from its nearest kept
 //! ancestor.
 
+mod map;
+
+#[cfg(test)]
+pub(crate) use map::role_name;
+pub use map::{main_joint_map, normalise_name, NormalisedName};
+
 /// One canonical role: its name and the role it hangs from in the full set.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct MainJoint {

@@ -43,8 +43,8 @@
 
 use crate::clip::{forward_kinematics, Clip};
 use crate::error::{MotionError, Result};
+use crate::main_joints::main_joint_map;
 use crate::quat;
-use crate::reduce::main_joint_map;
 use glam::{DQuat, DVec3};
 use std::ops::Range;
 

@@ -163,6 +163,76 @@ impl Skeleton {
         children
     }
 
+    /// The rest-pose translation from `ancestor` (a proper ancestor, or `None` for the
+    /// world) to `joint`: the sum of the offsets along the path.
+    pub fn offset_from(&self, ancestor: Option<usize>, joint: usize) -> DVec3 {
+        let mut sum = DVec3::ZERO;
+        let mut current = Some(joint);
+        while let Some(c) = current {
+            if Some(c) == ancestor {
+                break;
+            }
+            sum += self.joints[c].offset;
+            current = self.joints[c].parent;
+        }
+        sum
+    }
+
+    /// Whether `ancestor` is a proper ancestor of `joint`.
+    pub fn is_ancestor(&self, ancestor: usize, joint: usize) -> bool {
+        let mut current = self.joints[joint].parent;
+        while let Some(c) = current {
+            if c == ancestor {
+                return true;
+            }
+            current = self.joints[c].parent;
+        }
+        false
+    }
+
+    pub fn is_ancestor_or_self(&self, ancestor: usize, joint: usize) -> bool {
+        ancestor == joint || self.is_ancestor(ancestor, joint)
+    }
+
+    /// The lowest common ancestor (or self) of the joints; `None` for no joints.
+    pub fn common_ancestor(&self, joints: &[usize]) -> Option<usize> {
+        let (&first, rest) = joints.split_first()?;
+        let mut candidate = first;
+        for &joint in rest {
+            while !self.is_ancestor_or_self(candidate, joint) {
+                candidate = self.joints[candidate].parent?;
+            }
+        }
+        Some(candidate)
+    }
+
+    /// The joints strictly between `top` and `bottom` (`top` an ancestor of `bottom`),
+    /// top first.
+    pub fn path_between(&self, top: usize, bottom: usize) -> Vec<usize> {
+        let mut path = Vec::new();
+        let mut current = self.joints[bottom].parent;
+        while let Some(c) = current {
+            if c == top {
+                break;
+            }
+            path.push(c);
+            current = self.joints[c].parent;
+        }
+        path.reverse();
+        path
+    }
+
+    /// Each joint's number of ancestors (0 for the root).
+    pub fn depths(&self) -> Vec<usize> {
+        let mut depth = vec![0; self.joints.len()];
+        for (index, joint) in self.joints.iter().enumerate() {
+            if let Some(parent) = joint.parent {
+                depth[index] = depth[parent] + 1;
+            }
+        }
+        depth
+    }
+
     /// Whether any joint other than the root carries position channels.
     pub fn has_joint_translations(&self) -> bool {
         self.joints

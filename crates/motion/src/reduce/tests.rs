@@ -3,6 +3,7 @@
 
 use super::*;
 use crate::clip::global_positions;
+use crate::main_joints::{main_joint_map, normalise_name, role_name, Side, MAIN_JOINTS};
 use crate::quat;
 
 const ZXY: [Channel; 3] = [Channel::Zrotation, Channel::Xrotation, Channel::Yrotation];
