@@ -414,7 +414,7 @@ fn angle_figure(
     reports: &[BoundaryReport],
     piece: &str,
 ) -> AngleTracesFigure {
-    let joints = raw.skeleton.joints.len();
+    let joints = raw.skeleton.joints().len();
     let mut jump = vec![0.0f64; joints];
     for r in reports {
         let (a, b) = (&raw.poses[r.frame - 1], &raw.poses[r.frame]);
@@ -431,7 +431,7 @@ fn angle_figure(
             let mut curves = angle_curves(raw, joint, CurveKind::Raw);
             curves.extend(angle_curves(smoothed, joint, CurveKind::Smoothed));
             AnglePanel {
-                joint: raw.skeleton.joints[joint].name.clone(),
+                joint: raw.skeleton.joints()[joint].name.clone(),
                 curves,
             }
         })

@@ -402,7 +402,7 @@ fn angles(args: PlotAnglesArgs) -> Result<()> {
                 roles = main_joint_map(&clip.skeleton)
                     .map(|map| {
                         map.into_iter()
-                            .map(|(role, j)| (clip.skeleton.joints[j].name.clone(), role))
+                            .map(|(role, j)| (clip.skeleton.joints()[j].name.clone(), role))
                             .collect()
                     })
                     .unwrap_or_default();
@@ -437,7 +437,7 @@ fn angles(args: PlotAnglesArgs) -> Result<()> {
             .with_context(|| {
                 let names: Vec<&str> = clip
                     .skeleton
-                    .joints
+                    .joints()
                     .iter()
                     .map(|j| j.name.as_str())
                     .collect();

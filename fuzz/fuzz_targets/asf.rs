@@ -16,7 +16,7 @@ fuzz_target!(|data: &[u8]| {
         return;
     };
     let (skeleton, _) = asf.skeleton();
-    if let Err(problem) = Skeleton::new(skeleton.joints.clone()) {
+    if let Err(problem) = Skeleton::new(skeleton.joints().to_vec()) {
         panic!("the ASF gives an invalid skeleton: {problem}");
     }
     // One frame at rest: every AMC of this skeleton reduces to this shape.

@@ -122,7 +122,7 @@ fn max_error(
 ) -> f64 {
     let joints: Vec<usize> = written
         .skeleton
-        .joints
+        .joints()
         .iter()
         .map(|j| source_of(&j.name))
         .collect();
@@ -152,7 +152,7 @@ fn joints_main_reduces_the_100_joint_export_keeping_positions() {
     let roles: Vec<&str> = choreo_motion::MAIN_JOINTS.iter().map(|r| r.name).collect();
     let names: Vec<&str> = written
         .skeleton
-        .joints
+        .joints()
         .iter()
         .map(|j| j.name.as_str())
         .collect();
@@ -205,7 +205,7 @@ fn joints_list_keeps_the_named_joints() {
     );
     let names: Vec<&str> = written
         .skeleton
-        .joints
+        .joints()
         .iter()
         .map(|j| j.name.as_str())
         .collect();

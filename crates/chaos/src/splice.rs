@@ -244,9 +244,9 @@ pub const MAX_REST_DIFFERENCE_DEG: f64 = 15.0;
 fn rest_pose_difference(first: &Clip, other: &Clip) -> Option<String> {
     first
         .skeleton
-        .joints
+        .joints()
         .iter()
-        .zip(&other.skeleton.joints)
+        .zip(other.skeleton.joints())
         .skip(1)
         .find_map(|(a, b)| {
             let (a_dir, b_dir) = (a.offset.try_normalize()?, b.offset.try_normalize()?);

@@ -61,7 +61,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     vec![(0, cell_h as i32 - 12), (cell_w as i32, cell_h as i32 - 12)],
                     BLACK.mix(0.3),
                 ))?;
-                for (index, joint) in clip.skeleton.joints.iter().enumerate() {
+                for (index, joint) in clip.skeleton.joints().iter().enumerate() {
                     let colour = match choreo_motion::side_of(&joint.name) {
                         choreo_motion::Side::Left => RED,
                         choreo_motion::Side::Right => BLUE,

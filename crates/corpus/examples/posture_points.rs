@@ -20,12 +20,18 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let world = forward_kinematics(&skeleton, &pose);
         let mut line = format!("{name:28}");
         for &p in points {
-            let end = skeleton.joints[p].end_site.unwrap_or_default();
+            let end = skeleton.joints()[p].end_site.unwrap_or_default();
             let tip = world[p].position + world[p].rotation * end;
             let e = world[p - 1].position;
             line += &format!(
                 " {}: elbow/knee({:.0},{:.0},{:.0}) tip({:.0},{:.0},{:.0})",
-                skeleton.joints[p].name, e.x, e.y, e.z, tip.x, tip.y, tip.z
+                skeleton.joints()[p].name,
+                e.x,
+                e.y,
+                e.z,
+                tip.x,
+                tip.y,
+                tip.z
             );
         }
         println!("{line}");

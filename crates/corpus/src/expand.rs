@@ -376,7 +376,7 @@ impl Solver {
     /// knee's direction as near the given posture as the reach allows.
     fn reach(&self, root: DVec3, rotations: &mut [DQuat], leg: usize, ankle_target: DVec3) {
         let l = LEGS[leg];
-        let hip = root + rotations[0] * self.skeleton.joints[l.hip].offset;
+        let hip = root + rotations[0] * self.skeleton.joints()[l.hip].offset;
         let distance = (ankle_target - hip)
             .length()
             .clamp((THIGH - SHIN).abs() + 1.0, THIGH + SHIN - 1e-9);
@@ -404,7 +404,7 @@ impl Solver {
         height: f64,
     ) {
         let l = LEGS[leg];
-        let hip = root + rotations[0] * self.skeleton.joints[l.hip].offset;
+        let hip = root + rotations[0] * self.skeleton.joints()[l.hip].offset;
         let v = point - hip;
         let length = v.length();
         let drop = hip.y - height;
@@ -456,7 +456,9 @@ impl Solver {
     fn foot_points(&self, root: DVec3, rotations: &[DQuat], leg: usize) -> [DVec3; 3] {
         let world = forward_kinematics(&self.skeleton, &self.pose(root, rotations));
         let l = LEGS[leg];
-        let tip = self.skeleton.joints[l.toe].end_site.unwrap_or(DVec3::ZERO);
+        let tip = self.skeleton.joints()[l.toe]
+            .end_site
+            .unwrap_or(DVec3::ZERO);
         [
             world[l.ankle].position,
             world[l.toe].position,
@@ -548,7 +550,8 @@ impl Solver {
         for leg in 0..2 {
             if let Some((ball, foot, ..)) = targets[leg] {
                 let ankle = ball - foot * FOOT;
-                let v = ankle - (root + rotations[0] * self.skeleton.joints[LEGS[leg].hip].offset);
+                let v =
+                    ankle - (root + rotations[0] * self.skeleton.joints()[LEGS[leg].hip].offset);
                 let horizontal = v.x * v.x + v.z * v.z;
                 if v.length() > reach && horizontal < reach * reach {
                     root.y -= -v.y - (reach * reach - horizontal).sqrt();

@@ -120,7 +120,7 @@ mod tests {
     fn rest_pose_stands_on_the_floor() {
         let skeleton = ballet_skeleton();
         assert_eq!(skeleton.len(), 22);
-        for (joint, role) in skeleton.joints.iter().zip(MAIN_JOINTS) {
+        for (joint, role) in skeleton.joints().iter().zip(MAIN_JOINTS) {
             assert_eq!(joint.name, role.name);
         }
         let mut pose = Pose::rest(&skeleton);

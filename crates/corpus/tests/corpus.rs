@@ -107,7 +107,7 @@ fn no_joint_goes_through_the_floor() {
         for (frame, pose) in clip.poses.iter().enumerate() {
             for (index, transform) in forward_kinematics(&clip.skeleton, pose).iter().enumerate() {
                 let mut points = vec![transform.position];
-                if let Some(end) = clip.skeleton.joints[index].end_site {
+                if let Some(end) = clip.skeleton.joints()[index].end_site {
                     points.push(transform.position + transform.rotation * end);
                 }
                 for p in points {
@@ -116,7 +116,8 @@ fn no_joint_goes_through_the_floor() {
                             p.y,
                             format!(
                                 "{} frame {frame} {}",
-                                clip.name, clip.skeleton.joints[index].name
+                                clip.name,
+                                clip.skeleton.joints()[index].name
                             ),
                         );
                     }

@@ -831,9 +831,11 @@ mod tests {
         }
         // The same glide on a skeleton in metres: the same features.
         let mut metres = clip.clone();
-        for joint in &mut metres.skeleton.joints {
+        let mut joints = metres.skeleton.clone().into_joints();
+        for joint in &mut joints {
             joint.offset *= 0.01;
         }
+        metres.skeleton = Skeleton::new(joints).unwrap();
         for pose in &mut metres.poses {
             pose.root_position *= 0.01;
         }

@@ -312,9 +312,11 @@ mod tests {
         // The same motion in metres instead of centimetres gives the same verdicts.
         let positions = clip.global_positions();
         let in_cm = foot_skating(&positions, &contact);
-        for joint in &mut clip.skeleton.joints {
+        let mut joints = clip.skeleton.clone().into_joints();
+        for joint in &mut joints {
             joint.offset *= 0.01;
         }
+        clip.skeleton = Skeleton::new(joints).unwrap();
         for pose in &mut clip.poses {
             pose.root_position *= 0.01;
         }

@@ -573,7 +573,7 @@ fn check_skeletons(sources: &[Clip], names: &[String], corpus: &[Clip]) -> Resul
         .ok_or_else(|| EvalError::Invalid("expected at least one corpus clip".into()))?
         .skeleton;
     let joint_names = |s: &choreo_motion::Skeleton| -> Vec<String> {
-        s.joints.iter().map(|j| j.name.clone()).collect()
+        s.joints().iter().map(|j| j.name.clone()).collect()
     };
     for (index, clip) in corpus.iter().enumerate() {
         if !clip.skeleton.same_topology(reference)
@@ -993,8 +993,9 @@ mod tests {
         let error = run(&protocol(Vec::new()), std::slice::from_ref(&clip)).unwrap_err();
         assert!(error.to_string().contains("offset"), "{error}");
         assert!(run(&protocol(vec![1.0]), &[]).is_err());
-        let mut other = crate::testing::two_joint_skeleton();
-        other.joints[1].name = "l_hip".into();
+        let mut joints = crate::testing::two_joint_skeleton().into_joints();
+        joints[1].name = "l_hip".into();
+        let other = choreo_motion::Skeleton::new(joints).unwrap();
         let mut elsewhere = clip.clone();
         elsewhere.skeleton = other;
         for pose in &mut elsewhere.poses {

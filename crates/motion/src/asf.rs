@@ -271,7 +271,7 @@ impl Asf {
             });
         }
         // Parents precede children and names are unique by construction.
-        let skeleton = Skeleton { joints };
+        let skeleton = Skeleton::from_parents_first(joints);
         (skeleton, joint_of_bone)
     }
 
@@ -1180,16 +1180,16 @@ shin 0
         assert!((thigh.axis.z - 30f64.to_radians()).abs() < 1e-12);
         assert_eq!(asf.bones[0].parent, None);
         let (skeleton, joint_of_bone) = asf.skeleton();
-        let names: Vec<&str> = skeleton.joints.iter().map(|j| j.name.as_str()).collect();
+        let names: Vec<&str> = skeleton.joints().iter().map(|j| j.name.as_str()).collect();
         assert_eq!(names, ["root", "hip", "thigh", "shin"]);
         assert_eq!(joint_of_bone, [1, 2, 3]);
-        assert_eq!(skeleton.joints[2].offset, DVec3::new(2.0, 0.0, 0.0));
+        assert_eq!(skeleton.joints()[2].offset, DVec3::new(2.0, 0.0, 0.0));
         assert_eq!(
-            skeleton.joints[3].end_site,
+            skeleton.joints()[3].end_site,
             Some(DVec3::new(0.0, -8.0, 0.0))
         );
-        assert!(skeleton.joints[1].channels.is_empty());
-        assert_eq!(skeleton.joints[3].channels.len(), 3);
+        assert!(skeleton.joints()[1].channels.is_empty());
+        assert_eq!(skeleton.joints()[3].channels.len(), 3);
     }
 
     #[test]

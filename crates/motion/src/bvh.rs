@@ -399,7 +399,7 @@ fn parse_hierarchy(tokens: &mut Tokens) -> Result<Skeleton> {
             }
         }
     }
-    Skeleton::new(joints).map_err(|e| tokens.error(e))
+    Skeleton::new(joints).map_err(|e| tokens.error(e.to_string()))
 }
 
 fn read_vec3(tokens: &mut Tokens, what: &str) -> Result<DVec3> {
@@ -417,7 +417,7 @@ fn parse_frames(
     skeleton: &Skeleton,
     path: &Path,
 ) -> Result<Vec<Pose>> {
-    let channel_count: usize = skeleton.joints.iter().map(|j| j.channels.len()).sum();
+    let channel_count: usize = skeleton.joints().iter().map(|j| j.channels.len()).sum();
     let with_translations = skeleton.has_joint_translations();
     let mut poses = Vec::with_capacity(declared_frames.min(lines.len()));
     let mut values = Vec::with_capacity(channel_count);
@@ -477,7 +477,7 @@ fn pose_from_values(skeleton: &Skeleton, values: &[f64], with_translations: bool
     let mut cursor = 0;
     let mut axes = [0usize; 3];
     let mut angles = [0.0f64; 3];
-    for (index, joint) in skeleton.joints.iter().enumerate() {
+    for (index, joint) in skeleton.joints().iter().enumerate() {
         let mut translation = joint.offset;
         let mut rotation_count = 0;
         for channel in &joint.channels {
@@ -522,13 +522,13 @@ pub fn write_bvh(clip: &Clip) -> String {
     let _ = writeln!(out, "Frames: {}", clip.poses.len());
     let _ = writeln!(out, "Frame Time: {}", clip.frame_time);
 
-    let plans: Vec<RotationPlan> = skeleton.joints.iter().map(RotationPlan::new).collect();
+    let plans: Vec<RotationPlan> = skeleton.joints().iter().map(RotationPlan::new).collect();
     let mut previous: Vec<Option<[f64; 3]>> = vec![None; skeleton.len()];
     let mut line = String::new();
     for pose in &clip.poses {
         line.clear();
         for &joint_index in &order {
-            let joint = &skeleton.joints[joint_index];
+            let joint = &skeleton.joints()[joint_index];
             if joint.channels.is_empty() {
                 continue;
             }
@@ -611,7 +611,7 @@ fn write_joint(
     while let Some(step) = stack.pop() {
         match step {
             Step::Open(index, depth) => {
-                let joint = &skeleton.joints[index];
+                let joint = &skeleton.joints()[index];
                 let indent = "\t".repeat(depth);
                 let keyword = if joint.parent.is_none() {
                     "ROOT"
@@ -638,7 +638,7 @@ fn write_joint(
                 }
             }
             Step::Close(index, depth) => {
-                let joint = &skeleton.joints[index];
+                let joint = &skeleton.joints()[index];
                 let indent = "\t".repeat(depth);
                 if let Some(end) = joint.end_site {
                     let _ = writeln!(out, "{indent}\tEnd Site");
@@ -747,14 +747,14 @@ Frame Time: 0.0333333
         assert_eq!(clip.frame_time, 0.0333333);
         let names: Vec<&str> = clip
             .skeleton
-            .joints
+            .joints()
             .iter()
             .map(|j| j.name.as_str())
             .collect();
         assert_eq!(names, ["hips", "knee", "spine", "head"]);
-        assert_eq!(clip.skeleton.joints[1].rotation_order(), [1, 0, 2]);
+        assert_eq!(clip.skeleton.joints()[1].rotation_order(), [1, 0, 2]);
         assert_eq!(
-            clip.skeleton.joints[1].end_site,
+            clip.skeleton.joints()[1].end_site,
             Some(DVec3::new(0.0, -45.0, 0.0))
         );
         assert_eq!(clip.poses[0].root_position, DVec3::new(1.0, 91.0, 2.0));
@@ -773,7 +773,7 @@ Frame Time: 0.0333333
     fn joint_names_may_hold_spaces_and_braces_may_end_the_line() {
         let text = SMALL.replace("JOINT head\n    {", "JOINT left head {");
         let clip = parse(&text).unwrap();
-        assert_eq!(clip.skeleton.joints[3].name, "left head");
+        assert_eq!(clip.skeleton.joints()[3].name, "left head");
         let back = parse(&write_bvh(&clip)).unwrap();
         assert_eq!(back.skeleton, clip.skeleton);
     }

@@ -22,10 +22,10 @@ impl Pose {
     /// The rest pose: identity rotations, the root at its offset.
     pub fn rest(skeleton: &Skeleton) -> Pose {
         Pose {
-            root_position: skeleton.joints[0].offset,
+            root_position: skeleton.joints()[0].offset,
             rotations: vec![DQuat::IDENTITY; skeleton.len()],
             translations: if skeleton.has_joint_translations() {
-                skeleton.joints.iter().map(|j| j.offset).collect()
+                skeleton.joints().iter().map(|j| j.offset).collect()
             } else {
                 Vec::new()
             },
@@ -39,7 +39,7 @@ impl Pose {
         } else if let Some(t) = self.translations.get(joint) {
             *t
         } else {
-            skeleton.joints[joint].offset
+            skeleton.joints()[joint].offset
         }
     }
 
@@ -64,7 +64,7 @@ pub struct GlobalTransform {
 /// `world_from_joint = world_from_parent * translate(local) * rotate(local)`.
 pub fn forward_kinematics(skeleton: &Skeleton, pose: &Pose) -> Vec<GlobalTransform> {
     let mut out: Vec<GlobalTransform> = Vec::with_capacity(skeleton.len());
-    for (index, joint) in skeleton.joints.iter().enumerate() {
+    for (index, joint) in skeleton.joints().iter().enumerate() {
         let local_rotation = pose.rotations[index];
         let local_translation = pose.local_translation(skeleton, index);
         let transform = match joint.parent {
@@ -157,7 +157,7 @@ impl Clip {
     /// ([`Joint::euler_order`](crate::Joint::euler_order)), one trace per axis, unwrapped
     /// as [`quat::unwrapped_euler_angles`] does.
     pub fn euler_traces(&self, joint: usize) -> ([usize; 3], [Vec<f64>; 3]) {
-        let order = self.skeleton.joints[joint].euler_order();
+        let order = self.skeleton.joints()[joint].euler_order();
         let mut traces: [Vec<f64>; 3] = Default::default();
         let rotations = self.poses.iter().map(|pose| pose.rotations[joint]);
         for angles in quat::unwrapped_euler_angles(order, rotations) {

@@ -39,4 +39,4 @@ pub mod skeleton;
 pub use clip::{forward_kinematics, global_positions, Clip, FrameRef, GlobalTransform, Pose};
 pub use error::{Location, MotionError, Result};
 pub use main_joints::{side_of, MainJoint, Side, MAIN_JOINTS};
-pub use skeleton::{Channel, Joint, Skeleton};
+pub use skeleton::{Channel, Joint, Skeleton, SkeletonError};

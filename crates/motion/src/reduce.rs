@@ -38,7 +38,7 @@
 //! let before = global_positions(&clip.skeleton, &clip.poses[1])[2];
 //! let after = global_positions(&reduced.skeleton, &reduced.poses[1])[1];
 //! assert!((before - after).length() < 1e-9);
-//! assert!(reduced.skeleton.joints[1].has_position_channels());
+//! assert!(reduced.skeleton.joints()[1].has_position_channels());
 //! ```
 
 use crate::clip::{forward_kinematics, Clip, Pose};
@@ -81,7 +81,7 @@ pub fn reduce_to_joints(clip: &Clip, names: &[&str]) -> Result<Clip> {
         match skeleton.index_of(name) {
             Some(index) => keep[index] = true,
             None => {
-                let all: Vec<&str> = skeleton.joints.iter().map(|j| j.name.as_str()).collect();
+                let all: Vec<&str> = skeleton.joints().iter().map(|j| j.name.as_str()).collect();
                 return Err(MotionError::Invalid(format!(
                     "clip '{}' has no joint named '{}'; its joints are: {}",
                     clip.name,
@@ -93,7 +93,7 @@ pub fn reduce_to_joints(clip: &Clip, names: &[&str]) -> Result<Clip> {
     }
     let kept: Vec<(usize, String)> = (0..skeleton.len())
         .filter(|&j| keep[j])
-        .map(|j| (j, skeleton.joints[j].name.clone()))
+        .map(|j| (j, skeleton.joints()[j].name.clone()))
         .collect();
     reduce(clip, &kept)
 }
@@ -154,12 +154,12 @@ fn in_clip(clip: &Clip, error: MotionError) -> MotionError {
 fn is_parents_first(skeleton: &Skeleton, kept: &[(usize, String)]) -> bool {
     let position = |joint: usize| kept.iter().position(|&(j, _)| j == joint);
     kept.iter().enumerate().all(|(order, &(joint, _))| {
-        let mut ancestor = skeleton.joints[joint].parent;
+        let mut ancestor = skeleton.joints()[joint].parent;
         while let Some(a) = ancestor {
             if let Some(p) = position(a) {
                 return p < order;
             }
-            ancestor = skeleton.joints[a].parent;
+            ancestor = skeleton.joints()[a].parent;
         }
         order == 0
     })
@@ -183,12 +183,12 @@ fn reduce(clip: &Clip, kept: &[(usize, String)]) -> Result<Clip> {
     // Each kept joint's nearest kept ancestor, as a source index.
     let mut kept_parent: Vec<Option<usize>> = Vec::with_capacity(kept.len());
     for (order, (joint, name)) in kept.iter().enumerate() {
-        let mut ancestor = source.joints[*joint].parent;
+        let mut ancestor = source.joints()[*joint].parent;
         while let Some(a) = ancestor {
             if new_index[a].is_some() {
                 break;
             }
-            ancestor = source.joints[a].parent;
+            ancestor = source.joints()[a].parent;
         }
         match (order, ancestor) {
             (0, None) => {}
@@ -251,7 +251,7 @@ fn reduce(clip: &Clip, kept: &[(usize, String)]) -> Result<Clip> {
     let mut joints = Vec::with_capacity(kept.len());
     let mut carries_translation = vec![false; kept.len()];
     for (order, (joint, name)) in kept.iter().enumerate() {
-        let source_joint = &source.joints[*joint];
+        let source_joint = &source.joints()[*joint];
         let folded = kept_parent[order] != source_joint.parent;
         let rotation_channels = if folded {
             three_rotation_channels(source_joint)
@@ -308,7 +308,7 @@ fn reduce(clip: &Clip, kept: &[(usize, String)]) -> Result<Clip> {
                         if carries_translation[order] {
                             l.translation
                         } else {
-                            skeleton.joints[order].offset
+                            skeleton.joints()[order].offset
                         }
                     })
                     .collect()
@@ -384,12 +384,12 @@ fn end_site(
     if descendants.iter().any(|&d| new_index[d].is_some()) {
         return None;
     }
-    let own = source.joints[joint].end_site;
+    let own = source.joints()[joint].end_site;
     let farthest = descendants
         .iter()
         .flat_map(|&d| {
             let at = source.offset_from(Some(joint), d);
-            [Some(at), source.joints[d].end_site.map(|e| at + e)]
+            [Some(at), source.joints()[d].end_site.map(|e| at + e)]
         })
         .flatten()
         .chain(own)

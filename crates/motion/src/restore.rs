@@ -79,7 +79,7 @@ pub fn restore_main_joints(
     }
     // Each dropped joint's first child that is a main joint, with its edited index.
     let mut aimed_child: Vec<Option<(usize, usize)>> = vec![None; skeleton.len()];
-    for (child, spec) in skeleton.joints.iter().enumerate().rev() {
+    for (child, spec) in skeleton.joints().iter().enumerate().rev() {
         if let (Some(parent), Some(e)) = (spec.parent, edited_joint[child]) {
             if edited_joint[parent].is_none() {
                 aimed_child[parent] = Some((child, e));
@@ -111,7 +111,7 @@ pub fn restore_main_joints(
         }
         let mut world_rotation: Vec<DQuat> = Vec::with_capacity(skeleton.len());
         let mut world_position: Vec<DVec3> = Vec::with_capacity(skeleton.len());
-        for (joint, spec) in skeleton.joints.iter().enumerate() {
+        for (joint, spec) in skeleton.joints().iter().enumerate() {
             let (parent_rotation, parent_position) =
                 spec.parent.map_or((DQuat::IDENTITY, DVec3::ZERO), |p| {
                     (world_rotation[p], world_position[p])

@@ -101,39 +101,88 @@ impl Joint {
     }
 }
 
-/// A tree of joints stored parents-first: `joints[j].parent < j` for every non-root `j`.
+/// Why a list of joints is not a skeleton.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum SkeletonError {
+    #[error("a skeleton needs at least one joint")]
+    NoJoints,
+    #[error("joint 0 '{0}' must be the root")]
+    FirstIsNotRoot(String),
+    #[error("joint '{0}' has no parent; a skeleton has one root")]
+    SecondRoot(String),
+    #[error("joint '{0}' comes before its parent")]
+    ChildBeforeParent(String),
+    #[error("joint '{0}' has a non-finite offset")]
+    NonFiniteOffset(String),
+}
+
+/// A tree of joints stored parents-first: `joints()[j].parent < j` for every non-root
+/// `j`, one root at index 0, finite offsets. Built by [`Skeleton::new`], which checks
+/// this; deserialising checks it the same way.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "SkeletonFile")]
 pub struct Skeleton {
-    pub joints: Vec<Joint>,
+    joints: Vec<Joint>,
+}
+
+/// A skeleton as it is written, before [`Skeleton::new`]'s checks.
+#[derive(Deserialize)]
+struct SkeletonFile {
+    joints: Vec<Joint>,
+}
+
+/// A deserialised skeleton that fails [`Skeleton::new`]'s checks.
+#[derive(Debug, thiserror::Error)]
+#[error("a skeleton with parents first: {0}")]
+pub struct SkeletonFileError(#[from] SkeletonError);
+
+impl TryFrom<SkeletonFile> for Skeleton {
+    type Error = SkeletonFileError;
+
+    fn try_from(file: SkeletonFile) -> Result<Self, Self::Error> {
+        Ok(Skeleton::new(file.joints)?)
+    }
 }
 
 impl Skeleton {
-    /// Builds a skeleton, checking that there is exactly one root at index 0 and
-    /// that every parent precedes its child.
-    pub fn new(joints: Vec<Joint>) -> Result<Skeleton, String> {
+    /// Builds a skeleton, checking that there is exactly one root at index 0, that
+    /// every parent precedes its child and that every offset is finite.
+    pub fn new(joints: Vec<Joint>) -> Result<Skeleton, SkeletonError> {
         if joints.is_empty() {
-            return Err("a skeleton needs at least one joint".into());
+            return Err(SkeletonError::NoJoints);
         }
         for (index, joint) in joints.iter().enumerate() {
+            let name = || joint.name.clone();
             match (index, joint.parent) {
                 (0, None) => {}
-                (0, Some(_)) => return Err(format!("joint 0 '{}' must be the root", joint.name)),
-                (_, None) => {
-                    return Err(format!(
-                        "joint '{}' has no parent; a skeleton has one root",
-                        joint.name
-                    ))
-                }
+                (0, Some(_)) => return Err(SkeletonError::FirstIsNotRoot(name())),
+                (_, None) => return Err(SkeletonError::SecondRoot(name())),
                 (_, Some(parent)) if parent >= index => {
-                    return Err(format!("joint '{}' comes before its parent", joint.name))
+                    return Err(SkeletonError::ChildBeforeParent(name()))
                 }
                 _ => {}
             }
             if !joint.offset.is_finite() {
-                return Err(format!("joint '{}' has a non-finite offset", joint.name));
+                return Err(SkeletonError::NonFiniteOffset(name()));
             }
         }
         Ok(Skeleton { joints })
+    }
+
+    /// A skeleton that a reader of this crate built parents-first, one root, finite
+    /// offsets (the ASF reader, which orders its bones depth first).
+    pub(crate) fn from_parents_first(joints: Vec<Joint>) -> Skeleton {
+        Skeleton { joints }
+    }
+
+    /// The joints, parents first.
+    pub fn joints(&self) -> &[Joint] {
+        &self.joints
+    }
+
+    /// The joints, to edit and build a new skeleton from with [`Skeleton::new`].
+    pub fn into_joints(self) -> Vec<Joint> {
+        self.joints
     }
 
     pub fn len(&self) -> usize {

@@ -74,7 +74,7 @@ fn check_asf(text: &str, input: &Path) {
     };
     let (skeleton, _) = asf.skeleton();
     assert!(
-        Skeleton::new(skeleton.joints).is_ok(),
+        Skeleton::new(skeleton.into_joints()).is_ok(),
         "{}",
         input.display()
     );

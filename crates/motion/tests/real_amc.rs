@@ -30,9 +30,9 @@ fn cmu_skeleton_units_and_structure() {
     let (skeleton, _) = asf.skeleton();
     assert_eq!(skeleton.len(), 31);
     // Every joint with dofs gets rotation channels; the root six.
-    assert_eq!(skeleton.joints[0].channels.len(), 6);
+    assert_eq!(skeleton.joints()[0].channels.len(), 6);
     for bone in &asf.bones {
-        let joint = &skeleton.joints[skeleton.index_of(&bone.name).unwrap()];
+        let joint = &skeleton.joints()[skeleton.index_of(&bone.name).unwrap()];
         assert_eq!(
             joint.channels.len(),
             if bone.dofs.is_empty() { 0 } else { 3 },
@@ -67,7 +67,7 @@ fn all_cmu_takes_load_keep_bone_lengths_and_round_trip_through_bvh() {
 
         // Bone lengths in global space stay constant over time.
         let positions = clip.global_positions();
-        for (joint_index, joint) in clip.skeleton.joints.iter().enumerate().skip(1) {
+        for (joint_index, joint) in clip.skeleton.joints().iter().enumerate().skip(1) {
             let parent = joint.parent.unwrap();
             let rest = joint.offset.length();
             for frame in &positions {

@@ -83,5 +83,5 @@ fn shared_bvh_skeletons_and_rates() {
     assert_eq!(cmu.skeleton.len(), 100);
     assert_eq!(cmu.frames(), 562);
     assert_eq!(cmu.frame_time, 0.016667);
-    assert_eq!(cmu.skeleton.joints[1].name, "CC_Base_Pelvis");
+    assert_eq!(cmu.skeleton.joints()[1].name, "CC_Base_Pelvis");
 }

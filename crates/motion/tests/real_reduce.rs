@@ -43,7 +43,7 @@ fn check_main(clip: &Clip) -> (f64, Clip, Vec<(String, String)>) {
     assert_eq!(reduced.frame_time, clip.frame_time);
     let source_joints: Vec<usize> = reduced
         .skeleton
-        .joints
+        .joints()
         .iter()
         .map(|j| map.iter().find(|(role, _)| *role == j.name).unwrap().1)
         .collect();
@@ -51,14 +51,14 @@ fn check_main(clip: &Clip) -> (f64, Clip, Vec<(String, String)>) {
     assert!(error < 1e-4, "{}: error {error} of height", clip.name);
     let names = map
         .iter()
-        .map(|&(role, j)| (role.to_string(), clip.skeleton.joints[j].name.clone()))
+        .map(|&(role, j)| (role.to_string(), clip.skeleton.joints()[j].name.clone()))
         .collect();
     (error, reduced, names)
 }
 
 fn carrying(clip: &Clip) -> Vec<String> {
     clip.skeleton
-        .joints
+        .joints()
         .iter()
         .skip(1)
         .filter(|j| j.has_position_channels())
@@ -92,7 +92,7 @@ fn cmu_100_joint_export_reduces_exactly() {
         assert_eq!(carrying(&reduced), ["head"], "{}", path.display());
         // Hands and head keep their length as end sites.
         for role in ["l_wrist", "r_wrist", "head", "l_toe"] {
-            let joint = &reduced.skeleton.joints[reduced.skeleton.index_of(role).unwrap()];
+            let joint = &reduced.skeleton.joints()[reduced.skeleton.index_of(role).unwrap()];
             assert!(joint.end_site.is_some_and(|e| e.length() > 1.0), "{role}");
         }
         // Written and read back, the reduced clip still has the source's positions.
@@ -119,7 +119,7 @@ fn cmu_100_joint_export_user_list() {
     assert_eq!(reduced.skeleton.len(), 6, "the root and five");
     let source: Vec<usize> = reduced
         .skeleton
-        .joints
+        .joints()
         .iter()
         .map(|j| clip.skeleton.index_of(&j.name).unwrap())
         .collect();

@@ -24,7 +24,7 @@ impl StickPose {
     pub fn from_pose(skeleton: &Skeleton, pose: &Pose) -> StickPose {
         let transforms = choreo_motion::forward_kinematics(skeleton, pose);
         let tips = skeleton
-            .joints
+            .joints()
             .iter()
             .enumerate()
             .filter_map(|(i, joint)| {
@@ -35,8 +35,8 @@ impl StickPose {
             .collect();
         StickPose {
             joints: transforms.iter().map(|t| t.position).collect(),
-            parents: skeleton.joints.iter().map(|j| j.parent).collect(),
-            sides: skeleton.joints.iter().map(|j| side_of(&j.name)).collect(),
+            parents: skeleton.joints().iter().map(|j| j.parent).collect(),
+            sides: skeleton.joints().iter().map(|j| side_of(&j.name)).collect(),
             tips,
         }
     }
@@ -45,8 +45,8 @@ impl StickPose {
     pub fn from_positions(skeleton: &Skeleton, positions: Vec<DVec3>) -> StickPose {
         StickPose {
             joints: positions,
-            parents: skeleton.joints.iter().map(|j| j.parent).collect(),
-            sides: skeleton.joints.iter().map(|j| side_of(&j.name)).collect(),
+            parents: skeleton.joints().iter().map(|j| j.parent).collect(),
+            sides: skeleton.joints().iter().map(|j| side_of(&j.name)).collect(),
             tips: Vec::new(),
         }
     }

@@ -92,7 +92,7 @@ fn joints_land_where_forward_kinematics_puts_them() {
         // Each joint's dot is drawn in its side's colour at its projected pixel, unless a
         // nearer joint's dot covers it (joints that project within a dot's width).
         let mut checked = 0;
-        for (j, joint) in skeleton.joints.iter().enumerate() {
+        for (j, joint) in skeleton.joints().iter().enumerate() {
             let covered = (0..skeleton.len()).any(|k| {
                 k != j
                     && (pixels[k].0 - pixels[j].0).abs() <= 6

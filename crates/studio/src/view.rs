@@ -35,14 +35,14 @@ pub fn clip_view(clip: &Clip, boundaries: &[usize]) -> ClipView {
         frames: clip.frames(),
         joint_names: clip
             .skeleton
-            .joints
+            .joints()
             .iter()
             .map(|j| j.name.clone())
             .collect(),
-        parents: clip.skeleton.joints.iter().map(|j| j.parent).collect(),
+        parents: clip.skeleton.joints().iter().map(|j| j.parent).collect(),
         sides: clip
             .skeleton
-            .joints
+            .joints()
             .iter()
             .map(|j| match side_of(&j.name) {
                 Side::Left => "L",

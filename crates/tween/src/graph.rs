@@ -563,9 +563,6 @@ impl MotionGraph {
                 self.format
             )));
         }
-        if let Err(problem) = Skeleton::new(self.skeleton.joints.clone()) {
-            return Err(bad(format!("a skeleton with parents first: {problem}")));
-        }
         let nodes = self.poses.len();
         if nodes == 0 || self.edges.len() != nodes || self.contacts.len() != nodes {
             return Err(bad(

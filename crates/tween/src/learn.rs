@@ -134,9 +134,9 @@ pub fn learn_with_progress(
         let same = clip.skeleton.len() == joint_count
             && clip
                 .skeleton
-                .joints
+                .joints()
                 .iter()
-                .zip(&skeleton.joints)
+                .zip(skeleton.joints())
                 .all(|(a, b)| a.name == b.name && a.parent == b.parent);
         if !same {
             return Err(TweenError::SkeletonMismatch(format!(
@@ -297,8 +297,8 @@ pub fn learn_with_progress(
             }
         }
         joints.push(JointModel {
-            name: skeleton.joints[joint].name.clone(),
-            parent: skeleton.joints[joint].parent,
+            name: skeleton.joints()[joint].name.clone(),
+            parent: skeleton.joints()[joint].parent,
             reference,
             states,
             edges,

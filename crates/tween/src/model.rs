@@ -203,11 +203,8 @@ impl Model {
             line: 1,
             message,
         };
-        // The skeleton is deserialised as is: check it is a tree, parents first, before
-        // anything below indexes by its parents.
-        if let Err(problem) = Skeleton::new(self.skeleton.joints.clone()) {
-            return Err(bad(format!("a skeleton with parents first: {problem}")));
-        }
+        // Deserialising checked the skeleton (one root, parents first, as `Skeleton::new`
+        // does), so what follows may index by its parents.
         if self.joints.is_empty() || self.joints.len() != self.skeleton.len() {
             return Err(bad("joints do not match the skeleton".into()));
         }

@@ -42,7 +42,7 @@ pub fn main_joint_skeleton() -> Skeleton {
             end_site: None,
         })
         .collect();
-    Skeleton::new(joints).unwrap_or_else(|_| Skeleton { joints: Vec::new() })
+    Skeleton::new(joints).expect("the main joints are listed parents first")
 }
 
 /// A take of `frames` frames at `fps`: every joint swings on its own sines (phases and

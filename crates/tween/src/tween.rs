@@ -429,9 +429,9 @@ impl Tweener {
         let same = request.skeleton.len() == joints
             && request
                 .skeleton
-                .joints
+                .joints()
                 .iter()
-                .zip(&self.model.skeleton.joints)
+                .zip(self.model.skeleton.joints())
                 .all(|(a, b)| a.name == b.name && a.parent == b.parent);
         if !same {
             return Err(TweenError::SkeletonMismatch(skeleton_difference(
@@ -838,7 +838,7 @@ fn log_sum_exp(terms: &[f64]) -> f64 {
 /// advice is about the skeletons they came from).
 fn skeleton_difference(clip: &choreo_motion::Skeleton, model: &choreo_motion::Skeleton) -> String {
     let names = |s: &choreo_motion::Skeleton| -> Vec<String> {
-        s.joints.iter().map(|j| j.name.clone()).collect()
+        s.joints().iter().map(|j| j.name.clone()).collect()
     };
     let (ours, theirs) = (names(clip), names(model));
     let only = |a: &[String], b: &[String]| -> Vec<String> {

@@ -218,7 +218,7 @@ const HEAD: &[(&str, u32)] = &[("head", 0), ("skull", 1)];
 ///   first, last, second, ...
 pub fn main_joint_map(skeleton: &Skeleton) -> Result<Vec<(&'static str, usize)>> {
     let names: Vec<NormalisedName> = skeleton
-        .joints
+        .joints()
         .iter()
         .map(|j| normalise_name(&j.name))
         .collect();
@@ -265,7 +265,7 @@ pub fn main_joint_map(skeleton: &Skeleton) -> Result<Vec<(&'static str, usize)>>
         return Err(MotionError::Invalid(format!(
             "joint '{}' is both a limb or head joint and the common ancestor of the others; \
              the skeleton's structure is not a body's",
-            skeleton.joints[pelvis].name
+            skeleton.joints()[pelvis].name
         )));
     }
     let mut chest_anchors = arm_tops.clone();
@@ -432,13 +432,13 @@ fn select_kept(skeleton: &Skeleton, path: &[usize], slots: usize) -> Vec<usize> 
         .fold(0.0, f64::max);
     let children = skeleton.children();
     let is_free = |joint: usize| {
-        let no_rotation = !skeleton.joints[joint]
+        let no_rotation = !skeleton.joints()[joint]
             .channels
             .iter()
             .any(|c| c.is_rotation());
         let next_at_same_place = children[joint]
             .iter()
-            .all(|&c| skeleton.joints[c].offset.length() <= 1e-6 * extent);
+            .all(|&c| skeleton.joints()[c].offset.length() <= 1e-6 * extent);
         no_rotation || next_at_same_place
     };
     let mut keeping_order: Vec<usize> = Vec::with_capacity(path.len());

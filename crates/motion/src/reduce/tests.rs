@@ -31,10 +31,7 @@ fn skeleton(spec: &[(&str, Option<&str>, [f64; 3])]) -> Skeleton {
         });
     }
     // Leaves get a short end site, as files give them.
-    let children = Skeleton {
-        joints: joints.clone(),
-    }
-    .children();
+    let children = Skeleton::new(joints.clone()).unwrap().children();
     for (joint, kids) in joints.iter_mut().zip(children) {
         if kids.is_empty() {
             joint.end_site = Some(DVec3::new(0.0, 3.0, 0.0));
@@ -68,7 +65,7 @@ fn random_clip(skeleton: Skeleton, frames: usize, constant: &[&str], seed: u64) 
         .map(|f| {
             let t = f as f64 * 0.1;
             let rotations = skeleton
-                .joints
+                .joints()
                 .iter()
                 .zip(&phases)
                 .map(|(joint, p)| {
@@ -121,7 +118,7 @@ fn max_position_error(source: &Clip, reduced: &Clip, source_names: &[&str]) -> f
 
 fn mapped(map: &[(&'static str, usize)], skeleton: &Skeleton) -> Vec<(String, String)> {
     map.iter()
-        .map(|&(role, j)| (role.to_string(), skeleton.joints[j].name.clone()))
+        .map(|&(role, j)| (role.to_string(), skeleton.joints()[j].name.clone()))
         .collect()
 }
 
@@ -143,7 +140,7 @@ fn assert_main_reduction_exact(clip: &Clip) -> Clip {
     assert_eq!(reduced.frame_time, clip.frame_time);
     let names: Vec<&str> = reduced
         .skeleton
-        .joints
+        .joints()
         .iter()
         .map(|j| j.name.as_str())
         .collect();
@@ -151,7 +148,7 @@ fn assert_main_reduction_exact(clip: &Clip) -> Clip {
         .iter()
         .map(|role| {
             let j = map.iter().find(|(r, _)| r == role).unwrap().1;
-            clip.skeleton.joints[j].name.as_str()
+            clip.skeleton.joints()[j].name.as_str()
         })
         .collect();
     let error = max_position_error(clip, &reduced, &source_names);
@@ -632,7 +629,7 @@ fn bandai_namco_reduction_is_a_relabelling() {
     let clip = random_clip(bandai(), 40, &[], 7);
     let reduced = assert_main_reduction_exact(&clip);
     assert_eq!(reduced.skeleton.len(), 21);
-    assert_eq!(reduced.skeleton.joints[0].name, "pelvis");
+    assert_eq!(reduced.skeleton.joints()[0].name, "pelvis");
     assert!(!reduced.skeleton.has_joint_translations());
     assert!(reduced.poses.iter().all(|p| p.translations.is_empty()));
 }
@@ -642,14 +639,16 @@ fn bandai_namco_translation_noise_becomes_offsets() {
     // Bandai Namco files give every joint position channels that repeat its offset
     // to within 1e-5; the reduced figure drops them.
     let mut clip = random_clip(bandai(), 20, &[], 3);
-    for joint in clip.skeleton.joints.iter_mut() {
+    let mut joints = clip.skeleton.clone().into_joints();
+    for joint in &mut joints {
         joint.channels = with_position_channels(ZXY.to_vec());
     }
+    clip.skeleton = Skeleton::new(joints).unwrap();
     let mut random = Random(5);
     for pose in clip.poses.iter_mut() {
         pose.translations = clip
             .skeleton
-            .joints
+            .joints()
             .iter()
             .map(|j| j.offset + DVec3::new(random.signed(1e-5), random.signed(1e-5), 0.0))
             .collect();
@@ -669,7 +668,7 @@ fn cmu_export_reduction_keeps_positions_despite_pelvis_tilt() {
     assert_eq!(reduced.skeleton.len(), 22);
     let carrying: Vec<&str> = reduced
         .skeleton
-        .joints
+        .joints()
         .iter()
         .skip(1)
         .filter(|j| j.has_position_channels())
@@ -679,15 +678,15 @@ fn cmu_export_reduction_keeps_positions_despite_pelvis_tilt() {
     // The hips' offsets are not the rest sums (the tilt is in them).
     let l_hip = reduced.skeleton.index_of("l_hip").unwrap();
     let rest_sum = DVec3::new(9.7, -2.2 - 0.00007, 0.16);
-    assert!((reduced.skeleton.joints[l_hip].offset - rest_sum).length() > 0.1);
+    assert!((reduced.skeleton.joints()[l_hip].offset - rest_sum).length() > 0.1);
     // Leaves keep their length: the hand reaches to its fingers, the head to its eyes.
-    let wrist = &reduced.skeleton.joints[reduced.skeleton.index_of("l_wrist").unwrap()];
+    let wrist = &reduced.skeleton.joints()[reduced.skeleton.index_of("l_wrist").unwrap()];
     let site = wrist.end_site.unwrap();
     assert!(
         (site - DVec3::new(-1.2, 15.5 + 3.0, 2.34)).length() < 1e-9,
         "{site}"
     );
-    let head = &reduced.skeleton.joints[reduced.skeleton.index_of("head").unwrap()];
+    let head = &reduced.skeleton.joints()[reduced.skeleton.index_of("head").unwrap()];
     assert!(head.end_site.unwrap().length() > 11.0);
 }
 
@@ -699,9 +698,9 @@ fn cmu_asf_reduction_keeps_positions() {
     let clip = random_clip(cmu_asf(), 50, &[], 13);
     let reduced = assert_main_reduction_exact(&clip);
     assert_eq!(reduced.skeleton.len(), 22);
-    let head = &reduced.skeleton.joints[reduced.skeleton.index_of("head").unwrap()];
+    let head = &reduced.skeleton.joints()[reduced.skeleton.index_of("head").unwrap()];
     assert!(head.has_position_channels());
-    let wrist = &reduced.skeleton.joints[reduced.skeleton.index_of("r_wrist").unwrap()];
+    let wrist = &reduced.skeleton.joints()[reduced.skeleton.index_of("r_wrist").unwrap()];
     assert!((wrist.end_site.unwrap() - DVec3::new(-2.4, 3.0, 0.0)).length() < 1e-9);
 }
 
@@ -710,7 +709,7 @@ fn mixamo_reduction_keeps_positions() {
     let clip = random_clip(mixamo(), 30, &[], 17);
     let reduced = assert_main_reduction_exact(&clip);
     assert!(!reduced.skeleton.has_joint_translations());
-    let head = &reduced.skeleton.joints[reduced.skeleton.index_of("head").unwrap()];
+    let head = &reduced.skeleton.joints()[reduced.skeleton.index_of("head").unwrap()];
     // HeadTop_End and its own end site.
     assert_eq!(head.end_site, Some(DVec3::new(0.0, 21.0, 0.0)));
 }
@@ -724,7 +723,7 @@ fn reducing_twice_changes_nothing() {
         assert!(twice.skeleton.same_topology(&once.skeleton));
         let names: Vec<&str> = once
             .skeleton
-            .joints
+            .joints()
             .iter()
             .map(|j| j.name.as_str())
             .collect();
@@ -737,7 +736,7 @@ fn reduced_joints_follow_the_role_order() {
     let reduced = reduce_to_main_joints(&random_clip(cmu_asf(), 2, &[], 1)).unwrap();
     let names: Vec<&str> = reduced
         .skeleton
-        .joints
+        .joints()
         .iter()
         .map(|j| j.name.as_str())
         .collect();
@@ -757,7 +756,7 @@ fn user_list_keeps_the_named_joints_and_the_root() {
     let reduced = reduce_to_joints(&clip, &names).unwrap();
     let kept: Vec<&str> = reduced
         .skeleton
-        .joints
+        .joints()
         .iter()
         .map(|j| j.name.as_str())
         .collect();
@@ -773,7 +772,7 @@ fn user_list_keeps_the_named_joints_and_the_root() {
     );
     assert!(max_position_error(&clip, &reduced, &kept) < 1e-4);
     // Joints whose dropped ancestors turn with length after them carry translations.
-    assert!(reduced.skeleton.joints[3].has_position_channels());
+    assert!(reduced.skeleton.joints()[3].has_position_channels());
 }
 
 #[test]
@@ -781,14 +780,14 @@ fn user_list_of_every_joint_is_the_same_figure() {
     let clip = random_clip(cmu_asf(), 10, &[], 29);
     let names: Vec<&str> = clip
         .skeleton
-        .joints
+        .joints()
         .iter()
         .map(|j| j.name.as_str())
         .collect();
     let reduced = reduce_to_joints(&clip, &names).unwrap();
     assert!(reduced.skeleton.same_topology(&clip.skeleton));
     assert!(!reduced.skeleton.has_joint_translations());
-    for (a, b) in reduced.skeleton.joints.iter().zip(&clip.skeleton.joints) {
+    for (a, b) in reduced.skeleton.joints().iter().zip(clip.skeleton.joints()) {
         assert_eq!(a.channels, b.channels, "{}", a.name);
         assert!((a.offset - b.offset).length() < 1e-12);
     }
@@ -812,7 +811,7 @@ fn empty_list_keeps_the_root_only() {
     assert_eq!(reduced.skeleton.len(), 1);
     assert!(max_position_error(&clip, &reduced, &["mixamorig:Hips"]) < 1e-12);
     // The whole body hangs below as the root's end site.
-    assert!(reduced.skeleton.joints[0].end_site.unwrap().length() > 50.0);
+    assert!(reduced.skeleton.joints()[0].end_site.unwrap().length() > 50.0);
 }
 
 #[test]
@@ -822,19 +821,21 @@ fn clip_without_frames_reduces_to_rest_offsets() {
     assert_eq!(reduced.frames(), 0);
     let l_hip = reduced.skeleton.index_of("l_hip").unwrap();
     let rest_sum = DVec3::new(9.7, -2.2 - 0.00007, 0.16);
-    assert!((reduced.skeleton.joints[l_hip].offset - rest_sum).length() < 1e-9);
+    assert!((reduced.skeleton.joints()[l_hip].offset - rest_sum).length() < 1e-9);
 }
 
 #[test]
 fn one_axis_joint_gets_three_channels_when_rotation_folds_into_it() {
     let mut clip = random_clip(cmu_asf(), 10, &[], 37);
     let radius = clip.skeleton.index_of("lradius").unwrap();
-    clip.skeleton.joints[radius].channels = vec![Channel::Xrotation];
+    let mut joints = clip.skeleton.clone().into_joints();
+    joints[radius].channels = vec![Channel::Xrotation];
+    clip.skeleton = Skeleton::new(joints).unwrap();
     // Unfolded, it keeps its one channel.
     let reduced = reduce_to_main_joints(&clip).unwrap();
     let elbow = reduced.skeleton.index_of("l_elbow").unwrap();
     assert_eq!(
-        reduced.skeleton.joints[elbow].channels,
+        reduced.skeleton.joints()[elbow].channels,
         [Channel::Xrotation]
     );
     // With the upper arm dropped, the elbow's rotation is any rotation.
@@ -842,7 +843,7 @@ fn one_axis_joint_gets_three_channels_when_rotation_folds_into_it() {
     let reduced = reduce_to_joints(&clip, &names).unwrap();
     let elbow = reduced.skeleton.index_of("lradius").unwrap();
     assert_eq!(
-        reduced.skeleton.joints[elbow].channels,
+        reduced.skeleton.joints()[elbow].channels,
         [
             Channel::Xposition,
             Channel::Yposition,
@@ -879,7 +880,7 @@ fn joint_selection_parses_and_applies() {
     );
     let names = JointSelection::Names(vec!["Head".into()]);
     let kept = names.apply(&clip).unwrap();
-    assert_eq!(kept.skeleton.joints[1].name, "Head");
+    assert_eq!(kept.skeleton.joints()[1].name, "Head");
     assert_eq!(kept.skeleton.len(), 2);
 }
 
@@ -984,14 +985,14 @@ mod properties {
             let clip = random_clip(skeleton, 12, &[], seed ^ 0x9e37);
             let names: Vec<&str> = clip
                 .skeleton
-                .joints
+                .joints()
                 .iter()
                 .zip(&keep)
                 .filter(|(_, k)| **k)
                 .map(|(j, _)| j.name.as_str())
                 .collect();
             let reduced = reduce_to_joints(&clip, &names).unwrap();
-            let kept: Vec<&str> = reduced.skeleton.joints.iter().map(|j| j.name.as_str()).collect();
+            let kept: Vec<&str> = reduced.skeleton.joints().iter().map(|j| j.name.as_str()).collect();
             prop_assert!(max_position_error(&clip, &reduced, &kept) < 1e-9);
             // And through the global rotations: every kept joint keeps its own.
             for (a, b) in clip.poses.iter().zip(&reduced.poses) {
