@@ -1,5 +1,6 @@
 //! The command line, as clap definitions only: no logic here.
 
+use choreo_chaos::{Integrator, Mapping, UnitKind};
 use choreo_motion::reduce::JointSelection;
 use choreo_motion::root::RootPath;
 use choreo_motion::FrameRef;
@@ -516,11 +517,11 @@ pub struct VaryArgs {
         value_name = "nearest|dabby|nearest-x",
         default_value = "nearest"
     )]
-    pub mapping: String,
+    pub mapping: Mapping,
     /// What a unit is: one frame, one move (cut at the body's stillest moments; move:S
     /// sets the shortest move in seconds, default 0.5), or chunks of K frames.
     #[arg(long, value_name = "frame|move|chunk:K", default_value = "frame")]
-    pub unit: String,
+    pub unit: UnitKind,
     /// The variation's length in units (default: the source's number of units).
     #[arg(long, value_name = "M")]
     pub length: Option<usize>,
@@ -536,7 +537,7 @@ pub struct VaryArgs {
     pub sweep: Option<String>,
     /// The integrator: fixed-step RK4, or adaptive Dopri5 sampled at the same times.
     #[arg(long, value_name = "rk4|dopri5", default_value = "rk4")]
-    pub integrator: String,
+    pub integrator: Integrator,
     /// The step h (default 0.01).
     #[arg(long, value_name = "H")]
     pub step: Option<f64>,
@@ -605,7 +606,7 @@ pub struct VariationArgs {
         default_value = "nearest",
         value_name = "NAME,..."
     )]
-    pub mappings: Vec<String>,
+    pub mappings: Vec<Mapping>,
     /// Units (frame, move, move:SECONDS, chunk:K).
     #[arg(
         long,
@@ -613,7 +614,7 @@ pub struct VariationArgs {
         default_value = "frame",
         value_name = "UNIT,..."
     )]
-    pub units: Vec<String>,
+    pub units: Vec<UnitKind>,
     /// In-betweening methods that smooth each boundary.
     #[arg(
         long,

@@ -3,8 +3,9 @@
 
 use crate::cli::{EvalArgs, EvalCommand, InbetweenArgs, VariationArgs};
 use crate::output;
+use crate::progress;
 use anyhow::{bail, Context, Result};
-use choreo_chaos::{Mapping, System, UnitKind};
+use choreo_chaos::System;
 use choreo_eval::dance::Segmentation;
 use choreo_eval::variation::{
     evaluate_variations, VariationProgress, VariationProtocol, VariationReport, VariationRow,
@@ -17,7 +18,6 @@ use choreo_render::measures::{
     MeasureCurve, MeasurePanel, MeasureRow, MeasuresFigure, ReferenceLine,
 };
 use choreo_render::Format;
-use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;
 
 pub fn run(args: EvalArgs) -> Result<()> {
@@ -107,16 +107,8 @@ fn variation(args: VariationArgs) -> Result<()> {
             .iter()
             .map(|name| System::from_name(name, None))
             .collect::<Result<_, _>>()?,
-        mappings: args
-            .mappings
-            .iter()
-            .map(|name| Mapping::from_name(name))
-            .collect::<Result<_, _>>()?,
-        units: args
-            .units
-            .iter()
-            .map(|name| UnitKind::parse(name))
-            .collect::<Result<_, _>>()?,
+        mappings: args.mappings.clone(),
+        units: args.units.clone(),
         seeds: args.seeds,
         segmentation: Segmentation {
             length_s: args.segment,
@@ -151,26 +143,14 @@ fn variation(args: VariationArgs) -> Result<()> {
 
     let methods = registry.learn_all(&args.smooth_methods, &corpus)?;
     let method_refs: Vec<&dyn Inbetween> = methods.iter().map(|m| m.as_ref()).collect();
-    let bar = if args.quiet {
-        ProgressBar::hidden()
-    } else {
-        ProgressBar::new(0).with_style(
-            ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} takes, {eta} left")
-                .expect("a valid template")
-                .progress_chars("=> "),
-        )
-    };
-    bar.set_message("measuring variations");
+    let bar = progress::bar("measuring variations", !args.quiet);
     let mut report = evaluate_variations(
         &sources,
         &names,
         &corpus,
         &method_refs,
         &protocol,
-        &mut |p: VariationProgress| {
-            bar.set_length(p.total as u64);
-            bar.set_position(p.done as u64);
-        },
+        &mut |p: VariationProgress| progress::advance(&bar, p.done, p.total),
     )?;
     bar.finish_and_clear();
     report.corpus_files = corpus_files

@@ -7,7 +7,7 @@ use anyhow::{bail, Context, Result};
 use choreo_chaos::map::VariationMap;
 use choreo_chaos::{
     assemble_with_root, default_stride, default_variation_ic, spread_offsets, units_of, Analysis,
-    DynamicalSystem, Integrator, Mapping, System, UnitKind, Varier, Wrapping,
+    DynamicalSystem, Mapping, System, UnitKind, Varier, Wrapping,
 };
 use choreo_motion::bvh::write_bvh;
 use choreo_motion::load::{clip_format, find_asf, load_clip, ClipFormat};
@@ -71,9 +71,9 @@ pub fn run(args: &VaryArgs) -> Result<()> {
         None => None,
     };
     let system = System::from_name(&args.system, params)?;
-    let mapping = Mapping::from_name(&args.mapping)?;
-    let unit_kind = UnitKind::parse(&args.unit)?;
-    let integrator = Integrator::from_name(&args.integrator)?;
+    let mapping = args.mapping;
+    let unit_kind = args.unit;
+    let integrator = args.integrator;
     let ref_ic = match &args.ref_ic {
         Some(text) => parse_triple("--ref-ic", text)?,
         None => system.default_initial_condition(),

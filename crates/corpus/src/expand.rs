@@ -425,7 +425,6 @@ impl Solver {
     /// Turns a free foot up about its ankle so that `point` rises to `height`.
     fn flex_foot(
         &self,
-        root: DVec3,
         rotations: &mut [DQuat],
         leg: usize,
         ankle: DVec3,
@@ -449,7 +448,6 @@ impl Solver {
         let foot = shin * rotations[l.ankle];
         let flexed = angles_from_quat(l.ankle, shin.inverse() * turn * foot);
         rotations[l.ankle] = quat_from_angles(l.ankle, clamp_to_range(l.ankle, flexed, 1.0));
-        let _ = root;
     }
 
     /// The ankle, ball and tip of a foot, world positions.
@@ -589,14 +587,7 @@ impl Solver {
                     if landing {
                         if which > 0 && !flexed {
                             flexed = true;
-                            self.flex_foot(
-                                root,
-                                &mut rotations,
-                                leg,
-                                points[0],
-                                points[which],
-                                limit,
-                            );
+                            self.flex_foot(&mut rotations, leg, points[0], points[which], limit);
                         } else {
                             break;
                         }
@@ -604,7 +595,7 @@ impl Solver {
                         flexed = true;
                         // A foot passing under the body (through first position) flexes
                         // at the ankle rather than swinging the leg aside.
-                        self.flex_foot(root, &mut rotations, leg, points[0], points[which], limit);
+                        self.flex_foot(&mut rotations, leg, points[0], points[which], limit);
                     } else {
                         self.lift_leg(root, &mut rotations, leg, points[which], limit);
                     }
