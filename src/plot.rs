@@ -10,7 +10,8 @@ use choreo_chaos::map::VariationMap;
 use choreo_chaos::{
     sample_trajectory, DynamicalSystem, Mapping, Sampling, System, Varier, Wrapping,
 };
-use choreo_motion::reduce::{main_joint_map, reduce_to_main_joints};
+use choreo_motion::main_joints::main_joint_map;
+use choreo_motion::reduce::reduce_to_main_joints;
 use choreo_motion::{Clip, FrameRef};
 use choreo_render::angles::{AngleCurve, AnglePanel, AngleTracesFigure, BoundaryMarks, CurveKind};
 use choreo_render::anim::{AnimatedClip, Animation};
@@ -401,7 +402,7 @@ fn angles(args: PlotAnglesArgs) -> Result<()> {
                 roles = main_joint_map(&clip.skeleton)
                     .map(|map| {
                         map.into_iter()
-                            .map(|(role, j)| (clip.skeleton.joints[j].name.clone(), role))
+                            .map(|(role, j)| (clip.skeleton.joints()[j].name.clone(), role))
                             .collect()
                     })
                     .unwrap_or_default();
@@ -436,7 +437,7 @@ fn angles(args: PlotAnglesArgs) -> Result<()> {
             .with_context(|| {
                 let names: Vec<&str> = clip
                     .skeleton
-                    .joints
+                    .joints()
                     .iter()
                     .map(|j| j.name.as_str())
                     .collect();
