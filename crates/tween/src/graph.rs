@@ -246,17 +246,29 @@ pub fn features_of(
     out
 }
 
-fn key_of(feature: &[f64]) -> [f64; KEY_DIMS] {
+/// The kd-tree key, in single precision (it only ranks candidates, which are then
+/// re-ranked on the whole feature in double precision; f32 halves the tree's work).
+fn key_of(feature: &[f64]) -> [f32; KEY_DIMS] {
     // Ankles (pose joints 2, 3), wrists (6, 7), root height, root velocity.
     let mut key = [0.0; KEY_DIMS];
     let mut k = 0;
     for joint in [2usize, 3, 6, 7] {
-        key[k..k + 3].copy_from_slice(&feature[joint * 3..joint * 3 + 3]);
+        for (slot, &v) in key[k..k + 3]
+            .iter_mut()
+            .zip(&feature[joint * 3..joint * 3 + 3])
+        {
+            *slot = v as f32;
+        }
         k += 3;
     }
-    key[k] = feature[POSE_DIMS - 1];
+    key[k] = feature[POSE_DIMS - 1] as f32;
     let root_velocity = POSE_DIMS + VELOCITY_JOINTS.len() * 3;
-    key[k + 1..k + 4].copy_from_slice(&feature[root_velocity..root_velocity + 3]);
+    for (slot, &v) in key[k + 1..k + 4]
+        .iter_mut()
+        .zip(&feature[root_velocity..root_velocity + 3])
+    {
+        *slot = v as f32;
+    }
     key
 }
 
@@ -403,8 +415,8 @@ impl MotionGraph {
 
         // Transition targets: frames with a successor, keyed for the kd-tree.
         let targets: Vec<usize> = (0..nodes).filter(|&i| successor(i).is_some()).collect();
-        let keys: Vec<[f64; KEY_DIMS]> = targets.iter().map(|&i| key_of(f(i))).collect();
-        let tree: ImmutableKdTree<f64, KEY_DIMS> = ImmutableKdTree::new_from_slice(&keys)
+        let keys: Vec<[f32; KEY_DIMS]> = targets.iter().map(|&i| key_of(f(i))).collect();
+        let tree: ImmutableKdTree<f32, KEY_DIMS> = ImmutableKdTree::new_from_slice(&keys)
             .map_err(|e| TweenError::InvalidParameter(format!("cannot index the corpus: {e}")))?;
         let candidates = NonZero::new(
             (options.neighbours * 4 + 2 * options.exclusion_frames + 1).min(targets.len()),
@@ -445,7 +457,7 @@ impl MotionGraph {
             }
             let found = tree
                 .query(&key_of(f(i)))
-                .nearest_n::<SquaredEuclidean<f64>>(candidates)
+                .nearest_n::<SquaredEuclidean<f32>>(candidates)
                 .execute();
             let mut ranked: Vec<(f64, usize)> = found
                 .into_iter()

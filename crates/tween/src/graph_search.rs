@@ -27,6 +27,30 @@
 use crate::graph::{EdgeKind, MotionGraph};
 use std::cmp::Reverse;
 use std::collections::{BinaryHeap, HashMap};
+use std::hash::{BuildHasherDefault, Hasher};
+
+/// A hasher for the search's state ids (node * layers + step): one multiply and a
+/// fold, several times cheaper than the default SipHash, which dominated the search's
+/// time. Not DoS-resistant, and need not be: the ids come from the graph, not a user.
+#[derive(Default)]
+struct StateHasher(u64);
+
+impl Hasher for StateHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.write_u64(self.0 ^ b as u64);
+        }
+    }
+    fn write_u64(&mut self, id: u64) {
+        let h = (id ^ self.0).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+        self.0 = h ^ (h >> 32);
+    }
+}
+
+type StateMap<V> = HashMap<u64, V, BuildHasherDefault<StateHasher>>;
 
 /// A searched path.
 #[derive(Debug, Clone, PartialEq)]
@@ -159,7 +183,7 @@ impl ExactLengthSearch<'_> {
         let layer = steps as u64 + 1;
         let id = |node: usize, t: usize| node as u64 * layer + t as u64;
         // state -> (g, parent state)
-        let mut best: HashMap<u64, (f64, u64)> = HashMap::new();
+        let mut best: StateMap<(f64, u64)> = StateMap::default();
         // (f, deeper first, final?, state, g)
         let mut open: BinaryHeap<OpenEntry> = BinaryHeap::new();
         const NONE: u64 = u64::MAX;

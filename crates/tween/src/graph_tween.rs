@@ -53,6 +53,17 @@ pub struct GraphTweenOptions {
     pub foot_ik: bool,
     /// Seconds over which a held foot is blended in and out (default 0.15 s).
     pub contact_blend_s: f64,
+    /// Also hold a foot wherever the tween's own frames have it low (near the corpus's
+    /// floor level for that foot) and slow, not only where the path's corpus frames
+    /// were planted (default true): the blend with the cubic moves the feet, so a
+    /// path's contact and the output's low foot need not coincide.
+    pub output_contacts: bool,
+    /// Transitions shorter than this many seconds take the path and the foot IK in
+    /// proportion to their duration (default 0.5 s): over a few frames the context's
+    /// velocity already is the motion, and a held foot or the path's detail bends
+    /// the legs away from it (measured on a validation split inside the CMU corpus,
+    /// `docs/algorithms.md`). 0 keeps full weights at every length.
+    pub short_transition_s: f64,
     pub source: PathSource,
 }
 
@@ -69,6 +80,8 @@ impl Default for GraphTweenOptions {
             path_weight: 0.25,
             foot_ik: true,
             contact_blend_s: 0.15,
+            output_contacts: true,
+            short_transition_s: 0.5,
             source: PathSource::Graph,
         }
     }
@@ -102,6 +115,9 @@ pub struct GraphTweener {
     reverse: ReverseEdges,
     joints: FeatureJoints,
     legs: Vec<Leg>,
+    /// Per leg: the corpus's floor level of its ankle and of its toe (the 5th
+    /// percentile of the joint's height over every corpus frame).
+    floors: Vec<(f64, Option<f64>)>,
 }
 
 /// A cubic from `p0` (slope `m0`) to `p1` (slope 0); the slope's term decays as
@@ -119,6 +135,7 @@ impl GraphTweener {
         let reverse = ReverseEdges::of(&graph);
         let joints = FeatureJoints::of(&graph.skeleton);
         let legs = Leg::main_legs(&graph.skeleton);
+        let floors = corpus_floors(&graph, &legs);
         GraphTweener {
             graph,
             options,
@@ -126,6 +143,7 @@ impl GraphTweener {
             reverse,
             joints,
             legs,
+            floors,
         }
     }
 
@@ -262,7 +280,14 @@ impl GraphTweener {
         };
         let mut motion = self.warp(motion, &prev, &a, b, velocity_scale);
         let base = velocity_cubic(&prev, &a, b, steps, velocity_scale);
-        let w = self.options.path_weight.clamp(0.0, 1.0);
+        let duration = (frames + 1) as f64 * request.frame_time;
+        let short = self.options.short_transition_s;
+        let ramp = if short > 0.0 {
+            (duration / short).min(1.0)
+        } else {
+            1.0
+        };
+        let w = self.options.path_weight.clamp(0.0, 1.0) * ramp;
         for (pose, base) in motion.iter_mut().zip(&base) {
             pose.root_position = base.root_position.lerp(pose.root_position, w);
             for (q, qb) in pose.rotations.iter_mut().zip(&base.rotations) {
@@ -273,31 +298,32 @@ impl GraphTweener {
             self.clamp_to_range(pose, &a, b);
         }
         if self.options.foot_ik {
-            let contacts = match self.options.source {
+            let positions: Vec<Vec<DVec3>> = motion
+                .iter()
+                .map(|p| choreo_motion::global_positions(&self.graph.skeleton, p))
+                .collect();
+            let thresholds = ContactThresholds {
+                height: self.graph.options.contact_height,
+                speed: self.graph.options.contact_speed,
+            };
+            let mut contacts: Vec<Vec<bool>> = match self.options.source {
                 PathSource::Graph => path
                     .nodes
                     .iter()
                     .map(|&n| self.graph.contacts[n].clone())
                     .collect(),
-                PathSource::HeldStart => {
-                    let positions: Vec<Vec<DVec3>> = motion
-                        .iter()
-                        .map(|p| choreo_motion::global_positions(&self.graph.skeleton, p))
-                        .collect();
-                    let thresholds = ContactThresholds {
-                        height: self.graph.options.contact_height,
-                        speed: self.graph.options.contact_speed,
-                    };
-                    planted_feet(
-                        &positions,
-                        &self.legs,
-                        graph_time,
-                        self.graph.body_height,
-                        thresholds,
-                    )
-                }
+                PathSource::HeldStart => planted_feet(
+                    &positions,
+                    &self.legs,
+                    graph_time,
+                    self.graph.body_height,
+                    thresholds,
+                ),
             };
-            self.hold_feet(&mut motion, &contacts);
+            if self.options.output_contacts {
+                self.add_low_slow_feet(&positions, thresholds, &mut contacts);
+            }
+            self.hold_feet(&mut motion, &contacts, ramp);
         }
         let mut poses = resample(&motion, frames + 2);
         poses[0] = a.clone();
@@ -519,9 +545,43 @@ impl GraphTweener {
         }
     }
 
+    /// Marks as planted every frame where a foot joint (ankle or toe) is within the
+    /// contact height of the corpus's floor level for it and moves slower than the
+    /// contact speed (a backward difference; the first frame's forward).
+    fn add_low_slow_feet(
+        &self,
+        positions: &[Vec<DVec3>],
+        thresholds: ContactThresholds,
+        contacts: &mut [Vec<bool>],
+    ) {
+        let frames = positions.len();
+        if frames < 2 {
+            return;
+        }
+        let height = thresholds.height * self.graph.body_height;
+        let speed = thresholds.speed * self.graph.body_height * self.graph.frame_time;
+        for (l, (leg, &(ankle_floor, toe_floor))) in self.legs.iter().zip(&self.floors).enumerate()
+        {
+            let joints = std::iter::once((leg.ankle, ankle_floor))
+                .chain(leg.toe.zip(toe_floor))
+                .collect::<Vec<_>>();
+            for t in 0..frames {
+                let (p, q) = if t == 0 { (0, 1) } else { (t - 1, t) };
+                let planted = joints.iter().any(|&(j, floor)| {
+                    positions[t][j].y - floor < height
+                        && (positions[q][j] - positions[p][j]).with_y(0.0).length() < speed
+                });
+                if planted {
+                    contacts[t][l] = true;
+                }
+            }
+        }
+    }
+
     /// Holds each planted foot still through each of its contacts (two-bone IK),
-    /// blended in and out; the first and last frames (A and B) are left as they are.
-    fn hold_feet(&self, motion: &mut [Pose], contacts: &[Vec<bool>]) {
+    /// blended in and out, the hold scaled by `weight`; the first and last frames (A
+    /// and B) are left as they are.
+    fn hold_feet(&self, motion: &mut [Pose], contacts: &[Vec<bool>], weight: f64) {
         let m = motion.len() - 1;
         if m < 2 {
             return;
@@ -588,6 +648,7 @@ impl GraphTweener {
             }
             for (frame, hold) in holds.into_iter().enumerate() {
                 if let Some((w, position, rotation)) = hold {
+                    let w = w * weight;
                     let (current, current_rotation) = (
                         world[frame][leg.ankle].position,
                         world[frame][leg.ankle].rotation,
@@ -623,6 +684,32 @@ impl GraphTweener {
         }
         runs
     }
+}
+
+/// Per leg, the 5th percentile of its ankle's and its toe's height over the corpus.
+fn corpus_floors(graph: &MotionGraph, legs: &[Leg]) -> Vec<(f64, Option<f64>)> {
+    let mut heights: Vec<(Vec<f64>, Vec<f64>)> = vec![(Vec::new(), Vec::new()); legs.len()];
+    for pose in &graph.poses {
+        let positions = choreo_motion::global_positions(&graph.skeleton, pose);
+        for (leg, (ankle, toe)) in legs.iter().zip(heights.iter_mut()) {
+            ankle.push(positions[leg.ankle].y);
+            if let Some(t) = leg.toe {
+                toe.push(positions[t].y);
+            }
+        }
+    }
+    let fifth = |mut values: Vec<f64>| -> Option<f64> {
+        if values.is_empty() {
+            return None;
+        }
+        let index = ((values.len() - 1) as f64 * 0.05).round() as usize;
+        let (_, v, _) = values.select_nth_unstable_by(index, f64::total_cmp);
+        Some(*v)
+    };
+    heights
+        .into_iter()
+        .map(|(ankle, toe)| (fifth(ankle).unwrap_or(0.0), fifth(toe)))
+        .collect()
 }
 
 /// The `hermite` method's curve from A to B over `steps` steps: per joint (and the
