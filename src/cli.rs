@@ -123,7 +123,7 @@ pub struct CorpusLearnArgs {
     pub cell: f64,
     /// The model to learn: the whole-pose motion graph, or the per-joint graphs that
     /// `hermite` and `motionmind-literal` search.
-    #[arg(long, value_enum, default_value_t = TweenMethodName::Hermite)]
+    #[arg(long, value_enum, default_value_t = TweenMethodName::default())]
     pub method: TweenMethodName,
     /// The motion graph's working rate (frames per second the corpus is resampled to).
     #[arg(long, value_name = "FPS", default_value_t = 30.0, value_parser = positive_rate)]
@@ -133,17 +133,42 @@ pub struct CorpusLearnArgs {
 }
 
 /// The corpus-based tweening methods.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+/// Their names are choreo_tween::method::USER_METHODS; the default is its DEFAULT_METHOD.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum TweenMethodName {
     /// Exact-length A* on the whole-pose motion graph, warped onto A and B, feet held.
     MotionGraph,
     /// The velocity-aware Hermite curve with the per-joint MotionMind search (the
     /// command line's default until motion-graph passes the smoothing checks).
-    #[default]
     Hermite,
     /// The seed's per-joint MotionMind graphs read literally (the paths' offsets
     /// weighted 1, no context velocity), for papers that reproduce the seed.
     MotionmindLiteral,
+}
+
+impl TweenMethodName {
+    /// The method's name, as choreo_tween::method names it.
+    pub fn name(self) -> &'static str {
+        match self {
+            TweenMethodName::MotionGraph => "motion-graph",
+            TweenMethodName::Hermite => "hermite",
+            TweenMethodName::MotionmindLiteral => "motionmind-literal",
+        }
+    }
+}
+
+impl Default for TweenMethodName {
+    /// choreo_tween::method::DEFAULT_METHOD, which the studio offers first too.
+    fn default() -> Self {
+        [
+            TweenMethodName::MotionGraph,
+            TweenMethodName::Hermite,
+            TweenMethodName::MotionmindLiteral,
+        ]
+        .into_iter()
+        .find(|m| m.name() == choreo_tween::method::DEFAULT_METHOD)
+        .unwrap_or(TweenMethodName::Hermite)
+    }
 }
 
 #[derive(Debug, Args)]
@@ -155,7 +180,7 @@ pub struct CorpusStatsArgs {
     #[arg(long)]
     pub json: bool,
     /// The model to learn from motion files (a model file says what it is).
-    #[arg(long, value_enum, default_value_t = TweenMethodName::Hermite)]
+    #[arg(long, value_enum, default_value_t = TweenMethodName::default())]
     pub method: TweenMethodName,
     #[command(flatten)]
     pub amc: AmcArgs,
@@ -187,7 +212,7 @@ pub struct TweenArgs {
     #[arg(long)]
     pub explain: bool,
     /// The tweening method.
-    #[arg(long, value_enum, default_value_t = TweenMethodName::Hermite)]
+    #[arg(long, value_enum, default_value_t = TweenMethodName::default())]
     pub method: TweenMethodName,
     /// The BVH file to write (A, the tween, B).
     #[arg(short, long, value_name = "OUT.bvh")]
@@ -217,7 +242,7 @@ pub struct SmoothArgs {
     #[arg(long, value_name = "K")]
     pub window: Option<usize>,
     /// The tweening method.
-    #[arg(long, value_enum, default_value_t = TweenMethodName::Hermite)]
+    #[arg(long, value_enum, default_value_t = TweenMethodName::default())]
     pub method: TweenMethodName,
     /// The root across each boundary of --map: `continue` moves each run on the floor (turned
     /// about the vertical) to carry on from where the previous one ended; `recorded`
@@ -252,7 +277,7 @@ pub struct SpliceArgs {
     #[arg(long, num_args = 1.., value_name = "MODEL|FILES|DIRS")]
     pub corpus: Vec<PathBuf>,
     /// The tweening method of --smooth.
-    #[arg(long, value_enum, default_value_t = TweenMethodName::Hermite)]
+    #[arg(long, value_enum, default_value_t = TweenMethodName::default())]
     pub method: TweenMethodName,
     /// The root across each boundary: `continue` moves each segment on the floor
     /// (turned about the vertical) to carry on from where the previous one ended;
@@ -717,5 +742,28 @@ fn positive_rate(text: &str) -> Result<f64, String> {
         Ok(rate) if rate.is_finite() && rate > 0.0 && rate <= 1e6 => Ok(rate),
         Ok(_) => Err("expected a frame rate above 0 and at most 1e6".into()),
         Err(_) => Err("expected a number of frames per second".into()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::TweenMethodName;
+    use clap::ValueEnum;
+
+    #[test]
+    fn the_method_names_and_default_are_the_tween_crates() {
+        let names: Vec<&str> = TweenMethodName::value_variants()
+            .iter()
+            .map(|m| m.name())
+            .collect();
+        assert_eq!(names, choreo_tween::method::USER_METHODS);
+        for method in TweenMethodName::value_variants() {
+            let possible = method.to_possible_value().unwrap();
+            assert_eq!(possible.get_name(), method.name());
+        }
+        assert_eq!(
+            TweenMethodName::default().name(),
+            choreo_tween::method::DEFAULT_METHOD
+        );
     }
 }

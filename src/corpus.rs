@@ -4,15 +4,13 @@ use crate::cli::{
     CorpusArgs, CorpusBuildArgs, CorpusCommand, CorpusLearnArgs, CorpusStatsArgs, TweenMethodName,
 };
 use crate::output::{refuse_overwriting_inputs, write_atomically};
-use anyhow::{bail, Context, Result};
-use choreo_motion::inbetween::Inbetween;
-use choreo_motion::load::{find_clip_files, load_clip, LoadOptions};
-use choreo_motion::reduce::reduce_to_main_joints;
+use anyhow::{Context, Result};
+use choreo_motion::load::{find_clip_files, LoadOptions};
 use choreo_motion::Clip;
-use choreo_tween::graph::{EdgeKind, GraphOptions};
+use choreo_tween::graph::EdgeKind;
 use choreo_tween::learn::{learn_with_progress, LearnOptions, LearnProgress};
 use choreo_tween::stats::joint_stats;
-use choreo_tween::{GraphTweenOptions, GraphTweener, Model, MotionGraph, TweenOptions, Tweener};
+use choreo_tween::{Model, MotionGraph};
 use std::path::PathBuf;
 
 pub fn run(args: &CorpusArgs) -> Result<()> {
@@ -23,44 +21,17 @@ pub fn run(args: &CorpusArgs) -> Result<()> {
     }
 }
 
-/// Loads motion files and reduces them to the main joints. Errors name the file: one
-/// that cannot be reduced, or whose main joints differ from the first file's.
-pub fn load_reduced(paths: &[PathBuf], options: &LoadOptions) -> Result<Vec<Clip>> {
-    let files = find_clip_files(paths)?;
-    let mut clips: Vec<Clip> = Vec::with_capacity(files.len());
-    for file in &files {
-        let clip = load_clip(file, options)?;
-        let reduced = reduce_to_main_joints(&clip)
-            .with_context(|| format!("{}: cannot reduce to the main joints", file.display()))?;
-        if let Some(first) = clips.first() {
-            if !reduced.skeleton.same_topology(&first.skeleton) {
-                bail!(
-                    "{}: its main joints ({}) differ from those of {} ({}); a corpus needs one skeleton",
-                    file.display(),
-                    reduced.skeleton.len(),
-                    files[0].display(),
-                    first.skeleton.len()
-                );
-            }
-        }
-        clips.push(reduced);
-    }
-    Ok(clips)
-}
+pub use choreo_tween::corpus::{graph_from, load_reduced, Tweening};
 
-/// A model from a `--corpus` argument: one `.json` model file, or motion files and
-/// folders learned with the default options.
+/// A model from a `--corpus` argument (choreo_tween::corpus::model_from), with a bar on
+/// standard error while it learns when `progress` is true.
 pub fn model_from(paths: &[PathBuf], options: &LoadOptions, progress: bool) -> Result<Model> {
-    if let [single] = paths {
-        if single
-            .extension()
-            .is_some_and(|e| e.eq_ignore_ascii_case("json"))
-        {
-            return Ok(Model::load(single)?);
-        }
-    }
-    let clips = load_reduced(paths, options)?;
-    learn_showing_progress(&clips, &LearnOptions::default(), progress)
+    let bar = crate::progress::bar("learning", progress);
+    let model = choreo_tween::corpus::model_from(paths, options, &mut |p: LearnProgress| {
+        crate::progress::advance(&bar, p.done, p.total)
+    });
+    bar.finish_and_clear();
+    Ok(model?)
 }
 
 /// Learns a model, with a bar on standard error when `show` is true.
@@ -73,84 +44,24 @@ fn learn_showing_progress(clips: &[Clip], options: &LearnOptions, show: bool) ->
     Ok(model?)
 }
 
-/// A prepared tweening method of either kind.
-pub enum Tweening {
-    Graph(Box<GraphTweener>),
-    PerJoint(Box<Tweener>),
-}
-
-impl Tweening {
-    pub fn as_method(&self) -> &dyn Inbetween {
-        match self {
-            Tweening::Graph(t) => t.as_ref(),
-            Tweening::PerJoint(t) => t.as_ref(),
-        }
-    }
-
-    /// The corpus's 99th percentile of any joint's angular speed (radians per second).
-    pub fn change_p99(&self) -> f64 {
-        match self {
-            Tweening::Graph(t) => t.graph.frame_change_p99 / t.graph.frame_time,
-            Tweening::PerJoint(t) => t.model.frame_change_p99,
-        }
-    }
-}
-
-/// A motion graph from a `--corpus` argument: one motion-graph `.json` file, or motion
-/// files and folders resampled to `fps` and learned with the default options.
-pub fn graph_from(paths: &[PathBuf], options: &LoadOptions, fps: f64) -> Result<MotionGraph> {
-    if let [single] = paths {
-        if single
-            .extension()
-            .is_some_and(|e| e.eq_ignore_ascii_case("json"))
-        {
-            let text = std::fs::read_to_string(single)
-                .with_context(|| format!("{}: cannot read", single.display()))?;
-            if !MotionGraph::is_graph_json(&text) {
-                bail!(
-                    "{}: a per-joint model, not a motion graph; use --method hermite with it, or learn a graph with `choreo corpus learn`",
-                    single.display()
-                );
-            }
-            return Ok(MotionGraph::from_json(&text, single)?);
-        }
-    }
-    let clips = load_reduced(paths, options)?
-        .into_iter()
-        .map(|clip| {
-            if (clip.fps() - fps).abs() <= 1e-4 * fps {
-                Ok(clip)
-            } else {
-                choreo_motion::resample::resample(&clip, fps)
-                    .with_context(|| format!("{}: cannot resample to {fps} fps", clip.name))
-            }
-        })
-        .collect::<Result<Vec<_>>>()?;
-    Ok(MotionGraph::learn(&clips, &GraphOptions::default())?)
-}
-
-/// The tweening method `method` from a `--corpus` argument; a motion graph is learned
-/// at `fps` (the clip's rate when smoothing or tweening).
+/// The tweening method `method` from a `--corpus` argument (a bar while a model learns);
+/// a motion graph is learned at `fps` (the clip's rate when smoothing or tweening).
 pub fn tweening_from(
     paths: &[PathBuf],
     options: &LoadOptions,
     method: TweenMethodName,
     fps: f64,
 ) -> Result<Tweening> {
-    Ok(match method {
-        TweenMethodName::MotionGraph => Tweening::Graph(Box::new(GraphTweener::new(
-            graph_from(paths, options, fps)?,
-            GraphTweenOptions::default(),
-        ))),
-        TweenMethodName::Hermite => Tweening::PerJoint(Box::new(Tweener::new(
-            model_from(paths, options, true)?,
-            TweenOptions::default(),
-        ))),
-        TweenMethodName::MotionmindLiteral => Tweening::PerJoint(Box::new(Tweener::new(
-            model_from(paths, options, true)?,
-            choreo_tween::method::literal_options(),
-        ))),
-    })
+    let bar = crate::progress::bar("learning", true);
+    let tweening = choreo_tween::corpus::tweening_from(
+        paths,
+        options,
+        method.name(),
+        fps,
+        &mut |p: LearnProgress| crate::progress::advance(&bar, p.done, p.total),
+    );
+    bar.finish_and_clear();
+    Ok(tweening?)
 }
 
 fn run_learn(args: &CorpusLearnArgs) -> Result<()> {

@@ -1,7 +1,6 @@
 //! `choreo tween`: corpus-based in-betweening from FILE@FRAME to FILE@FRAME.
 
 use crate::cli::TweenArgs;
-use crate::corpus::Tweening;
 use crate::output::{refuse_overwriting_inputs, write_atomically};
 use anyhow::{bail, Context, Result};
 use choreo_motion::bvh::write_bvh;
@@ -50,57 +49,10 @@ pub fn run(args: &TweenArgs) -> Result<()> {
         frames: args.frames,
         sample_seed: if args.sample { args.seed } else { None },
     };
-    let poses = match &tweening {
-        Tweening::Graph(tweener) => {
-            let tween = tweener.tween(&request).context("cannot tween")?;
-            if args.explain {
-                println!(
-                    "{} frames between A and B at {:.3} fps; path of {} corpus frames at {:.3} fps, cost {:.3}{}",
-                    tween.poses.len() - 2,
-                    from.fps(),
-                    tween.path.nodes.len(),
-                    1.0 / tweener.graph.frame_time,
-                    tween.path.cost,
-                    if tween.path.fallback {
-                        " (the memory bound was hit: the best start played on)"
-                    } else {
-                        ""
-                    }
-                );
-                for run in &tween.borrowed {
-                    println!(
-                        "path frames {:>3}..={:<3} borrow {} frames {}..={}",
-                        run.from_frame, run.to_frame, run.clip, run.first, run.last
-                    );
-                }
-            }
-            tween.poses
-        }
-        Tweening::PerJoint(tweener) => {
-            let tween = tweener.tween(&request).context("cannot tween")?;
-            if args.explain {
-                println!(
-                    "T = {} posture steps at {} Hz; {} frames between A and B at {:.3} fps; score {:.3}",
-                    tween.steps,
-                    tweener.model.posture_rate,
-                    tween.poses.len() - 2,
-                    from.fps(),
-                    tween.cost
-                );
-                for path in &tween.paths {
-                    let states: Vec<String> = path.states.iter().map(|s| s.to_string()).collect();
-                    println!(
-                        "{:<12} transitions {:>7.3}  network {:>7.3}  states {}",
-                        path.name,
-                        path.transition_cost,
-                        path.network_cost,
-                        states.join(" ")
-                    );
-                }
-            }
-            tween.poses
-        }
-    };
+    let (poses, explained) = tweening.tween_explained(&request).context("cannot tween")?;
+    if args.explain {
+        print!("{explained}");
+    }
     let clip = Clip {
         name: "tween".into(),
         skeleton: from.skeleton.clone(),

@@ -34,6 +34,19 @@ pub enum TweenError {
     /// An in-betweening method's own error (smoothing with any method).
     #[error(transparent)]
     Inbetween(#[from] choreo_motion::inbetween::InbetweenError),
+    /// A corpus file that cannot be read (the motion crate's message).
+    #[error(transparent)]
+    Motion(#[from] choreo_motion::MotionError),
+    /// A corpus clip that cannot be reduced to the main joints.
+    #[error("{path}: cannot reduce to the main joints: {source}")]
+    Reduce {
+        path: PathBuf,
+        #[source]
+        source: choreo_motion::MotionError,
+    },
+    /// A model file of the other kind than the method needs.
+    #[error("{path}: {message}")]
+    ModelKind { path: PathBuf, message: String },
     /// Reading or writing failed.
     #[error("{path}: {source}")]
     Io {

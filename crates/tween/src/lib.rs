@@ -37,6 +37,7 @@
 //! assert_eq!(tween.poses[16], take.poses[100]);
 //! ```
 
+pub mod corpus;
 pub mod error;
 pub mod graph;
 pub mod graph_search;

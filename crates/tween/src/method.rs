@@ -28,6 +28,15 @@ pub const METHOD_NAMES: [&str; 6] = [
     "motionmind-literal",
 ];
 
+/// The methods a person picks by name to tween or smooth (`choreo tween|smooth|vary|splice
+/// --method`, the studio's menu), made by [`crate::corpus::tweening_from`]; the other
+/// names of [`METHOD_NAMES`] are ablations for the harness.
+pub const USER_METHODS: [&str; 3] = ["motion-graph", "hermite", "motionmind-literal"];
+
+/// The method used when none is named, on the command line and in the studio
+/// (`motion-graph` fails the `vary --smooth` p99 check; docs/evaluation.md).
+pub const DEFAULT_METHOD: &str = "hermite";
+
 /// The options of `motionmind-literal`.
 pub fn literal_options() -> TweenOptions {
     TweenOptions {

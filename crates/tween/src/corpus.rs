@@ -1,0 +1,248 @@
+//! A tweening method from a `--corpus` argument (`MODEL|FILES|DIRS`): one model file
+//! (`.json`, a per-joint model or a motion graph), or motion files and folders learned
+//! with the default options. The `choreo` commands and the studio both open their
+//! corpus here.
+
+use crate::error::{Result, TweenError};
+use crate::graph::{GraphOptions, MotionGraph};
+use crate::graph_tween::{GraphTweenOptions, GraphTweener};
+use crate::learn::{learn_with_progress, LearnOptions, LearnProgress};
+use crate::method::{literal_options, USER_METHODS};
+use crate::model::Model;
+use crate::tween::{TweenOptions, TweenRequest, Tweener};
+use choreo_motion::inbetween::Inbetween;
+use choreo_motion::load::{find_clip_files, load_clip, LoadOptions};
+use choreo_motion::reduce::reduce_to_main_joints;
+use choreo_motion::resample::resample;
+use choreo_motion::{Clip, Pose};
+use std::path::{Path, PathBuf};
+
+/// Loads motion files (and the clips under folders) and reduces them to the main
+/// joints. Errors name the file: one that cannot be reduced, or whose main joints
+/// differ from the first file's.
+pub fn load_reduced(paths: &[PathBuf], options: &LoadOptions) -> Result<Vec<Clip>> {
+    let files = find_clip_files(paths)?;
+    let mut clips: Vec<Clip> = Vec::with_capacity(files.len());
+    for file in &files {
+        let clip = load_clip(file, options)?;
+        let reduced = reduce_to_main_joints(&clip).map_err(|source| TweenError::Reduce {
+            path: file.clone(),
+            source,
+        })?;
+        if let Some(first) = clips.first() {
+            if !reduced.skeleton.same_topology(&first.skeleton) {
+                return Err(TweenError::SkeletonMismatch(format!(
+                    "{}: its main joints ({}) differ from those of {} ({}); a corpus needs one skeleton",
+                    file.display(),
+                    reduced.skeleton.len(),
+                    files[0].display(),
+                    first.skeleton.len()
+                )));
+            }
+        }
+        clips.push(reduced);
+    }
+    Ok(clips)
+}
+
+/// The model file of a `--corpus` argument, when it is one `.json` file.
+fn single_model_file(paths: &[PathBuf]) -> Option<&Path> {
+    match paths {
+        [single]
+            if single
+                .extension()
+                .is_some_and(|e| e.eq_ignore_ascii_case("json")) =>
+        {
+            Some(single)
+        }
+        _ => None,
+    }
+}
+
+/// A per-joint model from a `--corpus` argument, calling `progress` while it learns.
+pub fn model_from(
+    paths: &[PathBuf],
+    options: &LoadOptions,
+    progress: &mut dyn FnMut(LearnProgress),
+) -> Result<Model> {
+    if let Some(file) = single_model_file(paths) {
+        return Model::load(file);
+    }
+    let clips = load_reduced(paths, options)?;
+    learn_with_progress(&clips, &LearnOptions::default(), progress)
+}
+
+/// A motion graph from a `--corpus` argument: one motion-graph `.json` file, or motion
+/// files and folders resampled to `fps` and learned with the default options.
+pub fn graph_from(paths: &[PathBuf], options: &LoadOptions, fps: f64) -> Result<MotionGraph> {
+    if let Some(file) = single_model_file(paths) {
+        let text = std::fs::read_to_string(file).map_err(|source| TweenError::Io {
+            path: file.to_path_buf(),
+            source,
+        })?;
+        if !MotionGraph::is_graph_json(&text) {
+            return Err(TweenError::ModelKind {
+                path: file.to_path_buf(),
+                message: "a per-joint model, not a motion graph; use --method hermite with it, or learn a graph with `choreo corpus learn`".into(),
+            });
+        }
+        return MotionGraph::from_json(&text, file);
+    }
+    let clips = load_reduced(paths, options)?
+        .into_iter()
+        .map(|clip| {
+            if (clip.fps() - fps).abs() <= 1e-4 * fps {
+                Ok(clip)
+            } else {
+                resample(&clip, fps).map_err(TweenError::from)
+            }
+        })
+        .collect::<Result<Vec<_>>>()?;
+    MotionGraph::learn(&clips, &GraphOptions::default())
+}
+
+/// A prepared tweening method of either kind.
+pub enum Tweening {
+    Graph(Box<GraphTweener>),
+    PerJoint(Box<Tweener>),
+}
+
+impl Tweening {
+    pub fn as_method(&self) -> &dyn Inbetween {
+        match self {
+            Tweening::Graph(t) => t.as_ref(),
+            Tweening::PerJoint(t) => t.as_ref(),
+        }
+    }
+
+    /// A tween for `request` (poses A..=B) and what `choreo tween --explain` prints
+    /// about it: which corpus frames a motion-graph path borrowed, or T and each joint's
+    /// path of states and its cost.
+    pub fn tween_explained(&self, request: &TweenRequest) -> Result<(Vec<Pose>, String)> {
+        let fps = 1.0 / request.frame_time;
+        let mut text = String::new();
+        let poses = match self {
+            Tweening::Graph(tweener) => {
+                let tween = tweener.tween(request)?;
+                text.push_str(&format!(
+                    "{} frames between A and B at {fps:.3} fps; path of {} corpus frames at {:.3} fps, cost {:.3}{}\n",
+                    tween.poses.len() - 2,
+                    tween.path.nodes.len(),
+                    1.0 / tweener.graph.frame_time,
+                    tween.path.cost,
+                    if tween.path.fallback {
+                        " (the memory bound was hit: the best start played on)"
+                    } else {
+                        ""
+                    }
+                ));
+                for run in &tween.borrowed {
+                    text.push_str(&format!(
+                        "path frames {:>3}..={:<3} borrow {} frames {}..={}\n",
+                        run.from_frame, run.to_frame, run.clip, run.first, run.last
+                    ));
+                }
+                tween.poses
+            }
+            Tweening::PerJoint(tweener) => {
+                let tween = tweener.tween(request)?;
+                text.push_str(&format!(
+                    "T = {} posture steps at {} Hz; {} frames between A and B at {fps:.3} fps; score {:.3}\n",
+                    tween.steps,
+                    tweener.model.posture_rate,
+                    tween.poses.len() - 2,
+                    tween.cost
+                ));
+                for path in &tween.paths {
+                    let states: Vec<String> = path.states.iter().map(|s| s.to_string()).collect();
+                    text.push_str(&format!(
+                        "{:<12} transitions {:>7.3}  network {:>7.3}  states {}\n",
+                        path.name,
+                        path.transition_cost,
+                        path.network_cost,
+                        states.join(" ")
+                    ));
+                }
+                tween.poses
+            }
+        };
+        Ok((poses, text))
+    }
+
+    /// The corpus's 99th percentile of any joint's angular speed (radians per second).
+    pub fn change_p99(&self) -> f64 {
+        match self {
+            Tweening::Graph(t) => t.graph.frame_change_p99 / t.graph.frame_time,
+            Tweening::PerJoint(t) => t.model.frame_change_p99,
+        }
+    }
+}
+
+/// Whether [`tweening_from`] learns `method` at the rate it is given (a motion graph
+/// works at the clip's rate; a per-joint model at its own posture rate).
+pub fn learns_at_rate(method: &str) -> bool {
+    method == "motion-graph"
+}
+
+/// The tweening method called `method` (one of [`USER_METHODS`]) from a `--corpus`
+/// argument; a motion graph is learned at `fps` (the rate of the clip it will tween),
+/// a per-joint model calls `progress` while it learns.
+pub fn tweening_from(
+    paths: &[PathBuf],
+    options: &LoadOptions,
+    method: &str,
+    fps: f64,
+    progress: &mut dyn FnMut(LearnProgress),
+) -> Result<Tweening> {
+    Ok(match method {
+        "motion-graph" => Tweening::Graph(Box::new(GraphTweener::new(
+            graph_from(paths, options, fps)?,
+            GraphTweenOptions::default(),
+        ))),
+        "hermite" => Tweening::PerJoint(Box::new(Tweener::new(
+            model_from(paths, options, progress)?,
+            TweenOptions::default(),
+        ))),
+        "motionmind-literal" => Tweening::PerJoint(Box::new(Tweener::new(
+            model_from(paths, options, progress)?,
+            literal_options(),
+        ))),
+        _ => {
+            return Err(TweenError::InvalidParameter(format!(
+                "no tween method is called '{method}' (expected one of {})",
+                USER_METHODS.join(", ")
+            )))
+        }
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::method::{DEFAULT_METHOD, METHOD_NAMES};
+
+    #[test]
+    fn every_method_a_user_picks_is_made_here_and_known_to_the_harness() {
+        assert!(USER_METHODS.contains(&DEFAULT_METHOD));
+        for name in USER_METHODS {
+            assert!(METHOD_NAMES.contains(&name), "{name}");
+            // An empty folder: the method is known, and the corpus is refused by name.
+            let empty = tempfile::tempdir().unwrap();
+            let error = tweening_from(
+                &[empty.path().to_path_buf()],
+                &LoadOptions::default(),
+                name,
+                30.0,
+                &mut |_| {},
+            )
+            .err()
+            .unwrap();
+            assert!(
+                !matches!(error, TweenError::InvalidParameter(_)),
+                "{name}: {error}"
+            );
+        }
+        let unknown = tweening_from(&[], &LoadOptions::default(), "magic", 30.0, &mut |_| {});
+        assert!(unknown.err().unwrap().to_string().contains("hermite"));
+    }
+}
