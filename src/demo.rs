@@ -5,7 +5,7 @@
 
 use crate::cli::DemoArgs;
 use crate::output::{refuse_overwriting_inputs, write_atomically};
-use crate::plot::{angle_curves, attractor_figure, graph_parts};
+use crate::plot::{angle_curves, graph_parts};
 use anyhow::{bail, Context, Result};
 use choreo_chaos::map::VariationMap;
 use choreo_chaos::{
@@ -18,6 +18,7 @@ use choreo_motion::reduce::reduce_to_main_joints;
 use choreo_motion::Clip;
 use choreo_render::angles::{AnglePanel, AngleTracesFigure, CurveKind};
 use choreo_render::anim::{AnimatedClip, Animation};
+use choreo_render::attractor::AttractorFigure;
 use choreo_render::filmstrip::{FilmPanel, Filmstrip};
 use choreo_render::graph::TransitionGraphFigure;
 use choreo_render::map::VariationMapFigure;
@@ -258,7 +259,7 @@ pub fn run(args: &DemoArgs) -> Result<()> {
     timer.lap("pose");
     outputs.figure(
         "attractor.png",
-        &attractor_figure(&varier, &wrapping, ic, variation.len())?,
+        &AttractorFigure::of_variation(&varier, ic, variation.len())?,
     )?;
     timer.lap("attractor");
     let mut map_figure = VariationMapFigure::new(

@@ -7,14 +7,12 @@ use crate::cli::{
 use crate::output;
 use anyhow::{bail, Context, Result};
 use choreo_chaos::map::VariationMap;
-use choreo_chaos::{
-    sample_trajectory, DynamicalSystem, Mapping, Sampling, System, Varier, Wrapping,
-};
+use choreo_chaos::{Mapping, System, Varier, Wrapping};
 use choreo_motion::reduce::{main_joint_map, reduce_to_main_joints};
 use choreo_motion::{Clip, FrameRef};
 use choreo_render::angles::{AngleCurve, AnglePanel, AngleTracesFigure, BoundaryMarks, CurveKind};
 use choreo_render::anim::{AnimatedClip, Animation};
-use choreo_render::attractor::{AttractorFigure, LabelledState};
+use choreo_render::attractor::AttractorFigure;
 use choreo_render::filmstrip::{FilmPanel, Filmstrip};
 use choreo_render::graph::{GraphEdge, GraphLayout, GraphNode, TransitionGraphFigure};
 use choreo_render::map::VariationMapFigure;
@@ -109,62 +107,11 @@ fn attractor(args: PlotAttractorArgs) -> Result<()> {
         );
     }
     let mut figure =
-        attractor_figure(&varier, &wrapping, map.ic, map.chosen.len()).with_context(where_)?;
+        AttractorFigure::of_variation(&varier, map.ic, map.chosen.len()).with_context(where_)?;
     if let Some(title) = args.output.title.clone() {
         figure.title = title;
     }
     write_figure(&figure, &args.output, std::slice::from_ref(&args.map))
-}
-
-/// The attractor figure of a variation: the reference and variation trajectories at
-/// every integration step over the same span, the variation's samples, and the
-/// labelled unit states, titled by the system, its parameters and both initial
-/// conditions.
-pub(crate) fn attractor_figure(
-    varier: &Varier,
-    wrapping: &Wrapping,
-    ic: [f64; 3],
-    length: usize,
-) -> Result<AttractorFigure> {
-    let system = wrapping.system;
-    let units = varier.source_units();
-    let stride = wrapping.sampling.stride;
-    let fine = Sampling {
-        stride: 1,
-        ..wrapping.sampling
-    };
-    let reference = sample_trajectory(
-        &system,
-        wrapping.reference_ic,
-        &fine,
-        (units - 1) * stride + 1,
-    )?;
-    let variation = sample_trajectory(&system, ic, &fine, (length - 1) * stride + 1)?;
-    let samples = sample_trajectory(&system, ic, &wrapping.sampling, length)?;
-    let labelled = varier
-        .labels()
-        .iter()
-        .enumerate()
-        .map(|(unit, state)| LabelledState {
-            unit,
-            state: *state,
-        })
-        .collect();
-    let triple = |v: [f64; 3]| v.map(tick).join(", ");
-    let mut figure = AttractorFigure::new(
-        format!(
-            "{} ({}): reference from ({}), variation from ({})",
-            system.name(),
-            triple(system.params()),
-            triple(wrapping.reference_ic),
-            triple(ic)
-        ),
-        reference,
-        variation,
-        labelled,
-    );
-    figure.variation_samples = samples;
-    Ok(figure)
 }
 
 /// Loads a motion clip (BVH, or AMC with its ASF).

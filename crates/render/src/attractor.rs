@@ -2,9 +2,13 @@
 //! with the states that label the source's units coloured by their order.
 
 use crate::common::*;
+use choreo_chaos::{sample_trajectory, ChaosError, DynamicalSystem, Sampling, Varier};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, VPos};
+
+/// The most states of each trajectory [`AttractorFigure::of_variation`] draws.
+pub const MAX_TRAJECTORY_STATES: usize = 200_000;
 
 /// A state that labels one source unit.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -48,6 +52,56 @@ impl AttractorFigure {
             pitch: 0.25,
             size: (1400, 1260),
         }
+    }
+
+    /// The figure of a variation (what `choreo plot attractor` draws and the studio
+    /// exports): the reference and variation trajectories over the same span at every
+    /// integration step (every k-th when that would pass [`MAX_TRAJECTORY_STATES`]), the
+    /// variation's samples, and the labelled unit states, titled by the system, its
+    /// parameters and both initial conditions.
+    pub fn of_variation(
+        varier: &Varier,
+        ic: [f64; 3],
+        length: usize,
+    ) -> Result<AttractorFigure, ChaosError> {
+        let wrapping = varier.wrapping();
+        let system = wrapping.system;
+        let units = varier.source_units();
+        let stride = wrapping.sampling.stride;
+        let steps = (units.max(length).max(1) - 1) * stride + 1;
+        let every = steps.div_ceil(MAX_TRAJECTORY_STATES).max(1);
+        let fine = Sampling {
+            stride: every,
+            ..wrapping.sampling
+        };
+        let span = |n: usize| (n.max(1) - 1) * stride / every + 1;
+        let reference = sample_trajectory(&system, wrapping.reference_ic, &fine, span(units))?;
+        let variation = sample_trajectory(&system, ic, &fine, span(length))?;
+        let samples = sample_trajectory(&system, ic, &wrapping.sampling, length)?;
+        let labelled = varier
+            .labels()
+            .iter()
+            .enumerate()
+            .map(|(unit, state)| LabelledState {
+                unit,
+                state: *state,
+            })
+            .collect();
+        let triple = |v: [f64; 3]| v.map(tick).join(", ");
+        let mut figure = AttractorFigure::new(
+            format!(
+                "{} ({}): reference from ({}), variation from ({})",
+                system.name(),
+                triple(system.params()),
+                triple(wrapping.reference_ic),
+                triple(ic)
+            ),
+            reference,
+            variation,
+            labelled,
+        );
+        figure.variation_samples = samples;
+        Ok(figure)
     }
 
     fn axis_range(&self, axis: usize) -> std::ops::Range<f64> {
