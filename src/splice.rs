@@ -79,29 +79,9 @@ pub fn run(args: &SpliceArgs) -> Result<()> {
     };
     write_atomically(&args.output, write_bvh(&output_clip).as_bytes())?;
     if let Some(path) = &args.map {
-        // The units: each distinct segment, by clip (in the order first named) then
-        // frames, so that the map shows the order played against the clips' own.
-        let mut units: Vec<&Segment> = Vec::new();
-        for segment in &segments {
-            if !units.contains(&segment) {
-                units.push(segment);
-            }
-        }
-        units.sort_by_key(|s| (s.clip, s.frames.start, s.frames.end));
-        let chosen = segments
-            .iter()
-            .map(|s| units.iter().position(|u| *u == s).unwrap_or(0))
-            .collect();
-        let map = VariationMap::of_splice(
-            units
-                .iter()
-                .map(|u| files[u.clip].display().to_string())
-                .collect(),
-            &units.iter().map(|u| u.frames.clone()).collect::<Vec<_>>(),
-            chosen,
-            &boundary_frames,
-        )
-        .describing(&args.output, output_clip.frames());
+        let clips: Vec<String> = files.iter().map(|f| f.display().to_string()).collect();
+        let map = VariationMap::of_segments(&clips, &segments, &boundary_frames)
+            .describing(&args.output, output_clip.frames());
         write_atomically(path, map.to_json().as_bytes())?;
     }
     Ok(())

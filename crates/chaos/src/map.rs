@@ -10,6 +10,7 @@
 
 use crate::integrate::Sampling;
 use crate::mapping::Mapping;
+use crate::splice::Segment;
 use crate::units::UnitKind;
 use crate::variation::{Variation, Wrapping};
 use crate::DynamicalSystem;
@@ -163,6 +164,37 @@ impl VariationMap {
             frames: None,
             sources,
         }
+    }
+
+    /// The map of `segments` played in turn (`choreo splice`, the studio's timeline),
+    /// `clips[i]` naming the clip a segment's `clip` index points at. The units are the
+    /// distinct segments ordered by clip then frames, so that the map shows the order
+    /// played against the clips' own.
+    pub fn of_segments(
+        clips: &[String],
+        segments: &[Segment],
+        boundaries: &[usize],
+    ) -> VariationMap {
+        let mut units: Vec<&Segment> = Vec::new();
+        for segment in segments {
+            if !units.contains(&segment) {
+                units.push(segment);
+            }
+        }
+        units.sort_by_key(|s| (s.clip, s.frames.start, s.frames.end));
+        let chosen = segments
+            .iter()
+            .map(|s| units.iter().position(|u| *u == s).unwrap_or(0))
+            .collect();
+        VariationMap::of_splice(
+            units
+                .iter()
+                .map(|u| clips.get(u.clip).cloned().unwrap_or_default())
+                .collect(),
+            &units.iter().map(|u| u.frames.clone()).collect::<Vec<_>>(),
+            chosen,
+            boundaries,
+        )
     }
 
     /// The map with the clip it describes recorded: its file and frame count.
