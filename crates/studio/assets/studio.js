@@ -18,6 +18,12 @@ const state = {
   highlight: null,    // [startFrame, endFrame) of the run pointed at
 };
 
+// What playing costs, read by the browser test and docs/benchmarks.md: animation frames
+// drawn while playing, the clip frames they showed, frames of the clip passed over between
+// two draws (none when the display is at least as fast as the clip), and the drawing time.
+const playback = { ticks: 0, seconds: 0, shown: 0, skipped: 0, drawMs: 0, maxDrawMs: 0, lastFrame: null };
+window.choreoPlayback = playback;
+
 // ---- the API ----
 
 let busy = 0;
@@ -67,13 +73,20 @@ function coalesced(work) {
 
 function pieceKey(p) { return p.root + "/" + p.path; }
 
+// The corpus's pieces (by root/path) and the uploads (by id), in both piece menus.
 function fillPieceSelects() {
-  const options = state.overview.pieces.map((p) => {
+  const listed = state.overview.pieces.map((p) => {
     const root = state.overview.roots[p.root];
     return `<option value="${escapeHtml(pieceKey(p))}">${escapeHtml(p.path || root)}</option>`;
-  }).join("");
-  $("piece-select").innerHTML = options;
-  $("palette-piece").innerHTML = `<option value="">(a piece)</option>` + options;
+  });
+  const uploaded = [...state.pieces.values()].filter((p) => p.id.startsWith("upload:")).map((p) =>
+    `<option value="${escapeHtml(p.id)}">uploaded: ${escapeHtml(p.command_path)}</option>`);
+  const options = listed.concat(uploaded).join("");
+  for (const [id, first] of [["piece-select", ""], ["palette-piece", `<option value="">(a piece)</option>`]]) {
+    const select = $(id), keep = select.value;
+    select.innerHTML = first + options;
+    if ([...select.options].some((o) => o.value === keep)) select.value = keep;
+  }
 }
 
 function fillLoadedSelects() {
@@ -88,6 +101,7 @@ function fillLoadedSelects() {
 }
 
 async function loadListed(key) {
+  if (state.pieces.has(key)) return state.pieces.get(key); // an upload
   const [root, ...rest] = key.split("/");
   const piece = await api("POST", "/api/piece", { root: Number(root), path: rest.join("/") });
   state.pieces.set(piece.id, piece);
@@ -119,8 +133,12 @@ async function uploadFiles(files) {
   }
   const piece = await api("POST", "/api/upload", body);
   state.pieces.set(piece.id, piece);
-  fillLoadedSelects();
-  await usePiece(piece);
+  fillLoadedSelects(); fillPieceSelects();
+  if (!state.piece || !state.cards.length) { $("piece-select").value = piece.id; await usePiece(piece); return; }
+  // A timeline is being made: keep it, and offer the upload's moves to add to it.
+  $("palette-piece").value = piece.id;
+  await showPalette(piece.id);
+  $("status").textContent = `uploaded ${piece.name}: add its moves below, or choose it as the piece and Load`;
 }
 
 // ---- the variation ----
@@ -160,6 +178,7 @@ const regenerate = coalesced(async () => {
     mapping: $("mapping").value,
     unit: $("unit").value,
     length,
+    root: $("root").value,
   });
   state.result = answer; state.resultKind = "variation"; state.smoothed = null;
   const a = answer.analysis;
@@ -170,7 +189,7 @@ const regenerate = coalesced(async () => {
 
 const playSequence = coalesced(async () => {
   if (!state.cards.length) return;
-  const answer = await api("POST", "/api/shuffle", { cards: state.cards });
+  const answer = await api("POST", "/api/shuffle", { cards: state.cards, root: $("root").value });
   state.result = answer; state.resultKind = "shuffle"; state.smoothed = null;
   afterResult();
 });
@@ -196,6 +215,7 @@ async function tweenNow() {
     from: { piece: $("tween-from-piece").value, frame: Number($("tween-from-frame").value) },
     to: { piece: $("tween-to-piece").value, frame: Number($("tween-to-frame").value) },
     frames,
+    method: $("tween-method").value,
   });
   $("explain").textContent = state.tween.explain;
   renderExports(); drawStage();
@@ -231,8 +251,8 @@ function renderExports() {
   if (r) {
     link("export-raw", r.result, "raw.bvh", "raw BVH");
     if (state.smoothed) link("export-smoothed", r.result, "smoothed.bvh", "smoothed BVH");
+    link("export-map-json", r.result, "map.json", "map JSON");
     if (state.resultKind === "variation") {
-      link("export-map-json", r.result, "map.json", "map JSON");
       for (const f of ["map", "attractor"]) for (const ext of ["png", "svg"]) link(`export-${f}-${ext}`, r.result, `${f}.${ext}`, `${f} ${ext.toUpperCase()}`);
     }
     link("export-command", r.result, "command.txt", "command");
@@ -450,14 +470,32 @@ function tick(now) {
       }
     }
     state.lastTick = now;
+    const began = performance.now();
     drawStage();
+    countPlayback(performance.now() - began, now);
   }
   requestAnimationFrame(tick);
+}
+
+// One animation frame drawn while playing, against the first clip shown.
+function countPlayback(drawMs, now) {
+  const clips = shownClips();
+  if (!clips.length) return;
+  const frame = frameOf(clips[0].clip);
+  if (playback.lastFrame != null && playback.lastNow != null) {
+    playback.seconds += (now - playback.lastNow) / 1000;
+    const step = frame - playback.lastFrame;
+    if (step > 1) playback.skipped += step - 1;
+    if (step !== 0) playback.shown += 1;
+  }
+  playback.ticks += 1; playback.drawMs += drawMs; playback.maxDrawMs = Math.max(playback.maxDrawMs, drawMs);
+  playback.lastFrame = frame; playback.lastNow = now; playback.fps = clips[0].clip.fps; playback.joints = clips[0].clip.parents.length;
 }
 
 function togglePlay(play) {
   state.playing = play ?? !state.playing;
   state.lastTick = null;
+  playback.lastFrame = null; playback.lastNow = null;
   $("play").textContent = state.playing ? "Pause" : "Play";
 }
 
@@ -660,7 +698,9 @@ async function start() {
   state.overview = await api("GET", "/api/overview");
   $("system").innerHTML = state.overview.systems.map((s) => `<option>${s.name}</option>`).join("");
   $("mapping").innerHTML = state.overview.mappings.map((m) => `<option>${m}</option>`).join("");
-  $("method").innerHTML = state.overview.tween_methods.map((m) => `<option>${m}</option>`).join("");
+  const methods = state.overview.tween_methods.map((m) => `<option>${m}</option>`).join("");
+  $("method").innerHTML = methods; $("tween-method").innerHTML = methods;
+  $("root").innerHTML = state.overview.root_paths.map((r) => `<option>${r}</option>`).join("");
   fillPieceSelects();
   systemDefaults(); showOffset();
   setupStage(); setupCards(); setupFigures();
@@ -669,6 +709,7 @@ async function start() {
   $("system").addEventListener("change", () => { systemDefaults(); regenerate(); });
   $("offset").addEventListener("input", () => { showOffset(); icFromOffset(); regenerate(); });
   for (const id of ["mapping", "unit", "length", "p0", "p1", "p2", "i0", "i1", "i2"]) $(id).addEventListener("change", () => regenerate());
+  $("root").addEventListener("change", () => (state.resultKind === "shuffle" ? playSequence() : regenerate()));
   for (const id of ["r0", "r1", "r2"]) $(id).addEventListener("change", () => { icFromOffset(); regenerate(); });
   $("palette-piece").addEventListener("change", guard(() => showPalette($("palette-piece").value)));
   $("palette").addEventListener("click", (e) => {

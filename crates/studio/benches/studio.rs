@@ -59,6 +59,7 @@ fn vary_sixty_seconds(c: &mut Criterion) {
                             mapping: "nearest".into(),
                             unit: unit.into(),
                             length: None,
+                            root: None,
                         })
                         .unwrap();
                     // Encoding the answer is part of the server's work.

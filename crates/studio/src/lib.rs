@@ -25,6 +25,7 @@
 //!     mapping: "nearest".into(),
 //!     unit: "move".into(),
 //!     length: None,
+//!     root: None,
 //! })?;
 //! assert_eq!(variation.map.chosen.len(), piece.moves.len());
 //! assert!(variation.command.starts_with("choreo vary "));

@@ -6,22 +6,27 @@ use crate::error::{Result, StudioError};
 use crate::roots::{ListedPiece, Roots};
 use crate::store::Store;
 use crate::view::{clip_view, ClipView};
+use choreo_chaos::map::VariationMap;
+use choreo_chaos::splice::{on_one_skeleton, splice, Segment, SegmentFrames, SegmentSpec};
 use choreo_chaos::{
-    assemble, default_variation_ic, sample_trajectory, units_of, Analysis, DynamicalSystem,
-    Mapping, Sampling, System, UnitKind, Variation, Varier, Wrapping,
+    assemble_with_root, default_variation_ic, units_of, Analysis, DynamicalSystem, Mapping, System,
+    UnitKind, Varier, Wrapping,
 };
 use choreo_motion::asf::{parse_amc, parse_asf};
 use choreo_motion::bvh::{parse_bvh, write_bvh};
-use choreo_motion::load::{clip_format, find_clip_files, load_clip, ClipFormat, LoadOptions};
+use choreo_motion::load::{clip_format, load_clip, ClipFormat, LoadOptions};
 use choreo_motion::reduce::reduce_to_main_joints;
+use choreo_motion::root::RootPath;
 use choreo_motion::Clip;
-use choreo_render::attractor::{AttractorFigure, LabelledState};
+use choreo_render::attractor::AttractorFigure;
 use choreo_render::map::VariationMapFigure;
-use choreo_render::{render, tick, Format};
-use choreo_tween::learn::{learn, LearnOptions};
-use choreo_tween::smooth::{largest_joint_change, smooth, BoundaryReport};
-use choreo_tween::{Model, TweenOptions, TweenRequest, Tweener};
+use choreo_render::{render, Format};
+use choreo_tween::corpus::{learns_at_rate, tweening_from, Tweening};
+use choreo_tween::method::{DEFAULT_METHOD, USER_METHODS};
+use choreo_tween::smooth::{largest_joint_change, smooth_with, BoundaryReport};
+use choreo_tween::TweenRequest;
 use serde::{Deserialize, Serialize};
+use std::collections::HashMap;
 use std::ops::Range;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -38,8 +43,6 @@ pub const MAX_CARDS: usize = 500;
 /// Pieces and results kept in memory (the oldest go first).
 pub const KEPT_PIECES: usize = 48;
 pub const KEPT_RESULTS: usize = 64;
-/// The most states of a trajectory in the attractor figure.
-const MAX_FIGURE_STATES: usize = 200_000;
 /// The most points of a trajectory sent to the page for drawing.
 const MAX_DRAWN_POINTS: usize = 6000;
 
@@ -64,23 +67,7 @@ pub struct Piece {
     pub moves: Vec<Range<usize>>,
 }
 
-/// What a result holds besides its clip, for figures and exports.
-#[derive(Debug, Clone, Serialize)]
-pub struct VariationMap {
-    pub source: String,
-    pub system: &'static str,
-    pub params: [f64; 3],
-    pub ref_ic: [f64; 3],
-    pub ic: [f64; 3],
-    pub mapping: &'static str,
-    pub unit: String,
-    pub units: Vec<[usize; 2]>,
-    pub chosen: Vec<usize>,
-    pub boundaries: Vec<usize>,
-}
-
 /// A made result: a variation, a hand-shuffled sequence or a tween.
-#[derive(Debug)]
 struct Outcome {
     name: String,
     raw: Clip,
@@ -92,12 +79,18 @@ struct Outcome {
     raw_file: String,
 }
 
-/// The studio: its corpus roots, its tween model and what the page has made.
+/// A learned method's name and, for a motion graph, its rate (the bits of its fps).
+type MethodKey = (String, Option<u64>);
+
+/// The studio: its corpus roots, its tweening methods and what the page has made.
 pub struct Studio {
     roots: Roots,
     corpus_args: Vec<PathBuf>,
     load: LoadOptions,
-    tweener: Arc<Tweener>,
+    /// The default method ([`DEFAULT_METHOD`]), learned when the studio opens.
+    default_tweening: Arc<Tweening>,
+    /// Methods learned since, by name and (for a motion graph) the rate it works at.
+    tweenings: Mutex<HashMap<MethodKey, Arc<Tweening>>>,
     pieces: Mutex<Store<Arc<Piece>>>,
     results: Mutex<Store<Arc<Mutex<Outcome>>>>,
     next_id: AtomicU64,
@@ -112,13 +105,19 @@ pub struct Overview {
     pub model: ModelSummary,
     pub systems: Vec<SystemInfo>,
     pub mappings: Vec<&'static str>,
+    /// The tween methods, the default first.
     pub tween_methods: Vec<&'static str>,
+    /// The root across boundaries: `continue` (the default) or `recorded`.
+    pub root_paths: Vec<&'static str>,
     pub limits: Limits,
 }
 
 #[derive(Debug, Serialize)]
 pub struct ModelSummary {
+    /// The default method's name.
+    pub method: &'static str,
     pub clips: usize,
+    /// Postures (per-joint model) or frames (motion graph) learned.
     pub postures: usize,
     pub posture_rate: f64,
     /// The corpus's 99th percentile of the largest joint change, degrees per second.
@@ -181,6 +180,9 @@ pub struct VaryRequest {
     #[serde(default = "default_unit")]
     pub unit: String,
     pub length: Option<usize>,
+    /// The root across boundaries (`vary --root`): continue (default) or recorded.
+    #[serde(default)]
+    pub root: Option<String>,
 }
 
 fn default_system() -> String {
@@ -241,6 +243,9 @@ pub struct Card {
 #[derive(Debug, Deserialize)]
 pub struct ShuffleRequest {
     pub cards: Vec<Card>,
+    /// The root across boundaries (`splice --root`): continue (default) or recorded.
+    #[serde(default)]
+    pub root: Option<String>,
 }
 
 #[derive(Debug, Serialize)]
@@ -251,6 +256,8 @@ pub struct ShuffleAnswer {
     pub boundaries: Vec<usize>,
     /// The output frame where each card starts.
     pub card_start_frames: Vec<usize>,
+    /// The map `choreo splice --map` writes.
+    pub map: VariationMap,
     pub measures: Measures,
     pub command: String,
 }
@@ -258,7 +265,8 @@ pub struct ShuffleAnswer {
 #[derive(Debug, Deserialize)]
 pub struct SmoothRequest {
     pub result: String,
-    /// The tween method (`motionmind`, the corpus-learned default).
+    /// The tween method (one of `choreo_tween::method::USER_METHODS`; default
+    /// `DEFAULT_METHOD`).
     #[serde(default)]
     pub method: Option<String>,
     /// Frames replaced on each side of a boundary (default: grown until within p99).
@@ -286,6 +294,9 @@ pub struct TweenRequestBody {
     pub to: Posture,
     /// Frames strictly between A and B (default: chosen from the corpus).
     pub frames: Option<usize>,
+    /// The tween method (default `DEFAULT_METHOD`).
+    #[serde(default)]
+    pub method: Option<String>,
 }
 
 #[derive(Debug, Serialize)]
@@ -296,9 +307,6 @@ pub struct TweenAnswer {
     pub explain: String,
     pub command: String,
 }
-
-/// The tween methods the studio offers (the model's own search).
-pub const TWEEN_METHODS: [&str; 1] = ["motionmind"];
 
 /// An export: bytes, their media type and a file name.
 pub struct Export {
@@ -321,19 +329,47 @@ impl Studio {
         }
         let clip_paths: Vec<PathBuf> = clips.into_iter().cloned().collect();
         let roots = Roots::new(&clip_paths)?;
-        let model = match models.first() {
-            Some(path) => Model::load(path)?,
-            None => learn_corpus(&clip_paths, &config.load)?,
-        };
+        let default_tweening = Arc::new(open_method(&config, DEFAULT_METHOD, DEFAULT_RATE)?);
         Ok(Studio {
             roots,
             corpus_args: config.corpus,
             load: config.load,
-            tweener: Arc::new(Tweener::new(model, TweenOptions::default())),
+            default_tweening,
+            tweenings: Mutex::new(HashMap::new()),
             pieces: Mutex::new(Store::new(KEPT_PIECES)),
             results: Mutex::new(Store::new(KEPT_RESULTS)),
             next_id: AtomicU64::new(1),
         })
+    }
+
+    /// The tweening method `method` for clips at `fps`: the default, or one learned
+    /// from the corpus on first use and kept.
+    fn tweening(&self, method: Option<&str>, fps: f64) -> Result<Arc<Tweening>> {
+        let method = method.unwrap_or(DEFAULT_METHOD);
+        let Some(&method) = USER_METHODS.iter().find(|&&m| m == method) else {
+            return Err(StudioError::Refused(format!(
+                "tween method {method:?}: expected one of {}",
+                USER_METHODS.join(", ")
+            )));
+        };
+        let rate = learns_at_rate(method).then_some(fps.to_bits());
+        if method == DEFAULT_METHOD && (rate.is_none() || fps == DEFAULT_RATE) {
+            return Ok(self.default_tweening.clone());
+        }
+        let key = (method.to_string(), rate);
+        if let Some(found) = self.tweenings.lock().expect("methods").get(&key) {
+            return Ok(found.clone());
+        }
+        let config = StudioConfig {
+            corpus: self.corpus_args.clone(),
+            load: self.load.clone(),
+        };
+        let learned = Arc::new(open_method(&config, method, fps)?);
+        self.tweenings
+            .lock()
+            .expect("methods")
+            .insert(key, learned.clone());
+        Ok(learned)
     }
 
     fn fresh_id(&self, prefix: &str) -> String {
@@ -342,7 +378,6 @@ impl Studio {
 
     /// The roots, the pieces under them, the model and the choices the page offers.
     pub fn overview(&self) -> Overview {
-        let model = &self.tweener.model;
         let systems = ["lorenz", "rossler"]
             .iter()
             .filter_map(|name| System::from_name(name, None).ok())
@@ -360,15 +395,13 @@ impl Studio {
                 .map(|r| r.given.display().to_string())
                 .collect(),
             pieces: self.roots.list(),
-            model: ModelSummary {
-                clips: model.clips,
-                postures: model.postures,
-                posture_rate: model.posture_rate,
-                frame_change_p99_deg_per_s: model.frame_change_p99.to_degrees(),
-            },
+            model: summary_of(&self.default_tweening),
             systems,
             mappings: vec!["nearest", "dabby", "nearest-x"],
-            tween_methods: TWEEN_METHODS.to_vec(),
+            tween_methods: std::iter::once(DEFAULT_METHOD)
+                .chain(USER_METHODS.into_iter().filter(|&m| m != DEFAULT_METHOD))
+                .collect(),
+            root_paths: RootPath::ALL.iter().map(|r| r.name()).collect(),
             limits: Limits {
                 upload_bytes: MAX_UPLOAD_BYTES,
                 upload_frames: MAX_UPLOAD_FRAMES,
@@ -503,28 +536,30 @@ impl Studio {
                 "length {length}: expected 1 to {MAX_VARIATION_UNITS} units"
             )));
         }
+        let root = root_path(request.root.as_deref())?;
         let mut wrapping = Wrapping::new(system, source_units);
         wrapping.reference_ic = ref_ic;
         let varier = Varier::new(wrapping, source_units, mapping)?;
         let variation = varier.vary(ic, length)?;
-        let assembled = assemble(&piece.clip, &units, &variation)?;
-        let attractor = attractor_figure(&varier, ic, length, &piece.name)?;
-        let map = VariationMap {
-            source: piece.command_path.clone(),
-            system: system.name(),
-            params: system.params(),
-            ref_ic,
-            ic,
-            mapping: mapping.name(),
-            unit: unit_kind.name(),
-            units: units.iter().map(|r| [r.start, r.end]).collect(),
-            chosen: variation.chosen.clone(),
-            boundaries: assembled.boundary_frames.clone(),
-        };
-        let triple = |v: [f64; 3]| v.map(|x| x.to_string()).join(",");
+        let assembled = assemble_with_root(&piece.clip, &units, &variation, root)?;
+        let mut attractor = AttractorFigure::of_variation(&varier, ic, length)?;
+        attractor.title = format!("{}: {}", piece.name, attractor.title);
         let stem = file_stem_of(&piece.name);
+        let raw_file = format!("{stem}_variation.bvh");
+        let map = VariationMap::new(
+            Path::new(&piece.command_path),
+            varier.wrapping(),
+            ic,
+            mapping,
+            &unit_kind,
+            &units,
+            &variation,
+            &assembled.boundary_frames,
+        )
+        .describing(Path::new(&raw_file), assembled.clip.frames());
+        let triple = |v: [f64; 3]| v.map(|x| x.to_string()).join(",");
         let command = format!(
-            "choreo vary {} --system {} --params {} --ref-ic {} --ic {} --mapping {} --unit {}{} -o {stem}_variation.bvh --map {stem}_variation.json",
+            "choreo vary {} --system {} --params {} --ref-ic {} --ic {} --mapping {} --unit {}{} --root {root} -o {raw_file} --map {stem}_variation.json",
             quote(&piece.command_path),
             system.name(),
             triple(system.params()),
@@ -534,7 +569,12 @@ impl Studio {
             unit_kind.name(),
             request.length.map_or(String::new(), |l| format!(" --length {l}")),
         );
-        let measures = self.measures(&assembled.clip, &assembled.boundary_frames, None);
+        let measures = measures(
+            &assembled.clip,
+            &assembled.boundary_frames,
+            None,
+            self.default_tweening.change_p99(),
+        );
         let clip = clip_view(&assembled.clip, &assembled.boundary_frames);
         let attractor_view = AttractorView {
             reference: thin(&attractor.reference),
@@ -555,7 +595,7 @@ impl Studio {
             attractor: Some(attractor),
             smoothed: None,
             command: command.clone(),
-            raw_file: format!("{stem}_variation.bvh"),
+            raw_file,
         });
         Ok(VaryAnswer {
             result,
@@ -600,27 +640,30 @@ impl Studio {
             }
             chosen_piece.push(index);
         }
-        // One source: the pieces end to end (on their main joints when there are
-        // several), and every piece's moves as units of it.
-        let (source, units) = if pieces.len() == 1 {
-            (pieces[0].clip.clone(), pieces[0].moves.clone())
-        } else {
-            concatenate(&pieces)?
-        };
-        let mut first_unit = Vec::with_capacity(pieces.len());
-        let mut count = 0;
-        for piece in &pieces {
-            first_unit.push(count);
-            count += piece.moves.len();
-        }
-        let chosen: Vec<usize> = request
+        let root = root_path(request.root.as_deref())?;
+        // The pieces on one skeleton and frame rate (reduced and resampled as `choreo
+        // splice` does), each card the move `FILE@move:K` cuts from its clip there.
+        let clips = on_one_skeleton(pieces.iter().map(|p| p.clip.clone()).collect())?;
+        let segments = request
             .cards
             .iter()
             .zip(&chosen_piece)
-            .map(|(card, &p)| first_unit[p] + card.move_index)
-            .collect();
-        let assembled = assemble(&source, &units, &Variation::from_chosen(chosen))?;
-        let segments: Vec<String> = request
+            .map(|(card, &p)| {
+                let spec = SegmentSpec {
+                    file: PathBuf::from(&pieces[p].command_path),
+                    frames: SegmentFrames::Move(card.move_index),
+                };
+                Ok(Segment {
+                    clip: p,
+                    frames: spec.frames_in(&clips[p])?,
+                })
+            })
+            .collect::<Result<Vec<_>>>()?;
+        let spliced = splice(&clips, &segments, root)?;
+        let names: Vec<String> = pieces.iter().map(|p| p.command_path.clone()).collect();
+        let map = VariationMap::of_segments(&names, &segments, &spliced.boundary_frames)
+            .describing(Path::new("shuffle.bvh"), spliced.clip.frames());
+        let words: Vec<String> = request
             .cards
             .iter()
             .zip(&chosen_piece)
@@ -632,14 +675,23 @@ impl Studio {
                 )
             })
             .collect();
-        let command = format!("choreo splice {} -o shuffle.bvh", segments.join(" "));
-        let measures = self.measures(&assembled.clip, &assembled.boundary_frames, None);
+        let command = format!(
+            "choreo splice {} --root {root} -o shuffle.bvh --map shuffle.json",
+            words.join(" ")
+        );
+        let assembled = spliced;
+        let measures = measures(
+            &assembled.clip,
+            &assembled.boundary_frames,
+            None,
+            self.default_tweening.change_p99(),
+        );
         let clip = clip_view(&assembled.clip, &assembled.boundary_frames);
         let result = self.keep_outcome(Outcome {
             name: "shuffle".into(),
             raw: assembled.clip,
             boundaries: assembled.boundary_frames.clone(),
-            map: None,
+            map: Some(map.clone()),
             attractor: None,
             smoothed: None,
             command: command.clone(),
@@ -649,7 +701,8 @@ impl Studio {
             result,
             clip,
             boundaries: assembled.boundary_frames,
-            card_start_frames: assembled.unit_start_frames,
+            card_start_frames: assembled.segment_start_frames,
+            map,
             measures,
             command,
         })
@@ -657,14 +710,6 @@ impl Studio {
 
     /// Smooths a result's boundaries by corpus-based tweens, as `choreo smooth --map` does.
     pub fn smooth(&self, request: &SmoothRequest) -> Result<SmoothAnswer> {
-        if let Some(method) = &request.method {
-            if !TWEEN_METHODS.contains(&method.as_str()) {
-                return Err(StudioError::Refused(format!(
-                    "tween method {method:?}: expected one of {}",
-                    TWEEN_METHODS.join(", ")
-                )));
-            }
-        }
         let outcome = self.outcome(&request.result)?;
         let (raw, boundaries, raw_file) = {
             let outcome = outcome.lock().expect("result");
@@ -675,9 +720,19 @@ impl Studio {
             )
         };
         let reduced = reduce_to_main_joints(&raw)?;
-        let (smoothed, reports) =
-            smooth(&self.tweener, &reduced, Some(&boundaries), request.window)?;
-        let measures = self.measures(&raw, &boundaries, Some(&reports));
+        let tweening = self.tweening(request.method.as_deref(), reduced.fps())?;
+        let method = request.method.as_deref().unwrap_or(DEFAULT_METHOD);
+        let mut considered = boundaries.clone();
+        considered.sort_unstable();
+        considered.dedup();
+        let (smoothed, reports) = smooth_with(
+            tweening.as_method(),
+            tweening.change_p99(),
+            &reduced,
+            &considered,
+            request.window,
+        )?;
+        let measures = measures(&raw, &boundaries, Some(&reports), tweening.change_p99());
         let clip = clip_view(&smoothed, &boundaries);
         let corpus: Vec<String> = self
             .corpus_args
@@ -685,14 +740,14 @@ impl Studio {
             .map(|p| quote(&p.display().to_string()))
             .collect();
         let stem = raw_file.trim_end_matches(".bvh").to_string();
-        let map_flag = if raw_file.ends_with("_variation.bvh") {
+        let map_flag = if outcome.lock().expect("result").map.is_some() {
             format!(" --map {stem}.json")
         } else {
             String::new()
         };
         let mut outcome = outcome.lock().expect("result");
         let command = format!(
-            "{}\nchoreo smooth {raw_file} --corpus {}{map_flag}{} -o {stem}_smoothed.bvh",
+            "{}\nchoreo smooth {raw_file} --corpus {}{map_flag} --method {method}{} -o {stem}_smoothed.bvh",
             outcome.command,
             corpus.join(" "),
             request
@@ -739,7 +794,9 @@ impl Studio {
             ));
         }
         let a = request.from.frame;
-        let tween = self.tweener.tween(&TweenRequest {
+        let tweening = self.tweening(request.method.as_deref(), from.fps())?;
+        let method = request.method.as_deref().unwrap_or(DEFAULT_METHOD);
+        let (poses, explain) = tweening.tween_explained(&TweenRequest {
             skeleton: &from.skeleton,
             frame_time: from.frame_time,
             context: &from.poses[a.saturating_sub(9)..=a],
@@ -747,31 +804,13 @@ impl Studio {
             frames: request.frames,
             sample_seed: None,
         })?;
-        let mut explain = format!(
-            "T = {} posture steps at {} Hz; {} frames between A and B at {:.3} fps; score {:.3}\n",
-            tween.steps,
-            self.tweener.model.posture_rate,
-            tween.poses.len() - 2,
-            from.fps(),
-            tween.cost
-        );
-        for path in &tween.paths {
-            let states: Vec<String> = path.states.iter().map(|s| s.to_string()).collect();
-            explain.push_str(&format!(
-                "{:<12} transitions {:>7.3}  network {:>7.3}  states {}\n",
-                path.name,
-                path.transition_cost,
-                path.network_cost,
-                states.join(" ")
-            ));
-        }
         let corpus: Vec<String> = self
             .corpus_args
             .iter()
             .map(|p| quote(&p.display().to_string()))
             .collect();
         let command = format!(
-            "choreo tween --corpus {} --from {}@{} --to {}@{}{} --explain -o tween.bvh",
+            "choreo tween --corpus {} --from {}@{} --to {}@{}{} --method {method} --explain -o tween.bvh",
             corpus.join(" "),
             quote(&from_piece.command_path),
             request.from.frame,
@@ -785,7 +824,7 @@ impl Studio {
             name: "tween".into(),
             skeleton: from.skeleton.clone(),
             frame_time: from.frame_time,
-            poses: tween.poses,
+            poses,
         };
         let view = clip_view(&clip, &[]);
         let result = self.keep_outcome(Outcome {
@@ -842,11 +881,8 @@ impl Studio {
                     .map
                     .as_ref()
                     .ok_or_else(|| missing("has no variation map"))?;
-                let mut json =
-                    serde_json::to_string(map).map_err(|e| StudioError::Refused(e.to_string()))?;
-                json.push('\n');
                 Ok(Export {
-                    bytes: json.into_bytes(),
+                    bytes: map.to_json().into_bytes(),
                     content_type: "application/json",
                     file_name: format!("{name}.json"),
                 })
@@ -899,130 +935,71 @@ impl Studio {
             }
         }
     }
-
-    /// Boundaries, the largest jump at them before (and after) smoothing, and the p99.
-    fn measures(
-        &self,
-        raw: &Clip,
-        boundaries: &[usize],
-        reports: Option<&[BoundaryReport]>,
-    ) -> Measures {
-        let before = boundaries
-            .iter()
-            .filter(|&&b| b > 0 && b < raw.frames())
-            .map(|&b| largest_joint_change(&raw.poses[b - 1], &raw.poses[b]))
-            .fold(0.0, f64::max);
-        Measures {
-            boundaries: boundaries.len(),
-            largest_jump_before_deg: before.to_degrees(),
-            largest_jump_after_deg: reports
-                .map(|r| r.iter().map(|r| r.after).fold(0.0, f64::max).to_degrees()),
-            corpus_p99_deg: (self.tweener.model.frame_change_p99 * raw.frame_time).to_degrees(),
-            frames: raw.frames(),
-            duration_s: raw.duration_s(),
-        }
-    }
 }
 
-/// A model learned from the corpus's clips (main joints), as `choreo corpus learn` does.
-fn learn_corpus(paths: &[PathBuf], options: &LoadOptions) -> Result<Model> {
-    let files = find_clip_files(paths)?;
-    let mut clips: Vec<Clip> = Vec::with_capacity(files.len());
-    for file in &files {
-        let reduced = reduce_to_main_joints(&load_clip(file, options)?)?;
-        if let Some(first) = clips.first() {
-            if !reduced.skeleton.same_topology(&first.skeleton) {
-                return Err(StudioError::Refused(format!(
-                    "{}: its main joints ({}) differ from those of {} ({}); a corpus needs one skeleton",
-                    file.display(),
-                    reduced.skeleton.len(),
-                    files[0].display(),
-                    first.skeleton.len()
-                )));
-            }
-        }
-        clips.push(reduced);
-    }
-    Ok(learn(&clips, &LearnOptions::default())?)
+/// The starting rate of the default method when it is a motion graph (a per-joint model
+/// has its own posture rate); a clip at another rate learns one at its own.
+const DEFAULT_RATE: f64 = 30.0;
+
+/// Learns (or loads) `method` from the studio's `--corpus` as the commands do.
+fn open_method(config: &StudioConfig, method: &str, fps: f64) -> Result<Tweening> {
+    Ok(tweening_from(
+        &config.corpus,
+        &config.load,
+        method,
+        fps,
+        &mut |_| {},
+    )?)
 }
 
-/// Several pieces end to end on their main joints, with every piece's moves as units.
-fn concatenate(pieces: &[Arc<Piece>]) -> Result<(Clip, Vec<Range<usize>>)> {
-    let mut reduced: Vec<Clip> = Vec::with_capacity(pieces.len());
-    for piece in pieces {
-        let clip = reduce_to_main_joints(&piece.clip)?;
-        if let Some(first) = reduced.first() {
-            if !clip.skeleton.same_topology(&first.skeleton) {
-                return Err(StudioError::Refused(format!(
-                    "{}: its main joints differ from those of {}; a sequence needs one skeleton",
-                    piece.command_path, pieces[0].command_path
-                )));
-            }
-        }
-        reduced.push(clip);
-    }
-    let mut source = reduced[0].clone();
-    source.poses.clear();
-    let mut units = Vec::new();
-    for (piece, clip) in pieces.iter().zip(&reduced) {
-        let offset = source.poses.len();
-        units.extend(piece.moves.iter().map(|m| m.start + offset..m.end + offset));
-        source.poses.extend_from_slice(&clip.poses);
-    }
-    Ok((source, units))
-}
-
-/// The attractor figure of a variation: both trajectories finely sampled, the labelled
-/// unit states and the variation's samples (as `choreo plot attractor` draws it).
-fn attractor_figure(
-    varier: &Varier,
-    ic: [f64; 3],
-    length: usize,
-    name: &str,
-) -> Result<AttractorFigure> {
-    let wrapping = varier.wrapping();
-    let system = wrapping.system;
-    let stride = wrapping.sampling.stride;
-    let units = varier.source_units();
-    // Every integration step, or every k-th when that would exceed MAX_FIGURE_STATES.
-    let steps = (units.max(length) - 1) * stride + 1;
-    let every = steps.div_ceil(MAX_FIGURE_STATES).max(1);
-    let fine = Sampling {
-        stride: every,
-        ..wrapping.sampling
-    };
-    let reference = sample_trajectory(
-        &system,
-        wrapping.reference_ic,
-        &fine,
-        ((units - 1) * stride) / every + 1,
-    )?;
-    let variation = sample_trajectory(&system, ic, &fine, ((length - 1) * stride) / every + 1)?;
-    let samples = sample_trajectory(&system, ic, &wrapping.sampling, length)?;
-    let labelled = varier
-        .labels()
-        .iter()
-        .enumerate()
-        .map(|(unit, state)| LabelledState {
-            unit,
-            state: *state,
-        })
-        .collect();
-    let triple = |v: [f64; 3]| v.map(tick).join(", ");
-    let mut figure = AttractorFigure::new(
-        format!(
-            "{name}: {} ({}), reference from ({}), variation from ({})",
-            system.name(),
-            triple(system.params()),
-            triple(wrapping.reference_ic),
-            triple(ic)
+/// What the page says of the default method's corpus.
+fn summary_of(tweening: &Tweening) -> ModelSummary {
+    let (clips, postures, posture_rate) = match tweening {
+        Tweening::PerJoint(t) => (t.model.clips, t.model.postures, t.model.posture_rate),
+        Tweening::Graph(t) => (
+            t.graph.clips.len(),
+            t.graph.nodes(),
+            1.0 / t.graph.frame_time,
         ),
-        reference,
-        variation,
-        labelled,
-    );
-    figure.variation_samples = samples;
-    Ok(figure)
+    };
+    ModelSummary {
+        method: DEFAULT_METHOD,
+        clips,
+        postures,
+        posture_rate,
+        frame_change_p99_deg_per_s: tweening.change_p99().to_degrees(),
+    }
+}
+
+/// `--root` as the commands parse it (continue when not given).
+fn root_path(text: Option<&str>) -> Result<RootPath> {
+    text.map_or(Ok(RootPath::default()), |t| {
+        t.parse()
+            .map_err(|e: String| StudioError::Refused(format!("root {e}")))
+    })
+}
+
+/// Boundaries, the largest jump at them before (and after) smoothing, and the p99.
+fn measures(
+    raw: &Clip,
+    boundaries: &[usize],
+    reports: Option<&[BoundaryReport]>,
+    change_p99: f64,
+) -> Measures {
+    let before = boundaries
+        .iter()
+        .filter(|&&b| b > 0 && b < raw.frames())
+        .map(|&b| largest_joint_change(&raw.poses[b - 1], &raw.poses[b]))
+        .fold(0.0, f64::max);
+    Measures {
+        boundaries: boundaries.len(),
+        largest_jump_before_deg: before.to_degrees(),
+        largest_jump_after_deg: reports
+            .map(|r| r.iter().map(|r| r.after).fold(0.0, f64::max).to_degrees()),
+        corpus_p99_deg: (change_p99 * raw.frame_time).to_degrees(),
+        frames: raw.frames(),
+        duration_s: raw.duration_s(),
+    }
 }
 
 fn piece_answer(piece: &Piece) -> PieceAnswer {

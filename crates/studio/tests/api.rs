@@ -212,6 +212,115 @@ fn the_overview_lists_the_corpus_pieces_and_the_choices() {
         .map(|s| s["name"].as_str().unwrap())
         .collect();
     assert_eq!(systems, ["lorenz", "rossler"]);
+    // The tween crate's methods, its default first; the root choices of `--root`.
+    let methods: Vec<&str> = overview["tween_methods"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|m| m.as_str().unwrap())
+        .collect();
+    assert_eq!(methods[0], choreo_tween::method::DEFAULT_METHOD);
+    let mut sorted = methods.clone();
+    sorted.sort_unstable();
+    let mut known = choreo_tween::method::USER_METHODS.to_vec();
+    known.sort_unstable();
+    assert_eq!(sorted, known);
+    assert_eq!(overview["root_paths"], json!(["continue", "recorded"]));
+}
+
+/// The root joint's translation at every frame of a BVH export.
+fn root_track(result: &str) -> Vec<[f64; 3]> {
+    let text = get(&format!("/api/export/{result}/raw.bvh")).text();
+    let clip = choreo_motion::bvh::parse_bvh(&text, Path::new("raw.bvh")).unwrap();
+    clip.poses
+        .iter()
+        .map(|p| p.root_position.to_array())
+        .collect()
+}
+
+#[test]
+fn the_root_follows_the_commands_floor_rule_and_recorded_keeps_the_stage_positions() {
+    let piece = load("41_enchainement_croise.bvh");
+    let id = piece["id"].as_str().unwrap();
+    let source = {
+        let path = corpus_folder().join("41_enchainement_croise.bvh");
+        choreo_motion::bvh::read_bvh(&path).unwrap()
+    };
+    let with_root = |root: &str| {
+        ok(post(
+            "/api/vary",
+            json!({"piece": id, "ic": [9.0, 10.0, 10.0], "unit": "move", "root": root}),
+        ))
+    };
+    let (continued, recorded) = (with_root("continue"), with_root("recorded"));
+    assert_eq!(continued["map"]["chosen"], recorded["map"]["chosen"]);
+    let units: Vec<[usize; 2]> = serde_json::from_value(recorded["map"]["units"].clone()).unwrap();
+    let chosen: Vec<usize> = serde_json::from_value(recorded["map"]["chosen"].clone()).unwrap();
+    let starts: Vec<usize> = serde_json::from_value(recorded["unit_start_frames"].clone()).unwrap();
+    let (kept, moved) = (
+        root_track(recorded["result"].as_str().unwrap()),
+        root_track(continued["result"].as_str().unwrap()),
+    );
+    let mut differs = false;
+    for (position, &unit) in chosen.iter().enumerate() {
+        let recorded_at = kept[starts[position]];
+        let source_at = source.poses[units[unit][0]].root_position.to_array();
+        for axis in 0..3 {
+            assert!(
+                (recorded_at[axis] - source_at[axis]).abs() < 1e-3,
+                "recorded keeps the stage position"
+            );
+        }
+        differs |= (moved[starts[position]][0] - recorded_at[0]).abs() > 1e-3
+            || (moved[starts[position]][2] - recorded_at[2]).abs() > 1e-3;
+    }
+    assert!(differs, "continue moves the runs on the floor");
+    assert!(continued["command"]
+        .as_str()
+        .unwrap()
+        .contains("--root continue"));
+    assert!(recorded["command"]
+        .as_str()
+        .unwrap()
+        .contains("--root recorded"));
+    let bad = post("/api/vary", json!({"piece": id, "root": "floating"}));
+    assert!(error_of(&bad).contains("expected continue or recorded"));
+}
+
+#[test]
+fn the_exported_maps_are_the_commands_map_files() {
+    let piece = load("01_plies_first.bvh");
+    let id = piece["id"].as_str().unwrap();
+    let varied = vary(id, [9.5, 10.0, 10.0], "move");
+    let result = varied["result"].as_str().unwrap();
+    let text = get(&format!("/api/export/{result}/map.json")).text();
+    let map = choreo_chaos::map::VariationMap::from_json(&text, Path::new("map.json")).unwrap();
+    let frames = varied["clip"]["frames"].as_u64().unwrap() as usize;
+    map.check_clip(
+        Path::new("map.json"),
+        Path::new("01_plies_first_variation.bvh"),
+        frames,
+    )
+    .unwrap();
+    assert!(!map.is_splice());
+    // A hand-shuffled sequence has the map `choreo splice --map` writes.
+    let cards = json!([{"piece": id, "move": 1}, {"piece": id, "move": 0}]);
+    let sequence = ok(post("/api/shuffle", json!({"cards": cards})));
+    let result = sequence["result"].as_str().unwrap();
+    let text = get(&format!("/api/export/{result}/map.json")).text();
+    let map = choreo_chaos::map::VariationMap::from_json(&text, Path::new("shuffle.json")).unwrap();
+    assert!(map.is_splice());
+    assert_eq!(map.chosen, [1, 0]);
+    assert_eq!(json!(map.boundaries), sequence["boundaries"]);
+    assert!(sequence["command"]
+        .as_str()
+        .unwrap()
+        .contains("--map shuffle.json"));
+    let smoothed = ok(post("/api/smooth", json!({"result": result})));
+    assert!(smoothed["command"]
+        .as_str()
+        .unwrap()
+        .contains("--map shuffle.json --method hermite"));
 }
 
 #[test]
@@ -295,7 +404,7 @@ fn smoothing_brings_the_largest_jump_down_and_exports_the_smoothed_bvh() {
     assert!(varied["measures"]["boundaries"].as_u64().unwrap() > 0);
     let smoothed = ok(post(
         "/api/smooth",
-        json!({"result": result, "method": "motionmind"}),
+        json!({"result": result, "method": "hermite"}),
     ));
     let before = smoothed["measures"]["largest_jump_before_deg"]
         .as_f64()
