@@ -11,6 +11,39 @@ fn repository() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
+/// A corpus piece as another rig would export it: a still thumb joint under each wrist,
+/// a skeleton of 24 joints that `choreo splice` (and the studio's timeline) reduce to the
+/// 22 main joints. The shared recordings' other skeletons (CMU, Bandai Namco) differ
+/// from the authored corpus's main joints or rest pose, which splice refuses.
+fn on_another_skeleton(piece: &str, folder: &Path) -> PathBuf {
+    use choreo_motion::skeleton::Joint;
+    let source = repository().join("corpus/ballet/bvh").join(piece);
+    let mut clip = choreo_motion::bvh::read_bvh(&source).unwrap();
+    let mut joints = clip.skeleton.joints.clone();
+    for wrist in ["l_wrist", "r_wrist"] {
+        let parent = clip.skeleton.index_of(wrist).unwrap();
+        let mut thumb: Joint = joints[parent].clone();
+        thumb.name = wrist.replace("wrist", "thumb");
+        thumb.parent = Some(parent);
+        thumb.offset = joints[parent]
+            .end_site
+            .unwrap_or(glam::DVec3::new(0.0, -0.05, 0.0))
+            * 0.5;
+        thumb.end_site = Some(thumb.offset);
+        joints.push(thumb);
+    }
+    clip.skeleton = choreo_motion::Skeleton::new(joints).unwrap();
+    for pose in &mut clip.poses {
+        pose.rotations.extend([glam::DQuat::IDENTITY; 2]);
+        if !pose.translations.is_empty() {
+            pose.translations.extend([glam::DVec3::ZERO; 2]);
+        }
+    }
+    let path = folder.join(format!("other_rig_{piece}"));
+    std::fs::write(&path, choreo_motion::bvh::write_bvh(&clip)).unwrap();
+    path
+}
+
 /// A running `choreo studio`, killed if a test fails before stopping it.
 struct Server {
     child: Child,
@@ -275,10 +308,10 @@ async fn drive(url: &str, port: u16, chromium: &Path, profile: &Path) {
         async move { client.execute(script, vec![]).await.unwrap() }
     };
     // Waits until no call is in flight and `condition` (a JS expression) holds.
-    let wait_until = |condition: &'static str, what: &'static str| {
+    let wait_until = |condition: &str, what: &'static str| {
         let client = client.clone();
+        let script = format!("return document.body.dataset.busy === '0' && !!({condition});");
         async move {
-            let script = format!("return document.body.dataset.busy === '0' && !!({condition});");
             let start = Instant::now();
             loop {
                 if client.execute(&script, vec![]).await.unwrap() == json!(true) {
@@ -390,6 +423,84 @@ async fn drive(url: &str, port: u16, chromium: &Path, profile: &Path) {
         "the reordered cards show boundaries"
     );
 
+    // Add a move from another piece of the corpus from the palette: a new card at the end.
+    let cards_before = eval("return document.querySelectorAll('#cards .card').length;").await;
+    client
+        .find(Locator::Id("palette-piece"))
+        .await
+        .unwrap()
+        .select_by_value("0/10_degages.bvh")
+        .await
+        .unwrap();
+    wait_until(
+        "document.querySelector('#palette button')",
+        "the palette's moves",
+    )
+    .await;
+    client
+        .find(Locator::Css("#palette button[data-move='1']"))
+        .await
+        .unwrap()
+        .click()
+        .await
+        .unwrap();
+    wait_until(
+        &format!("document.querySelectorAll('#cards .card').length === {cards_before} + 1"),
+        "the added card",
+    )
+    .await;
+
+    // Upload a piece on another skeleton: the timeline keeps its cards and the palette
+    // offers the upload's moves; one added plays on the main joints, as splice does it.
+    let folder = tempfile::tempdir().unwrap();
+    let other = on_another_skeleton("05_tendus_seconde.bvh", folder.path());
+    client
+        .find(Locator::Id("upload"))
+        .await
+        .unwrap()
+        .send_keys(other.to_str().unwrap())
+        .await
+        .unwrap();
+    wait_until(
+        "document.getElementById('palette-piece').value.startsWith('upload:')",
+        "the upload in the palette",
+    )
+    .await;
+    wait_until(
+        "document.querySelector('#palette button')",
+        "the upload's moves",
+    )
+    .await;
+    let cards_now = eval("return document.querySelectorAll('#cards .card').length;").await;
+    assert_eq!(
+        cards_now.as_u64().unwrap(),
+        cards_before.as_u64().unwrap() + 1,
+        "the upload keeps the timeline"
+    );
+    client
+        .find(Locator::Css("#palette button[data-move='0']"))
+        .await
+        .unwrap()
+        .click()
+        .await
+        .unwrap();
+    wait_until(
+        &format!("document.querySelectorAll('#cards .card').length === {cards_before} + 2"),
+        "the card from the other skeleton",
+    )
+    .await;
+    tokio::time::sleep(Duration::from_millis(300)).await;
+    wait_until("true", "the sequence with the other skeleton's move").await;
+    let sequence = eval(
+        "const r = window.choreoStudio.result; return [r.clip.parents.length, r.card_start_frames.length, r.boundaries.includes(r.card_start_frames[r.card_start_frames.length - 1])];",
+    )
+    .await;
+    assert_eq!(
+        sequence,
+        json!([22, cards_before.as_u64().unwrap() + 2, true]),
+        "the sequence plays every card on the 22 main joints, a boundary before the other rig's move"
+    );
+
     // Smooth: the measures show before and after.
     client
         .find(Locator::Id("smooth"))
@@ -419,7 +530,6 @@ async fn drive(url: &str, port: u16, chromium: &Path, profile: &Path) {
         .unwrap();
     let (status, bvh) = http_get(&href);
     assert_eq!(status, 200);
-    let folder = tempfile::tempdir().unwrap();
     let file = folder.path().join("smoothed.bvh");
     std::fs::write(&file, bvh).unwrap();
     let info = Command::new(env!("CARGO_BIN_EXE_choreo"))
@@ -435,8 +545,31 @@ async fn drive(url: &str, port: u16, chromium: &Path, profile: &Path) {
     assert!(String::from_utf8_lossy(&info.stdout).contains("22 joints"));
 
     if let Ok(path) = std::env::var("CHOREO_STUDIO_SCREENSHOT") {
+        eval("window.scrollTo(0, 0); return true;").await;
         std::fs::write(path, client.screenshot().await.unwrap()).unwrap();
     }
+
+    // Play for a while: the page counts the animation frames it draws and the clip frames
+    // they show (docs/benchmarks.md records a run; here only that playing advances).
+    client
+        .find(Locator::Id("play"))
+        .await
+        .unwrap()
+        .click()
+        .await
+        .unwrap();
+    let seconds: f64 = std::env::var("CHOREO_STUDIO_PLAY_SECONDS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(1.0);
+    tokio::time::sleep(Duration::from_secs_f64(seconds)).await;
+    let playback = eval("return window.choreoPlayback;").await;
+    eprintln!("studio playback over {seconds} s: {playback}");
+    assert!(
+        playback["ticks"].as_u64().unwrap() > 1 && playback["shown"].as_u64().unwrap() > 1,
+        "playing draws frames: {playback}"
+    );
+    assert_eq!(playback["joints"], 22);
 
     // No error in the browser's console, and none shown in the page.
     let page_error = eval("return document.getElementById('error').textContent;").await;

@@ -21,8 +21,9 @@ const state = {
 // What playing costs, read by the browser test and docs/benchmarks.md: animation frames
 // drawn while playing, the clip frames they showed, frames of the clip passed over between
 // two draws (none when the display is at least as fast as the clip), and the drawing time.
-const playback = { ticks: 0, seconds: 0, shown: 0, skipped: 0, drawMs: 0, maxDrawMs: 0, lastFrame: null };
+const playback = { ticks: 0, seconds: 0, shown: 0, skipped: 0, drawMs: 0, maxDrawMs: 0, maxGapMs: 0, lastFrame: null };
 window.choreoPlayback = playback;
+window.choreoStudio = state; // read by the browser test
 
 // ---- the API ----
 
@@ -484,6 +485,7 @@ function countPlayback(drawMs, now) {
   const frame = frameOf(clips[0].clip);
   if (playback.lastFrame != null && playback.lastNow != null) {
     playback.seconds += (now - playback.lastNow) / 1000;
+    playback.maxGapMs = Math.max(playback.maxGapMs, now - playback.lastNow);
     const step = frame - playback.lastFrame;
     if (step > 1) playback.skipped += step - 1;
     if (step !== 0) playback.shown += 1;
@@ -560,7 +562,7 @@ function runs(chosen) {
 }
 
 function runFrames(run) {
-  const r = state.result, starts = r.unit_start_frames;
+  const r = state.result, starts = r.unit_start_frames || r.card_start_frames;
   return [starts[run[0]], run[1] < starts.length ? starts[run[1]] : r.clip.frames];
 }
 
@@ -577,7 +579,7 @@ function signature(values) {
 function drawMap() {
   const canvas = $("map"), g = canvas.getContext("2d");
   g.clearRect(0, 0, canvas.width, canvas.height);
-  if (state.resultKind !== "variation") { canvas.dataset.signature = ""; return; }
+  if (!state.result || !state.result.map) { canvas.dataset.signature = ""; return; }
   const map = state.result.map, chosen = map.chosen, units = map.units.length;
   canvas.dataset.signature = signature(chosen);
   canvas.dataset.boundaries = String(map.boundaries.length);
@@ -587,7 +589,8 @@ function drawMap() {
   g.strokeStyle = "#ccc"; g.strokeRect(pad, 12, w, h);
   g.fillStyle = "#555"; g.font = "11px sans-serif";
   g.fillText(`output position (${map.unit})`, pad, canvas.height - 4);
-  g.save(); g.translate(10, 12 + h); g.rotate(-Math.PI / 2); g.fillText("source unit", 0, 0); g.restore();
+  const across = map.unit === "segment" ? "segment (by piece, then frames)" : "source unit";
+  g.save(); g.translate(10, 12 + h); g.rotate(-Math.PI / 2); g.fillText(across, 0, 0); g.restore();
   runs(chosen).forEach((run, k) => {
     const hot = state.highlight && runFrames(run)[0] === state.highlight[0];
     g.strokeStyle = hot ? "#000" : ["#0072b2", "#009e73", "#cc79a7", "#e69f00"][k % 4];
@@ -606,7 +609,9 @@ let attractorProjection = null;
 function drawAttractor() {
   const canvas = $("attractor"), g = canvas.getContext("2d");
   g.clearRect(0, 0, canvas.width, canvas.height);
-  if (state.resultKind !== "variation") { attractorProjection = null; return; }
+  // A hand-shuffled sequence has a map but no attractor: only the map is shown.
+  canvas.hidden = !!state.result && !state.result.attractor;
+  if (!state.result || !state.result.attractor) { attractorProjection = null; return; }
   const a = state.result.attractor;
   const all = a.reference.concat(a.variation);
   let minX = Infinity, maxX = -Infinity, minZ = Infinity, maxZ = -Infinity;
@@ -660,9 +665,9 @@ function setupFigures() {
     const n = state.result.map.chosen.length;
     return Math.max(0, Math.min(n - 1, Math.round((x - pad) / w * (n - 1))));
   };
-  map.addEventListener("mousemove", (e) => { if (state.resultKind === "variation") highlightRunAt(positionAt(e)); });
+  map.addEventListener("mousemove", (e) => { if (state.result && state.result.map) highlightRunAt(positionAt(e)); });
   map.addEventListener("click", (e) => {
-    if (state.resultKind !== "variation") return;
+    if (!state.result || !state.result.map) return;
     highlightRunAt(positionAt(e));
     if (state.highlight) { state.time = state.highlight[0] / state.result.clip.fps; drawStage(); }
   });
