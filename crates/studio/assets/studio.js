@@ -192,6 +192,8 @@ const playSequence = coalesced(async () => {
   if (!state.cards.length) return;
   const answer = await api("POST", "/api/shuffle", { cards: state.cards, root: $("root").value });
   state.result = answer; state.resultKind = "shuffle"; state.smoothed = null;
+  $("analysis").textContent = `playing the hand-shuffled sequence: ${state.cards.length} cards, ${answer.boundaries.length} boundaries ` +
+    `(a change here makes a variation of ${state.piece ? state.piece.name : "the piece"} again)`;
   afterResult();
 });
 
