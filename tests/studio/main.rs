@@ -307,6 +307,11 @@ async fn drive(url: &str, port: u16, chromium: &Path, profile: &Path) {
         let client = client.clone();
         async move { client.execute(script, vec![]).await.unwrap() }
     };
+    // Clicks the element `locator` finds, as a person would.
+    let click = |locator: Locator<'static>| {
+        let client = client.clone();
+        async move { client.find(locator).await.unwrap().click().await.unwrap() }
+    };
     // Waits until no call is in flight and `condition` (a JS expression) holds.
     let wait_until = |condition: &str, what: &'static str| {
         let client = client.clone();
@@ -346,13 +351,7 @@ async fn drive(url: &str, port: u16, chromium: &Path, profile: &Path) {
         .select_by_value("0/41_enchainement_croise.bvh")
         .await
         .unwrap();
-    client
-        .find(Locator::Id("load-piece"))
-        .await
-        .unwrap()
-        .click()
-        .await
-        .unwrap();
+    click(Locator::Id("load-piece")).await;
     wait_until(
         "document.getElementById('map').dataset.signature",
         "the variation map",
@@ -437,13 +436,7 @@ async fn drive(url: &str, port: u16, chromium: &Path, profile: &Path) {
         "the palette's moves",
     )
     .await;
-    client
-        .find(Locator::Css("#palette button[data-move='1']"))
-        .await
-        .unwrap()
-        .click()
-        .await
-        .unwrap();
+    click(Locator::Css("#palette button[data-move='1']")).await;
     wait_until(
         &format!("document.querySelectorAll('#cards .card').length === {cards_before} + 1"),
         "the added card",
@@ -477,13 +470,7 @@ async fn drive(url: &str, port: u16, chromium: &Path, profile: &Path) {
         cards_before.as_u64().unwrap() + 1,
         "the upload keeps the timeline"
     );
-    client
-        .find(Locator::Css("#palette button[data-move='0']"))
-        .await
-        .unwrap()
-        .click()
-        .await
-        .unwrap();
+    click(Locator::Css("#palette button[data-move='0']")).await;
     wait_until(
         &format!("document.querySelectorAll('#cards .card').length === {cards_before} + 2"),
         "the card from the other skeleton",
@@ -502,13 +489,7 @@ async fn drive(url: &str, port: u16, chromium: &Path, profile: &Path) {
     );
 
     // Smooth: the measures show before and after.
-    client
-        .find(Locator::Id("smooth"))
-        .await
-        .unwrap()
-        .click()
-        .await
-        .unwrap();
+    click(Locator::Id("smooth")).await;
     wait_until("document.getElementById('export-smoothed')", "smoothing").await;
     let after_text = client
         .find(Locator::Id("measure-after"))
@@ -551,13 +532,7 @@ async fn drive(url: &str, port: u16, chromium: &Path, profile: &Path) {
 
     // Play for a while: the page counts the animation frames it draws and the clip frames
     // they show (docs/benchmarks.md records a run; here only that playing advances).
-    client
-        .find(Locator::Id("play"))
-        .await
-        .unwrap()
-        .click()
-        .await
-        .unwrap();
+    click(Locator::Id("play")).await;
     let seconds: f64 = std::env::var("CHOREO_STUDIO_PLAY_SECONDS")
         .ok()
         .and_then(|s| s.parse().ok())
