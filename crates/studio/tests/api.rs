@@ -321,6 +321,16 @@ fn the_exported_maps_are_the_commands_map_files() {
         .as_str()
         .unwrap()
         .contains("--map shuffle.json --method hermite"));
+    // Another of the tween crate's methods, learned from the corpus on first use.
+    let graph = ok(post(
+        "/api/smooth",
+        json!({"result": result, "method": "motion-graph"}),
+    ));
+    assert!(graph["command"]
+        .as_str()
+        .unwrap()
+        .contains("--method motion-graph"));
+    assert_eq!(graph["reports"].as_array().unwrap().len(), 1, "{graph}");
 }
 
 #[test]
