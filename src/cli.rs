@@ -1,5 +1,6 @@
 //! The command line, as clap definitions only: no logic here.
 
+use choreo_chaos::{Integrator, Mapping, UnitKind};
 use choreo_motion::reduce::JointSelection;
 use choreo_motion::root::RootPath;
 use choreo_motion::FrameRef;
@@ -123,7 +124,7 @@ pub struct CorpusLearnArgs {
     pub cell: f64,
     /// The model to learn: the whole-pose motion graph, or the per-joint graphs that
     /// `hermite` and `motionmind-literal` search.
-    #[arg(long, value_enum, default_value_t = DEFAULT_TWEEN_METHOD)]
+    #[arg(long, value_enum, default_value_t = TweenMethodName::default())]
     pub method: TweenMethodName,
     /// The motion graph's working rate (frames per second the corpus is resampled to).
     #[arg(long, value_name = "FPS", default_value_t = 30.0, value_parser = positive_rate)]
@@ -132,23 +133,43 @@ pub struct CorpusLearnArgs {
     pub amc: AmcArgs,
 }
 
-/// The tweening method of every command (`tween`, `smooth`, `splice --smooth`, `vary
-/// --smooth`, `corpus learn|stats`) when `--method` is not given: `hermite`, until
-/// `motion-graph` brings every boundary of a smoothed variation within the corpus p99
-/// (it leaves single-frame jumps of its path and its foot IK; docs/algorithms.md).
-pub const DEFAULT_TWEEN_METHOD: TweenMethodName = TweenMethodName::Hermite;
-
 /// The corpus-based tweening methods.
+/// Their names are choreo_tween::method::USER_METHODS; the default is its DEFAULT_METHOD.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum TweenMethodName {
     /// Exact-length A* on the whole-pose motion graph, warped onto A and B, feet held.
     MotionGraph,
     /// The velocity-aware Hermite curve with the per-joint MotionMind search (the
-    /// command line's default, [`DEFAULT_TWEEN_METHOD`]).
+    /// command line's default until motion-graph passes the smoothing checks).
     Hermite,
     /// The seed's per-joint MotionMind graphs read literally (the paths' offsets
     /// weighted 1, no context velocity), for papers that reproduce the seed.
     MotionmindLiteral,
+}
+
+impl TweenMethodName {
+    /// The method's name, as choreo_tween::method names it.
+    pub fn name(self) -> &'static str {
+        match self {
+            TweenMethodName::MotionGraph => "motion-graph",
+            TweenMethodName::Hermite => "hermite",
+            TweenMethodName::MotionmindLiteral => "motionmind-literal",
+        }
+    }
+}
+
+impl Default for TweenMethodName {
+    /// choreo_tween::method::DEFAULT_METHOD, which the studio offers first too.
+    fn default() -> Self {
+        [
+            TweenMethodName::MotionGraph,
+            TweenMethodName::Hermite,
+            TweenMethodName::MotionmindLiteral,
+        ]
+        .into_iter()
+        .find(|m| m.name() == choreo_tween::method::DEFAULT_METHOD)
+        .unwrap_or(TweenMethodName::Hermite)
+    }
 }
 
 #[derive(Debug, Args)]
@@ -160,7 +181,7 @@ pub struct CorpusStatsArgs {
     #[arg(long)]
     pub json: bool,
     /// The model to learn from motion files (a model file says what it is).
-    #[arg(long, value_enum, default_value_t = DEFAULT_TWEEN_METHOD)]
+    #[arg(long, value_enum, default_value_t = TweenMethodName::default())]
     pub method: TweenMethodName,
     #[command(flatten)]
     pub amc: AmcArgs,
@@ -192,7 +213,7 @@ pub struct TweenArgs {
     #[arg(long)]
     pub explain: bool,
     /// The tweening method.
-    #[arg(long, value_enum, default_value_t = DEFAULT_TWEEN_METHOD)]
+    #[arg(long, value_enum, default_value_t = TweenMethodName::default())]
     pub method: TweenMethodName,
     /// The BVH file to write (A, the tween, B).
     #[arg(short, long, value_name = "OUT.bvh")]
@@ -227,7 +248,7 @@ pub struct SmoothArgs {
     #[arg(long, value_name = "K")]
     pub window: Option<usize>,
     /// The tweening method.
-    #[arg(long, value_enum, default_value_t = DEFAULT_TWEEN_METHOD)]
+    #[arg(long, value_enum, default_value_t = TweenMethodName::default())]
     pub method: TweenMethodName,
     /// The root across each boundary of --map: `continue` moves each run on the floor (turned
     /// about the vertical) to carry on from where the previous one ended; `recorded`
@@ -262,7 +283,7 @@ pub struct SpliceArgs {
     #[arg(long, num_args = 1.., value_name = "MODEL|FILES|DIRS")]
     pub corpus: Vec<PathBuf>,
     /// The tweening method of --smooth.
-    #[arg(long, value_enum, default_value_t = DEFAULT_TWEEN_METHOD)]
+    #[arg(long, value_enum, default_value_t = TweenMethodName::default())]
     pub method: TweenMethodName,
     /// The root across each boundary: `continue` moves each segment on the floor
     /// (turned about the vertical) to carry on from where the previous one ended;
@@ -526,11 +547,11 @@ pub struct VaryArgs {
         value_name = "nearest|dabby|nearest-x",
         default_value = "nearest"
     )]
-    pub mapping: String,
+    pub mapping: Mapping,
     /// What a unit is: one frame, one move (cut at the body's stillest moments; move:S
     /// sets the shortest move in seconds, default 0.5), or chunks of K frames.
     #[arg(long, value_name = "frame|move|chunk:K", default_value = "frame")]
-    pub unit: String,
+    pub unit: UnitKind,
     /// The variation's length in units (default: the source's number of units).
     #[arg(long, value_name = "M")]
     pub length: Option<usize>,
@@ -546,7 +567,7 @@ pub struct VaryArgs {
     pub sweep: Option<String>,
     /// The integrator: fixed-step RK4, or adaptive Dopri5 sampled at the same times.
     #[arg(long, value_name = "rk4|dopri5", default_value = "rk4")]
-    pub integrator: String,
+    pub integrator: Integrator,
     /// The step h (default 0.01).
     #[arg(long, value_name = "H")]
     pub step: Option<f64>,
@@ -564,7 +585,7 @@ pub struct VaryArgs {
     #[arg(long, num_args = 1.., value_name = "MODEL|FILES|DIRS")]
     pub corpus: Vec<PathBuf>,
     /// The tweening method of --smooth.
-    #[arg(long, value_enum, default_value_t = DEFAULT_TWEEN_METHOD)]
+    #[arg(long, value_enum, default_value_t = TweenMethodName::default())]
     pub method: TweenMethodName,
     /// The root across each boundary: `continue` moves each run on the floor (turned
     /// about the vertical) to carry on from where the previous one ended; `recorded`
@@ -619,7 +640,7 @@ pub struct VariationArgs {
         default_value = "nearest",
         value_name = "NAME,..."
     )]
-    pub mappings: Vec<String>,
+    pub mappings: Vec<Mapping>,
     /// Units (frame, move, move:SECONDS, chunk:K).
     #[arg(
         long,
@@ -627,7 +648,7 @@ pub struct VariationArgs {
         default_value = "frame",
         value_name = "UNIT,..."
     )]
-    pub units: Vec<String>,
+    pub units: Vec<UnitKind>,
     /// In-betweening methods that smooth each boundary.
     #[arg(
         long,
@@ -731,5 +752,28 @@ fn positive_rate(text: &str) -> Result<f64, String> {
         Ok(rate) if rate.is_finite() && rate > 0.0 && rate <= 1e6 => Ok(rate),
         Ok(_) => Err("expected a frame rate above 0 and at most 1e6".into()),
         Err(_) => Err("expected a number of frames per second".into()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::TweenMethodName;
+    use clap::ValueEnum;
+
+    #[test]
+    fn the_method_names_and_default_are_the_tween_crates() {
+        let names: Vec<&str> = TweenMethodName::value_variants()
+            .iter()
+            .map(|m| m.name())
+            .collect();
+        assert_eq!(names, choreo_tween::method::USER_METHODS);
+        for method in TweenMethodName::value_variants() {
+            let possible = method.to_possible_value().unwrap();
+            assert_eq!(possible.get_name(), method.name());
+        }
+        assert_eq!(
+            TweenMethodName::default().name(),
+            choreo_tween::method::DEFAULT_METHOD
+        );
     }
 }

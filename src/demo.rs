@@ -5,7 +5,7 @@
 
 use crate::cli::DemoArgs;
 use crate::output::{refuse_overwriting_inputs, write_atomically};
-use crate::plot::{angle_curves, attractor_figure, graph_parts};
+use crate::plot::{angle_curves, graph_parts};
 use anyhow::{bail, Context, Result};
 use choreo_chaos::map::VariationMap;
 use choreo_chaos::{
@@ -18,6 +18,7 @@ use choreo_motion::reduce::reduce_to_main_joints;
 use choreo_motion::Clip;
 use choreo_render::angles::{AnglePanel, AngleTracesFigure, CurveKind};
 use choreo_render::anim::{AnimatedClip, Animation};
+use choreo_render::attractor::AttractorFigure;
 use choreo_render::filmstrip::{FilmPanel, Filmstrip};
 use choreo_render::graph::TransitionGraphFigure;
 use choreo_render::map::VariationMapFigure;
@@ -258,7 +259,7 @@ pub fn run(args: &DemoArgs) -> Result<()> {
     timer.lap("pose");
     outputs.figure(
         "attractor.png",
-        &attractor_figure(&varier, &wrapping, ic, variation.len())?,
+        &AttractorFigure::of_variation(&varier, ic, variation.len())?,
     )?;
     timer.lap("attractor");
     let mut map_figure = VariationMapFigure::new(
@@ -432,7 +433,7 @@ fn angle_figure(
     reports: &[BoundaryReport],
     piece: &str,
 ) -> AngleTracesFigure {
-    let joints = raw.skeleton.joints.len();
+    let joints = raw.skeleton.joints().len();
     let mut jump = vec![0.0f64; joints];
     for r in reports {
         let (a, b) = (&raw.poses[r.frame - 1], &raw.poses[r.frame]);
@@ -449,7 +450,7 @@ fn angle_figure(
             let mut curves = angle_curves(raw, joint, CurveKind::Raw);
             curves.extend(angle_curves(smoothed, joint, CurveKind::Smoothed));
             AnglePanel {
-                joint: raw.skeleton.joints[joint].name.clone(),
+                joint: raw.skeleton.joints()[joint].name.clone(),
                 curves,
             }
         })

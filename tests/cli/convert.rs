@@ -122,7 +122,7 @@ fn max_error(
 ) -> f64 {
     let joints: Vec<usize> = written
         .skeleton
-        .joints
+        .joints()
         .iter()
         .map(|j| source_of(&j.name))
         .collect();
@@ -152,14 +152,14 @@ fn joints_main_reduces_the_100_joint_export_keeping_positions() {
     let roles: Vec<&str> = choreo_motion::MAIN_JOINTS.iter().map(|r| r.name).collect();
     let names: Vec<&str> = written
         .skeleton
-        .joints
+        .joints()
         .iter()
         .map(|j| j.name.as_str())
         .collect();
     assert_eq!(names, roles);
     assert_eq!(written.frames(), source.frames());
     assert_eq!(written.frame_time, source.frame_time);
-    let map = choreo_motion::reduce::main_joint_map(&source.skeleton).unwrap();
+    let map = choreo_motion::main_joints::main_joint_map(&source.skeleton).unwrap();
     let error = max_error(&source, &written, |role| {
         map.iter().find(|(r, _)| *r == role).unwrap().1
     });
@@ -182,7 +182,7 @@ fn joints_main_and_fps_on_an_amc_take() {
     let expected = (source.duration_s() * 30.0).round() as usize;
     assert_eq!(written.frames(), expected);
     // 120 fps to 30: every fourth source frame, so positions match those frames.
-    let map = choreo_motion::reduce::main_joint_map(&source.skeleton).unwrap();
+    let map = choreo_motion::main_joints::main_joint_map(&source.skeleton).unwrap();
     let every_fourth = choreo_motion::Clip {
         poses: source.poses.iter().step_by(4).cloned().collect(),
         ..source.clone()
@@ -205,7 +205,7 @@ fn joints_list_keeps_the_named_joints() {
     );
     let names: Vec<&str> = written
         .skeleton
-        .joints
+        .joints()
         .iter()
         .map(|j| j.name.as_str())
         .collect();
