@@ -116,6 +116,36 @@ fn demo_writes_every_file_smooths_the_boundaries_and_repeats_byte_for_byte() {
         !boundaries.is_empty(),
         "the default variation has boundaries"
     );
+    // The summary counts the map's boundaries, as `choreo vary --report` does, and
+    // says what became of each; it reports the root's speed and the held pose.
+    let counted = format!(
+        "with {} boundaries (as `choreo vary --report` counts them): ",
+        boundaries.len()
+    );
+    let line = stdout
+        .lines()
+        .find(|l| l.contains(&counted))
+        .unwrap_or_else(|| panic!("no count of {} boundaries: {stdout}", boundaries.len()));
+    let outcomes: usize = line
+        .split(&counted)
+        .nth(1)
+        .unwrap()
+        .split(", ")
+        .map(|part| {
+            part.split_whitespace()
+                .next()
+                .unwrap()
+                .parse::<usize>()
+                .unwrap()
+        })
+        .sum();
+    assert_eq!(outcomes, boundaries.len(), "{line}");
+    for label in [
+        "root's horizontal speed across the boundaries",
+        "longest held pose",
+    ] {
+        assert!(stdout.contains(label), "no {label}: {stdout}");
+    }
     let raw = read_bvh(&path("variation.bvh")).unwrap();
     let smoothed = read_bvh(&path("smoothed.bvh")).unwrap();
     assert_eq!(raw.frames(), smoothed.frames());
