@@ -1,10 +1,14 @@
 //! A 30-frame tween at 30 fps on a model of synthetic takes, and, when the shared
 //! motion capture is present, on the CMU ballet takes and on the Bandai Namco split of
-//! the evaluation (learned from every style but "normal", tweening "normal" takes).
+//! the evaluation (learned from every style but "normal", tweening "normal" takes), by
+//! the `hermite` method and the motion graph (`motion-graph`); learning the 14 CMU
+//! takes (both models) and the motion graph of all 174 Bandai Namco clips.
 
 use choreo_motion::Clip;
+use choreo_tween::graph::{GraphOptions, MotionGraph};
 use choreo_tween::learn::{learn, LearnOptions};
 use choreo_tween::synthetic::dance_clip;
+use choreo_tween::{GraphTweenOptions, GraphTweener};
 use choreo_tween::{TweenOptions, TweenRequest, Tweener};
 use criterion::{criterion_group, criterion_main, Criterion};
 
@@ -53,28 +57,49 @@ fn bench_tween(c: &mut Criterion) {
             learn(&corpus, &LearnOptions::default()).unwrap(),
             TweenOptions::default(),
         );
+        let graph = GraphTweener::new(
+            MotionGraph::learn(&corpus, &GraphOptions::default()).unwrap(),
+            GraphTweenOptions::default(),
+        );
         let (x, y) = (&tested[0], &tested[tested.len() - 1]);
         let a = x.frames() / 2;
         let b = y.frames() / 3;
+        let request = TweenRequest {
+            skeleton: &x.skeleton,
+            frame_time: x.frame_time,
+            context: &x.poses[a - 9..=a],
+            target: &y.poses[b],
+            frames: Some(30),
+            sample_seed: None,
+        };
         c.bench_function(&format!("tween 30 frames ({name})"), |bench| {
-            bench.iter(|| {
-                tweener
-                    .tween(&TweenRequest {
-                        skeleton: &x.skeleton,
-                        frame_time: x.frame_time,
-                        context: &x.poses[a - 9..=a],
-                        target: &y.poses[b],
-                        frames: Some(30),
-                        sample_seed: None,
-                    })
-                    .unwrap()
-            })
+            bench.iter(|| tweener.tween(&request).unwrap())
+        });
+        c.bench_function(&format!("motion-graph tween 30 frames ({name})"), |bench| {
+            bench.iter(|| graph.tween(&request).unwrap())
         });
     }
     if let Some(takes) = cmu() {
         c.bench_function("learn 14 CMU takes (reduced, 30 fps)", |bench| {
             bench.iter(|| learn(&takes, &LearnOptions::default()).unwrap())
         });
+        c.bench_function(
+            "motion-graph learn 14 CMU takes (reduced, 30 fps)",
+            |bench| bench.iter(|| MotionGraph::learn(&takes, &GraphOptions::default()).unwrap()),
+        );
+    }
+    if let Some((styled, normal)) = bandai() {
+        let all: Vec<Clip> = styled.into_iter().chain(normal).collect();
+        let mut group = c.benchmark_group("slow");
+        group.sample_size(10);
+        group.bench_function(
+            format!(
+                "motion-graph learn {} Bandai Namco clips (reduced, 30 fps)",
+                all.len()
+            ),
+            |bench| bench.iter(|| MotionGraph::learn(&all, &GraphOptions::default()).unwrap()),
+        );
+        group.finish();
     }
 }
 

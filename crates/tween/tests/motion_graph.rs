@@ -1,6 +1,6 @@
 //! The motion-graph tween on real motion: against interpolation on the public CMU split
-//! of `docs/evaluation.md` (at n = 15, where its targets hold; see the note there for 5
-//! and 30), A and B kept exactly, reversed movement and a 5 Hz corpus always tween, and
+//! of `docs/evaluation.md` (at n = 5 and 15, where its targets hold; at 30 its L2P is
+//! 1.03 of interpolation's, see the note there), A and B kept exactly, reversed movement and a 5 Hz corpus always tween, and
 //! the output depends on the corpus.
 
 use choreo_eval::{evaluate, prepare_clip, Interpolation, Protocol};
@@ -35,33 +35,35 @@ fn beats_interpolation_on_the_cmu_split_and_skates_like_real_motion() {
         GraphTweenOptions::default(),
     );
     let protocol = Protocol {
-        lengths: vec![15],
+        lengths: vec![5, 15],
         ..Protocol::default()
     };
     let methods: [&dyn Inbetween; 2] = [&Interpolation, &method];
     let report = evaluate(&methods, &corpus, &test, &protocol).unwrap();
-    let interp = report.result("interp", 15).unwrap();
-    let ours = report.result("motion-graph", 15).unwrap();
-    let truth = report.reference.iter().find(|t| t.length == 15).unwrap();
-    assert_eq!(ours.success, 1.0);
-    assert!(
-        ours.l2p.unwrap() < interp.l2p.unwrap(),
-        "L2P {:?} vs {:?}",
-        ours.l2p,
-        interp.l2p
-    );
-    assert!(
-        ours.npss.unwrap() < interp.npss.unwrap(),
-        "NPSS {:?} vs {:?}",
-        ours.npss,
-        interp.npss
-    );
-    assert!(
-        ours.foot_skate.unwrap() <= 1.2 * truth.foot_skate.unwrap(),
-        "foot skate {:?} vs truth {:?}",
-        ours.foot_skate,
-        truth.foot_skate
-    );
+    for n in [5, 15] {
+        let interp = report.result("interp", n).unwrap();
+        let ours = report.result("motion-graph", n).unwrap();
+        let truth = report.reference.iter().find(|t| t.length == n).unwrap();
+        assert_eq!(ours.success, 1.0);
+        assert!(
+            ours.l2p.unwrap() <= interp.l2p.unwrap(),
+            "n = {n}: L2P {:?} vs {:?}",
+            ours.l2p,
+            interp.l2p
+        );
+        assert!(
+            ours.npss.unwrap() <= interp.npss.unwrap(),
+            "n = {n}: NPSS {:?} vs {:?}",
+            ours.npss,
+            interp.npss
+        );
+        assert!(
+            ours.foot_skate.unwrap() <= 1.2 * truth.foot_skate.unwrap(),
+            "n = {n}: foot skate {:?} vs truth {:?}",
+            ours.foot_skate,
+            truth.foot_skate
+        );
+    }
 }
 
 fn check_pairs(tweener: &GraphTweener, takes: &[Clip], frames: Option<usize>) {

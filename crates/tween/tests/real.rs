@@ -110,14 +110,10 @@ fn two_hundred_bandai_namco_pairs_and_reversed_all_tween_exactly_in_range() {
     check_pairs(&takes, 77);
 }
 
-#[test]
-fn free_length_tweens_take_about_as_long_as_the_real_motion() {
-    let dir = choreo_motion::require_mocap!();
-    let takes = cmu_takes(&dir);
-    let tweener = Tweener::new(
-        learn(&takes, &LearnOptions::default()).unwrap(),
-        TweenOptions::default(),
-    );
+/// Tween duration over real duration for 100 pairs 3-15 frames apart in one take,
+/// free length, sorted; `options` are the tweener's.
+fn detour_ratios(takes: &[Clip], options: TweenOptions) -> Vec<f64> {
+    let tweener = Tweener::new(learn(takes, &LearnOptions::default()).unwrap(), options);
     let mut rng = ChaCha8Rng::seed_from_u64(7);
     let mut ratios = Vec::new();
     for _ in 0..100 {
@@ -137,6 +133,17 @@ fn free_length_tweens_take_about_as_long_as_the_real_motion() {
         ratios.push((tween.poses.len() - 1) as f64 / gap as f64);
     }
     ratios.sort_by(f64::total_cmp);
+    ratios
+}
+
+/// The tolerance is tight enough that the duration weights `docs/algorithms.md`
+/// rejects fail it: 1 and 0.2 gave medians of 0.70 and 0.71, 0 gave 1.15 (each checked
+/// by running this test with that weight), the default 0.05 gives 1.00.
+#[test]
+fn free_length_tweens_take_about_as_long_as_the_real_motion() {
+    let dir = choreo_motion::require_mocap!();
+    let takes = cmu_takes(&dir);
+    let ratios = detour_ratios(&takes, TweenOptions::default());
     let median = ratios[ratios.len() / 2];
     let geometric_mean = (ratios.iter().map(|r| r.ln()).sum::<f64>() / ratios.len() as f64).exp();
     println!(
@@ -145,9 +152,9 @@ fn free_length_tweens_take_about_as_long_as_the_real_motion() {
         ratios[ratios.len() / 10],
         ratios[ratios.len() * 9 / 10]
     );
-    assert!((0.5..=2.0).contains(&median), "median ratio {median}");
+    assert!((0.85..=1.1).contains(&median), "median ratio {median}");
     assert!(
-        ratios[ratios.len() * 9 / 10] < 4.0,
+        ratios[ratios.len() * 9 / 10] < 2.5,
         "no long detours: {ratios:?}"
     );
 }
