@@ -8,7 +8,8 @@ use crate::output;
 use anyhow::{bail, Context, Result};
 use choreo_chaos::map::VariationMap;
 use choreo_chaos::{Mapping, System, Varier, Wrapping};
-use choreo_motion::reduce::{main_joint_map, reduce_to_main_joints};
+use choreo_motion::main_joints::main_joint_map;
+use choreo_motion::reduce::reduce_to_main_joints;
 use choreo_motion::{Clip, FrameRef};
 use choreo_render::angles::{AngleCurve, AnglePanel, AngleTracesFigure, BoundaryMarks, CurveKind};
 use choreo_render::anim::{AnimatedClip, Animation};
@@ -348,7 +349,7 @@ fn angles(args: PlotAnglesArgs) -> Result<()> {
                 roles = main_joint_map(&clip.skeleton)
                     .map(|map| {
                         map.into_iter()
-                            .map(|(role, j)| (clip.skeleton.joints[j].name.clone(), role))
+                            .map(|(role, j)| (clip.skeleton.joints()[j].name.clone(), role))
                             .collect()
                     })
                     .unwrap_or_default();
@@ -383,7 +384,7 @@ fn angles(args: PlotAnglesArgs) -> Result<()> {
             .with_context(|| {
                 let names: Vec<&str> = clip
                     .skeleton
-                    .joints
+                    .joints()
                     .iter()
                     .map(|j| j.name.as_str())
                     .collect();

@@ -19,7 +19,7 @@ fn on_another_skeleton(piece: &str, folder: &Path) -> PathBuf {
     use choreo_motion::skeleton::Joint;
     let source = repository().join("corpus/ballet/bvh").join(piece);
     let mut clip = choreo_motion::bvh::read_bvh(&source).unwrap();
-    let mut joints = clip.skeleton.joints.clone();
+    let mut joints = clip.skeleton.joints().to_vec();
     for wrist in ["l_wrist", "r_wrist"] {
         let parent = clip.skeleton.index_of(wrist).unwrap();
         let mut thumb: Joint = joints[parent].clone();
