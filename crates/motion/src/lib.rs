@@ -20,6 +20,7 @@
 //! assert!((world[1].position - DVec3::new(40.0, 0.0, 0.0)).length() < 1e-9);
 //! ```
 
+pub mod anatomy;
 pub mod asf;
 pub mod bvh;
 pub mod clip;
