@@ -320,7 +320,8 @@ pub enum PlotFigure {
     /// A filmstrip: a tween (--from F --to G) or the frames around a boundary
     /// (--boundary K, optionally against --smoothed FILE2).
     Filmstrip(PlotFilmstripArgs),
-    /// Joint-angle traces over time (Euler angles in each joint's channel order).
+    /// Joint-angle traces over time: knees' and elbows' flexion, other joints' Euler
+    /// angles in their channel order (--angles euler for Euler angles everywhere).
     Angles(PlotAnglesArgs),
     /// A GIF of a clip, or of two side by side (e.g. raw and smoothed).
     Anim(PlotAnimArgs),
@@ -366,6 +367,10 @@ pub struct FigureOutput {
     /// figure at its width in pixels / DPI inches.
     #[arg(long, value_name = "DPI", value_parser = clap::value_parser!(u32).range(1..=10000))]
     pub dpi: Option<u32>,
+    /// The PNG's width in pixels: the figure is drawn at its own size and resampled to
+    /// it, the height in proportion (text scales with it, as in a document).
+    #[arg(long, value_name = "PIXELS", value_parser = clap::value_parser!(u32).range(16..=20000))]
+    pub width: Option<u32>,
 }
 
 #[derive(Debug, Args)]
@@ -377,9 +382,10 @@ pub struct PlotPoseArgs {
     /// several panels side by side (default: front and side).
     #[arg(long = "view", value_name = "VIEW")]
     pub views: Vec<String>,
-    /// The skeleton's length unit, for the scale bar.
-    #[arg(long, default_value = "units")]
-    pub units: String,
+    /// The skeleton's length unit for the scale bar: mm, cm, m, in, ft, or a name
+    /// (default: an ASF's own unit; for a BVH, cm or m from the figure's height).
+    #[arg(long, value_name = "UNIT")]
+    pub units: Option<String>,
     #[command(flatten)]
     pub output: FigureOutput,
     #[command(flatten)]
@@ -409,9 +415,13 @@ pub struct PlotFilmstripArgs {
     /// Frames drawn on each side of the boundary.
     #[arg(long, default_value_t = 5)]
     pub around: usize,
-    /// front, side, top, oblique, or AZIMUTH:ELEVATION in degrees.
+    /// front, side, top, oblique, or AZIMUTH:ELEVATION in degrees (top: one floor frame
+    /// for every panel, so that travel shows).
     #[arg(long, default_value = "oblique")]
     pub view: String,
+    /// The skeleton's length unit for the scale bar, as for `plot pose`.
+    #[arg(long, value_name = "UNIT")]
+    pub units: Option<String>,
     #[command(flatten)]
     pub output: FigureOutput,
     #[command(flatten)]
@@ -439,10 +449,22 @@ pub struct PlotAnglesArgs {
     /// (default: lines for up to 40 boundaries, else ticks).
     #[arg(long = "boundaries", value_enum, value_name = "none|lines|ticks")]
     pub boundaries_as: Option<BoundaryMarksArg>,
+    /// Which angles: flexion draws a hinge joint (knee, elbow) as the angle between its
+    /// two bones (0 = straight, one trace) and the other joints as Euler angles; euler
+    /// draws every joint's Euler angles in its channel order.
+    #[arg(long, value_enum, default_value_t = AngleKindArg::Flexion)]
+    pub angles: AngleKindArg,
     #[command(flatten)]
     pub output: FigureOutput,
     #[command(flatten)]
     pub amc: AmcArgs,
+}
+
+/// `plot angles --angles`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum AngleKindArg {
+    Euler,
+    Flexion,
 }
 
 /// `plot angles --boundaries-as`.

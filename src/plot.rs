@@ -1,7 +1,7 @@
 //! `choreo plot`: load the inputs, build the figure's plain data, render, write.
 
 use crate::cli::{
-    AmcArgs, BoundaryMarksArg, FigureOutput, PlotAnglesArgs, PlotAnimArgs, PlotArgs,
+    AmcArgs, AngleKindArg, BoundaryMarksArg, FigureOutput, PlotAnglesArgs, PlotAnimArgs, PlotArgs,
     PlotAttractorArgs, PlotFigure, PlotFilmstripArgs, PlotGraphArgs, PlotMapArgs, PlotPoseArgs,
 };
 use crate::output;
@@ -10,6 +10,8 @@ use choreo_chaos::map::VariationMap;
 use choreo_chaos::{
     sample_trajectory, DynamicalSystem, Mapping, Sampling, System, Varier, Wrapping,
 };
+use choreo_motion::anatomy::Hinge;
+use choreo_motion::load::{clip_format, find_asf, ClipFormat};
 use choreo_motion::reduce::{main_joint_map, reduce_to_main_joints};
 use choreo_motion::{Clip, FrameRef};
 use choreo_render::angles::{AngleCurve, AnglePanel, AngleTracesFigure, BoundaryMarks, CurveKind};
@@ -18,8 +20,8 @@ use choreo_render::attractor::{AttractorFigure, LabelledState};
 use choreo_render::filmstrip::{FilmPanel, Filmstrip};
 use choreo_render::graph::{GraphEdge, GraphLayout, GraphNode, TransitionGraphFigure};
 use choreo_render::map::VariationMapFigure;
-use choreo_render::stick::{PoseFigure, StickPose, View};
-use choreo_render::{tick, Figure, Format};
+use choreo_render::stick::{LengthUnit, PoseFigure, StickPose, View};
+use choreo_render::{tick, Figure, Format, PngOptions};
 use choreo_tween::model::JointModel;
 use choreo_tween::pruning::{PrunedGraph, Pruning};
 use std::path::{Path, PathBuf};
@@ -204,15 +206,59 @@ fn frame_index(clip: &Clip, path: &Path, frame: FrameRef) -> Result<usize> {
 /// Checks the output's format, refuses to overwrite inputs, renders and writes.
 fn write_figure<F: Figure>(figure: &F, output: &FigureOutput, inputs: &[PathBuf]) -> Result<()> {
     output::refuse_overwriting_inputs(&output.output, inputs)?;
-    let bytes = match (output.dpi, Format::still_from_path(&output.output)?) {
-        (Some(dpi), Format::Png) => choreo_render::render_png_at(figure, dpi)?,
-        (Some(dpi), _) => {
-            bail!("--dpi {dpi}: expected a .png output (an SVG has no pixels to count)")
+    let bytes = match Format::still_from_path(&output.output)? {
+        Format::Png => choreo_render::render_png_with(
+            figure,
+            PngOptions {
+                width: output.width,
+                dpi: output.dpi,
+            },
+        )?,
+        _ => {
+            refuse_png_options(output, "an SVG has no pixels to count")?;
+            choreo_render::render_for_path(figure, &output.output)?
         }
-        (None, _) => choreo_render::render_for_path(figure, &output.output)?,
     };
     output::write_atomically(&output.output, &bytes)?;
     Ok(())
+}
+
+/// --dpi and --width are for PNGs: refused, not ignored, for another output (`why`).
+fn refuse_png_options(output: &FigureOutput, why: &str) -> Result<()> {
+    if let Some(dpi) = output.dpi {
+        bail!("--dpi {dpi}: expected a .png output ({why})");
+    }
+    if let Some(width) = output.width {
+        bail!("--width {width}: expected a .png output ({why})");
+    }
+    Ok(())
+}
+
+/// The length unit of `clip`'s skeleton for scale bars: `--units` if given; an ASF's
+/// own unit for an AMC; for a BVH (which does not say), centimetres or metres when the
+/// figure's height reads as a person's in them (said on the terminal), else unknown.
+fn length_unit(path: &Path, clip: &Clip, amc: &AmcArgs, units: Option<&str>) -> Result<LengthUnit> {
+    if let Some(units) = units {
+        return Ok(LengthUnit::parse(units));
+    }
+    if clip_format(path) == Some(ClipFormat::Amc) {
+        let asf = choreo_motion::asf::read_asf(&find_asf(path, &crate::load_options(amc))?)?;
+        return Ok(LengthUnit::Metres(asf.meters_per_unit()));
+    }
+    let height = clip.body_size();
+    let unit = LengthUnit::from_figure_height(height);
+    if let LengthUnit::Metres(metres) = unit {
+        println!(
+            "scale bar in {}: the figure stands {} units tall (--units to say otherwise)",
+            if metres < 1.0 {
+                "centimetres"
+            } else {
+                "metres"
+            },
+            tick((height * 10.0).round() / 10.0)
+        );
+    }
+    Ok(unit)
 }
 
 /// Before any work: the output is a PNG or SVG and names none of the inputs.
@@ -254,7 +300,7 @@ fn pose(args: PlotPoseArgs) -> Result<()> {
         StickPose::from_pose(&clip.skeleton, &clip.poses[index]),
         views,
     );
-    figure.units = args.units.clone();
+    figure.units = length_unit(&path, &clip, &args.amc, args.units.as_deref())?;
     write_figure(&figure, &args.output, &[path])
 }
 
@@ -352,6 +398,7 @@ fn filmstrip(args: PlotFilmstripArgs) -> Result<()> {
         }
     };
     strip.view = view;
+    strip.units = length_unit(&args.input, &clip, &args.amc, args.units.as_deref())?;
     write_figure(&strip, &args.output, &inputs)
 }
 
@@ -369,6 +416,25 @@ pub(crate) fn angle_curves(clip: &Clip, joint: usize, kind: CurveKind) -> Vec<An
             kind,
         })
         .collect()
+}
+
+/// A joint's curves as `--angles` asks: a hinge joint's flexion (one curve), or its
+/// Euler angles.
+fn joint_curves(
+    clip: &Clip,
+    joint: usize,
+    kind: CurveKind,
+    angles: AngleKindArg,
+) -> Vec<AngleCurve> {
+    match (angles, Hinge::of(&clip.skeleton, joint)) {
+        (AngleKindArg::Flexion, Some(hinge)) => vec![AngleCurve {
+            label: "flexion".into(),
+            degrees: hinge.flexion_degrees(clip),
+            colour: 0,
+            kind,
+        }],
+        _ => angle_curves(clip, joint, kind),
+    }
 }
 
 fn angles(args: PlotAnglesArgs) -> Result<()> {
@@ -451,14 +517,25 @@ fn angles(args: PlotAnglesArgs) -> Result<()> {
         } else {
             CurveKind::Single
         };
-        let mut curves = angle_curves(&clip, joint, raw_kind);
+        let mut curves = joint_curves(&clip, joint, raw_kind, args.angles);
         if let Some(smoothed) = &smoothed {
-            curves.extend(angle_curves(smoothed, joint, CurveKind::Smoothed));
+            curves.extend(joint_curves(
+                smoothed,
+                joint,
+                CurveKind::Smoothed,
+                args.angles,
+            ));
         }
+        let named = match role {
+            Some(role) if role != name => format!("{name} ({role})"),
+            _ => name.clone(),
+        };
+        let is_flexion = curves.iter().any(|c| c.label == "flexion");
         panels.push(AnglePanel {
-            joint: match role {
-                Some(role) if role != name => format!("{name} ({role})"),
-                _ => name.clone(),
+            joint: if is_flexion {
+                format!("{named} flexion, 0 = straight")
+            } else {
+                named
             },
             curves,
         });
@@ -508,9 +585,7 @@ fn anim(args: PlotAnimArgs) -> Result<()> {
             args.output.output.display()
         );
     }
-    if let Some(dpi) = args.output.dpi {
-        bail!("--dpi {dpi}: expected a .png output (a GIF records no resolution)");
-    }
+    refuse_png_options(&args.output, "a GIF is drawn at its own size")?;
     if !(args.fps.is_finite() && args.fps >= 1.0) {
         bail!("--fps {}: expected at least 1 frame per second", args.fps);
     }

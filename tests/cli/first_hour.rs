@@ -529,3 +529,242 @@ fn a_plain_clips_filmstrip_says_times_not_in_betweening() {
     assert!(svg.contains(&seconds), "no '{seconds}' in the figure");
     assert!(svg.contains(&format!("start: frame 180 · {:.2} s", 180.0 / fps)));
 }
+
+/// The texts of an SVG figure with their anchors: (x, y, text); rotated texts (axis
+/// descriptions, placed by a transform) at (0, 0).
+fn svg_texts(svg: &str) -> Vec<(i32, i32, String)> {
+    let number = |tag: &str, name: &str| -> i32 {
+        let Some(start) = tag.find(&format!(" {name}=\"")).map(|s| s + name.len() + 3) else {
+            return 0;
+        };
+        let end = start + tag[start..].find('"').unwrap();
+        tag[start..end]
+            .parse::<f64>()
+            .map_or(0, |v| v.round() as i32)
+    };
+    svg.split("<text")
+        .skip(1)
+        .filter_map(|rest| {
+            let (tag, body) = rest.split_once('>')?;
+            let text = body.split("</text>").next()?.trim().to_string();
+            Some((number(tag, "x"), number(tag, "y"), text))
+        })
+        .collect()
+}
+
+fn png_size(path: &str) -> (u32, u32) {
+    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap()));
+    let reader = decoder.read_info().unwrap();
+    (reader.info().width, reader.info().height)
+}
+
+#[test]
+fn knee_flexion_of_a_cmu_take_is_one_trace_within_0_to_180_that_never_wraps() {
+    use choreo_motion::anatomy::Hinge;
+    use choreo_motion::load::{load_clip, LoadOptions};
+    let mocap = choreo_motion::require_mocap!();
+    let take = mocap.join("cmu-ballet/05_02.amc");
+    let clip = load_clip(&take, &LoadOptions::default()).unwrap();
+    for (joint, role) in [
+        ("ltibia", "l_knee"),
+        ("rtibia", "r_knee"),
+        ("lradius", "l_elbow"),
+        ("rradius", "r_elbow"),
+    ] {
+        let index = clip.skeleton.index_of(joint).unwrap();
+        let hinge = Hinge::of(&clip.skeleton, index).unwrap_or_else(|| panic!("{joint}"));
+        assert_eq!(hinge.role, role);
+        let flexion = hinge.flexion_degrees(&clip);
+        assert_eq!(flexion.len(), clip.frames());
+        assert!(
+            flexion.iter().all(|f| (0.0..180.0).contains(f)),
+            "{joint} outside [0, 180)"
+        );
+        // At 120 fps a knee bends a few degrees a frame: no +-180 or 360 swings.
+        let largest_step = flexion
+            .windows(2)
+            .map(|w| (w[1] - w[0]).abs())
+            .fold(0.0, f64::max);
+        assert!(largest_step < 20.0, "{joint}: a step of {largest_step:.1}°");
+        let (lo, hi) = flexion
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), f| {
+                (lo.min(*f), hi.max(*f))
+            });
+        assert!(hi - lo > 20.0, "{joint} barely bends: {lo:.1} to {hi:.1}");
+    }
+    assert!(Hinge::of(&clip.skeleton, clip.skeleton.index_of("lfemur").unwrap()).is_none());
+
+    // The figure: the knee as one flexion trace, the hip as Euler angles; or every
+    // joint as Euler angles when asked.
+    let work = tempfile::tempdir().unwrap();
+    let figure = |angles: &str| {
+        let out = path(work.path(), &format!("angles_{angles}.svg"));
+        ok(&[
+            "plot",
+            "angles",
+            take.to_str().unwrap(),
+            "--joints",
+            "rtibia,lfemur",
+            "--angles",
+            angles,
+            "-o",
+            &out,
+        ]);
+        let texts = svg_texts(&std::fs::read_to_string(&out).unwrap());
+        let count = |label: &str| texts.iter().filter(|t| t.2.contains(label)).count();
+        (
+            count("rtibia flexion, 0 = straight"),
+            count("flexion"),
+            count("rotation"),
+        )
+    };
+    // One flexion trace (its legend entry and the axis naming it), three Euler angles.
+    assert_eq!(figure("flexion"), (1, 2, 3));
+    assert_eq!(figure("euler"), (0, 0, 6));
+}
+
+#[test]
+fn every_png_figure_takes_a_width_beside_its_dpi() {
+    let mocap = choreo_motion::require_mocap!();
+    let work = tempfile::tempdir().unwrap();
+    let take = mocap.join("cmu-ballet-bvh/005_02.bvh");
+    let take = take.to_str().unwrap();
+    let pose = format!("{take}@100");
+    let still = |args: &[&str], name: &str, width: Option<&str>| -> (u32, u32) {
+        let out = path(work.path(), name);
+        let mut all: Vec<&str> = args.to_vec();
+        all.extend(["-o", &out, "--dpi", "300"]);
+        if let Some(width) = width {
+            all.extend(["--width", width]);
+        }
+        ok(&all);
+        png_size(&out)
+    };
+    let figures: [(&[&str], &str); 3] = [
+        (&["plot", "pose", &pose], "pose"),
+        (
+            &["plot", "filmstrip", take, "--from", "180", "--to", "240"],
+            "strip",
+        ),
+        (
+            &["plot", "angles", take, "--joints", "CC_Base_R_Calf"],
+            "angles",
+        ),
+    ];
+    for (args, name) in figures {
+        let own = still(args, &format!("{name}.png"), None);
+        for width in [600u32, 2400] {
+            let text = width.to_string();
+            let sized = still(args, &format!("{name}_{width}.png"), Some(&text));
+            let height = (own.1 as f64 * width as f64 / own.0 as f64).round() as u32;
+            assert_eq!(
+                sized,
+                (width, height),
+                "{name} at --width {width} (own {own:?})"
+            );
+        }
+    }
+    let error = refused(&[
+        "plot",
+        "pose",
+        &pose,
+        "--width",
+        "600",
+        "-o",
+        &path(work.path(), "p.svg"),
+    ]);
+    assert!(
+        error.contains("--width 600") && error.contains(".png"),
+        "{error}"
+    );
+    let error = refused(&[
+        "plot",
+        "anim",
+        take,
+        "--width",
+        "600",
+        "-o",
+        &path(work.path(), "a.gif"),
+    ]);
+    assert!(error.contains("--width 600"), "{error}");
+}
+
+#[test]
+fn a_boundary_filmstrip_of_six_each_side_fills_its_lines_and_has_a_scale_bar() {
+    let mocap = choreo_motion::require_mocap!();
+    let work = tempfile::tempdir().unwrap();
+    let take = mocap.join("cmu-ballet/05_02.amc");
+    let out = path(work.path(), "strip.svg");
+    ok(&[
+        "plot",
+        "filmstrip",
+        take.to_str().unwrap(),
+        "--boundary",
+        "300",
+        "--around",
+        "6",
+        "-o",
+        &out,
+    ]);
+    let texts = svg_texts(&std::fs::read_to_string(&out).unwrap());
+    // The captions 294 to 305: two lines of six, not ten and an orphaned two.
+    let mut lines: Vec<(i32, usize)> = Vec::new();
+    for (_, y, text) in &texts {
+        if text
+            .parse::<usize>()
+            .is_ok_and(|f| (294..=305).contains(&f))
+        {
+            match lines.iter_mut().find(|(line, _)| line == y) {
+                Some((_, count)) => *count += 1,
+                None => lines.push((*y, 1)),
+            }
+        }
+    }
+    let counts: Vec<usize> = lines.iter().map(|(_, count)| *count).collect();
+    assert_eq!(counts, vec![6, 6], "{lines:?}");
+    // The scale bar speaks the ASF's unit (1/0.45 inch) in centimetres.
+    assert!(texts.iter().any(|t| t.2 == "50 cm"), "no 50 cm scale bar");
+    // The boundary falls where the first line ends: it is marked at both ends.
+    assert_eq!(texts.iter().filter(|t| t.2 == "boundary").count(), 2);
+}
+
+#[test]
+fn a_pose_figures_scale_bar_is_in_the_skeletons_own_units() {
+    let mocap = choreo_motion::require_mocap!();
+    let work = tempfile::tempdir().unwrap();
+    let bar = |input: &str, extra: &[&str]| -> (String, String) {
+        let out = path(work.path(), "pose.svg");
+        let mut args = vec!["plot", "pose", input, "-o", &out];
+        args.extend(extra);
+        let said = ok(&args);
+        let texts = svg_texts(&std::fs::read_to_string(&out).unwrap());
+        let label = texts
+            .iter()
+            .map(|t| t.2.clone())
+            .find(|t| {
+                t.ends_with(" cm")
+                    || t.ends_with(" m")
+                    || t.ends_with("units")
+                    || t.ends_with("hands")
+            })
+            .unwrap_or_default();
+        (label, said)
+    };
+    // CMU ASF: its length unit is known (inches / 0.45).
+    let amc = format!("{}@100", mocap.join("cmu-ballet/05_02.amc").display());
+    assert_eq!(bar(&amc, &[]).0, "50 cm");
+    // BVH: centimetres, read from the figure's height (and said).
+    for bvh in [
+        "cmu-ballet-bvh/005_02.bvh",
+        "bandai-namco-1/data/dataset-1_bow_active_001.bvh",
+    ] {
+        let input = format!("{}@10", mocap.join(bvh).display());
+        let (label, said) = bar(&input, &[]);
+        assert_eq!(label, "50 cm", "{bvh}");
+        assert!(said.contains("scale bar in centimetres"), "{said}");
+    }
+    // --units still names a unit of its own.
+    let (label, _) = bar(&amc, &["--units", "hands"]);
+    assert!(label.ends_with(" hands"), "{label}");
+}

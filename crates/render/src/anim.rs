@@ -73,6 +73,22 @@ impl Animation {
         )
     }
 
+    /// Where every joint and bone tip of each clip lands at each of its frames, in its
+    /// panel's pixels (inside 0..panel.0, 0..panel.1 when the frame fits every pose):
+    /// `[clip][frame][point]`.
+    pub fn panel_pixels(&self) -> Vec<Vec<Vec<(i32, i32)>>> {
+        let scale = self.scale();
+        self.clips
+            .iter()
+            .map(|clip| {
+                clip.frames
+                    .iter()
+                    .map(|pose| scale.point_pixels(pose, self.panel))
+                    .collect()
+            })
+            .collect()
+    }
+
     /// Frame `frame` (a clip frame index) as a still figure.
     pub fn frame(&self, frame: usize) -> AnimationFrame<'_> {
         AnimationFrame {

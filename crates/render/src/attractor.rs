@@ -6,6 +6,29 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, VPos};
 
+/// One of the three state variables, as a figure's axis.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum StateAxis {
+    X,
+    Y,
+    Z,
+}
+
+impl StateAxis {
+    /// The variable's place in a state `[x, y, z]`.
+    fn index(self) -> usize {
+        match self {
+            StateAxis::X => 0,
+            StateAxis::Y => 1,
+            StateAxis::Z => 2,
+        }
+    }
+
+    fn of(self, state: &[f64; 3]) -> f64 {
+        state[self.index()]
+    }
+}
+
 /// A state that labels one source unit.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LabelledState {
@@ -50,13 +73,13 @@ impl AttractorFigure {
         }
     }
 
-    fn axis_range(&self, axis: usize) -> std::ops::Range<f64> {
+    fn axis_range(&self, axis: StateAxis) -> std::ops::Range<f64> {
         let (lo, hi) = extent(
             self.reference
                 .iter()
                 .chain(&self.variation)
                 .chain(self.units.iter().map(|u| &u.state))
-                .map(|s| s[axis]),
+                .map(|s| axis.of(s)),
         );
         padded(lo, hi, 0.04)
     }
@@ -87,9 +110,10 @@ impl AttractorFigure {
     fn draw_plane<DB: DrawingBackend>(
         &self,
         area: &DrawingArea<DB, Shift>,
-        (a, b): (usize, usize),
+        (a, b): (StateAxis, StateAxis),
     ) -> FigureResult<DB> {
-        let caption = format!("{}–{} plane", self.axis_names[a], self.axis_names[b]);
+        let name = |axis: StateAxis| self.axis_names[axis.index()].as_str();
+        let caption = format!("{}–{} plane", name(a), name(b));
         let mut chart = ChartBuilder::on(area)
             .caption(caption, font(22.0))
             .margin(12)
@@ -102,8 +126,8 @@ impl AttractorFigure {
             .bold_line_style(RGBColor(225, 225, 225))
             .x_label_formatter(&|v| tick(*v))
             .y_label_formatter(&|v| tick(*v))
-            .x_desc(self.axis_names[a].as_str())
-            .y_desc(self.axis_names[b].as_str())
+            .x_desc(name(a))
+            .y_desc(name(b))
             .label_style(font(16.0))
             .axis_desc_style(font(19.0))
             .x_labels(6)
@@ -114,7 +138,7 @@ impl AttractorFigure {
             points
                 .iter()
                 .step_by(stride)
-                .map(|p| (p[a], p[b]))
+                .map(|p| (a.of(p), b.of(p)))
                 .collect::<Vec<_>>()
         };
         chart.draw_series(LineSeries::new(
@@ -128,11 +152,11 @@ impl AttractorFigure {
         chart.draw_series(
             self.variation_samples
                 .iter()
-                .map(|s| Cross::new((s[a], s[b]), 2, VARIATION_COLOUR.stroke_width(1))),
+                .map(|s| Cross::new((a.of(s), b.of(s)), 2, VARIATION_COLOUR.stroke_width(1))),
         )?;
         chart.draw_series(self.units.iter().map(|u| {
             Circle::new(
-                (u.state[a], u.state[b]),
+                (a.of(&u.state), b.of(&u.state)),
                 self.dot_radius(),
                 self.unit_colour(u.unit).filled(),
             )
@@ -141,7 +165,7 @@ impl AttractorFigure {
             let u = &self.units[i];
             chart.draw_series(std::iter::once(Text::new(
                 format!("{}", u.unit),
-                (u.state[a], u.state[b]),
+                (a.of(&u.state), b.of(&u.state)),
                 font(14.0).pos(plotters::style::text_anchor::Pos::new(
                     HPos::Left,
                     VPos::Bottom,
@@ -156,7 +180,11 @@ impl AttractorFigure {
         let mut chart = ChartBuilder::on(area)
             .caption(format!("3-D ({} up)", self.axis_names[2]), font(22.0))
             .margin(16)
-            .build_cartesian_3d(self.axis_range(0), self.axis_range(2), self.axis_range(1))?;
+            .build_cartesian_3d(
+                self.axis_range(StateAxis::X),
+                self.axis_range(StateAxis::Z),
+                self.axis_range(StateAxis::Y),
+            )?;
         chart.with_projection(|mut projection| {
             projection.yaw = self.yaw;
             projection.pitch = self.pitch;
@@ -178,7 +206,7 @@ impl AttractorFigure {
             points
                 .iter()
                 .step_by(stride)
-                .map(|p| (p[0], p[2], p[1]))
+                .map(|p| (StateAxis::X.of(p), StateAxis::Z.of(p), StateAxis::Y.of(p)))
                 .collect::<Vec<_>>()
         };
         chart.draw_series(LineSeries::new(
@@ -191,7 +219,11 @@ impl AttractorFigure {
         ))?;
         chart.draw_series(self.units.iter().map(|u| {
             Circle::new(
-                (u.state[0], u.state[2], u.state[1]),
+                (
+                    StateAxis::X.of(&u.state),
+                    StateAxis::Z.of(&u.state),
+                    StateAxis::Y.of(&u.state),
+                ),
                 self.dot_radius(),
                 self.unit_colour(u.unit).filled(),
             )
@@ -292,9 +324,9 @@ impl Figure for AttractorFigure {
         let (panels, key) = body.split_vertically(height - 50);
         let quarters = panels.split_evenly((2, 2));
         self.draw_3d(&quarters[0])?;
-        self.draw_plane(&quarters[1], (0, 1))?;
-        self.draw_plane(&quarters[2], (0, 2))?;
-        self.draw_plane(&quarters[3], (1, 2))?;
+        self.draw_plane(&quarters[1], (StateAxis::X, StateAxis::Y))?;
+        self.draw_plane(&quarters[2], (StateAxis::X, StateAxis::Z))?;
+        self.draw_plane(&quarters[3], (StateAxis::Y, StateAxis::Z))?;
         self.draw_key(&key)
     }
 }

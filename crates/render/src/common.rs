@@ -7,6 +7,8 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
+pub(crate) use crate::palette::*;
+
 /// Errors from drawing and encoding figures.
 #[derive(Debug, thiserror::Error)]
 pub enum RenderError {
@@ -112,6 +114,53 @@ impl RgbImage {
         self.pixels.chunks_exact(3).filter(|p| *p == colour).count()
     }
 
+    /// The image resampled to `width` pixels wide, its height in proportion: each
+    /// output pixel averages the source pixels it covers when shrinking (no aliasing),
+    /// and interpolates between the nearest ones when enlarging.
+    pub fn resized(&self, width: u32) -> Result<RgbImage> {
+        if width == 0 || self.width == 0 || self.height == 0 {
+            return Err(RenderError::Invalid(format!(
+                "cannot resample a {}x{} image to a width of {width}",
+                self.width, self.height
+            )));
+        }
+        let height =
+            ((self.height as f64 * width as f64 / self.width as f64).round() as u32).max(1);
+        let columns = resampling_weights(self.width as usize, width as usize);
+        let rows = resampling_weights(self.height as usize, height as usize);
+        let (w, h) = (self.width as usize, self.height as usize);
+        // Horizontally first (every source row), then vertically.
+        let mut wide = vec![0f32; width as usize * h * 3];
+        for y in 0..h {
+            for (x, weights) in columns.iter().enumerate() {
+                for channel in 0..3 {
+                    wide[(y * width as usize + x) * 3 + channel] = weights
+                        .iter()
+                        .map(|&(i, wt)| wt * self.pixels[(y * w + i) * 3 + channel] as f32)
+                        .sum();
+                }
+            }
+        }
+        let mut pixels = vec![0u8; width as usize * height as usize * 3];
+        for (y, weights) in rows.iter().enumerate() {
+            for x in 0..width as usize {
+                for channel in 0..3 {
+                    let value: f32 = weights
+                        .iter()
+                        .map(|&(i, wt)| wt * wide[(i * width as usize + x) * 3 + channel])
+                        .sum();
+                    pixels[(y * width as usize + x) * 3 + channel] =
+                        value.round().clamp(0.0, 255.0) as u8;
+                }
+            }
+        }
+        Ok(RgbImage {
+            width,
+            height,
+            pixels,
+        })
+    }
+
     /// The image encoded as PNG.
     pub fn to_png(&self) -> Result<Vec<u8>> {
         self.to_png_at(None)
@@ -149,11 +198,46 @@ impl RgbImage {
     }
 }
 
+/// For each of `to` output samples, the source samples (of `from`) it draws on and
+/// their weights (adding up to 1): the overlap of the output pixel's footprint with
+/// each source pixel when shrinking, linear interpolation when enlarging.
+fn resampling_weights(from: usize, to: usize) -> Vec<Vec<(usize, f32)>> {
+    let ratio = from as f64 / to as f64;
+    (0..to)
+        .map(|k| {
+            let mut weights: Vec<(usize, f32)> = if ratio >= 1.0 {
+                let (start, end) = (k as f64 * ratio, (k + 1) as f64 * ratio);
+                (start.floor() as usize..(end.ceil() as usize).min(from))
+                    .map(|i| {
+                        let overlap = end.min(i as f64 + 1.0) - start.max(i as f64);
+                        (i, (overlap / ratio) as f32)
+                    })
+                    .filter(|&(_, wt)| wt > 0.0)
+                    .collect()
+            } else {
+                let centre = ((k as f64 + 0.5) * ratio - 0.5).clamp(0.0, (from - 1) as f64);
+                let i = centre.floor() as usize;
+                let f = centre - i as f64;
+                let mut pair = vec![(i, (1.0 - f) as f32)];
+                if i + 1 < from && f > 0.0 {
+                    pair.push((i + 1, f as f32));
+                }
+                pair
+            };
+            let total: f32 = weights.iter().map(|(_, wt)| wt).sum();
+            for (_, wt) in &mut weights {
+                *wt /= total;
+            }
+            weights
+        })
+        .collect()
+}
+
 /// The font family every figure uses: DejaVu Sans, embedded.
-pub const FONT: &str = "sans-serif";
+pub(crate) const FONT: &str = "sans-serif";
 
 /// Registers the embedded DejaVu Sans fonts with plotters (once per process).
-pub fn ensure_fonts() -> Result<()> {
+pub(crate) fn ensure_fonts() -> Result<()> {
     static REGISTERED: OnceLock<std::result::Result<(), String>> = OnceLock::new();
     REGISTERED
         .get_or_init(|| {
@@ -215,9 +299,25 @@ pub fn render_svg<F: Figure>(figure: &F) -> Result<String> {
     Ok(document)
 }
 
-/// Renders `figure` as a PNG recording `dpi` dots per inch.
-pub fn render_png_at<F: Figure>(figure: &F, dpi: u32) -> Result<Vec<u8>> {
-    render_rgb(figure)?.to_png_at(Some(dpi))
+/// How a PNG is written: its width in pixels and the resolution it records.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct PngOptions {
+    /// The image's width in pixels: the figure is drawn at its own size (its layout
+    /// and text sizes unchanged) and resampled to this width, its height in
+    /// proportion, as a document would scale it (None: the figure's own width).
+    pub width: Option<u32>,
+    /// Dots per inch recorded in the file (see [`RgbImage::to_png_at`]).
+    pub dpi: Option<u32>,
+}
+
+/// Renders `figure` as PNG bytes at the width and resolution `options` ask for.
+pub fn render_png_with<F: Figure>(figure: &F, options: PngOptions) -> Result<Vec<u8>> {
+    let image = render_rgb(figure)?;
+    let image = match options.width {
+        Some(width) if width != image.width => image.resized(width)?,
+        _ => image,
+    };
+    image.to_png_at(options.dpi)
 }
 
 /// Renders `figure` in `format` (PNG or SVG) as bytes, for the caller to write.
@@ -237,57 +337,13 @@ pub fn render_for_path<F: Figure>(figure: &F, path: &Path) -> Result<Vec<u8>> {
     render(figure, Format::still_from_path(path)?)
 }
 
-// ---- Colours (Okabe-Ito, colour-blind safe) ----
-
-pub const LEFT_COLOUR: RGBColor = RGBColor(0, 114, 178);
-pub const RIGHT_COLOUR: RGBColor = RGBColor(213, 94, 0);
-pub const CENTRE_COLOUR: RGBColor = RGBColor(64, 64, 64);
-pub const FLOOR_COLOUR: RGBColor = RGBColor(200, 200, 200);
-pub const REFERENCE_COLOUR: RGBColor = RGBColor(120, 120, 120);
-pub const VARIATION_COLOUR: RGBColor = RGBColor(230, 159, 0);
-pub const BOUNDARY_COLOUR: RGBColor = RGBColor(204, 0, 51);
-pub const TEXT_COLOUR: RGBColor = RGBColor(30, 30, 30);
-/// Colours for up to eight series (Okabe-Ito order).
-pub const SERIES_COLOURS: [RGBColor; 8] = [
-    RGBColor(0, 114, 178),
-    RGBColor(0, 158, 115),
-    RGBColor(204, 121, 167),
-    RGBColor(230, 159, 0),
-    RGBColor(86, 180, 233),
-    RGBColor(213, 94, 0),
-    RGBColor(240, 228, 66),
-    RGBColor(0, 0, 0),
-];
-
-/// The viridis colour map at `t` in [0, 1] (dark blue-violet to yellow).
-pub fn viridis(t: f64) -> RGBColor {
-    const STOPS: [(f64, f64, f64); 5] = [
-        (68.0, 1.0, 84.0),
-        (59.0, 82.0, 139.0),
-        (33.0, 145.0, 140.0),
-        (94.0, 201.0, 98.0),
-        (253.0, 231.0, 37.0),
-    ];
-    let t = if t.is_finite() {
-        t.clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    let scaled = t * (STOPS.len() - 1) as f64;
-    let i = (scaled.floor() as usize).min(STOPS.len() - 2);
-    let f = scaled - i as f64;
-    let (a, b) = (STOPS[i], STOPS[i + 1]);
-    let mix = |x: f64, y: f64| (x + (y - x) * f).round() as u8;
-    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
-}
-
 /// A text style in the embedded font.
-pub fn font(size: f64) -> TextStyle<'static> {
+pub(crate) fn font(size: f64) -> TextStyle<'static> {
     (FONT, size).into_font().color(&TEXT_COLOUR)
 }
 
 /// A bold text style in the embedded font.
-pub fn bold(size: f64) -> TextStyle<'static> {
+pub(crate) fn bold(size: f64) -> TextStyle<'static> {
     (FONT, size)
         .into_font()
         .style(FontStyle::Bold)
@@ -295,7 +351,7 @@ pub fn bold(size: f64) -> TextStyle<'static> {
 }
 
 /// Draws `text` anchored at `at` (pixels of `area`).
-pub fn draw_text<DB: DrawingBackend>(
+pub(crate) fn draw_text<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     text: &str,
     at: (i32, i32),
@@ -310,7 +366,7 @@ pub fn draw_text<DB: DrawingBackend>(
 }
 
 /// Draws a figure title centred at the top and returns the area below it.
-pub fn titled<DB: DrawingBackend>(
+pub(crate) fn titled<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     title: &str,
     size: f64,
@@ -331,7 +387,7 @@ pub fn titled<DB: DrawingBackend>(
 }
 
 /// A "nice" round step (1, 2 or 5 times a power of ten) near `raw`.
-pub fn nice_step(raw: f64) -> f64 {
+pub(crate) fn nice_step(raw: f64) -> f64 {
     if !(raw.is_finite() && raw > 0.0) {
         return 1.0;
     }
@@ -361,7 +417,7 @@ pub fn tick(value: f64) -> String {
 }
 
 /// A range padded by `fraction` of its span each side (never empty).
-pub fn padded(lo: f64, hi: f64, fraction: f64) -> std::ops::Range<f64> {
+pub(crate) fn padded(lo: f64, hi: f64, fraction: f64) -> std::ops::Range<f64> {
     let (lo, hi) = if lo.is_finite() && hi.is_finite() && hi >= lo {
         (lo, hi)
     } else {
@@ -373,7 +429,7 @@ pub fn padded(lo: f64, hi: f64, fraction: f64) -> std::ops::Range<f64> {
 }
 
 /// The smallest and largest of `values` (finite ones only).
-pub fn extent(values: impl IntoIterator<Item = f64>) -> (f64, f64) {
+pub(crate) fn extent(values: impl IntoIterator<Item = f64>) -> (f64, f64) {
     values
         .into_iter()
         .filter(|v| v.is_finite())
@@ -406,6 +462,34 @@ mod tests {
         ensure_fonts().unwrap();
         let (w, h) = font(20.0).font.box_size("Filmstrip").unwrap();
         assert!(w > 40 && h > 10, "{w}x{h}");
+    }
+
+    #[test]
+    fn resampling_keeps_flat_colours_and_averages_when_shrinking() {
+        let (width, height) = (300u32, 100u32);
+        let mut pixels = Vec::new();
+        for _y in 0..height {
+            for x in 0..width {
+                // Alternating black and white columns: grey when halved.
+                let v = if x % 2 == 0 { 0 } else { 255 };
+                pixels.extend([v, v, 200]);
+            }
+        }
+        let image = RgbImage {
+            width,
+            height,
+            pixels,
+        };
+        let half = image.resized(150).unwrap();
+        assert_eq!((half.width, half.height), (150, 50));
+        assert!(half
+            .pixels
+            .chunks(3)
+            .all(|p| (p[0] as i32 - 128).abs() <= 1 && p[2] == 200));
+        let double = image.resized(600).unwrap();
+        assert_eq!((double.width, double.height), (600, 200));
+        assert!(double.pixels.chunks(3).all(|p| p[2] == 200));
+        assert!(image.resized(0).is_err());
     }
 
     #[test]

@@ -1,7 +1,9 @@
 //! Filmstrips (the paper's Figure 3): rows of numbered postures at one scale.
 
 use crate::common::*;
-use crate::stick::{draw_side_legend, draw_stick_panel, StickPose, StickScale, View};
+use crate::stick::{
+    draw_scale_bar, draw_side_legend, draw_stick_panel, LengthUnit, StickPose, StickScale, View,
+};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, VPos};
@@ -35,6 +37,14 @@ impl FilmPanel {
     }
 }
 
+/// Where one panel's joints and bone tips land in a filmstrip image, and the panel's
+/// rectangle (left, top, right, bottom; right and bottom excluded).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct PanelPixels {
+    pub points: Vec<(i32, i32)>,
+    pub rect: [i32; 4],
+}
+
 /// A row of postures with a heading; long rows wrap onto further lines.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FilmRow {
@@ -53,19 +63,22 @@ pub struct Filmstrip {
     pub title: String,
     pub rows: Vec<FilmRow>,
     pub view: View,
-    /// Panels per line before a row wraps.
+    /// At most this many panels per line: a longer row wraps onto lines of equal
+    /// length (within one panel), never leaving a panel or two alone on a last line.
     pub columns: usize,
     /// One panel's size in pixels (without its caption).
     pub panel: (u32, u32),
     /// The label of the arrow from a spread row's start to its end (no arrow if None):
     /// "in-betweening" for a tween, the time between them for frames of a plain clip.
     pub arrow_label: Option<String>,
+    /// The skeleton's length unit, for the scale bar.
+    pub units: LengthUnit,
 }
 
 const TITLE: u32 = 58;
 const HEADING: u32 = 34;
 const CAPTION: u32 = 26;
-const KEY: u32 = 36;
+const KEY: u32 = 64;
 const MARGIN: u32 = 16;
 
 impl Filmstrip {
@@ -98,6 +111,7 @@ impl Filmstrip {
             columns: 8,
             panel: (180, 250),
             arrow_label: Some("in-betweening".into()),
+            units: LengthUnit::unknown(),
         }
     }
 
@@ -128,12 +142,32 @@ impl Filmstrip {
             columns: 10,
             panel: (160, 230),
             arrow_label: None,
+            units: LengthUnit::unknown(),
         }
     }
 
+    /// Panels per line: each row wraps onto as few lines as [`Filmstrip::columns`]
+    /// allows, with its panels spread evenly over them (12 panels at most 10 a line
+    /// are two lines of 6, not 10 and 2).
+    pub fn columns_used(&self) -> usize {
+        let most = self.columns.max(2);
+        self.rows
+            .iter()
+            .map(|row| {
+                let count = row.panels.len().max(1);
+                if row.spread {
+                    count.min(most)
+                } else {
+                    count.div_ceil(count.div_ceil(most))
+                }
+            })
+            .max()
+            .unwrap_or(1)
+            .clamp(1, most)
+    }
+
     fn columns(&self) -> usize {
-        let widest = self.rows.iter().map(|r| r.panels.len()).max().unwrap_or(1);
-        widest.clamp(1, self.columns.max(2))
+        self.columns_used()
     }
 
     fn lines(&self, row: &FilmRow) -> usize {
@@ -145,7 +179,7 @@ impl Filmstrip {
     }
 
     /// The scale shared by every panel.
-    pub fn scale(&self) -> StickScale {
+    pub(crate) fn scale(&self) -> StickScale {
         StickScale::fit(
             self.rows
                 .iter()
@@ -153,6 +187,34 @@ impl Filmstrip {
             self.view,
             self.panel,
         )
+    }
+
+    /// Where every joint and bone tip of each panel lands in the image, and the panel's
+    /// own rectangle: `[row][panel]`.
+    pub fn joint_pixels(&self) -> Vec<Vec<PanelPixels>> {
+        let scale = self.scale();
+        let (pw, ph) = (self.panel.0 as i32, self.panel.1 as i32);
+        self.rows
+            .iter()
+            .zip(self.placements())
+            .map(|(row, places)| {
+                row.panels
+                    .iter()
+                    .zip(places)
+                    .map(|(panel, (x, y))| {
+                        let points = scale
+                            .point_pixels(&panel.pose, self.panel)
+                            .into_iter()
+                            .map(|(px, py)| (x + px, y + py))
+                            .collect();
+                        PanelPixels {
+                            points,
+                            rect: [x, y, x + pw, y + ph],
+                        }
+                    })
+                    .collect()
+            })
+            .collect()
     }
 
     /// Each panel's top-left pixel (row, panel index) -> (x, y).
@@ -281,13 +343,19 @@ impl Figure for Filmstrip {
             if let Some(after) = row.boundary_after {
                 if after + 1 < row.panels.len() {
                     let (a, b) = (places[after], places[after + 1]);
-                    if a.1 == b.1 {
-                        let x = (a.0 + pw + b.0) / 2;
-                        let style = ShapeStyle::from(&BOUNDARY_COLOUR).stroke_width(2);
-                        let mut y = a.1 + 4;
-                        while y < a.1 + ph {
+                    // Between the two panels, or where a line ends and where the next
+                    // begins when the boundary falls at a wrap.
+                    let marks = if a.1 == b.1 {
+                        vec![((a.0 + pw + b.0) / 2, a.1)]
+                    } else {
+                        vec![(a.0 + pw - 2, a.1), (b.0 + 2, b.1)]
+                    };
+                    let style = ShapeStyle::from(&BOUNDARY_COLOUR).stroke_width(2);
+                    for (x, top) in marks {
+                        let mut y = top + 4;
+                        while y < top + ph {
                             area.draw(&PathElement::new(
-                                vec![(x, y), (x, (y + 8).min(a.1 + ph))],
+                                vec![(x, y), (x, (y + 8).min(top + ph))],
                                 style,
                             ))?;
                             y += 14;
@@ -295,7 +363,7 @@ impl Figure for Filmstrip {
                         draw_text(
                             area,
                             "boundary",
-                            (x, a.1 + ph + 4),
+                            (x.clamp(40, width as i32 - 40), top + ph + 4),
                             &font(15.0).color(&BOUNDARY_COLOUR),
                             (HPos::Center, VPos::Top),
                         )?;
@@ -303,12 +371,20 @@ impl Figure for Filmstrip {
                 }
             }
         }
-        let key_y = height as i32 - KEY as i32 / 2;
+        // The key: the sides' colours, then the scale bar and the view.
+        let key_y = height as i32 - KEY as i32 + 16;
         draw_side_legend(area, (MARGIN as i32, key_y), 17.0)?;
+        let bar_y = key_y + 30;
+        draw_scale_bar(area, &scale, (MARGIN as i32 + 6, bar_y), &self.units, 17.0)?;
+        let frame = if scale.fixed_floor() {
+            "one scale and one floor frame for every panel"
+        } else {
+            "one scale for every panel"
+        };
         draw_text(
             area,
-            &format!("{} view, one scale for every panel", self.view.name()),
-            (width as i32 - MARGIN as i32, key_y),
+            &format!("{} view, {frame}", self.view.name()),
+            (width as i32 - MARGIN as i32, bar_y),
             &font(17.0),
             (HPos::Right, VPos::Center),
         )?;

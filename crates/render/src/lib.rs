@@ -39,6 +39,10 @@ pub mod filmstrip;
 pub mod graph;
 pub mod map;
 pub mod measures;
+pub mod palette;
 pub mod stick;
 
-pub use common::*;
+pub use common::{
+    render, render_for_path, render_png, render_png_with, render_rgb, render_svg, tick, Figure,
+    FigureResult, Format, PngOptions, RenderError, Result, RgbImage,
+};

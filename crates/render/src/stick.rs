@@ -2,7 +2,7 @@
 //! right sides in two colours, over the floor, from any view, at one scale per figure.
 
 use crate::common::*;
-use choreo_motion::{global_positions, side_of, Pose, Side, Skeleton};
+use choreo_motion::{side_of, Pose, Side, Skeleton};
 use glam::DVec3;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -59,7 +59,8 @@ impl StickPose {
             .collect()
     }
 
-    fn points(&self) -> impl Iterator<Item = DVec3> + '_ {
+    /// The joints, then the bone tips.
+    pub fn points(&self) -> impl Iterator<Item = DVec3> + '_ {
         self.joints
             .iter()
             .copied()
@@ -73,17 +74,6 @@ impl StickPose {
             && self.parents.len() == self.joints.len()
             && self.sides.len() == self.joints.len()
     }
-}
-
-/// Whether `positions` agree with the forward kinematics of `pose` (a helper for callers
-/// that computed positions themselves).
-pub fn positions_match_pose(skeleton: &Skeleton, pose: &Pose, positions: &[DVec3]) -> bool {
-    let expected = global_positions(skeleton, pose);
-    expected.len() == positions.len()
-        && expected
-            .iter()
-            .zip(positions)
-            .all(|(a, b)| (*a - *b).length() < 1e-9)
 }
 
 /// A viewing direction: the camera's azimuth about the vertical axis (0 = in front,
@@ -164,17 +154,86 @@ impl View {
     }
 }
 
+/// What one skeleton length unit is, for scale bars.
+#[derive(Debug, Clone, PartialEq)]
+pub enum LengthUnit {
+    /// A known length in metres (0.01 for a BVH in centimetres, 0.0254 / 0.45 for a
+    /// CMU ASF): bars are labelled in centimetres or metres.
+    Metres(f64),
+    /// Unknown: bars are labelled in the skeleton's own units, by this name.
+    Named(String),
+}
+
+impl LengthUnit {
+    /// A unit nobody named: bars say "units".
+    pub fn unknown() -> LengthUnit {
+        LengthUnit::Named("units".into())
+    }
+
+    /// `mm`, `cm`, `m`, `in` or `ft` as lengths; any other word names a unit of
+    /// unknown length.
+    pub fn parse(text: &str) -> LengthUnit {
+        match text.trim().to_ascii_lowercase().as_str() {
+            "mm" => LengthUnit::Metres(0.001),
+            "cm" => LengthUnit::Metres(0.01),
+            "m" => LengthUnit::Metres(1.0),
+            "in" | "inch" | "inches" => LengthUnit::Metres(0.0254),
+            "ft" | "foot" | "feet" => LengthUnit::Metres(0.3048),
+            _ => LengthUnit::Named(text.trim().to_string()),
+        }
+    }
+
+    /// The unit that makes a person of `height` skeleton units (the largest vertical
+    /// extent of the joints over a clip: 1.5 to 1.9 m standing, up to about 2.4 m with
+    /// the arms raised) a person: centimetres for 100 to 260, metres for 1 to 2.6,
+    /// millimetres for 1000 to 2600; unknown otherwise (a child, a scaled rig).
+    pub fn from_figure_height(height: f64) -> LengthUnit {
+        [(0.01, 100.0), (1.0, 1.0), (0.001, 1000.0)]
+            .into_iter()
+            .find(|&(_, low)| height >= low && height <= 2.6 * low)
+            .map_or_else(LengthUnit::unknown, |(metres, _)| {
+                LengthUnit::Metres(metres)
+            })
+    }
+
+    /// A round scale bar near `target` skeleton units: its length in skeleton units
+    /// and its label ("50 cm", "1 m", "20 units").
+    pub fn bar(&self, target: f64) -> (f64, String) {
+        match self {
+            LengthUnit::Metres(metres) => {
+                let length = nice_step(target * metres);
+                let label = if length >= 1.0 {
+                    format!("{} m", tick(length))
+                } else if length >= 0.01 {
+                    format!("{} cm", tick(length * 100.0))
+                } else {
+                    format!("{} mm", tick(length * 1000.0))
+                };
+                (length / metres, label)
+            }
+            LengthUnit::Named(name) => {
+                let length = nice_step(target);
+                (length, format!("{} {name}", tick(length)))
+            }
+        }
+    }
+}
+
 /// One scale for every panel of a figure: pixels per skeleton unit, and how panels
-/// are framed (horizontally on each pose's root; vertically on a shared range that
-/// includes the floor, or on the root for views from high above).
+/// are framed. Views from the side frame each pose horizontally on its root and
+/// vertically on a shared range that includes the floor; views from high above frame
+/// every pose on one fixed floor frame, so that travel across the floor shows.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct StickScale {
+pub(crate) struct StickScale {
     pub view: View,
     pub pixels_per_unit: f64,
     /// Height of the floor (world Y).
     pub floor: f64,
-    /// The shared vertical screen range's centre, or None to centre on each root.
-    pub vertical_centre: Option<f64>,
+    /// The screen point at every panel's centre: (horizontal, vertical); a horizontal
+    /// of None centres each pose's root.
+    pub centre: (Option<f64>, f64),
+    /// The floor grid's centre (world X, Z) when the frame is fixed; else each root.
+    pub floor_centre: Option<(f64, f64)>,
     /// A figure's typical height, for the floor grid's spacing.
     pub body_size: f64,
 }
@@ -195,66 +254,108 @@ impl StickScale {
         .0;
         let floor = if floor.is_finite() { floor } else { 0.0 };
         let high_view = view.elevation_deg.abs() > 45.0;
-        let (mut half_width, mut half_height) = (0.0f64, 0.0f64);
+        let mut half_width = 0.0f64;
+        let (mut u_lo, mut u_hi) = (f64::INFINITY, f64::NEG_INFINITY);
         let (mut v_lo, mut v_hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        let (mut x_lo, mut x_hi, mut z_lo, mut z_hi) = (
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        );
         let mut body_size = 0.0f64;
         for pose in poses {
             if pose.joints.is_empty() {
                 continue;
             }
-            let (u0, v0, _) = view.project(pose.joints[0]);
+            let root = pose.joints[0];
+            let (u0, _, _) = view.project(root);
             let (lo, hi) = extent(pose.points().map(|p| p.y));
             body_size = body_size.max(hi - lo);
+            (x_lo, x_hi, z_lo, z_hi) = (
+                x_lo.min(root.x),
+                x_hi.max(root.x),
+                z_lo.min(root.z),
+                z_hi.max(root.z),
+            );
             for point in pose.points() {
                 let (u, v, _) = view.project(point);
                 half_width = half_width.max((u - u0).abs());
-                half_height = half_height.max((v - v0).abs());
-                v_lo = v_lo.min(v);
-                v_hi = v_hi.max(v);
+                (u_lo, u_hi, v_lo, v_hi) = (u_lo.min(u), u_hi.max(u), v_lo.min(v), v_hi.max(v));
             }
-            // The floor under the root is part of the picture.
-            let (_, v_floor, _) =
-                view.project(DVec3::new(pose.joints[0].x, floor, pose.joints[0].z));
-            v_lo = v_lo.min(v_floor);
-            v_hi = v_hi.max(v_floor);
+            if !high_view {
+                // The floor under the root is part of the picture.
+                let (_, v_floor, _) = view.project(DVec3::new(root.x, floor, root.z));
+                (v_lo, v_hi) = (v_lo.min(v_floor), v_hi.max(v_floor));
+            }
         }
         let body_size = if body_size > 0.0 { body_size } else { 1.0 };
-        half_width = half_width.max(body_size * 0.25);
-        let (height, vertical_centre) = if high_view || !v_lo.is_finite() {
-            (2.0 * half_height.max(body_size * 0.25), None)
-        } else {
-            (
-                (v_hi - v_lo).max(body_size * 0.25),
-                Some((v_lo + v_hi) / 2.0),
-            )
-        };
         let usable = (panel.0 as f64 * 0.86, panel.1 as f64 * 0.86);
-        let pixels_per_unit = (usable.0 / (2.0 * half_width)).min(usable.1 / height);
-        StickScale {
-            view,
-            pixels_per_unit,
-            floor,
-            vertical_centre,
-            body_size,
+        if !v_lo.is_finite() {
+            return StickScale {
+                view,
+                pixels_per_unit: usable.0.min(usable.1) / body_size,
+                floor,
+                centre: (None, 0.0),
+                floor_centre: None,
+                body_size,
+            };
+        }
+        let least = body_size * 0.25;
+        let height = (v_hi - v_lo).max(least);
+        let vertical = (v_lo + v_hi) / 2.0;
+        if high_view {
+            // One floor frame for every panel: the whole travel fits.
+            let width = (u_hi - u_lo).max(least);
+            StickScale {
+                view,
+                pixels_per_unit: (usable.0 / width).min(usable.1 / height),
+                floor,
+                centre: (Some((u_lo + u_hi) / 2.0), vertical),
+                floor_centre: Some(((x_lo + x_hi) / 2.0, (z_lo + z_hi) / 2.0)),
+                body_size,
+            }
+        } else {
+            let half_width = half_width.max(least);
+            StickScale {
+                view,
+                pixels_per_unit: (usable.0 / (2.0 * half_width)).min(usable.1 / height),
+                floor,
+                centre: (None, vertical),
+                floor_centre: None,
+                body_size,
+            }
         }
     }
 
     /// Where `pose` maps into a panel of `panel` pixels: world point to pixel.
     pub fn framing(&self, pose: &StickPose, panel: (u32, u32)) -> PanelFraming {
         let root = pose.joints.first().copied().unwrap_or(DVec3::ZERO);
-        let (u0, v0, _) = self.view.project(root);
+        let (u0, _, _) = self.view.project(root);
         PanelFraming {
             view: self.view,
             pixels_per_unit: self.pixels_per_unit,
-            centre_world: (u0, self.vertical_centre.unwrap_or(v0)),
+            centre_world: (self.centre.0.unwrap_or(u0), self.centre.1),
             centre_pixel: (panel.0 as f64 / 2.0, panel.1 as f64 / 2.0),
         }
+    }
+
+    /// Whether every panel shares one floor frame (views from high above).
+    pub fn fixed_floor(&self) -> bool {
+        self.floor_centre.is_some()
+    }
+
+    /// Where every point of `pose` (joints, then bone tips) lands in a panel of
+    /// `panel` pixels.
+    pub fn point_pixels(&self, pose: &StickPose, panel: (u32, u32)) -> Vec<(i32, i32)> {
+        let framing = self.framing(pose, panel);
+        pose.points().map(|p| framing.pixel(p)).collect()
     }
 }
 
 /// The map from world points to one panel's pixels.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PanelFraming {
+pub(crate) struct PanelFraming {
     pub view: View,
     pub pixels_per_unit: f64,
     pub centre_world: (f64, f64),
@@ -273,7 +374,7 @@ impl PanelFraming {
 }
 
 /// Joints whose bone is shorter than this fraction of the body's size get no dot.
-pub const DOT_MIN_BONE: f64 = 0.04;
+pub(crate) const DOT_MIN_BONE: f64 = 0.04;
 
 /// The colour of a side's bones and joint dots.
 pub fn side_colour(side: Side) -> RGBColor {
@@ -312,7 +413,7 @@ fn clip_segment(a: (f64, f64), b: (f64, f64), w: f64, h: f64) -> Option<((f64, f
 
 /// Draws one posture into `area` (a panel): the floor grid, bones far to near, then
 /// joint dots. Returns the framing used, so callers can find joints' pixels.
-pub fn draw_stick_panel<DB: DrawingBackend>(
+pub(crate) fn draw_stick_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     pose: &StickPose,
     scale: &StickScale,
@@ -322,27 +423,38 @@ pub fn draw_stick_panel<DB: DrawingBackend>(
     let (w, h) = (panel.0 as f64, panel.1 as f64);
     let thickness = (panel.0.min(panel.1) as f64 / 75.0).clamp(1.5, 5.0);
 
-    // Floor: a small grid on the floor plane around the root.
+    // Floor: a grid on the floor plane, around the root, or over the whole panel
+    // around the fixed frame's centre.
     let root = pose.joints.first().copied().unwrap_or(DVec3::ZERO);
-    let step = nice_step(scale.body_size / 4.0);
-    let lines = ((scale.body_size * 0.6) / step).ceil().max(1.0) as i64;
+    let (centre_x, centre_z, reach, step, inset) = match scale.floor_centre {
+        Some((x, z)) => {
+            // About eight squares across the panel, a margin between panels.
+            let across = w.max(h) / scale.pixels_per_unit;
+            let panel_reach = (w.hypot(h) / 2.0) / scale.pixels_per_unit;
+            let tilt = scale.view.elevation_deg.to_radians().sin().abs().max(0.5);
+            (x, z, panel_reach / tilt, nice_step(across / 8.0), 6.0)
+        }
+        None => {
+            let step = nice_step(scale.body_size / 4.0);
+            (root.x, root.z, scale.body_size * 0.6, step, 0.0)
+        }
+    };
+    let lines = (reach / step).ceil().clamp(1.0, 200.0) as i64;
     let (cx, cz) = (
-        (root.x / step).round() * step,
-        (root.z / step).round() * step,
+        (centre_x / step).round() * step,
+        (centre_z / step).round() * step,
     );
     let floor_style = ShapeStyle::from(&FLOOR_COLOUR).stroke_width(1);
-    let to_f = |p: (i32, i32)| (p.0 as f64, p.1 as f64);
     let floor_segment = |a: DVec3, b: DVec3| -> FigureResult<DB> {
+        let shift = |p: (i32, i32)| (p.0 as f64 - inset, p.1 as f64 - inset);
         if let Some((p, q)) = clip_segment(
-            to_f(framing.pixel(a)),
-            to_f(framing.pixel(b)),
-            w - 1.0,
-            h - 1.0,
+            shift(framing.pixel(a)),
+            shift(framing.pixel(b)),
+            w - 1.0 - 2.0 * inset,
+            h - 1.0 - 2.0 * inset,
         ) {
-            area.draw(&PathElement::new(
-                vec![(p.0 as i32, p.1 as i32), (q.0 as i32, q.1 as i32)],
-                floor_style,
-            ))?;
+            let back = |p: (f64, f64)| ((p.0 + inset) as i32, (p.1 + inset) as i32);
+            area.draw(&PathElement::new(vec![back(p), back(q)], floor_style))?;
         }
         Ok(())
     };
@@ -411,22 +523,21 @@ pub fn draw_stick_panel<DB: DrawingBackend>(
     Ok(framing)
 }
 
-/// Draws a horizontal scale bar of a round length at `at` (its left end).
-pub fn draw_scale_bar<DB: DrawingBackend>(
+/// Draws a horizontal scale bar of a round length in `units` at `at` (its left end).
+pub(crate) fn draw_scale_bar<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     scale: &StickScale,
     at: (i32, i32),
-    units: &str,
+    units: &LengthUnit,
     text_size: f64,
 ) -> FigureResult<DB> {
-    let length = nice_step(scale.body_size / 4.0);
+    let (length, label) = units.bar(scale.body_size / 4.0);
     let pixels = (length * scale.pixels_per_unit).round() as i32;
     let style = ShapeStyle::from(&TEXT_COLOUR).stroke_width(2);
     area.draw(&PathElement::new(vec![at, (at.0 + pixels, at.1)], style))?;
     for x in [at.0, at.0 + pixels] {
         area.draw(&PathElement::new(vec![(x, at.1 - 4), (x, at.1 + 4)], style))?;
     }
-    let label = format!("{} {units}", tick(length));
     draw_text(
         area,
         &label,
@@ -437,7 +548,7 @@ pub fn draw_scale_bar<DB: DrawingBackend>(
 }
 
 /// Draws the left/right colour key at `at` (top-left corner).
-pub fn draw_side_legend<DB: DrawingBackend>(
+pub(crate) fn draw_side_legend<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     at: (i32, i32),
     text_size: f64,
@@ -473,8 +584,8 @@ pub struct PoseFigure {
     pub title: String,
     pub pose: StickPose,
     pub views: Vec<View>,
-    /// The skeleton's length unit, for the scale bar (e.g. "cm").
-    pub units: String,
+    /// The skeleton's length unit, for the scale bar.
+    pub units: LengthUnit,
     /// Each view's panel size in pixels.
     pub panel: (u32, u32),
 }
@@ -490,7 +601,7 @@ impl PoseFigure {
             title: title.into(),
             pose,
             views,
-            units: "units".into(),
+            units: LengthUnit::unknown(),
             panel: (480, 600),
         }
     }
@@ -599,5 +710,45 @@ impl Figure for PoseFigure {
             draw_scale_bar(area, scale, (width as i32 - 260, key_y), &self.units, 18.0)?;
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn scale_bars_speak_the_skeletons_unit() {
+        // A CMU ASF unit is 1/0.45 inch: a bar near 8 units is 50 cm, 8.86 units long.
+        let asf = LengthUnit::Metres(0.0254 / 0.45);
+        let (length, label) = asf.bar(8.0);
+        assert_eq!(label, "50 cm");
+        assert!((length - 0.5 / (0.0254 / 0.45)).abs() < 1e-9);
+        assert_eq!(LengthUnit::Metres(0.01).bar(42.0).1, "50 cm");
+        assert_eq!(LengthUnit::Metres(1.0).bar(1.2).1, "1 m");
+        assert_eq!(LengthUnit::unknown().bar(42.0).1, "50 units");
+        assert_eq!(LengthUnit::parse("cm"), LengthUnit::Metres(0.01));
+        assert_eq!(
+            LengthUnit::parse("hands"),
+            LengthUnit::Named("hands".into())
+        );
+    }
+
+    #[test]
+    fn a_persons_height_tells_centimetres_from_metres() {
+        assert_eq!(
+            LengthUnit::from_figure_height(172.0),
+            LengthUnit::Metres(0.01)
+        );
+        assert_eq!(
+            LengthUnit::from_figure_height(1.72),
+            LengthUnit::Metres(1.0)
+        );
+        assert_eq!(
+            LengthUnit::from_figure_height(1720.0),
+            LengthUnit::Metres(0.001)
+        );
+        // CMU ASF units (about 30 for a dancer) say nothing on their own.
+        assert_eq!(LengthUnit::from_figure_height(30.5), LengthUnit::unknown());
     }
 }

@@ -13,6 +13,7 @@ use choreo_render::attractor::{AttractorFigure, LabelledState};
 use choreo_render::filmstrip::{FilmPanel, Filmstrip};
 use choreo_render::graph::{GraphEdge, GraphLayout, GraphNode, TransitionGraphFigure};
 use choreo_render::map::VariationMapFigure;
+use choreo_render::palette::{BOUNDARY_COLOUR, SERIES_COLOURS};
 use choreo_render::stick::{side_colour, PoseFigure, StickPose, View};
 use choreo_render::*;
 use glam::{DQuat, DVec3};
@@ -192,10 +193,9 @@ fn filmstrip_has_every_panel_and_one_scale() {
         frames,
     );
     let image = rendered(&strip, "filmstrip");
-    assert_eq!(image.width, 16 * 2 + 8 * 180);
-    // Every panel holds a figure: left-side ink in each column of the second row's lines.
-    let scale = strip.scale();
-    assert!(scale.pixels_per_unit > 0.5, "{}", scale.pixels_per_unit);
+    // Twelve frames at most eight a line: two full lines of six, no orphan panels.
+    assert_eq!(strip.columns_used(), 6);
+    assert_eq!(image.width, 16 * 2 + 6 * 180);
 
     let raw: Vec<FilmPanel> = (10..20)
         .map(|i| FilmPanel {
@@ -516,4 +516,108 @@ fn svg_and_png_come_from_the_same_drawing() {
             "the SVG draws with {colour:?}, the PNG has no pixel of it"
         );
     }
+}
+
+/// Every frame of a real take, as stick figures (CMU subject 5's BVH export).
+fn real_take(mocap: &std::path::Path, name: &str) -> (choreo_motion::Clip, Vec<StickPose>) {
+    let options = choreo_motion::load::LoadOptions::default();
+    let clip = choreo_motion::load::load_clip(&mocap.join(name), &options).unwrap();
+    let poses = StickPose::from_clip(&clip);
+    (clip, poses)
+}
+
+fn inside(point: (i32, i32), [left, top, right, bottom]: [i32; 4]) -> bool {
+    point.0 >= left && point.0 < right && point.1 >= top && point.1 < bottom
+}
+
+#[test]
+fn a_gif_of_a_real_take_keeps_every_joint_inside_its_panel() {
+    let mocap = choreo_motion::require_mocap!();
+    // 05_02 (arms swept overhead, travel across the floor), every fourth frame.
+    let (clip, poses) = real_take(&mocap, "cmu-ballet/05_02.amc");
+    let frames: Vec<StickPose> = poses.into_iter().step_by(4).collect();
+    for view in [View::OBLIQUE, View::FRONT, View::TOP] {
+        let mut animation = Animation::new(
+            "05_02",
+            vec![AnimatedClip {
+                label: "05_02".into(),
+                frames: frames.clone(),
+            }],
+            clip.frame_time * 4.0,
+        );
+        animation.view = view;
+        let panel = [0, 0, animation.panel.0 as i32, animation.panel.1 as i32];
+        for (frame, points) in animation.panel_pixels()[0].iter().enumerate() {
+            for &point in points {
+                assert!(
+                    inside(point, panel),
+                    "{} view, frame {frame}: a joint at {point:?} outside the {:?} panel",
+                    view.name(),
+                    animation.panel
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn a_top_view_filmstrip_of_a_walk_shows_its_travel_on_one_floor_frame() {
+    let mocap = choreo_motion::require_mocap!();
+    // 05_01 is a walk: the root travels across the floor.
+    let (_, poses) = real_take(&mocap, "cmu-ballet/05_01.amc");
+    let picked: Vec<StickPose> = (0..8)
+        .map(|k| poses[k * (poses.len() - 1) / 7].clone())
+        .collect();
+    let strip_in = |view: View| {
+        let mut strip = Filmstrip::tween(
+            "walk",
+            FilmPanel {
+                pose: picked[0].clone(),
+                caption: "start".into(),
+            },
+            FilmPanel {
+                pose: picked[7].clone(),
+                caption: "end".into(),
+            },
+            FilmPanel::numbered(picked[1..7].to_vec()),
+        );
+        strip.view = view;
+        strip
+    };
+    // The root's place within its panel, for each frame panel.
+    let root_in_panel = |strip: &Filmstrip| -> Vec<(i32, i32)> {
+        let pixels = strip.joint_pixels();
+        for row in &pixels {
+            for panel in row {
+                for &point in &panel.points {
+                    assert!(
+                        inside(point, panel.rect),
+                        "{point:?} outside {:?}",
+                        panel.rect
+                    );
+                }
+            }
+        }
+        pixels[1]
+            .iter()
+            .map(|p| (p.points[0].0 - p.rect[0], p.points[0].1 - p.rect[1]))
+            .collect()
+    };
+    let top = root_in_panel(&strip_in(View::TOP));
+    let travel = top
+        .iter()
+        .map(|p| (((p.0 - top[0].0).pow(2) + (p.1 - top[0].1).pow(2)) as f64).sqrt())
+        .fold(0.0, f64::max);
+    assert!(
+        travel > 40.0,
+        "the root moved only {travel:.0} px across the top views"
+    );
+    // From the side, each panel is centred on its root horizontally.
+    let oblique = root_in_panel(&strip_in(View::OBLIQUE));
+    assert!(
+        oblique.iter().all(|p| (p.0 - oblique[0].0).abs() <= 1),
+        "{oblique:?}"
+    );
+    let image = rendered(&strip_in(View::TOP), "filmstrip_top");
+    assert!(image.width > 0);
 }
