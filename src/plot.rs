@@ -12,7 +12,8 @@ use choreo_chaos::{
 };
 use choreo_motion::anatomy::Hinge;
 use choreo_motion::load::{clip_format, find_asf, ClipFormat};
-use choreo_motion::reduce::{main_joint_map, reduce_to_main_joints};
+use choreo_motion::main_joints::main_joint_map;
+use choreo_motion::reduce::reduce_to_main_joints;
 use choreo_motion::{Clip, FrameRef};
 use choreo_render::angles::{AngleCurve, AnglePanel, AngleTracesFigure, BoundaryMarks, CurveKind};
 use choreo_render::anim::{AnimatedClip, Animation};
@@ -467,7 +468,7 @@ fn angles(args: PlotAnglesArgs) -> Result<()> {
                 roles = main_joint_map(&clip.skeleton)
                     .map(|map| {
                         map.into_iter()
-                            .map(|(role, j)| (clip.skeleton.joints[j].name.clone(), role))
+                            .map(|(role, j)| (clip.skeleton.joints()[j].name.clone(), role))
                             .collect()
                     })
                     .unwrap_or_default();
@@ -502,7 +503,7 @@ fn angles(args: PlotAnglesArgs) -> Result<()> {
             .with_context(|| {
                 let names: Vec<&str> = clip
                     .skeleton
-                    .joints
+                    .joints()
                     .iter()
                     .map(|j| j.name.as_str())
                     .collect();

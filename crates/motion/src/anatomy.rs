@@ -2,7 +2,7 @@
 //! (0 = straight), read from the joints' positions, so it is one trace in [0°, 180°]
 //! that never wraps, whatever the skeleton's channel order or rest pose.
 
-use crate::reduce::main_joint_map;
+use crate::main_joints::main_joint_map;
 use crate::{global_positions, Clip, Skeleton};
 
 /// A hinge joint (a knee or an elbow) and the joints at the far ends of its two bones.
