@@ -187,9 +187,8 @@ pub struct TweenArgs {
     /// T and each joint's path of states and its cost (hermite, motionmind-literal).
     #[arg(long)]
     pub explain: bool,
-    /// The tweening method.
-    #[arg(long, value_enum, default_value_t = TweenMethodName::Hermite)]
-    pub method: TweenMethodName,
+    #[command(flatten)]
+    pub tweening: TweenMethodArgs,
     /// The BVH file to write (A, the tween, B).
     #[arg(short, long, value_name = "OUT.bvh")]
     pub output: PathBuf,
@@ -217,14 +216,10 @@ pub struct SmoothArgs {
     /// within the corpus's 99th percentile).
     #[arg(long, value_name = "K")]
     pub window: Option<usize>,
-    /// The tweening method.
-    #[arg(long, value_enum, default_value_t = TweenMethodName::Hermite)]
-    pub method: TweenMethodName,
-    /// The root across each boundary of --map: `continue` moves each run on the floor (turned
-    /// about the vertical) to carry on from where the previous one ended; `recorded`
-    /// keeps the source's stage positions, jumps included.
-    #[arg(long, value_name = "continue|recorded", default_value_t = RootPath::Continue)]
-    pub root: RootPath,
+    #[command(flatten)]
+    pub tweening: TweenMethodArgs,
+    #[command(flatten)]
+    pub root: RootArgs,
     #[command(flatten)]
     pub amc: AmcArgs,
 }
@@ -252,16 +247,30 @@ pub struct SpliceArgs {
     /// The corpus for --smooth: a model file (.json), or motion files or folders.
     #[arg(long, num_args = 1.., value_name = "MODEL|FILES|DIRS")]
     pub corpus: Vec<PathBuf>,
-    /// The tweening method of --smooth.
-    #[arg(long, value_enum, default_value_t = TweenMethodName::Hermite)]
-    pub method: TweenMethodName,
-    /// The root across each boundary: `continue` moves each segment on the floor
-    /// (turned about the vertical) to carry on from where the previous one ended;
-    /// `recorded` keeps the clips' stage positions, jumps included.
-    #[arg(long, value_name = "continue|recorded", default_value_t = RootPath::Continue)]
-    pub root: RootPath,
+    #[command(flatten)]
+    pub tweening: TweenMethodArgs,
+    #[command(flatten)]
+    pub root: RootArgs,
     #[command(flatten)]
     pub amc: AmcArgs,
+}
+
+/// The root across each boundary (shared by vary, smooth and splice).
+#[derive(Debug, Args)]
+pub struct RootArgs {
+    /// The root across each boundary: `continue` moves each run (segment) on the floor,
+    /// turned about the vertical, to carry on from where the previous one ended;
+    /// `recorded` keeps the source's stage positions, jumps included.
+    #[arg(id = "root", long = "root", value_name = "continue|recorded", default_value_t = RootPath::Continue)]
+    pub path: RootPath,
+}
+
+/// The tweening method (shared by tween, smooth and splice --smooth).
+#[derive(Debug, Args)]
+pub struct TweenMethodArgs {
+    /// The tweening method.
+    #[arg(long, value_enum, default_value_t = TweenMethodName::Hermite)]
+    pub method: TweenMethodName,
 }
 
 /// How to read AMC files (shared by every command that loads clips).
@@ -553,11 +562,8 @@ pub struct VaryArgs {
     /// The corpus for --smooth: a model file (.json), or motion files or folders.
     #[arg(long, num_args = 1.., value_name = "MODEL|FILES|DIRS")]
     pub corpus: Vec<PathBuf>,
-    /// The root across each boundary: `continue` moves each run on the floor (turned
-    /// about the vertical) to carry on from where the previous one ended; `recorded`
-    /// keeps the source's stage positions, jumps included.
-    #[arg(long, value_name = "continue|recorded", default_value_t = RootPath::Continue)]
-    pub root: RootPath,
+    #[command(flatten)]
+    pub root: RootArgs,
     #[command(flatten)]
     pub amc: AmcArgs,
 }

@@ -32,7 +32,9 @@ pub fn run(args: &SmoothArgs) -> Result<()> {
     };
     if let Some(boundaries) = &boundaries {
         // The rule vary applies: a clip it already continued is left as it is.
-        args.root.apply(&clip.skeleton, &mut clip.poses, boundaries);
+        args.root
+            .path
+            .apply(&clip.skeleton, &mut clip.poses, boundaries);
     }
     let smoothed = smooth_with_corpus(
         &clip,
@@ -40,7 +42,7 @@ pub fn run(args: &SmoothArgs) -> Result<()> {
         &options,
         boundaries.as_deref(),
         args.window,
-        args.method,
+        args.tweening.method,
     )
     .with_context(|| format!("{}: cannot smooth", args.input.display()))?;
     write_atomically(&args.output, write_bvh(&smoothed.clip).as_bytes())?;

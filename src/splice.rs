@@ -53,7 +53,7 @@ pub fn run(args: &SpliceArgs) -> Result<()> {
             })
         })
         .collect::<Result<Vec<_>>>()?;
-    let spliced = splice(&clips, &segments, args.root)?;
+    let spliced = splice(&clips, &segments, args.root.path)?;
     let boundary_frames = spliced.boundary_frames.clone();
 
     println!(
@@ -71,7 +71,7 @@ pub fn run(args: &SpliceArgs) -> Result<()> {
             &options,
             Some(&spliced.boundary_frames),
             None,
-            args.method,
+            args.tweening.method,
         )?
         .clip
     } else {

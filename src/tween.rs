@@ -41,7 +41,8 @@ pub fn run(args: &TweenArgs) -> Result<()> {
     let mut inputs = args.corpus.clone();
     inputs.extend([from_path, to_path]);
     refuse_overwriting_inputs(&args.output, &inputs)?;
-    let tweening = crate::corpus::tweening_from(&args.corpus, &options, args.method, from.fps())?;
+    let tweening =
+        crate::corpus::tweening_from(&args.corpus, &options, args.tweening.method, from.fps())?;
     let request = TweenRequest {
         skeleton: &from.skeleton,
         frame_time: from.frame_time,

@@ -143,7 +143,7 @@ pub fn run(args: &VaryArgs) -> Result<()> {
 
     for ((ic, bvh_path), map_path) in ics.iter().copied().zip(&bvh_paths).zip(&map_paths) {
         let variation = varier.vary(ic, length)?;
-        let assembled = assemble_with_root(&clip, &units, &variation, args.root)?;
+        let assembled = assemble_with_root(&clip, &units, &variation, args.root.path)?;
         let output_clip = if args.smooth {
             crate::smooth::smooth_with_corpus(
                 &assembled.clip,
