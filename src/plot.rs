@@ -10,7 +10,7 @@ use choreo_chaos::map::VariationMap;
 use choreo_chaos::{
     sample_trajectory, DynamicalSystem, Mapping, Sampling, System, Varier, Wrapping,
 };
-use choreo_motion::main_joints::main_joint_map;
+use choreo_motion::main_joint_map;
 use choreo_motion::reduce::reduce_to_main_joints;
 use choreo_motion::{Clip, FrameRef};
 use choreo_render::angles::{AngleCurve, AnglePanel, AngleTracesFigure, BoundaryMarks, CurveKind};

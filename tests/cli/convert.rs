@@ -159,7 +159,7 @@ fn joints_main_reduces_the_100_joint_export_keeping_positions() {
     assert_eq!(names, roles);
     assert_eq!(written.frames(), source.frames());
     assert_eq!(written.frame_time, source.frame_time);
-    let map = choreo_motion::main_joints::main_joint_map(&source.skeleton).unwrap();
+    let map = choreo_motion::main_joint_map(&source.skeleton).unwrap();
     let error = max_error(&source, &written, |role| {
         map.iter().find(|(r, _)| *r == role).unwrap().1
     });
@@ -182,7 +182,7 @@ fn joints_main_and_fps_on_an_amc_take() {
     let expected = (source.duration_s() * 30.0).round() as usize;
     assert_eq!(written.frames(), expected);
     // 120 fps to 30: every fourth source frame, so positions match those frames.
-    let map = choreo_motion::main_joints::main_joint_map(&source.skeleton).unwrap();
+    let map = choreo_motion::main_joint_map(&source.skeleton).unwrap();
     let every_fourth = choreo_motion::Clip {
         poses: source.poses.iter().step_by(4).cloned().collect(),
         ..source.clone()

@@ -28,7 +28,7 @@
 //! # Ok::<(), choreo_chaos::ChaosError>(())
 //! ```
 
-pub mod error;
+mod error;
 pub mod integrate;
 pub mod map;
 pub mod mapping;

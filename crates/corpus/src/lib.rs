@@ -19,7 +19,7 @@
 //! ```
 
 pub mod anatomy;
-pub mod error;
+mod error;
 pub mod expand;
 pub mod skeleton;
 pub mod vocabulary;

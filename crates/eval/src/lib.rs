@@ -56,7 +56,7 @@
 //! ```
 
 pub mod dance;
-pub mod error;
+mod error;
 pub mod evaluate;
 pub mod method;
 pub mod metrics;

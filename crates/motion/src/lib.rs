@@ -22,21 +22,23 @@
 
 pub mod asf;
 pub mod bvh;
-pub mod clip;
-pub mod error;
+mod clip;
+mod error;
 pub mod ik;
 pub mod inbetween;
 pub mod load;
-pub mod main_joints;
+mod main_joints;
 pub mod mocap;
 pub mod quat;
 pub mod reduce;
 pub mod resample;
 pub mod restore;
 pub mod root;
-pub mod skeleton;
+mod skeleton;
 
 pub use clip::{forward_kinematics, global_positions, Clip, FrameRef, GlobalTransform, Pose};
-pub use error::{Location, MotionError, Result};
-pub use main_joints::{side_of, MainJoint, Side, MAIN_JOINTS};
-pub use skeleton::{Channel, Joint, Skeleton, SkeletonError};
+pub use error::{Location, MotionError, Result, MAX_MESSAGE_CHARS};
+pub use main_joints::{
+    main_joint_map, normalise_name, side_of, MainJoint, NormalisedName, Side, MAIN_JOINTS,
+};
+pub use skeleton::{Channel, Joint, Skeleton, SkeletonError, SkeletonFileError};

@@ -3,7 +3,7 @@
 
 use choreo_motion::asf::{read_amc, read_asf, DEFAULT_AMC_FPS};
 use choreo_motion::bvh::{parse_bvh, read_bvh, write_bvh};
-use choreo_motion::main_joints::main_joint_map;
+use choreo_motion::main_joint_map;
 use choreo_motion::reduce::{reduce_to_joints, reduce_to_main_joints};
 use choreo_motion::resample::resample;
 use choreo_motion::{global_positions, Clip, MAIN_JOINTS};

@@ -37,7 +37,7 @@
 //! assert_eq!(tween.poses[16], take.poses[100]);
 //! ```
 
-pub mod error;
+mod error;
 pub mod graph;
 pub mod graph_search;
 pub mod graph_tween;
