@@ -13,7 +13,10 @@
 #     the versioned map added (every other field must be equal).
 # Real data: ../shared/mocap from the repository, or $CHOREO_MOCAP. Builds use
 # $CARGO_TARGET_DIR (or target/) with the dev profile; KEEP=1 keeps the work folder;
-# TOUR=FILE takes the tour from FILE (a README) instead of BASE's README.
+# TOUR=FILE takes the tour from FILE (a README) instead of BASE's README. The tour's
+# `choreo studio` line is left out: a server runs until stopped and writes nothing (its
+# own tests in tests/studio check it). WORK=DIR reuses a folder that KEEP=1 kept: the
+# binaries built there are not built again.
 set -euo pipefail
 
 if [[ $# -lt 1 || $# -gt 2 ]]; then
@@ -25,8 +28,13 @@ base=$(git -C "$repo" rev-parse --verify "$1^{commit}")
 head=$(git -C "$repo" rev-parse --verify "${2:-HEAD}^{commit}")
 mocap=$(realpath "${CHOREO_MOCAP:-$repo/../shared/mocap}")
 target=${CARGO_TARGET_DIR:-$repo/target}
-work=$(mktemp -d "${TMPDIR:-/tmp}/check-identical.XXXXXX")
-if [[ "${KEEP:-0}" != 1 ]]; then
+if [[ -n "${WORK:-}" ]]; then
+    work=$(realpath "$WORK")
+    rm -rf "$work/a/out" "$work/b/out" "$work/shared"
+else
+    work=$(mktemp -d "${TMPDIR:-/tmp}/check-identical.XXXXXX")
+fi
+if [[ "${KEEP:-0}" != 1 && -z "${WORK:-}" ]]; then
     trap 'rm -rf "$work"' EXIT
 fi
 mkdir -p "$work/shared"
@@ -41,7 +49,7 @@ fi | awk '
     /^## / { in_tour = ($0 ~ /^## A tour/) }
     in_tour && /^```sh/ { in_block = 1; next }
     in_block && /^```/ { in_block = 0; next }
-    in_tour && in_block { print }
+    in_tour && in_block && !/^choreo studio/ { print }
 ' >"$work/tour.sh"
 if ! grep -q '^choreo ' "$work/tour.sh"; then
     echo "no tour found in $base's README.md" >&2
@@ -50,6 +58,10 @@ fi
 
 build() { # side commit
     local side=$1 commit=$2
+    if [[ -n "${WORK:-}" && -x "$work/choreo-$side" ]]; then
+        echo "reusing $work/choreo-$side" >&2
+        return
+    fi
     mkdir -p "$work/$side"
     # -m: files dated now, so that cargo rebuilds what the other side built from older ones.
     git -C "$repo" archive "$commit" | tar -x -m -C "$work/$side"
