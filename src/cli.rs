@@ -124,7 +124,7 @@ pub struct CorpusLearnArgs {
     pub cell: f64,
     /// The model to learn: the whole-pose motion graph, or the per-joint graphs that
     /// `hermite` and `motionmind-literal` search.
-    #[arg(long, value_enum, default_value_t = TweenMethodName::Hermite)]
+    #[arg(long, value_enum, default_value_t = TweenMethodName::default())]
     pub method: TweenMethodName,
     /// The motion graph's working rate (frames per second the corpus is resampled to).
     #[arg(long, value_name = "FPS", default_value_t = 30.0, value_parser = positive_rate)]
@@ -134,17 +134,42 @@ pub struct CorpusLearnArgs {
 }
 
 /// The corpus-based tweening methods.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+/// Their names are choreo_tween::method::USER_METHODS; the default is its DEFAULT_METHOD.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum TweenMethodName {
     /// Exact-length A* on the whole-pose motion graph, warped onto A and B, feet held.
     MotionGraph,
     /// The velocity-aware Hermite curve with the per-joint MotionMind search (the
     /// command line's default until motion-graph passes the smoothing checks).
-    #[default]
     Hermite,
     /// The seed's per-joint MotionMind graphs read literally (the paths' offsets
     /// weighted 1, no context velocity), for papers that reproduce the seed.
     MotionmindLiteral,
+}
+
+impl TweenMethodName {
+    /// The method's name, as choreo_tween::method names it.
+    pub fn name(self) -> &'static str {
+        match self {
+            TweenMethodName::MotionGraph => "motion-graph",
+            TweenMethodName::Hermite => "hermite",
+            TweenMethodName::MotionmindLiteral => "motionmind-literal",
+        }
+    }
+}
+
+impl Default for TweenMethodName {
+    /// choreo_tween::method::DEFAULT_METHOD, which the studio offers first too.
+    fn default() -> Self {
+        [
+            TweenMethodName::MotionGraph,
+            TweenMethodName::Hermite,
+            TweenMethodName::MotionmindLiteral,
+        ]
+        .into_iter()
+        .find(|m| m.name() == choreo_tween::method::DEFAULT_METHOD)
+        .unwrap_or(TweenMethodName::Hermite)
+    }
 }
 
 #[derive(Debug, Args)]
@@ -156,7 +181,7 @@ pub struct CorpusStatsArgs {
     #[arg(long)]
     pub json: bool,
     /// The model to learn from motion files (a model file says what it is).
-    #[arg(long, value_enum, default_value_t = TweenMethodName::Hermite)]
+    #[arg(long, value_enum, default_value_t = TweenMethodName::default())]
     pub method: TweenMethodName,
     #[command(flatten)]
     pub amc: AmcArgs,
@@ -209,11 +234,16 @@ pub struct SmoothArgs {
     /// joints, with the input on the same joints beside it as OUT.raw.bvh.
     #[arg(short, long, value_name = "OUT.bvh")]
     pub output: PathBuf,
-    /// The map `choreo vary` wrote; its `boundaries` (output frame indices) are smoothed.
+    /// The map `choreo vary` or `choreo splice` wrote; its `boundaries` (output frame
+    /// indices) are smoothed. Without one, only seams are: frames that put 6 or more
+    /// joints beyond the clip's own range of change at once, with a jump above the
+    /// corpus p99; the clip's own quick moves are left as they are.
     #[arg(long, value_name = "MAP.json")]
     pub map: Option<PathBuf>,
     /// Frames replaced on each side of a boundary (default: grown until the jump is
-    /// within the corpus's 99th percentile).
+    /// within the corpus's 99th percentile). A run at the clip's start or end shorter
+    /// than that is absorbed: the tween starts on the clip's first frame or ends on its
+    /// last, replacing the rest of the run.
     #[arg(long, value_name = "K")]
     pub window: Option<usize>,
     #[command(flatten)]
@@ -269,7 +299,7 @@ pub struct RootArgs {
 #[derive(Debug, Args)]
 pub struct TweenMethodArgs {
     /// The tweening method.
-    #[arg(long, value_enum, default_value_t = TweenMethodName::Hermite)]
+    #[arg(long, value_enum, default_value_t = TweenMethodName::default())]
     pub method: TweenMethodName,
 }
 
@@ -555,13 +585,16 @@ pub struct VaryArgs {
     #[arg(long, value_name = "STEPS")]
     pub stride: Option<usize>,
     /// Smooth every boundary of the variation by corpus-based tweens (as `choreo
-    /// smooth` does: on the source's skeleton where that is faithful, else on the
-    /// main joints).
+    /// smooth --map` does: on the source's skeleton where that is faithful, else on the
+    /// main joints; a run at either end too short to tween into is absorbed by the
+    /// tween, which starts on the first frame or ends on the last).
     #[arg(long, requires = "corpus")]
     pub smooth: bool,
     /// The corpus for --smooth: a model file (.json), or motion files or folders.
     #[arg(long, num_args = 1.., value_name = "MODEL|FILES|DIRS")]
     pub corpus: Vec<PathBuf>,
+    #[command(flatten)]
+    pub tweening: TweenMethodArgs,
     #[command(flatten)]
     pub root: RootArgs,
     #[command(flatten)]
@@ -724,5 +757,28 @@ fn positive_rate(text: &str) -> Result<f64, String> {
         Ok(rate) if rate.is_finite() && rate > 0.0 && rate <= 1e6 => Ok(rate),
         Ok(_) => Err("expected a frame rate above 0 and at most 1e6".into()),
         Err(_) => Err("expected a number of frames per second".into()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::TweenMethodName;
+    use clap::ValueEnum;
+
+    #[test]
+    fn the_method_names_and_default_are_the_tween_crates() {
+        let names: Vec<&str> = TweenMethodName::value_variants()
+            .iter()
+            .map(|m| m.name())
+            .collect();
+        assert_eq!(names, choreo_tween::method::USER_METHODS);
+        for method in TweenMethodName::value_variants() {
+            let possible = method.to_possible_value().unwrap();
+            assert_eq!(possible.get_name(), method.name());
+        }
+        assert_eq!(
+            TweenMethodName::default().name(),
+            choreo_tween::method::DEFAULT_METHOD
+        );
     }
 }

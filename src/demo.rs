@@ -5,7 +5,7 @@
 
 use crate::cli::DemoArgs;
 use crate::output::{refuse_overwriting_inputs, write_atomically};
-use crate::plot::{angle_curves, attractor_figure, graph_parts};
+use crate::plot::{angle_curves, graph_parts};
 use anyhow::{bail, Context, Result};
 use choreo_chaos::map::VariationMap;
 use choreo_chaos::{
@@ -18,6 +18,7 @@ use choreo_motion::reduce::reduce_to_main_joints;
 use choreo_motion::Clip;
 use choreo_render::angles::{AnglePanel, AngleTracesFigure, CurveKind};
 use choreo_render::anim::{AnimatedClip, Animation};
+use choreo_render::attractor::AttractorFigure;
 use choreo_render::filmstrip::{FilmPanel, Filmstrip};
 use choreo_render::graph::TransitionGraphFigure;
 use choreo_render::map::VariationMapFigure;
@@ -258,7 +259,7 @@ pub fn run(args: &DemoArgs) -> Result<()> {
     timer.lap("pose");
     outputs.figure(
         "attractor.png",
-        &attractor_figure(&varier, &wrapping, ic, variation.len())?,
+        &AttractorFigure::of_variation(&varier, ic, variation.len())?,
     )?;
     timer.lap("attractor");
     let mut map_figure = VariationMapFigure::new(
@@ -295,13 +296,16 @@ pub fn run(args: &DemoArgs) -> Result<()> {
     let before = reports.iter().map(|r| r.before).fold(0.0, f64::max);
     let after = reports.iter().map(|r| r.after).fold(0.0, f64::max);
     let within = reports.iter().filter(|r| r.after <= r.threshold).count();
+    let merged: usize = reports.iter().map(|r| r.merged.len()).sum();
+    let left = boundaries.len() - reports.len() - merged;
     println!(
-        "{}: {} move units, variation of {} frames ({:.1} s) with {} boundaries",
+        "{}: {} move units, variation of {} frames ({:.1} s) with {} boundaries (as `choreo vary --report` counts them): {} smoothed by one tween each, {merged} merged into an earlier one's tween, {left} left as they are (no jump a tween would soften)",
         args.piece,
         units.len(),
         raw.frames(),
         raw.duration_s(),
-        boundaries.len()
+        boundaries.len(),
+        reports.len(),
     );
     println!(
         "model: {} postures from {} other pieces at {} Hz; corpus p99 per-frame change {:.2} degrees",
@@ -317,6 +321,21 @@ pub fn run(args: &DemoArgs) -> Result<()> {
         after.to_degrees(),
         after / threshold,
         reports.len()
+    );
+    let speed_p99 = choreo_tween::smooth::root_speed_quantile(&corpus, 0.99);
+    let fastest = reports
+        .iter()
+        .map(|r| choreo_tween::smooth::fastest_root_speed(&smoothed, r))
+        .fold(0.0, f64::max);
+    println!(
+        "root's horizontal speed across the boundaries: at most {fastest:.3} units/s (corpus p99 {speed_p99:.3})"
+    );
+    let hold = |clip: &Clip| choreo_eval::dance::longest_hold_s(&clip.poses, clip.frame_time, 0.25);
+    println!(
+        "longest held pose (no joint above 0.25 rad/s): smoothed {:.2} s, variation {:.2} s, source {:.2} s",
+        hold(&smoothed),
+        hold(&raw),
+        hold(&source)
     );
     println!(
         "{} files in {}",

@@ -37,6 +37,7 @@
 //! assert_eq!(tween.poses[16], take.poses[100]);
 //! ```
 
+pub mod corpus;
 mod error;
 pub mod graph;
 pub mod graph_search;
@@ -45,6 +46,7 @@ pub mod learn;
 pub mod method;
 pub mod model;
 pub mod pruning;
+pub mod seams;
 pub mod search;
 pub mod smooth;
 pub mod stats;

@@ -7,10 +7,6 @@ use choreo_motion::inbetween::{Inbetween, Window};
 use choreo_motion::quat::angle_between;
 use choreo_motion::{Clip, Pose};
 
-/// Without a map, a boundary is a frame whose largest joint change exceeds the corpus's
-/// 99th percentile (at the clip's frame time) by this factor.
-pub const DETECTION_FACTOR: f64 = 2.0;
-
 /// The most frames a window grows to on each side when its size is free.
 pub const MAX_HALF_WINDOW: usize = 45;
 
@@ -43,17 +39,47 @@ pub fn largest_joint_change(a: &Pose, b: &Pose) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// The boundaries found by the corpus's per-frame change.
+/// The root's horizontal speed from frame `i - 1` to frame `i` (units a second).
+pub fn root_speed(clip: &Clip, i: usize) -> f64 {
+    let step = clip.poses[i].root_position - clip.poses[i - 1].root_position;
+    step.with_y(0.0).length() / clip.frame_time
+}
+
+/// The `q` quantile of the root's horizontal speed over every step of `clips` (units a
+/// second; 0 for clips of one frame).
+pub fn root_speed_quantile(clips: &[Clip], q: f64) -> f64 {
+    let mut speeds: Vec<f64> = clips
+        .iter()
+        .flat_map(|c| (1..c.frames()).map(move |i| root_speed(c, i)))
+        .collect();
+    if speeds.is_empty() {
+        return 0.0;
+    }
+    speeds.sort_by(f64::total_cmp);
+    speeds[((speeds.len() - 1) as f64 * q.clamp(0.0, 1.0)).round() as usize]
+}
+
+/// The root's fastest horizontal speed over the steps into, across and out of a
+/// boundary's replaced frames (units a second).
+pub fn fastest_root_speed(clip: &Clip, report: &BoundaryReport) -> f64 {
+    (report.first.max(1)..=(report.last + 1).min(clip.frames() - 1))
+        .map(|i| root_speed(clip, i))
+        .fold(0.0, f64::max)
+}
+
+/// The boundaries of a clip without a map: its seams ([`crate::seams`]) against the
+/// model's corpus.
 pub fn detect_boundaries(tweener: &Tweener, clip: &Clip) -> Vec<usize> {
     detect_boundaries_at(tweener.model.frame_change_p99, clip)
 }
 
-/// The boundaries found by a per-frame change percentile `change_p99` (radians per
-/// second), for any method.
+/// The boundaries of a clip without a map against a corpus whose 99th percentile of
+/// per-frame joint change is `change_p99` (radians per second), for any method: the
+/// clip's seams, never its own quick moves ([`crate::seams::find_seams`]).
 pub fn detect_boundaries_at(change_p99: f64, clip: &Clip) -> Vec<usize> {
-    let threshold = change_p99 * clip.frame_time * DETECTION_FACTOR;
-    (1..clip.frames())
-        .filter(|&i| largest_joint_change(&clip.poses[i - 1], &clip.poses[i]) > threshold)
+    crate::seams::find_seams(change_p99, clip)
+        .into_iter()
+        .map(|seam| seam.frame)
         .collect()
 }
 

@@ -7,7 +7,7 @@ use choreo_motion::reduce::reduce_to_main_joints;
 use choreo_motion::resample::resample;
 use choreo_motion::Clip;
 use choreo_tween::learn::{learn, LearnOptions};
-use choreo_tween::smooth::{largest_joint_change, smooth};
+use choreo_tween::smooth::{fastest_root_speed, largest_joint_change, root_speed_quantile, smooth};
 use choreo_tween::{TweenOptions, TweenRequest, Tweener};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -110,14 +110,10 @@ fn two_hundred_bandai_namco_pairs_and_reversed_all_tween_exactly_in_range() {
     check_pairs(&takes, 77);
 }
 
-#[test]
-fn free_length_tweens_take_about_as_long_as_the_real_motion() {
-    let dir = choreo_motion::require_mocap!();
-    let takes = cmu_takes(&dir);
-    let tweener = Tweener::new(
-        learn(&takes, &LearnOptions::default()).unwrap(),
-        TweenOptions::default(),
-    );
+/// Tween duration over real duration for 100 pairs 3-15 frames apart in one take,
+/// free length, sorted; `options` are the tweener's.
+fn detour_ratios(takes: &[Clip], options: TweenOptions) -> Vec<f64> {
+    let tweener = Tweener::new(learn(takes, &LearnOptions::default()).unwrap(), options);
     let mut rng = ChaCha8Rng::seed_from_u64(7);
     let mut ratios = Vec::new();
     for _ in 0..100 {
@@ -137,6 +133,17 @@ fn free_length_tweens_take_about_as_long_as_the_real_motion() {
         ratios.push((tween.poses.len() - 1) as f64 / gap as f64);
     }
     ratios.sort_by(f64::total_cmp);
+    ratios
+}
+
+/// The tolerance is tight enough that the duration weights `docs/algorithms.md`
+/// rejects fail it: 1 and 0.2 gave medians of 0.70 and 0.71, 0 gave 1.15 (each checked
+/// by running this test with that weight), the default 0.05 gives 1.00.
+#[test]
+fn free_length_tweens_take_about_as_long_as_the_real_motion() {
+    let dir = choreo_motion::require_mocap!();
+    let takes = cmu_takes(&dir);
+    let ratios = detour_ratios(&takes, TweenOptions::default());
     let median = ratios[ratios.len() / 2];
     let geometric_mean = (ratios.iter().map(|r| r.ln()).sum::<f64>() / ratios.len() as f64).exp();
     println!(
@@ -145,9 +152,9 @@ fn free_length_tweens_take_about_as_long_as_the_real_motion() {
         ratios[ratios.len() / 10],
         ratios[ratios.len() * 9 / 10]
     );
-    assert!((0.5..=2.0).contains(&median), "median ratio {median}");
+    assert!((0.85..=1.1).contains(&median), "median ratio {median}");
     assert!(
-        ratios[ratios.len() * 9 / 10] < 4.0,
+        ratios[ratios.len() * 9 / 10] < 2.5,
         "no long detours: {ratios:?}"
     );
 }
@@ -206,4 +213,132 @@ fn smoothing_a_reordered_take_brings_every_boundary_within_the_corpus_p99() {
             report.frame
         );
     }
+}
+
+#[test]
+fn seams_of_spliced_takes_are_found_and_the_takes_own_moves_are_not() {
+    let dir = choreo_motion::require_mocap!();
+    let takes = cmu_takes(&dir);
+    let model = learn(&takes, &LearnOptions::default()).unwrap();
+    let p99 = model.frame_change_p99;
+    let (mut jarring, mut found_jarring, mut found, mut found_at_boundaries) = (0, 0, 0, 0);
+    for pair in takes.windows(2) {
+        // Chunks of 40 frames (1.3 s) of two takes, alternated: every chunk a new run.
+        let chunks = |take: &Clip| -> Vec<Vec<choreo_motion::Pose>> {
+            take.poses
+                .chunks(40)
+                .filter(|c| c.len() == 40)
+                .map(<[_]>::to_vec)
+                .collect()
+        };
+        let (a, b) = (chunks(&pair[0]), chunks(&pair[1]));
+        let mut variation = pair[0].clone();
+        variation.poses = a
+            .iter()
+            .zip(&b)
+            .flat_map(|(x, y)| x.iter().chain(y).cloned())
+            .collect();
+        let boundaries: Vec<usize> = (1..variation.frames() / 40).map(|k| k * 40).collect();
+        let seams = choreo_tween::smooth::detect_boundaries_at(p99, &variation);
+        for &b in &boundaries {
+            let jump = largest_joint_change(&variation.poses[b - 1], &variation.poses[b]);
+            if jump > 2.0 * p99 * variation.frame_time {
+                jarring += 1;
+                found_jarring += usize::from(seams.contains(&b));
+            }
+        }
+        found += seams.len();
+        found_at_boundaries += seams.iter().filter(|s| boundaries.contains(s)).count();
+    }
+    println!(
+        "{found_jarring} of {jarring} jarring boundaries found; {found_at_boundaries} of {found} seams at boundaries"
+    );
+    assert!(jarring >= 40, "{jarring}");
+    assert!(found_jarring as f64 >= 0.9 * jarring as f64);
+    assert!(found_at_boundaries as f64 >= 0.9 * found as f64);
+}
+
+/// The longest run of frames in which no joint turns faster than 0.25 rad/s (seconds),
+/// as `choreo eval variation` measures a held pose.
+fn longest_hold_s(clip: &Clip) -> f64 {
+    let limit = 0.25 * clip.frame_time;
+    let (mut longest, mut current) = (0usize, 0usize);
+    for pair in clip.poses.windows(2) {
+        if largest_joint_change(&pair[0], &pair[1]) <= limit {
+            current += 1;
+            longest = longest.max(current);
+        } else {
+            current = 0;
+        }
+    }
+    longest as f64 * clip.frame_time
+}
+
+#[test]
+fn smoothing_a_variation_brings_every_boundary_within_the_corpus_p99_even_at_the_ends() {
+    let dir = choreo_motion::require_mocap!();
+    let mut takes = cmu_takes(&dir);
+    // Take 05_06 is varied; the model learns the other 13.
+    let source = takes.remove(5);
+    let tweener = Tweener::new(
+        learn(&takes, &LearnOptions::default()).unwrap(),
+        TweenOptions::default(),
+    );
+    let threshold = tweener.model.frame_change_p99 * source.frame_time;
+    let speed_p99 = root_speed_quantile(&takes, 0.99);
+
+    // Runs: 3 frames first, chunks of 20 in a shuffled order, 2 frames last.
+    let chunks = [3, 0, 5, 1, 4, 2].map(|k| 40 + k * 20..60 + k * 20);
+    let runs: Vec<std::ops::Range<usize>> = std::iter::once(180..183)
+        .chain(chunks)
+        .chain(std::iter::once(10..12))
+        .collect();
+    let mut variation = source.clone();
+    variation.poses = runs
+        .iter()
+        .flat_map(|r| source.poses[r.clone()].iter().cloned())
+        .collect();
+    let mut boundaries = Vec::new();
+    let mut start = 0;
+    for run in &runs[..runs.len() - 1] {
+        start += run.len();
+        boundaries.push(start);
+    }
+    choreo_motion::root::RootPath::Continue.apply(
+        &variation.skeleton,
+        &mut variation.poses,
+        &boundaries,
+    );
+    let (smoothed, reports) = smooth(&tweener, &variation, Some(&boundaries), None).unwrap();
+    assert_eq!(smoothed.frames(), variation.frames());
+    // Every boundary is smoothed by a tween, its own or an earlier one's.
+    let covered = |b: usize| reports.iter().any(|r| r.first <= b && b <= r.last + 1);
+    assert!(boundaries.iter().all(|&b| covered(b)), "{reports:?}");
+    for r in &reports {
+        for i in r.first.max(1)..=(r.last + 1).min(smoothed.frames() - 1) {
+            let change = largest_joint_change(&smoothed.poses[i - 1], &smoothed.poses[i]);
+            assert!(
+                change <= threshold + 1e-9,
+                "boundary {}: frame {i} changes {:.2} degrees > p99 {:.2}",
+                r.frame,
+                change.to_degrees(),
+                threshold.to_degrees()
+            );
+        }
+        let speed = fastest_root_speed(&smoothed, r);
+        assert!(
+            speed <= speed_p99,
+            "boundary {}: the root moves {speed:.3} a second, above the corpus p99 {speed_p99:.3}",
+            r.frame
+        );
+    }
+    // The first and last runs are absorbed: the clip still starts and ends on them.
+    assert_eq!(smoothed.poses[0], variation.poses[0]);
+    assert_eq!(smoothed.poses.last(), variation.poses.last());
+    assert!(
+        longest_hold_s(&smoothed) <= longest_hold_s(&source) + 1e-9,
+        "held {} s, the source at most {} s",
+        longest_hold_s(&smoothed),
+        longest_hold_s(&source)
+    );
 }
