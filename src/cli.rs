@@ -295,7 +295,7 @@ pub struct RootArgs {
     pub path: RootPath,
 }
 
-/// The tweening method (shared by tween, smooth and splice --smooth).
+/// The tweening method (shared by tween, smooth, and vary and splice with --smooth).
 #[derive(Debug, Args)]
 pub struct TweenMethodArgs {
     /// The tweening method.
