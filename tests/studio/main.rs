@@ -16,7 +16,7 @@ fn repository() -> PathBuf {
 /// 22 main joints. The shared recordings' other skeletons (CMU, Bandai Namco) differ
 /// from the authored corpus's main joints or rest pose, which splice refuses.
 fn on_another_skeleton(piece: &str, folder: &Path) -> PathBuf {
-    use choreo_motion::skeleton::Joint;
+    use choreo_motion::Joint;
     let source = repository().join("corpus/ballet/bvh").join(piece);
     let mut clip = choreo_motion::bvh::read_bvh(&source).unwrap();
     let mut joints = clip.skeleton.joints().to_vec();

@@ -38,7 +38,7 @@
 //! ```
 
 pub mod corpus;
-pub mod error;
+mod error;
 pub mod graph;
 pub mod graph_search;
 pub mod graph_tween;
