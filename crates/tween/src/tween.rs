@@ -601,9 +601,6 @@ impl Tweener {
                 let omega = previous.map_or(DVec3::ZERO, |p| {
                     log_map(align_to(p.rotations[j], qa).inverse() * qa) / ft
                 }) * gain;
-                // No faster than the corpus's 99th percentile for the joint: a step into
-                // A faster than that (a capture glitch, a cut) is not motion to carry on.
-                let omega = omega.clamp_length_max(self.model.joints[j].speed_p99.max(0.0));
                 let path = &paths[j];
                 let reps: Vec<DQuat> = path
                     .iter()

@@ -181,35 +181,3 @@ fn the_poses_alone_are_the_tweens_frames_with_or_without_the_search() {
         }
     }
 }
-
-#[test]
-fn a_glitch_into_a_is_not_carried_on_as_velocity() {
-    // A capture glitch: one joint flips half a turn in the last frame of the context.
-    let tweener = Tweener::new(model(), TweenOptions::default());
-    let take = dance_clip(9, 300, 60.0);
-    let mut context = take.poses[40..=49].to_vec();
-    let knee = take.skeleton.index_of("l_knee").unwrap();
-    let last = context.len() - 1;
-    context[last].rotations[knee] = context[last - 1].rotations[knee]
-        * glam::DQuat::from_rotation_x(std::f64::consts::PI * 0.95);
-    let request = TweenRequest {
-        skeleton: &take.skeleton,
-        frame_time: take.frame_time,
-        context: &context,
-        target: &take.poses[80],
-        frames: Some(20),
-        sample_seed: None,
-    };
-    let poses = tweener.poses(&request).unwrap();
-    // The tween spreads A -> B over its frames; with the glitch's speed carried on, its
-    // first steps would turn the knee almost half a turn a frame.
-    let joint = &tweener.model.joints[knee];
-    let chord =
-        choreo_motion::quat::angle_between(poses[0].rotations[knee], poses[21].rotations[knee]);
-    let limit = joint.speed_p99 * take.frame_time * 2.0 + chord / 21.0 * 4.0;
-    for pair in poses.windows(2) {
-        let step =
-            choreo_motion::quat::angle_between(pair[0].rotations[knee], pair[1].rotations[knee]);
-        assert!(step <= limit, "step {step} > {limit}");
-    }
-}
