@@ -5,7 +5,6 @@
 
 use crate::cli::DemoArgs;
 use crate::output::{refuse_overwriting_inputs, write_atomically};
-use crate::plot::{angle_curves, graph_parts};
 use anyhow::{bail, Context, Result};
 use choreo_chaos::map::VariationMap;
 use choreo_chaos::{
@@ -14,9 +13,8 @@ use choreo_chaos::{
 use choreo_corpus::{bvh_files, corpus_from_sources, DEFAULT_SEED};
 use choreo_motion::bvh::{parse_bvh, read_bvh, write_bvh};
 use choreo_motion::load::find_clip_files;
-use choreo_motion::reduce::reduce_to_main_joints;
 use choreo_motion::Clip;
-use choreo_render::angles::{AnglePanel, AngleTracesFigure, CurveKind};
+use choreo_render::angles::{AngleCurve, AnglePanel, AngleTracesFigure, CurveKind};
 use choreo_render::anim::{AnimatedClip, Animation};
 use choreo_render::attractor::AttractorFigure;
 use choreo_render::filmstrip::{FilmPanel, Filmstrip};
@@ -24,7 +22,8 @@ use choreo_render::graph::TransitionGraphFigure;
 use choreo_render::map::VariationMapFigure;
 use choreo_render::stick::{PoseFigure, StickPose, View};
 use choreo_render::{render_png, tick, Figure};
-use choreo_tween::learn::{learn, pose_distance, LearnOptions};
+use choreo_tween::corpus::reduce_all;
+use choreo_tween::learn::{learn, most_unlike, LearnOptions};
 use choreo_tween::pruning::Pruning;
 use choreo_tween::smooth::{smooth, BoundaryReport};
 use choreo_tween::{TweenOptions, TweenRequest, Tweener};
@@ -141,16 +140,16 @@ pub fn run(args: &DemoArgs) -> Result<()> {
         step: Instant::now(),
     };
     let (pieces, files, corpus_label) = read_pieces(args)?;
-    let piece_path = pieces
+    let piece_index = pieces
         .iter()
-        .find(|(path, _)| path.file_stem().is_some_and(|s| s == args.piece.as_str()))
-        .map(|(path, _)| path.clone())
+        .position(|(path, _)| path.file_stem().is_some_and(|s| s == args.piece.as_str()))
         .with_context(|| {
             format!(
                 "{corpus_label}: no piece named '{}' (expected a file {}.bvh there)",
                 args.piece, args.piece
             )
         })?;
+    let piece_path = pieces[piece_index].0.clone();
     let mut outputs = Outputs {
         folder: args.out.clone(),
         inputs: files,
@@ -159,20 +158,8 @@ pub fn run(args: &DemoArgs) -> Result<()> {
 
     // The corpus: every other piece, reduced to the main joints (the piece itself is
     // left out, so the model smooths motion it has not seen).
-    let mut source = None;
-    let mut corpus = Vec::new();
-    for (file, clip) in &pieces {
-        let clip = reduce_to_main_joints(clip)
-            .with_context(|| format!("{}: cannot reduce to the main joints", file.display()))?;
-        if *file == piece_path {
-            source = Some(clip);
-        } else {
-            corpus.push(clip);
-        }
-    }
-    let Some(source) = source else {
-        bail!("{}: cannot read the piece", piece_path.display());
-    };
+    let mut corpus = reduce_all(&pieces)?;
+    let source = corpus.remove(piece_index);
     if corpus.is_empty() {
         bail!(
             "{corpus_label}: expected other pieces beside {} to learn from",
@@ -354,13 +341,7 @@ fn tween_filmstrip(tweener: &Tweener, source: &Clip, piece: &str) -> Result<Film
     }
     let a = frames / 4;
     let reach = (3.0 / source.frame_time).round() as usize;
-    let b = (a + 2..(a + reach).min(frames))
-        .max_by(|&x, &y| {
-            let distance =
-                |i: usize| pose_distance(&source.poses[a].rotations, &source.poses[i].rotations);
-            distance(x).total_cmp(&distance(y)).then(y.cmp(&x))
-        })
-        .unwrap_or(frames - 1);
+    let b = most_unlike(&source.poses, a, a + 2..a + reach).unwrap_or(frames - 1);
     let tween = tweener.tween(&TweenRequest {
         skeleton: &source.skeleton,
         frame_time: source.frame_time,
@@ -447,8 +428,8 @@ fn angle_figure(
         .iter()
         .take(TRACED_JOINTS)
         .map(|&joint| {
-            let mut curves = angle_curves(raw, joint, CurveKind::Raw);
-            curves.extend(angle_curves(smoothed, joint, CurveKind::Smoothed));
+            let mut curves = AngleCurve::euler(raw, joint, CurveKind::Raw);
+            curves.extend(AngleCurve::euler(smoothed, joint, CurveKind::Smoothed));
             AnglePanel {
                 joint: raw.skeleton.joints()[joint].name.clone(),
                 curves,
@@ -482,9 +463,8 @@ fn graph_figure(tweener: &Tweener, joint_name: &str) -> Result<TransitionGraphFi
         min_probability: MIN_PROBABILITY,
         self_loops: false,
     });
-    let (nodes, edges) = graph_parts(joint, &pruned);
     let weak = pruned.weak;
-    let mut figure = TransitionGraphFigure::new(
+    let mut figure = TransitionGraphFigure::of_states(
         format!(
             "Joint transition graph: {joint_name} ({} of {} states, cells of {}°, {} Hz postures)",
             pruned.states.len(),
@@ -492,8 +472,8 @@ fn graph_figure(tweener: &Tweener, joint_name: &str) -> Result<TransitionGraphFi
             tick(model.cell_degrees),
             tick(model.posture_rate)
         ),
-        nodes,
-        edges,
+        pruned.kept_states(joint),
+        pruned.transitions.iter().copied(),
     );
     figure.note = format!(
         "not drawn: {weak} transitions below p = {}, self-loops",

@@ -17,12 +17,11 @@ use choreo_render::angles::{AngleCurve, AnglePanel, AngleTracesFigure, BoundaryM
 use choreo_render::anim::{AnimatedClip, Animation};
 use choreo_render::attractor::AttractorFigure;
 use choreo_render::filmstrip::{FilmPanel, Filmstrip};
-use choreo_render::graph::{GraphEdge, GraphLayout, GraphNode, TransitionGraphFigure};
+use choreo_render::graph::{GraphLayout, TransitionGraphFigure};
 use choreo_render::map::VariationMapFigure;
 use choreo_render::stick::{LengthUnit, PoseFigure, StickPose, View};
 use choreo_render::{tick, Figure, Format, PngOptions};
-use choreo_tween::model::JointModel;
-use choreo_tween::pruning::{PrunedGraph, Pruning};
+use choreo_tween::pruning::Pruning;
 use std::path::{Path, PathBuf};
 
 pub fn run(args: PlotArgs) -> Result<()> {
@@ -350,22 +349,6 @@ fn filmstrip(args: PlotFilmstripArgs) -> Result<()> {
     write_figure(&strip, &args.output, &inputs)
 }
 
-/// A joint's three Euler-angle curves of one clip, labelled by axis and drawn as `kind`.
-pub(crate) fn angle_curves(clip: &Clip, joint: usize, kind: CurveKind) -> Vec<AngleCurve> {
-    const AXES: [&str; 3] = ["X", "Y", "Z"];
-    let (order, traces) = clip.euler_traces(joint);
-    traces
-        .into_iter()
-        .enumerate()
-        .map(|(k, degrees)| AngleCurve {
-            label: format!("{} rotation", AXES[order[k]]),
-            degrees,
-            colour: k,
-            kind,
-        })
-        .collect()
-}
-
 /// A joint's curves as `--angles` asks: a hinge joint's flexion (one curve), or its
 /// Euler angles.
 fn joint_curves(
@@ -381,7 +364,7 @@ fn joint_curves(
             colour: 0,
             kind,
         }],
-        _ => angle_curves(clip, joint, kind),
+        _ => AngleCurve::euler(clip, joint, kind),
     }
 }
 
@@ -599,32 +582,6 @@ fn anim(args: PlotAnimArgs) -> Result<()> {
     Ok(())
 }
 
-/// A pruned graph's states and transitions as the figure draws them.
-pub(crate) fn graph_parts(
-    joint: &JointModel,
-    pruned: &PrunedGraph,
-) -> (Vec<GraphNode>, Vec<GraphEdge>) {
-    let nodes = pruned
-        .states
-        .iter()
-        .map(|&s| GraphNode {
-            label: format!("{s}"),
-            point: Some(joint.states[s].coordinates.to_array()),
-            visits: f64::from(joint.states[s].count),
-        })
-        .collect();
-    let edges = pruned
-        .transitions
-        .iter()
-        .map(|&(from, to, probability)| GraphEdge {
-            from,
-            to,
-            probability,
-        })
-        .collect();
-    (nodes, edges)
-}
-
 fn graph(args: PlotGraphArgs) -> Result<()> {
     check_still_output(&args.output, &[&args.model])?;
     let layout = match args.layout.as_str() {
@@ -663,7 +620,6 @@ fn graph(args: PlotGraphArgs) -> Result<()> {
         min_probability: args.min_probability,
         self_loops: args.self_loops,
     });
-    let (nodes, edges) = graph_parts(joint, &pruned);
     let weak = pruned.weak;
     let title = args.output.title.clone().unwrap_or_else(|| {
         format!(
@@ -674,7 +630,11 @@ fn graph(args: PlotGraphArgs) -> Result<()> {
             tick(model.cell_degrees)
         )
     });
-    let mut figure = TransitionGraphFigure::new(title, nodes, edges);
+    let mut figure = TransitionGraphFigure::of_states(
+        title,
+        pruned.kept_states(joint),
+        pruned.transitions.iter().copied(),
+    );
     figure.layout = layout;
     figure.show_isolated = args.isolated;
     let mut left_out = Vec::new();

@@ -1,6 +1,7 @@
 //! Joint-angle traces over time, boundaries marked, before and after smoothing.
 
 use crate::common::*;
+use choreo_motion::Clip;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, VPos};
@@ -17,6 +18,25 @@ pub struct AngleCurve {
     /// Which series colour (the same component keeps its colour before and after).
     pub colour: usize,
     pub kind: CurveKind,
+}
+
+impl AngleCurve {
+    /// A joint's three Euler-angle curves of one clip (unwrapped, in the joint's own
+    /// channel order), labelled by axis and drawn as `kind`.
+    pub fn euler(clip: &Clip, joint: usize, kind: CurveKind) -> Vec<AngleCurve> {
+        const AXES: [&str; 3] = ["X", "Y", "Z"];
+        let (order, traces) = clip.euler_traces(joint);
+        traces
+            .into_iter()
+            .enumerate()
+            .map(|(k, degrees)| AngleCurve {
+                label: format!("{} rotation", AXES[order[k]]),
+                degrees,
+                colour: k,
+                kind,
+            })
+            .collect()
+    }
 }
 
 /// Whether a curve is the only version, or the raw or smoothed one of a pair.

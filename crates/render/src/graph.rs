@@ -69,6 +69,33 @@ impl TransitionGraphFigure {
         }
     }
 
+    /// A graph given as plain data: each state as its number (drawn in the node), its
+    /// point and its visits; each transition as `(from, to, probability)` between
+    /// positions in `states`.
+    pub fn of_states(
+        title: impl Into<String>,
+        states: impl IntoIterator<Item = (usize, [f64; 3], f64)>,
+        transitions: impl IntoIterator<Item = (usize, usize, f64)>,
+    ) -> TransitionGraphFigure {
+        let nodes = states
+            .into_iter()
+            .map(|(number, point, visits)| GraphNode {
+                label: format!("{number}"),
+                point: Some(point),
+                visits,
+            })
+            .collect();
+        let edges = transitions
+            .into_iter()
+            .map(|(from, to, probability)| GraphEdge {
+                from,
+                to,
+                probability,
+            })
+            .collect();
+        TransitionGraphFigure::new(title, nodes, edges)
+    }
+
     /// Which nodes are drawn.
     fn shown(&self) -> Vec<bool> {
         let mut connected = vec![self.show_isolated; self.nodes.len()];

@@ -25,24 +25,41 @@ pub fn load_reduced(paths: &[PathBuf], options: &LoadOptions) -> Result<Vec<Clip
     let mut clips: Vec<Clip> = Vec::with_capacity(files.len());
     for file in &files {
         let clip = load_clip(file, options)?;
-        let reduced = reduce_to_main_joints(&clip).map_err(|source| TweenError::Reduce {
-            path: file.clone(),
-            source,
-        })?;
-        if let Some(first) = clips.first() {
-            if !reduced.skeleton.same_topology(&first.skeleton) {
-                return Err(TweenError::SkeletonMismatch(format!(
-                    "{}: its main joints ({}) differ from those of {} ({}); a corpus needs one skeleton",
-                    file.display(),
-                    reduced.skeleton.len(),
-                    files[0].display(),
-                    first.skeleton.len()
-                )));
-            }
-        }
-        clips.push(reduced);
+        push_reduced(&mut clips, &files[0], file, &clip)?;
     }
     Ok(clips)
+}
+
+/// Clips already read, each with its file, reduced to the main joints in order, with
+/// the errors of [`load_reduced`].
+pub fn reduce_all(clips: &[(PathBuf, Clip)]) -> Result<Vec<Clip>> {
+    let mut reduced = Vec::with_capacity(clips.len());
+    for (file, clip) in clips {
+        push_reduced(&mut reduced, &clips[0].0, file, clip)?;
+    }
+    Ok(reduced)
+}
+
+/// Appends `clip` (read from `file`) reduced to the main joints, refusing one whose
+/// main joints differ from those of the first clip (read from `first_file`).
+fn push_reduced(clips: &mut Vec<Clip>, first_file: &Path, file: &Path, clip: &Clip) -> Result<()> {
+    let reduced = reduce_to_main_joints(clip).map_err(|source| TweenError::Reduce {
+        path: file.to_path_buf(),
+        source,
+    })?;
+    if let Some(first) = clips.first() {
+        if !reduced.skeleton.same_topology(&first.skeleton) {
+            return Err(TweenError::SkeletonMismatch(format!(
+                "{}: its main joints ({}) differ from those of {} ({}); a corpus needs one skeleton",
+                file.display(),
+                reduced.skeleton.len(),
+                first_file.display(),
+                first.skeleton.len()
+            )));
+        }
+    }
+    clips.push(reduced);
+    Ok(())
 }
 
 /// The model file of a `--corpus` argument, when it is one `.json` file.

@@ -5,9 +5,10 @@ use crate::model::{
     ConditionalTable, DurationPrior, Edge, JointModel, Model, State, FORMAT_VERSION,
 };
 use choreo_motion::quat::{align_to, angle_between, log_map, slerp};
-use choreo_motion::Clip;
+use choreo_motion::{Clip, Pose};
 use glam::{DQuat, DVec3, DVec4};
 use std::collections::BTreeMap;
+use std::ops::Range;
 
 /// The rate (frames per second) at which the corpus's per-frame change is measured:
 /// the evaluation protocol's 30 fps.
@@ -61,6 +62,15 @@ pub fn pose_distance(a: &[DQuat], b: &[DQuat]) -> f64 {
         .map(|(x, y)| angle_between(*x, *y))
         .sum::<f64>()
         / a.len() as f64
+}
+
+/// The frame in `within` whose pose is most unlike frame `from`'s by [`pose_distance`],
+/// the earliest of equals: the far end of a tween to show. `None` when `within` holds
+/// no frame of `poses`.
+pub fn most_unlike(poses: &[Pose], from: usize, within: Range<usize>) -> Option<usize> {
+    let within = within.start..within.end.min(poses.len());
+    let distance = |i: usize| pose_distance(&poses[from].rotations, &poses[i].rotations);
+    within.max_by(|&x, &y| distance(x).total_cmp(&distance(y)).then(y.cmp(&x)))
 }
 
 /// The rotations of `clip` at time `t` seconds (slerp between frames).

@@ -25,6 +25,20 @@ pub struct PrunedGraph {
     pub weak: usize,
 }
 
+impl PrunedGraph {
+    /// The kept states of `joint` (whose graph this is) as a figure draws them: each
+    /// state's number, its point on the log map (radians) and its visits.
+    pub fn kept_states<'a>(
+        &'a self,
+        joint: &'a JointModel,
+    ) -> impl Iterator<Item = (usize, [f64; 3], f64)> + 'a {
+        self.states.iter().map(|&s| {
+            let state = &joint.states[s];
+            (s, state.coordinates.to_array(), f64::from(state.count))
+        })
+    }
+}
+
 impl JointModel {
     /// The joint's graph pruned as `pruning` says.
     pub fn pruned_graph(&self, pruning: &Pruning) -> PrunedGraph {
