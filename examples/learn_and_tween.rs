@@ -7,7 +7,6 @@
 use choreo_motion::load::{find_clip_files, load_clips, LoadOptions};
 use choreo_motion::reduce::reduce_to_main_joints;
 use choreo_tween::learn::{learn, LearnOptions};
-use choreo_tween::smooth::largest_joint_change;
 use choreo_tween::{TweenOptions, TweenRequest, Tweener};
 use std::path::Path;
 
@@ -58,7 +57,7 @@ fn main() -> anyhow::Result<()> {
         println!(
             "frame {:>3}: largest joint change {:>6.2} degrees, root ({:.1}, {:.1}, {:.1})",
             i + 1,
-            largest_joint_change(&pair[0], &pair[1]).to_degrees(),
+            pair[0].largest_joint_change(&pair[1]).to_degrees(),
             root.x,
             root.y,
             root.z

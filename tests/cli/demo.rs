@@ -3,7 +3,6 @@
 
 use crate::info::choreo;
 use choreo_motion::bvh::read_bvh;
-use choreo_tween::smooth::largest_joint_change;
 use std::path::{Path, PathBuf};
 
 const FILES: [&str; 13] = [
@@ -150,12 +149,12 @@ fn demo_writes_every_file_smooths_the_boundaries_and_repeats_byte_for_byte() {
     let smoothed = read_bvh(&path("smoothed.bvh")).unwrap();
     assert_eq!(raw.frames(), smoothed.frames());
     let jump = |clip: &choreo_motion::Clip, k: usize| {
-        largest_joint_change(&clip.poses[k - 1], &clip.poses[k])
+        clip.poses[k - 1].largest_joint_change(&clip.poses[k])
     };
     // Each boundary's replaced window: the frames around it that smoothing changed. As
     // the smoother's own test does, every step into, across and out of the window is
     // judged, not only the step at the boundary.
-    let replaced = |i: usize| largest_joint_change(&raw.poses[i], &smoothed.poses[i]) > 1e-6;
+    let replaced = |i: usize| raw.poses[i].largest_joint_change(&smoothed.poses[i]) > 1e-6;
     let mut largest_after = 0.0f64;
     for &k in &boundaries {
         let mut first = k;

@@ -53,10 +53,7 @@ fn assert_windows_within_p99(report: &str, smoothed: &choreo_motion::Clip) -> us
         let steps = first.max(1)..=(last + 1).min(smoothed.frames() - 1);
         let largest = steps
             .map(|i| {
-                choreo_tween::smooth::largest_joint_change(
-                    &smoothed.poses[i - 1],
-                    &smoothed.poses[i],
-                )
+                smoothed.poses[i - 1].largest_joint_change(&smoothed.poses[i])
             })
             .fold(0.0, f64::max)
             .to_degrees();

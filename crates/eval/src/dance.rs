@@ -419,7 +419,7 @@ pub fn longest_hold_s(poses: &[Pose], frame_time: f64, hold_speed: f64) -> f64 {
     let mut longest = 0usize;
     let mut current = 0usize;
     for pair in poses.windows(2) {
-        if crate::plausibility::largest_joint_change(&pair[0], &pair[1]) <= limit {
+        if pair[0].largest_joint_change(&pair[1]) <= limit {
             current += 1;
             longest = longest.max(current);
         } else {

@@ -192,23 +192,14 @@ pub fn per_frame_changes(clip: &Clip) -> Vec<f64> {
         .collect()
 }
 
-/// The largest angular change of any joint's local rotation between two poses.
-pub fn largest_joint_change(a: &Pose, b: &Pose) -> f64 {
-    a.rotations
-        .iter()
-        .zip(&b.rotations)
-        .map(|(&p, &q)| quat::angle_between(p, q))
-        .fold(0.0, f64::max)
-}
-
 /// The larger of the two jumps at a transition's ends: from A to the first generated
 /// frame, and from the last generated frame to B (A to B when n is 0).
 pub fn end_jump(start: &Pose, transition: &[Pose], target: &Pose) -> f64 {
     match (transition.first(), transition.last()) {
         (Some(first), Some(last)) => {
-            largest_joint_change(start, first).max(largest_joint_change(last, target))
+            start.largest_joint_change(first).max(last.largest_joint_change(target))
         }
-        _ => largest_joint_change(start, target),
+        _ => start.largest_joint_change(target),
     }
 }
 

@@ -13,7 +13,7 @@ use crate::dance::{
 };
 use crate::error::{EvalError, Result};
 use crate::plausibility::{
-    foot_skating, largest_joint_change, per_frame_changes, quantile, FootContact, JointRanges,
+    foot_skating, per_frame_changes, quantile, FootContact, JointRanges,
     Skating, SkatingThresholds,
 };
 use crate::protocol::Normalisation;
@@ -447,7 +447,7 @@ fn measure(
             let first = b.saturating_sub(h).max(1);
             let last = (b + h).min(clip.frames().saturating_sub(1));
             (first..=last)
-                .map(|f| largest_joint_change(&clip.poses[f - 1], &clip.poses[f]))
+                .map(|f| clip.poses[f - 1].largest_joint_change(&clip.poses[f]))
                 .fold(0.0, f64::max)
         })
         .collect();
@@ -963,7 +963,7 @@ mod tests {
         assert_ne!(smoothed.poses[40], jumped.poses[40]);
         let jump = |c: &Clip| {
             (36..=44)
-                .map(|f| largest_joint_change(&c.poses[f - 1], &c.poses[f]))
+                .map(|f| c.poses[f - 1].largest_joint_change(&c.poses[f]))
                 .fold(0.0, f64::max)
         };
         assert!(jump(&smoothed) < 0.5 * jump(&jumped));

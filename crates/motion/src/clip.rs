@@ -32,6 +32,16 @@ impl Pose {
         }
     }
 
+    /// The largest angular change of any joint's local rotation from this pose to
+    /// `other` (radians).
+    pub fn largest_joint_change(&self, other: &Pose) -> f64 {
+        self.rotations
+            .iter()
+            .zip(&other.rotations)
+            .map(|(&p, &q)| quat::angle_between(p, q))
+            .fold(0.0, f64::max)
+    }
+
     /// Joint `joint`'s translation from its parent in this pose.
     pub fn local_translation(&self, skeleton: &Skeleton, joint: usize) -> DVec3 {
         if joint == 0 {

@@ -23,7 +23,7 @@ use choreo_render::map::VariationMapFigure;
 use choreo_render::{render, Format};
 use choreo_tween::corpus::{learns_at_rate, tweening_from, Tweening};
 use choreo_tween::method::{DEFAULT_METHOD, USER_METHODS};
-use choreo_tween::smooth::{largest_joint_change, smooth_with, BoundaryReport};
+use choreo_tween::smooth::{smooth_with, BoundaryReport};
 use choreo_tween::TweenRequest;
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
@@ -989,7 +989,7 @@ fn measures(
     let before = boundaries
         .iter()
         .filter(|&&b| b > 0 && b < raw.frames())
-        .map(|&b| largest_joint_change(&raw.poses[b - 1], &raw.poses[b]))
+        .map(|&b| raw.poses[b - 1].largest_joint_change(&raw.poses[b]))
         .fold(0.0, f64::max);
     Measures {
         boundaries: boundaries.len(),

@@ -141,14 +141,7 @@ pub fn learn_with_progress(
     let skeleton = first.skeleton.clone();
     let joint_count = skeleton.len();
     for clip in &clips {
-        let same = clip.skeleton.len() == joint_count
-            && clip
-                .skeleton
-                .joints()
-                .iter()
-                .zip(skeleton.joints())
-                .all(|(a, b)| a.name == b.name && a.parent == b.parent);
-        if !same {
+        if !clip.skeleton.same_topology(&skeleton) {
             return Err(TweenError::SkeletonMismatch(format!(
                 "clip {} has other joints than clip {}",
                 clip.name, first.name

@@ -19,7 +19,6 @@
 //! variations of its pieces and of the CMU takes, the seams it finds and misses are
 //! measured in `docs/evaluation.md`.
 
-use crate::smooth::largest_joint_change;
 use choreo_motion::quat::angle_between;
 use choreo_motion::Clip;
 
@@ -103,7 +102,7 @@ fn candidates(change_p99: f64, clip: &Clip) -> Vec<Seam> {
         .filter(|(_, joints)| !joints.is_empty())
         .map(|(i, joints)| Seam {
             frame: i + 1,
-            jump: largest_joint_change(&clip.poses[i], &clip.poses[i + 1]),
+            jump: clip.poses[i].largest_joint_change(&clip.poses[i + 1]),
             joints,
         })
         .filter(|seam| seam.jump > corpus_change)

@@ -4,7 +4,6 @@
 use crate::error::{Result, TweenError};
 use crate::tween::Tweener;
 use choreo_motion::inbetween::{Inbetween, Window};
-use choreo_motion::quat::angle_between;
 use choreo_motion::{Clip, Pose};
 
 /// The most frames a window grows to on each side when its size is free.
@@ -28,15 +27,6 @@ pub struct BoundaryReport {
     /// Later boundaries that fell inside this window (or at its end, where the tween
     /// joins the clip), smoothed by the same tween.
     pub merged: Vec<usize>,
-}
-
-/// The largest joint angle change between two poses (radians).
-pub fn largest_joint_change(a: &Pose, b: &Pose) -> f64 {
-    a.rotations
-        .iter()
-        .zip(&b.rotations)
-        .map(|(x, y)| angle_between(*x, *y))
-        .fold(0.0, f64::max)
 }
 
 /// The root's horizontal speed from frame `i - 1` to frame `i` (units a second).
@@ -149,7 +139,7 @@ pub fn smooth_with(
             }
             continue;
         }
-        let jump = largest_joint_change(&clip.poses[b - 1], &clip.poses[b]);
+        let jump = clip.poses[b - 1].largest_joint_change(&clip.poses[b]);
         let next = boundaries.get(i + 1).copied();
         let sizes: Vec<usize> = match half_window {
             Some(k) => vec![k.max(1)],
@@ -189,7 +179,7 @@ pub fn smooth_with(
             poses.push(out.poses[right].clone());
             let after = poses
                 .windows(2)
-                .map(|w| largest_joint_change(&w[0], &w[1]))
+                .map(|w| w[0].largest_joint_change(&w[1]))
                 .fold(0.0, f64::max);
             let better = best.as_ref().is_none_or(|(a, ..)| after < *a);
             if better {
@@ -202,7 +192,7 @@ pub fn smooth_with(
         if let Some((after, left, right, poses)) = best {
             let unsmoothed = out.poses[left..=right]
                 .windows(2)
-                .map(|w| largest_joint_change(&w[0], &w[1]))
+                .map(|w| w[0].largest_joint_change(&w[1]))
                 .fold(0.0, f64::max);
             if jump <= threshold && after >= unsmoothed {
                 continue; // no jump, and the tween would not move more gently

@@ -427,14 +427,7 @@ impl Tweener {
     /// frame time; returns A.
     fn check<'r>(&self, request: &'r TweenRequest) -> Result<&'r Pose> {
         let joints = self.model.joints.len();
-        let same = request.skeleton.len() == joints
-            && request
-                .skeleton
-                .joints()
-                .iter()
-                .zip(self.model.skeleton.joints())
-                .all(|(a, b)| a.name == b.name && a.parent == b.parent);
-        if !same {
+        if !request.skeleton.same_topology(&self.model.skeleton) {
             return Err(TweenError::SkeletonMismatch(skeleton_difference(
                 request.skeleton,
                 &self.model.skeleton,

@@ -7,7 +7,7 @@ use choreo_motion::reduce::reduce_to_main_joints;
 use choreo_motion::resample::resample;
 use choreo_motion::Clip;
 use choreo_tween::learn::{learn, LearnOptions};
-use choreo_tween::smooth::{fastest_root_speed, largest_joint_change, root_speed_quantile, smooth};
+use choreo_tween::smooth::{fastest_root_speed, root_speed_quantile, smooth};
 use choreo_tween::{TweenOptions, TweenRequest, Tweener};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -187,7 +187,7 @@ fn smoothing_a_reordered_take_brings_every_boundary_within_the_corpus_p99() {
     let threshold = tweener.model.frame_change_p99 * variation.frame_time;
     let jumps: Vec<f64> = boundaries
         .iter()
-        .map(|&b| largest_joint_change(&variation.poses[b - 1], &variation.poses[b]))
+        .map(|&b| variation.poses[b - 1].largest_joint_change(&variation.poses[b]))
         .collect();
     assert!(
         jumps.iter().any(|&j| j > threshold),
@@ -198,7 +198,7 @@ fn smoothing_a_reordered_take_brings_every_boundary_within_the_corpus_p99() {
     assert_eq!(smoothed.frames(), variation.frames());
     for report in &reports {
         let actual = (report.first..=report.last + 1)
-            .map(|i| largest_joint_change(&smoothed.poses[i - 1], &smoothed.poses[i]))
+            .map(|i| smoothed.poses[i - 1].largest_joint_change(&smoothed.poses[i]))
             .fold(0.0, f64::max);
         println!(
             "boundary {}: before {:.1} deg, after {:.1} deg, corpus p99 {:.1} deg",
@@ -241,7 +241,7 @@ fn seams_of_spliced_takes_are_found_and_the_takes_own_moves_are_not() {
         let boundaries: Vec<usize> = (1..variation.frames() / 40).map(|k| k * 40).collect();
         let seams = choreo_tween::smooth::detect_boundaries_at(p99, &variation);
         for &b in &boundaries {
-            let jump = largest_joint_change(&variation.poses[b - 1], &variation.poses[b]);
+            let jump = variation.poses[b - 1].largest_joint_change(&variation.poses[b]);
             if jump > 2.0 * p99 * variation.frame_time {
                 jarring += 1;
                 found_jarring += usize::from(seams.contains(&b));
@@ -264,7 +264,7 @@ fn longest_hold_s(clip: &Clip) -> f64 {
     let limit = 0.25 * clip.frame_time;
     let (mut longest, mut current) = (0usize, 0usize);
     for pair in clip.poses.windows(2) {
-        if largest_joint_change(&pair[0], &pair[1]) <= limit {
+        if pair[0].largest_joint_change(&pair[1]) <= limit {
             current += 1;
             longest = longest.max(current);
         } else {
@@ -316,7 +316,7 @@ fn smoothing_a_variation_brings_every_boundary_within_the_corpus_p99_even_at_the
     assert!(boundaries.iter().all(|&b| covered(b)), "{reports:?}");
     for r in &reports {
         for i in r.first.max(1)..=(r.last + 1).min(smoothed.frames() - 1) {
-            let change = largest_joint_change(&smoothed.poses[i - 1], &smoothed.poses[i]);
+            let change = smoothed.poses[i - 1].largest_joint_change(&smoothed.poses[i]);
             assert!(
                 change <= threshold + 1e-9,
                 "boundary {}: frame {i} changes {:.2} degrees > p99 {:.2}",
