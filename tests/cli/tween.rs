@@ -52,9 +52,7 @@ fn assert_windows_within_p99(report: &str, smoothed: &choreo_motion::Clip) -> us
         };
         let steps = first.max(1)..=(last + 1).min(smoothed.frames() - 1);
         let largest = steps
-            .map(|i| {
-                smoothed.poses[i - 1].largest_joint_change(&smoothed.poses[i])
-            })
+            .map(|i| smoothed.poses[i - 1].largest_joint_change(&smoothed.poses[i]))
             .fold(0.0, f64::max)
             .to_degrees();
         assert!(

@@ -196,9 +196,9 @@ pub fn per_frame_changes(clip: &Clip) -> Vec<f64> {
 /// frame, and from the last generated frame to B (A to B when n is 0).
 pub fn end_jump(start: &Pose, transition: &[Pose], target: &Pose) -> f64 {
     match (transition.first(), transition.last()) {
-        (Some(first), Some(last)) => {
-            start.largest_joint_change(first).max(last.largest_joint_change(target))
-        }
+        (Some(first), Some(last)) => start
+            .largest_joint_change(first)
+            .max(last.largest_joint_change(target)),
         _ => start.largest_joint_change(target),
     }
 }
@@ -207,15 +207,7 @@ pub fn end_jump(start: &Pose, transition: &[Pose], target: &Pose) -> f64 {
 /// statistics; NaN for no values.
 pub fn quantile(mut values: Vec<f64>, q: f64) -> f64 {
     values.retain(|v| v.is_finite());
-    if values.is_empty() {
-        return f64::NAN;
-    }
-    values.sort_by(f64::total_cmp);
-    let position = q.clamp(0.0, 1.0) * (values.len() - 1) as f64;
-    let below = position.floor() as usize;
-    let above = position.ceil() as usize;
-    let t = position - below as f64;
-    values[below] * (1.0 - t) + values[above] * t
+    choreo_motion::stats::quantile(values, q).unwrap_or(f64::NAN)
 }
 
 /// Checks that a method's frames fit the skeleton: the right count, one rotation per

@@ -13,8 +13,7 @@ use crate::dance::{
 };
 use crate::error::{EvalError, Result};
 use crate::plausibility::{
-    foot_skating, per_frame_changes, quantile, FootContact, JointRanges,
-    Skating, SkatingThresholds,
+    foot_skating, per_frame_changes, quantile, FootContact, JointRanges, Skating, SkatingThresholds,
 };
 use crate::protocol::Normalisation;
 use choreo_chaos::{

@@ -36,6 +36,7 @@ pub mod resample;
 pub mod restore;
 pub mod root;
 mod skeleton;
+pub mod stats;
 
 pub use clip::{forward_kinematics, global_positions, Clip, FrameRef, GlobalTransform, Pose};
 pub use error::{Location, MotionError, Result, MAX_MESSAGE_CHARS};

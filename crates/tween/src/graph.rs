@@ -10,6 +10,7 @@
 use crate::error::{Result, TweenError};
 use crate::model::split_heading;
 use choreo_motion::ik::{planted_feet, ContactThresholds, Leg};
+use choreo_motion::stats::nearest_rank;
 use choreo_motion::{global_positions, Clip, Pose, Skeleton};
 use glam::{DQuat, DVec3};
 use kiddo::{ImmutableKdTree, SquaredEuclidean};
@@ -281,15 +282,6 @@ pub fn distance(a: &[f64], b: &[f64]) -> f64 {
         .sqrt()
 }
 
-fn percentile(values: &mut [f64], p: f64) -> f64 {
-    if values.is_empty() {
-        return 0.0;
-    }
-    let index = ((values.len() - 1) as f64 * p).round() as usize;
-    let (_, value, _) = values.select_nth_unstable_by(index, f64::total_cmp);
-    *value
-}
-
 impl MotionGraph {
     /// Learns the graph from clips reduced to the main joints, all on one skeleton and
     /// at one frame rate (the working rate). Clips shorter than two frames are skipped.
@@ -339,7 +331,7 @@ impl MotionGraph {
             }
         }
         let mut heights: Vec<f64> = clips.iter().map(|c| c.body_size()).collect();
-        let body_height = percentile(&mut heights, 0.5).max(1e-9);
+        let body_height = nearest_rank(&mut heights, 0.5).unwrap_or(0.0).max(1e-9);
         let joints = FeatureJoints::of(&skeleton);
         let legs = Leg::main_legs(&skeleton);
         let thresholds = ContactThresholds {
@@ -388,7 +380,7 @@ impl MotionGraph {
         let mut steps: Vec<f64> = (0..nodes)
             .filter_map(|i| successor(i).map(|s| distance(f(i), f(s))))
             .collect();
-        let successor_step = percentile(&mut steps, 0.5).max(1e-9);
+        let successor_step = nearest_rank(&mut steps, 0.5).unwrap_or(0.0).max(1e-9);
         let mut changes = Vec::new();
         let mut speeds = Vec::new();
         for i in 0..nodes {
@@ -400,7 +392,7 @@ impl MotionGraph {
                 speeds.push(step.with_y(0.0).length() / frame_time);
             }
         }
-        let frame_change_p99 = percentile(&mut changes, 0.99);
+        let frame_change_p99 = nearest_rank(&mut changes, 0.99).unwrap_or(0.0);
         let mut range_min = vec![DVec3::splat(f64::INFINITY); skeleton.len()];
         let mut range_max = vec![DVec3::splat(f64::NEG_INFINITY); skeleton.len()];
         for pose in &poses {
@@ -411,7 +403,7 @@ impl MotionGraph {
                 range_max[j] = range_max[j].max(v);
             }
         }
-        let root_speed_p99 = percentile(&mut speeds, 0.99);
+        let root_speed_p99 = nearest_rank(&mut speeds, 0.99).unwrap_or(0.0);
 
         // Transition targets: frames with a successor, keyed for the kd-tree.
         let targets: Vec<usize> = (0..nodes).filter(|&i| successor(i).is_some()).collect();

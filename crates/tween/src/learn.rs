@@ -5,6 +5,7 @@ use crate::model::{
     ConditionalTable, DurationPrior, Edge, JointModel, Model, State, FORMAT_VERSION,
 };
 use choreo_motion::quat::{align_to, angle_between, log_map, slerp};
+use choreo_motion::stats::nearest_rank;
 use choreo_motion::{Clip, Pose};
 use glam::{DQuat, DVec3, DVec4};
 use std::collections::BTreeMap;
@@ -86,15 +87,6 @@ fn rotations_at(clip: &Clip, t: f64) -> Vec<DQuat> {
         .zip(&clip.poses[j].rotations)
         .map(|(a, b)| slerp(*a, *b, f))
         .collect()
-}
-
-fn percentile(values: &mut [f64], p: f64) -> f64 {
-    if values.is_empty() {
-        return 0.0;
-    }
-    let index = ((values.len() - 1) as f64 * p).round() as usize;
-    let (_, value, _) = values.select_nth_unstable_by(index, f64::total_cmp);
-    *value
 }
 
 /// Learns a model from clips reduced to the main joints (all on one skeleton
@@ -308,7 +300,7 @@ pub fn learn_with_progress(
             unseen_cost,
             range_min,
             range_max,
-            speed_p99: percentile(&mut joint_speeds[joint], 0.99),
+            speed_p99: nearest_rank(&mut joint_speeds[joint], 0.99).unwrap_or(0.0),
         });
         done = clips.len() + (joint + 1) * clips.len() / joint_count;
         progress(LearnProgress { done, total });
@@ -346,7 +338,7 @@ pub fn learn_with_progress(
         joints,
         network,
         duration,
-        frame_change_p99: percentile(&mut frame_speeds, 0.99),
+        frame_change_p99: nearest_rank(&mut frame_speeds, 0.99).unwrap_or(0.0),
         postures: postures.iter().map(Vec::len).sum(),
         clips: clips.len(),
     })

@@ -20,6 +20,7 @@
 //! measured in `docs/evaluation.md`.
 
 use choreo_motion::quat::angle_between;
+use choreo_motion::stats::quantile;
 use choreo_motion::Clip;
 
 /// The seconds on each side of a frame whose changes give its local speed (at least two
@@ -83,7 +84,9 @@ fn candidates(change_p99: f64, clip: &Clip) -> Vec<Seam> {
             .map(|w| angle_between(w[0].rotations[j], w[1].rotations[j]))
             .collect();
         let range = CLIP_FACTOR
-            * quantile(changes.clone(), CLIP_QUANTILE).max(CORPUS_FLOOR * corpus_change);
+            * quantile(changes.clone(), CLIP_QUANTILE)
+                .unwrap_or(0.0)
+                .max(CORPUS_FLOOR * corpus_change);
         for (i, &change) in changes.iter().enumerate() {
             if change <= range {
                 continue;
@@ -92,7 +95,7 @@ fn candidates(change_p99: f64, clip: &Clip) -> Vec<Seam> {
                 .filter(|&k| k != i)
                 .map(|k| changes[k])
                 .collect();
-            if change >= RATIO * quantile(around, 0.5) {
+            if change >= RATIO * quantile(around, 0.5).unwrap_or(0.0) {
                 out[i].push(j);
             }
         }
@@ -107,17 +110,4 @@ fn candidates(change_p99: f64, clip: &Clip) -> Vec<Seam> {
         })
         .filter(|seam| seam.jump > corpus_change)
         .collect()
-}
-
-/// The `q` quantile by linear interpolation between order statistics (0 when empty).
-fn quantile(mut values: Vec<f64>, q: f64) -> f64 {
-    if values.is_empty() {
-        return 0.0;
-    }
-    values.sort_by(f64::total_cmp);
-    let position = q.clamp(0.0, 1.0) * (values.len() - 1) as f64;
-    let below = position.floor() as usize;
-    let above = position.ceil() as usize;
-    let t = position - below as f64;
-    values[below] * (1.0 - t) + values[above] * t
 }
