@@ -1,9 +1,10 @@
 //! The command line, as clap definitions only: no logic here.
 
-use choreo_chaos::{Integrator, Mapping, UnitKind};
+use choreo_chaos::{Integrator, Mapping, SystemKind, UnitKind};
 use choreo_motion::reduce::JointSelection;
 use choreo_motion::root::RootPath;
 use choreo_motion::FrameRef;
+use choreo_render::stick::{LengthUnit, View};
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 
@@ -421,11 +422,11 @@ pub struct PlotPoseArgs {
     /// A view: front, side, top, oblique, or AZIMUTH:ELEVATION in degrees; repeat for
     /// several panels side by side (default: front and side).
     #[arg(long = "view", value_name = "VIEW")]
-    pub views: Vec<String>,
+    pub views: Vec<View>,
     /// The skeleton's length unit for the scale bar: mm, cm, m, in, ft, or a name
     /// (default: an ASF's own unit; for a BVH, cm or m from the figure's height).
     #[arg(long, value_name = "UNIT")]
-    pub units: Option<String>,
+    pub units: Option<LengthUnit>,
     #[command(flatten)]
     pub output: FigureOutput,
     #[command(flatten)]
@@ -458,10 +459,10 @@ pub struct PlotFilmstripArgs {
     /// front, side, top, oblique, or AZIMUTH:ELEVATION in degrees (top: one floor frame
     /// for every panel, so that travel shows).
     #[arg(long, default_value = "oblique")]
-    pub view: String,
+    pub view: View,
     /// The skeleton's length unit for the scale bar, as for `plot pose`.
     #[arg(long, value_name = "UNIT")]
-    pub units: Option<String>,
+    pub units: Option<LengthUnit>,
     #[command(flatten)]
     pub output: FigureOutput,
     #[command(flatten)]
@@ -523,7 +524,7 @@ pub struct PlotAnimArgs {
     pub second: Option<PathBuf>,
     /// front, side, top, oblique, or AZIMUTH:ELEVATION in degrees.
     #[arg(long, default_value = "oblique")]
-    pub view: String,
+    pub view: View,
     /// At most this many GIF frames per second (frames are skipped evenly above it).
     #[arg(long, default_value_t = 25.0)]
     pub fps: f64,
@@ -549,7 +550,7 @@ pub struct VaryArgs {
     pub output: Option<PathBuf>,
     /// The dynamical system.
     #[arg(long, value_name = "lorenz|rossler", default_value = "lorenz")]
-    pub system: String,
+    pub system: SystemKind,
     /// The system's parameters (Lorenz sigma,r,b default 10,28,8/3; Rossler a,b,c default 0.2,0.2,5.7).
     #[arg(long, value_name = "A,B,C", allow_hyphen_values = true)]
     pub params: Option<String>,
@@ -659,7 +660,7 @@ pub struct VariationArgs {
         default_value = "lorenz",
         value_name = "NAME,..."
     )]
-    pub systems: Vec<String>,
+    pub systems: Vec<SystemKind>,
     /// Mappings (nearest, dabby, nearest-x).
     #[arg(
         long,
@@ -764,13 +765,21 @@ pub struct PlotGraphArgs {
     pub isolated: bool,
     /// Node placement: force (a force layout started from the log-map projection) or
     /// projection (the principal axes of the states' log maps).
-    #[arg(long, default_value = "force")]
-    pub layout: String,
+    #[arg(long, value_enum, default_value_t = LayoutArg::Force)]
+    pub layout: LayoutArg,
     /// The force layout's seed.
     #[arg(long, default_value_t = 7)]
     pub seed: u64,
     #[command(flatten)]
     pub output: FigureOutput,
+}
+
+/// `plot graph --layout`: how the states are placed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum LayoutArg {
+    // The flag's help says what each placement is.
+    Force,
+    Projection,
 }
 
 /// A frame rate: a finite number above 0 and at most 10^6 frames per second.

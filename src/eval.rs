@@ -105,7 +105,7 @@ fn variation(args: VariationArgs) -> Result<()> {
         systems: args
             .systems
             .iter()
-            .map(|name| System::from_name(name, None))
+            .map(|&kind| System::of_kind(kind, None))
             .collect::<Result<_, _>>()?,
         mappings: args.mappings.clone(),
         units: args.units.clone(),

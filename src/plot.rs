@@ -1,8 +1,9 @@
 //! `choreo plot`: load the inputs, build the figure's plain data, render, write.
 
 use crate::cli::{
-    AmcArgs, AngleKindArg, BoundaryMarksArg, FigureOutput, PlotAnglesArgs, PlotAnimArgs, PlotArgs,
-    PlotAttractorArgs, PlotFigure, PlotFilmstripArgs, PlotGraphArgs, PlotMapArgs, PlotPoseArgs,
+    AmcArgs, AngleKindArg, BoundaryMarksArg, FigureOutput, LayoutArg, PlotAnglesArgs, PlotAnimArgs,
+    PlotArgs, PlotAttractorArgs, PlotFigure, PlotFilmstripArgs, PlotGraphArgs, PlotMapArgs,
+    PlotPoseArgs,
 };
 use crate::output;
 use anyhow::{bail, Context, Result};
@@ -131,12 +132,6 @@ fn clip_name(path: &Path) -> String {
         .unwrap_or_else(|| path.display().to_string())
 }
 
-fn parse_view(text: &str) -> Result<View> {
-    View::parse(text).with_context(|| {
-        format!("--view {text}: expected front, side, top, oblique or AZIMUTH:ELEVATION in degrees (elevation within -90..90)")
-    })
-}
-
 /// A frame (a number from 0, as everywhere in choreo, or a time) checked against the clip.
 fn frame_index(clip: &Clip, path: &Path, frame: FrameRef) -> Result<usize> {
     let frame = frame.frame(clip.frame_time);
@@ -184,9 +179,14 @@ fn refuse_png_options(output: &FigureOutput, why: &str) -> Result<()> {
 /// The length unit of `clip`'s skeleton for scale bars: `--units` if given; an ASF's
 /// own unit for an AMC; for a BVH (which does not say), centimetres or metres when the
 /// figure's height reads as a person's in them (said on the terminal), else unknown.
-fn length_unit(path: &Path, clip: &Clip, amc: &AmcArgs, units: Option<&str>) -> Result<LengthUnit> {
+fn length_unit(
+    path: &Path,
+    clip: &Clip,
+    amc: &AmcArgs,
+    units: Option<&LengthUnit>,
+) -> Result<LengthUnit> {
     if let Some(units) = units {
-        return Ok(LengthUnit::parse(units));
+        return Ok(units.clone());
     }
     if clip_format(path) == Some(ClipFormat::Amc) {
         let asf = choreo_motion::asf::read_asf(&find_asf(path, &crate::load_options(amc))?)?;
@@ -230,10 +230,7 @@ fn pose(args: PlotPoseArgs) -> Result<()> {
     let views = if args.views.is_empty() {
         vec![View::FRONT, View::SIDE]
     } else {
-        args.views
-            .iter()
-            .map(|v| parse_view(v))
-            .collect::<Result<_>>()?
+        args.views.clone()
     };
     let title = args.output.title.clone().unwrap_or_else(|| {
         format!(
@@ -247,7 +244,7 @@ fn pose(args: PlotPoseArgs) -> Result<()> {
         StickPose::from_pose(&clip.skeleton, &clip.poses[index]),
         views,
     );
-    figure.units = length_unit(&path, &clip, &args.amc, args.units.as_deref())?;
+    figure.units = length_unit(&path, &clip, &args.amc, args.units.as_ref())?;
     write_figure(&figure, &args.output, &[path])
 }
 
@@ -255,7 +252,7 @@ fn filmstrip(args: PlotFilmstripArgs) -> Result<()> {
     let mut all_inputs = vec![args.input.as_path()];
     all_inputs.extend(args.smoothed.as_deref());
     check_still_output(&args.output, &all_inputs)?;
-    let view = parse_view(&args.view)?;
+    let view = args.view;
     let clip = load(&args.input, &args.amc)?;
     let name = clip_name(&args.input);
     let mut inputs = vec![args.input.clone()];
@@ -345,7 +342,7 @@ fn filmstrip(args: PlotFilmstripArgs) -> Result<()> {
         }
     };
     strip.view = view;
-    strip.units = length_unit(&args.input, &clip, &args.amc, args.units.as_deref())?;
+    strip.units = length_unit(&args.input, &clip, &args.amc, args.units.as_ref())?;
     write_figure(&strip, &args.output, &inputs)
 }
 
@@ -520,7 +517,7 @@ fn anim(args: PlotAnimArgs) -> Result<()> {
     if !(args.fps.is_finite() && args.fps >= 1.0) {
         bail!("--fps {}: expected at least 1 frame per second", args.fps);
     }
-    let view = parse_view(&args.view)?;
+    let view = args.view;
     let mut inputs = vec![args.input.clone()];
     inputs.extend(args.second.clone());
     output::refuse_overwriting_inputs(&args.output.output, &inputs)?;
@@ -584,13 +581,12 @@ fn anim(args: PlotAnimArgs) -> Result<()> {
 
 fn graph(args: PlotGraphArgs) -> Result<()> {
     check_still_output(&args.output, &[&args.model])?;
-    let layout = match args.layout.as_str() {
-        "force" => GraphLayout::Force {
+    let layout = match args.layout {
+        LayoutArg::Force => GraphLayout::Force {
             seed: args.seed,
             iterations: 300,
         },
-        "projection" => GraphLayout::Projection,
-        other => bail!("--layout {other}: expected force or projection"),
+        LayoutArg::Projection => GraphLayout::Projection,
     };
     if !(0.0..=1.0).contains(&args.min_probability) {
         bail!(

@@ -70,7 +70,7 @@ pub fn run(args: &VaryArgs) -> Result<()> {
         Some(text) => Some(parse_triple("--params", text)?),
         None => None,
     };
-    let system = System::from_name(&args.system, params)?;
+    let system = System::of_kind(args.system, params)?;
     let mapping = args.mapping;
     let unit_kind = args.unit;
     let integrator = args.integrator;

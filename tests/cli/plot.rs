@@ -177,7 +177,7 @@ fn plot_errors_name_the_problem_and_exit_2() {
                 "-o".into(),
                 png.into(),
             ],
-            "--view diagonal",
+            "'diagonal' for '--view",
         ),
         (
             vec![

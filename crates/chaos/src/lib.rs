@@ -40,7 +40,7 @@ pub mod variation;
 pub use error::{ChaosError, Result};
 pub use integrate::{sample_trajectory, Integrator, Sampling};
 pub use mapping::{nearest_brute_force, Mapping, Picker};
-pub use system::{DynamicalSystem, Lorenz, Rossler, System};
+pub use system::{DynamicalSystem, Lorenz, Rossler, System, SystemKind};
 pub use units::{
     angular_speed, assemble, assemble_with_root, segment_moves, units_of, Assembled,
     MoveSegmentation, UnitKind,

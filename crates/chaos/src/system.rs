@@ -115,6 +115,52 @@ pub enum System {
     Rossler(Rossler),
 }
 
+/// Which system, without its parameters: the choice `--system` names.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum SystemKind {
+    #[default]
+    Lorenz,
+    Rossler,
+}
+
+impl SystemKind {
+    /// Every kind.
+    pub const ALL: [SystemKind; 2] = [SystemKind::Lorenz, SystemKind::Rossler];
+
+    /// The kind's name, as `--system` and the variation map spell it.
+    pub fn name(self) -> &'static str {
+        match self {
+            SystemKind::Lorenz => "lorenz",
+            SystemKind::Rossler => "rossler",
+        }
+    }
+
+    /// The kind named `name` (one of [`System::NAMES`]).
+    pub fn from_name(name: &str) -> Result<SystemKind> {
+        SystemKind::ALL
+            .into_iter()
+            .find(|kind| kind.name() == name)
+            .ok_or_else(|| ChaosError::UnknownName {
+                what: "system",
+                got: name.to_string(),
+                expected: System::NAMES,
+            })
+    }
+}
+
+impl std::str::FromStr for SystemKind {
+    type Err = ChaosError;
+    fn from_str(name: &str) -> Result<SystemKind> {
+        SystemKind::from_name(name)
+    }
+}
+
+impl std::fmt::Display for SystemKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 impl System {
     /// The names [`System::from_name`] accepts.
     pub const NAMES: &'static str = "lorenz, rossler";
@@ -122,26 +168,24 @@ impl System {
     /// The named system with its default parameters, or with `params` when given.
     /// Parameters must be finite.
     pub fn from_name(name: &str, params: Option<[f64; 3]>) -> Result<System> {
-        if let Some(params) = params {
-            for (index, value) in params.iter().enumerate() {
-                require_finite(&format!("system parameter {}", index + 1), *value)?;
-            }
-        }
-        match name {
-            "lorenz" => Ok(System::Lorenz(match params {
+        check_params(params)?;
+        System::of_kind(SystemKind::from_name(name)?, params)
+    }
+
+    /// A system of `kind` with its default parameters, or with `params` when given.
+    /// Parameters must be finite.
+    pub fn of_kind(kind: SystemKind, params: Option<[f64; 3]>) -> Result<System> {
+        check_params(params)?;
+        Ok(match kind {
+            SystemKind::Lorenz => System::Lorenz(match params {
                 Some([sigma, r, b]) => Lorenz { sigma, r, b },
                 None => Lorenz::default(),
-            })),
-            "rossler" => Ok(System::Rossler(match params {
+            }),
+            SystemKind::Rossler => System::Rossler(match params {
                 Some([a, b, c]) => Rossler { a, b, c },
                 None => Rossler::default(),
-            })),
-            _ => Err(ChaosError::UnknownName {
-                what: "system",
-                got: name.to_string(),
-                expected: Self::NAMES,
             }),
-        }
+        })
     }
 
     /// The system as a trait object.
@@ -151,6 +195,14 @@ impl System {
             System::Rossler(system) => system,
         }
     }
+}
+
+/// Refuses a non-finite system parameter, naming its place.
+fn check_params(params: Option<[f64; 3]>) -> Result<()> {
+    for (index, value) in params.iter().flatten().enumerate() {
+        require_finite(&format!("system parameter {}", index + 1), *value)?;
+    }
+    Ok(())
 }
 
 impl Default for System {

@@ -25,6 +25,8 @@ pub enum RenderError {
     },
     #[error("nothing to draw: {0}")]
     Invalid(String),
+    #[error("{0}: expected front, side, top, oblique or AZIMUTH:ELEVATION in degrees (elevation within -90..90)")]
+    UnknownView(String),
 }
 
 pub type Result<T, E = RenderError> = std::result::Result<T, E>;

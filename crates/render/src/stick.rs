@@ -154,6 +154,13 @@ impl View {
     }
 }
 
+impl std::str::FromStr for View {
+    type Err = RenderError;
+    fn from_str(text: &str) -> Result<View> {
+        View::parse(text).ok_or_else(|| RenderError::UnknownView(text.to_string()))
+    }
+}
+
 /// What one skeleton length unit is, for scale bars.
 #[derive(Debug, Clone, PartialEq)]
 pub enum LengthUnit {
@@ -182,7 +189,17 @@ impl LengthUnit {
             _ => LengthUnit::Named(text.trim().to_string()),
         }
     }
+}
 
+impl std::str::FromStr for LengthUnit {
+    type Err = std::convert::Infallible;
+    /// As [`LengthUnit::parse`]: every word names a unit.
+    fn from_str(text: &str) -> std::result::Result<LengthUnit, Self::Err> {
+        Ok(LengthUnit::parse(text))
+    }
+}
+
+impl LengthUnit {
     /// The unit that makes a person of `height` skeleton units (the largest vertical
     /// extent of the joints over a clip: 1.5 to 1.9 m standing, up to about 2.4 m with
     /// the arms raised) a person: centimetres for 100 to 260, metres for 1 to 2.6,
