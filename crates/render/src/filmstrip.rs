@@ -146,7 +146,7 @@ impl Filmstrip {
         }
     }
 
-    /// Panels per line: each row wraps onto as few lines as [`Filmstrip::columns`]
+    /// Panels per line: each row wraps onto as few lines as the `columns` setting
     /// allows, with its panels spread evenly over them (12 panels at most 10 a line
     /// are two lines of 6, not 10 and 2).
     pub fn columns_used(&self) -> usize {
