@@ -1,8 +1,9 @@
 //! `choreo plot`: load the inputs, build the figure's plain data, render, write.
 
 use crate::cli::{
-    AmcArgs, AngleKindArg, BoundaryMarksArg, FigureOutput, PlotAnglesArgs, PlotAnimArgs, PlotArgs,
-    PlotAttractorArgs, PlotFigure, PlotFilmstripArgs, PlotGraphArgs, PlotMapArgs, PlotPoseArgs,
+    AmcArgs, AngleKindArg, BoundaryMarksArg, FigureOutput, LayoutArg, PlotAnglesArgs, PlotAnimArgs,
+    PlotArgs, PlotAttractorArgs, PlotFigure, PlotFilmstripArgs, PlotGraphArgs, PlotMapArgs,
+    PlotPoseArgs,
 };
 use crate::output;
 use anyhow::{bail, Context, Result};
@@ -17,12 +18,11 @@ use choreo_render::angles::{AngleCurve, AnglePanel, AngleTracesFigure, BoundaryM
 use choreo_render::anim::{AnimatedClip, Animation};
 use choreo_render::attractor::AttractorFigure;
 use choreo_render::filmstrip::{FilmPanel, Filmstrip};
-use choreo_render::graph::{GraphEdge, GraphLayout, GraphNode, TransitionGraphFigure};
+use choreo_render::graph::{GraphLayout, TransitionGraphFigure};
 use choreo_render::map::VariationMapFigure;
 use choreo_render::stick::{LengthUnit, PoseFigure, StickPose, View};
 use choreo_render::{tick, Figure, Format, PngOptions};
-use choreo_tween::model::JointModel;
-use choreo_tween::pruning::{PrunedGraph, Pruning};
+use choreo_tween::pruning::Pruning;
 use std::path::{Path, PathBuf};
 
 pub fn run(args: PlotArgs) -> Result<()> {
@@ -132,12 +132,6 @@ fn clip_name(path: &Path) -> String {
         .unwrap_or_else(|| path.display().to_string())
 }
 
-fn parse_view(text: &str) -> Result<View> {
-    View::parse(text).with_context(|| {
-        format!("--view {text}: expected front, side, top, oblique or AZIMUTH:ELEVATION in degrees (elevation within -90..90)")
-    })
-}
-
 /// A frame (a number from 0, as everywhere in choreo, or a time) checked against the clip.
 fn frame_index(clip: &Clip, path: &Path, frame: FrameRef) -> Result<usize> {
     let frame = frame.frame(clip.frame_time);
@@ -185,9 +179,14 @@ fn refuse_png_options(output: &FigureOutput, why: &str) -> Result<()> {
 /// The length unit of `clip`'s skeleton for scale bars: `--units` if given; an ASF's
 /// own unit for an AMC; for a BVH (which does not say), centimetres or metres when the
 /// figure's height reads as a person's in them (said on the terminal), else unknown.
-fn length_unit(path: &Path, clip: &Clip, amc: &AmcArgs, units: Option<&str>) -> Result<LengthUnit> {
+fn length_unit(
+    path: &Path,
+    clip: &Clip,
+    amc: &AmcArgs,
+    units: Option<&LengthUnit>,
+) -> Result<LengthUnit> {
     if let Some(units) = units {
-        return Ok(LengthUnit::parse(units));
+        return Ok(units.clone());
     }
     if clip_format(path) == Some(ClipFormat::Amc) {
         let asf = choreo_motion::asf::read_asf(&find_asf(path, &crate::load_options(amc))?)?;
@@ -231,10 +230,7 @@ fn pose(args: PlotPoseArgs) -> Result<()> {
     let views = if args.views.is_empty() {
         vec![View::FRONT, View::SIDE]
     } else {
-        args.views
-            .iter()
-            .map(|v| parse_view(v))
-            .collect::<Result<_>>()?
+        args.views.clone()
     };
     let title = args.output.title.clone().unwrap_or_else(|| {
         format!(
@@ -248,7 +244,7 @@ fn pose(args: PlotPoseArgs) -> Result<()> {
         StickPose::from_pose(&clip.skeleton, &clip.poses[index]),
         views,
     );
-    figure.units = length_unit(&path, &clip, &args.amc, args.units.as_deref())?;
+    figure.units = length_unit(&path, &clip, &args.amc, args.units.as_ref())?;
     write_figure(&figure, &args.output, &[path])
 }
 
@@ -256,7 +252,7 @@ fn filmstrip(args: PlotFilmstripArgs) -> Result<()> {
     let mut all_inputs = vec![args.input.as_path()];
     all_inputs.extend(args.smoothed.as_deref());
     check_still_output(&args.output, &all_inputs)?;
-    let view = parse_view(&args.view)?;
+    let view = args.view;
     let clip = load(&args.input, &args.amc)?;
     let name = clip_name(&args.input);
     let mut inputs = vec![args.input.clone()];
@@ -346,24 +342,8 @@ fn filmstrip(args: PlotFilmstripArgs) -> Result<()> {
         }
     };
     strip.view = view;
-    strip.units = length_unit(&args.input, &clip, &args.amc, args.units.as_deref())?;
+    strip.units = length_unit(&args.input, &clip, &args.amc, args.units.as_ref())?;
     write_figure(&strip, &args.output, &inputs)
-}
-
-/// A joint's three Euler-angle curves of one clip, labelled by axis and drawn as `kind`.
-pub(crate) fn angle_curves(clip: &Clip, joint: usize, kind: CurveKind) -> Vec<AngleCurve> {
-    const AXES: [&str; 3] = ["X", "Y", "Z"];
-    let (order, traces) = clip.euler_traces(joint);
-    traces
-        .into_iter()
-        .enumerate()
-        .map(|(k, degrees)| AngleCurve {
-            label: format!("{} rotation", AXES[order[k]]),
-            degrees,
-            colour: k,
-            kind,
-        })
-        .collect()
 }
 
 /// A joint's curves as `--angles` asks: a hinge joint's flexion (one curve), or its
@@ -381,7 +361,7 @@ fn joint_curves(
             colour: 0,
             kind,
         }],
-        _ => angle_curves(clip, joint, kind),
+        _ => AngleCurve::euler(clip, joint, kind),
     }
 }
 
@@ -537,7 +517,7 @@ fn anim(args: PlotAnimArgs) -> Result<()> {
     if !(args.fps.is_finite() && args.fps >= 1.0) {
         bail!("--fps {}: expected at least 1 frame per second", args.fps);
     }
-    let view = parse_view(&args.view)?;
+    let view = args.view;
     let mut inputs = vec![args.input.clone()];
     inputs.extend(args.second.clone());
     output::refuse_overwriting_inputs(&args.output.output, &inputs)?;
@@ -599,41 +579,14 @@ fn anim(args: PlotAnimArgs) -> Result<()> {
     Ok(())
 }
 
-/// A pruned graph's states and transitions as the figure draws them.
-pub(crate) fn graph_parts(
-    joint: &JointModel,
-    pruned: &PrunedGraph,
-) -> (Vec<GraphNode>, Vec<GraphEdge>) {
-    let nodes = pruned
-        .states
-        .iter()
-        .map(|&s| GraphNode {
-            label: format!("{s}"),
-            point: Some(joint.states[s].coordinates.to_array()),
-            visits: f64::from(joint.states[s].count),
-        })
-        .collect();
-    let edges = pruned
-        .transitions
-        .iter()
-        .map(|&(from, to, probability)| GraphEdge {
-            from,
-            to,
-            probability,
-        })
-        .collect();
-    (nodes, edges)
-}
-
 fn graph(args: PlotGraphArgs) -> Result<()> {
     check_still_output(&args.output, &[&args.model])?;
-    let layout = match args.layout.as_str() {
-        "force" => GraphLayout::Force {
+    let layout = match args.layout {
+        LayoutArg::Force => GraphLayout::Force {
             seed: args.seed,
             iterations: 300,
         },
-        "projection" => GraphLayout::Projection,
-        other => bail!("--layout {other}: expected force or projection"),
+        LayoutArg::Projection => GraphLayout::Projection,
     };
     if !(0.0..=1.0).contains(&args.min_probability) {
         bail!(
@@ -663,7 +616,6 @@ fn graph(args: PlotGraphArgs) -> Result<()> {
         min_probability: args.min_probability,
         self_loops: args.self_loops,
     });
-    let (nodes, edges) = graph_parts(joint, &pruned);
     let weak = pruned.weak;
     let title = args.output.title.clone().unwrap_or_else(|| {
         format!(
@@ -674,7 +626,11 @@ fn graph(args: PlotGraphArgs) -> Result<()> {
             tick(model.cell_degrees)
         )
     });
-    let mut figure = TransitionGraphFigure::new(title, nodes, edges);
+    let mut figure = TransitionGraphFigure::of_states(
+        title,
+        pruned.kept_states(joint),
+        pruned.transitions.iter().copied(),
+    );
     figure.layout = layout;
     figure.show_isolated = args.isolated;
     let mut left_out = Vec::new();

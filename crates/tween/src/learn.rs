@@ -5,9 +5,11 @@ use crate::model::{
     ConditionalTable, DurationPrior, Edge, JointModel, Model, State, FORMAT_VERSION,
 };
 use choreo_motion::quat::{align_to, angle_between, log_map, slerp};
-use choreo_motion::Clip;
+use choreo_motion::stats::nearest_rank;
+use choreo_motion::{Clip, Pose};
 use glam::{DQuat, DVec3, DVec4};
 use std::collections::BTreeMap;
+use std::ops::Range;
 
 /// The rate (frames per second) at which the corpus's per-frame change is measured:
 /// the evaluation protocol's 30 fps.
@@ -63,6 +65,15 @@ pub fn pose_distance(a: &[DQuat], b: &[DQuat]) -> f64 {
         / a.len() as f64
 }
 
+/// The frame in `within` whose pose is most unlike frame `from`'s by [`pose_distance`],
+/// the earliest of equals: the far end of a tween to show. `None` when `within` holds
+/// no frame of `poses`.
+pub fn most_unlike(poses: &[Pose], from: usize, within: Range<usize>) -> Option<usize> {
+    let within = within.start..within.end.min(poses.len());
+    let distance = |i: usize| pose_distance(&poses[from].rotations, &poses[i].rotations);
+    within.max_by(|&x, &y| distance(x).total_cmp(&distance(y)).then(y.cmp(&x)))
+}
+
 /// The rotations of `clip` at time `t` seconds (slerp between frames).
 fn rotations_at(clip: &Clip, t: f64) -> Vec<DQuat> {
     let position = (t / clip.frame_time).max(0.0);
@@ -76,15 +87,6 @@ fn rotations_at(clip: &Clip, t: f64) -> Vec<DQuat> {
         .zip(&clip.poses[j].rotations)
         .map(|(a, b)| slerp(*a, *b, f))
         .collect()
-}
-
-fn percentile(values: &mut [f64], p: f64) -> f64 {
-    if values.is_empty() {
-        return 0.0;
-    }
-    let index = ((values.len() - 1) as f64 * p).round() as usize;
-    let (_, value, _) = values.select_nth_unstable_by(index, f64::total_cmp);
-    *value
 }
 
 /// Learns a model from clips reduced to the main joints (all on one skeleton
@@ -131,14 +133,7 @@ pub fn learn_with_progress(
     let skeleton = first.skeleton.clone();
     let joint_count = skeleton.len();
     for clip in &clips {
-        let same = clip.skeleton.len() == joint_count
-            && clip
-                .skeleton
-                .joints()
-                .iter()
-                .zip(skeleton.joints())
-                .all(|(a, b)| a.name == b.name && a.parent == b.parent);
-        if !same {
+        if !clip.skeleton.same_topology(&skeleton) {
             return Err(TweenError::SkeletonMismatch(format!(
                 "clip {} has other joints than clip {}",
                 clip.name, first.name
@@ -305,7 +300,7 @@ pub fn learn_with_progress(
             unseen_cost,
             range_min,
             range_max,
-            speed_p99: percentile(&mut joint_speeds[joint], 0.99),
+            speed_p99: nearest_rank(&mut joint_speeds[joint], 0.99).unwrap_or(0.0),
         });
         done = clips.len() + (joint + 1) * clips.len() / joint_count;
         progress(LearnProgress { done, total });
@@ -343,7 +338,7 @@ pub fn learn_with_progress(
         joints,
         network,
         duration,
-        frame_change_p99: percentile(&mut frame_speeds, 0.99),
+        frame_change_p99: nearest_rank(&mut frame_speeds, 0.99).unwrap_or(0.0),
         postures: postures.iter().map(Vec::len).sum(),
         clips: clips.len(),
     })

@@ -19,8 +19,8 @@
 //! variations of its pieces and of the CMU takes, the seams it finds and misses are
 //! measured in `docs/evaluation.md`.
 
-use crate::smooth::largest_joint_change;
 use choreo_motion::quat::angle_between;
+use choreo_motion::stats::quantile;
 use choreo_motion::Clip;
 
 /// The seconds on each side of a frame whose changes give its local speed (at least two
@@ -84,7 +84,9 @@ fn candidates(change_p99: f64, clip: &Clip) -> Vec<Seam> {
             .map(|w| angle_between(w[0].rotations[j], w[1].rotations[j]))
             .collect();
         let range = CLIP_FACTOR
-            * quantile(changes.clone(), CLIP_QUANTILE).max(CORPUS_FLOOR * corpus_change);
+            * quantile(changes.clone(), CLIP_QUANTILE)
+                .unwrap_or(0.0)
+                .max(CORPUS_FLOOR * corpus_change);
         for (i, &change) in changes.iter().enumerate() {
             if change <= range {
                 continue;
@@ -93,7 +95,7 @@ fn candidates(change_p99: f64, clip: &Clip) -> Vec<Seam> {
                 .filter(|&k| k != i)
                 .map(|k| changes[k])
                 .collect();
-            if change >= RATIO * quantile(around, 0.5) {
+            if change >= RATIO * quantile(around, 0.5).unwrap_or(0.0) {
                 out[i].push(j);
             }
         }
@@ -103,22 +105,9 @@ fn candidates(change_p99: f64, clip: &Clip) -> Vec<Seam> {
         .filter(|(_, joints)| !joints.is_empty())
         .map(|(i, joints)| Seam {
             frame: i + 1,
-            jump: largest_joint_change(&clip.poses[i], &clip.poses[i + 1]),
+            jump: clip.poses[i].largest_joint_change(&clip.poses[i + 1]),
             joints,
         })
         .filter(|seam| seam.jump > corpus_change)
         .collect()
-}
-
-/// The `q` quantile by linear interpolation between order statistics (0 when empty).
-fn quantile(mut values: Vec<f64>, q: f64) -> f64 {
-    if values.is_empty() {
-        return 0.0;
-    }
-    values.sort_by(f64::total_cmp);
-    let position = q.clamp(0.0, 1.0) * (values.len() - 1) as f64;
-    let below = position.floor() as usize;
-    let above = position.ceil() as usize;
-    let t = position - below as f64;
-    values[below] * (1.0 - t) + values[above] * t
 }
