@@ -20,7 +20,7 @@ use choreo_render::attractor::AttractorFigure;
 use choreo_render::filmstrip::{FilmPanel, Filmstrip};
 use choreo_render::graph::TransitionGraphFigure;
 use choreo_render::map::VariationMapFigure;
-use choreo_render::stick::{PoseFigure, StickPose, View};
+use choreo_render::stick::{LengthUnit, PoseFigure, StickPose, View};
 use choreo_render::{render_png, tick, Figure};
 use choreo_tween::corpus::reduce_all;
 use choreo_tween::learn::{learn, most_unlike, LearnOptions};
@@ -230,19 +230,18 @@ pub fn run(args: &DemoArgs) -> Result<()> {
     }
     timer.lap("filmstrip of a boundary");
     let middle = source.frames() / 2;
-    outputs.figure(
-        "pose.png",
-        &PoseFigure::new(
-            format!(
-                "{}, frame {} ({:.2} s)",
-                args.piece,
-                middle + 1,
-                middle as f64 * source.frame_time
-            ),
-            StickPose::from_pose(&source.skeleton, &source.poses[middle]),
-            vec![View::FRONT, View::SIDE, View::TOP],
+    let mut pose_figure = PoseFigure::new(
+        format!(
+            "{}, frame {} ({:.2} s)",
+            args.piece,
+            middle + 1,
+            middle as f64 * source.frame_time
         ),
-    )?;
+        StickPose::from_pose(&source.skeleton, &source.poses[middle]),
+        vec![View::FRONT, View::SIDE, View::TOP],
+    );
+    pose_figure.units = LengthUnit::from_figure_height(source.body_size());
+    outputs.figure("pose.png", &pose_figure)?;
     timer.lap("pose");
     outputs.figure(
         "attractor.png",
@@ -383,6 +382,7 @@ fn tween_filmstrip(tweener: &Tweener, source: &Clip, piece: &str) -> Result<Film
         "{shown_text} ({} posture steps; cost {:.1})",
         tween.steps, tween.cost
     );
+    strip.units = LengthUnit::from_figure_height(source.body_size());
     Ok(strip)
 }
 
@@ -396,14 +396,16 @@ fn boundary_filmstrip(raw: &Clip, smoothed: &Clip, k: usize, piece: &str) -> Fil
             .collect();
         (panels, Some(k - 1 - first))
     };
-    Filmstrip::boundary(
+    let mut strip = Filmstrip::boundary(
         format!(
             "Variation of {piece}: the boundary before frame {}, the largest jump",
             k + 1
         ),
         row(raw),
         row(smoothed),
-    )
+    );
+    strip.units = LengthUnit::from_figure_height(raw.body_size());
+    strip
 }
 
 /// The joints that jump most at the boundaries, traced raw and smoothed.
