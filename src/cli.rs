@@ -704,6 +704,12 @@ pub struct VariationArgs {
     /// Draw the measures against the offset here (PNG or SVG).
     #[arg(long, value_name = "OUT.png|svg")]
     pub plot: Option<PathBuf>,
+    /// The --plot PNG's resolution (dots per inch), as plot's --dpi.
+    #[arg(long, value_name = "DPI", value_parser = clap::value_parser!(u32).range(1..=10000))]
+    pub dpi: Option<u32>,
+    /// The --plot PNG's width in pixels, as plot's --width.
+    #[arg(long, value_name = "PIXELS", value_parser = clap::value_parser!(u32).range(16..=20000))]
+    pub width: Option<u32>,
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,

@@ -17,7 +17,7 @@ use choreo_motion::Clip;
 use choreo_render::measures::{
     MeasureCurve, MeasurePanel, MeasureRow, MeasuresFigure, ReferenceLine,
 };
-use choreo_render::Format;
+use choreo_render::{Format, PngOptions};
 use std::path::PathBuf;
 
 pub fn run(args: EvalArgs) -> Result<()> {
@@ -130,6 +130,19 @@ fn variation(args: VariationArgs) -> Result<()> {
         .as_deref()
         .map(Format::still_from_path)
         .transpose()?;
+    // --dpi and --width are for a PNG plot: refused, not ignored, otherwise.
+    if figure_format != Some(Format::Png) {
+        let what = match &args.plot {
+            Some(plot) => format!("{} is not a .png", plot.display()),
+            None => "there is no --plot".to_string(),
+        };
+        if let Some(dpi) = args.dpi {
+            bail!("--dpi {dpi}: expected a .png --plot ({what})");
+        }
+        if let Some(width) = args.width {
+            bail!("--width {width}: expected a .png --plot ({what})");
+        }
+    }
     let prepare = Protocol {
         fps: protocol.fps,
         ..Protocol::default()
@@ -166,7 +179,17 @@ fn variation(args: VariationArgs) -> Result<()> {
         output::write_atomically(json, text.as_bytes())?;
     }
     if let (Some(path), Some(format)) = (&args.plot, figure_format) {
-        let bytes = choreo_render::render(&measures_figure(&report), format)?;
+        let figure = measures_figure(&report);
+        let bytes = match format {
+            Format::Png => choreo_render::render_png_with(
+                &figure,
+                PngOptions {
+                    width: args.width,
+                    dpi: args.dpi,
+                },
+            )?,
+            _ => choreo_render::render(&figure, format)?,
+        };
         output::write_atomically(path, &bytes)?;
     }
     Ok(())

@@ -70,6 +70,40 @@ fn a_real_take_varied_measured_and_drawn() {
     }
     let png = std::fs::read(&plot).unwrap();
     assert_eq!(&png[1..4], b"PNG");
+    let take = ballet.join("05_02.amc");
+    let png_width = |png: &[u8]| u32::from_be_bytes(png[16..20].try_into().unwrap());
+    let drawn_width = png_width(&png);
+    // --width resamples the plot; an SVG plot refuses it in one line.
+    let narrow = out.path().join("narrow.png");
+    let output = choreo(&[
+        os(&take),
+        os("--corpus"),
+        os(&ballet),
+        os("--offsets"),
+        os("1"),
+        os("--units"),
+        os("move"),
+        os("--quiet"),
+        os("--plot"),
+        os(&narrow),
+        os("--width"),
+        os("640"),
+    ]);
+    assert!(output.status.success(), "{output:?}");
+    assert_eq!(png_width(&std::fs::read(&narrow).unwrap()), 640);
+    assert_ne!(drawn_width, 640);
+    one_line_exit_2(
+        &choreo(&[
+            os(&take),
+            os("--corpus"),
+            os(&ballet),
+            os("--plot"),
+            os(&out.path().join("v.svg")),
+            os("--width"),
+            os("640"),
+        ]),
+        "--width 640: expected a .png --plot",
+    );
     // Deterministic for the same seeds.
     let again = out.path().join("again.json");
     assert!(run(&again).status.success());
