@@ -71,10 +71,7 @@ fn inbetween(args: InbetweenArgs) -> Result<()> {
 
     print!("{}", report.markdown());
     if let Some(json) = &args.json {
-        let mut text =
-            serde_json::to_string_pretty(&report).context("cannot write the report as JSON")?;
-        text.push('\n');
-        output::write_atomically(json, text.as_bytes())?;
+        output::write_json(json, &report)?;
     }
     Ok(())
 }
@@ -173,10 +170,7 @@ fn variation(args: VariationArgs) -> Result<()> {
 
     print!("{}", report.markdown());
     if let Some(json) = &args.json {
-        let mut text =
-            serde_json::to_string_pretty(&report).context("cannot write the report as JSON")?;
-        text.push('\n');
-        output::write_atomically(json, text.as_bytes())?;
+        output::write_json(json, &report)?;
     }
     if let (Some(path), Some(format)) = (&args.plot, figure_format) {
         let figure = measures_figure(&report);

@@ -64,3 +64,11 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<()> {
     println!("wrote {}", path.display());
     Ok(())
 }
+
+/// Writes `value` as pretty JSON (ending in a newline) through [`write_atomically`].
+pub fn write_json<T: serde::Serialize>(path: &Path, value: &T) -> Result<()> {
+    let mut text = serde_json::to_string_pretty(value)
+        .with_context(|| format!("{}: cannot write the report as JSON", path.display()))?;
+    text.push('\n');
+    write_atomically(path, text.as_bytes())
+}

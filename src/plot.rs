@@ -428,12 +428,7 @@ fn angles(args: PlotAnglesArgs) -> Result<()> {
             .skeleton
             .index_of(role.unwrap_or(name))
             .with_context(|| {
-                let names: Vec<&str> = clip
-                    .skeleton
-                    .joints()
-                    .iter()
-                    .map(|j| j.name.as_str())
-                    .collect();
+                let names: Vec<&str> = clip.skeleton.joint_names();
                 format!(
                     "{}: no joint named '{name}' (the joints are {})",
                     args.input.display(),

@@ -150,12 +150,7 @@ fn joints_main_reduces_the_100_joint_export_keeping_positions() {
     let written = convert_ok(&[input.to_str().unwrap(), "--joints", "main"], &out);
     let source = read_bvh(&input).unwrap();
     let roles: Vec<&str> = choreo_motion::MAIN_JOINTS.iter().map(|r| r.name).collect();
-    let names: Vec<&str> = written
-        .skeleton
-        .joints()
-        .iter()
-        .map(|j| j.name.as_str())
-        .collect();
+    let names: Vec<&str> = written.skeleton.joint_names();
     assert_eq!(names, roles);
     assert_eq!(written.frames(), source.frames());
     assert_eq!(written.frame_time, source.frame_time);
@@ -203,12 +198,7 @@ fn joints_list_keeps_the_named_joints() {
         &[input.to_str().unwrap(), "--joints", "Head,Hand_L,Foot_R"],
         &out,
     );
-    let names: Vec<&str> = written
-        .skeleton
-        .joints()
-        .iter()
-        .map(|j| j.name.as_str())
-        .collect();
+    let names: Vec<&str> = written.skeleton.joint_names();
     assert_eq!(names, ["joint_Root", "Head", "Hand_L", "Foot_R"]);
     let source = read_bvh(&input).unwrap();
     let error = max_error(&source, &written, |name| {

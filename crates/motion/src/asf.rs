@@ -1180,7 +1180,7 @@ shin 0
         assert!((thigh.axis.z - 30f64.to_radians()).abs() < 1e-12);
         assert_eq!(asf.bones[0].parent, None);
         let (skeleton, joint_of_bone) = asf.skeleton();
-        let names: Vec<&str> = skeleton.joints().iter().map(|j| j.name.as_str()).collect();
+        let names: Vec<&str> = skeleton.joint_names();
         assert_eq!(names, ["root", "hip", "thigh", "shin"]);
         assert_eq!(joint_of_bone, [1, 2, 3]);
         assert_eq!(skeleton.joints()[2].offset, DVec3::new(2.0, 0.0, 0.0));

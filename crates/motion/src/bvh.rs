@@ -745,12 +745,7 @@ Frame Time: 0.0333333
         assert_eq!(clip.name, "test");
         assert_eq!(clip.frames(), 2);
         assert_eq!(clip.frame_time, 0.0333333);
-        let names: Vec<&str> = clip
-            .skeleton
-            .joints()
-            .iter()
-            .map(|j| j.name.as_str())
-            .collect();
+        let names: Vec<&str> = clip.skeleton.joint_names();
         assert_eq!(names, ["hips", "knee", "spine", "head"]);
         assert_eq!(clip.skeleton.joints()[1].rotation_order(), [1, 0, 2]);
         assert_eq!(

@@ -81,7 +81,7 @@ pub fn reduce_to_joints(clip: &Clip, names: &[&str]) -> Result<Clip> {
         match skeleton.index_of(name) {
             Some(index) => keep[index] = true,
             None => {
-                let all: Vec<&str> = skeleton.joints().iter().map(|j| j.name.as_str()).collect();
+                let all: Vec<&str> = skeleton.joint_names();
                 return Err(MotionError::Invalid(format!(
                     "clip '{}' has no joint named '{}'; its joints are: {}",
                     clip.name,

@@ -193,6 +193,11 @@ impl Skeleton {
         self.joints.is_empty()
     }
 
+    /// The joints' names, in order.
+    pub fn joint_names(&self) -> Vec<&str> {
+        self.joints.iter().map(|j| j.name.as_str()).collect()
+    }
+
     pub fn index_of(&self, name: &str) -> Option<usize> {
         self.joints.iter().position(|j| j.name == name)
     }

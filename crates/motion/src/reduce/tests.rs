@@ -138,12 +138,7 @@ fn assert_main_reduction_exact(clip: &Clip) -> Clip {
     let reduced = reduce_to_main_joints(clip).unwrap();
     assert_eq!(reduced.frames(), clip.frames());
     assert_eq!(reduced.frame_time, clip.frame_time);
-    let names: Vec<&str> = reduced
-        .skeleton
-        .joints()
-        .iter()
-        .map(|j| j.name.as_str())
-        .collect();
+    let names: Vec<&str> = reduced.skeleton.joint_names();
     let source_names: Vec<&str> = names
         .iter()
         .map(|role| {
@@ -721,12 +716,7 @@ fn reducing_twice_changes_nothing() {
         let once = reduce_to_main_joints(&clip).unwrap();
         let twice = reduce_to_main_joints(&once).unwrap();
         assert!(twice.skeleton.same_topology(&once.skeleton));
-        let names: Vec<&str> = once
-            .skeleton
-            .joints()
-            .iter()
-            .map(|j| j.name.as_str())
-            .collect();
+        let names: Vec<&str> = once.skeleton.joint_names();
         assert!(max_position_error(&once, &twice, &names) < 1e-9);
     }
 }
@@ -734,12 +724,7 @@ fn reducing_twice_changes_nothing() {
 #[test]
 fn reduced_joints_follow_the_role_order() {
     let reduced = reduce_to_main_joints(&random_clip(cmu_asf(), 2, &[], 1)).unwrap();
-    let names: Vec<&str> = reduced
-        .skeleton
-        .joints()
-        .iter()
-        .map(|j| j.name.as_str())
-        .collect();
+    let names: Vec<&str> = reduced.skeleton.joint_names();
     let roles: Vec<&str> = MAIN_JOINTS.iter().map(|r| r.name).collect();
     assert_eq!(names, roles);
 }
@@ -754,12 +739,7 @@ fn user_list_keeps_the_named_joints_and_the_root() {
         "CC_Base_Spine02",
     ];
     let reduced = reduce_to_joints(&clip, &names).unwrap();
-    let kept: Vec<&str> = reduced
-        .skeleton
-        .joints()
-        .iter()
-        .map(|j| j.name.as_str())
-        .collect();
+    let kept: Vec<&str> = reduced.skeleton.joint_names();
     assert_eq!(
         kept,
         [
@@ -778,12 +758,7 @@ fn user_list_keeps_the_named_joints_and_the_root() {
 #[test]
 fn user_list_of_every_joint_is_the_same_figure() {
     let clip = random_clip(cmu_asf(), 10, &[], 29);
-    let names: Vec<&str> = clip
-        .skeleton
-        .joints()
-        .iter()
-        .map(|j| j.name.as_str())
-        .collect();
+    let names: Vec<&str> = clip.skeleton.joint_names();
     let reduced = reduce_to_joints(&clip, &names).unwrap();
     assert!(reduced.skeleton.same_topology(&clip.skeleton));
     assert!(!reduced.skeleton.has_joint_translations());
@@ -992,7 +967,7 @@ mod properties {
                 .map(|(j, _)| j.name.as_str())
                 .collect();
             let reduced = reduce_to_joints(&clip, &names).unwrap();
-            let kept: Vec<&str> = reduced.skeleton.joints().iter().map(|j| j.name.as_str()).collect();
+            let kept: Vec<&str> = reduced.skeleton.joint_names();
             prop_assert!(max_position_error(&clip, &reduced, &kept) < 1e-9);
             // And through the global rotations: every kept joint keeps its own.
             for (a, b) in clip.poses.iter().zip(&reduced.poses) {
