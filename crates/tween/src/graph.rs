@@ -13,7 +13,7 @@ use choreo_motion::ik::{planted_feet, ContactThresholds, Leg};
 use choreo_motion::stats::nearest_rank;
 use choreo_motion::{global_positions, Clip, Pose, Skeleton};
 use glam::{DQuat, DVec3};
-use kiddo::{ImmutableKdTree, SquaredEuclidean};
+use kiddo::SquaredEuclidean;
 use serde::{Deserialize, Serialize};
 use std::num::NonZero;
 use std::path::Path;
@@ -37,6 +37,19 @@ pub const FEATURE_DIMS: usize = POSE_DIMS + VELOCITY_JOINTS.len() * 3 + 3 + 1;
 /// The kd-tree key: ankles, wrists, root height, root velocity (a subset of the feature,
 /// low-dimensional enough for a kd-tree; candidates are re-ranked on the whole feature).
 const KEY_DIMS: usize = 16;
+/// Keys per kd-tree leaf: 16 rather than kiddo's default of 32, which, in 16
+/// dimensions, scanned more keys per query (learning the Bandai Namco graph took about
+/// a fifth longer).
+const KEY_LEAF: usize = 16;
+/// The kd-tree of the transition targets' keys.
+type KeyTree = kiddo::kd_tree::KdTree<
+    f32,
+    u32,
+    kiddo::stem_strategies::Eytzinger,
+    kiddo::leaf_strategies::VecOfArenas<f32, u32, KEY_DIMS, KEY_LEAF>,
+    KEY_DIMS,
+    KEY_LEAF,
+>;
 
 /// Learning parameters of the motion graph.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
@@ -273,6 +286,53 @@ fn key_of(feature: &[f64]) -> [f32; KEY_DIMS] {
     key
 }
 
+/// Nodes per chunk of the learning's parallel work (every node's edges are its own, so
+/// the graph is the same whatever the chunks and threads).
+const LEARN_CHUNK: usize = 256;
+
+/// `work` run on the chunks `0..LEARN_CHUNK`, `LEARN_CHUNK..2 * LEARN_CHUNK`, ... of
+/// `0..items` by as many threads as the machine has cores, each taking the next chunk
+/// when done with one (a busy core holds no share back); the chunks' results in order.
+fn in_chunks_in_parallel<R: Send>(
+    items: usize,
+    work: impl Fn(std::ops::Range<usize>) -> Vec<R> + Sync,
+) -> Vec<R> {
+    let chunks = items.div_ceil(LEARN_CHUNK);
+    let threads = std::thread::available_parallelism()
+        .map_or(1, NonZero::get)
+        .min(chunks);
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let run = || {
+        let mut done = Vec::new();
+        loop {
+            let chunk = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            if chunk >= chunks {
+                return done;
+            }
+            let range = chunk * LEARN_CHUNK..((chunk + 1) * LEARN_CHUNK).min(items);
+            done.push((chunk, work(range)));
+        }
+    };
+    let mut done: Vec<(usize, Vec<R>)> = if threads <= 1 {
+        run()
+    } else {
+        std::thread::scope(|scope| {
+            let helpers: Vec<_> = (1..threads).map(|_| scope.spawn(run)).collect();
+            let mut done = run();
+            for helper in helpers {
+                done.extend(
+                    helper
+                        .join()
+                        .unwrap_or_else(|panic| std::panic::resume_unwind(panic)),
+                );
+            }
+            done
+        })
+    };
+    done.sort_unstable_by_key(|(chunk, _)| *chunk);
+    done.into_iter().flat_map(|(_, results)| results).collect()
+}
+
 /// Euclidean distance between two features (or their first `dims` components).
 pub fn distance(a: &[f64], b: &[f64]) -> f64 {
     a.iter()
@@ -408,15 +468,14 @@ impl MotionGraph {
         // Transition targets: frames with a successor, keyed for the kd-tree.
         let targets: Vec<usize> = (0..nodes).filter(|&i| successor(i).is_some()).collect();
         let keys: Vec<[f32; KEY_DIMS]> = targets.iter().map(|&i| key_of(f(i))).collect();
-        let tree: ImmutableKdTree<f32, KEY_DIMS> = ImmutableKdTree::new_from_slice(&keys)
+        let tree = KeyTree::new_from_slice(&keys)
             .map_err(|e| TweenError::InvalidParameter(format!("cannot index the corpus: {e}")))?;
         let candidates = NonZero::new(
             (options.neighbours * 4 + 2 * options.exclusion_frames + 1).min(targets.len()),
         )
         .unwrap_or(NonZero::<usize>::MIN);
         let unit = 1.0 / successor_step;
-        let mut edges = Vec::with_capacity(nodes);
-        for i in 0..nodes {
+        let edges_of = |i: usize, found: &[u32]| -> Vec<GraphEdge> {
             let mut out = Vec::with_capacity(options.neighbours + 3);
             let expected = successor(i).unwrap_or(i);
             let cost =
@@ -447,13 +506,9 @@ impl MotionGraph {
                     kind: EdgeKind::Hold,
                 });
             }
-            let found = tree
-                .query(&key_of(f(i)))
-                .nearest_n::<SquaredEuclidean<f32>>(candidates)
-                .execute();
             let mut ranked: Vec<(f64, usize)> = found
-                .into_iter()
-                .map(|n| targets[n.item as usize])
+                .iter()
+                .map(|&n| targets[n as usize])
                 .filter(|&j| clip_of[j] != clip_of[i] || j.abs_diff(i) > options.exclusion_frames)
                 .map(|j| (distance(f(i), f(j)), j))
                 .collect();
@@ -466,8 +521,22 @@ impl MotionGraph {
                     kind: EdgeKind::Transition,
                 });
             }
-            edges.push(out);
-        }
+            out
+        };
+        let edges = in_chunks_in_parallel(nodes, |range| {
+            range
+                .map(|i| {
+                    let found: Vec<u32> = tree
+                        .query(&key_of(f(i)))
+                        .nearest_n::<SquaredEuclidean<f32>>(candidates)
+                        .execute()
+                        .into_iter()
+                        .map(|n| n.item)
+                        .collect();
+                    edges_of(i, &found)
+                })
+                .collect()
+        });
         Ok(MotionGraph {
             format: GRAPH_FORMAT.into(),
             format_version: GRAPH_FORMAT_VERSION,
@@ -632,4 +701,17 @@ impl MotionGraph {
 /// The turn about the vertical that takes heading `from` to heading `to`.
 pub fn heading_change(from: DQuat, to: DQuat) -> DQuat {
     (split_heading(from).0.inverse() * split_heading(to).0).normalize()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parallel_chunks_come_back_in_order_whatever_their_size() {
+        for items in [0, 1, LEARN_CHUNK - 1, LEARN_CHUNK, 5 * LEARN_CHUNK + 17] {
+            let squares = in_chunks_in_parallel(items, |range| range.map(|i| i * i).collect());
+            assert_eq!(squares, (0..items).map(|i| i * i).collect::<Vec<_>>());
+        }
+    }
 }
