@@ -26,6 +26,7 @@
 
 use crate::graph::{EdgeKind, MotionGraph};
 use std::cmp::Reverse;
+use std::collections::hash_map::Entry;
 use std::collections::{BinaryHeap, HashMap};
 use std::hash::{BuildHasherDefault, Hasher};
 
@@ -118,8 +119,69 @@ impl Ord for Key {
     }
 }
 
-/// An open-list entry: (f, deeper first, final?, state, g).
-type OpenEntry = Reverse<(Key, Reverse<usize>, bool, u64, Key)>;
+/// `x` as an unsigned integer in the order of `f64::total_cmp` (an integer compare is
+/// cheaper than a float's total order, and the open list compares often).
+fn total_order_bits(x: f64) -> u64 {
+    let bits = x.to_bits();
+    if bits >> 63 == 1 {
+        !bits
+    } else {
+        bits | 1 << 63
+    }
+}
+
+/// The inverse of [`total_order_bits`].
+fn from_total_order_bits(bits: u64) -> f64 {
+    f64::from_bits(if bits >> 63 == 1 {
+        bits & !(1 << 63)
+    } else {
+        !bits
+    })
+}
+
+/// An open-list entry, popped lowest f first, then deepest (fewest steps to go), then
+/// lowest state id. (A state's depth decides whether it is final, and two entries of
+/// one state with one f lead to the same outcome, so neither needs comparing.)
+#[derive(Debug, Clone, Copy)]
+struct OpenEntry {
+    f: u64,
+    steps_to_go: u64,
+    state: u64,
+    g: f64,
+}
+
+impl OpenEntry {
+    fn new(f: f64, steps_to_go: usize, state: u64, g: f64) -> OpenEntry {
+        OpenEntry {
+            f: total_order_bits(f),
+            steps_to_go: steps_to_go as u64,
+            state,
+            g,
+        }
+    }
+
+    fn rank(&self) -> (u64, u64, u64) {
+        (self.f, self.steps_to_go, self.state)
+    }
+}
+
+impl PartialEq for OpenEntry {
+    fn eq(&self, other: &Self) -> bool {
+        self.rank() == other.rank()
+    }
+}
+impl Eq for OpenEntry {}
+impl PartialOrd for OpenEntry {
+    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(other))
+    }
+}
+impl Ord for OpenEntry {
+    /// Reversed: `BinaryHeap` pops its greatest entry.
+    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
+        other.rank().cmp(&self.rank())
+    }
+}
 
 /// One search.
 pub struct ExactLengthSearch<'a> {
@@ -183,9 +245,9 @@ impl ExactLengthSearch<'_> {
         let layer = steps as u64 + 1;
         let id = |node: usize, t: usize| node as u64 * layer + t as u64;
         // state -> (g, parent state)
-        let mut best: StateMap<(f64, u64)> = StateMap::default();
-        // (f, deeper first, final?, state, g)
-        let mut open: BinaryHeap<OpenEntry> = BinaryHeap::new();
+        let mut best: StateMap<(f64, u64)> =
+            StateMap::with_capacity_and_hasher(self.node_limit.min(1 << 14), Default::default());
+        let mut open: BinaryHeap<OpenEntry> = BinaryHeap::with_capacity(1 << 14);
         const NONE: u64 = u64::MAX;
         for &(node, cost) in self.starts {
             let state = id(node, 0);
@@ -196,13 +258,14 @@ impl ExactLengthSearch<'_> {
                 } else {
                     cost + h[node]
                 };
-                open.push(Reverse((Key(f), Reverse(0), steps == 0, state, Key(cost))));
+                open.push(OpenEntry::new(f, steps, state, cost));
             }
         }
         let mut peak = best.len();
-        while let Some(Reverse((Key(f), _, is_final, state, Key(g)))) = open.pop() {
+        while let Some(entry) = open.pop() {
+            let (state, g) = (entry.state, entry.g);
             let (node, t) = ((state / layer) as usize, (state % layer) as usize);
-            if is_final {
+            if t == steps {
                 let mut nodes = vec![node];
                 let mut cursor = state;
                 while let Some(&(_, parent)) = best.get(&cursor) {
@@ -215,7 +278,7 @@ impl ExactLengthSearch<'_> {
                 nodes.reverse();
                 return GraphPath {
                     nodes,
-                    cost: f,
+                    cost: from_total_order_bits(entry.f),
                     fallback: false,
                     peak_states: peak,
                 };
@@ -227,17 +290,21 @@ impl ExactLengthSearch<'_> {
                 let to = edge.to as usize;
                 let g2 = g + edge.cost as f64;
                 let next = id(to, t + 1);
-                if best.get(&next).is_some_and(|b| b.0 <= g2) {
-                    continue;
+                match best.entry(next) {
+                    Entry::Occupied(known) if known.get().0 <= g2 => continue,
+                    Entry::Occupied(mut known) => {
+                        known.insert((g2, state));
+                    }
+                    Entry::Vacant(slot) => {
+                        slot.insert((g2, state));
+                    }
                 }
-                best.insert(next, (g2, state));
-                let last = t + 1 == steps;
-                let f2 = if last {
+                let f2 = if t + 1 == steps {
                     g2 + self.end_costs[to]
                 } else {
                     g2 + h[to]
                 };
-                open.push(Reverse((Key(f2), Reverse(t + 1), last, next, Key(g2))));
+                open.push(OpenEntry::new(f2, steps - (t + 1), next, g2));
             }
             peak = peak.max(best.len());
             if best.len() > self.node_limit {
