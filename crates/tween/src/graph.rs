@@ -38,8 +38,8 @@ pub const FEATURE_DIMS: usize = POSE_DIMS + VELOCITY_JOINTS.len() * 3 + 3 + 1;
 /// low-dimensional enough for a kd-tree; candidates are re-ranked on the whole feature).
 const KEY_DIMS: usize = 16;
 /// Keys per kd-tree leaf: 16 rather than kiddo's default of 32, which, in 16
-/// dimensions, scanned more keys per query (learning the Bandai Namco graph took about
-/// a fifth longer).
+/// dimensions, scans more keys per query (learning the Bandai Namco graph took about a
+/// tenth more CPU time).
 const KEY_LEAF: usize = 16;
 /// The kd-tree of the transition targets' keys.
 type KeyTree = kiddo::kd_tree::KdTree<
@@ -340,6 +340,30 @@ pub fn distance(a: &[f64], b: &[f64]) -> f64 {
         .map(|(x, y)| (x - y) * (x - y))
         .sum::<f64>()
         .sqrt()
+}
+
+/// Every node's distance to `query` over the first `query.len()` components of its
+/// feature (`features` holds `FEATURE_DIMS` per node), each exactly as [`distance`]
+/// sums it; four nodes at a time, so that their sums, each in order, overlap.
+pub fn distances_to(features: &[f64], query: &[f64]) -> Vec<f64> {
+    let dims = query.len().min(FEATURE_DIMS);
+    let query = &query[..dims];
+    let mut out = Vec::with_capacity(features.len() / FEATURE_DIMS);
+    let mut quads = features.chunks_exact(4 * FEATURE_DIMS);
+    for quad in &mut quads {
+        let mut sums = [0.0f64; 4];
+        for (d, &q) in query.iter().enumerate() {
+            for (k, sum) in sums.iter_mut().enumerate() {
+                let x = quad[k * FEATURE_DIMS + d] - q;
+                *sum += x * x;
+            }
+        }
+        out.extend(sums.map(f64::sqrt));
+    }
+    for feature in quads.remainder().chunks_exact(FEATURE_DIMS) {
+        out.push(distance(&feature[..dims], query));
+    }
+    out
 }
 
 impl MotionGraph {
@@ -706,6 +730,28 @@ pub fn heading_change(from: DQuat, to: DQuat) -> DQuat {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn distances_to_sums_as_distance_does() {
+        let corpus: Vec<_> = (0..2)
+            .map(|v| crate::synthetic::dance_clip(v, 23, 30.0))
+            .collect();
+        let graph = MotionGraph::learn(&corpus, &GraphOptions::default()).unwrap();
+        let features = graph.features();
+        let query = &features[7 * FEATURE_DIMS..8 * FEATURE_DIMS];
+        for dims in [FEATURE_DIMS, POSE_DIMS] {
+            let fast = distances_to(&features, &query[..dims]);
+            let plain: Vec<f64> = features
+                .chunks_exact(FEATURE_DIMS)
+                .map(|f| distance(&f[..dims], &query[..dims]))
+                .collect();
+            assert_eq!(fast.len(), graph.nodes());
+            assert!(fast
+                .iter()
+                .zip(&plain)
+                .all(|(a, b)| a.to_bits() == b.to_bits()));
+        }
+    }
 
     #[test]
     fn parallel_chunks_come_back_in_order_whatever_their_size() {

@@ -8,7 +8,9 @@
 //! has it or where the path puts it, the leg solved by two-bone IK, blended in and out).
 
 use crate::error::{Result, TweenError};
-use crate::graph::{distance, features_of, FeatureJoints, MotionGraph, FEATURE_DIMS, POSE_DIMS};
+use crate::graph::{
+    distances_to, features_of, FeatureJoints, MotionGraph, FEATURE_DIMS, POSE_DIMS,
+};
 use crate::graph_search::{distinct_paths, ExactLengthSearch, GraphPath, ReverseEdges};
 use crate::model::split_heading;
 use crate::tween::TweenRequest;
@@ -147,10 +149,6 @@ impl GraphTweener {
         }
     }
 
-    fn feature(&self, node: usize) -> &[f64] {
-        &self.features[node * FEATURE_DIMS..(node + 1) * FEATURE_DIMS]
-    }
-
     fn check(&self, request: &TweenRequest) -> Result<()> {
         let skeleton = &self.graph.skeleton;
         if !request.skeleton.same_topology(skeleton) {
@@ -219,17 +217,14 @@ impl GraphTweener {
         );
         let unit = 1.0 / self.graph.successor_step;
         let nodes = self.graph.nodes();
-        let mut start_costs = Vec::with_capacity(nodes);
-        let mut end_costs = Vec::with_capacity(nodes);
-        for node in 0..nodes {
-            let f = self.feature(node);
-            start_costs.push(self.options.start_weight * distance(f, &context_feature) * unit);
-            end_costs.push(
-                self.options.end_weight
-                    * distance(&f[..POSE_DIMS], &target_feature[..POSE_DIMS])
-                    * unit,
-            );
-        }
+        let start_costs: Vec<f64> = distances_to(&self.features, &context_feature)
+            .into_iter()
+            .map(|d| self.options.start_weight * d * unit)
+            .collect();
+        let end_costs: Vec<f64> = distances_to(&self.features, &target_feature[..POSE_DIMS])
+            .into_iter()
+            .map(|d| self.options.end_weight * d * unit)
+            .collect();
         let mut order: Vec<usize> = (0..nodes).collect();
         let keep = self.options.start_candidates.clamp(1, nodes);
         if keep < nodes {
