@@ -711,7 +711,7 @@ impl SegmentFeatures {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::testing::{figure_skeleton, walking_clip};
+    use choreo_motion::synthetic::{self, walking_clip};
     use glam::DQuat;
 
     fn close(a: f64, b: f64, tolerance: f64) -> bool {
@@ -847,12 +847,13 @@ mod tests {
 
     #[test]
     fn geometric_relations_of_known_poses() {
-        let skeleton = figure_skeleton();
+        let skeleton = synthetic::skeleton();
         let mut clip = walking_clip(10, 0.0);
         let mut pose = Pose::rest(&skeleton);
-        // Right arm raised straight up (shoulder joint 8 turned by pi about Z), left knee bent.
-        pose.rotations[8] = DQuat::from_rotation_z(-std::f64::consts::PI);
-        pose.rotations[12] = DQuat::from_rotation_x(1.2);
+        // Right arm raised straight up (the shoulder turned by pi about Z), left knee bent.
+        let joint = |name: &str| skeleton.index_of(name).unwrap();
+        pose.rotations[joint("r_shoulder")] = DQuat::from_rotation_z(-std::f64::consts::PI);
+        pose.rotations[joint("l_knee")] = DQuat::from_rotation_x(1.2);
         clip.poses = vec![pose; 10];
         let motion = BodyMotion::new(&clip, clip.body_size());
         let features = geometric_features(&motion, 0..10, &GeometricThresholds::default());

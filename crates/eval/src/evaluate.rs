@@ -336,8 +336,8 @@ fn check_clips(corpus: &[Clip], test: &[Clip], protocol: &Protocol) -> Result<()
 mod tests {
     use super::*;
     use crate::method::{Interpolation, ZeroVelocity};
-    use crate::testing::walking_clip;
     use choreo_motion::inbetween::InbetweenError;
+    use choreo_motion::synthetic::walking_clip;
 
     /// The truth itself as a method: every accuracy metric must be zero.
     struct Oracle(Vec<Clip>);

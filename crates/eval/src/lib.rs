@@ -63,8 +63,6 @@ pub mod metrics;
 pub mod plausibility;
 pub mod protocol;
 pub mod report;
-#[cfg(test)]
-mod testing;
 pub mod variation;
 
 pub use error::{EvalError, Result};

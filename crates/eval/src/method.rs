@@ -147,7 +147,7 @@ impl MethodRegistry {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::testing::two_joint_skeleton;
+    use choreo_motion::synthetic::two_joint_skeleton;
     use glam::{DQuat, DVec3};
 
     fn pose(x: f64, angle: f64) -> Pose {

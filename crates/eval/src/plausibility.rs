@@ -237,7 +237,7 @@ fn ratio(numerator: f64, denominator: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::testing::{figure_skeleton, walking_clip};
+    use choreo_motion::synthetic::{self, walking_clip};
     use glam::DQuat;
 
     fn feet() -> FootContact {
@@ -319,24 +319,29 @@ mod tests {
         let clip = walking_clip(60, 0.3);
         let ranges = JointRanges::from_clips(std::slice::from_ref(&clip)).unwrap();
         for pose in &clip.poses {
-            assert_eq!(ranges.violations(pose), (0, 18));
+            assert_eq!(ranges.violations(pose), (0, 21));
         }
         let mut bent = clip.poses[0].clone();
-        bent.rotations[12] = DQuat::from_rotation_x(-1.0); // a knee bent backwards
-        bent.rotations[5] = DQuat::from_rotation_z(2.0); // an arm raised sideways
+        let joint = |name: &str| clip.skeleton.index_of(name).unwrap();
+        bent.rotations[joint("l_knee")] = DQuat::from_rotation_x(-1.0); // bent backwards
+        bent.rotations[joint("l_shoulder")] = DQuat::from_rotation_z(2.0); // raised sideways
         bent.rotations[0] = DQuat::from_rotation_y(3.0); // the heading is never judged
-        assert_eq!(ranges.violations(&bent), (2, 18));
+        assert_eq!(ranges.violations(&bent), (2, 21));
     }
 
     #[test]
     fn end_jumps_by_hand() {
-        let skeleton = figure_skeleton();
+        let skeleton = synthetic::skeleton();
         let a = Pose::rest(&skeleton);
         let mut b = a.clone();
-        b.rotations[6] = DQuat::from_rotation_x(0.9);
+        let (l_elbow, r_elbow) = (
+            skeleton.index_of("l_elbow").unwrap(),
+            skeleton.index_of("r_elbow").unwrap(),
+        );
+        b.rotations[l_elbow] = DQuat::from_rotation_x(0.9);
         let mut middle = a.clone();
-        middle.rotations[6] = DQuat::from_rotation_x(0.3);
-        middle.rotations[9] = DQuat::from_rotation_z(-0.2);
+        middle.rotations[l_elbow] = DQuat::from_rotation_x(0.3);
+        middle.rotations[r_elbow] = DQuat::from_rotation_z(-0.2);
         // Start jump 0.3 (elbow), end jump 0.6 (elbow 0.3 -> 0.9; the other elbow 0.2).
         assert!((end_jump(&a, std::slice::from_ref(&middle), &b) - 0.6).abs() < 1e-12);
         // Holding A: no start jump, the whole 0.9 at the end.

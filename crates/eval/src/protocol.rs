@@ -218,7 +218,7 @@ pub fn extract_windows(clips: &[Clip], protocol: &Protocol) -> Vec<ExtractedWind
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::testing::{figure_skeleton, walking_clip};
+    use choreo_motion::synthetic::{self, walking_clip};
 
     #[test]
     fn windows_every_offset() {
@@ -237,7 +237,7 @@ mod tests {
 
     #[test]
     fn facing_of_a_turned_figure() {
-        let skeleton = figure_skeleton();
+        let skeleton = synthetic::skeleton();
         let mut pose = Pose::rest(&skeleton);
         // At rest the figure's left hip is on +X, so it faces +Z.
         assert!((facing(&skeleton, &pose) - DVec3::Z).length() < 1e-12);

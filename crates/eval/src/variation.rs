@@ -830,7 +830,7 @@ impl VariationReport {
 mod tests {
     use super::*;
     use crate::method::Interpolation;
-    use crate::testing::walking_clip;
+    use choreo_motion::synthetic::walking_clip;
 
     fn protocol(offsets: Vec<f64>) -> VariationProtocol {
         VariationProtocol {
@@ -992,7 +992,7 @@ mod tests {
         let error = run(&protocol(Vec::new()), std::slice::from_ref(&clip)).unwrap_err();
         assert!(error.to_string().contains("offset"), "{error}");
         assert!(run(&protocol(vec![1.0]), &[]).is_err());
-        let mut joints = crate::testing::two_joint_skeleton().into_joints();
+        let mut joints = choreo_motion::synthetic::two_joint_skeleton().into_joints();
         joints[1].name = "l_hip".into();
         let other = choreo_motion::Skeleton::new(joints).unwrap();
         let mut elsewhere = clip.clone();

@@ -37,6 +37,7 @@ pub mod restore;
 pub mod root;
 mod skeleton;
 pub mod stats;
+pub mod synthetic;
 
 pub use clip::{forward_kinematics, global_positions, Clip, FrameRef, GlobalTransform, Pose};
 pub use error::{Location, MotionError, Result, MAX_MESSAGE_CHARS};

@@ -1,17 +1,15 @@
 //! How long the figures take: a filmstrip to PNG and to SVG, and a 60-frame GIF of two
 //! clips side by side, on a synthetic walking figure of the 22 main joints.
 
+use choreo_motion::synthetic;
 use choreo_render::anim::{AnimatedClip, Animation};
 use choreo_render::filmstrip::{FilmPanel, Filmstrip};
 use choreo_render::stick::StickPose;
 use choreo_render::{render_png, render_svg};
 use criterion::{criterion_group, criterion_main, Criterion};
 
-#[path = "../tests/common/humanoid.rs"]
-mod humanoid;
-
 fn figures(c: &mut Criterion) {
-    let clip = humanoid::walking_clip(120);
+    let clip = synthetic::walking_clip(120, 0.0);
     let poses = StickPose::from_clip(&clip);
     let panel = |i: usize| FilmPanel {
         pose: poses[i].clone(),

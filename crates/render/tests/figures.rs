@@ -3,10 +3,7 @@
 //!
 //! Set `CHOREO_FIGURE_DIR` to also save each rendered figure there for a look.
 
-#[path = "common/humanoid.rs"]
-mod humanoid;
-
-use choreo_motion::{global_positions, Pose, Side};
+use choreo_motion::{global_positions, synthetic, Pose, Side};
 use choreo_render::angles::{AngleCurve, AnglePanel, AngleTracesFigure, CurveKind};
 use choreo_render::anim::{AnimatedClip, Animation};
 use choreo_render::attractor::{AttractorFigure, LabelledState};
@@ -65,7 +62,7 @@ fn lorenz(start: [f64; 3], steps: usize) -> Vec<[f64; 3]> {
 
 #[test]
 fn joints_land_where_forward_kinematics_puts_them() {
-    let skeleton = humanoid::skeleton();
+    let skeleton = synthetic::skeleton();
     let mut pose = Pose::rest(&skeleton);
     // Left arm straight out to the side, right forearm up, left knee bent forward.
     pose.rotations[skeleton.index_of("l_shoulder").unwrap()] =
@@ -140,7 +137,7 @@ fn joints_land_where_forward_kinematics_puts_them() {
 
 #[test]
 fn front_view_shows_the_left_side_on_the_right_of_the_picture() {
-    let skeleton = humanoid::skeleton();
+    let skeleton = synthetic::skeleton();
     let pose = Pose::rest(&skeleton);
     let figure = PoseFigure::new(
         "rest",
@@ -163,8 +160,8 @@ fn front_view_shows_the_left_side_on_the_right_of_the_picture() {
 
 #[test]
 fn both_sides_are_drawn_in_their_colours() {
-    let skeleton = humanoid::skeleton();
-    let pose = humanoid::walking_pose(&skeleton, 0.7);
+    let skeleton = synthetic::skeleton();
+    let pose = synthetic::walking_pose(&skeleton, 3.0, 0.0);
     let figure = PoseFigure::new(
         "walk",
         StickPose::from_pose(&skeleton, &pose),
@@ -179,7 +176,7 @@ fn both_sides_are_drawn_in_their_colours() {
 
 #[test]
 fn filmstrip_has_every_panel_and_one_scale() {
-    let clip = humanoid::walking_clip(40);
+    let clip = synthetic::walking_clip(40, 0.0);
     let poses = StickPose::from_clip(&clip);
     let frames = FilmPanel::numbered(poses[5..17].to_vec());
     let panel = |i: usize, name: &str| FilmPanel {
@@ -405,7 +402,7 @@ fn transition_graph_places_every_state() {
 
 #[test]
 fn animation_is_a_looping_gif_with_one_frame_per_step() {
-    let clip = humanoid::walking_clip(30);
+    let clip = synthetic::walking_clip(30, 0.0);
     let poses = StickPose::from_clip(&clip);
     let mut animation = Animation::new(
         "walk: raw and smoothed",
@@ -453,7 +450,7 @@ fn animation_is_a_looping_gif_with_one_frame_per_step() {
 
 #[test]
 fn bad_data_is_an_error_not_a_panic() {
-    let skeleton = humanoid::skeleton();
+    let skeleton = synthetic::skeleton();
     let mut pose = StickPose::from_pose(&skeleton, &Pose::rest(&skeleton));
     pose.joints[3].x = f64::NAN;
     let figure = PoseFigure::new("nan", pose, vec![View::FRONT]);

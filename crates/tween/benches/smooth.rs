@@ -5,10 +5,10 @@
 //! synthetic takes when the shared motion capture is absent.
 
 use choreo_motion::root::RootPath;
+use choreo_motion::synthetic::dance_clip;
 use choreo_motion::Clip;
 use choreo_tween::learn::{learn, LearnOptions};
 use choreo_tween::smooth::smooth;
-use choreo_tween::synthetic::dance_clip;
 use choreo_tween::{TweenOptions, Tweener};
 use criterion::{criterion_group, criterion_main, Criterion};
 

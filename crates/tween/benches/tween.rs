@@ -4,10 +4,10 @@
 //! the `hermite` method and the motion graph (`motion-graph`); learning the 14 CMU
 //! takes (both models) and the motion graph of all 174 Bandai Namco clips.
 
+use choreo_motion::synthetic::dance_clip;
 use choreo_motion::Clip;
 use choreo_tween::graph::{GraphOptions, MotionGraph};
 use choreo_tween::learn::{learn, LearnOptions};
-use choreo_tween::synthetic::dance_clip;
 use choreo_tween::{GraphTweenOptions, GraphTweener};
 use choreo_tween::{TweenOptions, TweenRequest, Tweener};
 use criterion::{criterion_group, criterion_main, Criterion};

@@ -337,7 +337,7 @@ pub fn distinct_paths(
 mod tests {
     use super::*;
     use crate::graph::GraphOptions;
-    use crate::synthetic::dance_clip;
+    use choreo_motion::synthetic::dance_clip;
 
     fn small_graph() -> MotionGraph {
         let corpus: Vec<_> = (0..3).map(|v| dance_clip(v, 40, 30.0)).collect();

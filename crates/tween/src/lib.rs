@@ -15,7 +15,7 @@
 //!
 //! ```
 //! use choreo_tween::learn::{learn, LearnOptions};
-//! use choreo_tween::synthetic::dance_clip;
+//! use choreo_motion::synthetic::dance_clip;
 //! use choreo_tween::{TweenOptions, TweenRequest, Tweener};
 //!
 //! let corpus: Vec<_> = (0..3).map(|v| dance_clip(v, 300, 30.0)).collect();
@@ -50,7 +50,6 @@ pub mod seams;
 pub mod search;
 pub mod smooth;
 pub mod stats;
-pub mod synthetic;
 pub mod tween;
 
 pub use error::{Result, TweenError};

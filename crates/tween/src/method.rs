@@ -178,7 +178,7 @@ impl Inbetween for GraphTweener {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::synthetic::dance_clip;
+    use choreo_motion::synthetic::dance_clip;
 
     #[test]
     fn makes_the_asked_number_of_frames_between_a_and_b() {

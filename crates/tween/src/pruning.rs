@@ -83,7 +83,7 @@ impl JointModel {
 mod tests {
     use super::*;
     use crate::learn::{learn, LearnOptions};
-    use crate::synthetic::dance_clip;
+    use choreo_motion::synthetic::dance_clip;
 
     #[test]
     fn keeps_the_most_visited_states_and_the_likely_transitions_between_them() {

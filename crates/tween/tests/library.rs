@@ -1,8 +1,8 @@
 //! Behaviour of learning, search and tweening on synthetic clips.
 
+use choreo_motion::synthetic::dance_clip;
 use choreo_tween::learn::{learn, LearnOptions};
 use choreo_tween::model::Model;
-use choreo_tween::synthetic::dance_clip;
 use choreo_tween::tween::{TweenOptions, TweenRequest, Tweener};
 use choreo_tween::TweenError;
 use std::path::Path;

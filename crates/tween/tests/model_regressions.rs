@@ -1,8 +1,8 @@
 //! Model files that made the loader panic, found while fuzzing `fuzz/` target `model`
 //! and by hand: each must now be an error naming the file.
 
+use choreo_motion::synthetic::dance_clip;
 use choreo_tween::learn::{learn, LearnOptions};
-use choreo_tween::synthetic::dance_clip;
 use choreo_tween::Model;
 use std::path::Path;
 

@@ -6,9 +6,9 @@
 use choreo_eval::{evaluate, prepare_clip, Interpolation, Protocol};
 use choreo_motion::inbetween::Inbetween;
 use choreo_motion::load::{load_clip, LoadOptions};
+use choreo_motion::synthetic::dance_clip;
 use choreo_motion::{require_mocap, Clip};
 use choreo_tween::graph::{GraphOptions, MotionGraph};
-use choreo_tween::synthetic::dance_clip;
 use choreo_tween::{GraphTweenOptions, GraphTweener, TweenRequest};
 
 fn takes(dir: &std::path::Path, numbers: std::ops::RangeInclusive<u32>, fps: f64) -> Vec<Clip> {
