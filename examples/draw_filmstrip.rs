@@ -4,7 +4,8 @@
 //! `cargo run --example draw_filmstrip -- [PIECE] [OUT.png|OUT.svg]`
 //! (default: the first piece whose name contains "adagio", to `target/filmstrip.png`).
 
-use choreo_corpus::{expand_piece, load_corpus, DEFAULT_SEED};
+use choreo_corpus::vocabulary::load_corpus;
+use choreo_corpus::{expand_piece, DEFAULT_SEED};
 use choreo_render::filmstrip::{FilmPanel, Filmstrip};
 use choreo_render::stick::{StickPose, View};
 use std::path::PathBuf;

@@ -8,9 +8,10 @@ use anyhow::{Context, Result};
 use choreo_motion::load::{find_clip_files, LoadOptions};
 use choreo_motion::Clip;
 use choreo_tween::graph::EdgeKind;
+use choreo_tween::graph::MotionGraph;
 use choreo_tween::learn::{learn_with_progress, LearnOptions, LearnProgress};
+use choreo_tween::model::Model;
 use choreo_tween::stats::joint_stats;
-use choreo_tween::{Model, MotionGraph};
 use std::path::PathBuf;
 
 pub fn run(args: &CorpusArgs) -> Result<()> {
@@ -237,7 +238,7 @@ fn run_stats(args: &CorpusStatsArgs) -> Result<()> {
 }
 
 fn run_build(args: &CorpusBuildArgs) -> Result<()> {
-    let corpus = choreo_corpus::load_corpus(&args.folder)?;
+    let corpus = choreo_corpus::vocabulary::load_corpus(&args.folder)?;
     let files = choreo_corpus::bvh_files(&corpus, args.seed)?;
     let inputs = [
         args.folder.join(choreo_corpus::vocabulary::VOCABULARY_FILE),

@@ -10,7 +10,8 @@ use choreo_chaos::map::VariationMap;
 use choreo_chaos::{
     assemble, default_variation_ic, units_of, Mapping, System, UnitKind, Varier, Wrapping,
 };
-use choreo_corpus::{bvh_files, corpus_from_sources, DEFAULT_SEED};
+use choreo_corpus::vocabulary::corpus_from_sources;
+use choreo_corpus::{bvh_files, DEFAULT_SEED};
 use choreo_motion::bvh::{parse_bvh, read_bvh, write_bvh};
 use choreo_motion::load::find_clip_files;
 use choreo_motion::Clip;

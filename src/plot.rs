@@ -592,7 +592,7 @@ fn graph(args: PlotGraphArgs) -> Result<()> {
     if args.max_states < 2 {
         bail!("--max-states {}: expected at least 2", args.max_states);
     }
-    let model = choreo_tween::Model::load(&args.model)?;
+    let model = choreo_tween::model::Model::load(&args.model)?;
     let joint = model
         .joints
         .iter()

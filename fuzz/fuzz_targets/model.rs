@@ -5,7 +5,8 @@
 
 use choreo_motion::Pose;
 use choreo_tween::stats::joint_stats;
-use choreo_tween::{Model, TweenOptions, TweenRequest, Tweener};
+use choreo_tween::model::Model;
+use choreo_tween::{TweenOptions, TweenRequest, Tweener};
 use libfuzzer_sys::fuzz_target;
 use std::path::Path;
 

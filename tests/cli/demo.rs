@@ -183,9 +183,11 @@ fn demo_writes_every_file_smooths_the_boundaries_and_repeats_byte_for_byte() {
     }
     // And within the corpus's 99th percentile of per-frame change (from the model).
     let model_path = path("model.json");
-    let model =
-        choreo_tween::Model::from_json(&std::fs::read_to_string(&model_path).unwrap(), &model_path)
-            .unwrap();
+    let model = choreo_tween::model::Model::from_json(
+        &std::fs::read_to_string(&model_path).unwrap(),
+        &model_path,
+    )
+    .unwrap();
     let p99 = model.frame_change_p99 * raw.frame_time;
     assert!(
         largest_after <= p99,

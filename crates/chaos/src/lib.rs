@@ -29,18 +29,24 @@
 //! ```
 
 mod error;
-pub mod integrate;
+mod integrate;
 pub mod map;
-pub mod mapping;
+mod mapping;
 pub mod splice;
-pub mod system;
-pub mod units;
-pub mod variation;
+mod system;
+mod units;
+mod variation;
 
 pub use error::{ChaosError, Result};
-pub use integrate::{sample_trajectory, Integrator, Sampling};
+pub use integrate::{
+    sample_trajectory, Integrator, Sampling, DEFAULT_ESCAPE_RADIUS, DEFAULT_STEP,
+    DOPRI5_MAX_STEP_IN_H, DOPRI5_WINDOW_SAMPLES, DOPRI5_WINDOW_TIME,
+};
 pub use mapping::{nearest_brute_force, Mapping, Picker};
-pub use system::{DynamicalSystem, Lorenz, Rossler, System, SystemKind};
+pub use system::{
+    DynamicalSystem, Lorenz, Rossler, System, SystemKind, LORENZ_DEFAULT_DURATION,
+    ROSSLER_DEFAULT_DURATION,
+};
 pub use units::{
     angular_speed, assemble, assemble_with_root, segment_moves, units_of, Assembled,
     MoveSegmentation, UnitKind,

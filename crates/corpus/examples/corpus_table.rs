@@ -2,7 +2,8 @@
 //!
 //! `cargo run -p choreo-corpus --example corpus_table -- corpus/ballet`
 
-use choreo_corpus::{expand_corpus, load_corpus, posture_count, DEFAULT_SEED};
+use choreo_corpus::vocabulary::load_corpus;
+use choreo_corpus::{expand_corpus, posture_count, DEFAULT_SEED};
 use std::path::PathBuf;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {

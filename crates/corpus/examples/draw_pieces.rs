@@ -2,7 +2,8 @@
 //!
 //! `cargo run -p choreo-corpus --example draw_pieces -- corpus/ballet OUT_DIR [PIECE ...]`
 
-use choreo_corpus::{expand_piece, load_corpus, DEFAULT_SEED};
+use choreo_corpus::vocabulary::load_corpus;
+use choreo_corpus::{expand_piece, DEFAULT_SEED};
 use choreo_motion::global_positions;
 use plotters::prelude::*;
 use std::path::PathBuf;

@@ -2,7 +2,8 @@
 //! the pelvis; x = the dancer's left, z = forward), to check the vocabulary's numbers.
 
 use choreo_corpus::anatomy::quat_from_angles;
-use choreo_corpus::{ballet_skeleton, load_corpus};
+use choreo_corpus::skeleton::ballet_skeleton;
+use choreo_corpus::vocabulary::load_corpus;
 use choreo_motion::{forward_kinematics, Pose};
 use std::path::Path;
 

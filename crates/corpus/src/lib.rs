@@ -4,11 +4,13 @@
 //! postures of the legs, arms and torso as joint angles in degrees, and movements made
 //! of beats; and `pieces.toml`, short enchainements of steps with counts, sides and
 //! turns. [`expand_corpus`] turns each piece into a [`choreo_motion::Clip`] at 30 fps on
-//! [`ballet_skeleton`], with eased timing, planted feet that neither slide nor leave
+//! [`ballet_skeleton`](skeleton::ballet_skeleton), with eased timing, planted feet that neither slide nor leave
 //! the floor, jumps, turns, and a small seeded variability.
 //!
 //! ```
-//! use choreo_corpus::{ballet_skeleton, load_corpus, expand_piece, DEFAULT_SEED};
+//! use choreo_corpus::skeleton::ballet_skeleton;
+//! use choreo_corpus::vocabulary::load_corpus;
+//! use choreo_corpus::{expand_piece, DEFAULT_SEED};
 //! use std::path::Path;
 //!
 //! let folder = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../corpus/ballet");
@@ -20,7 +22,7 @@
 
 pub mod anatomy;
 mod error;
-pub mod expand;
+mod expand;
 pub mod skeleton;
 pub mod vocabulary;
 
@@ -29,5 +31,3 @@ pub use expand::{
     bvh_files, expand_corpus, expand_piece, posture_count, BvhFile, ExpandedPiece, DEFAULT_SEED,
     FPS, POSTURE_RATE,
 };
-pub use skeleton::ballet_skeleton;
-pub use vocabulary::{corpus_from_sources, load_corpus, Corpus};

@@ -4,7 +4,8 @@
 
 use choreo_corpus::anatomy::{range_margin, RANGES};
 use choreo_corpus::skeleton::{BALL_HEIGHT, LEGS};
-use choreo_corpus::{expand_corpus, load_corpus, posture_count, ExpandedPiece, DEFAULT_SEED};
+use choreo_corpus::vocabulary::load_corpus;
+use choreo_corpus::{expand_corpus, posture_count, ExpandedPiece, DEFAULT_SEED};
 use choreo_motion::forward_kinematics;
 use std::path::PathBuf;
 use std::sync::OnceLock;

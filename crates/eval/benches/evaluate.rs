@@ -3,7 +3,7 @@
 //! lengths. Loading and preparing the clips is outside the timings.
 
 use choreo_eval::{
-    evaluate_with, protocol::prepare_clip, CorpusStatistics, Interpolation, Protocol, ZeroVelocity,
+    evaluate_with, prepare_clip, CorpusStatistics, Interpolation, Protocol, ZeroVelocity,
 };
 use choreo_motion::load::{load_clip, LoadOptions};
 use choreo_motion::Clip;

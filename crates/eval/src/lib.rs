@@ -1,13 +1,13 @@
 //! choreo-eval: in-betweening measured under the LAFAN1 protocol (Harvey et al.
 //! 2020), adapted to our data.
 //!
-//! - [`protocol`]: windows of 10 context, n transition and 1 target frames every 40
+//! - [`Protocol`]: windows of 10 context, n transition and 1 target frames every 40
 //!   frames at 30 fps, each centred and turned to face +Z at its last context frame.
 //! - [`metrics`]: L2Q, L2P (z-scored with the training windows' statistics) and NPSS,
 //!   over the n transition frames after forward kinematics.
 //! - [`plausibility`]: foot skating, joint-range violations against the corpus, and
 //!   the jumps at the transition's two ends against the corpus's per-frame change.
-//! - [`method`]: the two baselines, zero-velocity and interpolation, and the
+//! - [`ZeroVelocity`] and [`Interpolation`]: the two baselines, and the
 //!   [`MethodRegistry`] that makes methods by name. Every method implements
 //!   [`choreo_motion::inbetween::Inbetween`]; this crate depends on none of them (the
 //!   binary registers choreo-tween's).
@@ -57,16 +57,21 @@
 
 pub mod dance;
 mod error;
-pub mod evaluate;
-pub mod method;
+mod evaluate;
+mod method;
 pub mod metrics;
 pub mod plausibility;
-pub mod protocol;
-pub mod report;
+mod protocol;
+mod report;
 pub mod variation;
 
 pub use error::{EvalError, Result};
 pub use evaluate::{evaluate, evaluate_with, CorpusStatistics};
 pub use method::{Interpolation, Learner, MethodRegistry, ZeroVelocity};
-pub use protocol::{prepare_clip, Protocol};
-pub use report::{MethodResult, ProtocolSummary, Report, TruthReference, LAFAN1_PUBLISHED};
+pub use protocol::{
+    extract_windows, facing, normalise_window, prepare_clip, ExtractedWindow, Normalisation,
+    Protocol,
+};
+pub use report::{
+    MethodResult, ProtocolSummary, Published, Report, TruthReference, LAFAN1_PUBLISHED,
+};

@@ -34,12 +34,12 @@
 //! # Ok::<(), choreo_studio::StudioError>(())
 //! ```
 
-pub mod error;
+mod error;
 pub mod http;
 pub mod roots;
 pub mod store;
 pub mod view;
-pub mod workshop;
+mod workshop;
 
 pub use error::{Result, StudioError};
 pub use workshop::*;

@@ -1,7 +1,7 @@
 //! choreo-tween: corpus-based in-betweening after MotionMind (Bradley and Stuart).
 //!
 //! [`learn`](learn::learn) turns corpus clips (reduced to the main joints) into a
-//! [`Model`]: per joint a quantizer (occupied cells of a grid on the log map, each
+//! [`Model`](model::Model): per joint a quantizer (occupied cells of a grid on the log map, each
 //! represented by the mean of its corpus rotations) and a transition graph (edges
 //! between the states of consecutive postures, weighted by `-ln P`), the body's Bayesian
 //! network (`P(child state | parent state)` along the skeleton tree from the pelvis),
@@ -41,7 +41,7 @@ pub mod corpus;
 mod error;
 pub mod graph;
 pub mod graph_search;
-pub mod graph_tween;
+mod graph_tween;
 pub mod learn;
 pub mod method;
 pub mod model;
@@ -50,10 +50,8 @@ pub mod seams;
 pub mod search;
 pub mod smooth;
 pub mod stats;
-pub mod tween;
+mod tween;
 
 pub use error::{Result, TweenError};
-pub use graph::MotionGraph;
-pub use graph_tween::{GraphTween, GraphTweenOptions, GraphTweener};
-pub use model::Model;
-pub use tween::{Tween, TweenOptions, TweenRequest, Tweener};
+pub use graph_tween::{Borrowed, GraphTween, GraphTweenOptions, GraphTweener, PathSource};
+pub use tween::{JointPath, JointProblem, Tween, TweenOptions, TweenRequest, Tweener};

@@ -3,8 +3,8 @@
 use choreo_motion::synthetic::dance_clip;
 use choreo_tween::learn::{learn, LearnOptions};
 use choreo_tween::model::Model;
-use choreo_tween::tween::{TweenOptions, TweenRequest, Tweener};
 use choreo_tween::TweenError;
+use choreo_tween::{TweenOptions, TweenRequest, Tweener};
 use std::path::Path;
 
 fn corpus() -> Vec<choreo_motion::Clip> {

@@ -3,7 +3,7 @@
 
 use choreo_motion::synthetic::dance_clip;
 use choreo_tween::learn::{learn, LearnOptions};
-use choreo_tween::Model;
+use choreo_tween::model::Model;
 use std::path::Path;
 
 fn learned_model_json() -> serde_json::Value {
