@@ -9,7 +9,7 @@
 //! from the state at the end of the last (a shorter request is cut from full windows).
 
 use crate::error::{require_finite, ChaosError, Result};
-use crate::system::DynamicalSystem;
+use crate::system::{DynamicalSystem, StateAxis};
 use ode_solvers::{Dopri5, Rk4, Vector3};
 use serde::{Deserialize, Serialize};
 
@@ -173,8 +173,11 @@ pub fn sample_trajectory(
     samples: usize,
 ) -> Result<Vec<[f64; 3]>> {
     sampling.validate()?;
-    for (axis, value) in ["x", "y", "z"].iter().zip(initial) {
-        require_finite(&format!("the initial condition's {axis}"), value)?;
+    for axis in StateAxis::ALL {
+        require_finite(
+            &format!("the initial condition's {}", axis.name()),
+            axis.of(&initial),
+        )?;
     }
     for (index, value) in system.params().iter().enumerate() {
         require_finite(

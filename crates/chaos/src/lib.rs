@@ -44,7 +44,7 @@ pub use integrate::{
 };
 pub use mapping::{nearest_brute_force, Mapping, Picker};
 pub use system::{
-    DynamicalSystem, Lorenz, Rossler, System, SystemKind, LORENZ_DEFAULT_DURATION,
+    DynamicalSystem, Lorenz, Rossler, StateAxis, System, SystemKind, LORENZ_DEFAULT_DURATION,
     ROSSLER_DEFAULT_DURATION,
 };
 pub use units::{

@@ -8,6 +8,7 @@
 //! variation from the reference's own initial condition replays the source exactly.
 
 use crate::error::{ChaosError, Result};
+use crate::system::StateAxis;
 use kiddo::{Eytzinger, FlatVec, KdTree, SquaredEuclidean};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -155,9 +156,13 @@ impl Picker {
             }
             Mapping::Dabby | Mapping::NearestX => {
                 let (firsts, groups) = group_by(labels.len(), |a, b| {
-                    canonical(labels[a][0]).total_cmp(&canonical(labels[b][0]))
+                    canonical(StateAxis::X.of(&labels[a]))
+                        .total_cmp(&canonical(StateAxis::X.of(&labels[b])))
                 });
-                let xs = firsts.iter().map(|&i| canonical(labels[i][0])).collect();
+                let xs = firsts
+                    .iter()
+                    .map(|&i| canonical(StateAxis::X.of(&labels[i])))
+                    .collect();
                 Index::SortedX { xs, groups }
             }
         };
@@ -214,7 +219,7 @@ impl Picker {
                 preferred,
             ),
             Index::SortedX { xs, groups } => {
-                let x = canonical(sample[0]);
+                let x = canonical(StateAxis::X.of(sample));
                 let ceiling = xs.partition_point(|&v| v < x);
                 let group = match self.mapping {
                     Mapping::Dabby => ceiling.min(xs.len() - 1),

@@ -3,6 +3,39 @@
 use crate::error::{require_finite, ChaosError, Result};
 use serde::{Deserialize, Serialize};
 
+/// One of a state's three variables `[x, y, z]`: the axis a mapping reads, an offset
+/// moves, or a figure draws.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum StateAxis {
+    X,
+    Y,
+    Z,
+}
+
+impl StateAxis {
+    /// The three, in a state's order.
+    pub const ALL: [StateAxis; 3] = [StateAxis::X, StateAxis::Y, StateAxis::Z];
+
+    /// The variable's place in a state `[x, y, z]`.
+    pub fn index(self) -> usize {
+        match self {
+            StateAxis::X => 0,
+            StateAxis::Y => 1,
+            StateAxis::Z => 2,
+        }
+    }
+
+    /// The variable's name: `"x"`, `"y"` or `"z"`.
+    pub fn name(self) -> &'static str {
+        ["x", "y", "z"][self.index()]
+    }
+
+    /// The variable's value in `state`.
+    pub fn of(self, state: &[f64; 3]) -> f64 {
+        state[self.index()]
+    }
+}
+
 /// A three-dimensional autonomous flow whose trajectories carry a variation.
 pub trait DynamicalSystem: Send + Sync {
     /// The system's name (`"lorenz"`, `"rossler"`).

@@ -4,7 +4,7 @@
 use crate::error::{require_finite, ChaosError, Result};
 use crate::integrate::{sample_trajectory, Sampling, DEFAULT_STEP};
 use crate::mapping::{Mapping, Picker};
-use crate::system::{DynamicalSystem, System};
+use crate::system::{DynamicalSystem, StateAxis, System};
 use serde::{Deserialize, Serialize};
 
 /// The default variation starts here relative to the reference: an x offset of
@@ -51,11 +51,9 @@ pub fn default_stride(system: &dyn DynamicalSystem, step: f64, units: usize) -> 
 /// The default variation initial condition for a reference one: x moved by
 /// [`DEFAULT_X_OFFSET`].
 pub fn default_variation_ic(reference_ic: [f64; 3]) -> [f64; 3] {
-    [
-        reference_ic[0] + DEFAULT_X_OFFSET,
-        reference_ic[1],
-        reference_ic[2],
-    ]
+    let mut ic = reference_ic;
+    ic[StateAxis::X.index()] += DEFAULT_X_OFFSET;
+    ic
 }
 
 /// The smallest and largest x offsets of [`spread_offsets`].

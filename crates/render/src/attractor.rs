@@ -2,33 +2,10 @@
 //! with the states that label the source's units coloured by their order.
 
 use crate::common::*;
-use choreo_chaos::{sample_trajectory, ChaosError, DynamicalSystem, Sampling, Varier};
+use choreo_chaos::{sample_trajectory, ChaosError, DynamicalSystem, Sampling, StateAxis, Varier};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, VPos};
-
-/// One of the three state variables, as a figure's axis.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum StateAxis {
-    X,
-    Y,
-    Z,
-}
-
-impl StateAxis {
-    /// The variable's place in a state `[x, y, z]`.
-    fn index(self) -> usize {
-        match self {
-            StateAxis::X => 0,
-            StateAxis::Y => 1,
-            StateAxis::Z => 2,
-        }
-    }
-
-    fn of(self, state: &[f64; 3]) -> f64 {
-        state[self.index()]
-    }
-}
 
 /// The most states of each trajectory [`AttractorFigure::of_variation`] draws.
 pub const MAX_TRAJECTORY_STATES: usize = 200_000;
@@ -70,7 +47,7 @@ impl AttractorFigure {
             variation,
             units,
             variation_samples: Vec::new(),
-            axis_names: ["x".into(), "y".into(), "z".into()],
+            axis_names: StateAxis::ALL.map(|axis| axis.name().into()),
             yaw: -0.95,
             pitch: 0.25,
             size: (1400, 1260),
@@ -232,7 +209,10 @@ impl AttractorFigure {
     fn draw_3d<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> FigureResult<DB> {
         // Chart axes: (state x, state z, state y), so the third state variable is up.
         let mut chart = ChartBuilder::on(area)
-            .caption(format!("3-D ({} up)", self.axis_names[2]), font(22.0))
+            .caption(
+                format!("3-D ({} up)", self.axis_names[StateAxis::Z.index()]),
+                font(22.0),
+            )
             .margin(16)
             .build_cartesian_3d(
                 self.axis_range(StateAxis::X),
