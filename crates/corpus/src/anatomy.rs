@@ -14,11 +14,11 @@
 //! The middle (Z) angle never reaches 90 degrees in the table below, so a rotation
 //! decomposes back into its three angles uniquely ([`angles_from_quat`]).
 
-use choreo_motion::quat::{euler_from_quat, quat_from_euler};
+use choreo_motion::quat::{euler_from_quat, quat_from_euler, Axis};
 use glam::DQuat;
 
 /// The composition order: X, then Z, then Y.
-pub const ORDER: [usize; 3] = [0, 2, 1];
+pub const ORDER: [Axis; 3] = [Axis::X, Axis::Z, Axis::Y];
 
 /// How one joint's angles map to rotations, and the range each angle keeps.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -141,7 +141,7 @@ pub fn root_quat(facing: f64, pelvis: Angles) -> DQuat {
 
 /// The root rotation's facing and tilt: `[flexion, side bend, facing]` (degrees).
 pub fn root_angles(q: DQuat) -> Angles {
-    let e = euler_from_quat([1, 0, 2], q, Some([0.0; 3]));
+    let e = euler_from_quat([Axis::Y, Axis::X, Axis::Z], q, Some([0.0; 3]));
     [e[1].to_degrees(), -e[2].to_degrees(), e[0].to_degrees()]
 }
 

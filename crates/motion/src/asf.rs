@@ -14,7 +14,7 @@
 use crate::bvh::{parse_number, read_text, MAX_MAGNITUDE};
 use crate::clip::{forward_kinematics, Clip, Pose};
 use crate::error::{MotionError, Result};
-use crate::quat;
+use crate::quat::{self, Axis};
 use crate::skeleton::{Channel, Joint, Skeleton};
 use glam::{DQuat, DVec3};
 use std::collections::HashMap;
@@ -77,12 +77,12 @@ impl Dof {
         matches!(self, Dof::Rx | Dof::Ry | Dof::Rz)
     }
 
-    /// 0 = X, 1 = Y, 2 = Z.
-    pub fn axis_index(self) -> usize {
+    /// The axis the degree of freedom moves or turns along.
+    pub fn axis(self) -> Axis {
         match self {
-            Dof::Tx | Dof::Rx => 0,
-            Dof::Ty | Dof::Ry => 1,
-            Dof::Tz | Dof::Rz => 2,
+            Dof::Tx | Dof::Rx => Axis::X,
+            Dof::Ty | Dof::Ry => Axis::Y,
+            Dof::Tz | Dof::Rz => Axis::Z,
         }
     }
 }
@@ -93,7 +93,7 @@ pub struct Root {
     /// The order of the six (or fewer) values on an AMC `root` line.
     pub order: Vec<Dof>,
     /// The order of the `orientation` rotations, first applied first.
-    pub axis_order: [usize; 3],
+    pub axis_order: [Axis; 3],
     /// The rest position, in file units.
     pub position: DVec3,
     /// The `orientation` angles by axis (X, Y, Z), in radians.
@@ -111,7 +111,7 @@ pub struct Bone {
     /// The `axis` angles by axis (X, Y, Z), in radians.
     pub axis: DVec3,
     /// The order of the `axis` rotations, first applied first.
-    pub axis_order: [usize; 3],
+    pub axis_order: [Axis; 3],
     /// The rotational degrees of freedom in AMC value order.
     pub dofs: Vec<Dof>,
     /// One `(min, max)` per dof, in radians (infinite where the file says `inf`).
@@ -148,7 +148,7 @@ pub struct Amc {
 
 /// Composes rotations about `axes` with `angles`, the first listed applied first
 /// (acting on column vectors: `XYZ` gives `Rz * Ry * Rx`).
-fn first_applied_first(axes: &[usize], angles: &[f64]) -> DQuat {
+fn first_applied_first(axes: &[Axis], angles: &[f64]) -> DQuat {
     axes.iter()
         .zip(angles)
         .fold(DQuat::IDENTITY, |q, (&axis, &angle)| {
@@ -156,8 +156,8 @@ fn first_applied_first(axes: &[usize], angles: &[f64]) -> DQuat {
         })
 }
 
-fn rotation_from_axis_angles(order: [usize; 3], angles: DVec3) -> DQuat {
-    let by_order = [angles[order[0]], angles[order[1]], angles[order[2]]];
+fn rotation_from_axis_angles(order: [Axis; 3], angles: DVec3) -> DQuat {
+    let by_order = order.map(|axis| angles[axis.index()]);
     first_applied_first(&order, &by_order)
 }
 
@@ -174,7 +174,7 @@ impl Bone {
 
     /// M: the rotation of one frame's values, in the bone's axis frame.
     pub fn motion_rotation(&self, values: &[f64]) -> DQuat {
-        let axes: Vec<usize> = self.dofs.iter().map(|d| d.axis_index()).collect();
+        let axes: Vec<Axis> = self.dofs.iter().map(|d| d.axis()).collect();
         first_applied_first(&axes, values)
     }
 }
@@ -191,10 +191,10 @@ impl Root {
         let mut angles = Vec::with_capacity(3);
         for (dof, &value) in self.order.iter().zip(values) {
             if dof.is_rotation() {
-                axes.push(dof.axis_index());
+                axes.push(dof.axis());
                 angles.push(value);
             } else {
-                position[dof.axis_index()] = value;
+                position[dof.axis().index()] = value;
             }
         }
         (position, first_applied_first(&axes, &angles))
@@ -367,16 +367,16 @@ fn content_lines(text: &str) -> impl Iterator<Item = (usize, &str)> {
     })
 }
 
-fn axis_order(token: &str) -> Option<[usize; 3]> {
-    let axes: Vec<usize> = token
+fn axis_order(token: &str) -> Option<[Axis; 3]> {
+    let axes: Vec<Axis> = token
         .chars()
         .map(|c| match c.to_ascii_uppercase() {
-            'X' => Some(0),
-            'Y' => Some(1),
-            'Z' => Some(2),
+            'X' => Some(Axis::X),
+            'Y' => Some(Axis::Y),
+            'Z' => Some(Axis::Z),
             _ => None,
         })
-        .collect::<Option<Vec<usize>>>()?;
+        .collect::<Option<Vec<Axis>>>()?;
     match axes[..] {
         [a, b, c] if a != b && b != c && a != c => Some([a, b, c]),
         _ => None,
@@ -422,7 +422,7 @@ struct BoneDraft {
     name: Option<String>,
     direction: Option<DVec3>,
     length: Option<f64>,
-    axis: Option<(DVec3, [usize; 3])>,
+    axis: Option<(DVec3, [Axis; 3])>,
     dofs: Vec<Dof>,
     limits: Vec<f64>,
     begin_line: usize,
@@ -457,7 +457,7 @@ impl AsfSection {
 fn unread_root() -> Root {
     Root {
         order: Vec::new(),
-        axis_order: [0, 1, 2],
+        axis_order: Axis::ALL,
         position: DVec3::ZERO,
         orientation: DVec3::ZERO,
     }

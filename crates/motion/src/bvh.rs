@@ -13,7 +13,7 @@
 
 use crate::clip::{Clip, Pose};
 use crate::error::{MotionError, Result};
-use crate::quat;
+use crate::quat::{self, Axis};
 use crate::skeleton::{Channel, Joint, Skeleton};
 use glam::{DQuat, DVec3};
 use std::collections::HashSet;
@@ -475,7 +475,7 @@ fn parse_frames(
 fn pose_from_values(skeleton: &Skeleton, values: &[f64], with_translations: bool) -> Pose {
     let mut pose = Pose::rest(skeleton);
     let mut cursor = 0;
-    let mut axes = [0usize; 3];
+    let mut axes = [Axis::X; 3];
     let mut angles = [0.0f64; 3];
     for (index, joint) in skeleton.joints().iter().enumerate() {
         let mut translation = joint.offset;
@@ -484,10 +484,10 @@ fn pose_from_values(skeleton: &Skeleton, values: &[f64], with_translations: bool
             let value = values[cursor];
             cursor += 1;
             if channel.is_position() {
-                translation[channel.axis_index()] = value;
+                translation[channel.axis().index()] = value;
             } else {
                 // The reader admits each channel once, so at most three rotations.
-                axes[rotation_count] = channel.axis_index();
+                axes[rotation_count] = channel.axis();
                 angles[rotation_count] = value.to_radians();
                 rotation_count += 1;
             }
@@ -537,9 +537,9 @@ pub fn write_bvh(clip: &Clip) -> String {
                 plans[joint_index].angles(pose.rotations[joint_index], &mut previous[joint_index]);
             for channel in &joint.channels {
                 let value = if channel.is_position() {
-                    translation[channel.axis_index()]
+                    translation[channel.axis().index()]
                 } else {
-                    angles[channel.axis_index()].to_degrees()
+                    angles[channel.axis().index()].to_degrees()
                 };
                 if !line.is_empty() {
                     line.push(' ');
@@ -556,13 +556,13 @@ pub fn write_bvh(clip: &Clip) -> String {
 /// How a joint's rotation becomes the angles of its rotation channels.
 struct RotationPlan {
     /// Three distinct axes: the joint's rotation axes in channel order, then the others.
-    order: [usize; 3],
+    order: [Axis; 3],
 }
 
 impl RotationPlan {
     fn new(joint: &Joint) -> RotationPlan {
-        let mut order: Vec<usize> = joint.rotation_order();
-        for axis in 0..3 {
+        let mut order: Vec<Axis> = joint.rotation_order();
+        for axis in Axis::ALL {
             if !order.contains(&axis) {
                 order.push(axis);
             }
@@ -578,7 +578,7 @@ impl RotationPlan {
         *previous = Some(in_order);
         let mut by_axis = [0.0; 3];
         for (axis, angle) in self.order.iter().zip(in_order) {
-            by_axis[*axis] = angle;
+            by_axis[axis.index()] = angle;
         }
         by_axis
     }
@@ -747,7 +747,10 @@ Frame Time: 0.0333333
         assert_eq!(clip.frame_time, 0.0333333);
         let names: Vec<&str> = clip.skeleton.joint_names();
         assert_eq!(names, ["hips", "knee", "spine", "head"]);
-        assert_eq!(clip.skeleton.joints()[1].rotation_order(), [1, 0, 2]);
+        assert_eq!(
+            clip.skeleton.joints()[1].rotation_order(),
+            [Axis::Y, Axis::X, Axis::Z]
+        );
         assert_eq!(
             clip.skeleton.joints()[1].end_site,
             Some(DVec3::new(0.0, -45.0, 0.0))
@@ -756,11 +759,11 @@ Frame Time: 0.0333333
         // Non-root position channels replace the offset.
         assert_eq!(clip.poses[1].translations[2], DVec3::new(0.5, 12.0, 0.25));
         let expected = quat::quat_from_euler(
-            &[2, 0, 1],
+            &quat::ZXY,
             &[10f64.to_radians(), 20f64.to_radians(), 30f64.to_radians()],
         );
         assert!(quat::angle_between(clip.poses[0].rotations[0], expected) < 1e-12);
-        let head = quat::axis_rotation(0, (-15f64).to_radians());
+        let head = quat::axis_rotation(Axis::X, (-15f64).to_radians());
         assert!(quat::angle_between(clip.poses[1].rotations[3], head) < 1e-12);
     }
 

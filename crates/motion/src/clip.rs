@@ -166,7 +166,7 @@ impl Clip {
     /// A joint's Euler angles (degrees) over the clip in its channel order
     /// ([`Joint::euler_order`](crate::Joint::euler_order)), one trace per axis, unwrapped
     /// as [`quat::unwrapped_euler_angles`] does.
-    pub fn euler_traces(&self, joint: usize) -> ([usize; 3], [Vec<f64>; 3]) {
+    pub fn euler_traces(&self, joint: usize) -> ([quat::Axis; 3], [Vec<f64>; 3]) {
         let order = self.skeleton.joints()[joint].euler_order();
         let mut traces: [Vec<f64>; 3] = Default::default();
         let rotations = self.poses.iter().map(|pose| pose.rotations[joint]);

@@ -3,6 +3,37 @@
 
 use glam::{DMat3, DQuat, DVec3};
 
+/// One of space's three axes: the axis of a rotation, of an Euler angle or of a
+/// channel, and a vector's component.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Axis {
+    X,
+    Y,
+    Z,
+}
+
+impl Axis {
+    /// The three, in a vector's order.
+    pub const ALL: [Axis; 3] = [Axis::X, Axis::Y, Axis::Z];
+
+    /// The axis's component in a vector: 0 = X, 1 = Y, 2 = Z.
+    pub fn index(self) -> usize {
+        match self {
+            Axis::X => 0,
+            Axis::Y => 1,
+            Axis::Z => 2,
+        }
+    }
+
+    /// `"X"`, `"Y"` or `"Z"`.
+    pub fn name(self) -> &'static str {
+        ["X", "Y", "Z"][self.index()]
+    }
+}
+
+/// The BVH convention's Euler order: Z, then X, then Y.
+pub const ZXY: [Axis; 3] = [Axis::Z, Axis::X, Axis::Y];
+
 /// Flips signs along a sequence so that each quaternion lies in the hemisphere of the
 /// one before it (`q` and `-q` are the same rotation; interpolation needs one sign).
 pub fn make_hemisphere_continuous(sequence: &mut [DQuat]) {
@@ -52,18 +83,18 @@ pub fn angle_between(a: DQuat, b: DQuat) -> f64 {
     4.0 * (a - b).length().atan2((a + b).length())
 }
 
-/// The rotation about axis 0 (X), 1 (Y) or 2 (Z) by `angle` radians.
-pub fn axis_rotation(axis: usize, angle: f64) -> DQuat {
+/// The rotation about `axis` by `angle` radians.
+pub fn axis_rotation(axis: Axis, angle: f64) -> DQuat {
     match axis {
-        0 => DQuat::from_rotation_x(angle),
-        1 => DQuat::from_rotation_y(angle),
-        _ => DQuat::from_rotation_z(angle),
+        Axis::X => DQuat::from_rotation_x(angle),
+        Axis::Y => DQuat::from_rotation_y(angle),
+        Axis::Z => DQuat::from_rotation_z(angle),
     }
 }
 
-/// Composes rotations about the given axes in order (intrinsic): `[2, 0, 1]` with
+/// Composes rotations about the given axes in order (intrinsic): [`ZXY`] with
 /// angles `[a, b, c]` is `Rz(a) * Rx(b) * Ry(c)`. Any number of axes, repeats allowed.
-pub fn quat_from_euler(order: &[usize], angles: &[f64]) -> DQuat {
+pub fn quat_from_euler(order: &[Axis], angles: &[f64]) -> DQuat {
     order
         .iter()
         .zip(angles)
@@ -76,8 +107,8 @@ pub fn quat_from_euler(order: &[usize], angles: &[f64]) -> DQuat {
 /// that [`quat_from_euler`] gives `q` back. Where there are several answers, the one
 /// nearest `previous` (angle by angle, with 2 pi unwrapping) is returned, so that a
 /// sequence of rotations gives continuous angles with no 360-degree flips.
-pub fn euler_from_quat(order: [usize; 3], q: DQuat, previous: Option<[f64; 3]>) -> [f64; 3] {
-    let [i, j, k] = order;
+pub fn euler_from_quat(order: [Axis; 3], q: DQuat, previous: Option<[f64; 3]>) -> [f64; 3] {
+    let [i, j, k] = order.map(Axis::index);
     let m = DMat3::from_quat(q.normalize());
     // Row-major access: element (row, column).
     let at = |row: usize, col: usize| m.col(col)[row];
@@ -92,7 +123,7 @@ pub fn euler_from_quat(order: [usize; 3], q: DQuat, previous: Option<[f64; 3]>) 
     } else {
         // Gimbal lock: only a combination of a and c is defined; keep c as before.
         c = previous.map_or(0.0, |p| p[2]);
-        let rest = DMat3::from_quat(q * axis_rotation(k, -c) * axis_rotation(j, -b));
+        let rest = DMat3::from_quat(q * axis_rotation(order[2], -c) * axis_rotation(order[1], -b));
         let rest_at = |row: usize, col: usize| rest.col(col)[row];
         a = (sign * rest_at(k, j)).atan2(rest_at(j, j));
     }
@@ -131,7 +162,7 @@ pub fn euler_from_quat(order: [usize; 3], q: DQuat, previous: Option<[f64; 3]>) 
 /// angle returns to its principal value in (-180, 180], so a trace never stays on a
 /// mirrored branch or winds up through a run of jumps.
 pub fn unwrapped_euler_angles(
-    order: [usize; 3],
+    order: [Axis; 3],
     rotations: impl IntoIterator<Item = DQuat>,
 ) -> Vec<[f64; 3]> {
     let mut previous: Option<[f64; 3]> = None;
@@ -166,7 +197,6 @@ mod tests {
 
     #[test]
     fn a_steady_turn_unwraps_and_a_jump_returns_to_the_principal_angles() {
-        const ZXY: [usize; 3] = [2, 0, 1];
         // Y turns steadily past 180 degrees: the trace keeps growing.
         let turn = (0..40).map(|i| DQuat::from_rotation_y((150.0 + i as f64).to_radians()));
         let angles = unwrapped_euler_angles(ZXY, turn);
@@ -190,13 +220,13 @@ mod tests {
         }
     }
 
-    const ORDERS: [[usize; 3]; 6] = [
-        [0, 1, 2],
-        [0, 2, 1],
-        [1, 0, 2],
-        [1, 2, 0],
-        [2, 0, 1],
-        [2, 1, 0],
+    const ORDERS: [[Axis; 3]; 6] = [
+        [Axis::X, Axis::Y, Axis::Z],
+        [Axis::X, Axis::Z, Axis::Y],
+        [Axis::Y, Axis::X, Axis::Z],
+        [Axis::Y, Axis::Z, Axis::X],
+        ZXY,
+        [Axis::Z, Axis::Y, Axis::X],
     ];
 
     #[test]
@@ -217,7 +247,7 @@ mod tests {
 
     #[test]
     fn zxy_matches_glam_intrinsic() {
-        let q = quat_from_euler(&[2, 0, 1], &[0.1, 0.2, 0.3]);
+        let q = quat_from_euler(&ZXY, &[0.1, 0.2, 0.3]);
         let g = DQuat::from_euler(glam::EulerRot::ZXY, 0.1, 0.2, 0.3);
         assert!(angle_between(q, g) < 1e-12);
     }
@@ -234,7 +264,7 @@ mod tests {
     #[test]
     fn continuity_avoids_flips() {
         // A rotation about Y sweeping past 180 degrees gives angles that keep growing.
-        let order = [2, 0, 1];
+        let order = ZXY;
         let mut previous = None;
         for step in 0..100 {
             let angle = step as f64 * 0.05;

@@ -1,6 +1,7 @@
 //! Skeletons: a tree of joints, each with an offset from its parent and the BVH
 //! channels that animate it.
 
+use crate::quat::{self, Axis};
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
@@ -52,12 +53,12 @@ impl Channel {
         !self.is_rotation()
     }
 
-    /// The unit axis of the channel: 0 = X, 1 = Y, 2 = Z.
-    pub fn axis_index(self) -> usize {
+    /// The axis the channel moves or turns along.
+    pub fn axis(self) -> Axis {
         match self {
-            Channel::Xposition | Channel::Xrotation => 0,
-            Channel::Yposition | Channel::Yrotation => 1,
-            Channel::Zposition | Channel::Zrotation => 2,
+            Channel::Xposition | Channel::Xrotation => Axis::X,
+            Channel::Yposition | Channel::Yrotation => Axis::Y,
+            Channel::Zposition | Channel::Zrotation => Axis::Z,
         }
     }
 }
@@ -82,21 +83,21 @@ impl Joint {
         self.channels.iter().any(|c| c.is_position())
     }
 
-    /// The rotation channels in order, as axis indices (0 = X, 1 = Y, 2 = Z).
-    pub fn rotation_order(&self) -> Vec<usize> {
+    /// The axes of the rotation channels, in order.
+    pub fn rotation_order(&self) -> Vec<Axis> {
         self.channels
             .iter()
             .filter(|c| c.is_rotation())
-            .map(|c| c.axis_index())
+            .map(|c| c.axis())
             .collect()
     }
 
-    /// The order of the joint's three rotation channels as axis indices, or Z, X, Y
-    /// (the BVH convention) when it has not three distinct ones.
-    pub fn euler_order(&self) -> [usize; 3] {
+    /// The axes of the joint's three rotation channels in order, or Z, X, Y (the BVH
+    /// convention, [`quat::ZXY`](crate::quat::ZXY)) when it has not three distinct ones.
+    pub fn euler_order(&self) -> [Axis; 3] {
         match self.rotation_order()[..] {
             [a, b, c] if a != b && b != c && a != c => [a, b, c],
-            _ => [2, 0, 1],
+            _ => quat::ZXY,
         }
     }
 }

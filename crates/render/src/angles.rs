@@ -24,13 +24,12 @@ impl AngleCurve {
     /// A joint's three Euler-angle curves of one clip (unwrapped, in the joint's own
     /// channel order), labelled by axis and drawn as `kind`.
     pub fn euler(clip: &Clip, joint: usize, kind: CurveKind) -> Vec<AngleCurve> {
-        const AXES: [&str; 3] = ["X", "Y", "Z"];
         let (order, traces) = clip.euler_traces(joint);
         traces
             .into_iter()
             .enumerate()
             .map(|(k, degrees)| AngleCurve {
-                label: format!("{} rotation", AXES[order[k]]),
+                label: format!("{} rotation", order[k].name()),
                 degrees,
                 colour: k,
                 kind,

@@ -82,7 +82,7 @@ fn random_clip(skeleton: Skeleton, frames: usize, constant: &[&str], seed: u64) 
                         1.2 * (p[1] + t * p[4]).sin(),
                         1.2 * (p[2] + t * p[5]).sin(),
                     ];
-                    quat::quat_from_euler(&[2, 0, 1], &angles)
+                    quat::quat_from_euler(&quat::ZXY, &angles)
                 })
                 .collect();
             Pose {
