@@ -260,13 +260,7 @@ impl Figure for AnimationFrame<'_> {
     fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> FigureResult<DB> {
         let a = self.animation;
         let (width, height) = area.dim_in_pixel();
-        draw_text(
-            area,
-            &a.title,
-            (width as i32 / 2, TITLE as i32 / 2),
-            &bold(22.0),
-            (HPos::Center, VPos::Center),
-        )?;
+        draw_title(area, &a.title, 22.0, TITLE)?;
         for (c, clip) in a.clips.iter().enumerate() {
             let x0 = (c as u32 * a.panel.0) as i32;
             let panel = area.clone().shrink((x0, TITLE as i32), a.panel);

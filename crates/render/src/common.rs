@@ -367,6 +367,23 @@ pub(crate) fn draw_text<DB: DrawingBackend>(
     ))
 }
 
+/// Draws a figure title in bold `size`, centred in the top band `band` pixels high.
+pub(crate) fn draw_title<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    title: &str,
+    size: f64,
+    band: u32,
+) -> FigureResult<DB> {
+    let (width, _) = area.dim_in_pixel();
+    draw_text(
+        area,
+        title,
+        (width as i32 / 2, (band / 2) as i32),
+        &bold(size),
+        (HPos::Center, VPos::Center),
+    )
+}
+
 /// Draws a figure title centred at the top and returns the area below it.
 pub(crate) fn titled<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
@@ -376,15 +393,8 @@ pub(crate) fn titled<DB: DrawingBackend>(
     if title.is_empty() {
         return Ok(area.clone());
     }
-    let (width, _) = area.dim_in_pixel();
     let band = (size * 1.9).round() as u32;
-    draw_text(
-        area,
-        title,
-        (width as i32 / 2, (band / 2) as i32),
-        &bold(size),
-        (HPos::Center, VPos::Center),
-    )?;
+    draw_title(area, title, size, band)?;
     Ok(area.margin(band, 0, 0, 0))
 }
 

@@ -279,13 +279,7 @@ impl Figure for Filmstrip {
 
     fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> FigureResult<DB> {
         let (width, height) = area.dim_in_pixel();
-        draw_text(
-            area,
-            &self.title,
-            (width as i32 / 2, TITLE as i32 / 2),
-            &bold(26.0),
-            (HPos::Center, VPos::Center),
-        )?;
+        draw_title(area, &self.title, 26.0, TITLE)?;
         let scale = self.scale();
         let placements = self.placements();
         let (pw, ph) = (self.panel.0 as i32, self.panel.1 as i32);

@@ -689,13 +689,7 @@ impl Figure for PoseFigure {
 
     fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> FigureResult<DB> {
         let (width, height) = area.dim_in_pixel();
-        draw_text(
-            area,
-            &self.title,
-            (width as i32 / 2, POSE_TITLE as i32 / 2),
-            &bold(26.0),
-            (HPos::Center, VPos::Center),
-        )?;
+        draw_title(area, &self.title, 26.0, POSE_TITLE)?;
         let scales = self.scales();
         for (v, scale) in scales.iter().enumerate() {
             let x0 = (v as u32 * self.panel.0) as i32;
