@@ -7,6 +7,19 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, VPos};
 
+/// The most states of one trajectory a panel draws (every stride-th state).
+const MAX_DRAWN_STATES: usize = 20_000;
+
+/// The trajectories' lines: light tints of the reference's and the variation's colours.
+const REFERENCE_LINE: RGBColor = RGBColor(175, 175, 175);
+const VARIATION_LINE: RGBColor = RGBColor(236, 178, 51);
+
+/// At most [`MAX_DRAWN_STATES`] of `points`, evenly strided from the first.
+fn thinned(points: &[[f64; 3]]) -> impl Iterator<Item = &[f64; 3]> {
+    let stride = points.len().div_ceil(MAX_DRAWN_STATES).max(1);
+    points.iter().step_by(stride)
+}
+
 /// The most states of each trajectory [`AttractorFigure::of_variation`] draws.
 pub const MAX_TRAJECTORY_STATES: usize = 200_000;
 
@@ -165,20 +178,17 @@ impl AttractorFigure {
             .y_labels(6)
             .draw()?;
         let thin = |points: &[[f64; 3]]| {
-            let stride = points.len().div_ceil(20_000).max(1);
-            points
-                .iter()
-                .step_by(stride)
+            thinned(points)
                 .map(|p| (a.of(p), b.of(p)))
                 .collect::<Vec<_>>()
         };
         chart.draw_series(LineSeries::new(
             thin(&self.reference),
-            RGBColor(175, 175, 175).stroke_width(1),
+            REFERENCE_LINE.stroke_width(1),
         ))?;
         chart.draw_series(LineSeries::new(
             thin(&self.variation),
-            RGBColor(236, 178, 51).stroke_width(1),
+            VARIATION_LINE.stroke_width(1),
         ))?;
         chart.draw_series(
             self.variation_samples
@@ -236,20 +246,17 @@ impl AttractorFigure {
             .z_formatter(&|v| tick(*v))
             .draw()?;
         let thin = |points: &[[f64; 3]]| {
-            let stride = points.len().div_ceil(20_000).max(1);
-            points
-                .iter()
-                .step_by(stride)
+            thinned(points)
                 .map(|p| (StateAxis::X.of(p), StateAxis::Z.of(p), StateAxis::Y.of(p)))
                 .collect::<Vec<_>>()
         };
         chart.draw_series(LineSeries::new(
             thin(&self.reference),
-            RGBColor(175, 175, 175).stroke_width(1),
+            REFERENCE_LINE.stroke_width(1),
         ))?;
         chart.draw_series(LineSeries::new(
             thin(&self.variation),
-            RGBColor(236, 178, 51).stroke_width(1),
+            VARIATION_LINE.stroke_width(1),
         ))?;
         chart.draw_series(self.units.iter().map(|u| {
             Circle::new(
