@@ -105,14 +105,17 @@ struct Node<S> {
     expanded: bool,
 }
 
+/// An entry of an ordered node list: (key, deeper first, node id).
+type Entry = (Key, Reverse<usize>, usize);
+
 struct Sma<S> {
     nodes: Vec<Option<Node<S>>>,
     free: Vec<usize>,
     live: usize,
     /// Candidates for expansion: (key, deeper first, id).
-    open: BTreeSet<(Key, Reverse<usize>, usize)>,
+    open: BTreeSet<Entry>,
     /// Leaves, for forgetting: the last is the highest f, shallowest.
-    leaves: BTreeSet<(Key, Reverse<usize>, usize)>,
+    leaves: BTreeSet<Entry>,
     /// Live nodes by state, with the best g among them.
     by_state: HashMap<S, Vec<usize>>,
 }
@@ -133,30 +136,30 @@ impl<S: Copy + Eq + Hash> Sma<S> {
             None
         }
     }
-    fn unlist(&mut self, id: usize) {
+    /// Node `id`'s entries in the open list and among the leaves, where it belongs.
+    fn entries(&self, id: usize) -> (Option<Entry>, Option<Entry>) {
         let node = self.node(id);
-        let depth = node.depth;
-        let open_key = Self::open_key(node);
-        let leaf = node.children.is_empty();
-        let f = node.f;
-        if let Some(key) = open_key {
-            self.open.remove(&(key, Reverse(depth), id));
+        let depth = Reverse(node.depth);
+        let open = Self::open_key(node).map(|key| (key, depth, id));
+        let leaf = node.children.is_empty().then_some((Key(node.f), depth, id));
+        (open, leaf)
+    }
+    fn unlist(&mut self, id: usize) {
+        let (open, leaf) = self.entries(id);
+        if let Some(entry) = open {
+            self.open.remove(&entry);
         }
-        if leaf {
-            self.leaves.remove(&(Key(f), Reverse(depth), id));
+        if let Some(entry) = leaf {
+            self.leaves.remove(&entry);
         }
     }
     fn list(&mut self, id: usize) {
-        let node = self.node(id);
-        let depth = node.depth;
-        let open_key = Self::open_key(node);
-        let leaf = node.children.is_empty();
-        let f = node.f;
-        if let Some(key) = open_key {
-            self.open.insert((key, Reverse(depth), id));
+        let (open, leaf) = self.entries(id);
+        if let Some(entry) = open {
+            self.open.insert(entry);
         }
-        if leaf {
-            self.leaves.insert((Key(f), Reverse(depth), id));
+        if let Some(entry) = leaf {
+            self.leaves.insert(entry);
         }
     }
     fn insert(&mut self, node: Node<S>) -> usize {
