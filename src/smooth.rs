@@ -81,6 +81,22 @@ pub struct Smoothed {
 /// main-joint clip is written instead. CMU takes (two neck joints) move by 0.004.
 const RESTORE_TOLERANCE: f64 = 1e-2;
 
+/// `clip` smoothed at `boundaries` with a model from `corpus` when `smooth` (the
+/// `--smooth` of vary and splice) asks for it ([`smooth_with_corpus`]), else `clip`.
+pub fn smooth_if_asked(
+    smooth: bool,
+    clip: Clip,
+    corpus: &[PathBuf],
+    options: &LoadOptions,
+    boundaries: &[usize],
+    method: crate::cli::TweenMethodName,
+) -> Result<Clip> {
+    if !smooth {
+        return Ok(clip);
+    }
+    Ok(smooth_with_corpus(&clip, corpus, options, Some(boundaries), None, method)?.clip)
+}
+
 /// Reduces `clip` to the main joints, smooths it at `boundaries` (or the detected ones)
 /// with a model from `corpus`, prints the summary, and puts the result back on the
 /// input's skeleton where the main joints then stay where the smoothing put them.

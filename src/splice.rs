@@ -64,19 +64,14 @@ pub fn run(args: &SpliceArgs) -> Result<()> {
         spliced.boundary_frames.len(),
         spliced.boundary_frames
     );
-    let output_clip = if args.smooth {
-        crate::smooth::smooth_with_corpus(
-            &spliced.clip,
-            &args.corpus,
-            &options,
-            Some(&spliced.boundary_frames),
-            None,
-            args.tweening.method,
-        )?
-        .clip
-    } else {
-        spliced.clip
-    };
+    let output_clip = crate::smooth::smooth_if_asked(
+        args.smooth,
+        spliced.clip,
+        &args.corpus,
+        &options,
+        &spliced.boundary_frames,
+        args.tweening.method,
+    )?;
     write_atomically(&args.output, write_bvh(&output_clip).as_bytes())?;
     if let Some(path) = &args.map {
         let clips: Vec<String> = files.iter().map(|f| f.display().to_string()).collect();

@@ -144,19 +144,14 @@ pub fn run(args: &VaryArgs) -> Result<()> {
     for ((ic, bvh_path), map_path) in ics.iter().copied().zip(&bvh_paths).zip(&map_paths) {
         let variation = varier.vary(ic, length)?;
         let assembled = assemble_with_root(&clip, &units, &variation, args.root.path)?;
-        let output_clip = if args.smooth {
-            crate::smooth::smooth_with_corpus(
-                &assembled.clip,
-                &args.corpus,
-                &options,
-                Some(&assembled.boundary_frames),
-                None,
-                args.tweening.method,
-            )?
-            .clip
-        } else {
-            assembled.clip
-        };
+        let output_clip = crate::smooth::smooth_if_asked(
+            args.smooth,
+            assembled.clip,
+            &args.corpus,
+            &options,
+            &assembled.boundary_frames,
+            args.tweening.method,
+        )?;
 
         if let Some(path) = bvh_path {
             write_atomically(path, write_bvh(&output_clip).as_bytes())?;
