@@ -22,33 +22,12 @@
 //! ```
 //! use choreo_eval::{evaluate, Interpolation, Protocol, ZeroVelocity};
 //! use choreo_motion::inbetween::Inbetween;
-//! use choreo_motion::{Channel, Clip, Joint, Pose, Skeleton};
-//! use glam::{DQuat, DVec3};
+//! use choreo_motion::synthetic::walking_clip;
 //!
-//! // A root and a swinging limb, 200 frames at 30 fps.
-//! let joint = |name: &str, parent, offset| Joint {
-//!     name: String::from(name), parent, offset, end_site: None,
-//!     channels: vec![Channel::Xposition, Channel::Yposition, Channel::Zposition,
-//!                    Channel::Zrotation, Channel::Xrotation, Channel::Yrotation],
-//! };
-//! let skeleton = Skeleton::new(vec![
-//!     joint("pelvis", None, DVec3::new(0.0, 90.0, 0.0)),
-//!     joint("l_hip", Some(0), DVec3::new(10.0, 0.0, 0.0)),
-//!     joint("l_knee", Some(1), DVec3::new(0.0, -45.0, 0.0)),
-//! ]).unwrap();
-//! let clip = |phase: f64| Clip {
-//!     name: format!("swing {phase}"),
-//!     skeleton: skeleton.clone(),
-//!     frame_time: 1.0 / 30.0,
-//!     poses: (0..200).map(|t| {
-//!         let mut pose = Pose::rest(&skeleton);
-//!         pose.root_position.z = 1.5 * t as f64;
-//!         pose.rotations[1] = DQuat::from_rotation_x((0.2 * t as f64 + phase).sin());
-//!         pose
-//!     }).collect(),
-//! };
+//! // The synthetic humanoid walking 200 frames at 30 fps: corpus and test on two headings.
+//! let (corpus, test) = ([walking_clip(200, 0.0)], [walking_clip(200, 1.0)]);
 //! let methods: [&dyn Inbetween; 2] = [&ZeroVelocity, &Interpolation];
-//! let report = evaluate(&methods, &[clip(0.0)], &[clip(1.0)], &Protocol::default()).unwrap();
+//! let report = evaluate(&methods, &corpus, &test, &Protocol::default()).unwrap();
 //! let zero = report.result("zero", 30).unwrap();
 //! let interp = report.result("interp", 30).unwrap();
 //! assert!(zero.l2p.unwrap() > interp.l2p.unwrap());

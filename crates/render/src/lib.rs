@@ -9,19 +9,11 @@
 //! job, so that the binary can write atomically and never onto an input.
 //!
 //! ```
-//! use choreo_motion::{Channel, Joint, Pose, Skeleton};
+//! use choreo_motion::{synthetic, Pose};
 //! use choreo_render::stick::{PoseFigure, StickPose, View};
 //! use choreo_render::{render, render_rgb, Format};
-//! use glam::DVec3;
 //!
-//! let joint = |name: &str, parent, offset| Joint {
-//!     name: name.into(), parent, offset, channels: vec![Channel::Zrotation], end_site: None,
-//! };
-//! let skeleton = Skeleton::new(vec![
-//!     joint("pelvis", None, DVec3::new(0.0, 90.0, 0.0)),
-//!     joint("l_knee", Some(0), DVec3::new(10.0, -45.0, 0.0)),
-//!     joint("r_knee", Some(0), DVec3::new(-10.0, -45.0, 0.0)),
-//! ]).unwrap();
+//! let skeleton = synthetic::skeleton();
 //! let pose = StickPose::from_pose(&skeleton, &Pose::rest(&skeleton));
 //! let figure = PoseFigure::new("rest pose", pose, vec![View::FRONT, View::SIDE]);
 //! let png = render(&figure, Format::Png).unwrap();
