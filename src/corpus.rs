@@ -22,7 +22,7 @@ pub fn run(args: &CorpusArgs) -> Result<()> {
     }
 }
 
-pub use choreo_tween::corpus::{graph_from, load_reduced, Tweening};
+use choreo_tween::corpus::{graph_from, load_reduced, Tweening};
 
 /// A model from a `--corpus` argument (choreo_tween::corpus::model_from), with a bar on
 /// standard error while it learns when `progress` is true.
