@@ -734,7 +734,7 @@ mod tests {
     #[test]
     fn distances_to_sums_as_distance_does() {
         let corpus: Vec<_> = (0..2)
-            .map(|v| crate::synthetic::dance_clip(v, 23, 30.0))
+            .map(|v| choreo_motion::synthetic::dance_clip(v, 23, 30.0))
             .collect();
         let graph = MotionGraph::learn(&corpus, &GraphOptions::default()).unwrap();
         let features = graph.features();
