@@ -38,8 +38,8 @@ pub const FEATURE_DIMS: usize = POSE_DIMS + VELOCITY_JOINTS.len() * 3 + 3 + 1;
 /// low-dimensional enough for a kd-tree; candidates are re-ranked on the whole feature).
 const KEY_DIMS: usize = 16;
 /// Keys per kd-tree leaf: 16 rather than kiddo's default of 32, which, in 16
-/// dimensions, scans more keys per query (learning the Bandai Namco graph took about a
-/// tenth more CPU time).
+/// dimensions, scans more keys per query (16 learned the Bandai Namco graph faster in
+/// every A/B run; the tree and its answers are the same otherwise).
 const KEY_LEAF: usize = 16;
 /// The kd-tree of the transition targets' keys.
 type KeyTree = kiddo::kd_tree::KdTree<
