@@ -317,7 +317,10 @@ fn in_chunks_in_parallel<R: Send>(
         run()
     } else {
         std::thread::scope(|scope| {
-            let helpers: Vec<_> = (1..threads).map(|_| scope.spawn(run)).collect();
+            // A thread the system refuses leaves its chunks to the others.
+            let helpers: Vec<_> = (1..threads)
+                .filter_map(|_| std::thread::Builder::new().spawn_scoped(scope, run).ok())
+                .collect();
             let mut done = run();
             for helper in helpers {
                 done.extend(
