@@ -294,9 +294,7 @@ impl GraphTweener {
                 *q = slerp(*qb, align_to(*q, *qb), w);
             }
         }
-        for pose in motion.iter_mut() {
-            self.clamp_to_range(pose, &a, b);
-        }
+        self.clamp_motion(&mut motion, &a, b);
         if self.options.foot_ik {
             let positions: Vec<Vec<DVec3>> = motion
                 .iter()
@@ -324,6 +322,9 @@ impl GraphTweener {
                 self.add_low_slow_feet(&positions, thresholds, &mut contacts);
             }
             self.hold_feet(&mut motion, &contacts, ramp);
+            // The IK bends hips and knees: back into the range (the feet move by
+            // what the clamp takes off, where the IK left a joint outside it).
+            self.clamp_motion(&mut motion, &a, b);
         }
         let mut poses = resample(&motion, frames + 2);
         poses[0] = a.clone();
@@ -518,6 +519,15 @@ impl GraphTweener {
             }
         }
         motion
+    }
+
+    /// Clamps every frame into the corpus's joint ranges, each widened to include A's
+    /// and B's values (the tween leaves an unusual A and reaches an unusual B without
+    /// a jump).
+    fn clamp_motion(&self, motion: &mut [Pose], a: &Pose, b: &Pose) {
+        for pose in motion {
+            self.clamp_to_range(pose, a, b);
+        }
     }
 
     /// Clamps every joint's log-map components (the root's tilt) into the corpus's

@@ -6,10 +6,12 @@
 use choreo_eval::{evaluate, prepare_clip, Interpolation, Protocol};
 use choreo_motion::inbetween::Inbetween;
 use choreo_motion::load::{load_clip, LoadOptions};
+use choreo_motion::quat::log_map;
 use choreo_motion::{require_mocap, Clip};
 use choreo_tween::graph::{GraphOptions, MotionGraph};
 use choreo_tween::synthetic::dance_clip;
 use choreo_tween::{GraphTweenOptions, GraphTweener, TweenRequest};
+use glam::DVec3;
 
 fn takes(dir: &std::path::Path, numbers: std::ops::RangeInclusive<u32>, fps: f64) -> Vec<Clip> {
     let options = LoadOptions {
@@ -162,4 +164,46 @@ fn the_output_changes_when_the_corpus_does() {
         "{:?}",
         one.borrowed
     );
+}
+
+#[test]
+fn every_joint_stays_in_the_corpus_range_widened_to_a_and_b_after_the_foot_ik() {
+    let dir = require_mocap!();
+    let corpus = takes(&dir, 2..=10, 120.0);
+    let test = takes(&dir, 11..=14, 120.0);
+    let graph = MotionGraph::learn(&corpus, &GraphOptions::default()).unwrap();
+    let (lower, upper) = (graph.range_min.clone(), graph.range_max.clone());
+    let tweener = GraphTweener::new(graph, GraphTweenOptions::default());
+    let mut planted = 0;
+    for take in &test {
+        // 30 frames at the graph's own 30 fps: the output is the solved frames.
+        for a in (20..take.frames() - 40).step_by(40) {
+            let (pa, pb) = (&take.poses[a], &take.poses[a + 31]);
+            let tween = tweener
+                .tween(&TweenRequest {
+                    skeleton: &take.skeleton,
+                    frame_time: take.frame_time,
+                    context: &take.poses[a - 9..=a],
+                    target: pb,
+                    frames: Some(30),
+                    sample_seed: None,
+                })
+                .unwrap();
+            planted += tween.poses.len();
+            for pose in &tween.poses {
+                for j in 1..pose.rotations.len() {
+                    let (va, vb) = (log_map(pa.rotations[j]), log_map(pb.rotations[j]));
+                    let lo = lower[j].min(va).min(vb) - DVec3::splat(1e-6);
+                    let hi = upper[j].max(va).max(vb) + DVec3::splat(1e-6);
+                    let v = log_map(pose.rotations[j]);
+                    assert!(
+                        v.cmpge(lo).all() && v.cmple(hi).all(),
+                        "{} frame {a}, joint {j}: {v} outside {lo}..{hi}",
+                        take.name
+                    );
+                }
+            }
+        }
+    }
+    assert!(planted > 300, "{planted} frames judged");
 }
