@@ -1,0 +1,240 @@
+//! Cross-validates tween settings on a training corpus only (never the test split):
+//! leave-one-take-out, or with `FOLDS=K` K folds of the Bandai Namco styles (the third
+//! `_` field of each file name, styles dealt round-robin), each held-out fold measured
+//! by the harness against the rest, ratios to interpolation pooled over the windows.
+//! The numbers of `docs/algorithms.md` ("This session (tweenq)") come from it.
+//!
+//! ```text
+//! cargo run --release --example cross_validate_tween -- loto FILE,FILE,... 5,15,30 SPEC...
+//! cargo run --release --example cross_validate_tween -- CORPUS,... TEST,... 30 SPEC...
+//! ```
+//!
+//! A SPEC is `mg` (motion-graph) or `hermite`, then `:key=value` settings (`w` path
+//! weight, `ik` 0/1, `short`, `blend`, `cblend` contact blend, `outc` 0/1, `end`,
+//! `start`, `gain` hermite's velocity gain), `:rootlerp` (the root on the straight line
+//! from A to B) or `:tau=S` (the root's context velocity decaying over S seconds).
+use choreo_eval::{evaluate, prepare_clip, Interpolation, Protocol};
+use choreo_motion::inbetween::{Inbetween, InbetweenError, Window};
+use choreo_motion::load::{load_clip, LoadOptions};
+use choreo_motion::{Clip, Pose};
+use choreo_tween::graph::{GraphOptions, MotionGraph};
+use choreo_tween::graph_tween::{GraphTweenOptions, GraphTweener};
+use choreo_tween::learn::{learn, LearnOptions};
+use choreo_tween::{TweenOptions, Tweener};
+use std::path::PathBuf;
+
+fn prepared(list: &str, protocol: &Protocol) -> Vec<Clip> {
+    let options = LoadOptions {
+        asf: None,
+        amc_fps: 120.0,
+    };
+    list.split(',')
+        .map(|p| prepare_clip(&load_clip(&PathBuf::from(p), &options).unwrap(), protocol).unwrap())
+        .collect()
+}
+
+struct Variant {
+    name: String,
+    inner: Box<dyn Inbetween>,
+    root_lerp: bool,
+    tau: Option<f64>,
+}
+
+impl Inbetween for Variant {
+    fn name(&self) -> &str {
+        &self.name
+    }
+    fn inbetween(&self, window: &Window) -> Result<Vec<Pose>, InbetweenError> {
+        let mut poses = self.inner.inbetween(window)?;
+        if self.root_lerp {
+            let a = window.context.last().unwrap().root_position;
+            let b = window.target.root_position;
+            let n = poses.len();
+            for (k, p) in poses.iter_mut().enumerate() {
+                p.root_position = a.lerp(b, (k + 1) as f64 / (n + 1) as f64);
+            }
+        }
+        if let Some(tau) = self.tau {
+            let c = window.context;
+            let a = c[c.len() - 1].root_position;
+            let prev = c[c.len() - 2].root_position;
+            let b = window.target.root_position;
+            let n = poses.len();
+            let ft = window.frame_time;
+            let total = (n + 1) as f64 * ft;
+            let v = (a - prev) / ft;
+            let chord = (b - a) / total;
+            for (k, p) in poses.iter_mut().enumerate() {
+                let t = (k + 1) as f64 * ft;
+                let u = t / total;
+                let h = tau * (1.0 - (-t / tau).exp()) * (1.0 - u);
+                p.root_position = a.lerp(b, u) + (v - chord) * h;
+            }
+        }
+        Ok(poses)
+    }
+}
+
+fn methods(corpus: &[Clip], specs: &[String]) -> Vec<Box<dyn Inbetween>> {
+    let graph = MotionGraph::learn(corpus, &GraphOptions::default()).unwrap();
+    let mut methods: Vec<Box<dyn Inbetween>> = vec![Box::new(Interpolation)];
+    for spec in specs {
+        let mut parts = spec.split(':');
+        let base = parts.next().unwrap();
+        let mut root_lerp = false;
+        let mut tau = None;
+        let mut g = GraphTweenOptions::default();
+        let mut t = TweenOptions::default();
+        for setting in parts {
+            if setting == "rootlerp" {
+                root_lerp = true;
+                continue;
+            }
+            let (k, v) = setting.split_once('=').unwrap();
+            let v: f64 = v.parse().unwrap();
+            match k {
+                "w" => g.path_weight = v,
+                "ik" => g.foot_ik = v != 0.0,
+                "short" => g.short_transition_s = v,
+                "blend" => g.transition_blend_s = v,
+                "cblend" => g.contact_blend_s = v,
+                "outc" => g.output_contacts = v != 0.0,
+                "end" => g.end_weight = v,
+                "start" => g.start_weight = v,
+                "gain" => t.velocity_gain = v,
+                "tau" => tau = Some(v),
+                _ => panic!("unknown setting {k}"),
+            }
+        }
+        let inner: Box<dyn Inbetween> = match base {
+            "mg" => Box::new(GraphTweener::new(graph.clone(), g)),
+            _ => Box::new(Tweener::new(
+                learn(corpus, &LearnOptions::default()).unwrap(),
+                t,
+            )),
+        };
+        methods.push(Box::new(Variant {
+            name: spec.clone(),
+            inner,
+            root_lerp,
+            tau,
+        }));
+    }
+    methods
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    if args[0] == "loto" {
+        let protocol = Protocol {
+            lengths: args[2].split(',').map(|s| s.parse().unwrap()).collect(),
+            ..Protocol::default()
+        };
+        let files: Vec<&str> = args[1].split(',').collect();
+        let all = prepared(&args[1], &protocol);
+        // Fold of each clip: FOLDS=K groups by the style (3rd '_' field of the name), round-robin.
+        let folds: usize = std::env::var("FOLDS")
+            .ok()
+            .map(|v| v.parse().unwrap())
+            .unwrap_or(0);
+        let fold_of: Vec<usize> = if folds == 0 {
+            (0..all.len()).collect()
+        } else {
+            let styles: Vec<String> = files
+                .iter()
+                .map(|f| {
+                    f.rsplit('/')
+                        .next()
+                        .unwrap()
+                        .split('_')
+                        .nth(2)
+                        .unwrap()
+                        .to_string()
+                })
+                .collect();
+            let mut distinct = styles.clone();
+            distinct.sort();
+            distinct.dedup();
+            styles
+                .iter()
+                .map(|s| distinct.iter().position(|d| d == s).unwrap() % folds)
+                .collect()
+        };
+        let fold_count = fold_of.iter().max().unwrap() + 1;
+        let specs = &args[3..];
+        // (method, n) -> sums [w, l2q, l2p, npss, skate, range, jump]; truth per n.
+        let mut sums: std::collections::BTreeMap<(usize, usize), [f64; 7]> = Default::default();
+        let mut truth: std::collections::BTreeMap<usize, [f64; 4]> = Default::default();
+        let mut names = vec!["interp".to_string()];
+        names.extend(specs.iter().cloned());
+        for held in 0..fold_count {
+            let corpus: Vec<Clip> = all
+                .iter()
+                .enumerate()
+                .filter(|(i, _)| fold_of[*i] != held)
+                .map(|(_, c)| c.clone())
+                .collect();
+            let test: Vec<Clip> = all
+                .iter()
+                .enumerate()
+                .filter(|(i, _)| fold_of[*i] == held)
+                .map(|(_, c)| c.clone())
+                .collect();
+            let ms = methods(&corpus, specs);
+            let refs: Vec<&dyn Inbetween> = ms.iter().map(|m| m.as_ref()).collect();
+            let Ok(report) = evaluate(&refs, &corpus, &test, &protocol) else {
+                continue;
+            };
+            let w = report.protocol.windows as f64;
+            for r in &report.results {
+                let m = names.iter().position(|n| *n == r.method).unwrap();
+                let e = sums.entry((r.length, m)).or_default();
+                e[0] += w;
+                e[1] += w * r.l2q.unwrap_or(0.0);
+                e[2] += w * r.l2p.unwrap_or(0.0);
+                e[3] += w * r.npss.unwrap_or(0.0);
+                e[4] += w * r.foot_skate.unwrap_or(0.0);
+                e[5] += w * r.range_violations.unwrap_or(0.0);
+                e[6] += w * r.end_jump_ratio.unwrap_or(0.0);
+            }
+            for t in &report.reference {
+                let e = truth.entry(t.length).or_default();
+                e[0] += w;
+                e[1] += w * t.foot_skate.unwrap_or(0.0);
+                e[2] += w * t.range_violations.unwrap_or(0.0);
+                e[3] += w * t.end_jump_ratio.unwrap_or(0.0);
+            }
+        }
+        println!(
+            "| method | n | L2Q/i | L2P/i | NPSS/i | skate/truth | range (truth) | jump (truth) |"
+        );
+        for (&(n, m), e) in &sums {
+            let i = sums[&(n, 0)];
+            let t = truth[&n];
+            println!(
+                "| {} | {} | {:.3} | {:.3} | {:.3} | {:.2} | {:.4} ({:.4}) | {:.2} ({:.2}) |",
+                names[m],
+                n,
+                e[1] / i[1],
+                e[2] / i[2],
+                e[3] / i[3],
+                (e[4] / e[0]) / (t[1] / t[0]),
+                e[5] / e[0],
+                t[2] / t[0],
+                e[6] / e[0],
+                t[3] / t[0]
+            );
+        }
+        return;
+    }
+    let protocol = Protocol {
+        lengths: args[2].split(',').map(|s| s.parse().unwrap()).collect(),
+        ..Protocol::default()
+    };
+    let corpus = prepared(&args[0], &protocol);
+    let test = prepared(&args[1], &protocol);
+    let methods = methods(&corpus, &args[3..]);
+    let refs: Vec<&dyn Inbetween> = methods.iter().map(|m| m.as_ref()).collect();
+    let report = evaluate(&refs, &corpus, &test, &protocol).unwrap();
+    println!("{}", report.markdown());
+}
