@@ -106,7 +106,7 @@ pub fn smooth_with_corpus(
         None => detect_boundaries_at(change_p99, &reduced),
     };
     let (smoothed, reports) = smooth_with(
-        tweening.as_method(),
+        &tweening.smoothing_method(),
         change_p99,
         &reduced,
         &considered,

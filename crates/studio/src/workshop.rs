@@ -726,7 +726,7 @@ impl Studio {
         considered.sort_unstable();
         considered.dedup();
         let (smoothed, reports) = smooth_with(
-            tweening.as_method(),
+            &tweening.smoothing_method(),
             tweening.change_p99(),
             &reduced,
             &considered,

@@ -132,6 +132,13 @@ impl Tweening {
         }
     }
 
+    /// The method smoothing uses ([`crate::smooth::SmoothingMethod`]): a motion graph's
+    /// tweens kept within the corpus's 99th percentile of per-frame change where a
+    /// fallback allows; a per-joint model as it is.
+    pub fn smoothing_method(&self) -> crate::smooth::SmoothingMethod<'_> {
+        crate::smooth::SmoothingMethod(self)
+    }
+
     /// A tween for `request` (poses A..=B) and what `choreo tween --explain` prints
     /// about it: which corpus frames a motion-graph path borrowed, or T and each joint's
     /// path of states and its cost.

@@ -182,6 +182,47 @@ impl GraphTweener {
 
     /// Tweens from the context's last frame A to the target B.
     pub fn tween(&self, request: &TweenRequest) -> Result<GraphTween> {
+        self.tween_with(request, &self.options)
+    }
+
+    /// As [`GraphTweener::tween`], for smoothing, where no step may exceed
+    /// `largest_step` (radians, any joint between two frames A..=B): when the tween's
+    /// largest step does (the path replays one of the corpus's own single-frame flips,
+    /// or a held foot snaps), the velocity-aware cubic with the foot IK and then
+    /// without it are tried, and the first within `largest_step` (else the gentlest of
+    /// the three) is returned.
+    pub fn tween_gentle(&self, request: &TweenRequest, largest_step: f64) -> Result<GraphTween> {
+        let largest = |poses: &[Pose]| {
+            poses
+                .windows(2)
+                .map(|w| w[0].largest_joint_change(&w[1]))
+                .fold(0.0, f64::max)
+        };
+        let tween = self.tween(request)?;
+        let mut best = (largest(&tween.poses), tween);
+        for foot_ik in [true, false] {
+            if best.0 <= largest_step || self.options.source != PathSource::Graph {
+                break;
+            }
+            let fallback = GraphTweenOptions {
+                path_weight: 0.0,
+                foot_ik: foot_ik && self.options.foot_ik,
+                ..self.options.clone()
+            };
+            let other = self.tween_with(request, &fallback)?;
+            let step = largest(&other.poses);
+            if step < best.0 {
+                best = (step, other);
+            }
+        }
+        Ok(best.1)
+    }
+
+    fn tween_with(
+        &self,
+        request: &TweenRequest,
+        options: &GraphTweenOptions,
+    ) -> Result<GraphTween> {
         self.check(request)?;
         let a = request
             .context
@@ -223,15 +264,13 @@ impl GraphTweener {
         let mut end_costs = Vec::with_capacity(nodes);
         for node in 0..nodes {
             let f = self.feature(node);
-            start_costs.push(self.options.start_weight * distance(f, &context_feature) * unit);
+            start_costs.push(options.start_weight * distance(f, &context_feature) * unit);
             end_costs.push(
-                self.options.end_weight
-                    * distance(&f[..POSE_DIMS], &target_feature[..POSE_DIMS])
-                    * unit,
+                options.end_weight * distance(&f[..POSE_DIMS], &target_feature[..POSE_DIMS]) * unit,
             );
         }
         let mut order: Vec<usize> = (0..nodes).collect();
-        let keep = self.options.start_candidates.clamp(1, nodes);
+        let keep = options.start_candidates.clamp(1, nodes);
         if keep < nodes {
             order.select_nth_unstable_by(keep, |&x, &y| start_costs[x].total_cmp(&start_costs[y]));
         }
@@ -250,14 +289,14 @@ impl GraphTweener {
             starts: &starts,
             end_costs: &end_costs,
             steps,
-            goal_candidates: self.options.goal_candidates,
-            node_limit: self.options.node_limit,
+            goal_candidates: options.goal_candidates,
+            node_limit: options.node_limit,
         };
-        let path = match (self.options.source, request.sample_seed) {
+        let path = match (options.source, request.sample_seed) {
             (PathSource::HeldStart, _) => search.run(),
             (PathSource::Graph, None) => search.run(),
             (PathSource::Graph, Some(seed)) => {
-                let paths = distinct_paths(&search, self.options.sample_paths.max(1), 15);
+                let paths = distinct_paths(&search, options.sample_paths.max(1), 15);
                 let mut rng = ChaCha8Rng::seed_from_u64(seed);
                 let best = paths.iter().map(|p| p.cost).fold(f64::INFINITY, f64::min);
                 let weights: Vec<f64> = paths.iter().map(|p| (best - p.cost).exp()).collect();
@@ -274,20 +313,20 @@ impl GraphTweener {
             }
         };
         let velocity_scale = graph_time / request.frame_time;
-        let motion = match self.options.source {
+        let motion = match options.source {
             PathSource::Graph => self.play(&path.nodes, &a),
             PathSource::HeldStart => velocity_cubic(&prev, &a, b, steps, velocity_scale),
         };
         let mut motion = self.warp(motion, &prev, &a, b, velocity_scale);
         let base = velocity_cubic(&prev, &a, b, steps, velocity_scale);
         let duration = (frames + 1) as f64 * request.frame_time;
-        let short = self.options.short_transition_s;
+        let short = options.short_transition_s;
         let ramp = if short > 0.0 {
             (duration / short).min(1.0)
         } else {
             1.0
         };
-        let w = self.options.path_weight.clamp(0.0, 1.0) * ramp;
+        let w = options.path_weight.clamp(0.0, 1.0) * ramp;
         for (pose, base) in motion.iter_mut().zip(&base) {
             pose.root_position = base.root_position.lerp(pose.root_position, w);
             for (q, qb) in pose.rotations.iter_mut().zip(&base.rotations) {
@@ -295,7 +334,7 @@ impl GraphTweener {
             }
         }
         self.clamp_motion(&mut motion, &a, b);
-        if self.options.foot_ik {
+        if options.foot_ik {
             let positions: Vec<Vec<DVec3>> = motion
                 .iter()
                 .map(|p| choreo_motion::global_positions(&self.graph.skeleton, p))
@@ -304,7 +343,7 @@ impl GraphTweener {
                 height: self.graph.options.contact_height,
                 speed: self.graph.options.contact_speed,
             };
-            let mut contacts: Vec<Vec<bool>> = match self.options.source {
+            let mut contacts: Vec<Vec<bool>> = match options.source {
                 PathSource::Graph => path
                     .nodes
                     .iter()
@@ -318,7 +357,7 @@ impl GraphTweener {
                     thresholds,
                 ),
             };
-            if self.options.output_contacts {
+            if options.output_contacts {
                 self.add_low_slow_feet(&positions, thresholds, &mut contacts);
             }
             self.hold_feet(&mut motion, &contacts, ramp);
@@ -330,7 +369,7 @@ impl GraphTweener {
         poses[0] = a.clone();
         let last = poses.len() - 1;
         poses[last] = b.clone();
-        let borrowed = match self.options.source {
+        let borrowed = match options.source {
             PathSource::Graph => self.borrowed(&path.nodes),
             PathSource::HeldStart => Vec::new(),
         };

@@ -1,13 +1,50 @@
 //! Smoothing jarring boundaries: each is replaced by a tween between the frames on
 //! either side of a window around it.
 
+use crate::corpus::Tweening;
 use crate::error::{Result, TweenError};
-use crate::tween::Tweener;
-use choreo_motion::inbetween::{Inbetween, Window};
+use crate::graph_tween::GraphTweener;
+use crate::tween::{TweenRequest, Tweener};
+use choreo_motion::inbetween::{Inbetween, InbetweenError, Window};
 use choreo_motion::{Clip, Pose};
 
 /// The most frames a window grows to on each side when its size is free.
 pub const MAX_HALF_WINDOW: usize = 45;
+
+/// A tweening method as smoothing uses it ([`crate::corpus::Tweening::smoothing_method`]):
+/// a motion graph's tween, where its largest step would exceed the corpus's 99th
+/// percentile of per-frame change, is the gentler of its fallbacks
+/// ([`GraphTweener::tween_gentle`]), so that a window can come within the percentile;
+/// a per-joint model tweens as it does elsewhere.
+pub struct SmoothingMethod<'a>(pub &'a Tweening);
+
+impl Inbetween for SmoothingMethod<'_> {
+    fn name(&self) -> &str {
+        self.0.as_method().name()
+    }
+
+    fn inbetween(&self, window: &Window) -> std::result::Result<Vec<Pose>, InbetweenError> {
+        let tweener: &GraphTweener = match self.0 {
+            Tweening::Graph(t) => t,
+            Tweening::PerJoint(t) => return t.inbetween(window),
+        };
+        let graph = &tweener.graph;
+        let largest_step = graph.frame_change_p99 * window.frame_time / graph.frame_time;
+        let n = window.transition_frames;
+        let request = TweenRequest {
+            skeleton: window.skeleton,
+            frame_time: window.frame_time,
+            context: window.context,
+            target: window.target,
+            frames: Some(n),
+            sample_seed: None,
+        };
+        let tween = tweener
+            .tween_gentle(&request, largest_step)
+            .map_err(|error| InbetweenError::Method(Box::new(error)))?;
+        Ok(tween.poses[1..=n].to_vec())
+    }
+}
 
 /// One boundary's jump before and after.
 #[derive(Debug, Clone, serde::Serialize)]

@@ -2,12 +2,16 @@
 //! free-length tweens take about as long as the real motion; smoothing a reordered take
 //! brings every boundary within the corpus's 99th percentile.
 
+use choreo_motion::inbetween::Inbetween;
 use choreo_motion::load::{load_clips, LoadOptions};
 use choreo_motion::reduce::reduce_to_main_joints;
 use choreo_motion::resample::resample;
 use choreo_motion::Clip;
+use choreo_tween::corpus::Tweening;
+use choreo_tween::graph::{GraphOptions, MotionGraph};
 use choreo_tween::learn::{learn, LearnOptions};
-use choreo_tween::smooth::{fastest_root_speed, root_speed_quantile, smooth};
+use choreo_tween::smooth::{fastest_root_speed, root_speed_quantile, smooth, smooth_with};
+use choreo_tween::{GraphTweenOptions, GraphTweener};
 use choreo_tween::{TweenOptions, TweenRequest, Tweener};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -274,18 +278,18 @@ fn longest_hold_s(clip: &Clip) -> f64 {
     longest as f64 * clip.frame_time
 }
 
-#[test]
-fn smoothing_a_variation_brings_every_boundary_within_the_corpus_p99_even_at_the_ends() {
-    let dir = choreo_motion::require_mocap!();
-    let mut takes = cmu_takes(&dir);
-    // Take 05_06 is varied; the model learns the other 13.
-    let source = takes.remove(5);
-    let tweener = Tweener::new(
-        learn(&takes, &LearnOptions::default()).unwrap(),
-        TweenOptions::default(),
-    );
-    let threshold = tweener.model.frame_change_p99 * source.frame_time;
-    let speed_p99 = root_speed_quantile(&takes, 0.99);
+/// A variation of take 05_06 (the model learned from the other 13) smoothed by
+/// `method`, whose corpus p99 of per-frame change is `change_p99` (radians a second):
+/// every boundary, the clip's first and last frames' included, ends within the p99, the
+/// root within its p99 speed, no new held pose.
+fn check_variation_smoothing(
+    takes: &[Clip],
+    source: &Clip,
+    method: &dyn Inbetween,
+    change_p99: f64,
+) {
+    let threshold = change_p99 * source.frame_time;
+    let speed_p99 = root_speed_quantile(takes, 0.99);
 
     // Runs: 3 frames first, chunks of 20 in a shuffled order, 2 frames last.
     let chunks = [3, 0, 5, 1, 4, 2].map(|k| 40 + k * 20..60 + k * 20);
@@ -309,7 +313,8 @@ fn smoothing_a_variation_brings_every_boundary_within_the_corpus_p99_even_at_the
         &mut variation.poses,
         &boundaries,
     );
-    let (smoothed, reports) = smooth(&tweener, &variation, Some(&boundaries), None).unwrap();
+    let (smoothed, reports) =
+        smooth_with(method, change_p99, &variation, &boundaries, None).unwrap();
     assert_eq!(smoothed.frames(), variation.frames());
     // Every boundary is smoothed by a tween, its own or an earlier one's.
     let covered = |b: usize| reports.iter().any(|r| r.first <= b && b <= r.last + 1);
@@ -319,7 +324,8 @@ fn smoothing_a_variation_brings_every_boundary_within_the_corpus_p99_even_at_the
             let change = smoothed.poses[i - 1].largest_joint_change(&smoothed.poses[i]);
             assert!(
                 change <= threshold + 1e-9,
-                "boundary {}: frame {i} changes {:.2} degrees > p99 {:.2}",
+                "{}, boundary {}: frame {i} changes {:.2} degrees > p99 {:.2}",
+                method.name(),
                 r.frame,
                 change.to_degrees(),
                 threshold.to_degrees()
@@ -336,9 +342,39 @@ fn smoothing_a_variation_brings_every_boundary_within_the_corpus_p99_even_at_the
     assert_eq!(smoothed.poses[0], variation.poses[0]);
     assert_eq!(smoothed.poses.last(), variation.poses.last());
     assert!(
-        longest_hold_s(&smoothed) <= longest_hold_s(&source) + 1e-9,
+        longest_hold_s(&smoothed) <= longest_hold_s(source) + 1e-9,
         "held {} s, the source at most {} s",
         longest_hold_s(&smoothed),
-        longest_hold_s(&source)
+        longest_hold_s(source)
+    );
+}
+
+#[test]
+fn smoothing_a_variation_brings_every_boundary_within_the_corpus_p99_even_at_the_ends() {
+    let dir = choreo_motion::require_mocap!();
+    let mut takes = cmu_takes(&dir);
+    // Take 05_06 is varied; the model learns the other 13.
+    let source = takes.remove(5);
+    let tweener = Tweener::new(
+        learn(&takes, &LearnOptions::default()).unwrap(),
+        TweenOptions::default(),
+    );
+    check_variation_smoothing(&takes, &source, &tweener, tweener.model.frame_change_p99);
+}
+
+#[test]
+fn smoothing_a_variation_with_the_motion_graph_keeps_every_boundary_within_the_p99() {
+    let dir = choreo_motion::require_mocap!();
+    let mut takes = cmu_takes(&dir);
+    let source = takes.remove(5);
+    let tweening = Tweening::Graph(Box::new(GraphTweener::new(
+        MotionGraph::learn(&takes, &GraphOptions::default()).unwrap(),
+        GraphTweenOptions::default(),
+    )));
+    check_variation_smoothing(
+        &takes,
+        &source,
+        &tweening.smoothing_method(),
+        tweening.change_p99(),
     );
 }
