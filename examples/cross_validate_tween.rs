@@ -18,9 +18,8 @@ use choreo_motion::inbetween::{Inbetween, InbetweenError, Window};
 use choreo_motion::load::{load_clip, LoadOptions};
 use choreo_motion::{Clip, Pose};
 use choreo_tween::graph::{GraphOptions, MotionGraph};
-use choreo_tween::graph_tween::{GraphTweenOptions, GraphTweener};
 use choreo_tween::learn::{learn, LearnOptions};
-use choreo_tween::{TweenOptions, Tweener};
+use choreo_tween::{GraphTweenOptions, GraphTweener, TweenOptions, Tweener};
 use std::path::PathBuf;
 
 fn prepared(list: &str, protocol: &Protocol) -> Vec<Clip> {

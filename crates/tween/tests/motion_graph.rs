@@ -7,9 +7,9 @@ use choreo_eval::{evaluate, prepare_clip, Interpolation, Protocol};
 use choreo_motion::inbetween::Inbetween;
 use choreo_motion::load::{load_clip, LoadOptions};
 use choreo_motion::quat::log_map;
+use choreo_motion::synthetic::dance_clip;
 use choreo_motion::{require_mocap, Clip};
 use choreo_tween::graph::{GraphOptions, MotionGraph};
-use choreo_tween::synthetic::dance_clip;
 use choreo_tween::{GraphTweenOptions, GraphTweener, TweenRequest};
 use glam::DVec3;
 
