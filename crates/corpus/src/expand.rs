@@ -1,34 +1,31 @@
 //! Expanding a piece into a clip at 30 frames a second.
 //!
-//! 1. The steps become keyframes: each beat's postures (mirrored for the left side),
-//!    its time in seconds from the tempo, the facing after its turn, each foot's
-//!    contact and the weight. A seeded generator perturbs each keyframe a little
-//!    (angles by about a degree, arms by two, beat times by a few per cent) so that
-//!    no two repetitions are the same.
+//! 1. The steps become keyframes (the `keyframes` module): each beat's postures, its
+//!    time, facing, contacts and weight, a little perturbed by a seeded generator.
 //! 2. The frames between two keyframes ease in and out (a half cosine) from the pose
 //!    actually reached at the first to the keyframe's angles at the second.
 //! 3. Each frame is placed on the floor. A foot planted at both ends of an interval
-//!    keeps its ball (the toe joint) where it was put down and its sole's heading; its
-//!    ankle and toe are solved so the sole stays flat (or on demi-pointe: the heel
-//!    lifts about the ball), and its hip and knee by two-bone inverse kinematics so the
-//!    ankle reaches the planted foot. The root goes where the planted feet put it
-//!    (weighted by the weight), lowered if a leg could not reach; jumps between
-//!    contacts follow a ballistic arc (height g T^2 / 8 for a flight of T seconds);
-//!    jumps between one root estimate and another when the feet change decay away in
-//!    0.12 s. A turn on one planted foot pivots the body about its ball. Free feet are
-//!    kept above the floor, and pointed feet (tendu) touch it.
+//!    keeps its ball (the toe joint) where it was put down and its sole's heading; the
+//!    foot and leg solver (the `legs` module) sets its ankle and toe so the sole stays
+//!    flat (or on demi-pointe: the heel lifts about the ball), and its hip and knee by
+//!    two-bone inverse kinematics so the ankle reaches the planted foot. The root goes
+//!    where the planted feet put it (weighted by the weight), lowered if a leg could not
+//!    reach; jumps between contacts follow a ballistic arc (height g T^2 / 8 for a
+//!    flight of T seconds); jumps between one root estimate and another when the feet
+//!    change decay away in 0.12 s. A turn on one planted foot pivots the body about its
+//!    ball. Free feet are kept above the floor, and pointed feet (tendu) touch it.
 
 // Legs are indexed 0 (left) and 1 (right) across several parallel arrays.
 #![allow(clippy::needless_range_loop)]
 
-use crate::anatomy::{angles_from_quat, clamp_to_range, quat_from_angles, root_quat, Angles};
+use crate::anatomy::{angles_from_quat, quat_from_angles, root_quat, Angles};
 use crate::error::CorpusError;
+use crate::keyframes::{keyframes, Keyframe};
+use crate::legs::{foot_rotation, yaw_of, Solver, FLOOR_ANKLE, FLOOR_BALL, FLOOR_TIP};
 use crate::skeleton::{ballet_skeleton, BALL_HEIGHT, FOOT, LEGS, SHIN, THIGH};
-use crate::vocabulary::{Contact, Corpus, Part, PartPosture, Piece, Side, Weight};
-use choreo_motion::{forward_kinematics, Clip, Pose, Skeleton};
-use glam::{DQuat, DVec2, DVec3};
-use rand::{Rng, SeedableRng};
-use rand_chacha::ChaCha8Rng;
+use crate::vocabulary::{Contact, Corpus, Piece};
+use choreo_motion::{forward_kinematics, Clip};
+use glam::{DQuat, DVec3};
 
 /// Frames per second of the expanded clips.
 pub const FPS: f64 = 30.0;
@@ -38,10 +35,6 @@ pub const POSTURE_RATE: f64 = 10.0;
 const GRAVITY: f64 = 981.0;
 /// How fast a jump in the root's estimate decays, seconds.
 const ROOT_SETTLE: f64 = 0.12;
-/// The lowest a free foot's tip, ball and ankle may go, cm above the floor.
-const FLOOR_TIP: f64 = 0.0;
-const FLOOR_BALL: f64 = 1.0;
-const FLOOR_ANKLE: f64 = 5.0;
 
 /// The default seed of the corpus build.
 pub const DEFAULT_SEED: u64 = 1998;
@@ -62,231 +55,6 @@ pub struct ExpandedPiece {
 pub fn posture_count(clip: &Clip) -> usize {
     let stride = (FPS / POSTURE_RATE).round() as usize;
     clip.frames().div_ceil(stride)
-}
-
-#[derive(Debug, Clone)]
-struct Keyframe {
-    time: f64,
-    angles: [Angles; 22],
-    facing: f64,
-    contact: [Contact; 2],
-    weight_right: f64,
-    travel: DVec2,
-    label: String,
-}
-
-fn mirror_joint(index: usize) -> usize {
-    match index {
-        6..=9 => index + 4,
-        10..=13 => index - 4,
-        14..=17 => index + 4,
-        18..=21 => index - 4,
-        other => other,
-    }
-}
-
-fn apply_posture(angles: &mut [Angles; 22], part: Part, posture: &PartPosture, side: Side) {
-    for joint in part.joints() {
-        angles[joint] = [0.0; 3];
-    }
-    for &(joint, value) in &posture.joints {
-        match side {
-            Side::Right => angles[joint] = value,
-            Side::Left => {
-                let target = mirror_joint(joint);
-                angles[target] = if target == joint {
-                    [value[0], -value[1], -value[2]]
-                } else {
-                    value
-                };
-            }
-        }
-    }
-}
-
-fn legs_contact(posture: &PartPosture, side: Side) -> ([Contact; 2], f64) {
-    let weight_right = match posture.weight {
-        Weight::Left => 0.0,
-        Weight::Right => 1.0,
-        Weight::Both => 0.5,
-    };
-    match side {
-        Side::Right => (posture.contact, weight_right),
-        Side::Left => ([posture.contact[1], posture.contact[0]], 1.0 - weight_right),
-    }
-}
-
-fn fnv1a(text: &str) -> u64 {
-    text.bytes().fold(0xcbf2_9ce4_8422_2325, |hash, byte| {
-        (hash ^ byte as u64).wrapping_mul(0x0100_0000_01b3)
-    })
-}
-
-/// A symmetric triangular variate in `[-amplitude, amplitude]`.
-fn jitter(rng: &mut ChaCha8Rng, amplitude: f64) -> f64 {
-    amplitude * (rng.gen::<f64>() - rng.gen::<f64>())
-}
-
-fn keyframes(
-    corpus: &Corpus,
-    piece: &Piece,
-    seed: u64,
-) -> Result<(Vec<Keyframe>, f64), CorpusError> {
-    let vocabulary = &corpus.vocabulary;
-    let invalid = |message: String| CorpusError::Invalid {
-        path: corpus.folder.join(crate::vocabulary::PIECES_FILE),
-        context: format!("piece '{}'", piece.name),
-        message,
-    };
-    let posture = |part: Part, name: &str| {
-        vocabulary
-            .posture(part, name)
-            .ok_or_else(|| invalid(format!("no posture named '{name}'")))
-    };
-    let seconds_per_count = 60.0 / piece.tempo;
-    let mut angles = [[0.0; 3]; 22];
-    apply_posture(
-        &mut angles,
-        Part::Legs,
-        posture(Part::Legs, &piece.legs)?,
-        Side::Right,
-    );
-    apply_posture(
-        &mut angles,
-        Part::Arms,
-        posture(Part::Arms, &piece.arms)?,
-        Side::Right,
-    );
-    apply_posture(
-        &mut angles,
-        Part::Torso,
-        posture(Part::Torso, &piece.torso)?,
-        Side::Right,
-    );
-    let (contact, weight_right) = legs_contact(posture(Part::Legs, &piece.legs)?, Side::Right);
-    let mut frames = vec![Keyframe {
-        time: 0.0,
-        angles,
-        facing: piece.facing,
-        contact,
-        weight_right,
-        travel: DVec2::ZERO,
-        label: "the start".into(),
-    }];
-    let mut time = 0.0;
-    let mut counts = 0.0;
-    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ fnv1a(&piece.name));
-    for (index, step) in piece.steps.iter().enumerate() {
-        let held;
-        let beats = match &step.movement {
-            Some(name) => {
-                &vocabulary
-                    .movements
-                    .get(name)
-                    .ok_or_else(|| invalid(format!("no movement named '{name}'")))?
-                    .beats
-            }
-            None => {
-                held = vec![crate::vocabulary::Beat {
-                    counts: 1.0,
-                    legs: None,
-                    arms: None,
-                    torso: None,
-                    turn: 0.0,
-                    turning: false,
-                    travel: [0.0; 2],
-                }];
-                &held
-            }
-        };
-        let own_counts: f64 = beats.iter().map(|b| b.counts).sum();
-        let scale = step.counts.map_or(1.0, |c| c / own_counts);
-        let turning_beats = beats.iter().filter(|b| b.turning).count().max(1) as f64;
-        let mirror = if step.side == Side::Left { -1.0 } else { 1.0 };
-        for _ in 0..step.repeat {
-            for beat in beats {
-                let previous = frames.last().expect("the start keyframe");
-                let mut keyframe = Keyframe {
-                    label: format!(
-                        "step {} ({})",
-                        index + 1,
-                        step.movement.as_deref().unwrap_or("held postures")
-                    ),
-                    travel: DVec2::new(mirror * beat.travel[0], beat.travel[1]),
-                    ..previous.clone()
-                };
-                let legs = beat.legs.as_deref().or(if step.movement.is_none() {
-                    step.legs.as_deref()
-                } else {
-                    None
-                });
-                if let Some(name) = legs {
-                    let p = posture(Part::Legs, name)?;
-                    apply_posture(&mut keyframe.angles, Part::Legs, p, step.side);
-                    (keyframe.contact, keyframe.weight_right) = legs_contact(p, step.side);
-                }
-                if let Some(name) = beat.arms.as_deref().or(step.arms.as_deref()) {
-                    apply_posture(
-                        &mut keyframe.angles,
-                        Part::Arms,
-                        posture(Part::Arms, name)?,
-                        step.side,
-                    );
-                }
-                if let Some(name) = beat.torso.as_deref().or(step.torso.as_deref()) {
-                    apply_posture(
-                        &mut keyframe.angles,
-                        Part::Torso,
-                        posture(Part::Torso, name)?,
-                        step.side,
-                    );
-                }
-                let turn = match (beat.turning, step.turn) {
-                    (true, Some(total)) => total / turning_beats,
-                    _ => beat.turn,
-                };
-                if turn != 0.0 {
-                    keyframe.facing += mirror * turn * (1.0 + jitter(&mut rng, 0.02));
-                }
-                counts += beat.counts * scale;
-                time += beat.counts * scale * seconds_per_count;
-                keyframe.time = time;
-                // Human variability: no two repetitions alike.
-                for (joint, value) in keyframe.angles.iter_mut().enumerate() {
-                    let amplitude = match joint {
-                        0 => 0.6,
-                        1..=5 => 1.0,
-                        6..=13 => 2.0,
-                        _ => 1.0,
-                    };
-                    for angle in value.iter_mut().take(if joint == 0 { 2 } else { 3 }) {
-                        *angle += jitter(&mut rng, amplitude);
-                    }
-                }
-                // Hips are written relative to a level pelvis: their flexion is the
-                // joint's own less the pelvis's forward tilt.
-                let tilt = keyframe.angles[0][0];
-                for (joint, value) in keyframe.angles.iter_mut().enumerate().skip(1) {
-                    let is_hip = matches!(joint, 14 | 18);
-                    if is_hip {
-                        value[0] += tilt;
-                    }
-                    *value = clamp_to_range(joint, *value, 0.5);
-                    if is_hip {
-                        value[0] -= tilt;
-                    }
-                }
-                frames.push(keyframe);
-            }
-        }
-    }
-    // Beat times vary by a few per cent of the shorter neighbouring interval.
-    for k in 1..frames.len().saturating_sub(1) {
-        let shorter =
-            (frames[k].time - frames[k - 1].time).min(frames[k + 1].time - frames[k].time);
-        frames[k].time += jitter(&mut rng, 0.04 * shorter);
-    }
-    Ok((frames, counts))
 }
 
 fn ease(u: f64) -> f64 {
@@ -326,28 +94,7 @@ struct Solved {
     rotations: Vec<DQuat>,
 }
 
-struct Solver {
-    skeleton: Skeleton,
-}
-
-fn yaw_of(rotation: DQuat) -> f64 {
-    let forward = rotation * DVec3::Z;
-    forward.x.atan2(forward.z).to_degrees()
-}
-
-fn foot_rotation(yaw: f64, heel: f64) -> DQuat {
-    DQuat::from_rotation_y(yaw.to_radians()) * DQuat::from_rotation_x(heel.to_radians())
-}
-
 impl Solver {
-    fn pose(&self, root: DVec3, rotations: &[DQuat]) -> Pose {
-        Pose {
-            root_position: root,
-            rotations: rotations.to_vec(),
-            translations: Vec::new(),
-        }
-    }
-
     /// Local rotations from angles. Hip angles are taken relative to a level pelvis:
     /// the pelvis's tilt is taken out of them, so that tipping the pelvis (a forward
     /// bend, an arabesque) leaves the legs where the legs posture puts them.
@@ -360,117 +107,6 @@ impl Solver {
                 _ => quat_from_angles(j, angles[j]),
             })
             .collect()
-    }
-
-    /// Sets a planted leg's ankle and toe so the foot has the world rotation of `yaw`
-    /// and `heel`, given the hip and knee already in `rotations`.
-    fn set_foot(&self, rotations: &mut [DQuat], leg: usize, yaw: f64, heel: f64) {
-        let l = LEGS[leg];
-        let shin_world = rotations[0] * rotations[l.hip] * rotations[l.knee];
-        let foot = foot_rotation(yaw, heel);
-        rotations[l.ankle] = (shin_world.inverse() * foot).normalize();
-        rotations[l.toe] = DQuat::from_rotation_x((-heel).to_radians());
-    }
-
-    /// Two-bone IK: hip and knee so that the ankle reaches `ankle_target`, keeping the
-    /// knee's direction as near the given posture as the reach allows.
-    fn reach(&self, root: DVec3, rotations: &mut [DQuat], leg: usize, ankle_target: DVec3) {
-        let l = LEGS[leg];
-        let hip = root + rotations[0] * self.skeleton.joints()[l.hip].offset;
-        let distance = (ankle_target - hip)
-            .length()
-            .clamp((THIGH - SHIN).abs() + 1.0, THIGH + SHIN - 1e-9);
-        let cos_knee = ((distance * distance - THIGH * THIGH - SHIN * SHIN) / (2.0 * THIGH * SHIN))
-            .clamp(-1.0, 1.0);
-        let knee_angle = cos_knee.acos();
-        let authored = angles_from_quat(l.knee, rotations[l.knee]);
-        rotations[l.knee] = quat_from_angles(l.knee, [knee_angle.to_degrees(), 0.0, authored[2]]);
-        let hip_world = rotations[0] * rotations[l.hip];
-        let ankle_local =
-            DVec3::new(0.0, -THIGH, 0.0) + rotations[l.knee] * DVec3::new(0.0, -SHIN, 0.0);
-        let current = hip_world * ankle_local;
-        let wanted = ankle_target - hip;
-        let swing = DQuat::from_rotation_arc(current.normalize(), wanted.normalize());
-        rotations[l.hip] = (rotations[0].inverse() * swing * hip_world).normalize();
-    }
-
-    /// Turns a free leg about its hip so that `point`'s height becomes `height`.
-    fn lift_leg(
-        &self,
-        root: DVec3,
-        rotations: &mut [DQuat],
-        leg: usize,
-        point: DVec3,
-        height: f64,
-    ) {
-        let l = LEGS[leg];
-        let hip = root + rotations[0] * self.skeleton.joints()[l.hip].offset;
-        let v = point - hip;
-        let length = v.length();
-        let drop = hip.y - height;
-        if length < 1e-6 || drop.abs() > length {
-            return;
-        }
-        let current = (-v.y / length).clamp(-1.0, 1.0).acos();
-        let wanted = (drop / length).acos();
-        let mut axis = DVec3::NEG_Y.cross(v);
-        if axis.length() < 1e-6 {
-            axis = rotations[0] * DVec3::X;
-        }
-        let turn = DQuat::from_axis_angle(axis.normalize(), wanted - current);
-        let hip_world = rotations[0] * rotations[l.hip];
-        rotations[l.hip] = (rotations[0].inverse() * turn * hip_world).normalize();
-    }
-
-    /// Turns a free foot up about its ankle so that `point` rises to `height`.
-    fn flex_foot(
-        &self,
-        rotations: &mut [DQuat],
-        leg: usize,
-        ankle: DVec3,
-        point: DVec3,
-        height: f64,
-    ) {
-        let l = LEGS[leg];
-        let u = point - ankle;
-        let length = u.length();
-        let axis = u.cross(DVec3::Y);
-        if length < 1e-6 || axis.length() < 1e-6 {
-            return;
-        }
-        let current = (u.y / length).clamp(-1.0, 1.0).asin();
-        let wanted = ((height - ankle.y) / length).clamp(-1.0, 1.0).asin();
-        if wanted <= current {
-            return;
-        }
-        let turn = DQuat::from_axis_angle(axis.normalize(), wanted - current);
-        let shin = rotations[0] * rotations[l.hip] * rotations[l.knee];
-        let foot = shin * rotations[l.ankle];
-        let flexed = angles_from_quat(l.ankle, shin.inverse() * turn * foot);
-        rotations[l.ankle] = quat_from_angles(l.ankle, clamp_to_range(l.ankle, flexed, 1.0));
-    }
-
-    /// The ankle, ball and tip of a foot, world positions.
-    fn foot_points(&self, root: DVec3, rotations: &[DQuat], leg: usize) -> [DVec3; 3] {
-        let world = forward_kinematics(&self.skeleton, &self.pose(root, rotations));
-        let l = LEGS[leg];
-        let tip = self.skeleton.joints()[l.toe]
-            .end_site
-            .unwrap_or(DVec3::ZERO);
-        [
-            world[l.ankle].position,
-            world[l.toe].position,
-            world[l.toe].position + world[l.toe].rotation * tip,
-        ]
-    }
-
-    /// How far below its floor limit a free foot's lowest point is (positive = below).
-    fn floor_deficit(&self, root: DVec3, rotations: &[DQuat], leg: usize) -> (f64, usize) {
-        let points = self.foot_points(root, rotations, leg);
-        let limits = [FLOOR_ANKLE, FLOOR_BALL, FLOOR_TIP];
-        (0..3)
-            .map(|i| (limits[i] - points[i].y, i))
-            .fold((f64::NEG_INFINITY, 0), |a, b| if b.0 > a.0 { b } else { a })
     }
 }
 

@@ -21,6 +21,8 @@
 pub mod anatomy;
 mod error;
 pub mod expand;
+mod keyframes;
+mod legs;
 pub mod skeleton;
 pub mod vocabulary;
 
