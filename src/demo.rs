@@ -17,7 +17,7 @@ use choreo_motion::Clip;
 use choreo_render::angles::{AngleCurve, AnglePanel, AngleTracesFigure, CurveKind};
 use choreo_render::anim::{AnimatedClip, Animation};
 use choreo_render::attractor::AttractorFigure;
-use choreo_render::filmstrip::{FilmPanel, Filmstrip};
+use choreo_render::filmstrip::{evenly_spaced, FilmPanel, Filmstrip};
 use choreo_render::graph::TransitionGraphFigure;
 use choreo_render::map::VariationMapFigure;
 use choreo_render::stick::{LengthUnit, PoseFigure, StickPose, View};
@@ -350,14 +350,13 @@ fn tween_filmstrip(tweener: &Tweener, source: &Clip, piece: &str) -> Result<Film
         sample_seed: None,
     })?;
     let between = &tween.poses[1..tween.poses.len() - 1];
-    let shown = between.len().min(TWEEN_PANELS);
-    let panels = (0..shown)
-        .map(|k| {
-            let i = (k * between.len()) / shown.max(1);
-            FilmPanel {
-                pose: StickPose::from_pose(&source.skeleton, &between[i]),
-                caption: format!("{}", i + 1),
-            }
+    let indices = evenly_spaced(between.len(), TWEEN_PANELS);
+    let shown = indices.len();
+    let panels = indices
+        .into_iter()
+        .map(|i| FilmPanel {
+            pose: StickPose::from_pose(&source.skeleton, &between[i]),
+            caption: format!("{}", i + 1),
         })
         .collect();
     let mut strip = Filmstrip::tween(
@@ -388,13 +387,8 @@ fn tween_filmstrip(tweener: &Tweener, source: &Clip, piece: &str) -> Result<Film
 
 /// The frames around boundary `k` (the first frame of a new run), raw and smoothed.
 fn boundary_filmstrip(raw: &Clip, smoothed: &Clip, k: usize, piece: &str) -> Filmstrip {
-    let first = k.saturating_sub(BOUNDARY_AROUND);
-    let last = (k + BOUNDARY_AROUND).min(raw.frames());
     let row = |clip: &Clip| {
-        let panels = (first..last)
-            .map(|i| FilmPanel::of_frame(clip, i, format!("{}", i + 1)))
-            .collect();
-        (panels, Some(k - 1 - first))
+        FilmPanel::around_boundary(clip, k, BOUNDARY_AROUND, |i| format!("{}", i + 1))
     };
     let mut strip = Filmstrip::boundary(
         format!(
@@ -416,20 +410,11 @@ fn angle_figure(
     reports: &[BoundaryReport],
     piece: &str,
 ) -> AngleTracesFigure {
-    let joints = raw.skeleton.joints().len();
-    let mut jump = vec![0.0f64; joints];
-    for r in reports {
-        let (a, b) = (&raw.poses[r.frame - 1], &raw.poses[r.frame]);
-        for (j, total) in jump.iter_mut().enumerate() {
-            *total += choreo_motion::quat::angle_between(a.rotations[j], b.rotations[j]);
-        }
-    }
-    let mut order: Vec<usize> = (1..joints).collect(); // the root's heading aside
-    order.sort_by(|&x, &y| jump[y].total_cmp(&jump[x]).then(x.cmp(&y)));
-    let panels = order
-        .iter()
+    let panels = raw
+        .joints_by_jump_at(reports.iter().map(|r| r.frame))
+        .into_iter()
         .take(TRACED_JOINTS)
-        .map(|&joint| {
+        .map(|joint| {
             let mut curves = AngleCurve::euler(raw, joint, CurveKind::Raw);
             curves.extend(AngleCurve::euler(smoothed, joint, CurveKind::Smoothed));
             AnglePanel {
@@ -443,10 +428,9 @@ fn angle_figure(
         raw.frame_time,
         panels,
     );
-    figure.boundaries_s = boundaries
-        .iter()
-        .map(|&k| (k as f64 - 0.5) * raw.frame_time)
-        .collect();
+    for &k in boundaries {
+        figure.mark_boundary_before(k);
+    }
     figure
 }
 
@@ -486,15 +470,13 @@ fn graph_figure(tweener: &Tweener, joint_name: &str) -> Result<TransitionGraphFi
 
 /// Raw and smoothed side by side, a few seconds around the largest boundary.
 fn animation(raw: &Clip, smoothed: &Clip, around: Option<usize>, piece: &str) -> Animation {
-    let span = ((GIF_SECONDS / raw.frame_time).round() as usize).clamp(1, raw.frames());
-    let centre = around.unwrap_or(raw.frames() / 2);
-    let start = centre.saturating_sub(span / 2).min(raw.frames() - span);
-    let frames = |clip: &Clip| StickPose::from_clip(clip)[start..start + span].to_vec();
+    let window = Animation::window(raw.frames(), raw.frame_time, GIF_SECONDS, around);
+    let frames = |clip: &Clip| StickPose::from_clip(clip)[window.clone()].to_vec();
     let mut animation = Animation::new(
         format!(
             "Variation of {piece}, {:.1} to {:.1} s",
-            start as f64 * raw.frame_time,
-            (start + span) as f64 * raw.frame_time
+            window.start as f64 * raw.frame_time,
+            window.end as f64 * raw.frame_time
         ),
         vec![
             AnimatedClip {

@@ -17,7 +17,7 @@ use choreo_motion::{Clip, FrameRef};
 use choreo_render::angles::{AngleCurve, AnglePanel, AngleTracesFigure, BoundaryMarks, CurveKind};
 use choreo_render::anim::{AnimatedClip, Animation};
 use choreo_render::attractor::AttractorFigure;
-use choreo_render::filmstrip::{FilmPanel, Filmstrip};
+use choreo_render::filmstrip::{evenly_spaced, FilmPanel, Filmstrip};
 use choreo_render::graph::{GraphLayout, TransitionGraphFigure};
 use choreo_render::map::VariationMapFigure;
 use choreo_render::stick::{LengthUnit, PoseFigure, StickPose, View};
@@ -265,11 +265,12 @@ fn filmstrip(args: PlotFilmstripArgs) -> Result<()> {
             bail!("--from {from} --to {to}: expected the end at least two frames after the start");
         }
         let between = b - a - 1;
-        let shown = between.min(args.frames.max(1));
         // Evenly spaced frames strictly between a and b.
-        let indices: Vec<usize> = (0..shown)
-            .map(|k| a + 1 + ((k as f64 + 0.5) * between as f64 / shown as f64).floor() as usize)
+        let indices: Vec<usize> = evenly_spaced(between, args.frames)
+            .into_iter()
+            .map(|i| a + 1 + i)
             .collect();
+        let shown = indices.len();
         let at = |i: usize| format!("{i} · {:.2} s", i as f64 * clip.frame_time);
         let frames = indices
             .iter()
@@ -310,12 +311,9 @@ fn filmstrip(args: PlotFilmstripArgs) -> Result<()> {
                     clip.frames() - 1
                 );
             }
-            let first = k.saturating_sub(args.around.max(1));
-            let last = (k + args.around.max(1)).min(clip.frames());
-            let panels = (first..last)
-                .map(|i| FilmPanel::of_frame(clip, i, format!("{i}")))
-                .collect();
-            Ok((panels, Some(k - 1 - first)))
+            Ok(FilmPanel::around_boundary(clip, k, args.around, |i| {
+                format!("{i}")
+            }))
         };
         let raw = row(&clip, &args.input)?;
         let title = args
@@ -479,8 +477,7 @@ fn angles(args: PlotAnglesArgs) -> Result<()> {
     });
     for &boundary in &args.boundaries {
         let k = frame_index(&clip, &args.input, boundary)?;
-        // Between frame k - 1 and frame k.
-        figure.boundaries_s.push((k as f64 - 0.5) * clip.frame_time);
+        figure.mark_boundary_before(k);
     }
     if let Some(path) = &args.map {
         // The map's boundaries are 0-based output frames where a new run starts.
@@ -495,7 +492,7 @@ fn angles(args: PlotAnglesArgs) -> Result<()> {
                     clip.frames()
                 );
             }
-            figure.boundaries_s.push((k as f64 - 0.5) * clip.frame_time);
+            figure.mark_boundary_before(k);
         }
     }
     write_figure(&figure, &args.output, &inputs)

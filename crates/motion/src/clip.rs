@@ -163,6 +163,24 @@ impl Clip {
         (hi - lo).max_element()
     }
 
+    /// The joints other than the root, ordered by how far each turns across the cuts
+    /// `cuts` (the sum over the cuts of its rotation from frame `k - 1` to frame `k`),
+    /// largest first and ties by index: the joints that the cuts disturb most. A cut
+    /// outside `1..frames` is passed over.
+    pub fn joints_by_jump_at(&self, cuts: impl IntoIterator<Item = usize>) -> Vec<usize> {
+        let joints = self.skeleton.len();
+        let mut jump = vec![0.0f64; joints];
+        for k in cuts.into_iter().filter(|&k| k >= 1 && k < self.frames()) {
+            let (a, b) = (&self.poses[k - 1], &self.poses[k]);
+            for (j, total) in jump.iter_mut().enumerate() {
+                *total += quat::angle_between(a.rotations[j], b.rotations[j]);
+            }
+        }
+        let mut order: Vec<usize> = (1..joints).collect();
+        order.sort_by(|&x, &y| jump[y].total_cmp(&jump[x]).then(x.cmp(&y)));
+        order
+    }
+
     /// A joint's Euler angles (degrees) over the clip in its channel order
     /// ([`Joint::euler_order`](crate::Joint::euler_order)), one trace per axis, unwrapped
     /// as [`quat::unwrapped_euler_angles`] does.
@@ -279,5 +297,47 @@ mod frame_ref_tests {
             let error = bad.parse::<FrameRef>().unwrap_err();
             assert!(error.contains("1.5s"), "{bad}: {error}");
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::skeleton::{Channel, Joint};
+
+    #[test]
+    fn the_joints_a_cut_turns_most_come_first_and_the_root_is_left_aside() {
+        let joint = |name: &str, parent| Joint {
+            name: String::from(name),
+            parent,
+            offset: DVec3::Y,
+            end_site: None,
+            channels: vec![Channel::Zrotation, Channel::Xrotation, Channel::Yrotation],
+        };
+        let skeleton = Skeleton::new(vec![
+            joint("root", None),
+            joint("a", Some(0)),
+            joint("b", Some(1)),
+            joint("c", Some(2)),
+        ])
+        .unwrap();
+        let turned = |angles: [f64; 4]| Pose {
+            rotations: angles.iter().map(|&a| DQuat::from_rotation_x(a)).collect(),
+            ..Pose::rest(&skeleton)
+        };
+        let clip = Clip {
+            name: "cut".into(),
+            skeleton: skeleton.clone(),
+            frame_time: 1.0 / 30.0,
+            poses: vec![
+                turned([0.0; 4]),
+                turned([1.0, 0.2, 0.5, 0.0]),
+                turned([1.0, 0.2, 0.5, 0.3]),
+            ],
+        };
+        // Cut 1 turns b most, then a; cut 2 turns c; 0 and 9 are not cuts of 3 frames.
+        assert_eq!(clip.joints_by_jump_at([1]), vec![2, 1, 3]);
+        assert_eq!(clip.joints_by_jump_at([0, 2, 9]), vec![3, 1, 2]);
+        assert_eq!(clip.joints_by_jump_at([1, 2]), vec![2, 3, 1]);
     }
 }

@@ -118,6 +118,12 @@ impl AngleTracesFigure {
         }
     }
 
+    /// Marks a boundary before frame `k` (the first frame of a new run): halfway
+    /// between frames `k - 1` and `k`, in seconds.
+    pub fn mark_boundary_before(&mut self, k: usize) {
+        self.boundaries_s.push((k as f64 - 0.5) * self.frame_time);
+    }
+
     fn duration(&self) -> f64 {
         let frames = self
             .panels

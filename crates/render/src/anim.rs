@@ -42,6 +42,24 @@ pub struct AnimationFrame<'a> {
 }
 
 impl Animation {
+    /// The frames of a clip of `frames` frames to animate: `seconds` of them (at least
+    /// one, at most all) centred on frame `centre` (the middle when none), moved to
+    /// stay within the clip.
+    pub fn window(
+        frames: usize,
+        frame_time: f64,
+        seconds: f64,
+        centre: Option<usize>,
+    ) -> std::ops::Range<usize> {
+        if frames == 0 {
+            return 0..0;
+        }
+        let span = ((seconds / frame_time).round() as usize).clamp(1, frames);
+        let centre = centre.unwrap_or(frames / 2);
+        let start = centre.saturating_sub(span / 2).min(frames - span);
+        start..start + span
+    }
+
     pub fn new(title: impl Into<String>, clips: Vec<AnimatedClip>, frame_time: f64) -> Animation {
         Animation {
             title: title.into(),

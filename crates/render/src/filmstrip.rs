@@ -24,6 +24,24 @@ impl FilmPanel {
         }
     }
 
+    /// A boundary row: the frames of `clip` from `around` before frame `k` (the first
+    /// frame of a new run) to `around - 1` after it, each captioned by `caption`, and
+    /// the index of the panel the boundary follows (frame `k - 1`; none for `k = 0`),
+    /// as [`Filmstrip::boundary`] takes its rows. `around` is at least 1.
+    pub fn around_boundary(
+        clip: &choreo_motion::Clip,
+        k: usize,
+        around: usize,
+        caption: impl Fn(usize) -> String,
+    ) -> (Vec<FilmPanel>, Option<usize>) {
+        let first = k.saturating_sub(around.max(1));
+        let last = (k + around.max(1)).min(clip.frames());
+        let panels = (first..last)
+            .map(|i| FilmPanel::of_frame(clip, i, caption(i)))
+            .collect();
+        (panels, k.checked_sub(1).map(|before| before - first))
+    }
+
     /// Panels numbered 1, 2, ... in order.
     pub fn numbered(poses: Vec<StickPose>) -> Vec<FilmPanel> {
         poses
@@ -35,6 +53,15 @@ impl FilmPanel {
             })
             .collect()
     }
+}
+
+/// At most `at_most` (at least 1) of the indices `0..count`, evenly spaced: the middle
+/// of each of as many equal parts; every index when they fit.
+pub fn evenly_spaced(count: usize, at_most: usize) -> Vec<usize> {
+    let shown = count.min(at_most.max(1));
+    (0..shown)
+        .map(|k| ((k as f64 + 0.5) * count as f64 / shown as f64).floor() as usize)
+        .collect()
 }
 
 /// Where one panel's joints and bone tips land in a filmstrip image, and the panel's

@@ -10,7 +10,7 @@ use choreo_motion::{global_positions, Pose, Side};
 use choreo_render::angles::{AngleCurve, AnglePanel, AngleTracesFigure, CurveKind};
 use choreo_render::anim::{AnimatedClip, Animation};
 use choreo_render::attractor::{AttractorFigure, LabelledState};
-use choreo_render::filmstrip::{FilmPanel, Filmstrip};
+use choreo_render::filmstrip::{evenly_spaced, FilmPanel, Filmstrip};
 use choreo_render::graph::{GraphEdge, GraphLayout, GraphNode, TransitionGraphFigure};
 use choreo_render::map::VariationMapFigure;
 use choreo_render::palette::{BOUNDARY_COLOUR, SERIES_COLOURS};
@@ -620,4 +620,29 @@ fn a_top_view_filmstrip_of_a_walk_shows_its_travel_on_one_floor_frame() {
     );
     let image = rendered(&strip_in(View::TOP), "filmstrip_top");
     assert!(image.width > 0);
+}
+
+#[test]
+fn shown_frames_are_evenly_spaced_around_a_boundary_and_within_the_clip() {
+    assert_eq!(evenly_spaced(15, 16), (0..15).collect::<Vec<_>>());
+    assert_eq!(evenly_spaced(10, 4), vec![1, 3, 6, 8]);
+    assert_eq!(evenly_spaced(10, 0), vec![5]);
+    let clip = humanoid::walking_clip(40);
+    let captions = |(panels, after): (Vec<FilmPanel>, Option<usize>)| {
+        let captions: Vec<String> = panels.into_iter().map(|p| p.caption).collect();
+        (captions.join(" "), after)
+    };
+    let caption = |i: usize| i.to_string();
+    assert_eq!(
+        captions(FilmPanel::around_boundary(&clip, 3, 5, caption)),
+        ("0 1 2 3 4 5 6 7".to_string(), Some(2))
+    );
+    assert_eq!(
+        captions(FilmPanel::around_boundary(&clip, 38, 2, caption)),
+        ("36 37 38 39".to_string(), Some(1))
+    );
+    assert_eq!(Animation::window(100, 0.1, 2.0, Some(95)), 80..100);
+    assert_eq!(Animation::window(100, 0.1, 2.0, None), 40..60);
+    assert_eq!(Animation::window(5, 0.1, 2.0, Some(2)), 0..5);
+    assert_eq!(Animation::window(0, 0.1, 2.0, None), 0..0);
 }
