@@ -6,8 +6,8 @@ use crate::output::{refuse_overwriting_inputs, write_atomically};
 use anyhow::{bail, Context, Result};
 use choreo_chaos::map::VariationMap;
 use choreo_chaos::{
-    assemble_with_root, default_stride, default_variation_ic, spread_offsets, units_of, Analysis,
-    DynamicalSystem, Mapping, System, UnitKind, Varier, Wrapping,
+    assemble_with_root, default_stride, default_variation_ic, offset_ic, spread_offsets, units_of,
+    Analysis, DynamicalSystem, Mapping, System, UnitKind, Varier, Wrapping,
 };
 use choreo_motion::bvh::write_bvh;
 use choreo_motion::load::{clip_format, find_asf, load_clip, ClipFormat};
@@ -209,11 +209,6 @@ fn numbered(path: &std::path::Path, k: usize) -> PathBuf {
         None => format!("{stem}_{k}"),
     };
     path.with_file_name(name)
-}
-
-/// The reference initial condition with x moved by `dx`.
-fn offset_ic(reference: [f64; 3], dx: f64) -> [f64; 3] {
-    [reference[0] + dx, reference[1], reference[2]]
 }
 
 fn describe(

@@ -46,6 +46,6 @@ pub use units::{
     MoveSegmentation, UnitKind,
 };
 pub use variation::{
-    default_stride, default_variation_ic, spread_offsets, Analysis, SweepRow, Variation, Varier,
-    Wrapping, DEFAULT_X_OFFSET, SPREAD_OFFSETS,
+    default_stride, default_variation_ic, offset_ic, spread_offsets, Analysis, SweepRow, Variation,
+    Varier, Wrapping, DEFAULT_X_OFFSET, SPREAD_OFFSETS,
 };

@@ -51,11 +51,12 @@ pub fn default_stride(system: &dyn DynamicalSystem, step: f64, units: usize) -> 
 /// The default variation initial condition for a reference one: x moved by
 /// [`DEFAULT_X_OFFSET`].
 pub fn default_variation_ic(reference_ic: [f64; 3]) -> [f64; 3] {
-    [
-        reference_ic[0] + DEFAULT_X_OFFSET,
-        reference_ic[1],
-        reference_ic[2],
-    ]
+    offset_ic(reference_ic, DEFAULT_X_OFFSET)
+}
+
+/// A reference initial condition with x moved by `x_offset` (the variations' offsets).
+pub fn offset_ic(reference_ic: [f64; 3], x_offset: f64) -> [f64; 3] {
+    [reference_ic[0] + x_offset, reference_ic[1], reference_ic[2]]
 }
 
 /// The smallest and largest x offsets of [`spread_offsets`].
