@@ -7,9 +7,8 @@ use crate::output::{refuse_overwriting_inputs, write_atomically};
 use anyhow::{Context, Result};
 use choreo_motion::load::{find_clip_files, LoadOptions};
 use choreo_motion::Clip;
-use choreo_tween::graph::EdgeKind;
 use choreo_tween::learn::{learn_with_progress, LearnOptions, LearnProgress};
-use choreo_tween::stats::joint_stats;
+use choreo_tween::stats::{edge_stats, joint_stats, planted_fractions};
 use choreo_tween::{Model, MotionGraph};
 use std::path::PathBuf;
 
@@ -105,31 +104,11 @@ fn run_learn(args: &CorpusLearnArgs) -> Result<()> {
 
 /// `corpus stats` of a motion graph: its size, its edges by kind and their costs.
 fn graph_stats(graph: &MotionGraph, json: bool) -> Result<()> {
-    let kinds = [
-        EdgeKind::Successor,
-        EdgeKind::Hold,
-        EdgeKind::Skip,
-        EdgeKind::Transition,
-    ];
-    let mut rows = Vec::new();
-    for kind in kinds {
-        let costs: Vec<f64> = graph
-            .edges
-            .iter()
-            .flatten()
-            .filter(|e| e.kind == kind)
-            .map(|e| e.cost as f64)
-            .collect();
-        let mean = if costs.is_empty() {
-            0.0
-        } else {
-            costs.iter().sum::<f64>() / costs.len() as f64
-        };
-        rows.push(serde_json::json!({"kind": format!("{kind:?}").to_lowercase(), "edges": costs.len(), "mean_cost": mean}));
-    }
-    let planted: Vec<f64> = (0..graph.contacts.first().map_or(0, Vec::len))
-        .map(|l| graph.contacts.iter().filter(|c| c[l]).count() as f64 / graph.nodes() as f64)
+    let rows: Vec<serde_json::Value> = edge_stats(graph)
+        .into_iter()
+        .map(|s| serde_json::json!({"kind": format!("{:?}", s.kind).to_lowercase(), "edges": s.edges, "mean_cost": s.mean_cost}))
         .collect();
+    let planted = planted_fractions(graph);
     if json {
         let value = serde_json::json!({
             "format": graph.format, "format_version": graph.format_version,

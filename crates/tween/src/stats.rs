@@ -113,6 +113,55 @@ pub fn strongly_connected_components(adjacency: &[Vec<usize>]) -> Vec<usize> {
     sizes
 }
 
+/// One kind of a motion graph's edges: how many there are and their mean cost (0 when
+/// there are none).
+#[derive(Debug, Clone, PartialEq)]
+pub struct EdgeKindStats {
+    pub kind: crate::graph::EdgeKind,
+    pub edges: usize,
+    pub mean_cost: f64,
+}
+
+/// A motion graph's edges by kind, in the order successor, hold, skip, transition.
+pub fn edge_stats(graph: &crate::MotionGraph) -> Vec<EdgeKindStats> {
+    use crate::graph::EdgeKind;
+    [
+        EdgeKind::Successor,
+        EdgeKind::Hold,
+        EdgeKind::Skip,
+        EdgeKind::Transition,
+    ]
+    .into_iter()
+    .map(|kind| {
+        let costs: Vec<f64> = graph
+            .edges
+            .iter()
+            .flatten()
+            .filter(|e| e.kind == kind)
+            .map(|e| e.cost as f64)
+            .collect();
+        let mean_cost = if costs.is_empty() {
+            0.0
+        } else {
+            costs.iter().sum::<f64>() / costs.len() as f64
+        };
+        EdgeKindStats {
+            kind,
+            edges: costs.len(),
+            mean_cost,
+        }
+    })
+    .collect()
+}
+
+/// For each leg of a motion graph (left, right), the fraction of its frames on which
+/// that foot is planted.
+pub fn planted_fractions(graph: &crate::MotionGraph) -> Vec<f64> {
+    (0..graph.contacts.first().map_or(0, Vec::len))
+        .map(|l| graph.contacts.iter().filter(|c| c[l]).count() as f64 / graph.nodes() as f64)
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
