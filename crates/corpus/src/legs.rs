@@ -5,7 +5,14 @@
 //! from the posture; and a free foot kept above the floor (the leg turned about the
 //! hip, or the foot flexed at the ankle).
 //!
-//! WHY_NOT_MOTION_IK
+//! Why not `choreo_motion::ik::solve_leg` (the tweens' foot IK): that solver bends the
+//! knee about the plane its thigh and shin make, keeping the pose's other knee
+//! rotation, on any skeleton; this one makes the knee a hinge in the corpus's joint
+//! angles (flexion, the posture's twist kept, no abduction) and stops the reach 1 cm
+//! short of a folded leg. Expanded through choreo-motion's solver, the 42 authored
+//! pieces change on 16918 of their 17278 frames: knees by up to 41 degrees (hips 20,
+//! ankles 23), knee positions by up to 15 cm, the root by up to 1.4 cm; the committed
+//! BVH files, the demo and every model learned from them would change with it.
 
 use crate::anatomy::{angles_from_quat, clamp_to_range, quat_from_angles};
 use crate::skeleton::{LEGS, SHIN, THIGH};
