@@ -8,7 +8,6 @@ use crate::cli::{
 use crate::output;
 use anyhow::{bail, Context, Result};
 use choreo_chaos::map::VariationMap;
-use choreo_chaos::{Mapping, System, Varier, Wrapping};
 use choreo_motion::anatomy::Hinge;
 use choreo_motion::load::{clip_format, find_asf, ClipFormat};
 use choreo_motion::main_joint_map;
@@ -66,13 +65,7 @@ fn map(args: PlotMapArgs) -> Result<()> {
     let mut figure = VariationMapFigure::new(title, map.chosen.clone(), map.units.len());
     figure.unit_name = map.unit.clone();
     if map.is_splice() {
-        // Segments carry on only within one clip, where one ends and the next starts.
-        let carries_on = |a: usize, b: usize| {
-            map.sources[a] == map.sources[b] && map.units[a][1] == map.units[b][0]
-        };
-        figure.boundaries = (1..map.chosen.len())
-            .filter(|&i| !carries_on(map.chosen[i - 1], map.chosen[i]))
-            .collect();
+        figure.boundaries = map.splice_breaks();
     }
     write_figure(&figure, &args.output, std::slice::from_ref(&args.map))
 }
@@ -95,13 +88,7 @@ fn attractor(args: PlotAttractorArgs) -> Result<()> {
         );
     }
     let where_ = || format!("{}", args.map.display());
-    let system = System::from_name(&map.system, Some(map.params)).with_context(where_)?;
-    let mapping = Mapping::from_name(&map.mapping).with_context(where_)?;
-    let units = map.units.len();
-    let mut wrapping = Wrapping::new(system, units);
-    wrapping.reference_ic = map.ref_ic;
-    wrapping.sampling = map.sampling_or(wrapping.sampling);
-    let varier = Varier::new(wrapping, units, mapping).with_context(where_)?;
+    let varier = map.varier().with_context(where_)?;
     let variation = varier.vary(map.ic, map.chosen.len()).with_context(where_)?;
     if variation.chosen != map.chosen {
         bail!(

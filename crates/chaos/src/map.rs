@@ -12,8 +12,9 @@ use crate::integrate::Sampling;
 use crate::mapping::Mapping;
 use crate::splice::Segment;
 use crate::units::UnitKind;
-use crate::variation::{Variation, Wrapping};
+use crate::variation::{Variation, Varier, Wrapping};
 use crate::DynamicalSystem;
+use crate::System;
 use serde::{Deserialize, Serialize};
 use std::ops::Range;
 use std::path::{Path, PathBuf};
@@ -209,6 +210,33 @@ impl VariationMap {
         !self.sources.is_empty()
     }
 
+    /// The varier the map's variation was made with: its system and parameters,
+    /// reference initial condition, sampling (the defaults for a map that predates its
+    /// record) and mapping. Its `vary(ic, chosen.len())` gives `chosen` again for a map
+    /// written by this crate; a splice's map has no system and is refused.
+    pub fn varier(&self) -> crate::Result<Varier> {
+        let system = System::from_name(&self.system, Some(self.params))?;
+        let mapping = Mapping::from_name(&self.mapping)?;
+        let units = self.units.len();
+        let mut wrapping = Wrapping::new(system, units);
+        wrapping.reference_ic = self.ref_ic;
+        wrapping.sampling = self.sampling_or(wrapping.sampling);
+        Varier::new(wrapping, units, mapping)
+    }
+
+    /// For a splice's map: the output positions `i` (from 1) whose segment does not
+    /// carry on from segment `i - 1`, being from another clip or not starting where
+    /// that one ended.
+    pub fn splice_breaks(&self) -> Vec<usize> {
+        let carries_on = |a: usize, b: usize| {
+            self.sources.get(a) == self.sources.get(b)
+                && self.units.get(a).map(|u| u[1]) == self.units.get(b).map(|u| u[0])
+        };
+        (1..self.chosen.len())
+            .filter(|&i| !carries_on(self.chosen[i - 1], self.chosen[i]))
+            .collect()
+    }
+
     /// The frames of the clip the map describes: recorded, or the chosen units' frames.
     pub fn clip_frames(&self) -> usize {
         self.frames.unwrap_or_else(|| {
@@ -365,6 +393,28 @@ mod tests {
         }
         assert!("sideways".parse::<Mapping>().is_err());
         assert!("chunk:0".parse::<UnitKind>().is_err());
+    }
+
+    #[test]
+    fn a_map_gives_its_varier_and_a_splice_its_breaks() {
+        let map = made();
+        let varier = map.varier().unwrap();
+        assert_eq!(
+            varier.vary(map.ic, map.chosen.len()).unwrap().chosen,
+            map.chosen
+        );
+        // a 0..10, a 10..20 (carries on), b 0..5, a 10..20 (another clip before it).
+        let segment = |clip, frames| Segment { clip, frames };
+        let segments = [
+            segment(0, 0..10),
+            segment(0, 10..20),
+            segment(1, 0..5),
+            segment(0, 10..20),
+        ];
+        let clips = ["a.bvh".to_string(), "b.bvh".to_string()];
+        let splice = VariationMap::of_segments(&clips, &segments, &[20, 25]);
+        assert_eq!(splice.splice_breaks(), [2, 3]);
+        assert!(splice.varier().is_err());
     }
 
     #[test]
