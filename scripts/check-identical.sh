@@ -5,12 +5,16 @@
 #
 #   scripts/check-identical.sh BASE [HEAD]      (HEAD defaults to the working tree's HEAD)
 #
-# Compared: every file written, and each command's standard output (transcript.txt).
-# Two things are taken out before comparing, and only these:
+# Compared: every file written, each command's standard output (transcript.txt) and
+# the run's standard error. Two things are taken out before comparing, and only these:
 #   - wall times: the `ms/transition` column of `choreo eval inbetween`'s tables and the
 #     `ms_per_transition`/`ms_median` fields of its JSON (they differ from run to run);
-#   - in variation maps (JSON with "chosen"), the fields "version" and "sampling", which
-#     the versioned map added (every other field must be equal).
+#   - in variation maps (JSON with "chosen"), the fields "version" and "sampling" where
+#     BASE's map has no such field (the versioned map added them); where both have
+#     them they are compared like every other field.
+# On success it prints every row of `choreo eval inbetween`'s table (its numbers are
+# in the comparison), and names any command of HEAD's tour that BASE's tour lacks
+# (those are not run: BASE's binary may not know them).
 # Real data: ../shared/mocap from the repository, or $CHOREO_MOCAP. Builds use
 # $CARGO_TARGET_DIR (or target/) with the dev profile; KEEP=1 keeps the work folder;
 # TOUR=FILE takes the tour from FILE (a README) instead of BASE's README. The tour's
@@ -92,22 +96,28 @@ EOF
     }
 }
 
-normalise() { # folder
-    python3 - "$1" <<'EOF'
+normalise() { # folder base_folder
+    python3 - "$1" "$2" <<'EOF'
 import json, re, sys, pathlib
 root = pathlib.Path(sys.argv[1])
+base = pathlib.Path(sys.argv[2])
+def read_json(path):
+    try:
+        value = json.loads(path.read_text())
+    except (OSError, UnicodeDecodeError, ValueError):
+        return None
+    return value if isinstance(value, dict) else None
 for path in root.rglob("*"):
     if path.suffix == ".json":
-        try:
-            value = json.loads(path.read_text())
-        except (UnicodeDecodeError, ValueError):
-            continue
-        if not isinstance(value, dict):
+        value = read_json(path)
+        if value is None:
             continue
         # Both sides' files go through the same writer (compact, keys in file order).
         if "chosen" in value:
+            base_value = read_json(base / path.relative_to(root)) or {}
             for key in ("version", "sampling"):
-                value.pop(key, None)
+                if key not in base_value:
+                    value.pop(key, None)
             path.write_text(json.dumps(value, separators=(",", ":")) + "\n")
         if "results" in value:
             for result in value["results"]:
@@ -132,17 +142,36 @@ build a "$base"
 build b "$head"
 run a
 run b
-normalise "$work/a/out"
-normalise "$work/b/out"
+normalise "$work/b/out" "$work/a/out"
+normalise "$work/a/out" "$work/a/out"
+
+# The commands of HEAD's tour that BASE's lacks: not run, said so.
+git -C "$repo" show "$head:README.md" | awk '
+    /^## / { in_tour = ($0 ~ /^## A tour/) }
+    in_tour && /^```sh/ { in_block = 1; next }
+    in_block && /^```/ { in_block = 0; next }
+    in_tour && in_block && !/^choreo studio/ { print }
+' >"$work/tour-head.sh"
+if [[ -z "${TOUR:-}" ]] && ! cmp -s "$work/tour.sh" "$work/tour-head.sh"; then
+    echo "not compared: HEAD's tour differs from BASE's; lines only in HEAD's:"
+    grep -vxF -f "$work/tour.sh" "$work/tour-head.sh" | grep -v '^#' | sed 's/^/    /' || true
+fi
 
 files=$(cd "$work/a/out" && find . -type f | wc -l)
-if diff -r "$work/a/out" "$work/b/out" >"$work/diff.txt"; then
-    echo "identical: $files files and the transcript of $(grep -c '^choreo ' "$work/tour.sh") tour commands and the demo," \
-        "$(git -C "$repo" log -1 --format=%h "$base") vs $(git -C "$repo" log -1 --format=%h "$head")"
-    grep -A12 '^\$ choreo eval inbetween' "$work/b/out/transcript.txt" | grep '^| \(zero\|interp\|motionmind\)' || true
+status=0
+diff -r "$work/a/out" "$work/b/out" >"$work/diff.txt" || status=1
+diff "$work/stderr-a.txt" "$work/stderr-b.txt" >"$work/diff-stderr.txt" || status=1
+if [[ $status == 0 ]]; then
+    echo "identical: $files files, the transcript of $(grep -c '^choreo ' "$work/tour.sh") tour commands and the demo," \
+        "and standard error ($(wc -l <"$work/stderr-b.txt") lines), $(git -C "$repo" log -1 --format=%h "$base") vs $(git -C "$repo" log -1 --format=%h "$head")"
+    echo "choreo eval inbetween's table, equal on both sides (ms/transition taken out):"
+    awk '/^\$ choreo eval inbetween/ { on = 1; next } on && /^\$ choreo / { on = 0 }
+        on && /^\| method \| n \| L2Q \| L2P/ { table = 1 } table && !/^\|/ { on = 0; table = 0 }
+        table { print }' "$work/b/out/transcript.txt"
 else
     echo "DIFFERENT:" >&2
     diff -rq "$work/a/out" "$work/b/out" >&2 || true
     head -20 "$work/diff.txt" | cut -c1-300 >&2
+    head -20 "$work/diff-stderr.txt" | cut -c1-300 >&2
     exit 1
 fi
