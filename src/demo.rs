@@ -25,7 +25,7 @@ use choreo_render::{render_png, tick, Figure};
 use choreo_tween::corpus::reduce_all;
 use choreo_tween::learn::{learn, most_unlike, LearnOptions};
 use choreo_tween::pruning::Pruning;
-use choreo_tween::smooth::{smooth, BoundaryReport};
+use choreo_tween::smooth::{smooth, BoundaryOutcomes, BoundaryReport};
 use choreo_tween::{TweenOptions, TweenRequest, Tweener};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -282,16 +282,17 @@ pub fn run(args: &DemoArgs) -> Result<()> {
     let before = reports.iter().map(|r| r.before).fold(0.0, f64::max);
     let after = reports.iter().map(|r| r.after).fold(0.0, f64::max);
     let within = reports.iter().filter(|r| r.after <= r.threshold).count();
-    let merged: usize = reports.iter().map(|r| r.merged.len()).sum();
-    let left = boundaries.len() - reports.len() - merged;
+    let outcomes = BoundaryOutcomes::of(boundaries.len(), &reports);
     println!(
-        "{}: {} move units, variation of {} frames ({:.1} s) with {} boundaries (as `choreo vary --report` counts them): {} smoothed by one tween each, {merged} merged into an earlier one's tween, {left} left as they are (no jump a tween would soften)",
+        "{}: {} move units, variation of {} frames ({:.1} s) with {} boundaries (as `choreo vary --report` counts them): {} smoothed by one tween each, {} merged into an earlier one's tween, {} left as they are (no jump a tween would soften)",
         args.piece,
         units.len(),
         raw.frames(),
         raw.duration_s(),
         boundaries.len(),
-        reports.len(),
+        outcomes.smoothed,
+        outcomes.merged,
+        outcomes.left,
     );
     println!(
         "model: {} postures from {} other pieces at {} Hz; corpus p99 per-frame change {:.2} degrees",

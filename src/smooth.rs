@@ -9,7 +9,7 @@ use choreo_motion::load::{load_clip, LoadOptions};
 use choreo_motion::reduce::reduce_to_main_joints;
 use choreo_motion::restore::restore_main_joints;
 use choreo_motion::Clip;
-use choreo_tween::smooth::{detect_boundaries_at, smooth_with, BoundaryReport};
+use choreo_tween::smooth::{detect_boundaries_at, smooth_with, BoundaryOutcomes, BoundaryReport};
 use std::ops::Range;
 use std::path::{Path, PathBuf};
 
@@ -157,8 +157,11 @@ fn summary(
     threshold: f64,
     from_map: bool,
 ) -> String {
-    let merged: usize = reports.iter().map(|r| r.merged.len()).sum();
-    let unchanged = considered.len() - reports.len() - merged;
+    let BoundaryOutcomes {
+        smoothed,
+        merged,
+        left: unchanged,
+    } = BoundaryOutcomes::of(considered.len(), reports);
     let mut text = if from_map {
         format!(
             "{} boundaries in the map (as `choreo vary --report` counts them)",
@@ -171,7 +174,7 @@ fn summary(
             choreo_tween::seams::MIN_JOINTS
         )
     };
-    text.push_str(&format!(": {} smoothed by one tween each", reports.len()));
+    text.push_str(&format!(": {smoothed} smoothed by one tween each"));
     if merged > 0 {
         text.push_str(&format!(
             ", {merged} inside the window of an earlier one and smoothed by its tween"

@@ -29,6 +29,28 @@ pub struct BoundaryReport {
     pub merged: Vec<usize>,
 }
 
+/// What became of the boundaries a smoothing considered: smoothed by a tween of their
+/// own (one report each), merged into an earlier boundary's tween, or left as they were
+/// (no jump a tween would soften).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct BoundaryOutcomes {
+    pub smoothed: usize,
+    pub merged: usize,
+    pub left: usize,
+}
+
+impl BoundaryOutcomes {
+    /// The outcomes of `considered` boundaries smoothed with `reports`.
+    pub fn of(considered: usize, reports: &[BoundaryReport]) -> BoundaryOutcomes {
+        let merged: usize = reports.iter().map(|r| r.merged.len()).sum();
+        BoundaryOutcomes {
+            smoothed: reports.len(),
+            merged,
+            left: considered.saturating_sub(reports.len() + merged),
+        }
+    }
+}
+
 /// The root's horizontal speed from frame `i - 1` to frame `i` (units a second).
 pub fn root_speed(clip: &Clip, i: usize) -> f64 {
     let step = clip.poses[i].root_position - clip.poses[i - 1].root_position;
@@ -213,4 +235,33 @@ pub fn smooth_with(
         }
     }
     Ok((out, reports))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_considered_boundary_has_one_outcome() {
+        let report = |frame, merged: Vec<usize>| BoundaryReport {
+            frame,
+            before: 0.5,
+            after: 0.1,
+            threshold: 0.2,
+            first: frame - 2,
+            last: frame + 2,
+            merged,
+        };
+        let reports = [report(10, vec![12]), report(40, vec![])];
+        let outcomes = BoundaryOutcomes::of(5, &reports);
+        assert_eq!(
+            outcomes,
+            BoundaryOutcomes {
+                smoothed: 2,
+                merged: 1,
+                left: 2
+            }
+        );
+        assert_eq!(BoundaryOutcomes::of(0, &[]).left, 0);
+    }
 }
