@@ -7,7 +7,7 @@ use choreo_chaos::map::VariationMap;
 use choreo_motion::bvh::write_bvh;
 use choreo_motion::load::{load_clip, LoadOptions};
 use choreo_motion::reduce::reduce_to_main_joints;
-use choreo_motion::restore::restore_main_joints;
+use choreo_motion::restore::{is_faithful, restore_main_joints};
 use choreo_motion::Clip;
 use choreo_tween::smooth::{detect_boundaries_at, smooth_with, BoundaryOutcomes, BoundaryReport};
 use std::ops::Range;
@@ -75,12 +75,6 @@ pub struct Smoothed {
     pub raw_on_main_joints: Option<Clip>,
 }
 
-/// A restored clip whose main joints move by more than this fraction of the body's
-/// size (1.7 cm on a 1.7 m dancer) from where the smoothing put them is not faithful
-/// (two dropped joints in a row between main joints rotate and have length); the
-/// main-joint clip is written instead. CMU takes (two neck joints) move by 0.004.
-const RESTORE_TOLERANCE: f64 = 1e-2;
-
 /// Reduces `clip` to the main joints, smooths it at `boundaries` (or the detected ones)
 /// with a model from `corpus`, prints the summary, and puts the result back on the
 /// input's skeleton where the main joints then stay where the smoothing put them.
@@ -125,7 +119,8 @@ pub fn smooth_with_corpus(
     }
     let windows: Vec<Range<usize>> = reports.iter().map(|r| r.first..r.last + 1).collect();
     let (restored, displacement) = restore_main_joints(clip, &smoothed, &windows)?;
-    if displacement <= RESTORE_TOLERANCE * clip.body_size() {
+    // Where it is not faithful, the main-joint clip is written instead.
+    if is_faithful(clip, displacement) {
         println!(
             "kept the input's skeleton ({} joints): the {} main joints take the smoothed rotations, the others are interpolated across each replaced window",
             clip.skeleton.len(),

@@ -14,7 +14,7 @@
 //!
 //! ```
 //! use choreo_motion::reduce::reduce_to_main_joints;
-//! use choreo_motion::restore::restore_main_joints;
+//! use choreo_motion::restore::{is_faithful, restore_main_joints};
 //! use choreo_motion::{Channel, Clip, Joint, Pose, Skeleton};
 //! use glam::{DQuat, DVec3};
 //!
@@ -39,6 +39,8 @@
 //! assert_eq!(restored.skeleton, clip.skeleton);
 //! assert!(restored.poses[1].rotations[2].angle_between(DQuat::from_rotation_x(0.5)) < 1e-9);
 //! assert!(displacement < 1e-9);
+//! // Faithful: within 1% of the body's size (here 90 units tall).
+//! assert!(is_faithful(&clip, displacement) && !is_faithful(&clip, 0.02 * clip.body_size()));
 //! ```
 
 use crate::clip::{forward_kinematics, Clip};
@@ -47,6 +49,19 @@ use crate::main_joints::main_joint_map;
 use crate::quat;
 use glam::{DQuat, DVec3};
 use std::ops::Range;
+
+/// A restored clip whose main joints move by more than this fraction of the body's
+/// size (1.7 cm on a 1.7 m dancer) from where the edit put them is not faithful (two
+/// dropped joints in a row between main joints rotate and have length). CMU takes (two
+/// neck joints) move by 0.004.
+pub const RESTORE_TOLERANCE: f64 = 1e-2;
+
+/// Whether a restoration of `original` whose main joints moved by `displacement` (as
+/// [`restore_main_joints`] returns it) is faithful: within [`RESTORE_TOLERANCE`] of the
+/// body's size.
+pub fn is_faithful(original: &Clip, displacement: f64) -> bool {
+    displacement <= RESTORE_TOLERANCE * original.body_size()
+}
 
 /// Writes the frames `edited_frames` of `edited` (the main-joint reduction of
 /// `original`, edited) back onto `original`'s skeleton. Returns the restored clip and
