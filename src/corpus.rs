@@ -7,9 +7,10 @@ use crate::output::{refuse_overwriting_inputs, write_atomically};
 use anyhow::{Context, Result};
 use choreo_motion::load::{find_clip_files, LoadOptions};
 use choreo_motion::Clip;
+use choreo_tween::graph::MotionGraph;
 use choreo_tween::learn::{learn_with_progress, LearnOptions, LearnProgress};
+use choreo_tween::model::Model;
 use choreo_tween::stats::{edge_stats, joint_stats, planted_fractions};
-use choreo_tween::{Model, MotionGraph};
 use std::path::PathBuf;
 
 pub fn run(args: &CorpusArgs) -> Result<()> {
@@ -20,7 +21,7 @@ pub fn run(args: &CorpusArgs) -> Result<()> {
     }
 }
 
-pub use choreo_tween::corpus::{graph_from, load_reduced, Tweening};
+use choreo_tween::corpus::{graph_from, load_reduced, Tweening};
 
 /// A model from a `--corpus` argument (choreo_tween::corpus::model_from), with a bar on
 /// standard error while it learns when `progress` is true.
@@ -216,7 +217,7 @@ fn run_stats(args: &CorpusStatsArgs) -> Result<()> {
 }
 
 fn run_build(args: &CorpusBuildArgs) -> Result<()> {
-    let corpus = choreo_corpus::load_corpus(&args.folder)?;
+    let corpus = choreo_corpus::vocabulary::load_corpus(&args.folder)?;
     let files = choreo_corpus::bvh_files(&corpus, args.seed)?;
     let inputs = [
         args.folder.join(choreo_corpus::vocabulary::VOCABULARY_FILE),

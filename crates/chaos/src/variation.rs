@@ -4,7 +4,7 @@
 use crate::error::{require_finite, ChaosError, Result};
 use crate::integrate::{sample_trajectory, Sampling, DEFAULT_STEP};
 use crate::mapping::{Mapping, Picker};
-use crate::system::{DynamicalSystem, System};
+use crate::system::{DynamicalSystem, StateAxis, System};
 use serde::{Deserialize, Serialize};
 
 /// The default variation starts here relative to the reference: an x offset of
@@ -56,7 +56,9 @@ pub fn default_variation_ic(reference_ic: [f64; 3]) -> [f64; 3] {
 
 /// A reference initial condition with x moved by `x_offset` (the variations' offsets).
 pub fn offset_ic(reference_ic: [f64; 3], x_offset: f64) -> [f64; 3] {
-    [reference_ic[0] + x_offset, reference_ic[1], reference_ic[2]]
+    let mut ic = reference_ic;
+    ic[StateAxis::X.index()] += x_offset;
+    ic
 }
 
 /// The smallest and largest x offsets of [`spread_offsets`].

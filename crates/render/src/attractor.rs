@@ -2,32 +2,22 @@
 //! with the states that label the source's units coloured by their order.
 
 use crate::common::*;
-use choreo_chaos::{sample_trajectory, ChaosError, DynamicalSystem, Sampling, Varier};
+use choreo_chaos::{sample_trajectory, ChaosError, DynamicalSystem, Sampling, StateAxis, Varier};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, VPos};
 
-/// One of the three state variables, as a figure's axis.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum StateAxis {
-    X,
-    Y,
-    Z,
-}
+/// The most states of one trajectory a panel draws (every stride-th state).
+const MAX_DRAWN_STATES: usize = 20_000;
 
-impl StateAxis {
-    /// The variable's place in a state `[x, y, z]`.
-    fn index(self) -> usize {
-        match self {
-            StateAxis::X => 0,
-            StateAxis::Y => 1,
-            StateAxis::Z => 2,
-        }
-    }
+/// The trajectories' lines: light tints of the reference's and the variation's colours.
+const REFERENCE_LINE: RGBColor = RGBColor(175, 175, 175);
+const VARIATION_LINE: RGBColor = RGBColor(236, 178, 51);
 
-    fn of(self, state: &[f64; 3]) -> f64 {
-        state[self.index()]
-    }
+/// At most [`MAX_DRAWN_STATES`] of `points`, evenly strided from the first.
+fn thinned(points: &[[f64; 3]]) -> impl Iterator<Item = &[f64; 3]> {
+    let stride = points.len().div_ceil(MAX_DRAWN_STATES).max(1);
+    points.iter().step_by(stride)
 }
 
 /// The most states of each trajectory [`AttractorFigure::of_variation`] draws.
@@ -70,7 +60,7 @@ impl AttractorFigure {
             variation,
             units,
             variation_samples: Vec::new(),
-            axis_names: ["x".into(), "y".into(), "z".into()],
+            axis_names: StateAxis::ALL.map(|axis| axis.name().into()),
             yaw: -0.95,
             pitch: 0.25,
             size: (1400, 1260),
@@ -188,20 +178,17 @@ impl AttractorFigure {
             .y_labels(6)
             .draw()?;
         let thin = |points: &[[f64; 3]]| {
-            let stride = points.len().div_ceil(20_000).max(1);
-            points
-                .iter()
-                .step_by(stride)
+            thinned(points)
                 .map(|p| (a.of(p), b.of(p)))
                 .collect::<Vec<_>>()
         };
         chart.draw_series(LineSeries::new(
             thin(&self.reference),
-            RGBColor(175, 175, 175).stroke_width(1),
+            REFERENCE_LINE.stroke_width(1),
         ))?;
         chart.draw_series(LineSeries::new(
             thin(&self.variation),
-            RGBColor(236, 178, 51).stroke_width(1),
+            VARIATION_LINE.stroke_width(1),
         ))?;
         chart.draw_series(
             self.variation_samples
@@ -232,7 +219,10 @@ impl AttractorFigure {
     fn draw_3d<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> FigureResult<DB> {
         // Chart axes: (state x, state z, state y), so the third state variable is up.
         let mut chart = ChartBuilder::on(area)
-            .caption(format!("3-D ({} up)", self.axis_names[2]), font(22.0))
+            .caption(
+                format!("3-D ({} up)", self.axis_names[StateAxis::Z.index()]),
+                font(22.0),
+            )
             .margin(16)
             .build_cartesian_3d(
                 self.axis_range(StateAxis::X),
@@ -256,20 +246,17 @@ impl AttractorFigure {
             .z_formatter(&|v| tick(*v))
             .draw()?;
         let thin = |points: &[[f64; 3]]| {
-            let stride = points.len().div_ceil(20_000).max(1);
-            points
-                .iter()
-                .step_by(stride)
+            thinned(points)
                 .map(|p| (StateAxis::X.of(p), StateAxis::Z.of(p), StateAxis::Y.of(p)))
                 .collect::<Vec<_>>()
         };
         chart.draw_series(LineSeries::new(
             thin(&self.reference),
-            RGBColor(175, 175, 175).stroke_width(1),
+            REFERENCE_LINE.stroke_width(1),
         ))?;
         chart.draw_series(LineSeries::new(
             thin(&self.variation),
-            RGBColor(236, 178, 51).stroke_width(1),
+            VARIATION_LINE.stroke_width(1),
         ))?;
         chart.draw_series(self.units.iter().map(|u| {
             Circle::new(

@@ -123,7 +123,7 @@ pub struct EdgeKindStats {
 }
 
 /// A motion graph's edges by kind, in the order successor, hold, skip, transition.
-pub fn edge_stats(graph: &crate::MotionGraph) -> Vec<EdgeKindStats> {
+pub fn edge_stats(graph: &crate::graph::MotionGraph) -> Vec<EdgeKindStats> {
     use crate::graph::EdgeKind;
     [
         EdgeKind::Successor,
@@ -156,7 +156,7 @@ pub fn edge_stats(graph: &crate::MotionGraph) -> Vec<EdgeKindStats> {
 
 /// For each leg of a motion graph (left, right), the fraction of its frames on which
 /// that foot is planted.
-pub fn planted_fractions(graph: &crate::MotionGraph) -> Vec<f64> {
+pub fn planted_fractions(graph: &crate::graph::MotionGraph) -> Vec<f64> {
     (0..graph.contacts.first().map_or(0, Vec::len))
         .map(|l| graph.contacts.iter().filter(|c| c[l]).count() as f64 / graph.nodes() as f64)
         .collect()
