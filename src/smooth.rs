@@ -7,9 +7,9 @@ use choreo_chaos::map::VariationMap;
 use choreo_motion::bvh::write_bvh;
 use choreo_motion::load::{load_clip, LoadOptions};
 use choreo_motion::reduce::reduce_to_main_joints;
-use choreo_motion::restore::restore_main_joints;
+use choreo_motion::restore::{is_faithful, restore_main_joints};
 use choreo_motion::Clip;
-use choreo_tween::smooth::{detect_boundaries_at, smooth_with, BoundaryReport};
+use choreo_tween::smooth::{detect_boundaries_at, smooth_with, BoundaryOutcomes, BoundaryReport};
 use std::ops::Range;
 use std::path::{Path, PathBuf};
 
@@ -75,12 +75,6 @@ pub struct Smoothed {
     pub raw_on_main_joints: Option<Clip>,
 }
 
-/// A restored clip whose main joints move by more than this fraction of the body's
-/// size (1.7 cm on a 1.7 m dancer) from where the smoothing put them is not faithful
-/// (two dropped joints in a row between main joints rotate and have length); the
-/// main-joint clip is written instead. CMU takes (two neck joints) move by 0.004.
-const RESTORE_TOLERANCE: f64 = 1e-2;
-
 /// `clip` smoothed at `boundaries` with a model from `corpus` when `smooth` (the
 /// `--smooth` of vary and splice) asks for it ([`smooth_with_corpus`]), else `clip`.
 pub fn smooth_if_asked(
@@ -141,7 +135,8 @@ pub fn smooth_with_corpus(
     }
     let windows: Vec<Range<usize>> = reports.iter().map(|r| r.first..r.last + 1).collect();
     let (restored, displacement) = restore_main_joints(clip, &smoothed, &windows)?;
-    if displacement <= RESTORE_TOLERANCE * clip.body_size() {
+    // Where it is not faithful, the main-joint clip is written instead.
+    if is_faithful(clip, displacement) {
         println!(
             "kept the input's skeleton ({} joints): the {} main joints take the smoothed rotations, the others are interpolated across each replaced window",
             clip.skeleton.len(),
@@ -173,8 +168,11 @@ fn summary(
     threshold: f64,
     from_map: bool,
 ) -> String {
-    let merged: usize = reports.iter().map(|r| r.merged.len()).sum();
-    let unchanged = considered.len() - reports.len() - merged;
+    let BoundaryOutcomes {
+        smoothed,
+        merged,
+        left: unchanged,
+    } = BoundaryOutcomes::of(considered.len(), reports);
     let mut text = if from_map {
         format!(
             "{} boundaries in the map (as `choreo vary --report` counts them)",
@@ -187,7 +185,7 @@ fn summary(
             choreo_tween::seams::MIN_JOINTS
         )
     };
-    text.push_str(&format!(": {} smoothed by one tween each", reports.len()));
+    text.push_str(&format!(": {smoothed} smoothed by one tween each"));
     if merged > 0 {
         text.push_str(&format!(
             ", {merged} inside the window of an earlier one and smoothed by its tween"

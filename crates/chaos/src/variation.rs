@@ -51,8 +51,13 @@ pub fn default_stride(system: &dyn DynamicalSystem, step: f64, units: usize) -> 
 /// The default variation initial condition for a reference one: x moved by
 /// [`DEFAULT_X_OFFSET`].
 pub fn default_variation_ic(reference_ic: [f64; 3]) -> [f64; 3] {
+    offset_ic(reference_ic, DEFAULT_X_OFFSET)
+}
+
+/// A reference initial condition with x moved by `x_offset` (the variations' offsets).
+pub fn offset_ic(reference_ic: [f64; 3], x_offset: f64) -> [f64; 3] {
     let mut ic = reference_ic;
-    ic[StateAxis::X.index()] += DEFAULT_X_OFFSET;
+    ic[StateAxis::X.index()] += x_offset;
     ic
 }
 

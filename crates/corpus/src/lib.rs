@@ -23,6 +23,8 @@
 pub mod anatomy;
 mod error;
 mod expand;
+mod keyframes;
+mod legs;
 pub mod skeleton;
 pub mod vocabulary;
 
