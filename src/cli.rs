@@ -117,19 +117,20 @@ pub struct CorpusLearnArgs {
     /// The model file to write (JSON).
     #[arg(short, long, value_name = "MODEL.json")]
     pub output: PathBuf,
-    /// Postures per second sampled from the clips.
-    #[arg(long, value_name = "HZ", default_value_t = 10.0)]
-    pub rate: f64,
-    /// Grid cell size on each joint's log map, in degrees.
-    #[arg(long, value_name = "DEG", default_value_t = 10.0)]
-    pub cell: f64,
+    /// Postures per second sampled from the clips (per-joint graphs; default 10).
+    #[arg(long, value_name = "HZ")]
+    pub rate: Option<f64>,
+    /// Grid cell size on each joint's log map, in degrees (per-joint graphs; default 10).
+    #[arg(long, value_name = "DEG")]
+    pub cell: Option<f64>,
     /// The model to learn: the whole-pose motion graph, or the per-joint graphs that
     /// `hermite` and `motionmind-literal` search.
     #[arg(long, value_enum, default_value_t = TweenMethodName::default())]
     pub method: TweenMethodName,
-    /// The motion graph's working rate (frames per second the corpus is resampled to).
-    #[arg(long, value_name = "FPS", default_value_t = 30.0, value_parser = positive_rate)]
-    pub fps: f64,
+    /// The motion graph's working rate, frames per second the corpus is resampled to
+    /// (motion graph only; default 30).
+    #[arg(long, value_name = "FPS", value_parser = positive_rate)]
+    pub fps: Option<f64>,
     #[command(flatten)]
     pub amc: AmcArgs,
 }

@@ -4,10 +4,10 @@ use crate::cli::{
     CorpusArgs, CorpusBuildArgs, CorpusCommand, CorpusLearnArgs, CorpusStatsArgs, TweenMethodName,
 };
 use crate::output::{refuse_overwriting_inputs, write_atomically};
-use anyhow::{Context, Result};
+use anyhow::{bail, Context, Result};
 use choreo_motion::load::{find_clip_files, LoadOptions};
 use choreo_motion::Clip;
-use choreo_tween::graph::MotionGraph;
+use choreo_tween::graph::{MotionGraph, DEFAULT_GRAPH_FPS};
 use choreo_tween::learn::{learn_with_progress, LearnOptions, LearnProgress};
 use choreo_tween::model::Model;
 use choreo_tween::stats::{edge_stats, joint_stats, planted_fractions};
@@ -69,7 +69,14 @@ fn run_learn(args: &CorpusLearnArgs) -> Result<()> {
     let inputs = find_clip_files(&args.paths)?;
     refuse_overwriting_inputs(&args.output, &inputs)?;
     if args.method == TweenMethodName::MotionGraph {
-        let graph = graph_from(&args.paths, &options, args.fps)?;
+        if args.rate.is_some() || args.cell.is_some() {
+            bail!(
+                "--rate and --cell set the per-joint graphs of --method hermite or \
+                 motionmind-literal; a motion graph takes every frame at --fps"
+            );
+        }
+        let fps = args.fps.unwrap_or(DEFAULT_GRAPH_FPS);
+        let graph = graph_from(&args.paths, &options, fps)?;
         write_atomically(&args.output, graph.to_json()?.as_bytes())?;
         println!(
             "{}: motion graph of {} clips, {} frames at {} fps, {} edges",
@@ -81,11 +88,19 @@ fn run_learn(args: &CorpusLearnArgs) -> Result<()> {
         );
         return Ok(());
     }
+    if args.fps.is_some() {
+        bail!(
+            "--fps is the working rate of --method motion-graph; the per-joint graphs of \
+             --method {} sample postures at --rate",
+            args.method.name()
+        );
+    }
     let clips = load_reduced(&args.paths, &options)?;
+    let defaults = LearnOptions::default();
     let learn_options = LearnOptions {
-        posture_rate: args.rate,
-        cell_degrees: args.cell,
-        ..LearnOptions::default()
+        posture_rate: args.rate.unwrap_or(defaults.posture_rate),
+        cell_degrees: args.cell.unwrap_or(defaults.cell_degrees),
+        ..defaults
     };
     let model = learn_showing_progress(&clips, &learn_options, true)?;
     write_atomically(&args.output, model.to_json()?.as_bytes())?;
@@ -167,7 +182,10 @@ fn run_stats(args: &CorpusStatsArgs) -> Result<()> {
         _ => args.method == TweenMethodName::MotionGraph,
     };
     if is_graph_file {
-        return graph_stats(&graph_from(&args.paths, &options, 30.0)?, args.json);
+        return graph_stats(
+            &graph_from(&args.paths, &options, DEFAULT_GRAPH_FPS)?,
+            args.json,
+        );
     }
     let model = model_from(&args.paths, &options, false)?;
     let stats = joint_stats(&model);

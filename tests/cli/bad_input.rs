@@ -797,6 +797,40 @@ fn nonsense_parameters_of_the_working_commands() {
             vec!["corpus", "learn", clip, "-o", out, "--cell=-5"],
             "cell",
         ),
+        (
+            vec![
+                "corpus",
+                "learn",
+                clip,
+                "-o",
+                out,
+                "--method",
+                "motion-graph",
+                "--rate",
+                "10",
+            ],
+            "per-joint graphs",
+        ),
+        (
+            vec![
+                "corpus", "learn", clip, "-o", out, "--method", "hermite", "--fps", "30",
+            ],
+            "--fps is the working rate",
+        ),
+        (
+            vec![
+                "corpus",
+                "learn",
+                clip,
+                "-o",
+                out,
+                "--method",
+                "motion-graph",
+                "--fps",
+                "0",
+            ],
+            "frame rate",
+        ),
         (vec!["plot", "anim", clip, "-o", gif, "--fps", "0"], "fps"),
         (
             vec!["plot", "angles", clip, "--joints", "nose", "-o", png],

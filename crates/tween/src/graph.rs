@@ -22,6 +22,9 @@ use std::path::Path;
 pub const GRAPH_FORMAT: &str = "choreo-motion-graph";
 /// The motion-graph file format version; loading any other version is refused.
 pub const GRAPH_FORMAT_VERSION: u32 = 1;
+/// The working rate a motion graph is learned at unless told otherwise: the
+/// evaluation's 30 fps (`choreo corpus learn --fps`).
+pub const DEFAULT_GRAPH_FPS: f64 = 30.0;
 
 /// Joints whose positions (in the root's heading frame) describe a pose.
 pub const POSE_JOINTS: [&str; 9] = [
