@@ -346,7 +346,7 @@ fn tween_filmstrip(tweener: &Tweener, source: &Clip, piece: &str) -> Result<Film
     let tween = tweener.tween(&TweenRequest {
         skeleton: &source.skeleton,
         frame_time: source.frame_time,
-        context: &source.poses[a.saturating_sub(9)..=a],
+        context: choreo_tween::context_before(&source.poses, a),
         target: &source.poses[b],
         frames: Some(TWEEN_FRAMES),
         sample_seed: None,

@@ -45,7 +45,7 @@ pub fn run(args: &TweenArgs) -> Result<()> {
     let request = TweenRequest {
         skeleton: &from.skeleton,
         frame_time: from.frame_time,
-        context: &from.poses[a.saturating_sub(9)..=a],
+        context: choreo_tween::context_before(&from.poses, a),
         target: &to.poses[b],
         frames: args.frames,
         sample_seed: if args.sample { args.seed } else { None },

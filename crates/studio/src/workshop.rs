@@ -799,7 +799,7 @@ impl Studio {
         let (poses, explain) = tweening.tween_explained(&TweenRequest {
             skeleton: &from.skeleton,
             frame_time: from.frame_time,
-            context: &from.poses[a.saturating_sub(9)..=a],
+            context: choreo_tween::context_before(&from.poses, a),
             target: &to.poses[request.to.frame],
             frames: request.frames,
             sample_seed: None,

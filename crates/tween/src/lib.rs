@@ -54,4 +54,7 @@ mod tween;
 
 pub use error::{Result, TweenError};
 pub use graph_tween::{Borrowed, GraphTween, GraphTweenOptions, GraphTweener, PathSource};
-pub use tween::{JointPath, JointProblem, Tween, TweenOptions, TweenRequest, Tweener};
+pub use tween::{
+    context_before, JointPath, JointProblem, Tween, TweenOptions, TweenRequest, Tweener,
+    CONTEXT_FRAMES,
+};

@@ -215,12 +215,12 @@ pub fn smooth_with(
                     right = right.max(n.min(last_frame));
                 }
             }
-            let context_start = left.saturating_sub(9);
+
             let frames = right - left - 1;
             let between = method.inbetween(&Window {
                 skeleton: &out.skeleton,
                 frame_time: out.frame_time,
-                context: &out.poses[context_start..=left],
+                context: crate::context_before(&out.poses, left),
                 target: &out.poses[right],
                 transition_frames: frames,
             })?;

@@ -68,6 +68,22 @@ impl Default for TweenOptions {
     }
 }
 
+/// The frames a tween reads up to A, A included: the motion it continues.
+pub const CONTEXT_FRAMES: usize = 10;
+
+/// The context of a tween that leaves `poses` at frame `a`: up to [`CONTEXT_FRAMES`]
+/// frames ending with A (fewer near the start). `a` must be a frame of `poses`.
+///
+/// ```
+/// let skeleton = choreo_motion::synthetic::skeleton();
+/// let poses = vec![choreo_motion::Pose::rest(&skeleton); 30];
+/// assert_eq!(choreo_tween::context_before(&poses, 20).len(), 10);
+/// assert_eq!(choreo_tween::context_before(&poses, 3).len(), 4);
+/// ```
+pub fn context_before(poses: &[Pose], a: usize) -> &[Pose] {
+    &poses[(a + 1).saturating_sub(CONTEXT_FRAMES)..=a]
+}
+
 /// What to tween.
 #[derive(Debug, Clone)]
 pub struct TweenRequest<'a> {

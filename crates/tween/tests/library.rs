@@ -104,7 +104,7 @@ fn request<'a>(
     TweenRequest {
         skeleton: &tweener.model.skeleton,
         frame_time: clip_a.frame_time,
-        context: &clip_a.poses[a.saturating_sub(9)..=a],
+        context: choreo_tween::context_before(&clip_a.poses, a),
         target: b,
         frames,
         sample_seed: None,

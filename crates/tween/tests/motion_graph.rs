@@ -75,7 +75,7 @@ fn check_pairs(tweener: &GraphTweener, takes: &[Clip], frames: Option<usize>) {
                 continue;
             }
             for (a, b) in [(from.frames() / 3, to.frames() / 2), (from.frames() - 1, 0)] {
-                let context = &from.poses[a.saturating_sub(9)..=a];
+                let context = choreo_tween::context_before(&from.poses, a);
                 let tween = tweener
                     .tween(&TweenRequest {
                         skeleton: &from.skeleton,

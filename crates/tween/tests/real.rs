@@ -50,7 +50,7 @@ fn check_pairs(takes: &[Clip], seed: u64) {
             None
         };
         for (from, fa, to, fb) in [(x, a, y, b), (y, b, x, a)] {
-            let context = &takes[from].poses[fa.saturating_sub(9)..=fa];
+            let context = choreo_tween::context_before(&takes[from].poses, fa);
             let target = &takes[to].poses[fb];
             let tween = tweener
                 .tween(&TweenRequest {
