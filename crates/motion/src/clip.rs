@@ -61,6 +61,15 @@ impl Pose {
     }
 }
 
+/// The largest [`Pose::largest_joint_change`] between consecutive poses of `poses`
+/// (radians; 0 for fewer than two poses).
+pub fn largest_step(poses: &[Pose]) -> f64 {
+    poses
+        .windows(2)
+        .map(|w| w[0].largest_joint_change(&w[1]))
+        .fold(0.0, f64::max)
+}
+
 /// A joint's global transform.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GlobalTransform {

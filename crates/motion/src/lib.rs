@@ -39,7 +39,9 @@ mod skeleton;
 pub mod stats;
 pub mod synthetic;
 
-pub use clip::{forward_kinematics, global_positions, Clip, FrameRef, GlobalTransform, Pose};
+pub use clip::{
+    forward_kinematics, global_positions, largest_step, Clip, FrameRef, GlobalTransform, Pose,
+};
 pub use error::{Location, MotionError, Result, MAX_MESSAGE_CHARS};
 pub use main_joints::{
     main_joint_map, normalise_name, side_of, MainJoint, NormalisedName, Side, MAIN_JOINTS,

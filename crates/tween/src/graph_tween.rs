@@ -16,7 +16,7 @@ use crate::model::split_heading;
 use crate::tween::TweenRequest;
 use choreo_motion::ik::{planted_feet, solve_leg, ContactThresholds, Leg};
 use choreo_motion::quat::{align_to, exp_map, log_map, slerp};
-use choreo_motion::{forward_kinematics, Pose};
+use choreo_motion::{forward_kinematics, largest_step, Pose};
 use glam::{DQuat, DVec3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -184,22 +184,16 @@ impl GraphTweener {
     }
 
     /// As [`GraphTweener::tween`], for smoothing, where no step may exceed
-    /// `largest_step` (radians, any joint between two frames A..=B): when the tween's
+    /// `step_limit` (radians, any joint between two frames A..=B): when the tween's
     /// largest step does (the path replays one of the corpus's own single-frame flips,
     /// or a held foot snaps), the velocity-aware cubic with the foot IK and then
-    /// without it are tried, and the first within `largest_step` (else the gentlest of
+    /// without it are tried, and the first within `step_limit` (else the gentlest of
     /// the three) is returned.
-    pub fn tween_gentle(&self, request: &TweenRequest, largest_step: f64) -> Result<GraphTween> {
-        let largest = |poses: &[Pose]| {
-            poses
-                .windows(2)
-                .map(|w| w[0].largest_joint_change(&w[1]))
-                .fold(0.0, f64::max)
-        };
+    pub fn tween_gentle(&self, request: &TweenRequest, step_limit: f64) -> Result<GraphTween> {
         let tween = self.tween(request)?;
-        let mut best = (largest(&tween.poses), tween);
+        let mut best = (largest_step(&tween.poses), tween);
         for foot_ik in [true, false] {
-            if best.0 <= largest_step || self.options.source != PathSource::Graph {
+            if best.0 <= step_limit || self.options.source != PathSource::Graph {
                 break;
             }
             let fallback = GraphTweenOptions {
@@ -208,7 +202,7 @@ impl GraphTweener {
                 ..self.options.clone()
             };
             let other = self.tween_with(request, &fallback)?;
-            let step = largest(&other.poses);
+            let step = largest_step(&other.poses);
             if step < best.0 {
                 best = (step, other);
             }

@@ -6,7 +6,7 @@ use crate::error::{Result, TweenError};
 use crate::graph_tween::GraphTweener;
 use crate::tween::{TweenRequest, Tweener};
 use choreo_motion::inbetween::{Inbetween, InbetweenError, Window};
-use choreo_motion::{Clip, Pose};
+use choreo_motion::{largest_step, Clip, Pose};
 
 /// The most frames a window grows to on each side when its size is free.
 pub const MAX_HALF_WINDOW: usize = 45;
@@ -236,10 +236,7 @@ pub fn smooth_with(
             poses.push(out.poses[left].clone());
             poses.extend(between);
             poses.push(out.poses[right].clone());
-            let after = poses
-                .windows(2)
-                .map(|w| w[0].largest_joint_change(&w[1]))
-                .fold(0.0, f64::max);
+            let after = largest_step(&poses);
             let better = best.as_ref().is_none_or(|(a, ..)| after < *a);
             if better {
                 best = Some((after, left, right, poses));
@@ -249,10 +246,7 @@ pub fn smooth_with(
             }
         }
         if let Some((after, left, right, poses)) = best {
-            let unsmoothed = out.poses[left..=right]
-                .windows(2)
-                .map(|w| w[0].largest_joint_change(&w[1]))
-                .fold(0.0, f64::max);
+            let unsmoothed = largest_step(&out.poses[left..=right]);
             if jump <= threshold && after >= unsmoothed {
                 continue; // no jump, and the tween would not move more gently
             }
