@@ -139,10 +139,10 @@ pub struct CorpusLearnArgs {
 /// Their names are choreo_tween::method::USER_METHODS; the default is its DEFAULT_METHOD.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum TweenMethodName {
-    /// Exact-length A* on the whole-pose motion graph, warped onto A and B, feet held.
+    /// Exact-length A* on the whole-pose motion graph, warped onto A and B, feet held
+    /// (the default).
     MotionGraph,
-    /// The velocity-aware Hermite curve with the per-joint MotionMind search (the
-    /// command line's default until motion-graph passes the smoothing checks).
+    /// The velocity-aware Hermite curve with the per-joint MotionMind search.
     Hermite,
     /// The seed's per-joint MotionMind graphs read literally (the paths' offsets
     /// weighted 1, no context velocity), for papers that reproduce the seed.
@@ -170,7 +170,7 @@ impl Default for TweenMethodName {
         ]
         .into_iter()
         .find(|m| m.name() == choreo_tween::method::DEFAULT_METHOD)
-        .unwrap_or(TweenMethodName::Hermite)
+        .unwrap_or(TweenMethodName::MotionGraph)
     }
 }
 

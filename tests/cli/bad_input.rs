@@ -572,6 +572,8 @@ fn learn_small_model(mocap: &Path, dir: &Path) -> (PathBuf, PathBuf) {
         OsStr::new("corpus"),
         OsStr::new("learn"),
         clip.as_os_str(),
+        OsStr::new("--method"),
+        OsStr::new("hermite"),
         OsStr::new("--rate"),
         OsStr::new("5"),
         OsStr::new("--cell"),
@@ -605,10 +607,14 @@ fn model_commands(model: &Path, clip: &Path, out: &Path) -> Vec<Vec<std::ffi::Os
             &at(20),
             "--to",
             &at(60),
+            "--method",
+            "hermite",
             "-o",
             output,
         ]),
-        strings(&["smooth", clip_text, "--corpus", model, "-o", output]),
+        strings(&[
+            "smooth", clip_text, "--corpus", model, "--method", "hermite", "-o", output,
+        ]),
     ]
 }
 
@@ -678,10 +684,12 @@ fn a_posture_beyond_the_clip() {
     let inside = format!("{clip_text}@10");
     let cases: Vec<Vec<&str>> = vec![
         vec![
-            "tween", "--corpus", model, "--from", &beyond, "--to", &inside, "-o", out,
+            "tween", "--corpus", model, "--method", "hermite", "--from", &beyond, "--to", &inside,
+            "-o", out,
         ],
         vec![
-            "tween", "--corpus", model, "--from", &inside, "--to", &far, "-o", out,
+            "tween", "--corpus", model, "--method", "hermite", "--from", &inside, "--to", &far,
+            "-o", out,
         ],
         vec!["plot", "pose", &beyond, "-o", pose_png],
         vec!["plot", "pose", &far, "-o", pose_png],
@@ -698,7 +706,8 @@ fn a_posture_beyond_the_clip() {
         format!("{clip_text}@-1"),
     ] {
         let args = [
-            "tween", "--corpus", model, "--from", &posture, "--to", &inside, "-o", out,
+            "tween", "--corpus", model, "--method", "hermite", "--from", &posture, "--to", &inside,
+            "-o", out,
         ];
         assert_refused(&choreo(&args), name, None);
     }
@@ -782,19 +791,34 @@ fn nonsense_parameters_of_the_working_commands() {
         ),
         (vec!["vary", clip, "--sweep", "a,b"], "a,b"),
         (
-            vec!["corpus", "learn", clip, "-o", out, "--rate", "0"],
+            vec![
+                "corpus", "learn", clip, "-o", out, "--method", "hermite", "--rate", "0",
+            ],
             "rate",
         ),
         (
-            vec!["corpus", "learn", clip, "-o", out, "--rate", "nan"],
+            vec![
+                "corpus", "learn", clip, "-o", out, "--method", "hermite", "--rate", "nan",
+            ],
             "rate",
         ),
         (
-            vec!["corpus", "learn", clip, "-o", out, "--cell", "0"],
+            vec![
+                "corpus", "learn", clip, "-o", out, "--method", "hermite", "--cell", "0",
+            ],
             "cell",
         ),
         (
-            vec!["corpus", "learn", clip, "-o", out, "--cell=-5"],
+            vec![
+                "corpus",
+                "learn",
+                clip,
+                "-o",
+                out,
+                "--method",
+                "hermite",
+                "--cell=-5",
+            ],
             "cell",
         ),
         (

@@ -377,6 +377,8 @@ fn plot_graph_of_a_model_learned_from_the_authored_corpus() {
         corpus_dir.to_str().unwrap(),
         "-o",
         model.to_str().unwrap(),
+        "--method",
+        "hermite",
     ]);
     assert!(
         learned.status.success(),

@@ -33,9 +33,9 @@ pub const METHOD_NAMES: [&str; 6] = [
 /// names of [`METHOD_NAMES`] are ablations for the harness.
 pub const USER_METHODS: [&str; 3] = ["motion-graph", "hermite", "motionmind-literal"];
 
-/// The method used when none is named, on the command line and in the studio
-/// (`motion-graph` fails the `vary --smooth` p99 check; docs/evaluation.md).
-pub const DEFAULT_METHOD: &str = "hermite";
+/// The method used when none is named, on the command line and in the studio: the
+/// motion-graph tween, which smooths through [`crate::GraphTweener::tween_gentle`].
+pub const DEFAULT_METHOD: &str = "motion-graph";
 
 /// The options of `motionmind-literal`.
 pub fn literal_options() -> TweenOptions {
