@@ -1,15 +1,18 @@
 //! Smoothing 100 boundaries of a variation: CMU ballet takes at 30 fps cut into chunks of
 //! 20 frames and played in a shuffled order (101 runs, 2020 frames), each run continued
-//! on the floor, smoothed by `hermite` (the command line's default) with the window grown
-//! until each boundary is within the corpus p99, the model learned from the takes. On
-//! synthetic takes when the shared motion capture is absent.
+//! on the floor, smoothed by `motion-graph` (the command line's default, through
+//! `Tweening::smoothing_method` as `choreo smooth` does) and by `hermite`, with the window
+//! grown until each boundary is within the corpus p99, the model learned from the takes.
+//! On synthetic takes when the shared motion capture is absent.
 
 use choreo_motion::root::RootPath;
 use choreo_motion::synthetic::dance_clip;
 use choreo_motion::Clip;
+use choreo_tween::corpus::Tweening;
+use choreo_tween::graph::{GraphOptions, MotionGraph};
 use choreo_tween::learn::{learn, LearnOptions};
-use choreo_tween::smooth::smooth;
-use choreo_tween::{TweenOptions, Tweener};
+use choreo_tween::smooth::smooth_with;
+use choreo_tween::{GraphTweenOptions, GraphTweener, TweenOptions, Tweener};
 use criterion::{criterion_group, criterion_main, Criterion};
 
 /// The takes: CMU ballet at 30 fps, or synthetic ones.
@@ -56,16 +59,33 @@ fn variation(takes: &[Clip]) -> (Clip, Vec<usize>) {
 
 fn bench_smooth(c: &mut Criterion) {
     let (name, takes) = takes();
-    let tweener = Tweener::new(
-        learn(&takes, &LearnOptions::default()).unwrap(),
-        TweenOptions::default(),
-    );
+    let methods = [
+        (
+            "motion-graph",
+            Tweening::Graph(Box::new(GraphTweener::new(
+                MotionGraph::learn(&takes, &GraphOptions::default()).unwrap(),
+                GraphTweenOptions::default(),
+            ))),
+        ),
+        (
+            "hermite",
+            Tweening::PerJoint(Box::new(Tweener::new(
+                learn(&takes, &LearnOptions::default()).unwrap(),
+                TweenOptions::default(),
+            ))),
+        ),
+    ];
     let (clip, boundaries) = variation(&takes);
     let mut group = c.benchmark_group("smooth");
     group.sample_size(10);
-    group.bench_function(format!("100 boundaries, hermite ({name})"), |bench| {
-        bench.iter(|| smooth(&tweener, &clip, Some(&boundaries), None).unwrap())
-    });
+    for (method, tweening) in &methods {
+        let smoothing = tweening.smoothing_method();
+        group.bench_function(format!("100 boundaries, {method} ({name})"), |bench| {
+            bench.iter(|| {
+                smooth_with(&smoothing, tweening.change_p99(), &clip, &boundaries, None).unwrap()
+            })
+        });
+    }
     group.finish();
 }
 

@@ -46,27 +46,54 @@ pub fn literal_options() -> TweenOptions {
     }
 }
 
-/// A method under another name, or drawing its path with a seed.
+/// A method under another name, or drawing its path with a seed; in-betweening as a
+/// tween does, or as smoothing does ([`learn_smoothing_method`]).
 struct Named {
     name: &'static str,
     tweener: Box<dyn Tween>,
     sample_seed: Option<u64>,
+    smoothing: bool,
 }
 
-/// What [`Named`] needs of a tweener: the poses A..=B of a request.
+/// What [`Named`] needs of a tweener: the poses A..=B of a request, and the frames
+/// between of a window as smoothing makes them.
 trait Tween: Send + Sync {
     fn poses(&self, request: &TweenRequest) -> Result<Vec<Pose>>;
+
+    fn smoothing_between(
+        &self,
+        window: &Window,
+        sample_seed: Option<u64>,
+    ) -> std::result::Result<Vec<Pose>, InbetweenError>;
 }
 
 impl Tween for Tweener {
     fn poses(&self, request: &TweenRequest) -> Result<Vec<Pose>> {
         Tweener::poses(self, request)
     }
+
+    /// A per-joint model smooths with its tween.
+    fn smoothing_between(
+        &self,
+        window: &Window,
+        sample_seed: Option<u64>,
+    ) -> std::result::Result<Vec<Pose>, InbetweenError> {
+        between(self, window, sample_seed)
+    }
 }
 
 impl Tween for GraphTweener {
     fn poses(&self, request: &TweenRequest) -> Result<Vec<Pose>> {
         Ok(self.tween(request)?.poses)
+    }
+
+    /// A motion graph smooths as `choreo smooth` does: [`crate::smooth::smoothing_tween`].
+    fn smoothing_between(
+        &self,
+        window: &Window,
+        sample_seed: Option<u64>,
+    ) -> std::result::Result<Vec<Pose>, InbetweenError> {
+        crate::smooth::smoothing_tween(self, window, sample_seed)
     }
 }
 
@@ -95,13 +122,29 @@ impl Inbetween for Named {
     }
 
     fn inbetween(&self, window: &Window) -> std::result::Result<Vec<Pose>, InbetweenError> {
-        between(self.tweener.as_ref(), window, self.sample_seed)
+        if self.smoothing {
+            self.tweener.smoothing_between(window, self.sample_seed)
+        } else {
+            between(self.tweener.as_ref(), window, self.sample_seed)
+        }
     }
 }
 
 /// Learns the method called `name` from the prepared training clips (reduced to the
 /// main joints, one topology, one frame rate) with its default options.
 pub fn learn_method(name: &str, corpus: &[Clip]) -> Result<Box<dyn Inbetween>> {
+    learn_named(name, corpus, false)
+}
+
+/// As [`learn_method`], the method in-betweening as smoothing does (`choreo smooth`,
+/// `vary --smooth`, `choreo eval variation`): a motion graph's tween kept within the
+/// corpus's 99th percentile of per-frame change where a fallback allows
+/// ([`crate::smooth::smoothing_tween`]); a per-joint model as it tweens.
+pub fn learn_smoothing_method(name: &str, corpus: &[Clip]) -> Result<Box<dyn Inbetween>> {
+    learn_named(name, corpus, true)
+}
+
+fn learn_named(name: &str, corpus: &[Clip], smoothing: bool) -> Result<Box<dyn Inbetween>> {
     let Some(&name) = METHOD_NAMES.iter().find(|&&known| known == name) else {
         return Err(TweenError::InvalidParameter(format!(
             "no tween method is called '{name}' (known: {})",
@@ -149,6 +192,7 @@ pub fn learn_method(name: &str, corpus: &[Clip]) -> Result<Box<dyn Inbetween>> {
         name,
         tweener,
         sample_seed,
+        smoothing,
     }))
 }
 
@@ -199,6 +243,35 @@ mod tests {
             assert_ne!(frames[0], take.poses[9]);
             assert!(frames.iter().all(|p| p.is_finite()));
         }
+    }
+
+    #[test]
+    fn the_smoothing_method_in_betweens_as_choreo_smooth_does() {
+        let corpus: Vec<Clip> = (0..3).map(|v| dance_clip(v, 300, 30.0)).collect();
+        let smoothing = learn_smoothing_method("motion-graph", &corpus).unwrap();
+        let plain = learn_method("motion-graph", &corpus).unwrap();
+        let tweening = crate::corpus::Tweening::Graph(Box::new(GraphTweener::new(
+            MotionGraph::learn(&corpus, &GraphOptions::default()).unwrap(),
+            GraphTweenOptions::default(),
+        )));
+        let commands = tweening.smoothing_method();
+        assert_eq!(smoothing.name(), "motion-graph");
+        // Jarring windows: A and B from different takes, a few frames apart.
+        let (take, other) = (dance_clip(8, 200, 30.0), dance_clip(9, 200, 30.0));
+        let mut fell_back = 0;
+        for (start, n) in [(10, 2), (40, 3), (70, 4), (100, 2), (130, 6), (160, 3)] {
+            let window = Window {
+                skeleton: &take.skeleton,
+                frame_time: take.frame_time,
+                context: &take.poses[start - 10..start],
+                target: &other.poses[start + 20],
+                transition_frames: n,
+            };
+            let frames = smoothing.inbetween(&window).unwrap();
+            assert_eq!(frames, commands.inbetween(&window).unwrap());
+            fell_back += usize::from(frames != plain.inbetween(&window).unwrap());
+        }
+        assert!(fell_back > 0, "no window used tween_gentle's fallback");
     }
 
     #[test]

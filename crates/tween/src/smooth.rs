@@ -24,26 +24,39 @@ impl Inbetween for SmoothingMethod<'_> {
     }
 
     fn inbetween(&self, window: &Window) -> std::result::Result<Vec<Pose>, InbetweenError> {
-        let tweener: &GraphTweener = match self.0 {
-            Tweening::Graph(t) => t,
-            Tweening::PerJoint(t) => return t.inbetween(window),
-        };
-        let graph = &tweener.graph;
-        let largest_step = graph.frame_change_p99 * window.frame_time / graph.frame_time;
-        let n = window.transition_frames;
-        let request = TweenRequest {
-            skeleton: window.skeleton,
-            frame_time: window.frame_time,
-            context: window.context,
-            target: window.target,
-            frames: Some(n),
-            sample_seed: None,
-        };
-        let tween = tweener
-            .tween_gentle(&request, largest_step)
-            .map_err(|error| InbetweenError::Method(Box::new(error)))?;
-        Ok(tween.poses[1..=n].to_vec())
+        match self.0 {
+            Tweening::Graph(t) => smoothing_tween(t, window, None),
+            Tweening::PerJoint(t) => t.inbetween(window),
+        }
     }
+}
+
+/// A motion graph's in-between of `window` as smoothing makes it: its tween kept within
+/// the corpus's 99th percentile of per-frame change (at the window's rate) where a
+/// fallback allows ([`GraphTweener::tween_gentle`]), its path drawn with `sample_seed`
+/// when there is one. `choreo smooth` and the commands that smooth use it through
+/// [`SmoothingMethod`], `choreo eval variation` through
+/// [`crate::method::learn_smoothing_method`].
+pub fn smoothing_tween(
+    tweener: &GraphTweener,
+    window: &Window,
+    sample_seed: Option<u64>,
+) -> std::result::Result<Vec<Pose>, InbetweenError> {
+    let graph = &tweener.graph;
+    let largest_step = graph.frame_change_p99 * window.frame_time / graph.frame_time;
+    let n = window.transition_frames;
+    let request = TweenRequest {
+        skeleton: window.skeleton,
+        frame_time: window.frame_time,
+        context: window.context,
+        target: window.target,
+        frames: Some(n),
+        sample_seed,
+    };
+    let tween = tweener
+        .tween_gentle(&request, largest_step)
+        .map_err(|error| InbetweenError::Method(Box::new(error)))?;
+    Ok(tween.poses[1..=n].to_vec())
 }
 
 /// One boundary's jump before and after.

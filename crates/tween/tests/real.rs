@@ -7,11 +7,10 @@ use choreo_motion::load::{load_clips, LoadOptions};
 use choreo_motion::reduce::reduce_to_main_joints;
 use choreo_motion::resample::resample;
 use choreo_motion::Clip;
-use choreo_tween::corpus::Tweening;
-use choreo_tween::graph::{GraphOptions, MotionGraph};
+use choreo_tween::corpus::{tweening_from, Tweening};
 use choreo_tween::learn::{learn, LearnOptions};
-use choreo_tween::smooth::{fastest_root_speed, root_speed_quantile, smooth, smooth_with};
-use choreo_tween::{GraphTweenOptions, GraphTweener};
+use choreo_tween::method::DEFAULT_METHOD;
+use choreo_tween::smooth::{fastest_root_speed, root_speed_quantile, smooth_with};
 use choreo_tween::{TweenOptions, TweenRequest, Tweener};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -163,14 +162,22 @@ fn free_length_tweens_take_about_as_long_as_the_real_motion() {
     );
 }
 
+/// The method called `method` as the commands open it from the CMU takes' files (all
+/// but `except`), learned for clips at `fps`.
+fn opened(dir: &std::path::Path, method: &str, except: Option<&str>, fps: f64) -> Tweening {
+    let mut files = choreo_motion::load::find_clip_files(&[dir.join("cmu-ballet")]).unwrap();
+    files.retain(|f| Some(f.file_name().unwrap().to_str().unwrap()) != except);
+    let options = LoadOptions {
+        asf: None,
+        amc_fps: 120.0,
+    };
+    tweening_from(&files, &options, method, fps, &mut |_| {}).unwrap()
+}
+
 #[test]
 fn smoothing_a_reordered_take_brings_every_boundary_within_the_corpus_p99() {
     let dir = choreo_motion::require_mocap!();
     let takes = cmu_takes(&dir);
-    let tweener = Tweener::new(
-        learn(&takes, &LearnOptions::default()).unwrap(),
-        TweenOptions::default(),
-    );
     // A variation of take 05_06: its chunks of 40 frames in a shuffled order.
     let take = &takes[5];
     let chunks: Vec<&[choreo_motion::Pose]> =
@@ -188,34 +195,47 @@ fn smoothing_a_reordered_take_brings_every_boundary_within_the_corpus_p99() {
         .flat_map(|&i| chunks[i].iter().cloned())
         .collect();
     let boundaries: Vec<usize> = (1..order.len()).map(|k| k * 40).collect();
-    let threshold = tweener.model.frame_change_p99 * variation.frame_time;
-    let jumps: Vec<f64> = boundaries
-        .iter()
-        .map(|&b| variation.poses[b - 1].largest_joint_change(&variation.poses[b]))
-        .collect();
-    assert!(
-        jumps.iter().any(|&j| j > threshold),
-        "the variation has jarring boundaries"
-    );
-    let (smoothed, reports) = smooth(&tweener, &variation, Some(&boundaries), None).unwrap();
-    assert_eq!(reports.len(), boundaries.len());
-    assert_eq!(smoothed.frames(), variation.frames());
-    for report in &reports {
-        let actual = (report.first..=report.last + 1)
-            .map(|i| smoothed.poses[i - 1].largest_joint_change(&smoothed.poses[i]))
-            .fold(0.0, f64::max);
-        println!(
-            "boundary {}: before {:.1} deg, after {:.1} deg, corpus p99 {:.1} deg",
-            report.frame,
-            report.before.to_degrees(),
-            actual.to_degrees(),
-            threshold.to_degrees()
-        );
+    // The default method and hermite, as `choreo smooth --method` opens them.
+    for method in [DEFAULT_METHOD, "hermite"] {
+        let tweening = opened(&dir, method, None, 1.0 / take.frame_time);
+        let threshold = tweening.change_p99() * variation.frame_time;
+        let jumps: Vec<f64> = boundaries
+            .iter()
+            .map(|&b| variation.poses[b - 1].largest_joint_change(&variation.poses[b]))
+            .collect();
         assert!(
-            actual <= threshold + 1e-9,
-            "boundary {} still jumps {actual} > {threshold}",
-            report.frame
+            jumps.iter().any(|&j| j > threshold),
+            "the variation has jarring boundaries"
         );
+        let (smoothed, reports) = smooth_with(
+            &tweening.smoothing_method(),
+            tweening.change_p99(),
+            &variation,
+            &boundaries,
+            None,
+        )
+        .unwrap();
+        assert_eq!(smoothed.frames(), variation.frames());
+        // Every boundary is smoothed by a tween, its own or an earlier one's.
+        let covered = |b: usize| reports.iter().any(|r| r.first <= b && b <= r.last + 1);
+        assert!(boundaries.iter().all(|&b| covered(b)), "{reports:?}");
+        for report in &reports {
+            let actual = (report.first..=report.last + 1)
+                .map(|i| smoothed.poses[i - 1].largest_joint_change(&smoothed.poses[i]))
+                .fold(0.0, f64::max);
+            println!(
+                "{method}, boundary {}: before {:.1} deg, after {:.1} deg, corpus p99 {:.1} deg",
+                report.frame,
+                report.before.to_degrees(),
+                actual.to_degrees(),
+                threshold.to_degrees()
+            );
+            assert!(
+                actual <= threshold + 1e-9,
+                "{method}: boundary {} still jumps {actual} > {threshold}",
+                report.frame
+            );
+        }
     }
 }
 
@@ -350,7 +370,8 @@ fn check_variation_smoothing(
 }
 
 #[test]
-fn smoothing_a_variation_brings_every_boundary_within_the_corpus_p99_even_at_the_ends() {
+fn smoothing_a_variation_with_hermite_brings_every_boundary_within_the_corpus_p99_even_at_the_ends()
+{
     let dir = choreo_motion::require_mocap!();
     let mut takes = cmu_takes(&dir);
     // Take 05_06 is varied; the model learns the other 13.
@@ -363,14 +384,19 @@ fn smoothing_a_variation_brings_every_boundary_within_the_corpus_p99_even_at_the
 }
 
 #[test]
-fn smoothing_a_variation_with_the_motion_graph_keeps_every_boundary_within_the_p99() {
+fn smoothing_a_variation_with_the_default_method_brings_every_boundary_within_the_p99_even_at_the_ends(
+) {
     let dir = choreo_motion::require_mocap!();
     let mut takes = cmu_takes(&dir);
+    // Take 05_06 is varied; the default method, as the commands open it, learns the
+    // other 13 at the source's rate.
     let source = takes.remove(5);
-    let tweening = Tweening::Graph(Box::new(GraphTweener::new(
-        MotionGraph::learn(&takes, &GraphOptions::default()).unwrap(),
-        GraphTweenOptions::default(),
-    )));
+    let tweening = opened(
+        &dir,
+        DEFAULT_METHOD,
+        Some("05_06.amc"),
+        1.0 / source.frame_time,
+    );
     check_variation_smoothing(
         &takes,
         &source,
