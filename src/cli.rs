@@ -678,7 +678,8 @@ pub struct VariationArgs {
         value_name = "UNIT,..."
     )]
     pub units: Vec<UnitKind>,
-    /// In-betweening methods that smooth each boundary.
+    /// In-betweening methods that smooth each boundary (choreo-tween's as `choreo smooth`
+    /// tweens a window: a motion graph's kept within the corpus p99 where it can be).
     #[arg(
         long,
         value_delimiter = ',',

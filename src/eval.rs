@@ -27,15 +27,21 @@ pub fn run(args: EvalArgs) -> Result<()> {
     }
 }
 
-/// The baselines and choreo-tween's methods, by name.
-pub fn methods() -> MethodRegistry {
+/// The baselines and choreo-tween's methods, by name: as they tween (`eval inbetween`),
+/// or as they smooth (`eval variation`: choreo_tween::method::learn_smoothing_method,
+/// the in-betweens `choreo smooth` makes).
+pub fn methods(smoothing: bool) -> MethodRegistry {
     let mut registry = MethodRegistry::with_baselines();
+    let learn = if smoothing {
+        choreo_tween::method::learn_smoothing_method
+    } else {
+        choreo_tween::method::learn_method
+    };
     for name in choreo_tween::method::METHOD_NAMES {
         registry.register(
             name,
             Box::new(move |corpus: &[Clip]| {
-                choreo_tween::method::learn_method(name, corpus)
-                    .map_err(|error| InbetweenError::Method(Box::new(error)))
+                learn(name, corpus).map_err(|error| InbetweenError::Method(Box::new(error)))
             }),
         );
     }
@@ -43,7 +49,7 @@ pub fn methods() -> MethodRegistry {
 }
 
 fn inbetween(args: InbetweenArgs) -> Result<()> {
-    let registry = methods();
+    let registry = methods(false);
     registry.check(&args.methods)?;
     let protocol = Protocol {
         lengths: args.lengths.clone(),
@@ -94,7 +100,7 @@ fn load_and_prepare(
 }
 
 fn variation(args: VariationArgs) -> Result<()> {
-    let registry = methods();
+    let registry = methods(true);
     registry.check(&args.smooth_methods)?;
     let offsets = parse_offsets(&args.offsets)?;
     let protocol = VariationProtocol {
