@@ -38,8 +38,9 @@ pub enum Command {
     /// A hand-shuffled sequence: segments of one or several clips in the order given,
     /// each continuing on the floor from where the previous one ended.
     Splice(SpliceArgs),
-    /// The main job on the authored corpus: vary a piece, smooth it with the corpus's
-    /// model, and write the BVH files, the map, the model and a figure of each kind.
+    /// The main job on the authored corpus: vary a piece, smooth it with the default
+    /// tween method learned from the other pieces, and write the BVH files, the map, the
+    /// model and a figure of each kind.
     Demo(DemoArgs),
     /// The workstation: a local web page to make, audition, hand-shuffle, smooth and
     /// export variations (see docs/studio.md).

@@ -1,7 +1,8 @@
 //! `choreo demo`: the main job on the authored corpus. A piece is varied by the Lorenz
-//! attractor (nearest mapping, move units), its boundaries are smoothed with the model
-//! learned from the other pieces, and the BVH files, the map, the model and a figure of
-//! every kind are written into one folder.
+//! attractor (nearest mapping, move units), its boundaries are smoothed by the default
+//! tween method (choreo_tween::method::DEFAULT_METHOD) learned from the other pieces,
+//! and the BVH files, the map, the model and a figure of every kind are written into
+//! one folder.
 
 use crate::cli::DemoArgs;
 use crate::output::{refuse_overwriting_inputs, write_atomically};
@@ -23,11 +24,13 @@ use choreo_render::graph::TransitionGraphFigure;
 use choreo_render::map::VariationMapFigure;
 use choreo_render::stick::{LengthUnit, PoseFigure, StickPose, View};
 use choreo_render::{render_png, tick, Figure};
-use choreo_tween::corpus::reduce_all;
+use choreo_tween::corpus::{reduce_all, tweening_learned, Tweening};
 use choreo_tween::learn::{learn, most_unlike, LearnOptions};
+use choreo_tween::method::DEFAULT_METHOD;
+use choreo_tween::model::Model;
 use choreo_tween::pruning::Pruning;
-use choreo_tween::smooth::{smooth, BoundaryOutcomes, BoundaryReport};
-use choreo_tween::{TweenOptions, TweenRequest, Tweener};
+use choreo_tween::smooth::{smooth_with, BoundaryOutcomes, BoundaryReport};
+use choreo_tween::TweenRequest;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -168,9 +171,8 @@ pub fn run(args: &DemoArgs) -> Result<()> {
         );
     }
     timer.lap("read the corpus");
-    let model = learn(&corpus, &LearnOptions::default())?;
-    let model_json = model.to_json()?;
-    let tweener = Tweener::new(model, TweenOptions::default());
+    let tweening = tweening_learned(DEFAULT_METHOD, &corpus, source.fps(), &mut |_| {})?;
+    let model_json = tweening.model_json()?;
     timer.lap("learn the model");
 
     // The variation: Lorenz, nearest mapping, move units, the default initial conditions.
@@ -188,8 +190,14 @@ pub fn run(args: &DemoArgs) -> Result<()> {
     let raw = assembled.clip;
     let boundaries = assembled.boundary_frames;
     timer.lap("vary");
-    let (smoothed, reports) = smooth(&tweener, &raw, Some(&boundaries), None)
-        .with_context(|| format!("cannot smooth the variation of {}", args.piece))?;
+    let (smoothed, reports) = smooth_with(
+        &tweening.smoothing_method(),
+        tweening.change_p99(),
+        &raw,
+        &boundaries,
+        None,
+    )
+    .with_context(|| format!("cannot smooth the variation of {}", args.piece))?;
     timer.lap("smooth");
 
     outputs.write("source.bvh", write_bvh(&source).as_bytes())?;
@@ -218,7 +226,7 @@ pub fn run(args: &DemoArgs) -> Result<()> {
 
     outputs.figure(
         "filmstrip_tween.png",
-        &tween_filmstrip(&tweener, &source, &args.piece)?,
+        &tween_filmstrip(&tweening, &source, &args.piece)?,
     )?;
     timer.lap("filmstrip of a tween");
     if let Some(report) = &largest {
@@ -266,7 +274,17 @@ pub fn run(args: &DemoArgs) -> Result<()> {
         &angle_figure(&raw, &smoothed, &boundaries, &reports, &args.piece),
     )?;
     timer.lap("angles");
-    outputs.figure("graph.png", &graph_figure(&tweener, GRAPH_JOINT)?)?;
+    // The paper's Figure 1 is a per-joint graph: the default method's own model when it
+    // is per-joint, else one learned from the same pieces for the figure.
+    let learned;
+    let per_joint = match &tweening {
+        Tweening::PerJoint(t) => &t.model,
+        Tweening::Graph(_) => {
+            learned = learn(&corpus, &LearnOptions::default())?;
+            &learned
+        }
+    };
+    outputs.figure("graph.png", &graph_figure(per_joint, GRAPH_JOINT)?)?;
     timer.lap("graph");
     let gif = animation(
         &raw,
@@ -279,7 +297,7 @@ pub fn run(args: &DemoArgs) -> Result<()> {
     timer.lap("animation");
 
     // The summary, against the corpus's 99th percentile of per-frame change.
-    let threshold = tweener.model.frame_change_p99 * raw.frame_time;
+    let threshold = tweening.change_p99() * raw.frame_time;
     let before = reports.iter().map(|r| r.before).fold(0.0, f64::max);
     let after = reports.iter().map(|r| r.after).fold(0.0, f64::max);
     let within = reports.iter().filter(|r| r.after <= r.threshold).count();
@@ -295,11 +313,12 @@ pub fn run(args: &DemoArgs) -> Result<()> {
         outcomes.merged,
         outcomes.left,
     );
+    let size = tweening.corpus_size();
     println!(
-        "model: {} postures from {} other pieces at {} Hz; corpus p99 per-frame change {:.2} degrees",
-        tweener.model.postures,
-        tweener.model.clips,
-        tweener.model.posture_rate,
+        "model: {DEFAULT_METHOD}, {} postures from {} other pieces at {} Hz; corpus p99 per-frame change {:.2} degrees",
+        size.postures,
+        size.clips,
+        tick(size.rate),
         threshold.to_degrees()
     );
     println!(
@@ -335,7 +354,7 @@ pub fn run(args: &DemoArgs) -> Result<()> {
 
 /// The paper's Figure 3: a tween from a posture a quarter into the piece to
 /// the posture most unlike it in the following three seconds.
-fn tween_filmstrip(tweener: &Tweener, source: &Clip, piece: &str) -> Result<Filmstrip> {
+fn tween_filmstrip(tweening: &Tweening, source: &Clip, piece: &str) -> Result<Filmstrip> {
     let frames = source.frames();
     if frames < 20 {
         bail!("{piece}: {frames} frames is too short to tween within");
@@ -343,15 +362,32 @@ fn tween_filmstrip(tweener: &Tweener, source: &Clip, piece: &str) -> Result<Film
     let a = frames / 4;
     let reach = (3.0 / source.frame_time).round() as usize;
     let b = most_unlike(&source.poses, a, a + 2..a + reach).unwrap_or(frames - 1);
-    let tween = tweener.tween(&TweenRequest {
+    let request = TweenRequest {
         skeleton: &source.skeleton,
         frame_time: source.frame_time,
         context: choreo_tween::context_before(&source.poses, a),
         target: &source.poses[b],
         frames: Some(TWEEN_FRAMES),
         sample_seed: None,
-    })?;
-    let between = &tween.poses[1..tween.poses.len() - 1];
+    };
+    // The poses A..=B and what the search found.
+    let (poses, found) = match tweening {
+        Tweening::Graph(t) => {
+            let tween = t.tween(&request)?;
+            let found = format!(
+                "a path of {} corpus frames; cost {:.1}",
+                tween.path.nodes.len(),
+                tween.path.cost
+            );
+            (tween.poses, found)
+        }
+        Tweening::PerJoint(t) => {
+            let tween = t.tween(&request)?;
+            let found = format!("{} posture steps; cost {:.1}", tween.steps, tween.cost);
+            (tween.poses, found)
+        }
+    };
+    let between = &poses[1..poses.len() - 1];
     let indices = evenly_spaced(between.len(), TWEEN_PANELS);
     let shown = indices.len();
     let panels = indices
@@ -379,10 +415,7 @@ fn tween_filmstrip(tweener: &Tweener, source: &Clip, piece: &str) -> Result<Film
             between.len()
         )
     };
-    strip.rows[1].heading = format!(
-        "{shown_text} ({} posture steps; cost {:.1})",
-        tween.steps, tween.cost
-    );
+    strip.rows[1].heading = format!("{shown_text} ({found})");
     strip.units = LengthUnit::from_figure_height(source.body_size());
     Ok(strip)
 }
@@ -439,10 +472,9 @@ fn angle_figure(
 /// The paper's Figure 1: one joint's states and observed transitions, pruned as
 /// `choreo plot graph` does by default (the most visited states, no self-loops, no
 /// transitions below p = 0.05) so that the structure shows.
-fn graph_figure(tweener: &Tweener, joint_name: &str) -> Result<TransitionGraphFigure> {
+fn graph_figure(model: &Model, joint_name: &str) -> Result<TransitionGraphFigure> {
     const MAX_STATES: usize = 40;
     const MIN_PROBABILITY: f64 = 0.05;
-    let model = &tweener.model;
     let Some(joint) = model.joints.iter().find(|j| j.name == joint_name) else {
         bail!("the model has no joint named {joint_name}");
     };

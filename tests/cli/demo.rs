@@ -151,12 +151,36 @@ fn demo_writes_every_file_smooths_the_boundaries_and_repeats_byte_for_byte() {
     let jump = |clip: &choreo_motion::Clip, k: usize| {
         clip.poses[k - 1].largest_joint_change(&clip.poses[k])
     };
+    // The corpus's 99th percentile of per-frame change (from the model, the default
+    // method's, as `choreo smooth --corpus model.json` opens it).
+    let model = choreo_tween::corpus::tweening_from(
+        &[path("model.json")],
+        &choreo_motion::load::LoadOptions::default(),
+        choreo_tween::method::DEFAULT_METHOD,
+        raw.fps(),
+        &mut |_| {},
+    )
+    .unwrap();
+    let p99 = model.change_p99() * raw.frame_time;
     // Each boundary's replaced window: the frames around it that smoothing changed. As
     // the smoother's own test does, every step into, across and out of the window is
-    // judged, not only the step at the boundary.
+    // judged, not only the step at the boundary. A boundary left as it is (the summary
+    // counts them) already steps within the p99.
     let replaced = |i: usize| raw.poses[i].largest_joint_change(&smoothed.poses[i]) > 1e-6;
     let mut largest_after = 0.0f64;
+    let mut left = 0;
     for &k in &boundaries {
+        let before = jump(&raw, k);
+        if !(replaced(k) || replaced(k - 1)) {
+            assert!(
+                before <= p99,
+                "boundary {k} was not smoothed and jumps {:.2} degrees, above the p99 {:.2}",
+                before.to_degrees(),
+                p99.to_degrees()
+            );
+            left += 1;
+            continue;
+        }
         let mut first = k;
         while first > 1 && replaced(first - 1) {
             first -= 1;
@@ -165,11 +189,6 @@ fn demo_writes_every_file_smooths_the_boundaries_and_repeats_byte_for_byte() {
         while last + 2 < raw.frames() && replaced(last + 1) {
             last += 1;
         }
-        assert!(
-            replaced(k) || replaced(k - 1),
-            "boundary {k} was not smoothed"
-        );
-        let before = jump(&raw, k);
         let after = (first..=last + 1)
             .map(|i| jump(&smoothed, i))
             .fold(0.0, f64::max);
@@ -181,14 +200,10 @@ fn demo_writes_every_file_smooths_the_boundaries_and_repeats_byte_for_byte() {
         );
         largest_after = largest_after.max(after);
     }
-    // And within the corpus's 99th percentile of per-frame change (from the model).
-    let model_path = path("model.json");
-    let model = choreo_tween::model::Model::from_json(
-        &std::fs::read_to_string(&model_path).unwrap(),
-        &model_path,
-    )
-    .unwrap();
-    let p99 = model.frame_change_p99 * raw.frame_time;
+    assert!(
+        line.contains(&format!("{left} left as they are")),
+        "{left} boundaries left: {line}"
+    );
     assert!(
         largest_after <= p99,
         "largest step over a replaced window after smoothing {:.2} degrees, corpus p99 {:.2}",

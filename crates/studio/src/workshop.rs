@@ -954,19 +954,12 @@ fn open_method(config: &StudioConfig, method: &str, fps: f64) -> Result<Tweening
 
 /// What the page says of the default method's corpus.
 fn summary_of(tweening: &Tweening) -> ModelSummary {
-    let (clips, postures, posture_rate) = match tweening {
-        Tweening::PerJoint(t) => (t.model.clips, t.model.postures, t.model.posture_rate),
-        Tweening::Graph(t) => (
-            t.graph.clips.len(),
-            t.graph.nodes(),
-            1.0 / t.graph.frame_time,
-        ),
-    };
+    let size = tweening.corpus_size();
     ModelSummary {
         method: DEFAULT_METHOD,
-        clips,
-        postures,
-        posture_rate,
+        clips: size.clips,
+        postures: size.postures,
+        posture_rate: size.rate,
         frame_change_p99_deg_per_s: tweening.change_p99().to_degrees(),
     }
 }

@@ -105,17 +105,33 @@ pub fn graph_from(paths: &[PathBuf], options: &LoadOptions, fps: f64) -> Result<
         }
         return MotionGraph::from_json(&text, file);
     }
-    let clips = load_reduced(paths, options)?
-        .into_iter()
+    learn_graph_at(&load_reduced(paths, options)?, fps)
+}
+
+/// A motion graph of `clips` (reduced to the main joints) resampled to `fps`, learned
+/// with the default options.
+fn learn_graph_at(clips: &[Clip], fps: f64) -> Result<MotionGraph> {
+    let clips = clips
+        .iter()
         .map(|clip| {
             if (clip.fps() - fps).abs() <= 1e-4 * fps {
-                Ok(clip)
+                Ok(clip.clone())
             } else {
-                resample(&clip, fps).map_err(TweenError::from)
+                resample(clip, fps).map_err(TweenError::from)
             }
         })
         .collect::<Result<Vec<_>>>()?;
     MotionGraph::learn(&clips, &GraphOptions::default())
+}
+
+/// How much corpus a method learned: its clips, and the postures (a motion graph's
+/// frames) it holds at their rate.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CorpusSize {
+    pub clips: usize,
+    pub postures: usize,
+    /// Postures per second.
+    pub rate: f64,
 }
 
 /// A prepared tweening method of either kind.
@@ -193,6 +209,31 @@ impl Tweening {
         Ok((poses, text))
     }
 
+    /// How much corpus the method learned.
+    pub fn corpus_size(&self) -> CorpusSize {
+        match self {
+            Tweening::PerJoint(t) => CorpusSize {
+                clips: t.model.clips,
+                postures: t.model.postures,
+                rate: t.model.posture_rate,
+            },
+            Tweening::Graph(t) => CorpusSize {
+                clips: t.graph.clips.len(),
+                postures: t.graph.nodes(),
+                rate: 1.0 / t.graph.frame_time,
+            },
+        }
+    }
+
+    /// The method's model file, as `choreo corpus learn` writes it: the motion graph or
+    /// the per-joint model.
+    pub fn model_json(&self) -> Result<String> {
+        match self {
+            Tweening::Graph(t) => t.graph.to_json(),
+            Tweening::PerJoint(t) => t.model.to_json(),
+        }
+    }
+
     /// The corpus's 99th percentile of any joint's angular speed (radians per second).
     pub fn change_p99(&self) -> f64 {
         match self {
@@ -218,19 +259,43 @@ pub fn tweening_from(
     fps: f64,
     progress: &mut dyn FnMut(LearnProgress),
 ) -> Result<Tweening> {
+    tweening_with(
+        method,
+        || graph_from(paths, options, fps),
+        || model_from(paths, options, progress),
+    )
+}
+
+/// As [`tweening_from`], learned from clips already read and reduced to the main joints
+/// (the demo's pieces, which are not files).
+pub fn tweening_learned(
+    method: &str,
+    clips: &[Clip],
+    fps: f64,
+    progress: &mut dyn FnMut(LearnProgress),
+) -> Result<Tweening> {
+    tweening_with(
+        method,
+        || learn_graph_at(clips, fps),
+        || learn_with_progress(clips, &LearnOptions::default(), progress),
+    )
+}
+
+/// The method called `method` on the motion graph or per-joint model it needs.
+fn tweening_with(
+    method: &str,
+    graph: impl FnOnce() -> Result<MotionGraph>,
+    model: impl FnOnce() -> Result<Model>,
+) -> Result<Tweening> {
     Ok(match method {
         "motion-graph" => Tweening::Graph(Box::new(GraphTweener::new(
-            graph_from(paths, options, fps)?,
+            graph()?,
             GraphTweenOptions::default(),
         ))),
-        "hermite" => Tweening::PerJoint(Box::new(Tweener::new(
-            model_from(paths, options, progress)?,
-            TweenOptions::default(),
-        ))),
-        "motionmind-literal" => Tweening::PerJoint(Box::new(Tweener::new(
-            model_from(paths, options, progress)?,
-            literal_options(),
-        ))),
+        "hermite" => Tweening::PerJoint(Box::new(Tweener::new(model()?, TweenOptions::default()))),
+        "motionmind-literal" => {
+            Tweening::PerJoint(Box::new(Tweener::new(model()?, literal_options())))
+        }
         _ => {
             return Err(TweenError::InvalidParameter(format!(
                 "no tween method is called '{method}' (expected one of {})",
