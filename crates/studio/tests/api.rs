@@ -317,20 +317,24 @@ fn the_exported_maps_are_the_commands_map_files() {
         .unwrap()
         .contains("--map shuffle.json"));
     let smoothed = ok(post("/api/smooth", json!({"result": result})));
-    assert!(smoothed["command"]
-        .as_str()
-        .unwrap()
-        .contains("--map shuffle.json --method hermite"));
+    assert!(smoothed["command"].as_str().unwrap().contains(&format!(
+        "--map shuffle.json --method {}",
+        choreo_tween::method::DEFAULT_METHOD
+    )));
     // Another of the tween crate's methods, learned from the corpus on first use.
-    let graph = ok(post(
+    let per_joint = ok(post(
         "/api/smooth",
-        json!({"result": result, "method": "motion-graph"}),
+        json!({"result": result, "method": "hermite"}),
     ));
-    assert!(graph["command"]
+    assert!(per_joint["command"]
         .as_str()
         .unwrap()
-        .contains("--method motion-graph"));
-    assert_eq!(graph["reports"].as_array().unwrap().len(), 1, "{graph}");
+        .contains("--method hermite"));
+    assert_eq!(
+        per_joint["reports"].as_array().unwrap().len(),
+        1,
+        "{per_joint}"
+    );
 }
 
 #[test]
@@ -486,8 +490,9 @@ fn a_tween_has_the_asked_length_and_says_what_explain_says() {
     ));
     assert_eq!(tween["clip"]["frames"], 17);
     let explain = tween["explain"].as_str().unwrap();
-    assert!(explain.starts_with("T = "), "{explain}");
-    assert!(explain.contains("15 frames between A and B"), "{explain}");
+    // The default method's explanation: the corpus frames its path borrowed.
+    assert!(explain.starts_with("15 frames between A and B"), "{explain}");
+    assert!(explain.contains(" borrow "), "{explain}");
     assert!(tween["command"].as_str().unwrap().contains("--frames 15"));
     let past = post(
         "/api/tween",
