@@ -491,7 +491,10 @@ fn a_tween_has_the_asked_length_and_says_what_explain_says() {
     assert_eq!(tween["clip"]["frames"], 17);
     let explain = tween["explain"].as_str().unwrap();
     // The default method's explanation: the corpus frames its path borrowed.
-    assert!(explain.starts_with("15 frames between A and B"), "{explain}");
+    assert!(
+        explain.starts_with("15 frames between A and B"),
+        "{explain}"
+    );
     assert!(explain.contains(" borrow "), "{explain}");
     assert!(tween["command"].as_str().unwrap().contains("--frames 15"));
     let past = post(
