@@ -430,4 +430,31 @@ fn plot_graph_of_a_model_learned_from_the_authored_corpus() {
         stderr.contains("no joint named 'tail'") && stderr.contains("l_knee"),
         "{stderr}"
     );
+    // The default method's model, a motion graph, has no joint graphs: said so.
+    let graph = out(&dir, "graph_model.json");
+    let learned = choreo(&[
+        "corpus",
+        "learn",
+        corpus_dir.join("01_plies_first.bvh").to_str().unwrap(),
+        "-o",
+        graph.to_str().unwrap(),
+    ]);
+    assert!(learned.status.success());
+    let result = choreo(&[
+        "plot",
+        "graph",
+        graph.to_str().unwrap(),
+        "--joint",
+        "l_knee",
+        "-o",
+        out(&dir, "y.png").to_str().unwrap(),
+    ]);
+    let stderr = String::from_utf8_lossy(&result.stderr);
+    assert_eq!(result.status.code(), Some(2));
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    assert!(
+        stderr.contains("graph_model.json") && stderr.contains("--method hermite"),
+        "{stderr}"
+    );
+    assert!(!out(&dir, "y.png").exists());
 }
