@@ -105,19 +105,19 @@ pub fn graph_from(paths: &[PathBuf], options: &LoadOptions, fps: f64) -> Result<
         }
         return MotionGraph::from_json(&text, file);
     }
-    learn_graph_at(&load_reduced(paths, options)?, fps)
+    learn_graph_at(load_reduced(paths, options)?, fps)
 }
 
 /// A motion graph of `clips` (reduced to the main joints) resampled to `fps`, learned
 /// with the default options.
-fn learn_graph_at(clips: &[Clip], fps: f64) -> Result<MotionGraph> {
+fn learn_graph_at(clips: Vec<Clip>, fps: f64) -> Result<MotionGraph> {
     let clips = clips
-        .iter()
+        .into_iter()
         .map(|clip| {
             if (clip.fps() - fps).abs() <= 1e-4 * fps {
-                Ok(clip.clone())
+                Ok(clip)
             } else {
-                resample(clip, fps).map_err(TweenError::from)
+                resample(&clip, fps).map_err(TweenError::from)
             }
         })
         .collect::<Result<Vec<_>>>()?;
@@ -276,7 +276,7 @@ pub fn tweening_learned(
 ) -> Result<Tweening> {
     tweening_with(
         method,
-        || learn_graph_at(clips, fps),
+        || learn_graph_at(clips.to_vec(), fps),
         || learn_with_progress(clips, &LearnOptions::default(), progress),
     )
 }
