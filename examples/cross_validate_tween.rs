@@ -11,8 +11,9 @@
 //!
 //! A SPEC is `mg` (motion-graph) or `hermite`, then `:key=value` settings (`w` path
 //! weight, `ik` 0/1, `short`, `blend`, `cblend` contact blend, `outc` 0/1, `end`,
-//! `start`, `gain` hermite's velocity gain), `:rootlerp` (the root on the straight line
-//! from A to B) or `:tau=S` (the root's context velocity decaying over S seconds).
+//! `start`, `gain` hermite's velocity gain, `ikr` 0/1 the foot IK within the joint
+//! ranges), `:rootlerp` (the root on the straight line from A to B) or `:tau=S` (the
+//! root's context velocity decaying over S seconds).
 use choreo_eval::{evaluate, prepare_clip, Interpolation, Protocol};
 use choreo_motion::inbetween::{Inbetween, InbetweenError, Window};
 use choreo_motion::load::{load_clip, LoadOptions};
@@ -98,6 +99,7 @@ fn methods(corpus: &[Clip], specs: &[String]) -> Vec<Box<dyn Inbetween>> {
                 "blend" => g.transition_blend_s = v,
                 "cblend" => g.contact_blend_s = v,
                 "outc" => g.output_contacts = v != 0.0,
+                "ikr" => g.ik_within_range = v != 0.0,
                 "end" => g.end_weight = v,
                 "start" => g.start_weight = v,
                 "gain" => t.velocity_gain = v,

@@ -114,6 +114,59 @@ pub fn solve_leg(
     }
 }
 
+/// Passes of the hip's swing and limit in [`solve_leg_within`].
+const LIMITED_HIP_PASSES: usize = 3;
+
+/// As [`solve_leg`], keeping the leg inside joint limits while it solves: `limit(joint,
+/// local)` returns the nearest allowed local rotation of the hip, knee or ankle (for
+/// instance a clamp into a corpus's range). The knee is bent for the reach and limited;
+/// then the hip is swung towards `target` and limited, a few times, each swing from where
+/// the limit left it; then the foot is turned to `foot_world` and limited. Where the
+/// limits allow it the ankle reaches `target` as [`solve_leg`] puts it; elsewhere the
+/// leg reaches as far towards it as they allow, instead of a limit applied afterwards
+/// moving the solved foot.
+pub fn solve_leg_within(
+    skeleton: &Skeleton,
+    pose: &mut Pose,
+    leg: Leg,
+    target: DVec3,
+    foot_world: Option<DQuat>,
+    limit: impl Fn(usize, DQuat) -> DQuat,
+) {
+    solve_leg(skeleton, pose, leg, target, None);
+    pose.rotations[leg.knee] = limit(leg.knee, pose.rotations[leg.knee]);
+    // The rest of the pose is fixed: the hip's parent and position once, the leg's
+    // chain from its local rotations after each change.
+    let world = forward_kinematics(skeleton, pose);
+    let parent_world = skeleton
+        .parent(leg.hip)
+        .map_or(DQuat::IDENTITY, |p| world[p].rotation);
+    let hip = world[leg.hip].position;
+    let (to_knee, to_ankle) = (
+        pose.local_translation(skeleton, leg.knee),
+        pose.local_translation(skeleton, leg.ankle),
+    );
+    let chain = |pose: &Pose| {
+        let hip_world = parent_world * pose.rotations[leg.hip];
+        let knee_world = hip_world * pose.rotations[leg.knee];
+        let ankle = hip + hip_world * to_knee + knee_world * to_ankle;
+        (hip_world, knee_world, ankle)
+    };
+    for _ in 0..LIMITED_HIP_PASSES {
+        let (hip_world, _, ankle) = chain(pose);
+        if (ankle - hip).length() < 1e-9 || (target - hip).length() < 1e-9 {
+            break;
+        }
+        let swung = swing_local(parent_world, hip_world, ankle - hip, target - hip);
+        pose.rotations[leg.hip] = limit(leg.hip, swung);
+    }
+    if let Some(foot) = foot_world {
+        let (_, knee_world, _) = chain(pose);
+        let local = local_for_world(knee_world, foot);
+        pose.rotations[leg.ankle] = limit(leg.ankle, local);
+    }
+}
+
 /// Planted-foot thresholds, as fractions of the body's height.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ContactThresholds {
@@ -224,6 +277,54 @@ mod tests {
         let world = forward_kinematics(&skeleton, &pose);
         let direction = (world[3].position - world[1].position).normalize();
         assert!(direction.dot((target - world[1].position).normalize()) > 0.9999);
+    }
+
+    #[test]
+    fn a_limited_leg_stays_within_its_limits_and_matches_the_free_solve_inside_them() {
+        let skeleton = leg_skeleton();
+        let leg = Leg::main_legs(&skeleton)[0];
+        let mut pose = Pose::rest(&skeleton);
+        pose.rotations[2] = DQuat::from_rotation_x(0.3);
+        let target = DVec3::new(15.0, 20.0, 10.0);
+        let foot = DQuat::from_rotation_y(0.7);
+        // Limits that allow everything: the free solve.
+        let mut free = pose.clone();
+        solve_leg(&skeleton, &mut free, leg, target, Some(foot));
+        let mut open = pose.clone();
+        solve_leg_within(&skeleton, &mut open, leg, target, Some(foot), |_, q| q);
+        let world = forward_kinematics(&skeleton, &open);
+        assert!((world[3].position - target).length() < 1e-6);
+        assert!(world[3].rotation.angle_between(foot) < 1e-6);
+        // The knee may bend at most 0.2 radians about x: the leg cannot fold to the
+        // target, so it stays at the limit and its ankle comes as near as it allows.
+        let knee_limit = 0.2;
+        let limit = |joint: usize, q: DQuat| {
+            let v = crate::quat::log_map(q);
+            if joint != leg.knee || v.length() <= knee_limit {
+                return q;
+            }
+            crate::quat::exp_map(v * (knee_limit / v.length()))
+        };
+        let mut limited = pose.clone();
+        solve_leg_within(&skeleton, &mut limited, leg, target, None, limit);
+        let bend = crate::quat::log_map(limited.rotations[leg.knee]).length();
+        assert!(bend <= knee_limit + 1e-9, "knee bent {bend}");
+        let world = forward_kinematics(&skeleton, &limited);
+        let miss = (world[3].position - target).length();
+        // The nearest any knee within the limit can come: its reach, 0.2 radians from
+        // straight, is longer than the distance to the target.
+        let (thigh, shin) = (45.0_f64, 42.0_f64);
+        let reach = (thigh * thigh + shin * shin + 2.0 * thigh * shin * knee_limit.cos()).sqrt();
+        let nearest = reach - (target - world[1].position).length();
+        assert!(
+            nearest > 1.0,
+            "the target should be inside the limited reach"
+        );
+        assert!(
+            (miss - nearest).abs() < 1e-6,
+            "missed by {miss}, the limit allows {nearest}"
+        );
+        assert!(free.rotations[leg.knee].angle_between(DQuat::IDENTITY) > knee_limit);
     }
 
     #[test]

@@ -14,7 +14,7 @@ use crate::graph::{
 use crate::graph_search::{distinct_paths, ExactLengthSearch, GraphPath, ReverseEdges};
 use crate::model::split_heading;
 use crate::tween::TweenRequest;
-use choreo_motion::ik::{planted_feet, solve_leg, ContactThresholds, Leg};
+use choreo_motion::ik::{planted_feet, solve_leg, solve_leg_within, ContactThresholds, Leg};
 use choreo_motion::quat::{align_to, exp_map, log_map, slerp};
 use choreo_motion::{forward_kinematics, largest_step, Pose};
 use glam::{DQuat, DVec3};
@@ -30,6 +30,13 @@ pub enum PathSource {
     /// own frames (the "foot IK without the path" ablation).
     HeldStart,
 }
+
+/// How far inside the corpus's range a clamp puts a joint (radians), so that the
+/// round trip through the exp and log maps cannot leave it a rounding error outside.
+const RANGE_INSET: f64 = 1e-9;
+
+/// Per joint: the lower and upper log-map bounds it is clamped into.
+type JointBounds = Vec<(DVec3, DVec3)>;
 
 /// Parameters of the motion-graph tween. Defaults are discussed in `docs/algorithms.md`.
 #[derive(Debug, Clone)]
@@ -53,6 +60,11 @@ pub struct GraphTweenOptions {
     pub path_weight: f64,
     /// Hold planted feet with two-bone IK (default true).
     pub foot_ik: bool,
+    /// The foot IK keeps hips, knees and ankles inside the clamp's range while it
+    /// solves, the leg reaching as far towards the held foot as the range allows
+    /// (default true; false solves the leg freely, and the clamp after the IK then
+    /// moves the foot).
+    pub ik_within_range: bool,
     /// Seconds over which a held foot is blended in and out (default 0.15 s).
     pub contact_blend_s: f64,
     /// Also hold a foot wherever the tween's own frames have it low (near the corpus's
@@ -81,6 +93,7 @@ impl Default for GraphTweenOptions {
             transition_blend_s: 0.25,
             path_weight: 0.25,
             foot_ik: true,
+            ik_within_range: true,
             contact_blend_s: 0.15,
             output_contacts: true,
             short_transition_s: 0.5,
@@ -324,7 +337,8 @@ impl GraphTweener {
                 *q = slerp(*qb, align_to(*q, *qb), w);
             }
         }
-        self.clamp_motion(&mut motion, &a, b);
+        let bounds = self.range_bounds(&a, b);
+        self.clamp_motion(&mut motion, &bounds);
         if options.foot_ik {
             let positions: Vec<Vec<DVec3>> = motion
                 .iter()
@@ -351,10 +365,10 @@ impl GraphTweener {
             if options.output_contacts {
                 self.add_low_slow_feet(&positions, thresholds, &mut contacts);
             }
-            self.hold_feet(&mut motion, &contacts, ramp);
+            self.hold_feet(&mut motion, &contacts, ramp, &bounds);
             // The IK bends hips and knees: back into the range (the feet move by
             // what the clamp takes off, where the IK left a joint outside it).
-            self.clamp_motion(&mut motion, &a, b);
+            self.clamp_motion(&mut motion, &bounds);
         }
         let mut poses = resample(&motion, frames + 2);
         poses[0] = a.clone();
@@ -551,36 +565,27 @@ impl GraphTweener {
         motion
     }
 
-    /// Clamps every frame into the corpus's joint ranges, each widened to include A's
-    /// and B's values (the tween leaves an unusual A and reaches an unusual B without
-    /// a jump).
-    fn clamp_motion(&self, motion: &mut [Pose], a: &Pose, b: &Pose) {
-        for pose in motion {
-            self.clamp_to_range(pose, a, b);
-        }
+    /// Each joint's bounds: the corpus's range (inset by [`RANGE_INSET`]) widened to
+    /// include A's and B's values (the tween leaves an unusual A and reaches an unusual
+    /// B without a jump). The root's bounds are of its tilt.
+    fn range_bounds(&self, a: &Pose, b: &Pose) -> JointBounds {
+        let tilt = |j: usize, q: DQuat| if j == 0 { split_heading(q).1 } else { q };
+        (0..a.rotations.len())
+            .map(|j| {
+                let (lo, hi) = (self.graph.range_min[j], self.graph.range_max[j]);
+                let inset = ((hi - lo) * 0.5).min(DVec3::splat(RANGE_INSET));
+                let va = log_map(tilt(j, a.rotations[j]));
+                let vb = log_map(tilt(j, b.rotations[j]));
+                ((lo + inset).min(va).min(vb), (hi - inset).max(va).max(vb))
+            })
+            .collect()
     }
 
-    /// Clamps every joint's log-map components (the root's tilt) into the corpus's
-    /// range widened to include A's and B's.
-    fn clamp_to_range(&self, pose: &mut Pose, a: &Pose, b: &Pose) {
-        for j in 0..pose.rotations.len() {
-            let searched = |q: DQuat| {
-                if j == 0 {
-                    split_heading(q)
-                } else {
-                    (DQuat::IDENTITY, q)
-                }
-            };
-            let (heading, q) = searched(pose.rotations[j]);
-            let va = log_map(searched(a.rotations[j]).1);
-            let vb = log_map(searched(b.rotations[j]).1);
-            let lo = self.graph.range_min[j].min(va).min(vb);
-            let hi = self.graph.range_max[j].max(va).max(vb);
-            let v = log_map(q);
-            let clamped = v.clamp(lo, hi);
-            if clamped != v {
-                pose.rotations[j] =
-                    align_to((heading * exp_map(clamped)).normalize(), pose.rotations[j]);
+    /// Clamps every frame's joints into their bounds.
+    fn clamp_motion(&self, motion: &mut [Pose], bounds: &JointBounds) {
+        for pose in motion {
+            for (j, &limits) in bounds.iter().enumerate() {
+                pose.rotations[j] = clamp_joint(j, pose.rotations[j], limits);
             }
         }
     }
@@ -621,7 +626,13 @@ impl GraphTweener {
     /// Holds each planted foot still through each of its contacts (two-bone IK),
     /// blended in and out, the hold scaled by `weight`; the first and last frames (A
     /// and B) are left as they are.
-    fn hold_feet(&self, motion: &mut [Pose], contacts: &[Vec<bool>], weight: f64) {
+    fn hold_feet(
+        &self,
+        motion: &mut [Pose],
+        contacts: &[Vec<bool>],
+        weight: f64,
+        bounds: &JointBounds,
+    ) {
         let m = motion.len() - 1;
         if m < 2 {
             return;
@@ -695,7 +706,19 @@ impl GraphTweener {
                     );
                     let target = current.lerp(position, w);
                     let foot = slerp(current_rotation, align_to(rotation, current_rotation), w);
-                    solve_leg(skeleton, &mut motion[frame], *leg, target, Some(foot));
+                    if self.options.ik_within_range {
+                        let limit = |j: usize, q: DQuat| clamp_joint(j, q, bounds[j]);
+                        solve_leg_within(
+                            skeleton,
+                            &mut motion[frame],
+                            *leg,
+                            target,
+                            Some(foot),
+                            limit,
+                        );
+                    } else {
+                        solve_leg(skeleton, &mut motion[frame], *leg, target, Some(foot));
+                    }
                 }
             }
         }
@@ -724,6 +747,22 @@ impl GraphTweener {
         }
         runs
     }
+}
+
+/// Joint `j`'s rotation `q` with its log-map components (the root's: its tilt's)
+/// clamped into `(lower, upper)`, the heading and the quaternion's sign kept.
+fn clamp_joint(j: usize, q: DQuat, (lower, upper): (DVec3, DVec3)) -> DQuat {
+    let (heading, clamped_part) = if j == 0 {
+        split_heading(q)
+    } else {
+        (DQuat::IDENTITY, q)
+    };
+    let v = log_map(clamped_part);
+    let clamped = v.clamp(lower, upper);
+    if clamped == v {
+        return q;
+    }
+    align_to((heading * exp_map(clamped)).normalize(), q)
 }
 
 /// Per leg, the 5th percentile of its ankle's and its toe's height over the corpus.
