@@ -12,7 +12,7 @@ use crate::graph::{
     distances_to, features_of, FeatureJoints, MotionGraph, FEATURE_DIMS, POSE_DIMS,
 };
 use crate::graph_search::{distinct_paths, ExactLengthSearch, GraphPath, ReverseEdges};
-use crate::model::split_heading;
+use crate::model::{clamp_joint, range_bounds, split_heading};
 use crate::tween::TweenRequest;
 use choreo_motion::ik::{planted_feet, solve_leg, solve_leg_within, ContactThresholds, Leg};
 use choreo_motion::quat::{align_to, exp_map, log_map, slerp};
@@ -30,10 +30,6 @@ pub enum PathSource {
     /// own frames (the "foot IK without the path" ablation).
     HeldStart,
 }
-
-/// How far inside the corpus's range a clamp puts a joint (radians), so that the
-/// round trip through the exp and log maps cannot leave it a rounding error outside.
-const RANGE_INSET: f64 = 1e-9;
 
 /// Per joint: the lower and upper log-map bounds it is clamped into.
 type JointBounds = Vec<(DVec3, DVec3)>;
@@ -199,19 +195,27 @@ impl GraphTweener {
     /// As [`GraphTweener::tween`], for smoothing, where no step may exceed
     /// `step_limit` (radians, any joint between two frames A..=B): when the tween's
     /// largest step does (the path replays one of the corpus's own single-frame flips,
-    /// or a held foot snaps), the velocity-aware cubic with the foot IK and then
-    /// without it are tried, and the first within `step_limit` (else the gentlest of
-    /// the three) is returned.
+    /// or a held foot snaps), the velocity-aware cubic with the foot IK and without it
+    /// are tried, and the gentlest of the three (the least largest step) is returned.
+    /// The gentlest, not the first within the limit: the cubic with held feet can keep
+    /// the body still and snap the legs to B in the last step, a hold the source never
+    /// had, where the cubic alone moves evenly.
     pub fn tween_gentle(&self, request: &TweenRequest, step_limit: f64) -> Result<GraphTween> {
         let tween = self.tween(request)?;
-        let mut best = (largest_step(&tween.poses), tween);
-        for foot_ik in [true, false] {
-            if best.0 <= step_limit || self.options.source != PathSource::Graph {
-                break;
-            }
+        let step = largest_step(&tween.poses);
+        if step <= step_limit || self.options.source != PathSource::Graph {
+            return Ok(tween);
+        }
+        let mut best = (step, tween);
+        let feet: &[bool] = if self.options.foot_ik {
+            &[true, false]
+        } else {
+            &[false]
+        };
+        for &foot_ik in feet {
             let fallback = GraphTweenOptions {
                 path_weight: 0.0,
-                foot_ik: foot_ik && self.options.foot_ik,
+                foot_ik,
                 ..self.options.clone()
             };
             let other = self.tween_with(request, &fallback)?;
@@ -565,18 +569,12 @@ impl GraphTweener {
         motion
     }
 
-    /// Each joint's bounds: the corpus's range (inset by [`RANGE_INSET`]) widened to
-    /// include A's and B's values (the tween leaves an unusual A and reaches an unusual
-    /// B without a jump). The root's bounds are of its tilt.
+    /// Each joint's bounds ([`range_bounds`]): the corpus's range widened to A's and B's.
     fn range_bounds(&self, a: &Pose, b: &Pose) -> JointBounds {
-        let tilt = |j: usize, q: DQuat| if j == 0 { split_heading(q).1 } else { q };
         (0..a.rotations.len())
             .map(|j| {
                 let (lo, hi) = (self.graph.range_min[j], self.graph.range_max[j]);
-                let inset = ((hi - lo) * 0.5).min(DVec3::splat(RANGE_INSET));
-                let va = log_map(tilt(j, a.rotations[j]));
-                let vb = log_map(tilt(j, b.rotations[j]));
-                ((lo + inset).min(va).min(vb), (hi - inset).max(va).max(vb))
+                range_bounds(j, lo, hi, a.rotations[j], b.rotations[j])
             })
             .collect()
     }
@@ -747,22 +745,6 @@ impl GraphTweener {
         }
         runs
     }
-}
-
-/// Joint `j`'s rotation `q` with its log-map components (the root's: its tilt's)
-/// clamped into `(lower, upper)`, the heading and the quaternion's sign kept.
-fn clamp_joint(j: usize, q: DQuat, (lower, upper): (DVec3, DVec3)) -> DQuat {
-    let (heading, clamped_part) = if j == 0 {
-        split_heading(q)
-    } else {
-        (DQuat::IDENTITY, q)
-    };
-    let v = log_map(clamped_part);
-    let clamped = v.clamp(lower, upper);
-    if clamped == v {
-        return q;
-    }
-    align_to((heading * exp_map(clamped)).normalize(), q)
 }
 
 /// Per leg, the 5th percentile of its ankle's and its toe's height over the corpus.

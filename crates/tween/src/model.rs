@@ -2,7 +2,7 @@
 //! network, the duration prior and the corpus's ranges and per-frame change.
 
 use crate::error::{Result, TweenError};
-use choreo_motion::quat::{align_to, log_map};
+use choreo_motion::quat::{align_to, exp_map, log_map};
 use choreo_motion::Skeleton;
 use glam::{DQuat, DVec3};
 use serde::{Deserialize, Serialize};
@@ -155,6 +155,37 @@ pub fn split_heading(q: DQuat) -> (DQuat, DQuat) {
         twist.normalize()
     };
     (heading, (heading.inverse() * q).normalize())
+}
+
+/// How far inside the corpus's range a clamp puts a joint (radians), so that the
+/// round trip through the exp and log maps cannot leave it a rounding error outside.
+pub const RANGE_INSET: f64 = 1e-9;
+
+/// The log-map bounds joint `joint` of a tween from A to B is clamped into: the corpus's
+/// range `lo..=hi` (inset by [`RANGE_INSET`]) widened to include A's and B's values (the
+/// tween leaves an unusual A and reaches an unusual B without a jump). The root's
+/// bounds are of its tilt ([`Model::searched_rotation`]).
+pub fn range_bounds(joint: usize, lo: DVec3, hi: DVec3, a: DQuat, b: DQuat) -> (DVec3, DVec3) {
+    let inset = ((hi - lo) * 0.5).min(DVec3::splat(RANGE_INSET));
+    let va = log_map(Model::searched_rotation(joint, a));
+    let vb = log_map(Model::searched_rotation(joint, b));
+    ((lo + inset).min(va).min(vb), (hi - inset).max(va).max(vb))
+}
+
+/// Joint `joint`'s rotation with its log map (the root's: its tilt's, the heading kept)
+/// clamped into `(lower, upper)`.
+pub fn clamp_joint(joint: usize, q: DQuat, (lower, upper): (DVec3, DVec3)) -> DQuat {
+    let (heading, clamped_part) = if joint == 0 {
+        split_heading(q)
+    } else {
+        (DQuat::IDENTITY, q)
+    };
+    let v = log_map(clamped_part);
+    let clamped = v.clamp(lower, upper);
+    if clamped == v {
+        return q;
+    }
+    align_to((heading * exp_map(clamped)).normalize(), q)
 }
 
 impl JointModel {

@@ -3,7 +3,7 @@
 
 use crate::error::{Result, TweenError};
 use crate::learn::pose_distance;
-use crate::model::{split_heading, JointModel, Model};
+use crate::model::{clamp_joint, range_bounds, JointModel, Model};
 use crate::search::{astar, sma_star, Found, SearchSpace};
 use choreo_motion::quat::{align_to, angle_between, exp_map, log_map, slerp};
 use choreo_motion::{Pose, Skeleton};
@@ -656,25 +656,11 @@ impl Tweener {
     }
 
     /// Clamps a rotation's grid coordinates into the corpus's range for the joint,
-    /// widened to include A's and B's.
+    /// widened to include A's and B's ([`range_bounds`]).
     fn clamp_to_range(&self, joint: usize, q: DQuat, qa: DQuat, qb: DQuat) -> DQuat {
         let model = &self.model.joints[joint];
-        let (heading, searched) = if joint == 0 {
-            split_heading(q)
-        } else {
-            (DQuat::IDENTITY, q)
-        };
-        let va = log_map(Model::searched_rotation(joint, qa));
-        let vb = log_map(Model::searched_rotation(joint, qb));
-        let lo = model.range_min.min(va).min(vb);
-        let hi = model.range_max.max(va).max(vb);
-        let v = log_map(searched);
-        let clamped = v.clamp(lo, hi);
-        if clamped == v {
-            return q;
-        }
-        let inside = exp_map(clamped);
-        align_to((heading * inside).normalize(), q)
+        let bounds = range_bounds(joint, model.range_min, model.range_max, qa, qb);
+        clamp_joint(joint, q, bounds)
     }
 
     /// Whether a pose's rotations are all within the corpus's range (widened by A and B).
