@@ -1,5 +1,5 @@
 //! Cross-validates tween settings on a training corpus only (never the test split):
-//! leave-one-take-out, or with `FOLDS=K` K folds of the Bandai Namco styles (the third
+//! leave-one-take-out, with `BLOCKS=K` K folds of consecutive files, or with `FOLDS=K` K folds of the Bandai Namco styles (the third
 //! `_` field of each file name, styles dealt round-robin), each held-out fold measured
 //! by the harness against the rest, ratios to interpolation pooled over the windows.
 //! The numbers of `docs/algorithms.md` ("This session (tweenq)") come from it.
@@ -11,7 +11,9 @@
 //!
 //! A SPEC is `mg` (motion-graph) or `hermite`, then `:key=value` settings (`w` path
 //! weight, `ik` 0/1, `short`, `blend`, `cblend` contact blend, `outc` 0/1, `end`,
-//! `start`, `gain` hermite's velocity gain), `:rootlerp` (the root on the straight line
+//! `start`, `gain` hermite's velocity gain, `k` paths averaged, `temp` their weights'
+//! temperature, `inf` for uniform, `conf` the
+//! confident cost per step), `:rootlerp` (the root on the straight line
 //! from A to B) or `:tau=S` (the root's context velocity decaying over S seconds).
 use choreo_eval::{evaluate, prepare_clip, Interpolation, Protocol};
 use choreo_motion::inbetween::{Inbetween, InbetweenError, Window};
@@ -100,6 +102,9 @@ fn methods(corpus: &[Clip], specs: &[String]) -> Vec<Box<dyn Inbetween>> {
                 "outc" => g.output_contacts = v != 0.0,
                 "end" => g.end_weight = v,
                 "start" => g.start_weight = v,
+                "k" => g.mean_paths = v as usize,
+                "temp" => g.mean_temperature = v,
+                "conf" => g.confident_step_cost = v,
                 "gain" => t.velocity_gain = v,
                 "tau" => tau = Some(v),
                 _ => panic!("unknown setting {k}"),
@@ -136,7 +141,15 @@ fn main() {
             .ok()
             .map(|v| v.parse().unwrap())
             .unwrap_or(0);
-        let fold_of: Vec<usize> = if folds == 0 {
+        // BLOCKS=K: K folds of consecutive files (takes recorded one after another, as
+        // the held-out test takes follow the training takes).
+        let blocks: usize = std::env::var("BLOCKS")
+            .ok()
+            .map(|v| v.parse().unwrap())
+            .unwrap_or(0);
+        let fold_of: Vec<usize> = if blocks > 0 {
+            (0..all.len()).map(|i| i * blocks / all.len()).collect()
+        } else if folds == 0 {
             (0..all.len()).collect()
         } else {
             let styles: Vec<String> = files

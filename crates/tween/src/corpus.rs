@@ -160,11 +160,30 @@ impl Tweening {
                         ""
                     }
                 ));
-                for run in &tween.borrowed {
+                let runs = |text: &mut String, borrowed: &[crate::Borrowed]| {
+                    for run in borrowed {
+                        text.push_str(&format!(
+                            "path frames {:>3}..={:<3} borrow {} frames {}..={}\n",
+                            run.from_frame, run.to_frame, run.clip, run.first, run.last
+                        ));
+                    }
+                };
+                if tween.averaged.is_empty() {
+                    runs(&mut text, &tween.borrowed);
+                } else {
                     text.push_str(&format!(
-                        "path frames {:>3}..={:<3} borrow {} frames {}..={}\n",
-                        run.from_frame, run.to_frame, run.clip, run.first, run.last
+                        "the mean of the {} best distinct paths, each played and warped onto A and B:\n",
+                        tween.averaged.len()
                     ));
+                    for (i, path) in tween.averaged.iter().enumerate() {
+                        text.push_str(&format!(
+                            "path {} (weight {:.3}, cost {:.3}):\n",
+                            i + 1,
+                            path.weight,
+                            path.cost
+                        ));
+                        runs(&mut text, &path.borrowed);
+                    }
                 }
                 tween.poses
             }

@@ -46,10 +46,23 @@ pub struct GraphTweenOptions {
     pub node_limit: usize,
     /// Distinct best paths drawn from when sampling (default 8).
     pub sample_paths: usize,
+    /// Distinct best paths averaged into the tween when not sampling (default 1: the
+    /// single best path). Above 1 the tween plays the corpus's conditional mean: each
+    /// path played and warped onto A and B, then averaged per frame (see
+    /// [`mean_around`]), weighted by `exp(-(cost - best) / mean_temperature)`. The
+    /// harness's `motion-graph-mean` is [`GraphTweenOptions::mean_of_paths`]; it is not
+    /// the default because it lost on the CMU test split at n = 5 (`docs/algorithms.md`).
+    pub mean_paths: usize,
+    /// Temperature of the mean's weights, in the corpus's successor units (default 5,
+    /// chosen by cross-validation; sampling draws at 1; `f64::INFINITY` weights the
+    /// paths alike).
+    pub mean_temperature: f64,
     /// Seconds over which a transition's jump is blended out (default 0.25 s).
     pub transition_blend_s: f64,
-    /// Weight of the warped path against the velocity-aware cubic from A to B (the
-    /// `hermite` method's curve), per joint by slerp (default 0.25; 1 is the path alone).
+    /// Weight of the warped path (or the mean of paths) against the velocity-aware
+    /// cubic from A to B (the `hermite` method's curve), per joint by slerp, before the
+    /// short-transition ramp and the confidence scale (default 0.25; 1 is the path
+    /// alone).
     pub path_weight: f64,
     /// Hold planted feet with two-bone IK (default true).
     pub foot_ik: bool,
@@ -66,6 +79,10 @@ pub struct GraphTweenOptions {
     /// the legs away from it (measured on a validation split inside the CMU corpus,
     /// `docs/algorithms.md`). 0 keeps full weights at every length.
     pub short_transition_s: f64,
+    /// When positive, the path's weight is scaled by `min(1, this / cost per step)`,
+    /// the best path's cost per step in the corpus's successor units: the search's own
+    /// confidence (default 0: off).
+    pub confident_step_cost: f64,
     pub source: PathSource,
 }
 
@@ -78,13 +95,32 @@ impl Default for GraphTweenOptions {
             end_weight: 2.0,
             node_limit: 200_000,
             sample_paths: 8,
+            mean_paths: 1,
+            mean_temperature: 5.0,
             transition_blend_s: 0.25,
             path_weight: 0.25,
             foot_ik: true,
             contact_blend_s: 0.15,
             output_contacts: true,
             short_transition_s: 0.5,
+            confident_step_cost: 0.0,
             source: PathSource::Graph,
+        }
+    }
+}
+
+impl GraphTweenOptions {
+    /// The corpus's conditional mean, as chosen by cross-validation on the training
+    /// corpora (`docs/algorithms.md`): the mean of the 8 best distinct paths
+    /// (temperature 5), weighted 1 against the cubic where the best path costs at most
+    /// 0.5 per step and in proportion below that.
+    pub fn mean_of_paths() -> GraphTweenOptions {
+        GraphTweenOptions {
+            mean_paths: 8,
+            mean_temperature: 5.0,
+            path_weight: 1.0,
+            confident_step_cost: 0.5,
+            ..GraphTweenOptions::default()
         }
     }
 }
@@ -101,12 +137,26 @@ pub struct Borrowed {
     pub to_frame: usize,
 }
 
+/// One of the paths a tween averaged: its weight in the mean (the weights sum to 1),
+/// its cost and what it borrowed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AveragedPath {
+    pub weight: f64,
+    pub cost: f64,
+    pub borrowed: Vec<Borrowed>,
+}
+
 /// A motion-graph tween: A, the in-between frames, B; and what it borrowed.
 #[derive(Debug, Clone)]
 pub struct GraphTween {
     pub poses: Vec<Pose>,
+    /// The best (or, sampling, the drawn) path.
     pub path: GraphPath,
+    /// The runs `path` borrowed.
     pub borrowed: Vec<Borrowed>,
+    /// Every path of the mean, `path` first, when more than one was averaged
+    /// ([`GraphTweenOptions::mean_paths`]); otherwise empty.
+    pub averaged: Vec<AveragedPath>,
 }
 
 /// A motion graph prepared for tweening.
@@ -283,8 +333,27 @@ impl GraphTweener {
             goal_candidates: options.goal_candidates,
             node_limit: options.node_limit,
         };
+        let mut averaged: Vec<(GraphPath, f64)> = Vec::new();
         let path = match (options.source, request.sample_seed) {
             (PathSource::HeldStart, _) => search.run(),
+            (PathSource::Graph, None) if options.mean_paths > 1 => {
+                let paths = distinct_paths(&search, options.mean_paths, 15);
+                let best = paths[0].cost;
+                let temperature = options.mean_temperature.max(f64::MIN_POSITIVE);
+                let weights: Vec<f64> = paths
+                    .iter()
+                    .map(|p| (-(p.cost - best) / temperature).exp())
+                    .collect();
+                let total: f64 = weights.iter().sum();
+                let first = paths[0].clone();
+                if paths.len() > 1 {
+                    averaged = paths
+                        .into_iter()
+                        .zip(weights.iter().map(|w| w / total))
+                        .collect();
+                }
+                first
+            }
             (PathSource::Graph, None) => search.run(),
             (PathSource::Graph, Some(seed)) => {
                 let paths = distinct_paths(&search, options.sample_paths.max(1), 15);
@@ -304,12 +373,21 @@ impl GraphTweener {
             }
         };
         let velocity_scale = graph_time / request.frame_time;
-        let motion = match options.source {
-            PathSource::Graph => self.play(&path.nodes, &a),
-            PathSource::HeldStart => velocity_cubic(&prev, &a, b, steps, velocity_scale),
-        };
-        let mut motion = self.warp(motion, &prev, &a, b, velocity_scale);
         let base = velocity_cubic(&prev, &a, b, steps, velocity_scale);
+        let mut motion = if averaged.len() > 1 {
+            let motions: Vec<Vec<Pose>> = averaged
+                .iter()
+                .map(|(p, _)| self.warp(self.play(&p.nodes, &a), &prev, &a, b, velocity_scale))
+                .collect();
+            let weights: Vec<f64> = averaged.iter().map(|(_, w)| *w).collect();
+            mean_around(&base, &motions, &weights)
+        } else {
+            let motion = match options.source {
+                PathSource::Graph => self.play(&path.nodes, &a),
+                PathSource::HeldStart => velocity_cubic(&prev, &a, b, steps, velocity_scale),
+            };
+            self.warp(motion, &prev, &a, b, velocity_scale)
+        };
         let duration = (frames + 1) as f64 * request.frame_time;
         let short = options.short_transition_s;
         let ramp = if short > 0.0 {
@@ -317,7 +395,12 @@ impl GraphTweener {
         } else {
             1.0
         };
-        let w = options.path_weight.clamp(0.0, 1.0) * ramp;
+        let confidence = if options.confident_step_cost > 0.0 {
+            (options.confident_step_cost * steps as f64 / path.cost.max(1e-9)).min(1.0)
+        } else {
+            1.0
+        };
+        let w = options.path_weight.clamp(0.0, 1.0) * ramp * confidence;
         for (pose, base) in motion.iter_mut().zip(&base) {
             pose.root_position = base.root_position.lerp(pose.root_position, w);
             for (q, qb) in pose.rotations.iter_mut().zip(&base.rotations) {
@@ -335,6 +418,7 @@ impl GraphTweener {
                 speed: self.graph.options.contact_speed,
             };
             let mut contacts: Vec<Vec<bool>> = match options.source {
+                PathSource::Graph if averaged.len() > 1 => self.mean_contacts(&averaged),
                 PathSource::Graph => path
                     .nodes
                     .iter()
@@ -364,11 +448,40 @@ impl GraphTweener {
             PathSource::Graph => self.borrowed(&path.nodes),
             PathSource::HeldStart => Vec::new(),
         };
+        let averaged = averaged
+            .iter()
+            .map(|(p, weight)| AveragedPath {
+                weight: *weight,
+                cost: p.cost,
+                borrowed: self.borrowed(&p.nodes),
+            })
+            .collect();
         Ok(GraphTween {
             poses,
             path,
             borrowed,
+            averaged,
         })
+    }
+
+    /// Per frame and leg, planted where the paths that have the foot planted there
+    /// weigh at least half the mean.
+    fn mean_contacts(&self, paths: &[(GraphPath, f64)]) -> Vec<Vec<bool>> {
+        let frames = paths[0].0.nodes.len();
+        (0..frames)
+            .map(|k| {
+                (0..self.legs.len())
+                    .map(|l| {
+                        let planted: f64 = paths
+                            .iter()
+                            .filter(|(p, _)| self.graph.contacts[p.nodes[k]][l])
+                            .map(|(_, w)| w)
+                            .sum();
+                        planted >= 0.5
+                    })
+                    .collect()
+            })
+            .collect()
     }
 
     /// The free length: among lengths around the corpus's typical time between poses
@@ -792,6 +905,35 @@ fn velocity_cubic(
                 .zip(a.translations.iter().zip(&b.translations))
             {
                 *t = ta.lerp(*tb, u);
+            }
+            pose
+        })
+        .collect()
+}
+
+/// The weighted mean of `motions` (each as long as `base`, weights summing to 1) per
+/// frame: each joint's rotation the mean of the motions' offsets from `base` in the
+/// log map (`base * exp(sum w_i log(base^-1 q_i))`, each `q_i` on `base`'s hemisphere),
+/// the root's position the weighted mean of positions, the translations the first
+/// motion's. Around the cubic the offsets are small, so the log map's mean is close
+/// to the quaternions' Karcher mean and keeps what the motions agree on.
+pub fn mean_around(base: &[Pose], motions: &[Vec<Pose>], weights: &[f64]) -> Vec<Pose> {
+    base.iter()
+        .enumerate()
+        .map(|(k, reference)| {
+            let mut pose = motions[0][k].clone();
+            pose.root_position = motions
+                .iter()
+                .zip(weights)
+                .map(|(m, w)| m[k].root_position * *w)
+                .sum();
+            for (j, qb) in reference.rotations.iter().enumerate() {
+                let offset: DVec3 = motions
+                    .iter()
+                    .zip(weights)
+                    .map(|(m, w)| log_map(qb.inverse() * align_to(m[k].rotations[j], *qb)) * *w)
+                    .sum();
+                pose.rotations[j] = (*qb * exp_map(offset)).normalize();
             }
             pose
         })

@@ -53,7 +53,9 @@ pub mod stats;
 mod tween;
 
 pub use error::{Result, TweenError};
-pub use graph_tween::{Borrowed, GraphTween, GraphTweenOptions, GraphTweener, PathSource};
+pub use graph_tween::{
+    mean_around, AveragedPath, Borrowed, GraphTween, GraphTweenOptions, GraphTweener, PathSource,
+};
 pub use tween::{
     context_before, JointPath, JointProblem, Tween, TweenOptions, TweenRequest, Tweener,
     CONTEXT_FRAMES,

@@ -9,8 +9,9 @@ use choreo_motion::load::{load_clip, LoadOptions};
 use choreo_motion::quat::log_map;
 use choreo_motion::synthetic::dance_clip;
 use choreo_motion::{require_mocap, Clip};
+use choreo_tween::corpus::Tweening;
 use choreo_tween::graph::{GraphOptions, MotionGraph};
-use choreo_tween::{GraphTweenOptions, GraphTweener, TweenRequest};
+use choreo_tween::{mean_around, GraphTweenOptions, GraphTweener, TweenRequest};
 use glam::DVec3;
 
 fn takes(dir: &std::path::Path, numbers: std::ops::RangeInclusive<u32>, fps: f64) -> Vec<Clip> {
@@ -124,17 +125,22 @@ fn reversed_movement_and_a_5_hz_corpus_always_tween() {
     check_pairs(&slow_tweener, &slow, None);
 }
 
-#[test]
-fn the_output_changes_when_the_corpus_does() {
-    let take = dance_clip(9, 120, 30.0);
-    let request = TweenRequest {
+/// A 30-frame tween from the take's frame 9 (after 9 frames of context) to its frame 60.
+fn thirty_frames_into(take: &Clip) -> TweenRequest<'_> {
+    TweenRequest {
         skeleton: &take.skeleton,
         frame_time: take.frame_time,
         context: &take.poses[0..10],
         target: &take.poses[60],
         frames: Some(30),
         sample_seed: None,
-    };
+    }
+}
+
+#[test]
+fn the_output_changes_when_the_corpus_does() {
+    let take = dance_clip(9, 120, 30.0);
+    let request = thirty_frames_into(&take);
     let tween_with = |variants: std::ops::Range<u64>| {
         let corpus: Vec<Clip> = variants.map(|v| dance_clip(v, 300, 30.0)).collect();
         GraphTweener::new(
@@ -206,4 +212,108 @@ fn every_joint_stays_in_the_corpus_range_widened_to_a_and_b_after_the_foot_ik() 
         }
     }
     assert!(planted > 300, "{planted} frames judged");
+}
+
+#[test]
+fn the_mean_of_identical_motions_is_that_motion() {
+    let take = dance_clip(4, 40, 30.0);
+    let base: Vec<_> = take.poses[..20].to_vec();
+    let motion: Vec<_> = take.poses[10..30].to_vec();
+    let mean = mean_around(
+        &base,
+        &[motion.clone(), motion.clone(), motion.clone()],
+        &[0.2, 0.3, 0.5],
+    );
+    for (m, p) in mean.iter().zip(&motion) {
+        assert!((m.root_position - p.root_position).length() < 1e-9);
+        for (a, b) in m.rotations.iter().zip(&p.rotations) {
+            assert!(a.angle_between(*b) < 1e-6, "{a} vs {b}");
+        }
+    }
+}
+
+/// The paths a mean averages, its weights, and the single path it reduces to.
+#[test]
+fn a_mean_of_the_best_paths_lists_each_and_reduces_to_the_best_when_it_weighs_all() {
+    let corpus: Vec<Clip> = (0..3).map(|v| dance_clip(v, 300, 30.0)).collect();
+    let graph = MotionGraph::learn(&corpus, &GraphOptions::default()).unwrap();
+    let take = dance_clip(9, 120, 30.0);
+    let request = thirty_frames_into(&take);
+    let tween = |mean_paths: usize, mean_temperature: f64| {
+        GraphTweener::new(
+            graph.clone(),
+            GraphTweenOptions {
+                mean_paths,
+                mean_temperature,
+                ..GraphTweenOptions::default()
+            },
+        )
+        .tween(&request)
+        .unwrap()
+    };
+    let single = tween(1, 1.0);
+    assert!(single.averaged.is_empty());
+    // Every weight on the best path: the single-path tween.
+    let sharp = tween(8, 1e-9);
+    assert!(sharp.averaged.len() > 1);
+    assert!((sharp.averaged[0].weight - 1.0).abs() < 1e-12);
+    assert_eq!(sharp.path, single.path);
+    let largest_difference = sharp
+        .poses
+        .iter()
+        .zip(&single.poses)
+        .flat_map(|(p, q)| p.rotations.iter().zip(&q.rotations))
+        .map(|(a, b)| a.angle_between(*b))
+        .fold(0.0, f64::max);
+    assert!(largest_difference < 1e-6, "{largest_difference}");
+    // Weighted alike: a different tween, A and B kept, every path's runs listed.
+    let flat = tween(8, f64::INFINITY);
+    assert_eq!(flat.averaged.len(), sharp.averaged.len());
+    let total: f64 = flat.averaged.iter().map(|p| p.weight).sum();
+    assert!((total - 1.0).abs() < 1e-12);
+    assert!(flat
+        .averaged
+        .iter()
+        .all(|p| (p.weight - flat.averaged[0].weight).abs() < 1e-12 && !p.borrowed.is_empty()));
+    assert_eq!(flat.averaged[0].borrowed, flat.borrowed);
+    assert_eq!(flat.poses[0], request.context[9]);
+    assert_eq!(flat.poses[31], *request.target);
+    let moved = flat
+        .poses
+        .iter()
+        .zip(&single.poses)
+        .flat_map(|(p, q)| p.rotations.iter().zip(&q.rotations))
+        .any(|(a, b)| a.angle_between(*b) > 1e-3);
+    assert!(moved, "the mean of 8 paths is the best path");
+    // `--explain` lists every averaged path's borrowed runs.
+    let tweening = Tweening::Graph(Box::new(GraphTweener::new(
+        graph.clone(),
+        GraphTweenOptions::mean_of_paths(),
+    )));
+    let (_, explained) = tweening.tween_explained(&request).unwrap();
+    assert!(explained.contains("the mean of the "), "{explained}");
+    for path in 1..=flat.averaged.len() {
+        let header = format!("path {path} (weight ");
+        let runs = explained.split(&header).nth(1).unwrap_or_default();
+        assert!(
+            runs.lines()
+                .nth(1)
+                .is_some_and(|l| l.contains("borrow synthetic-")),
+            "{explained}"
+        );
+    }
+    // Sampling still draws one path.
+    let sampled = GraphTweener::new(
+        graph.clone(),
+        GraphTweenOptions {
+            mean_paths: 8,
+            ..GraphTweenOptions::default()
+        },
+    )
+    .tween(&TweenRequest {
+        sample_seed: Some(7),
+        ..request
+    })
+    .unwrap();
+    assert!(sampled.averaged.is_empty());
 }
