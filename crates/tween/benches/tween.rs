@@ -1,8 +1,9 @@
 //! A 30-frame tween at 30 fps on a model of synthetic takes, and, when the shared
 //! motion capture is present, on the CMU ballet takes and on the Bandai Namco split of
 //! the evaluation (learned from every style but "normal", tweening "normal" takes), by
-//! the `hermite` method and the motion graph (`motion-graph`); learning the 14 CMU
-//! takes (both models) and the motion graph of all 174 Bandai Namco clips.
+//! the `hermite` method, the motion graph (`motion-graph`) and its mean of the 8 best
+//! paths (`motion-graph-mean`, an ablation); learning the 14 CMU takes (both models)
+//! and the motion graph of all 174 Bandai Namco clips.
 
 use choreo_motion::synthetic::dance_clip;
 use choreo_motion::Clip;
@@ -57,10 +58,9 @@ fn bench_tween(c: &mut Criterion) {
             learn(&corpus, &LearnOptions::default()).unwrap(),
             TweenOptions::default(),
         );
-        let graph = GraphTweener::new(
-            MotionGraph::learn(&corpus, &GraphOptions::default()).unwrap(),
-            GraphTweenOptions::default(),
-        );
+        let motion_graph = MotionGraph::learn(&corpus, &GraphOptions::default()).unwrap();
+        let mean = GraphTweener::new(motion_graph.clone(), GraphTweenOptions::mean_of_paths());
+        let graph = GraphTweener::new(motion_graph, GraphTweenOptions::default());
         let (x, y) = (&tested[0], &tested[tested.len() - 1]);
         let a = x.frames() / 2;
         let b = y.frames() / 3;
@@ -78,6 +78,10 @@ fn bench_tween(c: &mut Criterion) {
         c.bench_function(&format!("motion-graph tween 30 frames ({name})"), |bench| {
             bench.iter(|| graph.tween(&request).unwrap())
         });
+        c.bench_function(
+            &format!("motion-graph-mean tween 30 frames ({name})"),
+            |bench| bench.iter(|| mean.tween(&request).unwrap()),
+        );
     }
     if let Some(takes) = cmu() {
         c.bench_function("learn 14 CMU takes (reduced, 30 fps)", |bench| {

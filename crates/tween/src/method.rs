@@ -14,15 +14,18 @@ use choreo_motion::{Clip, Pose};
 
 /// The names of the methods this crate makes, in the order reports list them: the
 /// motion-graph tween (the default) and its ablations (`-no-ik`: the path without foot
-/// IK; `-ik-only`: foot IK on the velocity-aware cubic, without the path; `-sampled`:
+/// IK; `-ik-only`: foot IK on the velocity-aware cubic, without the path;
+/// `-mean`: the mean of the K = 8 best distinct paths instead of the best (K = 1), at
+/// the weights cross-validation chose for it; `-sampled`:
 /// one of the K = 8 best distinct paths drawn with a fixed seed instead of the best),
 /// the velocity-aware Hermite curve with the per-joint search (`hermite`, formerly
 /// `motionmind`), and the seed's per-joint graphs read literally (`motionmind-literal`:
 /// the searched paths' offsets weighted 1, no context velocity).
-pub const METHOD_NAMES: [&str; 6] = [
+pub const METHOD_NAMES: [&str; 7] = [
     "motion-graph",
     "motion-graph-no-ik",
     "motion-graph-ik-only",
+    "motion-graph-mean",
     "motion-graph-sampled",
     "hermite",
     "motionmind-literal",
@@ -129,6 +132,7 @@ pub fn learn_method(name: &str, corpus: &[Clip]) -> Result<Box<dyn Inbetween>> {
             })?,
             None,
         ),
+        "motion-graph-mean" => (graph(GraphTweenOptions::mean_of_paths())?, None),
         "motion-graph-sampled" => (graph(defaults())?, Some(1998)),
         "hermite" => (
             Box::new(Tweener::new(
