@@ -38,8 +38,9 @@ pub enum Command {
     /// A hand-shuffled sequence: segments of one or several clips in the order given,
     /// each continuing on the floor from where the previous one ended.
     Splice(SpliceArgs),
-    /// The main job on the authored corpus: vary a piece, smooth it with the corpus's
-    /// model, and write the BVH files, the map, the model and a figure of each kind.
+    /// The main job on the authored corpus: vary a piece, smooth it with the default
+    /// tween method learned from the other pieces, and write the BVH files, the map, the
+    /// model and a figure of each kind.
     Demo(DemoArgs),
     /// The workstation: a local web page to make, audition, hand-shuffle, smooth and
     /// export variations (see docs/studio.md).
@@ -139,10 +140,10 @@ pub struct CorpusLearnArgs {
 /// Their names are choreo_tween::method::USER_METHODS; the default is its DEFAULT_METHOD.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum TweenMethodName {
-    /// Exact-length A* on the whole-pose motion graph, warped onto A and B, feet held.
+    /// Exact-length A* on the whole-pose motion graph, warped onto A and B, feet held
+    /// (the default).
     MotionGraph,
-    /// The velocity-aware Hermite curve with the per-joint MotionMind search (the
-    /// command line's default until motion-graph passes the smoothing checks).
+    /// The velocity-aware Hermite curve with the per-joint MotionMind search.
     Hermite,
     /// The seed's per-joint MotionMind graphs read literally (the paths' offsets
     /// weighted 1, no context velocity), for papers that reproduce the seed.
@@ -170,7 +171,7 @@ impl Default for TweenMethodName {
         ]
         .into_iter()
         .find(|m| m.name() == choreo_tween::method::DEFAULT_METHOD)
-        .unwrap_or(TweenMethodName::Hermite)
+        .unwrap_or(TweenMethodName::MotionGraph)
     }
 }
 
@@ -678,7 +679,8 @@ pub struct VariationArgs {
         value_name = "UNIT,..."
     )]
     pub units: Vec<UnitKind>,
-    /// In-betweening methods that smooth each boundary.
+    /// In-betweening methods that smooth each boundary (choreo-tween's as `choreo smooth`
+    /// tweens a window: a motion graph's kept within the corpus p99 where it can be).
     #[arg(
         long,
         value_delimiter = ',',
