@@ -12,7 +12,7 @@ use crate::graph::{
     distances_to, features_of, FeatureJoints, MotionGraph, FEATURE_DIMS, POSE_DIMS,
 };
 use crate::graph_search::{distinct_paths, ExactLengthSearch, GraphPath, ReverseEdges};
-use crate::model::split_heading;
+use crate::model::{clamp_joint, range_bounds, split_heading};
 use crate::tween::TweenRequest;
 use choreo_motion::ik::{planted_feet, solve_leg, solve_leg_within, ContactThresholds, Leg};
 use choreo_motion::quat::{align_to, exp_map, log_map, slerp};
@@ -30,10 +30,6 @@ pub enum PathSource {
     /// own frames (the "foot IK without the path" ablation).
     HeldStart,
 }
-
-/// How far inside the corpus's range a clamp puts a joint (radians), so that the
-/// round trip through the exp and log maps cannot leave it a rounding error outside.
-const RANGE_INSET: f64 = 1e-9;
 
 /// Per joint: the lower and upper log-map bounds it is clamped into.
 type JointBounds = Vec<(DVec3, DVec3)>;
@@ -53,10 +49,23 @@ pub struct GraphTweenOptions {
     pub node_limit: usize,
     /// Distinct best paths drawn from when sampling (default 8).
     pub sample_paths: usize,
+    /// Distinct best paths averaged into the tween when not sampling (default 1: the
+    /// single best path). Above 1 the tween plays the corpus's conditional mean: each
+    /// path played and warped onto A and B, then averaged per frame (see
+    /// [`mean_around`]), weighted by `exp(-(cost - best) / mean_temperature)`. The
+    /// harness's `motion-graph-mean` is [`GraphTweenOptions::mean_of_paths`]; it is not
+    /// the default because it lost on the CMU test split at n = 5 (`docs/algorithms.md`).
+    pub mean_paths: usize,
+    /// Temperature of the mean's weights, in the corpus's successor units (default 5,
+    /// chosen by cross-validation; sampling draws at 1; `f64::INFINITY` weights the
+    /// paths alike).
+    pub mean_temperature: f64,
     /// Seconds over which a transition's jump is blended out (default 0.25 s).
     pub transition_blend_s: f64,
-    /// Weight of the warped path against the velocity-aware cubic from A to B (the
-    /// `hermite` method's curve), per joint by slerp (default 0.25; 1 is the path alone).
+    /// Weight of the warped path (or the mean of paths) against the velocity-aware
+    /// cubic from A to B (the `hermite` method's curve), per joint by slerp, before the
+    /// short-transition ramp and the confidence scale (default 0.25; 1 is the path
+    /// alone).
     pub path_weight: f64,
     /// Hold planted feet with two-bone IK (default true).
     pub foot_ik: bool,
@@ -78,6 +87,10 @@ pub struct GraphTweenOptions {
     /// the legs away from it (measured on a validation split inside the CMU corpus,
     /// `docs/algorithms.md`). 0 keeps full weights at every length.
     pub short_transition_s: f64,
+    /// When positive, the path's weight is scaled by `min(1, this / cost per step)`,
+    /// the best path's cost per step in the corpus's successor units: the search's own
+    /// confidence (default 0: off).
+    pub confident_step_cost: f64,
     pub source: PathSource,
 }
 
@@ -90,6 +103,8 @@ impl Default for GraphTweenOptions {
             end_weight: 2.0,
             node_limit: 200_000,
             sample_paths: 8,
+            mean_paths: 1,
+            mean_temperature: 5.0,
             transition_blend_s: 0.25,
             path_weight: 0.25,
             foot_ik: true,
@@ -97,7 +112,24 @@ impl Default for GraphTweenOptions {
             contact_blend_s: 0.15,
             output_contacts: true,
             short_transition_s: 0.5,
+            confident_step_cost: 0.0,
             source: PathSource::Graph,
+        }
+    }
+}
+
+impl GraphTweenOptions {
+    /// The corpus's conditional mean, as chosen by cross-validation on the training
+    /// corpora (`docs/algorithms.md`): the mean of the 8 best distinct paths
+    /// (temperature 5), weighted 1 against the cubic where the best path costs at most
+    /// 0.5 per step and in proportion below that.
+    pub fn mean_of_paths() -> GraphTweenOptions {
+        GraphTweenOptions {
+            mean_paths: 8,
+            mean_temperature: 5.0,
+            path_weight: 1.0,
+            confident_step_cost: 0.5,
+            ..GraphTweenOptions::default()
         }
     }
 }
@@ -114,12 +146,26 @@ pub struct Borrowed {
     pub to_frame: usize,
 }
 
+/// One of the paths a tween averaged: its weight in the mean (the weights sum to 1),
+/// its cost and what it borrowed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AveragedPath {
+    pub weight: f64,
+    pub cost: f64,
+    pub borrowed: Vec<Borrowed>,
+}
+
 /// A motion-graph tween: A, the in-between frames, B; and what it borrowed.
 #[derive(Debug, Clone)]
 pub struct GraphTween {
     pub poses: Vec<Pose>,
+    /// The best (or, sampling, the drawn) path.
     pub path: GraphPath,
+    /// The runs `path` borrowed.
     pub borrowed: Vec<Borrowed>,
+    /// Every path of the mean, `path` first, when more than one was averaged
+    /// ([`GraphTweenOptions::mean_paths`]); otherwise empty.
+    pub averaged: Vec<AveragedPath>,
 }
 
 /// A motion graph prepared for tweening.
@@ -199,19 +245,27 @@ impl GraphTweener {
     /// As [`GraphTweener::tween`], for smoothing, where no step may exceed
     /// `step_limit` (radians, any joint between two frames A..=B): when the tween's
     /// largest step does (the path replays one of the corpus's own single-frame flips,
-    /// or a held foot snaps), the velocity-aware cubic with the foot IK and then
-    /// without it are tried, and the first within `step_limit` (else the gentlest of
-    /// the three) is returned.
+    /// or a held foot snaps), the velocity-aware cubic with the foot IK and without it
+    /// are tried, and the gentlest of the three (the least largest step) is returned.
+    /// The gentlest, not the first within the limit: the cubic with held feet can keep
+    /// the body still and snap the legs to B in the last step, a hold the source never
+    /// had, where the cubic alone moves evenly.
     pub fn tween_gentle(&self, request: &TweenRequest, step_limit: f64) -> Result<GraphTween> {
         let tween = self.tween(request)?;
-        let mut best = (largest_step(&tween.poses), tween);
-        for foot_ik in [true, false] {
-            if best.0 <= step_limit || self.options.source != PathSource::Graph {
-                break;
-            }
+        let step = largest_step(&tween.poses);
+        if step <= step_limit || self.options.source != PathSource::Graph {
+            return Ok(tween);
+        }
+        let mut best = (step, tween);
+        let feet: &[bool] = if self.options.foot_ik {
+            &[true, false]
+        } else {
+            &[false]
+        };
+        for &foot_ik in feet {
             let fallback = GraphTweenOptions {
                 path_weight: 0.0,
-                foot_ik: foot_ik && self.options.foot_ik,
+                foot_ik,
                 ..self.options.clone()
             };
             let other = self.tween_with(request, &fallback)?;
@@ -296,8 +350,27 @@ impl GraphTweener {
             goal_candidates: options.goal_candidates,
             node_limit: options.node_limit,
         };
+        let mut averaged: Vec<(GraphPath, f64)> = Vec::new();
         let path = match (options.source, request.sample_seed) {
             (PathSource::HeldStart, _) => search.run(),
+            (PathSource::Graph, None) if options.mean_paths > 1 => {
+                let paths = distinct_paths(&search, options.mean_paths, 15);
+                let best = paths[0].cost;
+                let temperature = options.mean_temperature.max(f64::MIN_POSITIVE);
+                let weights: Vec<f64> = paths
+                    .iter()
+                    .map(|p| (-(p.cost - best) / temperature).exp())
+                    .collect();
+                let total: f64 = weights.iter().sum();
+                let first = paths[0].clone();
+                if paths.len() > 1 {
+                    averaged = paths
+                        .into_iter()
+                        .zip(weights.iter().map(|w| w / total))
+                        .collect();
+                }
+                first
+            }
             (PathSource::Graph, None) => search.run(),
             (PathSource::Graph, Some(seed)) => {
                 let paths = distinct_paths(&search, options.sample_paths.max(1), 15);
@@ -317,12 +390,21 @@ impl GraphTweener {
             }
         };
         let velocity_scale = graph_time / request.frame_time;
-        let motion = match options.source {
-            PathSource::Graph => self.play(&path.nodes, &a),
-            PathSource::HeldStart => velocity_cubic(&prev, &a, b, steps, velocity_scale),
-        };
-        let mut motion = self.warp(motion, &prev, &a, b, velocity_scale);
         let base = velocity_cubic(&prev, &a, b, steps, velocity_scale);
+        let mut motion = if averaged.len() > 1 {
+            let motions: Vec<Vec<Pose>> = averaged
+                .iter()
+                .map(|(p, _)| self.warp(self.play(&p.nodes, &a), &prev, &a, b, velocity_scale))
+                .collect();
+            let weights: Vec<f64> = averaged.iter().map(|(_, w)| *w).collect();
+            mean_around(&base, &motions, &weights)
+        } else {
+            let motion = match options.source {
+                PathSource::Graph => self.play(&path.nodes, &a),
+                PathSource::HeldStart => velocity_cubic(&prev, &a, b, steps, velocity_scale),
+            };
+            self.warp(motion, &prev, &a, b, velocity_scale)
+        };
         let duration = (frames + 1) as f64 * request.frame_time;
         let short = options.short_transition_s;
         let ramp = if short > 0.0 {
@@ -330,7 +412,12 @@ impl GraphTweener {
         } else {
             1.0
         };
-        let w = options.path_weight.clamp(0.0, 1.0) * ramp;
+        let confidence = if options.confident_step_cost > 0.0 {
+            (options.confident_step_cost * steps as f64 / path.cost.max(1e-9)).min(1.0)
+        } else {
+            1.0
+        };
+        let w = options.path_weight.clamp(0.0, 1.0) * ramp * confidence;
         for (pose, base) in motion.iter_mut().zip(&base) {
             pose.root_position = base.root_position.lerp(pose.root_position, w);
             for (q, qb) in pose.rotations.iter_mut().zip(&base.rotations) {
@@ -349,6 +436,7 @@ impl GraphTweener {
                 speed: self.graph.options.contact_speed,
             };
             let mut contacts: Vec<Vec<bool>> = match options.source {
+                PathSource::Graph if averaged.len() > 1 => self.mean_contacts(&averaged),
                 PathSource::Graph => path
                     .nodes
                     .iter()
@@ -378,11 +466,40 @@ impl GraphTweener {
             PathSource::Graph => self.borrowed(&path.nodes),
             PathSource::HeldStart => Vec::new(),
         };
+        let averaged = averaged
+            .iter()
+            .map(|(p, weight)| AveragedPath {
+                weight: *weight,
+                cost: p.cost,
+                borrowed: self.borrowed(&p.nodes),
+            })
+            .collect();
         Ok(GraphTween {
             poses,
             path,
             borrowed,
+            averaged,
         })
+    }
+
+    /// Per frame and leg, planted where the paths that have the foot planted there
+    /// weigh at least half the mean.
+    fn mean_contacts(&self, paths: &[(GraphPath, f64)]) -> Vec<Vec<bool>> {
+        let frames = paths[0].0.nodes.len();
+        (0..frames)
+            .map(|k| {
+                (0..self.legs.len())
+                    .map(|l| {
+                        let planted: f64 = paths
+                            .iter()
+                            .filter(|(p, _)| self.graph.contacts[p.nodes[k]][l])
+                            .map(|(_, w)| w)
+                            .sum();
+                        planted >= 0.5
+                    })
+                    .collect()
+            })
+            .collect()
     }
 
     /// The free length: among lengths around the corpus's typical time between poses
@@ -565,18 +682,12 @@ impl GraphTweener {
         motion
     }
 
-    /// Each joint's bounds: the corpus's range (inset by [`RANGE_INSET`]) widened to
-    /// include A's and B's values (the tween leaves an unusual A and reaches an unusual
-    /// B without a jump). The root's bounds are of its tilt.
+    /// Each joint's bounds ([`range_bounds`]): the corpus's range widened to A's and B's.
     fn range_bounds(&self, a: &Pose, b: &Pose) -> JointBounds {
-        let tilt = |j: usize, q: DQuat| if j == 0 { split_heading(q).1 } else { q };
         (0..a.rotations.len())
             .map(|j| {
                 let (lo, hi) = (self.graph.range_min[j], self.graph.range_max[j]);
-                let inset = ((hi - lo) * 0.5).min(DVec3::splat(RANGE_INSET));
-                let va = log_map(tilt(j, a.rotations[j]));
-                let vb = log_map(tilt(j, b.rotations[j]));
-                ((lo + inset).min(va).min(vb), (hi - inset).max(va).max(vb))
+                range_bounds(j, lo, hi, a.rotations[j], b.rotations[j])
             })
             .collect()
     }
@@ -749,22 +860,6 @@ impl GraphTweener {
     }
 }
 
-/// Joint `j`'s rotation `q` with its log-map components (the root's: its tilt's)
-/// clamped into `(lower, upper)`, the heading and the quaternion's sign kept.
-fn clamp_joint(j: usize, q: DQuat, (lower, upper): (DVec3, DVec3)) -> DQuat {
-    let (heading, clamped_part) = if j == 0 {
-        split_heading(q)
-    } else {
-        (DQuat::IDENTITY, q)
-    };
-    let v = log_map(clamped_part);
-    let clamped = v.clamp(lower, upper);
-    if clamped == v {
-        return q;
-    }
-    align_to((heading * exp_map(clamped)).normalize(), q)
-}
-
 /// Per leg, the 5th percentile of its ankle's and its toe's height over the corpus.
 fn corpus_floors(graph: &MotionGraph, legs: &[Leg]) -> Vec<(f64, Option<f64>)> {
     let mut heights: Vec<(Vec<f64>, Vec<f64>)> = vec![(Vec::new(), Vec::new()); legs.len()];
@@ -831,6 +926,35 @@ fn velocity_cubic(
                 .zip(a.translations.iter().zip(&b.translations))
             {
                 *t = ta.lerp(*tb, u);
+            }
+            pose
+        })
+        .collect()
+}
+
+/// The weighted mean of `motions` (each as long as `base`, weights summing to 1) per
+/// frame: each joint's rotation the mean of the motions' offsets from `base` in the
+/// log map (`base * exp(sum w_i log(base^-1 q_i))`, each `q_i` on `base`'s hemisphere),
+/// the root's position the weighted mean of positions, the translations the first
+/// motion's. Around the cubic the offsets are small, so the log map's mean is close
+/// to the quaternions' Karcher mean and keeps what the motions agree on.
+pub fn mean_around(base: &[Pose], motions: &[Vec<Pose>], weights: &[f64]) -> Vec<Pose> {
+    base.iter()
+        .enumerate()
+        .map(|(k, reference)| {
+            let mut pose = motions[0][k].clone();
+            pose.root_position = motions
+                .iter()
+                .zip(weights)
+                .map(|(m, w)| m[k].root_position * *w)
+                .sum();
+            for (j, qb) in reference.rotations.iter().enumerate() {
+                let offset: DVec3 = motions
+                    .iter()
+                    .zip(weights)
+                    .map(|(m, w)| log_map(qb.inverse() * align_to(m[k].rotations[j], *qb)) * *w)
+                    .sum();
+                pose.rotations[j] = (*qb * exp_map(offset)).normalize();
             }
             pose
         })
