@@ -107,14 +107,7 @@ fn between(
 ) -> std::result::Result<Vec<Pose>, InbetweenError> {
     let n = window.transition_frames;
     let poses = tweener
-        .poses(&TweenRequest {
-            skeleton: window.skeleton,
-            frame_time: window.frame_time,
-            context: window.context,
-            target: window.target,
-            frames: Some(n),
-            sample_seed,
-        })
+        .poses(&TweenRequest::for_window(window, sample_seed))
         .map_err(|error| InbetweenError::Method(Box::new(error)))?;
     Ok(poses[1..=n].to_vec())
 }

@@ -45,16 +45,8 @@ pub fn smoothing_tween(
     let graph = &tweener.graph;
     let largest_step = graph.frame_change_p99 * window.frame_time / graph.frame_time;
     let n = window.transition_frames;
-    let request = TweenRequest {
-        skeleton: window.skeleton,
-        frame_time: window.frame_time,
-        context: window.context,
-        target: window.target,
-        frames: Some(n),
-        sample_seed,
-    };
     let tween = tweener
-        .tween_gentle(&request, largest_step)
+        .tween_gentle(&TweenRequest::for_window(window, sample_seed), largest_step)
         .map_err(|error| InbetweenError::Method(Box::new(error)))?;
     Ok(tween.poses[1..=n].to_vec())
 }

@@ -5,6 +5,7 @@ use crate::error::{Result, TweenError};
 use crate::learn::pose_distance;
 use crate::model::{clamp_joint, range_bounds, JointModel, Model};
 use crate::search::{astar, sma_star, Found, SearchSpace};
+use choreo_motion::inbetween::Window;
 use choreo_motion::quat::{align_to, angle_between, exp_map, log_map, slerp};
 use choreo_motion::{Pose, Skeleton};
 use glam::{DQuat, DVec3};
@@ -98,6 +99,21 @@ pub struct TweenRequest<'a> {
     pub frames: Option<usize>,
     /// Draw the paths at the options' temperature with this seed instead of the best.
     pub sample_seed: Option<u64>,
+}
+
+impl<'a> TweenRequest<'a> {
+    /// The request for a harness window's in-between: exactly its transition frames,
+    /// the path drawn with `sample_seed` when there is one.
+    pub fn for_window(window: &Window<'a>, sample_seed: Option<u64>) -> Self {
+        TweenRequest {
+            skeleton: window.skeleton,
+            frame_time: window.frame_time,
+            context: window.context,
+            target: window.target,
+            frames: Some(window.transition_frames),
+            sample_seed,
+        }
+    }
 }
 
 /// One joint's searched path.
