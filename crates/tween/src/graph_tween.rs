@@ -355,12 +355,7 @@ impl GraphTweener {
             (PathSource::HeldStart, _) => search.run(),
             (PathSource::Graph, None) if options.mean_paths > 1 => {
                 let paths = distinct_paths(&search, options.mean_paths, 15);
-                let best = paths[0].cost;
-                let temperature = options.mean_temperature.max(f64::MIN_POSITIVE);
-                let weights: Vec<f64> = paths
-                    .iter()
-                    .map(|p| (-(p.cost - best) / temperature).exp())
-                    .collect();
+                let weights = cost_weights(&paths, options.mean_temperature.max(f64::MIN_POSITIVE));
                 let total: f64 = weights.iter().sum();
                 let first = paths[0].clone();
                 if paths.len() > 1 {
@@ -375,8 +370,7 @@ impl GraphTweener {
             (PathSource::Graph, Some(seed)) => {
                 let paths = distinct_paths(&search, options.sample_paths.max(1), 15);
                 let mut rng = ChaCha8Rng::seed_from_u64(seed);
-                let best = paths.iter().map(|p| p.cost).fold(f64::INFINITY, f64::min);
-                let weights: Vec<f64> = paths.iter().map(|p| (best - p.cost).exp()).collect();
+                let weights = cost_weights(&paths, 1.0);
                 let mut draw = rng.gen::<f64>() * weights.iter().sum::<f64>();
                 let mut chosen = paths.len() - 1;
                 for (i, w) in weights.iter().enumerate() {
@@ -929,6 +923,17 @@ fn velocity_cubic(
             }
             pose
         })
+        .collect()
+}
+
+/// Each path's weight against the best of `paths`: `exp(-(cost - least cost) /
+/// temperature)`, costs in the corpus's successor units (1 for the best path). Sampling
+/// draws by these at temperature 1; the mean averages by them, normalised.
+fn cost_weights(paths: &[GraphPath], temperature: f64) -> Vec<f64> {
+    let best = paths.iter().map(|p| p.cost).fold(f64::INFINITY, f64::min);
+    paths
+        .iter()
+        .map(|p| (-(p.cost - best) / temperature).exp())
         .collect()
 }
 
