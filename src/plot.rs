@@ -576,16 +576,6 @@ fn graph(args: PlotGraphArgs) -> Result<()> {
     if args.max_states < 2 {
         bail!("--max-states {}: expected at least 2", args.max_states);
     }
-    // A motion graph (the default method's model) has no per-joint graphs to draw.
-    if std::fs::read_to_string(&args.model)
-        .is_ok_and(|text| choreo_tween::graph::MotionGraph::is_graph_json(&text))
-    {
-        bail!(
-            "{}: a motion graph, which has no per-joint graphs; plot graph draws a per-joint \
-             model (learn one with `choreo corpus learn --method hermite`)",
-            args.model.display()
-        );
-    }
     let model = choreo_tween::model::Model::load(&args.model)?;
     let joint = model
         .joints

@@ -211,9 +211,21 @@ impl Model {
             .map_err(|e| TweenError::InvalidParameter(format!("the model cannot be written: {e}")))
     }
 
-    /// Reads a model from JSON text; `path` names it in errors.
+    /// Reads a model from JSON text; `path` names it in errors, and a motion graph's
+    /// file (the default method's model) is refused as the other kind of model.
     pub fn from_json(text: &str, path: &Path) -> Result<Model> {
-        let model: Model = read_versioned_json(text, path, FORMAT_VERSION)?;
+        let model: Model = read_versioned_json(text, path, FORMAT_VERSION).map_err(|error| {
+            if crate::graph::MotionGraph::is_graph_json(text) {
+                TweenError::ModelKind {
+                    path: path.to_path_buf(),
+                    message: "a motion graph, not a per-joint model; this needs a per-joint \
+                              model (learn one with `choreo corpus learn --method hermite`)"
+                        .into(),
+                }
+            } else {
+                error
+            }
+        })?;
         model.validate(path)?;
         Ok(model)
     }

@@ -1,6 +1,7 @@
 //! Behaviour of learning, search and tweening on synthetic clips.
 
 use choreo_motion::synthetic::dance_clip;
+use choreo_tween::graph::{GraphOptions, MotionGraph};
 use choreo_tween::learn::{learn, LearnOptions};
 use choreo_tween::model::Model;
 use choreo_tween::TweenError;
@@ -63,6 +64,19 @@ fn model_round_trips_and_refuses_other_versions_and_truncation() {
     let error =
         Model::from_json("{\"format_version\":1,\"skeleton\":3}", Path::new("m.json")).unwrap_err();
     assert!(error.to_string().starts_with("m.json:1:"), "{error}");
+}
+
+#[test]
+fn a_motion_graph_file_is_refused_as_a_per_joint_model_by_name() {
+    let takes: Vec<_> = (0..2).map(|v| dance_clip(v, 120, 30.0)).collect();
+    let graph = MotionGraph::learn(&takes, &GraphOptions::default()).unwrap();
+    let error = Model::from_json(&graph.to_json().unwrap(), Path::new("g.json")).unwrap_err();
+    assert!(matches!(error, TweenError::ModelKind { .. }), "{error}");
+    assert!(
+        error.to_string().starts_with("g.json: a motion graph")
+            && error.to_string().contains("--method hermite"),
+        "{error}"
+    );
 }
 
 #[test]
