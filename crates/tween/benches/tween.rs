@@ -2,13 +2,15 @@
 //! motion capture is present, on the CMU ballet takes and on the Bandai Namco split of
 //! the evaluation (learned from every style but "normal", tweening "normal" takes), by
 //! the `hermite` method, the motion graph (`motion-graph`) and its mean of the 8 best
-//! paths (`motion-graph-mean`, an ablation); learning the 14 CMU takes (both models)
+//! paths (`motion-graph-mean`, an ablation), and the fit of the cubic's root profile
+//! that the first tween of each length makes; learning the 14 CMU takes (both models)
 //! and the motion graph of all 174 Bandai Namco clips.
 
 use choreo_motion::synthetic::dance_clip;
 use choreo_motion::Clip;
 use choreo_tween::graph::{GraphOptions, MotionGraph};
 use choreo_tween::learn::{learn, LearnOptions};
+use choreo_tween::profile::CubicProfile;
 use choreo_tween::{GraphTweenOptions, GraphTweener};
 use choreo_tween::{TweenOptions, TweenRequest, Tweener};
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -59,6 +61,10 @@ fn bench_tween(c: &mut Criterion) {
             TweenOptions::default(),
         );
         let motion_graph = MotionGraph::learn(&corpus, &GraphOptions::default()).unwrap();
+        c.bench_function(
+            &format!("root profile fit for 30 frames ({name})"),
+            |bench| bench.iter(|| CubicProfile::learn(&motion_graph, 31, false)),
+        );
         let mean = GraphTweener::new(motion_graph.clone(), GraphTweenOptions::mean_of_paths());
         let graph = GraphTweener::new(motion_graph, GraphTweenOptions::default());
         let (x, y) = (&tested[0], &tested[tested.len() - 1]);

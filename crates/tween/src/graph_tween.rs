@@ -13,6 +13,7 @@ use crate::graph::{
 };
 use crate::graph_search::{distinct_paths, ExactLengthSearch, GraphPath, ReverseEdges};
 use crate::model::{clamp_joint, range_bounds, split_heading};
+use crate::profile::CubicProfile;
 use crate::tween::TweenRequest;
 use choreo_motion::ik::{planted_feet, solve_leg, solve_leg_within, ContactThresholds, Leg};
 use choreo_motion::quat::{align_to, exp_map, log_map, slerp};
@@ -20,6 +21,8 @@ use choreo_motion::{forward_kinematics, largest_step, Pose};
 use glam::{DQuat, DVec3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex};
 
 /// Where the motion before the warp comes from (the ablations' switch).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -91,6 +94,15 @@ pub struct GraphTweenOptions {
     /// the best path's cost per step in the corpus's successor units: the search's own
     /// confidence (default 0: off).
     pub confident_step_cost: f64,
+    /// The root position's cubic takes its time profile from the corpus for each
+    /// transition length ([`CubicProfile::learn`]: how far the context's velocity
+    /// carries and how the root eases into B, horizontally and in height) rather than
+    /// the `hermite` curve's fixed `u (1 - u)^3` (default true; false is the
+    /// `motion-graph-cubic-root` ablation).
+    pub learned_root_profile: bool,
+    /// The same for the joints' rotations, one profile shared by every joint (default
+    /// false: cross-validation on the training takes rejected it, `docs/algorithms.md`).
+    pub learned_joint_profile: bool,
     pub source: PathSource,
 }
 
@@ -113,6 +125,8 @@ impl Default for GraphTweenOptions {
             output_contacts: true,
             short_transition_s: 0.5,
             confident_step_cost: 0.0,
+            learned_root_profile: true,
+            learned_joint_profile: false,
             source: PathSource::Graph,
         }
     }
@@ -179,6 +193,9 @@ pub struct GraphTweener {
     /// Per leg: the corpus's floor level of its ankle and of its toe (the 5th
     /// percentile of the joint's height over every corpus frame).
     floors: Vec<(f64, Option<f64>)>,
+    /// Learned cubic profiles by transition length in graph steps and whether the
+    /// joints' is fitted, each fitted on first use.
+    profiles: Mutex<HashMap<(usize, bool), Arc<CubicProfile>>>,
 }
 
 /// A cubic from `p0` (slope `m0`) to `p1` (slope 0); the slope's term decays as
@@ -205,7 +222,32 @@ impl GraphTweener {
             joints,
             legs,
             floors,
+            profiles: Mutex::new(HashMap::new()),
         }
+    }
+
+    /// The cubic's profile for `steps` graph steps under `options`.
+    fn profile(&self, steps: usize, options: &GraphTweenOptions) -> CubicProfile {
+        let mut profile = CubicProfile::hermite(steps);
+        if !(options.learned_root_profile || options.learned_joint_profile) {
+            return profile;
+        }
+        let with_joints = options.learned_joint_profile;
+        let learned = {
+            let mut cache = self.profiles.lock().unwrap_or_else(|e| e.into_inner());
+            cache
+                .entry((steps, with_joints))
+                .or_insert_with(|| Arc::new(CubicProfile::learn(&self.graph, steps, with_joints)))
+                .clone()
+        };
+        if options.learned_root_profile {
+            profile.root_horizontal = learned.root_horizontal.clone();
+            profile.root_height = learned.root_height.clone();
+        }
+        if options.learned_joint_profile {
+            profile.joint = learned.joint.clone();
+        }
+        profile
     }
 
     fn check(&self, request: &TweenRequest) -> Result<()> {
@@ -384,7 +426,8 @@ impl GraphTweener {
             }
         };
         let velocity_scale = graph_time / request.frame_time;
-        let base = velocity_cubic(&prev, &a, b, steps, velocity_scale);
+        let profile = self.profile(steps, options);
+        let base = velocity_cubic(&prev, &a, b, steps, velocity_scale, &profile);
         let mut motion = if averaged.len() > 1 {
             let motions: Vec<Vec<Pose>> = averaged
                 .iter()
@@ -395,7 +438,7 @@ impl GraphTweener {
         } else {
             let motion = match options.source {
                 PathSource::Graph => self.play(&path.nodes, &a),
-                PathSource::HeldStart => velocity_cubic(&prev, &a, b, steps, velocity_scale),
+                PathSource::HeldStart => base.clone(),
             };
             self.warp(motion, &prev, &a, b, velocity_scale)
         };
@@ -890,9 +933,9 @@ fn velocity_cubic(
     b: &Pose,
     steps: usize,
     velocity_scale: f64,
+    profile: &CubicProfile,
 ) -> Vec<Pose> {
     let m = steps as f64;
-    let shape = |u: f64| u * (1.0 - u).powi(3);
     let joints: Vec<(DQuat, DVec3, DVec3)> = (0..a.rotations.len())
         .map(|j| {
             let qa = a.rotations[j];
@@ -908,11 +951,13 @@ fn velocity_cubic(
         .map(|k| {
             let u = k as f64 / m;
             let mut pose = a.clone();
-            pose.root_position =
-                a.root_position + root_chord * u + (root_velocity - root_chord) * shape(u);
+            pose.root_position = a.root_position
+                + root_chord * u
+                + profile.root_offset(k, root_velocity, root_chord);
+            let (carry, chord_weight) = profile.joint[k];
+            let ease = u + chord_weight;
             for (j, &(qa, chord, omega)) in joints.iter().enumerate() {
-                pose.rotations[j] =
-                    (qa * exp_map(chord * u + (omega - chord) * shape(u))).normalize();
+                pose.rotations[j] = (qa * exp_map(chord * ease + omega * carry)).normalize();
             }
             for (t, (ta, tb)) in pose
                 .translations

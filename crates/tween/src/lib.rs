@@ -45,6 +45,7 @@ mod graph_tween;
 pub mod learn;
 pub mod method;
 pub mod model;
+pub mod profile;
 pub mod pruning;
 pub mod seams;
 pub mod search;

@@ -13,7 +13,9 @@ use choreo_motion::inbetween::{Inbetween, InbetweenError, Window};
 use choreo_motion::{Clip, Pose};
 
 /// The names of the methods this crate makes, in the order reports list them: the
-/// motion-graph tween (the default) and its ablations (`-no-ik`: the path without foot
+/// motion-graph tween (the default) and its ablations (`-cubic-root`: the root on the
+/// `hermite` cubic's fixed time profile instead of the one learned from the corpus;
+/// `-no-ik`: the path without foot
 /// IK; `-ik-only`: foot IK on the velocity-aware cubic, without the path;
 /// `-mean`: the mean of the K = 8 best distinct paths instead of the best (K = 1), at
 /// the weights cross-validation chose for it; `-sampled`:
@@ -21,8 +23,9 @@ use choreo_motion::{Clip, Pose};
 /// the velocity-aware Hermite curve with the per-joint search (`hermite`, formerly
 /// `motionmind`), and the seed's per-joint graphs read literally (`motionmind-literal`:
 /// the searched paths' offsets weighted 1, no context velocity).
-pub const METHOD_NAMES: [&str; 7] = [
+pub const METHOD_NAMES: [&str; 8] = [
     "motion-graph",
+    "motion-graph-cubic-root",
     "motion-graph-no-ik",
     "motion-graph-ik-only",
     "motion-graph-mean",
@@ -169,6 +172,13 @@ fn learn_named(name: &str, corpus: &[Clip], smoothing: bool) -> Result<Box<dyn I
             None,
         ),
         "motion-graph-mean" => (graph(GraphTweenOptions::mean_of_paths())?, None),
+        "motion-graph-cubic-root" => (
+            graph(GraphTweenOptions {
+                learned_root_profile: false,
+                ..defaults()
+            })?,
+            None,
+        ),
         "motion-graph-sampled" => (graph(defaults())?, Some(1998)),
         "hermite" => (
             Box::new(Tweener::new(

@@ -1,0 +1,243 @@
+//! The velocity cubic's time profile learned from the corpus.
+//!
+//! The `hermite` curve from A to B is, per joint (in the log map around A) and for the
+//! root's position, `chord u + (v T - chord) u (1 - u)^3`: the chord from A to B, and
+//! the context's velocity `v` (times the transition's duration `T`) decaying by a fixed
+//! shape. A [`CubicProfile`] keeps the form, `chord u + v T α_k + chord γ_k` at each
+//! step `k`, and sets `α_k` and `γ_k` by least squares over every corpus window of the
+//! same length: the best estimate linear in the context's velocity and the chord, of
+//! what the corpus does between two frames that far apart. It has two numbers per step
+//! (for the joints, shared by every joint, and for the root), so a small corpus sets
+//! it as well as a large one: it learns how long the corpus's velocity persists and how
+//! its motion eases into a target, not poses.
+
+use crate::graph::MotionGraph;
+use choreo_motion::quat::{align_to, log_map};
+use glam::DVec3;
+
+/// At most this many windows are fitted (evenly spaced over the corpus).
+const MAX_WINDOWS: usize = 3000;
+
+/// The ridge towards the `hermite` profile, a fraction of the normal equations' mean
+/// diagonal: it only decides where the corpus says nothing (a root that never moves).
+const RIDGE: f64 = 1e-3;
+
+/// Per step 0..=steps of a transition: the weights of the context's velocity (times
+/// the duration) and of the chord in the offset from the chord's straight line, for
+/// the joints' rotations, the root's horizontal position and its height.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CubicProfile {
+    pub joint: Vec<(f64, f64)>,
+    pub root_horizontal: Vec<(f64, f64)>,
+    pub root_height: Vec<(f64, f64)>,
+}
+
+impl CubicProfile {
+    /// The root's offset from its chord's straight line at step `k`.
+    pub fn root_offset(&self, k: usize, velocity: DVec3, chord: DVec3) -> DVec3 {
+        let (hv, hc) = self.root_horizontal[k];
+        let (yv, yc) = self.root_height[k];
+        DVec3::new(
+            velocity.x * hv + chord.x * hc,
+            velocity.y * yv + chord.y * yc,
+            velocity.z * hv + chord.z * hc,
+        )
+    }
+}
+
+/// Sums of the 2x2 normal equations of one step.
+#[derive(Debug, Clone, Copy, Default)]
+struct Normal {
+    vv: f64,
+    vc: f64,
+    cc: f64,
+    rv: f64,
+    rc: f64,
+}
+
+impl Normal {
+    fn add(&mut self, velocity: DVec3, chord: DVec3, residual: DVec3) {
+        self.vv += velocity.dot(velocity);
+        self.vc += velocity.dot(chord);
+        self.cc += chord.dot(chord);
+        self.rv += residual.dot(velocity);
+        self.rc += residual.dot(chord);
+    }
+
+    /// The least-squares weights, pulled towards `prior` by a ridge of `ridge` times
+    /// the mean diagonal (so a degenerate corpus gives the prior).
+    fn solve(&self, prior: (f64, f64), ridge: f64) -> (f64, f64) {
+        let lambda = ridge * 0.5 * (self.vv + self.cc) + 1e-12;
+        let (a11, a12, a22) = (self.vv + lambda, self.vc, self.cc + lambda);
+        let (b1, b2) = (self.rv + lambda * prior.0, self.rc + lambda * prior.1);
+        let det = a11 * a22 - a12 * a12;
+        if !det.is_finite() || det.abs() <= 1e-18 {
+            return prior;
+        }
+        ((b1 * a22 - a12 * b2) / det, (a11 * b2 - a12 * b1) / det)
+    }
+}
+
+/// The fixed shape of the `hermite` cubic, `u (1 - u)^3`.
+pub fn hermite_shape(u: f64) -> f64 {
+    u * (1.0 - u).powi(3)
+}
+
+impl CubicProfile {
+    /// The `hermite` cubic's own profile over `steps` steps.
+    pub fn hermite(steps: usize) -> CubicProfile {
+        let m = steps.max(1) as f64;
+        let shape: Vec<(f64, f64)> = (0..=steps)
+            .map(|k| {
+                let s = hermite_shape(k as f64 / m);
+                (s, -s)
+            })
+            .collect();
+        CubicProfile {
+            joint: shape.clone(),
+            root_horizontal: shape.clone(),
+            root_height: shape,
+        }
+    }
+
+    /// The profile fitted on the graph's corpus for transitions of `steps` steps at the
+    /// graph's rate: the root's always, the joints' where `with_joints` asks (the
+    /// `hermite` profile where no clip is long enough, and for the joints otherwise).
+    pub fn learn(graph: &MotionGraph, steps: usize, with_joints: bool) -> CubicProfile {
+        let steps = steps.max(1);
+        let hermite = CubicProfile::hermite(steps);
+        let m = steps as f64;
+        let starts: Vec<usize> = graph
+            .clips
+            .iter()
+            .flat_map(|clip| clip.first + 1..(clip.first + clip.frames).saturating_sub(steps))
+            .collect();
+        if starts.is_empty() {
+            return hermite;
+        }
+        let stride = starts.len().div_ceil(MAX_WINDOWS);
+        let mut joints = vec![Normal::default(); steps + 1];
+        let mut horizontal = vec![Normal::default(); steps + 1];
+        let mut height = vec![Normal::default(); steps + 1];
+        let flat = DVec3::new(1.0, 0.0, 1.0);
+        let poses = &graph.poses;
+        // A joint whose context step is above the corpus's 99th percentile is a glitch
+        // (CMU's single-frame flips) or a snap, and its square would rule the sums.
+        let step_limit = graph.frame_change_p99 * m;
+        for &s in starts.iter().step_by(stride) {
+            let (prev, a, b) = (&poses[s - 1], &poses[s], &poses[s + steps]);
+            let root_chord = b.root_position - a.root_position;
+            let root_velocity = (a.root_position - prev.root_position) * m;
+            for k in 1..steps {
+                let residual =
+                    poses[s + k].root_position - a.root_position - root_chord * (k as f64 / m);
+                horizontal[k].add(root_velocity * flat, root_chord * flat, residual * flat);
+                height[k].add(
+                    DVec3::Y * root_velocity.y,
+                    DVec3::Y * root_chord.y,
+                    DVec3::Y * residual.y,
+                );
+            }
+            if !with_joints {
+                continue;
+            }
+            for j in 0..a.rotations.len() {
+                let qa = a.rotations[j];
+                let velocity = log_map(align_to(prev.rotations[j], qa).inverse() * qa) * m;
+                if velocity.length() > step_limit {
+                    continue;
+                }
+                let chord = log_map(qa.inverse() * align_to(b.rotations[j], qa));
+                for (k, normal) in joints.iter_mut().enumerate().take(steps).skip(1) {
+                    let q = poses[s + k].rotations[j];
+                    let offset = log_map(qa.inverse() * align_to(q, qa));
+                    normal.add(velocity, chord, offset - chord * (k as f64 / m));
+                }
+            }
+        }
+        let mut profile = hermite.clone();
+        for k in 1..steps {
+            profile.root_horizontal[k] = horizontal[k].solve(hermite.root_horizontal[k], RIDGE);
+            profile.root_height[k] = height[k].solve(hermite.root_height[k], RIDGE);
+            if with_joints {
+                profile.joint[k] = joints[k].solve(hermite.joint[k], RIDGE);
+            }
+        }
+        profile
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::graph::GraphOptions;
+    use choreo_motion::synthetic::dance_clip;
+
+    /// The squared error of a profile's root over every window of the graph's clips.
+    fn root_error(graph: &MotionGraph, steps: usize, profile: &CubicProfile) -> f64 {
+        let m = steps as f64;
+        let mut error = 0.0;
+        for clip in &graph.clips {
+            for s in clip.first + 1..clip.first + clip.frames - steps {
+                let p = &graph.poses;
+                let chord = p[s + steps].root_position - p[s].root_position;
+                let velocity = (p[s].root_position - p[s - 1].root_position) * m;
+                for k in 1..steps {
+                    let predicted = p[s].root_position
+                        + chord * (k as f64 / m)
+                        + profile.root_offset(k, velocity, chord);
+                    error += (p[s + k].root_position - predicted).length_squared();
+                }
+            }
+        }
+        error
+    }
+
+    #[test]
+    fn the_hermite_profile_is_the_hermite_cubic() {
+        let profile = CubicProfile::hermite(10);
+        let (velocity, chord) = (DVec3::new(1.0, 2.0, -3.0), DVec3::new(-0.5, 4.0, 2.0));
+        for k in 0..=10 {
+            let shape = hermite_shape(k as f64 / 10.0);
+            let expected = (velocity - chord) * shape;
+            assert!((profile.root_offset(k, velocity, chord) - expected).length() < 1e-12);
+            assert_eq!(profile.joint[k], (shape, -shape));
+        }
+    }
+
+    #[test]
+    fn the_learned_root_profile_predicts_the_corpus_better_than_the_fixed_shape() {
+        let corpus: Vec<_> = (0..3).map(|v| dance_clip(v, 240, 30.0)).collect();
+        let graph = MotionGraph::learn(&corpus, &GraphOptions::default()).unwrap();
+        for steps in [6, 16, 31] {
+            let learned = CubicProfile::learn(&graph, steps, false);
+            let hermite = CubicProfile::hermite(steps);
+            let (fitted, fixed) = (
+                root_error(&graph, steps, &learned),
+                root_error(&graph, steps, &hermite),
+            );
+            assert!(
+                fitted < 0.9 * fixed,
+                "{steps} steps: {fitted} against {fixed}"
+            );
+            assert_eq!(
+                learned.joint, hermite.joint,
+                "the joints' stays the cubic's"
+            );
+            assert_eq!(learned.root_horizontal[0], (0.0, 0.0));
+            assert_eq!(learned.root_height[steps], hermite.root_height[steps]);
+        }
+        let with_joints = CubicProfile::learn(&graph, 16, true);
+        assert_ne!(with_joints.joint, CubicProfile::hermite(16).joint);
+    }
+
+    #[test]
+    fn a_corpus_too_short_for_the_transition_gives_the_hermite_profile() {
+        let corpus = vec![dance_clip(0, 20, 30.0)];
+        let graph = MotionGraph::learn(&corpus, &GraphOptions::default()).unwrap();
+        assert_eq!(
+            CubicProfile::learn(&graph, 40, true),
+            CubicProfile::hermite(40)
+        );
+    }
+}
