@@ -1,7 +1,7 @@
-//! The motion-graph tween on real motion: against interpolation on the public CMU split
-//! of `docs/evaluation.md` (at n = 5 and 15, where its targets hold; at 30 its L2P is
-//! 1.03 of interpolation's, see the note there), A and B kept exactly, reversed movement and a 5 Hz corpus always tween, and
-//! the output depends on the corpus.
+//! The motion-graph tween on real motion: never behind interpolation on L2Q, L2P and
+//! NPSS on the public CMU split of `docs/evaluation.md` at n = 5, 15 and 30, skating at
+//! most 1.2 times the real motion's; A and B kept exactly, reversed movement and a 5 Hz
+//! corpus always tween, and the output depends on the corpus.
 
 use choreo_eval::{evaluate, prepare_clip, Interpolation, Protocol};
 use choreo_motion::inbetween::Inbetween;
@@ -37,17 +37,20 @@ fn beats_interpolation_on_the_cmu_split_and_skates_like_real_motion() {
         MotionGraph::learn(&corpus, &GraphOptions::default()).unwrap(),
         GraphTweenOptions::default(),
     );
-    let protocol = Protocol {
-        lengths: vec![5, 15],
-        ..Protocol::default()
-    };
+    let protocol = Protocol::default();
     let methods: [&dyn Inbetween; 2] = [&Interpolation, &method];
     let report = evaluate(&methods, &corpus, &test, &protocol).unwrap();
-    for n in [5, 15] {
+    for n in [5, 15, 30] {
         let interp = report.result("interp", n).unwrap();
         let ours = report.result("motion-graph", n).unwrap();
         let truth = report.reference.iter().find(|t| t.length == n).unwrap();
         assert_eq!(ours.success, 1.0);
+        assert!(
+            ours.l2q.unwrap() <= interp.l2q.unwrap(),
+            "n = {n}: L2Q {:?} vs {:?}",
+            ours.l2q,
+            interp.l2q
+        );
         assert!(
             ours.l2p.unwrap() <= interp.l2p.unwrap(),
             "n = {n}: L2P {:?} vs {:?}",
