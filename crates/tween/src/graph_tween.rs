@@ -100,8 +100,11 @@ pub struct GraphTweenOptions {
     /// the `hermite` curve's fixed `u (1 - u)^3` (default true; false is the
     /// `motion-graph-cubic-root` ablation).
     pub learned_root_profile: bool,
-    /// The same for the joints' rotations, one profile shared by every joint (default
-    /// false: cross-validation on the training takes rejected it, `docs/algorithms.md`).
+    /// The same for the pelvis's rotation (default false).
+    pub learned_pelvis_profile: bool,
+    /// The same for the other joints' rotations, one profile shared by every joint
+    /// (default false: cross-validation on the training takes rejected it,
+    /// `docs/algorithms.md`).
     pub learned_joint_profile: bool,
     pub source: PathSource,
 }
@@ -126,6 +129,7 @@ impl Default for GraphTweenOptions {
             short_transition_s: 0.5,
             confident_step_cost: 0.0,
             learned_root_profile: true,
+            learned_pelvis_profile: false,
             learned_joint_profile: false,
             source: PathSource::Graph,
         }
@@ -229,7 +233,10 @@ impl GraphTweener {
     /// The cubic's profile for `steps` graph steps under `options`.
     fn profile(&self, steps: usize, options: &GraphTweenOptions) -> CubicProfile {
         let mut profile = CubicProfile::hermite(steps);
-        if !(options.learned_root_profile || options.learned_joint_profile) {
+        if !(options.learned_root_profile
+            || options.learned_pelvis_profile
+            || options.learned_joint_profile)
+        {
             return profile;
         }
         let with_joints = options.learned_joint_profile;
@@ -243,6 +250,9 @@ impl GraphTweener {
         if options.learned_root_profile {
             profile.root_horizontal = learned.root_horizontal.clone();
             profile.root_height = learned.root_height.clone();
+        }
+        if options.learned_pelvis_profile {
+            profile.pelvis = learned.pelvis.clone();
         }
         if options.learned_joint_profile {
             profile.joint = learned.joint.clone();
@@ -772,8 +782,8 @@ impl GraphTweener {
     }
 
     /// Holds each planted foot still through each of its contacts (two-bone IK),
-    /// blended in and out, the hold scaled by `weight`; the first and last frames (A
-    /// and B) are left as they are.
+    /// blended in and out ([`contact_blend`]), the hold scaled by `weight`; the first
+    /// and last frames (A and B) are left as they are.
     fn hold_feet(
         &self,
         motion: &mut [Pose],
@@ -827,19 +837,8 @@ impl GraphTweener {
                     let mean = (s..=e).map(|f| at(f).0).sum::<DVec3>() / (e - s + 1) as f64;
                     (mean, at((s + e) / 2).1)
                 };
-                let first = s.saturating_sub(ramp).max(1);
-                let last = (e + ramp).min(m - 1);
-                for (frame, hold) in holds.iter_mut().enumerate().take(last + 1).skip(first) {
-                    let gap = if frame < s {
-                        s - frame
-                    } else {
-                        frame.saturating_sub(e)
-                    };
-                    let w = if gap == 0 {
-                        1.0
-                    } else {
-                        0.5 * (1.0 + (std::f64::consts::PI * gap as f64 / (ramp + 1) as f64).cos())
-                    };
+                for (frame, w) in contact_blend(s, e, m, ramp) {
+                    let hold = &mut holds[frame];
                     if hold.is_none_or(|h| h.0 < w) {
                         *hold = Some((w, anchor.0, anchor.1));
                     }
@@ -923,6 +922,33 @@ fn corpus_floors(graph: &MotionGraph, legs: &[Leg]) -> Vec<(f64, Option<f64>)> {
         .collect()
 }
 
+/// The weights of a foot hold for a contact over frames `s..=e` of a tween of frames
+/// `0..=m`: 1 through the contact, a raised cosine over `ramp` frames either side, on
+/// frames 1..m only (A and B are kept). A blend that A or B would cut short is fitted
+/// into the frames left, so that it reaches 0 at A or B rather than snapping there
+/// (the harness's end jumps were mostly such a held ankle's last step into B).
+fn contact_blend(s: usize, e: usize, m: usize, ramp: usize) -> Vec<(usize, f64)> {
+    let ramp_in = if s > 0 { ramp.min(s - 1) } else { ramp };
+    let ramp_out = if e < m { ramp.min(m - e - 1) } else { ramp };
+    let first = s.saturating_sub(ramp_in).max(1);
+    let last = (e + ramp_out).min(m - 1);
+    (first..=last)
+        .map(|frame| {
+            let (gap, ramp) = if frame < s {
+                (s - frame, ramp_in)
+            } else {
+                (frame.saturating_sub(e), ramp_out)
+            };
+            let w = if gap == 0 {
+                1.0
+            } else {
+                0.5 * (1.0 + (std::f64::consts::PI * gap as f64 / (ramp + 1) as f64).cos())
+            };
+            (frame, w)
+        })
+        .collect()
+}
+
 /// The `hermite` method's curve from A to B over `steps` steps: per joint (and the
 /// root's position) the chord from A to B plus A's velocity from the context minus the
 /// chord, weighted by `u (1 - u)^3`, so that it leaves A at the context's velocity and
@@ -954,10 +980,14 @@ fn velocity_cubic(
             pose.root_position = a.root_position
                 + root_chord * u
                 + profile.root_offset(k, root_velocity, root_chord);
-            let (carry, chord_weight) = profile.joint[k];
-            let ease = u + chord_weight;
             for (j, &(qa, chord, omega)) in joints.iter().enumerate() {
-                pose.rotations[j] = (qa * exp_map(chord * ease + omega * carry)).normalize();
+                let (carry, chord_weight) = if j == 0 {
+                    profile.pelvis[k]
+                } else {
+                    profile.joint[k]
+                };
+                pose.rotations[j] =
+                    (qa * exp_map(chord * (u + chord_weight) + omega * carry)).normalize();
             }
             for (t, (ta, tb)) in pose
                 .translations
@@ -1049,4 +1079,38 @@ fn resample(motion: &[Pose], count: usize) -> Vec<Pose> {
             }
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::contact_blend;
+
+    #[test]
+    fn a_contact_blends_in_and_out_by_a_raised_cosine() {
+        let weights = contact_blend(8, 10, 20, 3);
+        let frames: Vec<usize> = weights.iter().map(|&(f, _)| f).collect();
+        assert_eq!(frames, (5..=13).collect::<Vec<_>>());
+        for &(frame, w) in &weights {
+            let mirrored = weights.iter().find(|&&(f, _)| f == 18 - frame).unwrap().1;
+            assert!((w - mirrored).abs() < 1e-12, "symmetric about the contact");
+            assert_eq!(w == 1.0, (8..=10).contains(&frame));
+        }
+        assert!(weights.windows(2).take(3).all(|p| p[0].1 < p[1].1));
+    }
+
+    #[test]
+    fn a_blend_cut_short_by_b_reaches_zero_at_b() {
+        // The contact ends two frames before B (frame 20): one frame left to blend out.
+        let weights = contact_blend(12, 18, 20, 4);
+        assert_eq!(weights.last(), Some(&(19, 0.5)));
+        // And one a frame after A: its blend in starts at frame 1 and is fitted too.
+        let weights = contact_blend(2, 5, 20, 4);
+        assert_eq!(weights.first(), Some(&(1, 0.5)));
+        // A contact that runs into A or B is held up to it, never on A or B themselves.
+        let weights = contact_blend(0, 20, 20, 4);
+        assert_eq!(weights.len(), 19);
+        assert!(weights
+            .iter()
+            .all(|&(f, w)| (1..20).contains(&f) && w == 1.0));
+    }
 }

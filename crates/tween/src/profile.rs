@@ -27,7 +27,10 @@ const RIDGE: f64 = 1e-3;
 /// the joints' rotations, the root's horizontal position and its height.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CubicProfile {
+    /// Every joint's but the pelvis's.
     pub joint: Vec<(f64, f64)>,
+    /// The pelvis's rotation (joint 0: the body's heading and tilt).
+    pub pelvis: Vec<(f64, f64)>,
     pub root_horizontal: Vec<(f64, f64)>,
     pub root_height: Vec<(f64, f64)>,
 }
@@ -95,13 +98,15 @@ impl CubicProfile {
             .collect();
         CubicProfile {
             joint: shape.clone(),
+            pelvis: shape.clone(),
             root_horizontal: shape.clone(),
             root_height: shape,
         }
     }
 
     /// The profile fitted on the graph's corpus for transitions of `steps` steps at the
-    /// graph's rate: the root's always, the joints' where `with_joints` asks (the
+    /// graph's rate: the root's position and the pelvis's rotation always, the other
+    /// joints' where `with_joints` asks (the
     /// `hermite` profile where no clip is long enough, and for the joints otherwise).
     pub fn learn(graph: &MotionGraph, steps: usize, with_joints: bool) -> CubicProfile {
         let steps = steps.max(1);
@@ -117,6 +122,7 @@ impl CubicProfile {
         }
         let stride = starts.len().div_ceil(MAX_WINDOWS);
         let mut joints = vec![Normal::default(); steps + 1];
+        let mut pelvis = vec![Normal::default(); steps + 1];
         let mut horizontal = vec![Normal::default(); steps + 1];
         let mut height = vec![Normal::default(); steps + 1];
         let flat = DVec3::new(1.0, 0.0, 1.0);
@@ -138,17 +144,16 @@ impl CubicProfile {
                     DVec3::Y * residual.y,
                 );
             }
-            if !with_joints {
-                continue;
-            }
-            for j in 0..a.rotations.len() {
+            let fitted = if with_joints { a.rotations.len() } else { 1 };
+            for j in 0..fitted {
                 let qa = a.rotations[j];
                 let velocity = log_map(align_to(prev.rotations[j], qa).inverse() * qa) * m;
                 if velocity.length() > step_limit {
                     continue;
                 }
                 let chord = log_map(qa.inverse() * align_to(b.rotations[j], qa));
-                for (k, normal) in joints.iter_mut().enumerate().take(steps).skip(1) {
+                let normals = if j == 0 { &mut pelvis } else { &mut joints };
+                for (k, normal) in normals.iter_mut().enumerate().take(steps).skip(1) {
                     let q = poses[s + k].rotations[j];
                     let offset = log_map(qa.inverse() * align_to(q, qa));
                     normal.add(velocity, chord, offset - chord * (k as f64 / m));
@@ -159,6 +164,7 @@ impl CubicProfile {
         for k in 1..steps {
             profile.root_horizontal[k] = horizontal[k].solve(hermite.root_horizontal[k], RIDGE);
             profile.root_height[k] = height[k].solve(hermite.root_height[k], RIDGE);
+            profile.pelvis[k] = pelvis[k].solve(hermite.pelvis[k], RIDGE);
             if with_joints {
                 profile.joint[k] = joints[k].solve(hermite.joint[k], RIDGE);
             }
