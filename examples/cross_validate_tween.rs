@@ -108,6 +108,7 @@ fn methods(corpus: &[Clip], specs: &[String]) -> Vec<Box<dyn Inbetween>> {
                 "conf" => g.confident_step_cost = v,
                 "proot" => g.learned_root_profile = v != 0.0,
                 "pjoint" => g.learned_joint_profile = v != 0.0,
+                "ppelvis" => g.learned_pelvis_profile = v != 0.0,
                 "gain" => t.velocity_gain = v,
                 "tau" => tau = Some(v),
                 _ => panic!("unknown setting {k}"),
