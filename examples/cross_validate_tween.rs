@@ -13,7 +13,9 @@
 //! weight, `ik` 0/1, `short`, `blend`, `cblend` contact blend, `outc` 0/1, `end`,
 //! `start`, `gain` hermite's velocity gain, `ikr` 0/1 the foot IK within the joint
 //! ranges, `k` paths averaged, `temp` their weights' temperature, `inf` for uniform,
-//! `conf` the confident cost per step), `:rootlerp` (the root on the straight line from
+//! `conf` the confident cost per step, `proot` / `ppelvis` / `pjoint` 0/1 the root's,
+//! the pelvis's and the other joints' cubic profile learned from the corpus),
+//! `:rootlerp` (the root on the straight line from
 //! A to B) or `:tau=S` (the root's context velocity decaying over S seconds).
 use choreo_eval::{evaluate, prepare_clip, Interpolation, Protocol};
 use choreo_motion::inbetween::{Inbetween, InbetweenError, Window};
