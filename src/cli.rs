@@ -243,8 +243,9 @@ pub struct SmoothArgs {
     /// corpus p99; the clip's own quick moves are left as they are.
     #[arg(long, value_name = "MAP.json")]
     pub map: Option<PathBuf>,
-    /// Frames replaced on each side of a boundary (default: grown until the jump is
-    /// within the corpus's 99th percentile). A run at the clip's start or end shorter
+    /// Frames replaced on each side of a boundary (default: grown, up to 1.5 s, until the
+    /// jump is within the corpus's 99th percentile, re-tweening the previous window
+    /// with it where that one leaves too little room). A run at the clip's start or end shorter
     /// than that is absorbed: the tween starts on the clip's first frame or ends on its
     /// last, replacing the rest of the run.
     #[arg(long, value_name = "K")]

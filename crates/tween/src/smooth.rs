@@ -8,8 +8,23 @@ use crate::tween::{TweenRequest, Tweener};
 use choreo_motion::inbetween::{Inbetween, InbetweenError, Window};
 use choreo_motion::{largest_step, Clip, Pose};
 
-/// The most frames a window grows to on each side when its size is free.
+/// The most frames a window grows to on each side when its size is free, at 30 fps: 1.5
+/// s. At a higher rate the window grows to the same duration ([`free_half_windows`]).
 pub const MAX_HALF_WINDOW: usize = 45;
+
+/// The half-window sizes a free window tries, smallest first, at `frame_time` seconds a
+/// frame: every size from 2 to [`MAX_HALF_WINDOW`] frames, and above a rate of 30 fps
+/// the same durations as at 30 fps (so that a 120 fps clip's window can grow to 1.5 s,
+/// not 0.375 s, where a large jump needs the time).
+pub fn free_half_windows(frame_time: f64) -> Vec<usize> {
+    let scale = (1.0 / (30.0 * frame_time)).max(1.0);
+    let mut sizes: Vec<usize> = (2..=MAX_HALF_WINDOW)
+        .chain((2..=MAX_HALF_WINDOW).map(|k| (k as f64 * scale).round() as usize))
+        .collect();
+    sizes.sort_unstable();
+    sizes.dedup();
+    sizes
+}
 
 /// A tweening method as smoothing uses it ([`crate::corpus::Tweening::smoothing_method`]):
 /// a motion graph's tween, where its largest step would exceed the corpus's 99th
@@ -139,7 +154,9 @@ pub fn detect_boundaries_at(change_p99: f64, clip: &Clip) -> Vec<usize> {
 
 /// Smooths `clip` at `boundaries` (frame indices; `None` detects them). `half_window`
 /// fixes the frames replaced on each side; `None` grows it until the window's largest
-/// per-frame change is within the corpus's 99th percentile (or [`MAX_HALF_WINDOW`]).
+/// per-frame change is within the corpus's 99th percentile (or [`free_half_windows`]'s
+/// largest), and re-tweens the previous window with it where that one leaves too
+/// little room ([`smooth_with`]).
 /// A boundary inside an earlier window is listed in that window's
 /// [`BoundaryReport::merged`]; one whose jump is already within the 99th percentile and
 /// whose tween would change no more gently than the frames it replaces (a new run that
@@ -194,7 +211,6 @@ pub fn smooth_with(
     let mut out = clip.clone();
     let mut reports: Vec<BoundaryReport> = Vec::new();
     let mut done_until = 0usize; // frames before this are settled
-    let last_frame = clip.frames() - 1;
     for (i, &b) in boundaries.iter().enumerate() {
         if b <= done_until {
             // Inside an earlier window, or the frame its tween ends on.
@@ -207,50 +223,38 @@ pub fn smooth_with(
         let next = boundaries.get(i + 1).copied();
         let sizes: Vec<usize> = match half_window {
             Some(k) => vec![k.max(1)],
-            None => (2..=MAX_HALF_WINDOW).collect(),
+            None => free_half_windows(clip.frame_time),
         };
-        let mut best: Option<(f64, usize, usize, Vec<Pose>)> = None;
-        for k in sizes {
-            // Keep frames ..=left and right.. ; the tween replaces those between.
-            let left = (b - 1).saturating_sub(k).max(done_until.saturating_sub(1));
-            let mut right = (b + k).min(last_frame);
-            if let Some(n) = next {
-                // Leave the next boundary's own window some room unless it merges.
-                if n > b && n <= right && half_window.is_some() {
-                    right = right.max(n.min(last_frame));
+        // The window's left end may not reach into the previous window (`floor`); where
+        // that leaves no window within the percentile, the previous tween's frames are
+        // re-tweened too, from its own kept left frame on.
+        let settled = done_until.saturating_sub(1);
+        let mut best = grow_window(
+            method,
+            &out,
+            b,
+            next,
+            &sizes,
+            settled,
+            threshold,
+            half_window.is_some(),
+        )?;
+        let previous_start = reports.last().map(|r| r.first.saturating_sub(1));
+        if let (Some(floor), None, Some(squeezed)) = (previous_start, half_window, &best) {
+            if squeezed.after > threshold && floor < settled {
+                let reaching = grow_window(method, &out, b, next, &sizes, floor, threshold, false)?;
+                if let Some(wider) = reaching.filter(|w| w.after < squeezed.after) {
+                    best = Some(wider);
                 }
             }
-
-            let frames = right - left - 1;
-            let between = method.inbetween(&Window {
-                skeleton: &out.skeleton,
-                frame_time: out.frame_time,
-                context: crate::context_before(&out.poses, left),
-                target: &out.poses[right],
-                transition_frames: frames,
-            })?;
-            if between.len() != frames {
-                return Err(TweenError::InvalidParameter(format!(
-                    "{} made {} frames where {frames} were asked",
-                    method.name(),
-                    between.len()
-                )));
-            }
-            // The replaced span, both kept ends included.
-            let mut poses = Vec::with_capacity(frames + 2);
-            poses.push(out.poses[left].clone());
-            poses.extend(between);
-            poses.push(out.poses[right].clone());
-            let after = largest_step(&poses);
-            let better = best.as_ref().is_none_or(|(a, ..)| after < *a);
-            if better {
-                best = Some((after, left, right, poses));
-            }
-            if after <= threshold || (left == 0 && right == last_frame) {
-                break;
-            }
         }
-        if let Some((after, left, right, poses)) = best {
+        if let Some(GrownWindow {
+            after,
+            left,
+            right,
+            poses,
+        }) = best
+        {
             let unsmoothed = largest_step(&out.poses[left..=right]);
             if jump <= threshold && after >= unsmoothed {
                 continue; // no jump, and the tween would not move more gently
@@ -258,7 +262,7 @@ pub fn smooth_with(
             for (offset, pose) in poses.into_iter().enumerate() {
                 out.poses[left + offset] = pose;
             }
-            reports.push(BoundaryReport {
+            let mut report = BoundaryReport {
                 frame: b,
                 before: unsmoothed.max(jump),
                 after,
@@ -266,16 +270,168 @@ pub fn smooth_with(
                 first: left + 1,
                 last: right - 1,
                 merged: Vec::new(),
-            });
+            };
+            match reports.last_mut() {
+                // The tween replaced all of the previous window: one window for both.
+                Some(previous) if left < previous.first => {
+                    let previous = reports.pop().expect("a last report");
+                    report.frame = previous.frame;
+                    report.before = report.before.max(previous.before);
+                    report.merged = previous.merged;
+                    report.merged.push(b);
+                }
+                // It replaced the previous window's end: that window now ends at `left`.
+                Some(previous) if left <= previous.last => previous.last = left,
+                _ => {}
+            }
+            reports.push(report);
             done_until = right;
         }
     }
     Ok((out, reports))
 }
 
+/// A window's tween: the span from the kept left frame to the kept right frame.
+struct GrownWindow {
+    /// The span's largest per-frame change.
+    after: f64,
+    left: usize,
+    right: usize,
+    /// The span's poses, both kept ends included.
+    poses: Vec<Pose>,
+}
+
+/// The gentlest window around boundary `b` of `out` that the sizes make (the first
+/// within `threshold`, else the one of least largest step), its left end not before
+/// frame `floor`.
+#[allow(clippy::too_many_arguments)]
+fn grow_window(
+    method: &dyn Inbetween,
+    out: &Clip,
+    b: usize,
+    next: Option<usize>,
+    sizes: &[usize],
+    floor: usize,
+    threshold: f64,
+    fixed: bool,
+) -> Result<Option<GrownWindow>> {
+    let last_frame = out.frames() - 1;
+    let mut best: Option<GrownWindow> = None;
+    for &k in sizes {
+        // Keep frames ..=left and right.. ; the tween replaces those between.
+        let left = (b - 1).saturating_sub(k).max(floor);
+        let mut right = (b + k).min(last_frame);
+        if let Some(n) = next {
+            // Leave the next boundary's own window some room unless it merges.
+            if n > b && n <= right && fixed {
+                right = right.max(n.min(last_frame));
+            }
+        }
+        let frames = right - left - 1;
+        let between = method.inbetween(&Window {
+            skeleton: &out.skeleton,
+            frame_time: out.frame_time,
+            context: crate::context_before(&out.poses, left),
+            target: &out.poses[right],
+            transition_frames: frames,
+        })?;
+        if between.len() != frames {
+            return Err(TweenError::InvalidParameter(format!(
+                "{} made {} frames where {frames} were asked",
+                method.name(),
+                between.len()
+            )));
+        }
+        let mut poses = Vec::with_capacity(frames + 2);
+        poses.push(out.poses[left].clone());
+        poses.extend(between);
+        poses.push(out.poses[right].clone());
+        let after = largest_step(&poses);
+        if best.as_ref().is_none_or(|w| after < w.after) {
+            best = Some(GrownWindow {
+                after,
+                left,
+                right,
+                poses,
+            });
+        }
+        if after <= threshold || (left == 0 && right == last_frame) {
+            break;
+        }
+    }
+    Ok(best)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A still two-joint clip whose second joint turns by `angle` at frames `turns`
+    /// (alternately there and back).
+    fn clip_turning_at(frames: usize, turns: &[usize], angle: f64) -> Clip {
+        let skeleton = choreo_motion::synthetic::two_joint_skeleton();
+        let poses = (0..frames)
+            .map(|i| {
+                let turned = turns.iter().filter(|&&t| i >= t).count() % 2 == 1;
+                let q = glam::DQuat::from_rotation_x(if turned { angle } else { 0.0 });
+                Pose {
+                    root_position: glam::DVec3::ZERO,
+                    rotations: vec![glam::DQuat::IDENTITY, q],
+                    translations: Vec::new(),
+                }
+            })
+            .collect();
+        Clip {
+            name: "turns".into(),
+            skeleton,
+            frame_time: 1.0 / 30.0,
+            poses,
+        }
+    }
+
+    #[test]
+    fn a_boundary_squeezed_by_the_clip_end_retweens_the_window_before_it() {
+        // Frame 40 turns the joint by 1.5 rad, frame 55 turns it back, 5 frames before
+        // the clip ends; each jump needs about 16 frames at 0.1 rad a frame. The second
+        // window cannot grow right, and left only into the first window's frames.
+        let clip = clip_turning_at(60, &[40, 55], 1.5);
+        let change_p99 = 0.1 / clip.frame_time;
+        let (smoothed, reports) = smooth_with(
+            &choreo_eval::Interpolation,
+            change_p99,
+            &clip,
+            &[40, 55],
+            None,
+        )
+        .unwrap();
+        assert!(largest_step(&smoothed.poses) <= 0.1 + 1e-9);
+        let outcomes = BoundaryOutcomes::of(2, &reports);
+        assert_eq!(outcomes.left, 0);
+        assert!(reports.iter().all(|r| r.after <= r.threshold + 1e-12));
+        // The windows' frames do not overlap.
+        assert!(reports.windows(2).all(|p| p[0].last < p[1].first));
+        assert_eq!(smoothed.poses[0], clip.poses[0]);
+        assert_eq!(smoothed.poses[59], clip.poses[59]);
+    }
+
+    #[test]
+    fn a_free_window_grows_to_the_same_duration_at_any_rate() {
+        let at_30 = free_half_windows(1.0 / 30.0);
+        assert_eq!(at_30, (2..=MAX_HALF_WINDOW).collect::<Vec<_>>());
+        let at_120 = free_half_windows(1.0 / 120.0);
+        assert_eq!(
+            at_120[..44],
+            at_30[..],
+            "the small sizes first, as at 30 fps"
+        );
+        assert_eq!(at_120.last(), Some(&180), "1.5 s");
+        assert!(at_120.windows(2).all(|p| p[0] < p[1]));
+        assert_eq!(
+            free_half_windows(1.0 / 10.0),
+            at_30,
+            "never shorter than 45 frames"
+        );
+    }
 
     #[test]
     fn every_considered_boundary_has_one_outcome() {
