@@ -34,6 +34,9 @@ pub enum PathSource {
     HeldStart,
 }
 
+/// Learned cubic profiles a tweener keeps at most (one per transition length asked).
+const PROFILE_CACHE_ENTRIES: usize = 256;
+
 /// Per joint: the lower and upper log-map bounds it is clamped into.
 type JointBounds = Vec<(DVec3, DVec3)>;
 
@@ -242,6 +245,9 @@ impl GraphTweener {
         let with_joints = options.learned_joint_profile;
         let learned = {
             let mut cache = self.profiles.lock().unwrap_or_else(|e| e.into_inner());
+            if cache.len() >= PROFILE_CACHE_ENTRIES {
+                cache.clear(); // a bound on memory whatever lengths are asked for
+            }
             cache
                 .entry((steps, with_joints))
                 .or_insert_with(|| Arc::new(CubicProfile::learn(&self.graph, steps, with_joints)))
