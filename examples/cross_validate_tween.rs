@@ -111,6 +111,7 @@ fn methods(corpus: &[Clip], specs: &[String]) -> Vec<Box<dyn Inbetween>> {
                 "proot" => g.learned_root_profile = v != 0.0,
                 "pjoint" => g.learned_joint_profile = v != 0.0,
                 "ppelvis" => g.learned_pelvis_profile = v != 0.0,
+                "pheading" => g.learned_heading_profile = v != 0.0,
                 "gain" => t.velocity_gain = v,
                 "tau" => tau = Some(v),
                 _ => panic!("unknown setting {k}"),

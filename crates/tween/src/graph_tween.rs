@@ -103,8 +103,10 @@ pub struct GraphTweenOptions {
     /// the `hermite` curve's fixed `u (1 - u)^3` (default true; false is the
     /// `motion-graph-cubic-root` ablation).
     pub learned_root_profile: bool,
-    /// The same for the pelvis's rotation (default false).
+    /// The same for the pelvis's tilt (default false).
     pub learned_pelvis_profile: bool,
+    /// The same for the pelvis's heading (default false).
+    pub learned_heading_profile: bool,
     /// The same for the other joints' rotations, one profile shared by every joint
     /// (default false: cross-validation on the training takes rejected it,
     /// `docs/algorithms.md`).
@@ -133,6 +135,7 @@ impl Default for GraphTweenOptions {
             confident_step_cost: 0.0,
             learned_root_profile: true,
             learned_pelvis_profile: false,
+            learned_heading_profile: false,
             learned_joint_profile: false,
             source: PathSource::Graph,
         }
@@ -238,6 +241,7 @@ impl GraphTweener {
         let mut profile = CubicProfile::hermite(steps);
         if !(options.learned_root_profile
             || options.learned_pelvis_profile
+            || options.learned_heading_profile
             || options.learned_joint_profile)
         {
             return profile;
@@ -259,6 +263,9 @@ impl GraphTweener {
         }
         if options.learned_pelvis_profile {
             profile.pelvis = learned.pelvis.clone();
+        }
+        if options.learned_heading_profile {
+            profile.heading = learned.heading.clone();
         }
         if options.learned_joint_profile {
             profile.joint = learned.joint.clone();
@@ -987,13 +994,8 @@ fn velocity_cubic(
                 + root_chord * u
                 + profile.root_offset(k, root_velocity, root_chord);
             for (j, &(qa, chord, omega)) in joints.iter().enumerate() {
-                let (carry, chord_weight) = if j == 0 {
-                    profile.pelvis[k]
-                } else {
-                    profile.joint[k]
-                };
-                pose.rotations[j] =
-                    (qa * exp_map(chord * (u + chord_weight) + omega * carry)).normalize();
+                let tangent = chord * u + profile.rotation_offset(j, k, omega, chord);
+                pose.rotations[j] = (qa * exp_map(tangent)).normalize();
             }
             for (t, (ta, tb)) in pose
                 .translations

@@ -29,13 +29,32 @@ const RIDGE: f64 = 1e-3;
 pub struct CubicProfile {
     /// Every joint's but the pelvis's.
     pub joint: Vec<(f64, f64)>,
-    /// The pelvis's rotation (joint 0: the body's heading and tilt).
+    /// The pelvis's tilt (joint 0's rotation about A's own X and Z axes).
     pub pelvis: Vec<(f64, f64)>,
+    /// The pelvis's turn about A's own Y axis (up, for an upright body: the heading).
+    pub heading: Vec<(f64, f64)>,
     pub root_horizontal: Vec<(f64, f64)>,
     pub root_height: Vec<(f64, f64)>,
 }
 
 impl CubicProfile {
+    /// Joint `joint`'s offset from its chord's straight line at step `k`, in the log map
+    /// around A (the pelvis's tilt and heading apart).
+    pub fn rotation_offset(&self, joint: usize, k: usize, velocity: DVec3, chord: DVec3) -> DVec3 {
+        if joint == 0 {
+            let (tv, tc) = self.pelvis[k];
+            let (hv, hc) = self.heading[k];
+            DVec3::new(
+                velocity.x * tv + chord.x * tc,
+                velocity.y * hv + chord.y * hc,
+                velocity.z * tv + chord.z * tc,
+            )
+        } else {
+            let (v, c) = self.joint[k];
+            velocity * v + chord * c
+        }
+    }
+
     /// The root's offset from its chord's straight line at step `k`.
     pub fn root_offset(&self, k: usize, velocity: DVec3, chord: DVec3) -> DVec3 {
         let (hv, hc) = self.root_horizontal[k];
@@ -99,13 +118,14 @@ impl CubicProfile {
         CubicProfile {
             joint: shape.clone(),
             pelvis: shape.clone(),
+            heading: shape.clone(),
             root_horizontal: shape.clone(),
             root_height: shape,
         }
     }
 
     /// The profile fitted on the graph's corpus for transitions of `steps` steps at the
-    /// graph's rate: the root's position and the pelvis's rotation always, the other
+    /// graph's rate: the root's position and the pelvis's tilt and heading always, the other
     /// joints' where `with_joints` asks (the
     /// `hermite` profile where no clip is long enough, and for the joints otherwise).
     pub fn learn(graph: &MotionGraph, steps: usize, with_joints: bool) -> CubicProfile {
@@ -123,6 +143,7 @@ impl CubicProfile {
         let stride = starts.len().div_ceil(MAX_WINDOWS);
         let mut joints = vec![Normal::default(); steps + 1];
         let mut pelvis = vec![Normal::default(); steps + 1];
+        let mut heading = vec![Normal::default(); steps + 1];
         let mut horizontal = vec![Normal::default(); steps + 1];
         let mut height = vec![Normal::default(); steps + 1];
         let flat = DVec3::new(1.0, 0.0, 1.0);
@@ -152,11 +173,21 @@ impl CubicProfile {
                     continue;
                 }
                 let chord = log_map(qa.inverse() * align_to(b.rotations[j], qa));
-                let normals = if j == 0 { &mut pelvis } else { &mut joints };
-                for (k, normal) in normals.iter_mut().enumerate().take(steps).skip(1) {
+                for k in 1..steps {
                     let q = poses[s + k].rotations[j];
                     let offset = log_map(qa.inverse() * align_to(q, qa));
-                    normal.add(velocity, chord, offset - chord * (k as f64 / m));
+                    let residual = offset - chord * (k as f64 / m);
+                    if j == 0 {
+                        let tilt = DVec3::new(1.0, 0.0, 1.0);
+                        pelvis[k].add(velocity * tilt, chord * tilt, residual * tilt);
+                        heading[k].add(
+                            DVec3::Y * velocity.y,
+                            DVec3::Y * chord.y,
+                            DVec3::Y * residual.y,
+                        );
+                    } else {
+                        joints[k].add(velocity, chord, residual);
+                    }
                 }
             }
         }
@@ -165,6 +196,7 @@ impl CubicProfile {
             profile.root_horizontal[k] = horizontal[k].solve(hermite.root_horizontal[k], RIDGE);
             profile.root_height[k] = height[k].solve(hermite.root_height[k], RIDGE);
             profile.pelvis[k] = pelvis[k].solve(hermite.pelvis[k], RIDGE);
+            profile.heading[k] = heading[k].solve(hermite.heading[k], RIDGE);
             if with_joints {
                 profile.joint[k] = joints[k].solve(hermite.joint[k], RIDGE);
             }
