@@ -994,7 +994,7 @@ fn velocity_cubic(
                 + root_chord * u
                 + profile.root_offset(k, root_velocity, root_chord);
             for (j, &(qa, chord, omega)) in joints.iter().enumerate() {
-                let tangent = chord * u + profile.rotation_offset(j, k, omega, chord);
+                let tangent = profile.rotation_tangent(j, k, u, omega, chord);
                 pose.rotations[j] = (qa * exp_map(tangent)).normalize();
             }
             for (t, (ta, tb)) in pose

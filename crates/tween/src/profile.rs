@@ -38,20 +38,27 @@ pub struct CubicProfile {
 }
 
 impl CubicProfile {
-    /// Joint `joint`'s offset from its chord's straight line at step `k`, in the log map
-    /// around A (the pelvis's tilt and heading apart).
-    pub fn rotation_offset(&self, joint: usize, k: usize, velocity: DVec3, chord: DVec3) -> DVec3 {
+    /// Joint `joint`'s tangent in the log map around A at step `k` (`u = k / steps`):
+    /// `chord (u + c_k) + velocity a_k`, the pelvis's tilt and heading apart.
+    pub fn rotation_tangent(
+        &self,
+        joint: usize,
+        k: usize,
+        u: f64,
+        velocity: DVec3,
+        chord: DVec3,
+    ) -> DVec3 {
         if joint == 0 {
             let (tv, tc) = self.pelvis[k];
             let (hv, hc) = self.heading[k];
             DVec3::new(
-                velocity.x * tv + chord.x * tc,
-                velocity.y * hv + chord.y * hc,
-                velocity.z * tv + chord.z * tc,
+                chord.x * (u + tc) + velocity.x * tv,
+                chord.y * (u + hc) + velocity.y * hv,
+                chord.z * (u + tc) + velocity.z * tv,
             )
         } else {
             let (v, c) = self.joint[k];
-            velocity * v + chord * c
+            chord * (u + c) + velocity * v
         }
     }
 
