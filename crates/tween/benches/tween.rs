@@ -10,7 +10,7 @@ use choreo_motion::synthetic::dance_clip;
 use choreo_motion::Clip;
 use choreo_tween::graph::{GraphOptions, MotionGraph};
 use choreo_tween::learn::{learn, LearnOptions};
-use choreo_tween::profile::CubicProfile;
+use choreo_tween::profile::{CubicProfile, FittedRotations};
 use choreo_tween::{GraphTweenOptions, GraphTweener};
 use choreo_tween::{TweenOptions, TweenRequest, Tweener};
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -63,7 +63,7 @@ fn bench_tween(c: &mut Criterion) {
         let motion_graph = MotionGraph::learn(&corpus, &GraphOptions::default()).unwrap();
         c.bench_function(
             &format!("root profile fit for 30 frames ({name})"),
-            |bench| bench.iter(|| CubicProfile::learn(&motion_graph, 31, false)),
+            |bench| bench.iter(|| CubicProfile::learn(&motion_graph, 31, FittedRotations::None)),
         );
         let mean = GraphTweener::new(motion_graph.clone(), GraphTweenOptions::mean_of_paths());
         let graph = GraphTweener::new(motion_graph, GraphTweenOptions::default());

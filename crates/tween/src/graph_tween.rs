@@ -13,7 +13,7 @@ use crate::graph::{
 };
 use crate::graph_search::{distinct_paths, ExactLengthSearch, GraphPath, ReverseEdges};
 use crate::model::{clamp_joint, range_bounds, split_heading};
-use crate::profile::CubicProfile;
+use crate::profile::{CubicProfile, FittedRotations};
 use crate::tween::TweenRequest;
 use choreo_motion::ik::{planted_feet, solve_leg, solve_leg_within, ContactThresholds, Leg};
 use choreo_motion::quat::{align_to, exp_map, log_map, slerp};
@@ -203,9 +203,9 @@ pub struct GraphTweener {
     /// Per leg: the corpus's floor level of its ankle and of its toe (the 5th
     /// percentile of the joint's height over every corpus frame).
     floors: Vec<(f64, Option<f64>)>,
-    /// Learned cubic profiles by transition length in graph steps and whether the
-    /// joints' is fitted, each fitted on first use.
-    profiles: Mutex<HashMap<(usize, bool), Arc<CubicProfile>>>,
+    /// Learned cubic profiles by transition length in graph steps and the rotations
+    /// fitted, each fitted on first use.
+    profiles: Mutex<HashMap<(usize, FittedRotations), Arc<CubicProfile>>>,
 }
 
 /// A cubic from `p0` (slope `m0`) to `p1` (slope 0); the slope's term decays as
@@ -246,15 +246,21 @@ impl GraphTweener {
         {
             return profile;
         }
-        let with_joints = options.learned_joint_profile;
+        let rotations = if options.learned_joint_profile {
+            FittedRotations::All
+        } else if options.learned_pelvis_profile || options.learned_heading_profile {
+            FittedRotations::Pelvis
+        } else {
+            FittedRotations::None
+        };
         let learned = {
             let mut cache = self.profiles.lock().unwrap_or_else(|e| e.into_inner());
             if cache.len() >= PROFILE_CACHE_ENTRIES {
                 cache.clear(); // a bound on memory whatever lengths are asked for
             }
             cache
-                .entry((steps, with_joints))
-                .or_insert_with(|| Arc::new(CubicProfile::learn(&self.graph, steps, with_joints)))
+                .entry((steps, rotations))
+                .or_insert_with(|| Arc::new(CubicProfile::learn(&self.graph, steps, rotations)))
                 .clone()
         };
         if options.learned_root_profile {

@@ -7,13 +7,27 @@
 //! step `k`, and sets `α_k` and `γ_k` by least squares over every corpus window of the
 //! same length: the best estimate linear in the context's velocity and the chord, of
 //! what the corpus does between two frames that far apart. It has two numbers per step
-//! (for the joints, shared by every joint, and for the root), so a small corpus sets
-//! it as well as a large one: it learns how long the corpus's velocity persists and how
-//! its motion eases into a target, not poses.
+//! for each of the root's horizontal position, its height, the pelvis's tilt, its
+//! heading and the other joints (shared by all of them), so a small corpus sets it as
+//! well as a large one: it learns how long the corpus's velocity persists and how its
+//! motion eases into a target, not poses. The root's is the default's
+//! (`GraphTweenOptions::learned_root_profile`); the rotations' were cross-validated and
+//! not kept, and are fitted only when asked ([`FittedRotations`]).
 
 use crate::graph::MotionGraph;
 use choreo_motion::quat::{align_to, log_map};
 use glam::DVec3;
+
+/// Which rotations [`CubicProfile::learn`] fits besides the root's position (the others
+/// keep the `hermite` profile).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum FittedRotations {
+    None,
+    /// The pelvis's tilt and heading.
+    Pelvis,
+    /// The pelvis's and every other joint's.
+    All,
+}
 
 /// At most this many windows are fitted (evenly spaced over the corpus).
 const MAX_WINDOWS: usize = 3000;
@@ -132,10 +146,10 @@ impl CubicProfile {
     }
 
     /// The profile fitted on the graph's corpus for transitions of `steps` steps at the
-    /// graph's rate: the root's position and the pelvis's tilt and heading always, the other
-    /// joints' where `with_joints` asks (the
-    /// `hermite` profile where no clip is long enough, and for the joints otherwise).
-    pub fn learn(graph: &MotionGraph, steps: usize, with_joints: bool) -> CubicProfile {
+    /// graph's rate: the root's position always, the rotations that `rotations` names
+    /// (the `hermite` profile where no clip is long enough, and for the rotations not
+    /// fitted).
+    pub fn learn(graph: &MotionGraph, steps: usize, rotations: FittedRotations) -> CubicProfile {
         let steps = steps.max(1);
         let hermite = CubicProfile::hermite(steps);
         let m = steps as f64;
@@ -172,7 +186,11 @@ impl CubicProfile {
                     DVec3::Y * residual.y,
                 );
             }
-            let fitted = if with_joints { a.rotations.len() } else { 1 };
+            let fitted = match rotations {
+                FittedRotations::None => 0,
+                FittedRotations::Pelvis => 1,
+                FittedRotations::All => a.rotations.len(),
+            };
             for j in 0..fitted {
                 let qa = a.rotations[j];
                 let velocity = log_map(align_to(prev.rotations[j], qa).inverse() * qa) * m;
@@ -202,9 +220,11 @@ impl CubicProfile {
         for k in 1..steps {
             profile.root_horizontal[k] = horizontal[k].solve(hermite.root_horizontal[k], RIDGE);
             profile.root_height[k] = height[k].solve(hermite.root_height[k], RIDGE);
-            profile.pelvis[k] = pelvis[k].solve(hermite.pelvis[k], RIDGE);
-            profile.heading[k] = heading[k].solve(hermite.heading[k], RIDGE);
-            if with_joints {
+            if rotations != FittedRotations::None {
+                profile.pelvis[k] = pelvis[k].solve(hermite.pelvis[k], RIDGE);
+                profile.heading[k] = heading[k].solve(hermite.heading[k], RIDGE);
+            }
+            if rotations == FittedRotations::All {
                 profile.joint[k] = joints[k].solve(hermite.joint[k], RIDGE);
             }
         }
@@ -255,7 +275,7 @@ mod tests {
         let corpus: Vec<_> = (0..3).map(|v| dance_clip(v, 240, 30.0)).collect();
         let graph = MotionGraph::learn(&corpus, &GraphOptions::default()).unwrap();
         for steps in [6, 16, 31] {
-            let learned = CubicProfile::learn(&graph, steps, false);
+            let learned = CubicProfile::learn(&graph, steps, FittedRotations::None);
             let hermite = CubicProfile::hermite(steps);
             let (fitted, fixed) = (
                 root_error(&graph, steps, &learned),
@@ -271,8 +291,18 @@ mod tests {
             );
             assert_eq!(learned.root_horizontal[0], (0.0, 0.0));
             assert_eq!(learned.root_height[steps], hermite.root_height[steps]);
+            assert_eq!(
+                learned.pelvis, hermite.pelvis,
+                "the rotations are not fitted"
+            );
+            assert_eq!(learned.heading, hermite.heading);
+            let pelvis = CubicProfile::learn(&graph, steps, FittedRotations::Pelvis);
+            assert_eq!(pelvis.root_horizontal, learned.root_horizontal);
+            assert_ne!(pelvis.pelvis, hermite.pelvis);
+            assert_ne!(pelvis.heading, hermite.heading);
+            assert_eq!(pelvis.joint, hermite.joint);
         }
-        let with_joints = CubicProfile::learn(&graph, 16, true);
+        let with_joints = CubicProfile::learn(&graph, 16, FittedRotations::All);
         assert_ne!(with_joints.joint, CubicProfile::hermite(16).joint);
     }
 
@@ -281,7 +311,7 @@ mod tests {
         let corpus = vec![dance_clip(0, 20, 30.0)];
         let graph = MotionGraph::learn(&corpus, &GraphOptions::default()).unwrap();
         assert_eq!(
-            CubicProfile::learn(&graph, 40, true),
+            CubicProfile::learn(&graph, 40, FittedRotations::All),
             CubicProfile::hermite(40)
         );
     }

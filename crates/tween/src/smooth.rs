@@ -242,7 +242,15 @@ pub fn smooth_with(
         let previous_start = reports.last().map(|r| r.first.saturating_sub(1));
         if let (Some(floor), None, Some(squeezed)) = (previous_start, half_window, &best) {
             if squeezed.after > threshold && floor < settled {
-                let reaching = grow_window(method, &out, b, next, &sizes, floor, threshold, false)?;
+                // Only the sizes whose left end passes `settled`: the others make the
+                // windows already tried.
+                let reaching: Vec<usize> = sizes
+                    .iter()
+                    .copied()
+                    .filter(|&k| (b - 1).saturating_sub(k) < settled)
+                    .collect();
+                let reaching =
+                    grow_window(method, &out, b, next, &reaching, floor, threshold, false)?;
                 if let Some(wider) = reaching.filter(|w| w.after < squeezed.after) {
                     best = Some(wider);
                 }
