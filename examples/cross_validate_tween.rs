@@ -14,11 +14,7 @@
 //! `start`, `gain` hermite's velocity gain, `ikr` 0/1 the foot IK within the joint
 //! ranges, `k` paths averaged, `temp` their weights' temperature, `inf` for uniform,
 //! `conf` the confident cost per step, `proot` / `ppelvis` / `pjoint` 0/1 the root's,
-//! the pelvis's and the other joints' cubic profile learned from the corpus, `rfade`
-//! 0/1 the range clamp's widening faded across the tween, `rp` the power of the path's
-//! short-transition ramp, `wr` / `wu` the path's weight for the root's rotation / the
-//! joints above the legs, `hfr` 0/1 a held foot keeps its contact's orientation,
-//! `hfade` 0/1 with `pheading=1` the learned heading faded to the fixed shape at B),
+//! the pelvis's and the other joints' cubic profile learned from the corpus),
 //! `:rootlerp` (the root on the straight line from
 //! A to B) or `:tau=S` (the root's context velocity decaying over S seconds).
 use choreo_eval::{evaluate, prepare_clip, Interpolation, Protocol};
@@ -116,12 +112,6 @@ fn methods(corpus: &[Clip], specs: &[String]) -> Vec<Box<dyn Inbetween>> {
                 "pjoint" => g.learned_joint_profile = v != 0.0,
                 "ppelvis" => g.learned_pelvis_profile = v != 0.0,
                 "pheading" => g.learned_heading_profile = v != 0.0,
-                "rfade" => g.faded_range = v != 0.0,
-                "rp" => g.short_path_ramp_power = v,
-                "wu" => g.upper_body_path_weight = Some(v),
-                "hfr" => g.hold_foot_rotation = v != 0.0,
-                "hfade" => g.faded_heading_profile = v != 0.0,
-                "wr" => g.root_rotation_path_weight = Some(v),
                 "gain" => t.velocity_gain = v,
                 "tau" => tau = Some(v),
                 _ => panic!("unknown setting {k}"),

@@ -12,7 +12,7 @@ use crate::graph::{
     distances_to, features_of, FeatureJoints, MotionGraph, FEATURE_DIMS, POSE_DIMS,
 };
 use crate::graph_search::{distinct_paths, ExactLengthSearch, GraphPath, ReverseEdges};
-use crate::model::{clamp_joint, faded_range_bounds, range_bounds, split_heading};
+use crate::model::{clamp_joint, range_bounds, split_heading};
 use crate::profile::{CubicProfile, FittedRotations};
 use crate::tween::TweenRequest;
 use choreo_motion::ik::{planted_feet, solve_leg, solve_leg_within, ContactThresholds, Leg};
@@ -37,8 +37,8 @@ pub enum PathSource {
 /// Learned cubic profiles a tweener keeps at most (one per transition length asked).
 const PROFILE_CACHE_ENTRIES: usize = 256;
 
-/// Per frame and joint: the lower and upper log-map bounds it is clamped into.
-type JointBounds = Vec<Vec<(DVec3, DVec3)>>;
+/// Per joint: the lower and upper log-map bounds it is clamped into.
+type JointBounds = Vec<(DVec3, DVec3)>;
 
 /// Parameters of the motion-graph tween. Defaults are discussed in `docs/algorithms.md`.
 #[derive(Debug, Clone)]
@@ -93,21 +93,6 @@ pub struct GraphTweenOptions {
     /// the legs away from it (measured on a validation split inside the CMU corpus,
     /// `docs/algorithms.md`). 0 keeps full weights at every length.
     pub short_transition_s: f64,
-    /// The path's share of that ramp is raised to this power (default 1: the path and
-    /// the foot IK ramp alike; 2 gives short transitions less of the path while the
-    /// held feet keep the linear ramp).
-    pub short_path_ramp_power: f64,
-    /// The path's weight for the joints above the legs (not the root, hips, knees,
-    /// ankles, toes), whose motion moves no foot (default None: `path_weight`).
-    pub upper_body_path_weight: Option<f64>,
-    /// A held foot also keeps its contact's orientation (default true; false keeps the
-    /// motion's own foot orientation, so the foot rolls, and holds only its position).
-    pub hold_foot_rotation: bool,
-    /// With `learned_heading_profile`, the learned heading's departure from the fixed
-    /// shape fades linearly to nothing at B (default false).
-    pub faded_heading_profile: bool,
-    /// The path's weight for the root's rotation (default None: `path_weight`).
-    pub root_rotation_path_weight: Option<f64>,
     /// When positive, the path's weight is scaled by `min(1, this / cost per step)`,
     /// the best path's cost per step in the corpus's successor units: the search's own
     /// confidence (default 0: off).
@@ -126,10 +111,6 @@ pub struct GraphTweenOptions {
     /// (default false: cross-validation on the training takes rejected it,
     /// `docs/algorithms.md`).
     pub learned_joint_profile: bool,
-    /// The clamp into the corpus's joint ranges fades A's and B's widening of the range
-    /// across the tween ([`faded_range_bounds`]) rather than allowing every frame as far
-    /// out as A or B (default false).
-    pub faded_range: bool,
     pub source: PathSource,
 }
 
@@ -151,17 +132,11 @@ impl Default for GraphTweenOptions {
             contact_blend_s: 0.15,
             output_contacts: true,
             short_transition_s: 0.5,
-            short_path_ramp_power: 1.0,
-            upper_body_path_weight: None,
-            hold_foot_rotation: true,
-            faded_heading_profile: false,
-            root_rotation_path_weight: None,
             confident_step_cost: 0.0,
             learned_root_profile: true,
             learned_pelvis_profile: false,
             learned_heading_profile: false,
             learned_joint_profile: false,
-            faded_range: false,
             source: PathSource::Graph,
         }
     }
@@ -296,15 +271,7 @@ impl GraphTweener {
             profile.pelvis = learned.pelvis.clone();
         }
         if options.learned_heading_profile {
-            let fixed = profile.heading.clone();
             profile.heading = learned.heading.clone();
-            if options.faded_heading_profile {
-                // The learned heading's departure from the fixed shape fades to B.
-                for (k, (h, f)) in profile.heading.iter_mut().zip(&fixed).enumerate() {
-                    let keep = 1.0 - k as f64 / steps as f64;
-                    *h = (f.0 + (h.0 - f.0) * keep, f.1 + (h.1 - f.1) * keep);
-                }
-            }
         }
         if options.learned_joint_profile {
             profile.joint = learned.joint.clone();
@@ -516,38 +483,14 @@ impl GraphTweener {
         } else {
             1.0
         };
-        let path_ramp = ramp.powf(options.short_path_ramp_power);
-        let scaled = |weight: f64| weight.clamp(0.0, 1.0) * path_ramp * confidence;
-        let w = scaled(options.path_weight);
-        let upper = options.upper_body_path_weight.map_or(w, scaled);
-        let legs: Vec<usize> = self
-            .legs
-            .iter()
-            .flat_map(|l| [l.hip, l.knee, l.ankle].into_iter().chain(l.toe))
-            .collect();
-        let joint_weight: Vec<f64> = (0..a.rotations.len())
-            .map(|j| {
-                if j == 0 {
-                    options.root_rotation_path_weight.map_or(w, scaled)
-                } else if legs.contains(&j) {
-                    w
-                } else {
-                    upper
-                }
-            })
-            .collect();
+        let w = options.path_weight.clamp(0.0, 1.0) * ramp * confidence;
         for (pose, base) in motion.iter_mut().zip(&base) {
             pose.root_position = base.root_position.lerp(pose.root_position, w);
-            for ((q, qb), &wj) in pose
-                .rotations
-                .iter_mut()
-                .zip(&base.rotations)
-                .zip(&joint_weight)
-            {
-                *q = slerp(*qb, align_to(*q, *qb), wj);
+            for (q, qb) in pose.rotations.iter_mut().zip(&base.rotations) {
+                *q = slerp(*qb, align_to(*q, *qb), w);
             }
         }
-        let bounds = self.range_bounds(&a, b, motion.len(), options.faded_range);
+        let bounds = self.range_bounds(&a, b);
         self.clamp_motion(&mut motion, &bounds);
         if options.foot_ik {
             let positions: Vec<Vec<DVec3>> = motion
@@ -805,34 +748,20 @@ impl GraphTweener {
         motion
     }
 
-    /// Each frame's and joint's bounds, for `frames` frames from A to B: the corpus's
-    /// range widened to A's and B's ([`range_bounds`]), or with `faded` the widening
-    /// faded across the tween ([`faded_range_bounds`]).
-    fn range_bounds(&self, a: &Pose, b: &Pose, frames: usize, faded: bool) -> JointBounds {
-        let last = frames.saturating_sub(1).max(1) as f64;
-        let at = |u: Option<f64>| -> Vec<(DVec3, DVec3)> {
-            (0..a.rotations.len())
-                .map(|j| {
-                    let (lo, hi) = (self.graph.range_min[j], self.graph.range_max[j]);
-                    let (qa, qb) = (a.rotations[j], b.rotations[j]);
-                    match u {
-                        Some(u) => faded_range_bounds(j, lo, hi, qa, qb, u),
-                        None => range_bounds(j, lo, hi, qa, qb),
-                    }
-                })
-                .collect()
-        };
-        if faded {
-            (0..frames).map(|k| at(Some(k as f64 / last))).collect()
-        } else {
-            vec![at(None); frames]
-        }
+    /// Each joint's bounds ([`range_bounds`]): the corpus's range widened to A's and B's.
+    fn range_bounds(&self, a: &Pose, b: &Pose) -> JointBounds {
+        (0..a.rotations.len())
+            .map(|j| {
+                let (lo, hi) = (self.graph.range_min[j], self.graph.range_max[j]);
+                range_bounds(j, lo, hi, a.rotations[j], b.rotations[j])
+            })
+            .collect()
     }
 
     /// Clamps every frame's joints into their bounds.
     fn clamp_motion(&self, motion: &mut [Pose], bounds: &JointBounds) {
-        for (pose, frame_bounds) in motion.iter_mut().zip(bounds) {
-            for (j, &limits) in frame_bounds.iter().enumerate() {
+        for pose in motion {
+            for (j, &limits) in bounds.iter().enumerate() {
                 pose.rotations[j] = clamp_joint(j, pose.rotations[j], limits);
             }
         }
@@ -942,13 +871,9 @@ impl GraphTweener {
                         world[frame][leg.ankle].rotation,
                     );
                     let target = current.lerp(position, w);
-                    let foot = if self.options.hold_foot_rotation {
-                        slerp(current_rotation, align_to(rotation, current_rotation), w)
-                    } else {
-                        current_rotation
-                    };
+                    let foot = slerp(current_rotation, align_to(rotation, current_rotation), w);
                     if self.options.ik_within_range {
-                        let limit = |j: usize, q: DQuat| clamp_joint(j, q, bounds[frame][j]);
+                        let limit = |j: usize, q: DQuat| clamp_joint(j, q, bounds[j]);
                         solve_leg_within(
                             skeleton,
                             &mut motion[frame],

@@ -172,28 +172,6 @@ pub fn range_bounds(joint: usize, lo: DVec3, hi: DVec3, a: DQuat, b: DQuat) -> (
     ((lo + inset).min(va).min(vb), (hi - inset).max(va).max(vb))
 }
 
-/// The bounds of [`range_bounds`] at time `u` (0 at A, 1 at B) of the tween, where A's
-/// widening of the corpus's range fades linearly to nothing at B and B's grows from
-/// nothing at A: an unusual A is left and an unusual B reached without a jump (the
-/// straight log-map path from A to B stays inside), while the frames between return
-/// to the corpus's range as far as that allows.
-pub fn faded_range_bounds(
-    joint: usize,
-    lo: DVec3,
-    hi: DVec3,
-    a: DQuat,
-    b: DQuat,
-    u: f64,
-) -> (DVec3, DVec3) {
-    let inset = ((hi - lo) * 0.5).min(DVec3::splat(RANGE_INSET));
-    let (lo, hi) = (lo + inset, hi - inset);
-    let va = log_map(Model::searched_rotation(joint, a));
-    let vb = log_map(Model::searched_rotation(joint, b));
-    let below = (lo - va).max(DVec3::ZERO) * (1.0 - u) + (lo - vb).max(DVec3::ZERO) * u;
-    let above = (va - hi).max(DVec3::ZERO) * (1.0 - u) + (vb - hi).max(DVec3::ZERO) * u;
-    (lo - below, hi + above)
-}
-
 /// Joint `joint`'s rotation with its log map (the root's: its tilt's, the heading kept)
 /// clamped into `(lower, upper)`.
 pub fn clamp_joint(joint: usize, q: DQuat, (lower, upper): (DVec3, DVec3)) -> DQuat {
