@@ -14,7 +14,9 @@
 //! `start`, `gain` hermite's velocity gain, `ikr` 0/1 the foot IK within the joint
 //! ranges, `k` paths averaged, `temp` their weights' temperature, `inf` for uniform,
 //! `conf` the confident cost per step, `proot` / `ppelvis` / `pjoint` 0/1 the root's,
-//! the pelvis's and the other joints' cubic profile learned from the corpus),
+//! the pelvis's and the other joints' cubic profile learned from the corpus, `pupper`
+//! 0/1 each upper-body joint's, used in full up to `pfull` seconds and faded out by
+//! `pnone`),
 //! `:rootlerp` (the root on the straight line from
 //! A to B) or `:tau=S` (the root's context velocity decaying over S seconds).
 use choreo_eval::{evaluate, prepare_clip, Interpolation, Protocol};
@@ -112,6 +114,9 @@ fn methods(corpus: &[Clip], specs: &[String]) -> Vec<Box<dyn Inbetween>> {
                 "pjoint" => g.learned_joint_profile = v != 0.0,
                 "ppelvis" => g.learned_pelvis_profile = v != 0.0,
                 "pheading" => g.learned_heading_profile = v != 0.0,
+                "pupper" => g.learned_upper_body_profile = v != 0.0,
+                "pfull" => g.upper_body_profile_fade_s.0 = v,
+                "pnone" => g.upper_body_profile_fade_s.1 = v,
                 "gain" => t.velocity_gain = v,
                 "tau" => tau = Some(v),
                 _ => panic!("unknown setting {k}"),

@@ -63,7 +63,15 @@ fn bench_tween(c: &mut Criterion) {
         let motion_graph = MotionGraph::learn(&corpus, &GraphOptions::default()).unwrap();
         c.bench_function(
             &format!("root profile fit for 30 frames ({name})"),
-            |bench| bench.iter(|| CubicProfile::learn(&motion_graph, 31, FittedRotations::None)),
+            |bench| bench.iter(|| CubicProfile::learn(&motion_graph, 31, FittedRotations::NONE)),
+        );
+        let upper_body = FittedRotations {
+            upper_body: true,
+            ..FittedRotations::NONE
+        };
+        c.bench_function(
+            &format!("root and upper-body profile fit for 15 frames ({name})"),
+            |bench| bench.iter(|| CubicProfile::learn(&motion_graph, 16, upper_body)),
         );
         let mean = GraphTweener::new(motion_graph.clone(), GraphTweenOptions::mean_of_paths());
         let graph = GraphTweener::new(motion_graph, GraphTweenOptions::default());

@@ -111,6 +111,15 @@ pub struct GraphTweenOptions {
     /// (default false: cross-validation on the training takes rejected it,
     /// `docs/algorithms.md`).
     pub learned_joint_profile: bool,
+    /// Each joint above the legs (spine, neck, head, arms) takes its rotation's profile
+    /// from the corpus, left and right pooled ([`crate::profile::upper_body_joints`]);
+    /// the legs keep the fixed shape (the foot IK holds them). Used in full for
+    /// transitions up to `upper_body_profile_fade_s.0` seconds and faded to the fixed
+    /// shape by `.1` (default true, (0.5, 1.0): the cross-validation's gain shrinks with
+    /// the duration and is gone by 1 s, `docs/algorithms.md`; false is the
+    /// `motion-graph-cubic-joints` ablation).
+    pub learned_upper_body_profile: bool,
+    pub upper_body_profile_fade_s: (f64, f64),
     pub source: PathSource,
 }
 
@@ -137,6 +146,8 @@ impl Default for GraphTweenOptions {
             learned_pelvis_profile: false,
             learned_heading_profile: false,
             learned_joint_profile: false,
+            learned_upper_body_profile: true,
+            upper_body_profile_fade_s: (0.5, 1.0),
             source: PathSource::Graph,
         }
     }
@@ -192,6 +203,17 @@ pub struct GraphTween {
     pub averaged: Vec<AveragedPath>,
 }
 
+/// What a tween's search found ([`GraphTweener::search`]).
+struct Searched {
+    a: Pose,
+    prev: Pose,
+    frames: usize,
+    steps: usize,
+    path: GraphPath,
+    /// The paths of a mean and their weights (empty for one path).
+    averaged: Vec<(GraphPath, f64)>,
+}
+
 /// A motion graph prepared for tweening.
 pub struct GraphTweener {
     pub graph: MotionGraph,
@@ -239,20 +261,27 @@ impl GraphTweener {
     /// The cubic's profile for `steps` graph steps under `options`.
     fn profile(&self, steps: usize, options: &GraphTweenOptions) -> CubicProfile {
         let mut profile = CubicProfile::hermite(steps);
-        if !(options.learned_root_profile
-            || options.learned_pelvis_profile
-            || options.learned_heading_profile
-            || options.learned_joint_profile)
-        {
+        let upper_body_share = if options.learned_upper_body_profile {
+            let (full, none) = options.upper_body_profile_fade_s;
+            let duration = steps as f64 * self.graph.frame_time;
+            if duration <= full {
+                1.0
+            } else if duration >= none {
+                0.0
+            } else {
+                (none - duration) / (none - full)
+            }
+        } else {
+            0.0
+        };
+        let rotations = FittedRotations {
+            pelvis: options.learned_pelvis_profile || options.learned_heading_profile,
+            shared_joints: options.learned_joint_profile,
+            upper_body: upper_body_share > 0.0,
+        };
+        if !options.learned_root_profile && rotations == FittedRotations::NONE {
             return profile;
         }
-        let rotations = if options.learned_joint_profile {
-            FittedRotations::All
-        } else if options.learned_pelvis_profile || options.learned_heading_profile {
-            FittedRotations::Pelvis
-        } else {
-            FittedRotations::None
-        };
         let learned = {
             let mut cache = self.profiles.lock().unwrap_or_else(|e| e.into_inner());
             if cache.len() >= PROFILE_CACHE_ENTRIES {
@@ -275,6 +304,24 @@ impl GraphTweener {
         }
         if options.learned_joint_profile {
             profile.joint = learned.joint.clone();
+        }
+        if rotations.upper_body {
+            let fixed = &profile.joint;
+            profile.per_joint = learned
+                .per_joint
+                .iter()
+                .map(|own| {
+                    own.iter()
+                        .zip(fixed)
+                        .map(|(l, f)| {
+                            (
+                                f.0 + (l.0 - f.0) * upper_body_share,
+                                f.1 + (l.1 - f.1) * upper_body_share,
+                            )
+                        })
+                        .collect()
+                })
+                .collect();
         }
         profile
     }
@@ -317,12 +364,16 @@ impl GraphTweener {
     /// `step_limit` (radians, any joint between two frames A..=B): when the tween's
     /// largest step does (the path replays one of the corpus's own single-frame flips,
     /// or a held foot snaps), the velocity-aware cubic with the foot IK and without it
-    /// are tried, and the gentlest of the three (the least largest step) is returned.
+    /// are tried, and, where the upper body's profile is learned, the same three on the
+    /// fixed profile; the gentlest of them (the least largest step) is returned.
     /// The gentlest, not the first within the limit: the cubic with held feet can keep
     /// the body still and snap the legs to B in the last step, a hold the source never
     /// had, where the cubic alone moves evenly.
     pub fn tween_gentle(&self, request: &TweenRequest, step_limit: f64) -> Result<GraphTween> {
-        let tween = self.tween(request)?;
+        // Every candidate differs from the tween only in how its frames are made: one
+        // search serves them all.
+        let searched = self.search(request, &self.options)?;
+        let tween = self.reconstruct(request, &self.options, &searched);
         let step = largest_step(&tween.poses);
         if step <= step_limit || self.options.source != PathSource::Graph {
             return Ok(tween);
@@ -333,16 +384,36 @@ impl GraphTweener {
         } else {
             &[false]
         };
-        for &foot_ik in feet {
-            let fallback = GraphTweenOptions {
-                path_weight: 0.0,
-                foot_ik,
-                ..self.options.clone()
+        // The learned upper-body profile eases natural chords; a boundary's chord is far
+        // larger, so the fixed shape, which spreads it evenly, is tried too.
+        let profiles: &[bool] = if self.options.learned_upper_body_profile {
+            &[true, false]
+        } else {
+            &[false]
+        };
+        for &learned_upper_body_profile in profiles {
+            let weights: &[Option<f64>] = if learned_upper_body_profile {
+                &[Some(0.0)]
+            } else {
+                &[None, Some(0.0)]
             };
-            let other = self.tween_with(request, &fallback)?;
-            let step = largest_step(&other.poses);
-            if step < best.0 {
-                best = (step, other);
+            for &path_weight in weights {
+                for &foot_ik in feet {
+                    if path_weight.is_none() && foot_ik != self.options.foot_ik {
+                        continue;
+                    }
+                    let fallback = GraphTweenOptions {
+                        path_weight: path_weight.unwrap_or(self.options.path_weight),
+                        foot_ik,
+                        learned_upper_body_profile,
+                        ..self.options.clone()
+                    };
+                    let other = self.reconstruct(request, &fallback, &searched);
+                    let step = largest_step(&other.poses);
+                    if step < best.0 {
+                        best = (step, other);
+                    }
+                }
             }
         }
         Ok(best.1)
@@ -353,6 +424,13 @@ impl GraphTweener {
         request: &TweenRequest,
         options: &GraphTweenOptions,
     ) -> Result<GraphTween> {
+        let searched = self.search(request, options)?;
+        Ok(self.reconstruct(request, options, &searched))
+    }
+
+    /// The search half of a tween: A, the frame before it, the length, and the path
+    /// (or the paths of a mean).
+    fn search(&self, request: &TweenRequest, options: &GraphTweenOptions) -> Result<Searched> {
         self.check(request)?;
         let a = request
             .context
@@ -454,22 +532,52 @@ impl GraphTweener {
                 paths[chosen].clone()
             }
         };
+        Ok(Searched {
+            a,
+            prev,
+            frames,
+            steps,
+            path,
+            averaged,
+        })
+    }
+
+    /// The reconstruction half of a tween from what [`GraphTweener::search`] found:
+    /// the options that shape the frames (the path's weight, the profiles, the foot IK)
+    /// may differ from the search's.
+    fn reconstruct(
+        &self,
+        request: &TweenRequest,
+        options: &GraphTweenOptions,
+        searched: &Searched,
+    ) -> GraphTween {
+        let Searched {
+            a,
+            prev,
+            frames,
+            steps,
+            path,
+            averaged,
+        } = searched;
+        let (frames, steps) = (*frames, *steps);
+        let b = request.target;
+        let graph_time = self.graph.frame_time;
         let velocity_scale = graph_time / request.frame_time;
         let profile = self.profile(steps, options);
-        let base = velocity_cubic(&prev, &a, b, steps, velocity_scale, &profile);
+        let base = velocity_cubic(prev, a, b, steps, velocity_scale, &profile);
         let mut motion = if averaged.len() > 1 {
             let motions: Vec<Vec<Pose>> = averaged
                 .iter()
-                .map(|(p, _)| self.warp(self.play(&p.nodes, &a), &prev, &a, b, velocity_scale))
+                .map(|(p, _)| self.warp(self.play(&p.nodes, a), prev, a, b, velocity_scale))
                 .collect();
             let weights: Vec<f64> = averaged.iter().map(|(_, w)| *w).collect();
             mean_around(&base, &motions, &weights)
         } else {
             let motion = match options.source {
-                PathSource::Graph => self.play(&path.nodes, &a),
+                PathSource::Graph => self.play(&path.nodes, a),
                 PathSource::HeldStart => base.clone(),
             };
-            self.warp(motion, &prev, &a, b, velocity_scale)
+            self.warp(motion, prev, a, b, velocity_scale)
         };
         let duration = (frames + 1) as f64 * request.frame_time;
         let short = options.short_transition_s;
@@ -490,7 +598,7 @@ impl GraphTweener {
                 *q = slerp(*qb, align_to(*q, *qb), w);
             }
         }
-        let bounds = self.range_bounds(&a, b);
+        let bounds = self.range_bounds(a, b);
         self.clamp_motion(&mut motion, &bounds);
         if options.foot_ik {
             let positions: Vec<Vec<DVec3>> = motion
@@ -502,7 +610,7 @@ impl GraphTweener {
                 speed: self.graph.options.contact_speed,
             };
             let mut contacts: Vec<Vec<bool>> = match options.source {
-                PathSource::Graph if averaged.len() > 1 => self.mean_contacts(&averaged),
+                PathSource::Graph if averaged.len() > 1 => self.mean_contacts(averaged),
                 PathSource::Graph => path
                     .nodes
                     .iter()
@@ -540,12 +648,12 @@ impl GraphTweener {
                 borrowed: self.borrowed(&p.nodes),
             })
             .collect();
-        Ok(GraphTween {
+        GraphTween {
             poses,
-            path,
+            path: path.clone(),
             borrowed,
             averaged,
-        })
+        }
     }
 
     /// Per frame and leg, planted where the paths that have the foot planted there

@@ -15,7 +15,8 @@ use choreo_motion::{Clip, Pose};
 /// The names of the methods this crate makes, in the order reports list them: the
 /// motion-graph tween (the default) and its ablations (`-cubic-root`: the root on the
 /// `hermite` cubic's fixed time profile instead of the one learned from the corpus;
-/// `-no-ik`: the path without foot
+/// `-cubic-joints`: the joints above the legs on that fixed profile instead of their
+/// own learned ones; `-no-ik`: the path without foot
 /// IK; `-ik-only`: foot IK on the velocity-aware cubic, without the path;
 /// `-mean`: the mean of the K = 8 best distinct paths instead of the best (K = 1), at
 /// the weights cross-validation chose for it; `-sampled`:
@@ -23,9 +24,10 @@ use choreo_motion::{Clip, Pose};
 /// the velocity-aware Hermite curve with the per-joint search (`hermite`, formerly
 /// `motionmind`), and the seed's per-joint graphs read literally (`motionmind-literal`:
 /// the searched paths' offsets weighted 1, no context velocity).
-pub const METHOD_NAMES: [&str; 8] = [
+pub const METHOD_NAMES: [&str; 9] = [
     "motion-graph",
     "motion-graph-cubic-root",
+    "motion-graph-cubic-joints",
     "motion-graph-no-ik",
     "motion-graph-ik-only",
     "motion-graph-mean",
@@ -179,6 +181,13 @@ fn learn_named(name: &str, corpus: &[Clip], smoothing: bool) -> Result<Box<dyn I
             })?,
             None,
         ),
+        "motion-graph-cubic-joints" => (
+            graph(GraphTweenOptions {
+                learned_upper_body_profile: false,
+                ..defaults()
+            })?,
+            None,
+        ),
         "motion-graph-sampled" => (graph(defaults())?, Some(1998)),
         "hermite" => (
             Box::new(Tweener::new(
@@ -266,7 +275,7 @@ mod tests {
         // Jarring windows: A and B from different takes, a few frames apart.
         let (take, other) = (dance_clip(8, 200, 30.0), dance_clip(9, 200, 30.0));
         let mut fell_back = 0;
-        for (start, n) in [(10, 2), (40, 3), (70, 4), (100, 2), (130, 6), (160, 3)] {
+        for (start, n) in [(10, 2), (40, 3), (70, 4), (100, 6), (110, 3), (160, 3)] {
             let window = Window {
                 skeleton: &take.skeleton,
                 frame_time: take.frame_time,

@@ -8,29 +8,71 @@
 //! same length: the best estimate linear in the context's velocity and the chord, of
 //! what the corpus does between two frames that far apart. It has two numbers per step
 //! for each of the root's horizontal position, its height, the pelvis's tilt, its
-//! heading and the other joints (shared by all of them), so a small corpus sets it as
-//! well as a large one: it learns how long the corpus's velocity persists and how its
-//! motion eases into a target, not poses. The root's is the default's
-//! (`GraphTweenOptions::learned_root_profile`); the rotations' were cross-validated and
-//! not kept, and are fitted only when asked ([`FittedRotations`]).
+//! heading and the other joints (one shared by all of them, or one for each joint above
+//! the legs, left and right pooled), so a small corpus sets it as well as a large one:
+//! it learns how long the corpus's velocity persists and how its motion eases into a
+//! target, not poses. The root's and the upper body's are the default's
+//! (`GraphTweenOptions::learned_root_profile`, `learned_upper_body_profile`); the
+//! others were cross-validated and not kept. Rotations are fitted only when asked
+//! ([`FittedRotations`]).
 
 use crate::graph::MotionGraph;
+use choreo_motion::ik::Leg;
 use choreo_motion::quat::{align_to, log_map};
+use choreo_motion::Skeleton;
 use glam::DVec3;
 
 /// Which rotations [`CubicProfile::learn`] fits besides the root's position (the others
 /// keep the `hermite` profile).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum FittedRotations {
-    None,
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub struct FittedRotations {
     /// The pelvis's tilt and heading.
-    Pelvis,
-    /// The pelvis's and every other joint's.
-    All,
+    pub pelvis: bool,
+    /// One profile shared by every joint but the pelvis ([`CubicProfile::joint`]).
+    pub shared_joints: bool,
+    /// One for each joint above the legs ([`CubicProfile::per_joint`]).
+    pub upper_body: bool,
+}
+
+impl FittedRotations {
+    /// The root's position only.
+    pub const NONE: FittedRotations = FittedRotations {
+        pelvis: false,
+        shared_joints: false,
+        upper_body: false,
+    };
+}
+
+/// The joints of `skeleton` above the legs (not the pelvis, hips, knees, ankles or
+/// toes), each with the joint whose profile it pools with: its mirror (`l_` and `r_`
+/// names), or itself.
+pub fn upper_body_joints(skeleton: &Skeleton) -> Vec<(usize, usize)> {
+    let legs: Vec<usize> = Leg::main_legs(skeleton)
+        .iter()
+        .flat_map(|l| [l.hip, l.knee, l.ankle].into_iter().chain(l.toe))
+        .collect();
+    (1..skeleton.len())
+        .filter(|j| !legs.contains(j))
+        .map(|j| {
+            let name = &skeleton.joints()[j].name;
+            let mirror = name
+                .strip_prefix("l_")
+                .map(|rest| format!("r_{rest}"))
+                .or_else(|| name.strip_prefix("r_").map(|rest| format!("l_{rest}")))
+                .and_then(|other| skeleton.index_of(&other))
+                .filter(|o| !legs.contains(o));
+            (j, mirror.unwrap_or(j))
+        })
+        .collect()
 }
 
 /// At most this many windows are fitted (evenly spaced over the corpus).
 const MAX_WINDOWS: usize = 3000;
+
+/// The upper body's joints are fitted on at most this many (window, step) samples each
+/// (every so many of the windows): the fit's cost stays the same at any length and
+/// rate, and two numbers per step and joint need far fewer.
+const MAX_UPPER_BODY_SAMPLES: usize = 15_000;
 
 /// The ridge towards the `hermite` profile, a fraction of the normal equations' mean
 /// diagonal: it only decides where the corpus says nothing (a root that never moves).
@@ -41,8 +83,10 @@ const RIDGE: f64 = 1e-3;
 /// the joints' rotations, the root's horizontal position and its height.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CubicProfile {
-    /// Every joint's but the pelvis's.
+    /// Every joint's but the pelvis's (where `per_joint` has none).
     pub joint: Vec<(f64, f64)>,
+    /// Per joint index, that joint's own profile, or empty for `joint`'s.
+    pub per_joint: Vec<Vec<(f64, f64)>>,
     /// The pelvis's tilt (joint 0's rotation about A's own X and Z axes).
     pub pelvis: Vec<(f64, f64)>,
     /// The pelvis's turn about A's own Y axis (up, for an upright body: the heading).
@@ -71,7 +115,10 @@ impl CubicProfile {
                 chord.z * (u + tc) + velocity.z * tv,
             )
         } else {
-            let (v, c) = self.joint[k];
+            let (v, c) = match self.per_joint.get(joint) {
+                Some(own) if !own.is_empty() => own[k],
+                _ => self.joint[k],
+            };
             chord * (u + c) + velocity * v
         }
     }
@@ -109,6 +156,16 @@ impl Normal {
 
     /// The least-squares weights, pulled towards `prior` by a ridge of `ridge` times
     /// the mean diagonal (so a degenerate corpus gives the prior).
+    fn plus(&self, other: &Normal) -> Normal {
+        Normal {
+            vv: self.vv + other.vv,
+            vc: self.vc + other.vc,
+            cc: self.cc + other.cc,
+            rv: self.rv + other.rv,
+            rc: self.rc + other.rc,
+        }
+    }
+
     fn solve(&self, prior: (f64, f64), ridge: f64) -> (f64, f64) {
         let lambda = ridge * 0.5 * (self.vv + self.cc) + 1e-12;
         let (a11, a12, a22) = (self.vv + lambda, self.vc, self.cc + lambda);
@@ -138,6 +195,7 @@ impl CubicProfile {
             .collect();
         CubicProfile {
             joint: shape.clone(),
+            per_joint: Vec::new(),
             pelvis: shape.clone(),
             heading: shape.clone(),
             root_horizontal: shape.clone(),
@@ -163,6 +221,13 @@ impl CubicProfile {
         }
         let stride = starts.len().div_ceil(MAX_WINDOWS);
         let mut joints = vec![Normal::default(); steps + 1];
+        let joint_count = graph.skeleton.len();
+        let upper_body = if rotations.upper_body {
+            upper_body_joints(&graph.skeleton)
+        } else {
+            Vec::new()
+        };
+        let mut own = vec![vec![Normal::default(); steps + 1]; joint_count];
         let mut pelvis = vec![Normal::default(); steps + 1];
         let mut heading = vec![Normal::default(); steps + 1];
         let mut horizontal = vec![Normal::default(); steps + 1];
@@ -172,7 +237,10 @@ impl CubicProfile {
         // A joint whose context step is above the corpus's 99th percentile is a glitch
         // (CMU's single-frame flips) or a snap, and its square would rule the sums.
         let step_limit = graph.frame_change_p99 * m;
-        for &s in starts.iter().step_by(stride) {
+        let windows = starts.len().div_ceil(stride);
+        let upper_body_every = windows.div_ceil((MAX_UPPER_BODY_SAMPLES / steps).max(1));
+        for (window, &s) in starts.iter().step_by(stride).enumerate() {
+            let upper_body_sampled = window % upper_body_every == 0;
             let (prev, a, b) = (&poses[s - 1], &poses[s], &poses[s + steps]);
             let root_chord = b.root_position - a.root_position;
             let root_velocity = (a.root_position - prev.root_position) * m;
@@ -186,12 +254,12 @@ impl CubicProfile {
                     DVec3::Y * residual.y,
                 );
             }
-            let fitted = match rotations {
-                FittedRotations::None => 0,
-                FittedRotations::Pelvis => 1,
-                FittedRotations::All => a.rotations.len(),
-            };
-            for j in 0..fitted {
+            let fitted = (0..a.rotations.len()).filter(|&j| {
+                (j == 0 && rotations.pelvis)
+                    || (j > 0 && rotations.shared_joints)
+                    || (upper_body_sampled && upper_body.iter().any(|&(u, _)| u == j))
+            });
+            for j in fitted {
                 let qa = a.rotations[j];
                 let velocity = log_map(align_to(prev.rotations[j], qa).inverse() * qa) * m;
                 if velocity.length() > step_limit {
@@ -211,7 +279,12 @@ impl CubicProfile {
                             DVec3::Y * residual.y,
                         );
                     } else {
-                        joints[k].add(velocity, chord, residual);
+                        if rotations.shared_joints {
+                            joints[k].add(velocity, chord, residual);
+                        }
+                        if upper_body_sampled {
+                            own[j][k].add(velocity, chord, residual);
+                        }
                     }
                 }
             }
@@ -220,12 +293,31 @@ impl CubicProfile {
         for k in 1..steps {
             profile.root_horizontal[k] = horizontal[k].solve(hermite.root_horizontal[k], RIDGE);
             profile.root_height[k] = height[k].solve(hermite.root_height[k], RIDGE);
-            if rotations != FittedRotations::None {
+            if rotations.pelvis {
                 profile.pelvis[k] = pelvis[k].solve(hermite.pelvis[k], RIDGE);
                 profile.heading[k] = heading[k].solve(hermite.heading[k], RIDGE);
             }
-            if rotations == FittedRotations::All {
+            if rotations.shared_joints {
                 profile.joint[k] = joints[k].solve(hermite.joint[k], RIDGE);
+            }
+        }
+        if !upper_body.is_empty() {
+            profile.per_joint = vec![Vec::new(); joint_count];
+            for &(j, mirror) in &upper_body {
+                profile.per_joint[j] = (0..=steps)
+                    .map(|k| {
+                        if k == 0 || k == steps {
+                            hermite.joint[k]
+                        } else {
+                            let pooled = if mirror == j {
+                                own[j][k]
+                            } else {
+                                own[j][k].plus(&own[mirror][k])
+                            };
+                            pooled.solve(hermite.joint[k], RIDGE)
+                        }
+                    })
+                    .collect();
             }
         }
         profile
@@ -275,7 +367,7 @@ mod tests {
         let corpus: Vec<_> = (0..3).map(|v| dance_clip(v, 240, 30.0)).collect();
         let graph = MotionGraph::learn(&corpus, &GraphOptions::default()).unwrap();
         for steps in [6, 16, 31] {
-            let learned = CubicProfile::learn(&graph, steps, FittedRotations::None);
+            let learned = CubicProfile::learn(&graph, steps, FittedRotations::NONE);
             let hermite = CubicProfile::hermite(steps);
             let (fitted, fixed) = (
                 root_error(&graph, steps, &learned),
@@ -296,14 +388,109 @@ mod tests {
                 "the rotations are not fitted"
             );
             assert_eq!(learned.heading, hermite.heading);
-            let pelvis = CubicProfile::learn(&graph, steps, FittedRotations::Pelvis);
+            let pelvis = CubicProfile::learn(
+                &graph,
+                steps,
+                FittedRotations {
+                    pelvis: true,
+                    ..FittedRotations::NONE
+                },
+            );
             assert_eq!(pelvis.root_horizontal, learned.root_horizontal);
             assert_ne!(pelvis.pelvis, hermite.pelvis);
             assert_ne!(pelvis.heading, hermite.heading);
             assert_eq!(pelvis.joint, hermite.joint);
         }
-        let with_joints = CubicProfile::learn(&graph, 16, FittedRotations::All);
+        let all = FittedRotations {
+            pelvis: true,
+            shared_joints: true,
+            upper_body: false,
+        };
+        let with_joints = CubicProfile::learn(&graph, 16, all);
         assert_ne!(with_joints.joint, CubicProfile::hermite(16).joint);
+    }
+
+    /// The squared error, over every window of the graph's clips, of a profile's
+    /// prediction of joint `joint`'s rotation (in the log map around A).
+    fn rotation_error(
+        graph: &MotionGraph,
+        steps: usize,
+        profile: &CubicProfile,
+        joint: usize,
+    ) -> f64 {
+        let m = steps as f64;
+        let mut error = 0.0;
+        for clip in &graph.clips {
+            for s in clip.first + 1..clip.first + clip.frames - steps {
+                let p = &graph.poses;
+                let qa = p[s].rotations[joint];
+                let velocity = log_map(align_to(p[s - 1].rotations[joint], qa).inverse() * qa) * m;
+                let chord = log_map(qa.inverse() * align_to(p[s + steps].rotations[joint], qa));
+                for k in 1..steps {
+                    let u = k as f64 / m;
+                    let predicted = profile.rotation_tangent(joint, k, u, velocity, chord);
+                    let actual = log_map(qa.inverse() * align_to(p[s + k].rotations[joint], qa));
+                    error += (actual - predicted).length_squared();
+                }
+            }
+        }
+        error
+    }
+
+    #[test]
+    fn each_upper_body_joint_learns_its_own_profile_and_the_legs_keep_the_fixed_shape() {
+        let corpus: Vec<_> = (0..3).map(|v| dance_clip(v, 240, 30.0)).collect();
+        let graph = MotionGraph::learn(&corpus, &GraphOptions::default()).unwrap();
+        let skeleton = &graph.skeleton;
+        let index = |name: &str| skeleton.index_of(name).unwrap();
+        let upper = upper_body_joints(skeleton);
+        let fitted: Vec<usize> = upper.iter().map(|&(j, _)| j).collect();
+        for leg_joint in ["pelvis", "l_hip", "r_knee", "l_ankle", "r_toe"] {
+            assert!(!fitted.contains(&index(leg_joint)), "{leg_joint}");
+        }
+        assert!(upper.contains(&(index("l_elbow"), index("r_elbow"))));
+        assert!(upper.contains(&(index("head"), index("head"))));
+        let fit = FittedRotations {
+            upper_body: true,
+            ..FittedRotations::NONE
+        };
+        for steps in [6, 16] {
+            let learned = CubicProfile::learn(&graph, steps, fit);
+            let hermite = CubicProfile::hermite(steps);
+            assert!(learned.per_joint[index("l_knee")].is_empty());
+            assert!(learned.per_joint[0].is_empty());
+            assert_eq!(
+                learned.joint, hermite.joint,
+                "the shared profile is not fitted"
+            );
+            assert_eq!(
+                learned.per_joint[index("l_wrist")],
+                learned.per_joint[index("r_wrist")],
+                "left and right are pooled"
+            );
+            let mut better = 0;
+            for &j in &fitted {
+                let own = &learned.per_joint[j];
+                assert_eq!(
+                    (own[0], own[steps]),
+                    (hermite.joint[0], hermite.joint[steps])
+                );
+                let (with, without) = (
+                    rotation_error(&graph, steps, &learned, j),
+                    rotation_error(&graph, steps, &hermite, j),
+                );
+                assert!(
+                    with <= without * 1.05,
+                    "joint {j}, {steps} steps: {with} against {without}"
+                );
+                better += usize::from(with < 0.95 * without);
+            }
+            assert!(
+                better * 2 >= fitted.len(),
+                "{steps} steps: {better} of {}",
+                fitted.len()
+            );
+        }
     }
 
     #[test]
@@ -311,7 +498,15 @@ mod tests {
         let corpus = vec![dance_clip(0, 20, 30.0)];
         let graph = MotionGraph::learn(&corpus, &GraphOptions::default()).unwrap();
         assert_eq!(
-            CubicProfile::learn(&graph, 40, FittedRotations::All),
+            CubicProfile::learn(
+                &graph,
+                40,
+                FittedRotations {
+                    pelvis: true,
+                    shared_joints: true,
+                    upper_body: true,
+                }
+            ),
             CubicProfile::hermite(40)
         );
     }

@@ -8,7 +8,7 @@ use choreo_motion::inbetween::Inbetween;
 use choreo_motion::load::{load_clip, LoadOptions};
 use choreo_motion::quat::log_map;
 use choreo_motion::synthetic::dance_clip;
-use choreo_motion::{require_mocap, Clip};
+use choreo_motion::{largest_step, require_mocap, Clip};
 use choreo_tween::corpus::Tweening;
 use choreo_tween::graph::{GraphOptions, MotionGraph};
 use choreo_tween::{mean_around, GraphTweenOptions, GraphTweener, TweenRequest};
@@ -173,6 +173,92 @@ fn the_output_changes_when_the_corpus_does() {
         "{:?}",
         one.borrowed
     );
+}
+
+#[test]
+fn the_upper_body_profile_shapes_short_tweens_and_fades_out_by_one_second() {
+    let corpus: Vec<Clip> = (0..3).map(|v| dance_clip(v, 300, 30.0)).collect();
+    let graph = MotionGraph::learn(&corpus, &GraphOptions::default()).unwrap();
+    let with = GraphTweener::new(graph.clone(), GraphTweenOptions::default());
+    let without = GraphTweener::new(
+        graph,
+        GraphTweenOptions {
+            learned_upper_body_profile: false,
+            ..GraphTweenOptions::default()
+        },
+    );
+    let take = dance_clip(9, 120, 30.0);
+    let both = |frames: usize| {
+        let request = TweenRequest {
+            frames: Some(frames),
+            target: &take.poses[10 + frames],
+            ..thirty_frames_into(&take)
+        };
+        (
+            with.tween(&request).unwrap().poses,
+            without.tween(&request).unwrap().poses,
+        )
+    };
+    let largest_difference = |frames: usize| {
+        let (a, b) = both(frames);
+        a.iter()
+            .zip(&b)
+            .flat_map(|(p, q)| p.rotations.iter().zip(&q.rotations))
+            .map(|(x, y)| x.angle_between(*y))
+            .fold(0.0, f64::max)
+    };
+    // 9 frames: 0.33 s, the learned profile in full; 30 frames: 1.03 s, faded out.
+    assert!(largest_difference(9) > 1e-3, "the profile changed nothing");
+    assert!(largest_difference(20) > 1e-3, "0.7 s: partly faded");
+    let (a, b) = both(30);
+    assert!(a == b, "past 1 s the fixed shape");
+}
+
+#[test]
+fn smoothing_is_never_rougher_than_with_the_fixed_upper_body_profile() {
+    let corpus: Vec<Clip> = (0..3).map(|v| dance_clip(v, 300, 30.0)).collect();
+    let graph = MotionGraph::learn(&corpus, &GraphOptions::default()).unwrap();
+    let limit = graph.frame_change_p99;
+    let learned = GraphTweener::new(graph.clone(), GraphTweenOptions::default());
+    let fixed = GraphTweener::new(
+        graph,
+        GraphTweenOptions {
+            learned_upper_body_profile: false,
+            ..GraphTweenOptions::default()
+        },
+    );
+    // Jarring windows: A and B from different takes.
+    let (take, other) = (dance_clip(8, 200, 30.0), dance_clip(9, 200, 30.0));
+    let mut fixed_chosen = 0;
+    for (start, frames) in [
+        (10, 2),
+        (40, 3),
+        (70, 4),
+        (100, 6),
+        (110, 3),
+        (130, 8),
+        (160, 3),
+    ] {
+        let request = TweenRequest {
+            skeleton: &take.skeleton,
+            frame_time: take.frame_time,
+            context: &take.poses[start - 10..start],
+            target: &other.poses[start + 35],
+            frames: Some(frames),
+            sample_seed: None,
+        };
+        let gentle = learned.tween_gentle(&request, limit).unwrap().poses;
+        let with_fixed = fixed.tween_gentle(&request, limit).unwrap().poses;
+        let step = largest_step(&gentle);
+        assert!(
+            step <= largest_step(&with_fixed) + 1e-12,
+            "window at {start}: {step} against {} with the fixed profile",
+            largest_step(&with_fixed)
+        );
+        assert!(step <= largest_step(&learned.tween(&request).unwrap().poses) + 1e-12);
+        fixed_chosen += usize::from(gentle == with_fixed);
+    }
+    assert!(fixed_chosen > 0, "no window needed the fixed profile");
 }
 
 #[test]
