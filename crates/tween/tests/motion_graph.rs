@@ -175,18 +175,26 @@ fn the_output_changes_when_the_corpus_does() {
     );
 }
 
-#[test]
-fn the_upper_body_profile_shapes_short_tweens_and_fades_out_by_one_second() {
+/// Tweeners of one synthetic corpus with the upper body's profile learned (the default)
+/// and fixed, and the corpus's p99 of per-frame change.
+fn learned_and_fixed_upper_body() -> (GraphTweener, GraphTweener, f64) {
     let corpus: Vec<Clip> = (0..3).map(|v| dance_clip(v, 300, 30.0)).collect();
     let graph = MotionGraph::learn(&corpus, &GraphOptions::default()).unwrap();
-    let with = GraphTweener::new(graph.clone(), GraphTweenOptions::default());
-    let without = GraphTweener::new(
-        graph,
-        GraphTweenOptions {
-            learned_upper_body_profile: false,
-            ..GraphTweenOptions::default()
-        },
-    );
+    let limit = graph.frame_change_p99;
+    let fixed = GraphTweenOptions {
+        learned_upper_body_profile: false,
+        ..GraphTweenOptions::default()
+    };
+    (
+        GraphTweener::new(graph.clone(), GraphTweenOptions::default()),
+        GraphTweener::new(graph, fixed),
+        limit,
+    )
+}
+
+#[test]
+fn the_upper_body_profile_shapes_short_tweens_and_fades_out_by_one_second() {
+    let (with, without, _) = learned_and_fixed_upper_body();
     let take = dance_clip(9, 120, 30.0);
     let both = |frames: usize| {
         let request = TweenRequest {
@@ -216,17 +224,7 @@ fn the_upper_body_profile_shapes_short_tweens_and_fades_out_by_one_second() {
 
 #[test]
 fn smoothing_is_never_rougher_than_with_the_fixed_upper_body_profile() {
-    let corpus: Vec<Clip> = (0..3).map(|v| dance_clip(v, 300, 30.0)).collect();
-    let graph = MotionGraph::learn(&corpus, &GraphOptions::default()).unwrap();
-    let limit = graph.frame_change_p99;
-    let learned = GraphTweener::new(graph.clone(), GraphTweenOptions::default());
-    let fixed = GraphTweener::new(
-        graph,
-        GraphTweenOptions {
-            learned_upper_body_profile: false,
-            ..GraphTweenOptions::default()
-        },
-    );
+    let (learned, fixed, limit) = learned_and_fixed_upper_body();
     // Jarring windows: A and B from different takes.
     let (take, other) = (dance_clip(8, 200, 30.0), dance_clip(9, 200, 30.0));
     let mut fixed_chosen = 0;
