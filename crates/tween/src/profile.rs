@@ -154,8 +154,7 @@ impl Normal {
         self.rc += residual.dot(chord);
     }
 
-    /// The least-squares weights, pulled towards `prior` by a ridge of `ridge` times
-    /// the mean diagonal (so a degenerate corpus gives the prior).
+    /// The sums of two sets of samples.
     fn plus(&self, other: &Normal) -> Normal {
         Normal {
             vv: self.vv + other.vv,
@@ -166,6 +165,8 @@ impl Normal {
         }
     }
 
+    /// The least-squares weights, pulled towards `prior` by a ridge of `ridge` times
+    /// the mean diagonal (so a degenerate corpus gives the prior).
     fn solve(&self, prior: (f64, f64), ridge: f64) -> (f64, f64) {
         let lambda = ridge * 0.5 * (self.vv + self.cc) + 1e-12;
         let (a11, a12, a22) = (self.vv + lambda, self.vc, self.cc + lambda);
@@ -282,7 +283,7 @@ impl CubicProfile {
                         if rotations.shared_joints {
                             joints[k].add(velocity, chord, residual);
                         }
-                        if upper_body_sampled {
+                        if rotations.upper_body && upper_body_sampled {
                             own[j][k].add(velocity, chord, residual);
                         }
                     }
