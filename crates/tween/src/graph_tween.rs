@@ -357,7 +357,8 @@ impl GraphTweener {
 
     /// Tweens from the context's last frame A to the target B.
     pub fn tween(&self, request: &TweenRequest) -> Result<GraphTween> {
-        self.tween_with(request, &self.options)
+        let searched = self.search(request, &self.options)?;
+        Ok(self.reconstruct(request, &self.options, &searched))
     }
 
     /// As [`GraphTweener::tween`], for smoothing, where no step may exceed
@@ -384,48 +385,31 @@ impl GraphTweener {
         } else {
             &[false]
         };
-        // The learned upper-body profile eases natural chords; a boundary's chord is far
-        // larger, so the fixed shape, which spreads it evenly, is tried too.
-        let profiles: &[bool] = if self.options.learned_upper_body_profile {
-            &[true, false]
-        } else {
-            &[false]
-        };
-        for &learned_upper_body_profile in profiles {
-            let weights: &[Option<f64>] = if learned_upper_body_profile {
-                &[Some(0.0)]
-            } else {
-                &[None, Some(0.0)]
+        // The cubic (the path's weight 0) with and without the IK; and where the upper
+        // body's profile is learned, the tween and the same two on the fixed profile: the
+        // learned profile eases natural chords, a boundary's chord is far larger, and the
+        // fixed shape spreads it evenly.
+        let learned = self.options.learned_upper_body_profile;
+        let mut candidates: Vec<(f64, bool, bool)> =
+            feet.iter().map(|&ik| (0.0, ik, learned)).collect();
+        if learned {
+            candidates.push((self.options.path_weight, self.options.foot_ik, false));
+            candidates.extend(feet.iter().map(|&ik| (0.0, ik, false)));
+        }
+        for (path_weight, foot_ik, learned_upper_body_profile) in candidates {
+            let fallback = GraphTweenOptions {
+                path_weight,
+                foot_ik,
+                learned_upper_body_profile,
+                ..self.options.clone()
             };
-            for &path_weight in weights {
-                for &foot_ik in feet {
-                    if path_weight.is_none() && foot_ik != self.options.foot_ik {
-                        continue;
-                    }
-                    let fallback = GraphTweenOptions {
-                        path_weight: path_weight.unwrap_or(self.options.path_weight),
-                        foot_ik,
-                        learned_upper_body_profile,
-                        ..self.options.clone()
-                    };
-                    let other = self.reconstruct(request, &fallback, &searched);
-                    let step = largest_step(&other.poses);
-                    if step < best.0 {
-                        best = (step, other);
-                    }
-                }
+            let other = self.reconstruct(request, &fallback, &searched);
+            let step = largest_step(&other.poses);
+            if step < best.0 {
+                best = (step, other);
             }
         }
         Ok(best.1)
-    }
-
-    fn tween_with(
-        &self,
-        request: &TweenRequest,
-        options: &GraphTweenOptions,
-    ) -> Result<GraphTween> {
-        let searched = self.search(request, options)?;
-        Ok(self.reconstruct(request, options, &searched))
     }
 
     /// The search half of a tween: A, the frame before it, the length, and the path
