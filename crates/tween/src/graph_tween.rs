@@ -12,11 +12,11 @@ use crate::graph::{
     distances_to, features_of, FeatureJoints, MotionGraph, FEATURE_DIMS, POSE_DIMS,
 };
 use crate::graph_search::{distinct_paths, ExactLengthSearch, GraphPath, ReverseEdges};
-use crate::model::{clamp_joint, range_bounds, split_heading};
+use crate::model::{clamp_joint, range_bounds, receding_range_bounds, split_heading};
 use crate::profile::{CubicProfile, FittedRotations};
 use crate::tween::TweenRequest;
 use choreo_motion::ik::{planted_feet, solve_leg, solve_leg_within, ContactThresholds, Leg};
-use choreo_motion::quat::{align_to, exp_map, log_map, slerp};
+use choreo_motion::quat::{align_to, angle_between, exp_map, log_map, slerp};
 use choreo_motion::{forward_kinematics, largest_step, Pose};
 use glam::{DQuat, DVec3};
 use rand::{Rng, SeedableRng};
@@ -37,8 +37,8 @@ pub enum PathSource {
 /// Learned cubic profiles a tweener keeps at most (one per transition length asked).
 const PROFILE_CACHE_ENTRIES: usize = 256;
 
-/// Per joint: the lower and upper log-map bounds it is clamped into.
-type JointBounds = Vec<(DVec3, DVec3)>;
+/// Per frame and joint: the lower and upper log-map bounds it is clamped into.
+type JointBounds = Vec<Vec<(DVec3, DVec3)>>;
 
 /// Parameters of the motion-graph tween. Defaults are discussed in `docs/algorithms.md`.
 #[derive(Debug, Clone)]
@@ -120,6 +120,13 @@ pub struct GraphTweenOptions {
     /// `motion-graph-cubic-joints` ablation).
     pub learned_upper_body_profile: bool,
     pub upper_body_profile_fade_s: (f64, f64),
+    /// The clamp into the corpus's joint ranges lets a joint outside them at A or B
+    /// leave A, or reach B, no faster than the corpus's median per-frame change of a
+    /// joint, and keeps it inside everywhere else; an excess A and B share (a held
+    /// unusual pose) is kept throughout ([`receding_range_bounds`]). Default true; false
+    /// widens the range to A's and B's values on every frame (the
+    /// `motion-graph-wide-range` ablation, the default before).
+    pub receding_range: bool,
     pub source: PathSource,
 }
 
@@ -148,6 +155,7 @@ impl Default for GraphTweenOptions {
             learned_joint_profile: false,
             learned_upper_body_profile: true,
             upper_body_profile_fade_s: (0.5, 1.0),
+            receding_range: true,
             source: PathSource::Graph,
         }
     }
@@ -225,6 +233,9 @@ pub struct GraphTweener {
     /// Per leg: the corpus's floor level of its ankle and of its toe (the 5th
     /// percentile of the joint's height over every corpus frame).
     floors: Vec<(f64, Option<f64>)>,
+    /// The median per-frame change of a joint's local rotation over the corpus's
+    /// natural successors (radians a graph step; all joints but the root pooled).
+    frame_change_median: f64,
     /// Learned cubic profiles by transition length in graph steps and the rotations
     /// fitted, each fitted on first use.
     profiles: Mutex<HashMap<(usize, FittedRotations), Arc<CubicProfile>>>,
@@ -246,6 +257,7 @@ impl GraphTweener {
         let joints = FeatureJoints::of(&graph.skeleton);
         let legs = Leg::main_legs(&graph.skeleton);
         let floors = corpus_floors(&graph, &legs);
+        let frame_change_median = median_frame_change(&graph);
         GraphTweener {
             graph,
             options,
@@ -254,6 +266,7 @@ impl GraphTweener {
             joints,
             legs,
             floors,
+            frame_change_median,
             profiles: Mutex::new(HashMap::new()),
         }
     }
@@ -582,7 +595,7 @@ impl GraphTweener {
                 *q = slerp(*qb, align_to(*q, *qb), w);
             }
         }
-        let bounds = self.range_bounds(a, b);
+        let bounds = self.range_bounds(a, b, motion.len(), options.receding_range);
         self.clamp_motion(&mut motion, &bounds);
         if options.foot_ik {
             let positions: Vec<Vec<DVec3>> = motion
@@ -840,20 +853,31 @@ impl GraphTweener {
         motion
     }
 
-    /// Each joint's bounds ([`range_bounds`]): the corpus's range widened to A's and B's.
-    fn range_bounds(&self, a: &Pose, b: &Pose) -> JointBounds {
-        (0..a.rotations.len())
-            .map(|j| {
-                let (lo, hi) = (self.graph.range_min[j], self.graph.range_max[j]);
-                range_bounds(j, lo, hi, a.rotations[j], b.rotations[j])
+    /// Each frame's and joint's bounds for `frames` frames from A to B.
+    fn range_bounds(&self, a: &Pose, b: &Pose, frames: usize, receding: bool) -> JointBounds {
+        let last = frames.saturating_sub(1);
+        (0..frames)
+            .map(|k| {
+                (0..a.rotations.len())
+                    .map(|j| {
+                        let range = (self.graph.range_min[j], self.graph.range_max[j]);
+                        let ends = (a.rotations[j], b.rotations[j]);
+                        if receding {
+                            let rate = self.frame_change_median;
+                            receding_range_bounds(j, range, ends, (k, last), rate)
+                        } else {
+                            range_bounds(j, range.0, range.1, ends.0, ends.1)
+                        }
+                    })
+                    .collect()
             })
             .collect()
     }
 
     /// Clamps every frame's joints into their bounds.
     fn clamp_motion(&self, motion: &mut [Pose], bounds: &JointBounds) {
-        for pose in motion {
-            for (j, &limits) in bounds.iter().enumerate() {
+        for (pose, frame_bounds) in motion.iter_mut().zip(bounds) {
+            for (j, &limits) in frame_bounds.iter().enumerate() {
                 pose.rotations[j] = clamp_joint(j, pose.rotations[j], limits);
             }
         }
@@ -965,7 +989,7 @@ impl GraphTweener {
                     let target = current.lerp(position, w);
                     let foot = slerp(current_rotation, align_to(rotation, current_rotation), w);
                     if self.options.ik_within_range {
-                        let limit = |j: usize, q: DQuat| clamp_joint(j, q, bounds[j]);
+                        let limit = |j: usize, q: DQuat| clamp_joint(j, q, bounds[frame][j]);
                         solve_leg_within(
                             skeleton,
                             &mut motion[frame],
@@ -1005,6 +1029,27 @@ impl GraphTweener {
         }
         runs
     }
+}
+
+/// The median angle between a joint's local rotations in successive corpus frames,
+/// pooled over every joint but the root and every natural successor (0 for a corpus
+/// that never moves).
+fn median_frame_change(graph: &MotionGraph) -> f64 {
+    let mut changes: Vec<f64> = (0..graph.nodes())
+        .filter_map(|i| graph.successor(i).map(|s| (i, s)))
+        .flat_map(|(i, s)| {
+            let (from, to) = (&graph.poses[i].rotations, &graph.poses[s].rotations);
+            from.iter()
+                .zip(to)
+                .skip(1)
+                .map(|(a, b)| angle_between(*a, *b))
+        })
+        .collect();
+    if changes.is_empty() {
+        return 0.0;
+    }
+    let middle = changes.len() / 2;
+    *changes.select_nth_unstable_by(middle, f64::total_cmp).1
 }
 
 /// Per leg, the 5th percentile of its ankle's and its toe's height over the corpus.

@@ -16,7 +16,9 @@ use choreo_motion::{Clip, Pose};
 /// motion-graph tween (the default) and its ablations (`-cubic-root`: the root on the
 /// `hermite` cubic's fixed time profile instead of the one learned from the corpus;
 /// `-cubic-joints`: the joints above the legs on that fixed profile instead of their
-/// own learned ones; `-no-ik`: the path without foot
+/// own learned ones; `-wide-range`: the clamp into the corpus's joint ranges widened to
+/// A's and B's values on every frame instead of receding from them; `-no-ik`: the path
+/// without foot
 /// IK; `-ik-only`: foot IK on the velocity-aware cubic, without the path;
 /// `-mean`: the mean of the K = 8 best distinct paths instead of the best (K = 1), at
 /// the weights cross-validation chose for it; `-sampled`:
@@ -24,10 +26,11 @@ use choreo_motion::{Clip, Pose};
 /// the velocity-aware Hermite curve with the per-joint search (`hermite`, formerly
 /// `motionmind`), and the seed's per-joint graphs read literally (`motionmind-literal`:
 /// the searched paths' offsets weighted 1, no context velocity).
-pub const METHOD_NAMES: [&str; 9] = [
+pub const METHOD_NAMES: [&str; 10] = [
     "motion-graph",
     "motion-graph-cubic-root",
     "motion-graph-cubic-joints",
+    "motion-graph-wide-range",
     "motion-graph-no-ik",
     "motion-graph-ik-only",
     "motion-graph-mean",
@@ -184,6 +187,13 @@ fn learn_named(name: &str, corpus: &[Clip], smoothing: bool) -> Result<Box<dyn I
         "motion-graph-cubic-joints" => (
             graph(GraphTweenOptions {
                 learned_upper_body_profile: false,
+                ..defaults()
+            })?,
+            None,
+        ),
+        "motion-graph-wide-range" => (
+            graph(GraphTweenOptions {
+                receding_range: false,
                 ..defaults()
             })?,
             None,

@@ -172,6 +172,35 @@ pub fn range_bounds(joint: usize, lo: DVec3, hi: DVec3, a: DQuat, b: DQuat) -> (
     ((lo + inset).min(va).min(vb), (hi - inset).max(va).max(vb))
 }
 
+/// The bounds of [`range_bounds`] for frame `k` of a tween of `last` steps (A at 0, B at
+/// `last`), where the part of A's excess over the corpus's range that B does not share
+/// recedes by `rate` radians a step, and B's own part grows at that rate only in the
+/// steps before B: the joint leaves an unusual A and reaches an unusual B no faster than
+/// `rate` allows, and is inside the corpus's range everywhere else. An excess both ends
+/// share (a held unusual pose) is kept throughout.
+pub fn receding_range_bounds(
+    joint: usize,
+    (lo, hi): (DVec3, DVec3),
+    (a, b): (DQuat, DQuat),
+    (k, last): (usize, usize),
+    rate: f64,
+) -> (DVec3, DVec3) {
+    let inset = ((hi - lo) * 0.5).min(DVec3::splat(RANGE_INSET));
+    let (lo, hi) = (lo + inset, hi - inset);
+    let va = log_map(Model::searched_rotation(joint, a));
+    let vb = log_map(Model::searched_rotation(joint, b));
+    let from_a = k as f64 * rate;
+    let to_b = last.saturating_sub(k) as f64 * rate;
+    let allowed = |ea: DVec3, eb: DVec3| {
+        let (ea, eb) = (ea.max(DVec3::ZERO), eb.max(DVec3::ZERO));
+        ea.min(eb)
+            .max(ea - DVec3::splat(from_a))
+            .max(eb - DVec3::splat(to_b))
+            .max(DVec3::ZERO)
+    };
+    (lo - allowed(lo - va, lo - vb), hi + allowed(va - hi, vb - hi))
+}
+
 /// Joint `joint`'s rotation with its log map (the root's: its tilt's, the heading kept)
 /// clamped into `(lower, upper)`.
 pub fn clamp_joint(joint: usize, q: DQuat, (lower, upper): (DVec3, DVec3)) -> DQuat {
@@ -339,4 +368,39 @@ pub(crate) fn read_versioned_json<T: serde::de::DeserializeOwned>(
             }
         }
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_range_widening_recedes_at_the_rate_and_a_shared_excess_is_kept() {
+        let (lo, hi) = (DVec3::splat(-1.0), DVec3::splat(1.0));
+        let inside = DQuat::IDENTITY;
+        // A bends joint 1 by 1.3 rad about X, 0.3 beyond the range; B is inside.
+        let bent = exp_map(DVec3::new(1.3, 0.0, 0.0));
+        let rate = 0.1;
+        let upper_x = |a: DQuat, b: DQuat, k: usize| {
+            receding_range_bounds(1, (lo, hi), (a, b), (k, 10), rate).1.x
+        };
+        assert!((upper_x(bent, inside, 0) - 1.3).abs() < 1e-9, "A itself is allowed");
+        assert!((upper_x(bent, inside, 1) - 1.2).abs() < 1e-9, "0.1 a step back in");
+        assert!((upper_x(bent, inside, 4) - (1.0 - RANGE_INSET)).abs() < 1e-12);
+        assert!((upper_x(bent, inside, 9) - (1.0 - RANGE_INSET)).abs() < 1e-12);
+        // Reaching an unusual B: inside until 3 steps before it, then out by 0.1 a step.
+        assert!((upper_x(inside, bent, 6) - (1.0 - RANGE_INSET)).abs() < 1e-12);
+        assert!((upper_x(inside, bent, 8) - 1.1).abs() < 1e-9);
+        assert!((upper_x(inside, bent, 10) - 1.3).abs() < 1e-9, "B itself is allowed");
+        // A held unusual pose (A and B both beyond) keeps the smaller excess throughout.
+        let further = exp_map(DVec3::new(1.5, 0.0, 0.0));
+        assert!((upper_x(bent, further, 5) - 1.3).abs() < 1e-9);
+        // The other side and components stay the corpus's range, inset.
+        let (lower, upper) = receding_range_bounds(1, (lo, hi), (bent, inside), (5, 10), rate);
+        assert_eq!(lower, lo + DVec3::splat(RANGE_INSET));
+        assert_eq!(upper.y, 1.0 - RANGE_INSET);
+        // With no rate (a corpus that never moves) it is the constant widening.
+        let constant = range_bounds(1, lo, hi, bent, inside);
+        assert_eq!(receding_range_bounds(1, (lo, hi), (bent, inside), (5, 10), 0.0), constant);
+    }
 }

@@ -1,6 +1,7 @@
 //! The motion-graph tween on real motion: never behind interpolation on L2Q, L2P and
 //! NPSS on the public CMU split of `docs/evaluation.md` at n = 5, 15 and 30, skating at
-//! most 1.2 times the real motion's; A and B kept exactly, reversed movement and a 5 Hz
+//! most 1.2 times the real motion's, joint-range violations and end jumps no higher than
+//! the real motion's; A and B kept exactly, reversed movement and a 5 Hz
 //! corpus always tween, and the output depends on the corpus.
 
 use choreo_eval::{evaluate, prepare_clip, Interpolation, Protocol};
@@ -29,7 +30,7 @@ fn takes(dir: &std::path::Path, numbers: std::ops::RangeInclusive<u32>, fps: f64
 }
 
 #[test]
-fn beats_interpolation_on_the_cmu_split_and_skates_like_real_motion() {
+fn beats_interpolation_on_the_cmu_split_and_is_as_plausible_as_real_motion() {
     let dir = require_mocap!();
     let corpus = takes(&dir, 2..=10, 120.0);
     let test = takes(&dir, 11..=14, 120.0);
@@ -68,6 +69,18 @@ fn beats_interpolation_on_the_cmu_split_and_skates_like_real_motion() {
             "n = {n}: foot skate {:?} vs truth {:?}",
             ours.foot_skate,
             truth.foot_skate
+        );
+        assert!(
+            ours.range_violations.unwrap() <= truth.range_violations.unwrap(),
+            "n = {n}: range violations {:?} vs truth {:?}",
+            ours.range_violations,
+            truth.range_violations
+        );
+        assert!(
+            ours.end_jump_ratio.unwrap() <= truth.end_jump_ratio.unwrap(),
+            "n = {n}: end jump {:?} vs truth {:?}",
+            ours.end_jump_ratio,
+            truth.end_jump_ratio
         );
     }
 }
