@@ -3,7 +3,8 @@
 //! the evaluation (learned from every style but "normal", tweening "normal" takes), by
 //! the `hermite` method, the motion graph (`motion-graph`) and its mean of the 8 best
 //! paths (`motion-graph-mean`, an ablation), and the fit of the cubic's root profile
-//! that the first tween of each length makes; learning the 14 CMU takes (both models)
+//! that the first tween of each length makes; preparing a motion graph for tweening
+//! (`GraphTweener::new`: reverse edges, floors, the median per-frame change); learning the 14 CMU takes (both models)
 //! and the motion graph of all 174 Bandai Namco clips.
 
 use choreo_motion::synthetic::dance_clip;
@@ -13,7 +14,7 @@ use choreo_tween::learn::{learn, LearnOptions};
 use choreo_tween::profile::{CubicProfile, FittedRotations};
 use choreo_tween::{GraphTweenOptions, GraphTweener};
 use choreo_tween::{TweenOptions, TweenRequest, Tweener};
-use criterion::{criterion_group, criterion_main, Criterion};
+use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
 
 fn cmu() -> Option<Vec<Clip>> {
     let dir = choreo_motion::mocap::mocap_dir()?;
@@ -73,6 +74,13 @@ fn bench_tween(c: &mut Criterion) {
             &format!("root and upper-body profile fit for 15 frames ({name})"),
             |bench| bench.iter(|| CubicProfile::learn(&motion_graph, 16, upper_body)),
         );
+        c.bench_function(&format!("motion-graph tweener setup ({name})"), |bench| {
+            bench.iter_batched(
+                || motion_graph.clone(),
+                |graph| GraphTweener::new(graph, GraphTweenOptions::default()),
+                BatchSize::LargeInput,
+            )
+        });
         let mean = GraphTweener::new(motion_graph.clone(), GraphTweenOptions::mean_of_paths());
         let graph = GraphTweener::new(motion_graph, GraphTweenOptions::default());
         let (x, y) = (&tested[0], &tested[tested.len() - 1]);

@@ -673,12 +673,9 @@ impl GraphTweener {
             .collect()
     }
 
-    /// The free length: among lengths around the corpus's typical time between poses
-    /// as far apart as A and B, the one whose best path costs least.
+    /// The free length: among durations of 0.3, 0.5, 0.7, 1, 1.4 and 2 s, the one whose
+    /// best path costs least (in frames strictly between A and B at `frame_time`).
     fn choose_frames(&self, starts: &[(usize, f64)], end_costs: &[f64], frame_time: f64) -> usize {
-        let best_start = starts.iter().map(|s| s.1).fold(f64::INFINITY, f64::min);
-        let best_end = end_costs.iter().copied().fold(f64::INFINITY, f64::min);
-        let _ = (best_start, best_end);
         let graph_time = self.graph.frame_time;
         let mut best = (f64::INFINITY, 1usize);
         for seconds in [0.3, 0.5, 0.7, 1.0, 1.4, 2.0] {
@@ -1031,11 +1028,19 @@ impl GraphTweener {
     }
 }
 
+/// Per-frame changes [`median_frame_change`] reads at most (about 4 700 frames of 21
+/// joints), so that preparing a large corpus's graph stays cheap.
+const MEDIAN_CHANGE_SAMPLES: usize = 100_000;
+
 /// The median angle between a joint's local rotations in successive corpus frames,
-/// pooled over every joint but the root and every natural successor (0 for a corpus
+/// pooled over every joint but the root and the natural successors of every k-th frame
+/// (k the smallest that reads at most [`MEDIAN_CHANGE_SAMPLES`] changes; 0 for a corpus
 /// that never moves).
 fn median_frame_change(graph: &MotionGraph) -> f64 {
+    let joints = graph.skeleton.len().saturating_sub(1).max(1);
+    let stride = (graph.nodes() * joints).div_ceil(MEDIAN_CHANGE_SAMPLES).max(1);
     let mut changes: Vec<f64> = (0..graph.nodes())
+        .step_by(stride)
         .filter_map(|i| graph.successor(i).map(|s| (i, s)))
         .flat_map(|(i, s)| {
             let (from, to) = (&graph.poses[i].rotations, &graph.poses[s].rotations);
