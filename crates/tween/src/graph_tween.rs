@@ -1028,7 +1028,7 @@ impl GraphTweener {
     }
 }
 
-/// Per-frame changes [`median_frame_change`] reads at most (about 4 700 frames of 21
+/// Per-frame changes [`median_frame_change`] reads at most (about 4 760 frames of 21
 /// joints), so that preparing a large corpus's graph stays cheap.
 const MEDIAN_CHANGE_SAMPLES: usize = 100_000;
 
