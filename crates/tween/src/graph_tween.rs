@@ -1038,7 +1038,9 @@ const MEDIAN_CHANGE_SAMPLES: usize = 100_000;
 /// that never moves).
 fn median_frame_change(graph: &MotionGraph) -> f64 {
     let joints = graph.skeleton.len().saturating_sub(1).max(1);
-    let stride = (graph.nodes() * joints).div_ceil(MEDIAN_CHANGE_SAMPLES).max(1);
+    let stride = (graph.nodes() * joints)
+        .div_ceil(MEDIAN_CHANGE_SAMPLES)
+        .max(1);
     let mut changes: Vec<f64> = (0..graph.nodes())
         .step_by(stride)
         .filter_map(|i| graph.successor(i).map(|s| (i, s)))

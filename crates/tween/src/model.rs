@@ -198,7 +198,10 @@ pub fn receding_range_bounds(
             .max(eb - DVec3::splat(to_b))
             .max(DVec3::ZERO)
     };
-    (lo - allowed(lo - va, lo - vb), hi + allowed(va - hi, vb - hi))
+    (
+        lo - allowed(lo - va, lo - vb),
+        hi + allowed(va - hi, vb - hi),
+    )
 }
 
 /// Joint `joint`'s rotation with its log map (the root's: its tilt's, the heading kept)
@@ -382,16 +385,27 @@ mod tests {
         let bent = exp_map(DVec3::new(1.3, 0.0, 0.0));
         let rate = 0.1;
         let upper_x = |a: DQuat, b: DQuat, k: usize| {
-            receding_range_bounds(1, (lo, hi), (a, b), (k, 10), rate).1.x
+            receding_range_bounds(1, (lo, hi), (a, b), (k, 10), rate)
+                .1
+                .x
         };
-        assert!((upper_x(bent, inside, 0) - 1.3).abs() < 1e-9, "A itself is allowed");
-        assert!((upper_x(bent, inside, 1) - 1.2).abs() < 1e-9, "0.1 a step back in");
+        assert!(
+            (upper_x(bent, inside, 0) - 1.3).abs() < 1e-9,
+            "A itself is allowed"
+        );
+        assert!(
+            (upper_x(bent, inside, 1) - 1.2).abs() < 1e-9,
+            "0.1 a step back in"
+        );
         assert!((upper_x(bent, inside, 4) - (1.0 - RANGE_INSET)).abs() < 1e-12);
         assert!((upper_x(bent, inside, 9) - (1.0 - RANGE_INSET)).abs() < 1e-12);
         // Reaching an unusual B: inside until 3 steps before it, then out by 0.1 a step.
         assert!((upper_x(inside, bent, 6) - (1.0 - RANGE_INSET)).abs() < 1e-12);
         assert!((upper_x(inside, bent, 8) - 1.1).abs() < 1e-9);
-        assert!((upper_x(inside, bent, 10) - 1.3).abs() < 1e-9, "B itself is allowed");
+        assert!(
+            (upper_x(inside, bent, 10) - 1.3).abs() < 1e-9,
+            "B itself is allowed"
+        );
         // A held unusual pose (A and B both beyond) keeps the smaller excess throughout.
         let further = exp_map(DVec3::new(1.5, 0.0, 0.0));
         assert!((upper_x(bent, further, 5) - 1.3).abs() < 1e-9);
@@ -401,6 +415,9 @@ mod tests {
         assert_eq!(upper.y, 1.0 - RANGE_INSET);
         // With no rate (a corpus that never moves) it is the constant widening.
         let constant = range_bounds(1, lo, hi, bent, inside);
-        assert_eq!(receding_range_bounds(1, (lo, hi), (bent, inside), (5, 10), 0.0), constant);
+        assert_eq!(
+            receding_range_bounds(1, (lo, hi), (bent, inside), (5, 10), 0.0),
+            constant
+        );
     }
 }
