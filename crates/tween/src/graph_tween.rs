@@ -122,8 +122,9 @@ pub struct GraphTweenOptions {
     pub upper_body_profile_fade_s: (f64, f64),
     /// The clamp into the corpus's joint ranges lets a joint outside them at A or B
     /// leave A, or reach B, no faster than the corpus's median per-frame change of a
-    /// joint, and keeps it inside everywhere else; an excess A and B share (a held
-    /// unusual pose) is kept throughout ([`receding_range_bounds`]). Default true; false
+    /// joint, and keeps it inside everywhere else; where A and B are both beyond the
+    /// same bound (a held unusual pose) the bound moves linearly from A's excess to B's
+    /// ([`receding_range_bounds`]). Default true; false
     /// widens the range to A's and B's values on every frame (the
     /// `motion-graph-wide-range` ablation, the default before).
     pub receding_range: bool,

@@ -173,11 +173,11 @@ pub fn range_bounds(joint: usize, lo: DVec3, hi: DVec3, a: DQuat, b: DQuat) -> (
 }
 
 /// The bounds of [`range_bounds`] for frame `k` of a tween of `last` steps (A at 0, B at
-/// `last`), where the part of A's excess over the corpus's range that B does not share
-/// recedes by `rate` radians a step, and B's own part grows at that rate only in the
-/// steps before B: the joint leaves an unusual A and reaches an unusual B no faster than
-/// `rate` allows, and is inside the corpus's range everywhere else. An excess both ends
-/// share (a held unusual pose) is kept throughout.
+/// `last`), where A's excess over the corpus's range recedes by `rate` radians a step
+/// and B's grows at that rate only in the steps before B: the joint leaves an unusual A
+/// and reaches an unusual B no faster than `rate` allows, and is inside the corpus's
+/// range everywhere else. Where A and B are both beyond the same bound (a held unusual
+/// pose), the bound also moves linearly from A's excess to B's.
 pub fn receding_range_bounds(
     joint: usize,
     (lo, hi): (DVec3, DVec3),
@@ -191,10 +191,16 @@ pub fn receding_range_bounds(
     let vb = log_map(Model::searched_rotation(joint, b));
     let from_a = k as f64 * rate;
     let to_b = last.saturating_sub(k) as f64 * rate;
+    let u = if last == 0 {
+        0.0
+    } else {
+        k as f64 / last as f64
+    };
     let allowed = |ea: DVec3, eb: DVec3| {
         let (ea, eb) = (ea.max(DVec3::ZERO), eb.max(DVec3::ZERO));
-        ea.min(eb)
-            .max(ea - DVec3::splat(from_a))
+        let both = ea.cmpgt(DVec3::ZERO) & eb.cmpgt(DVec3::ZERO);
+        let held = DVec3::select(both, ea.lerp(eb, u), DVec3::ZERO);
+        held.max(ea - DVec3::splat(from_a))
             .max(eb - DVec3::splat(to_b))
             .max(DVec3::ZERO)
     };
@@ -406,9 +412,10 @@ mod tests {
             (upper_x(inside, bent, 10) - 1.3).abs() < 1e-9,
             "B itself is allowed"
         );
-        // A held unusual pose (A and B both beyond) keeps the smaller excess throughout.
+        // A held unusual pose (A and B both beyond): the bound moves from A's to B's.
         let further = exp_map(DVec3::new(1.5, 0.0, 0.0));
-        assert!((upper_x(bent, further, 5) - 1.3).abs() < 1e-9);
+        assert!((upper_x(bent, further, 5) - 1.4).abs() < 1e-9);
+        assert!((upper_x(bent, further, 2) - 1.34).abs() < 1e-9);
         // The other side and components stay the corpus's range, inset.
         let (lower, upper) = receding_range_bounds(1, (lo, hi), (bent, inside), (5, 10), rate);
         assert_eq!(lower, lo + DVec3::splat(RANGE_INSET));
