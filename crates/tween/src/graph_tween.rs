@@ -12,11 +12,12 @@ use crate::graph::{
     distances_to, features_of, FeatureJoints, MotionGraph, FEATURE_DIMS, POSE_DIMS,
 };
 use crate::graph_search::{distinct_paths, ExactLengthSearch, GraphPath, ReverseEdges};
-use crate::model::{clamp_joint, range_bounds, receding_range_bounds, split_heading};
+use crate::model::{clamp_joint, range_bounds, split_heading, RecedingRange};
 use crate::profile::{CubicProfile, FittedRotations};
 use crate::tween::TweenRequest;
 use choreo_motion::ik::{planted_feet, solve_leg, solve_leg_within, ContactThresholds, Leg};
 use choreo_motion::quat::{align_to, angle_between, exp_map, log_map, slerp};
+use choreo_motion::stats::nearest_rank;
 use choreo_motion::{forward_kinematics, largest_step, Pose};
 use glam::{DQuat, DVec3};
 use rand::{Rng, SeedableRng};
@@ -124,7 +125,7 @@ pub struct GraphTweenOptions {
     /// leave A, or reach B, no faster than the corpus's median per-frame change of a
     /// joint, and keeps it inside everywhere else; where A and B are both beyond the
     /// same bound (a held unusual pose) the bound moves linearly from A's excess to B's
-    /// ([`receding_range_bounds`]). Default true; false
+    /// ([`RecedingRange`]). Default true; false
     /// widens the range to A's and B's values on every frame (the
     /// `motion-graph-wide-range` ablation, the default before).
     pub receding_range: bool,
@@ -851,22 +852,30 @@ impl GraphTweener {
         motion
     }
 
-    /// Each frame's and joint's bounds for `frames` frames from A to B.
+    /// Each frame's and joint's bounds for `frames` frames from A to B: the range
+    /// widened to A's and B's on every frame ([`range_bounds`]), or receding from them
+    /// ([`RecedingRange`]).
     fn range_bounds(&self, a: &Pose, b: &Pose, frames: usize, receding: bool) -> JointBounds {
+        let joints = 0..a.rotations.len();
+        let range = |j: usize| (self.graph.range_min[j], self.graph.range_max[j]);
+        if !receding {
+            let widened: Vec<(DVec3, DVec3)> = joints
+                .map(|j| {
+                    let (lo, hi) = range(j);
+                    range_bounds(j, lo, hi, a.rotations[j], b.rotations[j])
+                })
+                .collect();
+            return vec![widened; frames];
+        }
+        let ranges: Vec<RecedingRange> = joints
+            .map(|j| RecedingRange::new(j, range(j), (a.rotations[j], b.rotations[j])))
+            .collect();
         let last = frames.saturating_sub(1);
         (0..frames)
             .map(|k| {
-                (0..a.rotations.len())
-                    .map(|j| {
-                        let range = (self.graph.range_min[j], self.graph.range_max[j]);
-                        let ends = (a.rotations[j], b.rotations[j]);
-                        if receding {
-                            let rate = self.frame_change_median;
-                            receding_range_bounds(j, range, ends, (k, last), rate)
-                        } else {
-                            range_bounds(j, range.0, range.1, ends.0, ends.1)
-                        }
-                    })
+                ranges
+                    .iter()
+                    .map(|r| r.at((k, last), self.frame_change_median))
                     .collect()
             })
             .collect()
@@ -1053,11 +1062,7 @@ fn median_frame_change(graph: &MotionGraph) -> f64 {
                 .map(|(a, b)| angle_between(*a, *b))
         })
         .collect();
-    if changes.is_empty() {
-        return 0.0;
-    }
-    let middle = changes.len() / 2;
-    *changes.select_nth_unstable_by(middle, f64::total_cmp).1
+    nearest_rank(&mut changes, 0.5).unwrap_or(0.0)
 }
 
 /// Per leg, the 5th percentile of its ankle's and its toe's height over the corpus.

@@ -172,42 +172,58 @@ pub fn range_bounds(joint: usize, lo: DVec3, hi: DVec3, a: DQuat, b: DQuat) -> (
     ((lo + inset).min(va).min(vb), (hi - inset).max(va).max(vb))
 }
 
-/// The bounds of [`range_bounds`] for frame `k` of a tween of `last` steps (A at 0, B at
-/// `last`), where A's excess over the corpus's range recedes by `rate` radians a step
-/// and B's grows at that rate only in the steps before B: the joint leaves an unusual A
-/// and reaches an unusual B no faster than `rate` allows, and is inside the corpus's
-/// range everywhere else. Where A and B are both beyond the same bound (a held unusual
-/// pose), the bound also moves linearly from A's excess to B's.
-pub fn receding_range_bounds(
-    joint: usize,
-    (lo, hi): (DVec3, DVec3),
-    (a, b): (DQuat, DQuat),
-    (k, last): (usize, usize),
-    rate: f64,
-) -> (DVec3, DVec3) {
-    let inset = ((hi - lo) * 0.5).min(DVec3::splat(RANGE_INSET));
-    let (lo, hi) = (lo + inset, hi - inset);
-    let va = log_map(Model::searched_rotation(joint, a));
-    let vb = log_map(Model::searched_rotation(joint, b));
-    let from_a = k as f64 * rate;
-    let to_b = last.saturating_sub(k) as f64 * rate;
-    let u = if last == 0 {
-        0.0
-    } else {
-        k as f64 / last as f64
-    };
-    let allowed = |ea: DVec3, eb: DVec3| {
-        let (ea, eb) = (ea.max(DVec3::ZERO), eb.max(DVec3::ZERO));
-        let both = ea.cmpgt(DVec3::ZERO) & eb.cmpgt(DVec3::ZERO);
-        let held = DVec3::select(both, ea.lerp(eb, u), DVec3::ZERO);
-        held.max(ea - DVec3::splat(from_a))
-            .max(eb - DVec3::splat(to_b))
-            .max(DVec3::ZERO)
-    };
-    (
-        lo - allowed(lo - va, lo - vb),
-        hi + allowed(va - hi, vb - hi),
-    )
+/// The bounds of [`range_bounds`] that recede through a tween: A's excess over the
+/// corpus's range shrinks by `rate` radians a step and B's grows at that rate only in the
+/// steps before B, so the joint leaves an unusual A and reaches an unusual B no faster
+/// than `rate` allows, and is inside the corpus's range everywhere else. Where A and B
+/// are both beyond the same bound (a held unusual pose), the bound also moves linearly
+/// from A's excess to B's. Made once per joint and tween ([`RecedingRange::new`]), read
+/// per frame ([`RecedingRange::at`]).
+#[derive(Debug, Clone, Copy)]
+pub struct RecedingRange {
+    /// The corpus's range, inset by [`RANGE_INSET`].
+    lo: DVec3,
+    hi: DVec3,
+    /// How far A and B lie below `lo` (0 where they do not).
+    below: (DVec3, DVec3),
+    /// How far A and B lie above `hi`.
+    above: (DVec3, DVec3),
+}
+
+impl RecedingRange {
+    /// Joint `joint`'s corpus range `lo..=hi` and its rotations at A and B (the root's
+    /// bounds are of its tilt, [`Model::searched_rotation`]).
+    pub fn new(joint: usize, (lo, hi): (DVec3, DVec3), (a, b): (DQuat, DQuat)) -> RecedingRange {
+        let inset = ((hi - lo) * 0.5).min(DVec3::splat(RANGE_INSET));
+        let (lo, hi) = (lo + inset, hi - inset);
+        let va = log_map(Model::searched_rotation(joint, a));
+        let vb = log_map(Model::searched_rotation(joint, b));
+        RecedingRange {
+            lo,
+            hi,
+            below: ((lo - va).max(DVec3::ZERO), (lo - vb).max(DVec3::ZERO)),
+            above: ((va - hi).max(DVec3::ZERO), (vb - hi).max(DVec3::ZERO)),
+        }
+    }
+
+    /// The bounds at frame `k` of a tween of `last` steps (A at 0, B at `last`).
+    pub fn at(&self, (k, last): (usize, usize), rate: f64) -> (DVec3, DVec3) {
+        let from_a = k as f64 * rate;
+        let to_b = last.saturating_sub(k) as f64 * rate;
+        let u = if last == 0 {
+            0.0
+        } else {
+            k as f64 / last as f64
+        };
+        let allowed = |(ea, eb): (DVec3, DVec3)| {
+            let both = ea.cmpgt(DVec3::ZERO) & eb.cmpgt(DVec3::ZERO);
+            let held = DVec3::select(both, ea.lerp(eb, u), DVec3::ZERO);
+            held.max(ea - DVec3::splat(from_a))
+                .max(eb - DVec3::splat(to_b))
+                .max(DVec3::ZERO)
+        };
+        (self.lo - allowed(self.below), self.hi + allowed(self.above))
+    }
 }
 
 /// Joint `joint`'s rotation with its log map (the root's: its tilt's, the heading kept)
@@ -391,7 +407,8 @@ mod tests {
         let bent = exp_map(DVec3::new(1.3, 0.0, 0.0));
         let rate = 0.1;
         let upper_x = |a: DQuat, b: DQuat, k: usize| {
-            receding_range_bounds(1, (lo, hi), (a, b), (k, 10), rate)
+            RecedingRange::new(1, (lo, hi), (a, b))
+                .at((k, 10), rate)
                 .1
                 .x
         };
@@ -417,14 +434,12 @@ mod tests {
         assert!((upper_x(bent, further, 5) - 1.4).abs() < 1e-9);
         assert!((upper_x(bent, further, 2) - 1.34).abs() < 1e-9);
         // The other side and components stay the corpus's range, inset.
-        let (lower, upper) = receding_range_bounds(1, (lo, hi), (bent, inside), (5, 10), rate);
+        let (lower, upper) = RecedingRange::new(1, (lo, hi), (bent, inside)).at((5, 10), rate);
         assert_eq!(lower, lo + DVec3::splat(RANGE_INSET));
         assert_eq!(upper.y, 1.0 - RANGE_INSET);
         // With no rate (a corpus that never moves) it is the constant widening.
         let constant = range_bounds(1, lo, hi, bent, inside);
-        assert_eq!(
-            receding_range_bounds(1, (lo, hi), (bent, inside), (5, 10), 0.0),
-            constant
-        );
+        let receding = RecedingRange::new(1, (lo, hi), (bent, inside));
+        assert_eq!(receding.at((5, 10), 0.0), constant);
     }
 }

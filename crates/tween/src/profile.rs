@@ -228,6 +228,10 @@ impl CubicProfile {
         } else {
             Vec::new()
         };
+        let mut is_upper_body = vec![false; joint_count];
+        for &(j, _) in &upper_body {
+            is_upper_body[j] = true;
+        }
         let mut own = vec![vec![Normal::default(); steps + 1]; joint_count];
         let mut pelvis = vec![Normal::default(); steps + 1];
         let mut heading = vec![Normal::default(); steps + 1];
@@ -258,7 +262,7 @@ impl CubicProfile {
             let fitted = (0..a.rotations.len()).filter(|&j| {
                 (j == 0 && rotations.pelvis)
                     || (j > 0 && rotations.shared_joints)
-                    || (upper_body_sampled && upper_body.iter().any(|&(u, _)| u == j))
+                    || (upper_body_sampled && is_upper_body[j])
             });
             for j in fitted {
                 let qa = a.rotations[j];
