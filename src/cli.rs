@@ -746,9 +746,13 @@ pub struct InbetweenArgs {
         value_name = "NAME,..."
     )]
     pub methods: Vec<String>,
-    /// Write the report as JSON here.
+    /// Write the report as JSON here (it always holds each joint's NPSS).
     #[arg(long, value_name = "OUT.json")]
     pub json: Option<PathBuf>,
+    /// Also print each joint's NPSS per length and method, with its ratio to
+    /// interpolation's: which joints a method gains or loses on.
+    #[arg(long)]
+    pub npss_by_joint: bool,
     #[command(flatten)]
     pub amc: AmcArgs,
 }

@@ -76,6 +76,9 @@ fn inbetween(args: InbetweenArgs) -> Result<()> {
     report.protocol.test = test_files.iter().map(|p| p.display().to_string()).collect();
 
     print!("{}", report.markdown());
+    if args.npss_by_joint {
+        print!("{}", report.npss_by_joint_markdown());
+    }
     if let Some(json) = &args.json {
         output::write_json(json, &report)?;
     }

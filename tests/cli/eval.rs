@@ -21,6 +21,7 @@ fn baselines_on_real_ballet_rank_as_on_lafan1() {
         .arg(ballet.join("05.asf"))
         .arg("--json")
         .arg(&json)
+        .arg("--npss-by-joint")
         .output()
         .unwrap();
     let stdout = String::from_utf8_lossy(&output.stdout);
@@ -34,6 +35,10 @@ fn baselines_on_real_ballet_rank_as_on_lafan1() {
         "{stdout}"
     );
     assert!(stdout.contains("L2P LAFAN1"), "{stdout}");
+    // Each joint's NPSS, with zero's ratio to interp's beside it.
+    assert!(stdout.contains("NPSS by joint at n = 30"), "{stdout}");
+    assert!(stdout.contains("| joint | zero | interp |"), "{stdout}");
+    assert!(stdout.contains("| l_wrist | "), "{stdout}");
 
     let report: serde_json::Value = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
     let protocol = &report["protocol"];
@@ -71,6 +76,24 @@ fn baselines_on_real_ballet_rank_as_on_lafan1() {
             );
         }
         assert_eq!(zero["success"], 1.0);
+        // The per-joint breakdown: one value per named joint, averaging to the NPSS.
+        let joints = protocol["joints"].as_array().unwrap().len();
+        assert!(joints >= 15, "{joints} joints");
+        for r in [zero, interp] {
+            let by_joint: Vec<f64> = r["npss_by_joint"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|v| v.as_f64().unwrap())
+                .collect();
+            assert_eq!(by_joint.len(), joints);
+            let mean = by_joint.iter().sum::<f64>() / joints as f64;
+            let npss = r["npss"].as_f64().unwrap();
+            assert!(
+                (mean - npss).abs() <= 1e-9 * npss,
+                "{mean} vs {npss} at {length}"
+            );
+        }
         for key in ["l2p", "npss"] {
             let (z, i) = (zero[key].as_f64().unwrap(), interp[key].as_f64().unwrap());
             assert!(

@@ -107,6 +107,8 @@ struct Tally {
     l2q: f64,
     l2p: f64,
     npss: NpssAccumulator,
+    /// The same NPSS per joint (its quaternion's four dimensions), in skeleton order.
+    npss_by_joint: Vec<NpssAccumulator>,
     skating: Skating,
     feet_judged: bool,
     outside: usize,
@@ -140,6 +142,26 @@ impl Tally {
         if let Some(start) = window.start() {
             self.jump_ratio +=
                 plausibility::end_jump(start, transition, window.target) / statistics.change_p99;
+        }
+    }
+
+    /// Adds one window to each joint's NPSS: the four dimensions of that joint's
+    /// quaternion in `truth` and `predicted` (as [`metrics::quaternion_dimensions`]
+    /// lays them out).
+    fn add_npss_by_joint(&mut self, truth: &[Vec<f64>], predicted: &[Vec<f64>]) {
+        let joints = truth.first().map_or(0, Vec::len) / 4;
+        if self.npss_by_joint.len() < joints {
+            self.npss_by_joint
+                .resize(joints, NpssAccumulator::default());
+        }
+        let of_joint = |frames: &[Vec<f64>], j: usize| -> Vec<Vec<f64>> {
+            frames
+                .iter()
+                .map(|f| f[4 * j..4 * j + 4].to_vec())
+                .collect()
+        };
+        for (j, accumulator) in self.npss_by_joint.iter_mut().enumerate().take(joints) {
+            accumulator.add(&of_joint(truth, j), &of_joint(predicted, j));
         }
     }
 
@@ -236,6 +258,7 @@ pub fn evaluate_with(
                 let (gt, pr) =
                     metrics::quaternion_dimensions(&truth_globals.rotations, &predicted.rotations);
                 tally.npss.add(&gt, &pr);
+                tally.add_npss_by_joint(&gt, &pr);
                 tally.add_plausibility(
                     &window,
                     &start_globals,
@@ -254,6 +277,11 @@ pub fn evaluate_with(
                 l2q: tally.mean(tally.l2q),
                 l2p: tally.mean(tally.l2p),
                 npss: any.then(|| tally.npss.value()),
+                npss_by_joint: if any {
+                    tally.npss_by_joint.iter().map(|a| a.value()).collect()
+                } else {
+                    Vec::new()
+                },
                 foot_skate: (any && tally.feet_judged).then(|| tally.skating.fraction()),
                 foot_slide: (any && tally.feet_judged)
                     .then(|| tally.skating.slide_percent_per_frame()),
@@ -284,6 +312,10 @@ pub fn evaluate_with(
             training_windows: statistics.windows,
             corpus: corpus.iter().map(|c| c.name.clone()).collect(),
             test: test.iter().map(|c| c.name.clone()).collect(),
+            joints: test
+                .first()
+                .map(|c| c.skeleton.joints().iter().map(|j| j.name.clone()).collect())
+                .unwrap_or_default(),
         },
         results,
         reference,
@@ -412,6 +444,48 @@ mod tests {
         // The truth's own plausibility is reported beside the methods.
         let truth = &report.reference[0];
         assert_eq!(truth.range_violations, Some(0.0));
+    }
+
+    #[test]
+    fn npss_by_joint_names_every_joint_and_averages_to_the_npss() {
+        let corpus = vec![walking_clip(200, 0.0), walking_clip(200, 2.0)];
+        let test = vec![walking_clip(190, -1.0)];
+        let methods: [&dyn Inbetween; 3] = [&ZeroVelocity, &Interpolation, &Refuses];
+        let report = evaluate(&methods, &corpus, &test, &Protocol::default()).unwrap();
+        let joints = test[0].skeleton.len();
+        assert_eq!(report.protocol.joints.len(), joints);
+        assert_eq!(report.protocol.joints[0], test[0].skeleton.joints()[0].name);
+        for r in report.results.iter().filter(|r| r.method != "refuses") {
+            assert_eq!(
+                r.npss_by_joint.len(),
+                joints,
+                "{} n = {}",
+                r.method,
+                r.length
+            );
+            let mean = r.npss_by_joint.iter().sum::<f64>() / joints as f64;
+            let npss = r.npss.unwrap();
+            assert!(npss > 0.0);
+            assert!(
+                (mean - npss).abs() < 1e-9 * npss.max(1e-12),
+                "{mean} vs {npss}"
+            );
+            // Not one joint's value repeated: the limbs move, the breakdown tells them apart.
+            let (low, high) = r
+                .npss_by_joint
+                .iter()
+                .fold((f64::MAX, f64::MIN), |(l, h), &v| (l.min(v), h.max(v)));
+            assert!(high > low, "{} n = {}", r.method, r.length);
+        }
+        // A method that never succeeded has no breakdown, and the table leaves it out.
+        assert!(report
+            .results
+            .iter()
+            .filter(|r| r.method == "refuses")
+            .all(|r| r.npss_by_joint.is_empty()));
+        let table = report.npss_by_joint_markdown();
+        assert!(!table.contains("refuses"), "{table}");
+        assert!(table.contains("| (mean: the NPSS) |"), "{table}");
     }
 
     #[test]

@@ -17,6 +17,9 @@ pub struct ProtocolSummary {
     pub training_windows: usize,
     pub corpus: Vec<String>,
     pub test: Vec<String>,
+    /// The skeleton's joints, in the order of [`MethodResult::npss_by_joint`].
+    #[serde(default)]
+    pub joints: Vec<String>,
 }
 
 /// One method at one transition length. A metric is None (null in JSON) when the
@@ -28,6 +31,12 @@ pub struct MethodResult {
     pub l2q: Option<f64>,
     pub l2p: Option<f64>,
     pub npss: Option<f64>,
+    /// NPSS of each joint's global quaternion alone, in [`ProtocolSummary::joints`]
+    /// order (empty when the method succeeded on no window). Every joint weighs the
+    /// same in `npss` (a unit quaternion's power over n frames is n squared), so `npss`
+    /// is these values' mean.
+    #[serde(default)]
+    pub npss_by_joint: Vec<f64>,
     /// Fraction of transition frames in which a foot skates.
     pub foot_skate: Option<f64>,
     /// Mean horizontal slide of skating feet per transition frame, in percent of height.
@@ -246,6 +255,70 @@ impl Report {
         }
         out
     }
+
+    /// Per length, each joint's NPSS for every method (rows: joints, then their mean,
+    /// which is the method's NPSS), and, when interpolation was measured, its ratio to
+    /// interpolation's for the same joint: where a method gains or loses.
+    pub fn npss_by_joint_markdown(&self) -> String {
+        let mut out = String::new();
+        let joints = &self.protocol.joints;
+        for n in self.lengths() {
+            let rows: Vec<&MethodResult> = self
+                .results
+                .iter()
+                .filter(|r| r.length == n && r.npss_by_joint.len() == joints.len())
+                .collect();
+            if rows.is_empty() || joints.is_empty() {
+                continue;
+            }
+            let base = self
+                .result("interp", n)
+                .filter(|b| b.npss_by_joint.len() == joints.len());
+            let _ = writeln!(
+                out,
+                "\nNPSS by joint at n = {n}{}:\n",
+                if base.is_some() {
+                    " (in brackets: the ratio to interp's for the same joint)"
+                } else {
+                    ""
+                }
+            );
+            out.push_str("| joint |");
+            for r in &rows {
+                let _ = write!(out, " {} |", r.method);
+            }
+            out.push_str("\n|---|");
+            out.push_str(&"---|".repeat(rows.len()));
+            out.push('\n');
+            let line = |out: &mut String, label: &str, value: &dyn Fn(&MethodResult) -> f64| {
+                let _ = write!(out, "| {label} |");
+                for r in &rows {
+                    let v = value(r);
+                    match base {
+                        Some(b) if r.method != "interp" => {
+                            let _ = write!(
+                                out,
+                                " {} ({}) |",
+                                cell(Some(v), 4),
+                                cell(ratio(Some(v), Some(value(b))), 2)
+                            );
+                        }
+                        _ => {
+                            let _ = write!(out, " {} |", cell(Some(v), 4));
+                        }
+                    }
+                }
+                out.push('\n');
+            };
+            for (j, name) in joints.iter().enumerate() {
+                line(&mut out, name, &|r: &MethodResult| r.npss_by_joint[j]);
+            }
+            line(&mut out, "(mean: the NPSS)", &|r: &MethodResult| {
+                r.npss_by_joint.iter().sum::<f64>() / r.npss_by_joint.len() as f64
+            });
+        }
+        out
+    }
 }
 
 #[cfg(test)]
@@ -259,6 +332,7 @@ mod tests {
             l2q: Some(1.0),
             l2p: Some(l2p),
             npss: Some(0.1),
+            npss_by_joint: vec![0.05, 0.15],
             foot_skate: None,
             foot_slide: None,
             range_violations: Some(0.0),
@@ -281,6 +355,7 @@ mod tests {
                 training_windows: 9,
                 corpus: vec![],
                 test: vec![],
+                joints: vec!["root".into(), "head".into()],
             },
             results: vec![row("zero", 30, 6.0), row("interp", 30, 2.0)],
             reference: vec![],
@@ -294,5 +369,49 @@ mod tests {
         assert!(text.contains("| two-stage transformer (2022) (published) | 30 | - | 0.55 | - | 0.38 | - | 0.56 |"), "{text}");
         let json = serde_json::to_value(&report).unwrap();
         assert!(json["results"][0]["foot_skate"].is_null());
+    }
+
+    #[test]
+    fn npss_by_joint_table_gives_each_joint_its_ratio_to_interp() {
+        let mut zero = row("zero", 30, 6.0);
+        zero.npss_by_joint = vec![0.3, 0.1];
+        let report = Report {
+            protocol: ProtocolSummary {
+                fps: 30.0,
+                context: 10,
+                offset: 40,
+                window_frames: 65,
+                windows: 3,
+                training_windows: 9,
+                corpus: vec![],
+                test: vec![],
+                joints: vec!["root".into(), "head".into()],
+            },
+            results: vec![zero, row("interp", 30, 2.0)],
+            reference: vec![],
+        };
+        let table = report.npss_by_joint_markdown();
+        assert!(table.contains("| joint | zero | interp |"), "{table}");
+        // zero: 0.3 against interp's 0.05 (6 times); 0.1 against 0.15; mean 0.2 vs 0.1.
+        assert!(
+            table.contains("| root | 0.3000 (6.00) | 0.0500 |"),
+            "{table}"
+        );
+        assert!(
+            table.contains("| head | 0.1000 (0.67) | 0.1500 |"),
+            "{table}"
+        );
+        assert!(
+            table.contains("| (mean: the NPSS) | 0.2000 (2.00) | 0.1000 |"),
+            "{table}"
+        );
+        // A report written before the breakdown existed still reads.
+        let mut json = serde_json::to_value(&report).unwrap();
+        json["protocol"].as_object_mut().unwrap().remove("joints");
+        for r in json["results"].as_array_mut().unwrap() {
+            r.as_object_mut().unwrap().remove("npss_by_joint");
+        }
+        let old: Report = serde_json::from_value(json).unwrap();
+        assert!(old.npss_by_joint_markdown().is_empty());
     }
 }
