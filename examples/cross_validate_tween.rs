@@ -16,7 +16,8 @@
 //! `conf` the confident cost per step, `proot` / `ppelvis` / `pjoint` 0/1 the root's,
 //! the pelvis's and the other joints' cubic profile learned from the corpus, `pupper`
 //! 0/1 each upper-body joint's, used in full up to `pfull` seconds and faded out by
-//! `pnone`; `recede` 0/1 the range clamp receding from an unusual A and B),
+//! `pnone`; `recede` 0/1 the range clamp receding from an unusual A and B; `pivot` 0/1
+//! a contact on the toe holding the toe and letting the foot turn),
 //! `:rootlerp` (the root on the straight line from
 //! A to B) or `:tau=S` (the root's context velocity decaying over S seconds).
 use choreo_eval::{evaluate, prepare_clip, Interpolation, Protocol};
@@ -118,6 +119,7 @@ fn methods(corpus: &[Clip], specs: &[String]) -> Vec<Box<dyn Inbetween>> {
                 "pfull" => g.upper_body_profile_fade_s.0 = v,
                 "pnone" => g.upper_body_profile_fade_s.1 = v,
                 "recede" => g.receding_range = v != 0.0,
+                "pivot" => g.toe_pivot = v != 0.0,
                 "gain" => t.velocity_gain = v,
                 "tau" => tau = Some(v),
                 _ => panic!("unknown setting {k}"),

@@ -5,7 +5,8 @@
 //! first frame A with A's velocity from the context, and the last frame B, keeping the
 //! path's own detail), then its planted feet held still (Kovar, Schreiner and Gleicher
 //! 2002: each foot's contacts from the path's corpus frames, the foot held where A or B
-//! has it or where the path puts it, the leg solved by two-bone IK, blended in and out).
+//! has it or where the path puts it, by its toe where it stands on the toe, the leg
+//! solved by two-bone IK, blended in and out).
 
 use crate::error::{Result, TweenError};
 use crate::graph::{
@@ -129,6 +130,11 @@ pub struct GraphTweenOptions {
     /// widens the range to A's and B's values on every frame (the
     /// `motion-graph-wide-range` ablation, the default before).
     pub receding_range: bool,
+    /// A contact in which the foot's ankle stays above the floor (the foot stands on
+    /// its toe: a releve, a pivot on the ball of the foot) holds the toe where it is
+    /// planted and lets the foot turn about it as the motion turns it, instead of
+    /// holding the ankle and the foot's orientation (default true).
+    pub toe_pivot: bool,
     pub source: PathSource,
 }
 
@@ -158,6 +164,7 @@ impl Default for GraphTweenOptions {
             learned_upper_body_profile: true,
             upper_body_profile_fade_s: (0.5, 1.0),
             receding_range: true,
+            toe_pivot: true,
             source: PathSource::Graph,
         }
     }
@@ -222,6 +229,19 @@ struct Searched {
     path: GraphPath,
     /// The paths of a mean and their weights (empty for one path).
     averaged: Vec<(GraphPath, f64)>,
+}
+
+/// One frame of a held foot ([`GraphTweener::hold_feet`]).
+#[derive(Debug, Clone, Copy)]
+struct FootHold {
+    /// The contact's blend weight at this frame.
+    weight: f64,
+    /// The joint held still: the ankle, or the toe of a foot standing on it.
+    joint: usize,
+    /// Where it is held.
+    position: DVec3,
+    /// The foot's (ankle's) global rotation held with it; None keeps the motion's own.
+    rotation: Option<DQuat>,
 }
 
 /// A motion graph prepared for tweening.
@@ -626,7 +646,7 @@ impl GraphTweener {
             if options.output_contacts {
                 self.add_low_slow_feet(&positions, thresholds, &mut contacts);
             }
-            self.hold_feet(&mut motion, &contacts, ramp, &bounds);
+            self.hold_feet(&mut motion, &contacts, ramp, &bounds, options.toe_pivot);
             // The IK bends hips and knees: back into the range (the feet move by
             // what the clamp takes off, where the IK left a joint outside it).
             self.clamp_motion(&mut motion, &bounds);
@@ -925,13 +945,17 @@ impl GraphTweener {
 
     /// Holds each planted foot still through each of its contacts (two-bone IK),
     /// blended in and out ([`contact_blend`]), the hold scaled by `weight`; the first
-    /// and last frames (A and B) are left as they are.
+    /// and last frames (A and B) are left as they are. A contact on the toe (the ankle
+    /// above its floor level through most of it, [`GraphTweenOptions::toe_pivot`])
+    /// holds the toe and keeps the foot's own orientation; any other holds the ankle
+    /// and the foot's orientation at the contact.
     fn hold_feet(
         &self,
         motion: &mut [Pose],
         contacts: &[Vec<bool>],
         weight: f64,
         bounds: &JointBounds,
+        toe_pivot: bool,
     ) {
         let m = motion.len() - 1;
         if m < 2 {
@@ -939,13 +963,13 @@ impl GraphTweener {
         }
         let skeleton = &self.graph.skeleton;
         let ramp = ((self.options.contact_blend_s / self.graph.frame_time).round() as usize).max(1);
+        let contact_height = self.graph.options.contact_height * self.graph.body_height;
         let world: Vec<_> = motion
             .iter()
             .map(|p| forward_kinematics(skeleton, p))
             .collect();
         for (l, leg) in self.legs.iter().enumerate() {
-            // Per frame: (weight, anchor position, anchor rotation).
-            let mut holds: Vec<Option<(f64, DVec3, DQuat)>> = vec![None; m + 1];
+            let mut holds: Vec<Option<FootHold>> = vec![None; m + 1];
             let mut k = 0;
             while k <= m {
                 if !contacts[k][l] {
@@ -958,9 +982,21 @@ impl GraphTweener {
                 }
                 let e = k;
                 k += 1;
+                let on_toe = toe_pivot
+                    && leg.toe.is_some()
+                    && 2 * (s..=e)
+                        .filter(|&f| {
+                            world[f][leg.ankle].position.y - self.floors[l].0 >= contact_height
+                        })
+                        .count()
+                        > e - s + 1;
+                let held = match leg.toe {
+                    Some(toe) if on_toe => toe,
+                    _ => leg.ankle,
+                };
                 let at = |frame: usize| {
                     (
-                        world[frame][leg.ankle].position,
+                        world[frame][held].position,
                         world[frame][leg.ankle].rotation,
                     )
                 };
@@ -979,22 +1015,40 @@ impl GraphTweener {
                     let mean = (s..=e).map(|f| at(f).0).sum::<DVec3>() / (e - s + 1) as f64;
                     (mean, at((s + e) / 2).1)
                 };
-                for (frame, w) in contact_blend(s, e, m, ramp) {
+                let rotation = (!on_toe).then_some(anchor.1);
+                for (frame, weight) in contact_blend(s, e, m, ramp) {
                     let hold = &mut holds[frame];
-                    if hold.is_none_or(|h| h.0 < w) {
-                        *hold = Some((w, anchor.0, anchor.1));
+                    if hold.is_none_or(|h| h.weight < weight) {
+                        *hold = Some(FootHold {
+                            weight,
+                            joint: held,
+                            position: anchor.0,
+                            rotation,
+                        });
                     }
                 }
             }
             for (frame, hold) in holds.into_iter().enumerate() {
-                if let Some((w, position, rotation)) = hold {
+                if let Some(FootHold {
+                    weight: w,
+                    joint: held,
+                    position,
+                    rotation,
+                }) = hold
+                {
                     let w = w * weight;
-                    let (current, current_rotation) = (
-                        world[frame][leg.ankle].position,
-                        world[frame][leg.ankle].rotation,
-                    );
-                    let target = current.lerp(position, w);
-                    let foot = slerp(current_rotation, align_to(rotation, current_rotation), w);
+                    let current_rotation = world[frame][leg.ankle].rotation;
+                    let foot = match rotation {
+                        Some(r) => slerp(current_rotation, align_to(r, current_rotation), w),
+                        None => current_rotation,
+                    };
+                    // The ankle's target puts the held joint (the ankle, or the toe of
+                    // the foot as turned to `foot`) its weight of the way to the anchor.
+                    let held_from_ankle =
+                        world[frame][held].position - world[frame][leg.ankle].position;
+                    let held_now = world[frame][held].position;
+                    let target = held_now.lerp(position, w)
+                        - (foot * current_rotation.inverse()) * held_from_ankle;
                     if self.options.ik_within_range {
                         let limit = |j: usize, q: DQuat| clamp_joint(j, q, bounds[frame][j]);
                         solve_leg_within(
@@ -1247,7 +1301,96 @@ fn resample(motion: &[Pose], count: usize) -> Vec<Pose> {
 
 #[cfg(test)]
 mod tests {
-    use super::contact_blend;
+    use super::*;
+    use crate::graph::GraphOptions;
+    use choreo_motion::synthetic::{skeleton, walking_clip};
+
+    /// A leg raised onto its toe (the root 10 cm up, the ankle above its floor) that
+    /// slides 1 cm a frame and turns the foot 0.05 rad a frame about the vertical, held
+    /// by a contact over frames 5..=15 of 21: the held joint's positions and the foot's
+    /// global rotations over the contact's full-weight frames.
+    fn held_on_toe(toe_pivot: bool) -> (Vec<DVec3>, Vec<DVec3>, Vec<DQuat>) {
+        let graph = MotionGraph::learn(
+            &[walking_clip(120, 0.0), walking_clip(120, 1.5)],
+            &GraphOptions::default(),
+        )
+        .unwrap();
+        let tweener = GraphTweener::new(
+            graph,
+            GraphTweenOptions {
+                ik_within_range: false,
+                ..GraphTweenOptions::default()
+            },
+        );
+        let skeleton = skeleton();
+        let joint = |name: &str| skeleton.index_of(name).unwrap();
+        let (hip, knee, ankle, toe) = (
+            joint("l_hip"),
+            joint("l_knee"),
+            joint("l_ankle"),
+            joint("l_toe"),
+        );
+        let mut motion: Vec<Pose> = (0..21)
+            .map(|f| {
+                let mut pose = Pose::rest(&skeleton);
+                pose.root_position += DVec3::new(f as f64, 10.0, 0.0);
+                // The knee bent, so that the leg can reach the held toe.
+                pose.rotations[hip] = DQuat::from_rotation_x(-0.3);
+                pose.rotations[knee] = DQuat::from_rotation_x(0.6);
+                pose.rotations[ankle] = DQuat::from_rotation_y(0.05 * f as f64);
+                pose
+            })
+            .collect();
+        let floor = tweener.floors[0].0;
+        let contact_height = tweener.graph.options.contact_height * tweener.graph.body_height;
+        for pose in &motion {
+            let ankle_height = forward_kinematics(&skeleton, pose)[ankle].position.y;
+            assert!(
+                ankle_height - floor > contact_height,
+                "the ankle is off the floor"
+            );
+        }
+        let contacts: Vec<Vec<bool>> = (0..21)
+            .map(|f| vec![(5..=15).contains(&f), false])
+            .collect();
+        tweener.hold_feet(&mut motion, &contacts, 1.0, &Vec::new(), toe_pivot);
+        let world: Vec<_> = motion[8..=12]
+            .iter()
+            .map(|p| forward_kinematics(&skeleton, p))
+            .collect();
+        (
+            world.iter().map(|w| w[toe].position).collect(),
+            world.iter().map(|w| w[ankle].position).collect(),
+            world.iter().map(|w| w[ankle].rotation).collect(),
+        )
+    }
+
+    #[test]
+    fn a_contact_on_the_toe_holds_the_toe_and_lets_the_foot_turn() {
+        let (toes, _, feet) = held_on_toe(true);
+        for t in &toes[1..] {
+            assert!(
+                t.distance(toes[0]) < 1e-6,
+                "the toe stays put: {t} vs {}",
+                toes[0]
+            );
+        }
+        // The foot turns about the planted toe as the motion turns it: 0.05 rad a frame.
+        for pair in feet.windows(2) {
+            assert!((angle_between(pair[0], pair[1]) - 0.05).abs() < 1e-6);
+        }
+        // Without the pivot the ankle and the foot's orientation are held instead,
+        // and the toe swings round the held ankle.
+        let (toes, ankles, feet) = held_on_toe(false);
+        for (a, f) in ankles.iter().zip(&feet).skip(1) {
+            assert!(a.distance(ankles[0]) < 1e-6);
+            assert!(angle_between(*f, feet[0]) < 1e-6);
+        }
+        assert!(
+            toes[4].distance(toes[0]) < 1e-6,
+            "frozen foot: the toe does not move either"
+        );
+    }
 
     #[test]
     fn a_contact_blends_in_and_out_by_a_raised_cosine() {

@@ -17,7 +17,9 @@ use choreo_motion::{Clip, Pose};
 /// `hermite` cubic's fixed time profile instead of the one learned from the corpus;
 /// `-cubic-joints`: the joints above the legs on that fixed profile instead of their
 /// own learned ones; `-wide-range`: the clamp into the corpus's joint ranges widened to
-/// A's and B's values on every frame instead of receding from them; `-no-ik`: the path
+/// A's and B's values on every frame instead of receding from them; `-ankle-hold`: every
+/// contact holds the ankle and the foot's orientation, a contact on the toe too, instead
+/// of holding the toe and letting the foot turn about it; `-no-ik`: the path
 /// without foot
 /// IK; `-ik-only`: foot IK on the velocity-aware cubic, without the path;
 /// `-mean`: the mean of the K = 8 best distinct paths instead of the best (K = 1), at
@@ -26,11 +28,12 @@ use choreo_motion::{Clip, Pose};
 /// the velocity-aware Hermite curve with the per-joint search (`hermite`, formerly
 /// `motionmind`), and the seed's per-joint graphs read literally (`motionmind-literal`:
 /// the searched paths' offsets weighted 1, no context velocity).
-pub const METHOD_NAMES: [&str; 10] = [
+pub const METHOD_NAMES: [&str; 11] = [
     "motion-graph",
     "motion-graph-cubic-root",
     "motion-graph-cubic-joints",
     "motion-graph-wide-range",
+    "motion-graph-ankle-hold",
     "motion-graph-no-ik",
     "motion-graph-ik-only",
     "motion-graph-mean",
@@ -194,6 +197,13 @@ fn learn_named(name: &str, corpus: &[Clip], smoothing: bool) -> Result<Box<dyn I
         "motion-graph-wide-range" => (
             graph(GraphTweenOptions {
                 receding_range: false,
+                ..defaults()
+            })?,
+            None,
+        ),
+        "motion-graph-ankle-hold" => (
+            graph(GraphTweenOptions {
+                toe_pivot: false,
                 ..defaults()
             })?,
             None,
