@@ -343,20 +343,25 @@ mod tests {
         }
     }
 
+    /// Three windows on a two-joint skeleton.
+    fn protocol() -> ProtocolSummary {
+        ProtocolSummary {
+            fps: 30.0,
+            context: 10,
+            offset: 40,
+            window_frames: 65,
+            windows: 3,
+            training_windows: 9,
+            corpus: vec![],
+            test: vec![],
+            joints: vec!["root".into(), "head".into()],
+        }
+    }
+
     #[test]
     fn ratios_beside_lafan1() {
         let report = Report {
-            protocol: ProtocolSummary {
-                fps: 30.0,
-                context: 10,
-                offset: 40,
-                window_frames: 65,
-                windows: 3,
-                training_windows: 9,
-                corpus: vec![],
-                test: vec![],
-                joints: vec!["root".into(), "head".into()],
-            },
+            protocol: protocol(),
             results: vec![row("zero", 30, 6.0), row("interp", 30, 2.0)],
             reference: vec![],
         };
@@ -376,17 +381,7 @@ mod tests {
         let mut zero = row("zero", 30, 6.0);
         zero.npss_by_joint = vec![0.3, 0.1];
         let report = Report {
-            protocol: ProtocolSummary {
-                fps: 30.0,
-                context: 10,
-                offset: 40,
-                window_frames: 65,
-                windows: 3,
-                training_windows: 9,
-                corpus: vec![],
-                test: vec![],
-                joints: vec!["root".into(), "head".into()],
-            },
+            protocol: protocol(),
             results: vec![zero, row("interp", 30, 2.0)],
             reference: vec![],
         };
