@@ -145,24 +145,16 @@ impl Tally {
         }
     }
 
-    /// Adds one window to each joint's NPSS: the four dimensions of that joint's
-    /// quaternion in `truth` and `predicted` (as [`metrics::quaternion_dimensions`]
-    /// lays them out).
-    fn add_npss_by_joint(&mut self, truth: &[Vec<f64>], predicted: &[Vec<f64>]) {
+    /// Adds one window to the NPSS and to each joint's (its quaternion's four
+    /// dimensions, as [`metrics::quaternion_dimensions`] lays them out).
+    fn add_npss(&mut self, truth: &[Vec<f64>], predicted: &[Vec<f64>]) {
         let joints = truth.first().map_or(0, Vec::len) / 4;
         if self.npss_by_joint.len() < joints {
             self.npss_by_joint
                 .resize(joints, NpssAccumulator::default());
         }
-        let of_joint = |frames: &[Vec<f64>], j: usize| -> Vec<Vec<f64>> {
-            frames
-                .iter()
-                .map(|f| f[4 * j..4 * j + 4].to_vec())
-                .collect()
-        };
-        for (j, accumulator) in self.npss_by_joint.iter_mut().enumerate().take(joints) {
-            accumulator.add(&of_joint(truth, j), &of_joint(predicted, j));
-        }
+        self.npss
+            .add_grouped(truth, predicted, 4, &mut self.npss_by_joint);
     }
 
     fn mean(&self, sum: f64) -> Option<f64> {
@@ -257,8 +249,7 @@ pub fn evaluate_with(
                 );
                 let (gt, pr) =
                     metrics::quaternion_dimensions(&truth_globals.rotations, &predicted.rotations);
-                tally.npss.add(&gt, &pr);
-                tally.add_npss_by_joint(&gt, &pr);
+                tally.add_npss(&gt, &pr);
                 tally.add_plausibility(
                     &window,
                     &start_globals,

@@ -131,6 +131,19 @@ impl NpssAccumulator {
     /// A dimension whose ground truth has no power carries no weight. A predicted
     /// dimension with no power has an all-zero cumulative curve.
     pub fn add(&mut self, truth: &[Vec<f64>], predicted: &[Vec<f64>]) {
+        self.add_grouped(truth, predicted, 1, &mut []);
+    }
+
+    /// As [`NpssAccumulator::add`], also adding each dimension `d` to `groups[d /
+    /// group_size]` (each joint's NPSS: its quaternion's four dimensions), every
+    /// dimension's spectra computed once for both.
+    pub fn add_grouped(
+        &mut self,
+        truth: &[Vec<f64>],
+        predicted: &[Vec<f64>],
+        group_size: usize,
+        groups: &mut [NpssAccumulator],
+    ) {
         let dimensions = truth.first().map_or(0, Vec::len);
         for d in 0..dimensions {
             let gt: Vec<f64> = truth.iter().map(|frame| frame[d]).collect();
@@ -152,6 +165,10 @@ impl NpssAccumulator {
             }
             self.weighted_distance += gt_total * distance;
             self.total_weight += gt_total;
+            if let Some(group) = groups.get_mut(d / group_size.max(1)) {
+                group.weighted_distance += gt_total * distance;
+                group.total_weight += gt_total;
+            }
         }
     }
 
