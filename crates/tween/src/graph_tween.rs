@@ -1044,9 +1044,8 @@ impl GraphTweener {
                     };
                     // The ankle's target puts the held joint (the ankle, or the toe of
                     // the foot as turned to `foot`) its weight of the way to the anchor.
-                    let held_from_ankle =
-                        world[frame][held].position - world[frame][leg.ankle].position;
                     let held_now = world[frame][held].position;
+                    let held_from_ankle = held_now - world[frame][leg.ankle].position;
                     let target = held_now.lerp(position, w)
                         - (foot * current_rotation.inverse()) * held_from_ankle;
                     if self.options.ik_within_range {
@@ -1379,8 +1378,8 @@ mod tests {
         for pair in feet.windows(2) {
             assert!((angle_between(pair[0], pair[1]) - 0.05).abs() < 1e-6);
         }
-        // Without the pivot the ankle and the foot's orientation are held instead,
-        // and the toe swings round the held ankle.
+        // Without the pivot the ankle and the foot's orientation are held instead, so
+        // the foot does not turn with the motion.
         let (toes, ankles, feet) = held_on_toe(false);
         for (a, f) in ankles.iter().zip(&feet).skip(1) {
             assert!(a.distance(ankles[0]) < 1e-6);
