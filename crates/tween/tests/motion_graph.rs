@@ -46,41 +46,29 @@ fn beats_interpolation_on_the_cmu_split_and_is_as_plausible_as_real_motion() {
         let ours = report.result("motion-graph", n).unwrap();
         let truth = report.reference.iter().find(|t| t.length == n).unwrap();
         assert_eq!(ours.success, 1.0);
-        assert!(
-            ours.l2q.unwrap() <= interp.l2q.unwrap(),
-            "n = {n}: L2Q {:?} vs {:?}",
-            ours.l2q,
-            interp.l2q
-        );
-        assert!(
-            ours.l2p.unwrap() <= interp.l2p.unwrap(),
-            "n = {n}: L2P {:?} vs {:?}",
-            ours.l2p,
-            interp.l2p
-        );
-        assert!(
-            ours.npss.unwrap() <= interp.npss.unwrap(),
-            "n = {n}: NPSS {:?} vs {:?}",
-            ours.npss,
-            interp.npss
-        );
-        assert!(
-            ours.foot_skate.unwrap() <= 1.2 * truth.foot_skate.unwrap(),
-            "n = {n}: foot skate {:?} vs truth {:?}",
+        let at_most = |what: &str, ours: Option<f64>, limit: Option<f64>| {
+            assert!(
+                ours.unwrap() <= limit.unwrap(),
+                "n = {n}: {what} {ours:?} above {limit:?}"
+            );
+        };
+        at_most("L2Q", ours.l2q, interp.l2q);
+        at_most("L2P", ours.l2p, interp.l2p);
+        at_most("NPSS", ours.npss, interp.npss);
+        at_most(
+            "foot skate (1.2 x the truth's)",
             ours.foot_skate,
-            truth.foot_skate
+            truth.foot_skate.map(|t| 1.2 * t),
         );
-        assert!(
-            ours.range_violations.unwrap() <= truth.range_violations.unwrap(),
-            "n = {n}: range violations {:?} vs truth {:?}",
+        at_most(
+            "range violations (the truth's)",
             ours.range_violations,
-            truth.range_violations
+            truth.range_violations,
         );
-        assert!(
-            ours.end_jump_ratio.unwrap() <= truth.end_jump_ratio.unwrap(),
-            "n = {n}: end jump {:?} vs truth {:?}",
+        at_most(
+            "end jump (the truth's)",
             ours.end_jump_ratio,
-            truth.end_jump_ratio
+            truth.end_jump_ratio,
         );
     }
 }
