@@ -135,6 +135,19 @@ pub struct GraphTweenOptions {
     /// planted and lets the foot turn about it as the motion turns it, instead of
     /// holding the ankle and the foot's orientation (default true).
     pub toe_pivot: bool,
+    /// A contact is held only over the frames in which the motion keeps the held joint
+    /// within this many body heights of where it is held (default 0.3, chosen by
+    /// cross-validation; `f64::INFINITY` holds every frame of the contact, the
+    /// `motion-graph-hold-anywhere` ablation): a path's contact need not be where the
+    /// blended motion has the foot, and holding it there dragged the foot up to 0.5
+    /// body heights in one frame to its anchor at B.
+    pub hold_reach: f64,
+    /// A foot that travels faster than the contact speed is lifted to the height at
+    /// which the corpus carries a foot at that speed (its median, [`SwingClearance`])
+    /// where it is lower, by the leg's IK (default true; false is the
+    /// `motion-graph-no-swing` ablation): blending a path with a curve slides a foot
+    /// along the floor where a dancer steps.
+    pub swing_clearance: bool,
     pub source: PathSource,
 }
 
@@ -165,6 +178,8 @@ impl Default for GraphTweenOptions {
             upper_body_profile_fade_s: (0.5, 1.0),
             receding_range: true,
             toe_pivot: true,
+            hold_reach: 0.3,
+            swing_clearance: true,
             source: PathSource::Graph,
         }
     }
@@ -255,6 +270,8 @@ pub struct GraphTweener {
     /// Per leg: the corpus's floor level of its ankle and of its toe (the 5th
     /// percentile of the joint's height over every corpus frame).
     floors: Vec<(f64, Option<f64>)>,
+    /// How high the corpus carries a foot for how fast it travels ([`SwingClearance`]).
+    clearance: SwingClearance,
     /// The median per-frame change of a joint's local rotation over the corpus's
     /// natural successors (radians a graph step; all joints but the root pooled).
     frame_change_median: f64,
@@ -279,6 +296,7 @@ impl GraphTweener {
         let joints = FeatureJoints::of(&graph.skeleton);
         let legs = Leg::main_legs(&graph.skeleton);
         let floors = corpus_floors(&graph, &legs);
+        let clearance = SwingClearance::learn(&graph, &legs, &floors);
         let frame_change_median = median_frame_change(&graph);
         GraphTweener {
             graph,
@@ -288,6 +306,7 @@ impl GraphTweener {
             joints,
             legs,
             floors,
+            clearance,
             frame_change_median,
             profiles: Mutex::new(HashMap::new()),
         }
@@ -646,7 +665,17 @@ impl GraphTweener {
             if options.output_contacts {
                 self.add_low_slow_feet(&positions, thresholds, &mut contacts);
             }
-            self.hold_feet(&mut motion, &contacts, ramp, &bounds, options.toe_pivot);
+            self.hold_feet(
+                &mut motion,
+                &contacts,
+                ramp,
+                &bounds,
+                options.toe_pivot,
+                options.hold_reach,
+            );
+            if options.swing_clearance {
+                self.lift_swinging_feet(&mut motion, ramp, &bounds);
+            }
             // The IK bends hips and knees: back into the range (the feet move by
             // what the clamp takes off, where the IK left a joint outside it).
             self.clamp_motion(&mut motion, &bounds);
@@ -956,6 +985,7 @@ impl GraphTweener {
         weight: f64,
         bounds: &JointBounds,
         toe_pivot: bool,
+        hold_reach: f64,
     ) {
         let m = motion.len() - 1;
         if m < 2 {
@@ -964,6 +994,7 @@ impl GraphTweener {
         let skeleton = &self.graph.skeleton;
         let ramp = ((self.options.contact_blend_s / self.graph.frame_time).round() as usize).max(1);
         let contact_height = self.graph.options.contact_height * self.graph.body_height;
+        let reach = hold_reach * self.graph.body_height;
         let world: Vec<_> = motion
             .iter()
             .map(|p| forward_kinematics(skeleton, p))
@@ -1000,31 +1031,75 @@ impl GraphTweener {
                         world[frame][leg.ankle].rotation,
                     )
                 };
-                let anchor = if s == 0 && e == m {
+                if s == 0 && e == m {
                     let (pa, _) = at(0);
                     let (pb, _) = at(m);
                     if (pa - pb).with_y(0.0).length() > 0.02 * self.graph.body_height {
                         continue; // A and B plant it in different places: nothing to hold.
                     }
-                    at(0)
-                } else if s == 0 {
-                    at(0)
-                } else if e == m {
-                    at(m)
-                } else {
+                }
+                let near = |anchor: DVec3, f: usize| at(f).0.distance(anchor) <= reach;
+                // Each span held, with its anchor: a contact that reaches A (or B) is
+                // held at A's (B's) placement over the frames the motion keeps the foot
+                // within reach of it; one in between at the mean placement over the
+                // longest run of frames within reach of the mean.
+                let mut spans: Vec<(usize, usize, (DVec3, DQuat))> = Vec::new();
+                if s == 0 {
+                    let anchor = at(0);
+                    let last = (s..=e)
+                        .take_while(|&f| near(anchor.0, f))
+                        .last()
+                        .unwrap_or(s);
+                    spans.push((s, last, anchor));
+                }
+                if e == m {
+                    let anchor = at(m);
+                    let first = (s..=e)
+                        .rev()
+                        .take_while(|&f| near(anchor.0, f))
+                        .last()
+                        .unwrap_or(e);
+                    match spans.first_mut() {
+                        Some(front) if first <= front.1 + 1 => front.1 = e,
+                        _ => spans.push((first, e, anchor)),
+                    }
+                }
+                if s > 0 && e < m {
                     let mean = (s..=e).map(|f| at(f).0).sum::<DVec3>() / (e - s + 1) as f64;
-                    (mean, at((s + e) / 2).1)
-                };
-                let rotation = (!on_toe).then_some(anchor.1);
-                for (frame, weight) in contact_blend(s, e, m, ramp) {
-                    let hold = &mut holds[frame];
-                    if hold.is_none_or(|h| h.weight < weight) {
-                        *hold = Some(FootHold {
-                            weight,
-                            joint: held,
-                            position: anchor.0,
-                            rotation,
-                        });
+                    let mut best: Option<(usize, usize)> = None;
+                    let mut f = s;
+                    while f <= e {
+                        if !near(mean, f) {
+                            f += 1;
+                            continue;
+                        }
+                        let first = f;
+                        while f < e && near(mean, f + 1) {
+                            f += 1;
+                        }
+                        if best.is_none_or(|(a, b)| f - first > b - a) {
+                            best = Some((first, f));
+                        }
+                        f += 1;
+                    }
+                    if let Some((first, last)) = best {
+                        let mean = (first..=last).map(|f| at(f).0).sum::<DVec3>()
+                            / (last - first + 1) as f64;
+                        spans.push((first, last, (mean, at((first + last) / 2).1)));
+                    }
+                }
+                for (first, last, anchor) in spans {
+                    let rotation = (!on_toe).then_some(anchor.1);
+                    for (frame, weight) in contact_blend(first, last, m, ramp) {
+                        let hold = &mut holds[frame];
+                        if hold.is_none_or(|h| h.weight < weight) {
+                            *hold = Some(FootHold {
+                                weight,
+                                joint: held,
+                                position: anchor.0,
+                                rotation,
+                            });
+                        }
                     }
                 }
             }
@@ -1061,6 +1136,65 @@ impl GraphTweener {
                     } else {
                         solve_leg(skeleton, &mut motion[frame], *leg, target, Some(foot));
                     }
+                }
+            }
+        }
+    }
+
+    /// Lifts each foot, on the frames between A and B, to the corpus's median
+    /// clearance for the speed at which it travels there ([`SwingClearance`]) where it
+    /// is lower, by the leg's IK (the foot keeps its orientation). A foot at the
+    /// contact speed is planted and one at twice it swings, the lift in proportion
+    /// between; the lift is eased in and out over the contact blend at A and B,
+    /// smoothed over five frames, and scaled by `weight` (the short-transition ramp).
+    fn lift_swinging_feet(&self, motion: &mut [Pose], weight: f64, bounds: &JointBounds) {
+        let m = motion.len() - 1;
+        if m < 2 {
+            return;
+        }
+        let skeleton = &self.graph.skeleton;
+        let ramp = ((self.options.contact_blend_s / self.graph.frame_time).round() as usize).max(1);
+        let world: Vec<_> = motion
+            .iter()
+            .map(|p| forward_kinematics(skeleton, p))
+            .collect();
+        let dt = self.graph.frame_time;
+        for (l, leg) in self.legs.iter().enumerate() {
+            let foot = |f: usize| self.clearance.foot(leg, &self.floors[l], &world[f]);
+            let lifts: Vec<f64> = (0..=m)
+                .map(|f| {
+                    if f == 0 || f == m {
+                        return 0.0;
+                    }
+                    let (_, clearance) = foot(f);
+                    let speed = (foot(f + 1).0 - foot(f - 1).0).with_y(0.0).length()
+                        / (2.0 * dt * self.graph.body_height);
+                    // Planted up to the contact speed, swinging from twice it.
+                    let contact_speed = self.graph.options.contact_speed;
+                    let swinging = ((speed - contact_speed) / contact_speed).clamp(0.0, 1.0);
+                    if swinging == 0.0 {
+                        return 0.0;
+                    }
+                    let wanted =
+                        swinging * self.clearance.median_at(speed) * self.graph.body_height;
+                    let ease = ((f.min(m - f)) as f64 / (ramp + 1) as f64).min(1.0);
+                    let ease = 0.5 * (1.0 - (std::f64::consts::PI * ease).cos());
+                    (wanted - clearance).max(0.0) * ease
+                })
+                .collect();
+            for f in 1..m {
+                let near = |d: usize| lifts[f.saturating_sub(d)] + lifts[(f + d).min(m)];
+                let lift = (3.0 * lifts[f] + 2.0 * near(1) + near(2)) / 9.0 * weight;
+                if lift <= 0.0 {
+                    continue;
+                }
+                let target = world[f][leg.ankle].position + DVec3::Y * lift;
+                let rotation = Some(world[f][leg.ankle].rotation);
+                if self.options.ik_within_range {
+                    let limit = |j: usize, q: DQuat| clamp_joint(j, q, bounds[f][j]);
+                    solve_leg_within(skeleton, &mut motion[f], *leg, target, rotation, limit);
+                } else {
+                    solve_leg(skeleton, &mut motion[f], *leg, target, rotation);
                 }
             }
         }
@@ -1119,6 +1253,100 @@ fn median_frame_change(graph: &MotionGraph) -> f64 {
 }
 
 /// Per leg, the 5th percentile of its ankle's and its toe's height over the corpus.
+/// How high the corpus carries a foot for how fast it travels: over the corpus's
+/// natural successors, per bin of the foot's horizontal speed (in body heights a
+/// second), the median clearance of the foot above the floor (the lower of its
+/// ankle's and its toe's heights above their floor levels, in body heights), both legs
+/// pooled, made non-decreasing with the speed.
+#[derive(Debug, Clone)]
+struct SwingClearance {
+    /// The median clearance of speed bin `k`, speeds `k * SPEED_BIN` to `(k + 1) *
+    /// SPEED_BIN`; the last bin also holds every faster frame.
+    medians: Vec<f64>,
+}
+
+/// Width of a speed bin, body heights a second.
+const SPEED_BIN: f64 = 0.25;
+
+/// Speed bins (up to 4 body heights a second).
+const SPEED_BINS: usize = 16;
+
+/// Bins with fewer corpus frames than this take the slower bin's median.
+const MIN_BIN_FRAMES: usize = 20;
+
+impl SwingClearance {
+    fn learn(graph: &MotionGraph, legs: &[Leg], floors: &[(f64, Option<f64>)]) -> SwingClearance {
+        let mut bins: Vec<Vec<f64>> = vec![Vec::new(); SPEED_BINS];
+        let clearance = SwingClearance {
+            medians: Vec::new(),
+        };
+        for clip in &graph.clips {
+            let world: Vec<_> = graph.poses[clip.first..clip.first + clip.frames]
+                .iter()
+                .map(|p| forward_kinematics(&graph.skeleton, p))
+                .collect();
+            for pair in world.windows(2) {
+                for (leg, floor) in legs.iter().zip(floors) {
+                    let (before, _) = clearance.foot(leg, floor, &pair[0]);
+                    let (after, height) = clearance.foot(leg, floor, &pair[1]);
+                    let speed = (after - before).with_y(0.0).length()
+                        / (graph.frame_time * graph.body_height);
+                    let bin = ((speed / SPEED_BIN) as usize).min(SPEED_BINS - 1);
+                    bins[bin].push(height / graph.body_height);
+                }
+            }
+        }
+        let mut medians = Vec::with_capacity(SPEED_BINS);
+        let mut previous = 0.0f64;
+        for mut heights in bins {
+            let median = if heights.len() >= MIN_BIN_FRAMES {
+                let index = heights.len() / 2;
+                let (_, v, _) = heights.select_nth_unstable_by(index, f64::total_cmp);
+                *v
+            } else {
+                previous
+            };
+            previous = previous.max(median);
+            medians.push(previous);
+        }
+        SwingClearance { medians }
+    }
+
+    /// A foot's centre (the mean of its ankle and toe) and its clearance above the
+    /// floor in the skeleton's units.
+    fn foot(
+        &self,
+        leg: &Leg,
+        &(ankle_floor, toe_floor): &(f64, Option<f64>),
+        world: &[choreo_motion::GlobalTransform],
+    ) -> (DVec3, f64) {
+        let ankle = world[leg.ankle].position;
+        match leg.toe.zip(toe_floor) {
+            Some((toe, floor)) => {
+                let toe = world[toe].position;
+                (
+                    (ankle + toe) / 2.0,
+                    (ankle.y - ankle_floor).min(toe.y - floor),
+                )
+            }
+            None => (ankle, ankle.y - ankle_floor),
+        }
+    }
+
+    /// The median clearance at `speed` body heights a second, in body heights
+    /// (linear between the bins' centres).
+    fn median_at(&self, speed: f64) -> f64 {
+        if self.medians.is_empty() {
+            return 0.0;
+        }
+        let x = (speed / SPEED_BIN - 0.5).max(0.0);
+        let k = (x as usize).min(self.medians.len() - 1);
+        let next = (k + 1).min(self.medians.len() - 1);
+        let t = (x - k as f64).clamp(0.0, 1.0);
+        self.medians[k] * (1.0 - t) + self.medians[next] * t
+    }
+}
+
 fn corpus_floors(graph: &MotionGraph, legs: &[Leg]) -> Vec<(f64, Option<f64>)> {
     let mut heights: Vec<(Vec<f64>, Vec<f64>)> = vec![(Vec::new(), Vec::new()); legs.len()];
     for pose in &graph.poses {
@@ -1352,7 +1580,14 @@ mod tests {
         let contacts: Vec<Vec<bool>> = (0..21)
             .map(|f| vec![(5..=15).contains(&f), false])
             .collect();
-        tweener.hold_feet(&mut motion, &contacts, 1.0, &Vec::new(), toe_pivot);
+        tweener.hold_feet(
+            &mut motion,
+            &contacts,
+            1.0,
+            &Vec::new(),
+            toe_pivot,
+            f64::INFINITY,
+        );
         let world: Vec<_> = motion[8..=12]
             .iter()
             .map(|p| forward_kinematics(&skeleton, p))
@@ -1388,6 +1623,127 @@ mod tests {
         assert!(
             toes[4].distance(toes[0]) < 1e-6,
             "frozen foot: the toe does not move either"
+        );
+    }
+
+    /// A tweener on the synthetic walk with the IK free of the joint ranges, and the
+    /// pose of its first frame: a leg, its foot's clearance and its centre.
+    fn synthetic_tweener() -> (GraphTweener, Pose) {
+        let clip = walking_clip(120, 0.0);
+        let graph = MotionGraph::learn(
+            &[clip.clone(), walking_clip(120, 1.5)],
+            &GraphOptions::default(),
+        )
+        .unwrap();
+        let tweener = GraphTweener::new(
+            graph,
+            GraphTweenOptions {
+                ik_within_range: false,
+                ..GraphTweenOptions::default()
+            },
+        );
+        (tweener, clip.poses[0].clone())
+    }
+
+    /// The pose with its root moved so that leg `l`'s foot rests on the corpus floor.
+    fn foot_on_the_floor(tweener: &GraphTweener, pose: &Pose, l: usize) -> Pose {
+        let world = forward_kinematics(&tweener.graph.skeleton, pose);
+        let (_, clearance) = tweener
+            .clearance
+            .foot(&tweener.legs[l], &tweener.floors[l], &world);
+        let mut pose = pose.clone();
+        pose.root_position.y -= clearance;
+        pose
+    }
+
+    #[test]
+    fn a_foot_sliding_fast_along_the_floor_is_lifted_to_the_corpus_clearance() {
+        let (tweener, pose) = synthetic_tweener();
+        let (skeleton, bh) = (&tweener.graph.skeleton, tweener.graph.body_height);
+        let pose = foot_on_the_floor(&tweener, &pose, 0);
+        // The whole body slides at `speed` body heights a second: frames 0..=20.
+        let slide = |speed: f64| -> Vec<Pose> {
+            let step = speed * bh * tweener.graph.frame_time;
+            (0..21)
+                .map(|f| {
+                    let mut p = pose.clone();
+                    p.root_position.x += step * f as f64;
+                    p
+                })
+                .collect()
+        };
+        let clearance = |p: &Pose| {
+            let world = forward_kinematics(skeleton, p);
+            tweener
+                .clearance
+                .foot(&tweener.legs[0], &tweener.floors[0], &world)
+                .1
+        };
+        let fast = 2.0;
+        let wanted = tweener.clearance.median_at(fast) * bh;
+        assert!(wanted > 0.02 * bh, "the corpus lifts a fast foot: {wanted}");
+        let mut motion = slide(fast);
+        tweener.lift_swinging_feet(&mut motion, 1.0, &Vec::new());
+        for (f, p) in motion.iter().enumerate().take(15).skip(6) {
+            let c = clearance(p);
+            assert!((c - wanted).abs() < 0.01 * bh, "frame {f}: {c} vs {wanted}");
+        }
+        for f in [0, 20] {
+            assert_eq!(motion[f], slide(fast)[f], "A and B are kept");
+        }
+        // A foot slower than the contact speed is planted, not swinging: left alone.
+        let slow = 0.5 * tweener.graph.options.contact_speed;
+        let mut motion = slide(slow);
+        tweener.lift_swinging_feet(&mut motion, 1.0, &Vec::new());
+        assert_eq!(motion, slide(slow));
+    }
+
+    #[test]
+    fn a_contact_is_held_only_where_the_motion_keeps_the_foot_within_reach() {
+        let (tweener, pose) = synthetic_tweener();
+        let (skeleton, bh) = (&tweener.graph.skeleton, tweener.graph.body_height);
+        let ankle = tweener.legs[0].ankle;
+        // The body travels 0.03 body heights a frame until frame 10, then stands: a
+        // contact over frames 3..=20 (to B) is anchored at B's ankle, 0.21 body heights
+        // ahead of frame 3's.
+        let travel = 0.03 * bh;
+        let motion: Vec<Pose> = (0..21)
+            .map(|f| {
+                let mut p = pose.clone();
+                p.root_position.x += travel * f.min(10) as f64;
+                p
+            })
+            .collect();
+        let contacts: Vec<Vec<bool>> = (0..21).map(|f| vec![f >= 3, false]).collect();
+        let ankle_x =
+            |motion: &[Pose], f: usize| forward_kinematics(skeleton, &motion[f])[ankle].position.x;
+        let held = |reach: f64| {
+            let mut held = motion.clone();
+            tweener.hold_feet(&mut held, &contacts, 1.0, &Vec::new(), true, reach);
+            held
+        };
+        let fastest = |motion: &[Pose]| {
+            (1..=20)
+                .map(|f| ankle_x(motion, f) - ankle_x(motion, f - 1))
+                .fold(0.0, f64::max)
+        };
+        // Held on every frame, the foot hurries to B's place before the contact starts.
+        let anywhere = held(f64::INFINITY);
+        assert!(
+            fastest(&anywhere) > 4.0 * travel,
+            "{}",
+            fastest(&anywhere) / travel
+        );
+        // Within reach 0.1, the hold starts where the motion comes within 0.1 body
+        // heights of B's place (frame 7), blended in over the frames before it: frame 1
+        // keeps the motion's foot, and the foot catches up at about twice the motion's
+        // speed at most.
+        let within = held(0.1);
+        assert!((ankle_x(&within, 1) - ankle_x(&motion, 1)).abs() < 1e-9);
+        assert!(
+            fastest(&within) < 2.5 * travel,
+            "{}",
+            fastest(&within) / travel
         );
     }
 

@@ -19,7 +19,9 @@ use choreo_motion::{Clip, Pose};
 /// own learned ones; `-wide-range`: the clamp into the corpus's joint ranges widened to
 /// A's and B's values on every frame instead of receding from them; `-ankle-hold`: every
 /// contact holds the ankle and the foot's orientation, a contact on the toe too, instead
-/// of holding the toe and letting the foot turn about it; `-no-ik`: the path
+/// of holding the toe and letting the foot turn about it; `-hold-anywhere`: a contact
+/// held on every frame, however far the motion has carried the foot from where it is
+/// held; `-no-swing`: a travelling foot not lifted to the corpus's clearance; `-no-ik`: the path
 /// without foot
 /// IK; `-ik-only`: foot IK on the velocity-aware cubic, without the path;
 /// `-mean`: the mean of the K = 8 best distinct paths instead of the best (K = 1), at
@@ -28,12 +30,14 @@ use choreo_motion::{Clip, Pose};
 /// the velocity-aware Hermite curve with the per-joint search (`hermite`, formerly
 /// `motionmind`), and the seed's per-joint graphs read literally (`motionmind-literal`:
 /// the searched paths' offsets weighted 1, no context velocity).
-pub const METHOD_NAMES: [&str; 11] = [
+pub const METHOD_NAMES: [&str; 13] = [
     "motion-graph",
     "motion-graph-cubic-root",
     "motion-graph-cubic-joints",
     "motion-graph-wide-range",
     "motion-graph-ankle-hold",
+    "motion-graph-hold-anywhere",
+    "motion-graph-no-swing",
     "motion-graph-no-ik",
     "motion-graph-ik-only",
     "motion-graph-mean",
@@ -204,6 +208,20 @@ fn learn_named(name: &str, corpus: &[Clip], smoothing: bool) -> Result<Box<dyn I
         "motion-graph-ankle-hold" => (
             graph(GraphTweenOptions {
                 toe_pivot: false,
+                ..defaults()
+            })?,
+            None,
+        ),
+        "motion-graph-hold-anywhere" => (
+            graph(GraphTweenOptions {
+                hold_reach: f64::INFINITY,
+                ..defaults()
+            })?,
+            None,
+        ),
+        "motion-graph-no-swing" => (
+            graph(GraphTweenOptions {
+                swing_clearance: false,
                 ..defaults()
             })?,
             None,
