@@ -19,7 +19,7 @@
 //! `pnone`; `recede` 0/1 the range clamp receding from an unusual A and B; `pivot` 0/1
 //! a contact on the toe holding the toe and letting the foot turn; `reach` the hold's
 //! reach in body heights, 0 for none; `swing` 0/1 a travelling foot lifted to the
-//! corpus's clearance),
+//! corpus's clearance; `turn` 0/1 the root turning the way the path turns it),
 //! `:rootlerp` (the root on the straight line from
 //! A to B) or `:tau=S` (the root's context velocity decaying over S seconds).
 use choreo_eval::{evaluate, prepare_clip, Interpolation, Protocol};
@@ -123,6 +123,7 @@ fn methods(corpus: &[Clip], specs: &[String]) -> Vec<Box<dyn Inbetween>> {
                 "recede" => g.receding_range = v != 0.0,
                 "pivot" => g.toe_pivot = v != 0.0,
                 "swing" => g.swing_clearance = v != 0.0,
+                "turn" => g.turn_as_path = v != 0.0,
                 "reach" => g.hold_reach = if v > 0.0 { v } else { f64::INFINITY },
                 "gain" => t.velocity_gain = v,
                 "tau" => tau = Some(v),

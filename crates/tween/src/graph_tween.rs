@@ -148,6 +148,11 @@ pub struct GraphTweenOptions {
     /// `motion-graph-no-swing` ablation): blending a path with a curve slides a foot
     /// along the floor where a dancer steps.
     pub swing_clearance: bool,
+    /// The root turns from A to B the long way round where both the best path's whole
+    /// turn and the context's spin are nearer that than the shortest rotation
+    /// ([`winding`]; default true; false is the `motion-graph-shortest-turn` ablation,
+    /// the default before): a pirouette into B turns on rather than back.
+    pub turn_as_path: bool,
     pub source: PathSource,
 }
 
@@ -180,6 +185,7 @@ impl Default for GraphTweenOptions {
             toe_pivot: true,
             hold_reach: 0.3,
             swing_clearance: true,
+            turn_as_path: true,
             source: PathSource::Graph,
         }
     }
@@ -602,11 +608,24 @@ impl GraphTweener {
         let graph_time = self.graph.frame_time;
         let velocity_scale = graph_time / request.frame_time;
         let profile = self.profile(steps, options);
-        let base = velocity_cubic(prev, a, b, steps, velocity_scale, &profile);
+        // How far the best path turns the root, played from A (in A's frame): the
+        // corpus's estimate of the turn from A to B, a full spin and more included.
+        let turn = options.turn_as_path.then(|| {
+            let played = self.play(&path.nodes, a);
+            let total: DVec3 = played
+                .windows(2)
+                .map(|pair| {
+                    let (q0, q1) = (pair[0].rotations[0], pair[1].rotations[0]);
+                    log_map(align_to(q1, q0) * q0.inverse())
+                })
+                .sum();
+            a.rotations[0].inverse() * total
+        });
+        let base = velocity_cubic(prev, a, b, steps, velocity_scale, &profile, turn);
         let mut motion = if averaged.len() > 1 {
             let motions: Vec<Vec<Pose>> = averaged
                 .iter()
-                .map(|(p, _)| self.warp(self.play(&p.nodes, a), prev, a, b, velocity_scale))
+                .map(|(p, _)| self.warp(self.play(&p.nodes, a), prev, a, b, velocity_scale, turn))
                 .collect();
             let weights: Vec<f64> = averaged.iter().map(|(_, w)| *w).collect();
             mean_around(&base, &motions, &weights)
@@ -615,7 +634,7 @@ impl GraphTweener {
                 PathSource::Graph => self.play(&path.nodes, a),
                 PathSource::HeldStart => base.clone(),
             };
-            self.warp(motion, prev, a, b, velocity_scale)
+            self.warp(motion, prev, a, b, velocity_scale, turn)
         };
         let duration = (frames + 1) as f64 * request.frame_time;
         let short = options.short_transition_s;
@@ -859,6 +878,7 @@ impl GraphTweener {
         a: &Pose,
         b: &Pose,
         velocity_scale: f64,
+        turn: Option<DVec3>,
     ) -> Vec<Pose> {
         let m = motion.len() - 1;
         if m == 0 {
@@ -876,6 +896,24 @@ impl GraphTweener {
                 log_map(align_to(previous.rotations[j], a.rotations[j]).inverse() * a.rotations[j])
                     * velocity_scale;
             let own = log_map(first.inverse() * align_to(second, first));
+            // The root ends the way the cubic turns: the path's own turn and the start's
+            // offset, plus an end offset of the winding that makes the cubic's chord.
+            let d1 = match turn {
+                Some(turn) if j == 0 => {
+                    let (qa, qb) = (a.rotations[j], b.rotations[j]);
+                    let chord = log_map(qa.inverse() * align_to(qb, qa));
+                    // Where the cubic turns the long way, so does the path's end offset
+                    // if it turns the same way as the shortest chord.
+                    let momentum = context * m as f64;
+                    if winding(chord, turn, momentum) != chord && (last * d1).dot(qa * chord) > 0.0
+                    {
+                        the_long_way(d1)
+                    } else {
+                        d1
+                    }
+                }
+                _ => d1,
+            };
             ends.push((d0, (context - own) * m as f64, d1));
         }
         let p0 = a.root_position - motion[0].root_position;
@@ -1372,6 +1410,33 @@ fn corpus_floors(graph: &MotionGraph, legs: &[Leg]) -> Vec<(f64, Option<f64>)> {
         .collect()
 }
 
+/// The rotation of log map `v` the other way round its axis: a full turn less (zero
+/// for zero).
+fn the_long_way(v: DVec3) -> DVec3 {
+    let angle = v.length();
+    if angle < 1e-9 {
+        return v;
+    }
+    v * (1.0 - std::f64::consts::TAU / angle)
+}
+
+/// The rotation `chord` (a log map, at most half a turn) or the same rotation the long
+/// way round its axis (a full turn less): the long way where it is nearer both `turn`,
+/// how far the corpus's path turns, and `momentum`, how far the context's angular
+/// velocity would turn over the transition. A dancer in a pirouette turns on past the
+/// half turn that the shortest rotation to B would take back the other way; a path that
+/// merely wanders round, or a wind-up twisting the other way before a turn back, does
+/// not make the tween spin.
+fn winding(chord: DVec3, turn: DVec3, momentum: DVec3) -> DVec3 {
+    let long = the_long_way(chord);
+    let nearer = |v: DVec3| long.distance(v) < chord.distance(v);
+    if nearer(turn) && nearer(momentum) {
+        long
+    } else {
+        chord
+    }
+}
+
 /// The weights of a foot hold for a contact over frames `s..=e` of a tween of frames
 /// `0..=m`: 1 through the contact, a raised cosine over `ramp` frames either side, on
 /// frames 1..m only (A and B are kept). A blend that A or B would cut short is fitted
@@ -1410,6 +1475,7 @@ fn velocity_cubic(
     steps: usize,
     velocity_scale: f64,
     profile: &CubicProfile,
+    turn: Option<DVec3>,
 ) -> Vec<Pose> {
     let m = steps as f64;
     let joints: Vec<(DQuat, DVec3, DVec3)> = (0..a.rotations.len())
@@ -1418,6 +1484,10 @@ fn velocity_cubic(
             let chord = log_map(qa.inverse() * align_to(b.rotations[j], qa));
             let omega =
                 log_map(align_to(previous.rotations[j], qa).inverse() * qa) * velocity_scale * m;
+            let chord = match turn {
+                Some(turn) if j == 0 => winding(chord, turn, omega),
+                _ => chord,
+            };
             (qa, chord, omega)
         })
         .collect();
@@ -1745,6 +1815,49 @@ mod tests {
             "{}",
             fastest(&within) / travel
         );
+    }
+
+    #[test]
+    fn the_root_turns_the_long_way_only_where_the_path_turns_that_way() {
+        let chord = DVec3::Y * 100f64.to_radians();
+        let long = DVec3::Y * (-260f64).to_radians();
+        let spin = DVec3::Y * (-250f64).to_radians();
+        assert!(winding(chord, spin, spin).distance(long) < 1e-12);
+        // The path or the context alone does not make it spin.
+        assert_eq!(winding(chord, spin, DVec3::Y * 0.5), chord);
+        assert_eq!(winding(chord, DVec3::Y * 0.5, spin), chord);
+        assert_eq!(winding(chord, DVec3::ZERO, DVec3::ZERO), chord);
+        assert_eq!(winding(DVec3::ZERO, spin, spin), DVec3::ZERO);
+        // The cubic from A to B, 200 degrees of a spin apart (the shortest rotation is
+        // 160 degrees back): with the path's turn it spins on through the half turn.
+        let skeleton = skeleton();
+        let mut previous = Pose::rest(&skeleton);
+        previous.rotations[0] = DQuat::from_rotation_y((-10f64).to_radians());
+        let a = Pose::rest(&skeleton);
+        let mut b = Pose::rest(&skeleton);
+        b.rotations[0] = DQuat::from_rotation_y(200f64.to_radians());
+        let profile = CubicProfile::hermite(20);
+        let heading = |poses: &[Pose], k: usize| {
+            let q = poses[k].rotations[0];
+            q.to_axis_angle().1 * q.to_axis_angle().0.y.signum()
+        };
+        let turning = velocity_cubic(
+            &previous,
+            &a,
+            &b,
+            20,
+            1.0,
+            &profile,
+            Some(DVec3::Y * 200f64.to_radians()),
+        );
+        let shortest = velocity_cubic(&previous, &a, &b, 20, 1.0, &profile, None);
+        assert!(
+            heading(&turning, 10) > 60f64.to_radians(),
+            "{}",
+            heading(&turning, 10)
+        );
+        assert!(heading(&shortest, 10) < 0.0, "{}", heading(&shortest, 10));
+        assert!(angle_between(turning[20].rotations[0], b.rotations[0]) < 1e-9);
     }
 
     #[test]

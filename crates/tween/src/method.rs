@@ -21,7 +21,9 @@ use choreo_motion::{Clip, Pose};
 /// contact holds the ankle and the foot's orientation, a contact on the toe too, instead
 /// of holding the toe and letting the foot turn about it; `-hold-anywhere`: a contact
 /// held on every frame, however far the motion has carried the foot from where it is
-/// held; `-no-swing`: a travelling foot not lifted to the corpus's clearance; `-no-ik`: the path
+/// held; `-no-swing`: a travelling foot not lifted to the corpus's clearance;
+/// `-shortest-turn`: the root turning from A to B by the shortest rotation, not the way
+/// the path turns it; `-no-ik`: the path
 /// without foot
 /// IK; `-ik-only`: foot IK on the velocity-aware cubic, without the path;
 /// `-mean`: the mean of the K = 8 best distinct paths instead of the best (K = 1), at
@@ -30,7 +32,7 @@ use choreo_motion::{Clip, Pose};
 /// the velocity-aware Hermite curve with the per-joint search (`hermite`, formerly
 /// `motionmind`), and the seed's per-joint graphs read literally (`motionmind-literal`:
 /// the searched paths' offsets weighted 1, no context velocity).
-pub const METHOD_NAMES: [&str; 13] = [
+pub const METHOD_NAMES: [&str; 14] = [
     "motion-graph",
     "motion-graph-cubic-root",
     "motion-graph-cubic-joints",
@@ -38,6 +40,7 @@ pub const METHOD_NAMES: [&str; 13] = [
     "motion-graph-ankle-hold",
     "motion-graph-hold-anywhere",
     "motion-graph-no-swing",
+    "motion-graph-shortest-turn",
     "motion-graph-no-ik",
     "motion-graph-ik-only",
     "motion-graph-mean",
@@ -222,6 +225,13 @@ fn learn_named(name: &str, corpus: &[Clip], smoothing: bool) -> Result<Box<dyn I
         "motion-graph-no-swing" => (
             graph(GraphTweenOptions {
                 swing_clearance: false,
+                ..defaults()
+            })?,
+            None,
+        ),
+        "motion-graph-shortest-turn" => (
+            graph(GraphTweenOptions {
+                turn_as_path: false,
                 ..defaults()
             })?,
             None,
