@@ -608,10 +608,10 @@ impl GraphTweener {
         let graph_time = self.graph.frame_time;
         let velocity_scale = graph_time / request.frame_time;
         let profile = self.profile(steps, options);
+        let played = self.play(&path.nodes, a);
         // How far the best path turns the root, played from A (in A's frame): the
         // corpus's estimate of the turn from A to B, a full spin and more included.
         let turn = options.turn_as_path.then(|| {
-            let played = self.play(&path.nodes, a);
             let total: DVec3 = played
                 .windows(2)
                 .map(|pair| {
@@ -631,7 +631,7 @@ impl GraphTweener {
             mean_around(&base, &motions, &weights)
         } else {
             let motion = match options.source {
-                PathSource::Graph => self.play(&path.nodes, a),
+                PathSource::Graph => played,
                 PathSource::HeldStart => base.clone(),
             };
             self.warp(motion, prev, a, b, velocity_scale, turn)
@@ -896,8 +896,6 @@ impl GraphTweener {
                 log_map(align_to(previous.rotations[j], a.rotations[j]).inverse() * a.rotations[j])
                     * velocity_scale;
             let own = log_map(first.inverse() * align_to(second, first));
-            // The root ends the way the cubic turns: the path's own turn and the start's
-            // offset, plus an end offset of the winding that makes the cubic's chord.
             let d1 = match turn {
                 Some(turn) if j == 0 => {
                     let (qa, qb) = (a.rotations[j], b.rotations[j]);
@@ -1607,18 +1605,7 @@ mod tests {
     /// by a contact over frames 5..=15 of 21: the held joint's positions and the foot's
     /// global rotations over the contact's full-weight frames.
     fn held_on_toe(toe_pivot: bool) -> (Vec<DVec3>, Vec<DVec3>, Vec<DQuat>) {
-        let graph = MotionGraph::learn(
-            &[walking_clip(120, 0.0), walking_clip(120, 1.5)],
-            &GraphOptions::default(),
-        )
-        .unwrap();
-        let tweener = GraphTweener::new(
-            graph,
-            GraphTweenOptions {
-                ik_within_range: false,
-                ..GraphTweenOptions::default()
-            },
-        );
+        let (tweener, _) = synthetic_tweener();
         let skeleton = skeleton();
         let joint = |name: &str| skeleton.index_of(name).unwrap();
         let (hip, knee, ankle, toe) = (
@@ -1696,8 +1683,8 @@ mod tests {
         );
     }
 
-    /// A tweener on the synthetic walk with the IK free of the joint ranges, and the
-    /// pose of its first frame: a leg, its foot's clearance and its centre.
+    /// A tweener on the synthetic walk, its IK free of the joint ranges, and the walk's
+    /// first pose.
     fn synthetic_tweener() -> (GraphTweener, Pose) {
         let clip = walking_clip(120, 0.0);
         let graph = MotionGraph::learn(
