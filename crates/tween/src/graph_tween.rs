@@ -1203,7 +1203,7 @@ impl GraphTweener {
                         return 0.0;
                     }
                     let (_, clearance) = foot(f);
-                    let speed = (foot(f + 1).0 - foot(f - 1).0).with_y(0.0).length()
+                    let speed = SwingClearance::travel(&foot(f - 1).0, &foot(f + 1).0)
                         / (2.0 * dt * self.graph.body_height);
                     // Planted up to the contact speed, swinging from twice it.
                     let contact_speed = self.graph.options.contact_speed;
@@ -1291,7 +1291,8 @@ fn median_frame_change(graph: &MotionGraph) -> f64 {
 /// Per leg, the 5th percentile of its ankle's and its toe's height over the corpus.
 /// How high the corpus carries a foot for how fast it travels: over the corpus's
 /// natural successors, per bin of the foot's horizontal speed (in body heights a
-/// second), the median clearance of the foot above the floor (the lower of its
+/// second; the slower of its ankle and its toe, [`SwingClearance::travel`]), the median
+/// clearance of the foot above the floor (the lower of its
 /// ankle's and its toe's heights above their floor levels, in body heights), both legs
 /// pooled, made non-decreasing with the speed.
 #[derive(Debug, Clone)]
@@ -1325,7 +1326,7 @@ impl SwingClearance {
                 for (leg, floor) in legs.iter().zip(floors) {
                     let (before, _) = clearance.foot(leg, floor, &pair[0]);
                     let (after, height) = clearance.foot(leg, floor, &pair[1]);
-                    let speed = (after - before).with_y(0.0).length()
+                    let speed = SwingClearance::travel(&before, &after)
                         / (graph.frame_time * graph.body_height);
                     let bin = ((speed / SPEED_BIN) as usize).min(SPEED_BINS - 1);
                     bins[bin].push(height / graph.body_height);
@@ -1348,25 +1349,31 @@ impl SwingClearance {
         SwingClearance { medians }
     }
 
-    /// A foot's centre (the mean of its ankle and toe) and its clearance above the
-    /// floor in the skeleton's units.
+    /// A foot's ankle and toe positions (the ankle twice where the leg has no toe) and
+    /// its clearance above the floor in the skeleton's units.
     fn foot(
         &self,
         leg: &Leg,
         &(ankle_floor, toe_floor): &(f64, Option<f64>),
         world: &[choreo_motion::GlobalTransform],
-    ) -> (DVec3, f64) {
+    ) -> ([DVec3; 2], f64) {
         let ankle = world[leg.ankle].position;
         match leg.toe.zip(toe_floor) {
             Some((toe, floor)) => {
                 let toe = world[toe].position;
-                (
-                    (ankle + toe) / 2.0,
-                    (ankle.y - ankle_floor).min(toe.y - floor),
-                )
+                ([ankle, toe], (ankle.y - ankle_floor).min(toe.y - floor))
             }
-            None => (ankle, ankle.y - ankle_floor),
+            None => ([ankle, ankle], ankle.y - ankle_floor),
         }
+    }
+
+    /// How far a foot travels horizontally between two placements: the lesser of its
+    /// ankle's and its toe's travel, so that a foot turning on its toe (or its heel)
+    /// stays planted.
+    fn travel(before: &[DVec3; 2], after: &[DVec3; 2]) -> f64 {
+        (0..2)
+            .map(|i| (after[i] - before[i]).with_y(0.0).length())
+            .fold(f64::INFINITY, f64::min)
     }
 
     /// The median clearance at `speed` body heights a second, in body heights
