@@ -3,10 +3,13 @@
 //! on from A, each transition blended out over a few frames), warped onto A and B by a
 //! displacement map (Witkin and Popovic 1995: a cubic offset per joint that makes the
 //! first frame A with A's velocity from the context, and the last frame B, keeping the
-//! path's own detail), then its planted feet held still (Kovar, Schreiner and Gleicher
-//! 2002: each foot's contacts from the path's corpus frames, the foot held where A or B
-//! has it or where the path puts it, by its toe where it stands on the toe, the leg
-//! solved by two-bone IK, blended in and out).
+//! path's own detail; the root turning the long way where the path and the context
+//! both spin past half a turn), then its planted feet held still (Kovar, Schreiner and
+//! Gleicher 2002: each foot's contacts from the path's corpus frames, the foot held where
+//! A or B has it or where the path puts it, by its toe where it stands on the toe, only
+//! over the frames the motion keeps it within reach, the leg solved by two-bone IK,
+//! blended in and out) and its travelling feet lifted to the corpus's clearance for
+//! their speed.
 
 use crate::error::{Result, TweenError};
 use crate::graph::{
