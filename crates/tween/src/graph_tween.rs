@@ -145,15 +145,15 @@ pub struct GraphTweenOptions {
     /// blended motion has the foot, and holding it there dragged the foot up to 0.5
     /// body heights in one frame to its anchor at B.
     pub hold_reach: f64,
-    /// A foot that travels faster than the contact speed is lifted to the height at
-    /// which the corpus carries a foot at that speed (its median, [`SwingClearance`])
-    /// where it is lower, by the leg's IK (default true; false is the
-    /// `motion-graph-no-swing` ablation): blending a path with a curve slides a foot
-    /// along the floor where a dancer steps.
+    /// A foot whose ankle and toe both travel faster than the contact speed is lifted,
+    /// where it is lower, to the height at which the corpus carries a foot at that speed
+    /// (its median, learned when the tweener is made), by the leg's IK (default true;
+    /// false is the `motion-graph-no-swing` ablation): blending a path with a curve
+    /// slides a foot along the floor where a dancer steps.
     pub swing_clearance: bool,
     /// The root turns from A to B the long way round where both the best path's whole
     /// turn and the context's spin are nearer that than the shortest rotation
-    /// ([`winding`]; default true; false is the `motion-graph-shortest-turn` ablation,
+    /// (default true; false is the `motion-graph-shortest-turn` ablation,
     /// the default before): a pirouette into B turns on rather than back.
     pub turn_as_path: bool,
     pub source: PathSource,
