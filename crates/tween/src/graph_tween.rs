@@ -304,8 +304,9 @@ impl GraphTweener {
         let reverse = ReverseEdges::of(&graph);
         let joints = FeatureJoints::of(&graph.skeleton);
         let legs = Leg::main_legs(&graph.skeleton);
-        let floors = corpus_floors(&graph, &legs);
-        let clearance = SwingClearance::learn(&graph, &legs, &floors);
+        let feet = corpus_feet(&graph, &legs);
+        let floors = corpus_floors(&feet, &legs);
+        let clearance = SwingClearance::learn(&graph, &feet, &floors);
         let frame_change_median = median_frame_change(&graph);
         GraphTweener {
             graph,
@@ -624,11 +625,30 @@ impl GraphTweener {
                 .sum();
             a.rotations[0].inverse() * total
         });
-        let base = velocity_cubic(prev, a, b, steps, velocity_scale, &profile, turn);
+        // Where the root turns the long way ([`winding`]): its shortest chord from A to B,
+        // in world space, which the cubic and every warped path then take the long way.
+        let long_turn = turn.and_then(|turn| {
+            let qa = a.rotations[0];
+            let chord = log_map(qa.inverse() * align_to(b.rotations[0], qa));
+            let momentum = log_map(align_to(prev.rotations[0], qa).inverse() * qa)
+                * velocity_scale
+                * steps as f64;
+            (winding(chord, turn, momentum) != chord).then_some(qa * chord)
+        });
+        let base = velocity_cubic(prev, a, b, steps, velocity_scale, &profile, long_turn);
         let mut motion = if averaged.len() > 1 {
             let motions: Vec<Vec<Pose>> = averaged
                 .iter()
-                .map(|(p, _)| self.warp(self.play(&p.nodes, a), prev, a, b, velocity_scale, turn))
+                .map(|(p, _)| {
+                    self.warp(
+                        self.play(&p.nodes, a),
+                        prev,
+                        a,
+                        b,
+                        velocity_scale,
+                        long_turn,
+                    )
+                })
                 .collect();
             let weights: Vec<f64> = averaged.iter().map(|(_, w)| *w).collect();
             mean_around(&base, &motions, &weights)
@@ -637,7 +657,7 @@ impl GraphTweener {
                 PathSource::Graph => played,
                 PathSource::HeldStart => base.clone(),
             };
-            self.warp(motion, prev, a, b, velocity_scale, turn)
+            self.warp(motion, prev, a, b, velocity_scale, long_turn)
         };
         let duration = (frames + 1) as f64 * request.frame_time;
         let short = options.short_transition_s;
@@ -881,7 +901,7 @@ impl GraphTweener {
         a: &Pose,
         b: &Pose,
         velocity_scale: f64,
-        turn: Option<DVec3>,
+        long_turn: Option<DVec3>,
     ) -> Vec<Pose> {
         let m = motion.len() - 1;
         if m == 0 {
@@ -899,20 +919,10 @@ impl GraphTweener {
                 log_map(align_to(previous.rotations[j], a.rotations[j]).inverse() * a.rotations[j])
                     * velocity_scale;
             let own = log_map(first.inverse() * align_to(second, first));
-            let d1 = match turn {
-                Some(turn) if j == 0 => {
-                    let (qa, qb) = (a.rotations[j], b.rotations[j]);
-                    let chord = log_map(qa.inverse() * align_to(qb, qa));
-                    // Where the cubic turns the long way, so does the path's end offset
-                    // if it turns the same way as the shortest chord.
-                    let momentum = context * m as f64;
-                    if winding(chord, turn, momentum) != chord && (last * d1).dot(qa * chord) > 0.0
-                    {
-                        the_long_way(d1)
-                    } else {
-                        d1
-                    }
-                }
+            // Where the cubic turns the long way, so does the path's end offset if it
+            // turns the same way as the shortest chord.
+            let d1 = match long_turn {
+                Some(chord) if j == 0 && (last * d1).dot(chord) > 0.0 => the_long_way(d1),
                 _ => d1,
             };
             ends.push((d0, (context - own) * m as f64, d1));
@@ -1031,7 +1041,7 @@ impl GraphTweener {
             return;
         }
         let skeleton = &self.graph.skeleton;
-        let ramp = ((self.options.contact_blend_s / self.graph.frame_time).round() as usize).max(1);
+        let ramp = self.contact_blend_frames();
         let contact_height = self.graph.options.contact_height * self.graph.body_height;
         let reach = hold_reach * self.graph.body_height;
         let world: Vec<_> = motion
@@ -1180,6 +1190,11 @@ impl GraphTweener {
         }
     }
 
+    /// The contact blend in graph frames (at least one).
+    fn contact_blend_frames(&self) -> usize {
+        ((self.options.contact_blend_s / self.graph.frame_time).round() as usize).max(1)
+    }
+
     /// Lifts each foot, on the frames between A and B, to the corpus's median
     /// clearance for the speed at which it travels there ([`SwingClearance`]) where it
     /// is lower, by the leg's IK (the foot keeps its orientation). A foot at the
@@ -1192,21 +1207,21 @@ impl GraphTweener {
             return;
         }
         let skeleton = &self.graph.skeleton;
-        let ramp = ((self.options.contact_blend_s / self.graph.frame_time).round() as usize).max(1);
+        let ramp = self.contact_blend_frames();
         let world: Vec<_> = motion
             .iter()
             .map(|p| forward_kinematics(skeleton, p))
             .collect();
         let dt = self.graph.frame_time;
         for (l, leg) in self.legs.iter().enumerate() {
-            let foot = |f: usize| self.clearance.foot(leg, &self.floors[l], &world[f]);
+            let feet: Vec<[DVec3; 2]> = world.iter().map(|w| foot_points(leg, w)).collect();
             let lifts: Vec<f64> = (0..=m)
                 .map(|f| {
                     if f == 0 || f == m {
                         return 0.0;
                     }
-                    let (_, clearance) = foot(f);
-                    let speed = SwingClearance::travel(&foot(f - 1).0, &foot(f + 1).0)
+                    let clearance = SwingClearance::height(&feet[f], &self.floors[l]);
+                    let speed = SwingClearance::travel(&feet[f - 1], &feet[f + 1])
                         / (2.0 * dt * self.graph.body_height);
                     // Planted up to the contact speed, swinging from twice it.
                     let contact_speed = self.graph.options.contact_speed;
@@ -1291,7 +1306,6 @@ fn median_frame_change(graph: &MotionGraph) -> f64 {
     nearest_rank(&mut changes, 0.5).unwrap_or(0.0)
 }
 
-/// Per leg, the 5th percentile of its ankle's and its toe's height over the corpus.
 /// How high the corpus carries a foot for how fast it travels: over the corpus's
 /// natural successors, per bin of the foot's horizontal speed (in body heights a
 /// second; the slower of its ankle and its toe, [`SwingClearance::travel`]), the median
@@ -1315,21 +1329,18 @@ const SPEED_BINS: usize = 16;
 const MIN_BIN_FRAMES: usize = 20;
 
 impl SwingClearance {
-    fn learn(graph: &MotionGraph, legs: &[Leg], floors: &[(f64, Option<f64>)]) -> SwingClearance {
+    /// From the corpus's foot points ([`corpus_feet`]) and floor levels.
+    fn learn(
+        graph: &MotionGraph,
+        feet: &[Vec<[DVec3; 2]>],
+        floors: &[(f64, Option<f64>)],
+    ) -> SwingClearance {
         let mut bins: Vec<Vec<f64>> = vec![Vec::new(); SPEED_BINS];
-        let clearance = SwingClearance {
-            medians: Vec::new(),
-        };
         for clip in &graph.clips {
-            let world: Vec<_> = graph.poses[clip.first..clip.first + clip.frames]
-                .iter()
-                .map(|p| forward_kinematics(&graph.skeleton, p))
-                .collect();
-            for pair in world.windows(2) {
-                for (leg, floor) in legs.iter().zip(floors) {
-                    let (before, _) = clearance.foot(leg, floor, &pair[0]);
-                    let (after, height) = clearance.foot(leg, floor, &pair[1]);
-                    let speed = SwingClearance::travel(&before, &after)
+            for pair in feet[clip.first..clip.first + clip.frames].windows(2) {
+                for ((before, after), floor) in pair[0].iter().zip(&pair[1]).zip(floors) {
+                    let height = SwingClearance::height(after, floor);
+                    let speed = SwingClearance::travel(before, after)
                         / (graph.frame_time * graph.body_height);
                     let bin = ((speed / SPEED_BIN) as usize).min(SPEED_BINS - 1);
                     bins[bin].push(height / graph.body_height);
@@ -1352,22 +1363,12 @@ impl SwingClearance {
         SwingClearance { medians }
     }
 
-    /// A foot's ankle and toe positions (the ankle twice where the leg has no toe) and
-    /// its clearance above the floor in the skeleton's units.
-    fn foot(
-        &self,
-        leg: &Leg,
-        &(ankle_floor, toe_floor): &(f64, Option<f64>),
-        world: &[choreo_motion::GlobalTransform],
-    ) -> ([DVec3; 2], f64) {
-        let ankle = world[leg.ankle].position;
-        match leg.toe.zip(toe_floor) {
-            Some((toe, floor)) => {
-                let toe = world[toe].position;
-                ([ankle, toe], (ankle.y - ankle_floor).min(toe.y - floor))
-            }
-            None => ([ankle, ankle], ankle.y - ankle_floor),
-        }
+    /// A foot's clearance above the floor in the skeleton's units: the lower of its
+    /// ankle's and its toe's heights above their floor levels (the ankle's alone where
+    /// the leg has no toe).
+    fn height(points: &[DVec3; 2], &(ankle_floor, toe_floor): &(f64, Option<f64>)) -> f64 {
+        let ankle = points[0].y - ankle_floor;
+        toe_floor.map_or(ankle, |floor| ankle.min(points[1].y - floor))
     }
 
     /// How far a foot travels horizontally between two placements: the lesser of its
@@ -1393,14 +1394,33 @@ impl SwingClearance {
     }
 }
 
-fn corpus_floors(graph: &MotionGraph, legs: &[Leg]) -> Vec<(f64, Option<f64>)> {
+/// A foot's ankle and toe positions (the ankle twice where the leg has no toe).
+fn foot_points(leg: &Leg, world: &[choreo_motion::GlobalTransform]) -> [DVec3; 2] {
+    let ankle = world[leg.ankle].position;
+    [ankle, leg.toe.map_or(ankle, |toe| world[toe].position)]
+}
+
+/// Per corpus frame and leg, the foot's points ([`foot_points`]): the one forward
+/// kinematics pass over the corpus that its floor levels and its swing clearance share.
+fn corpus_feet(graph: &MotionGraph, legs: &[Leg]) -> Vec<Vec<[DVec3; 2]>> {
+    graph
+        .poses
+        .iter()
+        .map(|pose| {
+            let world = forward_kinematics(&graph.skeleton, pose);
+            legs.iter().map(|leg| foot_points(leg, &world)).collect()
+        })
+        .collect()
+}
+
+/// Per leg, the 5th percentile of its ankle's and its toe's height over the corpus.
+fn corpus_floors(feet: &[Vec<[DVec3; 2]>], legs: &[Leg]) -> Vec<(f64, Option<f64>)> {
     let mut heights: Vec<(Vec<f64>, Vec<f64>)> = vec![(Vec::new(), Vec::new()); legs.len()];
-    for pose in &graph.poses {
-        let positions = choreo_motion::global_positions(&graph.skeleton, pose);
-        for (leg, (ankle, toe)) in legs.iter().zip(heights.iter_mut()) {
-            ankle.push(positions[leg.ankle].y);
-            if let Some(t) = leg.toe {
-                toe.push(positions[t].y);
+    for frame in feet {
+        for ((leg, points), (ankle, toe)) in legs.iter().zip(frame).zip(heights.iter_mut()) {
+            ankle.push(points[0].y);
+            if leg.toe.is_some() {
+                toe.push(points[1].y);
             }
         }
     }
@@ -1475,7 +1495,8 @@ fn contact_blend(s: usize, e: usize, m: usize, ramp: usize) -> Vec<(usize, f64)>
 /// The `hermite` method's curve from A to B over `steps` steps: per joint (and the
 /// root's position) the chord from A to B plus A's velocity from the context minus the
 /// chord, weighted by `u (1 - u)^3`, so that it leaves A at the context's velocity and
-/// arrives at B along the chord.
+/// arrives at B along the chord. `long_turn` (the root's shortest chord, where the tween
+/// turns the long way) takes the root's chord the long way round.
 fn velocity_cubic(
     previous: &Pose,
     a: &Pose,
@@ -1483,7 +1504,7 @@ fn velocity_cubic(
     steps: usize,
     velocity_scale: f64,
     profile: &CubicProfile,
-    turn: Option<DVec3>,
+    long_turn: Option<DVec3>,
 ) -> Vec<Pose> {
     let m = steps as f64;
     let joints: Vec<(DQuat, DVec3, DVec3)> = (0..a.rotations.len())
@@ -1492,9 +1513,10 @@ fn velocity_cubic(
             let chord = log_map(qa.inverse() * align_to(b.rotations[j], qa));
             let omega =
                 log_map(align_to(previous.rotations[j], qa).inverse() * qa) * velocity_scale * m;
-            let chord = match turn {
-                Some(turn) if j == 0 => winding(chord, turn, omega),
-                _ => chord,
+            let chord = if j == 0 && long_turn.is_some() {
+                the_long_way(chord)
+            } else {
+                chord
             };
             (qa, chord, omega)
         })
@@ -1715,9 +1737,8 @@ mod tests {
     /// The pose with its root moved so that leg `l`'s foot rests on the corpus floor.
     fn foot_on_the_floor(tweener: &GraphTweener, pose: &Pose, l: usize) -> Pose {
         let world = forward_kinematics(&tweener.graph.skeleton, pose);
-        let (_, clearance) = tweener
-            .clearance
-            .foot(&tweener.legs[l], &tweener.floors[l], &world);
+        let points = foot_points(&tweener.legs[l], &world);
+        let clearance = SwingClearance::height(&points, &tweener.floors[l]);
         let mut pose = pose.clone();
         pose.root_position.y -= clearance;
         pose
@@ -1741,10 +1762,8 @@ mod tests {
         };
         let clearance = |p: &Pose| {
             let world = forward_kinematics(skeleton, p);
-            tweener
-                .clearance
-                .foot(&tweener.legs[0], &tweener.floors[0], &world)
-                .1
+            let points = foot_points(&tweener.legs[0], &world);
+            SwingClearance::height(&points, &tweener.floors[0])
         };
         let fast = 2.0;
         let wanted = tweener.clearance.median_at(fast) * bh;
@@ -1826,7 +1845,7 @@ mod tests {
         assert_eq!(winding(chord, DVec3::ZERO, DVec3::ZERO), chord);
         assert_eq!(winding(DVec3::ZERO, spin, spin), DVec3::ZERO);
         // The cubic from A to B, 200 degrees of a spin apart (the shortest rotation is
-        // 160 degrees back): with the path's turn it spins on through the half turn.
+        // 160 degrees back): taken the long way, it spins on through the half turn.
         let skeleton = skeleton();
         let mut previous = Pose::rest(&skeleton);
         previous.rotations[0] = DQuat::from_rotation_y((-10f64).to_radians());
@@ -1845,7 +1864,7 @@ mod tests {
             20,
             1.0,
             &profile,
-            Some(DVec3::Y * 200f64.to_radians()),
+            Some(DVec3::Y * (-160f64).to_radians()),
         );
         let shortest = velocity_cubic(&previous, &a, &b, 20, 1.0, &profile, None);
         assert!(
