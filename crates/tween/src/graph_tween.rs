@@ -22,7 +22,7 @@ use crate::tween::TweenRequest;
 use choreo_motion::ik::{planted_feet, solve_leg, solve_leg_within, ContactThresholds, Leg};
 use choreo_motion::quat::{align_to, angle_between, exp_map, log_map, slerp};
 use choreo_motion::stats::nearest_rank;
-use choreo_motion::{forward_kinematics, largest_step, Pose};
+use choreo_motion::{forward_kinematics, largest_step, GlobalTransform, Pose};
 use glam::{DQuat, DVec3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -612,7 +612,7 @@ impl GraphTweener {
         let graph_time = self.graph.frame_time;
         let velocity_scale = graph_time / request.frame_time;
         let profile = self.profile(steps, options);
-        let played = self.play(&path.nodes, a);
+        let played = self.play(&path.nodes, a, options);
         // How far the best path turns the root, played from A (in A's frame): the
         // corpus's estimate of the turn from A to B, a full spin and more included.
         let turn = options.turn_as_path.then(|| {
@@ -641,7 +641,7 @@ impl GraphTweener {
                 .iter()
                 .map(|(p, _)| {
                     self.warp(
-                        self.play(&p.nodes, a),
+                        self.play(&p.nodes, a, options),
                         prev,
                         a,
                         b,
@@ -681,9 +681,13 @@ impl GraphTweener {
         let bounds = self.range_bounds(a, b, motion.len(), options.receding_range);
         self.clamp_motion(&mut motion, &bounds);
         if options.foot_ik {
-            let positions: Vec<Vec<DVec3>> = motion
+            let world: Vec<Vec<GlobalTransform>> = motion
                 .iter()
-                .map(|p| choreo_motion::global_positions(&self.graph.skeleton, p))
+                .map(|p| forward_kinematics(&self.graph.skeleton, p))
+                .collect();
+            let positions: Vec<Vec<DVec3>> = world
+                .iter()
+                .map(|w| w.iter().map(|t| t.position).collect())
                 .collect();
             let thresholds = ContactThresholds {
                 height: self.graph.options.contact_height,
@@ -707,16 +711,9 @@ impl GraphTweener {
             if options.output_contacts {
                 self.add_low_slow_feet(&positions, thresholds, &mut contacts);
             }
-            self.hold_feet(
-                &mut motion,
-                &contacts,
-                ramp,
-                &bounds,
-                options.toe_pivot,
-                options.hold_reach,
-            );
+            self.hold_feet(&mut motion, &world, &contacts, ramp, &bounds, options);
             if options.swing_clearance {
-                self.lift_swinging_feet(&mut motion, ramp, &bounds);
+                self.lift_swinging_feet(&mut motion, ramp, &bounds, options);
             }
             // The IK bends hips and knees: back into the range (the feet move by
             // what the clamp takes off, where the IK left a joint outside it).
@@ -797,7 +794,7 @@ impl GraphTweener {
 
     /// The path's corpus frames played as motion: the root carried on from A by each
     /// frame's own step in the corpus, each transition's jump blended out.
-    fn play(&self, nodes: &[usize], a: &Pose) -> Vec<Pose> {
+    fn play(&self, nodes: &[usize], a: &Pose, options: &GraphTweenOptions) -> Vec<Pose> {
         let graph = &self.graph;
         let (mut heading, _) = split_heading(a.rotations[0]);
         let mut floor = a.root_position.with_y(0.0);
@@ -816,7 +813,7 @@ impl GraphTweener {
                 None => (DQuat::IDENTITY, DVec3::ZERO),
             }
         };
-        let blend = ((self.options.transition_blend_s / graph.frame_time).round() as usize).max(1);
+        let blend = ((options.transition_blend_s / graph.frame_time).round() as usize).max(1);
         // Per frame, per joint: the blended-out offsets of the transitions before it.
         let joints = graph.skeleton.len();
         let mut offsets = vec![vec![DVec3::ZERO; joints]; nodes.len()];
@@ -1026,28 +1023,25 @@ impl GraphTweener {
     /// and last frames (A and B) are left as they are. A contact on the toe (the ankle
     /// above its floor level through most of it, [`GraphTweenOptions::toe_pivot`])
     /// holds the toe and keeps the foot's own orientation; any other holds the ankle
-    /// and the foot's orientation at the contact.
+    /// and the foot's orientation at the contact. `world` is `motion`'s forward
+    /// kinematics.
     fn hold_feet(
         &self,
         motion: &mut [Pose],
+        world: &[Vec<GlobalTransform>],
         contacts: &[Vec<bool>],
         weight: f64,
         bounds: &JointBounds,
-        toe_pivot: bool,
-        hold_reach: f64,
+        options: &GraphTweenOptions,
     ) {
         let m = motion.len() - 1;
         if m < 2 {
             return;
         }
         let skeleton = &self.graph.skeleton;
-        let ramp = self.contact_blend_frames();
+        let ramp = self.contact_blend_frames(options);
         let contact_height = self.graph.options.contact_height * self.graph.body_height;
-        let reach = hold_reach * self.graph.body_height;
-        let world: Vec<_> = motion
-            .iter()
-            .map(|p| forward_kinematics(skeleton, p))
-            .collect();
+        let reach = options.hold_reach * self.graph.body_height;
         for (l, leg) in self.legs.iter().enumerate() {
             let mut holds: Vec<Option<FootHold>> = vec![None; m + 1];
             let mut k = 0;
@@ -1062,7 +1056,7 @@ impl GraphTweener {
                 }
                 let e = k;
                 k += 1;
-                let on_toe = toe_pivot
+                let on_toe = options.toe_pivot
                     && leg.toe.is_some()
                     && 2 * (s..=e)
                         .filter(|&f| {
@@ -1172,7 +1166,7 @@ impl GraphTweener {
                     let held_from_ankle = held_now - world[frame][leg.ankle].position;
                     let target = held_now.lerp(position, w)
                         - (foot * current_rotation.inverse()) * held_from_ankle;
-                    if self.options.ik_within_range {
+                    if options.ik_within_range {
                         let limit = |j: usize, q: DQuat| clamp_joint(j, q, bounds[frame][j]);
                         solve_leg_within(
                             skeleton,
@@ -1191,8 +1185,8 @@ impl GraphTweener {
     }
 
     /// The contact blend in graph frames (at least one).
-    fn contact_blend_frames(&self) -> usize {
-        ((self.options.contact_blend_s / self.graph.frame_time).round() as usize).max(1)
+    fn contact_blend_frames(&self, options: &GraphTweenOptions) -> usize {
+        ((options.contact_blend_s / self.graph.frame_time).round() as usize).max(1)
     }
 
     /// Lifts each foot, on the frames between A and B, to the corpus's median
@@ -1201,13 +1195,19 @@ impl GraphTweener {
     /// contact speed is planted and one at twice it swings, the lift in proportion
     /// between; the lift is eased in and out over the contact blend at A and B,
     /// smoothed over five frames, and scaled by `weight` (the short-transition ramp).
-    fn lift_swinging_feet(&self, motion: &mut [Pose], weight: f64, bounds: &JointBounds) {
+    fn lift_swinging_feet(
+        &self,
+        motion: &mut [Pose],
+        weight: f64,
+        bounds: &JointBounds,
+        options: &GraphTweenOptions,
+    ) {
         let m = motion.len() - 1;
         if m < 2 {
             return;
         }
         let skeleton = &self.graph.skeleton;
-        let ramp = self.contact_blend_frames();
+        let ramp = self.contact_blend_frames(options);
         let world: Vec<_> = motion
             .iter()
             .map(|p| forward_kinematics(skeleton, p))
@@ -1244,7 +1244,7 @@ impl GraphTweener {
                 }
                 let target = world[f][leg.ankle].position + DVec3::Y * lift;
                 let rotation = Some(world[f][leg.ankle].rotation);
-                if self.options.ik_within_range {
+                if options.ik_within_range {
                     let limit = |j: usize, q: DQuat| clamp_joint(j, q, bounds[f][j]);
                     solve_leg_within(skeleton, &mut motion[f], *leg, target, rotation, limit);
                 } else {
@@ -1395,7 +1395,7 @@ impl SwingClearance {
 }
 
 /// A foot's ankle and toe positions (the ankle twice where the leg has no toe).
-fn foot_points(leg: &Leg, world: &[choreo_motion::GlobalTransform]) -> [DVec3; 2] {
+fn foot_points(leg: &Leg, world: &[GlobalTransform]) -> [DVec3; 2] {
     let ankle = world[leg.ankle].position;
     [ankle, leg.toe.map_or(ankle, |toe| world[toe].position)]
 }
@@ -1669,14 +1669,16 @@ mod tests {
         let contacts: Vec<Vec<bool>> = (0..21)
             .map(|f| vec![(5..=15).contains(&f), false])
             .collect();
-        tweener.hold_feet(
-            &mut motion,
-            &contacts,
-            1.0,
-            &Vec::new(),
+        let options = GraphTweenOptions {
             toe_pivot,
-            f64::INFINITY,
-        );
+            hold_reach: f64::INFINITY,
+            ..tweener.options.clone()
+        };
+        let world: Vec<_> = motion
+            .iter()
+            .map(|p| forward_kinematics(&skeleton, p))
+            .collect();
+        tweener.hold_feet(&mut motion, &world, &contacts, 1.0, &Vec::new(), &options);
         let world: Vec<_> = motion[8..=12]
             .iter()
             .map(|p| forward_kinematics(&skeleton, p))
@@ -1769,7 +1771,7 @@ mod tests {
         let wanted = tweener.clearance.median_at(fast) * bh;
         assert!(wanted > 0.02 * bh, "the corpus lifts a fast foot: {wanted}");
         let mut motion = slide(fast);
-        tweener.lift_swinging_feet(&mut motion, 1.0, &Vec::new());
+        tweener.lift_swinging_feet(&mut motion, 1.0, &Vec::new(), &tweener.options);
         for (f, p) in motion.iter().enumerate().take(15).skip(6) {
             let c = clearance(p);
             assert!((c - wanted).abs() < 0.01 * bh, "frame {f}: {c} vs {wanted}");
@@ -1780,7 +1782,7 @@ mod tests {
         // A foot slower than the contact speed is planted, not swinging: left alone.
         let slow = 0.5 * tweener.graph.options.contact_speed;
         let mut motion = slide(slow);
-        tweener.lift_swinging_feet(&mut motion, 1.0, &Vec::new());
+        tweener.lift_swinging_feet(&mut motion, 1.0, &Vec::new(), &tweener.options);
         assert_eq!(motion, slide(slow));
     }
 
@@ -1805,7 +1807,15 @@ mod tests {
             |motion: &[Pose], f: usize| forward_kinematics(skeleton, &motion[f])[ankle].position.x;
         let held = |reach: f64| {
             let mut held = motion.clone();
-            tweener.hold_feet(&mut held, &contacts, 1.0, &Vec::new(), true, reach);
+            let options = GraphTweenOptions {
+                hold_reach: reach,
+                ..tweener.options.clone()
+            };
+            let world: Vec<_> = held
+                .iter()
+                .map(|p| forward_kinematics(skeleton, p))
+                .collect();
+            tweener.hold_feet(&mut held, &world, &contacts, 1.0, &Vec::new(), &options);
             held
         };
         let fastest = |motion: &[Pose]| {
