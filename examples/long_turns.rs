@@ -1,0 +1,87 @@
+//! How often a corpus turns the long way round: for every frame A of every clip (at the
+//! harness's 30 fps) and B `n + 1` frames later, whether the root's heading turns from A
+//! to B by more than half a turn (the summed per-frame turns nearer the chord taken the
+//! long way than the shortest one), and how far the context's spin (A's turn from the
+//! frame before, times the transition's frames) carries: the least-squares factor of
+//! the whole turn on it, and what a rule "the long way where the carried spin is nearer
+//! it" gains and costs at several carries. `docs/algorithms.md` (session 10) reads it.
+//!
+//! ```text
+//! cargo run --release --example long_turns -- FILE,FILE,... 15,30
+//! ```
+use choreo_eval::{prepare_clip, Protocol};
+use choreo_motion::load::{load_clip, LoadOptions};
+use glam::{DQuat, DVec3};
+use std::f64::consts::{PI, TAU};
+use std::path::PathBuf;
+
+/// The heading about the vertical of the root's forward (z) axis.
+fn heading(q: DQuat) -> f64 {
+    let forward = q * DVec3::Z;
+    forward.x.atan2(forward.z)
+}
+
+/// An angle wrapped into [-pi, pi).
+fn wrap(angle: f64) -> f64 {
+    (angle + PI).rem_euclid(TAU) - PI
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let protocol = Protocol::default();
+    let options = LoadOptions {
+        asf: None,
+        amc_fps: 120.0,
+    };
+    let clips: Vec<_> = args[0]
+        .split(',')
+        .map(|p| {
+            let clip = load_clip(&PathBuf::from(p), &options).unwrap();
+            prepare_clip(&clip, &protocol).unwrap()
+        })
+        .collect();
+    let carries = [0.25, 0.5, 0.75, 1.0];
+    for n in args[1].split(',').map(|s| s.parse::<usize>().unwrap()) {
+        let (mut windows, mut long_ways) = (0usize, 0usize);
+        let (mut turn_by_spin, mut spin_squared) = (0.0, 0.0);
+        // Per carry: windows the rule turns the long way that do, that do not, and the
+        // radians of whole-turn error it saves (negative: adds).
+        let mut rule = [(0usize, 0usize, 0.0f64); 4];
+        for clip in &clips {
+            let headings: Vec<f64> = clip.poses.iter().map(|p| heading(p.rotations[0])).collect();
+            for a in 1..clip.poses.len().saturating_sub(n + 1) {
+                let b = a + n + 1;
+                let turn: f64 = (a..b).map(|k| wrap(headings[k + 1] - headings[k])).sum();
+                let chord = wrap(headings[b] - headings[a]);
+                let long = chord - TAU * chord.signum();
+                let spin = wrap(headings[a] - headings[a - 1]) * (n + 1) as f64;
+                let is_long = (turn - long).abs() < (turn - chord).abs();
+                windows += 1;
+                long_ways += is_long as usize;
+                turn_by_spin += turn * spin;
+                spin_squared += spin * spin;
+                for (c, &carry) in carries.iter().enumerate() {
+                    let carried = carry * spin;
+                    if (carried - long).abs() < (carried - chord).abs() {
+                        if is_long {
+                            rule[c].0 += 1;
+                        } else {
+                            rule[c].1 += 1;
+                        }
+                        rule[c].2 += (turn - chord).abs() - (turn - long).abs();
+                    }
+                }
+            }
+        }
+        println!(
+            "n = {n}: {windows} windows, {long_ways} turn the long way; the whole turn is {:.3} times the context's spin (least squares)",
+            turn_by_spin / spin_squared.max(f64::MIN_POSITIVE)
+        );
+        for (c, carry) in carries.iter().enumerate() {
+            let (right, wrong, saved) = rule[c];
+            println!(
+                "  the long way where the spin carried at {carry} is nearer it: {right} right, {wrong} wrong, {saved:.1} rad saved"
+            );
+        }
+    }
+}
