@@ -753,6 +753,11 @@ pub struct InbetweenArgs {
     /// interpolation's: which joints a method gains or loses on.
     #[arg(long)]
     pub npss_by_joint: bool,
+    /// Also print, per length and method, the K windows on which its NPSS most exceeds
+    /// interpolation's on the same window (clip, second, NPSS and L2P beside interp's):
+    /// which moves a method loses on. The JSON report always holds every window's.
+    #[arg(long, value_name = "K")]
+    pub worst_windows: Option<usize>,
     #[command(flatten)]
     pub amc: AmcArgs,
 }

@@ -79,6 +79,9 @@ fn inbetween(args: InbetweenArgs) -> Result<()> {
     if args.npss_by_joint {
         print!("{}", report.npss_by_joint_markdown());
     }
+    if let Some(count) = args.worst_windows {
+        print!("{}", report.worst_windows_markdown(count));
+    }
     if let Some(json) = &args.json {
         output::write_json(json, &report)?;
     }

@@ -22,6 +22,7 @@ fn baselines_on_real_ballet_rank_as_on_lafan1() {
         .arg("--json")
         .arg(&json)
         .arg("--npss-by-joint")
+        .args(["--worst-windows", "2"])
         .output()
         .unwrap();
     let stdout = String::from_utf8_lossy(&output.stdout);
@@ -39,6 +40,25 @@ fn baselines_on_real_ballet_rank_as_on_lafan1() {
     assert!(stdout.contains("NPSS by joint at n = 30"), "{stdout}");
     assert!(stdout.contains("| joint | zero | interp |"), "{stdout}");
     assert!(stdout.contains("| l_wrist | "), "{stdout}");
+    // The windows zero's NPSS comes from, two per length.
+    let at_30 = stdout
+        .find("zero at n = 30: the 2 windows of ")
+        .unwrap_or_else(|| panic!("no worst windows at 30: {stdout}"));
+    let worst = &stdout[at_30..];
+    let rows: Vec<&str> = worst
+        .lines()
+        .skip_while(|l| !l.starts_with("| clip |"))
+        .skip(2)
+        .take_while(|l| l.starts_with('|'))
+        .collect();
+    assert_eq!(rows.len(), 2, "{worst}");
+    assert!(rows.iter().all(|r| r.starts_with("| 05_1")), "{worst}");
+    // Both orders: where zero's NPSS comes from, and where it loses to interp.
+    assert!(worst.contains("of highest NPSS:"), "{worst}");
+    assert!(
+        worst.contains("on which its NPSS most exceeds interp's:"),
+        "{worst}"
+    );
 
     let report: serde_json::Value = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
     let protocol = &report["protocol"];
@@ -60,6 +80,18 @@ fn baselines_on_real_ballet_rank_as_on_lafan1() {
     };
     for length in [5, 15, 30] {
         let (zero, interp) = (row("zero", length), row("interp", length));
+        // Every window's scores, averaging to the NPSS.
+        for r in [zero, interp] {
+            let scores = r["windows"].as_array().unwrap();
+            assert_eq!(scores.len() as u64, windows, "at {length}");
+            let mean = scores
+                .iter()
+                .map(|w| w["npss"].as_f64().unwrap())
+                .sum::<f64>()
+                / windows as f64;
+            let npss = r["npss"].as_f64().unwrap();
+            assert!((mean - npss).abs() <= 1e-9 * npss, "{mean} vs {npss}");
+        }
         for key in [
             "l2q",
             "l2p",

@@ -5,7 +5,7 @@ use crate::error::{EvalError, Result};
 use crate::metrics::{self, NpssAccumulator, PositionStatistics};
 use crate::plausibility::{self, FootContact, JointRanges, Skating, SkatingThresholds};
 use crate::protocol::{extract_windows, ExtractedWindow, Protocol};
-use crate::report::{MethodResult, ProtocolSummary, Report, TruthReference};
+use crate::report::{MethodResult, ProtocolSummary, Report, TruthReference, WindowScore};
 use choreo_motion::inbetween::{Inbetween, Window};
 use choreo_motion::{forward_kinematics, Clip, Pose, Skeleton};
 use glam::{DQuat, DVec3};
@@ -114,6 +114,7 @@ struct Tally {
     outside: usize,
     judged: usize,
     jump_ratio: f64,
+    windows: Vec<WindowScore>,
 }
 
 impl Tally {
@@ -147,14 +148,17 @@ impl Tally {
 
     /// Adds one window to the NPSS and to each joint's (its quaternion's four
     /// dimensions, as [`metrics::quaternion_dimensions`] lays them out).
-    fn add_npss(&mut self, truth: &[Vec<f64>], predicted: &[Vec<f64>]) {
+    /// Returns the window's own NPSS.
+    fn add_npss(&mut self, truth: &[Vec<f64>], predicted: &[Vec<f64>]) -> f64 {
         let joints = truth.first().map_or(0, Vec::len) / 4;
         if self.npss_by_joint.len() < joints {
             self.npss_by_joint
                 .resize(joints, NpssAccumulator::default());
         }
-        self.npss
-            .add_grouped(truth, predicted, 4, &mut self.npss_by_joint);
+        let mut window = NpssAccumulator::default();
+        window.add_grouped(truth, predicted, 4, &mut self.npss_by_joint);
+        self.npss.merge(&window);
+        window.value()
     }
 
     fn mean(&self, sum: f64) -> Option<f64> {
@@ -242,14 +246,21 @@ pub fn evaluate_with(
                 tally.succeeded += 1;
                 let predicted = globals(skeleton, &generated);
                 tally.l2q += metrics::l2q(&truth_globals.rotations, &predicted.rotations);
-                tally.l2p += metrics::l2p(
+                let l2p = metrics::l2p(
                     &truth_globals.positions,
                     &predicted.positions,
                     &statistics.positions,
                 );
+                tally.l2p += l2p;
                 let (gt, pr) =
                     metrics::quaternion_dimensions(&truth_globals.rotations, &predicted.rotations);
-                tally.add_npss(&gt, &pr);
+                let npss = tally.add_npss(&gt, &pr);
+                tally.windows.push(WindowScore {
+                    clip: clip.name.clone(),
+                    start: extracted.start,
+                    npss,
+                    l2p,
+                });
                 tally.add_plausibility(
                     &window,
                     &start_globals,
@@ -282,6 +293,7 @@ pub fn evaluate_with(
                 success: tally.succeeded as f64 / tally.attempted.max(1) as f64,
                 ms_per_transition: 1000.0 * tally.seconds / tally.attempted.max(1) as f64,
                 ms_median: 1000.0 * plausibility::quantile(tally.call_seconds.clone(), 0.5),
+                windows: tally.windows.clone(),
             });
         }
         let t = &truth_tally;
@@ -456,6 +468,16 @@ mod tests {
             );
             let mean = r.npss_by_joint.iter().sum::<f64>() / joints as f64;
             let npss = r.npss.unwrap();
+            // Every window weighs the same too: the NPSS is the windows' mean.
+            assert_eq!(r.windows.len(), report.protocol.windows);
+            let by_window = r.windows.iter().map(|w| w.npss).sum::<f64>() / r.windows.len() as f64;
+            assert!(
+                (by_window - npss).abs() < 1e-9 * npss.max(1e-12),
+                "{by_window} vs {npss}"
+            );
+            let l2p = r.windows.iter().map(|w| w.l2p).sum::<f64>() / r.windows.len() as f64;
+            assert!((l2p - r.l2p.unwrap()).abs() < 1e-9, "{l2p}");
+            assert!(r.windows.iter().all(|w| w.clip == test[0].name));
             assert!(npss > 0.0);
             assert!(
                 (mean - npss).abs() < 1e-9 * npss.max(1e-12),

@@ -52,5 +52,5 @@ pub use protocol::{
     Protocol,
 };
 pub use report::{
-    MethodResult, ProtocolSummary, Published, Report, TruthReference, LAFAN1_PUBLISHED,
+    MethodResult, ProtocolSummary, Published, Report, TruthReference, WindowScore, LAFAN1_PUBLISHED,
 };

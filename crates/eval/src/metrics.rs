@@ -172,6 +172,12 @@ impl NpssAccumulator {
         }
     }
 
+    /// Adds what `other` accumulated (a window measured on its own, then pooled).
+    pub fn merge(&mut self, other: &NpssAccumulator) {
+        self.weighted_distance += other.weighted_distance;
+        self.total_weight += other.total_weight;
+    }
+
     /// The power-weighted mean distance (0 when nothing was added).
     pub fn value(&self) -> f64 {
         if self.total_weight > 0.0 {

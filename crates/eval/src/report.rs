@@ -51,6 +51,26 @@ pub struct MethodResult {
     pub ms_per_transition: f64,
     /// Median wall time of one call: robust to the odd call preempted by other work.
     pub ms_median: f64,
+    /// Each window the method succeeded on, in the order measured: where its NPSS and
+    /// L2P come from. Every window weighs the same in `npss` (as every joint does), so
+    /// `npss` is these windows' mean.
+    #[serde(default)]
+    pub windows: Vec<WindowScore>,
+}
+
+/// What windows are ranked by in [`Report::worst_windows_markdown`].
+type WindowKey<'a> = dyn Fn(&WindowScore) -> f64 + 'a;
+
+/// One test window's scores for one method at one length.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct WindowScore {
+    /// The test clip's name.
+    pub clip: String,
+    /// The window's first frame in the clip, at the protocol's rate (the in-between
+    /// starts `context` frames later).
+    pub start: usize,
+    pub npss: f64,
+    pub l2p: f64,
 }
 
 /// The ground truth's own plausibility on the same windows: what real motion scores.
@@ -256,6 +276,68 @@ impl Report {
         out
     }
 
+    /// Per length and method, two tables of `count` windows each: those of highest
+    /// NPSS (where the method's NPSS comes from) and, beside interpolation, those on
+    /// which its NPSS most exceeds interpolation's on the same window (where it loses
+    /// to it). Each row: the clip, the second at which the in-between starts, the NPSS
+    /// and L2P beside interpolation's, and the window's share of the method's NPSS
+    /// (each window weighs `1 / windows`): its NPSS, or its excess over interp's.
+    pub fn worst_windows_markdown(&self, count: usize) -> String {
+        let mut out = String::new();
+        let p = &self.protocol;
+        for n in self.lengths() {
+            let base = self.result("interp", n);
+            let of_base = |w: &WindowScore| {
+                base.and_then(|b| {
+                    b.windows
+                        .iter()
+                        .find(|x| x.clip == w.clip && x.start == w.start)
+                })
+            };
+            for r in self.results.iter().filter(|r| r.length == n) {
+                if r.windows.is_empty() {
+                    continue;
+                }
+                let total = r.npss.unwrap_or(0.0) * r.windows.len() as f64;
+                let excess = |w: &WindowScore| w.npss - of_base(w).map_or(0.0, |b| b.npss);
+                let own = |w: &WindowScore| w.npss;
+                let mut orders: Vec<(&str, &WindowKey)> = vec![("of highest NPSS", &own)];
+                if base.is_some() && r.method != "interp" {
+                    orders.push(("on which its NPSS most exceeds interp's", &excess));
+                }
+                for (title, key) in orders {
+                    let mut ranked: Vec<&WindowScore> = r.windows.iter().collect();
+                    ranked.sort_by(|x, y| key(y).total_cmp(&key(x)));
+                    let _ = writeln!(
+                        out,
+                        "\n{} at n = {n}: the {} windows of {} {title}:\n",
+                        r.method,
+                        count.min(ranked.len()),
+                        r.windows.len(),
+                    );
+                    out.push_str("| clip | in-between from (s) | NPSS | interp NPSS | % of its NPSS | L2P | interp L2P |\n");
+                    out.push_str("|---|---|---|---|---|---|---|\n");
+                    for w in ranked.into_iter().take(count) {
+                        let b = of_base(w);
+                        let share = (total > 0.0).then(|| key(w) / total);
+                        let _ = writeln!(
+                            out,
+                            "| {} | {:.2} | {} | {} | {} | {} | {} |",
+                            w.clip,
+                            (w.start + p.context) as f64 / p.fps,
+                            cell(Some(w.npss), 4),
+                            cell(b.map(|b| b.npss), 4),
+                            share.map_or("-".into(), |s| format!("{:+.1}%", 100.0 * s)),
+                            cell(Some(w.l2p), 3),
+                            cell(b.map(|b| b.l2p), 3),
+                        );
+                    }
+                }
+            }
+        }
+        out
+    }
+
     /// Per length, each joint's NPSS for every method (rows: joints, then their mean,
     /// which is the method's NPSS), and, when interpolation was measured, its ratio to
     /// interpolation's for the same joint: where a method gains or loses.
@@ -340,7 +422,64 @@ mod tests {
             success: 1.0,
             ms_per_transition: 0.01,
             ms_median: 0.01,
+            windows: vec![],
         }
+    }
+
+    fn windows(npss: [f64; 3]) -> Vec<WindowScore> {
+        npss.iter()
+            .enumerate()
+            .map(|(i, &npss)| WindowScore {
+                clip: "take".into(),
+                start: 40 * i,
+                npss,
+                l2p: 1.0 + i as f64,
+            })
+            .collect()
+    }
+
+    #[test]
+    fn worst_windows_rank_by_the_excess_over_interp_on_the_same_window() {
+        let mut zero = row("zero", 30, 6.0);
+        zero.npss = Some(0.15);
+        zero.windows = windows([0.3, 0.05, 0.1]);
+        let mut interp = row("interp", 30, 2.0);
+        interp.windows = windows([0.1, 0.1, 0.1]);
+        let report = Report {
+            protocol: protocol(),
+            results: vec![zero, interp],
+            reference: vec![],
+        };
+        let table = report.worst_windows_markdown(2);
+        let losses = table
+            .split("zero at n = 30: the 2 windows of 3 on which its NPSS most exceeds interp's:")
+            .nth(1)
+            .unwrap_or_else(|| panic!("{table}"));
+        let losses = &losses[..losses.find("interp at n").unwrap()];
+        // Window 0 (in-between from frame 10, 0.33 s) exceeds by 0.2: 0.2 / (0.15 * 3)
+        // of zero's NPSS; window 2 by nothing; window 1 (below interp's) is left out.
+        let first = losses.find("| take | 0.33 | 0.3000 | 0.1000 | +44.4% | 1.000 | 1.000 |");
+        let second = losses.find("| take | 3.00 | 0.1000 | 0.1000 | +0.0% | 3.000 | 3.000 |");
+        assert!(
+            first.is_some() && second.is_some() && first < second,
+            "{table}"
+        );
+        assert!(!losses.contains("| take | 1.67 |"), "{table}");
+        // Where zero's NPSS comes from: window 0 holds 0.3 / 0.45 of it, then window 2.
+        let highest = table
+            .split("zero at n = 30: the 2 windows of 3 of highest NPSS:")
+            .nth(1)
+            .unwrap_or_else(|| panic!("{table}"));
+        let highest = &highest[..highest.find("on which").unwrap()];
+        let first = highest.find("| take | 0.33 | 0.3000 | 0.1000 | +66.7% |");
+        let second = highest.find("| take | 3.00 | 0.1000 | 0.1000 | +22.2% |");
+        assert!(
+            first.is_some() && second.is_some() && first < second,
+            "{table}"
+        );
+        // Interpolation has its highest, and no comparison with itself.
+        assert!(table.contains("interp at n = 30: the 2 windows of 3 of highest NPSS"));
+        assert!(!table.contains("interp at n = 30: the 2 windows of 3 on which"));
     }
 
     /// Three windows on a two-joint skeleton.
