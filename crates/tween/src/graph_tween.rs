@@ -891,6 +891,10 @@ impl GraphTweener {
     /// is A's offset with the context's velocity at the start and B's offset with zero
     /// rate at the end (the path's own velocity arrives at B); the root's position the
     /// same way. `velocity_scale` turns the context's per-frame change into the graph's.
+    /// B's offset is the rotation the same way round as A's ([`nearer_way`]): a path
+    /// whose joint is turned half a turn from A's and B's (a leg twisted about its
+    /// bone, which the positions the search matches hardly show) keeps that offset
+    /// throughout instead of swinging the joint a full turn between them.
     fn warp(
         &self,
         mut motion: Vec<Pose>,
@@ -917,9 +921,11 @@ impl GraphTweener {
                     * velocity_scale;
             let own = log_map(first.inverse() * align_to(second, first));
             // Where the cubic turns the long way, so does the path's end offset if it
-            // turns the same way as the shortest chord.
+            // turns the same way as the shortest chord. Any other joint's end offset is
+            // taken the way round nearer its start offset.
             let d1 = match long_turn {
                 Some(chord) if j == 0 && (last * d1).dot(chord) > 0.0 => the_long_way(d1),
+                _ if j > 0 => nearer_way(d1, d0),
                 _ => d1,
             };
             ends.push((d0, (context - own) * m as f64, d1));
@@ -1448,6 +1454,18 @@ fn the_long_way(v: DVec3) -> DVec3 {
     v * (1.0 - std::f64::consts::TAU / angle)
 }
 
+/// The rotation `v` (a log map) or the same rotation the other way round its axis,
+/// whichever is nearer `reference` in the log map: of two offsets near half a turn, the
+/// one that continues `reference` rather than the opposite one.
+fn nearer_way(v: DVec3, reference: DVec3) -> DVec3 {
+    let long = the_long_way(v);
+    if long.distance(reference) < v.distance(reference) {
+        long
+    } else {
+        v
+    }
+}
+
 /// The rotation `chord` (a log map, at most half a turn) or the same rotation the long
 /// way round its axis (a full turn less): the long way where it is nearer both `turn`,
 /// how far the corpus's path turns, and `momentum`, how far the context's angular
@@ -1841,6 +1859,35 @@ mod tests {
             "{}",
             fastest(&within) / travel
         );
+    }
+
+    #[test]
+    fn a_path_turned_half_a_turn_from_a_and_b_keeps_its_offset_through_the_warp() {
+        let (tweener, pose) = synthetic_tweener();
+        let skeleton = skeleton();
+        let knee = skeleton.index_of("l_knee").unwrap();
+        let about_x = |degrees: f64| DQuat::from_rotation_x(degrees.to_radians());
+        // A's knee at 0 degrees and B's at -20; every path frame's at 170: 170 degrees
+        // from A one way, and from B 190 one way or 170 the other.
+        let (mut a, mut b) = (pose.clone(), pose.clone());
+        a.rotations[knee] = about_x(0.0);
+        b.rotations[knee] = about_x(-20.0);
+        let mut frame = pose.clone();
+        frame.rotations[knee] = about_x(170.0);
+        let path = vec![frame; 7];
+        let warped = tweener.warp(path, &a, &a, &b, 1.0, None);
+        for (k, p) in warped.iter().enumerate() {
+            let from_a = angle_between(p.rotations[knee], a.rotations[knee]).to_degrees();
+            assert!(
+                from_a < 21.0,
+                "frame {k}: {from_a:.1} degrees from A's knee"
+            );
+        }
+        assert!(angle_between(warped[6].rotations[knee], b.rotations[knee]) < 1e-9);
+        // The rule itself: of two ways round, the one nearer the reference.
+        let half = DVec3::X * 3.0;
+        assert_eq!(nearer_way(half, -half), the_long_way(half));
+        assert_eq!(nearer_way(half, half), half);
     }
 
     #[test]
