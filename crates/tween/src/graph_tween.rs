@@ -289,6 +289,15 @@ pub struct GraphTweener {
     profiles: Mutex<HashMap<(usize, FittedRotations), Arc<CubicProfile>>>,
 }
 
+/// A joint's rotation stepping more than this (a quarter turn, radians) from one corpus
+/// frame to the next is a capture glitch, not motion: CMU's ballet takes swing the right
+/// leg half a turn about the line from hip to ankle in one frame (steps of 160-180
+/// degrees at 30 fps), while the largest step in the 174 Bandai Namco clips is 67
+/// degrees. A path that plays such a step holds the joint through it ([`GraphTweener`]'s
+/// `play`). At a very low rate (5 Hz) a fast real turn can pass a quarter turn a frame
+/// and is held the same way; the warp still brings the joint to B.
+const CAPTURE_GLITCH: f64 = std::f64::consts::FRAC_PI_2;
+
 /// A cubic from `p0` (slope `m0`) to `p1` (slope 0); the slope's term decays as
 /// `u (1 - u)^3`, as the `hermite` method's velocity term does, so that the context's
 /// velocity carries on briefly rather than overshooting.
@@ -793,7 +802,12 @@ impl GraphTweener {
     }
 
     /// The path's corpus frames played as motion: the root carried on from A by each
-    /// frame's own step in the corpus, each transition's jump blended out.
+    /// frame's own step in the corpus, each transition's jump blended out (the offset
+    /// from what the frame before leads to, faded over `transition_blend_s`), and each
+    /// joint held through a capture glitch of the corpus ([`CAPTURE_GLITCH`]): where a
+    /// joint turns further than that from one corpus frame to its successor, it keeps
+    /// its rotation and goes on from there turned by the difference, until a
+    /// transition.
     fn play(&self, nodes: &[usize], a: &Pose, options: &GraphTweenOptions) -> Vec<Pose> {
         let graph = &self.graph;
         let (mut heading, _) = split_heading(a.rotations[0]);
@@ -818,6 +832,8 @@ impl GraphTweener {
         let joints = graph.skeleton.len();
         let mut offsets = vec![vec![DVec3::ZERO; joints]; nodes.len()];
         let mut height_offsets = vec![0.0; nodes.len()];
+        // Per joint, the turn that holds it through the corpus's capture glitches so far.
+        let mut carry = vec![DQuat::IDENTITY; joints];
         for (k, &node) in nodes.iter().enumerate() {
             if k > 0 {
                 let before = nodes[k - 1];
@@ -850,6 +866,7 @@ impl GraphTweener {
                         } else {
                             (expected.rotations[j], landed.rotations[j])
                         };
+                        let e = if j == 0 { e } else { e * carry[j] };
                         let delta = log_map(l.inverse() * align_to(e, l));
                         let dy = expected.root_position.y - landed.root_position.y;
                         for (d, offset) in offsets.iter_mut().skip(k).take(blend).enumerate() {
@@ -861,10 +878,22 @@ impl GraphTweener {
                             }
                         }
                     }
+                    carry.fill(DQuat::IDENTITY);
+                } else {
+                    for (j, c) in carry.iter_mut().enumerate().skip(1) {
+                        let raw = graph.poses[node].rotations[j];
+                        let previous = graph.poses[before].rotations[j];
+                        if angle_between(raw, previous) > CAPTURE_GLITCH {
+                            *c = (raw.inverse() * previous * *c).normalize();
+                        }
+                    }
                 }
             }
             let source = &graph.poses[node];
             let mut pose = source.clone();
+            for (q, c) in pose.rotations.iter_mut().zip(&carry).skip(1) {
+                *q = (*q * *c).normalize();
+            }
             let (_, tilt) = split_heading(source.rotations[0]);
             pose.rotations[0] = (heading * tilt).normalize();
             pose.root_position = floor + DVec3::Y * source.root_position.y;
@@ -1859,6 +1888,40 @@ mod tests {
             "{}",
             fastest(&within) / travel
         );
+    }
+
+    #[test]
+    fn a_path_holds_a_joint_through_a_capture_glitch_of_the_corpus() {
+        // A walk whose left hip turns half a turn in one frame over frames 40..60 (a
+        // capture flip), then back.
+        let mut clip = walking_clip(120, 0.0);
+        let hip = clip.skeleton.index_of("l_hip").unwrap();
+        let flip = DQuat::from_rotation_y(std::f64::consts::PI);
+        for pose in &mut clip.poses[40..60] {
+            pose.rotations[hip] *= flip;
+        }
+        let clean = walking_clip(120, 0.0);
+        let graph = MotionGraph::learn(&[clip], &GraphOptions::default()).unwrap();
+        let tweener = GraphTweener::new(graph, GraphTweenOptions::default());
+        let nodes: Vec<usize> = (30..70).collect();
+        let played = tweener.play(&nodes, &clean.poses[30], &tweener.options);
+        for k in 1..played.len() {
+            let step = angle_between(played[k].rotations[hip], played[k - 1].rotations[hip]);
+            let real = angle_between(
+                clean.poses[30 + k].rotations[hip],
+                clean.poses[29 + k].rotations[hip],
+            );
+            assert!(
+                step < real + 1e-9,
+                "frame {k}: {step} rad against the walk's {real}"
+            );
+        }
+        // Every other joint plays the corpus as it is.
+        let knee = tweener.graph.skeleton.index_of("l_knee").unwrap();
+        for (k, pose) in played.iter().enumerate() {
+            let corpus = &tweener.graph.poses[nodes[k]];
+            assert!(angle_between(pose.rotations[knee], corpus.rotations[knee]) < 1e-9);
+        }
     }
 
     #[test]
