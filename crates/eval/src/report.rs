@@ -451,31 +451,36 @@ mod tests {
             reference: vec![],
         };
         let table = report.worst_windows_markdown(2);
-        let losses = table
-            .split("zero at n = 30: the 2 windows of 3 on which its NPSS most exceeds interp's:")
-            .nth(1)
-            .unwrap_or_else(|| panic!("{table}"));
-        let losses = &losses[..losses.find("interp at n").unwrap()];
+        // The part of the table from `title` to `until`.
+        let section = |title: &str, until: &str| -> &str {
+            let rest = table
+                .split(title)
+                .nth(1)
+                .unwrap_or_else(|| panic!("{table}"));
+            &rest[..rest.find(until).unwrap()]
+        };
+        let in_order = |text: &str, first: &str, second: &str| {
+            let (a, b) = (text.find(first), text.find(second));
+            assert!(a.is_some() && b.is_some() && a < b, "{table}");
+        };
         // Window 0 (in-between from frame 10, 0.33 s) exceeds by 0.2: 0.2 / (0.15 * 3)
         // of zero's NPSS; window 2 by nothing; window 1 (below interp's) is left out.
-        let first = losses.find("| take | 0.33 | 0.3000 | 0.1000 | +44.4% | 1.000 | 1.000 |");
-        let second = losses.find("| take | 3.00 | 0.1000 | 0.1000 | +0.0% | 3.000 | 3.000 |");
-        assert!(
-            first.is_some() && second.is_some() && first < second,
-            "{table}"
+        let losses = section("3 on which its NPSS most exceeds interp's:", "interp at n");
+        in_order(
+            losses,
+            "| take | 0.33 | 0.3000 | 0.1000 | +44.4% | 1.000 | 1.000 |",
+            "| take | 3.00 | 0.1000 | 0.1000 | +0.0% | 3.000 | 3.000 |",
         );
         assert!(!losses.contains("| take | 1.67 |"), "{table}");
         // Where zero's NPSS comes from: window 0 holds 0.3 / 0.45 of it, then window 2.
-        let highest = table
-            .split("zero at n = 30: the 2 windows of 3 of highest NPSS:")
-            .nth(1)
-            .unwrap_or_else(|| panic!("{table}"));
-        let highest = &highest[..highest.find("on which").unwrap()];
-        let first = highest.find("| take | 0.33 | 0.3000 | 0.1000 | +66.7% |");
-        let second = highest.find("| take | 3.00 | 0.1000 | 0.1000 | +22.2% |");
-        assert!(
-            first.is_some() && second.is_some() && first < second,
-            "{table}"
+        let highest = section(
+            "zero at n = 30: the 2 windows of 3 of highest NPSS:",
+            "on which",
+        );
+        in_order(
+            highest,
+            "| take | 0.33 | 0.3000 | 0.1000 | +66.7% |",
+            "| take | 3.00 | 0.1000 | 0.1000 | +22.2% |",
         );
         // Interpolation has its highest, and no comparison with itself.
         assert!(table.contains("interp at n = 30: the 2 windows of 3 of highest NPSS"));
