@@ -289,14 +289,26 @@ pub struct GraphTweener {
     profiles: Mutex<HashMap<(usize, FittedRotations), Arc<CubicProfile>>>,
 }
 
-/// A joint's rotation stepping more than this (a quarter turn, radians) from one corpus
-/// frame to the next is a capture glitch, not motion: CMU's ballet takes swing the right
-/// leg half a turn about the line from hip to ankle in one frame (steps of 160-180
-/// degrees at 30 fps), while the largest step in the 174 Bandai Namco clips is 67
-/// degrees. A path that plays such a step holds the joint through it ([`GraphTweener`]'s
-/// `play`). At a very low rate (5 Hz) a fast real turn can pass a quarter turn a frame
-/// and is held the same way; the warp still brings the joint to B.
+/// A joint's rotation stepping more than this (a quarter turn, radians) from one frame
+/// to the next is a capture glitch, not motion: CMU's ballet takes swing the right leg
+/// half a turn about the line from hip to ankle in one frame (steps of 160-180 degrees
+/// at 30 fps), while the largest step in the 174 Bandai Namco clips is 67 degrees. A
+/// path that plays such a step of the corpus holds the joint through it
+/// ([`GraphTweener`]'s `play`), and such a step into A is not carried on as the
+/// context's speed ([`context_rate`]). At a very low rate (5 Hz) a fast real turn can
+/// pass a quarter turn a frame and is treated the same way; the warp still brings the
+/// joint to B.
 const CAPTURE_GLITCH: f64 = std::f64::consts::FRAC_PI_2;
+
+/// Joint `j`'s rotation from `previous` to `a` (a log map): the context's rate per
+/// frame, or none where that step is a capture glitch ([`CAPTURE_GLITCH`]; the root's
+/// own turn is always its rate), which carried on would swing the joint round.
+fn context_rate(j: usize, previous: DQuat, a: DQuat) -> DVec3 {
+    if j > 0 && angle_between(previous, a) > CAPTURE_GLITCH {
+        return DVec3::ZERO;
+    }
+    log_map(align_to(previous, a).inverse() * a)
+}
 
 /// A cubic from `p0` (slope `m0`) to `p1` (slope 0); the slope's term decays as
 /// `u (1 - u)^3`, as the `hermite` method's velocity term does, so that the context's
@@ -945,9 +957,7 @@ impl GraphTweener {
             let last = motion[m].rotations[j];
             let d0 = log_map(first.inverse() * align_to(a.rotations[j], first));
             let d1 = log_map(last.inverse() * align_to(b.rotations[j], last));
-            let context =
-                log_map(align_to(previous.rotations[j], a.rotations[j]).inverse() * a.rotations[j])
-                    * velocity_scale;
+            let context = context_rate(j, previous.rotations[j], a.rotations[j]) * velocity_scale;
             let own = log_map(first.inverse() * align_to(second, first));
             // Where the cubic turns the long way, so does the path's end offset if it
             // turns the same way as the shortest chord. Any other joint's end offset is
@@ -1558,8 +1568,7 @@ fn velocity_cubic(
         .map(|j| {
             let qa = a.rotations[j];
             let chord = log_map(qa.inverse() * align_to(b.rotations[j], qa));
-            let omega =
-                log_map(align_to(previous.rotations[j], qa).inverse() * qa) * velocity_scale * m;
+            let omega = context_rate(j, previous.rotations[j], qa) * velocity_scale * m;
             let chord = if j == 0 && long_turn.is_some() {
                 the_long_way(chord)
             } else {
@@ -1922,6 +1931,35 @@ mod tests {
             let corpus = &tweener.graph.poses[nodes[k]];
             assert!(angle_between(pose.rotations[knee], corpus.rotations[knee]) < 1e-9);
         }
+    }
+
+    #[test]
+    fn a_capture_glitch_just_before_a_is_not_carried_on_as_speed() {
+        let (tweener, pose) = synthetic_tweener();
+        let knee = tweener.graph.skeleton.index_of("l_knee").unwrap();
+        let about_x = |degrees: f64| DQuat::from_rotation_x(degrees.to_radians());
+        // The frame before A has the knee half a turn round (a capture flip); B is 20
+        // degrees on from A.
+        let (mut previous, a, mut b) = (pose.clone(), pose.clone(), pose.clone());
+        previous.rotations[knee] = a.rotations[knee] * about_x(170.0);
+        b.rotations[knee] = a.rotations[knee] * about_x(20.0);
+        let profile = CubicProfile::hermite(30);
+        let cubic = velocity_cubic(&previous, &a, &b, 30, 1.0, &profile, None);
+        for (k, p) in cubic.iter().enumerate() {
+            let from_a = angle_between(p.rotations[knee], a.rotations[knee]).to_degrees();
+            assert!(
+                from_a < 20.5,
+                "frame {k}: {from_a:.1} degrees from A's knee"
+            );
+        }
+        // A real step of 30 degrees is carried on: the knee overshoots B's 20.
+        previous.rotations[knee] = a.rotations[knee] * about_x(-30.0);
+        let cubic = velocity_cubic(&previous, &a, &b, 30, 1.0, &profile, None);
+        let furthest = cubic
+            .iter()
+            .map(|p| angle_between(p.rotations[knee], a.rotations[knee]).to_degrees())
+            .fold(0.0, f64::max);
+        assert!(furthest > 25.0, "{furthest}");
     }
 
     #[test]
