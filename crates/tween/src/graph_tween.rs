@@ -12,6 +12,7 @@
 //! their speed.
 
 use crate::error::{Result, TweenError};
+use crate::glitch::{context_rate, CAPTURE_GLITCH};
 use crate::graph::{
     distances_to, features_of, FeatureJoints, MotionGraph, FEATURE_DIMS, POSE_DIMS,
 };
@@ -287,27 +288,6 @@ pub struct GraphTweener {
     /// Learned cubic profiles by transition length in graph steps and the rotations
     /// fitted, each fitted on first use.
     profiles: Mutex<HashMap<(usize, FittedRotations), Arc<CubicProfile>>>,
-}
-
-/// A joint's rotation stepping more than this (a quarter turn, radians) from one frame
-/// to the next is a capture glitch, not motion: CMU's ballet takes swing the right leg
-/// half a turn about the line from hip to ankle in one frame (steps of 160-180 degrees
-/// at 30 fps), while the largest step in the 174 Bandai Namco clips is 67 degrees. A
-/// path that plays such a step of the corpus holds the joint through it
-/// ([`GraphTweener`]'s `play`), and such a step into A is not carried on as the
-/// context's speed ([`context_rate`]). At a very low rate (5 Hz) a fast real turn can
-/// pass a quarter turn a frame and is treated the same way; the warp still brings the
-/// joint to B.
-const CAPTURE_GLITCH: f64 = std::f64::consts::FRAC_PI_2;
-
-/// Joint `j`'s rotation from `previous` to `a` (a log map): the context's rate per
-/// frame, or none where that step is a capture glitch ([`CAPTURE_GLITCH`]; the root's
-/// own turn is always its rate), which carried on would swing the joint round.
-fn context_rate(j: usize, previous: DQuat, a: DQuat) -> DVec3 {
-    if j > 0 && angle_between(previous, a) > CAPTURE_GLITCH {
-        return DVec3::ZERO;
-    }
-    log_map(align_to(previous, a).inverse() * a)
 }
 
 /// A cubic from `p0` (slope `m0`) to `p1` (slope 0); the slope's term decays as
@@ -816,7 +796,7 @@ impl GraphTweener {
     /// The path's corpus frames played as motion: the root carried on from A by each
     /// frame's own step in the corpus, each transition's jump blended out (the offset
     /// from what the frame before leads to, faded over `transition_blend_s`), and each
-    /// joint held through a capture glitch of the corpus ([`CAPTURE_GLITCH`]): where a
+    /// joint held through a capture glitch of the corpus ([`crate::glitch`]): where a
     /// joint turns further than that from one corpus frame to its successor, it keeps
     /// its rotation and goes on from there turned by the difference, until a
     /// transition.

@@ -39,6 +39,7 @@
 
 pub mod corpus;
 mod error;
+mod glitch;
 pub mod graph;
 pub mod graph_search;
 mod graph_tween;

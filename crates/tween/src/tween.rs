@@ -2,6 +2,7 @@
 //! Bayesian network's coupling, then reconstructed to frames.
 
 use crate::error::{Result, TweenError};
+use crate::glitch::context_rate;
 use crate::learn::pose_distance;
 use crate::model::{clamp_joint, range_bounds, JointModel, Model};
 use crate::search::{astar, sma_star, Found, SearchSpace};
@@ -623,9 +624,9 @@ impl Tweener {
                 let qa = a.rotations[j];
                 let qb = align_to(b.rotations[j], qa);
                 let chord = log_map(qa.inverse() * qb);
-                let omega = previous.map_or(DVec3::ZERO, |p| {
-                    log_map(align_to(p.rotations[j], qa).inverse() * qa) / ft
-                }) * gain;
+                let omega = previous
+                    .map_or(DVec3::ZERO, |p| context_rate(j, p.rotations[j], qa) / ft)
+                    * gain;
                 let path = &paths[j];
                 let reps: Vec<DQuat> = path
                     .iter()
