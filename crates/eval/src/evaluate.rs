@@ -271,7 +271,7 @@ pub fn evaluate_with(
                 );
             }
         }
-        for (method, tally) in methods.iter().zip(&tallies) {
+        for (method, tally) in methods.iter().zip(tallies) {
             let any = tally.succeeded > 0;
             results.push(MethodResult {
                 method: method.name().to_string(),
@@ -293,7 +293,7 @@ pub fn evaluate_with(
                 success: tally.succeeded as f64 / tally.attempted.max(1) as f64,
                 ms_per_transition: 1000.0 * tally.seconds / tally.attempted.max(1) as f64,
                 ms_median: 1000.0 * plausibility::quantile(tally.call_seconds.clone(), 0.5),
-                windows: tally.windows.clone(),
+                windows: tally.windows,
             });
         }
         let t = &truth_tally;

@@ -631,9 +631,7 @@ impl GraphTweener {
         let long_turn = turn.and_then(|turn| {
             let qa = a.rotations[0];
             let chord = log_map(qa.inverse() * align_to(b.rotations[0], qa));
-            let momentum = log_map(align_to(prev.rotations[0], qa).inverse() * qa)
-                * velocity_scale
-                * steps as f64;
+            let momentum = context_rate(0, prev.rotations[0], qa) * velocity_scale * steps as f64;
             (winding(chord, turn, momentum) != chord).then_some(qa * chord)
         });
         let base = velocity_cubic(prev, a, b, steps, velocity_scale, &profile, long_turn);
