@@ -3,8 +3,8 @@
 //! on from A, each transition blended out over a few frames), warped onto A and B by a
 //! displacement map (Witkin and Popovic 1995: a cubic offset per joint that makes the
 //! first frame A with A's velocity from the context, and the last frame B, keeping the
-//! path's own detail; the root turning the long way where the path and the context
-//! both spin past half a turn), then its planted feet held still (Kovar, Schreiner and
+//! path's own detail; the root making the whole turns about the vertical that the path
+//! and the context both spin, and the path's turn matched to the cubic's), then its planted feet held still (Kovar, Schreiner and
 //! Gleicher 2002: each foot's contacts from the path's corpus frames, the foot held where
 //! A or B has it or where the path puts it, by its toe where it stands on the toe, only
 //! over the frames the motion keeps it within reach, the leg solved by two-bone IK,
@@ -28,6 +28,7 @@ use glam::{DQuat, DVec3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::collections::HashMap;
+use std::f64::consts::TAU;
 use std::sync::{Arc, Mutex};
 
 /// Where the motion before the warp comes from (the ablations' switch).
@@ -152,10 +153,12 @@ pub struct GraphTweenOptions {
     /// false is the `motion-graph-no-swing` ablation): blending a path with a curve
     /// slides a foot along the floor where a dancer steps.
     pub swing_clearance: bool,
-    /// The root turns from A to B the long way round where both the best path's whole
-    /// turn and the context's spin are nearer that than the shortest rotation
-    /// (default true; false is the `motion-graph-shortest-turn` ablation,
-    /// the default before): a pirouette into B turns on rather than back.
+    /// The root makes the whole turns about the vertical on its way from A to B that
+    /// both the best path's turn and the context's spin are nearer than the shortest
+    /// rotation (default true; false is the
+    /// `motion-graph-shortest-turn` ablation): a pirouette into B turns on rather than
+    /// back. Every warped path is then given whole turns about the vertical to turn as
+    /// far as the cubic does, with or without this.
     pub turn_as_path: bool,
     pub source: PathSource,
 }
@@ -614,27 +617,20 @@ impl GraphTweener {
         let velocity_scale = graph_time / request.frame_time;
         let profile = self.profile(steps, options);
         let played = self.play(&path.nodes, a, options);
-        // How far the best path turns the root, played from A (in A's frame): the
-        // corpus's estimate of the turn from A to B, a full spin and more included.
-        let turn = options.turn_as_path.then(|| {
-            let total: DVec3 = played
-                .windows(2)
-                .map(|pair| {
-                    let (q0, q1) = (pair[0].rotations[0], pair[1].rotations[0]);
-                    log_map(align_to(q1, q0) * q0.inverse())
-                })
-                .sum();
-            a.rotations[0].inverse() * total
-        });
-        // Where the root turns the long way ([`winding`]): its shortest chord from A to B,
-        // in world space, which the cubic and every warped path then take the long way.
-        let long_turn = turn.and_then(|turn| {
+        // Whole turns about the vertical the root makes on its shortest way from A to B
+        // ([`whole_turns`]), decided by how far the best path turns (a full spin and more
+        // included) and the context's spin; the cubic and every warped path take them.
+        let extra_turn = if options.turn_as_path {
             let qa = a.rotations[0];
-            let chord = log_map(qa.inverse() * align_to(b.rotations[0], qa));
-            let momentum = context_rate(0, prev.rotations[0], qa) * velocity_scale * steps as f64;
-            (winding(chord, turn, momentum) != chord).then_some(qa * chord)
-        });
-        let base = velocity_cubic(prev, a, b, steps, velocity_scale, &profile, long_turn);
+            let chord = qa * log_map(qa.inverse() * align_to(b.rotations[0], qa));
+            let momentum =
+                qa * (context_rate(0, prev.rotations[0], qa) * velocity_scale * steps as f64);
+            TAU * whole_turns(chord.y, accumulated_turn(&played), momentum.y)
+        } else {
+            0.0
+        };
+        let base = velocity_cubic(prev, a, b, steps, velocity_scale, &profile, extra_turn);
+        let cubic_turn = accumulated_turn(&base);
         let mut motion = if averaged.len() > 1 {
             let motions: Vec<Vec<Pose>> = averaged
                 .iter()
@@ -645,7 +641,7 @@ impl GraphTweener {
                         a,
                         b,
                         velocity_scale,
-                        long_turn,
+                        cubic_turn,
                     )
                 })
                 .collect();
@@ -656,7 +652,7 @@ impl GraphTweener {
                 PathSource::Graph => played,
                 PathSource::HeldStart => base.clone(),
             };
-            self.warp(motion, prev, a, b, velocity_scale, long_turn)
+            self.warp(motion, prev, a, b, velocity_scale, cubic_turn)
         };
         let duration = (frames + 1) as f64 * request.frame_time;
         let short = options.short_transition_s;
@@ -921,7 +917,7 @@ impl GraphTweener {
         a: &Pose,
         b: &Pose,
         velocity_scale: f64,
-        long_turn: Option<DVec3>,
+        cubic_turn: f64,
     ) -> Vec<Pose> {
         let m = motion.len() - 1;
         if m == 0 {
@@ -937,14 +933,9 @@ impl GraphTweener {
             let d1 = log_map(last.inverse() * align_to(b.rotations[j], last));
             let context = context_rate(j, previous.rotations[j], a.rotations[j]) * velocity_scale;
             let own = log_map(first.inverse() * align_to(second, first));
-            // Where the cubic turns the long way, so does the path's end offset if it
-            // turns the same way as the shortest chord. Any other joint's end offset is
-            // taken the way round nearer its start offset.
-            let d1 = match long_turn {
-                Some(chord) if j == 0 && (last * d1).dot(chord) > 0.0 => the_long_way(d1),
-                _ if j > 0 => nearer_way(d1, d0),
-                _ => d1,
-            };
+            // A joint's end offset is taken the way round nearer its start offset (the
+            // root's turn is matched to the cubic's below).
+            let d1 = if j > 0 { nearer_way(d1, d0) } else { d1 };
             ends.push((d0, (context - own) * m as f64, d1));
         }
         let p0 = a.root_position - motion[0].root_position;
@@ -965,6 +956,17 @@ impl GraphTweener {
                 .zip(a.translations.iter().zip(&b.translations))
             {
                 *t = ta.lerp(*tb, u);
+            }
+        }
+        // The root turns as far about the vertical as the cubic does, whole turns added
+        // or taken off (eased in as the end offset is): a path that turns a spin more or
+        // less than the cubic, blended with it, would swing the body half a turn in one
+        // frame where the two come to differ by more than half a turn.
+        let turns = ((cubic_turn - accumulated_turn(&motion)) / TAU).round();
+        if turns != 0.0 {
+            for (k, pose) in motion.iter_mut().enumerate() {
+                let u = k as f64 / m as f64;
+                turn_root(pose, turns * TAU * (3.0 * u * u - 2.0 * u * u * u));
             }
         }
         motion
@@ -1468,7 +1470,24 @@ fn the_long_way(v: DVec3) -> DVec3 {
     if angle < 1e-9 {
         return v;
     }
-    v * (1.0 - std::f64::consts::TAU / angle)
+    v * (1.0 - TAU / angle)
+}
+
+/// The root turned `angle` radians more about the vertical.
+fn turn_root(pose: &mut Pose, angle: f64) {
+    pose.rotations[0] = (DQuat::from_rotation_y(angle) * pose.rotations[0]).normalize();
+}
+
+/// How far (radians) the root turns about the vertical over `motion`, frame by frame,
+/// whole turns included.
+fn accumulated_turn(motion: &[Pose]) -> f64 {
+    motion
+        .windows(2)
+        .map(|pair| {
+            let (q0, q1) = (pair[0].rotations[0], pair[1].rotations[0]);
+            log_map(align_to(q1, q0) * q0.inverse()).y
+        })
+        .sum()
 }
 
 /// The rotation `v` (a log map) or the same rotation the other way round its axis,
@@ -1483,20 +1502,21 @@ fn nearer_way(v: DVec3, reference: DVec3) -> DVec3 {
     }
 }
 
-/// The rotation `chord` (a log map, at most half a turn) or the same rotation the long
-/// way round its axis (a full turn less): the long way where it is nearer both `turn`,
-/// how far the corpus's path turns, and `momentum`, how far the context's angular
-/// velocity would turn over the transition. A dancer in a pirouette turns on past the
-/// half turn that the shortest rotation to B would take back the other way; a path that
-/// merely wanders round, or a wind-up twisting the other way before a turn back, does
-/// not make the tween spin.
-fn winding(chord: DVec3, turn: DVec3, momentum: DVec3) -> DVec3 {
-    let long = the_long_way(chord);
-    let nearer = |v: DVec3| long.distance(v) < chord.distance(v);
-    if nearer(turn) && nearer(momentum) {
-        long
+/// The whole turns about the vertical (positive: anticlockwise seen from above) added to
+/// the root's shortest heading change `chord` (radians, at most half a turn) from A to
+/// B: as many as both `turn`, how far the corpus's path turns, and `momentum`, how far
+/// the context's spin would turn over the transition, are nearer, the fewer where they
+/// disagree, none where they turn opposite ways. A dancer in a pirouette turns on past
+/// the half turn that the shortest rotation to B would take back the other way; a path
+/// that merely wanders round, or a wind-up twisting the other way before a turn back,
+/// does not make the tween spin.
+fn whole_turns(chord: f64, turn: f64, momentum: f64) -> f64 {
+    let nearest = |v: f64| ((v - chord) / TAU).round();
+    let (by_path, by_context) = (nearest(turn), nearest(momentum));
+    if by_path * by_context > 0.0 {
+        by_path.signum() * by_path.abs().min(by_context.abs())
     } else {
-        chord
+        0.0
     }
 }
 
@@ -1530,8 +1550,8 @@ fn contact_blend(s: usize, e: usize, m: usize, ramp: usize) -> Vec<(usize, f64)>
 /// The `hermite` method's curve from A to B over `steps` steps: per joint (and the
 /// root's position) the chord from A to B plus A's velocity from the context minus the
 /// chord, weighted by `u (1 - u)^3`, so that it leaves A at the context's velocity and
-/// arrives at B along the chord. `long_turn` (the root's shortest chord, where the tween
-/// turns the long way) takes the root's chord the long way round.
+/// arrives at B along the chord. The root turns `extra_turn` radians more about the
+/// vertical on the way (whole turns, [`whole_turns`]), in step with its chord's heading.
 fn velocity_cubic(
     previous: &Pose,
     a: &Pose,
@@ -1539,7 +1559,7 @@ fn velocity_cubic(
     steps: usize,
     velocity_scale: f64,
     profile: &CubicProfile,
-    long_turn: Option<DVec3>,
+    extra_turn: f64,
 ) -> Vec<Pose> {
     let m = steps as f64;
     let joints: Vec<(DQuat, DVec3, DVec3)> = (0..a.rotations.len())
@@ -1547,14 +1567,12 @@ fn velocity_cubic(
             let qa = a.rotations[j];
             let chord = log_map(qa.inverse() * align_to(b.rotations[j], qa));
             let omega = context_rate(j, previous.rotations[j], qa) * velocity_scale * m;
-            let chord = if j == 0 && long_turn.is_some() {
-                the_long_way(chord)
-            } else {
-                chord
-            };
             (qa, chord, omega)
         })
         .collect();
+    // The whole turns are about the vertical, not about the chord's own axis: a chord
+    // with some tilt in it, taken a full turn round its axis, would cone the body's axis
+    // about it (a pirouette leaning 20 degrees off the truth's).
     let root_chord = b.root_position - a.root_position;
     let root_velocity = (a.root_position - previous.root_position) * velocity_scale * m;
     (0..=steps)
@@ -1567,6 +1585,11 @@ fn velocity_cubic(
             for (j, &(qa, chord, omega)) in joints.iter().enumerate() {
                 let tangent = profile.rotation_tangent(j, k, u, omega, chord);
                 pose.rotations[j] = (qa * exp_map(tangent)).normalize();
+            }
+            if extra_turn != 0.0 {
+                // The share of the chord's heading the profile has turned by step k.
+                let share = profile.rotation_tangent(0, k, u, DVec3::ZERO, DVec3::Y).y;
+                turn_root(&mut pose, extra_turn * share);
             }
             for (t, (ta, tb)) in pose
                 .translations
@@ -1922,7 +1945,7 @@ mod tests {
         previous.rotations[knee] = a.rotations[knee] * about_x(170.0);
         b.rotations[knee] = a.rotations[knee] * about_x(20.0);
         let profile = CubicProfile::hermite(30);
-        let cubic = velocity_cubic(&previous, &a, &b, 30, 1.0, &profile, None);
+        let cubic = velocity_cubic(&previous, &a, &b, 30, 1.0, &profile, 0.0);
         for (k, p) in cubic.iter().enumerate() {
             let from_a = angle_between(p.rotations[knee], a.rotations[knee]).to_degrees();
             assert!(
@@ -1932,7 +1955,7 @@ mod tests {
         }
         // A real step of 30 degrees is carried on: the knee overshoots B's 20.
         previous.rotations[knee] = a.rotations[knee] * about_x(-30.0);
-        let cubic = velocity_cubic(&previous, &a, &b, 30, 1.0, &profile, None);
+        let cubic = velocity_cubic(&previous, &a, &b, 30, 1.0, &profile, 0.0);
         let furthest = cubic
             .iter()
             .map(|p| angle_between(p.rotations[knee], a.rotations[knee]).to_degrees())
@@ -1954,7 +1977,7 @@ mod tests {
         let mut frame = pose.clone();
         frame.rotations[knee] = about_x(170.0);
         let path = vec![frame; 7];
-        let warped = tweener.warp(path, &a, &a, &b, 1.0, None);
+        let warped = tweener.warp(path, &a, &a, &b, 1.0, 0.0);
         for (k, p) in warped.iter().enumerate() {
             let from_a = angle_between(p.rotations[knee], a.rotations[knee]).to_degrees();
             assert!(
@@ -1970,18 +1993,21 @@ mod tests {
     }
 
     #[test]
-    fn the_root_turns_the_long_way_only_where_the_path_turns_that_way() {
-        let chord = DVec3::Y * 100f64.to_radians();
-        let long = DVec3::Y * (-260f64).to_radians();
-        let spin = DVec3::Y * (-250f64).to_radians();
-        assert!(winding(chord, spin, spin).distance(long) < 1e-12);
+    fn the_root_turns_the_long_way_only_where_the_path_and_the_context_turn_that_way() {
+        let degrees = |d: f64| d.to_radians();
+        let (chord, spin) = (degrees(100.0), degrees(-250.0));
+        assert_eq!(whole_turns(chord, spin, spin), -1.0);
         // The path or the context alone does not make it spin.
-        assert_eq!(winding(chord, spin, DVec3::Y * 0.5), chord);
-        assert_eq!(winding(chord, DVec3::Y * 0.5, spin), chord);
-        assert_eq!(winding(chord, DVec3::ZERO, DVec3::ZERO), chord);
-        assert_eq!(winding(DVec3::ZERO, spin, spin), DVec3::ZERO);
+        assert_eq!(whole_turns(chord, spin, 0.5), 0.0);
+        assert_eq!(whole_turns(chord, 0.5, spin), 0.0);
+        assert_eq!(whole_turns(chord, 0.0, 0.0), 0.0);
+        // A and B facing the same way, both spinning most of a turn: a full turn.
+        assert_eq!(whole_turns(0.0, spin, spin), -1.0);
+        // Two spins by the path, one by the context: one.
+        assert_eq!(whole_turns(chord, degrees(-620.0), spin), -1.0);
+        assert_eq!(whole_turns(chord, degrees(-620.0), degrees(-600.0)), -2.0);
         // The cubic from A to B, 200 degrees of a spin apart (the shortest rotation is
-        // 160 degrees back): taken the long way, it spins on through the half turn.
+        // 160 degrees back): a turn more, it spins on through the half turn.
         let skeleton = skeleton();
         let mut previous = Pose::rest(&skeleton);
         previous.rotations[0] = DQuat::from_rotation_y((-10f64).to_radians());
@@ -1993,16 +2019,8 @@ mod tests {
             let q = poses[k].rotations[0];
             q.to_axis_angle().1 * q.to_axis_angle().0.y.signum()
         };
-        let turning = velocity_cubic(
-            &previous,
-            &a,
-            &b,
-            20,
-            1.0,
-            &profile,
-            Some(DVec3::Y * (-160f64).to_radians()),
-        );
-        let shortest = velocity_cubic(&previous, &a, &b, 20, 1.0, &profile, None);
+        let turning = velocity_cubic(&previous, &a, &b, 20, 1.0, &profile, TAU);
+        let shortest = velocity_cubic(&previous, &a, &b, 20, 1.0, &profile, 0.0);
         assert!(
             heading(&turning, 10) > 60f64.to_radians(),
             "{}",
@@ -2010,6 +2028,54 @@ mod tests {
         );
         assert!(heading(&shortest, 10) < 0.0, "{}", heading(&shortest, 10));
         assert!(angle_between(turning[20].rotations[0], b.rotations[0]) < 1e-9);
+        assert!((accumulated_turn(&turning) - 200f64.to_radians()).abs() < 1e-6);
+    }
+
+    #[test]
+    fn a_whole_turn_is_about_the_vertical_and_leaves_the_tilt_alone() {
+        // A stands upright; B is turned 60 degrees and leans 10 to the side. Spun a turn
+        // more the long way round, the body leans no further than B (about the chord's
+        // own axis, 9 degrees off the vertical, it would cone to twice that).
+        let skeleton = skeleton();
+        let a = Pose::rest(&skeleton);
+        let mut b = a.clone();
+        b.rotations[0] =
+            DQuat::from_rotation_y(60f64.to_radians()) * DQuat::from_rotation_z(10f64.to_radians());
+        let profile = CubicProfile::hermite(30);
+        let spun = velocity_cubic(&a, &a, &b, 30, 1.0, &profile, -TAU);
+        let tilt = |q: DQuat| (q * DVec3::Y).angle_between(DVec3::Y).to_degrees();
+        let largest = spun
+            .iter()
+            .map(|p| tilt(p.rotations[0]))
+            .fold(0.0, f64::max);
+        assert!(largest < 10.5, "the body leans {largest:.1} degrees");
+        let turned = accumulated_turn(&spun).to_degrees();
+        assert!((turned + 300.0).abs() < 3.0, "turned {turned:.1} degrees");
+        assert!(angle_between(spun[30].rotations[0], b.rotations[0]) < 1e-9);
+    }
+
+    #[test]
+    fn a_path_spinning_a_turn_more_than_the_cubic_is_warped_to_the_cubics_turn() {
+        let (tweener, pose) = synthetic_tweener();
+        // The path spins a full turn on the spot; A and B face the same way.
+        let path: Vec<Pose> = (0..=20)
+            .map(|k| {
+                let mut frame = pose.clone();
+                frame.rotations[0] = DQuat::from_rotation_y(TAU * k as f64 / 20.0);
+                frame
+            })
+            .collect();
+        let warped = tweener.warp(path.clone(), &pose, &pose, &pose, 1.0, 0.0);
+        assert!(accumulated_turn(&warped).abs() < 1e-6);
+        // Every step of the blend with the cubic (here A held) is small: the path and
+        // the cubic never come to differ by half a turn.
+        for pair in warped.windows(2) {
+            let step = angle_between(pair[0].rotations[0], pair[1].rotations[0]);
+            assert!(step < 0.5, "a step of {:.1} degrees", step.to_degrees());
+        }
+        // Asked to turn as the path does, the warp keeps its spin.
+        let kept = tweener.warp(path, &pose, &pose, &pose, 1.0, TAU);
+        assert!((accumulated_turn(&kept) - TAU).abs() < 1e-6);
     }
 
     #[test]
