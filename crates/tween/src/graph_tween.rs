@@ -28,7 +28,7 @@ use glam::{DQuat, DVec3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::collections::HashMap;
-use std::f64::consts::TAU;
+use std::f64::consts::{PI, TAU};
 use std::sync::{Arc, Mutex};
 
 /// Where the motion before the warp comes from (the ablations' switch).
@@ -670,7 +670,7 @@ impl GraphTweener {
         for (pose, base) in motion.iter_mut().zip(&base) {
             pose.root_position = base.root_position.lerp(pose.root_position, w);
             for (q, qb) in pose.rotations.iter_mut().zip(&base.rotations) {
-                *q = slerp(*qb, align_to(*q, *qb), w);
+                *q = slerp(*qb, align_to(*q, *qb), w * agreement(*q, *qb));
             }
         }
         let bounds = self.range_bounds(a, b, motion.len(), options.receding_range);
@@ -933,10 +933,34 @@ impl GraphTweener {
             let d1 = log_map(last.inverse() * align_to(b.rotations[j], last));
             let context = context_rate(j, previous.rotations[j], a.rotations[j]) * velocity_scale;
             let own = log_map(first.inverse() * align_to(second, first));
-            // A joint's end offset is taken the way round nearer its start offset (the
-            // root's turn is matched to the cubic's below).
-            let d1 = if j > 0 { nearer_way(d1, d0) } else { d1 };
-            ends.push((d0, (context - own) * m as f64, d1));
+            let m0 = (context - own) * m as f64;
+            // A joint's end offset is taken whichever way round keeps the warped joint
+            // nearer the way from A to B (the root's turn is matched to the cubic's
+            // below): the long way where the path's joint is half a turn from A's and
+            // B's throughout (a capture flip), the short way where it merely moves the
+            // other way (an elbow unbending where A and B bend it, taken the long way,
+            // went round through a full turn).
+            let d1 = if j > 0 {
+                let miss = |d1: DVec3| -> f64 {
+                    [m / 4, m / 2, 3 * m / 4]
+                        .iter()
+                        .map(|&k| {
+                            let u = k as f64 / m as f64;
+                            let warped = motion[k].rotations[j] * exp_map(hermite(d0, m0, d1, u));
+                            angle_between(warped, slerp(a.rotations[j], b.rotations[j], u))
+                        })
+                        .sum()
+                };
+                let long = the_long_way(d1);
+                if miss(long) < miss(d1) {
+                    long
+                } else {
+                    d1
+                }
+            } else {
+                d1
+            };
+            ends.push((d0, m0, d1));
         }
         let p0 = a.root_position - motion[0].root_position;
         let p1 = b.root_position - motion[m].root_position;
@@ -1182,7 +1206,11 @@ impl GraphTweener {
                     let w = w * weight;
                     let current_rotation = world[frame][leg.ankle].rotation;
                     let foot = match rotation {
-                        Some(r) => slerp(current_rotation, align_to(r, current_rotation), w),
+                        Some(r) => slerp(
+                            current_rotation,
+                            align_to(r, current_rotation),
+                            w * agreement(r, current_rotation),
+                        ),
                         None => current_rotation,
                     };
                     // The ankle's target puts the held joint (the ankle, or the toe of
@@ -1490,16 +1518,15 @@ fn accumulated_turn(motion: &[Pose]) -> f64 {
         .sum()
 }
 
-/// The rotation `v` (a log map) or the same rotation the other way round its axis,
-/// whichever is nearer `reference` in the log map: of two offsets near half a turn, the
-/// one that continues `reference` rather than the opposite one.
-fn nearer_way(v: DVec3, reference: DVec3) -> DVec3 {
-    let long = the_long_way(v);
-    if long.distance(reference) < v.distance(reference) {
-        long
-    } else {
-        v
-    }
+/// How much of the path a joint takes where it is `angle_between(path, cubic)` from the
+/// cubic: all of its weight up to a quarter turn, none at half a turn, linearly between.
+/// Of two rotations about half a turn apart the shorter way between them flips from one
+/// side to the other as they move, and a slerp by a fixed weight would snap the joint
+/// through twice that weight of half a turn in one frame (a path's elbow twisted half a
+/// turn from the cubic's did so three times in one Bandai tween).
+fn agreement(path: DQuat, cubic: DQuat) -> f64 {
+    let apart = angle_between(path, cubic);
+    (2.0 * (1.0 - apart / PI)).clamp(0.0, 1.0)
 }
 
 /// The whole turns about the vertical (positive: anticlockwise seen from above) added to
@@ -1986,10 +2013,53 @@ mod tests {
             );
         }
         assert!(angle_between(warped[6].rotations[knee], b.rotations[knee]) < 1e-9);
-        // The rule itself: of two ways round, the one nearer the reference.
-        let half = DVec3::X * 3.0;
-        assert_eq!(nearer_way(half, -half), the_long_way(half));
-        assert_eq!(nearer_way(half, half), half);
+    }
+
+    #[test]
+    fn a_path_moving_a_joint_the_other_way_is_warped_the_short_way_round() {
+        let (tweener, pose) = synthetic_tweener();
+        let elbow = skeleton().index_of("l_elbow").unwrap();
+        let about_y = |radians: f64| DQuat::from_rotation_y(radians);
+        // A bends the elbow by 0.4 rad and B by 2.2; the path unbends it from 1.9 to
+        // 0.2. Its end offset (-2 rad) is nearer its start offset (+1.5) the long way
+        // round, which swung the warped elbow the other way through a full turn.
+        let (mut a, mut b) = (pose.clone(), pose.clone());
+        a.rotations[elbow] = about_y(-0.4);
+        b.rotations[elbow] = about_y(-2.2);
+        let path: Vec<Pose> = (0..=16)
+            .map(|k| {
+                let mut frame = pose.clone();
+                frame.rotations[elbow] = about_y(-1.9 + 1.7 * k as f64 / 16.0);
+                frame
+            })
+            .collect();
+        let warped = tweener.warp(path, &a, &a, &b, 1.0, 0.0);
+        for (k, p) in warped.iter().enumerate() {
+            let bend = log_map(p.rotations[elbow]).y;
+            assert!(
+                (-2.6..=0.0).contains(&bend),
+                "frame {k}: the elbow at {bend:.2} rad"
+            );
+        }
+    }
+
+    #[test]
+    fn a_path_half_a_turn_from_the_cubic_fades_out_of_the_blend() {
+        assert_eq!(agreement(DQuat::IDENTITY, DQuat::from_rotation_x(1.5)), 1.0);
+        assert_eq!(agreement(DQuat::IDENTITY, DQuat::from_rotation_x(PI)), 0.0);
+        // A path joint sweeping through half a turn from the cubic's: blended at a
+        // quarter, it never steps by more than the sweep does (the slerp alone snapped
+        // 0.8 rad from one side to the other at half a turn).
+        let cubic = DQuat::IDENTITY;
+        let blended: Vec<DQuat> = (0..=40)
+            .map(|k| {
+                let path = DQuat::from_rotation_x(2.6 + 1.0 * k as f64 / 40.0);
+                slerp(cubic, align_to(path, cubic), 0.25 * agreement(path, cubic))
+            })
+            .collect();
+        for pair in blended.windows(2) {
+            assert!(angle_between(pair[0], pair[1]) < 0.03);
+        }
     }
 
     #[test]
