@@ -906,10 +906,13 @@ impl GraphTweener {
     /// is A's offset with the context's velocity at the start and B's offset with zero
     /// rate at the end (the path's own velocity arrives at B); the root's position the
     /// same way. `velocity_scale` turns the context's per-frame change into the graph's.
-    /// B's offset is the rotation the same way round as A's ([`nearer_way`]): a path
-    /// whose joint is turned half a turn from A's and B's (a leg twisted about its
-    /// bone, which the positions the search matches hardly show) keeps that offset
-    /// throughout instead of swinging the joint a full turn between them.
+    /// B's offset is taken whichever way round keeps the warped joint nearer the slerp
+    /// from A to B: a path whose joint is turned half a turn from A's and B's (a leg
+    /// twisted about its bone, which the positions the search matches hardly show)
+    /// keeps that offset throughout instead of swinging the joint a full turn between
+    /// them, and a path moving a joint the other way is not warped round through a full
+    /// turn. The root is then given the whole turns about the vertical that make its
+    /// turn `cubic_turn` (radians, the cubic's, [`accumulated_turn`]).
     fn warp(
         &self,
         mut motion: Vec<Pose>,
