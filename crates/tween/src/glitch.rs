@@ -13,11 +13,16 @@ use glam::{DQuat, DVec3};
 /// A quarter turn (radians) in one frame.
 pub(crate) const CAPTURE_GLITCH: f64 = std::f64::consts::FRAC_PI_2;
 
+/// Whether a joint's step from `previous` to `next` (successive frames) is a glitch.
+pub(crate) fn is_capture_glitch(previous: DQuat, next: DQuat) -> bool {
+    angle_between(previous, next) > CAPTURE_GLITCH
+}
+
 /// Joint `j`'s rotation from `previous` to `a` (a log map): the context's rate per
 /// frame, or none where that step is a capture glitch (the root's own turn is always
 /// its rate), which carried on would swing the joint round.
 pub(crate) fn context_rate(j: usize, previous: DQuat, a: DQuat) -> DVec3 {
-    if j > 0 && angle_between(previous, a) > CAPTURE_GLITCH {
+    if j > 0 && is_capture_glitch(previous, a) {
         return DVec3::ZERO;
     }
     log_map(align_to(previous, a).inverse() * a)

@@ -4,15 +4,15 @@
 //! displacement map (Witkin and Popovic 1995: a cubic offset per joint that makes the
 //! first frame A with A's velocity from the context, and the last frame B, keeping the
 //! path's own detail; the root making the whole turns about the vertical that the path
-//! and the context both spin, and the path's turn matched to the cubic's), then its planted feet held still (Kovar, Schreiner and
-//! Gleicher 2002: each foot's contacts from the path's corpus frames, the foot held where
+//! and the context both spin, and the path's turn matched to the cubic's), then its
+//! planted feet held still (Kovar, Schreiner and Gleicher 2002: each foot's contacts from the path's corpus frames, the foot held where
 //! A or B has it or where the path puts it, by its toe where it stands on the toe, only
 //! over the frames the motion keeps it within reach, the leg solved by two-bone IK,
 //! blended in and out) and its travelling feet lifted to the corpus's clearance for
 //! their speed.
 
 use crate::error::{Result, TweenError};
-use crate::glitch::{context_rate, CAPTURE_GLITCH};
+use crate::glitch::{context_rate, is_capture_glitch};
 use crate::graph::{
     distances_to, features_of, FeatureJoints, MotionGraph, FEATURE_DIMS, POSE_DIMS,
 };
@@ -155,10 +155,9 @@ pub struct GraphTweenOptions {
     pub swing_clearance: bool,
     /// The root makes the whole turns about the vertical on its way from A to B that
     /// both the best path's turn and the context's spin are nearer than the shortest
-    /// rotation (default true; false is the
-    /// `motion-graph-shortest-turn` ablation): a pirouette into B turns on rather than
-    /// back. Every warped path is then given whole turns about the vertical to turn as
-    /// far as the cubic does, with or without this.
+    /// rotation (default true; false is the `motion-graph-shortest-turn` ablation): a
+    /// pirouette into B turns on rather than back. Every warped path is then given whole
+    /// turns about the vertical to turn as far as the cubic does, with or without this.
     pub turn_as_path: bool,
     pub source: PathSource,
 }
@@ -299,7 +298,14 @@ pub struct GraphTweener {
 fn hermite(p0: DVec3, m0: DVec3, p1: DVec3, u: f64) -> DVec3 {
     let u2 = u * u;
     let u3 = u2 * u;
-    p0 * (2.0 * u3 - 3.0 * u2 + 1.0) + m0 * (u * (1.0 - u).powi(3)) + p1 * (-2.0 * u3 + 3.0 * u2)
+    p0 * (2.0 * u3 - 3.0 * u2 + 1.0) + m0 * (u * (1.0 - u).powi(3)) + p1 * ease_in(u)
+}
+
+/// The share of [`hermite`]'s end value at `u`: 0 at 0, 1 at 1, flat at both ends.
+fn ease_in(u: f64) -> f64 {
+    let u2 = u * u;
+    let u3 = u2 * u;
+    -2.0 * u3 + 3.0 * u2
 }
 
 impl GraphTweener {
@@ -670,7 +676,7 @@ impl GraphTweener {
         for (pose, base) in motion.iter_mut().zip(&base) {
             pose.root_position = base.root_position.lerp(pose.root_position, w);
             for (q, qb) in pose.rotations.iter_mut().zip(&base.rotations) {
-                *q = slerp(*qb, align_to(*q, *qb), w * agreement(*q, *qb));
+                *q = blend_toward(*qb, *q, w);
             }
         }
         let bounds = self.range_bounds(a, b, motion.len(), options.receding_range);
@@ -869,7 +875,7 @@ impl GraphTweener {
                     for (j, c) in carry.iter_mut().enumerate().skip(1) {
                         let raw = graph.poses[node].rotations[j];
                         let previous = graph.poses[before].rotations[j];
-                        if angle_between(raw, previous) > CAPTURE_GLITCH {
+                        if is_capture_glitch(previous, raw) {
                             *c = (raw.inverse() * previous * *c).normalize();
                         }
                     }
@@ -993,7 +999,7 @@ impl GraphTweener {
         if turns != 0.0 {
             for (k, pose) in motion.iter_mut().enumerate() {
                 let u = k as f64 / m as f64;
-                turn_root(pose, turns * TAU * (3.0 * u * u - 2.0 * u * u * u));
+                turn_root(pose, turns * TAU * ease_in(u));
             }
         }
         motion
@@ -1209,11 +1215,7 @@ impl GraphTweener {
                     let w = w * weight;
                     let current_rotation = world[frame][leg.ankle].rotation;
                     let foot = match rotation {
-                        Some(r) => slerp(
-                            current_rotation,
-                            align_to(r, current_rotation),
-                            w * agreement(r, current_rotation),
-                        ),
+                        Some(r) => blend_toward(current_rotation, r, w),
                         None => current_rotation,
                     };
                     // The ankle's target puts the held joint (the ankle, or the toe of
@@ -1532,6 +1534,12 @@ fn agreement(path: DQuat, cubic: DQuat) -> f64 {
     (2.0 * (1.0 - apart / PI)).clamp(0.0, 1.0)
 }
 
+/// `w` of the way from `from` towards `to` (either sign), faded by their [`agreement`]:
+/// the path's pull on the cubic's joint, and a foot hold's on the motion's foot.
+fn blend_toward(from: DQuat, to: DQuat, w: f64) -> DQuat {
+    slerp(from, to, w * agreement(to, from))
+}
+
 /// The whole turns about the vertical (positive: anticlockwise seen from above) added to
 /// the root's shortest heading change `chord` (radians, at most half a turn) from A to
 /// B: as many as both `turn`, how far the corpus's path turns, and `momentum`, how far
@@ -1600,9 +1608,6 @@ fn velocity_cubic(
             (qa, chord, omega)
         })
         .collect();
-    // The whole turns are about the vertical, not about the chord's own axis: a chord
-    // with some tilt in it, taken a full turn round its axis, would cone the body's axis
-    // about it (a pirouette leaning 20 degrees off the truth's).
     let root_chord = b.root_position - a.root_position;
     let root_velocity = (a.root_position - previous.root_position) * velocity_scale * m;
     (0..=steps)
@@ -1617,7 +1622,10 @@ fn velocity_cubic(
                 pose.rotations[j] = (qa * exp_map(tangent)).normalize();
             }
             if extra_turn != 0.0 {
-                // The share of the chord's heading the profile has turned by step k.
+                // About the vertical, not about the chord's own axis: a chord with some
+                // tilt in it, taken a full turn round its axis, would cone the body's axis
+                // about it (a pirouette leaning 20 degrees off the truth's). In step with
+                // the share of the chord's heading the profile has turned by step k.
                 let share = profile.rotation_tangent(0, k, u, DVec3::ZERO, DVec3::Y).y;
                 turn_root(&mut pose, extra_turn * share);
             }
@@ -2057,7 +2065,7 @@ mod tests {
         let blended: Vec<DQuat> = (0..=40)
             .map(|k| {
                 let path = DQuat::from_rotation_x(2.6 + 1.0 * k as f64 / 40.0);
-                slerp(cubic, align_to(path, cubic), 0.25 * agreement(path, cubic))
+                blend_toward(cubic, path, 0.25)
             })
             .collect();
         for pair in blended.windows(2) {
