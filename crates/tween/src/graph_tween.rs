@@ -17,7 +17,8 @@ use crate::graph::{
     distances_to, features_of, FeatureJoints, MotionGraph, FEATURE_DIMS, POSE_DIMS,
 };
 use crate::graph_search::{distinct_paths, ExactLengthSearch, GraphPath, ReverseEdges};
-use crate::model::{clamp_joint, range_bounds, split_heading, RecedingRange};
+use crate::learn::{duration_samples, fit_duration_prior, pose_distance};
+use crate::model::{clamp_joint, range_bounds, split_heading, DurationPrior, RecedingRange};
 use crate::profile::{CubicProfile, FittedRotations};
 use crate::tween::TweenRequest;
 use choreo_motion::ik::{planted_feet, solve_leg, solve_leg_within, ContactThresholds, Leg};
@@ -60,6 +61,10 @@ pub struct GraphTweenOptions {
     pub end_weight: f64,
     /// States A* may hold (default 200000), the memory bound.
     pub node_limit: usize,
+    /// The free length's weight of the best path's cost against the duration prior's
+    /// (default 0.05, `hermite`'s; chosen with it on held-out takes, see
+    /// `docs/algorithms.md`).
+    pub duration_cost_weight: f64,
     /// Distinct best paths drawn from when sampling (default 8).
     pub sample_paths: usize,
     /// Distinct best paths averaged into the tween when not sampling (default 1: the
@@ -170,6 +175,7 @@ impl Default for GraphTweenOptions {
             start_weight: 1.0,
             end_weight: 2.0,
             node_limit: 200_000,
+            duration_cost_weight: 0.05,
             sample_paths: 8,
             mean_paths: 1,
             mean_temperature: 5.0,
@@ -287,6 +293,9 @@ pub struct GraphTweener {
     /// The median per-frame change of a joint's local rotation over the corpus's
     /// natural successors (radians a graph step; all joints but the root pooled).
     frame_change_median: f64,
+    /// The free length's prior: how long the corpus takes between two poses so far
+    /// apart (`hermite`'s, fitted on the graph's frames).
+    duration: DurationPrior,
     /// Learned cubic profiles by transition length in graph steps and the rotations
     /// fitted, each fitted on first use.
     profiles: Mutex<HashMap<(usize, FittedRotations), Arc<CubicProfile>>>,
@@ -318,7 +327,18 @@ impl GraphTweener {
         let floors = corpus_floors(&feet, &legs);
         let clearance = SwingClearance::learn(&graph, &feet, &floors);
         let frame_change_median = median_frame_change(&graph);
+        let duration = {
+            let samples: Vec<(f64, f64)> = graph
+                .clips
+                .iter()
+                .flat_map(|c| {
+                    duration_samples(&graph.poses[c.first..c.first + c.frames], graph.frame_time)
+                })
+                .collect();
+            fit_duration_prior(&samples, graph.frame_time)
+        };
         GraphTweener {
+            duration,
             graph,
             options,
             features,
@@ -544,7 +564,13 @@ impl GraphTweener {
 
         let frames = match request.frames {
             Some(n) => n,
-            None => self.choose_frames(&starts, &end_costs, request.frame_time),
+            None => self.choose_frames(
+                &starts,
+                &end_costs,
+                request.frame_time,
+                pose_distance(&a.rotations, &b.rotations),
+                options,
+            ),
         };
         let steps =
             (((frames + 1) as f64 * request.frame_time / graph_time).round() as usize).max(1);
@@ -764,33 +790,44 @@ impl GraphTweener {
             .collect()
     }
 
-    /// The free length: among durations of 0.3, 0.5, 0.7, 1, 1.4 and 2 s, the one whose
-    /// best path costs least (in frames strictly between A and B at `frame_time`).
-    fn choose_frames(&self, starts: &[(usize, f64)], end_costs: &[f64], frame_time: f64) -> usize {
+    /// The free length, as `hermite` chooses it: for every whole number of graph steps
+    /// from half to twice the duration the corpus's prior expects for A and B's pose
+    /// distance, the prior's cost of that duration plus `duration_cost_weight` times the
+    /// best path's cost; the least wins (in frames strictly between A and B at
+    /// `frame_time`).
+    fn choose_frames(
+        &self,
+        starts: &[(usize, f64)],
+        end_costs: &[f64],
+        frame_time: f64,
+        distance: f64,
+        options: &GraphTweenOptions,
+    ) -> usize {
         let graph_time = self.graph.frame_time;
-        let mut best = (f64::INFINITY, 1usize);
-        for seconds in [0.3, 0.5, 0.7, 1.0, 1.4, 2.0] {
-            let steps = ((seconds / graph_time).round() as usize).max(1);
+        let expected = self.duration.expected_s(distance);
+        let lowest = ((0.5 * expected / graph_time).floor() as usize).max(1);
+        let highest = ((2.0 * expected / graph_time).ceil() as usize).max(lowest + 1);
+        let mut best = (f64::INFINITY, lowest);
+        for steps in lowest..=highest {
             let search = ExactLengthSearch {
                 graph: &self.graph,
                 reverse: &self.reverse,
                 starts,
                 end_costs,
                 steps,
-                goal_candidates: self.options.goal_candidates,
-                node_limit: self.options.node_limit,
+                goal_candidates: options.goal_candidates,
+                node_limit: options.node_limit,
             };
-            let path = search.run();
-            if path.cost < best.0 {
-                best = (
-                    path.cost,
-                    ((seconds / frame_time).round() as usize)
-                        .saturating_sub(1)
-                        .max(1),
-                );
+            let duration = steps as f64 * graph_time;
+            let score = self.duration.cost(distance, duration)
+                + options.duration_cost_weight * search.run().cost;
+            if score < best.0 {
+                best = (score, steps);
             }
         }
-        best.1
+        ((best.1 as f64 * graph_time / frame_time).round() as usize)
+            .saturating_sub(1)
+            .max(1)
     }
 
     /// The path's corpus frames played as motion: the root carried on from A by each

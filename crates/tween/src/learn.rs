@@ -185,26 +185,7 @@ pub fn learn_with_progress(
                 frame_speeds.push(speed);
             }
         }
-        // Duration prior samples: anchors every 50 ms, gaps on a geometric ladder up to 2 s.
-        let anchor_stride = ((0.05 / clip.frame_time).round() as usize).max(1);
-        let max_gap = ((2.0 / clip.frame_time).round() as usize).max(1);
-        let mut gaps = vec![];
-        let mut gap = 1usize;
-        while gap <= max_gap {
-            gaps.push(gap);
-            gap = (gap + 1).max((gap as f64 * 1.5) as usize);
-        }
-        for start in (0..clip.frames()).step_by(anchor_stride) {
-            for &gap in &gaps {
-                let Some(end) = clip.poses.get(start + gap) else {
-                    break;
-                };
-                let distance = pose_distance(&clip.poses[start].rotations, &end.rotations);
-                if distance > 1e-4 {
-                    prior_samples.push((distance.ln(), (gap as f64 * clip.frame_time).ln()));
-                }
-            }
-        }
+        prior_samples.extend(duration_samples(&clip.poses, clip.frame_time));
         done += 1;
         progress(LearnProgress { done, total });
     }
@@ -344,8 +325,34 @@ pub fn learn_with_progress(
     })
 }
 
+/// The duration prior's samples of one clip, `(ln distance, ln duration)`: anchors every
+/// 50 ms, gaps on a geometric ladder (1.5 times) up to 2 s, distance by [`pose_distance`].
+pub(crate) fn duration_samples(poses: &[Pose], frame_time: f64) -> Vec<(f64, f64)> {
+    let anchor_stride = ((0.05 / frame_time).round() as usize).max(1);
+    let max_gap = ((2.0 / frame_time).round() as usize).max(1);
+    let mut gaps = vec![];
+    let mut gap = 1usize;
+    while gap <= max_gap {
+        gaps.push(gap);
+        gap = (gap + 1).max((gap as f64 * 1.5) as usize);
+    }
+    let mut samples = Vec::new();
+    for start in (0..poses.len()).step_by(anchor_stride) {
+        for &gap in &gaps {
+            let Some(end) = poses.get(start + gap) else {
+                break;
+            };
+            let distance = pose_distance(&poses[start].rotations, &end.rotations);
+            if distance > 1e-4 {
+                samples.push((distance.ln(), (gap as f64 * frame_time).ln()));
+            }
+        }
+    }
+    samples
+}
+
 /// Least squares of ln(duration) on ln(distance).
-fn fit_duration_prior(samples: &[(f64, f64)], posture_step_s: f64) -> DurationPrior {
+pub(crate) fn fit_duration_prior(samples: &[(f64, f64)], posture_step_s: f64) -> DurationPrior {
     let n = samples.len() as f64;
     if samples.len() < 3 {
         return DurationPrior {

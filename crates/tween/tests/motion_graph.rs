@@ -130,6 +130,46 @@ fn reversed_movement_and_a_5_hz_corpus_always_tween() {
 }
 
 /// A 30-frame tween from the take's frame 9 (after 9 frames of context) to its frame 60.
+/// The default method's free length (no frame count asked) on held-out takes: 100 pairs
+/// 3-15 frames apart (30 fps) in the CMU test takes, the graph learned from the
+/// training takes. The rule before (the least-cost path among 0.3-2 s, so never under
+/// 0.3 s) gave a median tween duration over the real one of 2.25 and a 90th percentile
+/// of 7.5 here; the duration prior gives 1.00 and 1.67.
+#[test]
+fn free_length_tweens_take_about_as_long_as_the_real_motion() {
+    use rand::{Rng, SeedableRng};
+    let dir = require_mocap!();
+    let tweener = GraphTweener::new(
+        MotionGraph::learn(&takes(&dir, 2..=10, 120.0), &GraphOptions::default()).unwrap(),
+        GraphTweenOptions::default(),
+    );
+    let test = takes(&dir, 11..=14, 120.0);
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+    let mut ratios: Vec<f64> = (0..100)
+        .map(|_| {
+            let take = &test[rng.gen_range(0..test.len())];
+            let gap = rng.gen_range(3..=15);
+            let a = rng.gen_range(10..take.frames() - gap);
+            let tween = tweener
+                .tween(&TweenRequest {
+                    skeleton: &take.skeleton,
+                    frame_time: take.frame_time,
+                    context: &take.poses[a - 9..=a],
+                    target: &take.poses[a + gap],
+                    frames: None,
+                    sample_seed: None,
+                })
+                .unwrap();
+            (tween.poses.len() - 1) as f64 / gap as f64
+        })
+        .collect();
+    ratios.sort_by(f64::total_cmp);
+    let (median, p90) = (ratios[50], ratios[90]);
+    println!("free length / real duration: median {median:.2}, 90th percentile {p90:.2}");
+    assert!((0.85..=1.1).contains(&median), "median ratio {median}");
+    assert!(p90 < 2.5, "no long detours: {ratios:?}");
+}
+
 fn thirty_frames_into(take: &Clip) -> TweenRequest<'_> {
     TweenRequest {
         skeleton: &take.skeleton,
