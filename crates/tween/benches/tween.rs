@@ -4,7 +4,9 @@
 //! the `hermite` method, the motion graph (`motion-graph`) and its mean of the 8 best
 //! paths (`motion-graph-mean`, an ablation), and the fit of the cubic's root profile
 //! that the first tween of each length makes; preparing a motion graph for tweening
-//! (`GraphTweener::new`: reverse edges, floors, the median per-frame change); learning the 14 CMU takes (both models)
+//! (`GraphTweener::new`: reverse edges, floors, the median per-frame change); a
+//! free-length motion-graph tween (the first of a tweener fits the duration prior);
+//! learning the 14 CMU takes (both models)
 //! and the motion graph of all 174 Bandai Namco clips.
 
 use choreo_motion::synthetic::dance_clip;
@@ -82,7 +84,8 @@ fn bench_tween(c: &mut Criterion) {
             )
         });
         let mean = GraphTweener::new(motion_graph.clone(), GraphTweenOptions::mean_of_paths());
-        let graph = GraphTweener::new(motion_graph, GraphTweenOptions::default());
+        let graph_model = motion_graph;
+        let graph = GraphTweener::new(graph_model.clone(), GraphTweenOptions::default());
         let (x, y) = (&tested[0], &tested[tested.len() - 1]);
         let a = x.frames() / 2;
         let b = y.frames() / 3;
@@ -100,6 +103,26 @@ fn bench_tween(c: &mut Criterion) {
         c.bench_function(&format!("motion-graph tween 30 frames ({name})"), |bench| {
             bench.iter(|| graph.tween(&request).unwrap())
         });
+        let free = TweenRequest {
+            frames: None,
+            ..request
+        };
+        // The first free-length tween also fits the duration prior: a fresh tweener each
+        // time; the rest reuse it.
+        c.bench_function(
+            &format!("motion-graph first free-length tween ({name})"),
+            |bench| {
+                bench.iter_batched(
+                    || GraphTweener::new(graph_model.clone(), GraphTweenOptions::default()),
+                    |fresh| fresh.tween(&free).unwrap(),
+                    BatchSize::LargeInput,
+                )
+            },
+        );
+        c.bench_function(
+            &format!("motion-graph free-length tween ({name})"),
+            |bench| bench.iter(|| graph.tween(&free).unwrap()),
+        );
         c.bench_function(
             &format!("motion-graph-mean tween 30 frames ({name})"),
             |bench| bench.iter(|| mean.tween(&request).unwrap()),

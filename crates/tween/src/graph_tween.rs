@@ -30,7 +30,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::collections::HashMap;
 use std::f64::consts::{PI, TAU};
-use std::sync::{Arc, Mutex};
+use std::sync::{Arc, Mutex, OnceLock};
 
 /// Where the motion before the warp comes from (the ablations' switch).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -41,6 +41,9 @@ pub enum PathSource {
     /// own frames (the "foot IK without the path" ablation).
     HeldStart,
 }
+
+/// The most anchors the free length's duration prior is fitted on.
+const PRIOR_ANCHORS: usize = 1500;
 
 /// Learned cubic profiles a tweener keeps at most (one per transition length asked).
 const PROFILE_CACHE_ENTRIES: usize = 256;
@@ -294,8 +297,9 @@ pub struct GraphTweener {
     /// natural successors (radians a graph step; all joints but the root pooled).
     frame_change_median: f64,
     /// The free length's prior: how long the corpus takes between two poses so far
-    /// apart (`hermite`'s, fitted on the graph's frames).
-    duration: DurationPrior,
+    /// apart (`hermite`'s, fitted on the graph's frames on first use: smoothing, which
+    /// asks for lengths, does not pay for it).
+    duration: OnceLock<DurationPrior>,
     /// Learned cubic profiles by transition length in graph steps and the rotations
     /// fitted, each fitted on first use.
     profiles: Mutex<HashMap<(usize, FittedRotations), Arc<CubicProfile>>>,
@@ -327,18 +331,8 @@ impl GraphTweener {
         let floors = corpus_floors(&feet, &legs);
         let clearance = SwingClearance::learn(&graph, &feet, &floors);
         let frame_change_median = median_frame_change(&graph);
-        let duration = {
-            let samples: Vec<(f64, f64)> = graph
-                .clips
-                .iter()
-                .flat_map(|c| {
-                    duration_samples(&graph.poses[c.first..c.first + c.frames], graph.frame_time)
-                })
-                .collect();
-            fit_duration_prior(&samples, graph.frame_time)
-        };
         GraphTweener {
-            duration,
+            duration: OnceLock::new(),
             graph,
             options,
             features,
@@ -790,6 +784,26 @@ impl GraphTweener {
             .collect()
     }
 
+    /// The duration prior of the graph's clips, fitted on first use.
+    fn duration_prior(&self) -> &DurationPrior {
+        self.duration.get_or_init(|| {
+            let graph = &self.graph;
+            // Anchors every 50 ms as when learning, fewer where that would pass
+            // `PRIOR_ANCHORS` (three fitted numbers need no more).
+            let seconds = graph.poses.len() as f64 * graph.frame_time;
+            let every = (seconds / PRIOR_ANCHORS as f64).max(0.05);
+            let samples: Vec<(f64, f64)> = graph
+                .clips
+                .iter()
+                .flat_map(|c| {
+                    let poses = &graph.poses[c.first..c.first + c.frames];
+                    duration_samples(poses, graph.frame_time, every)
+                })
+                .collect();
+            fit_duration_prior(&samples, graph.frame_time)
+        })
+    }
+
     /// The free length, as `hermite` chooses it: for every whole number of graph steps
     /// from half to twice the duration the corpus's prior expects for A and B's pose
     /// distance, the prior's cost of that duration plus `duration_cost_weight` times the
@@ -804,23 +818,26 @@ impl GraphTweener {
         options: &GraphTweenOptions,
     ) -> usize {
         let graph_time = self.graph.frame_time;
-        let expected = self.duration.expected_s(distance);
+        let prior = self.duration_prior();
+        let expected = prior.expected_s(distance);
         let lowest = ((0.5 * expected / graph_time).floor() as usize).max(1);
         let highest = ((2.0 * expected / graph_time).ceil() as usize).max(lowest + 1);
+        let search = |steps| ExactLengthSearch {
+            graph: &self.graph,
+            reverse: &self.reverse,
+            starts,
+            end_costs,
+            steps,
+            goal_candidates: options.goal_candidates,
+            node_limit: options.node_limit,
+        };
+        // The heuristic does not depend on the length: one for every length tried.
+        let heuristic = search(lowest).heuristic();
         let mut best = (f64::INFINITY, lowest);
         for steps in lowest..=highest {
-            let search = ExactLengthSearch {
-                graph: &self.graph,
-                reverse: &self.reverse,
-                starts,
-                end_costs,
-                steps,
-                goal_candidates: options.goal_candidates,
-                node_limit: options.node_limit,
-            };
             let duration = steps as f64 * graph_time;
-            let score = self.duration.cost(distance, duration)
-                + options.duration_cost_weight * search.run().cost;
+            let score = prior.cost(distance, duration)
+                + options.duration_cost_weight * search(steps).run_with(&heuristic).cost;
             if score < best.0 {
                 best = (score, steps);
             }

@@ -185,7 +185,11 @@ pub fn learn_with_progress(
                 frame_speeds.push(speed);
             }
         }
-        prior_samples.extend(duration_samples(&clip.poses, clip.frame_time));
+        prior_samples.extend(duration_samples(
+            &clip.poses,
+            clip.frame_time,
+            PRIOR_ANCHOR_S,
+        ));
         done += 1;
         progress(LearnProgress { done, total });
     }
@@ -325,10 +329,18 @@ pub fn learn_with_progress(
     })
 }
 
+/// The spacing of the duration prior's anchors when learning (seconds).
+const PRIOR_ANCHOR_S: f64 = 0.05;
+
 /// The duration prior's samples of one clip, `(ln distance, ln duration)`: anchors every
-/// 50 ms, gaps on a geometric ladder (1.5 times) up to 2 s, distance by [`pose_distance`].
-pub(crate) fn duration_samples(poses: &[Pose], frame_time: f64) -> Vec<(f64, f64)> {
-    let anchor_stride = ((0.05 / frame_time).round() as usize).max(1);
+/// `anchor_every_s` (50 ms when learning), gaps on a geometric ladder (1.5 times) up to
+/// 2 s, distance by [`pose_distance`].
+pub(crate) fn duration_samples(
+    poses: &[Pose],
+    frame_time: f64,
+    anchor_every_s: f64,
+) -> Vec<(f64, f64)> {
+    let anchor_stride = ((anchor_every_s / frame_time).round() as usize).max(1);
     let max_gap = ((2.0 / frame_time).round() as usize).max(1);
     let mut gaps = vec![];
     let mut gap = 1usize;
