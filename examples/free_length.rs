@@ -1,11 +1,13 @@
 //! How long the default method's free-length tweens (no frame count asked) take against
 //! the real motion: pairs A, B in held-out takes, B a random 3 to 15 (or LO to HI) frames
 //! after A at the harness's 30 fps, the context the 9 frames before A; the tween's
-//! duration over the real one, its median, geometric mean and 10th and 90th percentiles,
-//! and how often each length was chosen; WEIGHT sets `duration_cost_weight`. `docs/algorithms.md` (the free length) reads it.
+//! duration over the real one (its median, geometric mean, 10th and 90th percentiles and
+//! mean absolute logarithm), and how often each length was chosen. WEIGHT and TURN set
+//! `duration_cost_weight` and `duration_turn_weight` (defaults 0.05 and 0.5).
+//! `docs/algorithms.md` (the free length) reads it.
 //!
 //! ```text
-//! cargo run --release --example free_length -- CORPUS,FILE,... TEST,FILE,... [LO HI [WEIGHT]]
+//! cargo run --release --example free_length -- CORPUS,FILE,... TEST,FILE,... [LO HI [WEIGHT [TURN]]]
 //! ```
 use choreo_eval::{prepare_clip, Protocol};
 use choreo_motion::load::{load_clip, LoadOptions};
@@ -22,7 +24,7 @@ const PAIRS: usize = 200;
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     if args.len() < 2 {
-        eprintln!("usage: free_length CORPUS,FILE,... TEST,FILE,... [LO HI [WEIGHT]]");
+        eprintln!("usage: free_length CORPUS,FILE,... TEST,FILE,... [LO HI [WEIGHT [TURN]]]");
         std::process::exit(2);
     }
     let protocol = Protocol::default();
@@ -51,6 +53,7 @@ fn main() {
         MotionGraph::learn(&corpus, &GraphOptions::default()).unwrap(),
         GraphTweenOptions {
             duration_cost_weight: args.get(4).map_or(0.05, |w| w.parse().unwrap()),
+            duration_turn_weight: args.get(5).map_or(0.5, |w| w.parse().unwrap()),
             ..GraphTweenOptions::default()
         },
     );
@@ -78,8 +81,9 @@ fn main() {
     ratios.sort_by(f64::total_cmp);
     let n = ratios.len();
     let geometric_mean = (ratios.iter().map(|r| r.ln()).sum::<f64>() / n as f64).exp();
+    let log_error = ratios.iter().map(|r| r.ln().abs()).sum::<f64>() / n as f64;
     println!(
-        "{n} pairs {lo}-{hi} frames apart: tween duration / real duration median {:.2}, geometric mean {geometric_mean:.2}, 10th percentile {:.2}, 90th {:.2}",
+        "{n} pairs {lo}-{hi} frames apart: tween duration / real duration median {:.2}, geometric mean {geometric_mean:.2}, 10th percentile {:.2}, 90th {:.2}; mean |ln ratio| {log_error:.3}",
         ratios[n / 2],
         ratios[n / 10],
         ratios[n * 9 / 10]

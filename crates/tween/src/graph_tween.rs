@@ -68,6 +68,11 @@ pub struct GraphTweenOptions {
     /// (default 0.05, `hermite`'s; chosen with it on held-out takes, see
     /// `docs/algorithms.md`).
     pub duration_cost_weight: f64,
+    /// The free length's cost per radian by which the context's spin about the vertical,
+    /// carried on at its rate for the tween's duration, misses B's heading (whole turns
+    /// aside): a dancer spinning into B keeps spinning (default 0.5, chosen on held-out
+    /// takes, see `docs/algorithms.md`).
+    pub duration_turn_weight: f64,
     /// Distinct best paths drawn from when sampling (default 8).
     pub sample_paths: usize,
     /// Distinct best paths averaged into the tween when not sampling (default 1: the
@@ -179,6 +184,7 @@ impl Default for GraphTweenOptions {
             end_weight: 2.0,
             node_limit: 200_000,
             duration_cost_weight: 0.05,
+            duration_turn_weight: 0.5,
             sample_paths: 8,
             mean_paths: 1,
             mean_temperature: 5.0,
@@ -562,7 +568,7 @@ impl GraphTweener {
                 &starts,
                 &end_costs,
                 request.frame_time,
-                pose_distance(&a.rotations, &b.rotations),
+                FreeLengthEnds::of(&prev, &a, b, graph_time / request.frame_time),
                 options,
             ),
         };
@@ -807,16 +813,22 @@ impl GraphTweener {
     /// The free length, as `hermite` chooses it: for every whole number of graph steps
     /// from half to twice the duration the corpus's prior expects for A and B's pose
     /// distance, the prior's cost of that duration plus `duration_cost_weight` times the
-    /// best path's cost; the least wins (in frames strictly between A and B at
-    /// `frame_time`).
+    /// best path's cost, plus `duration_turn_weight` times how far the context's spin
+    /// carried on for that long misses B's heading; the least wins (in frames strictly
+    /// between A and B at `frame_time`).
     fn choose_frames(
         &self,
         starts: &[(usize, f64)],
         end_costs: &[f64],
         frame_time: f64,
-        distance: f64,
+        ends: FreeLengthEnds,
         options: &GraphTweenOptions,
     ) -> usize {
+        let FreeLengthEnds {
+            distance,
+            heading_chord,
+            spin_per_step,
+        } = ends;
         let graph_time = self.graph.frame_time;
         let prior = self.duration_prior();
         let expected = prior.expected_s(distance);
@@ -836,8 +848,11 @@ impl GraphTweener {
         let mut best = (f64::INFINITY, lowest);
         for steps in lowest..=highest {
             let duration = steps as f64 * graph_time;
+            let carried = spin_per_step * steps as f64;
+            let turn_miss = ((carried - heading_chord + PI).rem_euclid(TAU) - PI).abs();
             let score = prior.cost(distance, duration)
-                + options.duration_cost_weight * search(steps).run_with(&heuristic).cost;
+                + options.duration_cost_weight * search(steps).run_with(&heuristic).cost
+                + options.duration_turn_weight * turn_miss;
             if score < best.0 {
                 best = (score, steps);
             }
@@ -1558,6 +1573,30 @@ fn the_long_way(v: DVec3) -> DVec3 {
         return v;
     }
     v * (1.0 - TAU / angle)
+}
+
+/// What the free length reads of A and B ([`GraphTweener::choose_frames`]).
+struct FreeLengthEnds {
+    /// The mean joint angle between A and B (the duration prior's distance).
+    distance: f64,
+    /// The root's shortest turn about the vertical from A to B (radians).
+    heading_chord: f64,
+    /// The context's spin about the vertical into A, per graph step (radians).
+    spin_per_step: f64,
+}
+
+impl FreeLengthEnds {
+    /// From the frame before A, A and B; `velocity_scale` is graph steps per frame.
+    fn of(prev: &Pose, a: &Pose, b: &Pose, velocity_scale: f64) -> FreeLengthEnds {
+        let qa = a.rotations[0];
+        let chord = qa * log_map(qa.inverse() * align_to(b.rotations[0], qa));
+        let spin = qa * context_rate(0, prev.rotations[0], qa);
+        FreeLengthEnds {
+            distance: pose_distance(&a.rotations, &b.rotations),
+            heading_chord: chord.y,
+            spin_per_step: spin.y * velocity_scale,
+        }
+    }
 }
 
 /// The root turned `angle` radians more about the vertical.

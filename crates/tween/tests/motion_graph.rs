@@ -134,7 +134,7 @@ fn reversed_movement_and_a_5_hz_corpus_always_tween() {
 /// 3-15 frames apart (30 fps) in the CMU test takes, the graph learned from the
 /// training takes. The rule before (the least-cost path among 0.3-2 s, so never under
 /// 0.3 s) gave a median tween duration over the real one of 2.25 and a 90th percentile
-/// of 7.5 here; the duration prior gives 1.00 and 1.67.
+/// of 7.5 here; the duration prior with the spin carried on gives 0.89 and 1.50.
 #[test]
 fn free_length_tweens_take_about_as_long_as_the_real_motion() {
     use rand::{Rng, SeedableRng};
@@ -168,6 +168,63 @@ fn free_length_tweens_take_about_as_long_as_the_real_motion() {
     println!("free length / real duration: median {median:.2}, 90th percentile {p90:.2}");
     assert!((0.85..=1.1).contains(&median), "median ratio {median}");
     assert!(p90 < 2.5, "no long detours: {ratios:?}");
+}
+
+/// How far the root turns about the vertical over `poses`, frame by frame (radians).
+fn heading_turn(poses: &[choreo_motion::Pose]) -> f64 {
+    let heading = |p: &choreo_motion::Pose| {
+        let forward = p.rotations[0] * DVec3::Z;
+        forward.x.atan2(forward.z)
+    };
+    poses
+        .windows(2)
+        .map(|w| {
+            let d = heading(&w[1]) - heading(&w[0]);
+            (d + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI
+        })
+        .sum()
+}
+
+/// A free-length tween from inside a pirouette to a later frame of it keeps spinning
+/// with the dancer (05_11 from 1.63 s to 2.17 s turns 312 degrees on), where the
+/// shortest way to B's heading is 48 degrees back: without the free length's turn term
+/// the tween took 0.3 s and turned back.
+#[test]
+fn a_free_length_tween_into_a_spin_keeps_spinning() {
+    let dir = require_mocap!();
+    let tweener = GraphTweener::new(
+        MotionGraph::learn(&takes(&dir, 2..=10, 120.0), &GraphOptions::default()).unwrap(),
+        GraphTweenOptions::default(),
+    );
+    let take = &takes(&dir, 11..=11, 120.0)[0];
+    let (a, b) = (
+        (1.63 / take.frame_time).round() as usize,
+        (2.17 / take.frame_time).round() as usize,
+    );
+    let truth = heading_turn(&take.poses[a..=b]);
+    let tween = tweener
+        .tween(&TweenRequest {
+            skeleton: &take.skeleton,
+            frame_time: take.frame_time,
+            context: &take.poses[a - 9..=a],
+            target: &take.poses[b],
+            frames: None,
+            sample_seed: None,
+        })
+        .unwrap();
+    let turned = heading_turn(&tween.poses);
+    println!(
+        "{} frames (truth {}), turned {:.0} degrees (truth {:.0})",
+        tween.poses.len() - 2,
+        b - a - 1,
+        turned.to_degrees(),
+        truth.to_degrees()
+    );
+    assert!(truth.to_degrees() < -270.0, "the take spins: {truth}");
+    assert!(
+        (turned - truth).abs() < 45f64.to_radians(),
+        "turned {turned} rad where the dancer turns {truth}"
+    );
 }
 
 fn thirty_frames_into(take: &Clip) -> TweenRequest<'_> {
