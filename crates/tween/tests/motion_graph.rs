@@ -4,6 +4,8 @@
 //! the real motion's; A and B kept exactly, reversed movement and a 5 Hz
 //! corpus always tween, and the output depends on the corpus.
 
+mod common;
+
 use choreo_eval::{evaluate, prepare_clip, Interpolation, Protocol};
 use choreo_motion::inbetween::Inbetween;
 use choreo_motion::load::{load_clip, LoadOptions};
@@ -137,33 +139,13 @@ fn reversed_movement_and_a_5_hz_corpus_always_tween() {
 /// of 7.5 here; the duration prior with the spin carried on gives 0.89 and 1.50.
 #[test]
 fn free_length_tweens_take_about_as_long_as_the_real_motion() {
-    use rand::{Rng, SeedableRng};
     let dir = require_mocap!();
     let tweener = GraphTweener::new(
         MotionGraph::learn(&takes(&dir, 2..=10, 120.0), &GraphOptions::default()).unwrap(),
         GraphTweenOptions::default(),
     );
     let test = takes(&dir, 11..=14, 120.0);
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
-    let mut ratios: Vec<f64> = (0..100)
-        .map(|_| {
-            let take = &test[rng.gen_range(0..test.len())];
-            let gap = rng.gen_range(3..=15);
-            let a = rng.gen_range(10..take.frames() - gap);
-            let tween = tweener
-                .tween(&TweenRequest {
-                    skeleton: &take.skeleton,
-                    frame_time: take.frame_time,
-                    context: &take.poses[a - 9..=a],
-                    target: &take.poses[a + gap],
-                    frames: None,
-                    sample_seed: None,
-                })
-                .unwrap();
-            (tween.poses.len() - 1) as f64 / gap as f64
-        })
-        .collect();
-    ratios.sort_by(f64::total_cmp);
+    let ratios = common::detour_ratios(&test, |request| tweener.tween(request).unwrap().poses);
     let (median, p90) = (ratios[50], ratios[90]);
     println!("free length / real duration: median {median:.2}, 90th percentile {p90:.2}");
     assert!((0.85..=1.1).contains(&median), "median ratio {median}");

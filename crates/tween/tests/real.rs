@@ -2,6 +2,8 @@
 //! free-length tweens take about as long as the real motion; smoothing a reordered take
 //! brings every boundary within the corpus's 99th percentile.
 
+mod common;
+
 use choreo_motion::inbetween::Inbetween;
 use choreo_motion::load::{load_clips, LoadOptions};
 use choreo_motion::reduce::reduce_to_main_joints;
@@ -117,26 +119,7 @@ fn two_hundred_bandai_namco_pairs_and_reversed_all_tween_exactly_in_range() {
 /// free length, sorted; `options` are the tweener's.
 fn detour_ratios(takes: &[Clip], options: TweenOptions) -> Vec<f64> {
     let tweener = Tweener::new(learn(takes, &LearnOptions::default()).unwrap(), options);
-    let mut rng = ChaCha8Rng::seed_from_u64(7);
-    let mut ratios = Vec::new();
-    for _ in 0..100 {
-        let take = &takes[rng.gen_range(0..takes.len())];
-        let gap = rng.gen_range(3..=15);
-        let a = rng.gen_range(10..take.frames() - gap);
-        let tween = tweener
-            .tween(&TweenRequest {
-                skeleton: &take.skeleton,
-                frame_time: take.frame_time,
-                context: &take.poses[a - 9..=a],
-                target: &take.poses[a + gap],
-                frames: None,
-                sample_seed: None,
-            })
-            .unwrap();
-        ratios.push((tween.poses.len() - 1) as f64 / gap as f64);
-    }
-    ratios.sort_by(f64::total_cmp);
-    ratios
+    common::detour_ratios(takes, |request| tweener.tween(request).unwrap().poses)
 }
 
 /// The tolerance is tight enough that the duration weights `docs/algorithms.md`
