@@ -54,6 +54,14 @@ pub fn run(args: &TweenArgs) -> Result<()> {
     if args.explain {
         print!("{explained}");
     }
+    if args.frames.is_none() {
+        let between = poses.len().saturating_sub(2);
+        println!(
+            "free length: {between} frames between A and B ({:.2} s at {:.3} fps), as long as the corpus takes between such postures; --frames N sets it",
+            (between + 1) as f64 * from.frame_time,
+            from.fps()
+        );
+    }
     let clip = Clip {
         name: "tween".into(),
         skeleton: from.skeleton.clone(),

@@ -155,6 +155,26 @@ fn learns_prints_stats_and_tweens_on_cmu_ballet() {
     }
     assert_eq!(std::fs::read(&s1).unwrap(), std::fs::read(&s2).unwrap());
     assert_ne!(std::fs::read(&s1).unwrap(), std::fs::read(&s3).unwrap());
+
+    // Without --frames the default method's length chosen is said, and is the written
+    // tween's.
+    let free = work.path().join("free.bvh");
+    let said = ok(&choreo(&[
+        "tween",
+        "--corpus",
+        corpus.to_str().unwrap(),
+        "--from",
+        &from,
+        "--to",
+        &to,
+        "-o",
+        free.to_str().unwrap(),
+    ]));
+    let between = read_bvh(&free).unwrap().frames() - 2;
+    assert!(
+        said.contains(&format!("free length: {between} frames between A and B (")),
+        "{said}"
+    );
 }
 
 #[test]
