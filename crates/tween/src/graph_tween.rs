@@ -17,7 +17,7 @@ use crate::graph::{
     distances_to, features_of, FeatureJoints, MotionGraph, FEATURE_DIMS, POSE_DIMS,
 };
 use crate::graph_search::{distinct_paths, ExactLengthSearch, GraphPath, ReverseEdges};
-use crate::learn::{duration_samples, fit_duration_prior, pose_distance};
+use crate::learn::{duration_samples, fit_speed_duration_prior, pose_distance};
 use crate::model::{clamp_joint, range_bounds, split_heading, DurationPrior, RecedingRange};
 use crate::profile::{CubicProfile, FittedRotations};
 use crate::tween::TweenRequest;
@@ -568,7 +568,7 @@ impl GraphTweener {
                 &starts,
                 &end_costs,
                 request.frame_time,
-                FreeLengthEnds::of(&prev, &a, b, graph_time / request.frame_time),
+                FreeLengthEnds::of(request.context, b, request.frame_time, graph_time),
                 options,
             ),
         };
@@ -798,15 +798,15 @@ impl GraphTweener {
             // `PRIOR_ANCHORS` (three fitted numbers need no more).
             let seconds = graph.poses.len() as f64 * graph.frame_time;
             let every = (seconds / PRIOR_ANCHORS as f64).max(0.05);
-            let samples: Vec<(f64, f64)> = graph
+            let samples: Vec<(f64, f64, f64)> = graph
                 .clips
                 .iter()
                 .flat_map(|c| {
                     let poses = &graph.poses[c.first..c.first + c.frames];
-                    duration_samples(poses, graph.frame_time, every)
+                    duration_samples(poses, graph.frame_time, every, heading_free_distance)
                 })
                 .collect();
-            fit_duration_prior(&samples, graph.frame_time)
+            fit_speed_duration_prior(&samples, graph.frame_time)
         })
     }
 
@@ -826,11 +826,12 @@ impl GraphTweener {
     ) -> usize {
         let FreeLengthEnds {
             distance,
+            speed,
             heading_chord,
             spin_per_step,
         } = ends;
         let graph_time = self.graph.frame_time;
-        let prior = self.duration_prior();
+        let prior = self.duration_prior().at_speed(speed);
         let expected = prior.expected_s(distance);
         let lowest = ((0.5 * expected / graph_time).floor() as usize).max(1);
         let highest = ((2.0 * expected / graph_time).ceil() as usize).max(lowest + 1);
@@ -1575,10 +1576,25 @@ fn the_long_way(v: DVec3) -> DVec3 {
     v * (1.0 - TAU / angle)
 }
 
+/// The mean joint angle between two poses' rotations, the root's heading about the
+/// vertical left out (the free length's turn term reads it): [`pose_distance`] as the
+/// graph's features see a pose.
+fn heading_free_distance(a: &[DQuat], b: &[DQuat]) -> f64 {
+    let mut a = a.to_vec();
+    let mut b = b.to_vec();
+    if let (Some(qa), Some(qb)) = (a.first_mut(), b.first_mut()) {
+        *qa = split_heading(*qa).1;
+        *qb = split_heading(*qb).1;
+    }
+    pose_distance(&a, &b)
+}
+
 /// What the free length reads of A and B ([`GraphTweener::choose_frames`]).
 struct FreeLengthEnds {
-    /// The mean joint angle between A and B (the duration prior's distance).
+    /// A and B's [`heading_free_distance`] (the duration prior's distance).
     distance: f64,
+    /// The same distance a second from the frame before A to A (its speed).
+    speed: f64,
     /// The root's shortest turn about the vertical from A to B (radians).
     heading_chord: f64,
     /// The context's spin about the vertical into A, per graph step (radians).
@@ -1586,13 +1602,28 @@ struct FreeLengthEnds {
 }
 
 impl FreeLengthEnds {
-    /// From the frame before A, A and B; `velocity_scale` is graph steps per frame.
-    fn of(prev: &Pose, a: &Pose, b: &Pose, velocity_scale: f64) -> FreeLengthEnds {
+    /// From the context (its last frame A) and B, at `frame_time`: the speed over the
+    /// graph's frame time before A (as the prior was fitted; at a high frame rate one
+    /// frame's change is mostly capture noise), the spin per step of `graph_time`.
+    fn of(context: &[Pose], b: &Pose, frame_time: f64, graph_time: f64) -> FreeLengthEnds {
+        let a = context.last().unwrap_or(b);
+        let before = |k: usize| &context[context.len().saturating_sub(1 + k)];
+        let back = ((graph_time / frame_time).round() as usize)
+            .clamp(1, context.len().saturating_sub(1).max(1));
+        let prev = before(1);
+        let velocity_scale = graph_time / frame_time;
         let qa = a.rotations[0];
         let chord = qa * log_map(qa.inverse() * align_to(b.rotations[0], qa));
         let spin = qa * context_rate(0, prev.rotations[0], qa);
+        let earlier = before(back);
+        let elapsed = context.len().saturating_sub(1).min(back) as f64 * frame_time;
         FreeLengthEnds {
-            distance: pose_distance(&a.rotations, &b.rotations),
+            distance: heading_free_distance(&a.rotations, &b.rotations),
+            speed: if elapsed > 0.0 {
+                heading_free_distance(&earlier.rotations, &a.rotations) / elapsed
+            } else {
+                0.0
+            },
             heading_chord: chord.y,
             spin_per_step: spin.y * velocity_scale,
         }

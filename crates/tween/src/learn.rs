@@ -3,6 +3,7 @@
 use crate::error::{Result, TweenError};
 use crate::model::{
     ConditionalTable, DurationPrior, Edge, JointModel, Model, State, FORMAT_VERSION,
+    MIN_PRIOR_SPEED,
 };
 use choreo_motion::quat::{align_to, angle_between, log_map, slerp};
 use choreo_motion::stats::nearest_rank;
@@ -185,11 +186,11 @@ pub fn learn_with_progress(
                 frame_speeds.push(speed);
             }
         }
-        prior_samples.extend(duration_samples(
-            &clip.poses,
-            clip.frame_time,
-            PRIOR_ANCHOR_S,
-        ));
+        prior_samples.extend(
+            duration_samples(&clip.poses, clip.frame_time, PRIOR_ANCHOR_S, pose_distance)
+                .into_iter()
+                .map(|(distance, duration, _)| (distance, duration)),
+        );
         done += 1;
         progress(LearnProgress { done, total });
     }
@@ -332,14 +333,16 @@ pub fn learn_with_progress(
 /// The spacing of the duration prior's anchors when learning (seconds).
 const PRIOR_ANCHOR_S: f64 = 0.05;
 
-/// The duration prior's samples of one clip, `(ln distance, ln duration)`: anchors every
-/// `anchor_every_s` (50 ms when learning), gaps on a geometric ladder (1.5 times) up to
-/// 2 s, distance by [`pose_distance`].
+/// The duration prior's samples of one clip, `(ln distance, ln duration, ln speed)`:
+/// anchors every `anchor_every_s` (50 ms when learning), gaps on a geometric ladder (1.5
+/// times) up to 2 s, distance by `distance` (of two poses' rotations), speed the same
+/// distance a second into the anchor (out of it for the first frame).
 pub(crate) fn duration_samples(
     poses: &[Pose],
     frame_time: f64,
     anchor_every_s: f64,
-) -> Vec<(f64, f64)> {
+    distance: impl Fn(&[DQuat], &[DQuat]) -> f64,
+) -> Vec<(f64, f64, f64)> {
     let anchor_stride = ((anchor_every_s / frame_time).round() as usize).max(1);
     let max_gap = ((2.0 / frame_time).round() as usize).max(1);
     let mut gaps = vec![];
@@ -350,17 +353,63 @@ pub(crate) fn duration_samples(
     }
     let mut samples = Vec::new();
     for start in (0..poses.len()).step_by(anchor_stride) {
+        let (from, to) = if start == 0 {
+            (0, 1)
+        } else {
+            (start - 1, start)
+        };
+        let speed = poses.get(to).map_or(0.0, |next| {
+            distance(&poses[from].rotations, &next.rotations) / frame_time
+        });
         for &gap in &gaps {
             let Some(end) = poses.get(start + gap) else {
                 break;
             };
-            let distance = pose_distance(&poses[start].rotations, &end.rotations);
-            if distance > 1e-4 {
-                samples.push((distance.ln(), (gap as f64 * frame_time).ln()));
+            let apart = distance(&poses[start].rotations, &end.rotations);
+            if apart > 1e-4 {
+                samples.push((
+                    apart.ln(),
+                    (gap as f64 * frame_time).ln(),
+                    speed.max(MIN_PRIOR_SPEED).ln(),
+                ));
             }
         }
     }
     samples
+}
+
+/// Least squares of ln(duration) on ln(distance) and ln(speed into A): the prior of
+/// `motion-graph`'s free length ([`DurationPrior::speed_slope`]).
+pub(crate) fn fit_speed_duration_prior(
+    samples: &[(f64, f64, f64)],
+    posture_step_s: f64,
+) -> DurationPrior {
+    let pairs: Vec<(f64, f64)> = samples.iter().map(|s| (s.0, s.1)).collect();
+    let on_distance = fit_duration_prior(&pairs, posture_step_s);
+    let n = samples.len() as f64;
+    // Centred normal equations of the two slopes.
+    let sum = |f: &dyn Fn(&(f64, f64, f64)) -> f64| samples.iter().map(f).sum::<f64>();
+    let (mx, my, ms) = (sum(&|s| s.0) / n, sum(&|s| s.1) / n, sum(&|s| s.2) / n);
+    let sxx = sum(&|s| (s.0 - mx).powi(2));
+    let sss = sum(&|s| (s.2 - ms).powi(2));
+    let sxs = sum(&|s| (s.0 - mx) * (s.2 - ms));
+    let sxy = sum(&|s| (s.0 - mx) * (s.1 - my));
+    let ssy = sum(&|s| (s.2 - ms) * (s.1 - my));
+    let det = sxx * sss - sxs * sxs;
+    if samples.len() < 4 || det.abs() <= 1e-9 * sxx * sss {
+        return on_distance;
+    }
+    let slope = (sxy * sss - ssy * sxs) / det;
+    let speed_slope = (ssy * sxx - sxy * sxs) / det;
+    let intercept = my - slope * mx - speed_slope * ms;
+    let residual = sum(&|s| (s.1 - intercept - slope * s.0 - speed_slope * s.2).powi(2)) / n;
+    DurationPrior {
+        intercept,
+        slope,
+        sigma: residual.sqrt().max(0.05),
+        speed_slope,
+        ..on_distance
+    }
 }
 
 /// Least squares of ln(duration) on ln(distance).
@@ -373,6 +422,7 @@ pub(crate) fn fit_duration_prior(samples: &[(f64, f64)], posture_step_s: f64) ->
             sigma: 1.0,
             min_s: posture_step_s,
             max_s: 2.0,
+            speed_slope: 0.0,
         };
     }
     let mean_x = samples.iter().map(|s| s.0).sum::<f64>() / n;
@@ -398,5 +448,6 @@ pub(crate) fn fit_duration_prior(samples: &[(f64, f64)], posture_step_s: f64) ->
         sigma: residual.sqrt().max(0.05),
         min_s,
         max_s,
+        speed_slope: 0.0,
     }
 }

@@ -89,6 +89,10 @@ impl ConditionalTable {
     }
 }
 
+/// The slowest context a speed-aware duration prior reads (radians a second): a context
+/// at rest reads as this.
+pub const MIN_PRIOR_SPEED: f64 = 1e-3;
+
 /// The duration prior: `ln(duration_s) ~ N(intercept + slope * ln(distance), sigma^2)`,
 /// fitted on corpus posture pairs, where distance is the mean joint angle between them.
 #[derive(Debug, Clone, Copy, Serialize, Deserialize)]
@@ -99,9 +103,31 @@ pub struct DurationPrior {
     /// The shortest and longest duration the fit saw (seconds).
     pub min_s: f64,
     pub max_s: f64,
+    /// The slope on ln(speed into A), the mean joint angle a second between the frame
+    /// before A and A; 0 (and not written) for a prior on the distance alone, as
+    /// `hermite`'s. Read through [`DurationPrior::at_speed`].
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub speed_slope: f64,
+}
+
+fn is_zero(value: &f64) -> bool {
+    *value == 0.0
 }
 
 impl DurationPrior {
+    /// The prior for a transition whose context moves at `speed` (radians a second,
+    /// [`DurationPrior::speed_slope`]): the speed's term folded into the intercept.
+    pub fn at_speed(&self, speed: f64) -> DurationPrior {
+        if self.speed_slope == 0.0 {
+            return *self;
+        }
+        DurationPrior {
+            intercept: self.intercept + self.speed_slope * speed.max(MIN_PRIOR_SPEED).ln(),
+            speed_slope: 0.0,
+            ..*self
+        }
+    }
+
     /// The most likely duration in seconds for a pose distance (mean joint angle, radians).
     pub fn expected_s(&self, distance: f64) -> f64 {
         (self.intercept + self.slope * distance.max(1e-4).ln())

@@ -136,7 +136,8 @@ fn reversed_movement_and_a_5_hz_corpus_always_tween() {
 /// 3-15 frames apart (30 fps) in the CMU test takes, the graph learned from the
 /// training takes. The rule before (the least-cost path among 0.3-2 s, so never under
 /// 0.3 s) gave a median tween duration over the real one of 2.25 and a 90th percentile
-/// of 7.5 here; the duration prior with the spin carried on gives 0.89 and 1.50.
+/// of 7.5 here; the duration prior read with the context's speed, and the spin carried
+/// on, 1.00 and 1.86.
 #[test]
 fn free_length_tweens_take_about_as_long_as_the_real_motion() {
     let dir = require_mocap!();
@@ -170,7 +171,8 @@ fn heading_turn(poses: &[choreo_motion::Pose]) -> f64 {
 /// A free-length tween from inside a pirouette to a later frame of it keeps spinning
 /// with the dancer (05_11 from 1.63 s to 2.17 s turns 312 degrees on), where the
 /// shortest way to B's heading is 48 degrees back: without the free length's turn term
-/// the tween took 0.3 s and turned back.
+/// the tween took 0.3 s and turned back; with the speed read over one frame at 120 fps
+/// (capture noise), 15 frames and back.
 #[test]
 fn a_free_length_tween_into_a_spin_keeps_spinning() {
     let dir = require_mocap!();
@@ -178,35 +180,49 @@ fn a_free_length_tween_into_a_spin_keeps_spinning() {
         MotionGraph::learn(&takes(&dir, 2..=10, 120.0), &GraphOptions::default()).unwrap(),
         GraphTweenOptions::default(),
     );
-    let take = &takes(&dir, 11..=11, 120.0)[0];
-    let (a, b) = (
-        (1.63 / take.frame_time).round() as usize,
-        (2.17 / take.frame_time).round() as usize,
-    );
-    let truth = heading_turn(&take.poses[a..=b]);
-    let tween = tweener
-        .tween(&TweenRequest {
-            skeleton: &take.skeleton,
-            frame_time: take.frame_time,
-            context: &take.poses[a - 9..=a],
-            target: &take.poses[b],
-            frames: None,
-            sample_seed: None,
-        })
-        .unwrap();
-    let turned = heading_turn(&tween.poses);
-    println!(
-        "{} frames (truth {}), turned {:.0} degrees (truth {:.0})",
-        tween.poses.len() - 2,
-        b - a - 1,
-        turned.to_degrees(),
-        truth.to_degrees()
-    );
-    assert!(truth.to_degrees() < -270.0, "the take spins: {truth}");
-    assert!(
-        (turned - truth).abs() < 45f64.to_radians(),
-        "turned {turned} rad where the dancer turns {truth}"
-    );
+    // At the harness's 30 fps and at the take's own 120 fps (the graph's 30 fps).
+    let at_120 = choreo_motion::reduce::reduce_to_main_joints(
+        &load_clip(
+            &dir.join("cmu-ballet/05_11.amc"),
+            &LoadOptions {
+                asf: None,
+                amc_fps: 120.0,
+            },
+        )
+        .unwrap(),
+    )
+    .unwrap();
+    for take in [&takes(&dir, 11..=11, 120.0)[0], &at_120] {
+        let (a, b) = (
+            (1.63 / take.frame_time).round() as usize,
+            (2.17 / take.frame_time).round() as usize,
+        );
+        let truth = heading_turn(&take.poses[a..=b]);
+        let tween = tweener
+            .tween(&TweenRequest {
+                skeleton: &take.skeleton,
+                frame_time: take.frame_time,
+                context: &take.poses[a - 9..=a],
+                target: &take.poses[b],
+                frames: None,
+                sample_seed: None,
+            })
+            .unwrap();
+        let turned = heading_turn(&tween.poses);
+        println!(
+            "{} frames at {:.0} fps (truth {}), turned {:.0} degrees (truth {:.0})",
+            tween.poses.len() - 2,
+            take.fps(),
+            b - a - 1,
+            turned.to_degrees(),
+            truth.to_degrees()
+        );
+        assert!(truth.to_degrees() < -270.0, "the take spins: {truth}");
+        assert!(
+            (turned - truth).abs() < 45f64.to_radians(),
+            "turned {turned} rad where the dancer turns {truth}"
+        );
+    }
 }
 
 fn thirty_frames_into(take: &Clip) -> TweenRequest<'_> {
