@@ -834,7 +834,10 @@ impl GraphTweener {
         let prior = self.duration_prior().at_speed(speed);
         let expected = prior.expected_s(distance);
         let lowest = ((0.5 * expected / graph_time).floor() as usize).max(1);
-        let highest = ((2.0 * expected / graph_time).ceil() as usize).max(lowest + 1);
+        // No longer than the longest gap the prior was fitted on.
+        let highest = ((2.0 * expected).min(prior.max_s) / graph_time)
+            .ceil()
+            .max((lowest + 1) as f64) as usize;
         let search = |steps| ExactLengthSearch {
             graph: &self.graph,
             reverse: &self.reverse,
