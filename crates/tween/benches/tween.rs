@@ -84,8 +84,7 @@ fn bench_tween(c: &mut Criterion) {
             )
         });
         let mean = GraphTweener::new(motion_graph.clone(), GraphTweenOptions::mean_of_paths());
-        let graph_model = motion_graph;
-        let graph = GraphTweener::new(graph_model.clone(), GraphTweenOptions::default());
+        let graph = GraphTweener::new(motion_graph.clone(), GraphTweenOptions::default());
         let (x, y) = (&tested[0], &tested[tested.len() - 1]);
         let a = x.frames() / 2;
         let b = y.frames() / 3;
@@ -113,7 +112,7 @@ fn bench_tween(c: &mut Criterion) {
             &format!("motion-graph first free-length tween ({name})"),
             |bench| {
                 bench.iter_batched(
-                    || GraphTweener::new(graph_model.clone(), GraphTweenOptions::default()),
+                    || GraphTweener::new(motion_graph.clone(), GraphTweenOptions::default()),
                     |fresh| fresh.tween(&free).unwrap(),
                     BatchSize::LargeInput,
                 )

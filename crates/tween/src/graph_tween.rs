@@ -17,7 +17,7 @@ use crate::graph::{
     distances_to, features_of, FeatureJoints, MotionGraph, FEATURE_DIMS, POSE_DIMS,
 };
 use crate::graph_search::{distinct_paths, ExactLengthSearch, GraphPath, ReverseEdges};
-use crate::learn::{duration_samples, fit_speed_duration_prior, pose_distance};
+use crate::learn::{duration_samples, fit_speed_duration_prior};
 use crate::model::{clamp_joint, range_bounds, split_heading, DurationPrior, RecedingRange};
 use crate::profile::{CubicProfile, FittedRotations};
 use crate::tween::TweenRequest;
@@ -653,11 +653,9 @@ impl GraphTweener {
         // ([`whole_turns`]), decided by how far the best path turns (a full spin and more
         // included) and the context's spin; the cubic and every warped path take them.
         let extra_turn = if options.turn_as_path {
-            let qa = a.rotations[0];
-            let chord = qa * log_map(qa.inverse() * align_to(b.rotations[0], qa));
-            let momentum =
-                qa * (context_rate(0, prev.rotations[0], qa) * velocity_scale * steps as f64);
-            TAU * whole_turns(chord.y, accumulated_turn(&played), momentum.y)
+            let (chord, spin) = vertical_chord_and_spin(prev, a, b);
+            let momentum = spin * velocity_scale * steps as f64;
+            TAU * whole_turns(chord, accumulated_turn(&played), momentum)
         } else {
             0.0
         };
@@ -1580,16 +1578,19 @@ fn the_long_way(v: DVec3) -> DVec3 {
 }
 
 /// The mean joint angle between two poses' rotations, the root's heading about the
-/// vertical left out (the free length's turn term reads it): [`pose_distance`] as the
-/// graph's features see a pose.
+/// vertical left out (the free length's turn term reads it): `learn::pose_distance` as
+/// the graph's features see a pose.
 fn heading_free_distance(a: &[DQuat], b: &[DQuat]) -> f64 {
-    let mut a = a.to_vec();
-    let mut b = b.to_vec();
-    if let (Some(qa), Some(qb)) = (a.first_mut(), b.first_mut()) {
-        *qa = split_heading(*qa).1;
-        *qb = split_heading(*qb).1;
+    if a.is_empty() {
+        return 0.0;
     }
-    pose_distance(&a, &b)
+    let tilt = |q: DQuat| split_heading(q).1;
+    let root = angle_between(tilt(a[0]), tilt(b[0]));
+    let rest = a[1..]
+        .iter()
+        .zip(&b[1..])
+        .map(|(x, y)| angle_between(*x, *y));
+    std::iter::once(root).chain(rest).sum::<f64>() / a.len() as f64
 }
 
 /// What the free length reads of A and B ([`GraphTweener::choose_frames`]).
@@ -1613,11 +1614,7 @@ impl FreeLengthEnds {
         let before = |k: usize| &context[context.len().saturating_sub(1 + k)];
         let back = ((graph_time / frame_time).round() as usize)
             .clamp(1, context.len().saturating_sub(1).max(1));
-        let prev = before(1);
-        let velocity_scale = graph_time / frame_time;
-        let qa = a.rotations[0];
-        let chord = qa * log_map(qa.inverse() * align_to(b.rotations[0], qa));
-        let spin = qa * context_rate(0, prev.rotations[0], qa);
+        let (chord, spin) = vertical_chord_and_spin(before(1), a, b);
         let earlier = before(back);
         let elapsed = context.len().saturating_sub(1).min(back) as f64 * frame_time;
         FreeLengthEnds {
@@ -1627,10 +1624,19 @@ impl FreeLengthEnds {
             } else {
                 0.0
             },
-            heading_chord: chord.y,
-            spin_per_step: spin.y * velocity_scale,
+            heading_chord: chord,
+            spin_per_step: spin * graph_time / frame_time,
         }
     }
+}
+
+/// The root's shortest turn about the vertical from A to B, and the context's spin about
+/// it from the frame before A into A (radians a frame): what the turn rules read.
+fn vertical_chord_and_spin(prev: &Pose, a: &Pose, b: &Pose) -> (f64, f64) {
+    let qa = a.rotations[0];
+    let chord = qa * log_map(qa.inverse() * align_to(b.rotations[0], qa));
+    let spin = qa * context_rate(0, prev.rotations[0], qa);
+    (chord.y, spin.y)
 }
 
 /// The root turned `angle` radians more about the vertical.

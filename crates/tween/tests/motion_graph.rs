@@ -131,7 +131,6 @@ fn reversed_movement_and_a_5_hz_corpus_always_tween() {
     check_pairs(&slow_tweener, &slow, None);
 }
 
-/// A 30-frame tween from the take's frame 9 (after 9 frames of context) to its frame 60.
 /// The default method's free length (no frame count asked) on held-out takes: 100 pairs
 /// 3-15 frames apart (30 fps) in the CMU test takes, the graph learned from the
 /// training takes. The rule before (the least-cost path among 0.3-2 s, so never under
@@ -225,6 +224,7 @@ fn a_free_length_tween_into_a_spin_keeps_spinning() {
     }
 }
 
+/// A 30-frame tween from the take's frame 9 (after 9 frames of context) to its frame 60.
 fn thirty_frames_into(take: &Clip) -> TweenRequest<'_> {
     TweenRequest {
         skeleton: &take.skeleton,
