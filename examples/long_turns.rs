@@ -4,7 +4,10 @@
 //! long way than the shortest one), and how far the context's spin (A's turn from the
 //! frame before, times the transition's frames) carries: the least-squares factor of
 //! the whole turn on it, and what a rule "the long way where the carried spin is nearer
-//! it" gains and costs at several carries. `docs/algorithms.md` (session 10) reads it.
+//! it" gains and costs at several carries, and how often a gated rule would be right:
+//! the long way where the spin over the last 0.1 s (three frames), carried on and
+//! slowing with time constant tau, lands within a tolerance of B's heading the long way
+//! round. `docs/algorithms.md` (sessions 10 and 13) reads it.
 //!
 //! ```text
 //! cargo run --release --example long_turns -- FILE,FILE,... 15,30
@@ -47,6 +50,11 @@ fn main() {
         // Per carry: windows the rule turns the long way that do, that do not, and the
         // radians of whole-turn error it saves (negative: adds).
         let mut rule = [(0usize, 0usize, 0.0f64); 4];
+        // Per (tolerance, tau): windows the gated rule turns the long way that do, that
+        // do not.
+        let tolerances = [45.0f64, 60.0, 90.0];
+        let taus = [f64::INFINITY, 2.0, 1.0, 0.5];
+        let mut gated = [[(0usize, 0usize); 4]; 3];
         for clip in &clips {
             let headings: Vec<f64> = clip.poses.iter().map(|p| heading(p.rotations[0])).collect();
             for a in 1..clip.poses.len().saturating_sub(n + 1) {
@@ -60,6 +68,29 @@ fn main() {
                 long_ways += is_long as usize;
                 turn_by_spin += turn * spin;
                 spin_squared += spin * spin;
+                if a >= 3 {
+                    let rate = (a - 2..=a)
+                        .map(|k| wrap(headings[k] - headings[k - 1]))
+                        .sum::<f64>()
+                        / (3.0 / protocol.fps);
+                    let duration = (n + 1) as f64 / protocol.fps;
+                    for (i, tolerance) in tolerances.iter().enumerate() {
+                        for (j, &tau) in taus.iter().enumerate() {
+                            let carried = if tau.is_finite() {
+                                rate * tau * (1.0 - (-duration / tau).exp())
+                            } else {
+                                rate * duration
+                            };
+                            if (carried - long).abs() < tolerance.to_radians() {
+                                if is_long {
+                                    gated[i][j].0 += 1;
+                                } else {
+                                    gated[i][j].1 += 1;
+                                }
+                            }
+                        }
+                    }
+                }
                 for (c, &carry) in carries.iter().enumerate() {
                     let carried = carry * spin;
                     if (carried - long).abs() < (carried - chord).abs() {
@@ -82,6 +113,14 @@ fn main() {
             println!(
                 "  the long way where the spin carried at {carry} is nearer it: {right} right, {wrong} wrong, {saved:.1} rad saved"
             );
+        }
+        for (i, tolerance) in tolerances.iter().enumerate() {
+            for (j, tau) in taus.iter().enumerate() {
+                let (right, wrong) = gated[i][j];
+                println!(
+                    "  the long way where the 0.1 s spin, slowing over {tau} s, lands within {tolerance} degrees of it: {right} right, {wrong} wrong"
+                );
+            }
         }
     }
 }
