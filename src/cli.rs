@@ -758,6 +758,19 @@ pub struct InbetweenArgs {
     /// which moves a method loses on. The JSON report always holds every window's.
     #[arg(long, value_name = "K")]
     pub worst_windows: Option<usize>,
+    /// Also print each method's L2Q, L2P and NPSS ratios to each `--relative-to`
+    /// method with 95% intervals from a paired bootstrap over the test windows (this
+    /// many resamples, a fixed seed): which differences the test split can tell apart.
+    #[arg(long, value_name = "RESAMPLES", value_parser = clap::value_parser!(u32).range(1..=1_000_000))]
+    pub bootstrap: Option<u32>,
+    /// The methods the `--bootstrap` ratios are to (each one of `--methods`).
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "interp",
+        value_name = "NAME,..."
+    )]
+    pub relative_to: Vec<String>,
     #[command(flatten)]
     pub amc: AmcArgs,
 }

@@ -10,7 +10,7 @@ use choreo_eval::dance::Segmentation;
 use choreo_eval::variation::{
     evaluate_variations, VariationProgress, VariationProtocol, VariationReport, VariationRow,
 };
-use choreo_eval::{evaluate, prepare_clip, MethodRegistry, Protocol};
+use choreo_eval::{evaluate, intervals, prepare_clip, MethodRegistry, Protocol};
 use choreo_motion::inbetween::{Inbetween, InbetweenError};
 use choreo_motion::load::{find_clip_files, load_clip, LoadOptions};
 use choreo_motion::Clip;
@@ -19,6 +19,9 @@ use choreo_render::measures::{
 };
 use choreo_render::{Format, PngOptions};
 use std::path::PathBuf;
+
+/// The bootstrap's seed: a report's intervals are the same every time it is made.
+const BOOTSTRAP_SEED: u64 = 1998;
 
 pub fn run(args: EvalArgs) -> Result<()> {
     match args.command {
@@ -51,6 +54,15 @@ pub fn methods(smoothing: bool) -> MethodRegistry {
 fn inbetween(args: InbetweenArgs) -> Result<()> {
     let registry = methods(false);
     registry.check(&args.methods)?;
+    if args.bootstrap.is_some() {
+        if let Some(missing) = args.relative_to.iter().find(|r| !args.methods.contains(r)) {
+            bail!(
+                "--relative-to {missing}: not among the measured methods (--methods {}); \
+                 the bootstrap's ratios are to a method measured on the same windows",
+                args.methods.join(",")
+            );
+        }
+    }
     let protocol = Protocol {
         lengths: args.lengths.clone(),
         ..Protocol::default()
@@ -81,6 +93,17 @@ fn inbetween(args: InbetweenArgs) -> Result<()> {
     }
     if let Some(count) = args.worst_windows {
         print!("{}", report.worst_windows_markdown(count));
+    }
+    if let Some(resamples) = args.bootstrap {
+        print!(
+            "{}",
+            intervals::intervals_markdown(
+                &report,
+                &args.relative_to,
+                resamples as usize,
+                BOOTSTRAP_SEED
+            )
+        );
     }
     if let Some(json) = &args.json {
         output::write_json(json, &report)?;

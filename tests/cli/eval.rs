@@ -23,6 +23,7 @@ fn baselines_on_real_ballet_rank_as_on_lafan1() {
         .arg(&json)
         .arg("--npss-by-joint")
         .args(["--worst-windows", "2"])
+        .args(["--bootstrap", "500"])
         .output()
         .unwrap();
     let stdout = String::from_utf8_lossy(&output.stdout);
@@ -59,6 +60,39 @@ fn baselines_on_real_ballet_rank_as_on_lafan1() {
         worst.contains("on which its NPSS most exceeds interp's:"),
         "{worst}"
     );
+
+    // zero's ratios to interp with their 95% intervals: around the ratio, and above 1
+    // for L2P at 30, where holding the last pose is far worse on every window.
+    let intervals = stdout
+        .find("Ratios to interp on the same windows, with 95% intervals")
+        .map(|at| &stdout[at..])
+        .unwrap_or_else(|| panic!("no intervals: {stdout}"));
+    let at_30 = intervals
+        .lines()
+        .find(|l| l.starts_with("| zero | 30 | "))
+        .unwrap_or_else(|| panic!("no zero row at 30: {intervals}"));
+    let cells: Vec<&str> = at_30.split('|').map(str::trim).collect();
+    for cell in &cells[4..7] {
+        let numbers: Vec<f64> = cell
+            .split(|c: char| !(c.is_ascii_digit() || c == '.'))
+            .filter(|s| !s.is_empty())
+            .map(|s| s.parse().unwrap())
+            .collect();
+        let [ratio, low, high] = numbers[..] else {
+            panic!("{cell}");
+        };
+        assert!(low <= ratio && ratio <= high, "{at_30}");
+    }
+    let low_l2p: f64 = cells[5]
+        .split('[')
+        .nth(1)
+        .unwrap()
+        .split(',')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!(low_l2p > 1.0, "{at_30}");
 
     let report: serde_json::Value = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
     let protocol = &report["protocol"];
@@ -156,6 +190,29 @@ fn unknown_method_lists_the_known_ones() {
     assert_eq!(
         stderr.trim(),
         "choreo: error: unknown method 'magic'; known methods: zero, interp, motion-graph, motion-graph-cubic-root, motion-graph-cubic-joints, motion-graph-wide-range, motion-graph-ankle-hold, motion-graph-hold-anywhere, motion-graph-no-swing, motion-graph-shortest-turn, motion-graph-no-ik, motion-graph-ik-only, motion-graph-mean, motion-graph-sampled, hermite, motionmind-literal"
+    );
+}
+
+#[test]
+fn bootstrap_ratios_must_be_to_a_measured_method() {
+    let output = choreo()
+        .args([
+            "eval",
+            "inbetween",
+            "--corpus",
+            "nowhere",
+            "--test",
+            "nowhere",
+        ])
+        .args(["--methods", "zero,interp", "--bootstrap", "100"])
+        .args(["--relative-to", "interp,hermite"])
+        .output()
+        .unwrap();
+    assert_eq!(output.status.code(), Some(2));
+    assert_eq!(
+        String::from_utf8_lossy(&output.stderr).trim(),
+        "choreo: error: --relative-to hermite: not among the measured methods (--methods \
+         zero,interp); the bootstrap's ratios are to a method measured on the same windows"
     );
 }
 

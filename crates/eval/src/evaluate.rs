@@ -245,7 +245,8 @@ pub fn evaluate_with(
                 };
                 tally.succeeded += 1;
                 let predicted = globals(skeleton, &generated);
-                tally.l2q += metrics::l2q(&truth_globals.rotations, &predicted.rotations);
+                let l2q = metrics::l2q(&truth_globals.rotations, &predicted.rotations);
+                tally.l2q += l2q;
                 let l2p = metrics::l2p(
                     &truth_globals.positions,
                     &predicted.positions,
@@ -260,6 +261,7 @@ pub fn evaluate_with(
                     start: extracted.start,
                     npss,
                     l2p,
+                    l2q,
                 });
                 tally.add_plausibility(
                     &window,
@@ -477,6 +479,8 @@ mod tests {
             );
             let l2p = r.windows.iter().map(|w| w.l2p).sum::<f64>() / r.windows.len() as f64;
             assert!((l2p - r.l2p.unwrap()).abs() < 1e-9, "{l2p}");
+            let l2q = r.windows.iter().map(|w| w.l2q).sum::<f64>() / r.windows.len() as f64;
+            assert!((l2q - r.l2q.unwrap()).abs() < 1e-9, "{l2q}");
             assert!(r.windows.iter().all(|w| w.clip == test[0].name));
             assert!(npss > 0.0);
             assert!(

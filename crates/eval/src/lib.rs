@@ -13,6 +13,8 @@
 //!   binary registers choreo-tween's).
 //! - [`evaluate()`]: every method at every length on the same windows, timed, into a
 //!   [`Report`] (JSON through serde, markdown tables beside the published LAFAN1 ratios).
+//! - [`intervals`]: how sure a ratio between two methods is (a paired bootstrap over
+//!   the test windows).
 //! - [`dance`]: whole clips judged as dance-generation papers do: kinetic and geometric
 //!   features of fixed-length segments, FID_k, FID_g, Div_k, Div_g and EDGE's PFC.
 //! - [`variation`]: chaotic variations of each source over offsets, systems, mappings,
@@ -37,6 +39,7 @@
 pub mod dance;
 mod error;
 mod evaluate;
+pub mod intervals;
 mod method;
 pub mod metrics;
 pub mod plausibility;

@@ -71,6 +71,9 @@ pub struct WindowScore {
     pub start: usize,
     pub npss: f64,
     pub l2p: f64,
+    /// 0 in reports written before it was recorded.
+    #[serde(default)]
+    pub l2q: f64,
 }
 
 /// The ground truth's own plausibility on the same windows: what real motion scores.
@@ -434,6 +437,7 @@ mod tests {
                 start: 40 * i,
                 npss,
                 l2p: 1.0 + i as f64,
+                l2q: 1.0,
             })
             .collect()
     }

@@ -1,0 +1,273 @@
+//! How sure a ratio between two methods is: a paired bootstrap over the test windows.
+//!
+//! Each of L2Q, L2P and NPSS is a mean over the test windows (every window weighs the
+//! same), so a method's ratio to another's is the ratio of two sums over the windows
+//! both succeeded on. Resampling those windows with replacement, the same draw for
+//! both methods and all three metrics, gives the ratio's spread: its 2.5th and 97.5th
+//! percentiles are the 95% interval (Efron and Tibshirani 1993, the percentile
+//! interval). Neighbouring windows of one take are not independent, so the interval is
+//! if anything too narrow; it says which differences a test split cannot tell apart,
+//! not which it proves.
+
+use crate::report::{Report, WindowScore};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use std::collections::HashMap;
+use std::fmt::Write;
+
+/// A ratio and its 95% percentile interval.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Interval {
+    /// The ratio on the matched windows.
+    pub ratio: f64,
+    pub low: f64,
+    pub high: f64,
+}
+
+/// One method against a reference method at one length.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RatioIntervals {
+    pub method: String,
+    pub reference: String,
+    pub length: usize,
+    /// Windows both methods succeeded on (the ones resampled).
+    pub windows: usize,
+    pub l2q: Interval,
+    pub l2p: Interval,
+    pub npss: Interval,
+}
+
+/// Every method's L2Q, L2P and NPSS ratios to `reference`'s at each length, with their
+/// 95% intervals from `resamples` paired bootstrap draws of the windows (seeded, so a
+/// report gives the same intervals every time). Lengths at which `reference` was not
+/// measured, or no window is matched, are left out; so is `reference` itself.
+pub fn ratio_intervals(
+    report: &Report,
+    reference: &str,
+    resamples: usize,
+    seed: u64,
+) -> Vec<RatioIntervals> {
+    let mut out = Vec::new();
+    for n in report.lengths() {
+        let Some(base) = report.result(reference, n) else {
+            continue;
+        };
+        let by_window: HashMap<(&str, usize), &WindowScore> = base
+            .windows
+            .iter()
+            .map(|w| ((w.clip.as_str(), w.start), w))
+            .collect();
+        for result in report
+            .results
+            .iter()
+            .filter(|r| r.length == n && r.method != reference)
+        {
+            let pairs: Vec<(&WindowScore, &WindowScore)> = result
+                .windows
+                .iter()
+                .filter_map(|w| by_window.get(&(w.clip.as_str(), w.start)).map(|b| (w, *b)))
+                .collect();
+            if pairs.is_empty() {
+                continue;
+            }
+            // Seeded by the length alone: every method at one length is resampled with the
+            // same draws, and adding a method moves no other's interval.
+            let mut rng = ChaCha8Rng::seed_from_u64(seed ^ (n as u64).rotate_left(32));
+            let metrics: [fn(&WindowScore) -> f64; 3] = [|w| w.l2q, |w| w.l2p, |w| w.npss];
+            let mut draws: [Vec<f64>; 3] = Default::default();
+            let mut drawn = vec![0usize; pairs.len()];
+            for _ in 0..resamples {
+                for slot in drawn.iter_mut() {
+                    *slot = rng.gen_range(0..pairs.len());
+                }
+                for (metric, values) in metrics.iter().zip(draws.iter_mut()) {
+                    values.push(ratio(drawn.iter().map(|&i| pairs[i]), *metric));
+                }
+            }
+            let mut interval = |k: usize| {
+                let values = std::mem::take(&mut draws[k]);
+                Interval {
+                    ratio: ratio(pairs.iter().copied(), metrics[k]),
+                    low: choreo_motion::stats::quantile(values.clone(), 0.025).unwrap_or(f64::NAN),
+                    high: choreo_motion::stats::quantile(values, 0.975).unwrap_or(f64::NAN),
+                }
+            };
+            out.push(RatioIntervals {
+                method: result.method.clone(),
+                reference: reference.to_string(),
+                length: n,
+                windows: pairs.len(),
+                l2q: interval(0),
+                l2p: interval(1),
+                npss: interval(2),
+            });
+        }
+    }
+    out
+}
+
+/// Sum of `metric` over the method's windows over the sum over the reference's (NaN
+/// where the reference's sum is 0).
+fn ratio<'a>(
+    pairs: impl Iterator<Item = (&'a WindowScore, &'a WindowScore)>,
+    metric: fn(&WindowScore) -> f64,
+) -> f64 {
+    let (method, reference) =
+        pairs.fold((0.0, 0.0), |(m, r), (w, b)| (m + metric(w), r + metric(b)));
+    if reference > 0.0 {
+        method / reference
+    } else {
+        f64::NAN
+    }
+}
+
+/// The intervals of [`ratio_intervals`] against each of `references`, as markdown
+/// tables, one per reference.
+pub fn intervals_markdown(
+    report: &Report,
+    references: &[String],
+    resamples: usize,
+    seed: u64,
+) -> String {
+    let mut out = String::new();
+    let cell = |i: &Interval| format!("{:.3} [{:.3}, {:.3}]", i.ratio, i.low, i.high);
+    for reference in references {
+        let _ = writeln!(
+            out,
+            "\nRatios to {reference} on the same windows, with 95% intervals (paired \
+             bootstrap over the windows, {resamples} resamples):\n"
+        );
+        out.push_str("| method | n | windows | L2Q | L2P | NPSS |\n|---|---|---|---|---|---|\n");
+        for row in ratio_intervals(report, reference, resamples, seed) {
+            let _ = writeln!(
+                out,
+                "| {} | {} | {} | {} | {} | {} |",
+                row.method,
+                row.length,
+                row.windows,
+                cell(&row.l2q),
+                cell(&row.l2p),
+                cell(&row.npss)
+            );
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::report::{MethodResult, ProtocolSummary};
+
+    fn result(method: &str, scores: &[(f64, f64, f64)]) -> MethodResult {
+        MethodResult {
+            method: method.into(),
+            length: 15,
+            l2q: None,
+            l2p: None,
+            npss: None,
+            npss_by_joint: vec![],
+            foot_skate: None,
+            foot_slide: None,
+            range_violations: None,
+            end_jump_ratio: None,
+            success: 1.0,
+            ms_per_transition: 0.0,
+            ms_median: 0.0,
+            windows: scores
+                .iter()
+                .enumerate()
+                .map(|(i, &(l2q, l2p, npss))| WindowScore {
+                    clip: "take".into(),
+                    start: 40 * i,
+                    l2q,
+                    l2p,
+                    npss,
+                })
+                .collect(),
+        }
+    }
+
+    fn report(results: Vec<MethodResult>) -> Report {
+        Report {
+            protocol: ProtocolSummary {
+                fps: 30.0,
+                context: 10,
+                offset: 40,
+                window_frames: 65,
+                windows: 4,
+                training_windows: 4,
+                corpus: vec![],
+                test: vec![],
+                joints: vec![],
+            },
+            results,
+            reference: vec![],
+        }
+    }
+
+    #[test]
+    fn a_method_half_as_far_off_on_every_window_has_an_interval_of_exactly_a_half() {
+        let interp = [
+            (1.0, 2.0, 0.4),
+            (3.0, 1.0, 0.2),
+            (2.0, 5.0, 0.6),
+            (0.5, 1.0, 0.1),
+        ];
+        let half: Vec<_> = interp
+            .iter()
+            .map(|&(q, p, s)| (q / 2.0, p / 2.0, s / 2.0))
+            .collect();
+        let r = report(vec![result("interp", &interp), result("half", &half)]);
+        let rows = ratio_intervals(&r, "interp", 500, 7);
+        assert_eq!(rows.len(), 1);
+        for i in [rows[0].l2q, rows[0].l2p, rows[0].npss] {
+            assert!((i.ratio - 0.5).abs() < 1e-12 && (i.low - 0.5).abs() < 1e-12);
+            assert!((i.high - 0.5).abs() < 1e-12, "{i:?}");
+        }
+        assert_eq!(rows[0].windows, 4);
+    }
+
+    #[test]
+    fn the_interval_spans_the_ratio_widens_with_disagreement_and_repeats_with_the_seed() {
+        let interp = [(1.0, 1.0, 1.0); 8];
+        // Better on some windows, worse on others: the pooled ratio is 0.9.
+        let mixed: Vec<_> = [0.2, 1.6, 0.5, 1.3, 0.8, 1.0, 0.6, 1.2]
+            .iter()
+            .map(|&v| (v, v, v))
+            .collect();
+        let steady: Vec<_> = [0.9; 8].iter().map(|&v| (v, v, v)).collect();
+        let r = report(vec![
+            result("interp", &interp),
+            result("mixed", &mixed),
+            result("steady", &steady),
+        ]);
+        let rows = ratio_intervals(&r, "interp", 2000, 1998);
+        let (mixed, steady) = (rows[0].npss, rows[1].npss);
+        assert!((mixed.ratio - 0.9).abs() < 1e-12);
+        assert!(mixed.low < 0.8 && mixed.high > 1.0, "{mixed:?}");
+        assert!(steady.high - steady.low < 1e-12);
+        assert_eq!(rows, ratio_intervals(&r, "interp", 2000, 1998));
+        assert_ne!(rows, ratio_intervals(&r, "interp", 2000, 1999));
+    }
+
+    #[test]
+    fn only_windows_both_methods_succeeded_on_are_paired() {
+        let interp = result(
+            "interp",
+            &[(1.0, 1.0, 1.0), (2.0, 2.0, 2.0), (4.0, 4.0, 4.0)],
+        );
+        let mut partial = result(
+            "partial",
+            &[(1.0, 1.0, 1.0), (9.0, 9.0, 9.0), (2.0, 2.0, 2.0)],
+        );
+        partial.windows.remove(1);
+        let r = report(vec![interp, partial]);
+        let rows = ratio_intervals(&r, "interp", 100, 1);
+        assert_eq!(rows[0].windows, 2);
+        assert!((rows[0].l2p.ratio - 3.0 / 5.0).abs() < 1e-12);
+        assert!(ratio_intervals(&r, "hermite", 100, 1).is_empty());
+        let table = intervals_markdown(&r, &["interp".into()], 100, 1);
+        assert!(table.contains("| partial | 15 | 2 | 0.600 ["), "{table}");
+    }
+}
