@@ -768,7 +768,8 @@ pub struct InbetweenArgs {
         long,
         value_delimiter = ',',
         default_value = "interp",
-        value_name = "NAME,..."
+        value_name = "NAME,...",
+        requires = "bootstrap"
     )]
     pub relative_to: Vec<String>,
     #[command(flatten)]

@@ -214,6 +214,21 @@ fn bootstrap_ratios_must_be_to_a_measured_method() {
         "choreo: error: --relative-to hermite: not among the measured methods (--methods \
          zero,interp); the bootstrap's ratios are to a method measured on the same windows"
     );
+    // Naming a reference without asking for intervals is a mistake, not a no-op.
+    let output = choreo()
+        .args([
+            "eval",
+            "inbetween",
+            "--corpus",
+            "nowhere",
+            "--test",
+            "nowhere",
+        ])
+        .args(["--relative-to", "hermite"])
+        .output()
+        .unwrap();
+    assert_eq!(output.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&output.stderr).contains("--bootstrap <RESAMPLES>"));
 }
 
 #[test]
