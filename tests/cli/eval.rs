@@ -93,6 +93,17 @@ fn baselines_on_real_ballet_rank_as_on_lafan1() {
         .parse()
         .unwrap();
     assert!(low_l2p > 1.0, "{at_30}");
+    // Foot skating against the truth's on the same windows, with its interval.
+    assert!(
+        stdout.contains("Foot skating over the ground truth's on the same windows"),
+        "{stdout}"
+    );
+    assert!(
+        stdout
+            .lines()
+            .any(|l| l.starts_with("| interp | 30 | ") && l.contains(" [")),
+        "{stdout}"
+    );
 
     let report: serde_json::Value = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
     let protocol = &report["protocol"];

@@ -119,6 +119,7 @@ struct Tally {
 
 impl Tally {
     /// Adds the plausibility of one transition (shared by methods and the truth).
+    /// Returns the fraction of its frames that skate (None without feet to judge).
     fn add_plausibility(
         &mut self,
         window: &Window,
@@ -127,12 +128,15 @@ impl Tally {
         transition_positions: &[Vec<DVec3>],
         feet: Option<&FootContact>,
         statistics: &CorpusStatistics,
-    ) {
-        if let Some(feet) = feet {
+    ) -> Option<f64> {
+        let skating = feet.map(|feet| {
             let mut run = Vec::with_capacity(transition_positions.len() + 1);
             run.push(start_globals.to_vec());
             run.extend_from_slice(transition_positions);
-            self.skating.add(plausibility::foot_skating(&run, feet));
+            plausibility::foot_skating(&run, feet)
+        });
+        if let Some(skating) = skating {
+            self.skating.add(skating);
             self.feet_judged = true;
         }
         for pose in transition {
@@ -144,6 +148,7 @@ impl Tally {
             self.jump_ratio +=
                 plausibility::end_jump(start, transition, window.target) / statistics.change_p99;
         }
+        skating.map(|s| s.fraction())
     }
 
     /// Adds one window to the NPSS and to each joint's (its quaternion's four
@@ -222,7 +227,7 @@ pub fn evaluate_with(
                 .collect::<Vec<_>>();
             let feet = feet[extracted.clip].as_ref();
             truth_tally.succeeded += 1;
-            truth_tally.add_plausibility(
+            let foot_skate = truth_tally.add_plausibility(
                 &window,
                 &start_globals,
                 truth,
@@ -230,6 +235,15 @@ pub fn evaluate_with(
                 feet,
                 statistics,
             );
+            // The truth scored as a method: exactly itself, and its own skating.
+            truth_tally.windows.push(WindowScore {
+                clip: clip.name.clone(),
+                start: extracted.start,
+                npss: 0.0,
+                l2p: 0.0,
+                l2q: 0.0,
+                foot_skate,
+            });
 
             for (method, tally) in methods.iter().zip(&mut tallies) {
                 tally.attempted += 1;
@@ -256,14 +270,7 @@ pub fn evaluate_with(
                 let (gt, pr) =
                     metrics::quaternion_dimensions(&truth_globals.rotations, &predicted.rotations);
                 let npss = tally.add_npss(&gt, &pr);
-                tally.windows.push(WindowScore {
-                    clip: clip.name.clone(),
-                    start: extracted.start,
-                    npss,
-                    l2p,
-                    l2q,
-                });
-                tally.add_plausibility(
+                let foot_skate = tally.add_plausibility(
                     &window,
                     &start_globals,
                     &generated,
@@ -271,6 +278,14 @@ pub fn evaluate_with(
                     feet,
                     statistics,
                 );
+                tally.windows.push(WindowScore {
+                    clip: clip.name.clone(),
+                    start: extracted.start,
+                    npss,
+                    l2p,
+                    l2q,
+                    foot_skate,
+                });
             }
         }
         for (method, tally) in methods.iter().zip(tallies) {
@@ -298,13 +313,14 @@ pub fn evaluate_with(
                 windows: tally.windows,
             });
         }
-        let t = &truth_tally;
+        let t = truth_tally;
         reference.push(TruthReference {
             length: n,
             foot_skate: t.feet_judged.then(|| t.skating.fraction()),
             foot_slide: t.feet_judged.then(|| t.skating.slide_percent_per_frame()),
             range_violations: (t.judged > 0).then(|| t.outside as f64 / t.judged as f64),
             end_jump_ratio: t.mean(t.jump_ratio),
+            windows: t.windows,
         });
     }
     Ok(Report {
@@ -481,6 +497,9 @@ mod tests {
             assert!((l2p - r.l2p.unwrap()).abs() < 1e-9, "{l2p}");
             let l2q = r.windows.iter().map(|w| w.l2q).sum::<f64>() / r.windows.len() as f64;
             assert!((l2q - r.l2q.unwrap()).abs() < 1e-9, "{l2q}");
+            let skate = r.windows.iter().map(|w| w.foot_skate.unwrap()).sum::<f64>()
+                / r.windows.len() as f64;
+            assert!((skate - r.foot_skate.unwrap()).abs() < 1e-9, "{skate}");
             assert!(r.windows.iter().all(|w| w.clip == test[0].name));
             assert!(npss > 0.0);
             assert!(

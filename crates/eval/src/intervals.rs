@@ -5,7 +5,8 @@
 //! both succeeded on. Resampling those windows with replacement, the same draw for
 //! both methods and all three metrics, gives the ratio's spread: its 2.5th and 97.5th
 //! percentiles are the 95% interval (Efron and Tibshirani 1993, the percentile
-//! interval). Neighbouring windows of one take are not independent, so the interval is
+//! interval). Foot skating is read against the ground truth's on the same windows
+//! ([`skating_intervals`]). Neighbouring windows of one take are not independent, so the interval is
 //! if anything too narrow; it says which differences a test split cannot tell apart,
 //! not which it proves.
 
@@ -106,6 +107,67 @@ pub fn ratio_intervals(
     out
 }
 
+/// One method's foot skating over the ground truth's on the same windows, at one length.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SkatingInterval {
+    pub method: String,
+    pub length: usize,
+    /// Windows the method succeeded on with feet to judge (the ones resampled).
+    pub windows: usize,
+    pub ratio: Interval,
+}
+
+/// Every method's fraction of skating frames over the ground truth's on the same
+/// windows, at each length, with its 95% interval from `resamples` paired bootstrap
+/// draws (seeded as [`ratio_intervals`]). Lengths or methods without judged feet are
+/// left out.
+pub fn skating_intervals(report: &Report, resamples: usize, seed: u64) -> Vec<SkatingInterval> {
+    let mut out = Vec::new();
+    for truth in &report.reference {
+        let n = truth.length;
+        let by_window: HashMap<(&str, usize), f64> = truth
+            .windows
+            .iter()
+            .filter_map(|w| Some(((w.clip.as_str(), w.start), w.foot_skate?)))
+            .collect();
+        for result in report.results.iter().filter(|r| r.length == n) {
+            let pairs: Vec<(f64, f64)> = result
+                .windows
+                .iter()
+                .filter_map(|w| Some((w.foot_skate?, *by_window.get(&(w.clip.as_str(), w.start))?)))
+                .collect();
+            if pairs.is_empty() {
+                continue;
+            }
+            let sum_ratio = |picked: &mut dyn Iterator<Item = (f64, f64)>| {
+                let (m, t) = picked.fold((0.0, 0.0), |(m, t), (a, b)| (m + a, t + b));
+                if t > 0.0 {
+                    m / t
+                } else {
+                    f64::NAN
+                }
+            };
+            let mut rng = ChaCha8Rng::seed_from_u64(seed ^ (n as u64).rotate_left(32));
+            let draws: Vec<f64> = (0..resamples)
+                .map(|_| {
+                    sum_ratio(&mut (0..pairs.len()).map(|_| pairs[rng.gen_range(0..pairs.len())]))
+                })
+                .collect();
+            out.push(SkatingInterval {
+                method: result.method.clone(),
+                length: n,
+                windows: pairs.len(),
+                ratio: Interval {
+                    ratio: sum_ratio(&mut pairs.iter().copied()),
+                    low: choreo_motion::stats::quantile(draws.clone(), 0.025).unwrap_or(f64::NAN),
+                    high: choreo_motion::stats::quantile(draws, 0.975).unwrap_or(f64::NAN),
+                },
+            });
+        }
+    }
+    out
+}
+
 /// Sum of `metric` over the method's windows over the sum over the reference's (NaN
 /// where the reference's sum is 0).
 fn ratio<'a>(
@@ -121,8 +183,8 @@ fn ratio<'a>(
     }
 }
 
-/// The intervals of [`ratio_intervals`] against each of `references`, as markdown
-/// tables, one per reference.
+/// The intervals of [`skating_intervals`] and of [`ratio_intervals`] against each of
+/// `references`, as markdown tables (skating first, then one per reference).
 pub fn intervals_markdown(
     report: &Report,
     references: &[String],
@@ -131,6 +193,25 @@ pub fn intervals_markdown(
 ) -> String {
     let mut out = String::new();
     let cell = |i: &Interval| format!("{:.3} [{:.3}, {:.3}]", i.ratio, i.low, i.high);
+    let skating = skating_intervals(report, resamples, seed);
+    if !skating.is_empty() {
+        let _ = writeln!(
+            out,
+            "\nFoot skating over the ground truth's on the same windows, with 95% intervals \
+             (paired bootstrap over the windows, {resamples} resamples):\n"
+        );
+        out.push_str("| method | n | windows | foot skate / truth |\n|---|---|---|---|\n");
+        for row in &skating {
+            let _ = writeln!(
+                out,
+                "| {} | {} | {} | {} |",
+                row.method,
+                row.length,
+                row.windows,
+                cell(&row.ratio)
+            );
+        }
+    }
     for reference in references {
         let _ = writeln!(
             out,
@@ -157,7 +238,7 @@ pub fn intervals_markdown(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::report::{MethodResult, ProtocolSummary};
+    use crate::report::{MethodResult, ProtocolSummary, TruthReference};
 
     fn result(method: &str, scores: &[(f64, f64, f64)]) -> MethodResult {
         MethodResult {
@@ -183,6 +264,7 @@ mod tests {
                     l2q,
                     l2p,
                     npss,
+                    foot_skate: Some(l2q / 10.0),
                 })
                 .collect(),
         }
@@ -249,6 +331,45 @@ mod tests {
         assert!(steady.high - steady.low < 1e-12);
         assert_eq!(rows, ratio_intervals(&r, "interp", 2000, 1998));
         assert_ne!(rows, ratio_intervals(&r, "interp", 2000, 1999));
+    }
+
+    #[test]
+    fn skating_is_read_against_the_truths_on_the_same_windows() {
+        // foot_skate is l2q / 10 in these rows: the truth's 0.1, 0.3, 0.2, the method's
+        // half of each, and a window the truth has no feet on.
+        let truth = result(
+            "truth",
+            &[(1.0, 0.0, 0.0), (3.0, 0.0, 0.0), (2.0, 0.0, 0.0)],
+        );
+        let mut r = report(vec![result(
+            "half",
+            &[(0.5, 1.0, 1.0), (1.5, 1.0, 1.0), (1.0, 1.0, 1.0)],
+        )]);
+        let mut windows = truth.windows;
+        windows[2].foot_skate = None;
+        r.reference.push(TruthReference {
+            length: 15,
+            foot_skate: Some(0.2),
+            foot_slide: None,
+            range_violations: None,
+            end_jump_ratio: None,
+            windows,
+        });
+        let rows = skating_intervals(&r, 300, 3);
+        assert_eq!(rows.len(), 1);
+        assert_eq!(rows[0].windows, 2);
+        let i = rows[0].ratio;
+        assert!(
+            (i.ratio - 0.5).abs() < 1e-12
+                && (i.low - 0.5).abs() < 1e-12
+                && (i.high - 0.5).abs() < 1e-12,
+            "{i:?}"
+        );
+        let table = intervals_markdown(&r, &[], 300, 3);
+        assert!(
+            table.contains("| half | 15 | 2 | 0.500 [0.500, 0.500] |"),
+            "{table}"
+        );
     }
 
     #[test]

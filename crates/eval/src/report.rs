@@ -74,6 +74,11 @@ pub struct WindowScore {
     /// 0 in reports written before it was recorded.
     #[serde(default)]
     pub l2q: f64,
+    /// The fraction of the window's transition frames in which a foot skates (None
+    /// where the skeleton has no feet to judge, and in older reports). Every window has
+    /// as many frames, so a method's `foot_skate` is these values' mean.
+    #[serde(default)]
+    pub foot_skate: Option<f64>,
 }
 
 /// The ground truth's own plausibility on the same windows: what real motion scores.
@@ -84,6 +89,10 @@ pub struct TruthReference {
     pub foot_slide: Option<f64>,
     pub range_violations: Option<f64>,
     pub end_jump_ratio: Option<f64>,
+    /// Every window, the truth scored as a method (its L2Q, L2P and NPSS are 0), for
+    /// its skating window by window; empty in older reports.
+    #[serde(default)]
+    pub windows: Vec<WindowScore>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -438,6 +447,7 @@ mod tests {
                 npss,
                 l2p: 1.0 + i as f64,
                 l2q: 1.0,
+                foot_skate: None,
             })
             .collect()
     }
