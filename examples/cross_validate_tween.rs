@@ -1,6 +1,7 @@
 //! Cross-validates tween settings on a training corpus only (never the test split):
 //! leave-one-take-out, with `BLOCKS=K` K folds of consecutive files, or with `FOLDS=K` K folds of the Bandai Namco styles (the third
-//! `_` field of each file name, styles dealt round-robin), each held-out fold measured
+//! `_` field of each file name, styles dealt round-robin; with `GROUP=content` the
+//! second field, what is performed), each held-out fold measured
 //! by the harness against the rest, ratios to interpolation pooled over the windows.
 //! The numbers of `docs/algorithms.md` ("This session (tweenq)") come from it.
 //!
@@ -172,6 +173,13 @@ fn main() {
         } else if folds == 0 {
             (0..all.len()).collect()
         } else {
+            // GROUP=content folds by what is performed (the 2nd field: walk, bow, ...)
+            // instead of the style.
+            let field = if std::env::var("GROUP").is_ok_and(|g| g == "content") {
+                1
+            } else {
+                2
+            };
             let styles: Vec<String> = files
                 .iter()
                 .map(|f| {
@@ -179,7 +187,7 @@ fn main() {
                         .next()
                         .unwrap()
                         .split('_')
-                        .nth(2)
+                        .nth(field)
                         .unwrap()
                         .to_string()
                 })
