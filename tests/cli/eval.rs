@@ -6,6 +6,23 @@ fn choreo() -> Command {
     Command::new(env!("CARGO_BIN_EXE_choreo"))
 }
 
+/// `choreo eval inbetween` on clips that do not exist, with `args`: for the requests it
+/// refuses before reading any file.
+fn eval_refused_before_loading(args: &[&str]) -> std::process::Output {
+    choreo()
+        .args([
+            "eval",
+            "inbetween",
+            "--corpus",
+            "nowhere",
+            "--test",
+            "nowhere",
+        ])
+        .args(args)
+        .output()
+        .unwrap()
+}
+
 #[test]
 fn baselines_on_real_ballet_rank_as_on_lafan1() {
     let dir = choreo_motion::require_mocap!();
@@ -183,19 +200,7 @@ fn baselines_on_real_ballet_rank_as_on_lafan1() {
 
 #[test]
 fn unknown_method_lists_the_known_ones() {
-    let output = choreo()
-        .args([
-            "eval",
-            "inbetween",
-            "--corpus",
-            "nowhere",
-            "--test",
-            "nowhere",
-            "--methods",
-            "zero,magic",
-        ])
-        .output()
-        .unwrap();
+    let output = eval_refused_before_loading(&["--methods", "zero,magic"]);
     assert_eq!(output.status.code(), Some(2));
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert_eq!(
@@ -206,19 +211,14 @@ fn unknown_method_lists_the_known_ones() {
 
 #[test]
 fn bootstrap_ratios_must_be_to_a_measured_method() {
-    let output = choreo()
-        .args([
-            "eval",
-            "inbetween",
-            "--corpus",
-            "nowhere",
-            "--test",
-            "nowhere",
-        ])
-        .args(["--methods", "zero,interp", "--bootstrap", "100"])
-        .args(["--relative-to", "interp,hermite"])
-        .output()
-        .unwrap();
+    let output = eval_refused_before_loading(&[
+        "--methods",
+        "zero,interp",
+        "--bootstrap",
+        "100",
+        "--relative-to",
+        "interp,hermite",
+    ]);
     assert_eq!(output.status.code(), Some(2));
     assert_eq!(
         String::from_utf8_lossy(&output.stderr).trim(),
@@ -226,18 +226,7 @@ fn bootstrap_ratios_must_be_to_a_measured_method() {
          zero,interp); the bootstrap's ratios are to a method measured on the same windows"
     );
     // Naming a reference without asking for intervals is a mistake, not a no-op.
-    let output = choreo()
-        .args([
-            "eval",
-            "inbetween",
-            "--corpus",
-            "nowhere",
-            "--test",
-            "nowhere",
-        ])
-        .args(["--relative-to", "hermite"])
-        .output()
-        .unwrap();
+    let output = eval_refused_before_loading(&["--relative-to", "hermite"]);
     assert_eq!(output.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&output.stderr).contains("--bootstrap <RESAMPLES>"));
 }
