@@ -758,6 +758,11 @@ pub struct InbetweenArgs {
     /// which moves a method loses on. The JSON report always holds every window's.
     #[arg(long, value_name = "K")]
     pub worst_windows: Option<usize>,
+    /// Also print, per length, each test clip's windows, its share of interpolation's
+    /// NPSS, and each method's NPSS ratio to interp's on that clip and on all the
+    /// others: which takes a result rests on.
+    #[arg(long)]
+    pub by_clip: bool,
     /// Also print each method's L2Q, L2P and NPSS ratios to each `--relative-to`
     /// method with 95% intervals from a paired bootstrap over the test windows (this
     /// many resamples, a fixed seed): which differences the test split can tell apart.

@@ -94,6 +94,9 @@ fn inbetween(args: InbetweenArgs) -> Result<()> {
     if let Some(count) = args.worst_windows {
         print!("{}", report.worst_windows_markdown(count));
     }
+    if args.by_clip {
+        print!("{}", report.by_clip_markdown());
+    }
     if let Some(resamples) = args.bootstrap {
         print!(
             "{}",

@@ -41,6 +41,7 @@ fn baselines_on_real_ballet_rank_as_on_lafan1() {
         .arg("--npss-by-joint")
         .args(["--worst-windows", "2"])
         .args(["--bootstrap", "500"])
+        .arg("--by-clip")
         .output()
         .unwrap();
     let stdout = String::from_utf8_lossy(&output.stdout);
@@ -110,6 +111,30 @@ fn baselines_on_real_ballet_rank_as_on_lafan1() {
         .parse()
         .unwrap();
     assert!(low_l2p > 1.0, "{at_30}");
+    // Take by take: both test takes, each with its windows and its share of interp's.
+    let by_clip = stdout
+        .find("NPSS by test clip at n = 30")
+        .map(|at| &stdout[at..])
+        .unwrap_or_else(|| panic!("no table by clip: {stdout}"));
+    let takes: Vec<&str> = by_clip
+        .lines()
+        .filter(|l| l.starts_with("| 05_1"))
+        .take(2)
+        .collect();
+    assert_eq!(takes.len(), 2, "{by_clip}");
+    let share = |line: &str| -> f64 {
+        line.split('|')
+            .nth(3)
+            .unwrap()
+            .trim()
+            .trim_end_matches('%')
+            .parse()
+            .unwrap()
+    };
+    assert!(
+        (share(takes[0]) + share(takes[1]) - 100.0).abs() < 0.2,
+        "{by_clip}"
+    );
     // Foot skating against the truth's on the same windows, with its interval.
     assert!(
         stdout.contains("Foot skating over the ground truth's on the same windows"),

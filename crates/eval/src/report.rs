@@ -350,6 +350,76 @@ impl Report {
         out
     }
 
+    /// Per length, each test clip's windows beside interpolation: how many, the clip's
+    /// share of interp's NPSS, and each other method's NPSS ratio to interp's on the
+    /// clip's windows and, in brackets, on every other clip's (how much of a ratio one
+    /// take decides). Empty without interp.
+    pub fn by_clip_markdown(&self) -> String {
+        let mut out = String::new();
+        for n in self.lengths() {
+            let Some(base) = self.result("interp", n) else {
+                continue;
+            };
+            let others: Vec<&MethodResult> = self
+                .results
+                .iter()
+                .filter(|r| r.length == n && r.method != "interp" && !r.windows.is_empty())
+                .collect();
+            let of_base: std::collections::HashMap<(&str, usize), f64> = base
+                .windows
+                .iter()
+                .map(|w| ((w.clip.as_str(), w.start), w.npss))
+                .collect();
+            let mut clips: Vec<&str> = base.windows.iter().map(|w| w.clip.as_str()).collect();
+            clips.sort_unstable();
+            clips.dedup();
+            let base_total: f64 = base.windows.iter().map(|w| w.npss).sum();
+            let _ = writeln!(
+                out,
+                "\nNPSS by test clip at n = {n}: each method's ratio to interp's on the clip's \
+                 windows (in brackets: on every other clip's):\n"
+            );
+            out.push_str("| clip | windows | share of interp's NPSS |");
+            for r in &others {
+                let _ = write!(out, " {} |", r.method);
+            }
+            out.push_str("\n|---|---|---|");
+            out.push_str(&"---|".repeat(others.len()));
+            out.push('\n');
+            for clip in clips {
+                let on_clip = |w: &&WindowScore| w.clip == clip;
+                let windows = base.windows.iter().filter(on_clip).count();
+                let base_clip: f64 = base.windows.iter().filter(on_clip).map(|w| w.npss).sum();
+                let share = ratio(Some(100.0 * base_clip), Some(base_total));
+                let _ = write!(out, "| {clip} | {windows} | {}% |", cell(share, 1));
+                for r in &others {
+                    // Sums over the windows both measured, on the clip and off it.
+                    let (mut inside, mut outside) = ([0.0; 2], [0.0; 2]);
+                    for w in &r.windows {
+                        let Some(&b) = of_base.get(&(w.clip.as_str(), w.start)) else {
+                            continue;
+                        };
+                        let sums = if w.clip == clip {
+                            &mut inside
+                        } else {
+                            &mut outside
+                        };
+                        sums[0] += w.npss;
+                        sums[1] += b;
+                    }
+                    let _ = write!(
+                        out,
+                        " {} ({}) |",
+                        cell(ratio(Some(inside[0]), Some(inside[1])), 3),
+                        cell(ratio(Some(outside[0]), Some(outside[1])), 3)
+                    );
+                }
+                out.push('\n');
+            }
+        }
+        out
+    }
+
     /// Per length, each joint's NPSS for every method (rows: joints, then their mean,
     /// which is the method's NPSS), and, when interpolation was measured, its ratio to
     /// interpolation's for the same joint: where a method gains or loses.
@@ -450,6 +520,37 @@ mod tests {
                 foot_skate: None,
             })
             .collect()
+    }
+
+    #[test]
+    fn by_clip_gives_each_takes_share_and_the_ratio_on_it_and_off_it() {
+        let mut interp = row("interp", 30, 1.0);
+        interp.windows = windows([0.2, 0.2, 0.6]);
+        interp.windows[2].clip = "dance".into();
+        let mut mg = row("motion-graph", 30, 1.0);
+        mg.windows = windows([0.1, 0.3, 0.3]);
+        mg.windows[2].clip = "dance".into();
+        let report = Report {
+            protocol: protocol(),
+            results: vec![interp, mg],
+            reference: vec![],
+        };
+        let table = report.by_clip_markdown();
+        // dance: 0.6 of interp's 1.0; the method's 0.3 there, 0.4 on take's 0.4.
+        assert!(
+            table.contains("| dance | 1 | 60.0% | 0.500 (1.000) |"),
+            "{table}"
+        );
+        assert!(
+            table.contains("| take | 2 | 40.0% | 1.000 (0.500) |"),
+            "{table}"
+        );
+        assert!(Report {
+            results: vec![],
+            ..report
+        }
+        .by_clip_markdown()
+        .is_empty());
     }
 
     #[test]
