@@ -845,17 +845,32 @@ impl GraphTweener {
             goal_candidates: options.goal_candidates,
             node_limit: options.node_limit,
         };
+        // Each length's score without the path's cost, which is never negative: a
+        // bound below its score. Lengths are searched from the lowest bound up, and the
+        // rest skipped once the bound passes the best score (the same choice as
+        // searching every length: the least score, the shortest of equal ones).
+        let mut bounded: Vec<(f64, usize)> = (lowest..=highest)
+            .map(|steps| {
+                let duration = steps as f64 * graph_time;
+                let carried = spin_per_step * steps as f64;
+                let turn_miss = ((carried - heading_chord + PI).rem_euclid(TAU) - PI).abs();
+                let bound =
+                    prior.cost(distance, duration) + options.duration_turn_weight * turn_miss;
+                (bound, steps)
+            })
+            .collect();
+        bounded.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
+        let prune = options.duration_cost_weight >= 0.0;
         // The heuristic does not depend on the length: one for every length tried.
         let heuristic = search(lowest).heuristic();
         let mut best = (f64::INFINITY, lowest);
-        for steps in lowest..=highest {
-            let duration = steps as f64 * graph_time;
-            let carried = spin_per_step * steps as f64;
-            let turn_miss = ((carried - heading_chord + PI).rem_euclid(TAU) - PI).abs();
-            let score = prior.cost(distance, duration)
-                + options.duration_cost_weight * search(steps).run_with(&heuristic).cost
-                + options.duration_turn_weight * turn_miss;
-            if score < best.0 {
+        for (bound, steps) in bounded {
+            if prune && bound > best.0 {
+                break;
+            }
+            let score =
+                bound + options.duration_cost_weight * search(steps).run_with(&heuristic).cost;
+            if score < best.0 || (score == best.0 && steps < best.1) {
                 best = (score, steps);
             }
         }
