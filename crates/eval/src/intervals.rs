@@ -6,9 +6,9 @@
 //! both methods and all three metrics, gives the ratio's spread: its 2.5th and 97.5th
 //! percentiles are the 95% interval (Efron and Tibshirani 1993, the percentile
 //! interval). Foot skating is read against the ground truth's on the same windows
-//! ([`skating_intervals`]). Neighbouring windows of one take are not independent, so the interval is
-//! if anything too narrow; it says which differences a test split cannot tell apart,
-//! not which it proves.
+//! ([`skating_intervals`]). Neighbouring windows of one take are not independent, so
+//! the interval is if anything too narrow; it says which differences a test split
+//! cannot tell apart, not which it proves.
 
 use crate::report::{Report, WindowScore};
 use rand::{Rng, SeedableRng};
@@ -71,36 +71,19 @@ pub fn ratio_intervals(
             if pairs.is_empty() {
                 continue;
             }
-            // Seeded by the length alone: every method at one length is resampled with the
-            // same draws, and adding a method moves no other's interval.
-            let mut rng = ChaCha8Rng::seed_from_u64(seed ^ (n as u64).rotate_left(32));
-            let metrics: [fn(&WindowScore) -> f64; 3] = [|w| w.l2q, |w| w.l2p, |w| w.npss];
-            let mut draws: [Vec<f64>; 3] = Default::default();
-            let mut drawn = vec![0usize; pairs.len()];
-            for _ in 0..resamples {
-                for slot in drawn.iter_mut() {
-                    *slot = rng.gen_range(0..pairs.len());
-                }
-                for (metric, values) in metrics.iter().zip(draws.iter_mut()) {
-                    values.push(ratio(drawn.iter().map(|&i| pairs[i]), *metric));
-                }
-            }
-            let mut interval = |k: usize| {
-                let values = std::mem::take(&mut draws[k]);
-                Interval {
-                    ratio: ratio(pairs.iter().copied(), metrics[k]),
-                    low: choreo_motion::stats::quantile(values.clone(), 0.025).unwrap_or(f64::NAN),
-                    high: choreo_motion::stats::quantile(values, 0.975).unwrap_or(f64::NAN),
-                }
+            let interval = |metric: fn(&WindowScore) -> f64| {
+                let values: Vec<(f64, f64)> =
+                    pairs.iter().map(|(w, b)| (metric(w), metric(b))).collect();
+                bootstrap_ratio(&values, resamples, seed, n)
             };
             out.push(RatioIntervals {
                 method: result.method.clone(),
                 reference: reference.to_string(),
                 length: n,
                 windows: pairs.len(),
-                l2q: interval(0),
-                l2p: interval(1),
-                npss: interval(2),
+                l2q: interval(|w| w.l2q),
+                l2p: interval(|w| w.l2p),
+                npss: interval(|w| w.npss),
             });
         }
     }
@@ -139,47 +122,39 @@ pub fn skating_intervals(report: &Report, resamples: usize, seed: u64) -> Vec<Sk
             if pairs.is_empty() {
                 continue;
             }
-            let sum_ratio = |picked: &mut dyn Iterator<Item = (f64, f64)>| {
-                let (m, t) = picked.fold((0.0, 0.0), |(m, t), (a, b)| (m + a, t + b));
-                if t > 0.0 {
-                    m / t
-                } else {
-                    f64::NAN
-                }
-            };
-            let mut rng = ChaCha8Rng::seed_from_u64(seed ^ (n as u64).rotate_left(32));
-            let draws: Vec<f64> = (0..resamples)
-                .map(|_| {
-                    sum_ratio(&mut (0..pairs.len()).map(|_| pairs[rng.gen_range(0..pairs.len())]))
-                })
-                .collect();
             out.push(SkatingInterval {
                 method: result.method.clone(),
                 length: n,
                 windows: pairs.len(),
-                ratio: Interval {
-                    ratio: sum_ratio(&mut pairs.iter().copied()),
-                    low: choreo_motion::stats::quantile(draws.clone(), 0.025).unwrap_or(f64::NAN),
-                    high: choreo_motion::stats::quantile(draws, 0.975).unwrap_or(f64::NAN),
-                },
+                ratio: bootstrap_ratio(&pairs, resamples, seed, n),
             });
         }
     }
     out
 }
 
-/// Sum of `metric` over the method's windows over the sum over the reference's (NaN
-/// where the reference's sum is 0).
-fn ratio<'a>(
-    pairs: impl Iterator<Item = (&'a WindowScore, &'a WindowScore)>,
-    metric: fn(&WindowScore) -> f64,
-) -> f64 {
-    let (method, reference) =
-        pairs.fold((0.0, 0.0), |(m, r), (w, b)| (m + metric(w), r + metric(b)));
-    if reference > 0.0 {
-        method / reference
-    } else {
-        f64::NAN
+/// The ratio of the sums of `pairs` (the method's value, the reference's) and its 95%
+/// percentile interval over `resamples` draws of the pairs with replacement. Seeded by
+/// `seed` and the length `n` alone, so every metric and every method measured on the
+/// same windows at one length is resampled with the same draws, and adding a method
+/// moves no other's interval.
+fn bootstrap_ratio(pairs: &[(f64, f64)], resamples: usize, seed: u64, n: usize) -> Interval {
+    let ratio_of = |picked: &mut dyn Iterator<Item = (f64, f64)>| {
+        let (method, reference) = picked.fold((0.0, 0.0), |(m, r), (a, b)| (m + a, r + b));
+        if reference > 0.0 {
+            method / reference
+        } else {
+            f64::NAN
+        }
+    };
+    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ (n as u64).rotate_left(32));
+    let draws: Vec<f64> = (0..resamples)
+        .map(|_| ratio_of(&mut (0..pairs.len()).map(|_| pairs[rng.gen_range(0..pairs.len())])))
+        .collect();
+    Interval {
+        ratio: ratio_of(&mut pairs.iter().copied()),
+        low: choreo_motion::stats::quantile(draws.clone(), 0.025).unwrap_or(f64::NAN),
+        high: choreo_motion::stats::quantile(draws, 0.975).unwrap_or(f64::NAN),
     }
 }
 
