@@ -846,10 +846,8 @@ impl GraphTweener {
             node_limit: options.node_limit,
         };
         // Each length's score without the path's cost, which is never negative: a
-        // bound below its score. Lengths are searched from the lowest bound up, and the
-        // rest skipped once the bound passes the best score (the same choice as
-        // searching every length: the least score, the shortest of equal ones).
-        let mut bounded: Vec<(f64, usize)> = (lowest..=highest)
+        // bound below its score.
+        let bounded: Vec<(f64, usize)> = (lowest..=highest)
             .map(|steps| {
                 let duration = steps as f64 * graph_time;
                 let carried = spin_per_step * steps as f64;
@@ -859,22 +857,27 @@ impl GraphTweener {
                 (bound, steps)
             })
             .collect();
-        bounded.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
-        let prune = options.duration_cost_weight >= 0.0;
         // The heuristic does not depend on the length: one for every length tried.
         let heuristic = search(lowest).heuristic();
-        let mut best = (f64::INFINITY, lowest);
-        for (bound, steps) in bounded {
-            if prune && bound > best.0 {
-                break;
-            }
-            let score =
-                bound + options.duration_cost_weight * search(steps).run_with(&heuristic).cost;
-            if score < best.0 || (score == best.0 && steps < best.1) {
-                best = (score, steps);
-            }
-        }
-        ((best.1 as f64 * graph_time / frame_time).round() as usize)
+        let path_cost = |steps| search(steps).run_with(&heuristic).cost;
+        let steps = if options.duration_cost_weight >= 0.0 {
+            least_scored(bounded, |bound, steps| {
+                bound + options.duration_cost_weight * path_cost(steps)
+            })
+        } else {
+            // A negative weight breaks the bound: every length is searched.
+            bounded
+                .into_iter()
+                .map(|(bound, steps)| {
+                    (
+                        bound + options.duration_cost_weight * path_cost(steps),
+                        steps,
+                    )
+                })
+                .min_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)))
+                .map_or(lowest, |(_, steps)| steps)
+        };
+        ((steps as f64 * graph_time / frame_time).round() as usize)
             .saturating_sub(1)
             .max(1)
     }
@@ -1645,6 +1648,29 @@ impl FreeLengthEnds {
     }
 }
 
+/// Of `candidates` (each a length and a bound its score never falls below), the length
+/// of least `score(bound, length)`, the shortest of equal ones: scored from the lowest
+/// bound up, and the rest skipped once the bound passes the best score so far (the
+/// free length's search, which skips most of the A* runs of far-off lengths). 0 when
+/// there are none.
+fn least_scored(
+    mut candidates: Vec<(f64, usize)>,
+    mut score: impl FnMut(f64, usize) -> f64,
+) -> usize {
+    candidates.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
+    let mut best = (f64::INFINITY, candidates.first().map_or(0, |c| c.1));
+    for (bound, steps) in candidates {
+        if bound > best.0 {
+            break;
+        }
+        let scored = score(bound, steps);
+        if scored < best.0 || (scored == best.0 && steps < best.1) {
+            best = (scored, steps);
+        }
+    }
+    best.1
+}
+
 /// The root's shortest turn about the vertical from A to B, and the context's spin about
 /// it from the frame before A into A (radians a frame): what the turn rules read.
 fn vertical_chord_and_spin(prev: &Pose, a: &Pose, b: &Pose) -> (f64, f64) {
@@ -1874,6 +1900,38 @@ mod tests {
     use super::*;
     use crate::graph::GraphOptions;
     use choreo_motion::synthetic::{skeleton, walking_clip};
+
+    #[test]
+    fn the_bounded_free_length_chooses_as_scoring_every_length_does_with_fewer_scores() {
+        let mut rng = ChaCha8Rng::seed_from_u64(13);
+        let (mut scored, mut candidates_seen) = (0usize, 0usize);
+        for _ in 0..500 {
+            let count = rng.gen_range(1..40);
+            // Quarter units, so that equal scores and equal bounds happen.
+            let quarter = |rng: &mut ChaCha8Rng, most: u32| rng.gen_range(0..=most) as f64 / 4.0;
+            let candidates: Vec<(f64, usize)> =
+                (0..count).map(|k| (quarter(&mut rng, 20), 5 + k)).collect();
+            let extra: Vec<f64> = (0..count).map(|_| quarter(&mut rng, 8)).collect();
+            let total = |bound: f64, steps: usize| bound + extra[steps - 5];
+            let every = candidates
+                .iter()
+                .map(|&(bound, steps)| (total(bound, steps), steps))
+                .min_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)))
+                .unwrap()
+                .1;
+            let chosen = least_scored(candidates, |bound, steps| {
+                scored += 1;
+                total(bound, steps)
+            });
+            assert_eq!(chosen, every);
+            candidates_seen += count;
+        }
+        assert!(
+            scored * 2 < candidates_seen,
+            "{scored} of {candidates_seen} scored"
+        );
+        assert_eq!(least_scored(Vec::new(), |_, _| 0.0), 0);
+    }
 
     /// A leg raised onto its toe (the root 10 cm up, the ankle above its floor) that
     /// slides 1 cm a frame and turns the foot 0.05 rad a frame about the vertical, held
