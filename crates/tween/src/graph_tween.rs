@@ -66,7 +66,7 @@ pub struct GraphTweenOptions {
     pub node_limit: usize,
     /// The free length's weight of the best path's cost against the duration prior's
     /// (default 0.05, `hermite`'s; chosen with it on held-out takes, see
-    /// `docs/algorithms.md`).
+    /// `docs/algorithms.md`; a negative weight is read as 0).
     pub duration_cost_weight: f64,
     /// The free length's cost per radian by which the context's spin about the vertical,
     /// carried on at its rate for the tween's duration, misses B's heading (whole turns
@@ -859,24 +859,10 @@ impl GraphTweener {
             .collect();
         // The heuristic does not depend on the length: one for every length tried.
         let heuristic = search(lowest).heuristic();
-        let path_cost = |steps| search(steps).run_with(&heuristic).cost;
-        let steps = if options.duration_cost_weight >= 0.0 {
-            least_scored(bounded, |bound, steps| {
-                bound + options.duration_cost_weight * path_cost(steps)
-            })
-        } else {
-            // A negative weight breaks the bound: every length is searched.
-            bounded
-                .into_iter()
-                .map(|(bound, steps)| {
-                    (
-                        bound + options.duration_cost_weight * path_cost(steps),
-                        steps,
-                    )
-                })
-                .min_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)))
-                .map_or(lowest, |(_, steps)| steps)
-        };
+        let weight = options.duration_cost_weight.max(0.0);
+        let steps = least_scored(bounded, |bound, steps| {
+            bound + weight * search(steps).run_with(&heuristic).cost
+        });
         ((steps as f64 * graph_time / frame_time).round() as usize)
             .saturating_sub(1)
             .max(1)
