@@ -10,10 +10,9 @@
 //! the interval is if anything too narrow; it says which differences a test split
 //! cannot tell apart, not which it proves.
 
-use crate::report::{Report, WindowScore};
+use crate::report::{paired_windows, Report, WindowScore};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use std::collections::HashMap;
 use std::fmt::Write;
 
 /// A ratio and its 95% percentile interval.
@@ -53,21 +52,12 @@ pub fn ratio_intervals(
         let Some(base) = report.result(reference, n) else {
             continue;
         };
-        let by_window: HashMap<(&str, usize), &WindowScore> = base
-            .windows
-            .iter()
-            .map(|w| ((w.clip.as_str(), w.start), w))
-            .collect();
         for result in report
             .results
             .iter()
             .filter(|r| r.length == n && r.method != reference)
         {
-            let pairs: Vec<(&WindowScore, &WindowScore)> = result
-                .windows
-                .iter()
-                .filter_map(|w| by_window.get(&(w.clip.as_str(), w.start)).map(|b| (w, *b)))
-                .collect();
+            let pairs = paired_windows(&result.windows, &base.windows);
             if pairs.is_empty() {
                 continue;
             }
@@ -108,16 +98,10 @@ pub fn skating_intervals(report: &Report, resamples: usize, seed: u64) -> Vec<Sk
     let mut out = Vec::new();
     for truth in &report.reference {
         let n = truth.length;
-        let by_window: HashMap<(&str, usize), f64> = truth
-            .windows
-            .iter()
-            .filter_map(|w| Some(((w.clip.as_str(), w.start), w.foot_skate?)))
-            .collect();
         for result in report.results.iter().filter(|r| r.length == n) {
-            let pairs: Vec<(f64, f64)> = result
-                .windows
-                .iter()
-                .filter_map(|w| Some((w.foot_skate?, *by_window.get(&(w.clip.as_str(), w.start))?)))
+            let pairs: Vec<(f64, f64)> = paired_windows(&result.windows, &truth.windows)
+                .into_iter()
+                .filter_map(|(w, t)| Some((w.foot_skate?, t.foot_skate?)))
                 .collect();
             if pairs.is_empty() {
                 continue;

@@ -58,6 +58,23 @@ pub struct MethodResult {
     pub windows: Vec<WindowScore>,
 }
 
+/// Each of `windows` beside the window of `reference` taken at the same place (clip and
+/// start), in `windows`' order; windows `reference` lacks are left out: the windows two
+/// methods (or a method and the truth) both succeeded on.
+pub fn paired_windows<'a>(
+    windows: &'a [WindowScore],
+    reference: &'a [WindowScore],
+) -> Vec<(&'a WindowScore, &'a WindowScore)> {
+    let by_place: std::collections::HashMap<(&str, usize), &WindowScore> = reference
+        .iter()
+        .map(|w| ((w.clip.as_str(), w.start), w))
+        .collect();
+    windows
+        .iter()
+        .filter_map(|w| by_place.get(&(w.clip.as_str(), w.start)).map(|b| (w, *b)))
+        .collect()
+}
+
 /// What windows are ranked by in [`Report::worst_windows_markdown`].
 type WindowKey<'a> = dyn Fn(&WindowScore) -> f64 + 'a;
 
@@ -365,11 +382,6 @@ impl Report {
                 .iter()
                 .filter(|r| r.length == n && r.method != "interp" && !r.windows.is_empty())
                 .collect();
-            let of_base: std::collections::HashMap<(&str, usize), f64> = base
-                .windows
-                .iter()
-                .map(|w| ((w.clip.as_str(), w.start), w.npss))
-                .collect();
             let mut clips: Vec<&str> = base.windows.iter().map(|w| w.clip.as_str()).collect();
             clips.sort_unstable();
             clips.dedup();
@@ -395,17 +407,14 @@ impl Report {
                 for r in &others {
                     // Sums over the windows both measured, on the clip and off it.
                     let (mut inside, mut outside) = ([0.0; 2], [0.0; 2]);
-                    for w in &r.windows {
-                        let Some(&b) = of_base.get(&(w.clip.as_str(), w.start)) else {
-                            continue;
-                        };
+                    for (w, b) in paired_windows(&r.windows, &base.windows) {
                         let sums = if w.clip == clip {
                             &mut inside
                         } else {
                             &mut outside
                         };
                         sums[0] += w.npss;
-                        sums[1] += b;
+                        sums[1] += b.npss;
                     }
                     let _ = write!(
                         out,
