@@ -31,15 +31,20 @@ fn takes(dir: &std::path::Path, numbers: std::ops::RangeInclusive<u32>, fps: f64
         .collect()
 }
 
+/// The default method's tweener on the motion graph of `corpus`.
+fn default_tweener(corpus: &[Clip]) -> GraphTweener {
+    GraphTweener::new(
+        MotionGraph::learn(corpus, &GraphOptions::default()).unwrap(),
+        GraphTweenOptions::default(),
+    )
+}
+
 #[test]
 fn beats_interpolation_on_the_cmu_split_and_is_as_plausible_as_real_motion() {
     let dir = require_mocap!();
     let corpus = takes(&dir, 2..=10, 120.0);
     let test = takes(&dir, 11..=14, 120.0);
-    let method = GraphTweener::new(
-        MotionGraph::learn(&corpus, &GraphOptions::default()).unwrap(),
-        GraphTweenOptions::default(),
-    );
+    let method = default_tweener(&corpus);
     let protocol = Protocol::default();
     let methods: [&dyn Inbetween; 2] = [&Interpolation, &method];
     let report = evaluate(&methods, &corpus, &test, &protocol).unwrap();
@@ -108,10 +113,7 @@ fn check_pairs(tweener: &GraphTweener, takes: &[Clip], frames: Option<usize>) {
 fn reversed_movement_and_a_5_hz_corpus_always_tween() {
     let dir = require_mocap!();
     let corpus = takes(&dir, 2..=6, 120.0);
-    let tweener = GraphTweener::new(
-        MotionGraph::learn(&corpus, &GraphOptions::default()).unwrap(),
-        GraphTweenOptions::default(),
-    );
+    let tweener = default_tweener(&corpus);
     // Each take played backwards: motion the directed graph never saw.
     let reversed: Vec<Clip> = corpus
         .iter()
@@ -123,10 +125,7 @@ fn reversed_movement_and_a_5_hz_corpus_always_tween() {
     check_pairs(&tweener, &reversed, Some(20));
     // A 5 Hz corpus (AMC read at 5 fps, resampled to 30): pairs across takes.
     let slow = takes(&dir, 2..=5, 5.0);
-    let slow_tweener = GraphTweener::new(
-        MotionGraph::learn(&slow, &GraphOptions::default()).unwrap(),
-        GraphTweenOptions::default(),
-    );
+    let slow_tweener = default_tweener(&slow);
     check_pairs(&slow_tweener, &slow, Some(12));
     check_pairs(&slow_tweener, &slow, None);
 }
@@ -140,10 +139,7 @@ fn reversed_movement_and_a_5_hz_corpus_always_tween() {
 #[test]
 fn free_length_tweens_take_about_as_long_as_the_real_motion() {
     let dir = require_mocap!();
-    let tweener = GraphTweener::new(
-        MotionGraph::learn(&takes(&dir, 2..=10, 120.0), &GraphOptions::default()).unwrap(),
-        GraphTweenOptions::default(),
-    );
+    let tweener = default_tweener(&takes(&dir, 2..=10, 120.0));
     let test = takes(&dir, 11..=14, 120.0);
     let ratios = common::detour_ratios(&test, |request| tweener.tween(request).unwrap().poses);
     let (median, p90) = (ratios[50], ratios[90]);
@@ -175,10 +171,7 @@ fn heading_turn(poses: &[choreo_motion::Pose]) -> f64 {
 #[test]
 fn a_free_length_tween_into_a_spin_keeps_spinning() {
     let dir = require_mocap!();
-    let tweener = GraphTweener::new(
-        MotionGraph::learn(&takes(&dir, 2..=10, 120.0), &GraphOptions::default()).unwrap(),
-        GraphTweenOptions::default(),
-    );
+    let tweener = default_tweener(&takes(&dir, 2..=10, 120.0));
     // At the harness's 30 fps and at the take's own 120 fps (the graph's 30 fps).
     let at_120 = choreo_motion::reduce::reduce_to_main_joints(
         &load_clip(
