@@ -21,6 +21,8 @@
 //! a contact on the toe holding the toe and letting the foot turn; `reach` the hold's
 //! reach in body heights, 0 for none; `swing` 0/1 a travelling foot lifted to the
 //! corpus's clearance; `turn` 0/1 the root turning the way the path turns it),
+//! the graph's `gk` neighbours, `gpen` / `ghold` / `gskip` penalties, `gvel` velocity
+//! seconds and `gex` excluded frames (one graph learned per distinct set),
 //! `:rootlerp` (the root on the straight line from
 //! A to B) or `:tau=S` (the root's context velocity decaying over S seconds).
 use choreo_eval::{evaluate, prepare_clip, Interpolation, Protocol};
@@ -85,7 +87,8 @@ impl Inbetween for Variant {
 }
 
 fn methods(corpus: &[Clip], specs: &[String]) -> Vec<Box<dyn Inbetween>> {
-    let graph = MotionGraph::learn(corpus, &GraphOptions::default()).unwrap();
+    // One graph per distinct set of graph options among the specs.
+    let mut graphs: Vec<(String, MotionGraph)> = Vec::new();
     let mut methods: Vec<Box<dyn Inbetween>> = vec![Box::new(Interpolation)];
     for spec in specs {
         let mut parts = spec.split(':');
@@ -94,6 +97,7 @@ fn methods(corpus: &[Clip], specs: &[String]) -> Vec<Box<dyn Inbetween>> {
         let mut tau = None;
         let mut g = GraphTweenOptions::default();
         let mut t = TweenOptions::default();
+        let mut graph_options = GraphOptions::default();
         for setting in parts {
             if setting == "rootlerp" {
                 root_lerp = true;
@@ -128,11 +132,28 @@ fn methods(corpus: &[Clip], specs: &[String]) -> Vec<Box<dyn Inbetween>> {
                 "reach" => g.hold_reach = if v > 0.0 { v } else { f64::INFINITY },
                 "gain" => t.velocity_gain = v,
                 "tau" => tau = Some(v),
+                "gk" => graph_options.neighbours = v as usize,
+                "gpen" => graph_options.transition_penalty = v,
+                "ghold" => graph_options.hold_penalty = v,
+                "gskip" => graph_options.skip_penalty = v,
+                "gvel" => graph_options.velocity_seconds = v,
+                "gex" => graph_options.exclusion_frames = v as usize,
                 _ => panic!("unknown setting {k}"),
             }
         }
         let inner: Box<dyn Inbetween> = match base {
-            "mg" => Box::new(GraphTweener::new(graph.clone(), g)),
+            "mg" => {
+                let key = format!("{graph_options:?}");
+                let graph = match graphs.iter().find(|(k, _)| *k == key) {
+                    Some((_, graph)) => graph.clone(),
+                    None => {
+                        let graph = MotionGraph::learn(corpus, &graph_options).unwrap();
+                        graphs.push((key, graph.clone()));
+                        graph
+                    }
+                };
+                Box::new(GraphTweener::new(graph, g))
+            }
             _ => Box::new(Tweener::new(
                 learn(corpus, &LearnOptions::default()).unwrap(),
                 t,
