@@ -65,13 +65,20 @@ pub fn paired_windows<'a>(
     windows: &'a [WindowScore],
     reference: &'a [WindowScore],
 ) -> Vec<(&'a WindowScore, &'a WindowScore)> {
-    let by_place: std::collections::HashMap<(&str, usize), &WindowScore> = reference
-        .iter()
-        .map(|w| ((w.clip.as_str(), w.start), w))
-        .collect();
+    let by_place = windows_by_place(reference);
     windows
         .iter()
         .filter_map(|w| by_place.get(&(w.clip.as_str(), w.start)).map(|b| (w, *b)))
+        .collect()
+}
+
+/// `windows` by where each was taken (clip and start).
+fn windows_by_place(
+    windows: &[WindowScore],
+) -> std::collections::HashMap<(&str, usize), &WindowScore> {
+    windows
+        .iter()
+        .map(|w| ((w.clip.as_str(), w.start), w))
         .collect()
 }
 
@@ -316,13 +323,10 @@ impl Report {
         let p = &self.protocol;
         for n in self.lengths() {
             let base = self.result("interp", n);
-            let of_base = |w: &WindowScore| {
-                base.and_then(|b| {
-                    b.windows
-                        .iter()
-                        .find(|x| x.clip == w.clip && x.start == w.start)
-                })
-            };
+            let base_windows = base
+                .map(|b| windows_by_place(&b.windows))
+                .unwrap_or_default();
+            let of_base = |w: &WindowScore| base_windows.get(&(w.clip.as_str(), w.start)).copied();
             for r in self.results.iter().filter(|r| r.length == n) {
                 if r.windows.is_empty() {
                     continue;
