@@ -17,7 +17,7 @@ use crate::graph::{
     distances_to, features_of, FeatureJoints, MotionGraph, FEATURE_DIMS, POSE_DIMS,
 };
 use crate::graph_search::{distinct_paths, ExactLengthSearch, GraphPath, ReverseEdges};
-use crate::learn::{duration_samples, fit_speed_duration_prior};
+use crate::learn::{duration_samples, fit_speed_duration_prior, pose_distance};
 use crate::model::{clamp_joint, range_bounds, split_heading, DurationPrior, RecedingRange};
 use crate::profile::{CubicProfile, FittedRotations};
 use crate::tween::TweenRequest;
@@ -1582,7 +1582,7 @@ fn the_long_way(v: DVec3) -> DVec3 {
 }
 
 /// The mean joint angle between two poses' rotations, the root's heading about the
-/// vertical left out (the free length's turn term reads it): `learn::pose_distance` as
+/// vertical left out (the free length's turn term reads it): [`pose_distance`] as
 /// the graph's features see a pose.
 fn heading_free_distance(a: &[DQuat], b: &[DQuat]) -> f64 {
     if a.is_empty() {
@@ -1590,11 +1590,8 @@ fn heading_free_distance(a: &[DQuat], b: &[DQuat]) -> f64 {
     }
     let tilt = |q: DQuat| split_heading(q).1;
     let root = angle_between(tilt(a[0]), tilt(b[0]));
-    let rest = a[1..]
-        .iter()
-        .zip(&b[1..])
-        .map(|(x, y)| angle_between(*x, *y));
-    std::iter::once(root).chain(rest).sum::<f64>() / a.len() as f64
+    let others = a.len() - 1;
+    (root + pose_distance(&a[1..], &b[1..]) * others as f64) / a.len() as f64
 }
 
 /// What the free length reads of A and B ([`GraphTweener::choose_frames`]).
