@@ -65,14 +65,12 @@ fn main() {
         let gap = rng.gen_range(lo..=hi);
         let a = rng.gen_range(10..take.frames() - gap);
         let tween = tweener
-            .tween(&TweenRequest {
-                skeleton: &take.skeleton,
-                frame_time: take.frame_time,
-                context: &take.poses[a - 9..=a],
-                target: &take.poses[a + gap],
-                frames: None,
-                sample_seed: None,
-            })
+            .tween(&TweenRequest::from_frame(
+                take,
+                a,
+                &take.poses[a + gap],
+                None,
+            ))
             .unwrap();
         let steps = tween.poses.len() - 1;
         *chosen.entry(steps).or_insert(0) += 1;

@@ -362,14 +362,7 @@ fn tween_filmstrip(tweening: &Tweening, source: &Clip, piece: &str) -> Result<Fi
     let a = frames / 4;
     let reach = (3.0 / source.frame_time).round() as usize;
     let b = most_unlike(&source.poses, a, a + 2..a + reach).unwrap_or(frames - 1);
-    let request = TweenRequest {
-        skeleton: &source.skeleton,
-        frame_time: source.frame_time,
-        context: choreo_tween::context_before(&source.poses, a),
-        target: &source.poses[b],
-        frames: Some(TWEEN_FRAMES),
-        sample_seed: None,
-    };
+    let request = TweenRequest::from_frame(source, a, &source.poses[b], Some(TWEEN_FRAMES));
     // The poses A..=B and what the search found.
     let (poses, found) = match tweening {
         Tweening::Graph(t) => {

@@ -43,12 +43,8 @@ pub fn run(args: &TweenArgs) -> Result<()> {
     let tweening =
         crate::corpus::tweening_from(&args.corpus, &options, args.tweening.method, from.fps())?;
     let request = TweenRequest {
-        skeleton: &from.skeleton,
-        frame_time: from.frame_time,
-        context: choreo_tween::context_before(&from.poses, a),
-        target: &to.poses[b],
-        frames: args.frames,
         sample_seed: if args.sample { args.seed } else { None },
+        ..TweenRequest::from_frame(&from, a, &to.poses[b], args.frames)
     };
     let (poses, explained) = tweening.tween_explained(&request).context("cannot tween")?;
     if args.explain {

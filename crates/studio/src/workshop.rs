@@ -796,14 +796,12 @@ impl Studio {
         let a = request.from.frame;
         let tweening = self.tweening(request.method.as_deref(), from.fps())?;
         let method = request.method.as_deref().unwrap_or(DEFAULT_METHOD);
-        let (poses, explain) = tweening.tween_explained(&TweenRequest {
-            skeleton: &from.skeleton,
-            frame_time: from.frame_time,
-            context: choreo_tween::context_before(&from.poses, a),
-            target: &to.poses[request.to.frame],
-            frames: request.frames,
-            sample_seed: None,
-        })?;
+        let (poses, explain) = tweening.tween_explained(&TweenRequest::from_frame(
+            &from,
+            a,
+            &to.poses[request.to.frame],
+            request.frames,
+        ))?;
         let corpus: Vec<String> = self
             .corpus_args
             .iter()

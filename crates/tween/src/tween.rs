@@ -8,7 +8,7 @@ use crate::model::{clamp_joint, range_bounds, JointModel, Model};
 use crate::search::{astar, sma_star, Found, SearchSpace};
 use choreo_motion::inbetween::Window;
 use choreo_motion::quat::{align_to, angle_between, exp_map, log_map, slerp};
-use choreo_motion::{Pose, Skeleton};
+use choreo_motion::{Clip, Pose, Skeleton};
 use glam::{DQuat, DVec3};
 use kiddo::{ImmutableKdTree, SquaredEuclidean};
 use rand::{Rng, SeedableRng};
@@ -103,6 +103,27 @@ pub struct TweenRequest<'a> {
 }
 
 impl<'a> TweenRequest<'a> {
+    /// The tween from frame `a` of `clip` (with the frames up to it as the context, at
+    /// most [`CONTEXT_FRAMES`]) to `target`, `frames` long or of a free length, the best
+    /// path (no sampling). Panics where `a` is not a frame of `clip`.
+    ///
+    /// ```
+    /// let clip = choreo_motion::synthetic::walking_clip(40, 0.0);
+    /// let request = choreo_tween::TweenRequest::from_frame(&clip, 20, &clip.poses[35], Some(14));
+    /// assert_eq!(request.context.len(), 10);
+    /// assert_eq!(request.frame_time, clip.frame_time);
+    /// ```
+    pub fn from_frame(clip: &'a Clip, a: usize, target: &'a Pose, frames: Option<usize>) -> Self {
+        TweenRequest {
+            skeleton: &clip.skeleton,
+            frame_time: clip.frame_time,
+            context: context_before(&clip.poses, a),
+            target,
+            frames,
+            sample_seed: None,
+        }
+    }
+
     /// The request for a harness window's in-between: exactly its transition frames,
     /// the path drawn with `sample_seed` when there is one.
     pub fn for_window(window: &Window<'a>, sample_seed: Option<u64>) -> Self {

@@ -181,12 +181,8 @@ fn the_poses_alone_are_the_tweens_frames_with_or_without_the_search() {
     for (a, b, frames) in [(40, 100, Some(30)), (120, 140, Some(5)), (10, 250, None)] {
         for sample_seed in [None, Some(3)] {
             let request = TweenRequest {
-                skeleton: &take.skeleton,
-                frame_time: take.frame_time,
-                context: &take.poses[a - 9..=a],
-                target: &take.poses[b],
-                frames,
                 sample_seed,
+                ..TweenRequest::from_frame(&take, a, &take.poses[b], frames)
             };
             assert_eq!(
                 tweener.poses(&request).unwrap(),

@@ -191,14 +191,7 @@ fn a_free_length_tween_into_a_spin_keeps_spinning() {
         );
         let truth = heading_turn(&take.poses[a..=b]);
         let tween = tweener
-            .tween(&TweenRequest {
-                skeleton: &take.skeleton,
-                frame_time: take.frame_time,
-                context: &take.poses[a - 9..=a],
-                target: &take.poses[b],
-                frames: None,
-                sample_seed: None,
-            })
+            .tween(&TweenRequest::from_frame(take, a, &take.poses[b], None))
             .unwrap();
         let turned = heading_turn(&tween.poses);
         println!(
@@ -219,14 +212,7 @@ fn a_free_length_tween_into_a_spin_keeps_spinning() {
 
 /// A 30-frame tween from the take's frame 9 (after 9 frames of context) to its frame 60.
 fn thirty_frames_into(take: &Clip) -> TweenRequest<'_> {
-    TweenRequest {
-        skeleton: &take.skeleton,
-        frame_time: take.frame_time,
-        context: &take.poses[0..10],
-        target: &take.poses[60],
-        frames: Some(30),
-        sample_seed: None,
-    }
+    TweenRequest::from_frame(take, 9, &take.poses[60], Some(30))
 }
 
 #[test]
@@ -326,14 +312,8 @@ fn smoothing_is_never_rougher_than_with_the_fixed_upper_body_profile() {
         (130, 8),
         (160, 3),
     ] {
-        let request = TweenRequest {
-            skeleton: &take.skeleton,
-            frame_time: take.frame_time,
-            context: &take.poses[start - 10..start],
-            target: &other.poses[start + 35],
-            frames: Some(frames),
-            sample_seed: None,
-        };
+        let request =
+            TweenRequest::from_frame(&take, start - 1, &other.poses[start + 35], Some(frames));
         let gentle = learned.tween_gentle(&request, limit).unwrap().poses;
         let with_fixed = fixed.tween_gentle(&request, limit).unwrap().poses;
         let step = largest_step(&gentle);
@@ -362,14 +342,7 @@ fn every_joint_stays_in_the_corpus_range_widened_to_a_and_b_after_the_foot_ik() 
         for a in (20..take.frames() - 40).step_by(40) {
             let (pa, pb) = (&take.poses[a], &take.poses[a + 31]);
             let tween = tweener
-                .tween(&TweenRequest {
-                    skeleton: &take.skeleton,
-                    frame_time: take.frame_time,
-                    context: &take.poses[a - 9..=a],
-                    target: pb,
-                    frames: Some(30),
-                    sample_seed: None,
-                })
+                .tween(&TweenRequest::from_frame(take, a, pb, Some(30)))
                 .unwrap();
             planted += tween.poses.len();
             for pose in &tween.poses {

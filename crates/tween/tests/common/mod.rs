@@ -15,14 +15,12 @@ pub fn detour_ratios(takes: &[Clip], tween: impl Fn(&TweenRequest) -> Vec<Pose>)
             let take = &takes[rng.gen_range(0..takes.len())];
             let gap = rng.gen_range(3..=15);
             let a = rng.gen_range(10..take.frames() - gap);
-            let poses = tween(&TweenRequest {
-                skeleton: &take.skeleton,
-                frame_time: take.frame_time,
-                context: &take.poses[a - 9..=a],
-                target: &take.poses[a + gap],
-                frames: None,
-                sample_seed: None,
-            });
+            let poses = tween(&TweenRequest::from_frame(
+                take,
+                a,
+                &take.poses[a + gap],
+                None,
+            ));
             (poses.len() - 1) as f64 / gap as f64
         })
         .collect();
