@@ -59,49 +59,11 @@ pub enum Side {
     Centre,
 }
 
+/// The side `name` is on, as [`normalise_name`] reads it: `l_knee`, `lfemur`,
+/// `UpperLeg_L`, `LowerLeg_L`, `CC_Base_L_Thigh` and `LeftArm` are on the left.
 pub fn side_of(name: &str) -> Side {
-    let lower = name.to_ascii_lowercase();
-    let is = |prefixes: &[&str], suffixes: &[&str], words: &[&str]| {
-        prefixes.iter().any(|p| lower.starts_with(p))
-            || suffixes.iter().any(|s| lower.ends_with(s))
-            || words.iter().any(|w| lower.contains(w))
-    };
-    if is(&["l_", "l", "left"], &["_l", ".l"], &["_l_", "left"]) && !lower.starts_with("lower") {
-        // A bare leading 'l' only counts before a body-part word (lfemur, lhumerus).
-        if lower.starts_with("l_")
-            || lower.starts_with("left")
-            || lower.ends_with("_l")
-            || lower.ends_with(".l")
-            || lower.contains("_l_")
-            || lower.contains("left")
-            || BARE_SIDE_PARTS
-                .iter()
-                .any(|part| lower[1..].starts_with(part))
-        {
-            return Side::Left;
-        }
-    }
-    if lower.starts_with("r_")
-        || lower.starts_with("right")
-        || lower.ends_with("_r")
-        || lower.ends_with(".r")
-        || lower.contains("_r_")
-        || lower.contains("right")
-        || (lower.starts_with('r')
-            && BARE_SIDE_PARTS
-                .iter()
-                .any(|part| lower[1..].starts_with(part)))
-    {
-        return Side::Right;
-    }
-    Side::Centre
+    normalise_name(name).side
 }
-
-/// Body-part words that CMU's ASF prefixes with a bare `l` or `r` (`lfemur`, `rradius`).
-const BARE_SIDE_PARTS: [&str; 13] = [
-    "hip", "femur", "tibia", "foot", "toes", "clavicle", "humerus", "radius", "wrist", "hand",
-    "fingers", "thumb", "shoulder",
-];
 
 #[cfg(test)]
 mod tests {
@@ -116,6 +78,9 @@ mod tests {
             "UpperLeg_L",
             "CC_Base_L_Thigh",
             "LeftArm",
+            "LowerLeg_L",
+            "LowerArm_L",
+            "thigh.L",
         ] {
             assert_eq!(side_of(name), Side::Left, "{name}");
         }
@@ -125,6 +90,8 @@ mod tests {
             "Hand_R",
             "CC_Base_R_Clavicle",
             "RightFoot",
+            "LowerLeg_R",
+            "mixamorig:RightForeArm",
         ] {
             assert_eq!(side_of(name), Side::Right, "{name}");
         }
