@@ -755,13 +755,15 @@ fn a_pose_figures_scale_bar_is_in_the_skeletons_own_units() {
     let amc = format!("{}@100", mocap.join("cmu-ballet/05_02.amc").display());
     assert_eq!(bar(&amc, &[]).0, "50 cm");
     // BVH: centimetres, read from the figure's height (and said).
-    for bvh in [
-        "cmu-ballet-bvh/005_02.bvh",
-        "bandai-namco-1/data/dataset-1_bow_active_001.bvh",
+    // (The Bandai Namco figure, 141 cm tall, is drawn without the root joint its file
+    // keeps on the floor at the origin: a bar about a quarter of its size.)
+    for (bvh, expected) in [
+        ("cmu-ballet-bvh/005_02.bvh", "50 cm"),
+        ("bandai-namco-1/data/dataset-1_bow_active_001.bvh", "20 cm"),
     ] {
         let input = format!("{}@10", mocap.join(bvh).display());
         let (label, said) = bar(&input, &[]);
-        assert_eq!(label, "50 cm", "{bvh}");
+        assert_eq!(label, expected, "{bvh}");
         assert!(said.contains("scale bar in centimetres"), "{said}");
     }
     // --units still names a unit of its own.

@@ -126,6 +126,20 @@ impl<'a> BodyCentre<'a> {
         self.chain[self.chain.len() - 1]
     }
 
+    /// The joints above the centre that are a rig's nodes, not the body: all of them
+    /// where the centre has position channels of its own, so that it moves freely under
+    /// them (Bandai Namco's `joint_Root`, which stays on the floor at the origin while
+    /// the hips travel); none otherwise. A figure leaves them out: a bone drawn from
+    /// such a node to the hips would stretch across the stage.
+    pub fn rig_nodes(&self) -> &[usize] {
+        let centre = self.joint();
+        if self.skeleton.joints()[centre].has_position_channels() {
+            &self.chain[..self.chain.len() - 1]
+        } else {
+            &[]
+        }
+    }
+
     /// Where the body stands and faces in `pose`.
     pub fn placement(&self, pose: &Pose) -> FloorPlacement {
         let mut position = pose.root_position;
@@ -352,6 +366,45 @@ mod tests {
         for pair in poses.windows(2) {
             assert!((pair[1].root_position - pair[0].root_position).length() < 10.0);
         }
+    }
+
+    #[test]
+    fn a_root_above_hips_that_move_freely_is_a_rig_node() {
+        use crate::skeleton::Channel::*;
+        let joint = |name: &str, parent: Option<usize>, free: bool| Joint {
+            name: name.into(),
+            parent,
+            offset: DVec3::ZERO,
+            channels: if free {
+                vec![
+                    Xposition, Yposition, Zposition, Zrotation, Xrotation, Yrotation,
+                ]
+            } else {
+                vec![Zrotation, Xrotation, Yrotation]
+            },
+            end_site: None,
+        };
+        let layout = |hips_free: bool| {
+            Skeleton::new(vec![
+                joint("joint_Root", None, true),
+                joint("Hips", Some(0), hips_free),
+                joint("LeftUpLeg", Some(1), false),
+                joint("RightUpLeg", Some(1), false),
+            ])
+            .unwrap()
+        };
+        // Bandai Namco's: the hips translated under a root on the floor.
+        assert_eq!(BodyCentre::of(&layout(true)).rig_nodes(), &[0]);
+        // A pelvis under the root that only turns is part of the body.
+        assert!(BodyCentre::of(&layout(false)).rig_nodes().is_empty());
+        // A root that branches is the centre: nothing above it.
+        let branching = Skeleton::new(vec![
+            joint("Hips", None, true),
+            joint("LeftUpLeg", Some(0), false),
+            joint("RightUpLeg", Some(0), false),
+        ])
+        .unwrap();
+        assert!(BodyCentre::of(&branching).rig_nodes().is_empty());
     }
 
     #[test]

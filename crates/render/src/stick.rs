@@ -2,6 +2,7 @@
 //! right sides in two colours, over the floor, from any view, at one scale per figure.
 
 use crate::common::*;
+use choreo_motion::root::BodyCentre;
 use choreo_motion::{side_of, Pose, Side, Skeleton};
 use glam::DVec3;
 use plotters::coord::Shift;
@@ -19,34 +20,76 @@ pub struct StickPose {
     pub tips: Vec<(usize, DVec3)>,
 }
 
+/// The joints of a skeleton that a stick figure draws, and the bones between them.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FigureJoints {
+    /// The drawn joints, as skeleton indices in the skeleton's order: every joint but
+    /// a rig's nodes above the body ([`BodyCentre::rig_nodes`]).
+    pub joints: Vec<usize>,
+    /// Each drawn joint's parent, as an index into `joints` (None for the figure's root).
+    pub parents: Vec<Option<usize>>,
+}
+
+impl FigureJoints {
+    pub fn of(skeleton: &Skeleton) -> FigureJoints {
+        let centre = BodyCentre::of(skeleton);
+        let rig = centre.rig_nodes();
+        let joints: Vec<usize> = (0..skeleton.len()).filter(|j| !rig.contains(j)).collect();
+        let mut drawn_at = vec![None; skeleton.len()];
+        for (k, &j) in joints.iter().enumerate() {
+            drawn_at[j] = Some(k);
+        }
+        let parents = joints
+            .iter()
+            .map(|&j| skeleton.parent(j).and_then(|p| drawn_at[p]))
+            .collect();
+        FigureJoints { joints, parents }
+    }
+
+    /// The drawn joints' sides, by name.
+    pub fn sides(&self, skeleton: &Skeleton) -> Vec<Side> {
+        self.joints
+            .iter()
+            .map(|&j| side_of(&skeleton.joints()[j].name))
+            .collect()
+    }
+}
+
 impl StickPose {
     /// The stick figure of `pose` on `skeleton`, through forward kinematics.
     pub fn from_pose(skeleton: &Skeleton, pose: &Pose) -> StickPose {
         let transforms = choreo_motion::forward_kinematics(skeleton, pose);
-        let tips = skeleton
-            .joints()
+        let figure = FigureJoints::of(skeleton);
+        let tips = figure
+            .joints
             .iter()
             .enumerate()
-            .filter_map(|(i, joint)| {
-                joint
+            .filter_map(|(k, &j)| {
+                skeleton.joints()[j]
                     .end_site
-                    .map(|offset| (i, transforms[i].position + transforms[i].rotation * offset))
+                    .map(|offset| (k, transforms[j].position + transforms[j].rotation * offset))
             })
             .collect();
         StickPose {
-            joints: transforms.iter().map(|t| t.position).collect(),
-            parents: skeleton.joints().iter().map(|j| j.parent).collect(),
-            sides: skeleton.joints().iter().map(|j| side_of(&j.name)).collect(),
+            joints: figure
+                .joints
+                .iter()
+                .map(|&j| transforms[j].position)
+                .collect(),
+            sides: figure.sides(skeleton),
+            parents: figure.parents,
             tips,
         }
     }
 
-    /// The stick figure of given joint positions on `skeleton` (no end sites).
+    /// The stick figure of given joint positions on `skeleton` (one per joint; no end
+    /// sites).
     pub fn from_positions(skeleton: &Skeleton, positions: Vec<DVec3>) -> StickPose {
+        let figure = FigureJoints::of(skeleton);
         StickPose {
-            joints: positions,
-            parents: skeleton.joints().iter().map(|j| j.parent).collect(),
-            sides: skeleton.joints().iter().map(|j| side_of(&j.name)).collect(),
+            joints: figure.joints.iter().map(|&j| positions[j]).collect(),
+            sides: figure.sides(skeleton),
+            parents: figure.parents,
             tips: Vec::new(),
         }
     }

@@ -643,3 +643,50 @@ fn shown_frames_are_evenly_spaced_around_a_boundary_and_within_the_clip() {
     assert_eq!(Animation::window(5, 0.1, 2.0, Some(2)), 0..5);
     assert_eq!(Animation::window(0, 0.1, 2.0, None), 0..0);
 }
+
+#[test]
+fn a_bandai_namco_take_is_drawn_without_its_floor_root_and_with_both_sides() {
+    let mocap = choreo_motion::require_mocap!();
+    // Its joint_Root stays at the origin while the hips, translated under it, walk away.
+    let (clip, poses) = real_take(&mocap, "bandai-namco-1/data/dataset-1_walk_normal_001.bvh");
+    let last = clip.frames() - 1;
+    let height = clip.body_size();
+    let spread = |points: &[DVec3]| {
+        let (lo, hi) = points.iter().fold(
+            (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
+            |(lo, hi), p| (lo.min(*p), hi.max(*p)),
+        );
+        (hi - lo).with_y(0.0).length()
+    };
+    // Every joint of the file, the floor root among them, spans the walk's travel.
+    let all = global_positions(&clip.skeleton, &clip.poses[last]);
+    assert!(
+        spread(&all) > 2.0 * height,
+        "{} against {height}",
+        spread(&all)
+    );
+    // The figure is the body alone: one joint fewer, a body's width on the floor.
+    let figure = &poses[last];
+    assert_eq!(figure.joints.len(), clip.skeleton.len() - 1);
+    assert!(
+        spread(&figure.joints) < height,
+        "{} against {height}",
+        spread(&figure.joints)
+    );
+    // Each limb joint is drawn on its side (LowerLeg_L too, which reads as "lower").
+    let names: Vec<&str> = clip.skeleton.joints()[1..]
+        .iter()
+        .map(|j| j.name.as_str())
+        .collect();
+    for (name, side) in names.iter().zip(&figure.sides) {
+        let expected = if name.ends_with("_L") {
+            Side::Left
+        } else if name.ends_with("_R") {
+            Side::Right
+        } else {
+            Side::Centre
+        };
+        assert_eq!(*side, expected, "{name}");
+    }
+    assert_eq!(figure.sides.iter().filter(|s| **s == Side::Left).count(), 8);
+}

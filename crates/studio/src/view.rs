@@ -1,6 +1,7 @@
 //! A clip as the page draws it: joint positions per frame, parents and sides.
 
-use choreo_motion::{side_of, Clip, Side};
+use choreo_motion::{Clip, Side};
+use choreo_render::stick::FigureJoints;
 use serde::Serialize;
 
 /// The stick figure of every frame, with the render crate's side convention
@@ -10,6 +11,8 @@ pub struct ClipView {
     pub name: String,
     pub fps: f64,
     pub frames: usize,
+    /// The joints drawn ([`FigureJoints`]: a rig's node above the body is not), each
+    /// with its parent among them and its side.
     pub joint_names: Vec<String>,
     pub parents: Vec<Option<usize>>,
     pub sides: Vec<&'static str>,
@@ -22,36 +25,84 @@ pub struct ClipView {
 }
 
 pub fn clip_view(clip: &Clip, boundaries: &[usize]) -> ClipView {
-    let joints = clip.skeleton.len();
-    let mut positions = Vec::with_capacity(clip.frames() * joints * 3);
+    // The joints a figure draws: a rig's node above the body (Bandai Namco's
+    // `joint_Root` on the floor) is left out, as in the rendered figures.
+    let figure = FigureJoints::of(&clip.skeleton);
+    let mut positions = Vec::with_capacity(clip.frames() * figure.joints.len() * 3);
     for pose in &clip.poses {
-        for p in choreo_motion::global_positions(&clip.skeleton, pose) {
-            positions.extend([p.x as f32, p.y as f32, p.z as f32]);
+        let all = choreo_motion::global_positions(&clip.skeleton, pose);
+        for &j in &figure.joints {
+            positions.extend([all[j].x as f32, all[j].y as f32, all[j].z as f32]);
         }
     }
     ClipView {
         name: clip.name.clone(),
         fps: clip.fps(),
         frames: clip.frames(),
-        joint_names: clip
-            .skeleton
-            .joints()
+        joint_names: figure
+            .joints
             .iter()
-            .map(|j| j.name.clone())
+            .map(|&j| clip.skeleton.joints()[j].name.clone())
             .collect(),
-        parents: clip.skeleton.joints().iter().map(|j| j.parent).collect(),
-        sides: clip
-            .skeleton
-            .joints()
-            .iter()
-            .map(|j| match side_of(&j.name) {
+        sides: figure
+            .sides(&clip.skeleton)
+            .into_iter()
+            .map(|side| match side {
                 Side::Left => "L",
                 Side::Right => "R",
                 Side::Centre => "C",
             })
             .collect(),
+        parents: figure.parents,
         positions,
         body_size: clip.body_size(),
         boundaries: boundaries.to_vec(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use choreo_motion::{Channel::*, Joint, Pose, Skeleton};
+    use glam::DVec3;
+
+    #[test]
+    fn a_root_on_the_floor_under_which_the_hips_travel_is_not_drawn() {
+        let joint = |name: &str, parent: Option<usize>, offset: DVec3| Joint {
+            name: name.into(),
+            parent,
+            offset,
+            channels: vec![
+                Xposition, Yposition, Zposition, Zrotation, Xrotation, Yrotation,
+            ],
+            end_site: None,
+        };
+        let skeleton = Skeleton::new(vec![
+            joint("joint_Root", None, DVec3::ZERO),
+            joint("Hips", Some(0), DVec3::new(0.0, 90.0, 0.0)),
+            joint("UpperLeg_L", Some(1), DVec3::new(10.0, 0.0, 0.0)),
+            joint("UpperLeg_R", Some(1), DVec3::new(-10.0, 0.0, 0.0)),
+        ])
+        .unwrap();
+        let poses: Vec<Pose> = (0..3)
+            .map(|f| {
+                let mut pose = Pose::rest(&skeleton);
+                pose.translations[1] = DVec3::new(100.0 * f as f64, 90.0, 0.0);
+                pose
+            })
+            .collect();
+        let clip = Clip {
+            name: "walk".into(),
+            skeleton,
+            frame_time: 1.0 / 30.0,
+            poses,
+        };
+        let view = clip_view(&clip, &[]);
+        assert_eq!(view.joint_names, ["Hips", "UpperLeg_L", "UpperLeg_R"]);
+        assert_eq!(view.parents, [None, Some(0), Some(0)]);
+        assert_eq!(view.sides, ["C", "L", "R"]);
+        assert_eq!(view.positions.len(), 3 * 3 * 3);
+        // The last frame's hips, 200 units on.
+        assert_eq!(view.positions[18..21], [200.0, 90.0, 0.0]);
     }
 }
