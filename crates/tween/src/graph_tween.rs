@@ -102,6 +102,11 @@ pub struct GraphTweenOptions {
     pub ik_within_range: bool,
     /// Seconds over which a held foot is blended in and out (default 0.15 s).
     pub contact_blend_s: f64,
+    /// A contact that B does not share (it ends before B) fades out into B over the
+    /// whole contact blend, however late it ends, and one that A does not share fades
+    /// in from A so (default true): without it a contact ending on the frame before B
+    /// was held in full there, and the leg snapped to B's in one step.
+    pub hold_fade_at_ends: bool,
     /// Also hold a foot wherever the tween's own frames have it low (near the corpus's
     /// floor level for that foot) and slow, not only where the path's corpus frames
     /// were planted (default true): the blend with the cubic moves the feet, so a
@@ -193,6 +198,7 @@ impl Default for GraphTweenOptions {
             foot_ik: true,
             ik_within_range: true,
             contact_blend_s: 0.15,
+            hold_fade_at_ends: true,
             output_contacts: true,
             short_transition_s: 0.5,
             confident_step_cost: 0.0,
@@ -1266,7 +1272,9 @@ impl GraphTweener {
                 }
                 for (first, last, anchor) in spans {
                     let rotation = (!on_toe).then_some(anchor.1);
-                    for (frame, weight) in contact_blend(first, last, m, ramp) {
+                    for (frame, weight) in
+                        contact_blend(first, last, m, ramp, options.hold_fade_at_ends)
+                    {
                         let hold = &mut holds[frame];
                         if hold.is_none_or(|h| h.weight < weight) {
                             *hold = Some(FootHold {
@@ -1719,24 +1727,46 @@ fn whole_turns(chord: f64, turn: f64, momentum: f64) -> f64 {
 /// `0..=m`: 1 through the contact, a raised cosine over `ramp` frames either side, on
 /// frames 1..m only (A and B are kept). A blend that A or B would cut short is fitted
 /// into the frames left, so that it reaches 0 at A or B rather than snapping there
-/// (the harness's end jumps were mostly such a held ankle's last step into B).
-fn contact_blend(s: usize, e: usize, m: usize, ramp: usize) -> Vec<(usize, f64)> {
+/// (the harness's end jumps were mostly such a held ankle's last step into B); with
+/// `fade_at_ends` the weight is also kept under a raised cosine over `ramp` frames
+/// from A (into B) where the contact starts after A (ends before B), so that one
+/// ending on the frame before B is not held in full there.
+fn contact_blend(
+    s: usize,
+    e: usize,
+    m: usize,
+    ramp: usize,
+    fade_at_ends: bool,
+) -> Vec<(usize, f64)> {
     let ramp_in = if s > 0 { ramp.min(s - 1) } else { ramp };
     let ramp_out = if e < m { ramp.min(m - e - 1) } else { ramp };
     let first = s.saturating_sub(ramp_in).max(1);
     let last = (e + ramp_out).min(m - 1);
+    let rise = |gap: usize, ramp: usize| {
+        0.5 * (1.0 - (std::f64::consts::PI * gap as f64 / (ramp + 1) as f64).cos())
+    };
     (first..=last)
         .map(|frame| {
-            let (gap, ramp) = if frame < s {
+            let (gap, ramp_here) = if frame < s {
                 (s - frame, ramp_in)
             } else {
                 (frame.saturating_sub(e), ramp_out)
             };
-            let w = if gap == 0 {
+            let mut w = if gap == 0 {
                 1.0
             } else {
-                0.5 * (1.0 + (std::f64::consts::PI * gap as f64 / (ramp + 1) as f64).cos())
+                1.0 - rise(gap, ramp_here)
             };
+            if fade_at_ends {
+                // A contact that A (or B) does not share fades in from A (out into B)
+                // over the whole ramp, however near A (B) it begins (ends).
+                if s > 0 && frame <= ramp {
+                    w = w.min(rise(frame, ramp));
+                }
+                if e < m && m - frame <= ramp {
+                    w = w.min(rise(m - frame, ramp));
+                }
+            }
             (frame, w)
         })
         .collect()
@@ -2091,8 +2121,10 @@ mod tests {
             |motion: &[Pose], f: usize| forward_kinematics(skeleton, &motion[f])[ankle].position.x;
         let held = |reach: f64| {
             let mut held = motion.clone();
+            // (Without the fade from A, which would slow the hurry this measures.)
             let options = GraphTweenOptions {
                 hold_reach: reach,
+                hold_fade_at_ends: false,
                 ..tweener.options.clone()
             };
             let world: Vec<_> = held
@@ -2350,7 +2382,7 @@ mod tests {
 
     #[test]
     fn a_contact_blends_in_and_out_by_a_raised_cosine() {
-        let weights = contact_blend(8, 10, 20, 3);
+        let weights = contact_blend(8, 10, 20, 3, false);
         let frames: Vec<usize> = weights.iter().map(|&(f, _)| f).collect();
         assert_eq!(frames, (5..=13).collect::<Vec<_>>());
         for &(frame, w) in &weights {
@@ -2362,15 +2394,46 @@ mod tests {
     }
 
     #[test]
+    fn a_contact_that_b_does_not_share_fades_out_into_b_over_the_whole_ramp() {
+        // Ends on the frame before B (20): without the fade it is held in full there.
+        let unfaded = contact_blend(12, 19, 20, 4, false);
+        assert_eq!(unfaded.last(), Some(&(19, 1.0)));
+        let faded = contact_blend(12, 19, 20, 4, true);
+        let at = |weights: &[(usize, f64)], frame: usize| {
+            weights.iter().find(|&&(f, _)| f == frame).unwrap().1
+        };
+        // Full from 12 to 15, then down a raised cosine towards 0 at B.
+        assert!((12..=15).all(|f| at(&faded, f) == 1.0), "{faded:?}");
+        assert!(
+            (15..19).all(|f| at(&faded, f + 1) < at(&faded, f)),
+            "{faded:?}"
+        );
+        assert!(at(&faded, 19) < 0.1, "{faded:?}");
+        // The same from A for a contact that starts a frame after it.
+        let from_a = contact_blend(1, 10, 20, 4, true);
+        assert_eq!(from_a.first().map(|&(f, _)| f), Some(1));
+        assert!(at(&from_a, 1) < 0.1 && at(&from_a, 5) == 1.0, "{from_a:?}");
+        // A contact that runs into A and B is held in full, as without the fade.
+        assert!(contact_blend(0, 20, 20, 4, true)
+            .iter()
+            .all(|&(_, w)| w == 1.0));
+        // Far from A and B the fade changes nothing.
+        assert_eq!(
+            contact_blend(8, 10, 20, 3, true),
+            contact_blend(8, 10, 20, 3, false)
+        );
+    }
+
+    #[test]
     fn a_blend_cut_short_by_b_reaches_zero_at_b() {
         // The contact ends two frames before B (frame 20): one frame left to blend out.
-        let weights = contact_blend(12, 18, 20, 4);
+        let weights = contact_blend(12, 18, 20, 4, false);
         assert_eq!(weights.last(), Some(&(19, 0.5)));
         // And one a frame after A: its blend in starts at frame 1 and is fitted too.
-        let weights = contact_blend(2, 5, 20, 4);
+        let weights = contact_blend(2, 5, 20, 4, false);
         assert_eq!(weights.first(), Some(&(1, 0.5)));
         // A contact that runs into A or B is held up to it, never on A or B themselves.
-        let weights = contact_blend(0, 20, 20, 4);
+        let weights = contact_blend(0, 20, 20, 4, false);
         assert_eq!(weights.len(), 19);
         assert!(weights
             .iter()
