@@ -191,6 +191,22 @@ fn published(method: &str, length: usize) -> Option<(f64, f64, f64)> {
         .map(|r| (r.1, r.2, r.3))
 }
 
+/// A table's header: the `leading` columns, then one column per method, and the
+/// separator line.
+fn method_columns(out: &mut String, leading: &[&str], methods: &[&MethodResult]) {
+    out.push('|');
+    for column in leading
+        .iter()
+        .copied()
+        .chain(methods.iter().map(|r| r.method.as_str()))
+    {
+        let _ = write!(out, " {column} |");
+    }
+    out.push_str("\n|");
+    out.push_str(&"---|".repeat(leading.len() + methods.len()));
+    out.push('\n');
+}
+
 fn cell(value: Option<f64>, digits: usize) -> String {
     match value {
         Some(v) if v.is_finite() => format!("{v:.digits$}"),
@@ -395,23 +411,26 @@ impl Report {
                 "\nNPSS by test clip at n = {n}: each method's ratio to interp's on the clip's \
                  windows (in brackets: on every other clip's):\n"
             );
-            out.push_str("| clip | windows | share of interp's NPSS |");
-            for r in &others {
-                let _ = write!(out, " {} |", r.method);
-            }
-            out.push_str("\n|---|---|---|");
-            out.push_str(&"---|".repeat(others.len()));
-            out.push('\n');
+            method_columns(
+                &mut out,
+                &["clip", "windows", "share of interp's NPSS"],
+                &others,
+            );
+            // Each method's windows beside interp's, paired once for every clip.
+            let pairs: Vec<Vec<(&WindowScore, &WindowScore)>> = others
+                .iter()
+                .map(|r| paired_windows(&r.windows, &base.windows))
+                .collect();
             for clip in clips {
                 let on_clip = |w: &&WindowScore| w.clip == clip;
                 let windows = base.windows.iter().filter(on_clip).count();
                 let base_clip: f64 = base.windows.iter().filter(on_clip).map(|w| w.npss).sum();
                 let share = ratio(Some(100.0 * base_clip), Some(base_total));
                 let _ = write!(out, "| {clip} | {windows} | {}% |", cell(share, 1));
-                for r in &others {
+                for paired in &pairs {
                     // Sums over the windows both measured, on the clip and off it.
                     let (mut inside, mut outside) = ([0.0; 2], [0.0; 2]);
-                    for (w, b) in paired_windows(&r.windows, &base.windows) {
+                    for &(w, b) in paired {
                         let sums = if w.clip == clip {
                             &mut inside
                         } else {
@@ -460,13 +479,7 @@ impl Report {
                     ""
                 }
             );
-            out.push_str("| joint |");
-            for r in &rows {
-                let _ = write!(out, " {} |", r.method);
-            }
-            out.push_str("\n|---|");
-            out.push_str(&"---|".repeat(rows.len()));
-            out.push('\n');
+            method_columns(&mut out, &["joint"], &rows);
             let line = |out: &mut String, label: &str, value: &dyn Fn(&MethodResult) -> f64| {
                 let _ = write!(out, "| {label} |");
                 for r in &rows {
