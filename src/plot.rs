@@ -532,14 +532,11 @@ fn anim(args: PlotAnimArgs) -> Result<()> {
         .zip(&inputs)
         .map(|(clip, path)| AnimatedClip {
             label: clip_name(path),
-            frames: clip
-                .poses
-                .iter()
-                .enumerate()
-                .skip(first)
-                .take(last + 1 - first)
-                .map(|(_, pose)| StickPose::from_pose(&clip.skeleton, pose))
-                .collect(),
+            // A shorter clip gives the frames it has.
+            frames: StickPose::from_poses(
+                &clip.skeleton,
+                clip.poses.iter().skip(first).take(last + 1 - first),
+            ),
         })
         .collect();
     let title = args.output.title.clone().unwrap_or_else(|| {

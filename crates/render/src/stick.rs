@@ -20,7 +20,8 @@ pub struct StickPose {
     pub tips: Vec<(usize, DVec3)>,
 }
 
-/// The joints of a skeleton that a stick figure draws, and the bones between them.
+/// The joints of a skeleton that a stick figure draws, the bones between them and each
+/// one's side: worked out once per skeleton, then used for every pose drawn on it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FigureJoints {
     /// The drawn joints, as skeleton indices in the skeleton's order: every joint but
@@ -28,6 +29,8 @@ pub struct FigureJoints {
     pub joints: Vec<usize>,
     /// Each drawn joint's parent, as an index into `joints` (None for the figure's root).
     pub parents: Vec<Option<usize>>,
+    /// Each drawn joint's side, by its name.
+    pub sides: Vec<Side>,
 }
 
 impl FigureJoints {
@@ -43,24 +46,22 @@ impl FigureJoints {
             .iter()
             .map(|&j| skeleton.parent(j).and_then(|p| drawn_at[p]))
             .collect();
-        FigureJoints { joints, parents }
-    }
-
-    /// The drawn joints' sides, by name.
-    pub fn sides(&self, skeleton: &Skeleton) -> Vec<Side> {
-        self.joints
+        let sides = joints
             .iter()
             .map(|&j| side_of(&skeleton.joints()[j].name))
-            .collect()
+            .collect();
+        FigureJoints {
+            joints,
+            parents,
+            sides,
+        }
     }
-}
 
-impl StickPose {
-    /// The stick figure of `pose` on `skeleton`, through forward kinematics.
-    pub fn from_pose(skeleton: &Skeleton, pose: &Pose) -> StickPose {
+    /// The stick figure of `pose` on `skeleton` (the skeleton this was made of),
+    /// through forward kinematics.
+    pub fn pose(&self, skeleton: &Skeleton, pose: &Pose) -> StickPose {
         let transforms = choreo_motion::forward_kinematics(skeleton, pose);
-        let figure = FigureJoints::of(skeleton);
-        let tips = figure
+        let tips = self
             .joints
             .iter()
             .enumerate()
@@ -71,15 +72,34 @@ impl StickPose {
             })
             .collect();
         StickPose {
-            joints: figure
+            joints: self
                 .joints
                 .iter()
                 .map(|&j| transforms[j].position)
                 .collect(),
-            sides: figure.sides(skeleton),
-            parents: figure.parents,
+            parents: self.parents.clone(),
+            sides: self.sides.clone(),
             tips,
         }
+    }
+}
+
+impl StickPose {
+    /// The stick figure of `pose` on `skeleton`, through forward kinematics.
+    pub fn from_pose(skeleton: &Skeleton, pose: &Pose) -> StickPose {
+        FigureJoints::of(skeleton).pose(skeleton, pose)
+    }
+
+    /// The stick figures of `poses` on `skeleton`, its figure worked out once.
+    pub fn from_poses<'a>(
+        skeleton: &Skeleton,
+        poses: impl IntoIterator<Item = &'a Pose>,
+    ) -> Vec<StickPose> {
+        let figure = FigureJoints::of(skeleton);
+        poses
+            .into_iter()
+            .map(|pose| figure.pose(skeleton, pose))
+            .collect()
     }
 
     /// The stick figure of given joint positions on `skeleton` (one per joint; no end
@@ -88,18 +108,15 @@ impl StickPose {
         let figure = FigureJoints::of(skeleton);
         StickPose {
             joints: figure.joints.iter().map(|&j| positions[j]).collect(),
-            sides: figure.sides(skeleton),
             parents: figure.parents,
+            sides: figure.sides,
             tips: Vec::new(),
         }
     }
 
     /// Every posture of a clip.
     pub fn from_clip(clip: &choreo_motion::Clip) -> Vec<StickPose> {
-        clip.poses
-            .iter()
-            .map(|pose| StickPose::from_pose(&clip.skeleton, pose))
-            .collect()
+        StickPose::from_poses(&clip.skeleton, &clip.poses)
     }
 
     /// The joints, then the bone tips.

@@ -45,8 +45,8 @@ pub fn clip_view(clip: &Clip, boundaries: &[usize]) -> ClipView {
             .map(|&j| clip.skeleton.joints()[j].name.clone())
             .collect(),
         sides: figure
-            .sides(&clip.skeleton)
-            .into_iter()
+            .sides
+            .iter()
             .map(|side| match side {
                 Side::Left => "L",
                 Side::Right => "R",
