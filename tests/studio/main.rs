@@ -44,6 +44,20 @@ fn on_another_skeleton(piece: &str, folder: &Path) -> PathBuf {
     path
 }
 
+/// A corpus piece danced while travelling: its root carried steadily along the floor by
+/// four body heights over the piece, as a walk or a run of jetes crosses the stage.
+fn travelling(piece: &str, folder: &Path) -> PathBuf {
+    let source = repository().join("corpus/ballet/bvh").join(piece);
+    let mut clip = choreo_motion::bvh::read_bvh(&source).unwrap();
+    let travel = 4.0 * clip.body_size() / clip.frames() as f64;
+    for (k, pose) in clip.poses.iter_mut().enumerate() {
+        pose.root_position.x += travel * k as f64;
+    }
+    let path = folder.join(format!("travelling_{piece}"));
+    std::fs::write(&path, choreo_motion::bvh::write_bvh(&clip)).unwrap();
+    path
+}
+
 /// A running `choreo studio`, killed if a test fails before stopping it.
 struct Server {
     child: Child,
@@ -545,6 +559,68 @@ async fn drive(url: &str, port: u16, chromium: &Path, profile: &Path) {
         "playing draws frames: {playback}"
     );
     assert_eq!(playback["joints"], 22);
+
+    // A piece that travels four body heights across the floor: at every moment every
+    // figure (the source, the raw variation) is drawn inside its pane, with the camera
+    // following the dancer and with the whole floor in view.
+    click(Locator::Id("play")).await;
+    let uploaded_before = eval("return document.getElementById('palette-piece').value;").await;
+    let crossing = travelling("41_enchainement_croise.bvh", folder.path());
+    client
+        .find(Locator::Id("upload"))
+        .await
+        .unwrap()
+        .send_keys(crossing.to_str().unwrap())
+        .await
+        .unwrap();
+    wait_until(
+        &format!(
+            "document.getElementById('palette-piece').value.startsWith('upload:') && document.getElementById('palette-piece').value !== {uploaded_before}"
+        ),
+        "the travelling piece's upload",
+    )
+    .await;
+    let crossing_id = eval("return document.getElementById('palette-piece').value;").await;
+    client
+        .find(Locator::Id("piece-select"))
+        .await
+        .unwrap()
+        .select_by_value(crossing_id.as_str().unwrap())
+        .await
+        .unwrap();
+    click(Locator::Id("load-piece")).await;
+    wait_until(
+        &format!(
+            "window.choreoStudio.piece && window.choreoStudio.piece.id === {crossing_id} && window.choreoStudio.result"
+        ),
+        "the travelling piece's variation",
+    )
+    .await;
+    for camera in ["follow", "stage"] {
+        client
+            .find(Locator::Id("camera"))
+            .await
+            .unwrap()
+            .select_by_value(camera)
+            .await
+            .unwrap();
+        for position in [0, 250, 500, 750, 999] {
+            let drawn = client
+                .execute(
+                    "const scrub = document.getElementById('scrub'); scrub.value = arguments[0]; \
+                     scrub.dispatchEvent(new Event('input')); return window.choreoStudio.drawn;",
+                    vec![json!(position)],
+                )
+                .await
+                .unwrap();
+            let figures = drawn.as_array().expect("the figures drawn");
+            assert!(figures.len() >= 2, "source and variation drawn: {drawn}");
+            assert!(
+                figures.iter().all(|f| f["inside"] == json!(true)),
+                "camera {camera}, scrub {position}/1000: every figure inside its pane: {drawn}"
+            );
+        }
+    }
 
     // No error in the browser's console, and none shown in the page.
     let page_error = eval("return document.getElementById('error').textContent;").await;

@@ -375,24 +375,64 @@ function frameOf(clip) {
   return Math.max(0, Math.min(clip.frames - 1, f));
 }
 
-// Each clip's framing: the centre of its joints over all frames, and the floor height.
+// Each clip's framing: the body's horizontal centre on every frame (the mean of its
+// joints, averaged over a second around the frame so that a step does not shake the
+// view), the floor height, the vertical middle, and the whole floor path's extent.
 const framings = new WeakMap();
+const FOLLOW_SECONDS = 1;
 function framing(clip) {
   let f = framings.get(clip);
   if (f) return f;
-  const p = clip.positions;
-  let sx = 0, sz = 0, minY = Infinity, maxY = -Infinity, n = 0;
-  for (let i = 0; i < p.length; i += 3) { sx += p[i]; sz += p[i + 2]; minY = Math.min(minY, p[i + 1]); maxY = Math.max(maxY, p[i + 1]); n++; }
-  f = { cx: sx / n, cz: sz / n, floor: minY, cy: (minY + maxY) / 2, size: Math.max(clip.body_size, 1e-6) };
+  const p = clip.positions, n = clip.parents.length, frames = clip.frames;
+  let minY = Infinity, maxY = -Infinity;
+  const bounds = { x0: Infinity, x1: -Infinity, z0: Infinity, z1: -Infinity };
+  // Prefix sums of each frame's centre, for the running mean.
+  const sumX = new Float64Array(frames + 1), sumZ = new Float64Array(frames + 1);
+  for (let t = 0; t < frames; t++) {
+    let x = 0, z = 0;
+    for (let j = 0; j < n; j++) {
+      const i = (t * n + j) * 3;
+      x += p[i]; z += p[i + 2];
+      minY = Math.min(minY, p[i + 1]); maxY = Math.max(maxY, p[i + 1]);
+      bounds.x0 = Math.min(bounds.x0, p[i]); bounds.x1 = Math.max(bounds.x1, p[i]);
+      bounds.z0 = Math.min(bounds.z0, p[i + 2]); bounds.z1 = Math.max(bounds.z1, p[i + 2]);
+    }
+    sumX[t + 1] = sumX[t] + x / n; sumZ[t + 1] = sumZ[t] + z / n;
+  }
+  const half = Math.max(0, Math.round(FOLLOW_SECONDS * clip.fps / 2));
+  const follow = new Float64Array(2 * frames);
+  for (let t = 0; t < frames; t++) {
+    const a = Math.max(0, t - half), b = Math.min(frames, t + half + 1);
+    follow[2 * t] = (sumX[b] - sumX[a]) / (b - a); follow[2 * t + 1] = (sumZ[b] - sumZ[a]) / (b - a);
+  }
+  const size = Math.max(clip.body_size, 1e-6);
+  // The whole floor: framed so that its wider side and a body's height both fit.
+  const span = Math.max(bounds.x1 - bounds.x0, bounds.z1 - bounds.z0);
+  f = {
+    follow, floor: minY, cy: (minY + maxY) / 2, size,
+    stage: {
+      cx: (bounds.x0 + bounds.x1) / 2, cz: (bounds.z0 + bounds.z1) / 2,
+      size: Math.max(size, 0.75 * span + 0.3 * size), floorHalf: Math.max(1.5 * size, span / 2 + size),
+    },
+  };
   framings.set(clip, f);
   return f;
 }
 
-function projector(f, pane) {
+// Where the camera looks on `frame` of the framed clip: following the dancer, or the
+// whole floor the clip covers.
+function camera(f, frame) {
+  const common = { cy: f.cy, floor: f.floor, body: f.size };
+  if ($("camera").value === "stage") return { ...common, cx: f.stage.cx, cz: f.stage.cz, size: f.stage.size, floorHalf: f.stage.floorHalf };
+  const t = Math.max(0, Math.min(f.follow.length / 2 - 1, frame));
+  return { ...common, cx: f.follow[2 * t], cz: f.follow[2 * t + 1], size: f.size, floorHalf: 1.5 * f.size };
+}
+
+function projector(view, pane) {
   const cy = Math.cos(state.yaw), sy = Math.sin(state.yaw), cp = Math.cos(state.pitch), sp = Math.sin(state.pitch);
-  const distance = 2.2 * f.size / state.zoom, focal = Math.min(pane.w, pane.h) * 1.6;
+  const distance = 2.2 * view.size / state.zoom, focal = Math.min(pane.w, pane.h) * 1.6;
   return (x, y, z) => {
-    x -= f.cx; y -= f.cy; z -= f.cz;
+    x -= view.cx; y -= view.cy; z -= view.cz;
     const x1 = cy * x + sy * z, z1 = -sy * x + cy * z;
     const y2 = cp * y - sp * z1, z2 = sp * y + cp * z1;
     const depth = distance - z2;
@@ -401,13 +441,18 @@ function projector(f, pane) {
   };
 }
 
-function drawFloor(g, f, project) {
+// The floor's grid, a quarter of a body's height apart (or twice, four times... that
+// on a wide floor), fixed on the floor (not on the camera), so that a dancer
+// travelling passes over its lines.
+function drawFloor(g, view, project) {
   g.strokeStyle = "#ddd"; g.lineWidth = 1;
-  const half = f.size * 1.5, step = f.size / 4;
-  for (let t = -half; t <= half + 1e-9; t += step) {
-    line(g, project(f.cx + t, f.floor, f.cz - half), project(f.cx + t, f.floor, f.cz + half));
-    line(g, project(f.cx - half, f.floor, f.cz + t), project(f.cx + half, f.floor, f.cz + t));
-  }
+  const half = view.floorHalf;
+  let step = view.body / 4;
+  while (2 * half / step > 24) step *= 2;
+  const x0 = Math.floor((view.cx - half) / step) * step, x1 = view.cx + half;
+  const z0 = Math.floor((view.cz - half) / step) * step, z1 = view.cz + half;
+  for (let x = x0; x <= x1 + 1e-9; x += step) line(g, project(x, view.floor, z0), project(x, view.floor, z1));
+  for (let z = z0; z <= z1 + 1e-9; z += step) line(g, project(x0, view.floor, z), project(x1, view.floor, z));
 }
 
 function line(g, a, b) { g.beginPath(); g.moveTo(a[0], a[1]); g.lineTo(b[0], b[1]); g.stroke(); }
@@ -429,6 +474,10 @@ function drawFigure(g, clip, frame, project, alpha, wide) {
     g.fillStyle = colour(j); g.beginPath(); g.arc(points[j][0], points[j][1], 2.5, 0, 2 * Math.PI); g.fill();
   }
   g.globalAlpha = 1;
+  return {
+    x0: Math.min(...points.map((q) => q[0])), x1: Math.max(...points.map((q) => q[0])),
+    y0: Math.min(...points.map((q) => q[1])), y1: Math.max(...points.map((q) => q[1])),
+  };
 }
 
 function drawStage() {
@@ -439,13 +488,19 @@ function drawStage() {
   const overlay = $("layout").value === "overlay";
   const panes = overlay ? 1 : clips.length;
   const w = canvas.width / panes;
+  // Which figures were drawn wholly inside their pane (read by the browser test).
+  state.drawn = [];
   clips.forEach((c, k) => {
     const pane = { x: overlay ? 0 : k * w, y: 18, w, h: canvas.height - 18 };
-    const f = framing(overlay ? clips[0].clip : c.clip);
-    const project = projector(f, pane);
-    if (!overlay || k === 0) drawFloor(g, f, project);
+    const framed = overlay ? clips[0].clip : c.clip;
+    const view = camera(framing(framed), frameOf(framed));
+    const project = projector(view, pane);
+    g.save(); g.beginPath(); g.rect(pane.x, pane.y, pane.w, pane.h); g.clip();
+    if (!overlay || k === 0) drawFloor(g, view, project);
     const frame = frameOf(c.clip);
-    drawFigure(g, c.clip, frame, project, overlay && k > 0 ? 0.85 : c.alpha, c.wide);
+    const box = drawFigure(g, c.clip, frame, project, overlay && k > 0 ? 0.85 : c.alpha, c.wide);
+    g.restore();
+    state.drawn.push({ label: c.label, frame, inside: box.x0 >= pane.x && box.x1 <= pane.x + pane.w && box.y0 >= pane.y && box.y1 <= pane.y + pane.h });
     g.fillStyle = "#333"; g.font = "13px sans-serif";
     const boundary = c.clip.boundaries.includes(frame) ? "  | boundary" : "";
     g.fillText(`${c.label}: frame ${frame}${boundary}`, overlay ? 8 : pane.x + 8, overlay ? 14 + 15 * k : 14);
@@ -522,7 +577,7 @@ function setupStage() {
   }, { passive: false });
   $("scrub").addEventListener("input", () => { state.time = Number($("scrub").value) / 1000 * duration(); drawStage(); });
   $("play").addEventListener("click", () => togglePlay());
-  for (const id of ["layout", "show-source", "show-raw", "show-smoothed", "show-tween"]) $(id).addEventListener("change", drawStage);
+  for (const id of ["layout", "camera", "show-source", "show-raw", "show-smoothed", "show-tween"]) $(id).addEventListener("change", drawStage);
 }
 
 // ---- timeline, map, attractor ----
@@ -731,14 +786,18 @@ async function start() {
   $("tween-to-now").addEventListener("click", () => { if (state.piece) $("tween-to-frame").value = frameOf(state.piece.clip); });
   requestAnimationFrame(tick);
   $("status").textContent = state.overview.pieces.length ? "ready: choose a piece" : "ready: upload a piece";
-  // A link can name a piece and settings: ?piece=0/NAME.bvh&unit=move&offset=-1&smooth=1
+  // A link can name a piece, settings and a moment:
+  // ?piece=0/NAME.bvh&unit=move&offset=-1&smooth=1&camera=stage&t=2.5 (seconds)
   const query = new URLSearchParams(location.search);
   if (query.get("unit")) $("unit").value = query.get("unit");
   if (query.get("offset")) { $("offset").value = query.get("offset"); showOffset(); icFromOffset(); }
+  if (["follow", "stage"].includes(query.get("camera"))) $("camera").value = query.get("camera");
   if (query.get("piece")) {
     $("piece-select").value = query.get("piece");
     await usePiece(await loadListed(query.get("piece")));
     if (query.get("smooth")) await smoothNow();
+    const moment = Number(query.get("t"));
+    if (Number.isFinite(moment) && moment > 0) { state.time = Math.min(moment, duration()); drawStage(); }
   }
 }
 
