@@ -299,4 +299,28 @@ fn main() {
     let refs: Vec<&dyn Inbetween> = methods.iter().map(|m| m.as_ref()).collect();
     let report = evaluate(&refs, &corpus, &test, &protocol).unwrap();
     println!("{}", report.markdown());
+    // The ratios to interp's again, to four places, and skating to the truth's.
+    println!("| method | n | L2Q/i | L2P/i | NPSS/i | skate/truth |");
+    for r in &report.results {
+        let interp = report
+            .results
+            .iter()
+            .find(|i| i.method == "interp" && i.length == r.length)
+            .unwrap();
+        let truth = report
+            .reference
+            .iter()
+            .find(|t| t.length == r.length)
+            .unwrap();
+        let ratio = |a: Option<f64>, b: Option<f64>| a.unwrap_or(f64::NAN) / b.unwrap_or(f64::NAN);
+        println!(
+            "| {} | {} | {:.4} | {:.4} | {:.4} | {:.4} |",
+            r.method,
+            r.length,
+            ratio(r.l2q, interp.l2q),
+            ratio(r.l2p, interp.l2p),
+            ratio(r.npss, interp.npss),
+            ratio(r.foot_skate, truth.foot_skate)
+        );
+    }
 }
