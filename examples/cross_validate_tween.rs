@@ -112,6 +112,7 @@ fn methods(corpus: &[Clip], specs: &[String]) -> Vec<Box<dyn Inbetween>> {
                 "blend" => g.transition_blend_s = v,
                 "cblend" => g.contact_blend_s = v,
                 "fade" => g.hold_fade_at_ends = v != 0.0,
+                "tob" => g.hold_moves_to_b = v != 0.0,
                 "outc" => g.output_contacts = v != 0.0,
                 "ikr" => g.ik_within_range = v != 0.0,
                 "end" => g.end_weight = v,

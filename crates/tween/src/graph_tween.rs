@@ -107,6 +107,12 @@ pub struct GraphTweenOptions {
     /// in from A so (default true): without it a contact ending on the frame before B
     /// was held in full there, and the leg snapped to B's in one step.
     pub hold_fade_at_ends: bool,
+    /// A foot planted from A to B (within 0.02 body heights of the same place) is held
+    /// from A's placement to B's, eased over the tween, rather than at A's until B
+    /// (default true): a foot that settles by a centimetre while the dancer stands
+    /// otherwise jumps that centimetre into B, and a straight knee bends 15 degrees
+    /// for it in one step.
+    pub hold_moves_to_b: bool,
     /// Also hold a foot wherever the tween's own frames have it low (near the corpus's
     /// floor level for that foot) and slow, not only where the path's corpus frames
     /// were planted (default true): the blend with the cubic moves the feet, so a
@@ -199,6 +205,7 @@ impl Default for GraphTweenOptions {
             ik_within_range: true,
             contact_blend_s: 0.15,
             hold_fade_at_ends: true,
+            hold_moves_to_b: true,
             output_contacts: true,
             short_transition_s: 0.5,
             confident_step_cost: 0.0,
@@ -1225,14 +1232,17 @@ impl GraphTweener {
                 // held at A's (B's) placement over the frames the motion keeps the foot
                 // within reach of it; one in between at the mean placement over the
                 // longest run of frames within reach of the mean.
-                let mut spans: Vec<(usize, usize, (DVec3, DQuat))> = Vec::new();
+                // A span is (first, last, anchor at first, anchor at last); a contact
+                // that A and B share is held from A's placement at A to B's at B.
+                type Anchor = (DVec3, DQuat);
+                let mut spans: Vec<(usize, usize, Anchor, Anchor)> = Vec::new();
                 if s == 0 {
                     let anchor = at(0);
                     let last = (s..=e)
                         .take_while(|&f| near(anchor.0, f))
                         .last()
                         .unwrap_or(s);
-                    spans.push((s, last, anchor));
+                    spans.push((s, last, anchor, anchor));
                 }
                 if e == m {
                     let anchor = at(m);
@@ -1242,8 +1252,13 @@ impl GraphTweener {
                         .last()
                         .unwrap_or(e);
                     match spans.first_mut() {
-                        Some(front) if first <= front.1 + 1 => front.1 = e,
-                        _ => spans.push((first, e, anchor)),
+                        Some(front) if first <= front.1 + 1 => {
+                            front.1 = e;
+                            if options.hold_moves_to_b {
+                                front.3 = anchor;
+                            }
+                        }
+                        _ => spans.push((first, e, anchor, anchor)),
                     }
                 }
                 if s > 0 && e < m {
@@ -1267,21 +1282,29 @@ impl GraphTweener {
                     if let Some((first, last)) = best {
                         let mean = (first..=last).map(|f| at(f).0).sum::<DVec3>()
                             / (last - first + 1) as f64;
-                        spans.push((first, last, (mean, at((first + last) / 2).1)));
+                        let anchor = (mean, at((first + last) / 2).1);
+                        spans.push((first, last, anchor, anchor));
                     }
                 }
-                for (first, last, anchor) in spans {
-                    let rotation = (!on_toe).then_some(anchor.1);
+                for (first, last, from, to) in spans {
                     for (frame, weight) in
                         contact_blend(first, last, m, ramp, options.hold_fade_at_ends)
                     {
+                        // Eased from the first anchor to the last over the span.
+                        let u = if last > first {
+                            ((frame.clamp(first, last) - first) as f64 / (last - first) as f64)
+                                .clamp(0.0, 1.0)
+                        } else {
+                            0.0
+                        };
+                        let ease = u * u * (3.0 - 2.0 * u);
                         let hold = &mut holds[frame];
                         if hold.is_none_or(|h| h.weight < weight) {
                             *hold = Some(FootHold {
                                 weight,
                                 joint: held,
-                                position: anchor.0,
-                                rotation,
+                                position: from.0.lerp(to.0, ease),
+                                rotation: (!on_toe).then(|| slerp(from.1, to.1, ease)),
                             });
                         }
                     }
@@ -2157,6 +2180,56 @@ mod tests {
             "{}",
             fastest(&within) / travel
         );
+    }
+
+    #[test]
+    fn a_foot_planted_from_a_to_b_moves_to_bs_placement_over_the_tween() {
+        let (tweener, pose) = synthetic_tweener();
+        let (skeleton, bh) = (&tweener.graph.skeleton, tweener.graph.body_height);
+        let ankle = tweener.legs[0].ankle;
+        // The dancer stands through the tween, the foot planted at A and at B, and
+        // settles by 0.01 body heights (inside the 0.02 at which A's and B's placements
+        // count as one).
+        let settle = 0.01 * bh;
+        let motion: Vec<Pose> = (0..21)
+            .map(|f| {
+                let mut p = pose.clone();
+                p.root_position.x += settle * f as f64 / 20.0;
+                p
+            })
+            .collect();
+        let contacts: Vec<Vec<bool>> = (0..21).map(|_| vec![true, false]).collect();
+        let held = |moves_to_b: bool| {
+            let mut held = motion.clone();
+            let options = GraphTweenOptions {
+                hold_moves_to_b: moves_to_b,
+                ..tweener.options.clone()
+            };
+            let world: Vec<_> = held
+                .iter()
+                .map(|p| forward_kinematics(skeleton, p))
+                .collect();
+            tweener.hold_feet(&mut held, &world, &contacts, 1.0, &Vec::new(), &options);
+            let x: Vec<f64> = held
+                .iter()
+                .map(|p| forward_kinematics(skeleton, p)[ankle].position.x)
+                .collect();
+            x
+        };
+        // Held at A's placement until B, the foot steps the whole settling into B.
+        let at_a = held(false);
+        assert!(
+            (at_a[20] - at_a[19] - settle).abs() < 0.05 * settle,
+            "{at_a:?}"
+        );
+        // Moved to B's: from A's to B's, eased, no step above a tenth of the settling.
+        let to_b = held(true);
+        let steps: Vec<f64> = to_b.windows(2).map(|w| w[1] - w[0]).collect();
+        assert!(
+            steps.iter().all(|&d| d > -1e-9 && d < 0.1 * settle),
+            "{steps:?}"
+        );
+        assert!((to_b[20] - to_b[0] - settle).abs() < 1e-6);
     }
 
     #[test]
