@@ -326,6 +326,19 @@ async fn drive(url: &str, port: u16, chromium: &Path, profile: &Path) {
         let client = client.clone();
         async move { client.find(locator).await.unwrap().click().await.unwrap() }
     };
+    // Chooses `file` in the page's upload picker.
+    let upload = |file: PathBuf| {
+        let client = client.clone();
+        async move {
+            client
+                .find(Locator::Id("upload"))
+                .await
+                .unwrap()
+                .send_keys(file.to_str().unwrap())
+                .await
+                .unwrap()
+        }
+    };
     // Waits until no call is in flight and `condition` (a JS expression) holds.
     let wait_until = |condition: &str, what: &'static str| {
         let client = client.clone();
@@ -461,13 +474,7 @@ async fn drive(url: &str, port: u16, chromium: &Path, profile: &Path) {
     // offers the upload's moves; one added plays on the main joints, as splice does it.
     let folder = tempfile::tempdir().unwrap();
     let other = on_another_skeleton("05_tendus_seconde.bvh", folder.path());
-    client
-        .find(Locator::Id("upload"))
-        .await
-        .unwrap()
-        .send_keys(other.to_str().unwrap())
-        .await
-        .unwrap();
+    upload(other).await;
     wait_until(
         "document.getElementById('palette-piece').value.startsWith('upload:')",
         "the upload in the palette",
@@ -566,13 +573,7 @@ async fn drive(url: &str, port: u16, chromium: &Path, profile: &Path) {
     click(Locator::Id("play")).await;
     let uploaded_before = eval("return document.getElementById('palette-piece').value;").await;
     let crossing = travelling("41_enchainement_croise.bvh", folder.path());
-    client
-        .find(Locator::Id("upload"))
-        .await
-        .unwrap()
-        .send_keys(crossing.to_str().unwrap())
-        .await
-        .unwrap();
+    upload(crossing).await;
     wait_until(
         &format!(
             "document.getElementById('palette-piece').value.startsWith('upload:') && document.getElementById('palette-piece').value !== {uploaded_before}"

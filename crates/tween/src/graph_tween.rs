@@ -2123,6 +2123,34 @@ mod tests {
         assert_eq!(motion, slide(slow));
     }
 
+    /// 21 frames of `pose` with the root carried `x(frame)` along x.
+    fn carried(pose: &Pose, x: impl Fn(usize) -> f64) -> Vec<Pose> {
+        (0..21)
+            .map(|f| {
+                let mut p = pose.clone();
+                p.root_position.x += x(f);
+                p
+            })
+            .collect()
+    }
+
+    /// `motion` with the feet held over `contacts` (the ramp's weight 1, no ranges).
+    fn held_feet(
+        tweener: &GraphTweener,
+        motion: &[Pose],
+        contacts: &[Vec<bool>],
+        options: &GraphTweenOptions,
+    ) -> Vec<Pose> {
+        let skeleton = &tweener.graph.skeleton;
+        let mut held = motion.to_vec();
+        let world: Vec<_> = held
+            .iter()
+            .map(|p| forward_kinematics(skeleton, p))
+            .collect();
+        tweener.hold_feet(&mut held, &world, contacts, 1.0, &Vec::new(), options);
+        held
+    }
+
     #[test]
     fn a_contact_is_held_only_where_the_motion_keeps_the_foot_within_reach() {
         let (tweener, pose) = synthetic_tweener();
@@ -2132,30 +2160,18 @@ mod tests {
         // contact over frames 3..=20 (to B) is anchored at B's ankle, 0.21 body heights
         // ahead of frame 3's.
         let travel = 0.03 * bh;
-        let motion: Vec<Pose> = (0..21)
-            .map(|f| {
-                let mut p = pose.clone();
-                p.root_position.x += travel * f.min(10) as f64;
-                p
-            })
-            .collect();
+        let motion = carried(&pose, |f| travel * f.min(10) as f64);
         let contacts: Vec<Vec<bool>> = (0..21).map(|f| vec![f >= 3, false]).collect();
         let ankle_x =
             |motion: &[Pose], f: usize| forward_kinematics(skeleton, &motion[f])[ankle].position.x;
         let held = |reach: f64| {
-            let mut held = motion.clone();
             // (Without the fade from A, which would slow the hurry this measures.)
             let options = GraphTweenOptions {
                 hold_reach: reach,
                 hold_fade_at_ends: false,
                 ..tweener.options.clone()
             };
-            let world: Vec<_> = held
-                .iter()
-                .map(|p| forward_kinematics(skeleton, p))
-                .collect();
-            tweener.hold_feet(&mut held, &world, &contacts, 1.0, &Vec::new(), &options);
-            held
+            held_feet(&tweener, &motion, &contacts, &options)
         };
         let fastest = |motion: &[Pose]| {
             (1..=20)
@@ -2191,30 +2207,17 @@ mod tests {
         // settles by 0.01 body heights (inside the 0.02 at which A's and B's placements
         // count as one).
         let settle = 0.01 * bh;
-        let motion: Vec<Pose> = (0..21)
-            .map(|f| {
-                let mut p = pose.clone();
-                p.root_position.x += settle * f as f64 / 20.0;
-                p
-            })
-            .collect();
+        let motion = carried(&pose, |f| settle * f as f64 / 20.0);
         let contacts: Vec<Vec<bool>> = (0..21).map(|_| vec![true, false]).collect();
-        let held = |moves_to_b: bool| {
-            let mut held = motion.clone();
+        let held = |moves_to_b: bool| -> Vec<f64> {
             let options = GraphTweenOptions {
                 hold_moves_to_b: moves_to_b,
                 ..tweener.options.clone()
             };
-            let world: Vec<_> = held
-                .iter()
-                .map(|p| forward_kinematics(skeleton, p))
-                .collect();
-            tweener.hold_feet(&mut held, &world, &contacts, 1.0, &Vec::new(), &options);
-            let x: Vec<f64> = held
+            held_feet(&tweener, &motion, &contacts, &options)
                 .iter()
                 .map(|p| forward_kinematics(skeleton, p)[ankle].position.x)
-                .collect();
-            x
+                .collect()
         };
         // Held at A's placement until B, the foot steps the whole settling into B.
         let at_a = held(false);
