@@ -1292,8 +1292,7 @@ impl GraphTweener {
                     {
                         // Eased from the first anchor to the last over the span.
                         let u = if last > first {
-                            ((frame.clamp(first, last) - first) as f64 / (last - first) as f64)
-                                .clamp(0.0, 1.0)
+                            (frame.clamp(first, last) - first) as f64 / (last - first) as f64
                         } else {
                             0.0
                         };
