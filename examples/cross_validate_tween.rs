@@ -20,7 +20,8 @@
 //! `pnone`; `recede` 0/1 the range clamp receding from an unusual A and B; `pivot` 0/1
 //! a contact on the toe holding the toe and letting the foot turn; `reach` the hold's
 //! reach in body heights, 0 for none; `swing` 0/1 a travelling foot lifted to the
-//! corpus's clearance; `turn` 0/1 the root turning the way the path turns it),
+//! corpus's clearance; `turn` 0/1 the root turning the way the path turns it; `bij`
+//! 0/1 a hold blended in the leg's joints),
 //! the graph's `gk` neighbours, `gpen` / `ghold` / `gskip` penalties, `gvel` velocity
 //! seconds and `gex` excluded frames (one graph learned per distinct set),
 //! `:rootlerp` (the root on the straight line from
@@ -130,6 +131,7 @@ fn methods(corpus: &[Clip], specs: &[String]) -> Vec<Box<dyn Inbetween>> {
                 "recede" => g.receding_range = v != 0.0,
                 "pivot" => g.toe_pivot = v != 0.0,
                 "swing" => g.swing_clearance = v != 0.0,
+                "bij" => g.blend_hold_in_joints = v != 0.0,
                 "turn" => g.turn_as_path = v != 0.0,
                 "reach" => g.hold_reach = if v > 0.0 { v } else { f64::INFINITY },
                 "gain" => t.velocity_gain = v,

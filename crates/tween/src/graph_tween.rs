@@ -177,6 +177,12 @@ pub struct GraphTweenOptions {
     /// false is the `motion-graph-no-swing` ablation): blending a path with a curve
     /// slides a foot along the floor where a dancer steps.
     pub swing_clearance: bool,
+    /// A hold blends in and out in the leg's joints: the IK holds the foot in full and
+    /// each of the hip, knee and ankle turns the hold's weight of the way from the
+    /// motion's rotation to the IK's (default true). Moving the IK's target part of the
+    /// way instead keeps a knee straight through most of the blend where the anchor is
+    /// beyond the leg's reach, and bends it in one step at the end.
+    pub blend_hold_in_joints: bool,
     /// The root makes the whole turns about the vertical on its way from A to B that
     /// both the best path's turn and the context's spin are nearer than the shortest
     /// rotation (default true; false is the `motion-graph-shortest-turn` ablation): a
@@ -219,6 +225,7 @@ impl Default for GraphTweenOptions {
             toe_pivot: true,
             hold_reach: 0.3,
             swing_clearance: true,
+            blend_hold_in_joints: true,
             turn_as_path: true,
             source: PathSource::Graph,
         }
@@ -1317,18 +1324,28 @@ impl GraphTweener {
                     rotation,
                 }) = hold
                 {
-                    let w = w * weight;
+                    // Blended in the leg's joints: the IK takes the foot `weight` (the
+                    // short-transition ramp) of the way to the anchor, and the leg
+                    // turns the contact's blend weight of the way to that.
+                    let in_joints = options.blend_hold_in_joints;
+                    let (reach, w) = if in_joints {
+                        (weight, w)
+                    } else {
+                        (w * weight, w * weight)
+                    };
                     let current_rotation = world[frame][leg.ankle].rotation;
                     let foot = match rotation {
-                        Some(r) => blend_toward(current_rotation, r, w),
+                        Some(r) => blend_toward(current_rotation, r, reach),
                         None => current_rotation,
                     };
                     // The ankle's target puts the held joint (the ankle, or the toe of
-                    // the foot as turned to `foot`) its weight of the way to the anchor.
+                    // the foot as turned to `foot`) `reach` of the way to the anchor.
                     let held_now = world[frame][held].position;
                     let held_from_ankle = held_now - world[frame][leg.ankle].position;
-                    let target = held_now.lerp(position, w)
+                    let target = held_now.lerp(position, reach)
                         - (foot * current_rotation.inverse()) * held_from_ankle;
+                    let joints = [leg.hip, leg.knee, leg.ankle];
+                    let before = joints.map(|j| motion[frame].rotations[j]);
                     if options.ik_within_range {
                         let limit = |j: usize, q: DQuat| clamp_joint(j, q, bounds[frame][j]);
                         solve_leg_within(
@@ -1341,6 +1358,12 @@ impl GraphTweener {
                         );
                     } else {
                         solve_leg(skeleton, &mut motion[frame], *leg, target, Some(foot));
+                    }
+                    if in_joints {
+                        for (j, before) in joints.into_iter().zip(before) {
+                            let held = motion[frame].rotations[j];
+                            motion[frame].rotations[j] = slerp(before, align_to(held, before), w);
+                        }
                     }
                 }
             }
@@ -2195,6 +2218,51 @@ mod tests {
             "{}",
             fastest(&within) / travel
         );
+    }
+
+    #[test]
+    fn a_hold_beyond_the_legs_reach_lets_the_knee_bend_back_over_the_blend() {
+        let (tweener, pose) = synthetic_tweener();
+        let bh = tweener.graph.body_height;
+        let knee = tweener.legs[0].knee;
+        // The knee bent, the body carried 0.05 body heights a frame, the foot held at
+        // A's placement to frame 8 (held anywhere): the leg is straightened towards an
+        // anchor it cannot reach, then blended back to the motion's bent knee.
+        let mut bent = pose.clone();
+        bent.rotations[knee] = DQuat::from_rotation_x(0.8) * bent.rotations[knee];
+        let motion = carried(&bent, |f| 0.05 * bh * f as f64);
+        let contacts: Vec<Vec<bool>> = (0..21).map(|f| vec![f <= 8, false]).collect();
+        let knee_steps = |in_joints: bool| -> (f64, f64) {
+            let options = GraphTweenOptions {
+                hold_reach: f64::INFINITY,
+                blend_hold_in_joints: in_joints,
+                ..tweener.options.clone()
+            };
+            let held = held_feet(&tweener, &motion, &contacts, &options);
+            let angle =
+                |f: usize| angle_between(held[f].rotations[knee], motion[f].rotations[knee]);
+            let largest = (9..=16)
+                .map(|f| angle_between(held[f].rotations[knee], held[f - 1].rotations[knee]))
+                .fold(0.0, f64::max);
+            (angle(8), largest)
+        };
+        // Moving the IK's target keeps the knee straight through most of the blend and
+        // bends it back in one step; the blend in the joints spreads the bend.
+        let (straightened, in_one_step) = knee_steps(false);
+        assert!(
+            straightened > 0.5,
+            "the hold straightens the knee: {straightened}"
+        );
+        assert!(
+            in_one_step > 0.45 * straightened,
+            "{in_one_step} of {straightened}"
+        );
+        let (straightened, largest) = knee_steps(true);
+        assert!(
+            straightened > 0.5,
+            "the hold straightens the knee: {straightened}"
+        );
+        assert!(largest < 0.3 * straightened, "{largest} of {straightened}");
     }
 
     #[test]
