@@ -302,6 +302,9 @@ fn main() {
     let refs: Vec<&dyn Inbetween> = methods.iter().map(|m| m.as_ref()).collect();
     let report = evaluate(&refs, &corpus, &test, &protocol).unwrap();
     println!("{}", report.markdown());
+    if let Ok(path) = std::env::var("WINDOWS_JSON") {
+        std::fs::write(path, serde_json::to_string(&report).unwrap()).unwrap();
+    }
     // The ratios to interp's again, to four places, and skating to the truth's.
     println!("| method | n | L2Q/i | L2P/i | NPSS/i | skate/truth |");
     for r in &report.results {

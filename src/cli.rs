@@ -300,11 +300,18 @@ pub struct RootArgs {
 }
 
 /// The tweening method (shared by tween, smooth, and vary and splice with --smooth).
-#[derive(Debug, Args)]
+#[derive(Debug, Clone, Copy, Args)]
 pub struct TweenMethodArgs {
     /// The tweening method.
     #[arg(long, value_enum, default_value_t = TweenMethodName::default())]
     pub method: TweenMethodName,
+    /// How much of the corpus's path a motion-graph tween plays against the
+    /// velocity-aware curve from A to B: 0 the curve alone, 1 the path alone (default
+    /// 0.25, the most accurate on held-out takes; docs/algorithms.md). More plays more of
+    /// the corpus's own movement, such as a run's strides and arm swings, further from
+    /// the average.
+    #[arg(long, value_name = "W", value_parser = unit_weight)]
+    pub path_weight: Option<f64>,
 }
 
 /// How to read AMC files (shared by every command that loads clips).
@@ -821,6 +828,13 @@ pub enum LayoutArg {
 }
 
 /// A frame rate: a finite number above 0 and at most 10^6 frames per second.
+fn unit_weight(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(weight) if (0.0..=1.0).contains(&weight) => Ok(weight),
+        _ => Err("expected a weight from 0 to 1".into()),
+    }
+}
+
 fn positive_rate(text: &str) -> Result<f64, String> {
     match text.parse::<f64>() {
         Ok(rate) if rate.is_finite() && rate > 0.0 && rate <= 1e6 => Ok(rate),

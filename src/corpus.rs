@@ -1,7 +1,8 @@
 //! `choreo corpus build|learn|stats`, and loading a `--corpus` argument.
 
 use crate::cli::{
-    CorpusArgs, CorpusBuildArgs, CorpusCommand, CorpusLearnArgs, CorpusStatsArgs, TweenMethodName,
+    CorpusArgs, CorpusBuildArgs, CorpusCommand, CorpusLearnArgs, CorpusStatsArgs, TweenMethodArgs,
+    TweenMethodName,
 };
 use crate::output::{refuse_overwriting_inputs, write_atomically};
 use anyhow::{bail, Context, Result};
@@ -49,19 +50,29 @@ fn learn_showing_progress(clips: &[Clip], options: &LearnOptions, show: bool) ->
 pub fn tweening_from(
     paths: &[PathBuf],
     options: &LoadOptions,
-    method: TweenMethodName,
+    method: TweenMethodArgs,
     fps: f64,
 ) -> Result<Tweening> {
+    if method.path_weight.is_some() && method.method != TweenMethodName::MotionGraph {
+        bail!(
+            "--path-weight is a setting of --method motion-graph, not of {}",
+            method.method.name()
+        );
+    }
     let bar = crate::progress::bar("learning", true);
     let tweening = choreo_tween::corpus::tweening_from(
         paths,
         options,
-        method.name(),
+        method.method.name(),
         fps,
         &mut |p: LearnProgress| crate::progress::advance(&bar, p.done, p.total),
     );
     bar.finish_and_clear();
-    Ok(tweening?)
+    let mut tweening = tweening?;
+    if let (Some(weight), Tweening::Graph(tweener)) = (method.path_weight, &mut tweening) {
+        tweener.options.path_weight = weight;
+    }
+    Ok(tweening)
 }
 
 fn run_learn(args: &CorpusLearnArgs) -> Result<()> {

@@ -2,7 +2,7 @@
 
 use crate::cli::SmoothArgs;
 use crate::output::{refuse_overwriting_inputs, write_atomically};
-use anyhow::{Context, Result};
+use anyhow::{bail, Context, Result};
 use choreo_chaos::map::VariationMap;
 use choreo_motion::bvh::write_bvh;
 use choreo_motion::load::{load_clip, LoadOptions};
@@ -42,7 +42,7 @@ pub fn run(args: &SmoothArgs) -> Result<()> {
         &options,
         boundaries.as_deref(),
         args.window,
-        args.tweening.method,
+        args.tweening,
     )
     .with_context(|| format!("{}: cannot smooth", args.input.display()))?;
     write_atomically(&args.output, write_bvh(&smoothed.clip).as_bytes())?;
@@ -83,9 +83,12 @@ pub fn smooth_if_asked(
     corpus: &[PathBuf],
     options: &LoadOptions,
     boundaries: &[usize],
-    method: crate::cli::TweenMethodName,
+    method: crate::cli::TweenMethodArgs,
 ) -> Result<Clip> {
     if !smooth {
+        if method.path_weight.is_some() {
+            bail!("--path-weight weights the tweens of --smooth; without --smooth there are none");
+        }
         return Ok(clip);
     }
     Ok(smooth_with_corpus(&clip, corpus, options, Some(boundaries), None, method)?.clip)
@@ -100,7 +103,7 @@ pub fn smooth_with_corpus(
     options: &LoadOptions,
     boundaries: Option<&[usize]>,
     window: Option<usize>,
-    method: crate::cli::TweenMethodName,
+    method: crate::cli::TweenMethodArgs,
 ) -> Result<Smoothed> {
     let reduced = reduce_to_main_joints(clip)
         .with_context(|| format!("{}: cannot reduce to the main joints", clip.name))?;

@@ -70,7 +70,7 @@ pub fn run(args: &SpliceArgs) -> Result<()> {
         &args.corpus,
         &options,
         &spliced.boundary_frames,
-        args.tweening.method,
+        args.tweening,
     )?;
     write_atomically(&args.output, write_bvh(&output_clip).as_bytes())?;
     if let Some(path) = &args.map {

@@ -150,7 +150,7 @@ pub fn run(args: &VaryArgs) -> Result<()> {
             &args.corpus,
             &options,
             &assembled.boundary_frames,
-            args.tweening.method,
+            args.tweening,
         )?;
 
         if let Some(path) = bvh_path {

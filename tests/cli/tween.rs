@@ -272,6 +272,117 @@ fn bad_inputs_give_one_line_errors() {
 }
 
 #[test]
+fn path_weight_moves_a_tween_from_the_curve_towards_the_corpus_path() {
+    let dir = choreo_motion::require_mocap!();
+    let work = tempfile::tempdir().unwrap();
+    let model = work.path().join("graph.json");
+    let m = model.to_str().unwrap();
+    let corpus: Vec<String> = (2..=10)
+        .map(|t| {
+            dir.join(format!("cmu-ballet/05_{t:02}.amc"))
+                .display()
+                .to_string()
+        })
+        .collect();
+    let mut learn = vec!["corpus", "learn", "-o", m];
+    learn.extend(corpus.iter().map(String::as_str));
+    ok(&choreo(&learn));
+    let take = dir.join("cmu-ballet/05_11.amc");
+    let from = format!("{}@300", take.display());
+    let to = format!("{}@420", take.display());
+    let tween = |weight: Option<&str>| -> choreo_motion::Clip {
+        let out = work
+            .path()
+            .join(format!("w{}.bvh", weight.unwrap_or("default")));
+        let mut args = vec![
+            "tween", "--corpus", m, "--from", &from, "--to", &to, "--frames", "30", "-o",
+        ];
+        let o = out.to_str().unwrap().to_string();
+        args.push(&o);
+        if let Some(w) = weight {
+            args.extend(["--path-weight", w]);
+        }
+        ok(&choreo(&args));
+        read_bvh(&out).unwrap()
+    };
+    // The mean distance of the joints from the curve's (weight 0), in body heights.
+    let curve = tween(Some("0"));
+    let height = curve.body_size();
+    let from_curve = |clip: &choreo_motion::Clip| -> f64 {
+        let mut total = 0.0;
+        let mut count = 0;
+        for (p, q) in clip.poses.iter().zip(&curve.poses) {
+            let a = choreo_motion::global_positions(&clip.skeleton, p);
+            let b = choreo_motion::global_positions(&curve.skeleton, q);
+            total += a
+                .iter()
+                .zip(&b)
+                .map(|(x, y)| (*x - *y).length())
+                .sum::<f64>();
+            count += a.len();
+        }
+        total / count as f64 / height
+    };
+    let default = tween(None);
+    assert_eq!(
+        write_bytes(&default),
+        write_bytes(&tween(Some("0.25"))),
+        "the default is 0.25"
+    );
+    let (quarter, half, whole) = (
+        from_curve(&default),
+        from_curve(&tween(Some("0.5"))),
+        from_curve(&tween(Some("1"))),
+    );
+    assert!(
+        0.0 < quarter && quarter < half && half < whole,
+        "{quarter} {half} {whole}"
+    );
+
+    // A weight outside 0..=1, a method without the path, and vary without --smooth.
+    let o = work.path().join("o.bvh");
+    let o = o.to_str().unwrap();
+    for (weight, method, wanted) in [
+        ("1.5", "motion-graph", "expected a weight from 0 to 1"),
+        (
+            "0.5",
+            "hermite",
+            "--path-weight is a setting of --method motion-graph",
+        ),
+    ] {
+        let error = one_line_error(&choreo(&[
+            "tween",
+            "--corpus",
+            m,
+            "--from",
+            &from,
+            "--to",
+            &to,
+            "--method",
+            method,
+            "--path-weight",
+            weight,
+            "-o",
+            o,
+        ]));
+        assert!(error.contains(wanted), "{error}");
+    }
+    let error = one_line_error(&choreo(&[
+        "vary",
+        take.to_str().unwrap(),
+        "--path-weight",
+        "0.5",
+        "-o",
+        o,
+    ]));
+    assert!(error.contains("without --smooth"), "{error}");
+}
+
+fn write_bytes(clip: &choreo_motion::Clip) -> String {
+    choreo_motion::bvh::write_bvh(clip)
+}
+
+#[test]
 fn vary_smooth_brings_every_boundary_within_the_corpus_p99() {
     let dir = choreo_motion::require_mocap!();
     let work = tempfile::tempdir().unwrap();
