@@ -521,6 +521,28 @@ async fn drive(url: &str, port: u16, chromium: &Path, profile: &Path) {
         .unwrap();
     assert!(after_text.ends_with('°'), "after: {after_text}");
 
+    // More of the corpus's path: typed beside the method, the smoothing changes and the
+    // command it echoes says so.
+    let default_smoothing = eval("return window.choreoStudio.smoothed.clip;").await;
+    client
+        .find(Locator::Id("path-weight"))
+        .await
+        .unwrap()
+        .send_keys("1")
+        .await
+        .unwrap();
+    click(Locator::Id("smooth")).await;
+    wait_until(
+        "window.choreoStudio.smoothed.command.includes('--path-weight 1 ')",
+        "smoothing with the path weighted 1",
+    )
+    .await;
+    let weighted_smoothing = eval("return window.choreoStudio.smoothed.clip;").await;
+    assert_ne!(
+        default_smoothing, weighted_smoothing,
+        "the path weight changes the smoothing"
+    );
+
     // Export the smoothed BVH; `choreo info` reads it.
     let href = client
         .find(Locator::Id("export-smoothed"))

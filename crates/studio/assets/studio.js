@@ -208,8 +208,28 @@ function afterResult() {
 async function smoothNow() {
   if (!state.result) throw new Error("make a variation or a sequence first");
   const window = $("window").value ? Number($("window").value) : null;
-  state.smoothed = await api("POST", "/api/smooth", { result: state.result.result, method: $("method").value, window });
+  state.smoothed = await api("POST", "/api/smooth", {
+    result: state.result.result, method: $("method").value, window, path_weight: pathWeight("path-weight"),
+  });
   renderMeasures(); renderReports(); renderExports(); drawStage();
+}
+
+// The path weight typed beside a method menu (null when empty: the method's own, shown
+// as the placeholder). Only motion-graph has one; the field is off for the others.
+function pathWeight(fieldId) {
+  const field = $(fieldId);
+  if (field.disabled || field.value === "") return null;
+  const weight = Number(field.value);
+  if (!(weight >= 0 && weight <= 1)) throw new Error("path weight: expected a number from 0 to 1");
+  return weight;
+}
+
+function pathWeightFollowsMethod(methodId, fieldId) {
+  const field = $(fieldId);
+  field.placeholder = String(state.overview.path_weight_default);
+  const follow = () => { field.disabled = $(methodId).value !== "motion-graph"; };
+  $(methodId).addEventListener("change", follow);
+  follow();
 }
 
 async function tweenNow() {
@@ -219,6 +239,7 @@ async function tweenNow() {
     to: { piece: $("tween-to-piece").value, frame: Number($("tween-to-frame").value) },
     frames,
     method: $("tween-method").value,
+    path_weight: pathWeight("tween-path-weight"),
   });
   $("explain").textContent = state.tween.explain;
   renderExports(); drawStage();
@@ -762,6 +783,7 @@ async function start() {
   $("mapping").innerHTML = state.overview.mappings.map((m) => `<option>${m}</option>`).join("");
   const methods = state.overview.tween_methods.map((m) => `<option>${m}</option>`).join("");
   $("method").innerHTML = methods; $("tween-method").innerHTML = methods;
+  pathWeightFollowsMethod("method", "path-weight"); pathWeightFollowsMethod("tween-method", "tween-path-weight");
   $("root").innerHTML = state.overview.root_paths.map((r) => `<option>${r}</option>`).join("");
   fillPieceSelects();
   systemDefaults(); showOffset();

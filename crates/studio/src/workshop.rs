@@ -24,6 +24,7 @@ use choreo_render::{render, Format};
 use choreo_tween::corpus::{learns_at_rate, tweening_from, Tweening};
 use choreo_tween::method::{DEFAULT_METHOD, USER_METHODS};
 use choreo_tween::smooth::{smooth_with, BoundaryReport};
+use choreo_tween::GraphTweenOptions;
 use choreo_tween::TweenRequest;
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
@@ -107,6 +108,8 @@ pub struct Overview {
     pub mappings: Vec<&'static str>,
     /// The tween methods, the default first.
     pub tween_methods: Vec<&'static str>,
+    /// The motion-graph path weight a request without one gets.
+    pub path_weight_default: f64,
     /// The root across boundaries: `continue` (the default) or `recorded`.
     pub root_paths: Vec<&'static str>,
     pub limits: Limits,
@@ -271,6 +274,10 @@ pub struct SmoothRequest {
     pub method: Option<String>,
     /// Frames replaced on each side of a boundary (default: grown until within p99).
     pub window: Option<usize>,
+    /// How much of the corpus's path a motion-graph tween plays, 0 to 1 (default the
+    /// method's, 0.25; `--path-weight`).
+    #[serde(default)]
+    pub path_weight: Option<f64>,
 }
 
 #[derive(Debug, Serialize)]
@@ -297,6 +304,10 @@ pub struct TweenRequestBody {
     /// The tween method (default `DEFAULT_METHOD`).
     #[serde(default)]
     pub method: Option<String>,
+    /// How much of the corpus's path a motion-graph tween plays, 0 to 1 (default the
+    /// method's; `--path-weight`).
+    #[serde(default)]
+    pub path_weight: Option<f64>,
 }
 
 #[derive(Debug, Serialize)]
@@ -401,6 +412,7 @@ impl Studio {
             tween_methods: std::iter::once(DEFAULT_METHOD)
                 .chain(USER_METHODS.into_iter().filter(|&m| m != DEFAULT_METHOD))
                 .collect(),
+            path_weight_default: GraphTweenOptions::default().path_weight,
             root_paths: RootPath::ALL.iter().map(|r| r.name()).collect(),
             limits: Limits {
                 upload_bytes: MAX_UPLOAD_BYTES,
@@ -726,7 +738,7 @@ impl Studio {
         considered.sort_unstable();
         considered.dedup();
         let (smoothed, reports) = smooth_with(
-            &tweening.smoothing_method(),
+            &tweening.smoothing_method_weighted(request.path_weight)?,
             tweening.change_p99(),
             &reduced,
             &considered,
@@ -747,9 +759,10 @@ impl Studio {
         };
         let mut outcome = outcome.lock().expect("result");
         let command = format!(
-            "{}\nchoreo smooth {raw_file} --corpus {}{map_flag} --method {method}{} -o {stem}_smoothed.bvh",
+            "{}\nchoreo smooth {raw_file} --corpus {}{map_flag} --method {method}{}{} -o {stem}_smoothed.bvh",
             outcome.command,
             corpus.join(" "),
+            path_weight_flag(request.path_weight),
             request
                 .window
                 .map_or(String::new(), |k| format!(" --window {k}")),
@@ -796,19 +809,17 @@ impl Studio {
         let a = request.from.frame;
         let tweening = self.tweening(request.method.as_deref(), from.fps())?;
         let method = request.method.as_deref().unwrap_or(DEFAULT_METHOD);
-        let (poses, explain) = tweening.tween_explained(&TweenRequest::from_frame(
-            &from,
-            a,
-            &to.poses[request.to.frame],
-            request.frames,
-        ))?;
+        let (poses, explain) = tweening.tween_explained_weighted(
+            &TweenRequest::from_frame(&from, a, &to.poses[request.to.frame], request.frames),
+            request.path_weight,
+        )?;
         let corpus: Vec<String> = self
             .corpus_args
             .iter()
             .map(|p| quote(&p.display().to_string()))
             .collect();
         let command = format!(
-            "choreo tween --corpus {} --from {}@{} --to {}@{}{} --method {method} --explain -o tween.bvh",
+            "choreo tween --corpus {} --from {}@{} --to {}@{}{} --method {method}{} --explain -o tween.bvh",
             corpus.join(" "),
             quote(&from_piece.command_path),
             request.from.frame,
@@ -817,6 +828,7 @@ impl Studio {
             request
                 .frames
                 .map_or(String::new(), |n| format!(" --frames {n}")),
+            path_weight_flag(request.path_weight),
         );
         let clip = Clip {
             name: "tween".into(),
@@ -951,6 +963,11 @@ fn open_method(config: &StudioConfig, method: &str, fps: f64) -> Result<Tweening
 }
 
 /// What the page says of the default method's corpus.
+/// ` --path-weight W` where a request sets it, for the command it echoes.
+fn path_weight_flag(path_weight: Option<f64>) -> String {
+    path_weight.map_or(String::new(), |w| format!(" --path-weight {w}"))
+}
+
 fn summary_of(tweening: &Tweening) -> ModelSummary {
     let size = tweening.corpus_size();
     ModelSummary {

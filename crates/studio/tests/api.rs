@@ -505,6 +505,57 @@ fn a_tween_has_the_asked_length_and_says_what_explain_says() {
 }
 
 #[test]
+fn a_path_weight_moves_the_motion_graph_tween_and_goes_into_the_command() {
+    let piece = load("05_tendus_seconde.bvh");
+    let id = piece["id"].as_str().unwrap();
+    let tween = |extra: Value| -> Reply {
+        let mut body = json!({"from": {"piece": id, "frame": 20}, "to": {"piece": id, "frame": 120}, "frames": 15});
+        body.as_object_mut()
+            .unwrap()
+            .extend(extra.as_object().unwrap().clone());
+        post("/api/tween", body)
+    };
+    let default = ok(tween(json!({})));
+    let quarter = ok(tween(json!({"path_weight": 0.25})));
+    let curve = ok(tween(json!({"path_weight": 0.0})));
+    let path = ok(tween(json!({"path_weight": 1.0})));
+    assert_eq!(
+        default["clip"], quarter["clip"],
+        "the default weight is 0.25"
+    );
+    assert_ne!(curve["clip"], path["clip"]);
+    assert_ne!(default["clip"], path["clip"]);
+    assert!(path["command"]
+        .as_str()
+        .unwrap()
+        .contains(" --path-weight 1 "));
+    assert!(!default["command"]
+        .as_str()
+        .unwrap()
+        .contains("--path-weight"));
+    let outside = tween(json!({"path_weight": 1.5}));
+    assert!(error_of(&outside).contains("expected a weight from 0 to 1"));
+    let hermite = tween(json!({"path_weight": 0.5, "method": "hermite"}));
+    assert!(error_of(&hermite).contains("not of hermite"));
+
+    // Smoothing takes it too.
+    let varied = vary(piece["id"].as_str().unwrap(), [9.0, 10.0, 10.0], "move");
+    let result = varied["result"].as_str().unwrap();
+    let smooth = |weight: f64| {
+        ok(post(
+            "/api/smooth",
+            json!({"result": result, "path_weight": weight}),
+        ))
+    };
+    let (curve, path) = (smooth(0.0), smooth(1.0));
+    assert_ne!(curve["clip"], path["clip"]);
+    assert!(path["command"]
+        .as_str()
+        .unwrap()
+        .contains("--method motion-graph --path-weight 1 "));
+}
+
+#[test]
 fn paths_outside_the_corpus_roots_are_refused() {
     for path in [
         "../pieces.toml",

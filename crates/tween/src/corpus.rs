@@ -148,22 +148,68 @@ impl Tweening {
         }
     }
 
+    /// Refuses a path weight outside 0 to 1, or one for a per-joint model.
+    fn check_path_weight(&self, path_weight: Option<f64>) -> Result<()> {
+        match (path_weight, self) {
+            (None, _) => Ok(()),
+            (Some(w), Tweening::Graph(_)) if (0.0..=1.0).contains(&w) => Ok(()),
+            (Some(w), Tweening::Graph(_)) => Err(TweenError::InvalidParameter(format!(
+                "path weight {w}: expected a weight from 0 to 1"
+            ))),
+            (Some(_), Tweening::PerJoint(t)) => Err(TweenError::InvalidParameter(format!(
+                "a path weight is a setting of motion-graph, not of {}",
+                t.name()
+            ))),
+        }
+    }
+
     /// The method smoothing uses ([`crate::smooth::SmoothingMethod`]): a motion graph's
     /// tweens kept within the corpus's 99th percentile of per-frame change where a
     /// fallback allows; a per-joint model as it is.
     pub fn smoothing_method(&self) -> crate::smooth::SmoothingMethod<'_> {
-        crate::smooth::SmoothingMethod(self)
+        crate::smooth::SmoothingMethod {
+            tweening: self,
+            path_weight: None,
+        }
+    }
+
+    /// As [`Tweening::smoothing_method`], a motion graph's path weighted `path_weight`
+    /// (0 to 1) where given; an error for a per-joint model, which has no such weight.
+    pub fn smoothing_method_weighted(
+        &self,
+        path_weight: Option<f64>,
+    ) -> Result<crate::smooth::SmoothingMethod<'_>> {
+        self.check_path_weight(path_weight)?;
+        Ok(crate::smooth::SmoothingMethod {
+            tweening: self,
+            path_weight,
+        })
     }
 
     /// A tween for `request` (poses A..=B) and what `choreo tween --explain` prints
     /// about it: which corpus frames a motion-graph path borrowed, or T and each joint's
     /// path of states and its cost.
     pub fn tween_explained(&self, request: &TweenRequest) -> Result<(Vec<Pose>, String)> {
+        self.tween_explained_weighted(request, None)
+    }
+
+    /// As [`Tweening::tween_explained`], a motion graph's path weighted `path_weight`
+    /// (0 to 1) where given; an error for a per-joint model.
+    pub fn tween_explained_weighted(
+        &self,
+        request: &TweenRequest,
+        path_weight: Option<f64>,
+    ) -> Result<(Vec<Pose>, String)> {
+        self.check_path_weight(path_weight)?;
         let fps = 1.0 / request.frame_time;
         let mut text = String::new();
         let poses = match self {
             Tweening::Graph(tweener) => {
-                let tween = tweener.tween(request)?;
+                let options = GraphTweenOptions {
+                    path_weight: path_weight.unwrap_or(tweener.options.path_weight),
+                    ..tweener.options.clone()
+                };
+                let tween = tweener.tween_with(request, &options)?;
                 text.push_str(&format!(
                     "{} frames between A and B at {fps:.3} fps; path of {} corpus frames at {:.3} fps, cost {:.3}{}\n",
                     tween.poses.len() - 2,

@@ -471,8 +471,18 @@ impl GraphTweener {
 
     /// Tweens from the context's last frame A to the target B.
     pub fn tween(&self, request: &TweenRequest) -> Result<GraphTween> {
-        let searched = self.search(request, &self.options)?;
-        Ok(self.reconstruct(request, &self.options, &searched))
+        self.tween_with(request, &self.options)
+    }
+
+    /// As [`GraphTweener::tween`], under `options` instead of the tweener's own (a
+    /// server's request weighting the path otherwise, with one shared tweener).
+    pub fn tween_with(
+        &self,
+        request: &TweenRequest,
+        options: &GraphTweenOptions,
+    ) -> Result<GraphTween> {
+        let searched = self.search(request, options)?;
+        Ok(self.reconstruct(request, options, &searched))
     }
 
     /// As [`GraphTweener::tween`], for smoothing, where no step may exceed
@@ -485,16 +495,26 @@ impl GraphTweener {
     /// the body still and snap the legs to B in the last step, a hold the source never
     /// had, where the cubic alone moves evenly.
     pub fn tween_gentle(&self, request: &TweenRequest, step_limit: f64) -> Result<GraphTween> {
+        self.tween_gentle_with(request, step_limit, &self.options)
+    }
+
+    /// As [`GraphTweener::tween_gentle`], under `options` instead of the tweener's own.
+    pub fn tween_gentle_with(
+        &self,
+        request: &TweenRequest,
+        step_limit: f64,
+        options: &GraphTweenOptions,
+    ) -> Result<GraphTween> {
         // Every candidate differs from the tween only in how its frames are made: one
         // search serves them all.
-        let searched = self.search(request, &self.options)?;
-        let tween = self.reconstruct(request, &self.options, &searched);
+        let searched = self.search(request, options)?;
+        let tween = self.reconstruct(request, options, &searched);
         let step = largest_step(&tween.poses);
-        if step <= step_limit || self.options.source != PathSource::Graph {
+        if step <= step_limit || options.source != PathSource::Graph {
             return Ok(tween);
         }
         let mut best = (step, tween);
-        let feet: &[bool] = if self.options.foot_ik {
+        let feet: &[bool] = if options.foot_ik {
             &[true, false]
         } else {
             &[false]
@@ -503,11 +523,11 @@ impl GraphTweener {
         // body's profile is learned, the tween and the same two on the fixed profile: the
         // learned profile eases natural chords, a boundary's chord is far larger, and the
         // fixed shape spreads it evenly.
-        let learned = self.options.learned_upper_body_profile;
+        let learned = options.learned_upper_body_profile;
         let mut candidates: Vec<(f64, bool, bool)> =
             feet.iter().map(|&ik| (0.0, ik, learned)).collect();
         if learned {
-            candidates.push((self.options.path_weight, self.options.foot_ik, false));
+            candidates.push((options.path_weight, options.foot_ik, false));
             candidates.extend(feet.iter().map(|&ik| (0.0, ik, false)));
         }
         for (path_weight, foot_ik, learned_upper_body_profile) in candidates {
@@ -515,7 +535,7 @@ impl GraphTweener {
                 path_weight,
                 foot_ik,
                 learned_upper_body_profile,
-                ..self.options.clone()
+                ..options.clone()
             };
             let other = self.reconstruct(request, &fallback, &searched);
             let step = largest_step(&other.poses);

@@ -114,7 +114,7 @@ impl Tween for GraphTweener {
         window: &Window,
         sample_seed: Option<u64>,
     ) -> std::result::Result<Vec<Pose>, InbetweenError> {
-        crate::smooth::smoothing_tween(self, window, sample_seed)
+        crate::smooth::smoothing_tween(self, window, sample_seed, None)
     }
 }
 

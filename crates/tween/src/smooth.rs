@@ -3,7 +3,7 @@
 
 use crate::corpus::Tweening;
 use crate::error::{Result, TweenError};
-use crate::graph_tween::GraphTweener;
+use crate::graph_tween::{GraphTweenOptions, GraphTweener};
 use crate::tween::{TweenRequest, Tweener};
 use choreo_motion::inbetween::{Inbetween, InbetweenError, Window};
 use choreo_motion::{largest_step, Clip, Pose};
@@ -31,16 +31,21 @@ pub fn free_half_windows(frame_time: f64) -> Vec<usize> {
 /// percentile of per-frame change, is the gentler of its fallbacks
 /// ([`GraphTweener::tween_gentle`]), so that a window can come within the percentile;
 /// a per-joint model tweens as it does elsewhere.
-pub struct SmoothingMethod<'a>(pub &'a Tweening);
+pub struct SmoothingMethod<'a> {
+    pub tweening: &'a Tweening,
+    /// A motion graph's path weight for these tweens (None: the tweener's own; see
+    /// [`Tweening::smoothing_method_weighted`]).
+    pub path_weight: Option<f64>,
+}
 
 impl Inbetween for SmoothingMethod<'_> {
     fn name(&self) -> &str {
-        self.0.as_method().name()
+        self.tweening.as_method().name()
     }
 
     fn inbetween(&self, window: &Window) -> std::result::Result<Vec<Pose>, InbetweenError> {
-        match self.0 {
-            Tweening::Graph(t) => smoothing_tween(t, window, None),
+        match self.tweening {
+            Tweening::Graph(t) => smoothing_tween(t, window, None, self.path_weight),
             Tweening::PerJoint(t) => t.inbetween(window),
         }
     }
@@ -49,19 +54,25 @@ impl Inbetween for SmoothingMethod<'_> {
 /// A motion graph's in-between of `window` as smoothing makes it: its tween kept within
 /// the corpus's 99th percentile of per-frame change (at the window's rate) where a
 /// fallback allows ([`GraphTweener::tween_gentle`]), its path drawn with `sample_seed`
-/// when there is one. `choreo smooth` and the commands that smooth use it through
-/// [`SmoothingMethod`], `choreo eval variation` through
-/// [`crate::method::learn_smoothing_method`].
+/// when there is one and weighted `path_weight` where given. `choreo smooth` and the
+/// commands that smooth use it through [`SmoothingMethod`], `choreo eval variation`
+/// through [`crate::method::learn_smoothing_method`].
 pub fn smoothing_tween(
     tweener: &GraphTweener,
     window: &Window,
     sample_seed: Option<u64>,
+    path_weight: Option<f64>,
 ) -> std::result::Result<Vec<Pose>, InbetweenError> {
     let graph = &tweener.graph;
     let largest_step = graph.frame_change_p99 * window.frame_time / graph.frame_time;
     let n = window.transition_frames;
+    let options = GraphTweenOptions {
+        path_weight: path_weight.unwrap_or(tweener.options.path_weight),
+        ..tweener.options.clone()
+    };
+    let request = TweenRequest::for_window(window, sample_seed);
     let tween = tweener
-        .tween_gentle(&TweenRequest::for_window(window, sample_seed), largest_step)
+        .tween_gentle_with(&request, largest_step, &options)
         .map_err(|error| InbetweenError::Method(Box::new(error)))?;
     Ok(tween.poses[1..=n].to_vec())
 }
