@@ -325,8 +325,8 @@ fn path_weight_moves_a_tween_from_the_curve_towards_the_corpus_path() {
     };
     let default = tween(None);
     assert_eq!(
-        write_bytes(&default),
-        write_bytes(&tween(Some("0.25"))),
+        choreo_motion::bvh::write_bvh(&default),
+        choreo_motion::bvh::write_bvh(&tween(Some("0.25"))),
         "the default is 0.25"
     );
     let (quarter, half, whole) = (
@@ -376,10 +376,6 @@ fn path_weight_moves_a_tween_from_the_curve_towards_the_corpus_path() {
         o,
     ]));
     assert!(error.contains("without --smooth"), "{error}");
-}
-
-fn write_bytes(clip: &choreo_motion::Clip) -> String {
-    choreo_motion::bvh::write_bvh(clip)
 }
 
 #[test]
