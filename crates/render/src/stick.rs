@@ -102,18 +102,6 @@ impl StickPose {
             .collect()
     }
 
-    /// The stick figure of given joint positions on `skeleton` (one per joint; no end
-    /// sites).
-    pub fn from_positions(skeleton: &Skeleton, positions: Vec<DVec3>) -> StickPose {
-        let figure = FigureJoints::of(skeleton);
-        StickPose {
-            joints: figure.joints.iter().map(|&j| positions[j]).collect(),
-            parents: figure.parents,
-            sides: figure.sides,
-            tips: Vec::new(),
-        }
-    }
-
     /// Every posture of a clip.
     pub fn from_clip(clip: &choreo_motion::Clip) -> Vec<StickPose> {
         StickPose::from_poses(&clip.skeleton, &clip.poses)
