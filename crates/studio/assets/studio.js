@@ -809,9 +809,11 @@ async function start() {
   requestAnimationFrame(tick);
   $("status").textContent = state.overview.pieces.length ? "ready: choose a piece" : "ready: upload a piece";
   // A link can name a piece, settings and a moment:
-  // ?piece=0/NAME.bvh&unit=move&offset=-1&smooth=1&camera=stage&t=2.5 (seconds)
+  // ?piece=0/NAME.bvh&unit=move&offset=-1&smooth=1&path_weight=1&camera=stage&t=2.5
+  // (seconds)
   const query = new URLSearchParams(location.search);
   if (query.get("unit")) $("unit").value = query.get("unit");
+  if (query.get("path_weight")) { $("path-weight").value = query.get("path_weight"); $("tween-path-weight").value = query.get("path_weight"); }
   if (query.get("offset")) { $("offset").value = query.get("offset"); showOffset(); icFromOffset(); }
   if (["follow", "stage"].includes(query.get("camera"))) $("camera").value = query.get("camera");
   if (query.get("piece")) {
