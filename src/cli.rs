@@ -827,7 +827,7 @@ pub enum LayoutArg {
     Projection,
 }
 
-/// A frame rate: a finite number above 0 and at most 10^6 frames per second.
+/// A weight from 0 to 1 (NaN and the infinities refused).
 fn unit_weight(text: &str) -> Result<f64, String> {
     match text.parse::<f64>() {
         Ok(weight) if (0.0..=1.0).contains(&weight) => Ok(weight),
@@ -835,6 +835,7 @@ fn unit_weight(text: &str) -> Result<f64, String> {
     }
 }
 
+/// A frame rate: a finite number above 0 and at most 10^6 frames per second.
 fn positive_rate(text: &str) -> Result<f64, String> {
     match text.parse::<f64>() {
         Ok(rate) if rate.is_finite() && rate > 0.0 && rate <= 1e6 => Ok(rate),

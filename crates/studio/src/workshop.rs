@@ -962,12 +962,12 @@ fn open_method(config: &StudioConfig, method: &str, fps: f64) -> Result<Tweening
     )?)
 }
 
-/// What the page says of the default method's corpus.
 /// ` --path-weight W` where a request sets it, for the command it echoes.
 fn path_weight_flag(path_weight: Option<f64>) -> String {
     path_weight.map_or(String::new(), |w| format!(" --path-weight {w}"))
 }
 
+/// What the page says of the default method's corpus.
 fn summary_of(tweening: &Tweening) -> ModelSummary {
     let size = tweening.corpus_size();
     ModelSummary {

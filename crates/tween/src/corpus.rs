@@ -205,10 +205,7 @@ impl Tweening {
         let mut text = String::new();
         let poses = match self {
             Tweening::Graph(tweener) => {
-                let options = GraphTweenOptions {
-                    path_weight: path_weight.unwrap_or(tweener.options.path_weight),
-                    ..tweener.options.clone()
-                };
+                let options = tweener.options_with_path_weight(path_weight);
                 let tween = tweener.tween_with(request, &options)?;
                 text.push_str(&format!(
                     "{} frames between A and B at {fps:.3} fps; path of {} corpus frames at {:.3} fps, cost {:.3}{}\n",

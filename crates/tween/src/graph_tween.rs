@@ -28,6 +28,7 @@ use choreo_motion::{forward_kinematics, largest_step, GlobalTransform, Pose};
 use glam::{DQuat, DVec3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use std::borrow::Cow;
 use std::collections::HashMap;
 use std::f64::consts::{PI, TAU};
 use std::sync::{Arc, Mutex, OnceLock};
@@ -472,6 +473,18 @@ impl GraphTweener {
     /// Tweens from the context's last frame A to the target B.
     pub fn tween(&self, request: &TweenRequest) -> Result<GraphTween> {
         self.tween_with(request, &self.options)
+    }
+
+    /// The tweener's options with the path weighted `path_weight` where given (a
+    /// request's own weight, served by one shared tweener); borrowed where not.
+    pub fn options_with_path_weight(&self, path_weight: Option<f64>) -> Cow<'_, GraphTweenOptions> {
+        match path_weight {
+            Some(path_weight) => Cow::Owned(GraphTweenOptions {
+                path_weight,
+                ..self.options.clone()
+            }),
+            None => Cow::Borrowed(&self.options),
+        }
     }
 
     /// As [`GraphTweener::tween`], under `options` instead of the tweener's own (a

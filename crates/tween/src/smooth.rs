@@ -3,7 +3,7 @@
 
 use crate::corpus::Tweening;
 use crate::error::{Result, TweenError};
-use crate::graph_tween::{GraphTweenOptions, GraphTweener};
+use crate::graph_tween::GraphTweener;
 use crate::tween::{TweenRequest, Tweener};
 use choreo_motion::inbetween::{Inbetween, InbetweenError, Window};
 use choreo_motion::{largest_step, Clip, Pose};
@@ -66,10 +66,7 @@ pub fn smoothing_tween(
     let graph = &tweener.graph;
     let largest_step = graph.frame_change_p99 * window.frame_time / graph.frame_time;
     let n = window.transition_frames;
-    let options = GraphTweenOptions {
-        path_weight: path_weight.unwrap_or(tweener.options.path_weight),
-        ..tweener.options.clone()
-    };
+    let options = tweener.options_with_path_weight(path_weight);
     let request = TweenRequest::for_window(window, sample_seed);
     let tween = tweener
         .tween_gentle_with(&request, largest_step, &options)
