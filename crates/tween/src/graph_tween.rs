@@ -791,7 +791,7 @@ impl GraphTweener {
             }
             self.hold_feet(&mut motion, &world, &contacts, ramp, &bounds, options);
             if options.swing_clearance {
-                self.lift_swinging_feet(&mut motion, ramp, &bounds, options);
+                self.lift_swinging_feet(&mut motion, &bounds, options);
             }
             // The IK bends hips and knees: back into the range (the feet move by
             // what the clamp takes off, where the IK left a joint outside it).
@@ -1412,12 +1412,15 @@ impl GraphTweener {
     /// clearance for the speed at which it travels there ([`SwingClearance`]) where it
     /// is lower, by the leg's IK (the foot keeps its orientation). A foot at the
     /// contact speed is planted and one at twice it swings, the lift in proportion
-    /// between; the lift is eased in and out over the contact blend at A and B,
-    /// smoothed over five frames, and scaled by `weight` (the short-transition ramp).
+    /// between; the lift is eased in and out over the contact blend at A and B (over
+    /// half the transition where it is shorter than two blends) and smoothed over five
+    /// frames. It is not scaled by the short-transition ramp, as the path and the holds
+    /// are: a foot travelling fast along the floor slides whatever the transition's
+    /// length, and cross-validation on the training takes found the lift in full
+    /// skating less at 5 and 10 frames (`docs/algorithms.md`, session 17).
     fn lift_swinging_feet(
         &self,
         motion: &mut [Pose],
-        weight: f64,
         bounds: &JointBounds,
         options: &GraphTweenOptions,
     ) {
@@ -1426,7 +1429,7 @@ impl GraphTweener {
             return;
         }
         let skeleton = &self.graph.skeleton;
-        let ramp = self.contact_blend_frames(options);
+        let ramp = self.contact_blend_frames(options).min(m / 2);
         let world: Vec<_> = motion
             .iter()
             .map(|p| forward_kinematics(skeleton, p))
@@ -1457,7 +1460,7 @@ impl GraphTweener {
                 .collect();
             for f in 1..m {
                 let near = |d: usize| lifts[f.saturating_sub(d)] + lifts[(f + d).min(m)];
-                let lift = (3.0 * lifts[f] + 2.0 * near(1) + near(2)) / 9.0 * weight;
+                let lift = (3.0 * lifts[f] + 2.0 * near(1) + near(2)) / 9.0;
                 if lift <= 0.0 {
                     continue;
                 }
@@ -2143,10 +2146,10 @@ mod tests {
         let (tweener, pose) = synthetic_tweener();
         let (skeleton, bh) = (&tweener.graph.skeleton, tweener.graph.body_height);
         let pose = foot_on_the_floor(&tweener, &pose, 0);
-        // The whole body slides at `speed` body heights a second: frames 0..=20.
-        let slide = |speed: f64| -> Vec<Pose> {
+        // The whole body slides at `speed` body heights a second over `frames` frames.
+        let slide_over = |speed: f64, frames: usize| -> Vec<Pose> {
             let step = speed * bh * tweener.graph.frame_time;
-            (0..21)
+            (0..frames)
                 .map(|f| {
                     let mut p = pose.clone();
                     p.root_position.x += step * f as f64;
@@ -2154,6 +2157,7 @@ mod tests {
                 })
                 .collect()
         };
+        let slide = |speed: f64| slide_over(speed, 21);
         let clearance = |p: &Pose| {
             let world = forward_kinematics(skeleton, p);
             let points = foot_points(&tweener.legs[0], &world);
@@ -2163,7 +2167,7 @@ mod tests {
         let wanted = tweener.clearance.median_at(fast) * bh;
         assert!(wanted > 0.02 * bh, "the corpus lifts a fast foot: {wanted}");
         let mut motion = slide(fast);
-        tweener.lift_swinging_feet(&mut motion, 1.0, &Vec::new(), &tweener.options);
+        tweener.lift_swinging_feet(&mut motion, &Vec::new(), &tweener.options);
         for (f, p) in motion.iter().enumerate().take(15).skip(6) {
             let c = clearance(p);
             assert!((c - wanted).abs() < 0.01 * bh, "frame {f}: {c} vs {wanted}");
@@ -2174,8 +2178,17 @@ mod tests {
         // A foot slower than the contact speed is planted, not swinging: left alone.
         let slow = 0.5 * tweener.graph.options.contact_speed;
         let mut motion = slide(slow);
-        tweener.lift_swinging_feet(&mut motion, 1.0, &Vec::new(), &tweener.options);
+        tweener.lift_swinging_feet(&mut motion, &Vec::new(), &tweener.options);
         assert_eq!(motion, slide(slow));
+        // A 5-frame transition (7 frames with A and B) lifts its middle frame more than
+        // half way: the ease fits within the transition, and no short-transition ramp
+        // scales it (0.29 of the way when it did and eased over the whole blend).
+        let mut motion = slide_over(fast, 7);
+        tweener.lift_swinging_feet(&mut motion, &Vec::new(), &tweener.options);
+        let middle = clearance(&motion[3]) - clearance(&slide_over(fast, 7)[3]);
+        assert!(middle > 0.5 * wanted, "{middle} of {wanted}");
+        assert_eq!(motion[0], slide_over(fast, 7)[0], "A is kept");
+        assert_eq!(motion[6], slide_over(fast, 7)[6], "B is kept");
     }
 
     /// 21 frames of `pose` with the root carried `x(frame)` along x.
