@@ -1412,12 +1412,13 @@ impl GraphTweener {
     /// clearance for the speed at which it travels there ([`SwingClearance`]) where it
     /// is lower, by the leg's IK (the foot keeps its orientation). A foot at the
     /// contact speed is planted and one at twice it swings, the lift in proportion
-    /// between; the lift is eased in and out over the contact blend at A and B (over
-    /// half the transition where it is shorter than two blends) and smoothed over five
-    /// frames. It is not scaled by the short-transition ramp, as the path and the holds
-    /// are: a foot travelling fast along the floor slides whatever the transition's
-    /// length, and cross-validation on the training takes found the lift in full
-    /// skating less at 5 and 10 frames (`docs/algorithms.md`, session 17).
+    /// between; the lift is eased in and out over the contact blend at A and B and
+    /// smoothed over five frames. It is not scaled by the short-transition ramp, as the
+    /// path and the holds are: a foot travelling fast along the floor slides whatever
+    /// the transition's length (cross-validation on the training takes: less skating at
+    /// 5 and 10 frames, `docs/algorithms.md`, session 17). The ease stays as long as the
+    /// blend in a short transition, so its middle is lifted only part of the way: fitted
+    /// into the transition, the lift made the knee step into B in walks.
     fn lift_swinging_feet(
         &self,
         motion: &mut [Pose],
@@ -1429,7 +1430,7 @@ impl GraphTweener {
             return;
         }
         let skeleton = &self.graph.skeleton;
-        let ramp = self.contact_blend_frames(options).min(m / 2);
+        let ramp = self.contact_blend_frames(options);
         let world: Vec<_> = motion
             .iter()
             .map(|p| forward_kinematics(skeleton, p))
@@ -2180,13 +2181,14 @@ mod tests {
         let mut motion = slide(slow);
         tweener.lift_swinging_feet(&mut motion, &Vec::new(), &tweener.options);
         assert_eq!(motion, slide(slow));
-        // A 5-frame transition (7 frames with A and B) lifts its middle frame more than
-        // half way: the ease fits within the transition, and no short-transition ramp
-        // scales it (0.29 of the way when it did and eased over the whole blend).
+        // A 5-frame transition (7 frames with A and B) lifts its middle frame 0.29 of
+        // the way (the 0.15 s ease in and out leaves half of it at the middle, the
+        // smoothing takes in the lower frames beside it); no ramp scales it (0.4 of
+        // that at 5 frames when the ramp did).
         let mut motion = slide_over(fast, 7);
         tweener.lift_swinging_feet(&mut motion, &Vec::new(), &tweener.options);
         let middle = clearance(&motion[3]) - clearance(&slide_over(fast, 7)[3]);
-        assert!(middle > 0.5 * wanted, "{middle} of {wanted}");
+        assert!((middle / wanted - 0.293).abs() < 0.02, "{middle} of {wanted}");
         assert_eq!(motion[0], slide_over(fast, 7)[0], "A is kept");
         assert_eq!(motion[6], slide_over(fast, 7)[6], "B is kept");
     }
