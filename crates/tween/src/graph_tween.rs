@@ -119,11 +119,11 @@ pub struct GraphTweenOptions {
     /// were planted (default true): the blend with the cubic moves the feet, so a
     /// path's contact and the output's low foot need not coincide.
     pub output_contacts: bool,
-    /// Transitions shorter than this many seconds take the path and the foot IK in
-    /// proportion to their duration (default 0.5 s): over a few frames the context's
-    /// velocity already is the motion, and a held foot or the path's detail bends
-    /// the legs away from it (measured on a validation split inside the CMU corpus,
-    /// `docs/algorithms.md`). 0 keeps full weights at every length.
+    /// Transitions shorter than this many seconds take the path and the foot holds in
+    /// proportion to their duration (the swing's lift in full; default 0.5 s): over a
+    /// few frames the context's velocity already is the motion, and a held foot or the
+    /// path's detail bends the legs away from it (measured on a validation split inside
+    /// the CMU corpus, `docs/algorithms.md`). 0 keeps full weights at every length.
     pub short_transition_s: f64,
     /// When positive, the path's weight is scaled by `min(1, this / cost per step)`,
     /// the best path's cost per step in the corpus's successor units: the search's own
@@ -2188,7 +2188,10 @@ mod tests {
         let mut motion = slide_over(fast, 7);
         tweener.lift_swinging_feet(&mut motion, &Vec::new(), &tweener.options);
         let middle = clearance(&motion[3]) - clearance(&slide_over(fast, 7)[3]);
-        assert!((middle / wanted - 0.293).abs() < 0.02, "{middle} of {wanted}");
+        assert!(
+            (middle / wanted - 0.293).abs() < 0.02,
+            "{middle} of {wanted}"
+        );
         assert_eq!(motion[0], slide_over(fast, 7)[0], "A is kept");
         assert_eq!(motion[6], slide_over(fast, 7)[6], "B is kept");
     }
