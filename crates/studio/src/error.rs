@@ -14,9 +14,17 @@ pub enum StudioError {
     Tween(#[from] choreo_tween::TweenError),
     #[error(transparent)]
     Render(#[from] choreo_render::RenderError),
-    /// A request the studio refuses: a path outside the corpus roots, a bad setting.
+    /// A request the studio will not serve: a path outside the corpus roots, a request
+    /// addressed to another host (403).
     #[error("{0}")]
     Refused(String),
+    /// A request body that is not the call's JSON (400).
+    #[error("{0}")]
+    BadRequest(String),
+    /// A setting or upload the studio cannot use: an unknown method, a length or frame
+    /// out of range, skeletons that differ (422, as the crates' own refusals).
+    #[error("{0}")]
+    Invalid(String),
     /// Something the request names that the studio does not hold (a piece, a result).
     #[error("{0}")]
     NotFound(String),
@@ -34,6 +42,7 @@ impl StudioError {
             StudioError::NotFound(_) => StatusCode::NOT_FOUND,
             StudioError::TooLarge(_) => StatusCode::PAYLOAD_TOO_LARGE,
             StudioError::Refused(_) => StatusCode::FORBIDDEN,
+            StudioError::BadRequest(_) => StatusCode::BAD_REQUEST,
             _ => StatusCode::UNPROCESSABLE_ENTITY,
         }
     }

@@ -105,15 +105,17 @@ where
             .into_response()
         }
         Err(rejection) => {
-            return StudioError::Refused(format!("request body: {}", rejection.body_text()))
+            return StudioError::BadRequest(format!("request body: {}", rejection.body_text()))
                 .into_response()
         }
     };
     let request: Q = match serde_json::from_slice(&body) {
         Ok(request) => request,
         Err(error) => {
-            return StudioError::Refused(format!("request body: expected the call's JSON: {error}"))
-                .into_response()
+            return StudioError::BadRequest(format!(
+                "request body: expected the call's JSON: {error}"
+            ))
+            .into_response()
         }
     };
     match tokio::task::spawn_blocking(move || work(&studio, request)).await {

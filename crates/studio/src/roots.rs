@@ -43,7 +43,7 @@ impl Roots {
         let mut roots = Vec::new();
         for given in paths {
             let canonical = given.canonicalize().map_err(|e| {
-                StudioError::Refused(format!(
+                StudioError::Invalid(format!(
                     "{}: cannot open a corpus root: {e}",
                     given.display()
                 ))

@@ -334,7 +334,7 @@ impl Studio {
                 .is_some_and(|e| e.eq_ignore_ascii_case("json"))
         });
         if models.len() > 1 {
-            return Err(StudioError::Refused(
+            return Err(StudioError::Invalid(
                 "--corpus: expected at most one model file (.json)".into(),
             ));
         }
@@ -358,7 +358,7 @@ impl Studio {
     fn tweening(&self, method: Option<&str>, fps: f64) -> Result<Arc<Tweening>> {
         let method = method.unwrap_or(DEFAULT_METHOD);
         let Some(&method) = USER_METHODS.iter().find(|&&m| m == method) else {
-            return Err(StudioError::Refused(format!(
+            return Err(StudioError::Invalid(format!(
                 "tween method {method:?}: expected one of {}",
                 USER_METHODS.join(", ")
             )));
@@ -451,7 +451,7 @@ impl Studio {
             Some(ClipFormat::Bvh) => parse_bvh(&request.text, path)?,
             Some(ClipFormat::Amc) => {
                 let Some(asf_text) = &request.asf else {
-                    return Err(StudioError::Refused(format!(
+                    return Err(StudioError::Invalid(format!(
                         "{name}: an AMC needs its ASF skeleton; upload both files"
                     )));
                 };
@@ -460,7 +460,7 @@ impl Studio {
                 asf.clip(&amc, request.amc_fps.unwrap_or(self.load.amc_fps), "")?
             }
             None => {
-                return Err(StudioError::Refused(format!(
+                return Err(StudioError::Invalid(format!(
                     "{name:?}: expected a motion file ending in .bvh or .amc"
                 )))
             }
@@ -482,7 +482,7 @@ impl Studio {
 
     fn keep_piece(&self, id: String, command_path: String, clip: Clip) -> Result<Arc<Piece>> {
         if clip.poses.is_empty() {
-            return Err(StudioError::Refused(format!(
+            return Err(StudioError::Invalid(format!(
                 "{command_path}: expected at least one frame"
             )));
         }
@@ -544,7 +544,7 @@ impl Studio {
         let source_units = units.len();
         let length = request.length.unwrap_or(source_units);
         if length == 0 || length > MAX_VARIATION_UNITS {
-            return Err(StudioError::Refused(format!(
+            return Err(StudioError::Invalid(format!(
                 "length {length}: expected 1 to {MAX_VARIATION_UNITS} units"
             )));
         }
@@ -624,7 +624,7 @@ impl Studio {
     /// A hand-shuffled sequence of moves (from one piece or several on one skeleton).
     pub fn shuffle(&self, request: &ShuffleRequest) -> Result<ShuffleAnswer> {
         if request.cards.is_empty() || request.cards.len() > MAX_CARDS {
-            return Err(StudioError::Refused(format!(
+            return Err(StudioError::Invalid(format!(
                 "{} cards: expected 1 to {MAX_CARDS}",
                 request.cards.len()
             )));
@@ -642,7 +642,7 @@ impl Studio {
             };
             let piece = &pieces[index];
             if card.move_index >= piece.moves.len() {
-                return Err(StudioError::Refused(format!(
+                return Err(StudioError::Invalid(format!(
                     "{}@move:{}: the piece has {} moves (0 to {})",
                     piece.command_path,
                     card.move_index,
@@ -788,7 +788,7 @@ impl Studio {
             (&to, &to_piece, request.to.frame),
         ] {
             if frame >= clip.frames() {
-                return Err(StudioError::Refused(format!(
+                return Err(StudioError::Invalid(format!(
                     "{}: frame {frame} is past the clip's last frame {}",
                     piece.command_path,
                     clip.frames().saturating_sub(1)
@@ -796,13 +796,13 @@ impl Studio {
             }
         }
         if !from.skeleton.same_topology(&to.skeleton) {
-            return Err(StudioError::Refused(format!(
+            return Err(StudioError::Invalid(format!(
                 "{} and {}: their main joints differ; a tween needs one skeleton",
                 from_piece.command_path, to_piece.command_path
             )));
         }
         if request.frames.is_some_and(|n| n > 10_000) {
-            return Err(StudioError::Refused(
+            return Err(StudioError::Invalid(
                 "frames: expected at most 10000 between A and B".into(),
             ));
         }
@@ -864,7 +864,7 @@ impl Studio {
         let figure_format = |ext: &str| match ext {
             "png" => Ok((Format::Png, "image/png")),
             "svg" => Ok((Format::Svg, "image/svg+xml")),
-            _ => Err(StudioError::Refused(format!(
+            _ => Err(StudioError::Invalid(format!(
                 "{kind:?}: expected .png or .svg"
             ))),
         };
@@ -983,7 +983,7 @@ fn summary_of(tweening: &Tweening) -> ModelSummary {
 fn root_path(text: Option<&str>) -> Result<RootPath> {
     text.map_or(Ok(RootPath::default()), |t| {
         t.parse()
-            .map_err(|e: String| StudioError::Refused(format!("root {e}")))
+            .map_err(|e: String| StudioError::Invalid(format!("root {e}")))
     })
 }
 

@@ -284,6 +284,7 @@ fn the_root_follows_the_commands_floor_rule_and_recorded_keeps_the_stage_positio
         .unwrap()
         .contains("--root recorded"));
     let bad = post("/api/vary", json!({"piece": id, "root": "floating"}));
+    assert_eq!(bad.status, 422);
     assert!(error_of(&bad).contains("expected continue or recorded"));
 }
 
@@ -440,6 +441,10 @@ fn smoothing_brings_the_largest_jump_down_and_exports_the_smoothed_bvh() {
         varied["clip"]["frames"].as_u64().unwrap() as usize
     );
     let unknown = post("/api/smooth", json!({"result": result, "method": "magic"}));
+    assert_eq!(
+        unknown.status, 422,
+        "an unknown method is a setting the studio refuses"
+    );
     assert!(error_of(&unknown).contains("tween method \"magic\""));
 }
 
@@ -471,6 +476,7 @@ fn a_hand_shuffled_sequence_marks_a_boundary_where_a_card_does_not_continue() {
         "/api/shuffle",
         json!({"cards": [{"piece": a, "move": 999}]}),
     );
+    assert_eq!(past.status, 422);
     assert!(error_of(&past).contains("@move:999: the piece has"));
     let unknown = post(
         "/api/shuffle",
@@ -501,6 +507,7 @@ fn a_tween_has_the_asked_length_and_says_what_explain_says() {
         "/api/tween",
         json!({"from": {"piece": id, "frame": 20}, "to": {"piece": id, "frame": 100000}}),
     );
+    assert_eq!(past.status, 422);
     assert!(error_of(&past).contains("past the clip's last frame"));
 }
 
@@ -648,7 +655,14 @@ fn bad_uploads_and_settings_get_one_line_and_the_server_stays_up() {
     assert!(error_of(&reply).contains("expected a motion file"));
     let addr = server();
     let reply = request(addr, "POST", "/api/upload", &addr.to_string(), b"{not json");
+    assert_eq!(
+        reply.status, 400,
+        "a body that is not JSON is a bad request"
+    );
     assert!(error_of(&reply).starts_with("request body: expected the call's JSON"));
+    let reply = post("/api/piece", json!({"path": "01_plies_first.bvh"}));
+    assert_eq!(reply.status, 400, "a call's JSON without its fields");
+    assert!(error_of(&reply).contains("missing field `root`"));
 
     // Beyond the frame limit (a one-joint skeleton keeps the text small).
     let mut long = String::from("HIERARCHY\nROOT hip\n{\n  OFFSET 0 0 0\n  CHANNELS 3 Zrotation Xrotation Yrotation\n  End Site\n  {\n    OFFSET 0 1 0\n  }\n}\nMOTION\n");
@@ -678,15 +692,20 @@ fn bad_uploads_and_settings_get_one_line_and_the_server_stays_up() {
 
     let piece = load("01_plies_first.bvh");
     let id = piece["id"].as_str().unwrap();
-    for (body, expected) in [
-        (json!({"piece": id, "system": "chua"}), "system"),
-        (json!({"piece": id, "mapping": "closest"}), "mapping"),
-        (json!({"piece": id, "unit": "bar"}), "unit"),
-        (json!({"piece": id, "params": [1e308, 1e308, 1e308]}), ""),
-        (json!({"piece": id, "length": 0}), "length 0"),
-        (json!({"piece": "upload:999"}), "not loaded"),
+    for (body, expected, status) in [
+        (json!({"piece": id, "system": "chua"}), "system", 422),
+        (json!({"piece": id, "mapping": "closest"}), "mapping", 422),
+        (json!({"piece": id, "unit": "bar"}), "unit", 422),
+        (
+            json!({"piece": id, "params": [1e308, 1e308, 1e308]}),
+            "",
+            422,
+        ),
+        (json!({"piece": id, "length": 0}), "length 0", 422),
+        (json!({"piece": "upload:999"}), "not loaded", 404),
     ] {
         let reply = post("/api/vary", body.clone());
+        assert_eq!(reply.status, status, "{body}");
         let message = error_of(&reply);
         assert!(message.contains(expected), "{body}: {message}");
     }
