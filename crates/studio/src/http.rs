@@ -7,7 +7,7 @@ use crate::workshop::{Studio, MAX_UPLOAD_BYTES};
 use axum::body::Bytes;
 use axum::extract::rejection::BytesRejection;
 use axum::extract::{DefaultBodyLimit, Path, Request, State};
-use axum::http::{header, HeaderValue, StatusCode};
+use axum::http::{header, HeaderValue, Method, StatusCode, Uri};
 use axum::middleware::{self, Next};
 use axum::response::{IntoResponse, Response};
 use axum::routing::{get, post};
@@ -51,9 +51,19 @@ pub fn router(studio: Arc<Studio>) -> Router {
         .fallback(|| async {
             StudioError::NotFound("no such page or API call".into()).into_response()
         })
+        .method_not_allowed_fallback(method_not_allowed)
         .layer(DefaultBodyLimit::max(MAX_BODY_BYTES))
         .layer(middleware::from_fn(guard))
         .with_state(studio)
+}
+
+/// A call made with the wrong method: 405 with the one-line JSON error (axum adds the
+/// `Allow` header naming the right one).
+async fn method_not_allowed(method: Method, uri: Uri) -> Response {
+    let body = serde_json::json!({
+        "error": format!("{method} {}: this call takes another method (the Allow header)", uri.path())
+    });
+    (StatusCode::METHOD_NOT_ALLOWED, Json(body)).into_response()
 }
 
 fn asset(text: &'static str, content_type: &'static str) -> Response {

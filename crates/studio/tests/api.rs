@@ -189,6 +189,25 @@ fn the_page_and_its_assets_come_from_the_binary_and_load_nothing_from_elsewhere(
     let missing = get("/nothing-here");
     assert_eq!(missing.status, 404);
     error_of(&missing);
+    // A call made with the wrong method: 405, the one-line error, and the Allow header.
+    let addr = server();
+    for (method, path, allowed) in [
+        ("GET", "/api/vary", "POST"),
+        ("DELETE", "/api/overview", "GET"),
+        ("PUT", "/", "GET"),
+    ] {
+        let reply = request(addr, method, path, &addr.to_string(), b"");
+        assert_eq!(reply.status, 405, "{method} {path}");
+        assert!(error_of(&reply).starts_with(&format!("{method} {path}:")));
+        assert!(
+            reply
+                .headers
+                .to_ascii_lowercase()
+                .contains(&format!("allow: {}", allowed.to_ascii_lowercase())),
+            "{method} {path}: {}",
+            reply.headers
+        );
+    }
 }
 
 #[test]
