@@ -35,6 +35,16 @@ pub enum StudioError {
 
 pub type Result<T, E = StudioError> = std::result::Result<T, E>;
 
+/// A name a request gave, quoted for an error message and cut to its first 80
+/// characters, so that a hostile name does not come back whole.
+pub fn quoted(name: &str) -> String {
+    const SHOWN: usize = 80;
+    match name.char_indices().nth(SHOWN) {
+        Some((cut, _)) => format!("{:?}... ({} bytes)", &name[..cut], name.len()),
+        None => format!("{name:?}"),
+    }
+}
+
 impl StudioError {
     /// The HTTP status of this error.
     pub fn status(&self) -> StatusCode {
@@ -57,5 +67,20 @@ impl IntoResponse for StudioError {
     fn into_response(self) -> Response {
         let body = serde_json::json!({ "error": self.one_line() });
         (self.status(), axum::Json(body)).into_response()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::quoted;
+
+    #[test]
+    fn a_long_name_is_cut_and_a_short_one_kept() {
+        assert_eq!(quoted("r3"), "\"r3\"");
+        let long = "é".repeat(10_000);
+        assert_eq!(
+            quoted(&long),
+            format!("{:?}... (20000 bytes)", "é".repeat(80))
+        );
     }
 }

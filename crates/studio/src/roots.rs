@@ -4,7 +4,7 @@
 //! and any symbolic link on the way are refused, and the resolved file must still lie
 //! under the root's canonical path; listing does not follow links either.
 
-use crate::error::{Result, StudioError};
+use crate::error::{quoted, Result, StudioError};
 use choreo_motion::load::clip_format;
 use serde::Serialize;
 use std::path::{Component, Path, PathBuf};
@@ -98,7 +98,8 @@ impl Roots {
     pub fn resolve(&self, root: usize, relative: &str) -> Result<PathBuf> {
         let refuse = |why: &str| {
             Err(StudioError::Refused(format!(
-                "{relative:?}: refused, {why}; expected a clip path relative to a corpus root"
+                "{}: refused, {why}; expected a clip path relative to a corpus root",
+                quoted(relative)
             )))
         };
         let Some(base) = self.roots.get(root) else {

@@ -2,7 +2,7 @@
 //! tweens and exports, each over the same crate functions the `choreo` commands use.
 //! The HTTP layer ([`crate::http`]) only decodes requests and encodes these answers.
 
-use crate::error::{Result, StudioError};
+use crate::error::{quoted, Result, StudioError};
 use crate::roots::{ListedPiece, Roots};
 use crate::store::Store;
 use crate::view::{clip_view, ClipView};
@@ -507,7 +507,7 @@ impl Studio {
             .expect("piece store")
             .get(id)
             .ok_or_else(|| {
-                StudioError::NotFound(format!("piece {id:?}: not loaded (load it first)"))
+                StudioError::NotFound(format!("piece {}: not loaded (load it first)", quoted(id)))
             })
     }
 
@@ -517,7 +517,7 @@ impl Studio {
             .expect("result store")
             .get(id)
             .ok_or_else(|| {
-                StudioError::NotFound(format!("result {id:?}: not found (make it again)"))
+                StudioError::NotFound(format!("result {}: not found (make it again)", quoted(id)))
             })
     }
 

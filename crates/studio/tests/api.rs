@@ -728,6 +728,14 @@ fn bad_uploads_and_settings_get_one_line_and_the_server_stays_up() {
         let message = error_of(&reply);
         assert!(message.contains(expected), "{body}: {message}");
     }
+    // A hostile name comes back cut, not whole.
+    let long = get(&format!("/api/export/{}/bvh", "r".repeat(20_000)));
+    assert_eq!(long.status, 404);
+    let message = error_of(&long);
+    assert!(
+        message.len() < 200 && message.contains("(20000 bytes)"),
+        "{message}"
+    );
     // Still up, still right.
     assert_eq!(get("/api/overview").status, 200);
     let upload = ok(post(
