@@ -35,9 +35,9 @@ pub enum StudioError {
 
 pub type Result<T, E = StudioError> = std::result::Result<T, E>;
 
-/// A name a request gave, quoted for an error message and cut to its first 80
-/// characters, so that a hostile name does not come back whole.
-pub fn quoted(name: &str) -> String {
+/// A name a request gave, as an error message echoes it: quoted, and cut to its first
+/// 80 characters, so that a hostile name does not come back whole.
+pub fn echoed(name: &str) -> String {
     const SHOWN: usize = 80;
     match name.char_indices().nth(SHOWN) {
         Some((cut, _)) => format!("{:?}... ({} bytes)", &name[..cut], name.len()),
@@ -53,6 +53,7 @@ impl StudioError {
             StudioError::TooLarge(_) => StatusCode::PAYLOAD_TOO_LARGE,
             StudioError::Refused(_) => StatusCode::FORBIDDEN,
             StudioError::BadRequest(_) => StatusCode::BAD_REQUEST,
+            // A setting the studio cannot use, and what the crates refused.
             _ => StatusCode::UNPROCESSABLE_ENTITY,
         }
     }
@@ -72,14 +73,14 @@ impl IntoResponse for StudioError {
 
 #[cfg(test)]
 mod tests {
-    use super::quoted;
+    use super::echoed;
 
     #[test]
     fn a_long_name_is_cut_and_a_short_one_kept() {
-        assert_eq!(quoted("r3"), "\"r3\"");
+        assert_eq!(echoed("r3"), "\"r3\"");
         let long = "é".repeat(10_000);
         assert_eq!(
-            quoted(&long),
+            echoed(&long),
             format!("{:?}... (20000 bytes)", "é".repeat(80))
         );
     }

@@ -2,7 +2,7 @@
 //! handlers decode the request, run the [`Studio`]'s work off the async threads and
 //! encode the answer. Every error is a JSON `{"error": "one line"}`; the server stays up.
 
-use crate::error::StudioError;
+use crate::error::{echoed, StudioError};
 use crate::workshop::{Studio, MAX_UPLOAD_BYTES};
 use axum::body::Bytes;
 use axum::extract::rejection::BytesRejection;
@@ -176,7 +176,8 @@ async fn guard(request: Request, next: Next) -> Response {
         .unwrap_or("");
     if !host_is_allowed(host) {
         return StudioError::Refused(format!(
-            "Host {host:?}: refused; the studio answers requests addressed to this machine"
+            "Host {}: refused; the studio answers requests addressed to this machine",
+            echoed(host)
         ))
         .into_response();
     }

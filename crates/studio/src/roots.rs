@@ -4,7 +4,7 @@
 //! and any symbolic link on the way are refused, and the resolved file must still lie
 //! under the root's canonical path; listing does not follow links either.
 
-use crate::error::{quoted, Result, StudioError};
+use crate::error::{echoed, Result, StudioError};
 use choreo_motion::load::clip_format;
 use serde::Serialize;
 use std::path::{Component, Path, PathBuf};
@@ -99,7 +99,7 @@ impl Roots {
         let refuse = |why: &str| {
             Err(StudioError::Refused(format!(
                 "{}: refused, {why}; expected a clip path relative to a corpus root",
-                quoted(relative)
+                echoed(relative)
             )))
         };
         let Some(base) = self.roots.get(root) else {

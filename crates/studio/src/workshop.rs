@@ -2,7 +2,7 @@
 //! tweens and exports, each over the same crate functions the `choreo` commands use.
 //! The HTTP layer ([`crate::http`]) only decodes requests and encodes these answers.
 
-use crate::error::{quoted, Result, StudioError};
+use crate::error::{echoed, Result, StudioError};
 use crate::roots::{ListedPiece, Roots};
 use crate::store::Store;
 use crate::view::{clip_view, ClipView};
@@ -359,7 +359,8 @@ impl Studio {
         let method = method.unwrap_or(DEFAULT_METHOD);
         let Some(&method) = USER_METHODS.iter().find(|&&m| m == method) else {
             return Err(StudioError::Invalid(format!(
-                "tween method {method:?}: expected one of {}",
+                "tween method {}: expected one of {}",
+                echoed(method),
                 USER_METHODS.join(", ")
             )));
         };
@@ -507,7 +508,7 @@ impl Studio {
             .expect("piece store")
             .get(id)
             .ok_or_else(|| {
-                StudioError::NotFound(format!("piece {}: not loaded (load it first)", quoted(id)))
+                StudioError::NotFound(format!("piece {}: not loaded (load it first)", echoed(id)))
             })
     }
 
@@ -517,7 +518,7 @@ impl Studio {
             .expect("result store")
             .get(id)
             .ok_or_else(|| {
-                StudioError::NotFound(format!("result {}: not found (make it again)", quoted(id)))
+                StudioError::NotFound(format!("result {}: not found (make it again)", echoed(id)))
             })
     }
 
@@ -865,7 +866,8 @@ impl Studio {
             "png" => Ok((Format::Png, "image/png")),
             "svg" => Ok((Format::Svg, "image/svg+xml")),
             _ => Err(StudioError::Invalid(format!(
-                "{kind:?}: expected .png or .svg"
+                "{}: expected .png or .svg",
+                echoed(kind)
             ))),
         };
         let name = &outcome.name;
@@ -904,7 +906,10 @@ impl Studio {
             }),
             _ => {
                 let Some((figure, ext)) = kind.split_once('.') else {
-                    return Err(StudioError::NotFound(format!("export {kind:?}: unknown")));
+                    return Err(StudioError::NotFound(format!(
+                        "export {}: unknown",
+                        echoed(kind)
+                    )));
                 };
                 let (format, content_type) = figure_format(ext)?;
                 let bytes = match figure {
@@ -933,7 +938,8 @@ impl Studio {
                     }
                     _ => {
                         return Err(StudioError::NotFound(format!(
-                            "export {kind:?}: unknown figure"
+                            "export {}: unknown figure",
+                            echoed(kind)
                         )))
                     }
                 };
@@ -1048,7 +1054,7 @@ fn file_stem_of(name: &str) -> String {
     }
 }
 
-/// A path quoted for a POSIX shell when it needs it.
+/// A path echoed for a POSIX shell when it needs it.
 fn quote(text: &str) -> String {
     if !text.is_empty()
         && text

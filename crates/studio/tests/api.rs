@@ -465,6 +465,12 @@ fn smoothing_brings_the_largest_jump_down_and_exports_the_smoothed_bvh() {
         "an unknown method is a setting the studio refuses"
     );
     assert!(error_of(&unknown).contains("tween method \"magic\""));
+    let long = post(
+        "/api/smooth",
+        json!({"result": result, "method": "m".repeat(20_000)}),
+    );
+    assert_eq!(long.status, 422);
+    assert!(error_of(&long).contains("... (20000 bytes): expected one of"));
 }
 
 #[test]
