@@ -1,0 +1,515 @@
+//! The feet of a tween: contacts held still by the leg's IK, travelling feet lifted.
+
+use super::turns::blend_toward;
+use super::{GraphTweenOptions, GraphTweener, JointBounds};
+use crate::graph::MotionGraph;
+use crate::model::clamp_joint;
+use choreo_motion::ik::{solve_leg, solve_leg_within, ContactThresholds, Leg};
+use choreo_motion::quat::{align_to, slerp};
+use choreo_motion::{forward_kinematics, GlobalTransform, Pose};
+use glam::{DQuat, DVec3};
+
+/// One frame of a held foot ([`GraphTweener::hold_feet`]).
+#[derive(Debug, Clone, Copy)]
+pub(super) struct FootHold {
+    /// The contact's blend weight at this frame.
+    weight: f64,
+    /// The joint held still: the ankle, or the toe of a foot standing on it.
+    joint: usize,
+    /// Where it is held.
+    position: DVec3,
+    /// The foot's (ankle's) global rotation held with it; None keeps the motion's own.
+    rotation: Option<DQuat>,
+}
+
+impl GraphTweener {
+    /// Marks as planted every frame where a foot joint (ankle or toe) is within the
+    /// contact height of the corpus's floor level for it and moves slower than the
+    /// contact speed (a backward difference; the first frame's forward).
+    pub(super) fn add_low_slow_feet(
+        &self,
+        positions: &[Vec<DVec3>],
+        thresholds: ContactThresholds,
+        contacts: &mut [Vec<bool>],
+    ) {
+        let frames = positions.len();
+        if frames < 2 {
+            return;
+        }
+        let height = thresholds.height * self.graph.body_height;
+        let speed = thresholds.speed * self.graph.body_height * self.graph.frame_time;
+        for (l, (leg, &(ankle_floor, toe_floor))) in self.legs.iter().zip(&self.floors).enumerate()
+        {
+            let joints = std::iter::once((leg.ankle, ankle_floor))
+                .chain(leg.toe.zip(toe_floor))
+                .collect::<Vec<_>>();
+            for t in 0..frames {
+                let (p, q) = if t == 0 { (0, 1) } else { (t - 1, t) };
+                let planted = joints.iter().any(|&(j, floor)| {
+                    positions[t][j].y - floor < height
+                        && (positions[q][j] - positions[p][j]).with_y(0.0).length() < speed
+                });
+                if planted {
+                    contacts[t][l] = true;
+                }
+            }
+        }
+    }
+
+    /// Holds each planted foot still through each of its contacts (two-bone IK),
+    /// blended in and out ([`contact_blend`]), the hold scaled by `weight`; the first
+    /// and last frames (A and B) are left as they are. A contact on the toe (the ankle
+    /// above its floor level through most of it, [`GraphTweenOptions::toe_pivot`])
+    /// holds the toe and keeps the foot's own orientation; any other holds the ankle
+    /// and the foot's orientation at the contact. `world` is `motion`'s forward
+    /// kinematics.
+    pub(super) fn hold_feet(
+        &self,
+        motion: &mut [Pose],
+        world: &[Vec<GlobalTransform>],
+        contacts: &[Vec<bool>],
+        weight: f64,
+        bounds: &JointBounds,
+        options: &GraphTweenOptions,
+    ) {
+        let m = motion.len() - 1;
+        if m < 2 {
+            return;
+        }
+        let skeleton = &self.graph.skeleton;
+        let ramp = self.contact_blend_frames(options);
+        let contact_height = self.graph.options.contact_height * self.graph.body_height;
+        let reach = options.hold_reach * self.graph.body_height;
+        for (l, leg) in self.legs.iter().enumerate() {
+            let mut holds: Vec<Option<FootHold>> = vec![None; m + 1];
+            let mut k = 0;
+            while k <= m {
+                if !contacts[k][l] {
+                    k += 1;
+                    continue;
+                }
+                let s = k;
+                while k < m && contacts[k + 1][l] {
+                    k += 1;
+                }
+                let e = k;
+                k += 1;
+                let on_toe = options.toe_pivot
+                    && leg.toe.is_some()
+                    && 2 * (s..=e)
+                        .filter(|&f| {
+                            world[f][leg.ankle].position.y - self.floors[l].0 >= contact_height
+                        })
+                        .count()
+                        > e - s + 1;
+                let held = match leg.toe {
+                    Some(toe) if on_toe => toe,
+                    _ => leg.ankle,
+                };
+                let at = |frame: usize| {
+                    (
+                        world[frame][held].position,
+                        world[frame][leg.ankle].rotation,
+                    )
+                };
+                if s == 0 && e == m {
+                    let (pa, _) = at(0);
+                    let (pb, _) = at(m);
+                    if (pa - pb).with_y(0.0).length() > 0.02 * self.graph.body_height {
+                        continue; // A and B plant it in different places: nothing to hold.
+                    }
+                }
+                let near = |anchor: DVec3, f: usize| at(f).0.distance(anchor) <= reach;
+                // Each span held, with its anchor: a contact that reaches A (or B) is
+                // held at A's (B's) placement over the frames the motion keeps the foot
+                // within reach of it; one in between at the mean placement over the
+                // longest run of frames within reach of the mean.
+                // A span is (first, last, anchor at first, anchor at last); a contact
+                // that A and B share is held from A's placement at A to B's at B.
+                type Anchor = (DVec3, DQuat);
+                let mut spans: Vec<(usize, usize, Anchor, Anchor)> = Vec::new();
+                if s == 0 {
+                    let anchor = at(0);
+                    let last = (s..=e)
+                        .take_while(|&f| near(anchor.0, f))
+                        .last()
+                        .unwrap_or(s);
+                    spans.push((s, last, anchor, anchor));
+                }
+                if e == m {
+                    let anchor = at(m);
+                    let first = (s..=e)
+                        .rev()
+                        .take_while(|&f| near(anchor.0, f))
+                        .last()
+                        .unwrap_or(e);
+                    match spans.first_mut() {
+                        Some(front) if first <= front.1 + 1 => {
+                            front.1 = e;
+                            if options.hold_moves_to_b {
+                                front.3 = anchor;
+                            }
+                        }
+                        _ => spans.push((first, e, anchor, anchor)),
+                    }
+                }
+                if s > 0 && e < m {
+                    let mean = (s..=e).map(|f| at(f).0).sum::<DVec3>() / (e - s + 1) as f64;
+                    let mut best: Option<(usize, usize)> = None;
+                    let mut f = s;
+                    while f <= e {
+                        if !near(mean, f) {
+                            f += 1;
+                            continue;
+                        }
+                        let first = f;
+                        while f < e && near(mean, f + 1) {
+                            f += 1;
+                        }
+                        if best.is_none_or(|(a, b)| f - first > b - a) {
+                            best = Some((first, f));
+                        }
+                        f += 1;
+                    }
+                    if let Some((first, last)) = best {
+                        let mean = (first..=last).map(|f| at(f).0).sum::<DVec3>()
+                            / (last - first + 1) as f64;
+                        let anchor = (mean, at((first + last) / 2).1);
+                        spans.push((first, last, anchor, anchor));
+                    }
+                }
+                for (first, last, from, to) in spans {
+                    for (frame, weight) in
+                        contact_blend(first, last, m, ramp, options.hold_fade_at_ends)
+                    {
+                        // Eased from the first anchor to the last over the span.
+                        let u = if last > first {
+                            (frame.clamp(first, last) - first) as f64 / (last - first) as f64
+                        } else {
+                            0.0
+                        };
+                        let ease = u * u * (3.0 - 2.0 * u);
+                        let hold = &mut holds[frame];
+                        if hold.is_none_or(|h| h.weight < weight) {
+                            *hold = Some(FootHold {
+                                weight,
+                                joint: held,
+                                position: from.0.lerp(to.0, ease),
+                                rotation: (!on_toe).then(|| slerp(from.1, to.1, ease)),
+                            });
+                        }
+                    }
+                }
+            }
+            for (frame, hold) in holds.into_iter().enumerate() {
+                if let Some(FootHold {
+                    weight: w,
+                    joint: held,
+                    position,
+                    rotation,
+                }) = hold
+                {
+                    // Blended in the leg's joints: the IK takes the foot `weight` (the
+                    // short-transition ramp) of the way to the anchor, and the leg
+                    // turns the contact's blend weight of the way to that.
+                    let in_joints = options.blend_hold_in_joints;
+                    let (reach, w) = if in_joints {
+                        (weight, w)
+                    } else {
+                        (w * weight, w * weight)
+                    };
+                    let current_rotation = world[frame][leg.ankle].rotation;
+                    let foot = match rotation {
+                        Some(r) => blend_toward(current_rotation, r, reach),
+                        None => current_rotation,
+                    };
+                    // The ankle's target puts the held joint (the ankle, or the toe of
+                    // the foot as turned to `foot`) `reach` of the way to the anchor.
+                    let held_now = world[frame][held].position;
+                    let held_from_ankle = held_now - world[frame][leg.ankle].position;
+                    let target = held_now.lerp(position, reach)
+                        - (foot * current_rotation.inverse()) * held_from_ankle;
+                    let joints = [leg.hip, leg.knee, leg.ankle];
+                    let before = joints.map(|j| motion[frame].rotations[j]);
+                    if options.ik_within_range {
+                        let limit = |j: usize, q: DQuat| clamp_joint(j, q, bounds[frame][j]);
+                        solve_leg_within(
+                            skeleton,
+                            &mut motion[frame],
+                            *leg,
+                            target,
+                            Some(foot),
+                            limit,
+                        );
+                    } else {
+                        solve_leg(skeleton, &mut motion[frame], *leg, target, Some(foot));
+                    }
+                    if in_joints {
+                        for (j, before) in joints.into_iter().zip(before) {
+                            let held = motion[frame].rotations[j];
+                            motion[frame].rotations[j] = slerp(before, align_to(held, before), w);
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// The contact blend in graph frames (at least one).
+    pub(super) fn contact_blend_frames(&self, options: &GraphTweenOptions) -> usize {
+        ((options.contact_blend_s / self.graph.frame_time).round() as usize).max(1)
+    }
+
+    /// Lifts each foot, on the frames between A and B, to the corpus's median
+    /// clearance for the speed at which it travels there ([`SwingClearance`]) where it
+    /// is lower, by the leg's IK (the foot keeps its orientation). A foot at the
+    /// contact speed is planted and one at twice it swings, the lift in proportion
+    /// between; the lift is eased in and out over the contact blend at A and B and
+    /// smoothed over five frames. It is not scaled by the short-transition ramp, as the
+    /// path and the holds are: a foot travelling fast along the floor slides whatever
+    /// the transition's length (cross-validation on the training takes: less skating at
+    /// 5 and 10 frames, `docs/algorithms.md`, session 17). The ease stays as long as the
+    /// blend in a short transition, so its middle is lifted only part of the way: fitted
+    /// into the transition, the lift made the knee step into B in walks.
+    pub(super) fn lift_swinging_feet(
+        &self,
+        motion: &mut [Pose],
+        bounds: &JointBounds,
+        options: &GraphTweenOptions,
+    ) {
+        let m = motion.len() - 1;
+        if m < 2 {
+            return;
+        }
+        let skeleton = &self.graph.skeleton;
+        let ramp = self.contact_blend_frames(options);
+        let world: Vec<_> = motion
+            .iter()
+            .map(|p| forward_kinematics(skeleton, p))
+            .collect();
+        let dt = self.graph.frame_time;
+        for (l, leg) in self.legs.iter().enumerate() {
+            let feet: Vec<[DVec3; 2]> = world.iter().map(|w| foot_points(leg, w)).collect();
+            let lifts: Vec<f64> = (0..=m)
+                .map(|f| {
+                    if f == 0 || f == m {
+                        return 0.0;
+                    }
+                    let clearance = SwingClearance::height(&feet[f], &self.floors[l]);
+                    let speed = SwingClearance::travel(&feet[f - 1], &feet[f + 1])
+                        / (2.0 * dt * self.graph.body_height);
+                    // Planted up to the contact speed, swinging from twice it.
+                    let contact_speed = self.graph.options.contact_speed;
+                    let swinging = ((speed - contact_speed) / contact_speed).clamp(0.0, 1.0);
+                    if swinging == 0.0 {
+                        return 0.0;
+                    }
+                    let wanted =
+                        swinging * self.clearance.median_at(speed) * self.graph.body_height;
+                    let ease = ((f.min(m - f)) as f64 / (ramp + 1) as f64).min(1.0);
+                    let ease = 0.5 * (1.0 - (std::f64::consts::PI * ease).cos());
+                    (wanted - clearance).max(0.0) * ease
+                })
+                .collect();
+            for f in 1..m {
+                let near = |d: usize| lifts[f.saturating_sub(d)] + lifts[(f + d).min(m)];
+                let lift = (3.0 * lifts[f] + 2.0 * near(1) + near(2)) / 9.0;
+                if lift <= 0.0 {
+                    continue;
+                }
+                let target = world[f][leg.ankle].position + DVec3::Y * lift;
+                let rotation = Some(world[f][leg.ankle].rotation);
+                if options.ik_within_range {
+                    let limit = |j: usize, q: DQuat| clamp_joint(j, q, bounds[f][j]);
+                    solve_leg_within(skeleton, &mut motion[f], *leg, target, rotation, limit);
+                } else {
+                    solve_leg(skeleton, &mut motion[f], *leg, target, rotation);
+                }
+            }
+        }
+    }
+}
+
+/// How high the corpus carries a foot for how fast it travels: over the corpus's
+/// natural successors, per bin of the foot's horizontal speed (in body heights a
+/// second; the slower of its ankle and its toe, [`SwingClearance::travel`]), the median
+/// clearance of the foot above the floor (the lower of its
+/// ankle's and its toe's heights above their floor levels, in body heights), both legs
+/// pooled, made non-decreasing with the speed.
+#[derive(Debug, Clone)]
+pub(super) struct SwingClearance {
+    /// The median clearance of speed bin `k`, speeds `k * SPEED_BIN` to `(k + 1) *
+    /// SPEED_BIN`; the last bin also holds every faster frame.
+    medians: Vec<f64>,
+}
+
+/// Width of a speed bin, body heights a second.
+pub(super) const SPEED_BIN: f64 = 0.25;
+
+/// Speed bins (up to 4 body heights a second).
+pub(super) const SPEED_BINS: usize = 16;
+
+/// Bins with fewer corpus frames than this take the slower bin's median.
+pub(super) const MIN_BIN_FRAMES: usize = 20;
+
+impl SwingClearance {
+    /// From the corpus's foot points ([`corpus_feet`]) and floor levels.
+    pub(super) fn learn(
+        graph: &MotionGraph,
+        feet: &[Vec<[DVec3; 2]>],
+        floors: &[(f64, Option<f64>)],
+    ) -> SwingClearance {
+        let mut bins: Vec<Vec<f64>> = vec![Vec::new(); SPEED_BINS];
+        for clip in &graph.clips {
+            for pair in feet[clip.first..clip.first + clip.frames].windows(2) {
+                for ((before, after), floor) in pair[0].iter().zip(&pair[1]).zip(floors) {
+                    let height = SwingClearance::height(after, floor);
+                    let speed = SwingClearance::travel(before, after)
+                        / (graph.frame_time * graph.body_height);
+                    let bin = ((speed / SPEED_BIN) as usize).min(SPEED_BINS - 1);
+                    bins[bin].push(height / graph.body_height);
+                }
+            }
+        }
+        let mut medians = Vec::with_capacity(SPEED_BINS);
+        let mut previous = 0.0f64;
+        for mut heights in bins {
+            let median = if heights.len() >= MIN_BIN_FRAMES {
+                let index = heights.len() / 2;
+                let (_, v, _) = heights.select_nth_unstable_by(index, f64::total_cmp);
+                *v
+            } else {
+                previous
+            };
+            previous = previous.max(median);
+            medians.push(previous);
+        }
+        SwingClearance { medians }
+    }
+
+    /// A foot's clearance above the floor in the skeleton's units: the lower of its
+    /// ankle's and its toe's heights above their floor levels (the ankle's alone where
+    /// the leg has no toe).
+    pub(super) fn height(
+        points: &[DVec3; 2],
+        &(ankle_floor, toe_floor): &(f64, Option<f64>),
+    ) -> f64 {
+        let ankle = points[0].y - ankle_floor;
+        toe_floor.map_or(ankle, |floor| ankle.min(points[1].y - floor))
+    }
+
+    /// How far a foot travels horizontally between two placements: the lesser of its
+    /// ankle's and its toe's travel, so that a foot turning on its toe (or its heel)
+    /// stays planted.
+    pub(super) fn travel(before: &[DVec3; 2], after: &[DVec3; 2]) -> f64 {
+        (0..2)
+            .map(|i| (after[i] - before[i]).with_y(0.0).length())
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// The median clearance at `speed` body heights a second, in body heights
+    /// (linear between the bins' centres).
+    pub(super) fn median_at(&self, speed: f64) -> f64 {
+        if self.medians.is_empty() {
+            return 0.0;
+        }
+        let x = (speed / SPEED_BIN - 0.5).max(0.0);
+        let k = (x as usize).min(self.medians.len() - 1);
+        let next = (k + 1).min(self.medians.len() - 1);
+        let t = (x - k as f64).clamp(0.0, 1.0);
+        self.medians[k] * (1.0 - t) + self.medians[next] * t
+    }
+}
+
+/// A foot's ankle and toe positions (the ankle twice where the leg has no toe).
+pub(super) fn foot_points(leg: &Leg, world: &[GlobalTransform]) -> [DVec3; 2] {
+    let ankle = world[leg.ankle].position;
+    [ankle, leg.toe.map_or(ankle, |toe| world[toe].position)]
+}
+
+/// Per corpus frame and leg, the foot's points ([`foot_points`]): the one forward
+/// kinematics pass over the corpus that its floor levels and its swing clearance share.
+pub(super) fn corpus_feet(graph: &MotionGraph, legs: &[Leg]) -> Vec<Vec<[DVec3; 2]>> {
+    graph
+        .poses
+        .iter()
+        .map(|pose| {
+            let world = forward_kinematics(&graph.skeleton, pose);
+            legs.iter().map(|leg| foot_points(leg, &world)).collect()
+        })
+        .collect()
+}
+
+/// Per leg, the 5th percentile of its ankle's and its toe's height over the corpus.
+pub(super) fn corpus_floors(feet: &[Vec<[DVec3; 2]>], legs: &[Leg]) -> Vec<(f64, Option<f64>)> {
+    let mut heights: Vec<(Vec<f64>, Vec<f64>)> = vec![(Vec::new(), Vec::new()); legs.len()];
+    for frame in feet {
+        for ((leg, points), (ankle, toe)) in legs.iter().zip(frame).zip(heights.iter_mut()) {
+            ankle.push(points[0].y);
+            if leg.toe.is_some() {
+                toe.push(points[1].y);
+            }
+        }
+    }
+    let fifth = |mut values: Vec<f64>| -> Option<f64> {
+        if values.is_empty() {
+            return None;
+        }
+        let index = ((values.len() - 1) as f64 * 0.05).round() as usize;
+        let (_, v, _) = values.select_nth_unstable_by(index, f64::total_cmp);
+        Some(*v)
+    };
+    heights
+        .into_iter()
+        .map(|(ankle, toe)| (fifth(ankle).unwrap_or(0.0), fifth(toe)))
+        .collect()
+}
+
+/// The weights of a foot hold for a contact over frames `s..=e` of a tween of frames
+/// `0..=m`: 1 through the contact, a raised cosine over `ramp` frames either side, on
+/// frames 1..m only (A and B are kept). A blend that A or B would cut short is fitted
+/// into the frames left, so that it reaches 0 at A or B rather than snapping there
+/// (the harness's end jumps were mostly such a held ankle's last step into B); with
+/// `fade_at_ends` the weight is also kept under a raised cosine over `ramp` frames
+/// from A (into B) where the contact starts after A (ends before B), so that one
+/// ending on the frame before B is not held in full there.
+pub(super) fn contact_blend(
+    s: usize,
+    e: usize,
+    m: usize,
+    ramp: usize,
+    fade_at_ends: bool,
+) -> Vec<(usize, f64)> {
+    let ramp_in = if s > 0 { ramp.min(s - 1) } else { ramp };
+    let ramp_out = if e < m { ramp.min(m - e - 1) } else { ramp };
+    let first = s.saturating_sub(ramp_in).max(1);
+    let last = (e + ramp_out).min(m - 1);
+    let rise = |gap: usize, ramp: usize| {
+        0.5 * (1.0 - (std::f64::consts::PI * gap as f64 / (ramp + 1) as f64).cos())
+    };
+    (first..=last)
+        .map(|frame| {
+            let (gap, ramp_here) = if frame < s {
+                (s - frame, ramp_in)
+            } else {
+                (frame.saturating_sub(e), ramp_out)
+            };
+            let mut w = if gap == 0 {
+                1.0
+            } else {
+                1.0 - rise(gap, ramp_here)
+            };
+            if fade_at_ends {
+                // A contact that A (or B) does not share fades in from A (out into B)
+                // over the whole ramp, however near A (B) it begins (ends).
+                if s > 0 && frame <= ramp {
+                    w = w.min(rise(frame, ramp));
+                }
+                if e < m && m - frame <= ramp {
+                    w = w.min(rise(m - frame, ramp));
+                }
+            }
+            (frame, w)
+        })
+        .collect()
+}
