@@ -2,7 +2,8 @@
 //!
 //! A piece is named by a root's index and a path relative to it. Absolute paths, `..`,
 //! and any symbolic link on the way are refused, and the resolved file must still lie
-//! under the root's canonical path; listing does not follow links either.
+//! under the root's canonical path (an AMC's ASF too); listing does not follow links
+//! either.
 
 use crate::error::{echoed, Result, StudioError};
 use choreo_motion::load::clip_format;
@@ -155,6 +156,45 @@ impl Roots {
         }
         // Shown as the user gave the root, so that commands reproduce from the same place.
         Ok(base.given.join(path))
+    }
+
+    /// Refuses the ASF skeleton that an AMC under `root` reads
+    /// ([`choreo_motion::load::find_asf`]) unless it is a file inside the root and no
+    /// symbolic link. The ASF the operator named (`choreo studio --asf`) and one beside
+    /// a root that is a single file are the operator's own.
+    pub fn check_skeleton(
+        &self,
+        root: usize,
+        asf: &Path,
+        operator_asf: Option<&Path>,
+    ) -> Result<()> {
+        let Some(base) = self.roots.get(root) else {
+            return Err(StudioError::NotFound(format!(
+                "corpus root {root}: there are {} roots",
+                self.roots.len()
+            )));
+        };
+        if base.is_file || operator_asf == Some(asf) {
+            return Ok(());
+        }
+        let name = asf.file_name().map(|n| n.to_string_lossy().into_owned());
+        let refuse = |why: &str| {
+            Err(StudioError::Refused(format!(
+                "{}: the AMC's skeleton refused, {why}; expected an ASF inside the corpus root",
+                echoed(name.as_deref().unwrap_or(""))
+            )))
+        };
+        match std::fs::symlink_metadata(asf) {
+            Ok(metadata) if metadata.file_type().is_symlink() => {
+                return refuse("symbolic links are not followed")
+            }
+            Ok(_) => {}
+            Err(_) => return refuse("no such file"),
+        }
+        match asf.canonicalize() {
+            Ok(canonical) if canonical.starts_with(&base.canonical) => Ok(()),
+            _ => refuse("not a file inside the root"),
+        }
     }
 }
 

@@ -14,7 +14,7 @@ use choreo_chaos::{
 };
 use choreo_motion::asf::{parse_amc, parse_asf};
 use choreo_motion::bvh::{parse_bvh, write_bvh};
-use choreo_motion::load::{clip_format, load_clip, ClipFormat, LoadOptions};
+use choreo_motion::load::{clip_format, find_asf, load_clip, ClipFormat, LoadOptions};
 use choreo_motion::reduce::reduce_to_main_joints;
 use choreo_motion::root::RootPath;
 use choreo_motion::Clip;
@@ -86,6 +86,8 @@ type MethodKey = (String, Option<u64>);
 /// The studio: its corpus roots, its tweening methods and what the page has made.
 pub struct Studio {
     roots: Roots,
+    /// What the methods learn from (and the commands it echoes pass as `--corpus`):
+    /// the model where one was given, else the clips.
     corpus_args: Vec<PathBuf>,
     load: LoadOptions,
     /// The default method ([`DEFAULT_METHOD`]), learned when the studio opens.
@@ -340,6 +342,14 @@ impl Studio {
         }
         let clip_paths: Vec<PathBuf> = clips.into_iter().cloned().collect();
         let roots = Roots::new(&clip_paths)?;
+        // A model tweens; the clips beside it are only the roots pieces come from.
+        let config = StudioConfig {
+            corpus: match models.first() {
+                Some(model) => vec![(*model).clone()],
+                None => clip_paths,
+            },
+            load: config.load,
+        };
         let default_tweening = Arc::new(open_method(&config, DEFAULT_METHOD, DEFAULT_RATE)?);
         Ok(Studio {
             roots,
@@ -428,6 +438,11 @@ impl Studio {
         let id = format!("corpus:{}:{}", request.root, request.path);
         if let Some(piece) = self.pieces.lock().expect("piece store").get(&id) {
             return Ok(piece_answer(&piece));
+        }
+        if clip_format(&path) == Some(ClipFormat::Amc) {
+            let asf = find_asf(&path, &self.load)?;
+            self.roots
+                .check_skeleton(request.root, &asf, self.load.asf.as_deref())?;
         }
         let clip = load_clip(&path, &self.load)?;
         let piece = self.keep_piece(id, path.display().to_string(), clip)?;

@@ -4,6 +4,7 @@
 
 use choreo_studio::http::serve;
 use choreo_studio::{Studio, StudioConfig};
+use choreo_tween::graph::{GraphOptions, MotionGraph};
 use serde_json::{json, Value};
 use std::io::{Read, Write};
 use std::net::{SocketAddr, TcpStream};
@@ -662,6 +663,62 @@ fn paths_outside_the_corpus_roots_are_refused() {
             .as_bytes(),
     );
     assert_eq!(kept.status, 200);
+}
+
+#[test]
+fn a_model_tweens_and_the_folder_beside_it_is_only_a_root() {
+    // `--corpus model.json FOLDER`: the model tweens; the folder's clips (here an AMC
+    // on a skeleton of its own) are only pieces to open. An AMC reads the ASF beside
+    // it: a link there to a skeleton outside the root is refused as a link on the way
+    // to a clip is; a real file there is read.
+    let seeds = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz/seeds");
+    let folder = tempfile::tempdir().unwrap();
+    let clips = choreo_tween::corpus::load_reduced(
+        &[corpus_folder().join("01_plies_first.bvh")],
+        &Default::default(),
+    )
+    .unwrap();
+    let graph = MotionGraph::learn(&clips, &GraphOptions::default()).unwrap();
+    let model = folder.path().join("model.json");
+    std::fs::write(&model, graph.to_json().unwrap()).unwrap();
+    let root = folder.path().join("root");
+    let outside = folder.path().join("outside");
+    std::fs::create_dir_all(root.join("takes")).unwrap();
+    std::fs::create_dir(&outside).unwrap();
+    std::fs::copy(
+        seeds.join("amc/two_frames.amc"),
+        root.join("takes/tiny_01.amc"),
+    )
+    .unwrap();
+    std::fs::copy(seeds.join("asf/small.asf"), outside.join("tiny.asf")).unwrap();
+    std::os::unix::fs::symlink(outside.join("tiny.asf"), root.join("takes/tiny.asf")).unwrap();
+    let addr = start(vec![model, root.clone()]);
+    let host = addr.to_string();
+    let load = || {
+        request(
+            addr,
+            "POST",
+            "/api/piece",
+            &host,
+            json!({"root": 0, "path": "takes/tiny_01.amc"})
+                .to_string()
+                .as_bytes(),
+        )
+    };
+    let refused = load();
+    assert_eq!(refused.status, 403);
+    let message = error_of(&refused);
+    assert!(message.contains("tiny.asf"), "{message}");
+    assert!(message.contains("symbolic links"), "{message}");
+    std::fs::remove_file(root.join("takes/tiny.asf")).unwrap();
+    std::fs::copy(seeds.join("asf/small.asf"), root.join("takes/tiny.asf")).unwrap();
+    let loaded = load();
+    assert_eq!(
+        loaded.status,
+        200,
+        "{}",
+        String::from_utf8_lossy(&loaded.body)
+    );
 }
 
 #[test]
