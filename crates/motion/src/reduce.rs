@@ -127,6 +127,17 @@ impl std::str::FromStr for JointSelection {
     }
 }
 
+/// As `--joints` takes it: `all`, `main`, or the names joined by commas.
+impl std::fmt::Display for JointSelection {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            JointSelection::All => f.write_str("all"),
+            JointSelection::Main => f.write_str("main"),
+            JointSelection::Names(names) => f.write_str(&names.join(",")),
+        }
+    }
+}
+
 impl JointSelection {
     /// The clip reduced to the selection (`All` gives the clip unchanged).
     pub fn apply(&self, clip: &Clip) -> Result<Clip> {

@@ -981,3 +981,15 @@ mod properties {
         }
     }
 }
+
+#[test]
+fn a_joint_selection_reads_back_as_it_is_written() {
+    for text in ["all", "main", "lfemur,rfemur,head"] {
+        let selection: JointSelection = text.parse().unwrap();
+        assert_eq!(selection.to_string(), text);
+        assert_eq!(
+            selection.to_string().parse::<JointSelection>(),
+            Ok(selection)
+        );
+    }
+}
