@@ -6,6 +6,7 @@
 use crate::clip::{forward_kinematics, Pose};
 use crate::skeleton::Skeleton;
 use glam::{DQuat, DVec3};
+use std::f64::consts::TAU;
 
 /// The local rotation of a joint whose parent's world rotation is `parent_world`, so
 /// that the joint's world rotation is `wanted_world`.
@@ -20,16 +21,50 @@ pub fn swing_local(parent_world: DQuat, world: DQuat, current: DVec3, wanted: DV
     (parent_world.inverse() * swing * world).normalize()
 }
 
-/// The three joints of a leg, and the toe below the ankle where there is one.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// The three joints of a leg, the toe below the ankle where there is one, and the
+/// knee's flexion axis where it is known.
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Leg {
     pub hip: usize,
     pub knee: usize,
     pub ankle: usize,
     pub toe: Option<usize>,
+    /// The knee's flexion axis in the thigh's frame, where known ([`Leg::flexing_as`]):
+    /// [`solve_leg`] bends a straight or backward-bent knee that way.
+    pub flexion: Option<DVec3>,
 }
 
+/// Knee rotations [`Leg::flexing_as`] reads at most.
+const FLEXION_SAMPLES: usize = 20_000;
+
+/// The least bend (radians) of a knee rotation that [`Leg::flexing_as`] counts.
+const FLEXION_MIN_BEND: f64 = 0.35;
+
 impl Leg {
+    /// This leg with the flexion axis its knee bends about in `poses` (a corpus): the
+    /// mean direction of the knee's rotation axis, in the thigh's frame, over the poses
+    /// (at most [`FLEXION_SAMPLES`], evenly spaced) whose knee bends at least 20 degrees;
+    /// none where fewer than 10 do.
+    pub fn flexing_as(self, poses: &[Pose]) -> Leg {
+        let stride = poses.len().div_ceil(FLEXION_SAMPLES).max(1);
+        let (mut sum, mut count) = (DVec3::ZERO, 0usize);
+        for pose in poses.iter().step_by(stride) {
+            let q = pose.rotations[self.knee];
+            let (axis, angle) = q.to_axis_angle();
+            let angle = if angle > std::f64::consts::PI {
+                angle - TAU
+            } else {
+                angle
+            };
+            if angle.abs() >= FLEXION_MIN_BEND {
+                sum += axis * angle.signum();
+                count += 1;
+            }
+        }
+        let flexion = (count >= 10 && sum.length() > 1e-9).then(|| sum.normalize());
+        Leg { flexion, ..self }
+    }
+
     /// The legs of a main-joint skeleton (`l_hip`, `l_knee`, `l_ankle`, `l_toe` and the
     /// right side), each present only if its hip, knee and ankle are a parent chain.
     pub fn main_legs(skeleton: &Skeleton) -> Vec<Leg> {
@@ -42,6 +77,7 @@ impl Leg {
                     skeleton.parent(knee) == Some(hip) && skeleton.parent(ankle) == Some(knee);
                 let toe = find("toe").filter(|&t| skeleton.parent(t) == Some(ankle));
                 chain.then_some(Leg {
+                    flexion: None,
                     hip,
                     knee,
                     ankle,
@@ -55,7 +91,8 @@ impl Leg {
 /// Two-bone IK: turns the knee (about the leg's own bending axis) and then the hip so
 /// that the ankle reaches `target` as nearly as the leg's length allows, and, if
 /// `foot_world` is given, sets the ankle's local rotation so that the foot has that
-/// world rotation. The rest of the pose is unchanged.
+/// world rotation. The rest of the pose is unchanged. A straight knee, or one bent
+/// backwards that must bend more, flexes about [`Leg::flexion`] where it is known.
 pub fn solve_leg(
     skeleton: &Skeleton,
     pose: &mut Pose,
@@ -88,15 +125,46 @@ pub fn solve_leg(
     let wanted = ((thigh * thigh + shin * shin - reach * reach) / (2.0 * thigh * shin))
         .clamp(-1.0, 1.0)
         .acos();
-    let mut axis = to_hip.cross(to_ankle);
-    if axis.length() < 1e-9 {
-        // A straight leg: bend about the hip's own sideways axis.
-        axis = world[leg.hip].rotation * DVec3::X;
-    }
-    let axis = axis.normalize();
-    // A positive turn about `to_hip x to_ankle` takes the shin away from the thigh, so
-    // turning by `wanted - current` changes the interior angle from `current` to `wanted`.
-    let bend = DQuat::from_axis_angle(axis, wanted - current);
+    // A positive turn about `to_hip x to_ankle` takes the shin away from the thigh.
+    let own = to_hip.cross(to_ankle);
+    let flexion = leg
+        .flexion
+        .map(|f| world[leg.hip].rotation * f)
+        .map(|f| f - to_hip * f.dot(to_hip))
+        .filter(|f| f.length() > 1e-6)
+        .map(DVec3::normalize);
+    let bend = match flexion {
+        Some(flexion) => {
+            // Straightened in its own plane, then bent by the wanted angle about an axis
+            // that is the knee's own where it is clearly bent forwards and turns to its
+            // flexion axis as it nears straight or bends backwards: a straight leg's
+            // plane is noise, and a knee asked to bend flexes forwards (joint limits
+            // would stop one folding the wrong way, leaving the foot short of its target
+            // until the knee happened to bend forwards). The result moves continuously
+            // with the pose and the target; exact where the knee bends in its flexion
+            // plane.
+            let forwards = -own;
+            let backwards = (-forwards.dot(flexion)).max(0.0);
+            let mixed = forwards + flexion * (STRAIGHT_KNEE_SINE + 2.0 * backwards);
+            let axis = (mixed - to_hip * mixed.dot(to_hip)).normalize();
+            let straighten = if own.length() > 1e-12 {
+                DQuat::from_axis_angle(own.normalize(), std::f64::consts::PI - current)
+            } else {
+                DQuat::IDENTITY
+            };
+            DQuat::from_axis_angle(axis, std::f64::consts::PI - wanted) * straighten
+        }
+        None => {
+            // Without a flexion axis: in the knee's own plane, turning by `wanted -
+            // current`; a straight leg about the hip's sideways axis.
+            let axis = if own.length() < 1e-9 {
+                world[leg.hip].rotation * DVec3::X
+            } else {
+                own
+            };
+            DQuat::from_axis_angle(axis.normalize(), wanted - current)
+        }
+    };
     let knee_world = bend * world[leg.knee].rotation;
     pose.rotations[leg.knee] = local_for_world(world[leg.hip].rotation, knee_world);
     let bent_ankle = knee + bend * (ankle - knee);
@@ -113,6 +181,10 @@ pub fn solve_leg(
         pose.rotations[leg.ankle] = local_for_world(knee_world, foot);
     }
 }
+
+/// The bend (as its sine, about 6 degrees) below which [`solve_leg`] turns a knee of
+/// known flexion mostly about its flexion axis rather than its own plane's.
+const STRAIGHT_KNEE_SINE: f64 = 0.1;
 
 /// Passes of the hip's swing and limit in [`solve_leg_within`].
 const LIMITED_HIP_PASSES: usize = 3;
@@ -265,6 +337,82 @@ mod tests {
             assert!(world[3].rotation.angle_between(foot) < 1e-6);
             assert_eq!(solved.rotations[0], pose.rotations[0]);
         }
+    }
+
+    /// How far the knee stands in front of the hip-ankle line, towards the toes.
+    fn knee_in_front(skeleton: &Skeleton, pose: &Pose) -> f64 {
+        let world = forward_kinematics(skeleton, pose);
+        let (hip, knee, ankle) = (world[1].position, world[2].position, world[3].position);
+        let line = (ankle - hip).normalize();
+        let off_line = (knee - hip) - line * (knee - hip).dot(line);
+        off_line.dot((world[4].position - ankle).with_y(0.0).normalize())
+    }
+
+    #[test]
+    fn a_straight_or_slightly_hyperextended_knee_asked_to_bend_flexes_the_way_the_corpus_does() {
+        let skeleton = leg_skeleton();
+        // Forward bending is +x for this leg (the toes point +z), as a corpus of its
+        // knee bent 0.4 to 1.2 radians (and a few straight) teaches.
+        let corpus: Vec<Pose> = (0..40)
+            .map(|k| {
+                let mut pose = Pose::rest(&skeleton);
+                pose.rotations[2] = DQuat::from_rotation_x(if k < 30 {
+                    0.4 + 0.8 * k as f64 / 29.0
+                } else {
+                    -0.02
+                });
+                pose
+            })
+            .collect();
+        let leg = Leg::main_legs(&skeleton)[0].flexing_as(&corpus);
+        let flexion = leg.flexion.expect("a flexion axis");
+        assert!(flexion.x > 0.999, "{flexion}");
+        // The limit allows only that, as a corpus's range of the knee would.
+        let forward_only = |j: usize, q: DQuat| {
+            if j != leg.knee {
+                return q;
+            }
+            let (axis, angle) = q.to_axis_angle();
+            DQuat::from_rotation_x((axis.x * angle).clamp(0.0, 2.5))
+        };
+        for knee in [0.0, -0.03, -0.1] {
+            let mut pose = Pose::rest(&skeleton);
+            pose.rotations[2] = DQuat::from_rotation_x(knee);
+            let world = forward_kinematics(&skeleton, &pose);
+            // The ankle raised 20 units: the leg must fold.
+            let target = world[3].position + DVec3::Y * 20.0;
+            let mut free = pose.clone();
+            solve_leg(&skeleton, &mut free, leg, target, None);
+            let mut limited = pose.clone();
+            solve_leg_within(&skeleton, &mut limited, leg, target, None, forward_only);
+            for solved in [&free, &limited] {
+                let reached = forward_kinematics(&skeleton, solved)[3].position;
+                assert!((reached - target).length() < 1e-6, "knee {knee}: {reached}");
+                assert!(knee_in_front(&skeleton, solved) > 5.0, "knee {knee}");
+            }
+        }
+        // The solve moves continuously with the pose: from a knee bent back 0.1 rad to
+        // one bent forwards 0.1, the solved knee moves by little at each step.
+        let mut last: Option<DVec3> = None;
+        for step in 0..=40 {
+            let mut pose = Pose::rest(&skeleton);
+            pose.rotations[2] = DQuat::from_rotation_x(-0.1 + 0.005 * step as f64);
+            let target = forward_kinematics(&skeleton, &Pose::rest(&skeleton))[3].position
+                + DVec3::new(0.0, 20.0, 3.0);
+            solve_leg(&skeleton, &mut pose, leg, target, None);
+            let knee = forward_kinematics(&skeleton, &pose)[2].position;
+            if let Some(last) = last {
+                assert!(knee.distance(last) < 0.5, "step {step}: {last} -> {knee}");
+            }
+            last = Some(knee);
+        }
+        // Without a flexion axis (a corpus whose knee never bends) there is none.
+        assert_eq!(
+            Leg::main_legs(&skeleton)[0]
+                .flexing_as(&corpus[30..])
+                .flexion,
+            None
+        );
     }
 
     #[test]

@@ -161,7 +161,10 @@ impl GraphTweener {
         let features = graph.features();
         let reverse = ReverseEdges::of(&graph);
         let joints = FeatureJoints::of(&graph.skeleton);
-        let legs = Leg::main_legs(&graph.skeleton);
+        let legs: Vec<Leg> = Leg::main_legs(&graph.skeleton)
+            .into_iter()
+            .map(|leg| leg.flexing_as(&graph.poses))
+            .collect();
         let feet = corpus_feet(&graph, &legs);
         let floors = corpus_floors(&feet, &legs);
         let clearance = SwingClearance::learn(&graph, &feet, &floors);
