@@ -902,3 +902,57 @@ fn nonsense_parameters_of_the_working_commands() {
         "nothing written"
     );
 }
+
+/// A piece of the authored corpus: a clip on the main joints, in the repository.
+fn ballet_piece() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("corpus/ballet/bvh/01_plies_first.bvh")
+}
+
+#[test]
+fn a_json_file_that_is_no_model_is_called_so_by_every_method() {
+    let dir = folder_with(&[("empty.json", b"{}\n")]);
+    let clip = ballet_piece();
+    let clip = clip.to_str().expect("a UTF-8 path");
+    // A variation map, as `choreo vary` writes it.
+    let var = dir.path().join("var.bvh");
+    let map = dir.path().join("var.json");
+    let (var, map) = (var.to_str().unwrap(), map.to_str().unwrap());
+    let made = choreo(&["vary", clip, "-o", var, "--map", map]);
+    assert!(
+        made.status.success(),
+        "{}",
+        String::from_utf8_lossy(&made.stderr)
+    );
+    let empty = dir.path().join("empty.json");
+    let out = dir.path().join("out.bvh");
+    let out = out.to_str().unwrap();
+    let (from, to) = (format!("{clip}@0"), format!("{clip}@10"));
+    for (model, name) in [(map, "var.json"), (empty.to_str().unwrap(), "empty.json")] {
+        let cases: Vec<Vec<&str>> = vec![
+            vec!["smooth", var, "--corpus", model, "-o", out],
+            vec![
+                "smooth", var, "--corpus", model, "--method", "hermite", "-o", out,
+            ],
+            vec![
+                "tween", "--corpus", model, "--from", &from, "--to", &to, "-o", out,
+            ],
+            vec!["corpus", "stats", model],
+        ];
+        for args in cases {
+            let stderr = assert_refused(&choreo(&args), name, None);
+            assert!(
+                stderr.contains("not a choreo model")
+                    && stderr.contains("choreo corpus learn")
+                    && !stderr.contains("per-joint model, not"),
+                "{args:?}: {stderr}"
+            );
+        }
+    }
+    // A motion graph cut short is truncated, not "a per-joint model".
+    let cut = dir.path().join("cut.json");
+    std::fs::write(&cut, "{\"format\":\"choreo-motion-graph\",\"format_version\":1,").unwrap();
+    let args = ["smooth", var, "--corpus", cut.to_str().unwrap(), "-o", out];
+    let stderr = assert_refused(&choreo(&args), "cut.json", None);
+    assert!(stderr.contains("truncated"), "{stderr}");
+    assert!(!Path::new(out).exists());
+}

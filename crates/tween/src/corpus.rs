@@ -97,13 +97,16 @@ pub fn graph_from(paths: &[PathBuf], options: &LoadOptions, fps: f64) -> Result<
             path: file.to_path_buf(),
             source,
         })?;
-        if !MotionGraph::is_graph_json(&text) {
+        if MotionGraph::is_graph_json(&text) {
+            return MotionGraph::from_json(&text, file);
+        }
+        if Model::is_per_joint_json(&text) {
             return Err(TweenError::ModelKind {
                 path: file.to_path_buf(),
                 message: "a per-joint model, not a motion graph; use --method hermite with it, or learn a graph with `choreo corpus learn`".into(),
             });
         }
-        return MotionGraph::from_json(&text, file);
+        return Err(crate::model::not_a_model(&text, file));
     }
     learn_graph_at(load_reduced(paths, options)?, fps)
 }

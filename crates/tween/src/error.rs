@@ -44,6 +44,9 @@ pub enum TweenError {
         #[source]
         source: choreo_motion::MotionError,
     },
+    /// A JSON file that is neither kind of model (a variation map, say).
+    #[error("{path}: not a choreo model (neither a motion graph nor a per-joint model); expected a model written by `choreo corpus learn`")]
+    NotAModel { path: PathBuf },
     /// A model file of the other kind than the method needs.
     #[error("{path}: {message}")]
     ModelKind { path: PathBuf, message: String },

@@ -302,12 +302,26 @@ impl Model {
                               model (learn one with `choreo corpus learn --method hermite`)"
                         .into(),
                 }
-            } else {
+            } else if Model::is_per_joint_json(text) {
                 error
+            } else {
+                not_a_model(text, path)
             }
         })?;
         model.validate(path)?;
         Ok(model)
+    }
+
+    /// Whether JSON text claims to be a per-joint model: it has a `format_version` and
+    /// is not a motion graph (a model of another version or a damaged one included).
+    pub fn is_per_joint_json(text: &str) -> bool {
+        #[derive(Deserialize)]
+        struct Header {
+            #[serde(rename = "format_version")]
+            _format_version: serde::de::IgnoredAny,
+        }
+        serde_json::from_str::<Header>(text).is_ok()
+            && !crate::graph::MotionGraph::is_graph_json(text)
     }
 
     /// Reads a model file.
@@ -376,6 +390,24 @@ impl Model {
             }
         }
         Ok(())
+    }
+}
+
+/// Why JSON text that claims to be neither kind of model is refused: it ends early, it
+/// is not JSON, or it is JSON of something else (a variation map, `{}`).
+pub(crate) fn not_a_model(text: &str, path: &Path) -> TweenError {
+    match serde_json::from_str::<serde::de::IgnoredAny>(text) {
+        Err(error) if error.is_eof() => TweenError::Truncated {
+            path: path.to_path_buf(),
+        },
+        Err(error) => TweenError::Malformed {
+            path: path.to_path_buf(),
+            line: error.line(),
+            message: error.to_string(),
+        },
+        Ok(_) => TweenError::NotAModel {
+            path: path.to_path_buf(),
+        },
     }
 }
 
