@@ -187,7 +187,8 @@ fn run_stats(args: &CorpusStatsArgs) -> Result<()> {
                 .is_some_and(|e| e.eq_ignore_ascii_case("json")) =>
         {
             let text = std::fs::read_to_string(single)
-                .with_context(|| format!("{}: cannot read", single.display()))?;
+                .map_err(choreo_motion::plain_io_error)
+                .with_context(|| single.display().to_string())?;
             MotionGraph::is_graph_json(&text)
         }
         _ => args.method == TweenMethodName::MotionGraph,

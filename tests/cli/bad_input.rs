@@ -956,3 +956,46 @@ fn a_json_file_that_is_no_model_is_called_so_by_every_method() {
     assert!(stderr.contains("truncated"), "{stderr}");
     assert!(!Path::new(out).exists());
 }
+
+#[test]
+fn a_missing_file_is_worded_the_same_by_every_command() {
+    let dir = folder_with(&[("07_01.amc", AMC.as_bytes())]);
+    let path = |name: &str| dir.path().join(name).to_str().unwrap().to_string();
+    let clip = ballet_piece().to_str().unwrap().to_string();
+    let (amc, out) = (path("07_01.amc"), path("out.bvh"));
+    let (missing_bvh, missing_asf) = (path("gone.bvh"), path("gone.asf"));
+    let (missing_json, at_missing) = (path("gone.json"), format!("{}@0", path("gone.bvh")));
+    let at_clip = format!("{clip}@1");
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (vec!["info", &missing_bvh], "gone.bvh"),
+        (vec!["convert", &missing_bvh, "-o", &out], "gone.bvh"),
+        (vec!["vary", &missing_bvh, "-o", &out], "gone.bvh"),
+        (vec!["splice", &missing_bvh, "-o", &out], "gone.bvh"),
+        (
+            vec![
+                "tween", "--corpus", &clip, "--from", &at_missing, "--to", &at_clip, "-o", &out,
+            ],
+            "gone.bvh",
+        ),
+        (vec!["info", &amc, "--asf", &missing_asf], "gone.asf"),
+        (
+            vec!["smooth", &clip, "--corpus", &missing_json, "-o", &out],
+            "gone.json",
+        ),
+        (
+            vec![
+                "smooth", &clip, "--corpus", &clip, "--map", &missing_json, "-o", &out,
+            ],
+            "gone.json",
+        ),
+        (vec!["corpus", "stats", &missing_json], "gone.json"),
+    ];
+    for (args, name) in cases {
+        let stderr = assert_refused(&choreo(&args), name, None);
+        assert!(
+            stderr.contains("no such file or folder") && !stderr.contains("os error"),
+            "{args:?}: {stderr}"
+        );
+    }
+    assert!(!Path::new(&out).exists());
+}

@@ -298,7 +298,7 @@ impl VariationMap {
         let text = std::fs::read_to_string(path).map_err(|source| MapError::Io {
             path: path.to_path_buf(),
             action: "read",
-            source,
+            source: choreo_motion::plain_io_error(source),
         })?;
         Self::from_json(&text, path)
     }
@@ -309,7 +309,7 @@ impl VariationMap {
         std::fs::write(path, self.to_json()).map_err(|source| MapError::Io {
             path: path.to_path_buf(),
             action: "write",
-            source,
+            source: choreo_motion::plain_io_error(source),
         })
     }
 

@@ -242,7 +242,7 @@ pub const PIECES_FILE: &str = "pieces.toml";
 fn read_text(path: &Path) -> Result<String, CorpusError> {
     std::fs::read_to_string(path).map_err(|source| CorpusError::Io {
         path: path.to_path_buf(),
-        source,
+        source: choreo_motion::plain_io_error(source),
     })
 }
 

@@ -56,8 +56,19 @@ impl MotionError {
     pub fn io(path: &Path, source: std::io::Error) -> Self {
         MotionError::Io {
             path: path.to_path_buf(),
-            source,
+            source: plain_io_error(source),
         }
+    }
+}
+
+/// `source` in the commands' words: a missing file or folder is "no such file or
+/// folder" (not the system's "No such file or directory (os error 2)"), whichever crate
+/// met it; any other error is kept as it is.
+pub fn plain_io_error(source: std::io::Error) -> std::io::Error {
+    if source.kind() == std::io::ErrorKind::NotFound {
+        std::io::Error::new(std::io::ErrorKind::NotFound, "no such file or folder")
+    } else {
+        source
     }
 }
 

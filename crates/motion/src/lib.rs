@@ -42,7 +42,7 @@ pub mod synthetic;
 pub use clip::{
     forward_kinematics, global_positions, largest_step, Clip, FrameRef, GlobalTransform, Pose,
 };
-pub use error::{Location, MotionError, Result, MAX_MESSAGE_CHARS};
+pub use error::{plain_io_error, Location, MotionError, Result, MAX_MESSAGE_CHARS};
 pub use main_joints::{
     main_joint_map, normalise_name, side_of, MainJoint, NormalisedName, Side, MAIN_JOINTS,
 };

@@ -151,7 +151,7 @@ pub fn find_clip_files(paths: &[PathBuf]) -> Result<Vec<PathBuf>> {
         } else {
             return Err(MotionError::io(
                 path,
-                std::io::Error::new(std::io::ErrorKind::NotFound, "no such file or folder"),
+                std::io::Error::from(std::io::ErrorKind::NotFound),
             ));
         }
     }

@@ -95,7 +95,7 @@ pub fn graph_from(paths: &[PathBuf], options: &LoadOptions, fps: f64) -> Result<
     if let Some(file) = single_model_file(paths) {
         let text = std::fs::read_to_string(file).map_err(|source| TweenError::Io {
             path: file.to_path_buf(),
-            source,
+            source: choreo_motion::plain_io_error(source),
         })?;
         if MotionGraph::is_graph_json(&text) {
             return MotionGraph::from_json(&text, file);

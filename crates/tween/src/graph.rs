@@ -722,7 +722,7 @@ impl MotionGraph {
     pub fn load(path: &Path) -> Result<MotionGraph> {
         let text = std::fs::read_to_string(path).map_err(|source| TweenError::Io {
             path: path.to_path_buf(),
-            source,
+            source: choreo_motion::plain_io_error(source),
         })?;
         MotionGraph::from_json(&text, path)
     }

@@ -328,7 +328,7 @@ impl Model {
     pub fn load(path: &Path) -> Result<Model> {
         let text = std::fs::read_to_string(path).map_err(|source| TweenError::Io {
             path: path.to_path_buf(),
-            source,
+            source: choreo_motion::plain_io_error(source),
         })?;
         Model::from_json(&text, path)
     }
