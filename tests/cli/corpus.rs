@@ -103,3 +103,39 @@ fn corpus_build_names_the_file_and_line_of_a_bad_source() {
         "nothing written on error"
     );
 }
+
+#[test]
+fn corpus_build_on_a_folder_without_the_sources_says_what_it_must_hold() {
+    let out = tempfile::tempdir().unwrap();
+    let only_vocabulary = tempfile::tempdir().unwrap();
+    std::fs::copy(
+        ballet().join("vocabulary.toml"),
+        only_vocabulary.path().join("vocabulary.toml"),
+    )
+    .unwrap();
+    // The expanded BVH folder, a folder lacking pieces.toml, and one that is not there.
+    for (folder, why) in [
+        (ballet().join("bvh"), "it has no vocabulary.toml"),
+        (only_vocabulary.path().to_path_buf(), "it has no pieces.toml"),
+        (out.path().join("nowhere"), "no such folder"),
+    ] {
+        let output = choreo(&[
+            "corpus",
+            "build",
+            folder.to_str().unwrap(),
+            "-o",
+            out.path().to_str().unwrap(),
+        ]);
+        assert_eq!(output.status.code(), Some(2));
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(stderr.lines().count(), 1, "{stderr}");
+        assert!(
+            stderr.starts_with(&format!("choreo: error: {}: ", folder.display()))
+                && stderr.contains("vocabulary.toml and pieces.toml (such as corpus/ballet)")
+                && stderr.contains(why)
+                && !stderr.contains("os error"),
+            "{stderr}"
+        );
+    }
+    assert_eq!(std::fs::read_dir(out.path()).unwrap().count(), 0);
+}

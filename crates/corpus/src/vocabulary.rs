@@ -330,6 +330,27 @@ fn convert_posture(
 /// Reads `vocabulary.toml` and `pieces.toml` from a corpus folder and checks that every
 /// name they use exists and every angle lies in its range.
 pub fn load_corpus(folder: &Path) -> Result<Corpus, CorpusError> {
+    let missing = if !folder.is_dir() {
+        Some(if folder.exists() {
+            "it is a file".to_string()
+        } else {
+            "no such folder".to_string()
+        })
+    } else {
+        [VOCABULARY_FILE, PIECES_FILE]
+            .into_iter()
+            .find(|name| !folder.join(name).is_file())
+            .map(|name| format!("it has no {name}"))
+    };
+    if let Some(why) = missing {
+        return Err(CorpusError::Invalid {
+            path: folder.to_path_buf(),
+            context: format!(
+                "expected an authored corpus: a folder holding {VOCABULARY_FILE} and {PIECES_FILE} (such as corpus/ballet)"
+            ),
+            message: why,
+        });
+    }
     let vocabulary = read_text(&folder.join(VOCABULARY_FILE))?;
     let pieces = read_text(&folder.join(PIECES_FILE))?;
     corpus_from_sources(folder, &vocabulary, &pieces)
