@@ -6,8 +6,10 @@ use anyhow::{bail, Context, Result};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-/// Refuses `output` if it names the same file as any of `inputs`.
+/// Refuses `output` if it is a folder (or ends in `/`), or names the same file as any
+/// of `inputs`.
 pub fn refuse_overwriting_inputs(output: &Path, inputs: &[PathBuf]) -> Result<()> {
+    refuse_a_folder(output)?;
     let canonical_output = canonical_or_absolute(output);
     for input in inputs {
         if canonical_or_absolute(input) == canonical_output {
@@ -16,6 +18,23 @@ pub fn refuse_overwriting_inputs(output: &Path, inputs: &[PathBuf]) -> Result<()
                 output.display()
             );
         }
+    }
+    Ok(())
+}
+
+/// Refuses an output path that names a folder: an existing one, or any path ending in
+/// a separator (`out/`).
+fn refuse_a_folder(output: &Path) -> Result<()> {
+    let ends_in_separator = output
+        .as_os_str()
+        .to_string_lossy()
+        .ends_with(std::path::is_separator);
+    if output.is_dir() || ends_in_separator {
+        bail!(
+            "{}: a folder; expected the path of a file to write (such as {})",
+            output.display(),
+            output.join("NAME").display()
+        );
     }
     Ok(())
 }
@@ -37,6 +56,7 @@ fn canonical_or_absolute(path: &Path) -> PathBuf {
 /// renamed; then says `wrote PATH` on standard output (every command that writes a
 /// file says so, through here).
 pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<()> {
+    refuse_a_folder(path)?;
     let folder = match path.parent() {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => PathBuf::from("."),

@@ -560,8 +560,34 @@ fn outputs_that_cannot_be_written() {
         ]);
         assert_refused(&result, names, None);
     }
+    // A folder, existing or not, written with or without its final '/': said to be one.
+    let mut slashed = dir.path().join("new").into_os_string();
+    slashed.push("/");
+    let mut existing_slashed = dir.path().join("folder").into_os_string();
+    existing_slashed.push("/");
+    for output in [
+        dir.path().join("folder").into_os_string(),
+        existing_slashed,
+        slashed,
+    ] {
+        for command in ["convert", "vary"] {
+            let result = choreo(&[
+                OsStr::new(command),
+                input.as_os_str(),
+                OsStr::new("-o"),
+                &output,
+            ]);
+            let stderr = assert_refused(&result, &output.to_string_lossy(), None);
+            assert!(
+                stderr.contains(": a folder; expected the path of a file to write"),
+                "{command}: {stderr}"
+            );
+        }
+    }
+    assert!(!dir.path().join("new").exists());
     assert_eq!(std::fs::read_to_string(&input).unwrap(), BVH);
     assert!(dir.path().join("folder").is_dir());
+    assert_eq!(std::fs::read_dir(dir.path().join("folder")).unwrap().count(), 0);
 }
 
 /// A small real model: learned from one shared Bandai Namco clip, coarsely.
