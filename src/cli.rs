@@ -603,9 +603,15 @@ pub struct VaryArgs {
     /// Print the analysis: fraction kept, opening, boundaries, distinct units, longest run.
     #[arg(long)]
     pub report: bool,
-    /// Print the analysis for each of these offsets of the x initial condition
-    /// (comma-separated, e.g. 1e-4,1e-3,1e-2,0.1,1) instead of writing a variation.
-    #[arg(long, value_name = "OFFSETS", allow_hyphen_values = true)]
+    /// Print the analysis for each of these offsets of the reference's x initial
+    /// condition (comma-separated, e.g. 1e-4,1e-3,1e-2,0.1,1) instead of writing a
+    /// variation: it takes no -o, --map, --report, --smooth or --ic.
+    #[arg(
+        long,
+        value_name = "OFFSETS",
+        allow_hyphen_values = true,
+        conflicts_with_all = ["output", "map", "report", "smooth", "ic"]
+    )]
     pub sweep: Option<String>,
     /// The integrator: fixed-step RK4, or adaptive Dopri5 sampled at the same times.
     #[arg(long, value_name = "rk4|dopri5", default_value = "rk4")]

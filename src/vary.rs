@@ -135,10 +135,8 @@ pub fn run(args: &VaryArgs) -> Result<()> {
                 a.longest_run
             )?;
         }
-        print_out(&text)?;
-        if args.output.is_none() {
-            return Ok(());
-        }
+        // clap refuses --sweep with anything that writes or reports a variation.
+        return print_out(&text);
     }
 
     for ((ic, bvh_path), map_path) in ics.iter().copied().zip(&bvh_paths).zip(&map_paths) {

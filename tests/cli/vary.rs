@@ -229,6 +229,40 @@ fn the_fraction_kept_falls_as_the_offset_grows() {
 }
 
 #[test]
+fn the_sweep_prints_instead_of_writing_a_variation() {
+    let work = tempfile::tempdir().unwrap();
+    let take = Path::new(env!("CARGO_MANIFEST_DIR")).join("corpus/ballet/bvh/01_plies_first.bvh");
+    let take = take.to_str().unwrap();
+    let out = work.path().join("z2.bvh");
+    let map = work.path().join("z2.json");
+    let (out, map) = (out.to_str().unwrap(), map.to_str().unwrap());
+    let table = run_ok(&["vary", take, "--sweep", "1e-3"]);
+    assert!(table.contains("| x offset |"), "{table}");
+    // Whatever would write or report a variation is refused with it, naming both flags.
+    for extra in [
+        &["-o", out][..],
+        &["--map", map],
+        &["--report"],
+        &["--ic", "1,2,3"],
+        &["--smooth", "--corpus", take],
+    ] {
+        let mut args = vec!["vary", take, "--sweep", "1e-3"];
+        args.extend_from_slice(extra);
+        let output = choreo(&args);
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(2), "{extra:?}: {stderr}");
+        assert_eq!(stderr.trim_end().lines().count(), 1, "{stderr}");
+        assert!(
+            stderr.starts_with("choreo: error: ")
+                && stderr.contains("--sweep")
+                && stderr.contains(extra[0]),
+            "{extra:?}: {stderr}"
+        );
+    }
+    assert_eq!(std::fs::read_dir(work.path()).unwrap().count(), 0);
+}
+
+#[test]
 fn bad_parameters_exit_2_with_a_clear_error() {
     let dir = choreo_motion::require_mocap!();
     let work = tempfile::tempdir().unwrap();
@@ -242,7 +276,7 @@ fn bad_parameters_exit_2_with_a_clear_error() {
         "HIERARCHY\nROOT hip\n{\n OFFSET 0 0 0\n CHANNELS 3 Zrotation Xrotation Yrotation\n End Site\n {\n  OFFSET 0 1 0\n }\n}\nMOTION\nFrames: 0\nFrame Time: 0.01\n",
     )
     .unwrap();
-    let cases: [(&[&str], &str); 10] = [
+    let cases: [(&[&str], &str); 9] = [
         (&["--params", "nan,28,2.5"], "must be finite"),
         (&["--ic", "NaN,1,1"], "must be finite"),
         (&["--ref-ic", "1,inf,1"], "must be finite"),
@@ -252,7 +286,6 @@ fn bad_parameters_exit_2_with_a_clear_error() {
         (&["--unit", "chunk:0"], "unknown unit"),
         (&["--step", "0"], "positive"),
         (&["--ic", "1,2"], "three comma-separated numbers"),
-        (&["--sweep", "1e-3,x"], "comma-separated numbers"),
     ];
     for (extra, message) in cases {
         let mut args = vec!["vary", take, "-o", out];
@@ -267,6 +300,9 @@ fn bad_parameters_exit_2_with_a_clear_error() {
         assert_eq!(stderr.trim_end().lines().count(), 1, "{stderr}");
         assert!(!Path::new(out).exists());
     }
+    let output = choreo(&["vary", take, "--sweep", "1e-3,x"]);
+    assert_eq!(output.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&output.stderr).contains("comma-separated numbers"));
     let output = choreo(&["vary", empty.to_str().unwrap(), "-o", out]);
     assert_eq!(output.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&output.stderr).contains("empty.bvh"));
