@@ -205,11 +205,13 @@ pub struct TweenArgs {
     /// Frames strictly between A and B (default: chosen from the corpus).
     #[arg(long, value_name = "N")]
     pub frames: Option<usize>,
-    /// Draw the path at a temperature instead of taking the most probable one.
+    /// Draw the path at a temperature instead of taking the most probable one (needs
+    /// --seed).
     #[arg(long, requires = "seed")]
     pub sample: bool,
-    /// The seed of --sample.
-    #[arg(long, value_name = "S")]
+    /// The seed of --sample; only with --sample (without it the most probable path
+    /// takes no seed).
+    #[arg(long, value_name = "S", requires = "sample")]
     pub seed: Option<u64>,
     /// Print which corpus clips and frame ranges the tween borrowed (motion-graph), or
     /// T and each joint's path of states and its cost (hermite, motionmind-literal).

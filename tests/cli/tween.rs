@@ -269,6 +269,22 @@ fn bad_inputs_give_one_line_errors() {
         o,
     ]));
     assert!(error.contains("missing.bvh"), "{error}");
+    // A seed without --sample would do nothing: refused, as --sample without a seed is.
+    let error = one_line_error(&choreo(&[
+        "tween", "--corpus", "c.json", "--from", "a@1", "--to", "b@2", "--seed", "3", "-o", o,
+    ]));
+    assert!(
+        error.contains("required arguments were not provided: --sample"),
+        "{error}"
+    );
+    let error = one_line_error(&choreo(&[
+        "tween", "--corpus", "c.json", "--from", "a@1", "--to", "b@2", "--sample", "-o", o,
+    ]));
+    assert!(
+        error.contains("required arguments were not provided: --seed"),
+        "{error}"
+    );
+    assert!(!out.exists());
 }
 
 #[test]
