@@ -47,11 +47,15 @@ pub enum Command {
     Studio(StudioArgs),
 }
 
+/// The studio's corpus when none is given, relative to the current folder (the
+/// repository's authored corpus).
+pub const DEFAULT_STUDIO_CORPUS: &str = "corpus/ballet/bvh";
+
 #[derive(Debug, Args)]
 pub struct StudioArgs {
     /// The corpus: a model file (.json) and/or motion files and folders. Its folders
     /// and files are the only ones the page can open; the model smooths and tweens.
-    #[arg(long, num_args = 1.., value_name = "MODEL|FILES|DIRS", default_value = "corpus/ballet/bvh")]
+    #[arg(long, num_args = 1.., value_name = "MODEL|FILES|DIRS", default_value = DEFAULT_STUDIO_CORPUS)]
     pub corpus: Vec<PathBuf>,
     /// The address to listen on (loopback unless given; port 0 picks a free one).
     #[arg(long, value_name = "IP:PORT", default_value = "127.0.0.1:8421")]

@@ -1,7 +1,7 @@
 //! `choreo studio`: opens the corpus, serves the page, prints its URL, stops on Ctrl-C.
 
-use crate::cli::StudioArgs;
-use anyhow::{Context, Result};
+use crate::cli::{StudioArgs, DEFAULT_STUDIO_CORPUS};
+use anyhow::{bail, Context, Result};
 use choreo_studio::http::run_until_ctrl_c;
 use choreo_studio::{Studio, StudioConfig};
 
@@ -10,6 +10,15 @@ pub fn run(args: &StudioArgs) -> Result<()> {
         eprintln!(
             "choreo: warning: {} is not a loopback address; anyone who can reach it can use the studio and read the corpus",
             args.addr
+        );
+    }
+    let default = std::path::Path::new(DEFAULT_STUDIO_CORPUS);
+    if args.corpus == [default] && !default.exists() {
+        let here = std::env::current_dir().unwrap_or_default();
+        bail!(
+            "cannot open the studio's corpus: {}: no such folder; the default corpus is looked for relative to the current folder ({}): run choreo studio from the repository, or pass --corpus MODEL|FILES|DIRS",
+            default.display(),
+            here.display()
         );
     }
     let studio = Studio::open(StudioConfig {

@@ -185,6 +185,25 @@ fn a_bad_corpus_is_one_line_and_exit_2() {
     assert!(stderr.contains("no/such/folder"), "{stderr}");
 }
 
+#[test]
+fn outside_the_repository_the_default_corpus_is_said_to_be_looked_for_here() {
+    let elsewhere = tempfile::tempdir().unwrap();
+    let output = Command::new(env!("CARGO_BIN_EXE_choreo"))
+        .args(["studio", "--addr", "127.0.0.1:0"])
+        .current_dir(elsewhere.path())
+        .output()
+        .unwrap();
+    assert_eq!(output.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    assert!(
+        stderr.starts_with("choreo: error: cannot open the studio's corpus: corpus/ballet/bvh: ")
+            && stderr.contains("relative to the current folder")
+            && stderr.contains("pass --corpus"),
+        "{stderr}"
+    );
+}
+
 // ---- the browser ----
 
 /// Chromium and its driver, or None (the test then says it skipped; CI must have them).
