@@ -94,10 +94,13 @@ pub struct CorpusArgs {
 pub enum CorpusCommand {
     /// Expand an authored corpus (vocabulary.toml and pieces.toml) into one BVH per piece.
     Build(CorpusBuildArgs),
-    /// Learn a MotionMind model (graphs, network, priors) from motion files.
+    /// Learn a tween model from motion files: a whole-pose motion graph (the default),
+    /// or MotionMind's per-joint graphs, network and priors (--method hermite or
+    /// motionmind-literal).
     Learn(CorpusLearnArgs),
-    /// Print each joint's states, edges, strongly connected components, mean
-    /// out-degree and conditional table size.
+    /// Print a model's statistics: a motion graph's size, planted feet and edges by
+    /// kind with their costs; a per-joint model's states, edges, strongly connected
+    /// components, mean out-degree and conditional table size for each joint.
     Stats(CorpusStatsArgs),
 }
 

@@ -139,3 +139,26 @@ fn corpus_build_on_a_folder_without_the_sources_says_what_it_must_hold() {
     }
     assert_eq!(std::fs::read_dir(out.path()).unwrap().count(), 0);
 }
+
+#[test]
+fn corpus_learn_and_stats_describe_both_kinds_of_model() {
+    let output = choreo(&["corpus", "--help"]);
+    assert!(output.status.success());
+    let help = String::from_utf8_lossy(&output.stdout);
+    let line = |command: &str| -> String {
+        help.lines()
+            .find(|l| l.trim_start().starts_with(command))
+            .unwrap_or_else(|| panic!("no {command} in {help}"))
+            .to_string()
+    };
+    let learn = line("learn");
+    assert!(
+        learn.contains("motion graph (the default)") && learn.contains("per-joint"),
+        "{learn}"
+    );
+    let stats = line("stats");
+    assert!(
+        stats.contains("motion graph") && stats.contains("per-joint"),
+        "{stats}"
+    );
+}
