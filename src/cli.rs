@@ -72,16 +72,20 @@ pub struct DemoArgs {
     /// The folder to write into (created if missing).
     #[arg(long, value_name = "DIR", default_value = "choreo-demo")]
     pub out: PathBuf,
-    /// A corpus folder: one BVH file per piece (default: the authored ballet corpus,
-    /// built into choreo, the same as corpus/ballet/bvh).
+    /// A corpus folder: one motion file (.bvh, or .amc with its ASF) per piece
+    /// (default: the authored ballet corpus, built into choreo, the same as
+    /// corpus/ballet/bvh).
     #[arg(long, value_name = "DIR")]
     pub corpus: Option<PathBuf>,
-    /// The piece to vary: a file name in the corpus folder, without `.bvh`.
+    /// The piece to vary: a file name in the corpus folder, with or without its `.bvh`
+    /// or `.amc`.
     #[arg(long, value_name = "NAME", default_value = "41_enchainement_croise")]
     pub piece: String,
     /// Print how long each step took (on standard error).
     #[arg(long)]
     pub timings: bool,
+    #[command(flatten)]
+    pub amc: AmcArgs,
 }
 
 #[derive(Debug, Args)]

@@ -13,8 +13,8 @@ use choreo_chaos::{
 };
 use choreo_corpus::vocabulary::corpus_from_sources;
 use choreo_corpus::{bvh_files, DEFAULT_SEED};
-use choreo_motion::bvh::{parse_bvh, read_bvh, write_bvh};
-use choreo_motion::load::find_clip_files;
+use choreo_motion::bvh::{parse_bvh, write_bvh};
+use choreo_motion::load::{clip_format, find_asf, find_clip_files, load_clip, ClipFormat};
 use choreo_motion::Clip;
 use choreo_render::angles::{AngleCurve, AnglePanel, AngleTracesFigure, CurveKind};
 use choreo_render::anim::{AnimatedClip, Animation};
@@ -103,18 +103,26 @@ const BALLET_FOLDER: &str = "corpus/ballet";
 type Pieces = (Vec<(PathBuf, Clip)>, Vec<PathBuf>, String);
 
 /// The pieces, each with its path (its name), the files read (to refuse writing onto
-/// them) and the corpus's name for messages: from `--corpus DIR`, else the built-in
-/// sources expanded as `choreo corpus build` writes them (the same BVH text, read
-/// back, so the clips equal the committed `corpus/ballet/bvh` files).
+/// them) and the corpus's name for messages: from `--corpus DIR` (BVH or AMC files, read
+/// as every command reads clips), else the built-in sources expanded as `choreo corpus
+/// build` writes them (the same BVH text, read back, so the clips equal the committed
+/// `corpus/ballet/bvh` files).
 fn read_pieces(args: &DemoArgs) -> Result<Pieces> {
     match &args.corpus {
         Some(folder) => {
+            let options = crate::load_options(&args.amc);
             let files = find_clip_files(std::slice::from_ref(folder))?;
             let pieces = files
                 .iter()
-                .map(|file| Ok((file.clone(), read_bvh(file)?)))
+                .map(|file| Ok((file.clone(), load_clip(file, &options)?)))
                 .collect::<Result<_>>()?;
-            Ok((pieces, files, folder.display().to_string()))
+            let mut inputs = files.clone();
+            for file in &files {
+                if clip_format(file) == Some(ClipFormat::Amc) {
+                    inputs.extend(find_asf(file, &options).ok());
+                }
+            }
+            Ok((pieces, inputs, folder.display().to_string()))
         }
         None => {
             let folder = Path::new(BALLET_FOLDER);
@@ -144,14 +152,12 @@ pub fn run(args: &DemoArgs) -> Result<()> {
         step: Instant::now(),
     };
     let (pieces, files, corpus_label) = read_pieces(args)?;
+    let piece = piece_name(&args.piece);
     let piece_index = pieces
         .iter()
-        .position(|(path, _)| path.file_stem().is_some_and(|s| s == args.piece.as_str()))
+        .position(|(path, _)| path.file_stem().is_some_and(|s| s == piece))
         .with_context(|| {
-            format!(
-                "{corpus_label}: no piece named '{}' (expected a file {}.bvh there)",
-                args.piece, args.piece
-            )
+            format!("{corpus_label}: no piece named '{piece}' (expected a file {piece}.bvh or {piece}.amc there)")
         })?;
     let piece_path = pieces[piece_index].0.clone();
     let mut outputs = Outputs {
@@ -167,7 +173,7 @@ pub fn run(args: &DemoArgs) -> Result<()> {
     if corpus.is_empty() {
         bail!(
             "{corpus_label}: expected other pieces beside {} to learn from",
-            args.piece
+            piece
         );
     }
     timer.lap("read the corpus");
@@ -197,7 +203,7 @@ pub fn run(args: &DemoArgs) -> Result<()> {
         &boundaries,
         None,
     )
-    .with_context(|| format!("cannot smooth the variation of {}", args.piece))?;
+    .with_context(|| format!("cannot smooth the variation of {}", piece))?;
     timer.lap("smooth");
 
     outputs.write("source.bvh", write_bvh(&source).as_bytes())?;
@@ -226,13 +232,13 @@ pub fn run(args: &DemoArgs) -> Result<()> {
 
     outputs.figure(
         "filmstrip_tween.png",
-        &tween_filmstrip(&tweening, &source, &args.piece)?,
+        &tween_filmstrip(&tweening, &source, piece)?,
     )?;
     timer.lap("filmstrip of a tween");
     if let Some(report) = &largest {
         outputs.figure(
             "filmstrip_boundary.png",
-            &boundary_filmstrip(&raw, &smoothed, report.frame, &args.piece),
+            &boundary_filmstrip(&raw, &smoothed, report.frame, piece),
         )?;
     } else {
         println!("no boundaries in the variation: no filmstrip_boundary.png");
@@ -242,7 +248,7 @@ pub fn run(args: &DemoArgs) -> Result<()> {
     let mut pose_figure = PoseFigure::new(
         format!(
             "{}, frame {} ({:.2} s)",
-            args.piece,
+            piece,
             middle + 1,
             middle as f64 * source.frame_time
         ),
@@ -260,7 +266,7 @@ pub fn run(args: &DemoArgs) -> Result<()> {
     let mut map_figure = VariationMapFigure::new(
         format!(
             "Variation map: {} (lorenz from ({}), nearest mapping)",
-            args.piece,
+            piece,
             ic.map(tick).join(", ")
         ),
         variation.chosen.clone(),
@@ -271,7 +277,7 @@ pub fn run(args: &DemoArgs) -> Result<()> {
     timer.lap("map");
     outputs.figure(
         "angles.png",
-        &angle_figure(&raw, &smoothed, &boundaries, &reports, &args.piece),
+        &angle_figure(&raw, &smoothed, &boundaries, &reports, piece),
     )?;
     timer.lap("angles");
     // The paper's Figure 1 is a per-joint graph: the default method's own model when it
@@ -290,7 +296,7 @@ pub fn run(args: &DemoArgs) -> Result<()> {
         &raw,
         &smoothed,
         largest.as_ref().map(|r| r.frame),
-        &args.piece,
+        piece,
     )
     .render_gif()?;
     outputs.write("anim.gif", &gif)?;
@@ -304,7 +310,7 @@ pub fn run(args: &DemoArgs) -> Result<()> {
     let outcomes = BoundaryOutcomes::of(boundaries.len(), &reports);
     println!(
         "{}: {} move units, variation of {} frames ({:.1} s) with {} boundaries (as `choreo vary --report` counts them): {} smoothed by one tween each, {} merged into an earlier one's tween, {} left as they are (no jump a tween would soften)",
-        args.piece,
+        piece,
         units.len(),
         raw.frames(),
         raw.duration_s(),
@@ -350,6 +356,15 @@ pub fn run(args: &DemoArgs) -> Result<()> {
         outputs.folder.display()
     );
     Ok(())
+}
+
+/// A `--piece` name without its clip extension, if it has one (`41_x.bvh` is `41_x`).
+fn piece_name(name: &str) -> &str {
+    let path = Path::new(name);
+    match (clip_format(path), path.file_stem().and_then(|s| s.to_str())) {
+        (Some(_), Some(stem)) => stem,
+        _ => name,
+    }
 }
 
 /// The paper's Figure 3: a tween from a posture a quarter into the piece to

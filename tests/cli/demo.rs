@@ -251,3 +251,57 @@ fn demo_names_an_unknown_piece_and_a_missing_corpus() {
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert!(stderr.contains("/nonexistent/ballet/bvh"), "{stderr}");
 }
+
+#[test]
+fn demo_takes_a_piece_named_with_its_extension_from_a_corpus_of_amc_files() {
+    let mocap = choreo_motion::require_mocap!();
+    // A CMU corpus: AMC takes with their ASF, read as every other command reads them.
+    let corpus = tempfile::tempdir().unwrap();
+    for name in ["05.asf", "05_02.amc", "05_03.amc"] {
+        std::fs::copy(mocap.join("cmu-ballet").join(name), corpus.path().join(name)).unwrap();
+    }
+    let out = tempfile::tempdir().unwrap();
+    let output = choreo(&[
+        "demo",
+        "--out",
+        out.path().to_str().unwrap(),
+        "--corpus",
+        corpus.path().to_str().unwrap(),
+        "--piece",
+        "05_02.amc",
+    ]);
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert!(stdout.starts_with("wrote "), "{stdout}");
+    assert!(stdout.contains("\n05_02: "), "the summary names the piece: {stdout}");
+    let source = read_bvh(&out.path().join("source.bvh")).unwrap();
+    let take = choreo_motion::load::load_clip(
+        &corpus.path().join("05_02.amc"),
+        &choreo_motion::load::LoadOptions::default(),
+    )
+    .unwrap();
+    assert_eq!(source.frames(), take.frames());
+    for name in FILES {
+        assert!(out.path().join(name).is_file(), "{name} not written");
+    }
+    // An unknown piece: both extensions are named as what was looked for.
+    let output = choreo(&[
+        "demo",
+        "--out",
+        out.path().to_str().unwrap(),
+        "--corpus",
+        corpus.path().to_str().unwrap(),
+        "--piece",
+        "05_99.bvh",
+    ]);
+    assert_eq!(output.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(
+        stderr.contains("no piece named '05_99' (expected a file 05_99.bvh or 05_99.amc there)"),
+        "{stderr}"
+    );
+}
