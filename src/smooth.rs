@@ -76,9 +76,11 @@ pub struct Smoothed {
 }
 
 /// `clip` smoothed at `boundaries` with a model from `corpus` when `smooth` (the
-/// `--smooth` of vary and splice) asks for it ([`smooth_with_corpus`]), else `clip`.
+/// `--smooth` of vary and splice) asks for it ([`smooth_with_corpus`]), else `clip`;
+/// `source` names the clip's files in errors.
 pub fn smooth_if_asked(
     smooth: bool,
+    source: &str,
     clip: Clip,
     corpus: &[PathBuf],
     options: &LoadOptions,
@@ -91,7 +93,9 @@ pub fn smooth_if_asked(
         }
         return Ok(clip);
     }
-    Ok(smooth_with_corpus(&clip, corpus, options, Some(boundaries), None, method)?.clip)
+    let smoothed = smooth_with_corpus(&clip, corpus, options, Some(boundaries), None, method)
+        .with_context(|| format!("{source}: cannot smooth"))?;
+    Ok(smoothed.clip)
 }
 
 /// Reduces `clip` to the main joints, smooths it at `boundaries` (or the detected ones)
@@ -108,6 +112,13 @@ pub fn smooth_with_corpus(
     let reduced = reduce_to_main_joints(clip)
         .with_context(|| format!("{}: cannot reduce to the main joints", clip.name))?;
     let tweening = crate::corpus::tweening_from(corpus, options, method, reduced.fps())?;
+    tweening.check_skeleton(&reduced.skeleton).with_context(|| {
+        let names: Vec<String> = corpus.iter().map(|p| p.display().to_string()).collect();
+        format!(
+            "the corpus {} is on another skeleton; pass --corpus with clips on this one's (or a model learned from them)",
+            names.join(" ")
+        )
+    })?;
     let change_p99 = tweening.change_p99();
     let considered = match boundaries {
         Some(b) => {

@@ -64,8 +64,10 @@ pub fn run(args: &SpliceArgs) -> Result<()> {
         spliced.boundary_frames.len(),
         spliced.boundary_frames
     );
+    let sources: Vec<String> = files.iter().map(|f| f.display().to_string()).collect();
     let output_clip = crate::smooth::smooth_if_asked(
         args.smooth,
+        &sources.join(", "),
         spliced.clip,
         &args.corpus,
         &options,
@@ -74,8 +76,7 @@ pub fn run(args: &SpliceArgs) -> Result<()> {
     )?;
     write_atomically(&args.output, write_bvh(&output_clip).as_bytes())?;
     if let Some(path) = &args.map {
-        let clips: Vec<String> = files.iter().map(|f| f.display().to_string()).collect();
-        let map = VariationMap::of_segments(&clips, &segments, &boundary_frames)
+        let map = VariationMap::of_segments(&sources, &segments, &boundary_frames)
             .describing(&args.output, output_clip.frames());
         write_atomically(path, map.to_json().as_bytes())?;
     }

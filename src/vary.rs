@@ -144,6 +144,7 @@ pub fn run(args: &VaryArgs) -> Result<()> {
         let assembled = assemble_with_root(&clip, &units, &variation, args.root.path)?;
         let output_clip = crate::smooth::smooth_if_asked(
             args.smooth,
+            &args.source.display().to_string(),
             assembled.clip,
             &args.corpus,
             &options,

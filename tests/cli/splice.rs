@@ -173,6 +173,36 @@ fn splice_takes_seconds_and_refuses_bad_segments_in_one_line() {
 }
 
 #[test]
+fn smoothing_with_a_corpus_on_another_skeleton_names_the_clip_and_the_corpus() {
+    let mocap = choreo_motion::require_mocap!();
+    let work = tempfile::tempdir().unwrap();
+    let walk = mocap.join("bandai-namco-1/data/dataset-1_walk_normal_001.bvh");
+    let ballet = Path::new(env!("CARGO_MANIFEST_DIR")).join("corpus/ballet/bvh");
+    let out = work.path().join("out.bvh");
+    let (first, second) = (
+        format!("{}@0..60", text(&walk)),
+        format!("{}@100..160", text(&walk)),
+    );
+    let spliced = [
+        "splice", &first, &second, "--smooth", "--corpus", text(&ballet), "-o", text(&out),
+    ];
+    let varied = [
+        "vary", text(&walk), "--smooth", "--corpus", text(&ballet), "-o", text(&out),
+    ];
+    for args in [&spliced[..], &varied[..]] {
+        let stderr = one_line_error(args);
+        assert!(
+            stderr.contains("dataset-1_walk_normal_001.bvh: cannot smooth: ")
+                && stderr.contains(&format!("the corpus {} is on another skeleton", ballet.display()))
+                && stderr.contains("pass --corpus with clips on this one's")
+                && stderr.contains("the clip's 21 joints are not the model's 22"),
+            "{args:?}: {stderr}"
+        );
+    }
+    assert!(!out.exists());
+}
+
+#[test]
 fn vary_count_writes_numbered_variations_and_maps_from_spread_offsets() {
     let dir = choreo_motion::require_mocap!();
     let work = tempfile::tempdir().unwrap();

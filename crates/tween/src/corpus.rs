@@ -144,6 +144,25 @@ pub enum Tweening {
 }
 
 impl Tweening {
+    /// The skeleton the method was learned on: the clips it tweens must have its joints.
+    pub fn skeleton(&self) -> &choreo_motion::Skeleton {
+        match self {
+            Tweening::Graph(t) => &t.graph.skeleton,
+            Tweening::PerJoint(t) => &t.model.skeleton,
+        }
+    }
+
+    /// Refuses clips on `skeleton` unless it is the method's, saying which joints differ.
+    pub fn check_skeleton(&self, skeleton: &choreo_motion::Skeleton) -> Result<()> {
+        if skeleton.same_topology(self.skeleton()) {
+            Ok(())
+        } else {
+            Err(TweenError::SkeletonMismatch(
+                crate::tween::skeleton_difference(skeleton, self.skeleton()),
+            ))
+        }
+    }
+
     pub fn as_method(&self) -> &dyn Inbetween {
         match self {
             Tweening::Graph(t) => t.as_ref(),

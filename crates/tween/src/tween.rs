@@ -904,7 +904,10 @@ fn log_sum_exp(terms: &[f64]) -> f64 {
 /// Why a clip's skeleton is not the model's, in words: the joint counts and the
 /// joints only one of them has (both are usually on the main joints already, so the
 /// advice is about the skeletons they came from).
-fn skeleton_difference(clip: &choreo_motion::Skeleton, model: &choreo_motion::Skeleton) -> String {
+pub(crate) fn skeleton_difference(
+    clip: &choreo_motion::Skeleton,
+    model: &choreo_motion::Skeleton,
+) -> String {
     let names = |s: &choreo_motion::Skeleton| -> Vec<String> {
         s.joints().iter().map(|j| j.name.clone()).collect()
     };

@@ -252,11 +252,9 @@ impl GraphTweener {
     fn check(&self, request: &TweenRequest) -> Result<()> {
         let skeleton = &self.graph.skeleton;
         if !request.skeleton.same_topology(skeleton) {
-            return Err(TweenError::SkeletonMismatch(format!(
-                "the poses have {} joints, the motion graph {} (or other names)",
-                request.skeleton.len(),
-                skeleton.len()
-            )));
+            return Err(TweenError::SkeletonMismatch(
+                crate::tween::skeleton_difference(request.skeleton, skeleton),
+            ));
         }
         if request.context.is_empty() {
             return Err(TweenError::InvalidParameter(
