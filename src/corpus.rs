@@ -4,6 +4,7 @@ use crate::cli::{
     CorpusArgs, CorpusBuildArgs, CorpusCommand, CorpusLearnArgs, CorpusStatsArgs, TweenMethodArgs,
     TweenMethodName,
 };
+use crate::counted::counted;
 use crate::output::{refuse_overwriting_inputs, write_atomically};
 use anyhow::{bail, Context, Result};
 use choreo_motion::load::{find_clip_files, LoadOptions};
@@ -90,12 +91,12 @@ fn run_learn(args: &CorpusLearnArgs) -> Result<()> {
         let graph = graph_from(&args.paths, &options, fps)?;
         write_atomically(&args.output, graph.to_json()?.as_bytes())?;
         println!(
-            "{}: motion graph of {} clips, {} frames at {} fps, {} edges",
+            "{}: motion graph of {}, {} at {} fps, {}",
             args.output.display(),
-            graph.clips.len(),
-            graph.nodes(),
+            counted(graph.clips.len(), "clip", "clips"),
+            counted(graph.nodes(), "frame", "frames"),
             1.0 / graph.frame_time,
-            graph.edges.iter().map(Vec::len).sum::<usize>()
+            counted(graph.edges.iter().map(Vec::len).sum(), "edge", "edges")
         );
         return Ok(());
     }
@@ -117,13 +118,13 @@ fn run_learn(args: &CorpusLearnArgs) -> Result<()> {
     write_atomically(&args.output, model.to_json()?.as_bytes())?;
     let states: usize = model.joints.iter().map(|j| j.states.len()).sum();
     println!(
-        "{}: {} clips, {} postures at {} Hz, {} joints, {} states ({} degree cells)",
+        "{}: {}, {} at {} Hz, {}, {} ({} degree cells)",
         args.output.display(),
-        model.clips,
-        model.postures,
+        counted(model.clips, "clip", "clips"),
+        counted(model.postures, "posture", "postures"),
         model.posture_rate,
-        model.joints.len(),
-        states,
+        counted(model.joints.len(), "joint", "joints"),
+        counted(states, "state", "states"),
         model.cell_degrees
     );
     Ok(())
@@ -148,11 +149,11 @@ fn graph_stats(graph: &MotionGraph, json: bool) -> Result<()> {
         return Ok(());
     }
     println!(
-        "motion graph (format {} v{}): {} clips, {} frames at {:.3} fps; body height {:.1}; corpus p99 per-frame change {:.2} deg; root speed p99 {:.1}/s",
+        "motion graph (format {} v{}): {}, {} at {:.3} fps; body height {:.1}; corpus p99 per-frame change {:.2} deg; root speed p99 {:.1}/s",
         graph.format,
         graph.format_version,
-        graph.clips.len(),
-        graph.nodes(),
+        counted(graph.clips.len(), "clip", "clips"),
+        counted(graph.nodes(), "frame", "frames"),
         1.0 / graph.frame_time,
         graph.body_height,
         graph.frame_change_p99.to_degrees(),
@@ -206,9 +207,9 @@ fn run_stats(args: &CorpusStatsArgs) -> Result<()> {
         return Ok(());
     }
     println!(
-        "{} clips, {} postures at {} Hz, {} degree cells; corpus p99 per-frame change {:.1} deg/s",
-        model.clips,
-        model.postures,
+        "{}, {} at {} Hz, {} degree cells; corpus p99 per-frame change {:.1} deg/s",
+        counted(model.clips, "clip", "clips"),
+        counted(model.postures, "posture", "postures"),
         model.posture_rate,
         model.cell_degrees,
         model.frame_change_p99.to_degrees()
@@ -263,9 +264,10 @@ fn run_build(args: &CorpusBuildArgs) -> Result<()> {
         postures += file.postures;
     }
     println!(
-        "{}: {} clips, {postures} postures at {} Hz, {seconds:.1} s at {} fps",
+        "{}: {}, {} at {} Hz, {seconds:.1} s at {} fps",
         args.output.display(),
-        files.len(),
+        counted(files.len(), "clip", "clips"),
+        counted(postures, "posture", "postures"),
         choreo_corpus::POSTURE_RATE,
         choreo_corpus::FPS
     );

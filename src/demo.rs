@@ -5,6 +5,7 @@
 //! one folder.
 
 use crate::cli::DemoArgs;
+use crate::counted::counted;
 use crate::output::{refuse_overwriting_inputs, write_atomically};
 use anyhow::{bail, Context, Result};
 use choreo_chaos::map::VariationMap;
@@ -292,13 +293,7 @@ pub fn run(args: &DemoArgs) -> Result<()> {
     };
     outputs.figure("graph.png", &graph_figure(per_joint, GRAPH_JOINT)?)?;
     timer.lap("graph");
-    let gif = animation(
-        &raw,
-        &smoothed,
-        largest.as_ref().map(|r| r.frame),
-        piece,
-    )
-    .render_gif()?;
+    let gif = animation(&raw, &smoothed, largest.as_ref().map(|r| r.frame), piece).render_gif()?;
     outputs.write("anim.gif", &gif)?;
     timer.lap("animation");
 
@@ -309,31 +304,31 @@ pub fn run(args: &DemoArgs) -> Result<()> {
     let within = reports.iter().filter(|r| r.after <= r.threshold).count();
     let outcomes = BoundaryOutcomes::of(boundaries.len(), &reports);
     println!(
-        "{}: {} move units, variation of {} frames ({:.1} s) with {} boundaries (as `choreo vary --report` counts them): {} smoothed by one tween each, {} merged into an earlier one's tween, {} left as they are (no jump a tween would soften)",
+        "{}: {}, variation of {} ({:.1} s) with {} (as `choreo vary --report` counts them): {} smoothed by one tween each, {} merged into an earlier one's tween, {} left as they are (no jump a tween would soften)",
         piece,
-        units.len(),
-        raw.frames(),
+        counted(units.len(), "move unit", "move units"),
+        counted(raw.frames(), "frame", "frames"),
         raw.duration_s(),
-        boundaries.len(),
+        counted(boundaries.len(), "boundary", "boundaries"),
         outcomes.smoothed,
         outcomes.merged,
         outcomes.left,
     );
     let size = tweening.corpus_size();
     println!(
-        "model: {DEFAULT_METHOD}, {} postures from {} other pieces at {} Hz; corpus p99 per-frame change {:.2} degrees",
-        size.postures,
-        size.clips,
+        "model: {DEFAULT_METHOD}, {} from {} at {} Hz; corpus p99 per-frame change {:.2} degrees",
+        counted(size.postures, "posture", "postures"),
+        counted(size.clips, "other piece", "other pieces"),
         tick(size.rate),
         threshold.to_degrees()
     );
     println!(
-        "largest joint jump at a boundary: before smoothing {:.2} degrees ({:.2} x p99), after {:.2} degrees ({:.2} x p99); {within} of {} boundaries within p99",
+        "largest joint jump at a boundary: before smoothing {:.2} degrees ({:.2} x p99), after {:.2} degrees ({:.2} x p99); {within} of {} within p99",
         before.to_degrees(),
         before / threshold,
         after.to_degrees(),
         after / threshold,
-        reports.len()
+        counted(reports.len(), "boundary", "boundaries")
     );
     let speed_p99 = choreo_tween::smooth::root_speed_quantile(&corpus, 0.99);
     let fastest = reports

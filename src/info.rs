@@ -1,6 +1,7 @@
 //! `choreo info`: what each clip holds.
 
 use crate::cli::InfoArgs;
+use crate::counted::counted;
 use anyhow::Result;
 use choreo_motion::load::{find_clip_files, load_clip};
 use serde::Serialize;
@@ -34,8 +35,12 @@ pub fn run(args: &InfoArgs) -> Result<()> {
     } else {
         for info in &infos {
             println!(
-                "{}: {} joints, {} frames at {:.3} fps, {:.3} s",
-                info.path, info.joints, info.frames, info.fps, info.duration_s
+                "{}: {}, {} at {:.3} fps, {:.3} s",
+                info.path,
+                counted(info.joints, "joint", "joints"),
+                counted(info.frames, "frame", "frames"),
+                info.fps,
+                info.duration_s
             );
         }
     }

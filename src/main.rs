@@ -3,6 +3,7 @@
 mod cli;
 mod convert;
 mod corpus;
+mod counted;
 mod demo;
 mod eval;
 mod info;

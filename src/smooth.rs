@@ -1,6 +1,7 @@
 //! `choreo smooth`: replace a clip's jarring boundaries by corpus-based tweens.
 
 use crate::cli::SmoothArgs;
+use crate::counted::counted;
 use crate::output::{refuse_overwriting_inputs, write_atomically};
 use anyhow::{bail, Context, Result};
 use choreo_chaos::map::VariationMap;
@@ -189,13 +190,13 @@ fn summary(
     } = BoundaryOutcomes::of(considered.len(), reports);
     let mut text = if from_map {
         format!(
-            "{} boundaries in the map (as `choreo vary --report` counts them)",
-            considered.len()
+            "{} in the map (as `choreo vary --report` counts them)",
+            counted(considered.len(), "boundary", "boundaries")
         )
     } else {
         format!(
-            "{} seams found (frames that put {} or more joints beyond the clip's own range of change at once, with a jump above the corpus p99)",
-            considered.len(),
+            "{} found (frames that put {} or more joints beyond the clip's own range of change at once, with a jump above the corpus p99)",
+            counted(considered.len(), "seam", "seams"),
             choreo_tween::seams::MIN_JOINTS
         )
     };

@@ -1,6 +1,7 @@
 //! `choreo splice`: a hand-shuffled sequence from segments of one or several clips.
 
 use crate::cli::SpliceArgs;
+use crate::counted::counted;
 use crate::output::{refuse_overwriting_inputs, write_atomically};
 use anyhow::{Context, Result};
 use choreo_chaos::map::VariationMap;
@@ -57,11 +58,11 @@ pub fn run(args: &SpliceArgs) -> Result<()> {
     let boundary_frames = spliced.boundary_frames.clone();
 
     println!(
-        "{} segments, {} frames ({:.3} s), {} boundaries at frames {:?}",
-        segments.len(),
-        spliced.clip.frames(),
+        "{}, {} ({:.3} s), {} at frames {:?}",
+        counted(segments.len(), "segment", "segments"),
+        counted(spliced.clip.frames(), "frame", "frames"),
         spliced.clip.duration_s(),
-        spliced.boundary_frames.len(),
+        counted(spliced.boundary_frames.len(), "boundary", "boundaries"),
         spliced.boundary_frames
     );
     let sources: Vec<String> = files.iter().map(|f| f.display().to_string()).collect();

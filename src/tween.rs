@@ -1,6 +1,7 @@
 //! `choreo tween`: corpus-based in-betweening from FILE@FRAME to FILE@FRAME.
 
 use crate::cli::TweenArgs;
+use crate::counted::counted;
 use crate::output::{refuse_overwriting_inputs, write_atomically};
 use anyhow::{bail, Context, Result};
 use choreo_motion::bvh::write_bvh;
@@ -52,7 +53,8 @@ pub fn run(args: &TweenArgs) -> Result<()> {
     if args.frames.is_none() {
         let between = poses.len().saturating_sub(2);
         println!(
-            "free length: {between} frames between A and B ({:.2} s at {:.3} fps), as long as the corpus takes between such postures; --frames N sets it",
+            "free length: {} between A and B ({:.2} s at {:.3} fps), as long as the corpus takes between such postures; --frames N sets it",
+            counted(between, "frame", "frames"),
             (between + 1) as f64 * from.frame_time,
             from.fps()
         );

@@ -2,6 +2,7 @@
 //! analysis on request.
 
 use crate::cli::VaryArgs;
+use crate::counted::counted;
 use crate::output::{refuse_overwriting_inputs, write_atomically};
 use anyhow::{bail, Context, Result};
 use choreo_chaos::map::VariationMap;
@@ -249,14 +250,16 @@ fn report(
     let [x, y, z] = ic;
     writeln!(
         text,
-        "variation from ({x}, {y}, {z}): {} units, {output_frames} frames",
-        analysis.units
+        "variation from ({x}, {y}, {z}): {}, {}",
+        counted(analysis.units, "unit", "units"),
+        counted(output_frames, "frame", "frames")
     )?;
     writeln!(text, "fraction kept: {:.3}", analysis.fraction_kept)?;
     writeln!(
         text,
-        "opening equal to the source: {} units ({opening_frames} frames, {:.3} s)",
-        analysis.opening,
+        "opening equal to the source: {} ({}, {:.3} s)",
+        counted(analysis.opening, "unit", "units"),
+        counted(opening_frames, "frame", "frames"),
         opening_frames as f64 * frame_time
     )?;
     writeln!(text, "boundaries: {}", analysis.boundaries)?;
@@ -265,6 +268,10 @@ fn report(
         "distinct source units: {} of {}",
         analysis.distinct_units, analysis.source_units
     )?;
-    writeln!(text, "longest run: {} units", analysis.longest_run)?;
+    writeln!(
+        text,
+        "longest run: {}",
+        counted(analysis.longest_run, "unit", "units")
+    )?;
     Ok(())
 }

@@ -587,7 +587,12 @@ fn outputs_that_cannot_be_written() {
     assert!(!dir.path().join("new").exists());
     assert_eq!(std::fs::read_to_string(&input).unwrap(), BVH);
     assert!(dir.path().join("folder").is_dir());
-    assert_eq!(std::fs::read_dir(dir.path().join("folder")).unwrap().count(), 0);
+    assert_eq!(
+        std::fs::read_dir(dir.path().join("folder"))
+            .unwrap()
+            .count(),
+        0
+    );
 }
 
 /// A small real model: learned from one shared Bandai Namco clip, coarsely.
@@ -976,7 +981,11 @@ fn a_json_file_that_is_no_model_is_called_so_by_every_method() {
     }
     // A motion graph cut short is truncated, not "a per-joint model".
     let cut = dir.path().join("cut.json");
-    std::fs::write(&cut, "{\"format\":\"choreo-motion-graph\",\"format_version\":1,").unwrap();
+    std::fs::write(
+        &cut,
+        "{\"format\":\"choreo-motion-graph\",\"format_version\":1,",
+    )
+    .unwrap();
     let args = ["smooth", var, "--corpus", cut.to_str().unwrap(), "-o", out];
     let stderr = assert_refused(&choreo(&args), "cut.json", None);
     assert!(stderr.contains("truncated"), "{stderr}");
@@ -999,7 +1008,15 @@ fn a_missing_file_is_worded_the_same_by_every_command() {
         (vec!["splice", &missing_bvh, "-o", &out], "gone.bvh"),
         (
             vec![
-                "tween", "--corpus", &clip, "--from", &at_missing, "--to", &at_clip, "-o", &out,
+                "tween",
+                "--corpus",
+                &clip,
+                "--from",
+                &at_missing,
+                "--to",
+                &at_clip,
+                "-o",
+                &out,
             ],
             "gone.bvh",
         ),
@@ -1010,7 +1027,14 @@ fn a_missing_file_is_worded_the_same_by_every_command() {
         ),
         (
             vec![
-                "smooth", &clip, "--corpus", &clip, "--map", &missing_json, "-o", &out,
+                "smooth",
+                &clip,
+                "--corpus",
+                &clip,
+                "--map",
+                &missing_json,
+                "-o",
+                &out,
             ],
             "gone.json",
         ),

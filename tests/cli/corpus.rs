@@ -116,7 +116,10 @@ fn corpus_build_on_a_folder_without_the_sources_says_what_it_must_hold() {
     // The expanded BVH folder, a folder lacking pieces.toml, and one that is not there.
     for (folder, why) in [
         (ballet().join("bvh"), "it has no vocabulary.toml"),
-        (only_vocabulary.path().to_path_buf(), "it has no pieces.toml"),
+        (
+            only_vocabulary.path().to_path_buf(),
+            "it has no pieces.toml",
+        ),
         (out.path().join("nowhere"), "no such folder"),
     ] {
         let output = choreo(&[

@@ -258,7 +258,11 @@ fn demo_takes_a_piece_named_with_its_extension_from_a_corpus_of_amc_files() {
     // A CMU corpus: AMC takes with their ASF, read as every other command reads them.
     let corpus = tempfile::tempdir().unwrap();
     for name in ["05.asf", "05_02.amc", "05_03.amc"] {
-        std::fs::copy(mocap.join("cmu-ballet").join(name), corpus.path().join(name)).unwrap();
+        std::fs::copy(
+            mocap.join("cmu-ballet").join(name),
+            corpus.path().join(name),
+        )
+        .unwrap();
     }
     let out = tempfile::tempdir().unwrap();
     let output = choreo(&[
@@ -277,7 +281,10 @@ fn demo_takes_a_piece_named_with_its_extension_from_a_corpus_of_amc_files() {
     );
     let stdout = String::from_utf8_lossy(&output.stdout);
     assert!(stdout.starts_with("wrote "), "{stdout}");
-    assert!(stdout.contains("\n05_02: "), "the summary names the piece: {stdout}");
+    assert!(
+        stdout.contains("\n05_02: "),
+        "the summary names the piece: {stdout}"
+    );
     let source = read_bvh(&out.path().join("source.bvh")).unwrap();
     let take = choreo_motion::load::load_clip(
         &corpus.path().join("05_02.amc"),

@@ -184,16 +184,32 @@ fn smoothing_with_a_corpus_on_another_skeleton_names_the_clip_and_the_corpus() {
         format!("{}@100..160", text(&walk)),
     );
     let spliced = [
-        "splice", &first, &second, "--smooth", "--corpus", text(&ballet), "-o", text(&out),
+        "splice",
+        &first,
+        &second,
+        "--smooth",
+        "--corpus",
+        text(&ballet),
+        "-o",
+        text(&out),
     ];
     let varied = [
-        "vary", text(&walk), "--smooth", "--corpus", text(&ballet), "-o", text(&out),
+        "vary",
+        text(&walk),
+        "--smooth",
+        "--corpus",
+        text(&ballet),
+        "-o",
+        text(&out),
     ];
     for args in [&spliced[..], &varied[..]] {
         let stderr = one_line_error(args);
         assert!(
             stderr.contains("dataset-1_walk_normal_001.bvh: cannot smooth: ")
-                && stderr.contains(&format!("the corpus {} is on another skeleton", ballet.display()))
+                && stderr.contains(&format!(
+                    "the corpus {} is on another skeleton",
+                    ballet.display()
+                ))
                 && stderr.contains("pass --corpus with clips on this one's")
                 && stderr.contains("the clip's 21 joints are not the model's 22"),
             "{args:?}: {stderr}"
@@ -493,4 +509,31 @@ fn a_splice_map_is_read_by_smooth_and_plot_map_and_a_map_refuses_another_clip() 
         text(&path("x.bvh")),
     ]);
     assert!(error.contains("the file names differ"), "{error}");
+}
+
+#[test]
+fn counts_of_one_are_printed_in_the_singular() {
+    let work = tempfile::tempdir().unwrap();
+    let piece = Path::new(env!("CARGO_MANIFEST_DIR")).join("corpus/ballet/bvh/01_plies_first.bvh");
+    let (a, b) = (
+        format!("{}@0..30", text(&piece)),
+        format!("{}@60..90", text(&piece)),
+    );
+    let out = work.path().join("s.bvh");
+    let said = ok(&["splice", &a, &b, "-o", text(&out)]);
+    assert!(
+        said.starts_with("2 segments, 60 frames (")
+            && said.contains("), 1 boundary at frames [30]"),
+        "{said}"
+    );
+    let said = ok(&["splice", &a, "-o", text(&out)]);
+    assert!(
+        said.starts_with("1 segment, 30 frames (") && said.contains("), 0 boundaries at"),
+        "{said}"
+    );
+    let model = work.path().join("m.json");
+    let said = ok(&["corpus", "learn", text(&piece), "-o", text(&model)]);
+    assert!(said.contains(": motion graph of 1 clip, "), "{said}");
+    let said = ok(&["corpus", "stats", text(&model)]);
+    assert!(said.contains("): 1 clip, "), "{said}");
 }

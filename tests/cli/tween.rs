@@ -221,7 +221,7 @@ fn smooth_reports_boundaries_within_the_corpus_p99() {
         "-o",
         out.to_str().unwrap(),
     ]));
-    assert!(report.contains("1 boundaries"), "{report}");
+    assert!(report.contains("1 boundary in the map"), "{report}");
     assert!(report.contains("within p99"), "{report}");
     let smoothed = read_bvh(&out).unwrap();
     assert_eq!(smoothed.frames(), jarring.frames());
@@ -503,7 +503,7 @@ fn smooth_without_a_map_finds_the_seam_of_a_splice_of_two_cmu_takes() {
         out.to_str().unwrap(),
     ]));
     // The one seam is where the second segment starts, frame 200.
-    assert!(report.starts_with("1 seams found"), "{report}");
+    assert!(report.starts_with("1 seam found"), "{report}");
     assert!(report.contains("frame    200:"), "{report}");
     let smoothed = reduce_to_main_joints(&read_bvh(&out).unwrap()).unwrap();
     assert_eq!(assert_windows_within_p99(&report, &smoothed), 1, "{report}");

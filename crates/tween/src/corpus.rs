@@ -230,9 +230,9 @@ impl Tweening {
                 let options = tweener.options_with_path_weight(path_weight);
                 let tween = tweener.tween_with(request, &options)?;
                 text.push_str(&format!(
-                    "{} frames between A and B at {fps:.3} fps; path of {} corpus frames at {:.3} fps, cost {:.3}{}\n",
-                    tween.poses.len() - 2,
-                    tween.path.nodes.len(),
+                    "{} between A and B at {fps:.3} fps; path of {} at {:.3} fps, cost {:.3}{}\n",
+                    counted(tween.poses.len() - 2, "frame", "frames"),
+                    counted(tween.path.nodes.len(), "corpus frame", "corpus frames"),
                     1.0 / tweener.graph.frame_time,
                     tween.path.cost,
                     if tween.path.fallback {
@@ -271,10 +271,10 @@ impl Tweening {
             Tweening::PerJoint(tweener) => {
                 let tween = tweener.tween(request)?;
                 text.push_str(&format!(
-                    "T = {} posture steps at {} Hz; {} frames between A and B at {fps:.3} fps; score {:.3}\n",
-                    tween.steps,
+                    "T = {} at {} Hz; {} between A and B at {fps:.3} fps; score {:.3}\n",
+                    counted(tween.steps, "posture step", "posture steps"),
                     tweener.model.posture_rate,
-                    tween.poses.len() - 2,
+                    counted(tween.poses.len() - 2, "frame", "frames"),
                     tween.cost
                 ));
                 for path in &tween.paths {
@@ -325,6 +325,11 @@ impl Tweening {
             Tweening::PerJoint(t) => t.model.frame_change_p99,
         }
     }
+}
+
+/// `count` and the noun for that many (`1 frame`, `2 frames`), for what is printed.
+fn counted(count: usize, one: &str, many: &str) -> String {
+    format!("{count} {}", if count == 1 { one } else { many })
 }
 
 /// Whether [`tweening_from`] learns `method` at the rate it is given (a motion graph
