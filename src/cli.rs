@@ -47,11 +47,15 @@ pub enum Command {
     Studio(StudioArgs),
 }
 
+/// The studio's corpus when none is given, relative to the current folder (the
+/// repository's authored corpus).
+pub const DEFAULT_STUDIO_CORPUS: &str = "corpus/ballet/bvh";
+
 #[derive(Debug, Args)]
 pub struct StudioArgs {
     /// The corpus: a model file (.json) and/or motion files and folders. Its folders
     /// and files are the only ones the page can open; the model smooths and tweens.
-    #[arg(long, num_args = 1.., value_name = "MODEL|FILES|DIRS", default_value = "corpus/ballet/bvh")]
+    #[arg(long, num_args = 1.., value_name = "MODEL|FILES|DIRS", default_value = DEFAULT_STUDIO_CORPUS)]
     pub corpus: Vec<PathBuf>,
     /// The address to listen on (loopback unless given; port 0 picks a free one).
     #[arg(long, value_name = "IP:PORT", default_value = "127.0.0.1:8421")]
@@ -68,16 +72,20 @@ pub struct DemoArgs {
     /// The folder to write into (created if missing).
     #[arg(long, value_name = "DIR", default_value = "choreo-demo")]
     pub out: PathBuf,
-    /// A corpus folder: one BVH file per piece (default: the authored ballet corpus,
-    /// built into choreo, the same as corpus/ballet/bvh).
+    /// A corpus folder: one motion file (.bvh, or .amc with its ASF) per piece
+    /// (default: the authored ballet corpus, built into choreo, the same as
+    /// corpus/ballet/bvh).
     #[arg(long, value_name = "DIR")]
     pub corpus: Option<PathBuf>,
-    /// The piece to vary: a file name in the corpus folder, without `.bvh`.
+    /// The piece to vary: a file name in the corpus folder, with or without its `.bvh`
+    /// or `.amc`.
     #[arg(long, value_name = "NAME", default_value = "41_enchainement_croise")]
     pub piece: String,
     /// Print how long each step took (on standard error).
     #[arg(long)]
     pub timings: bool,
+    #[command(flatten)]
+    pub amc: AmcArgs,
 }
 
 #[derive(Debug, Args)]
@@ -90,10 +98,13 @@ pub struct CorpusArgs {
 pub enum CorpusCommand {
     /// Expand an authored corpus (vocabulary.toml and pieces.toml) into one BVH per piece.
     Build(CorpusBuildArgs),
-    /// Learn a MotionMind model (graphs, network, priors) from motion files.
+    /// Learn a tween model from motion files: a whole-pose motion graph (the default),
+    /// or MotionMind's per-joint graphs, network and priors (--method hermite or
+    /// motionmind-literal).
     Learn(CorpusLearnArgs),
-    /// Print each joint's states, edges, strongly connected components, mean
-    /// out-degree and conditional table size.
+    /// Print a model's statistics: a motion graph's size, planted feet and edges by
+    /// kind with their costs; a per-joint model's states, edges, strongly connected
+    /// components, mean out-degree and conditional table size for each joint.
     Stats(CorpusStatsArgs),
 }
 
@@ -205,11 +216,13 @@ pub struct TweenArgs {
     /// Frames strictly between A and B (default: chosen from the corpus).
     #[arg(long, value_name = "N")]
     pub frames: Option<usize>,
-    /// Draw the path at a temperature instead of taking the most probable one.
+    /// Draw the path at a temperature instead of taking the most probable one (needs
+    /// --seed).
     #[arg(long, requires = "seed")]
     pub sample: bool,
-    /// The seed of --sample.
-    #[arg(long, value_name = "S")]
+    /// The seed of --sample; only with --sample (without it the most probable path
+    /// takes no seed).
+    #[arg(long, value_name = "S", requires = "sample")]
     pub seed: Option<u64>,
     /// Print which corpus clips and frame ranges the tween borrowed (motion-graph), or
     /// T and each joint's path of states and its cost (hermite, motionmind-literal).
@@ -603,9 +616,15 @@ pub struct VaryArgs {
     /// Print the analysis: fraction kept, opening, boundaries, distinct units, longest run.
     #[arg(long)]
     pub report: bool,
-    /// Print the analysis for each of these offsets of the x initial condition
-    /// (comma-separated, e.g. 1e-4,1e-3,1e-2,0.1,1) instead of writing a variation.
-    #[arg(long, value_name = "OFFSETS", allow_hyphen_values = true)]
+    /// Print the analysis for each of these offsets of the reference's x initial
+    /// condition (comma-separated, e.g. 1e-4,1e-3,1e-2,0.1,1) instead of writing a
+    /// variation: it takes no -o, --map, --report, --smooth or --ic.
+    #[arg(
+        long,
+        value_name = "OFFSETS",
+        allow_hyphen_values = true,
+        conflicts_with_all = ["output", "map", "report", "smooth", "ic"]
+    )]
     pub sweep: Option<String>,
     /// The integrator: fixed-step RK4, or adaptive Dopri5 sampled at the same times.
     #[arg(long, value_name = "rk4|dopri5", default_value = "rk4")]

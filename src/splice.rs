@@ -1,6 +1,7 @@
 //! `choreo splice`: a hand-shuffled sequence from segments of one or several clips.
 
 use crate::cli::SpliceArgs;
+use crate::counted::counted;
 use crate::output::{refuse_overwriting_inputs, write_atomically};
 use anyhow::{Context, Result};
 use choreo_chaos::map::VariationMap;
@@ -57,15 +58,17 @@ pub fn run(args: &SpliceArgs) -> Result<()> {
     let boundary_frames = spliced.boundary_frames.clone();
 
     println!(
-        "{} segments, {} frames ({:.3} s), {} boundaries at frames {:?}",
-        segments.len(),
-        spliced.clip.frames(),
+        "{}, {} ({:.3} s), {} at frames {:?}",
+        counted(segments.len(), "segment", "segments"),
+        counted(spliced.clip.frames(), "frame", "frames"),
         spliced.clip.duration_s(),
-        spliced.boundary_frames.len(),
+        counted(spliced.boundary_frames.len(), "boundary", "boundaries"),
         spliced.boundary_frames
     );
+    let sources: Vec<String> = files.iter().map(|f| f.display().to_string()).collect();
     let output_clip = crate::smooth::smooth_if_asked(
         args.smooth,
+        &sources.join(", "),
         spliced.clip,
         &args.corpus,
         &options,
@@ -74,8 +77,7 @@ pub fn run(args: &SpliceArgs) -> Result<()> {
     )?;
     write_atomically(&args.output, write_bvh(&output_clip).as_bytes())?;
     if let Some(path) = &args.map {
-        let clips: Vec<String> = files.iter().map(|f| f.display().to_string()).collect();
-        let map = VariationMap::of_segments(&clips, &segments, &boundary_frames)
+        let map = VariationMap::of_segments(&sources, &segments, &boundary_frames)
             .describing(&args.output, output_clip.frames());
         write_atomically(path, map.to_json().as_bytes())?;
     }

@@ -560,8 +560,39 @@ fn outputs_that_cannot_be_written() {
         ]);
         assert_refused(&result, names, None);
     }
+    // A folder, existing or not, written with or without its final '/': said to be one.
+    let mut slashed = dir.path().join("new").into_os_string();
+    slashed.push("/");
+    let mut existing_slashed = dir.path().join("folder").into_os_string();
+    existing_slashed.push("/");
+    for output in [
+        dir.path().join("folder").into_os_string(),
+        existing_slashed,
+        slashed,
+    ] {
+        for command in ["convert", "vary"] {
+            let result = choreo(&[
+                OsStr::new(command),
+                input.as_os_str(),
+                OsStr::new("-o"),
+                &output,
+            ]);
+            let stderr = assert_refused(&result, &output.to_string_lossy(), None);
+            assert!(
+                stderr.contains(": a folder; expected the path of a file to write"),
+                "{command}: {stderr}"
+            );
+        }
+    }
+    assert!(!dir.path().join("new").exists());
     assert_eq!(std::fs::read_to_string(&input).unwrap(), BVH);
     assert!(dir.path().join("folder").is_dir());
+    assert_eq!(
+        std::fs::read_dir(dir.path().join("folder"))
+            .unwrap()
+            .count(),
+        0
+    );
 }
 
 /// A small real model: learned from one shared Bandai Namco clip, coarsely.
@@ -901,4 +932,120 @@ fn nonsense_parameters_of_the_working_commands() {
         0,
         "nothing written"
     );
+}
+
+/// A piece of the authored corpus: a clip on the main joints, in the repository.
+fn ballet_piece() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("corpus/ballet/bvh/01_plies_first.bvh")
+}
+
+#[test]
+fn a_json_file_that_is_no_model_is_called_so_by_every_method() {
+    let dir = folder_with(&[("empty.json", b"{}\n")]);
+    let clip = ballet_piece();
+    let clip = clip.to_str().expect("a UTF-8 path");
+    // A variation map, as `choreo vary` writes it.
+    let var = dir.path().join("var.bvh");
+    let map = dir.path().join("var.json");
+    let (var, map) = (var.to_str().unwrap(), map.to_str().unwrap());
+    let made = choreo(&["vary", clip, "-o", var, "--map", map]);
+    assert!(
+        made.status.success(),
+        "{}",
+        String::from_utf8_lossy(&made.stderr)
+    );
+    let empty = dir.path().join("empty.json");
+    let out = dir.path().join("out.bvh");
+    let out = out.to_str().unwrap();
+    let (from, to) = (format!("{clip}@0"), format!("{clip}@10"));
+    for (model, name) in [(map, "var.json"), (empty.to_str().unwrap(), "empty.json")] {
+        let cases: Vec<Vec<&str>> = vec![
+            vec!["smooth", var, "--corpus", model, "-o", out],
+            vec![
+                "smooth", var, "--corpus", model, "--method", "hermite", "-o", out,
+            ],
+            vec![
+                "tween", "--corpus", model, "--from", &from, "--to", &to, "-o", out,
+            ],
+            vec!["corpus", "stats", model],
+        ];
+        for args in cases {
+            let stderr = assert_refused(&choreo(&args), name, None);
+            assert!(
+                stderr.contains("not a choreo model")
+                    && stderr.contains("choreo corpus learn")
+                    && !stderr.contains("per-joint model, not"),
+                "{args:?}: {stderr}"
+            );
+        }
+    }
+    // A motion graph cut short is truncated, not "a per-joint model".
+    let cut = dir.path().join("cut.json");
+    std::fs::write(
+        &cut,
+        "{\"format\":\"choreo-motion-graph\",\"format_version\":1,",
+    )
+    .unwrap();
+    let args = ["smooth", var, "--corpus", cut.to_str().unwrap(), "-o", out];
+    let stderr = assert_refused(&choreo(&args), "cut.json", None);
+    assert!(stderr.contains("truncated"), "{stderr}");
+    assert!(!Path::new(out).exists());
+}
+
+#[test]
+fn a_missing_file_is_worded_the_same_by_every_command() {
+    let dir = folder_with(&[("07_01.amc", AMC.as_bytes())]);
+    let path = |name: &str| dir.path().join(name).to_str().unwrap().to_string();
+    let clip = ballet_piece().to_str().unwrap().to_string();
+    let (amc, out) = (path("07_01.amc"), path("out.bvh"));
+    let (missing_bvh, missing_asf) = (path("gone.bvh"), path("gone.asf"));
+    let (missing_json, at_missing) = (path("gone.json"), format!("{}@0", path("gone.bvh")));
+    let at_clip = format!("{clip}@1");
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (vec!["info", &missing_bvh], "gone.bvh"),
+        (vec!["convert", &missing_bvh, "-o", &out], "gone.bvh"),
+        (vec!["vary", &missing_bvh, "-o", &out], "gone.bvh"),
+        (vec!["splice", &missing_bvh, "-o", &out], "gone.bvh"),
+        (
+            vec![
+                "tween",
+                "--corpus",
+                &clip,
+                "--from",
+                &at_missing,
+                "--to",
+                &at_clip,
+                "-o",
+                &out,
+            ],
+            "gone.bvh",
+        ),
+        (vec!["info", &amc, "--asf", &missing_asf], "gone.asf"),
+        (
+            vec!["smooth", &clip, "--corpus", &missing_json, "-o", &out],
+            "gone.json",
+        ),
+        (
+            vec![
+                "smooth",
+                &clip,
+                "--corpus",
+                &clip,
+                "--map",
+                &missing_json,
+                "-o",
+                &out,
+            ],
+            "gone.json",
+        ),
+        (vec!["corpus", "stats", &missing_json], "gone.json"),
+    ];
+    for (args, name) in cases {
+        let stderr = assert_refused(&choreo(&args), name, None);
+        assert!(
+            stderr.contains("no such file or folder") && !stderr.contains("os error"),
+            "{args:?}: {stderr}"
+        );
+    }
+    assert!(!Path::new(&out).exists());
 }

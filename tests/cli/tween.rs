@@ -221,7 +221,7 @@ fn smooth_reports_boundaries_within_the_corpus_p99() {
         "-o",
         out.to_str().unwrap(),
     ]));
-    assert!(report.contains("1 boundaries"), "{report}");
+    assert!(report.contains("1 boundary in the map"), "{report}");
     assert!(report.contains("within p99"), "{report}");
     let smoothed = read_bvh(&out).unwrap();
     assert_eq!(smoothed.frames(), jarring.frames());
@@ -269,6 +269,22 @@ fn bad_inputs_give_one_line_errors() {
         o,
     ]));
     assert!(error.contains("missing.bvh"), "{error}");
+    // A seed without --sample would do nothing: refused, as --sample without a seed is.
+    let error = one_line_error(&choreo(&[
+        "tween", "--corpus", "c.json", "--from", "a@1", "--to", "b@2", "--seed", "3", "-o", o,
+    ]));
+    assert!(
+        error.contains("required arguments were not provided: --sample"),
+        "{error}"
+    );
+    let error = one_line_error(&choreo(&[
+        "tween", "--corpus", "c.json", "--from", "a@1", "--to", "b@2", "--sample", "-o", o,
+    ]));
+    assert!(
+        error.contains("required arguments were not provided: --seed"),
+        "{error}"
+    );
+    assert!(!out.exists());
 }
 
 #[test]
@@ -487,7 +503,7 @@ fn smooth_without_a_map_finds_the_seam_of_a_splice_of_two_cmu_takes() {
         out.to_str().unwrap(),
     ]));
     // The one seam is where the second segment starts, frame 200.
-    assert!(report.starts_with("1 seams found"), "{report}");
+    assert!(report.starts_with("1 seam found"), "{report}");
     assert!(report.contains("frame    200:"), "{report}");
     let smoothed = reduce_to_main_joints(&read_bvh(&out).unwrap()).unwrap();
     assert_eq!(assert_windows_within_p99(&report, &smoothed), 1, "{report}");

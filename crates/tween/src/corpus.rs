@@ -95,15 +95,18 @@ pub fn graph_from(paths: &[PathBuf], options: &LoadOptions, fps: f64) -> Result<
     if let Some(file) = single_model_file(paths) {
         let text = std::fs::read_to_string(file).map_err(|source| TweenError::Io {
             path: file.to_path_buf(),
-            source,
+            source: choreo_motion::plain_io_error(source),
         })?;
-        if !MotionGraph::is_graph_json(&text) {
+        if MotionGraph::is_graph_json(&text) {
+            return MotionGraph::from_json(&text, file);
+        }
+        if Model::is_per_joint_json(&text) {
             return Err(TweenError::ModelKind {
                 path: file.to_path_buf(),
                 message: "a per-joint model, not a motion graph; use --method hermite with it, or learn a graph with `choreo corpus learn`".into(),
             });
         }
-        return MotionGraph::from_json(&text, file);
+        return Err(crate::model::not_a_model(&text, file));
     }
     learn_graph_at(load_reduced(paths, options)?, fps)
 }
@@ -141,6 +144,25 @@ pub enum Tweening {
 }
 
 impl Tweening {
+    /// The skeleton the method was learned on: the clips it tweens must have its joints.
+    pub fn skeleton(&self) -> &choreo_motion::Skeleton {
+        match self {
+            Tweening::Graph(t) => &t.graph.skeleton,
+            Tweening::PerJoint(t) => &t.model.skeleton,
+        }
+    }
+
+    /// Refuses clips on `skeleton` unless it is the method's, saying which joints differ.
+    pub fn check_skeleton(&self, skeleton: &choreo_motion::Skeleton) -> Result<()> {
+        if skeleton.same_topology(self.skeleton()) {
+            Ok(())
+        } else {
+            Err(TweenError::SkeletonMismatch(
+                crate::tween::skeleton_difference(skeleton, self.skeleton()),
+            ))
+        }
+    }
+
     pub fn as_method(&self) -> &dyn Inbetween {
         match self {
             Tweening::Graph(t) => t.as_ref(),
@@ -208,9 +230,9 @@ impl Tweening {
                 let options = tweener.options_with_path_weight(path_weight);
                 let tween = tweener.tween_with(request, &options)?;
                 text.push_str(&format!(
-                    "{} frames between A and B at {fps:.3} fps; path of {} corpus frames at {:.3} fps, cost {:.3}{}\n",
-                    tween.poses.len() - 2,
-                    tween.path.nodes.len(),
+                    "{} between A and B at {fps:.3} fps; path of {} at {:.3} fps, cost {:.3}{}\n",
+                    counted(tween.poses.len() - 2, "frame", "frames"),
+                    counted(tween.path.nodes.len(), "corpus frame", "corpus frames"),
                     1.0 / tweener.graph.frame_time,
                     tween.path.cost,
                     if tween.path.fallback {
@@ -249,10 +271,10 @@ impl Tweening {
             Tweening::PerJoint(tweener) => {
                 let tween = tweener.tween(request)?;
                 text.push_str(&format!(
-                    "T = {} posture steps at {} Hz; {} frames between A and B at {fps:.3} fps; score {:.3}\n",
-                    tween.steps,
+                    "T = {} at {} Hz; {} between A and B at {fps:.3} fps; score {:.3}\n",
+                    counted(tween.steps, "posture step", "posture steps"),
                     tweener.model.posture_rate,
-                    tween.poses.len() - 2,
+                    counted(tween.poses.len() - 2, "frame", "frames"),
                     tween.cost
                 ));
                 for path in &tween.paths {
@@ -303,6 +325,11 @@ impl Tweening {
             Tweening::PerJoint(t) => t.model.frame_change_p99,
         }
     }
+}
+
+/// `count` and the noun for that many (`1 frame`, `2 frames`), for what is printed.
+fn counted(count: usize, one: &str, many: &str) -> String {
+    format!("{count} {}", if count == 1 { one } else { many })
 }
 
 /// Whether [`tweening_from`] learns `method` at the rate it is given (a motion graph
