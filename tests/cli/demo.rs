@@ -265,15 +265,18 @@ fn demo_takes_a_piece_named_with_its_extension_from_a_corpus_of_amc_files() {
         .unwrap();
     }
     let out = tempfile::tempdir().unwrap();
-    let output = choreo(&[
-        "demo",
-        "--out",
-        out.path().to_str().unwrap(),
-        "--corpus",
-        corpus.path().to_str().unwrap(),
-        "--piece",
-        "05_02.amc",
-    ]);
+    let demo_of = |piece: &str| {
+        choreo(&[
+            "demo",
+            "--out",
+            out.path().to_str().unwrap(),
+            "--corpus",
+            corpus.path().to_str().unwrap(),
+            "--piece",
+            piece,
+        ])
+    };
+    let output = demo_of("05_02.amc");
     assert!(
         output.status.success(),
         "{}",
@@ -296,15 +299,7 @@ fn demo_takes_a_piece_named_with_its_extension_from_a_corpus_of_amc_files() {
         assert!(out.path().join(name).is_file(), "{name} not written");
     }
     // An unknown piece: both extensions are named as what was looked for.
-    let output = choreo(&[
-        "demo",
-        "--out",
-        out.path().to_str().unwrap(),
-        "--corpus",
-        corpus.path().to_str().unwrap(),
-        "--piece",
-        "05_99.bvh",
-    ]);
+    let output = demo_of("05_99.bvh");
     assert_eq!(output.status.code(), Some(2));
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert!(
