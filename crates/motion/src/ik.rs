@@ -43,7 +43,7 @@ const FLEXION_MIN_BEND: f64 = 0.35;
 impl Leg {
     /// This leg with the flexion axis its knee bends about in `poses` (a corpus): the
     /// mean direction of the knee's rotation axis, in the thigh's frame, over the poses
-    /// (at most [`FLEXION_SAMPLES`], evenly spaced) whose knee bends at least 20 degrees;
+    /// (at most 20 000, evenly spaced) whose knee bends at least 20 degrees;
     /// none where fewer than 10 do.
     pub fn flexing_as(self, poses: &[Pose]) -> Leg {
         let stride = poses.len().div_ceil(FLEXION_SAMPLES).max(1);
