@@ -276,8 +276,9 @@ pub struct SpliceArgs {
     /// Segments in the order played: FILE@START..END (frames from 0, END excluded;
     /// times as 1.5s..3s; START.. runs to the end), FILE@move:K (the K-th move from
     /// 0, as `--unit move` cuts the clip) or FILE (all of it). Clips on different
-    /// skeletons are reduced to the main joints; other frame rates are resampled to
-    /// the first segment's.
+    /// skeletons are reduced to the main joints, which must then be the same joints
+    /// with rest poses alike (no retargeting); other frame rates are resampled to the
+    /// first segment's.
     #[arg(required = true, value_name = "SEG")]
     pub segments: Vec<String>,
     /// The BVH file to write.
