@@ -154,13 +154,7 @@ impl Tweening {
 
     /// Refuses clips on `skeleton` unless it is the method's, saying which joints differ.
     pub fn check_skeleton(&self, skeleton: &choreo_motion::Skeleton) -> Result<()> {
-        if skeleton.same_topology(self.skeleton()) {
-            Ok(())
-        } else {
-            Err(TweenError::SkeletonMismatch(
-                crate::tween::skeleton_difference(skeleton, self.skeleton()),
-            ))
-        }
+        crate::tween::check_same_skeleton(skeleton, self.skeleton())
     }
 
     pub fn as_method(&self) -> &dyn Inbetween {

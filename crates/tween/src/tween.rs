@@ -481,12 +481,7 @@ impl Tweener {
     /// frame time; returns A.
     fn check<'r>(&self, request: &'r TweenRequest) -> Result<&'r Pose> {
         let joints = self.model.joints.len();
-        if !request.skeleton.same_topology(&self.model.skeleton) {
-            return Err(TweenError::SkeletonMismatch(skeleton_difference(
-                request.skeleton,
-                &self.model.skeleton,
-            )));
-        }
+        check_same_skeleton(request.skeleton, &self.model.skeleton)?;
         let Some(a) = request.context.last() else {
             return Err(TweenError::InvalidParameter("no frame A given".into()));
         };
@@ -899,6 +894,21 @@ fn log_sum_exp(terms: &[f64]) -> f64 {
         return f64::NEG_INFINITY;
     }
     top + terms.iter().map(|t| (t - top).exp()).sum::<f64>().ln()
+}
+
+/// Refuses a clip on `clip`'s skeleton for a model on `model`'s unless their joints and
+/// parents are the same, saying how they differ ([`skeleton_difference`]).
+pub(crate) fn check_same_skeleton(
+    clip: &choreo_motion::Skeleton,
+    model: &choreo_motion::Skeleton,
+) -> Result<()> {
+    if clip.same_topology(model) {
+        Ok(())
+    } else {
+        Err(TweenError::SkeletonMismatch(skeleton_difference(
+            clip, model,
+        )))
+    }
 }
 
 /// Why a clip's skeleton is not the model's, in words: the joint counts and the

@@ -254,11 +254,7 @@ impl GraphTweener {
 
     fn check(&self, request: &TweenRequest) -> Result<()> {
         let skeleton = &self.graph.skeleton;
-        if !request.skeleton.same_topology(skeleton) {
-            return Err(TweenError::SkeletonMismatch(
-                crate::tween::skeleton_difference(request.skeleton, skeleton),
-            ));
-        }
+        crate::tween::check_same_skeleton(request.skeleton, skeleton)?;
         if request.context.is_empty() {
             return Err(TweenError::InvalidParameter(
                 "the context needs at least A".into(),
