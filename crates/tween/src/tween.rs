@@ -871,16 +871,7 @@ impl JointProblem<'_> {
                 .collect();
             let top = weights.iter().copied().fold(f64::NEG_INFINITY, f64::max);
             let probabilities: Vec<f64> = weights.iter().map(|w| (w - top).exp()).collect();
-            let total: f64 = probabilities.iter().sum();
-            let mut draw = rng.gen::<f64>() * total;
-            let mut choice = out.len() - 1;
-            for (i, p) in probabilities.iter().enumerate() {
-                if draw < *p {
-                    choice = i;
-                    break;
-                }
-                draw -= p;
-            }
+            let choice = draw_weighted(rng, &probabilities);
             state = out[choice].0 .0 as usize;
             path.push(state);
         }
@@ -894,6 +885,19 @@ fn log_sum_exp(terms: &[f64]) -> f64 {
         return f64::NEG_INFINITY;
     }
     top + terms.iter().map(|t| (t - top).exp()).sum::<f64>().ln()
+}
+
+/// An index drawn with probability in proportion to `weights` (not negative, not all
+/// zero); the last where rounding leaves the draw beyond them all.
+pub(crate) fn draw_weighted<R: Rng + ?Sized>(rng: &mut R, weights: &[f64]) -> usize {
+    let mut draw = rng.gen::<f64>() * weights.iter().sum::<f64>();
+    for (i, w) in weights.iter().enumerate() {
+        if draw < *w {
+            return i;
+        }
+        draw -= w;
+    }
+    weights.len() - 1
 }
 
 /// Refuses a clip on `clip`'s skeleton for a model on `model`'s unless their joints and

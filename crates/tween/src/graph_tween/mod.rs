@@ -47,7 +47,7 @@ use choreo_motion::quat::{align_to, angle_between, exp_map, log_map, slerp};
 use choreo_motion::stats::nearest_rank;
 use choreo_motion::{forward_kinematics, largest_step, GlobalTransform, Pose};
 use glam::{DQuat, DVec3};
-use rand::{Rng, SeedableRng};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use std::borrow::Cow;
 use std::collections::HashMap;
@@ -461,16 +461,7 @@ impl GraphTweener {
             (PathSource::Graph, Some(seed)) => {
                 let paths = distinct_paths(&search, options.sample_paths.max(1), 15);
                 let mut rng = ChaCha8Rng::seed_from_u64(seed);
-                let weights = cost_weights(&paths, 1.0);
-                let mut draw = rng.gen::<f64>() * weights.iter().sum::<f64>();
-                let mut chosen = paths.len() - 1;
-                for (i, w) in weights.iter().enumerate() {
-                    if draw < *w {
-                        chosen = i;
-                        break;
-                    }
-                    draw -= w;
-                }
+                let chosen = crate::tween::draw_weighted(&mut rng, &cost_weights(&paths, 1.0));
                 paths[chosen].clone()
             }
         };

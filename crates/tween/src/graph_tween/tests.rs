@@ -4,6 +4,7 @@ use super::turns::agreement;
 use super::*;
 use crate::graph::GraphOptions;
 use choreo_motion::synthetic::{skeleton, walking_clip};
+use rand::Rng;
 use std::f64::consts::PI;
 
 #[test]
