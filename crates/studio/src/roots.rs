@@ -95,6 +95,16 @@ impl Roots {
         pieces
     }
 
+    /// Root `root`, or why there is none.
+    fn root(&self, root: usize) -> Result<&Root> {
+        self.roots.get(root).ok_or_else(|| {
+            StudioError::NotFound(format!(
+                "corpus root {root}: there are {} roots",
+                self.roots.len()
+            ))
+        })
+    }
+
     /// The file a request names, refused unless it is a clip file inside the root.
     pub fn resolve(&self, root: usize, relative: &str) -> Result<PathBuf> {
         let refuse = |why: &str| {
@@ -103,12 +113,7 @@ impl Roots {
                 echoed(relative)
             )))
         };
-        let Some(base) = self.roots.get(root) else {
-            return Err(StudioError::NotFound(format!(
-                "corpus root {root}: there are {} roots",
-                self.roots.len()
-            )));
-        };
+        let base = self.root(root)?;
         if base.is_file {
             if !relative.is_empty() {
                 return refuse("the root is a single file");
@@ -168,12 +173,7 @@ impl Roots {
         asf: &Path,
         operator_asf: Option<&Path>,
     ) -> Result<()> {
-        let Some(base) = self.roots.get(root) else {
-            return Err(StudioError::NotFound(format!(
-                "corpus root {root}: there are {} roots",
-                self.roots.len()
-            )));
-        };
+        let base = self.root(root)?;
         if base.is_file || operator_asf == Some(asf) {
             return Ok(());
         }
