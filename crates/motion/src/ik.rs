@@ -6,7 +6,7 @@
 use crate::clip::{forward_kinematics, Pose};
 use crate::skeleton::Skeleton;
 use glam::{DQuat, DVec3};
-use std::f64::consts::TAU;
+use std::f64::consts::{PI, TAU};
 
 /// The local rotation of a joint whose parent's world rotation is `parent_world`, so
 /// that the joint's world rotation is `wanted_world`.
@@ -51,11 +51,7 @@ impl Leg {
         for pose in poses.iter().step_by(stride) {
             let q = pose.rotations[self.knee];
             let (axis, angle) = q.to_axis_angle();
-            let angle = if angle > std::f64::consts::PI {
-                angle - TAU
-            } else {
-                angle
-            };
+            let angle = if angle > PI { angle - TAU } else { angle };
             if angle.abs() >= FLEXION_MIN_BEND {
                 sum += axis * angle.signum();
                 count += 1;
@@ -148,11 +144,11 @@ pub fn solve_leg(
             let mixed = forwards + flexion * (STRAIGHT_KNEE_SINE + 2.0 * backwards);
             let axis = (mixed - to_hip * mixed.dot(to_hip)).normalize();
             let straighten = if own.length() > 1e-12 {
-                DQuat::from_axis_angle(own.normalize(), std::f64::consts::PI - current)
+                DQuat::from_axis_angle(own.normalize(), PI - current)
             } else {
                 DQuat::IDENTITY
             };
-            DQuat::from_axis_angle(axis, std::f64::consts::PI - wanted) * straighten
+            DQuat::from_axis_angle(axis, PI - wanted) * straighten
         }
         None => {
             // Without a flexion axis: in the knee's own plane, turning by `wanted -
