@@ -21,7 +21,8 @@
 //! a contact on the toe holding the toe and letting the foot turn; `reach` the hold's
 //! reach in body heights, 0 for none; `swing` 0/1 a travelling foot lifted to the
 //! corpus's clearance; `turn` 0/1 the root turning the way the path turns it; `bij`
-//! 0/1 a hold blended in the leg's joints),
+//! 0/1 a hold blended in the leg's joints; `ext` 0/1 a held knee bending no faster than the
+//! corpus's 99th percentile of a joint's per-frame change),
 //! the graph's `gk` neighbours, `gpen` / `ghold` / `gskip` penalties, `gvel` velocity
 //! seconds and `gex` excluded frames (one graph learned per distinct set),
 //! `:rootlerp` (the root on the straight line from
@@ -132,6 +133,7 @@ fn methods(corpus: &[Clip], specs: &[String]) -> Vec<Box<dyn Inbetween>> {
                 "pivot" => g.toe_pivot = v != 0.0,
                 "swing" => g.swing_clearance = v != 0.0,
                 "bij" => g.blend_hold_in_joints = v != 0.0,
+                "ext" => g.held_knee_step_limit = v != 0.0,
                 "turn" => g.turn_as_path = v != 0.0,
                 "reach" => g.hold_reach = if v > 0.0 { v } else { f64::INFINITY },
                 "gain" => t.velocity_gain = v,

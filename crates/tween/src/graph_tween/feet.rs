@@ -8,6 +8,7 @@ use choreo_motion::ik::{solve_leg, solve_leg_within, ContactThresholds, Leg};
 use choreo_motion::quat::{align_to, slerp};
 use choreo_motion::{forward_kinematics, GlobalTransform, Pose};
 use glam::{DQuat, DVec3};
+use std::f64::consts::PI;
 
 /// One frame of a held foot ([`GraphTweener::hold_feet`]).
 #[derive(Debug, Clone, Copy)]
@@ -201,34 +202,53 @@ impl GraphTweener {
                     }
                 }
             }
-            for (frame, hold) in holds.into_iter().enumerate() {
-                if let Some(FootHold {
-                    weight: w,
-                    joint: held,
-                    position,
-                    rotation,
-                }) = hold
-                {
-                    // Blended in the leg's joints: the IK takes the foot `weight` (the
-                    // short-transition ramp) of the way to the anchor, and the leg
-                    // turns the contact's blend weight of the way to that.
-                    let in_joints = options.blend_hold_in_joints;
-                    let (reach, w) = if in_joints {
-                        (weight, w)
-                    } else {
-                        (w * weight, w * weight)
-                    };
-                    let current_rotation = world[frame][leg.ankle].rotation;
-                    let foot = match rotation {
-                        Some(r) => blend_toward(current_rotation, r, reach),
-                        None => current_rotation,
-                    };
-                    // The ankle's target puts the held joint (the ankle, or the toe of
-                    // the foot as turned to `foot`) `reach` of the way to the anchor.
-                    let held_now = world[frame][held].position;
-                    let held_from_ankle = held_now - world[frame][leg.ankle].position;
-                    let target = held_now.lerp(position, reach)
-                        - (foot * current_rotation.inverse()) * held_from_ankle;
+            // The foot's rotation and the ankle's target that put a hold's joint (the
+            // ankle, or the toe of the foot as turned) `reach` of the way to its anchor.
+            let aim = |frame: usize, hold: &FootHold, reach: f64| {
+                let current_rotation = world[frame][leg.ankle].rotation;
+                let held_now = world[frame][hold.joint].position;
+                let held_from_ankle = held_now - world[frame][leg.ankle].position;
+                let foot = match hold.rotation {
+                    Some(r) => blend_toward(current_rotation, r, reach),
+                    None => current_rotation,
+                };
+                let target = held_now.lerp(hold.position, reach)
+                    - (foot * current_rotation.inverse()) * held_from_ankle;
+                (foot, target)
+            };
+            // Each held frame's foot rotation and ankle target: the IK takes the foot
+            // `weight` (the short-transition ramp) of the way to the anchor where the
+            // hold is blended in the leg's joints, its blend weight times that where not.
+            let mut targets: Vec<Option<(DQuat, DVec3)>> = holds
+                .iter()
+                .enumerate()
+                .map(|(frame, hold)| {
+                    hold.map(|hold| {
+                        let reach = if options.blend_hold_in_joints {
+                            weight
+                        } else {
+                            hold.weight * weight
+                        };
+                        aim(frame, &hold, reach)
+                    })
+                })
+                .collect();
+            if options.held_knee_step_limit {
+                // Near full reach the knee's bend turns fast with the foot's distance: a
+                // runner's hip leaving a held foot behind straightened the knee by 58
+                // degrees in one frame. How much of the IK's leg each frame takes:
+                let shares: Vec<f64> = holds
+                    .iter()
+                    .map(|hold| match hold {
+                        Some(hold) if options.blend_hold_in_joints => hold.weight,
+                        Some(_) => 1.0,
+                        None => 0.0,
+                    })
+                    .collect();
+                self.limit_held_knee_steps(leg, world, &shares, &mut targets);
+            }
+            for (frame, (hold, aimed)) in holds.into_iter().zip(targets).enumerate() {
+                if let (Some(hold), Some((foot, target))) = (hold, aimed) {
                     let joints = [leg.hip, leg.knee, leg.ankle];
                     let before = joints.map(|j| motion[frame].rotations[j]);
                     if options.ik_within_range {
@@ -244,12 +264,93 @@ impl GraphTweener {
                     } else {
                         solve_leg(skeleton, &mut motion[frame], *leg, target, Some(foot));
                     }
-                    if in_joints {
+                    // Blended in the leg's joints: the leg turns the contact's blend
+                    // weight of the way from the motion's to the IK's.
+                    if options.blend_hold_in_joints {
                         for (j, before) in joints.into_iter().zip(before) {
                             let held = motion[frame].rotations[j];
-                            motion[frame].rotations[j] = slerp(before, align_to(held, before), w);
+                            motion[frame].rotations[j] =
+                                slerp(before, align_to(held, before), hold.weight);
                         }
                     }
+                }
+            }
+        }
+    }
+
+    /// Moves each held frame's ankle target (`targets`, with the foot's rotation) along
+    /// its line to the hip so that the knee's bend steps by at most the corpus's 99th
+    /// percentile of a joint's per-frame change over each run of held frames and into
+    /// the motion's own knee either side of it. A frame's knee is taken as `shares[f]`
+    /// of the way from the motion's bend to the bend that reaches its target (the hold
+    /// blended in the joints); the nearest such sequence within the step
+    /// ([`step_limited`]), kept within the step of the unheld frames either side, gives
+    /// each frame the bend its target is moved to. `world` is the motion's forward
+    /// kinematics.
+    fn limit_held_knee_steps(
+        &self,
+        leg: &Leg,
+        world: &[Vec<GlobalTransform>],
+        shares: &[f64],
+        targets: &mut [Option<(DQuat, DVec3)>],
+    ) {
+        let step = self.graph.frame_change_p99;
+        let own_bend = |f: usize| knee_bend_for(leg, &world[f], world[f][leg.ankle].position);
+        let mut frame = 0;
+        while frame < targets.len() {
+            if targets[frame].is_none() {
+                frame += 1;
+                continue;
+            }
+            let first = frame;
+            while frame < targets.len() && targets[frame].is_some() {
+                frame += 1;
+            }
+            let run = first..frame;
+            let own: Vec<f64> = run.clone().map(own_bend).collect();
+            let reaching: Vec<f64> = run
+                .clone()
+                .map(|f| knee_bend_for(leg, &world[f], targets[f].map_or(DVec3::ZERO, |t| t.1)))
+                .collect();
+            let blended: Vec<f64> = run
+                .clone()
+                .zip(own.iter().zip(&reaching))
+                .map(|(f, (&own, &reaching))| own + shares[f] * (reaching - own))
+                .collect();
+            // The unheld frames either side keep the motion's knee: within the step of
+            // them, as near the run's own values as the step allows.
+            let anchors: Vec<(usize, f64)> = [first.checked_sub(1), Some(frame)]
+                .into_iter()
+                .flatten()
+                .filter(|&f| f < targets.len())
+                .map(|f| (f, own_bend(f)))
+                .collect();
+            let limited = step_limited(&blended, step);
+            for (i, f) in run.enumerate() {
+                let band = |sign: f64| {
+                    anchors
+                        .iter()
+                        .map(move |&(a, bend)| bend + sign * step * a.abs_diff(f) as f64)
+                };
+                let low = band(-1.0).fold(f64::NEG_INFINITY, f64::max);
+                let high = band(1.0).fold(f64::INFINITY, f64::min);
+                let wanted = if low <= high {
+                    limited[i].clamp(low, high)
+                } else {
+                    0.5 * (low + high)
+                };
+                if (wanted - blended[i]).abs() < 1e-9 || shares[f] < 1e-9 {
+                    continue;
+                }
+                let bend = (own[i] + (wanted - own[i]) / shares[f]).clamp(0.0, PI);
+                let hip = world[f][leg.hip].position;
+                let knee = world[f][leg.knee].position;
+                let ankle = world[f][leg.ankle].position;
+                if let Some((_, target)) = &mut targets[f] {
+                    let direction = (*target - hip).normalize_or_zero();
+                    *target = hip
+                        + direction
+                            * reach_for_bend(hip.distance(knee), knee.distance(ankle), bend);
                 }
             }
         }
@@ -425,6 +526,53 @@ impl SwingClearance {
 pub(super) fn foot_points(leg: &Leg, world: &[GlobalTransform]) -> [DVec3; 2] {
     let ankle = world[leg.ankle].position;
     [ankle, leg.toe.map_or(ankle, |toe| world[toe].position)]
+}
+
+/// The knee's bend (radians from straight) with which the leg of pose `world` puts its
+/// ankle at `target`, or as near as its length allows (straight beyond its reach).
+pub(super) fn knee_bend_for(leg: &Leg, world: &[GlobalTransform], target: DVec3) -> f64 {
+    let (hip, knee, ankle) = (
+        world[leg.hip].position,
+        world[leg.knee].position,
+        world[leg.ankle].position,
+    );
+    let (thigh, shin) = (hip.distance(knee), knee.distance(ankle));
+    if thigh < 1e-9 || shin < 1e-9 {
+        return 0.0;
+    }
+    let reach = hip
+        .distance(target)
+        .clamp((thigh - shin).abs(), thigh + shin);
+    let interior = ((thigh * thigh + shin * shin - reach * reach) / (2.0 * thigh * shin))
+        .clamp(-1.0, 1.0)
+        .acos();
+    PI - interior
+}
+
+/// The nearest sequence to `values` in the largest difference whose consecutive values
+/// differ by at most `step`: the midpoint of the lowest such sequence above `values` and
+/// the highest below them.
+pub(super) fn step_limited(values: &[f64], step: f64) -> Vec<f64> {
+    (0..values.len())
+        .map(|f| {
+            let distance = |g: usize| step * f.abs_diff(g) as f64;
+            let above = (0..values.len())
+                .map(|g| values[g] + distance(g))
+                .fold(f64::INFINITY, f64::min);
+            let below = (0..values.len())
+                .map(|g| values[g] - distance(g))
+                .fold(f64::NEG_INFINITY, f64::max);
+            0.5 * (above + below)
+        })
+        .collect()
+}
+
+/// The hip's distance to the ankle of a leg with thigh `thigh` and shin `shin` whose knee
+/// is bent by `bend` (radians from straight).
+fn reach_for_bend(thigh: f64, shin: f64, bend: f64) -> f64 {
+    (thigh * thigh + shin * shin + 2.0 * thigh * shin * bend.cos())
+        .max(0.0)
+        .sqrt()
 }
 
 /// Per corpus frame and leg, the foot's points ([`foot_points`]): the one forward

@@ -134,6 +134,12 @@ pub struct GraphTweenOptions {
     /// way instead keeps a knee straight through most of the blend where the anchor is
     /// beyond the leg's reach, and bends it in one step at the end.
     pub blend_hold_in_joints: bool,
+    /// A held leg's knee bends no faster than the corpus moves a joint (its 99th
+    /// percentile of a joint's per-frame change): the foot is held as nearly as that
+    /// allows (default true). Near full reach the knee's bend turns fast with the
+    /// foot's distance from the hip, and a runner's held foot left behind straightened
+    /// the knee by up to 58 degrees in one frame.
+    pub held_knee_step_limit: bool,
     /// The root makes the whole turns about the vertical on its way from A to B that
     /// both the best path's turn and the context's spin are nearer than the shortest
     /// rotation (default true; false is the `motion-graph-shortest-turn` ablation): a
@@ -177,6 +183,7 @@ impl Default for GraphTweenOptions {
             hold_reach: 0.3,
             swing_clearance: true,
             blend_hold_in_joints: true,
+            held_knee_step_limit: true,
             turn_as_path: true,
             source: PathSource::Graph,
         }

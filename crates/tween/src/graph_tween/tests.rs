@@ -1,4 +1,4 @@
-use super::feet::{contact_blend, foot_points};
+use super::feet::{contact_blend, foot_points, step_limited};
 use super::free_length::least_scored;
 use super::turns::agreement;
 use super::*;
@@ -295,9 +295,11 @@ fn a_hold_beyond_the_legs_reach_lets_the_knee_bend_back_over_the_blend() {
     let motion = carried(&bent, |f| 0.05 * bh * f as f64);
     let contacts: Vec<Vec<bool>> = (0..21).map(|f| vec![f <= 8, false]).collect();
     let knee_steps = |in_joints: bool| -> (f64, f64) {
+        // The blends compared alone: the knee's step limit would spread either.
         let options = GraphTweenOptions {
             hold_reach: f64::INFINITY,
             blend_hold_in_joints: in_joints,
+            held_knee_step_limit: false,
             ..tweener.options.clone()
         };
         let held = held_feet(&tweener, &motion, &contacts, &options);
@@ -642,4 +644,66 @@ fn a_blend_cut_short_by_b_reaches_zero_at_b() {
     assert!(weights
         .iter()
         .all(|&(f, w)| (1..20).contains(&f) && w == 1.0));
+}
+
+#[test]
+fn the_step_limited_sequence_is_the_nearest_within_the_step() {
+    let mut rng = ChaCha8Rng::seed_from_u64(19);
+    for _ in 0..200 {
+        let values: Vec<f64> = (0..rng.gen_range(1..30))
+            .map(|_| rng.gen_range(-2.0..2.0))
+            .collect();
+        let step = rng.gen_range(0.05..1.0);
+        let limited = step_limited(&values, step);
+        for pair in limited.windows(2) {
+            assert!((pair[1] - pair[0]).abs() <= step + 1e-12);
+        }
+        let deviation = |s: &[f64]| {
+            s.iter()
+                .zip(&values)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max)
+        };
+        // No sequence within the step is nearer: not the one that follows the values
+        // as closely as the step lets it, forwards from the first.
+        let mut followed = values.clone();
+        for f in 1..followed.len() {
+            let previous = followed[f - 1];
+            followed[f] = followed[f].clamp(previous - step, previous + step);
+        }
+        assert!(deviation(&limited) <= deviation(&followed) + 1e-12);
+    }
+    // A sequence within the step is its own nearest.
+    let smooth: Vec<f64> = (0..10).map(|f| 0.1 * f as f64).collect();
+    assert_eq!(step_limited(&smooth, 0.1 + 1e-12), smooth);
+}
+
+#[test]
+fn a_held_knee_bends_no_faster_than_the_corpus_moves_a_joint() {
+    let (tweener, pose) = synthetic_tweener();
+    let bh = tweener.graph.body_height;
+    let knee = tweener.legs[0].knee;
+    let limit = tweener.graph.frame_change_p99;
+    // A bent knee, the body carried 0.06 body heights a frame away from the foot
+    // held at A's placement through frame 12 (held anywhere): the held knee
+    // straightens as the hip runs away from the foot, fastest near full reach.
+    let mut bent = pose.clone();
+    bent.rotations[knee] = DQuat::from_rotation_x(0.9) * bent.rotations[knee];
+    let motion = carried(&bent, |f| 0.06 * bh * f as f64);
+    let contacts: Vec<Vec<bool>> = (0..21).map(|f| vec![f <= 12, false]).collect();
+    let largest_knee_step = |limited: bool| {
+        let options = GraphTweenOptions {
+            hold_reach: f64::INFINITY,
+            held_knee_step_limit: limited,
+            ..tweener.options.clone()
+        };
+        let held = held_feet(&tweener, &motion, &contacts, &options);
+        (1..21)
+            .map(|f| angle_between(held[f].rotations[knee], held[f - 1].rotations[knee]))
+            .fold(0.0, f64::max)
+    };
+    let unlimited = largest_knee_step(false);
+    assert!(unlimited > 2.0 * limit, "{unlimited} against {limit}");
+    let limited = largest_knee_step(true);
+    assert!(limited <= limit * 1.05, "{limited} against {limit}");
 }
