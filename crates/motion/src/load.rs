@@ -45,19 +45,7 @@ pub fn clip_format(path: &Path) -> Option<ClipFormat> {
 pub fn load_clip(path: &Path, options: &LoadOptions) -> Result<Clip> {
     let mut clip = match clip_format(path) {
         Some(ClipFormat::Bvh) => read_bvh(path)?,
-        Some(ClipFormat::Amc) => {
-            let asf_path = find_asf(path, options)?;
-            if clip_format(&asf_path) == Some(ClipFormat::Amc) {
-                return Err(MotionError::parse(
-                    &asf_path,
-                    None,
-                    "an ASF skeleton for --asf, not an AMC motion file (the skeleton is the .asf file, e.g. 05.asf for 05_02.amc)",
-                ));
-            }
-            let asf = read_asf(&asf_path)?;
-            let amc = read_amc(path, &asf)?;
-            asf.clip(&amc, options.amc_fps, "")?
-        }
+        Some(ClipFormat::Amc) => return load_amc(path, &find_asf(path, options)?, options),
         None => {
             return Err(MotionError::parse(
                 path,
@@ -66,11 +54,33 @@ pub fn load_clip(path: &Path, options: &LoadOptions) -> Result<Clip> {
             ))
         }
     };
-    clip.name = path
-        .file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_default();
+    clip.name = clip_name(path);
     Ok(clip)
+}
+
+/// Reads an AMC motion file with the ASF skeleton at `asf_path` (as [`load_clip`] does
+/// with the one [`find_asf`] finds), at `options.amc_fps`; the clip is named after the
+/// AMC file.
+pub fn load_amc(path: &Path, asf_path: &Path, options: &LoadOptions) -> Result<Clip> {
+    if clip_format(asf_path) == Some(ClipFormat::Amc) {
+        return Err(MotionError::parse(
+            asf_path,
+            None,
+            "an ASF skeleton for --asf, not an AMC motion file (the skeleton is the .asf file, e.g. 05.asf for 05_02.amc)",
+        ));
+    }
+    let asf = read_asf(asf_path)?;
+    let amc = read_amc(path, &asf)?;
+    let mut clip = asf.clip(&amc, options.amc_fps, "")?;
+    clip.name = clip_name(path);
+    Ok(clip)
+}
+
+/// A clip's name: its file's stem.
+fn clip_name(path: &Path) -> String {
+    path.file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default()
 }
 
 /// The ASF skeleton of an AMC file: the ASF named by the AMC's prefix before `_` in
@@ -222,6 +232,22 @@ mod tests {
             load_clip(&dir.join("07_02.amc"), &slow).unwrap().fps(),
             30.0
         );
+        // An AMC read with the ASF it is given, as with the one found beside it.
+        std::fs::write(
+            dir.join("elsewhere.asf"),
+            ASF.replace("length 5", "length 7"),
+        )
+        .unwrap();
+        let given = load_amc(&dir.join("07_02.amc"), &dir.join("elsewhere.asf"), &options).unwrap();
+        assert_eq!((given.name.as_str(), given.frames()), ("07_02", 3));
+        assert_ne!(
+            given.skeleton, amc.skeleton,
+            "the given ASF's bone is longer"
+        );
+        let message = load_amc(&dir.join("07_02.amc"), &dir.join("07_02.amc"), &options)
+            .unwrap_err()
+            .to_string();
+        assert!(message.contains("not an AMC motion file"), "{message}");
         let message = load_clip(&dir.join("notes.txt"), &options)
             .unwrap_err()
             .to_string();

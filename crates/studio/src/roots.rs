@@ -163,19 +163,20 @@ impl Roots {
         Ok(base.given.join(path))
     }
 
-    /// Refuses the ASF skeleton that an AMC under `root` reads
-    /// ([`choreo_motion::load::find_asf`]) unless it is a file inside the root and no
-    /// symbolic link. The ASF the operator named (`choreo studio --asf`) and one beside
-    /// a root that is a single file are the operator's own.
+    /// The path to read the ASF skeleton from that an AMC under `root` reads
+    /// ([`choreo_motion::load::find_asf`]): refused unless it is a file inside the root
+    /// and no symbolic link, and then its canonical path, the one checked. The ASF the
+    /// operator named (`choreo studio --asf`) and one beside a root that is a single file
+    /// are the operator's own, read as they are.
     pub fn check_skeleton(
         &self,
         root: usize,
         asf: &Path,
         operator_asf: Option<&Path>,
-    ) -> Result<()> {
+    ) -> Result<PathBuf> {
         let base = self.root(root)?;
         if base.is_file || operator_asf == Some(asf) {
-            return Ok(());
+            return Ok(asf.to_path_buf());
         }
         let name = asf.file_name().map(|n| n.to_string_lossy().into_owned());
         let refuse = |why: &str| {
@@ -192,7 +193,7 @@ impl Roots {
             Err(_) => return refuse("no such file"),
         }
         match asf.canonicalize() {
-            Ok(canonical) if canonical.starts_with(&base.canonical) => Ok(()),
+            Ok(canonical) if canonical.starts_with(&base.canonical) => Ok(canonical),
             _ => refuse("not a file inside the root"),
         }
     }

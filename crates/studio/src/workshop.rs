@@ -14,7 +14,7 @@ use choreo_chaos::{
 };
 use choreo_motion::asf::{parse_amc, parse_asf};
 use choreo_motion::bvh::{parse_bvh, write_bvh};
-use choreo_motion::load::{clip_format, find_asf, load_clip, ClipFormat, LoadOptions};
+use choreo_motion::load::{clip_format, find_asf, load_amc, load_clip, ClipFormat, LoadOptions};
 use choreo_motion::reduce::reduce_to_main_joints;
 use choreo_motion::root::RootPath;
 use choreo_motion::Clip;
@@ -439,12 +439,16 @@ impl Studio {
         if let Some(piece) = self.pieces.lock().expect("piece store").get(&id) {
             return Ok(piece_answer(&piece));
         }
-        if clip_format(&path) == Some(ClipFormat::Amc) {
+        let clip = if clip_format(&path) == Some(ClipFormat::Amc) {
+            // The skeleton found once, checked, and read from the path checked.
             let asf = find_asf(&path, &self.load)?;
-            self.roots
-                .check_skeleton(request.root, &asf, self.load.asf.as_deref())?;
-        }
-        let clip = load_clip(&path, &self.load)?;
+            let checked =
+                self.roots
+                    .check_skeleton(request.root, &asf, self.load.asf.as_deref())?;
+            load_amc(&path, &checked, &self.load)?
+        } else {
+            load_clip(&path, &self.load)?
+        };
         let piece = self.keep_piece(id, path.display().to_string(), clip)?;
         Ok(piece_answer(&piece))
     }
