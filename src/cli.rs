@@ -213,8 +213,8 @@ pub struct TweenArgs {
     /// Posture B: FILE@FRAME (or FILE@1.5s).
     #[arg(long, value_name = "FILE@FRAME")]
     pub to: String,
-    /// Frames strictly between A and B (default: chosen from the corpus).
-    #[arg(long, value_name = "N")]
+    /// Frames strictly between A and B, 1 to 1000 (default: chosen from the corpus).
+    #[arg(long, value_name = "N", value_parser = frames_between)]
     pub frames: Option<usize>,
     /// Draw the path at a temperature instead of taking the most probable one (needs
     /// --seed).
@@ -260,8 +260,8 @@ pub struct SmoothArgs {
     /// jump is within the corpus's 99th percentile, re-tweening the previous window
     /// with it where that one leaves too little room). A run at the clip's start or end shorter
     /// than that is absorbed: the tween starts on the clip's first frame or ends on its
-    /// last, replacing the rest of the run.
-    #[arg(long, value_name = "K")]
+    /// last, replacing the rest of the run. K is 1 to 500.
+    #[arg(long, value_name = "K", value_parser = half_window)]
     pub window: Option<usize>,
     #[command(flatten)]
     pub tweening: TweenMethodArgs,
@@ -608,8 +608,9 @@ pub struct VaryArgs {
     /// sets the shortest move in seconds, default 0.5), or chunks of K frames.
     #[arg(long, value_name = "frame|move|chunk:K", default_value = "frame")]
     pub unit: UnitKind,
-    /// The variation's length in units (default: the source's number of units).
-    #[arg(long, value_name = "M")]
+    /// The variation's length in units, 1 to 200000 (default: the source's number of
+    /// units).
+    #[arg(long, value_name = "M", value_parser = variation_length)]
     pub length: Option<usize>,
     /// Also write the map of the variation as JSON.
     #[arg(long, value_name = "MAP.json")]
@@ -852,6 +853,61 @@ fn unit_weight(text: &str) -> Result<f64, String> {
     match text.parse::<f64>() {
         Ok(weight) if (0.0..=1.0).contains(&weight) => Ok(weight),
         _ => Err("expected a weight from 0 to 1".into()),
+    }
+}
+
+/// `tween --frames`: 1 to [`choreo_tween::MAX_FRAMES_BETWEEN`] frames between A and B.
+fn frames_between(text: &str) -> Result<usize, String> {
+    let max = choreo_tween::MAX_FRAMES_BETWEEN;
+    whole_number_within(
+        text,
+        1..=max,
+        &format!(
+            "expected 1 to {max} frames between A and B (0 would be a cut with no tween; \
+             {max} is {:.0} s at 30 fps, far longer than any transition)",
+            max as f64 / 30.0
+        ),
+    )
+}
+
+/// `smooth --window`: 1 to half of [`choreo_tween::MAX_FRAMES_BETWEEN`] frames on each
+/// side of a boundary, so that a window's tween is no longer than `tween --frames` takes.
+fn half_window(text: &str) -> Result<usize, String> {
+    let max = choreo_tween::MAX_FRAMES_BETWEEN / 2;
+    whole_number_within(
+        text,
+        1..=max,
+        &format!(
+            "expected 1 to {max} frames on each side of a boundary (0 would replace none; \
+             {max} a side make a {}-frame tween, the most tween --frames takes)",
+            2 * max
+        ),
+    )
+}
+
+/// `vary --length`: 1 to [`choreo_chaos::MAX_VARIATION_UNITS`] units.
+fn variation_length(text: &str) -> Result<usize, String> {
+    let max = choreo_chaos::MAX_VARIATION_UNITS;
+    whole_number_within(
+        text,
+        1..=max,
+        &format!(
+            "expected 1 to {max} units ({max} frames are {:.0} minutes at 120 fps; the \
+             studio's limit too)",
+            max as f64 / 120.0 / 60.0
+        ),
+    )
+}
+
+/// A whole number in `range`, else `expected` (which says the range and why).
+fn whole_number_within(
+    text: &str,
+    range: std::ops::RangeInclusive<usize>,
+    expected: &str,
+) -> Result<usize, String> {
+    match text.parse::<usize>() {
+        Ok(n) if range.contains(&n) => Ok(n),
+        _ => Err(expected.to_string()),
     }
 }
 

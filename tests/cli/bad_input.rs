@@ -543,6 +543,80 @@ fn nonsense_parameters() {
 }
 
 #[test]
+fn lengths_that_can_only_be_mistakes_name_the_flag_the_value_and_the_range() {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let piece = ballet_piece();
+    let piece = piece.to_str().expect("a UTF-8 path");
+    let (from, to) = (format!("{piece}@100"), format!("{piece}@200"));
+    let out = dir.path().join("out.bvh");
+    let out = out.to_str().unwrap();
+    let tween = |frames: &'static str| {
+        vec![
+            "tween", "--corpus", piece, "--from", &from, "--to", &to, "--frames", frames, "-o", out,
+        ]
+    };
+    let smooth = |window: &'static str| {
+        vec![
+            "smooth", piece, "--corpus", piece, "--window", window, "-o", out,
+        ]
+    };
+    let vary = |length: &'static str| vec!["vary", piece, "--length", length, "-o", out];
+    // Each case: the arguments, the flag and value named, and the range said.
+    let cases: Vec<(Vec<&str>, &str, &str)> = vec![
+        (tween("0"), "'0' for '--frames <N>'", "1 to 1000 frames"),
+        (tween("100000"), "'100000' for '--frames <N>'", "1 to 1000"),
+        (tween("1001"), "'1001' for '--frames <N>'", "1 to 1000"),
+        (smooth("0"), "'0' for '--window <K>'", "1 to 500 frames"),
+        (smooth("100000"), "'100000' for '--window <K>'", "1 to 500"),
+        (vary("0"), "'0' for '--length <M>'", "1 to 200000 units"),
+        (
+            vary("1000000"),
+            "'1000000' for '--length <M>'",
+            "1 to 200000",
+        ),
+    ];
+    for (args, names, range) in cases {
+        let stderr = assert_refused(&choreo(&args), names, None);
+        assert!(stderr.contains(range), "{args:?}: {stderr}");
+    }
+    // The reasons are said: a cut, and far longer than any transition.
+    let stderr = String::from_utf8_lossy(&choreo(&tween("0")).stderr).into_owned();
+    assert!(
+        stderr.contains("0 would be a cut with no tween")
+            && stderr.contains("far longer than any transition"),
+        "{stderr}"
+    );
+    assert_eq!(
+        std::fs::read_dir(dir.path()).unwrap().count(),
+        0,
+        "nothing written"
+    );
+    // The limits themselves are accepted, with the meaning they had.
+    let ok = |args: &[&str]| {
+        let output = choreo(args);
+        assert!(
+            output.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&output.stderr)
+        );
+    };
+    ok(&tween("1"));
+    assert_eq!(
+        choreo_motion::bvh::read_bvh(Path::new(out))
+            .unwrap()
+            .frames(),
+        3
+    );
+    ok(&vary("1"));
+    assert_eq!(
+        choreo_motion::bvh::read_bvh(Path::new(out))
+            .unwrap()
+            .frames(),
+        1
+    );
+}
+
+#[test]
 fn outputs_that_cannot_be_written() {
     let dir = folder_with(&[("a.bvh", BVH.as_bytes())]);
     std::fs::create_dir(dir.path().join("folder")).unwrap();

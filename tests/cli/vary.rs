@@ -281,7 +281,7 @@ fn bad_parameters_exit_2_with_a_clear_error() {
         (&["--ic", "NaN,1,1"], "must be finite"),
         (&["--ref-ic", "1,inf,1"], "must be finite"),
         (&["--params", "10,28,-1"], "diverges"),
-        (&["--length", "0"], "at least 1 unit"),
+        (&["--length", "0"], "expected 1 to 200000 units"),
         (&["--mapping", "farthest"], "unknown mapping"),
         (&["--unit", "chunk:0"], "unknown unit"),
         (&["--step", "0"], "positive"),

@@ -11,6 +11,11 @@ use serde::{Deserialize, Serialize};
 /// -0.001, as Dabby's (0.999, 1, 1) against (1, 1, 1).
 pub const DEFAULT_X_OFFSET: f64 = -1e-3;
 
+/// The most units a variation is asked for (`choreo vary --length`, the studio's
+/// length): 200 000 frames are 28 minutes at 120 fps, so that a longer variation can
+/// only be a mistyped length, whose output would fill the disk.
+pub const MAX_VARIATION_UNITS: usize = 200_000;
+
 /// The reference trajectory the source's units are laid along: the system, its
 /// initial condition, and the sampling (unit `i` labels the state at step `i * stride`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

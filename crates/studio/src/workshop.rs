@@ -25,7 +25,7 @@ use choreo_tween::corpus::{learns_at_rate, tweening_from, Tweening};
 use choreo_tween::method::{DEFAULT_METHOD, USER_METHODS};
 use choreo_tween::smooth::{smooth_with, BoundaryReport};
 use choreo_tween::GraphTweenOptions;
-use choreo_tween::TweenRequest;
+use choreo_tween::{TweenRequest, MAX_FRAMES_BETWEEN};
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
 use std::ops::Range;
@@ -37,8 +37,8 @@ use std::sync::{Arc, Mutex};
 pub const MAX_UPLOAD_BYTES: usize = 48 * 1024 * 1024;
 /// The most frames an uploaded clip may hold (about 14 minutes at 120 fps).
 pub const MAX_UPLOAD_FRAMES: usize = 100_000;
-/// The most output units a variation may ask for.
-pub const MAX_VARIATION_UNITS: usize = 200_000;
+/// The most output units a variation may ask for (as `choreo vary --length`).
+pub use choreo_chaos::MAX_VARIATION_UNITS;
 /// The most cards a hand-shuffled sequence may hold.
 pub const MAX_CARDS: usize = 500;
 /// Pieces and results kept in memory (the oldest go first).
@@ -817,10 +817,14 @@ impl Studio {
                 from_piece.command_path, to_piece.command_path
             )));
         }
-        if request.frames.is_some_and(|n| n > 10_000) {
-            return Err(StudioError::Invalid(
-                "frames: expected at most 10000 between A and B".into(),
-            ));
+        if request
+            .frames
+            .is_some_and(|n| !(1..=MAX_FRAMES_BETWEEN).contains(&n))
+        {
+            // As `choreo tween --frames`, which the command shown must stay.
+            return Err(StudioError::Invalid(format!(
+                "frames: expected 1 to {MAX_FRAMES_BETWEEN} between A and B"
+            )));
         }
         let a = request.from.frame;
         let tweening = self.tweening(request.method.as_deref(), from.fps())?;

@@ -535,6 +535,15 @@ fn a_tween_has_the_asked_length_and_says_what_explain_says() {
     );
     assert_eq!(past.status, 422);
     assert!(error_of(&past).contains("past the clip's last frame"));
+    // The lengths `choreo tween --frames` takes, so that the command shown runs.
+    for frames in [0, 1001] {
+        let refused = post(
+            "/api/tween",
+            json!({"from": {"piece": id, "frame": 20}, "to": {"piece": id, "frame": 120}, "frames": frames}),
+        );
+        assert_eq!(refused.status, 422);
+        assert!(error_of(&refused).contains("frames: expected 1 to 1000 between A and B"));
+    }
 }
 
 #[test]

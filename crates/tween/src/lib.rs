@@ -60,5 +60,5 @@ pub use graph_tween::{
 };
 pub use tween::{
     context_before, JointPath, JointProblem, Tween, TweenOptions, TweenRequest, Tweener,
-    CONTEXT_FRAMES,
+    CONTEXT_FRAMES, MAX_FRAMES_BETWEEN,
 };

@@ -73,6 +73,13 @@ impl Default for TweenOptions {
 /// The frames a tween reads up to A, A included: the motion it continues.
 pub const CONTEXT_FRAMES: usize = 10;
 
+/// The most frames asked for between A and B (`choreo tween --frames`, the studio's
+/// tween): 33 s at 30 fps, 8 s at 120 fps, far longer than any transition (a smoothing
+/// window grows to 1.5 s on each side), so that more can only be a mistyped length. The
+/// per-joint search's time grows quickly with it: about 0.3 s for 300 frames, 30 s for
+/// 1000 and more than 5 minutes for 3000 on the ballet corpus.
+pub const MAX_FRAMES_BETWEEN: usize = 1000;
+
 /// The context of a tween that leaves `poses` at frame `a`: up to [`CONTEXT_FRAMES`]
 /// frames ending with A (fewer near the start). `a` must be a frame of `poses`.
 ///
