@@ -207,7 +207,8 @@ pub struct TweenArgs {
     #[arg(long, required = true, num_args = 1.., value_name = "MODEL|FILES|DIRS")]
     pub corpus: Vec<PathBuf>,
     /// Posture A: FILE@FRAME (frames from 0, or a time such as FILE@1.5s; the frames
-    /// before it are the context).
+    /// before it are the context, whose velocity the tween carries on: from frame 0 it
+    /// starts from rest).
     #[arg(long, value_name = "FILE@FRAME")]
     pub from: String,
     /// Posture B: FILE@FRAME (or FILE@1.5s).

@@ -508,3 +508,59 @@ fn smooth_without_a_map_finds_the_seam_of_a_splice_of_two_cmu_takes() {
     let smoothed = reduce_to_main_joints(&read_bvh(&out).unwrap()).unwrap();
     assert_eq!(assert_windows_within_p99(&report, &smoothed), 1, "{report}");
 }
+
+#[test]
+fn a_tween_from_a_clips_first_frame_says_it_starts_from_rest() {
+    let work = tempfile::tempdir().unwrap();
+    let piece = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("corpus/ballet/bvh/41_enchainement_croise.bvh");
+    // The piece with its first frame held once more: A at frame 1, at rest before it.
+    let mut held = read_bvh(&piece).unwrap();
+    held.poses.insert(0, held.poses[0].clone());
+    let held_path = work.path().join("held.bvh");
+    std::fs::write(&held_path, choreo_motion::bvh::write_bvh(&held)).unwrap();
+    let piece = piece.to_str().unwrap();
+    let to = format!("{piece}@60");
+    for method in ["motion-graph", "hermite"] {
+        let tween = |from: &str, name: &str| {
+            let out = work.path().join(format!("{method}_{name}.bvh"));
+            let output = choreo(&[
+                "tween",
+                "--corpus",
+                piece,
+                "--method",
+                method,
+                "--from",
+                from,
+                "--to",
+                &to,
+                "--frames",
+                "20",
+                "-o",
+                out.to_str().unwrap(),
+            ]);
+            ok(&output);
+            (
+                String::from_utf8_lossy(&output.stderr).into_owned(),
+                std::fs::read(&out).unwrap(),
+            )
+        };
+        let from_first = format!("{piece}@0");
+        let (note, first) = tween(&from_first, "first");
+        assert_eq!(
+            note,
+            format!(
+                "choreo: note: --from {from_first} is the clip's first frame, with no frame before it to give the motion's velocity: the tween starts from rest at A\n"
+            ),
+            "{method}"
+        );
+        // From rest indeed: as from the same posture held still the frame before.
+        let (said, at_rest) = tween(&format!("{}@1", held_path.display()), "held");
+        assert_eq!(said, "", "{method}");
+        assert_eq!(first, at_rest, "{method}");
+        // A frame with one before it carries on the motion, without a note.
+        let (said, moving) = tween(&format!("{piece}@1"), "second");
+        assert_eq!(said, "", "{method}");
+        assert_ne!(first, moving, "{method}");
+    }
+}
