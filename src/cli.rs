@@ -18,7 +18,8 @@ pub struct Cli {
 
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Print each clip's joints, frames, frame rate and duration.
+    /// Print each clip's joints, frames, frame rate and duration (then name each file
+    /// that cannot be read, and exit 2).
     Info(InfoArgs),
     /// Convert a BVH or AMC clip to BVH.
     Convert(ConvertArgs),

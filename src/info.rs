@@ -16,19 +16,35 @@ struct ClipInfo {
     duration_s: f64,
 }
 
+/// Describes every clip it can read (with --json, always one JSON array, empty where
+/// none could be read); then reports each path or file it cannot, one line each on
+/// stderr, and fails (exit 2) if there was any, so that one bad file does not hide the
+/// rest of a folder.
 pub fn run(args: &InfoArgs) -> Result<()> {
     let options = crate::load_options(&args.amc);
     let mut infos = Vec::new();
-    for path in find_clip_files(&args.paths)? {
-        let clip = load_clip(&path, &options)?;
-        infos.push(ClipInfo {
-            path: path.display().to_string(),
-            name: clip.name.clone(),
-            joints: clip.skeleton.len(),
-            frames: clip.frames(),
-            fps: clip.fps(),
-            duration_s: clip.duration_s(),
-        });
+    let mut errors: Vec<anyhow::Error> = Vec::new();
+    for path in &args.paths {
+        let files = match find_clip_files(std::slice::from_ref(path)) {
+            Ok(files) => files,
+            Err(error) => {
+                errors.push(error.into());
+                continue;
+            }
+        };
+        for file in files {
+            match load_clip(&file, &options) {
+                Ok(clip) => infos.push(ClipInfo {
+                    path: file.display().to_string(),
+                    name: clip.name.clone(),
+                    joints: clip.skeleton.len(),
+                    frames: clip.frames(),
+                    fps: clip.fps(),
+                    duration_s: clip.duration_s(),
+                }),
+                Err(error) => errors.push(error.into()),
+            }
+        }
     }
     if args.json {
         println!("{}", serde_json::to_string_pretty(&infos)?);
@@ -44,5 +60,11 @@ pub fn run(args: &InfoArgs) -> Result<()> {
             );
         }
     }
-    Ok(())
+    if errors.is_empty() {
+        return Ok(());
+    }
+    for error in &errors {
+        crate::report(error);
+    }
+    Err(crate::Reported.into())
 }

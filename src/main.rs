@@ -22,23 +22,42 @@ fn main() {
     exit_quietly_when_stdout_closes();
     let cli = parse_command_line();
     if let Err(error) = run(cli) {
-        // One line: the chain of causes joined by ": ", each said once (an error
-        // that already shows its cause is not followed by it again).
-        let mut message = String::new();
-        for cause in error.chain() {
-            let text = cause.to_string();
-            if !message.contains(&text) {
-                if !message.is_empty() {
-                    message.push_str(": ");
-                }
-                message.push_str(&text);
-            }
+        if error.downcast_ref::<Reported>().is_none() {
+            report(&error);
         }
-        let message = message.replace('\n', " ");
-        eprintln!("choreo: error: {message}");
         std::process::exit(2);
     }
 }
+
+/// Prints `error` as every error is printed: `choreo: error: ` and one line, the chain
+/// of causes joined by ": ", each said once (an error that already shows its cause is
+/// not followed by it again).
+fn report(error: &anyhow::Error) {
+    let mut message = String::new();
+    for cause in error.chain() {
+        let text = cause.to_string();
+        if !message.contains(&text) {
+            if !message.is_empty() {
+                message.push_str(": ");
+            }
+            message.push_str(&text);
+        }
+    }
+    let message = message.replace('\n', " ");
+    eprintln!("choreo: error: {message}");
+}
+
+/// A command's failure whose errors it has already [`report`]ed: exit 2 with no more.
+#[derive(Debug)]
+struct Reported;
+
+impl std::fmt::Display for Reported {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("errors reported above")
+    }
+}
+
+impl std::error::Error for Reported {}
 
 /// A reader that stops early (`choreo info DIR | head`) closes our stdout; `println!`
 /// then panics with a broken pipe. That is the reader's choice, not an error: end

@@ -194,3 +194,56 @@ fn a_reader_that_stops_early_ends_the_command_quietly() {
     assert!(!stderr.contains("panicked"), "{stderr}");
     assert_eq!(output.status.code(), Some(0), "{stderr}");
 }
+
+#[test]
+fn a_folder_with_bad_files_is_still_described_and_each_bad_file_named() {
+    let dir = tempfile::tempdir().unwrap();
+    let ballet = Path::new(env!("CARGO_MANIFEST_DIR")).join("corpus/ballet/bvh");
+    for name in ["01_plies_first.bvh", "41_enchainement_croise.bvh"] {
+        std::fs::copy(ballet.join(name), dir.path().join(name)).unwrap();
+    }
+    // Sorted among the good ones: the first bad file comes before any good one.
+    std::fs::write(dir.path().join("00_empty.bvh"), "").unwrap();
+    let cut = std::fs::read_to_string(ballet.join("02_plies_second.bvh")).unwrap();
+    std::fs::write(dir.path().join("10_cut.bvh"), &cut[..cut.len() / 2]).unwrap();
+    let folder = dir.path().to_str().unwrap();
+    let missing = dir.path().join("gone.bvh");
+    let missing = missing.to_str().unwrap();
+    let bad = ["00_empty.bvh:1: ", "10_cut.bvh:", "gone.bvh"];
+    for json in [false, true] {
+        let mut args = vec!["info", folder, missing];
+        if json {
+            args.push("--json");
+        }
+        let output = choreo(&args);
+        let stderr = String::from_utf8(output.stderr).unwrap();
+        assert_eq!(output.status.code(), Some(2), "{stderr}");
+        assert!(!stderr.contains("panicked"), "{stderr}");
+        // One line for each bad file, in order, naming it.
+        let lines: Vec<&str> = stderr.lines().collect();
+        assert_eq!(lines.len(), bad.len(), "{stderr}");
+        for (line, names) in lines.iter().zip(bad) {
+            assert!(line.starts_with("choreo: error: "), "{line}");
+            assert!(line.contains(names), "{names} in {line}");
+        }
+        // Every readable file is described.
+        let stdout = String::from_utf8(output.stdout).unwrap();
+        if json {
+            let clips: Vec<serde_json::Value> = serde_json::from_str(&stdout).unwrap();
+            let names: Vec<&str> = clips.iter().map(|c| c["name"].as_str().unwrap()).collect();
+            assert_eq!(names, ["01_plies_first", "41_enchainement_croise"]);
+        } else {
+            let lines: Vec<&str> = stdout.lines().collect();
+            assert_eq!(lines.len(), 2, "{stdout}");
+            assert!(lines[0].contains("01_plies_first.bvh: 22 joints, 551 frames"));
+            assert!(lines[1].contains("41_enchainement_croise.bvh: 22 joints, 301 frames"));
+        }
+    }
+    // Nothing readable: the errors alone, and with --json still a JSON array.
+    let empty = dir.path().join("00_empty.bvh");
+    let output = choreo(&["info", "--json", empty.to_str().unwrap()]);
+    assert_eq!(output.status.code(), Some(2));
+    let clips: Vec<serde_json::Value> = serde_json::from_slice(&output.stdout).unwrap();
+    assert!(clips.is_empty());
+    assert_eq!(String::from_utf8(output.stderr).unwrap().lines().count(), 1);
+}
