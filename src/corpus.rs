@@ -149,7 +149,7 @@ fn graph_stats(graph: &MotionGraph, json: bool) -> Result<()> {
         return Ok(());
     }
     println!(
-        "motion graph (format {} v{}): {}, {} at {:.3} fps; body height {:.1}; corpus p99 per-frame change {:.2} deg; root speed p99 {:.1}/s",
+        "motion graph (format {} v{}): {}, {} at {:.3} fps; body height {:.1}; corpus p99 per-frame change {:.2} degrees at {} fps; root speed p99 {:.1}/s",
         graph.format,
         graph.format_version,
         counted(graph.clips.len(), "clip", "clips"),
@@ -157,6 +157,7 @@ fn graph_stats(graph: &MotionGraph, json: bool) -> Result<()> {
         1.0 / graph.frame_time,
         graph.body_height,
         graph.frame_change_p99.to_degrees(),
+        choreo_render::tick(1.0 / graph.frame_time),
         graph.root_speed_p99
     );
     let planted: Vec<String> = planted.iter().map(|p| format!("{:.2}", p)).collect();
@@ -206,13 +207,17 @@ fn run_stats(args: &CorpusStatsArgs) -> Result<()> {
         println!("{}", serde_json::to_string_pretty(&stats)?);
         return Ok(());
     }
+    // The model keeps the change as a speed, measured between frames at CHANGE_RATE:
+    // said per frame at that rate, as the motion graph's and the smoothing summary's.
+    let rate = choreo_tween::learn::CHANGE_RATE;
     println!(
-        "{}, {} at {} Hz, {} degree cells; corpus p99 per-frame change {:.1} deg/s",
+        "{}, {} at {} Hz, {} degree cells; corpus p99 per-frame change {:.2} degrees at {} fps",
         counted(model.clips, "clip", "clips"),
         counted(model.postures, "posture", "postures"),
         model.posture_rate,
         model.cell_degrees,
-        model.frame_change_p99.to_degrees()
+        (model.frame_change_p99 / rate).to_degrees(),
+        choreo_render::tick(rate)
     );
     println!(
         "{:<12} {:>6} {:>6} {:>5} {:>8} {:>9}  {:<24} components (sizes)",

@@ -165,3 +165,90 @@ fn corpus_learn_and_stats_describe_both_kinds_of_model() {
         "{stats}"
     );
 }
+
+#[test]
+fn both_kinds_of_model_give_the_p99_change_per_frame_as_the_smoothing_summary_does() {
+    let work = tempfile::tempdir().unwrap();
+    let ballet = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("corpus/ballet/bvh");
+    let pieces: Vec<String> = [
+        "01_plies_first",
+        "20_arabesque_left",
+        "41_enchainement_croise",
+    ]
+    .iter()
+    .map(|p| {
+        ballet
+            .join(format!("{p}.bvh"))
+            .to_str()
+            .unwrap()
+            .to_string()
+    })
+    .collect();
+    let run = |args: &[&str]| -> String {
+        let output = crate::info::choreo(args);
+        assert!(
+            output.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&output.stderr)
+        );
+        String::from_utf8(output.stdout).unwrap()
+    };
+    // The number after `marker`, up to the next space or ')'.
+    let number_after = |text: &str, marker: &str| -> f64 {
+        let rest = text
+            .split(marker)
+            .nth(1)
+            .unwrap_or_else(|| panic!("no '{marker}' in {text}"));
+        rest.split([' ', ')']).next().unwrap().parse().unwrap()
+    };
+    // A variation of a 30 fps piece, with its map, to smooth.
+    let var = work.path().join("var.bvh");
+    let map = work.path().join("var.json");
+    run(&[
+        "vary",
+        &pieces[2],
+        "--unit",
+        "move",
+        "-o",
+        var.to_str().unwrap(),
+        "--map",
+        map.to_str().unwrap(),
+    ]);
+    let mut per_frame = Vec::new();
+    for method in ["motion-graph", "hermite"] {
+        let model = work.path().join(format!("{method}.json"));
+        let model = model.to_str().unwrap();
+        let mut learn = vec!["corpus", "learn"];
+        learn.extend(pieces.iter().map(String::as_str));
+        learn.extend(["-o", model, "--method", method]);
+        run(&learn);
+        let stats = run(&["corpus", "stats", model]);
+        let first = stats.lines().next().unwrap();
+        assert!(first.contains(" degrees at 30 fps"), "{first}");
+        assert!(!first.contains("deg/s"), "{first}");
+        let stated = number_after(first, "corpus p99 per-frame change ");
+        // The smoothing summary's p99 of the same model at the same rate.
+        let out = work.path().join(format!("smooth_{method}.bvh"));
+        let summary = run(&[
+            "smooth",
+            var.to_str().unwrap(),
+            "--corpus",
+            model,
+            "--method",
+            method,
+            "--map",
+            map.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+        ]);
+        let smoothing = number_after(&summary, "(corpus p99 ");
+        assert!(
+            (stated - smoothing).abs() < 0.006,
+            "{method}: stats say {stated}, the smoothing summary {smoothing}"
+        );
+        per_frame.push(stated);
+    }
+    // One unit: the two models of one corpus are within a few percent of each other.
+    let ratio = per_frame[0] / per_frame[1];
+    assert!((0.9..1.1).contains(&ratio), "{per_frame:?}");
+}
