@@ -118,7 +118,7 @@ pub struct CorpusBuildArgs {
     #[arg(short, long, value_name = "DIR")]
     pub output: PathBuf,
     /// The seed of the human variability (the committed corpus uses the default).
-    #[arg(long, default_value_t = choreo_corpus::DEFAULT_SEED)]
+    #[arg(long, default_value_t = choreo_corpus::DEFAULT_SEED, allow_negative_numbers = true, value_parser = whole_number::<u64>)]
     pub seed: u64,
 }
 
@@ -131,10 +131,10 @@ pub struct CorpusLearnArgs {
     #[arg(short, long, value_name = "MODEL.json")]
     pub output: PathBuf,
     /// Postures per second sampled from the clips (per-joint graphs; default 10).
-    #[arg(long, value_name = "HZ")]
+    #[arg(long, value_name = "HZ", allow_negative_numbers = true)]
     pub rate: Option<f64>,
     /// Grid cell size on each joint's log map, in degrees (per-joint graphs; default 10).
-    #[arg(long, value_name = "DEG")]
+    #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
     pub cell: Option<f64>,
     /// The model to learn: the whole-pose motion graph, or the per-joint graphs that
     /// `hermite` and `motionmind-literal` search.
@@ -142,7 +142,7 @@ pub struct CorpusLearnArgs {
     pub method: TweenMethodName,
     /// The motion graph's working rate, frames per second the corpus is resampled to
     /// (motion graph only; default 30).
-    #[arg(long, value_name = "FPS", value_parser = positive_rate)]
+    #[arg(long, value_name = "FPS", value_parser = positive_rate, allow_negative_numbers = true)]
     pub fps: Option<f64>,
     #[command(flatten)]
     pub amc: AmcArgs,
@@ -216,7 +216,7 @@ pub struct TweenArgs {
     #[arg(long, value_name = "FILE@FRAME")]
     pub to: String,
     /// Frames strictly between A and B, 1 to 1000 (default: chosen from the corpus).
-    #[arg(long, value_name = "N", value_parser = frames_between)]
+    #[arg(long, value_name = "N", value_parser = frames_between, allow_negative_numbers = true)]
     pub frames: Option<usize>,
     /// Draw the path at a temperature instead of taking the most probable one (needs
     /// --seed).
@@ -224,7 +224,7 @@ pub struct TweenArgs {
     pub sample: bool,
     /// The seed of --sample; only with --sample (without it the most probable path
     /// takes no seed).
-    #[arg(long, value_name = "S", requires = "sample")]
+    #[arg(long, value_name = "S", requires = "sample", allow_negative_numbers = true, value_parser = whole_number::<u64>)]
     pub seed: Option<u64>,
     /// Print which corpus clips and frame ranges the tween borrowed (motion-graph), or
     /// T and each joint's path of states and its cost (hermite, motionmind-literal).
@@ -263,7 +263,7 @@ pub struct SmoothArgs {
     /// with it where that one leaves too little room). A run at the clip's start or end shorter
     /// than that is absorbed: the tween starts on the clip's first frame or ends on its
     /// last, replacing the rest of the run. K is 1 to 500.
-    #[arg(long, value_name = "K", value_parser = half_window)]
+    #[arg(long, value_name = "K", value_parser = half_window, allow_negative_numbers = true)]
     pub window: Option<usize>,
     #[command(flatten)]
     pub tweening: TweenMethodArgs,
@@ -326,7 +326,7 @@ pub struct TweenMethodArgs {
     /// 0.25, the most accurate on held-out takes; docs/algorithms.md). More plays more of
     /// the corpus's own movement, such as a run's strides and arm swings, further from
     /// the average.
-    #[arg(long, value_name = "W", value_parser = unit_weight)]
+    #[arg(long, value_name = "W", value_parser = unit_weight, allow_negative_numbers = true)]
     pub path_weight: Option<f64>,
 }
 
@@ -337,7 +337,7 @@ pub struct AmcArgs {
     #[arg(long, value_name = "FILE")]
     pub asf: Option<PathBuf>,
     /// The frame rate AMC files are read at (they do not say; CMU recorded at 120).
-    #[arg(long, value_name = "N", default_value_t = 120.0, value_parser = positive_rate)]
+    #[arg(long, value_name = "N", default_value_t = 120.0, value_parser = positive_rate, allow_negative_numbers = true)]
     pub amc_fps: f64,
 }
 
@@ -367,7 +367,7 @@ pub struct ConvertArgs {
     #[arg(long, value_name = "main|all|NAME,...", default_value = "all")]
     pub joints: JointSelection,
     /// Resample to N frames per second (slerp; the duration is kept).
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", allow_negative_numbers = true)]
     pub fps: Option<f64>,
     #[command(flatten)]
     pub amc: AmcArgs,
@@ -432,11 +432,11 @@ pub struct FigureOutput {
     pub title: Option<String>,
     /// Record this resolution in a PNG (dots per inch), so that a document places the
     /// figure at its width in pixels / DPI inches.
-    #[arg(long, value_name = "DPI", value_parser = clap::value_parser!(u32).range(1..=10000))]
+    #[arg(long, value_name = "DPI", value_parser = clap::value_parser!(u32).range(1..=10000), allow_negative_numbers = true)]
     pub dpi: Option<u32>,
     /// The PNG's width in pixels: the figure is drawn at its own size and resampled to
     /// it, the height in proportion (text scales with it, as in a document).
-    #[arg(long, value_name = "PIXELS", value_parser = clap::value_parser!(u32).range(16..=20000))]
+    #[arg(long, value_name = "PIXELS", value_parser = clap::value_parser!(u32).range(16..=20000), allow_negative_numbers = true)]
     pub width: Option<u32>,
 }
 
@@ -464,23 +464,39 @@ pub struct PlotFilmstripArgs {
     /// The clip (.bvh or .amc).
     pub input: PathBuf,
     /// The start posture's frame (a tween filmstrip; a frame from 0 or a time such as 1.5s).
-    #[arg(long, value_name = "F", requires = "to", conflicts_with = "boundary")]
+    #[arg(
+        long,
+        value_name = "F",
+        requires = "to",
+        conflicts_with = "boundary",
+        allow_negative_numbers = true
+    )]
     pub from: Option<FrameRef>,
     /// The end posture's frame (or time).
-    #[arg(long, value_name = "G", requires = "from")]
+    #[arg(
+        long,
+        value_name = "G",
+        requires = "from",
+        allow_negative_numbers = true
+    )]
     pub to: Option<FrameRef>,
     /// At most this many frames between start and end (sampled evenly).
-    #[arg(long, default_value_t = 16)]
+    #[arg(long, default_value_t = 16, allow_negative_numbers = true, value_parser = whole_number::<usize>)]
     pub frames: usize,
     /// The first frame after a variation boundary (or its time, e.g. 1.5s): draws the
     /// frames around it.
-    #[arg(long, value_name = "K", required_unless_present = "from")]
+    #[arg(
+        long,
+        value_name = "K",
+        required_unless_present = "from",
+        allow_negative_numbers = true
+    )]
     pub boundary: Option<FrameRef>,
     /// The smoothed clip, drawn below the raw one around the boundary.
     #[arg(long, value_name = "FILE2", requires = "boundary")]
     pub smoothed: Option<PathBuf>,
     /// Frames drawn on each side of the boundary.
-    #[arg(long, default_value_t = 5)]
+    #[arg(long, default_value_t = 5, allow_negative_numbers = true, value_parser = whole_number::<usize>)]
     pub around: usize,
     /// front, side, top, oblique, or AZIMUTH:ELEVATION in degrees (top: one floor frame
     /// for every panel, so that travel shows).
@@ -507,7 +523,12 @@ pub struct PlotAnglesArgs {
     pub smoothed: Option<PathBuf>,
     /// A boundary's first frame (or time, e.g. 1.5s), marked on the traces; repeat or
     /// comma-separate.
-    #[arg(long = "boundary", value_name = "K", value_delimiter = ',')]
+    #[arg(
+        long = "boundary",
+        value_name = "K",
+        value_delimiter = ',',
+        allow_negative_numbers = true
+    )]
     pub boundaries: Vec<FrameRef>,
     /// A variation map whose boundaries are marked on the traces.
     #[arg(long, value_name = "MAP.json")]
@@ -552,13 +573,13 @@ pub struct PlotAnimArgs {
     #[arg(long, default_value = "oblique")]
     pub view: View,
     /// At most this many GIF frames per second (frames are skipped evenly above it).
-    #[arg(long, default_value_t = 25.0)]
+    #[arg(long, default_value_t = 25.0, allow_negative_numbers = true)]
     pub fps: f64,
     /// The first frame shown (or its time, e.g. 1.5s).
-    #[arg(long, value_name = "F")]
+    #[arg(long, value_name = "F", allow_negative_numbers = true)]
     pub from: Option<FrameRef>,
     /// The last frame shown, included (or its time).
-    #[arg(long, value_name = "G")]
+    #[arg(long, value_name = "G", allow_negative_numbers = true)]
     pub to: Option<FrameRef>,
     #[command(flatten)]
     pub output: FigureOutput,
@@ -589,7 +610,7 @@ pub struct VaryArgs {
     /// Make N variations, written as OUT_1.bvh ... OUT_N.bvh (and MAP_1.json ...),
     /// from N x offsets of the reference initial condition: --offsets, or spread on
     /// a log scale from -1e-4 to -1e-1.
-    #[arg(long, value_name = "N", conflicts_with_all = ["ic", "sweep"], value_parser = clap::value_parser!(u64).range(1..=1000))]
+    #[arg(long, value_name = "N", conflicts_with_all = ["ic", "sweep"], value_parser = clap::builder::RangedI64ValueParser::<u64>::new().range(1..=1000), allow_negative_numbers = true)]
     pub count: Option<u64>,
     /// The x offsets of --count's variations, comma-separated (e.g. 1e-3,-1e-3,0.05).
     #[arg(
@@ -612,7 +633,7 @@ pub struct VaryArgs {
     pub unit: UnitKind,
     /// The variation's length in units, 1 to 200000 (default: the source's number of
     /// units).
-    #[arg(long, value_name = "M", value_parser = variation_length)]
+    #[arg(long, value_name = "M", value_parser = variation_length, allow_negative_numbers = true)]
     pub length: Option<usize>,
     /// Also write the map of the variation as JSON.
     #[arg(long, value_name = "MAP.json")]
@@ -634,11 +655,11 @@ pub struct VaryArgs {
     #[arg(long, value_name = "rk4|dopri5", default_value = "rk4")]
     pub integrator: Integrator,
     /// The step h (default 0.01).
-    #[arg(long, value_name = "H")]
+    #[arg(long, value_name = "H", allow_negative_numbers = true)]
     pub step: Option<f64>,
     /// Steps between two units' states (default: the units spread over 40 time units
     /// of Lorenz, 600 of Rossler).
-    #[arg(long, value_name = "STEPS")]
+    #[arg(long, value_name = "STEPS", allow_negative_numbers = true, value_parser = whole_number::<usize>)]
     pub stride: Option<usize>,
     /// Smooth every boundary of the variation by corpus-based tweens (as `choreo
     /// smooth --map` does: on the source's skeleton where that is faithful, else on the
@@ -721,16 +742,26 @@ pub struct VariationArgs {
     pub smooth_methods: Vec<String>,
     /// Variations per setting (seed 0 moves the initial condition along -x, the others
     /// along seeded random directions).
-    #[arg(long, default_value_t = 1, value_name = "N")]
+    #[arg(long, default_value_t = 1, value_name = "N", allow_negative_numbers = true, value_parser = whole_number::<usize>)]
     pub seeds: usize,
     /// Seconds a feature segment lasts.
-    #[arg(long, default_value_t = 5.0, value_name = "S")]
+    #[arg(
+        long,
+        default_value_t = 5.0,
+        value_name = "S",
+        allow_negative_numbers = true
+    )]
     pub segment: f64,
     /// Seconds between feature segments.
-    #[arg(long, default_value_t = 0.5, value_name = "S")]
+    #[arg(
+        long,
+        default_value_t = 0.5,
+        value_name = "S",
+        allow_negative_numbers = true
+    )]
     pub hop: f64,
     /// Frames replaced on each side of a boundary when smoothing.
-    #[arg(long, default_value_t = 8, value_name = "N")]
+    #[arg(long, default_value_t = 8, value_name = "N", allow_negative_numbers = true, value_parser = whole_number::<usize>)]
     pub half_window: usize,
     /// Write every number and the protocol as JSON here.
     #[arg(long, value_name = "OUT.json")]
@@ -739,10 +770,10 @@ pub struct VariationArgs {
     #[arg(long, value_name = "OUT.png|svg")]
     pub plot: Option<PathBuf>,
     /// The --plot PNG's resolution (dots per inch), as plot's --dpi.
-    #[arg(long, value_name = "DPI", value_parser = clap::value_parser!(u32).range(1..=10000))]
+    #[arg(long, value_name = "DPI", value_parser = clap::value_parser!(u32).range(1..=10000), allow_negative_numbers = true)]
     pub dpi: Option<u32>,
     /// The --plot PNG's width in pixels, as plot's --width.
-    #[arg(long, value_name = "PIXELS", value_parser = clap::value_parser!(u32).range(16..=20000))]
+    #[arg(long, value_name = "PIXELS", value_parser = clap::value_parser!(u32).range(16..=20000), allow_negative_numbers = true)]
     pub width: Option<u32>,
     /// No progress bar.
     #[arg(long)]
@@ -765,7 +796,9 @@ pub struct InbetweenArgs {
         long,
         value_delimiter = ',',
         default_value = "5,15,30",
-        value_name = "N,N,..."
+        value_name = "N,N,...",
+        allow_negative_numbers = true,
+        value_parser = whole_number::<usize>
     )]
     pub lengths: Vec<usize>,
     /// Methods to measure.
@@ -786,7 +819,7 @@ pub struct InbetweenArgs {
     /// Also print, per length and method, the K windows on which its NPSS most exceeds
     /// interpolation's on the same window (clip, second, NPSS and L2P beside interp's):
     /// which moves a method loses on. The JSON report always holds every window's.
-    #[arg(long, value_name = "K")]
+    #[arg(long, value_name = "K", allow_negative_numbers = true, value_parser = whole_number::<usize>)]
     pub worst_windows: Option<usize>,
     /// Also print, per length, each test clip's windows, its share of interpolation's
     /// NPSS, and each method's NPSS ratio to interp's on that clip and on all the
@@ -796,7 +829,7 @@ pub struct InbetweenArgs {
     /// Also print each method's L2Q, L2P and NPSS ratios to each `--relative-to`
     /// method with 95% intervals from a paired bootstrap over the test windows (this
     /// many resamples, a fixed seed): which differences the test split can tell apart.
-    #[arg(long, value_name = "RESAMPLES", value_parser = clap::value_parser!(u32).range(1..=1_000_000))]
+    #[arg(long, value_name = "RESAMPLES", value_parser = clap::value_parser!(u32).range(1..=1_000_000), allow_negative_numbers = true)]
     pub bootstrap: Option<u32>,
     /// The methods the `--bootstrap` ratios are to (each one of `--methods`).
     #[arg(
@@ -820,13 +853,18 @@ pub struct PlotGraphArgs {
     #[arg(long)]
     pub joint: String,
     /// Draw at most this many states, the most visited ones (edges among them).
-    #[arg(long, default_value_t = 40)]
+    #[arg(long, default_value_t = 40, allow_negative_numbers = true, value_parser = whole_number::<usize>)]
     pub max_states: usize,
     /// Also draw each state's self-loop (every state has one).
     #[arg(long)]
     pub self_loops: bool,
     /// Leave out transitions less probable than this.
-    #[arg(long, value_name = "P", default_value_t = 0.05)]
+    #[arg(
+        long,
+        value_name = "P",
+        default_value_t = 0.05,
+        allow_negative_numbers = true
+    )]
     pub min_probability: f64,
     /// Also draw states left with no edge to another drawn state.
     #[arg(long)]
@@ -836,7 +874,7 @@ pub struct PlotGraphArgs {
     #[arg(long, value_enum, default_value_t = LayoutArg::Force)]
     pub layout: LayoutArg,
     /// The force layout's seed.
-    #[arg(long, default_value_t = 7)]
+    #[arg(long, default_value_t = 7, allow_negative_numbers = true, value_parser = whole_number::<u64>)]
     pub seed: u64,
     #[command(flatten)]
     pub output: FigureOutput,
@@ -899,6 +937,19 @@ fn variation_length(text: &str) -> Result<usize, String> {
             max as f64 / 120.0 / 60.0
         ),
     )
+}
+
+/// A whole number (0, 1, 2, ...) that fits `T`: a negative one, a fraction or a word
+/// is refused saying so (clap lets a negative number reach it, rather than reading
+/// `-5` as flags).
+fn whole_number<T: std::str::FromStr>(text: &str) -> Result<T, String> {
+    text.parse::<T>().map_err(|_| {
+        if text.parse::<i128>().is_ok_and(|n| n >= 0) {
+            "too large a whole number".to_string()
+        } else {
+            "expected a whole number (0, 1, 2, ...)".to_string()
+        }
+    })
 }
 
 /// A whole number in `range`, else `expected` (which says the range and why).

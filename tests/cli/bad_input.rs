@@ -543,6 +543,187 @@ fn nonsense_parameters() {
 }
 
 #[test]
+fn a_negative_number_after_a_space_reaches_the_flags_own_check() {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let piece = ballet_piece();
+    let piece = piece.to_str().expect("a UTF-8 path");
+    let at = format!("{piece}@10");
+    let to = format!("{piece}@20");
+    let path = |name: &str| dir.path().join(name).to_str().unwrap().to_string();
+    let (out, png, gif, json, model) = (
+        path("out.bvh"),
+        path("out.png"),
+        path("out.gif"),
+        path("out.json"),
+        path("model.json"),
+    );
+    let learned = choreo(&[
+        "corpus", "learn", piece, "-o", &model, "--method", "hermite",
+    ]);
+    assert!(learned.status.success());
+    let tween = |flag: &'static str, value: &'static str| {
+        vec![
+            "tween", "--corpus", &model, "--from", &at, "--to", &to, flag, value, "-o", &out,
+        ]
+    };
+    let corpus = dir.path().join("corpus");
+    let corpus = corpus.to_str().unwrap();
+    // Each case: the arguments, and what the one-line message must say.
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (
+            vec!["corpus", "learn", piece, "-o", &json, "--fps", "-30"],
+            "invalid value '-30' for '--fps <FPS>': expected a frame rate above 0",
+        ),
+        (
+            vec!["info", piece, "--amc-fps", "-30"],
+            "invalid value '-30' for '--amc-fps <N>': expected a frame rate above 0",
+        ),
+        (
+            vec!["plot", "anim", piece, "-o", &gif, "--fps", "-30"],
+            "--fps -30: expected at least 1 frame per second",
+        ),
+        (
+            vec![
+                "corpus", "learn", piece, "-o", &json, "--method", "hermite", "--rate", "-5",
+            ],
+            "posture rate -5 Hz must be positive",
+        ),
+        (
+            vec![
+                "corpus", "learn", piece, "-o", &json, "--method", "hermite", "--cell", "-5",
+            ],
+            "cell size -5 degrees",
+        ),
+        (
+            vec![
+                "corpus",
+                "build",
+                "corpus/ballet",
+                "-o",
+                corpus,
+                "--seed",
+                "-1",
+            ],
+            "'-1' for '--seed <SEED>': expected a whole number",
+        ),
+        (
+            tween("--frames", "-3"),
+            "'-3' for '--frames <N>': expected 1 to 1000",
+        ),
+        (
+            tween("--path-weight", "-0.5"),
+            "'-0.5' for '--path-weight <W>': expected a weight from 0 to 1",
+        ),
+        (
+            vec![
+                "smooth", piece, "--corpus", &model, "--window", "-2", "-o", &out,
+            ],
+            "'-2' for '--window <K>': expected 1 to 500",
+        ),
+        (
+            vec!["vary", piece, "-o", &out, "--length", "-3"],
+            "'-3' for '--length <M>': expected 1 to 200000",
+        ),
+        (
+            vec!["vary", piece, "-o", &out, "--step", "-0.01"],
+            "the step h: expected a positive number, got -0.01",
+        ),
+        (
+            vec!["vary", piece, "-o", &out, "--stride", "-3"],
+            "'-3' for '--stride <STEPS>': expected a whole number",
+        ),
+        (
+            vec!["vary", piece, "-o", &out, "--count", "-3"],
+            "'-3' for '--count <N>': -3 is not in 1..=1000",
+        ),
+        (
+            vec!["plot", "pose", &at, "-o", &png, "--dpi", "-5"],
+            "'-5' for '--dpi <DPI>': -5 is not in 1..=10000",
+        ),
+        (
+            vec![
+                "plot",
+                "filmstrip",
+                piece,
+                "--from",
+                "-1",
+                "--to",
+                "10",
+                "-o",
+                &png,
+            ],
+            "'-1' for '--from <F>': \"-1\": expected a frame number from 0",
+        ),
+        (
+            vec![
+                "plot",
+                "filmstrip",
+                piece,
+                "--boundary",
+                "10",
+                "--around",
+                "-5",
+                "-o",
+                &png,
+            ],
+            "'-5' for '--around <AROUND>': expected a whole number",
+        ),
+        (
+            vec![
+                "plot",
+                "graph",
+                &model,
+                "--joint",
+                "lknee",
+                "--min-probability",
+                "-0.5",
+                "-o",
+                &png,
+            ],
+            "--min-probability -0.5: expected a probability",
+        ),
+        (
+            vec![
+                "eval",
+                "variation",
+                piece,
+                "--corpus",
+                piece,
+                "--segment",
+                "-1",
+            ],
+            "segments need a positive length and hop",
+        ),
+        (
+            vec![
+                "eval",
+                "inbetween",
+                "--corpus",
+                piece,
+                "--test",
+                piece,
+                "--lengths",
+                "-5",
+            ],
+            "'-5' for '--lengths <N,N,...>': expected a whole number",
+        ),
+    ];
+    for (args, says) in cases {
+        let stderr = assert_refused(&choreo(&args), says, None);
+        assert!(
+            !stderr.contains("unexpected argument"),
+            "{args:?}: {stderr}"
+        );
+    }
+    let written: Vec<_> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .filter(|name| name != "model.json")
+        .collect();
+    assert!(written.is_empty(), "a refused command wrote {written:?}");
+}
+
+#[test]
 fn lengths_that_can_only_be_mistakes_name_the_flag_the_value_and_the_range() {
     let dir = tempfile::tempdir().expect("a temporary folder");
     let piece = ballet_piece();
