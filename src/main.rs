@@ -118,16 +118,41 @@ fn parse_command_line() -> cli::Cli {
                 eprintln!("choreo: error: {message}");
                 std::process::exit(2);
             }
-            // Clap's first paragraph, on one line; the usage that follows is left out.
+            // Clap's first paragraph, on one line; the usage that follows is left out,
+            // but not its "did you mean" (a tip in the next paragraph).
             let rendered = error.render().to_string();
             let paragraph = rendered.split("\n\n").next().unwrap_or_default();
             let words: Vec<&str> = paragraph.split_whitespace().collect();
             let message = words.join(" ");
             let message = message.strip_prefix("error: ").unwrap_or(&message);
-            eprintln!("choreo: error: {message} (see 'choreo --help')");
+            let suggested = did_you_mean(&error);
+            eprintln!("choreo: error: {message}{suggested} (see 'choreo --help')");
             std::process::exit(2);
         }
     }
+}
+
+/// `; did you mean 'tween'?` where clap found a subcommand, flag or value like the
+/// mistyped one (its `suggestions`), else nothing.
+fn did_you_mean(error: &clap::Error) -> String {
+    use clap::error::{ContextKind, ContextValue};
+    let mut similar: Vec<String> = Vec::new();
+    for kind in [
+        ContextKind::SuggestedSubcommand,
+        ContextKind::SuggestedArg,
+        ContextKind::SuggestedValue,
+    ] {
+        match error.get(kind) {
+            Some(ContextValue::String(one)) => similar.push(one.clone()),
+            Some(ContextValue::Strings(many)) => similar.extend(many.iter().cloned()),
+            _ => {}
+        }
+    }
+    if similar.is_empty() {
+        return String::new();
+    }
+    let quoted: Vec<String> = similar.iter().map(|s| format!("'{s}'")).collect();
+    format!("; did you mean {}?", quoted.join(" or "))
 }
 
 /// `--ic 9.99 10 10` (a triple given with spaces): the advice clap cannot give.

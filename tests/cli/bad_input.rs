@@ -543,6 +543,43 @@ fn nonsense_parameters() {
 }
 
 #[test]
+fn a_mistyped_subcommand_flag_or_value_gets_a_did_you_mean() {
+    let piece = ballet_piece();
+    let piece = piece.to_str().expect("a UTF-8 path");
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (
+            vec!["twen"],
+            "unrecognized subcommand 'twen'; did you mean 'tween'?",
+        ),
+        (
+            vec!["corpus", "stat", piece],
+            "unrecognized subcommand 'stat'; did you mean 'stats'?",
+        ),
+        (
+            vec!["info", "--jsn", piece],
+            "unexpected argument '--jsn' found; did you mean '--json'?",
+        ),
+        (
+            vec!["tween", "--frame", "3"],
+            "unexpected argument '--frame' found; did you mean '--frames'?",
+        ),
+        (
+            vec![
+                "corpus", "learn", piece, "-o", "m.json", "--method", "hermit",
+            ],
+            "did you mean 'hermite'?",
+        ),
+    ];
+    for (args, says) in cases {
+        let stderr = assert_refused(&choreo(&args), says, None);
+        assert!(stderr.ends_with("(see 'choreo --help')\n"), "{stderr}");
+    }
+    // Nothing like it: no guess.
+    let stderr = assert_refused(&choreo(&["frobnicate"]), "frobnicate", None);
+    assert!(!stderr.contains("did you mean"), "{stderr}");
+}
+
+#[test]
 fn a_negative_number_after_a_space_reaches_the_flags_own_check() {
     let dir = tempfile::tempdir().expect("a temporary folder");
     let piece = ballet_piece();
