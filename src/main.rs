@@ -22,23 +22,42 @@ fn main() {
     exit_quietly_when_stdout_closes();
     let cli = parse_command_line();
     if let Err(error) = run(cli) {
-        // One line: the chain of causes joined by ": ", each said once (an error
-        // that already shows its cause is not followed by it again).
-        let mut message = String::new();
-        for cause in error.chain() {
-            let text = cause.to_string();
-            if !message.contains(&text) {
-                if !message.is_empty() {
-                    message.push_str(": ");
-                }
-                message.push_str(&text);
-            }
+        if error.downcast_ref::<Reported>().is_none() {
+            report(&error);
         }
-        let message = message.replace('\n', " ");
-        eprintln!("choreo: error: {message}");
         std::process::exit(2);
     }
 }
+
+/// Prints `error` as every error is printed: `choreo: error: ` and one line, the chain
+/// of causes joined by ": ", each said once (an error that already shows its cause is
+/// not followed by it again).
+fn report(error: &anyhow::Error) {
+    let mut message = String::new();
+    for cause in error.chain() {
+        let text = cause.to_string();
+        if !message.contains(&text) {
+            if !message.is_empty() {
+                message.push_str(": ");
+            }
+            message.push_str(&text);
+        }
+    }
+    let message = message.replace('\n', " ");
+    eprintln!("choreo: error: {message}");
+}
+
+/// A command's failure whose errors it has already [`report`]ed: exit 2 with no more.
+#[derive(Debug)]
+struct Reported;
+
+impl std::fmt::Display for Reported {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("errors reported above")
+    }
+}
+
+impl std::error::Error for Reported {}
 
 /// A reader that stops early (`choreo info DIR | head`) closes our stdout; `println!`
 /// then panics with a broken pipe. That is the reader's choice, not an error: end
@@ -99,16 +118,41 @@ fn parse_command_line() -> cli::Cli {
                 eprintln!("choreo: error: {message}");
                 std::process::exit(2);
             }
-            // Clap's first paragraph, on one line; the usage that follows is left out.
+            // Clap's first paragraph, on one line; the usage that follows is left out,
+            // but not its "did you mean" (a tip in the next paragraph).
             let rendered = error.render().to_string();
             let paragraph = rendered.split("\n\n").next().unwrap_or_default();
             let words: Vec<&str> = paragraph.split_whitespace().collect();
             let message = words.join(" ");
             let message = message.strip_prefix("error: ").unwrap_or(&message);
-            eprintln!("choreo: error: {message} (see 'choreo --help')");
+            let suggested = did_you_mean(&error);
+            eprintln!("choreo: error: {message}{suggested} (see 'choreo --help')");
             std::process::exit(2);
         }
     }
+}
+
+/// `; did you mean 'tween'?` where clap found a subcommand, flag or value like the
+/// mistyped one (its `suggestions`), else nothing.
+fn did_you_mean(error: &clap::Error) -> String {
+    use clap::error::{ContextKind, ContextValue};
+    let mut similar: Vec<String> = Vec::new();
+    for kind in [
+        ContextKind::SuggestedSubcommand,
+        ContextKind::SuggestedArg,
+        ContextKind::SuggestedValue,
+    ] {
+        match error.get(kind) {
+            Some(ContextValue::String(one)) => similar.push(one.clone()),
+            Some(ContextValue::Strings(many)) => similar.extend(many.iter().cloned()),
+            _ => {}
+        }
+    }
+    if similar.is_empty() {
+        return String::new();
+    }
+    let quoted: Vec<String> = similar.iter().map(|s| format!("'{s}'")).collect();
+    format!("; did you mean {}?", quoted.join(" or "))
 }
 
 /// `--ic 9.99 10 10` (a triple given with spaces): the advice clap cannot give.
