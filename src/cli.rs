@@ -760,8 +760,9 @@ pub struct VariationArgs {
         allow_negative_numbers = true
     )]
     pub hop: f64,
-    /// Frames replaced on each side of a boundary when smoothing.
-    #[arg(long, default_value_t = 8, value_name = "N", allow_negative_numbers = true, value_parser = whole_number::<usize>)]
+    /// Frames replaced on each side of a boundary when smoothing (1 to 500, as `smooth
+    /// --window`).
+    #[arg(long, default_value_t = 8, value_name = "N", allow_negative_numbers = true, value_parser = half_window)]
     pub half_window: usize,
     /// Write every number and the protocol as JSON here.
     #[arg(long, value_name = "OUT.json")]
@@ -910,7 +911,7 @@ fn frames_between(text: &str) -> Result<usize, String> {
     )
 }
 
-/// `smooth --window`: 1 to half of [`choreo_tween::MAX_FRAMES_BETWEEN`] frames on each
+/// `smooth --window` and `eval variation --half-window`: 1 to half of [`choreo_tween::MAX_FRAMES_BETWEEN`] frames on each
 /// side of a boundary, so that a window's tween is no longer than `tween --frames` takes.
 fn half_window(text: &str) -> Result<usize, String> {
     let max = choreo_tween::MAX_FRAMES_BETWEEN / 2;

@@ -779,6 +779,17 @@ fn lengths_that_can_only_be_mistakes_name_the_flag_the_value_and_the_range() {
         ]
     };
     let vary = |length: &'static str| vec!["vary", piece, "--length", length, "-o", out];
+    let judge = |half: &'static str| {
+        vec![
+            "eval",
+            "variation",
+            piece,
+            "--corpus",
+            piece,
+            "--half-window",
+            half,
+        ]
+    };
     // Each case: the arguments, the flag and value named, and the range said.
     let cases: Vec<(Vec<&str>, &str, &str)> = vec![
         (tween("0"), "'0' for '--frames <N>'", "1 to 1000 frames"),
@@ -786,6 +797,12 @@ fn lengths_that_can_only_be_mistakes_name_the_flag_the_value_and_the_range() {
         (tween("1001"), "'1001' for '--frames <N>'", "1 to 1000"),
         (smooth("0"), "'0' for '--window <K>'", "1 to 500 frames"),
         (smooth("100000"), "'100000' for '--window <K>'", "1 to 500"),
+        (judge("0"), "'0' for '--half-window <N>'", "1 to 500 frames"),
+        (
+            judge("100000"),
+            "'100000' for '--half-window <N>'",
+            "1 to 500",
+        ),
         (vary("0"), "'0' for '--length <M>'", "1 to 200000 units"),
         (
             vary("1000000"),
