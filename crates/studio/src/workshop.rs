@@ -833,10 +833,17 @@ impl Studio {
         let a = request.from.frame;
         let tweening = self.tweening(request.method.as_deref(), from.fps())?;
         let method = request.method.as_deref().unwrap_or(DEFAULT_METHOD);
-        let (poses, explain) = tweening.tween_explained_weighted(
+        let (poses, mut explain) = tweening.tween_explained_weighted(
             &TweenRequest::from_frame(&from, a, &to.poses[request.to.frame], request.frames),
             request.path_weight,
         )?;
+        if a == 0 {
+            // As `choreo tween --from FILE@0` notes.
+            explain.push_str(
+                "\nA is the clip's first frame, with no frame before it to give the motion's \
+                 velocity: the tween starts from rest at A.",
+            );
+        }
         let corpus: Vec<String> = self
             .corpus_args
             .iter()

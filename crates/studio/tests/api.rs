@@ -529,6 +529,18 @@ fn a_tween_has_the_asked_length_and_says_what_explain_says() {
     );
     assert!(explain.contains(" borrow "), "{explain}");
     assert!(tween["command"].as_str().unwrap().contains("--frames 15"));
+    assert!(!explain.contains("starts from rest"), "{explain}");
+    // From the clip's first frame there is no velocity to carry: it says so, as the
+    // command line does.
+    let from_first = ok(post(
+        "/api/tween",
+        json!({"from": {"piece": id, "frame": 0}, "to": {"piece": id, "frame": 120}, "frames": 15}),
+    ));
+    let explain = from_first["explain"].as_str().unwrap();
+    assert!(
+        explain.ends_with("the tween starts from rest at A."),
+        "{explain}"
+    );
     let past = post(
         "/api/tween",
         json!({"from": {"piece": id, "frame": 20}, "to": {"piece": id, "frame": 100000}}),
