@@ -47,10 +47,9 @@ pub fn run(args: &TweenArgs) -> Result<()> {
         ..TweenRequest::from_frame(&from, a, &to.poses[b], args.frames)
     };
     let (poses, explained) = tweening.tween_explained(&request).context("cannot tween")?;
-    if request.context.len() < 2 {
-        // Every method carries on A's velocity from the frame before it; there is none.
+    if let Some(note) = request.from_rest_note() {
         eprintln!(
-            "choreo: note: --from {} is the clip's first frame, with no frame before it to give the motion's velocity: the tween starts from rest at A",
+            "choreo: note: --from {} is the clip's first frame, {note}",
             args.from
         );
     }

@@ -833,16 +833,13 @@ impl Studio {
         let a = request.from.frame;
         let tweening = self.tweening(request.method.as_deref(), from.fps())?;
         let method = request.method.as_deref().unwrap_or(DEFAULT_METHOD);
-        let (poses, mut explain) = tweening.tween_explained_weighted(
-            &TweenRequest::from_frame(&from, a, &to.poses[request.to.frame], request.frames),
-            request.path_weight,
-        )?;
-        if a == 0 {
+        let tween_request =
+            TweenRequest::from_frame(&from, a, &to.poses[request.to.frame], request.frames);
+        let (poses, mut explain) =
+            tweening.tween_explained_weighted(&tween_request, request.path_weight)?;
+        if let Some(note) = tween_request.from_rest_note() {
             // As `choreo tween --from FILE@0` notes.
-            explain.push_str(
-                "\nA is the clip's first frame, with no frame before it to give the motion's \
-                 velocity: the tween starts from rest at A.",
-            );
+            explain.push_str(&format!("\nA is the clip's first frame, {note}."));
         }
         let corpus: Vec<String> = self
             .corpus_args

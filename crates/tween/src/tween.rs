@@ -143,6 +143,23 @@ impl<'a> TweenRequest<'a> {
             sample_seed,
         }
     }
+
+    /// Why the tween starts from rest, where it does: every method carries on A's
+    /// velocity from the frame before it, and a context of A alone has none. The
+    /// command line's note and the studio's explanation both say it.
+    ///
+    /// ```
+    /// let clip = choreo_motion::synthetic::walking_clip(40, 0.0);
+    /// let first = choreo_tween::TweenRequest::from_frame(&clip, 0, &clip.poses[35], None);
+    /// assert!(first.from_rest_note().unwrap().ends_with("starts from rest at A"));
+    /// let later = choreo_tween::TweenRequest::from_frame(&clip, 1, &clip.poses[35], None);
+    /// assert_eq!(later.from_rest_note(), None);
+    /// ```
+    pub fn from_rest_note(&self) -> Option<&'static str> {
+        (self.context.len() < 2).then_some(
+            "with no frame before it to give the motion's velocity: the tween starts from rest at A",
+        )
+    }
 }
 
 /// One joint's searched path.
