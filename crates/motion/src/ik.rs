@@ -118,9 +118,7 @@ pub fn solve_leg(
     let to_hip = (hip - knee) / thigh;
     let to_ankle = (ankle - knee) / shin;
     let current = to_hip.dot(to_ankle).clamp(-1.0, 1.0).acos();
-    let wanted = ((thigh * thigh + shin * shin - reach * reach) / (2.0 * thigh * shin))
-        .clamp(-1.0, 1.0)
-        .acos();
+    let wanted = knee_interior_for_reach(thigh, shin, reach);
     // A positive turn about `to_hip x to_ankle` takes the shin away from the thigh.
     let own = to_hip.cross(to_ankle);
     let flexion = leg
@@ -176,6 +174,24 @@ pub fn solve_leg(
         let knee_world = hip_world * pose.rotations[leg.knee];
         pose.rotations[leg.ankle] = local_for_world(knee_world, foot);
     }
+}
+
+/// The knee's interior angle (between thigh and shin; pi is straight) that puts the
+/// ankle `reach` from the hip, for a thigh and shin of these lengths (reach clamped to
+/// what they can span): the law of cosines.
+pub fn knee_interior_for_reach(thigh: f64, shin: f64, reach: f64) -> f64 {
+    let reach = reach.clamp((thigh - shin).abs(), thigh + shin);
+    ((thigh * thigh + shin * shin - reach * reach) / (2.0 * thigh * shin))
+        .clamp(-1.0, 1.0)
+        .acos()
+}
+
+/// The hip's distance to the ankle whose knee is bent by `bend` (radians from
+/// straight, pi minus the interior angle): the inverse of [`knee_interior_for_reach`].
+pub fn reach_for_knee_bend(thigh: f64, shin: f64, bend: f64) -> f64 {
+    (thigh * thigh + shin * shin + 2.0 * thigh * shin * bend.cos())
+        .max(0.0)
+        .sqrt()
 }
 
 /// The bend (as its sine, about 6 degrees) below which [`solve_leg`] turns a knee of

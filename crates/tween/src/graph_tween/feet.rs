@@ -4,7 +4,10 @@ use super::turns::blend_toward;
 use super::{GraphTweenOptions, GraphTweener, JointBounds};
 use crate::graph::MotionGraph;
 use crate::model::clamp_joint;
-use choreo_motion::ik::{solve_leg, solve_leg_within, ContactThresholds, Leg};
+use choreo_motion::ik::{
+    knee_interior_for_reach, reach_for_knee_bend, solve_leg, solve_leg_within, ContactThresholds,
+    Leg,
+};
 use choreo_motion::quat::{align_to, slerp};
 use choreo_motion::{forward_kinematics, GlobalTransform, Pose};
 use glam::{DQuat, DVec3};
@@ -348,9 +351,8 @@ impl GraphTweener {
                 let ankle = world[f][leg.ankle].position;
                 if let Some((_, target)) = &mut targets[f] {
                     let direction = (*target - hip).normalize_or_zero();
-                    *target = hip
-                        + direction
-                            * reach_for_bend(hip.distance(knee), knee.distance(ankle), bend);
+                    let (thigh, shin) = (hip.distance(knee), knee.distance(ankle));
+                    *target = hip + direction * reach_for_knee_bend(thigh, shin, bend);
                 }
             }
         }
@@ -540,13 +542,7 @@ pub(super) fn knee_bend_for(leg: &Leg, world: &[GlobalTransform], target: DVec3)
     if thigh < 1e-9 || shin < 1e-9 {
         return 0.0;
     }
-    let reach = hip
-        .distance(target)
-        .clamp((thigh - shin).abs(), thigh + shin);
-    let interior = ((thigh * thigh + shin * shin - reach * reach) / (2.0 * thigh * shin))
-        .clamp(-1.0, 1.0)
-        .acos();
-    PI - interior
+    PI - knee_interior_for_reach(thigh, shin, hip.distance(target))
 }
 
 /// The nearest sequence to `values` in the largest difference whose consecutive values
@@ -565,14 +561,6 @@ pub(super) fn step_limited(values: &[f64], step: f64) -> Vec<f64> {
             0.5 * (above + below)
         })
         .collect()
-}
-
-/// The hip's distance to the ankle of a leg with thigh `thigh` and shin `shin` whose knee
-/// is bent by `bend` (radians from straight).
-fn reach_for_bend(thigh: f64, shin: f64, bend: f64) -> f64 {
-    (thigh * thigh + shin * shin + 2.0 * thigh * shin * bend.cos())
-        .max(0.0)
-        .sqrt()
 }
 
 /// Per corpus frame and leg, the foot's points ([`foot_points`]): the one forward
