@@ -203,13 +203,21 @@ fn run_stats(args: &CorpusStatsArgs) -> Result<()> {
     }
     let model = model_from(&args.paths, &options, false)?;
     let stats = joint_stats(&model);
-    if args.json {
-        println!("{}", serde_json::to_string_pretty(&stats)?);
-        return Ok(());
-    }
     // The model keeps the change as a speed, measured between frames at CHANGE_RATE:
     // said per frame at that rate, as the motion graph's and the smoothing summary's.
     let rate = choreo_tween::learn::CHANGE_RATE;
+    if args.json {
+        // The motion graph's header fields where the two kinds share them.
+        let value = serde_json::json!({
+            "format_version": model.format_version,
+            "clips": model.clips, "postures": model.postures,
+            "posture_rate": model.posture_rate, "cell_degrees": model.cell_degrees,
+            "fps": rate, "frame_change_p99_deg": (model.frame_change_p99 / rate).to_degrees(),
+            "joints": stats,
+        });
+        println!("{}", serde_json::to_string_pretty(&value)?);
+        return Ok(());
+    }
     println!(
         "{}, {} at {} Hz, {} degree cells; corpus p99 per-frame change {:.2} degrees at {} fps",
         counted(model.clips, "clip", "clips"),

@@ -227,6 +227,15 @@ fn both_kinds_of_model_give_the_p99_change_per_frame_as_the_smoothing_summary_do
         assert!(first.contains(" degrees at 30 fps"), "{first}");
         assert!(!first.contains("deg/s"), "{first}");
         let stated = number_after(first, "corpus p99 per-frame change ");
+        // --json says the same number, and the rate it is per frame at.
+        let json: serde_json::Value =
+            serde_json::from_str(&run(&["corpus", "stats", model, "--json"])).unwrap();
+        assert_eq!(json["fps"], 30.0, "{method}: {json}");
+        let in_json = json["frame_change_p99_deg"].as_f64().unwrap();
+        assert!(
+            (in_json - stated).abs() < 0.006,
+            "{method}: {in_json} against {stated}"
+        );
         // The smoothing summary's p99 of the same model at the same rate.
         let out = work.path().join(format!("smooth_{method}.bvh"));
         let summary = run(&[
