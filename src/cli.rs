@@ -798,7 +798,9 @@ pub struct InbetweenArgs {
         value_delimiter = ',',
         default_value = "5,15,30",
         value_name = "N,N,...",
-        allow_negative_numbers = true,
+        // So that a list that starts with a negative number (`-5,15`) reaches the
+        // number's own check instead of being read as a flag.
+        allow_hyphen_values = true,
         value_parser = whole_number::<usize>
     )]
     pub lengths: Vec<usize>,

@@ -744,6 +744,19 @@ fn a_negative_number_after_a_space_reaches_the_flags_own_check() {
             ],
             "'-5' for '--lengths <N,N,...>': expected a whole number",
         ),
+        (
+            vec![
+                "eval",
+                "inbetween",
+                "--corpus",
+                piece,
+                "--test",
+                piece,
+                "--lengths",
+                "-5,15",
+            ],
+            "'-5' for '--lengths <N,N,...>': expected a whole number",
+        ),
     ];
     for (args, says) in cases {
         let stderr = assert_refused(&choreo(&args), says, None);
