@@ -41,6 +41,10 @@ pub const MAX_UPLOAD_FRAMES: usize = 100_000;
 pub use choreo_chaos::MAX_VARIATION_UNITS;
 /// The most cards a hand-shuffled sequence may hold.
 pub const MAX_CARDS: usize = 500;
+/// The most frames a variation or a hand-shuffled sequence may hold, as many as an
+/// upload: the studio keeps its results in memory and sends every frame to the page
+/// (200 000 move units of a piece would be millions of frames).
+pub const MAX_RESULT_FRAMES: usize = MAX_UPLOAD_FRAMES;
 /// Pieces and results kept in memory (the oldest go first).
 pub const KEPT_PIECES: usize = 48;
 pub const KEPT_RESULTS: usize = 64;
@@ -140,6 +144,7 @@ pub struct SystemInfo {
 pub struct Limits {
     pub upload_bytes: usize,
     pub upload_frames: usize,
+    pub result_frames: usize,
 }
 
 #[derive(Debug, Deserialize)]
@@ -428,6 +433,7 @@ impl Studio {
             limits: Limits {
                 upload_bytes: MAX_UPLOAD_BYTES,
                 upload_frames: MAX_UPLOAD_FRAMES,
+                result_frames: MAX_RESULT_FRAMES,
             },
         }
     }
@@ -573,6 +579,8 @@ impl Studio {
         wrapping.reference_ic = ref_ic;
         let varier = Varier::new(wrapping, source_units, mapping)?;
         let variation = varier.vary(ic, length)?;
+        let frames: usize = variation.chosen.iter().map(|&u| units[u].len()).sum();
+        check_result_frames(frames, &format!("length {length}: the variation"))?;
         let assembled = assemble_with_root(&piece.clip, &units, &variation, root)?;
         let mut attractor = AttractorFigure::of_variation(&varier, ic, length)?;
         attractor.title = format!("{}: {}", piece.name, attractor.title);
@@ -691,6 +699,8 @@ impl Studio {
                 })
             })
             .collect::<Result<Vec<_>>>()?;
+        let frames: usize = segments.iter().map(|s| s.frames.len()).sum();
+        check_result_frames(frames, &format!("{} cards: the sequence", segments.len()))?;
         let spliced = splice(&clips, &segments, root)?;
         let names: Vec<String> = pieces.iter().map(|p| p.command_path.clone()).collect();
         let map = VariationMap::of_segments(&names, &segments, &spliced.boundary_frames)
@@ -1013,6 +1023,16 @@ fn summary_of(tweening: &Tweening) -> ModelSummary {
 }
 
 /// `--root` as the commands parse it (continue when not given).
+/// Refuses a result beyond [`MAX_RESULT_FRAMES`], before its frames are made.
+fn check_result_frames(frames: usize, what: &str) -> Result<()> {
+    if frames > MAX_RESULT_FRAMES {
+        return Err(StudioError::Invalid(format!(
+            "{what} would hold {frames} frames, expected at most {MAX_RESULT_FRAMES} (ask for fewer)"
+        )));
+    }
+    Ok(())
+}
+
 fn root_path(text: Option<&str>) -> Result<RootPath> {
     text.map_or(Ok(RootPath::default()), |t| {
         t.parse()

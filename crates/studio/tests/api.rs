@@ -510,6 +510,26 @@ fn a_hand_shuffled_sequence_marks_a_boundary_where_a_card_does_not_continue() {
     );
     assert_eq!(unknown.status, 404);
     error_of(&unknown);
+
+    // A sequence beyond the result limit is refused before it is made: a still clip of
+    // 2000 frames is one move, and 51 cards of it hold 102000 frames.
+    let mut still = String::from("HIERARCHY\nROOT hip\n{\n  OFFSET 0 0 0\n  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n  End Site\n  {\n    OFFSET 0 1 0\n  }\n}\nMOTION\nFrames: 2000\nFrame Time: 0.0333333\n");
+    still.push_str(&"0 0 0 0 0 0\n".repeat(2000));
+    let upload = ok(post(
+        "/api/upload",
+        json!({"name": "still.bvh", "text": still}),
+    ));
+    assert_eq!(upload["moves"], json!([[0, 2000]]));
+    let card = json!({"piece": upload["id"], "move": 0});
+    let too_long = post("/api/shuffle", json!({"cards": vec![card.clone(); 51]}));
+    assert_eq!(too_long.status, 422);
+    assert_eq!(
+        error_of(&too_long),
+        "51 cards: the sequence would hold 102000 frames, expected at most 100000 (ask for fewer)"
+    );
+    assert_eq!(choreo_studio::MAX_RESULT_FRAMES, 100_000);
+    let at_limit = ok(post("/api/shuffle", json!({"cards": vec![card; 50]})));
+    assert_eq!(at_limit["clip"]["frames"], 100_000);
 }
 
 #[test]
@@ -805,6 +825,11 @@ fn bad_uploads_and_settings_get_one_line_and_the_server_stays_up() {
             422,
         ),
         (json!({"piece": id, "length": 0}), "length 0", 422),
+        (
+            json!({"piece": id, "unit": "frame", "length": choreo_studio::MAX_RESULT_FRAMES + 1}),
+            "the variation would hold 100001 frames, expected at most 100000",
+            422,
+        ),
         (json!({"piece": "upload:999"}), "not loaded", 404),
     ] {
         let reply = post("/api/vary", body.clone());
