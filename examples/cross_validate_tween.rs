@@ -122,6 +122,8 @@ fn methods(corpus: &[Clip], specs: &[String]) -> Vec<Box<dyn Inbetween>> {
                 "k" => g.mean_paths = v as usize,
                 "temp" => g.mean_temperature = v,
                 "conf" => g.confident_step_cost = v,
+                "tlo" => g.travel_speed.0 = v,
+                "thi" => g.travel_speed.1 = v,
                 "proot" => g.learned_root_profile = v != 0.0,
                 "pjoint" => g.learned_joint_profile = v != 0.0,
                 "ppelvis" => g.learned_pelvis_profile = v != 0.0,

@@ -230,7 +230,7 @@ fn unknown_method_lists_the_known_ones() {
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert_eq!(
         stderr.trim(),
-        "choreo: error: unknown method 'magic'; known methods: zero, interp, motion-graph, motion-graph-cubic-root, motion-graph-cubic-joints, motion-graph-wide-range, motion-graph-ankle-hold, motion-graph-hold-anywhere, motion-graph-no-swing, motion-graph-shortest-turn, motion-graph-no-ik, motion-graph-ik-only, motion-graph-mean, motion-graph-sampled, hermite, motionmind-literal"
+        "choreo: error: unknown method 'magic'; known methods: zero, interp, motion-graph, motion-graph-cubic-root, motion-graph-cubic-joints, motion-graph-wide-range, motion-graph-ankle-hold, motion-graph-hold-anywhere, motion-graph-no-swing, motion-graph-shortest-turn, motion-graph-no-travel, motion-graph-no-ik, motion-graph-ik-only, motion-graph-mean, motion-graph-sampled, hermite, motionmind-literal"
     );
 }
 

@@ -23,7 +23,8 @@ use choreo_motion::{Clip, Pose};
 /// held on every frame, however far the motion has carried the foot from where it is
 /// held; `-no-swing`: a travelling foot not lifted to the corpus's clearance;
 /// `-shortest-turn`: the root turning from A to B by the shortest rotation, not the way
-/// the path turns it; `-no-ik`: the path
+/// the path turns it; `-no-travel`: the path at its weight however fast the dancer
+/// travels, not played in full at a walk's pace; `-no-ik`: the path
 /// without foot
 /// IK; `-ik-only`: foot IK on the velocity-aware cubic, without the path;
 /// `-mean`: the mean of the K = 8 best distinct paths instead of the best (K = 1), at
@@ -32,7 +33,7 @@ use choreo_motion::{Clip, Pose};
 /// the velocity-aware Hermite curve with the per-joint search (`hermite`, formerly
 /// `motionmind`), and the seed's per-joint graphs read literally (`motionmind-literal`:
 /// the searched paths' offsets weighted 1, no context velocity).
-pub const METHOD_NAMES: [&str; 14] = [
+pub const METHOD_NAMES: [&str; 15] = [
     "motion-graph",
     "motion-graph-cubic-root",
     "motion-graph-cubic-joints",
@@ -41,6 +42,7 @@ pub const METHOD_NAMES: [&str; 14] = [
     "motion-graph-hold-anywhere",
     "motion-graph-no-swing",
     "motion-graph-shortest-turn",
+    "motion-graph-no-travel",
     "motion-graph-no-ik",
     "motion-graph-ik-only",
     "motion-graph-mean",
@@ -232,6 +234,13 @@ fn learn_named(name: &str, corpus: &[Clip], smoothing: bool) -> Result<Box<dyn I
         "motion-graph-shortest-turn" => (
             graph(GraphTweenOptions {
                 turn_as_path: false,
+                ..defaults()
+            })?,
+            None,
+        ),
+        "motion-graph-no-travel" => (
+            graph(GraphTweenOptions {
+                travel_speed: (0.0, 0.0),
                 ..defaults()
             })?,
             None,

@@ -475,6 +475,46 @@ impl GraphTweener {
         })
     }
 
+    /// How much of the way from the path's weight to 1 a tween that travels goes
+    /// ([`GraphTweenOptions::travel_speed`]): 0 below its lower speed, 1 from its upper,
+    /// linear between. The speed is the slower of the context's (its root's travel on
+    /// the floor over its last 0.3 s) and the path's (over the path), in body heights
+    /// per second; a context of A alone does not travel.
+    fn travelling_share(
+        &self,
+        request: &TweenRequest,
+        played: &[Pose],
+        options: &GraphTweenOptions,
+    ) -> f64 {
+        let (slow, fast) = options.travel_speed;
+        if fast <= 0.0 {
+            return 0.0;
+        }
+        let body_height = self.graph.body_height;
+        let floor = |from: &Pose, to: &Pose| (to.root_position - from.root_position).with_y(0.0);
+        // The context's over its span (capture noise does not add up), the path's step
+        // by step (a walk that curves travels as far as it walks).
+        let context = request.context;
+        let back =
+            ((0.3 / request.frame_time).round() as usize).min(context.len().saturating_sub(1));
+        let context_speed = match back {
+            0 => 0.0,
+            _ => {
+                let last = context.len() - 1;
+                floor(&context[last - back], &context[last]).length()
+                    / (back as f64 * request.frame_time)
+            }
+        };
+        let steps = played.len().saturating_sub(1).max(1);
+        let path_travel: f64 = played
+            .windows(2)
+            .map(|w| floor(&w[0], &w[1]).length())
+            .sum();
+        let path_speed = path_travel / (steps as f64 * self.graph.frame_time);
+        let speed = context_speed.min(path_speed) / body_height;
+        ((speed - slow) / (fast - slow).max(1e-9)).clamp(0.0, 1.0)
+    }
+
     /// The reconstruction half of a tween from what [`GraphTweener::search`] found:
     /// the options that shape the frames (the path's weight, the profiles, the foot IK)
     /// may differ from the search's.
@@ -498,6 +538,7 @@ impl GraphTweener {
         let velocity_scale = graph_time / request.frame_time;
         let profile = self.profile(steps, options);
         let played = self.play(&path.nodes, a, options);
+        let travelling = self.travelling_share(request, &played, options);
         // Whole turns about the vertical the root makes on its shortest way from A to B
         // ([`whole_turns`]), decided by how far the best path turns (a full spin and more
         // included) and the context's spin; the cubic and every warped path take them.
@@ -545,7 +586,11 @@ impl GraphTweener {
         } else {
             1.0
         };
-        let w = options.path_weight.clamp(0.0, 1.0) * ramp * confidence;
+        // Where the dancer travels, towards the path in full (a weight of 0, the
+        // cubic, stays 0).
+        let path_weight = options.path_weight.clamp(0.0, 1.0);
+        let travelling = if path_weight > 0.0 { travelling } else { 0.0 };
+        let w = (path_weight + (1.0 - path_weight) * travelling) * ramp * confidence;
         for (pose, base) in motion.iter_mut().zip(&base) {
             pose.root_position = base.root_position.lerp(pose.root_position, w);
             for (q, qb) in pose.rotations.iter_mut().zip(&base.rotations) {

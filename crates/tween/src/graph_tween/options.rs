@@ -79,6 +79,15 @@ pub struct GraphTweenOptions {
     /// the best path's cost per step in the corpus's successor units: the search's own
     /// confidence (default 0: off).
     pub confident_step_cost: f64,
+    /// Where the dancer travels, the path plays in full: its weight rises from
+    /// `path_weight` to 1 as the travelling speed (the slower of the context's root and
+    /// the path's root, on the floor, in body heights per second) rises from
+    /// `travel_speed.0` to `.1` (default (0.3, 0.9), chosen by cross-validation,
+    /// `docs/algorithms.md`): a corpus's walks and runs repeat, and a path that travels
+    /// as the context does moves as the dancer will, where ballet's slower, uneven
+    /// travel is not reliably the corpus's. (0, 0) turns it off (the
+    /// `motion-graph-no-travel` ablation); a path weight of 0 (the cubic) stays 0.
+    pub travel_speed: (f64, f64),
     /// The root position's cubic takes its time profile from the corpus for each
     /// transition length ([`CubicProfile::learn`](crate::profile::CubicProfile::learn): how far the context's velocity
     /// carries and how the root eases into B, horizontally and in height) rather than
@@ -172,6 +181,7 @@ impl Default for GraphTweenOptions {
             output_contacts: true,
             short_transition_s: 0.5,
             confident_step_cost: 0.0,
+            travel_speed: (0.3, 0.9),
             learned_root_profile: true,
             learned_pelvis_profile: false,
             learned_heading_profile: false,

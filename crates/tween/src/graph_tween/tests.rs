@@ -707,3 +707,76 @@ fn a_held_knee_bends_no_faster_than_the_corpus_moves_a_joint() {
     let limited = largest_knee_step(true);
     assert!(limited <= limit * 1.05, "{limited} against {limit}");
 }
+
+/// A walk that travels forward at `speed` body heights per second of the graph
+/// learned from walks in place (`body_height`).
+fn travelling_walk(
+    frames: usize,
+    heading: f64,
+    speed: f64,
+    body_height: f64,
+) -> choreo_motion::Clip {
+    let mut clip = walking_clip(frames, heading);
+    let step = speed * body_height * clip.frame_time;
+    for (t, pose) in clip.poses.iter_mut().enumerate() {
+        pose.root_position.x += step * t as f64;
+    }
+    clip
+}
+
+#[test]
+fn a_tween_that_travels_at_a_walks_pace_plays_the_path_in_full_and_one_that_stands_does_not() {
+    let in_place = MotionGraph::learn(&[walking_clip(60, 0.0)], &GraphOptions::default()).unwrap();
+    let body_height = in_place.body_height;
+    // Well above the upper speed (the synthetic walk sways, so its root's speed over a
+    // few frames is not the travel's alone).
+    let speed = 1.5 * GraphTweenOptions::default().travel_speed.1;
+    let corpus = [
+        travelling_walk(150, 0.0, speed, body_height),
+        travelling_walk(150, 0.8, speed, body_height),
+    ];
+    let tweener = GraphTweener::new(
+        MotionGraph::learn(&corpus, &GraphOptions::default()).unwrap(),
+        GraphTweenOptions::default(),
+    );
+    let largest_difference = |x: &[Pose], y: &[Pose]| -> f64 {
+        x.iter()
+            .zip(y)
+            .flat_map(|(p, q)| p.rotations.iter().zip(&q.rotations))
+            .map(|(a, b)| (*a - *b).length().min((*a + *b).length()))
+            .fold(0.0, f64::max)
+    };
+    // The tween at a fixed path weight, however fast the dancer travels.
+    let fixed = |request: &TweenRequest, path_weight: f64| {
+        let options = GraphTweenOptions {
+            path_weight,
+            travel_speed: (0.0, 0.0),
+            ..tweener.options.clone()
+        };
+        tweener.tween_with(request, &options).unwrap().poses
+    };
+    let default_weight = GraphTweenOptions::default().path_weight;
+    let take = travelling_walk(80, 0.3, speed, body_height);
+    let request = TweenRequest {
+        skeleton: &take.skeleton,
+        frame_time: take.frame_time,
+        context: &take.poses[20..30],
+        target: &take.poses[51],
+        frames: Some(20),
+        sample_seed: None,
+    };
+    let travelling = tweener.tween(&request).unwrap().poses;
+    assert!(largest_difference(&travelling, &fixed(&request, 1.0)) < 1e-6);
+    assert!(
+        largest_difference(&travelling, &fixed(&request, default_weight)) > 1e-3,
+        "the travelling tween is the fixed weight's"
+    );
+    // A dancer standing at A (the context does not travel) keeps the path's weight.
+    let standing = vec![take.poses[29].clone(); 10];
+    let request = TweenRequest {
+        context: &standing,
+        ..request
+    };
+    let still = tweener.tween(&request).unwrap().poses;
+    assert!(largest_difference(&still, &fixed(&request, default_weight)) < 1e-9);
+}
