@@ -323,9 +323,10 @@ pub struct TweenMethodArgs {
     pub method: TweenMethodName,
     /// How much of the corpus's path a motion-graph tween plays against the
     /// velocity-aware curve from A to B: 0 the curve alone, 1 the path alone (default
-    /// 0.25, the most accurate on held-out takes; docs/algorithms.md). More plays more of
-    /// the corpus's own movement, such as a run's strides and arm swings, further from
-    /// the average.
+    /// 0.25, the most accurate on held-out takes; docs/algorithms.md). Where the dancer
+    /// travels the weight rises towards 1 (all of it from 0.9 body heights a second: a
+    /// walk's or a run's strides), except at 0. More plays more of the corpus's own
+    /// movement, such as a run's strides and arm swings, further from the average.
     #[arg(long, value_name = "W", value_parser = unit_weight, allow_negative_numbers = true)]
     pub path_weight: Option<f64>,
 }
