@@ -479,7 +479,8 @@ impl GraphTweener {
     /// ([`GraphTweenOptions::travel_speed`]): 0 below its lower speed, 1 from its upper,
     /// linear between. The speed is the slower of the context's (its root's travel on
     /// the floor over its last 0.3 s) and the path's (over the path), in body heights
-    /// per second; a context of A alone does not travel.
+    /// per second; a context of A alone does not travel, and a path weight of 0 (the
+    /// cubic) stays 0.
     fn travelling_share(
         &self,
         request: &TweenRequest,
@@ -487,7 +488,7 @@ impl GraphTweener {
         options: &GraphTweenOptions,
     ) -> f64 {
         let (slow, fast) = options.travel_speed;
-        if fast <= 0.0 {
+        if fast <= 0.0 || options.path_weight <= 0.0 {
             return 0.0;
         }
         let body_height = self.graph.body_height;
@@ -586,10 +587,8 @@ impl GraphTweener {
         } else {
             1.0
         };
-        // Where the dancer travels, towards the path in full (a weight of 0, the
-        // cubic, stays 0).
+        // Where the dancer travels, towards the path in full.
         let path_weight = options.path_weight.clamp(0.0, 1.0);
-        let travelling = if path_weight > 0.0 { travelling } else { 0.0 };
         let w = (path_weight + (1.0 - path_weight) * travelling) * ramp * confidence;
         for (pose, base) in motion.iter_mut().zip(&base) {
             pose.root_position = base.root_position.lerp(pose.root_position, w);

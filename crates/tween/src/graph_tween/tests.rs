@@ -739,11 +739,12 @@ fn a_tween_that_travels_at_a_walks_pace_plays_the_path_in_full_and_one_that_stan
         MotionGraph::learn(&corpus, &GraphOptions::default()).unwrap(),
         GraphTweenOptions::default(),
     );
+    // The largest angle (radians) between two tweens' joint rotations.
     let largest_difference = |x: &[Pose], y: &[Pose]| -> f64 {
         x.iter()
             .zip(y)
             .flat_map(|(p, q)| p.rotations.iter().zip(&q.rotations))
-            .map(|(a, b)| (*a - *b).length().min((*a + *b).length()))
+            .map(|(a, b)| angle_between(*a, *b))
             .fold(0.0, f64::max)
     };
     // The tween at a fixed path weight, however fast the dancer travels.
@@ -768,7 +769,7 @@ fn a_tween_that_travels_at_a_walks_pace_plays_the_path_in_full_and_one_that_stan
     let travelling = tweener.tween(&request).unwrap().poses;
     assert!(largest_difference(&travelling, &fixed(&request, 1.0)) < 1e-6);
     assert!(
-        largest_difference(&travelling, &fixed(&request, default_weight)) > 1e-3,
+        largest_difference(&travelling, &fixed(&request, default_weight)) > 2e-3,
         "the travelling tween is the fixed weight's"
     );
     // A dancer standing at A (the context does not travel) keeps the path's weight.
