@@ -633,7 +633,7 @@ pub struct VaryArgs {
     #[arg(long, value_name = "frame|move|chunk:K", default_value = "frame")]
     pub unit: UnitKind,
     /// The variation's length in units, 1 to 200000 (default: the source's number of
-    /// units).
+    /// units); the variation may hold at most 200000 frames, however long its units.
     #[arg(long, value_name = "M", value_parser = variation_length, allow_negative_numbers = true)]
     pub length: Option<usize>,
     /// Also write the map of the variation as JSON.
@@ -937,7 +937,7 @@ fn variation_length(text: &str) -> Result<usize, String> {
         1..=max,
         &format!(
             "expected 1 to {max} units ({max} frames are {:.0} minutes at 120 fps; the \
-             studio's limit too)",
+             studio's limit on units too)",
             max as f64 / 120.0 / 60.0
         ),
     )

@@ -114,7 +114,10 @@ fn parse_command_line() -> cli::Cli {
                 eprintln!("choreo: error: expected a subcommand (see 'choreo --help')");
                 std::process::exit(2);
             }
-            if let Some(message) = triple_with_spaces(std::env::args().collect()) {
+            let args: Vec<String> = std::env::args().collect();
+            if let Some(message) =
+                triple_with_spaces(&args).or_else(|| flag_in_place_of_a_value(&args))
+            {
                 eprintln!("choreo: error: {message}");
                 std::process::exit(2);
             }
@@ -155,8 +158,49 @@ fn did_you_mean(error: &clap::Error) -> String {
     format!("; did you mean {}?", quoted.join(" or "))
 }
 
+/// `--lengths --test F`: a flag whose value may start with a hyphen (`--lengths -5,15`
+/// reaches the number's own check) took the next flag as its value, and clap then
+/// blames the file after it. Says which flag went without its value instead.
+fn flag_in_place_of_a_value(args: &[String]) -> Option<String> {
+    use clap::CommandFactory;
+    let mut command = cli::Cli::command();
+    command.build();
+    // The deepest subcommand the arguments name (`eval inbetween`).
+    let mut command = &command;
+    for arg in args.iter().skip(1) {
+        match command.find_subcommand(arg) {
+            Some(sub) => command = sub,
+            None if arg.starts_with('-') => continue,
+            None => break,
+        }
+    }
+    let long = |token: &str| {
+        let name = token.strip_prefix("--")?;
+        command.get_arguments().find(|a| a.get_long() == Some(name))
+    };
+    args.windows(2).find_map(|pair| {
+        let taker = long(&pair[0])?;
+        let taken = long(&pair[1])?;
+        (taker.is_allow_hyphen_values_set() && taker.get_action().takes_values()).then(|| {
+            let value = taker
+                .get_value_names()
+                .and_then(|names| names.first())
+                .map_or("VALUE".to_string(), |name| name.to_string());
+            format!(
+                "{} takes a value ({value}) but the flag {} followed it; give {} its value \
+                 first (see 'choreo --help')",
+                pair[0],
+                taken
+                    .get_long()
+                    .map_or(pair[1].clone(), |l| format!("--{l}")),
+                pair[0]
+            )
+        })
+    })
+}
+
 /// `--ic 9.99 10 10` (a triple given with spaces): the advice clap cannot give.
-fn triple_with_spaces(args: Vec<String>) -> Option<String> {
+fn triple_with_spaces(args: &[String]) -> Option<String> {
     const TRIPLES: [&str; 3] = ["--ic", "--ref-ic", "--params"];
     let is_number = |text: &String| !text.contains(',') && text.parse::<f64>().is_ok();
     let flag = args.iter().position(|a| TRIPLES.contains(&a.as_str()))?;

@@ -8,7 +8,7 @@ use anyhow::{bail, Context, Result};
 use choreo_chaos::map::VariationMap;
 use choreo_chaos::{
     assemble_with_root, default_stride, default_variation_ic, offset_ic, spread_offsets, units_of,
-    Analysis, DynamicalSystem, Mapping, System, UnitKind, Varier, Wrapping,
+    Analysis, DynamicalSystem, Mapping, System, UnitKind, Varier, Wrapping, MAX_VARIATION_FRAMES,
 };
 use choreo_motion::bvh::write_bvh;
 use choreo_motion::load::{clip_format, find_asf, load_clip, ClipFormat};
@@ -142,6 +142,15 @@ pub fn run(args: &VaryArgs) -> Result<()> {
 
     for ((ic, bvh_path), map_path) in ics.iter().copied().zip(&bvh_paths).zip(&map_paths) {
         let variation = varier.vary(ic, length)?;
+        let frames = variation.frames(&units);
+        if frames > MAX_VARIATION_FRAMES {
+            bail!(
+                "{}: a variation of {} would hold {frames} frames, expected at most \
+                 {MAX_VARIATION_FRAMES} (ask for a shorter --length or a smaller --unit)",
+                args.source.display(),
+                counted(length, "unit", "units")
+            );
+        }
         let assembled = assemble_with_root(&clip, &units, &variation, args.root.path)?;
         let output_clip = crate::smooth::smooth_if_asked(
             args.smooth,

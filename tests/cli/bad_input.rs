@@ -757,6 +757,19 @@ fn a_negative_number_after_a_space_reaches_the_flags_own_check() {
             ],
             "'-5' for '--lengths <N,N,...>': expected a whole number",
         ),
+        // The value forgotten: the flag after it is named, not the file after that.
+        (
+            vec![
+                "eval",
+                "inbetween",
+                "--corpus",
+                piece,
+                "--lengths",
+                "--test",
+                piece,
+            ],
+            "--lengths takes a value (N,N,...) but the flag --test followed it",
+        ),
     ];
     for (args, says) in cases {
         let stderr = assert_refused(&choreo(&args), says, None);
@@ -862,6 +875,43 @@ fn lengths_that_can_only_be_mistakes_name_the_flag_the_value_and_the_range() {
             .frames(),
         1
     );
+}
+
+#[test]
+fn a_variation_of_moves_too_long_to_write_is_refused_before_it_is_made() {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let piece = ballet_piece();
+    let piece = piece.to_str().expect("a UTF-8 path");
+    let out = dir.path().join("out.bvh");
+    let out = out.to_str().unwrap();
+    // 200000 moves are allowed as a length, but are millions of frames (gigabytes).
+    let args = [
+        "vary", piece, "--unit", "move", "--length", "200000", "-o", out,
+    ];
+    let stderr = assert_refused(&choreo(&args), piece, None);
+    assert!(
+        stderr.contains("a variation of 200000 units would hold")
+            && stderr.contains("expected at most 200000")
+            && stderr.contains("--length"),
+        "{stderr}"
+    );
+    assert_eq!(
+        std::fs::read_dir(dir.path()).unwrap().count(),
+        0,
+        "nothing written"
+    );
+    // A long variation of moves within the frames is written.
+    let args = ["vary", piece, "--unit", "move", "--length", "40", "-o", out];
+    let output = choreo(&args);
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let frames = choreo_motion::bvh::read_bvh(Path::new(out))
+        .unwrap()
+        .frames();
+    assert!(frames > 40 && frames <= 200_000, "{frames} frames");
 }
 
 #[test]

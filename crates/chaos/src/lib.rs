@@ -53,5 +53,5 @@ pub use units::{
 };
 pub use variation::{
     default_stride, default_variation_ic, offset_ic, spread_offsets, Analysis, SweepRow, Variation,
-    Varier, Wrapping, DEFAULT_X_OFFSET, MAX_VARIATION_UNITS, SPREAD_OFFSETS,
+    Varier, Wrapping, DEFAULT_X_OFFSET, MAX_VARIATION_FRAMES, MAX_VARIATION_UNITS, SPREAD_OFFSETS,
 };

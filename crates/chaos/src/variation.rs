@@ -16,6 +16,11 @@ pub const DEFAULT_X_OFFSET: f64 = -1e-3;
 /// only be a mistyped length, whose output would fill the disk.
 pub const MAX_VARIATION_UNITS: usize = 200_000;
 
+/// The most frames a variation is assembled into (`choreo vary`): as many as
+/// [`MAX_VARIATION_UNITS`], so that a variation of moves or chunks is bounded as one of
+/// frames is (200 000 moves of a piece are millions of frames, gigabytes of BVH).
+pub const MAX_VARIATION_FRAMES: usize = MAX_VARIATION_UNITS;
+
 /// The reference trajectory the source's units are laid along: the system, its
 /// initial condition, and the sampling (unit `i` labels the state at step `i * stride`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -94,6 +99,15 @@ pub struct Variation {
 }
 
 impl Variation {
+    /// How many frames the variation plays, each unit being its frames in `units`
+    /// (a unit index past `units` counts none).
+    pub fn frames(&self, units: &[std::ops::Range<usize>]) -> usize {
+        self.chosen
+            .iter()
+            .map(|&u| units.get(u).map_or(0, |unit| unit.len()))
+            .sum()
+    }
+
     /// The variation that plays `chosen`, with its boundaries found.
     pub fn from_chosen(chosen: Vec<usize>) -> Variation {
         let boundaries = (1..chosen.len())
@@ -256,6 +270,13 @@ impl Varier {
 mod tests {
     use super::*;
     use crate::integrate::Integrator;
+
+    #[test]
+    fn a_variation_plays_the_frames_of_its_units() {
+        let units = [0..3, 3..5, 5..10];
+        assert_eq!(Variation::from_chosen(vec![0, 2, 2]).frames(&units), 13);
+        assert_eq!(Variation::from_chosen(vec![1, 7]).frames(&units), 2);
+    }
 
     #[test]
     fn boundaries_runs_and_analysis() {

@@ -579,7 +579,7 @@ impl Studio {
         wrapping.reference_ic = ref_ic;
         let varier = Varier::new(wrapping, source_units, mapping)?;
         let variation = varier.vary(ic, length)?;
-        let frames: usize = variation.chosen.iter().map(|&u| units[u].len()).sum();
+        let frames = variation.frames(&units);
         check_result_frames(frames, &format!("length {length}: the variation"))?;
         let assembled = assemble_with_root(&piece.clip, &units, &variation, root)?;
         let mut attractor = AttractorFigure::of_variation(&varier, ic, length)?;
@@ -1022,7 +1022,6 @@ fn summary_of(tweening: &Tweening) -> ModelSummary {
     }
 }
 
-/// `--root` as the commands parse it (continue when not given).
 /// Refuses a result beyond [`MAX_RESULT_FRAMES`], before its frames are made.
 fn check_result_frames(frames: usize, what: &str) -> Result<()> {
     if frames > MAX_RESULT_FRAMES {
@@ -1033,6 +1032,7 @@ fn check_result_frames(frames: usize, what: &str) -> Result<()> {
     Ok(())
 }
 
+/// `--root` as the commands parse it (continue when not given).
 fn root_path(text: Option<&str>) -> Result<RootPath> {
     text.map_or(Ok(RootPath::default()), |t| {
         t.parse()
