@@ -21,7 +21,8 @@
 //! a contact on the toe holding the toe and letting the foot turn; `reach` the hold's
 //! reach in body heights, 0 for none; `swing` 0/1 a travelling foot lifted to the
 //! corpus's clearance; `turn` 0/1 the root turning the way the path turns it; `bij`
-//! 0/1 a hold blended in the leg's joints; `ext` 0/1 a held knee bending no faster than the
+//! 0/1 a hold blended in the leg's joints; `src` 0/1 the path's motion or none, the
+//! cubic with its own feet held (`motion-graph-ik-only`); `ext` 0/1 a held knee bending no faster than the
 //! corpus's 99th percentile of a joint's per-frame change),
 //! the graph's `gk` neighbours, `gpen` / `ghold` / `gskip` penalties, `gvel` velocity
 //! seconds and `gex` excluded frames (one graph learned per distinct set),
@@ -33,7 +34,7 @@ use choreo_motion::load::{load_clip, LoadOptions};
 use choreo_motion::{Clip, Pose};
 use choreo_tween::graph::{GraphOptions, MotionGraph};
 use choreo_tween::learn::{learn, LearnOptions};
-use choreo_tween::{GraphTweenOptions, GraphTweener, TweenOptions, Tweener};
+use choreo_tween::{GraphTweenOptions, GraphTweener, PathSource, TweenOptions, Tweener};
 use std::path::PathBuf;
 
 fn prepared(list: &str, protocol: &Protocol) -> Vec<Clip> {
@@ -137,6 +138,13 @@ fn methods(corpus: &[Clip], specs: &[String]) -> Vec<Box<dyn Inbetween>> {
                 "bij" => g.blend_hold_in_joints = v != 0.0,
                 "ext" => g.held_knee_step_limit = v != 0.0,
                 "turn" => g.turn_as_path = v != 0.0,
+                "src" => {
+                    g.source = if v != 0.0 {
+                        PathSource::HeldStart
+                    } else {
+                        PathSource::Graph
+                    }
+                }
                 "reach" => g.hold_reach = if v > 0.0 { v } else { f64::INFINITY },
                 "gain" => t.velocity_gain = v,
                 "tau" => tau = Some(v),
