@@ -8,7 +8,7 @@ use choreo_motion::ik::{
     knee_interior_for_reach, reach_for_knee_bend, solve_leg, solve_leg_within, ContactThresholds,
     Leg,
 };
-use choreo_motion::quat::{align_to, slerp};
+use choreo_motion::quat::{align_to, angle_between, slerp};
 use choreo_motion::{forward_kinematics, GlobalTransform, Pose};
 use glam::{DQuat, DVec3};
 use std::f64::consts::PI;
@@ -24,6 +24,75 @@ pub(super) struct FootHold {
     position: DVec3,
     /// The foot's (ankle's) global rotation held with it; None keeps the motion's own.
     rotation: Option<DQuat>,
+}
+
+/// Where a hold puts its joint and the foot's (ankle's) global rotation.
+type Anchor = (DVec3, DQuat);
+
+/// The frames over which one foot is held ([`GraphTweener::hold_feet`]): the runs of
+/// frames held (`parts`, first and last; more than one where close holds were
+/// joined, [`merge_close_spans`]), the joint held (the ankle, or the toe where the foot
+/// stands on it), and its placements keyed by frame, the anchor eased from one key to
+/// the next.
+#[derive(Debug, Clone)]
+struct HeldSpan {
+    parts: Vec<(usize, usize)>,
+    held: usize,
+    on_toe: bool,
+    keys: Vec<(usize, Anchor)>,
+}
+
+impl HeldSpan {
+    /// The anchor at `frame`: a key's, or eased (smoothstep) between the two keys
+    /// either side of it; before the first key the first's, after the last the last's.
+    fn anchor_at(&self, frame: usize) -> Anchor {
+        let (first_frame, first) = self.keys[0];
+        if frame <= first_frame {
+            return first;
+        }
+        for pair in self.keys.windows(2) {
+            let ((from_frame, from), (to_frame, to)) = (pair[0], pair[1]);
+            if frame <= to_frame {
+                let u = (frame - from_frame) as f64 / (to_frame - from_frame).max(1) as f64;
+                let ease = u * u * (3.0 - 2.0 * u);
+                return (from.0.lerp(to.0, ease), slerp(from.1, to.1, ease));
+            }
+        }
+        self.keys[self.keys.len() - 1].1
+    }
+}
+
+/// Joins each span to the next of the same foot on the same joint where at most
+/// `ramp` frames (a contact blend) lie between them and their placements turn the foot
+/// by more than `turn` (radians; the corpus's 99th percentile of a joint's per-frame
+/// change): one hold whose anchor is eased from the first's last placement to the
+/// second's first over the frames between (each part keeps its own blend, so the
+/// hold's weight dips there as before), instead of two blends meeting at high weight
+/// and the foot turning that far in the one frame where the anchor switches. A
+/// smaller turn is a frame's ordinary change and stays a switch (easing it slid the
+/// foot over more frames: more skating for no smoother step). `spans` are in the
+/// order of their frames.
+fn merge_close_spans(spans: Vec<HeldSpan>, ramp: usize, turn: f64) -> Vec<HeldSpan> {
+    let mut merged: Vec<HeldSpan> = Vec::with_capacity(spans.len());
+    for span in spans {
+        match merged.last_mut() {
+            Some(previous)
+                if previous.held == span.held
+                    && previous.on_toe == span.on_toe
+                    && span.parts[0].0 > previous.parts[previous.parts.len() - 1].1
+                    && span.parts[0].0 - previous.parts[previous.parts.len() - 1].1 <= ramp + 1
+                    && angle_between(
+                        previous.keys[previous.keys.len() - 1].1 .1,
+                        span.keys[0].1 .1,
+                    ) > turn =>
+            {
+                previous.parts.extend(span.parts);
+                previous.keys.extend(span.keys);
+            }
+            _ => merged.push(span),
+        }
+    }
+    merged
 }
 
 impl GraphTweener {
@@ -86,6 +155,7 @@ impl GraphTweener {
         let reach = options.hold_reach * self.graph.body_height;
         for (l, leg) in self.legs.iter().enumerate() {
             let mut holds: Vec<Option<FootHold>> = vec![None; m + 1];
+            let mut leg_spans: Vec<HeldSpan> = Vec::new();
             let mut k = 0;
             while k <= m {
                 if !contacts[k][l] {
@@ -130,7 +200,6 @@ impl GraphTweener {
                 // longest run of frames within reach of the mean.
                 // A span is (first, last, anchor at first, anchor at last); a contact
                 // that A and B share is held from A's placement at A to B's at B.
-                type Anchor = (DVec3, DQuat);
                 let mut spans: Vec<(usize, usize, Anchor, Anchor)> = Vec::new();
                 if s == 0 {
                     let anchor = at(0);
@@ -182,26 +251,30 @@ impl GraphTweener {
                         spans.push((first, last, anchor, anchor));
                     }
                 }
-                for (first, last, from, to) in spans {
-                    for (frame, weight) in
-                        contact_blend(first, last, m, ramp, options.hold_fade_at_ends)
-                    {
-                        // Eased from the first anchor to the last over the span.
-                        let u = if last > first {
-                            (frame.clamp(first, last) - first) as f64 / (last - first) as f64
-                        } else {
-                            0.0
-                        };
-                        let ease = u * u * (3.0 - 2.0 * u);
-                        let hold = &mut holds[frame];
-                        if hold.is_none_or(|h| h.weight < weight) {
-                            *hold = Some(FootHold {
-                                weight,
-                                joint: held,
-                                position: from.0.lerp(to.0, ease),
-                                rotation: (!on_toe).then(|| slerp(from.1, to.1, ease)),
-                            });
-                        }
+                leg_spans.extend(spans.into_iter().map(|(first, last, from, to)| HeldSpan {
+                    parts: vec![(first, last)],
+                    held,
+                    on_toe,
+                    keys: vec![(first, from), (last, to)],
+                }));
+            }
+            if options.merge_close_holds {
+                leg_spans = merge_close_spans(leg_spans, ramp, self.graph.frame_change_p99);
+            }
+            for span in &leg_spans {
+                let blends = span.parts.iter().flat_map(|&(first, last)| {
+                    contact_blend(first, last, m, ramp, options.hold_fade_at_ends)
+                });
+                for (frame, weight) in blends {
+                    let hold = &mut holds[frame];
+                    if hold.is_none_or(|h| h.weight < weight) {
+                        let (position, rotation) = span.anchor_at(frame);
+                        *hold = Some(FootHold {
+                            weight,
+                            joint: span.held,
+                            position,
+                            rotation: (!span.on_toe).then_some(rotation),
+                        });
                     }
                 }
             }
@@ -648,4 +721,64 @@ pub(super) fn contact_blend(
             (frame, w)
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn span(first: usize, last: usize, x: f64, pitch_degrees: f64) -> HeldSpan {
+        let anchor = (
+            DVec3::new(x, 0.0, 0.0),
+            DQuat::from_rotation_x(pitch_degrees.to_radians()),
+        );
+        HeldSpan {
+            parts: vec![(first, last)],
+            held: 7,
+            on_toe: false,
+            keys: vec![(first, anchor), (last, anchor)],
+        }
+    }
+
+    #[test]
+    fn close_holds_that_turn_the_foot_far_are_one_eased_hold() {
+        let turn = 15f64.to_radians();
+        // A heel contact and, two frames later, the rolled foot 8.7 cm on, 45 degrees.
+        let merged = merge_close_spans(
+            vec![span(14, 21, 0.0, 0.0), span(24, 26, 8.7, 45.0)],
+            4,
+            turn,
+        );
+        assert_eq!(merged.len(), 1);
+        assert_eq!(merged[0].parts, vec![(14, 21), (24, 26)]);
+        // Held as each was through its own frames, eased between them: no frame of the
+        // gap turns the foot by more than the whole turn's share of a smoothstep.
+        let angle =
+            |f: usize| angle_between(DQuat::IDENTITY, merged[0].anchor_at(f).1).to_degrees();
+        assert!(angle(21).abs() < 1e-9 && (angle(24) - 45.0).abs() < 1e-9);
+        let steps: Vec<f64> = (21..24).map(|f| angle(f + 1) - angle(f)).collect();
+        assert!(steps.iter().all(|&s| s > 0.0 && s < 25.0), "{steps:?}");
+        assert!((merged[0].anchor_at(25).0.x - 8.7).abs() < 1e-9);
+        // A turn within a frame's ordinary change, a gap longer than the blend, or
+        // another joint held: two holds, as before.
+        assert_eq!(
+            merge_close_spans(
+                vec![span(14, 21, 0.0, 0.0), span(24, 26, 2.0, 10.0)],
+                4,
+                turn
+            )
+            .len(),
+            2
+        );
+        assert_eq!(
+            merge_close_spans(vec![span(2, 8, 0.0, 0.0), span(14, 20, 8.7, 45.0)], 4, turn).len(),
+            2
+        );
+        let mut on_toe = span(24, 26, 8.7, 45.0);
+        on_toe.held = 8;
+        assert_eq!(
+            merge_close_spans(vec![span(14, 21, 0.0, 0.0), on_toe], 4, turn).len(),
+            2
+        );
+    }
 }

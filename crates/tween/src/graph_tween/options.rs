@@ -64,6 +64,14 @@ pub struct GraphTweenOptions {
     /// otherwise jumps that centimetre into B, and a straight knee bends 15 degrees
     /// for it in one step.
     pub hold_moves_to_b: bool,
+    /// Two holds of a foot on the same joint at most a contact blend apart, whose
+    /// placements turn the foot by more than the corpus's 99th percentile of a joint's
+    /// per-frame change, are one hold, its anchor eased from the first's placement to
+    /// the second's over the frames between them (default true): otherwise their
+    /// blends meet at high weight and the foot turns from one placement to the other
+    /// in one frame (a run's heel contact and, two frames later, the rolled foot 8.7
+    /// cm on: the ankle 45 degrees in that frame where the dancer's turns 4.5).
+    pub merge_close_holds: bool,
     /// Also hold a foot wherever the tween's own frames have it low (near the corpus's
     /// floor level for that foot) and slow, not only where the path's corpus frames
     /// were planted (default true): the blend with the cubic moves the feet, so a
@@ -178,6 +186,7 @@ impl Default for GraphTweenOptions {
             contact_blend_s: 0.15,
             hold_fade_at_ends: true,
             hold_moves_to_b: true,
+            merge_close_holds: true,
             output_contacts: true,
             short_transition_s: 0.5,
             confident_step_cost: 0.0,
