@@ -219,7 +219,7 @@ fn summary(
     for r in reports {
         let replaced = r.last + 1 - r.first;
         text.push_str(&format!(
-            "frame {:>6}: before {:>7.2}  after {:>6.2}  ({}) frames {} to {} replaced ({replaced} frame{})",
+            "frame {:>6}: before {:>7.2}  after {:>6.2}  ({}) frames {} to {} replaced ({})",
             r.frame,
             r.before.to_degrees(),
             r.after.to_degrees(),
@@ -230,7 +230,7 @@ fn summary(
             },
             r.first,
             r.last,
-            if replaced == 1 { "" } else { "s" }
+            counted(replaced, "frame", "frames")
         ));
         if !r.merged.is_empty() {
             let list: Vec<String> = r.merged.iter().map(|b| b.to_string()).collect();
