@@ -466,3 +466,107 @@ fn a_mean_of_the_best_paths_lists_each_and_reduces_to_the_best_when_it_weighs_al
     .unwrap();
     assert!(sampled.averaged.is_empty());
 }
+
+/// The largest single-frame turn (radians) of an ankle or a toe's global rotation over
+/// `poses`.
+fn largest_foot_step(clip: &Clip, poses: &[choreo_motion::Pose]) -> f64 {
+    let feet: Vec<usize> = ["l_ankle", "r_ankle", "l_toe", "r_toe"]
+        .iter()
+        .filter_map(|name| clip.skeleton.index_of(name))
+        .collect();
+    let world: Vec<_> = poses
+        .iter()
+        .map(|pose| choreo_motion::forward_kinematics(&clip.skeleton, pose))
+        .collect();
+    world
+        .windows(2)
+        .flat_map(|pair| {
+            feet.iter().map(move |&j| {
+                choreo_motion::quat::angle_between(pair[0][j].rotation, pair[1][j].rotation)
+            })
+        })
+        .fold(0.0, f64::max)
+}
+
+/// Bandai Namco's walks of every style but `normal` as the corpus and its `normal`
+/// walks as the test, 30 frames from every 20th: where the dancer walks, a held foot
+/// turns with the path's foot instead of being held flat until it lets go into the
+/// path's toe-off (the outside check's toes turned up to 58 degrees in a frame).
+#[test]
+fn a_walking_tweens_held_feet_roll_with_the_path_instead_of_snapping_at_toe_off() {
+    let dir = require_mocap!();
+    let data = dir.join("bandai-namco-1/data");
+    let protocol = Protocol::default();
+    let options = LoadOptions {
+        asf: None,
+        amc_fps: 120.0,
+    };
+    let mut walks: Vec<std::path::PathBuf> = std::fs::read_dir(&data)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| {
+            let name = p.file_name().unwrap().to_string_lossy().into_owned();
+            name.starts_with("dataset-1_walk") && name.ends_with(".bvh")
+        })
+        .collect();
+    walks.sort();
+    let (test, corpus): (Vec<_>, Vec<_>) = walks
+        .iter()
+        .partition(|p| p.to_string_lossy().contains("_normal_"));
+    let load = |paths: Vec<&std::path::PathBuf>| -> Vec<Clip> {
+        paths
+            .into_iter()
+            .map(|p| prepare_clip(&load_clip(p, &options).unwrap(), &protocol).unwrap())
+            .collect()
+    };
+    let (test, corpus) = (load(test), load(corpus));
+    assert!(
+        test.len() >= 3 && corpus.len() >= 50,
+        "{} {}",
+        test.len(),
+        corpus.len()
+    );
+    let turning = default_tweener(&corpus);
+    let flat = GraphTweenOptions {
+        foot_turns_where_travelling: false,
+        ..GraphTweenOptions::default()
+    };
+    let (mut turning_steps, mut flat_steps) = (Vec::new(), Vec::new());
+    for take in &test {
+        for start in (10..take.frames().saturating_sub(32)).step_by(20) {
+            let request = TweenRequest {
+                skeleton: &take.skeleton,
+                frame_time: take.frame_time,
+                context: &take.poses[start - 10..start],
+                target: &take.poses[start + 30],
+                frames: Some(30),
+                sample_seed: None,
+            };
+            turning_steps.push(largest_foot_step(
+                take,
+                &turning.tween(&request).unwrap().poses,
+            ));
+            flat_steps.push(largest_foot_step(
+                take,
+                &turning.tween_with(&request, &flat).unwrap().poses,
+            ));
+        }
+    }
+    let degrees = |steps: &[f64]| {
+        let mut sorted = steps.to_vec();
+        sorted.sort_by(f64::total_cmp);
+        (
+            sorted[sorted.len() / 2].to_degrees(),
+            sorted[sorted.len() - 1].to_degrees(),
+        )
+    };
+    let (turning, flat) = (degrees(&turning_steps), degrees(&flat_steps));
+    eprintln!(
+        "{} windows: median and largest foot step, turning {turning:?}, flat {flat:?}",
+        turning_steps.len()
+    );
+    assert!(
+        turning.1 < flat.1 && turning.0 <= flat.0,
+        "turning {turning:?}, flat {flat:?}"
+    );
+}

@@ -130,7 +130,8 @@ impl GraphTweener {
     }
 
     /// Holds each planted foot still through each of its contacts (two-bone IK),
-    /// blended in and out ([`contact_blend`]), the hold scaled by `weight`; the first
+    /// blended in and out ([`contact_blend`]), the hold scaled by `weight` (a held
+    /// foot's orientation by `weight` times `rotation_share`); the first
     /// and last frames (A and B) are left as they are. A contact on the toe (the ankle
     /// above its floor level through most of it, [`GraphTweenOptions::toe_pivot`])
     /// holds the toe and keeps the foot's own orientation; any other holds the ankle
@@ -142,6 +143,7 @@ impl GraphTweener {
         world: &[Vec<GlobalTransform>],
         contacts: &[Vec<bool>],
         weight: f64,
+        rotation_share: f64,
         bounds: &JointBounds,
         options: &GraphTweenOptions,
     ) {
@@ -285,7 +287,7 @@ impl GraphTweener {
                 let held_now = world[frame][hold.joint].position;
                 let held_from_ankle = held_now - world[frame][leg.ankle].position;
                 let foot = match hold.rotation {
-                    Some(r) => blend_toward(current_rotation, r, reach),
+                    Some(r) => blend_toward(current_rotation, r, reach * rotation_share),
                     None => current_rotation,
                 };
                 let target = held_now.lerp(hold.position, reach)

@@ -629,7 +629,21 @@ impl GraphTweener {
             if options.output_contacts {
                 self.add_low_slow_feet(&positions, thresholds, &mut contacts);
             }
-            self.hold_feet(&mut motion, &world, &contacts, ramp, &bounds, options);
+            // Where the dancer travels, a held foot turns as the path turns it.
+            let rotation_share = if options.foot_turns_where_travelling {
+                1.0 - travelling
+            } else {
+                1.0
+            };
+            self.hold_feet(
+                &mut motion,
+                &world,
+                &contacts,
+                ramp,
+                rotation_share,
+                &bounds,
+                options,
+            );
             if options.swing_clearance {
                 self.lift_swinging_feet(&mut motion, &bounds, options);
             }

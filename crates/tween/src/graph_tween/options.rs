@@ -72,6 +72,13 @@ pub struct GraphTweenOptions {
     /// in one frame (a run's heel contact and, two frames later, the rolled foot 8.7
     /// cm on: the ankle 45 degrees in that frame where the dancer's turns 4.5).
     pub merge_close_holds: bool,
+    /// Where the dancer travels (the path's share rising towards 1, [`travel_speed`](
+    /// Self::travel_speed)) a held ankle keeps its placement but turns as the motion
+    /// turns it, by the same share, instead of keeping the contact's orientation
+    /// (default true): a walk's foot held flat until its contact ends and then let go
+    /// over the blend caught up with the path's own heel-off and toe-off in one or two
+    /// frames (a toe 58 degrees in a frame where the dancer's turns 29).
+    pub foot_turns_where_travelling: bool,
     /// Also hold a foot wherever the tween's own frames have it low (near the corpus's
     /// floor level for that foot) and slow, not only where the path's corpus frames
     /// were planted (default true): the blend with the cubic moves the feet, so a
@@ -187,6 +194,7 @@ impl Default for GraphTweenOptions {
             hold_fade_at_ends: true,
             hold_moves_to_b: true,
             merge_close_holds: true,
+            foot_turns_where_travelling: true,
             output_contacts: true,
             short_transition_s: 0.5,
             confident_step_cost: 0.0,

@@ -85,7 +85,15 @@ fn held_on_toe(toe_pivot: bool) -> (Vec<DVec3>, Vec<DVec3>, Vec<DQuat>) {
         .iter()
         .map(|p| forward_kinematics(&skeleton, p))
         .collect();
-    tweener.hold_feet(&mut motion, &world, &contacts, 1.0, &Vec::new(), &options);
+    tweener.hold_feet(
+        &mut motion,
+        &world,
+        &contacts,
+        1.0,
+        1.0,
+        &Vec::new(),
+        &options,
+    );
     let world: Vec<_> = motion[8..=12]
         .iter()
         .map(|p| forward_kinematics(&skeleton, p))
@@ -231,7 +239,7 @@ fn held_feet(
         .iter()
         .map(|p| forward_kinematics(skeleton, p))
         .collect();
-    tweener.hold_feet(&mut held, &world, contacts, 1.0, &Vec::new(), options);
+    tweener.hold_feet(&mut held, &world, contacts, 1.0, 1.0, &Vec::new(), options);
     held
 }
 
