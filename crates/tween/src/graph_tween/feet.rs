@@ -26,6 +26,24 @@ pub(super) struct FootHold {
     rotation: Option<DQuat>,
 }
 
+/// How far a tween's holds take a foot ([`GraphTweener::hold_feet`]): `reach` of the
+/// way to its anchor (the short-transition ramp), and its orientation `turn` of that
+/// (one minus the travelling share where the foot turns with the path).
+#[derive(Debug, Clone, Copy)]
+pub(super) struct HoldStrength {
+    pub(super) reach: f64,
+    pub(super) turn: f64,
+}
+
+#[cfg(test)]
+impl HoldStrength {
+    /// The holds in full.
+    pub(super) const FULL: HoldStrength = HoldStrength {
+        reach: 1.0,
+        turn: 1.0,
+    };
+}
+
 /// Where a hold puts its joint and the foot's (ankle's) global rotation.
 type Anchor = (DVec3, DQuat);
 
@@ -130,8 +148,7 @@ impl GraphTweener {
     }
 
     /// Holds each planted foot still through each of its contacts (two-bone IK),
-    /// blended in and out ([`contact_blend`]), the hold scaled by `weight` (a held
-    /// foot's orientation by `weight` times `rotation_share`); the first
+    /// blended in and out ([`contact_blend`]), the hold scaled by `strength`; the first
     /// and last frames (A and B) are left as they are. A contact on the toe (the ankle
     /// above its floor level through most of it, [`GraphTweenOptions::toe_pivot`])
     /// holds the toe and keeps the foot's own orientation; any other holds the ankle
@@ -142,8 +159,7 @@ impl GraphTweener {
         motion: &mut [Pose],
         world: &[Vec<GlobalTransform>],
         contacts: &[Vec<bool>],
-        weight: f64,
-        rotation_share: f64,
+        strength: HoldStrength,
         bounds: &JointBounds,
         options: &GraphTweenOptions,
     ) {
@@ -151,6 +167,10 @@ impl GraphTweener {
         if m < 2 {
             return;
         }
+        let HoldStrength {
+            reach: weight,
+            turn: rotation_share,
+        } = strength;
         let skeleton = &self.graph.skeleton;
         let ramp = self.contact_blend_frames(options);
         let contact_height = self.graph.options.contact_height * self.graph.body_height;

@@ -24,7 +24,7 @@ mod options;
 mod tests;
 mod turns;
 
-use feet::{corpus_feet, corpus_floors, SwingClearance};
+use feet::{corpus_feet, corpus_floors, HoldStrength, SwingClearance};
 use free_length::FreeLengthEnds;
 pub use mean::mean_around;
 use mean::{cost_weights, resample};
@@ -639,8 +639,10 @@ impl GraphTweener {
                 &mut motion,
                 &world,
                 &contacts,
-                ramp,
-                rotation_share,
+                HoldStrength {
+                    reach: ramp,
+                    turn: rotation_share,
+                },
                 &bounds,
                 options,
             );

@@ -1,4 +1,4 @@
-use super::feet::{contact_blend, foot_points, step_limited};
+use super::feet::{contact_blend, foot_points, step_limited, HoldStrength};
 use super::free_length::least_scored;
 use super::turns::agreement;
 use super::*;
@@ -89,8 +89,7 @@ fn held_on_toe(toe_pivot: bool) -> (Vec<DVec3>, Vec<DVec3>, Vec<DQuat>) {
         &mut motion,
         &world,
         &contacts,
-        1.0,
-        1.0,
+        HoldStrength::FULL,
         &Vec::new(),
         &options,
     );
@@ -239,7 +238,14 @@ fn held_feet(
         .iter()
         .map(|p| forward_kinematics(skeleton, p))
         .collect();
-    tweener.hold_feet(&mut held, &world, contacts, 1.0, 1.0, &Vec::new(), options);
+    tweener.hold_feet(
+        &mut held,
+        &world,
+        contacts,
+        HoldStrength::FULL,
+        &Vec::new(),
+        options,
+    );
     held
 }
 
