@@ -180,8 +180,9 @@ fn flag_in_place_of_a_value(args: &[String]) -> Option<String> {
     };
     args.windows(2).find_map(|pair| {
         let taker = long(&pair[0])?;
-        let taken = long(&pair[1])?;
-        (taker.is_allow_hyphen_values_set() && taker.get_action().takes_values()).then(|| {
+        let takes_a_hyphen_value =
+            taker.is_allow_hyphen_values_set() && taker.get_action().takes_values();
+        (takes_a_hyphen_value && long(&pair[1]).is_some()).then(|| {
             let value = taker
                 .get_value_names()
                 .and_then(|names| names.first())
@@ -189,11 +190,7 @@ fn flag_in_place_of_a_value(args: &[String]) -> Option<String> {
             format!(
                 "{} takes a value ({value}) but the flag {} followed it; give {} its value \
                  first (see 'choreo --help')",
-                pair[0],
-                taken
-                    .get_long()
-                    .map_or(pair[1].clone(), |l| format!("--{l}")),
-                pair[0]
+                pair[0], pair[1], pair[0]
             )
         })
     })

@@ -50,13 +50,12 @@ type Anchor = (DVec3, DQuat);
 /// The frames over which one foot is held ([`GraphTweener::hold_feet`]): the runs of
 /// frames held (`parts`, first and last; more than one where close holds were
 /// joined, [`merge_close_spans`]), the joint held (the ankle, or the toe where the foot
-/// stands on it), and its placements keyed by frame, the anchor eased from one key to
-/// the next.
+/// stands on it, which keeps the foot's own orientation), and its placements keyed by
+/// frame, the anchor eased from one key to the next.
 #[derive(Debug, Clone)]
 struct HeldSpan {
     parts: Vec<(usize, usize)>,
     held: usize,
-    on_toe: bool,
     keys: Vec<(usize, Anchor)>,
 }
 
@@ -78,6 +77,21 @@ impl HeldSpan {
         }
         self.keys[self.keys.len() - 1].1
     }
+
+    /// Whether `next` (of the same foot, later) is held on the same joint at most
+    /// `ramp` frames after this span ends, with placements that turn the foot by more
+    /// than `turn` (radians) from this span's last to `next`'s first.
+    fn joins(&self, next: &HeldSpan, ramp: usize, turn: f64) -> bool {
+        let (Some(&(_, end)), Some(&(start, _))) = (self.parts.last(), next.parts.first()) else {
+            return false;
+        };
+        let (Some((_, from)), Some((_, to))) = (self.keys.last(), next.keys.first()) else {
+            return false;
+        };
+        self.held == next.held
+            && (end + 1..=end + ramp + 1).contains(&start)
+            && angle_between(from.1, to.1) > turn
+    }
 }
 
 /// Joins each span to the next of the same foot on the same joint where at most
@@ -94,16 +108,7 @@ fn merge_close_spans(spans: Vec<HeldSpan>, ramp: usize, turn: f64) -> Vec<HeldSp
     let mut merged: Vec<HeldSpan> = Vec::with_capacity(spans.len());
     for span in spans {
         match merged.last_mut() {
-            Some(previous)
-                if previous.held == span.held
-                    && previous.on_toe == span.on_toe
-                    && span.parts[0].0 > previous.parts[previous.parts.len() - 1].1
-                    && span.parts[0].0 - previous.parts[previous.parts.len() - 1].1 <= ramp + 1
-                    && angle_between(
-                        previous.keys[previous.keys.len() - 1].1 .1,
-                        span.keys[0].1 .1,
-                    ) > turn =>
-            {
+            Some(previous) if previous.joins(&span, ramp, turn) => {
                 previous.parts.extend(span.parts);
                 previous.keys.extend(span.keys);
             }
@@ -276,7 +281,6 @@ impl GraphTweener {
                 leg_spans.extend(spans.into_iter().map(|(first, last, from, to)| HeldSpan {
                     parts: vec![(first, last)],
                     held,
-                    on_toe,
                     keys: vec![(first, from), (last, to)],
                 }));
             }
@@ -295,7 +299,7 @@ impl GraphTweener {
                             weight,
                             joint: span.held,
                             position,
-                            rotation: (!span.on_toe).then_some(rotation),
+                            rotation: (span.held == leg.ankle).then_some(rotation),
                         });
                     }
                 }
@@ -757,7 +761,6 @@ mod tests {
         HeldSpan {
             parts: vec![(first, last)],
             held: 7,
-            on_toe: false,
             keys: vec![(first, anchor), (last, anchor)],
         }
     }
@@ -796,10 +799,10 @@ mod tests {
             merge_close_spans(vec![span(2, 8, 0.0, 0.0), span(14, 20, 8.7, 45.0)], 4, turn).len(),
             2
         );
-        let mut on_toe = span(24, 26, 8.7, 45.0);
-        on_toe.held = 8;
+        let mut on_the_toe = span(24, 26, 8.7, 45.0);
+        on_the_toe.held = 8;
         assert_eq!(
-            merge_close_spans(vec![span(14, 21, 0.0, 0.0), on_toe], 4, turn).len(),
+            merge_close_spans(vec![span(14, 21, 0.0, 0.0), on_the_toe], 4, turn).len(),
             2
         );
     }
