@@ -140,18 +140,35 @@ pub fn run(args: &VaryArgs) -> Result<()> {
         return print_out(&text);
     }
 
-    for ((ic, bvh_path), map_path) in ics.iter().copied().zip(&bvh_paths).zip(&map_paths) {
+    // Every variation is checked before the first is written, so that a refusal
+    // leaves no partial set of numbered outputs behind.
+    let mut variations = Vec::with_capacity(ics.len());
+    for (k, &ic) in ics.iter().enumerate() {
         let variation = varier.vary(ic, length)?;
         let frames = variation.frames(&units);
         if frames > MAX_VARIATION_FRAMES {
+            let which = match count_arg {
+                Some(count) => format!(" (variation {} of {count}, nothing written)", k + 1),
+                None => String::new(),
+            };
             bail!(
-                "{}: a variation of {} would hold {frames} frames, expected at most \
+                "{}: a variation of {} would hold {frames} frames{which}, expected at most \
                  {MAX_VARIATION_FRAMES} (ask for a shorter --length or a smaller --unit)",
                 args.source.display(),
                 counted(length, "unit", "units")
             );
         }
-        let assembled = assemble_with_root(&clip, &units, &variation, args.root.path)?;
+        variations.push(variation);
+    }
+
+    for (((ic, variation), bvh_path), map_path) in ics
+        .iter()
+        .copied()
+        .zip(&variations)
+        .zip(&bvh_paths)
+        .zip(&map_paths)
+    {
+        let assembled = assemble_with_root(&clip, &units, variation, args.root.path)?;
         let output_clip = crate::smooth::smooth_if_asked(
             args.smooth,
             &args.source.display().to_string(),
@@ -173,7 +190,7 @@ pub fn run(args: &VaryArgs) -> Result<()> {
                 mapping,
                 &unit_kind,
                 &units,
-                &variation,
+                variation,
                 &assembled.boundary_frames,
             );
             let map = match bvh_path {

@@ -900,6 +900,21 @@ fn a_variation_of_moves_too_long_to_write_is_refused_before_it_is_made() {
         0,
         "nothing written"
     );
+    // Of two variations of 5380 moves, the first (from 9.9999) holds 199837 frames and
+    // the second (from 9.9) 200731: the second is refused before the first is written.
+    let args = [
+        "vary", piece, "--unit", "move", "--length", "5380", "--count", "2", "-o", out,
+    ];
+    let stderr = assert_refused(&choreo(&args), piece, None);
+    assert!(
+        stderr.contains("(variation 2 of 2, nothing written)"),
+        "{stderr}"
+    );
+    assert_eq!(
+        std::fs::read_dir(dir.path()).unwrap().count(),
+        0,
+        "no variation of the set written"
+    );
     // A long variation of moves within the frames is written.
     let args = ["vary", piece, "--unit", "move", "--length", "40", "-o", out];
     let output = choreo(&args);
