@@ -37,15 +37,9 @@ pub fn run(args: &SmoothArgs) -> Result<()> {
             .path
             .apply(&clip.skeleton, &mut clip.poses, boundaries);
     }
-    let smoothed = smooth_with_corpus(
-        &clip,
-        &args.corpus,
-        &options,
-        boundaries.as_deref(),
-        args.window,
-        args.tweening,
-    )
-    .with_context(|| format!("{}: cannot smooth", args.input.display()))?;
+    let smoothed = Smoother::learn(&clip, &args.corpus, &options, args.tweening)
+        .and_then(|smoother| smoother.smooth(&clip, boundaries.as_deref(), args.window))
+        .with_context(|| format!("{}: cannot smooth", args.input.display()))?;
     write_atomically(&args.output, write_bvh(&smoothed.clip).as_bytes())?;
     if let Some(raw) = &smoothed.raw_on_main_joints {
         write_atomically(&beside, write_bvh(raw).as_bytes())?;
@@ -76,102 +70,129 @@ pub struct Smoothed {
     pub raw_on_main_joints: Option<Clip>,
 }
 
-/// `clip` smoothed at `boundaries` with a model from `corpus` when `smooth` (the
-/// `--smooth` of vary and splice) asks for it ([`smooth_with_corpus`]), else `clip`;
-/// `source` names the clip's files in errors.
-pub fn smooth_if_asked(
+/// What `--smooth` of vary and splice asks for: `None` without it (where a
+/// `--path-weight` has nothing to weigh), else the corpus's model learned once for
+/// every clip the command then smooths (`source` names the clip's files in errors).
+pub fn smoother_if_asked(
     smooth: bool,
     source: &str,
-    clip: Clip,
+    clip: &Clip,
     corpus: &[PathBuf],
     options: &LoadOptions,
-    boundaries: &[usize],
     method: crate::cli::TweenMethodArgs,
-) -> Result<Clip> {
+) -> Result<Option<Smoother>> {
     if !smooth {
         if method.path_weight.is_some() {
             bail!("--path-weight weights the tweens of --smooth; without --smooth there are none");
         }
-        return Ok(clip);
+        return Ok(None);
     }
-    let smoothed = smooth_with_corpus(&clip, corpus, options, Some(boundaries), None, method)
-        .with_context(|| format!("{source}: cannot smooth"))?;
-    Ok(smoothed.clip)
+    Smoother::learn(clip, corpus, options, method)
+        .map(Some)
+        .with_context(|| format!("{source}: cannot smooth"))
 }
 
-/// Reduces `clip` to the main joints, smooths it at `boundaries` (or the detected ones)
-/// with a model from `corpus`, prints the summary, and puts the result back on the
-/// input's skeleton where the main joints then stay where the smoothing put them.
-pub fn smooth_with_corpus(
-    clip: &Clip,
-    corpus: &[PathBuf],
-    options: &LoadOptions,
-    boundaries: Option<&[usize]>,
-    window: Option<usize>,
-    method: crate::cli::TweenMethodArgs,
-) -> Result<Smoothed> {
-    let reduced = reduce_to_main_joints(clip)
-        .with_context(|| format!("{}: cannot reduce to the main joints", clip.name))?;
-    let tweening = crate::corpus::tweening_from(corpus, options, method, reduced.fps())?;
-    tweening.check_skeleton(&reduced.skeleton).with_context(|| {
-        let names: Vec<String> = corpus.iter().map(|p| p.display().to_string()).collect();
-        format!(
-            "the corpus {} is on another skeleton; pass --corpus with clips on this one's (or a model learned from them)",
-            names.join(" ")
-        )
-    })?;
-    let change_p99 = tweening.change_p99();
-    let considered = match boundaries {
-        Some(b) => {
-            let mut given = b.to_vec();
-            given.sort_unstable();
-            given.dedup();
-            given
-        }
-        None => detect_boundaries_at(change_p99, &reduced),
-    };
-    let (smoothed, reports) = smooth_with(
-        &tweening.smoothing_method(),
-        change_p99,
-        &reduced,
-        &considered,
-        window,
-    )?;
-    let threshold = change_p99 * reduced.frame_time;
-    print!(
-        "{}",
-        summary(&considered, &reports, threshold, boundaries.is_some())
-    );
-    if reduced.skeleton.same_topology(&clip.skeleton) {
-        return Ok(Smoothed {
-            clip: smoothed,
-            raw_on_main_joints: None,
-        });
+/// A corpus's tweening model, checked against the skeleton of the clips it smooths.
+pub struct Smoother {
+    tweening: choreo_tween::corpus::Tweening,
+}
+
+impl Smoother {
+    /// Learns `corpus` at the rate of `clip` reduced to its main joints, and refuses a
+    /// corpus on another skeleton.
+    pub fn learn(
+        clip: &Clip,
+        corpus: &[PathBuf],
+        options: &LoadOptions,
+        method: crate::cli::TweenMethodArgs,
+    ) -> Result<Smoother> {
+        let reduced = reduce_to_main_joints(clip)
+            .with_context(|| format!("{}: cannot reduce to the main joints", clip.name))?;
+        let tweening = crate::corpus::tweening_from(corpus, options, method, reduced.fps())?;
+        tweening.check_skeleton(&reduced.skeleton).with_context(|| {
+            let names: Vec<String> = corpus.iter().map(|p| p.display().to_string()).collect();
+            format!(
+                "the corpus {} is on another skeleton; pass --corpus with clips on this one's (or a model learned from them)",
+                names.join(" ")
+            )
+        })?;
+        Ok(Smoother { tweening })
     }
-    let windows: Vec<Range<usize>> = reports.iter().map(|r| r.first..r.last + 1).collect();
-    let (restored, displacement) = restore_main_joints(clip, &smoothed, &windows)?;
-    // Where it is not faithful, the main-joint clip is written instead.
-    if is_faithful(clip, displacement) {
-        println!(
-            "kept the input's skeleton ({} joints): the {} main joints take the smoothed rotations, the others are interpolated across each replaced window",
-            clip.skeleton.len(),
-            reduced.skeleton.len()
+
+    /// `clip` smoothed at `boundaries` (a variation's, `source` naming its files in
+    /// errors), on the input's skeleton where that is faithful.
+    pub fn smooth_at(&self, source: &str, clip: &Clip, boundaries: &[usize]) -> Result<Clip> {
+        let smoothed = self
+            .smooth(clip, Some(boundaries), None)
+            .with_context(|| format!("{source}: cannot smooth"))?;
+        Ok(smoothed.clip)
+    }
+
+    /// Reduces `clip` to the main joints, smooths it at `boundaries` (or the detected
+    /// ones), prints the summary, and puts the result back on the input's skeleton
+    /// where the main joints then stay where the smoothing put them.
+    pub fn smooth(
+        &self,
+        clip: &Clip,
+        boundaries: Option<&[usize]>,
+        window: Option<usize>,
+    ) -> Result<Smoothed> {
+        let reduced = reduce_to_main_joints(clip)
+            .with_context(|| format!("{}: cannot reduce to the main joints", clip.name))?;
+        let tweening = &self.tweening;
+        let change_p99 = tweening.change_p99();
+        let considered = match boundaries {
+            Some(b) => {
+                let mut given = b.to_vec();
+                given.sort_unstable();
+                given.dedup();
+                given
+            }
+            None => detect_boundaries_at(change_p99, &reduced),
+        };
+        let (smoothed, reports) = smooth_with(
+            &tweening.smoothing_method(),
+            change_p99,
+            &reduced,
+            &considered,
+            window,
+        )?;
+        let threshold = change_p99 * reduced.frame_time;
+        print!(
+            "{}",
+            summary(&considered, &reports, threshold, boundaries.is_some())
         );
-        Ok(Smoothed {
-            clip: restored,
-            raw_on_main_joints: None,
-        })
-    } else {
-        println!(
-            "written on the {} main joints: on the input's {} joints the smoothed joints would move by up to {:.3} of the body's size",
-            reduced.skeleton.len(),
-            clip.skeleton.len(),
-            displacement / clip.body_size()
-        );
-        Ok(Smoothed {
-            clip: smoothed,
-            raw_on_main_joints: Some(reduced),
-        })
+        if reduced.skeleton.same_topology(&clip.skeleton) {
+            return Ok(Smoothed {
+                clip: smoothed,
+                raw_on_main_joints: None,
+            });
+        }
+        let windows: Vec<Range<usize>> = reports.iter().map(|r| r.first..r.last + 1).collect();
+        let (restored, displacement) = restore_main_joints(clip, &smoothed, &windows)?;
+        // Where it is not faithful, the main-joint clip is written instead.
+        if is_faithful(clip, displacement) {
+            println!(
+                "kept the input's skeleton ({} joints): the {} main joints take the smoothed rotations, the others are interpolated across each replaced window",
+                clip.skeleton.len(),
+                reduced.skeleton.len()
+            );
+            Ok(Smoothed {
+                clip: restored,
+                raw_on_main_joints: None,
+            })
+        } else {
+            println!(
+                "written on the {} main joints: on the input's {} joints the smoothed joints would move by up to {:.3} of the body's size",
+                reduced.skeleton.len(),
+                clip.skeleton.len(),
+                displacement / clip.body_size()
+            );
+            Ok(Smoothed {
+                clip: smoothed,
+                raw_on_main_joints: Some(reduced),
+            })
+        }
     }
 }
 

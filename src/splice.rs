@@ -66,15 +66,20 @@ pub fn run(args: &SpliceArgs) -> Result<()> {
         spliced.boundary_frames
     );
     let sources: Vec<String> = files.iter().map(|f| f.display().to_string()).collect();
-    let output_clip = crate::smooth::smooth_if_asked(
+    let smoother = crate::smooth::smoother_if_asked(
         args.smooth,
         &sources.join(", "),
-        spliced.clip,
+        &spliced.clip,
         &args.corpus,
         &options,
-        &spliced.boundary_frames,
         args.tweening,
     )?;
+    let output_clip = match &smoother {
+        Some(smoother) => {
+            smoother.smooth_at(&sources.join(", "), &spliced.clip, &spliced.boundary_frames)?
+        }
+        None => spliced.clip,
+    };
     write_atomically(&args.output, write_bvh(&output_clip).as_bytes())?;
     if let Some(path) = &args.map {
         let map = VariationMap::of_segments(&sources, &segments, &boundary_frames)

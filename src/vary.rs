@@ -161,6 +161,15 @@ pub fn run(args: &VaryArgs) -> Result<()> {
         variations.push(variation);
     }
 
+    // The corpus is learned once for every variation it smooths.
+    let smoother = crate::smooth::smoother_if_asked(
+        args.smooth,
+        &args.source.display().to_string(),
+        &clip,
+        &args.corpus,
+        &options,
+        args.tweening,
+    )?;
     for (((ic, variation), bvh_path), map_path) in ics
         .iter()
         .copied()
@@ -169,15 +178,14 @@ pub fn run(args: &VaryArgs) -> Result<()> {
         .zip(&map_paths)
     {
         let assembled = assemble_with_root(&clip, &units, variation, args.root.path)?;
-        let output_clip = crate::smooth::smooth_if_asked(
-            args.smooth,
-            &args.source.display().to_string(),
-            assembled.clip,
-            &args.corpus,
-            &options,
-            &assembled.boundary_frames,
-            args.tweening,
-        )?;
+        let output_clip = match &smoother {
+            Some(smoother) => smoother.smooth_at(
+                &args.source.display().to_string(),
+                &assembled.clip,
+                &assembled.boundary_frames,
+            )?,
+            None => assembled.clip,
+        };
 
         if let Some(path) = bvh_path {
             write_atomically(path, write_bvh(&output_clip).as_bytes())?;
