@@ -17,7 +17,6 @@
 //! the steps of that window's worst joint are printed frame by frame, the method's
 //! beside the truth's.
 use choreo_eval::{extract_windows, prepare_clip, Protocol};
-use choreo_motion::inbetween::Window;
 use choreo_motion::load::{load_clip, LoadOptions};
 use choreo_motion::quat::angle_between;
 use choreo_motion::{forward_kinematics, Clip, Pose, Skeleton};
@@ -127,13 +126,7 @@ fn main() {
         let mut found = Vec::new();
         for extracted in &windows {
             let clip = &test[extracted.clip];
-            let window = Window {
-                skeleton: &clip.skeleton,
-                frame_time: clip.frame_time,
-                context: &extracted.frames[..context],
-                target: &extracted.frames[context + n],
-                transition_frames: n,
-            };
+            let window = extracted.in_between(clip, context, n);
             let Ok(generated) = method.inbetween(&window) else {
                 continue;
             };

@@ -4,7 +4,7 @@
 use crate::error::{EvalError, Result};
 use crate::metrics::{self, NpssAccumulator, PositionStatistics};
 use crate::plausibility::{self, FootContact, JointRanges, Skating, SkatingThresholds};
-use crate::protocol::{extract_windows, ExtractedWindow, Protocol};
+use crate::protocol::{extract_windows, Protocol};
 use crate::report::{MethodResult, ProtocolSummary, Report, TruthReference, WindowScore};
 use choreo_motion::inbetween::{Inbetween, Window};
 use choreo_motion::{forward_kinematics, Clip, Pose, Skeleton};
@@ -218,7 +218,7 @@ pub fn evaluate_with(
         for extracted in &windows {
             let clip = &test[extracted.clip];
             let skeleton = &clip.skeleton;
-            let window = window_of(extracted, clip, context, n);
+            let window = extracted.in_between(clip, context, n);
             let truth = &extracted.frames[context..context + n];
             let truth_globals = globals(skeleton, truth);
             let start_globals = forward_kinematics(skeleton, &extracted.frames[context - 1])
@@ -341,21 +341,6 @@ pub fn evaluate_with(
         results,
         reference,
     })
-}
-
-fn window_of<'a>(
-    extracted: &'a ExtractedWindow,
-    clip: &'a Clip,
-    context: usize,
-    n: usize,
-) -> Window<'a> {
-    Window {
-        skeleton: &clip.skeleton,
-        frame_time: clip.frame_time,
-        context: &extracted.frames[..context],
-        target: &extracted.frames[context + n],
-        transition_frames: n,
-    }
 }
 
 /// Every clip on the corpus's topology and at the protocol's rate.

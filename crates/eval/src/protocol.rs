@@ -8,6 +8,7 @@
 //! and turned at its last context frame A ([`normalise_window`]).
 
 use crate::error::{EvalError, Result};
+use choreo_motion::inbetween::Window;
 use choreo_motion::{global_positions, Clip, Pose, Skeleton};
 use glam::{DQuat, DVec3};
 use serde::{Deserialize, Serialize};
@@ -197,6 +198,20 @@ pub struct ExtractedWindow {
     /// First frame in the clip.
     pub start: usize,
     pub frames: Vec<Pose>,
+}
+
+impl ExtractedWindow {
+    /// The in-betweening problem this window poses at `n` frames: its first `context`
+    /// frames lead in, frame `context + n` is the target (`clip` is the one it came from).
+    pub fn in_between<'a>(&'a self, clip: &'a Clip, context: usize, n: usize) -> Window<'a> {
+        Window {
+            skeleton: &clip.skeleton,
+            frame_time: clip.frame_time,
+            context: &self.frames[..context],
+            target: &self.frames[context + n],
+            transition_frames: n,
+        }
+    }
 }
 
 /// Every window of every clip, normalised.
