@@ -110,11 +110,11 @@ fn parse_command_line() -> cli::Cli {
         Ok(cli) => cli,
         Err(error) if !error.use_stderr() => error.exit(),
         Err(error) => {
+            let args: Vec<String> = std::env::args().collect();
             if error.kind() == clap::error::ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
-                eprintln!("choreo: error: expected a subcommand (see 'choreo --help')");
+                eprintln!("choreo: error: {}", missing_subcommand(&args));
                 std::process::exit(2);
             }
-            let args: Vec<String> = std::env::args().collect();
             if let Some(message) =
                 triple_with_spaces(&args).or_else(|| flag_in_place_of_a_value(&args))
             {
@@ -156,6 +156,41 @@ fn did_you_mean(error: &clap::Error) -> String {
     }
     let quoted: Vec<String> = similar.iter().map(|s| format!("'{s}'")).collect();
     format!("; did you mean {}?", quoted.join(" or "))
+}
+
+/// `choreo` or `choreo corpus` alone: which subcommands the command has, on one line
+/// (`choreo demo` named first for a newcomer at the top level).
+fn missing_subcommand(args: &[String]) -> String {
+    use clap::CommandFactory;
+    let mut command = cli::Cli::command();
+    command.build();
+    let mut command = &command;
+    let mut path = vec!["choreo".to_string()];
+    for arg in args.iter().skip(1) {
+        match command.find_subcommand(arg) {
+            Some(sub) => {
+                path.push(sub.get_name().to_string());
+                command = sub;
+            }
+            None => break,
+        }
+    }
+    let names: Vec<&str> = command
+        .get_subcommands()
+        .map(|sub| sub.get_name())
+        .filter(|name| *name != "help")
+        .collect();
+    let list = match names.split_last() {
+        Some((last, [])) => last.to_string(),
+        Some((last, rest)) => format!("{} or {last}", rest.join(", ")),
+        None => String::new(),
+    };
+    let path = path.join(" ");
+    if path == "choreo" {
+        format!("expected a subcommand: {list}; start with 'choreo demo' (see 'choreo --help')")
+    } else {
+        format!("expected a subcommand of '{path}': {list} (see '{path} --help')")
+    }
 }
 
 /// `--lengths --test F`: a flag whose value may start with a hyphen (`--lengths -5,15`

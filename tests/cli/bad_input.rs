@@ -536,6 +536,17 @@ fn nonsense_parameters() {
         let stderr = assert_refused(&choreo(&args), names, None);
         assert!(!stderr.contains("Usage"), "{args:?}: {stderr}");
     }
+    // A missing subcommand lists the choices, on its one line.
+    let stderr = assert_refused(&choreo::<&str>(&[]), "subcommand", None);
+    assert!(
+        stderr.contains("tween, smooth, splice, demo or studio; start with 'choreo demo'"),
+        "{stderr}"
+    );
+    let stderr = assert_refused(&choreo(&["corpus"]), "subcommand", None);
+    assert!(
+        stderr.contains("of 'choreo corpus': build, learn or stats (see 'choreo corpus --help')"),
+        "{stderr}"
+    );
     // Help and version still print in full, on stdout, with success.
     let help = choreo(&["--help"]);
     assert!(help.status.success());
