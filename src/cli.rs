@@ -290,15 +290,8 @@ pub struct SpliceArgs {
     /// `choreo smooth --map` and `choreo plot map`.
     #[arg(long, value_name = "MAP.json")]
     pub map: Option<PathBuf>,
-    /// Smooth every boundary by corpus-based tweens (the output is then on the
-    /// main-joint skeleton, as `choreo smooth` writes it).
-    #[arg(long, requires = "corpus")]
-    pub smooth: bool,
-    /// The corpus for --smooth: a model file (.json), or motion files or folders.
-    #[arg(long, num_args = 1.., value_name = "MODEL|FILES|DIRS")]
-    pub corpus: Vec<PathBuf>,
     #[command(flatten)]
-    pub tweening: TweenMethodArgs,
+    pub smoothing: SmoothingArgs,
     #[command(flatten)]
     pub root: RootArgs,
     #[command(flatten)]
@@ -313,6 +306,22 @@ pub struct RootArgs {
     /// `recorded` keeps the source's stage positions, jumps included.
     #[arg(id = "root", long = "root", value_name = "continue|recorded", default_value_t = RootPath::Continue)]
     pub path: RootPath,
+}
+
+/// `--smooth` with its corpus and method (shared by vary and splice).
+#[derive(Debug, Args)]
+pub struct SmoothingArgs {
+    /// Smooth every boundary by corpus-based tweens, as `choreo smooth --map` does (on
+    /// the source's skeleton where that is faithful, else on the main joints; a run at
+    /// either end too short to tween into is absorbed by the tween, which starts on the
+    /// first frame or ends on the last).
+    #[arg(long, requires = "corpus")]
+    pub smooth: bool,
+    /// The corpus for --smooth: a model file (.json), or motion files or folders.
+    #[arg(long, num_args = 1.., value_name = "MODEL|FILES|DIRS")]
+    pub corpus: Vec<PathBuf>,
+    #[command(flatten)]
+    pub tweening: TweenMethodArgs,
 }
 
 /// The tweening method (shared by tween, smooth, and vary and splice with --smooth).
@@ -662,17 +671,8 @@ pub struct VaryArgs {
     /// of Lorenz, 600 of Rossler).
     #[arg(long, value_name = "STEPS", allow_negative_numbers = true, value_parser = whole_number::<usize>)]
     pub stride: Option<usize>,
-    /// Smooth every boundary of the variation by corpus-based tweens (as `choreo
-    /// smooth --map` does: on the source's skeleton where that is faithful, else on the
-    /// main joints; a run at either end too short to tween into is absorbed by the
-    /// tween, which starts on the first frame or ends on the last).
-    #[arg(long, requires = "corpus")]
-    pub smooth: bool,
-    /// The corpus for --smooth: a model file (.json), or motion files or folders.
-    #[arg(long, num_args = 1.., value_name = "MODEL|FILES|DIRS")]
-    pub corpus: Vec<PathBuf>,
     #[command(flatten)]
-    pub tweening: TweenMethodArgs,
+    pub smoothing: SmoothingArgs,
     #[command(flatten)]
     pub root: RootArgs,
     #[command(flatten)]

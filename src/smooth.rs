@@ -74,20 +74,18 @@ pub struct Smoothed {
 /// `--path-weight` has nothing to weigh), else the corpus's model learned once for
 /// every clip the command then smooths (`source` names the clip's files in errors).
 pub fn smoother_if_asked(
-    smooth: bool,
+    smoothing: &crate::cli::SmoothingArgs,
     source: &str,
     clip: &Clip,
-    corpus: &[PathBuf],
     options: &LoadOptions,
-    method: crate::cli::TweenMethodArgs,
 ) -> Result<Option<Smoother>> {
-    if !smooth {
-        if method.path_weight.is_some() {
+    if !smoothing.smooth {
+        if smoothing.tweening.path_weight.is_some() {
             bail!("--path-weight weights the tweens of --smooth; without --smooth there are none");
         }
         return Ok(None);
     }
-    Smoother::learn(clip, corpus, options, method)
+    Smoother::learn(clip, &smoothing.corpus, options, smoothing.tweening)
         .map(Some)
         .with_context(|| format!("{source}: cannot smooth"))
 }

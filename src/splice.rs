@@ -31,7 +31,7 @@ pub fn run(args: &SpliceArgs) -> Result<()> {
             inputs.extend(find_asf(file, &options).ok());
         }
     }
-    inputs.extend(args.corpus.iter().cloned());
+    inputs.extend(args.smoothing.corpus.iter().cloned());
     refuse_overwriting_inputs(&args.output, &inputs)?;
     if let Some(map) = &args.map {
         refuse_overwriting_inputs(map, &inputs)?;
@@ -67,12 +67,10 @@ pub fn run(args: &SpliceArgs) -> Result<()> {
     );
     let sources: Vec<String> = files.iter().map(|f| f.display().to_string()).collect();
     let smoother = crate::smooth::smoother_if_asked(
-        args.smooth,
+        &args.smoothing,
         &sources.join(", "),
         &spliced.clip,
-        &args.corpus,
         &options,
-        args.tweening,
     )?;
     let output_clip = match &smoother {
         Some(smoother) => {

@@ -46,7 +46,7 @@ pub fn run(args: &VaryArgs) -> Result<()> {
             inputs.push(asf);
         }
     }
-    inputs.extend(args.corpus.iter().cloned());
+    inputs.extend(args.smoothing.corpus.iter().cloned());
     let count_arg = args.count.map(|n| n as usize);
     let count = count_arg.unwrap_or(1);
     let named = |path: &Option<PathBuf>| -> Vec<Option<PathBuf>> {
@@ -163,12 +163,10 @@ pub fn run(args: &VaryArgs) -> Result<()> {
 
     // The corpus is learned once for every variation it smooths.
     let smoother = crate::smooth::smoother_if_asked(
-        args.smooth,
+        &args.smoothing,
         &args.source.display().to_string(),
         &clip,
-        &args.corpus,
         &options,
-        args.tweening,
     )?;
     for (((ic, variation), bvh_path), map_path) in ics
         .iter()
