@@ -91,7 +91,7 @@ fn run_learn(args: &CorpusLearnArgs) -> Result<()> {
         let graph = graph_from(&args.paths, &options, fps)?;
         write_atomically(&args.output, graph.to_json()?.as_bytes())?;
         println!(
-            "{}: motion graph of {}, {} at {} fps, {}",
+            "{}: motion graph of {}, {} at {:.3} fps, {}",
             args.output.display(),
             counted(graph.clips.len(), "clip", "clips"),
             counted(graph.nodes(), "frame", "frames"),
