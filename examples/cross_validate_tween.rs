@@ -22,7 +22,8 @@
 //! reach in body heights, 0 for none; `swing` 0/1 a travelling foot lifted to the
 //! corpus's clearance; `turn` 0/1 the root turning the way the path turns it; `bij`
 //! 0/1 a hold blended in the leg's joints; `merge` 0/1 close holds of a foot as one;
-//! `fturn` 0/1 a held foot turning with the path where the dancer travels; `src` 0/1
+//! `fturn` 0/1 a held foot turning with the path where the dancer travels; `hoff` 0/1
+//! such a foot turning about its toe once the heel is off the floor; `src` 0/1
 //! the path's motion or none, the cubic with its own feet held
 //! (`motion-graph-ik-only`); `ext` 0/1 a held knee bending no faster than the
 //! corpus's 99th percentile of a joint's per-frame change),
@@ -120,6 +121,7 @@ fn methods(corpus: &[Clip], specs: &[String]) -> Vec<Box<dyn Inbetween>> {
                 "tob" => g.hold_moves_to_b = v != 0.0,
                 "merge" => g.merge_close_holds = v != 0.0,
                 "fturn" => g.foot_turns_where_travelling = v != 0.0,
+                "hoff" => g.heel_off_pivots_on_toe = v != 0.0,
                 "outc" => g.output_contacts = v != 0.0,
                 "ikr" => g.ik_within_range = v != 0.0,
                 "end" => g.end_weight = v,

@@ -71,7 +71,7 @@ impl HeldSpan {
             let ((from_frame, from), (to_frame, to)) = (pair[0], pair[1]);
             if frame <= to_frame {
                 let u = (frame - from_frame) as f64 / (to_frame - from_frame).max(1) as f64;
-                let ease = u * u * (3.0 - 2.0 * u);
+                let ease = smoothstep(u);
                 return (from.0.lerp(to.0, ease), slerp(from.1, to.1, ease));
             }
         }
@@ -308,13 +308,30 @@ impl GraphTweener {
             // ankle, or the toe of the foot as turned) `reach` of the way to its anchor.
             let aim = |frame: usize, hold: &FootHold, reach: f64| {
                 let current_rotation = world[frame][leg.ankle].rotation;
-                let held_now = world[frame][hold.joint].position;
-                let held_from_ankle = held_now - world[frame][leg.ankle].position;
+                let ankle_now = world[frame][leg.ankle].position;
                 let foot = match hold.rotation {
                     Some(r) => blend_toward(current_rotation, r, reach * rotation_share),
                     None => current_rotation,
                 };
-                let target = held_now.lerp(hold.position, reach)
+                // The point held: the hold's joint, or for a held ankle whose foot
+                // turns with the path (`1 - turn` of it, where the dancer travels) a
+                // point from the ankle towards the toe, as far as the motion's heel
+                // is off the floor, at its place in the anchor's foot.
+                let (held_now, anchor) = match (hold.rotation, leg.toe) {
+                    (Some(anchored), Some(toe)) if options.heel_off_pivots_on_toe => {
+                        let heel_off = (ankle_now.y - self.floors[l].0) / contact_height;
+                        let share = smoothstep(heel_off.clamp(0.0, 1.0)) * (1.0 - rotation_share);
+                        let ankle_to_toe = world[frame][toe].position - ankle_now;
+                        let in_foot = current_rotation.inverse() * ankle_to_toe;
+                        (
+                            ankle_now + share * ankle_to_toe,
+                            hold.position + share * (anchored * in_foot),
+                        )
+                    }
+                    _ => (world[frame][hold.joint].position, hold.position),
+                };
+                let held_from_ankle = held_now - ankle_now;
+                let target = held_now.lerp(anchor, reach)
                     - (foot * current_rotation.inverse()) * held_from_ankle;
                 (foot, target)
             };
@@ -701,6 +718,11 @@ pub(super) fn corpus_floors(feet: &[Vec<[DVec3; 2]>], legs: &[Leg]) -> Vec<(f64,
 }
 
 /// The weights of a foot hold for a contact over frames `s..=e` of a tween of frames
+/// 0 at 0, 1 at 1, flat at both (`u` in 0..=1).
+fn smoothstep(u: f64) -> f64 {
+    u * u * (3.0 - 2.0 * u)
+}
+
 /// `0..=m`: 1 through the contact, a raised cosine over `ramp` frames either side, on
 /// frames 1..m only (A and B are kept). A blend that A or B would cut short is fitted
 /// into the frames left, so that it reaches 0 at A or B rather than snapping there

@@ -79,6 +79,13 @@ pub struct GraphTweenOptions {
     /// over the blend caught up with the path's own heel-off and toe-off in one or two
     /// frames (a toe 58 degrees in a frame where the dancer's turns 29).
     pub foot_turns_where_travelling: bool,
+    /// A held ankle whose foot turns with the path where the dancer travels
+    /// ([`foot_turns_where_travelling`](Self::foot_turns_where_travelling)) turns it
+    /// about the end on the floor: the point held moves from the ankle towards the toe
+    /// as the motion's ankle rises above its floor level, all the way at the contact
+    /// height, by the travelling share (default true). Turning about the ankle, a
+    /// heel-off swung the toe along the floor.
+    pub heel_off_pivots_on_toe: bool,
     /// Also hold a foot wherever the tween's own frames have it low (near the corpus's
     /// floor level for that foot) and slow, not only where the path's corpus frames
     /// were planted (default true): the blend with the cubic moves the feet, so a
@@ -195,6 +202,7 @@ impl Default for GraphTweenOptions {
             hold_moves_to_b: true,
             merge_close_holds: true,
             foot_turns_where_travelling: true,
+            heel_off_pivots_on_toe: true,
             output_contacts: true,
             short_transition_s: 0.5,
             confident_step_cost: 0.0,

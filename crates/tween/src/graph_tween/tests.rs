@@ -795,3 +795,68 @@ fn a_tween_that_travels_at_a_walks_pace_plays_the_path_in_full_and_one_that_stan
     let still = tweener.tween(&request).unwrap().poses;
     assert!(largest_difference(&still, &fixed(&request, default_weight)) < 1e-9);
 }
+
+#[test]
+fn a_held_foot_turning_with_the_path_pivots_on_its_toe_once_the_heel_is_off_the_floor() {
+    let (tweener, pose) = synthetic_tweener();
+    let skeleton = &tweener.graph.skeleton;
+    let leg = &tweener.legs[0];
+    let (ankle, toe) = (leg.ankle, leg.toe.expect("the synthetic leg has a toe"));
+    let contact_height = tweener.graph.options.contact_height * tweener.graph.body_height;
+    let standing = foot_on_the_floor(&tweener, &pose, 0);
+    // A contact over frames 3..=17 in which the foot pitches on, 0.04 rad a frame, and
+    // from frame 12 the body is raised 0.3 contact heights, which lifts the ankle past
+    // the contact height above its floor level: the heel is off. Six frames of fifteen
+    // raised, so that the contact holds the ankle, not the toe.
+    let motion: Vec<Pose> = (0..21)
+        .map(|f| {
+            let mut p = standing.clone();
+            p.root_position.y += 0.3 * contact_height * ((f as f64 - 11.0) / 2.0).clamp(0.0, 1.0);
+            p.rotations[ankle] = DQuat::from_rotation_x(0.04 * f as f64) * p.rotations[ankle];
+            p
+        })
+        .collect();
+    let world: Vec<_> = motion
+        .iter()
+        .map(|p| forward_kinematics(skeleton, p))
+        .collect();
+    assert!(world[12][ankle].position.y - tweener.floors[0].0 > contact_height);
+    assert!(world[11][ankle].position.y - tweener.floors[0].0 < contact_height);
+    let contacts: Vec<Vec<bool>> = (0..21)
+        .map(|f| vec![(3..=17).contains(&f), false])
+        .collect();
+    // The toe's largest move over frames 12..=14 (heel off, the leg within reach).
+    let toe_spread = |pivot: bool| -> f64 {
+        let options = GraphTweenOptions {
+            heel_off_pivots_on_toe: pivot,
+            hold_reach: f64::INFINITY,
+            ..tweener.options.clone()
+        };
+        let mut held = motion.clone();
+        // The foot turning with the path in full, as where the dancer runs.
+        let turning = HoldStrength {
+            reach: 1.0,
+            turn: 0.0,
+        };
+        tweener.hold_feet(&mut held, &world, &contacts, turning, &Vec::new(), &options);
+        let toes: Vec<DVec3> = held[12..=14]
+            .iter()
+            .map(|p| forward_kinematics(skeleton, p)[toe].position)
+            .collect();
+        toes.iter()
+            .flat_map(|a| toes.iter().map(move |b| a.distance(*b)))
+            .fold(0.0, f64::max)
+    };
+    // About the ankle the turning foot sweeps its toe along the floor; about the toe,
+    // the toe stays.
+    let (about_ankle, about_toe) = (toe_spread(false), toe_spread(true));
+    let foot_length = world[0][ankle].position.distance(world[0][toe].position);
+    assert!(
+        about_ankle > 0.05 * foot_length,
+        "{about_ankle} of {foot_length}"
+    );
+    assert!(
+        about_toe < 0.01 * about_ankle,
+        "{about_toe} against {about_ankle}"
+    );
+}
