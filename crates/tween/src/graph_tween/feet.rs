@@ -717,12 +717,12 @@ pub(super) fn corpus_floors(feet: &[Vec<[DVec3; 2]>], legs: &[Leg]) -> Vec<(f64,
         .collect()
 }
 
-/// The weights of a foot hold for a contact over frames `s..=e` of a tween of frames
 /// 0 at 0, 1 at 1, flat at both (`u` in 0..=1).
 fn smoothstep(u: f64) -> f64 {
     u * u * (3.0 - 2.0 * u)
 }
 
+/// The weights of a foot hold for a contact over frames `s..=e` of a tween of frames
 /// `0..=m`: 1 through the contact, a raised cosine over `ramp` frames either side, on
 /// frames 1..m only (A and B are kept). A blend that A or B would cut short is fitted
 /// into the frames left, so that it reaches 0 at A or B rather than snapping there
