@@ -37,8 +37,8 @@ pub fn run(args: &SmoothArgs) -> Result<()> {
             .path
             .apply(&clip.skeleton, &mut clip.poses, boundaries);
     }
-    let smoothed = Smoother::learn(&clip, &args.corpus, &options, args.tweening)
-        .and_then(|smoother| smoother.smooth(&clip, boundaries.as_deref(), args.window))
+    let smoothed = Smoother::new(&args.corpus, &options, args.tweening)
+        .smooth(&clip, boundaries.as_deref(), args.window)
         .with_context(|| format!("{}: cannot smooth", args.input.display()))?;
     write_atomically(&args.output, write_bvh(&smoothed.clip).as_bytes())?;
     if let Some(raw) = &smoothed.raw_on_main_joints {
@@ -71,55 +71,74 @@ pub struct Smoothed {
 }
 
 /// What `--smooth` of vary and splice asks for: `None` without it (where a
-/// `--path-weight` has nothing to weigh), else the corpus's model learned once for
-/// every clip the command then smooths (`source` names the clip's files in errors).
-pub fn smoother_if_asked(
-    smoothing: &crate::cli::SmoothingArgs,
-    source: &str,
-    clip: &Clip,
-    options: &LoadOptions,
-) -> Result<Option<Smoother>> {
+/// `--path-weight` has nothing to weigh), else a [`Smoother`] of its corpus.
+pub fn smoother_if_asked<'a>(
+    smoothing: &'a crate::cli::SmoothingArgs,
+    options: &'a LoadOptions,
+) -> Result<Option<Smoother<'a>>> {
     if !smoothing.smooth {
         if smoothing.tweening.path_weight.is_some() {
             bail!("--path-weight weights the tweens of --smooth; without --smooth there are none");
         }
         return Ok(None);
     }
-    Smoother::learn(clip, &smoothing.corpus, options, smoothing.tweening)
-        .map(Some)
-        .with_context(|| format!("{source}: cannot smooth"))
+    Ok(Some(Smoother::new(
+        &smoothing.corpus,
+        options,
+        smoothing.tweening,
+    )))
 }
 
-/// A corpus's tweening model, checked against the skeleton of the clips it smooths.
-pub struct Smoother {
-    tweening: choreo_tween::corpus::Tweening,
+/// Smooths a command's clips with one model of `corpus`, learned at the first clip's
+/// rate when it is smoothed (a command's clips share their skeleton and rate) and
+/// checked against its skeleton.
+pub struct Smoother<'a> {
+    corpus: &'a [PathBuf],
+    options: &'a LoadOptions,
+    method: crate::cli::TweenMethodArgs,
+    tweening: Option<choreo_tween::corpus::Tweening>,
 }
 
-impl Smoother {
-    /// Learns `corpus` at the rate of `clip` reduced to its main joints, and refuses a
-    /// corpus on another skeleton.
-    pub fn learn(
-        clip: &Clip,
-        corpus: &[PathBuf],
-        options: &LoadOptions,
+impl<'a> Smoother<'a> {
+    pub fn new(
+        corpus: &'a [PathBuf],
+        options: &'a LoadOptions,
         method: crate::cli::TweenMethodArgs,
-    ) -> Result<Smoother> {
-        let reduced = reduce_to_main_joints(clip)
-            .with_context(|| format!("{}: cannot reduce to the main joints", clip.name))?;
-        let tweening = crate::corpus::tweening_from(corpus, options, method, reduced.fps())?;
-        tweening.check_skeleton(&reduced.skeleton).with_context(|| {
-            let names: Vec<String> = corpus.iter().map(|p| p.display().to_string()).collect();
-            format!(
-                "the corpus {} is on another skeleton; pass --corpus with clips on this one's (or a model learned from them)",
-                names.join(" ")
-            )
-        })?;
-        Ok(Smoother { tweening })
+    ) -> Smoother<'a> {
+        Smoother {
+            corpus,
+            options,
+            method,
+            tweening: None,
+        }
+    }
+
+    /// The model, learned on first use at the rate of `reduced` (a clip on the main
+    /// joints), refusing a corpus on another skeleton.
+    fn model(&mut self, reduced: &Clip) -> Result<&choreo_tween::corpus::Tweening> {
+        if self.tweening.is_none() {
+            let tweening = crate::corpus::tweening_from(
+                self.corpus,
+                self.options,
+                self.method,
+                reduced.fps(),
+            )?;
+            tweening.check_skeleton(&reduced.skeleton).with_context(|| {
+                let names: Vec<String> =
+                    self.corpus.iter().map(|p| p.display().to_string()).collect();
+                format!(
+                    "the corpus {} is on another skeleton; pass --corpus with clips on this one's (or a model learned from them)",
+                    names.join(" ")
+                )
+            })?;
+            self.tweening = Some(tweening);
+        }
+        Ok(self.tweening.as_ref().expect("learned above"))
     }
 
     /// `clip` smoothed at `boundaries` (a variation's, `source` naming its files in
     /// errors), on the input's skeleton where that is faithful.
-    pub fn smooth_at(&self, source: &str, clip: &Clip, boundaries: &[usize]) -> Result<Clip> {
+    pub fn smooth_at(&mut self, source: &str, clip: &Clip, boundaries: &[usize]) -> Result<Clip> {
         let smoothed = self
             .smooth(clip, Some(boundaries), None)
             .with_context(|| format!("{source}: cannot smooth"))?;
@@ -130,14 +149,14 @@ impl Smoother {
     /// ones), prints the summary, and puts the result back on the input's skeleton
     /// where the main joints then stay where the smoothing put them.
     pub fn smooth(
-        &self,
+        &mut self,
         clip: &Clip,
         boundaries: Option<&[usize]>,
         window: Option<usize>,
     ) -> Result<Smoothed> {
         let reduced = reduce_to_main_joints(clip)
             .with_context(|| format!("{}: cannot reduce to the main joints", clip.name))?;
-        let tweening = &self.tweening;
+        let tweening = self.model(&reduced)?;
         let change_p99 = tweening.change_p99();
         let considered = match boundaries {
             Some(b) => {

@@ -66,14 +66,9 @@ pub fn run(args: &SpliceArgs) -> Result<()> {
         spliced.boundary_frames
     );
     let sources: Vec<String> = files.iter().map(|f| f.display().to_string()).collect();
-    let smoother = crate::smooth::smoother_if_asked(
-        &args.smoothing,
-        &sources.join(", "),
-        &spliced.clip,
-        &options,
-    )?;
-    let output_clip = match &smoother {
-        Some(smoother) => {
+    let smoother = crate::smooth::smoother_if_asked(&args.smoothing, &options)?;
+    let output_clip = match smoother {
+        Some(mut smoother) => {
             smoother.smooth_at(&sources.join(", "), &spliced.clip, &spliced.boundary_frames)?
         }
         None => spliced.clip,

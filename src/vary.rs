@@ -161,13 +161,8 @@ pub fn run(args: &VaryArgs) -> Result<()> {
         variations.push(variation);
     }
 
-    // The corpus is learned once for every variation it smooths.
-    let smoother = crate::smooth::smoother_if_asked(
-        &args.smoothing,
-        &args.source.display().to_string(),
-        &clip,
-        &options,
-    )?;
+    // The corpus is learned once, at the first variation it smooths, for all of them.
+    let mut smoother = crate::smooth::smoother_if_asked(&args.smoothing, &options)?;
     for (((ic, variation), bvh_path), map_path) in ics
         .iter()
         .copied()
@@ -176,7 +171,7 @@ pub fn run(args: &VaryArgs) -> Result<()> {
         .zip(&map_paths)
     {
         let assembled = assemble_with_root(&clip, &units, variation, args.root.path)?;
-        let output_clip = match &smoother {
+        let output_clip = match &mut smoother {
             Some(smoother) => smoother.smooth_at(
                 &args.source.display().to_string(),
                 &assembled.clip,
