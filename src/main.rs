@@ -158,23 +158,40 @@ fn did_you_mean(error: &clap::Error) -> String {
     format!("; did you mean {}?", quoted.join(" or "))
 }
 
-/// `choreo` or `choreo corpus` alone: which subcommands the command has, on one line
-/// (`choreo demo` named first for a newcomer at the top level).
-fn missing_subcommand(args: &[String]) -> String {
+/// The command line's definition, built (its flags' settings resolved).
+fn built_command() -> clap::Command {
     use clap::CommandFactory;
     let mut command = cli::Cli::command();
     command.build();
-    let mut command = &command;
-    let mut path = vec!["choreo".to_string()];
+    command
+}
+
+/// The deepest subcommand the arguments name (`eval inbetween`), flags skipped, and
+/// the names on the way to it.
+fn deepest_subcommand<'a>(
+    root: &'a clap::Command,
+    args: &[String],
+) -> (&'a clap::Command, Vec<&'a str>) {
+    let mut command = root;
+    let mut path = Vec::new();
     for arg in args.iter().skip(1) {
         match command.find_subcommand(arg) {
             Some(sub) => {
-                path.push(sub.get_name().to_string());
+                path.push(sub.get_name());
                 command = sub;
             }
+            None if arg.starts_with('-') => continue,
             None => break,
         }
     }
+    (command, path)
+}
+
+/// `choreo` or `choreo corpus` alone: which subcommands the command has, on one line
+/// (`choreo demo` named first for a newcomer at the top level).
+fn missing_subcommand(args: &[String]) -> String {
+    let root = built_command();
+    let (command, path) = deepest_subcommand(&root, args);
     let names: Vec<&str> = command
         .get_subcommands()
         .map(|sub| sub.get_name())
@@ -185,7 +202,10 @@ fn missing_subcommand(args: &[String]) -> String {
         Some((last, rest)) => format!("{} or {last}", rest.join(", ")),
         None => String::new(),
     };
-    let path = path.join(" ");
+    let path = std::iter::once("choreo")
+        .chain(path)
+        .collect::<Vec<_>>()
+        .join(" ");
     if path == "choreo" {
         format!("expected a subcommand: {list}; start with 'choreo demo' (see 'choreo --help')")
     } else {
@@ -197,18 +217,8 @@ fn missing_subcommand(args: &[String]) -> String {
 /// reaches the number's own check) took the next flag as its value, and clap then
 /// blames the file after it. Says which flag went without its value instead.
 fn flag_in_place_of_a_value(args: &[String]) -> Option<String> {
-    use clap::CommandFactory;
-    let mut command = cli::Cli::command();
-    command.build();
-    // The deepest subcommand the arguments name (`eval inbetween`).
-    let mut command = &command;
-    for arg in args.iter().skip(1) {
-        match command.find_subcommand(arg) {
-            Some(sub) => command = sub,
-            None if arg.starts_with('-') => continue,
-            None => break,
-        }
-    }
+    let root = built_command();
+    let (command, _) = deepest_subcommand(&root, args);
     let long = |token: &str| {
         let name = token.strip_prefix("--")?;
         command.get_arguments().find(|a| a.get_long() == Some(name))
