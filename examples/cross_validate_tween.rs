@@ -31,24 +31,15 @@
 //! seconds and `gex` excluded frames (one graph learned per distinct set),
 //! `:rootlerp` (the root on the straight line from
 //! A to B) or `:tau=S` (the root's context velocity decaying over S seconds).
-use choreo_eval::{evaluate, prepare_clip, Interpolation, Protocol};
+mod common;
+
+use choreo_eval::{evaluate, Interpolation, Protocol};
 use choreo_motion::inbetween::{Inbetween, InbetweenError, Window};
-use choreo_motion::load::{load_clip, LoadOptions};
 use choreo_motion::{Clip, Pose};
 use choreo_tween::graph::{GraphOptions, MotionGraph};
 use choreo_tween::learn::{learn, LearnOptions};
 use choreo_tween::{GraphTweenOptions, GraphTweener, PathSource, TweenOptions, Tweener};
-use std::path::PathBuf;
-
-fn prepared(list: &str, protocol: &Protocol) -> Vec<Clip> {
-    let options = LoadOptions {
-        asf: None,
-        amc_fps: 120.0,
-    };
-    list.split(',')
-        .map(|p| prepare_clip(&load_clip(&PathBuf::from(p), &options).unwrap(), protocol).unwrap())
-        .collect()
-}
+use common::prepared;
 
 struct Variant {
     name: String,

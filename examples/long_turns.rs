@@ -12,11 +12,12 @@
 //! ```text
 //! cargo run --release --example long_turns -- FILE,FILE,... 15,30
 //! ```
-use choreo_eval::{prepare_clip, Protocol};
-use choreo_motion::load::{load_clip, LoadOptions};
+mod common;
+
+use choreo_eval::Protocol;
+use common::prepared;
 use glam::{DQuat, DVec3};
 use std::f64::consts::{PI, TAU};
-use std::path::PathBuf;
 
 /// The heading about the vertical of the root's forward (z) axis.
 fn heading(q: DQuat) -> f64 {
@@ -32,17 +33,7 @@ fn wrap(angle: f64) -> f64 {
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let protocol = Protocol::default();
-    let options = LoadOptions {
-        asf: None,
-        amc_fps: 120.0,
-    };
-    let clips: Vec<_> = args[0]
-        .split(',')
-        .map(|p| {
-            let clip = load_clip(&PathBuf::from(p), &options).unwrap();
-            prepare_clip(&clip, &protocol).unwrap()
-        })
-        .collect();
+    let clips = prepared(&args[0], &protocol);
     let carries = [0.25, 0.5, 0.75, 1.0];
     for n in args[1].split(',').map(|s| s.parse::<usize>().unwrap()) {
         let (mut windows, mut long_ways) = (0usize, 0usize);

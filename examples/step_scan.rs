@@ -16,25 +16,14 @@
 //! is one the corpus rarely makes; one below it may be the corpus's own quick move). With `DETAIL=CLIP@START` (a clip's name and a window's first frame)
 //! the steps of that window's worst joint are printed frame by frame, the method's
 //! beside the truth's.
-use choreo_eval::{extract_windows, prepare_clip, Protocol};
-use choreo_motion::load::{load_clip, LoadOptions};
+mod common;
+
+use choreo_eval::{extract_windows, Protocol};
 use choreo_motion::quat::angle_between;
+use choreo_motion::stats::nearest_rank;
 use choreo_motion::{forward_kinematics, Clip, Pose, Skeleton};
 use choreo_tween::method::learn_method;
-use std::path::PathBuf;
-
-fn prepared(list: &str, protocol: &Protocol) -> Vec<Clip> {
-    let options = LoadOptions {
-        asf: None,
-        amc_fps: 120.0,
-    };
-    list.split(',')
-        .map(|path| {
-            let clip = load_clip(&PathBuf::from(path), &options).expect("the clip loads");
-            prepare_clip(&clip, protocol).expect("the clip prepares")
-        })
-        .collect()
-}
+use common::prepared;
 
 /// Each joint's global rotation step in degrees between consecutive frames:
 /// `steps[frame - 1][joint]` ends on `frame`.
@@ -93,10 +82,7 @@ fn corpus_step_p99(corpus: &[Clip]) -> Vec<f64> {
     }
     per_joint
         .into_iter()
-        .map(|mut steps| {
-            steps.sort_by(f64::total_cmp);
-            steps.get(steps.len() * 99 / 100).copied().unwrap_or(0.0)
-        })
+        .map(|mut steps| nearest_rank(&mut steps, 0.99).unwrap_or(0.0))
         .collect()
 }
 
