@@ -276,11 +276,16 @@ fn bad_parameters_exit_2_with_a_clear_error() {
         "HIERARCHY\nROOT hip\n{\n OFFSET 0 0 0\n CHANNELS 3 Zrotation Xrotation Yrotation\n End Site\n {\n  OFFSET 0 1 0\n }\n}\nMOTION\nFrames: 0\nFrame Time: 0.01\n",
     )
     .unwrap();
-    let cases: [(&[&str], &str); 9] = [
+    let cases: [(&[&str], &str); 10] = [
         (&["--params", "nan,28,2.5"], "must be finite"),
         (&["--ic", "NaN,1,1"], "must be finite"),
         (&["--ref-ic", "1,inf,1"], "must be finite"),
         (&["--params", "10,28,-1"], "diverges"),
+        // A huge start is shown as typed, not as 301 digits.
+        (
+            &["--ic", "1e300,10,10"],
+            "trajectory from (1e300, 10, 10) diverges",
+        ),
         (&["--length", "0"], "expected 1 to 200000 units"),
         (&["--mapping", "farthest"], "unknown mapping"),
         (&["--unit", "chunk:0"], "unknown unit"),

@@ -16,8 +16,9 @@ pub enum ChaosError {
     /// The trajectory left the escape radius (or stopped being finite): the system's
     /// parameters or initial condition do not give a bounded attractor.
     #[error(
-        "the {system} trajectory from ({x}, {y}, {z}) diverges: it leaves the bound |state| <= {bound:e} \
-         at time {time} (sample {sample}); choose parameters or an initial condition with a bounded attractor"
+        "the {system} trajectory from ({}, {}, {}) diverges: it leaves the bound |state| <= {bound:e} \
+         at time {} (sample {sample}); choose parameters or an initial condition with a bounded attractor",
+        short(*x), short(*y), short(*z), short(*time)
     )]
     Diverged {
         system: String,
@@ -67,5 +68,16 @@ pub(crate) fn require_finite(what: &str, value: f64) -> Result<f64> {
             what: what.to_string(),
             value,
         })
+    }
+}
+
+/// A number as a message shows it: in full where that is short, else in scientific
+/// notation (an initial condition of 1e300 is not 301 digits).
+fn short(x: f64) -> String {
+    let magnitude = x.abs();
+    if magnitude != 0.0 && !(1e-4..1e9).contains(&magnitude) {
+        format!("{x:e}")
+    } else {
+        x.to_string()
     }
 }
