@@ -59,8 +59,16 @@ pub struct StudioArgs {
     #[arg(long, num_args = 1.., value_name = "MODEL|FILES|DIRS", default_value = DEFAULT_STUDIO_CORPUS)]
     pub corpus: Vec<PathBuf>,
     /// The address to listen on (loopback unless given; port 0 picks a free one).
-    #[arg(long, value_name = "IP:PORT", default_value = "127.0.0.1:8421")]
+    #[arg(
+        long,
+        value_name = "IP:PORT",
+        default_value = "127.0.0.1:8421",
+        conflicts_with = "port"
+    )]
     pub addr: std::net::SocketAddr,
+    /// The port to listen on at the loopback address (`--addr 127.0.0.1:PORT`).
+    #[arg(long, value_name = "PORT")]
+    pub port: Option<u16>,
     /// Open the page in the desktop's browser.
     #[arg(long)]
     pub open: bool,
@@ -917,7 +925,7 @@ fn frames_between(text: &str) -> Result<usize, String> {
 /// `smooth --window` and `eval variation --half-window`: 1 to half of [`choreo_tween::MAX_FRAMES_BETWEEN`] frames on each
 /// side of a boundary, so that a window's tween is no longer than `tween --frames` takes.
 fn half_window(text: &str) -> Result<usize, String> {
-    let max = choreo_tween::MAX_FRAMES_BETWEEN / 2;
+    let max = choreo_tween::smooth::MAX_FIXED_HALF_WINDOW;
     whole_number_within(
         text,
         1..=max,

@@ -69,11 +69,25 @@ pub fn tweening_from(
         &mut |p: LearnProgress| crate::progress::advance(&bar, p.done, p.total),
     );
     bar.finish_and_clear();
-    let mut tweening = tweening?;
+    let mut tweening = tweening.with_context(|| format!("--corpus {}", shown_paths(paths)))?;
     if let (Some(weight), Tweening::Graph(tweener)) = (method.path_weight, &mut tweening) {
         tweener.options.path_weight = weight;
     }
     Ok(tweening)
+}
+
+/// Paths as an error names them: all of a few, else the first three and how many more.
+pub fn shown_paths(paths: &[PathBuf]) -> String {
+    const SHOWN: usize = 3;
+    let mut names: Vec<String> = paths
+        .iter()
+        .take(SHOWN)
+        .map(|p| p.display().to_string())
+        .collect();
+    if paths.len() > SHOWN {
+        names.push(format!("and {} more", paths.len() - SHOWN));
+    }
+    names.join(" ")
 }
 
 fn run_learn(args: &CorpusLearnArgs) -> Result<()> {

@@ -129,7 +129,8 @@ fn parse_command_line() -> cli::Cli {
             let message = words.join(" ");
             let message = message.strip_prefix("error: ").unwrap_or(&message);
             let suggested = did_you_mean(&error);
-            eprintln!("choreo: error: {message}{suggested} (see 'choreo --help')");
+            let help = help_command(&args);
+            eprintln!("choreo: error: {message}{suggested} (see '{help}')");
             std::process::exit(2);
         }
     }
@@ -164,6 +165,18 @@ fn built_command() -> clap::Command {
     let mut command = cli::Cli::command();
     command.build();
     command
+}
+
+/// The help to read for the subcommand the arguments name: `choreo studio --help`,
+/// `choreo eval inbetween --help`, or `choreo --help` before any.
+fn help_command(args: &[String]) -> String {
+    let root = built_command();
+    let (_, path) = deepest_subcommand(&root, args);
+    std::iter::once("choreo")
+        .chain(path)
+        .chain(std::iter::once("--help"))
+        .collect::<Vec<_>>()
+        .join(" ")
 }
 
 /// The deepest subcommand the arguments name (`eval inbetween`), flags skipped, and
@@ -234,8 +247,11 @@ fn flag_in_place_of_a_value(args: &[String]) -> Option<String> {
                 .map_or("VALUE".to_string(), |name| name.to_string());
             format!(
                 "{} takes a value ({value}) but the flag {} followed it; give {} its value \
-                 first (see 'choreo --help')",
-                pair[0], pair[1], pair[0]
+                 first (see '{}')",
+                pair[0],
+                pair[1],
+                pair[0],
+                help_command(args)
             )
         })
     })

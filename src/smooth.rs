@@ -8,10 +8,12 @@ use choreo_chaos::map::VariationMap;
 use choreo_motion::bvh::write_bvh;
 use choreo_motion::load::{load_clip, LoadOptions};
 use choreo_motion::reduce::reduce_to_main_joints;
-use choreo_motion::restore::{is_faithful, restore_main_joints};
+use choreo_motion::restore::{on_original_skeleton, OnSkeleton};
 use choreo_motion::Clip;
-use choreo_tween::smooth::{detect_boundaries_at, smooth_with, BoundaryOutcomes, BoundaryReport};
-use std::ops::Range;
+use choreo_tween::smooth::{
+    check_smoothable, detect_boundaries_at, replaced_frames, skeleton_note, smooth_with,
+    BoundaryOutcomes, BoundaryReport,
+};
 use std::path::{Path, PathBuf};
 
 pub fn run(args: &SmoothArgs) -> Result<()> {
@@ -156,6 +158,7 @@ impl<'a> Smoother<'a> {
     ) -> Result<Smoothed> {
         let reduced = reduce_to_main_joints(clip)
             .with_context(|| format!("{}: cannot reduce to the main joints", clip.name))?;
+        check_smoothable(&reduced)?;
         let tweening = self.model(&reduced)?;
         let change_p99 = tweening.change_p99();
         let considered = match boundaries {
@@ -179,37 +182,18 @@ impl<'a> Smoother<'a> {
             "{}",
             summary(&considered, &reports, threshold, boundaries.is_some())
         );
-        if reduced.skeleton.same_topology(&clip.skeleton) {
-            return Ok(Smoothed {
-                clip: smoothed,
-                raw_on_main_joints: None,
-            });
+        let on_skeleton = on_original_skeleton(clip, smoothed, &replaced_frames(&reports))?;
+        if let Some(note) = skeleton_note(clip, &on_skeleton) {
+            println!("{note}");
         }
-        let windows: Vec<Range<usize>> = reports.iter().map(|r| r.first..r.last + 1).collect();
-        let (restored, displacement) = restore_main_joints(clip, &smoothed, &windows)?;
-        // Where it is not faithful, the main-joint clip is written instead.
-        if is_faithful(clip, displacement) {
-            println!(
-                "kept the input's skeleton ({} joints): the {} main joints take the smoothed rotations, the others are interpolated across each replaced window",
-                clip.skeleton.len(),
-                reduced.skeleton.len()
-            );
-            Ok(Smoothed {
-                clip: restored,
-                raw_on_main_joints: None,
-            })
-        } else {
-            println!(
-                "written on the {} main joints: on the input's {} joints the smoothed joints would move by up to {:.3} of the body's size",
-                reduced.skeleton.len(),
-                clip.skeleton.len(),
-                displacement / clip.body_size()
-            );
-            Ok(Smoothed {
-                clip: smoothed,
-                raw_on_main_joints: Some(reduced),
-            })
-        }
+        // Where the input's skeleton is not faithful, the input on the main joints is
+        // written beside it, to compare with.
+        let raw_on_main_joints =
+            matches!(on_skeleton, OnSkeleton::Unfaithful { .. }).then_some(reduced);
+        Ok(Smoothed {
+            clip: on_skeleton.into_clip(),
+            raw_on_main_joints,
+        })
     }
 }
 

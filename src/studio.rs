@@ -6,10 +6,12 @@ use choreo_studio::http::run_until_ctrl_c;
 use choreo_studio::{Studio, StudioConfig};
 
 pub fn run(args: &StudioArgs) -> Result<()> {
-    if !args.addr.ip().is_loopback() {
+    let addr = args.port.map_or(args.addr, |port| {
+        std::net::SocketAddr::from((std::net::Ipv4Addr::LOCALHOST, port))
+    });
+    if !addr.ip().is_loopback() {
         eprintln!(
-            "choreo: warning: {} is not a loopback address; anyone who can reach it can use the studio and read the corpus",
-            args.addr
+            "choreo: warning: {addr} is not a loopback address; anyone who can reach it can use the studio and read the corpus"
         );
     }
     let default = std::path::Path::new(DEFAULT_STUDIO_CORPUS);
@@ -26,14 +28,14 @@ pub fn run(args: &StudioArgs) -> Result<()> {
         load: crate::load_options(&args.amc),
     })
     .context("cannot open the studio's corpus")?;
-    run_until_ctrl_c(studio, args.addr, |addr| {
+    run_until_ctrl_c(studio, addr, |addr| {
         let url = format!("http://{addr}/");
         println!("choreo studio: {url} (Ctrl-C stops it)");
         if args.open {
             open_in_browser(&url);
         }
     })
-    .with_context(|| format!("cannot serve on {}", args.addr))?;
+    .with_context(|| format!("cannot serve on {addr}"))?;
     println!("choreo studio: stopped");
     Ok(())
 }

@@ -38,6 +38,7 @@ pub fn run(args: &TweenArgs) -> Result<()> {
     let options = crate::load_options(&args.amc);
     let (from, a, from_path) = load_posture(&args.from, &options)?;
     let (to, b, to_path) = load_posture(&args.to, &options)?;
+    TweenRequest::check_target_body((&args.from, &from), (&args.to, &to))?;
     let mut inputs = args.corpus.clone();
     inputs.extend([from_path, to_path]);
     refuse_overwriting_inputs(&args.output, &inputs)?;
@@ -46,7 +47,14 @@ pub fn run(args: &TweenArgs) -> Result<()> {
         sample_seed: if args.sample { args.seed } else { None },
         ..TweenRequest::from_frame(&from, a, &to.poses[b], args.frames)
     };
-    let (poses, explained) = tweening.tween_explained(&request).context("cannot tween")?;
+    let (poses, explained) = tweening.tween_explained(&request).with_context(|| {
+        format!(
+            "cannot tween from {} to {} with the corpus {}",
+            args.from,
+            args.to,
+            crate::corpus::shown_paths(&args.corpus)
+        )
+    })?;
     if let Some(note) = request.from_rest_note() {
         eprintln!(
             "choreo: note: --from {} is the clip's first frame, {note}",

@@ -557,33 +557,44 @@ fn nonsense_parameters() {
 fn a_mistyped_subcommand_flag_or_value_gets_a_did_you_mean() {
     let piece = ballet_piece();
     let piece = piece.to_str().expect("a UTF-8 path");
-    let cases: Vec<(Vec<&str>, &str)> = vec![
+    // Each names the help of the command it was given to.
+    let cases: Vec<(Vec<&str>, &str, &str)> = vec![
         (
             vec!["twen"],
             "unrecognized subcommand 'twen'; did you mean 'tween'?",
+            "choreo --help",
         ),
         (
             vec!["corpus", "stat", piece],
             "unrecognized subcommand 'stat'; did you mean 'stats'?",
+            "choreo corpus --help",
         ),
         (
             vec!["info", "--jsn", piece],
             "unexpected argument '--jsn' found; did you mean '--json'?",
+            "choreo info --help",
         ),
         (
             vec!["tween", "--frame", "3"],
             "unexpected argument '--frame' found; did you mean '--frames'?",
+            "choreo tween --help",
         ),
         (
             vec![
                 "corpus", "learn", piece, "-o", "m.json", "--method", "hermit",
             ],
             "did you mean 'hermite'?",
+            "choreo corpus learn --help",
+        ),
+        (
+            vec!["studio", "--port", "8000", "--addr", "127.0.0.1:8001"],
+            "'--port <PORT>' cannot be used with '--addr <IP:PORT>'",
+            "choreo studio --help",
         ),
     ];
-    for (args, says) in cases {
+    for (args, says, help) in cases {
         let stderr = assert_refused(&choreo(&args), says, None);
-        assert!(stderr.ends_with("(see 'choreo --help')\n"), "{stderr}");
+        assert!(stderr.ends_with(&format!("(see '{help}')\n")), "{stderr}");
     }
     // Nothing like it: no guess.
     let stderr = assert_refused(&choreo(&["frobnicate"]), "frobnicate", None);
@@ -1177,6 +1188,47 @@ fn a_corpus_whose_clips_have_different_skeletons() {
         assert!(stderr.contains("joints"), "{stderr}");
         assert!(!model.exists());
     }
+}
+
+#[test]
+fn a_tween_between_bodies_or_against_a_corpus_of_another_skeleton_names_the_clips() {
+    let mocap = choreo_motion::require_mocap!();
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let out = dir.path().join("tween.bvh");
+    let out = out.to_str().unwrap();
+    let ballet = Path::new(env!("CARGO_MANIFEST_DIR")).join("corpus/ballet/bvh");
+    let ballet = ballet.to_str().unwrap();
+    let piece = format!("{ballet}/01_plies_first.bvh@10");
+    // A CMU take's posture to an authored piece's: the same main joints, but rest poses
+    // that point bones apart, so B's rotations would pose A's skeleton otherwise.
+    let take = format!("{}@10", mocap.join("cmu-ballet/05_06.amc").display());
+    let stderr = assert_refused(
+        &choreo(&[
+            "tween", "--corpus", ballet, "--from", &take, "--to", &piece, "-o", out,
+        ]),
+        "05_06.amc@10 and ",
+        None,
+    );
+    assert!(
+        stderr.contains("01_plies_first.bvh@10 are on different bodies: their rest poses differ"),
+        "{stderr}"
+    );
+    // A Bandai Namco clip (21 main joints) against the authored corpus (22): the
+    // message names both postures and the corpus.
+    let walk = mocap.join("bandai-namco-1/data/dataset-1_walk_normal_001.bvh");
+    let (from, to) = (
+        format!("{}@10", walk.display()),
+        format!("{}@40", walk.display()),
+    );
+    let stderr = assert_refused(
+        &choreo(&[
+            "tween", "--corpus", ballet, "--from", &from, "--to", &to, "-o", out,
+        ]),
+        &format!("cannot tween from {from} to {to} with the corpus {ballet}"),
+        None,
+    );
+    assert!(stderr.contains("not the model's 22"), "{stderr}");
+    assert!(!Path::new(out).exists());
 }
 
 #[test]

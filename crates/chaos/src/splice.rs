@@ -234,30 +234,17 @@ pub fn on_one_skeleton(clips: Vec<Clip>) -> Result<Vec<Clip>> {
         .collect()
 }
 
-/// The most a bone's rest direction may differ between two clips' main joints for
-/// one's rotations to be played on the other's skeleton, in degrees.
-pub const MAX_REST_DIFFERENCE_DEG: f64 = 15.0;
+pub use choreo_motion::MAX_REST_DIFFERENCE_DEG;
 
 /// Why `other`'s rotations cannot be played on `first`'s skeleton (same joints after
 /// reduction): a bone whose rest direction differs by more than
 /// [`MAX_REST_DIFFERENCE_DEG`].
 fn rest_pose_difference(first: &Clip, other: &Clip) -> Option<String> {
-    first
-        .skeleton
-        .joints()
-        .iter()
-        .zip(other.skeleton.joints())
-        .skip(1)
-        .find_map(|(a, b)| {
-            let (a_dir, b_dir) = (a.offset.try_normalize()?, b.offset.try_normalize()?);
-            let degrees = a_dir.dot(b_dir).clamp(-1.0, 1.0).acos().to_degrees();
-            (degrees > MAX_REST_DIFFERENCE_DEG).then(|| {
-                format!(
-                    "{} and {} are on different skeletons whose rest poses differ even after reduction to the main joints ({}'s bone points {degrees:.0} degrees apart; at most {MAX_REST_DIFFERENCE_DEG}): splice clips of one skeleton family",
-                    first.name, other.name, a.name
-                )
-            })
-        })
+    let (bone, degrees) = first.skeleton.rest_direction_mismatch(&other.skeleton)?;
+    Some(format!(
+        "{} and {} are on different skeletons whose rest poses differ even after reduction to the main joints ({bone}'s bone points {degrees:.0} degrees apart; at most {MAX_REST_DIFFERENCE_DEG}): splice clips of one skeleton family",
+        first.name, other.name
+    ))
 }
 
 /// Plays `segments` of `clips` (on one skeleton and frame time, see

@@ -46,4 +46,6 @@ pub use error::{plain_io_error, Location, MotionError, Result, MAX_MESSAGE_CHARS
 pub use main_joints::{
     main_joint_map, normalise_name, side_of, MainJoint, NormalisedName, Side, MAIN_JOINTS,
 };
-pub use skeleton::{Channel, Joint, Skeleton, SkeletonError, SkeletonFileError};
+pub use skeleton::{
+    Channel, Joint, Skeleton, SkeletonError, SkeletonFileError, MAX_REST_DIFFERENCE_DEG,
+};

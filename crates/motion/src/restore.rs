@@ -170,3 +170,58 @@ pub fn restore_main_joints(
     }
     Ok((restored, displacement))
 }
+
+/// An edit of a clip's main joints on the skeleton it is written on
+/// ([`on_original_skeleton`]).
+#[derive(Debug, Clone)]
+pub enum OnSkeleton {
+    /// The original had only the main joints: the edit as it is.
+    MainJointsOnly(Clip),
+    /// Restored onto the original's skeleton ([`restore_main_joints`], faithful);
+    /// `main_joints` of its joints took the edit.
+    Original { restored: Clip, main_joints: usize },
+    /// Left on the main joints: restored, they would move by `displacement` (the
+    /// skeleton's units) from where the edit put them, beyond [`RESTORE_TOLERANCE`].
+    Unfaithful { edited: Clip, displacement: f64 },
+}
+
+impl OnSkeleton {
+    pub fn clip(&self) -> &Clip {
+        match self {
+            OnSkeleton::MainJointsOnly(clip) | OnSkeleton::Original { restored: clip, .. } => clip,
+            OnSkeleton::Unfaithful { edited, .. } => edited,
+        }
+    }
+
+    pub fn into_clip(self) -> Clip {
+        match self {
+            OnSkeleton::MainJointsOnly(clip) | OnSkeleton::Original { restored: clip, .. } => clip,
+            OnSkeleton::Unfaithful { edited, .. } => edited,
+        }
+    }
+}
+
+/// `edited` (the main-joint reduction of `original`, edited on the frames
+/// `edited_frames`) on `original`'s skeleton where that is faithful ([`is_faithful`]),
+/// else left on the main joints; as it is when `original` has only the main joints.
+pub fn on_original_skeleton(
+    original: &Clip,
+    edited: Clip,
+    edited_frames: &[Range<usize>],
+) -> Result<OnSkeleton> {
+    if edited.skeleton.same_topology(&original.skeleton) {
+        return Ok(OnSkeleton::MainJointsOnly(edited));
+    }
+    let (restored, displacement) = restore_main_joints(original, &edited, edited_frames)?;
+    Ok(if is_faithful(original, displacement) {
+        OnSkeleton::Original {
+            restored,
+            main_joints: edited.skeleton.len(),
+        }
+    } else {
+        OnSkeleton::Unfaithful {
+            edited,
+            displacement,
+        }
+    })
+}

@@ -5,6 +5,10 @@ use crate::quat::{self, Axis};
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
+/// The most a bone's rest direction may differ between two skeletons of one topology
+/// for one's rotations to be played on the other, in degrees.
+pub const MAX_REST_DIFFERENCE_DEG: f64 = 15.0;
+
 /// One animated degree of freedom of a joint, as BVH names them.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum Channel {
@@ -304,5 +308,20 @@ impl Skeleton {
                 .iter()
                 .zip(&other.joints)
                 .all(|(a, b)| a.name == b.name && a.parent == b.parent)
+    }
+
+    /// On a skeleton of the same topology, the first bone (joint name and degrees)
+    /// whose rest direction differs from this one's by more than
+    /// [`MAX_REST_DIFFERENCE_DEG`]: one's rotations would pose the other differently.
+    pub fn rest_direction_mismatch(&self, other: &Skeleton) -> Option<(String, f64)> {
+        self.joints
+            .iter()
+            .zip(&other.joints)
+            .skip(1)
+            .find_map(|(a, b)| {
+                let (a_dir, b_dir) = (a.offset.try_normalize()?, b.offset.try_normalize()?);
+                let degrees = a_dir.dot(b_dir).clamp(-1.0, 1.0).acos().to_degrees();
+                (degrees > MAX_REST_DIFFERENCE_DEG).then(|| (a.name.clone(), degrees))
+            })
     }
 }

@@ -119,11 +119,13 @@ where
                 .into_response()
         }
     };
-    let request: Q = match serde_json::from_slice(&body) {
+    let mut decoder = serde_json::Deserializer::from_slice(&body);
+    let request: Q = match serde_path_to_error::deserialize(&mut decoder) {
         Ok(request) => request,
         Err(error) => {
             return StudioError::BadRequest(format!(
-                "request body: expected the call's JSON: {error}"
+                "request body: expected the call's JSON: {}",
+                readable_decoding_error(&error)
             ))
             .into_response()
         }
@@ -247,6 +249,21 @@ pub fn run_until_ctrl_c(
         })
         .await
     })
+}
+
+/// A decoding error as a person reads it: the field it is at (`length: ...`) and
+/// Rust's number types named as the numbers they take.
+fn readable_decoding_error(error: &serde_path_to_error::Error<serde_json::Error>) -> String {
+    let inner = error
+        .inner()
+        .to_string()
+        .replace("expected usize", "expected a whole number, 0 or more")
+        .replace("expected u64", "expected a whole number, 0 or more")
+        .replace("expected f64", "expected a number");
+    match error.path().to_string().as_str() {
+        "." | "" => inner,
+        path => format!("{path}: {inner}"),
+    }
 }
 
 #[cfg(test)]

@@ -16,6 +16,7 @@ use choreo_motion::asf::{parse_amc, parse_asf};
 use choreo_motion::bvh::{parse_bvh, write_bvh};
 use choreo_motion::load::{clip_format, find_asf, load_amc, load_clip, ClipFormat, LoadOptions};
 use choreo_motion::reduce::reduce_to_main_joints;
+use choreo_motion::restore::on_original_skeleton;
 use choreo_motion::root::RootPath;
 use choreo_motion::Clip;
 use choreo_render::attractor::AttractorFigure;
@@ -23,7 +24,7 @@ use choreo_render::map::VariationMapFigure;
 use choreo_render::{render, Format};
 use choreo_tween::corpus::{learns_at_rate, tweening_from, Tweening};
 use choreo_tween::method::{DEFAULT_METHOD, USER_METHODS};
-use choreo_tween::smooth::{smooth_with, BoundaryReport};
+use choreo_tween::smooth::{replaced_frames, skeleton_note, smooth_with, BoundaryReport};
 use choreo_tween::GraphTweenOptions;
 use choreo_tween::{TweenRequest, MAX_FRAMES_BETWEEN};
 use serde::{Deserialize, Serialize};
@@ -80,7 +81,10 @@ struct Outcome {
     map: Option<VariationMap>,
     attractor: Option<AttractorFigure>,
     smoothed: Option<Clip>,
+    /// The command that makes `raw`.
     command: String,
+    /// The `choreo smooth` command that makes `smoothed` from the raw file.
+    smooth_command: Option<String>,
     raw_file: String,
 }
 
@@ -145,6 +149,8 @@ pub struct Limits {
     pub upload_bytes: usize,
     pub upload_frames: usize,
     pub result_frames: usize,
+    /// The most cards a hand-shuffled sequence holds.
+    pub cards: usize,
 }
 
 #[derive(Debug, Deserialize)]
@@ -293,6 +299,9 @@ pub struct SmoothAnswer {
     pub clip: ClipView,
     pub reports: Vec<BoundaryReport>,
     pub measures: Measures,
+    /// Which skeleton the smoothed clip is on, where it is not the main joints alone
+    /// (as `choreo smooth` prints it).
+    pub skeleton_note: Option<String>,
     pub command: String,
 }
 
@@ -434,6 +443,7 @@ impl Studio {
                 upload_bytes: MAX_UPLOAD_BYTES,
                 upload_frames: MAX_UPLOAD_FRAMES,
                 result_frames: MAX_RESULT_FRAMES,
+                cards: MAX_CARDS,
             },
         }
     }
@@ -635,6 +645,7 @@ impl Studio {
             attractor: Some(attractor),
             smoothed: None,
             command: command.clone(),
+            smooth_command: None,
             raw_file,
         });
         Ok(VaryAnswer {
@@ -737,6 +748,7 @@ impl Studio {
             attractor: None,
             smoothed: None,
             command: command.clone(),
+            smooth_command: None,
             raw_file: "shuffle.bvh".into(),
         });
         Ok(ShuffleAnswer {
@@ -774,6 +786,10 @@ impl Studio {
             &considered,
             request.window,
         )?;
+        // On the result's own skeleton where that is faithful, as `choreo smooth` writes it.
+        let smoothed = on_original_skeleton(&raw, smoothed, &replaced_frames(&reports))?;
+        let skeleton_note = skeleton_note(&raw, &smoothed);
+        let smoothed = smoothed.into_clip();
         let measures = measures(&raw, &boundaries, Some(&reports), tweening.change_p99());
         let clip = clip_view(&smoothed, &boundaries);
         let corpus: Vec<String> = self
@@ -788,21 +804,23 @@ impl Studio {
             String::new()
         };
         let mut outcome = outcome.lock().expect("result");
-        let command = format!(
-            "{}\nchoreo smooth {raw_file} --corpus {}{map_flag} --method {method}{}{} -o {stem}_smoothed.bvh",
-            outcome.command,
+        let smooth_command = format!(
+            "choreo smooth {raw_file} --corpus {}{map_flag} --method {method}{}{} -o {stem}_smoothed.bvh",
             corpus.join(" "),
             path_weight_flag(request.path_weight),
             request
                 .window
                 .map_or(String::new(), |k| format!(" --window {k}")),
         );
+        let command = format!("{}\n{smooth_command}", outcome.command);
         outcome.smoothed = Some(smoothed);
+        outcome.smooth_command = Some(smooth_command);
         Ok(SmoothAnswer {
             result: request.result.clone(),
             clip,
             reports,
             measures,
+            skeleton_note,
             command,
         })
     }
@@ -825,12 +843,10 @@ impl Studio {
                 )));
             }
         }
-        if !from.skeleton.same_topology(&to.skeleton) {
-            return Err(StudioError::Invalid(format!(
-                "{} and {}: their main joints differ; a tween needs one skeleton",
-                from_piece.command_path, to_piece.command_path
-            )));
-        }
+        TweenRequest::check_target_body(
+            (&from_piece.command_path, &from),
+            (&to_piece.command_path, &to),
+        )?;
         if request
             .frames
             .is_some_and(|n| !(1..=MAX_FRAMES_BETWEEN).contains(&n))
@@ -883,6 +899,7 @@ impl Studio {
             attractor: None,
             smoothed: None,
             command: command.clone(),
+            smooth_command: None,
             raw_file: "tween.bvh".into(),
         });
         Ok(TweenAnswer {
@@ -937,17 +954,25 @@ impl Studio {
                 })
             }
             "command.txt" => Ok(Export {
-                bytes: format!("{}\n", outcome.command).into_bytes(),
+                bytes: std::iter::once(&outcome.command)
+                    .chain(&outcome.smooth_command)
+                    .map(|line| format!("{line}\n"))
+                    .collect::<String>()
+                    .into_bytes(),
                 content_type: "text/plain; charset=utf-8",
                 file_name: format!("{name}.sh"),
             }),
             _ => {
-                let Some((figure, ext)) = kind.split_once('.') else {
-                    return Err(StudioError::NotFound(format!(
-                        "export {}: unknown",
+                let unknown = || {
+                    StudioError::NotFound(format!(
+                        "export {}: unknown (expected raw.bvh, smoothed.bvh, map.json, command.txt, or map or attractor as .png or .svg)",
                         echoed(kind)
-                    )));
+                    ))
                 };
+                let (figure, ext) = kind.split_once('.').ok_or_else(unknown)?;
+                if !["map", "attractor"].contains(&figure) {
+                    return Err(unknown());
+                }
                 let (format, content_type) = figure_format(ext)?;
                 let bytes = match figure {
                     "map" => {
@@ -973,12 +998,7 @@ impl Studio {
                             .ok_or_else(|| missing("has no attractor"))?;
                         render(figure, format)?
                     }
-                    _ => {
-                        return Err(StudioError::NotFound(format!(
-                            "export {}: unknown figure",
-                            echoed(kind)
-                        )))
-                    }
+                    _ => return Err(unknown()),
                 };
                 Ok(Export {
                     bytes,

@@ -425,6 +425,17 @@ fn a_variation_opens_like_the_source_then_departs_and_its_exports_are_readable()
     assert!(get(&format!("/api/export/{result}/command.txt"))
         .text()
         .starts_with("choreo vary "));
+    // An unknown export kind is not there (404), as is a figure in a format not made
+    // (422 for a setting refused).
+    for (kind, status, message) in [
+        ("foo.bvh", 404, "unknown (expected raw.bvh"),
+        ("map", 404, "unknown"),
+        ("map.gif", 422, "expected .png or .svg"),
+    ] {
+        let reply = get(&format!("/api/export/{result}/{kind}"));
+        assert_eq!(reply.status, status, "{kind}");
+        assert!(error_of(&reply).contains(message), "{kind}");
+    }
     // Not smoothed yet: the smoothed BVH is not there, said on one line.
     let missing = get(&format!("/api/export/{result}/smoothed.bvh"));
     assert_eq!(missing.status, 404);
@@ -472,6 +483,138 @@ fn smoothing_brings_the_largest_jump_down_and_exports_the_smoothed_bvh() {
     );
     assert_eq!(long.status, 422);
     assert!(error_of(&long).contains("... (20000 bytes): expected one of"));
+}
+
+/// A corpus piece's BVH text on a rig with one more joint than the main ones: a thumb
+/// under the left wrist, bent a little differently on every frame.
+fn with_a_thumb(piece: &str) -> String {
+    let mut clip = choreo_motion::bvh::read_bvh(&corpus_folder().join(piece)).unwrap();
+    let mut joints = clip.skeleton.joints().to_vec();
+    let wrist = clip.skeleton.index_of("l_wrist").unwrap();
+    let mut thumb = joints[wrist].clone();
+    thumb.name = "l_thumb".into();
+    thumb.parent = Some(wrist);
+    thumb.offset = glam::DVec3::new(0.0, -0.04, 0.0);
+    thumb.end_site = Some(thumb.offset);
+    joints.push(thumb);
+    clip.skeleton = choreo_motion::Skeleton::new(joints).unwrap();
+    for (frame, pose) in clip.poses.iter_mut().enumerate() {
+        pose.rotations
+            .push(glam::DQuat::from_rotation_x(0.01 * (frame % 40) as f64));
+        if !pose.translations.is_empty() {
+            pose.translations.push(glam::DVec3::ZERO);
+        }
+    }
+    choreo_motion::bvh::write_bvh(&clip)
+}
+
+#[test]
+fn smoothing_keeps_the_result_on_its_own_skeleton_and_the_command_file_holds_both_commands() {
+    let text = with_a_thumb("41_enchainement_croise.bvh");
+    let upload = ok(post(
+        "/api/upload",
+        json!({"name": "thumb_rig.bvh", "text": text}),
+    ));
+    let varied = vary(upload["id"].as_str().unwrap(), [9.0, 10.0, 10.0], "move");
+    let result = varied["result"].as_str().unwrap();
+    let raw = get(&format!("/api/export/{result}/raw.bvh"));
+    let raw = choreo_motion::bvh::parse_bvh(&raw.text(), Path::new("raw.bvh")).unwrap();
+    assert_eq!(raw.skeleton.len(), 23);
+    let smoothed = ok(post("/api/smooth", json!({"result": result})));
+    let note = smoothed["skeleton_note"].as_str().unwrap();
+    assert!(
+        note.starts_with("kept the input's skeleton (23 joints)"),
+        "{note}"
+    );
+    let bvh = get(&format!("/api/export/{result}/smoothed.bvh"));
+    let clip = choreo_motion::bvh::parse_bvh(&bvh.text(), Path::new("smoothed.bvh")).unwrap();
+    assert_eq!(
+        clip.skeleton, raw.skeleton,
+        "the smoothed BVH is on the raw one's skeleton, as `choreo smooth` writes it"
+    );
+    // Outside the replaced windows every joint, the thumb too, is the raw clip's.
+    let replaced: Vec<(usize, usize)> = smoothed["reports"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| {
+            (
+                r["first"].as_u64().unwrap() as usize,
+                r["last"].as_u64().unwrap() as usize,
+            )
+        })
+        .collect();
+    assert!(!replaced.is_empty());
+    let thumb = raw.skeleton.index_of("l_thumb").unwrap();
+    for frame in 0..raw.frames() {
+        if replaced
+            .iter()
+            .any(|&(first, last)| (first..=last).contains(&frame))
+        {
+            continue;
+        }
+        let angle =
+            raw.poses[frame].rotations[thumb].angle_between(clip.poses[frame].rotations[thumb]);
+        assert!(
+            angle < 1e-6,
+            "frame {frame}: the thumb moved by {angle} rad"
+        );
+    }
+    // The command file makes the raw clip and then the smoothed one.
+    let commands = get(&format!("/api/export/{result}/command.txt")).text();
+    let lines: Vec<&str> = commands.lines().collect();
+    assert_eq!(lines.len(), 2, "{commands}");
+    assert!(lines[0].starts_with("choreo vary "), "{commands}");
+    assert!(
+        lines[1].starts_with("choreo smooth thumb_rig_variation.bvh "),
+        "{commands}"
+    );
+    assert_eq!(commands.trim_end(), smoothed["command"].as_str().unwrap());
+    // A window the command line refuses is refused here too, and smooths nothing.
+    for window in [0, 501, 100_000] {
+        let reply = post("/api/smooth", json!({"result": result, "window": window}));
+        assert_eq!(reply.status, 422, "window {window}");
+        assert!(
+            error_of(&reply).contains("expected 1 to 500 frames on each side of a boundary"),
+            "window {window}"
+        );
+    }
+    let again = get(&format!("/api/export/{result}/smoothed.bvh"));
+    assert_eq!(
+        again.text(),
+        bvh.text(),
+        "the refused smoothings left the last one"
+    );
+}
+
+#[test]
+fn a_variations_moves_as_cards_replay_it_frame_for_frame() {
+    // The page's "cards in the variation's order": each output position's move a card.
+    let piece = load("41_enchainement_croise.bvh");
+    let id = piece["id"].as_str().unwrap();
+    let varied = vary(id, [9.0, 10.0, 10.0], "move");
+    let chosen = varied["map"]["chosen"].as_array().unwrap();
+    assert!(chosen.len() > 3);
+    let cards: Vec<Value> = chosen
+        .iter()
+        .map(|k| json!({"piece": id, "move": k}))
+        .collect();
+    let sequence = ok(post("/api/shuffle", json!({"cards": cards})));
+    assert_eq!(sequence["clip"]["frames"], varied["clip"]["frames"]);
+    assert_eq!(
+        sequence["boundaries"], varied["map"]["boundaries"],
+        "a boundary where the variation jumps, none where it plays on"
+    );
+    let (a, b) = (
+        varied["clip"]["positions"].as_array().unwrap(),
+        sequence["clip"]["positions"].as_array().unwrap(),
+    );
+    let largest = a
+        .iter()
+        .zip(b)
+        .map(|(x, y)| (x.as_f64().unwrap() - y.as_f64().unwrap()).abs())
+        .fold(0.0, f64::max);
+    assert!(largest < 1e-4, "the same frames, up to {largest}");
 }
 
 #[test]
@@ -825,6 +968,16 @@ fn bad_uploads_and_settings_get_one_line_and_the_server_stays_up() {
             422,
         ),
         (json!({"piece": id, "length": 0}), "length 0", 422),
+        (
+            json!({"piece": id, "length": -3}),
+            "length: invalid value: integer `-3`, expected a whole number, 0 or more",
+            400,
+        ),
+        (
+            json!({"piece": id, "ic": [1, "x", 3]}),
+            "ic[1]: invalid type: string \"x\", expected a number",
+            400,
+        ),
         (
             json!({"piece": id, "unit": "frame", "length": choreo_studio::MAX_RESULT_FRAMES + 1}),
             "the variation would hold 100001 frames, expected at most 100000",

@@ -6,11 +6,17 @@ use crate::error::{Result, TweenError};
 use crate::graph_tween::GraphTweener;
 use crate::tween::{TweenRequest, Tweener};
 use choreo_motion::inbetween::{Inbetween, InbetweenError, Window};
+use choreo_motion::restore::OnSkeleton;
 use choreo_motion::{largest_step, Clip, Pose};
 
 /// The most frames a window grows to on each side when its size is free, at 30 fps: 1.5
 /// s. At a higher rate the window grows to the same duration ([`free_half_windows`]).
 pub const MAX_HALF_WINDOW: usize = 45;
+
+/// The most frames a fixed window replaces on each side of a boundary: half of
+/// [`crate::MAX_FRAMES_BETWEEN`], so that a window's tween is no longer than one
+/// `choreo tween --frames` makes.
+pub const MAX_FIXED_HALF_WINDOW: usize = crate::MAX_FRAMES_BETWEEN / 2;
 
 /// The half-window sizes a free window tries, smallest first, at `frame_time` seconds a
 /// frame: every size from 2 to [`MAX_HALF_WINDOW`] frames, and above a rate of 30 fps
@@ -188,6 +194,19 @@ pub fn smooth(
     )
 }
 
+/// Refuses a clip too short to smooth (a tween needs a frame on either side of the
+/// one it replaces), before any model is learned for it.
+pub fn check_smoothable(clip: &Clip) -> Result<()> {
+    if clip.frames() < 3 {
+        return Err(TweenError::InvalidParameter(format!(
+            "clip {} has {} frames; smoothing needs 3 or more",
+            clip.name,
+            clip.frames()
+        )));
+    }
+    Ok(())
+}
+
 /// As [`smooth`], with any in-betweening `method` making the replaced frames, at the
 /// given `boundaries`. `change_p99` is the corpus's 99th percentile of per-frame joint
 /// change in radians per second: a free window grows until it is within it.
@@ -198,11 +217,10 @@ pub fn smooth_with(
     boundaries: &[usize],
     half_window: Option<usize>,
 ) -> Result<(Clip, Vec<BoundaryReport>)> {
-    if clip.frames() < 3 {
+    check_smoothable(clip)?;
+    if let Some(k) = half_window.filter(|k| !(1..=MAX_FIXED_HALF_WINDOW).contains(k)) {
         return Err(TweenError::InvalidParameter(format!(
-            "clip {} has {} frames; smoothing needs 3 or more",
-            clip.name,
-            clip.frames()
+            "window {k}: expected 1 to {MAX_FIXED_HALF_WINDOW} frames on each side of a boundary"
         )));
     }
     let mut boundaries = boundaries.to_vec();
@@ -230,7 +248,7 @@ pub fn smooth_with(
         let jump = clip.poses[b - 1].largest_joint_change(&clip.poses[b]);
         let next = boundaries.get(i + 1).copied();
         let sizes: Vec<usize> = match half_window {
-            Some(k) => vec![k.max(1)],
+            Some(k) => vec![k],
             None => free_half_windows(clip.frame_time),
         };
         // The window's left end may not reach into the previous window (`floor`); where
@@ -305,6 +323,34 @@ pub fn smooth_with(
         }
     }
     Ok((out, reports))
+}
+
+/// What `choreo smooth` and the studio say of the skeleton a smoothed clip is written
+/// on ([`on_original_skeleton`]); nothing when the input had only the main joints.
+///
+/// [`on_original_skeleton`]: choreo_motion::restore::on_original_skeleton
+pub fn skeleton_note(original: &Clip, smoothed: &OnSkeleton) -> Option<String> {
+    match smoothed {
+        OnSkeleton::MainJointsOnly(_) => None,
+        OnSkeleton::Original { restored, main_joints } => Some(format!(
+            "kept the input's skeleton ({} joints): the {main_joints} main joints take the smoothed rotations, the others are interpolated across each replaced window",
+            restored.skeleton.len()
+        )),
+        OnSkeleton::Unfaithful {
+            edited,
+            displacement,
+        } => Some(format!(
+            "written on the {} main joints: on the input's {} joints the smoothed joints would move by up to {:.3} of the body's size",
+            edited.skeleton.len(),
+            original.skeleton.len(),
+            displacement / original.body_size()
+        )),
+    }
+}
+
+/// The frames each report's tween replaced, as [`choreo_motion::restore`] takes them.
+pub fn replaced_frames(reports: &[BoundaryReport]) -> Vec<std::ops::Range<usize>> {
+    reports.iter().map(|r| r.first..r.last + 1).collect()
 }
 
 /// A window's tween: the span from the kept left frame to the kept right frame.

@@ -131,6 +131,32 @@ impl<'a> TweenRequest<'a> {
         }
     }
 
+    /// Refuses a target posture taken from a clip on another body than A's: the tween
+    /// plays B's rotations on A's skeleton, so both (on the main joints) must have the
+    /// same joints and, bone by bone, rest directions within
+    /// [`choreo_motion::MAX_REST_DIFFERENCE_DEG`] (as `choreo splice` requires).
+    /// `from` and `to` name the clips in the message.
+    pub fn check_target_body(from: (&str, &Clip), to: (&str, &Clip)) -> Result<()> {
+        let ((from_name, from_clip), (to_name, to_clip)) = (from, to);
+        if !from_clip.skeleton.same_topology(&to_clip.skeleton) {
+            return Err(TweenError::SkeletonMismatch(format!(
+                "{from_name} and {to_name} have different main joints ({} and {}); a tween needs one skeleton",
+                from_clip.skeleton.len(),
+                to_clip.skeleton.len()
+            )));
+        }
+        if let Some((bone, degrees)) = from_clip
+            .skeleton
+            .rest_direction_mismatch(&to_clip.skeleton)
+        {
+            return Err(TweenError::SkeletonMismatch(format!(
+                "{from_name} and {to_name} are on different bodies: their rest poses differ ({bone}'s bone points {degrees:.0} degrees apart, at most {}), so B's rotations would pose A's skeleton otherwise; take A and B from clips of one skeleton family",
+                choreo_motion::MAX_REST_DIFFERENCE_DEG
+            )));
+        }
+        Ok(())
+    }
+
     /// The request for a harness window's in-between: exactly its transition frames,
     /// the path drawn with `sample_seed` when there is one.
     pub fn for_window(window: &Window<'a>, sample_seed: Option<u64>) -> Self {
