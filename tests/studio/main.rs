@@ -72,9 +72,12 @@ impl Drop for Server {
     }
 }
 
-fn start_studio(addr: &str) -> (Server, String) {
+/// `choreo studio` on the authored corpus, listening where `listen` says (`--addr
+/// IP:PORT` or `--port PORT`).
+fn start_studio(listen: [&str; 2]) -> (Server, String) {
     let mut child = Command::new(env!("CARGO_BIN_EXE_choreo"))
-        .args(["studio", "--corpus", "corpus/ballet/bvh", "--addr", addr])
+        .args(["studio", "--corpus", "corpus/ballet/bvh"])
+        .args(listen)
         .current_dir(repository())
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
@@ -89,7 +92,7 @@ fn start_studio(addr: &str) -> (Server, String) {
         .unwrap_or_else(|| panic!("expected the URL on the first line, got {line:?}"))
         .to_string();
     let mut stderr = String::new();
-    if addr.starts_with("0.0.0.0") {
+    if listen[1].starts_with("0.0.0.0") {
         // The warning comes before the URL; read what is there.
         let mut err = child.stderr.take().unwrap();
         let mut buffer = [0u8; 4096];
@@ -142,7 +145,8 @@ fn wait_for_exit(child: &mut Child, limit: Duration) -> std::process::ExitStatus
 
 #[test]
 fn the_studio_prints_its_loopback_url_serves_and_stops_cleanly_on_ctrl_c() {
-    let (mut server, _) = start_studio("127.0.0.1:0");
+    // `--port` alone listens on loopback (port 0: a free one).
+    let (mut server, _) = start_studio(["--port", "0"]);
     assert!(
         server.url.starts_with("http://127.0.0.1:"),
         "{}",
@@ -161,7 +165,7 @@ fn the_studio_prints_its_loopback_url_serves_and_stops_cleanly_on_ctrl_c() {
 
 #[test]
 fn the_studio_warns_when_it_listens_beyond_loopback() {
-    let (mut server, stderr) = start_studio("0.0.0.0:0");
+    let (mut server, stderr) = start_studio(["--addr", "0.0.0.0:0"]);
     assert!(stderr.contains("is not a loopback address"), "{stderr}");
     interrupt(&server.child);
     assert!(wait_for_exit(&mut server.child, Duration::from_secs(10)).success());
@@ -303,7 +307,7 @@ fn in_a_browser_a_choreographer_varies_shuffles_smooths_and_exports() {
     let Some((chromium, driver)) = browser() else {
         return;
     };
-    let (server, _) = start_studio("127.0.0.1:0");
+    let (server, _) = start_studio(["--addr", "127.0.0.1:0"]);
     let (_driver, port) = start_driver(&driver);
     let profile = tempfile::tempdir().unwrap();
     let runtime = tokio::runtime::Builder::new_current_thread()
@@ -406,6 +410,37 @@ async fn drive(url: &str, port: u16, chromium: &Path, profile: &Path) {
     let first_map = eval("return document.getElementById('map').dataset.signature;").await;
     let cards = eval("return document.querySelectorAll('#cards .card').length;").await;
     assert!(cards.as_u64().unwrap() >= 3, "cards: {cards}");
+
+    // The offset is shown signed, as `choreo vary --offsets` takes it: the default
+    // -1e-3 puts the varied x 0.001 below the reference's.
+    let offset = eval(
+        "return [document.getElementById('offset-value').textContent, Number(document.getElementById('i0').value) - Number(document.getElementById('r0').value)];",
+    )
+    .await;
+    assert_eq!(offset[0], "-1.00e-3", "{offset}");
+    assert!(
+        (offset[1].as_f64().unwrap() + 1e-3).abs() < 1e-9,
+        "{offset}"
+    );
+    // An emptied initial-condition field is an error, not a silent 0.
+    client
+        .find(Locator::Id("i0"))
+        .await
+        .unwrap()
+        .clear()
+        .await
+        .unwrap();
+    eval("document.getElementById('i0').dispatchEvent(new Event('change')); return true;").await;
+    let error =
+        eval("const e = document.getElementById('error'); return e.hidden ? '' : e.textContent;")
+            .await;
+    assert!(
+        error
+            .as_str()
+            .unwrap()
+            .contains("varied IC: expected three numbers, found an empty field"),
+        "{error}"
+    );
 
     // Move the offset slider up a decade: a new map.
     let slider = client.find(Locator::Id("offset")).await.unwrap();

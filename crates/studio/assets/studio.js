@@ -144,20 +144,31 @@ async function uploadFiles(files) {
 
 // ---- the variation ----
 
-function triple(prefix) { return [0, 1, 2].map((k) => Number($(prefix + k).value)); }
+// Three numbers typed in a row of fields (an empty or non-numeric field is an error,
+// not 0).
+const TRIPLE_NAMES = { p: "parameters", r: "reference IC", i: "varied IC" };
+function triple(prefix) {
+  return [0, 1, 2].map((k) => {
+    const text = $(prefix + k).value.trim();
+    const value = text === "" ? NaN : Number(text);
+    if (!Number.isFinite(value)) throw new Error(`${TRIPLE_NAMES[prefix]}: expected three numbers, found ${text === "" ? "an empty field" : JSON.stringify(text)}`);
+    return value;
+  });
+}
 function setTriple(prefix, values) { values.forEach((v, k) => { $(prefix + k).value = v; }); }
 
-function offsetValue() { return Math.pow(10, Number($("offset").value)); }
+// The signed x offset: the sign menu times 10 to the slider's power (the value
+// `choreo vary --offsets` takes; the default -1e-3 is Dabby's 0.999 against 1).
+function offsetValue() { return Number($("offset-sign").value) * Math.pow(10, Number($("offset").value)); }
 
 function showOffset() {
-  const v = offsetValue();
-  $("offset-value").textContent = v.toExponential(2);
+  $("offset-value").textContent = offsetValue().toExponential(2);
 }
 
-// The varied initial condition follows the slider: the reference's x minus the offset.
+// The varied initial condition follows the slider: the reference's x plus the offset.
 function icFromOffset() {
   const ref = triple("r");
-  setTriple("i", [+(ref[0] - offsetValue()).toPrecision(12), ref[1], ref[2]]);
+  setTriple("i", [+(ref[0] + offsetValue()).toPrecision(12), ref[1], ref[2]]);
 }
 
 function systemDefaults() {
@@ -197,8 +208,30 @@ const playSequence = coalesced(async () => {
   afterResult();
 });
 
+// The variation's order as cards: with move units each output position is one of the
+// piece's moves (`FILE@move:K`), so the cards replay the variation (the same frames,
+// the same floor rule) and can then be reordered by hand.
+function variationAsCards() {
+  if (state.resultKind !== "variation" || !state.result) throw new Error("make a variation first");
+  const map = state.result.map;
+  if (map.unit !== "move") throw new Error(`the variation's units are ${map.unit}: choose unit move to edit its order as cards`);
+  const most = state.overview.limits.cards;
+  if (map.chosen.length > most) throw new Error(`the variation has ${map.chosen.length} moves; the timeline holds at most ${most} cards`);
+  state.cards = map.chosen.map((k) => ({ piece: state.piece.id, move: k }));
+  renderCards();
+  return playSequence();
+}
+
+function sourceAsCards() {
+  if (!state.piece) throw new Error("choose a piece first");
+  state.cards = state.piece.moves.map((_, k) => ({ piece: state.piece.id, move: k }));
+  renderCards();
+  return playSequence();
+}
+
 function afterResult() {
   document.body.dataset.result = state.resultKind;
+  $("cards-from-variation").disabled = !(state.resultKind === "variation" && state.result.map.unit === "move");
   renderMeasures(); renderReports(); renderExports(); renderCards();
   drawFigures(); drawTimeline(); drawStage();
 }
@@ -207,11 +240,21 @@ function afterResult() {
 
 async function smoothNow() {
   if (!state.result) throw new Error("make a variation or a sequence first");
-  const window = $("window").value ? Number($("window").value) : null;
+  const window = halfWindow();
   state.smoothed = await api("POST", "/api/smooth", {
     result: state.result.result, method: $("method").value, window, path_weight: pathWeight("path-weight"),
   });
   renderMeasures(); renderReports(); renderExports(); drawStage();
+}
+
+// The frames replaced on each side of a boundary (null when empty: grown until
+// within the corpus p99), a whole number as `choreo smooth --window` takes.
+function halfWindow() {
+  const text = $("window").value.trim();
+  if (text === "") return null;
+  const frames = Number(text);
+  if (!Number.isInteger(frames) || frames < 1) throw new Error(`window ${JSON.stringify(text)}: expected a whole number of frames, 1 or more (empty: grown until within p99)`);
+  return frames;
 }
 
 // The path weight typed beside a method menu (null when empty: the method's own, shown
@@ -263,7 +306,8 @@ function renderMeasures() {
 function renderReports() {
   const s = state.smoothed;
   $("reports").textContent = s ? s.reports.map((r) =>
-    `frame ${r.frame}: before ${deg(r.before)} after ${deg(r.after)} (${r.after <= r.threshold ? "within p99" : "above p99"}) frames ${r.first}..=${r.last}`).join("\n") : "";
+    `frame ${r.frame}: before ${deg(r.before)} after ${deg(r.after)} (${r.after <= r.threshold ? "within p99" : "above p99"}) frames ${r.first}..=${r.last}`)
+    .concat(s.skeleton_note ? [s.skeleton_note] : []).join("\n") : "";
 }
 function deg(radians) { return (radians * 180 / Math.PI).toFixed(2); }
 
@@ -789,12 +833,17 @@ async function start() {
   systemDefaults(); showOffset();
   setupStage(); setupCards(); setupFigures();
   $("load-piece").addEventListener("click", guard(async () => usePiece(await loadListed($("piece-select").value))));
-  $("upload").addEventListener("change", guard(async (e) => { await uploadFiles(e.target.files); e.target.value = ""; }));
-  $("system").addEventListener("change", () => { systemDefaults(); regenerate(); });
-  $("offset").addEventListener("input", () => { showOffset(); icFromOffset(); regenerate(); });
+  // Cleared whatever the outcome, so that choosing the same (mended) file again uploads it.
+  $("upload").addEventListener("change", guard(async (e) => {
+    try { await uploadFiles(e.target.files); } finally { e.target.value = ""; }
+  }));
+  $("system").addEventListener("change", guard(() => { systemDefaults(); regenerate(); }));
+  for (const [id, event] of [["offset", "input"], ["offset-sign", "change"]]) {
+    $(id).addEventListener(event, guard(() => { showOffset(); icFromOffset(); regenerate(); }));
+  }
   for (const id of ["mapping", "unit", "length", "p0", "p1", "p2", "i0", "i1", "i2"]) $(id).addEventListener("change", () => regenerate());
   $("root").addEventListener("change", () => (state.resultKind === "shuffle" ? playSequence() : regenerate()));
-  for (const id of ["r0", "r1", "r2"]) $(id).addEventListener("change", () => { icFromOffset(); regenerate(); });
+  for (const id of ["r0", "r1", "r2"]) $(id).addEventListener("change", guard(() => { icFromOffset(); regenerate(); }));
   $("palette-piece").addEventListener("change", guard(() => showPalette($("palette-piece").value)));
   $("palette").addEventListener("click", (e) => {
     const button = e.target.closest("button");
@@ -803,18 +852,25 @@ async function start() {
     renderCards(); playSequence();
   });
   $("smooth").addEventListener("click", guard(smoothNow));
+  $("cards-from-variation").addEventListener("click", guard(variationAsCards));
+  $("cards-from-source").addEventListener("click", guard(sourceAsCards));
   $("tween").addEventListener("click", guard(tweenNow));
   $("tween-from-now").addEventListener("click", () => { if (state.piece) $("tween-from-frame").value = frameOf(state.piece.clip); });
   $("tween-to-now").addEventListener("click", () => { if (state.piece) $("tween-to-frame").value = frameOf(state.piece.clip); });
   requestAnimationFrame(tick);
   $("status").textContent = state.overview.pieces.length ? "ready: choose a piece" : "ready: upload a piece";
   // A link can name a piece, settings and a moment:
-  // ?piece=0/NAME.bvh&unit=move&offset=-1&smooth=1&path_weight=1&camera=stage&t=2.5
-  // (seconds)
+  // ?piece=0/NAME.bvh&unit=move&offset=-1&sign=plus&smooth=1&path_weight=1&camera=stage&t=2.5
+  // (offset: the power of ten of the x offset's size; sign: minus, the default, or plus;
+  // t: seconds)
   const query = new URLSearchParams(location.search);
   if (query.get("unit")) $("unit").value = query.get("unit");
   if (query.get("path_weight")) { $("path-weight").value = query.get("path_weight"); $("tween-path-weight").value = query.get("path_weight"); }
-  if (query.get("offset")) { $("offset").value = query.get("offset"); showOffset(); icFromOffset(); }
+  if (query.get("sign") === "plus") $("offset-sign").value = "1";
+  if (query.get("offset") || query.get("sign")) {
+    if (query.get("offset")) $("offset").value = query.get("offset");
+    showOffset(); icFromOffset();
+  }
   if (["follow", "stage"].includes(query.get("camera"))) $("camera").value = query.get("camera");
   if (query.get("piece")) {
     $("piece-select").value = query.get("piece");
