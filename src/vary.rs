@@ -79,8 +79,8 @@ pub fn run(args: &VaryArgs) -> Result<()> {
         Some(text) => parse_triple("--ref-ic", text)?,
         None => system.default_initial_condition(),
     };
-    let ics: Vec<[f64; 3]> = match (&args.ic, count_arg, &args.offsets) {
-        (Some(text), _, _) => vec![parse_triple("--ic", text)?],
+    // --count's x offsets, each variation's initial condition.
+    let x_offsets: Option<Vec<f64>> = match (&args.ic, count_arg, &args.offsets) {
         (None, Some(count), Some(text)) => {
             let offsets = parse_numbers("--offsets", text)?;
             if offsets.len() != count {
@@ -89,13 +89,15 @@ pub fn run(args: &VaryArgs) -> Result<()> {
                     offsets.len()
                 );
             }
-            offsets.iter().map(|dx| offset_ic(ref_ic, *dx)).collect()
+            Some(offsets)
         }
-        (None, Some(count), None) => spread_offsets(count)
-            .into_iter()
-            .map(|dx| offset_ic(ref_ic, dx))
-            .collect(),
-        (None, None, _) => vec![default_variation_ic(ref_ic)],
+        (None, Some(count), None) => Some(spread_offsets(count)),
+        _ => None,
+    };
+    let ics: Vec<[f64; 3]> = match (&args.ic, &x_offsets) {
+        (Some(text), _) => vec![parse_triple("--ic", text)?],
+        (None, Some(offsets)) => offsets.iter().map(|dx| offset_ic(ref_ic, *dx)).collect(),
+        (None, None) => vec![default_variation_ic(ref_ic)],
     };
     let offsets = match &args.sweep {
         Some(text) => Some(parse_numbers("--sweep", text)?),
@@ -163,12 +165,13 @@ pub fn run(args: &VaryArgs) -> Result<()> {
 
     // The corpus is learned once, at the first variation it smooths, for all of them.
     let mut smoother = crate::smooth::smoother_if_asked(&args.smoothing, &options)?;
-    for (((ic, variation), bvh_path), map_path) in ics
+    for (k, (((ic, variation), bvh_path), map_path)) in ics
         .iter()
         .copied()
         .zip(&variations)
         .zip(&bvh_paths)
         .zip(&map_paths)
+        .enumerate()
     {
         let assembled = assemble_with_root(&clip, &units, variation, args.root.path)?;
         let output_clip = match &mut smoother {
@@ -182,6 +185,18 @@ pub fn run(args: &VaryArgs) -> Result<()> {
 
         if let Some(path) = bvh_path {
             write_atomically(path, write_bvh(&output_clip).as_bytes())?;
+            if let Some(offsets) = &x_offsets {
+                // Which variation is which, to choose among them.
+                let analysis = variation.analyse(source_units);
+                println!(
+                    "  x offset {}: {}, opening {} as the source, {} of {} units played",
+                    offsets[k],
+                    counted(analysis.boundaries, "boundary", "boundaries"),
+                    counted(analysis.opening, "unit", "units"),
+                    analysis.distinct_units,
+                    source_units
+                );
+            }
         }
         if let Some(path) = map_path {
             let map = VariationMap::new(

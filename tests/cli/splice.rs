@@ -257,6 +257,16 @@ fn vary_count_writes_numbered_variations_and_maps_from_spread_offsets() {
     for (ic, offset) in ics.iter().zip([-1e-4, -10f64.powf(-2.5), -1e-1]) {
         assert!((ic - (10.0 + offset)).abs() < 1e-12, "{ics:?}");
     }
+    // Each file's line says which offset made it, to choose among them.
+    let lines: Vec<&str> = said.lines().collect();
+    for (k, offset) in [(1, "-0.0001"), (3, "-0.1")] {
+        let wrote = format!("wrote {}", work.path().join(format!("v_{k}.bvh")).display());
+        let at = lines.iter().position(|l| *l == wrote).unwrap();
+        assert!(
+            lines[at + 1].starts_with(&format!("  x offset {offset}: ")),
+            "{said}"
+        );
+    }
     // Given offsets.
     ok(&[
         "vary",
