@@ -11,7 +11,7 @@
 //! rotation `C * M * C^-1` (C from the bone's `axis`, M from the frame's values). Lengths
 //! stay in the file's units (see [`Asf::meters_per_unit`]). See `docs/formats.md`.
 
-use crate::bvh::{parse_number, read_text, MAX_MAGNITUDE};
+use crate::bvh::{parse_number, read_text, without_byte_order_mark, MAX_MAGNITUDE};
 use crate::clip::{forward_kinematics, Clip, Pose};
 use crate::error::{MotionError, Result};
 use crate::quat::{self, Axis};
@@ -856,6 +856,7 @@ fn check_reaches_root(bones: &[Bone], path: &Path) -> Result<()> {
 
 /// Parses ASF text; `path` names the file in errors.
 pub fn parse_asf(text: &str, path: &Path) -> Result<Asf> {
+    let text = without_byte_order_mark(text);
     let mut reader = AsfReader::new(path);
     if text.trim().is_empty() {
         return Err(reader.at.error("an ASF skeleton (the file is empty)"));
@@ -878,6 +879,7 @@ pub fn parse_asf(text: &str, path: &Path) -> Result<Asf> {
 /// `:RADIANS`, else in the ASF's angle unit. In a `:FULLY-SPECIFIED` file every frame
 /// must give every bone with dofs; otherwise a missing bone keeps its previous values.
 pub fn parse_amc(text: &str, path: &Path, asf: &Asf) -> Result<Amc> {
+    let text = without_byte_order_mark(text);
     let fail = |line: usize, expected: String| MotionError::parse(path, Some(line), expected);
     if text.trim().is_empty() {
         return Err(fail(1, "AMC motion frames (the file is empty)".into()));
@@ -1214,6 +1216,16 @@ shin 0
             (world[2] - DVec3::new(1.0, 2.0, 1.0)).length() < 1e-12,
             "{world:?}"
         );
+    }
+
+    #[test]
+    fn a_leading_byte_order_mark_is_skipped() {
+        let asf_with_mark = parse_asf(&format!("\u{feff}{ASF}"), Path::new("t.asf")).unwrap();
+        assert_eq!(asf_with_mark, asf());
+        let amc = parse_amc(AMC, Path::new("t_01.amc"), &asf()).unwrap();
+        let amc_with_mark =
+            parse_amc(&format!("\u{feff}{AMC}"), Path::new("t_01.amc"), &asf()).unwrap();
+        assert_eq!(amc_with_mark, amc);
     }
 
     #[test]

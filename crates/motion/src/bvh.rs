@@ -1,8 +1,8 @@
 //! BVH (Biovision hierarchy) reading and writing.
 //!
 //! Reading accepts any rotation order per joint, any subset of the six channels on
-//! any joint (each channel at most once), `End Site` blocks, LF or CRLF line ends and
-//! tabs or spaces. Position channels replace the matching components of the joint's
+//! any joint (each channel at most once), `End Site` blocks, LF or CRLF line ends,
+//! tabs or spaces, and a leading UTF-8 byte order mark. Position channels replace the matching components of the joint's
 //! `OFFSET` (the root's included; a root without position channels stays at its
 //! offset). The `Frame Time` is kept exactly as written.
 //!
@@ -85,6 +85,12 @@ mod file_size_tests {
         );
         std::fs::remove_dir_all(&dir).unwrap();
     }
+}
+
+/// `text` without a leading UTF-8 byte order mark (U+FEFF, which some Windows tools
+/// write): it is invisible, and no format's first word.
+pub(crate) fn without_byte_order_mark(text: &str) -> &str {
+    text.strip_prefix('\u{feff}').unwrap_or(text)
 }
 
 /// Walks whitespace-separated tokens line by line, remembering 1-based line numbers.
@@ -173,6 +179,7 @@ pub(crate) fn parse_number(token: &str) -> std::result::Result<f64, String> {
 
 /// Parses BVH text; `path` names the file in errors and gives the clip its name (the stem).
 pub fn parse_bvh(text: &str, path: &Path) -> Result<Clip> {
+    let text = without_byte_order_mark(text);
     if text.trim().is_empty() {
         return Err(MotionError::parse(
             path,
@@ -780,6 +787,22 @@ Frame Time: 0.0333333
     fn crlf_and_tabs_read_the_same() {
         let crlf = SMALL.replace('\n', "\r\n").replace("  ", "\t");
         assert_eq!(parse(&crlf).unwrap(), parse(SMALL).unwrap());
+    }
+
+    #[test]
+    fn a_leading_byte_order_mark_is_skipped() {
+        let with_mark = format!("\u{feff}{SMALL}");
+        assert_eq!(parse(&with_mark).unwrap(), parse(SMALL).unwrap());
+        // Only at the start: elsewhere it is a character like any other.
+        let inside = SMALL.replace("ROOT hips", "ROOT \u{feff}hips");
+        assert_eq!(
+            parse(&inside).unwrap().skeleton.joints()[0].name,
+            "\u{feff}hips"
+        );
+        assert_eq!(
+            error_of("\u{feff}"),
+            "test.bvh:1: a BVH file starting with HIERARCHY (the file is empty)"
+        );
     }
 
     #[test]
