@@ -1,10 +1,11 @@
 //! BVH (Biovision hierarchy) reading and writing.
 //!
 //! Reading accepts any rotation order per joint, any subset of the six channels on
-//! any joint (each channel at most once), `End Site` blocks, LF or CRLF line ends,
-//! tabs or spaces, and a leading UTF-8 byte order mark. Position channels replace the matching components of the joint's
-//! `OFFSET` (the root's included; a root without position channels stays at its
-//! offset). The `Frame Time` is kept exactly as written.
+//! any joint (each channel at most once), `End Site` blocks (named or not), LF or CRLF
+//! line ends, tabs or spaces, and a leading UTF-8 byte order mark. Position channels
+//! replace the matching components of the joint's `OFFSET` (the root's included; a
+//! root without position channels stays at its offset). The `Frame Time` is kept
+//! exactly as written.
 //!
 //! Writing keeps each joint's channels in their order, writes `End Site` blocks and
 //! the frame time with Rust's shortest round-trip formatting, and converts rotations
@@ -361,7 +362,18 @@ fn parse_hierarchy(tokens: &mut Tokens) -> Result<Skeleton> {
             }
             "END" => {
                 tokens.expect_word("Site")?;
-                tokens.expect_word("{")?;
+                // Some exporters name the end site (`End Site Tip`): the name is the
+                // rest of the line before `{`, and is ignored, as Blender does.
+                let site_line = tokens.line;
+                loop {
+                    let token = tokens.expect_any("'{'")?;
+                    if token == "{" {
+                        break;
+                    }
+                    if tokens.line != site_line {
+                        return Err(tokens.error(format!("'{{', found '{token}'")));
+                    }
+                }
                 tokens.expect_word("OFFSET")?;
                 let offset = read_vec3(tokens, "an End Site OFFSET coordinate")?;
                 tokens.expect_word("}")?;
@@ -781,6 +793,19 @@ Frame Time: 0.0333333
         assert_eq!(clip.skeleton.joints()[3].name, "left head");
         let back = parse(&write_bvh(&clip)).unwrap();
         assert_eq!(back.skeleton, clip.skeleton);
+    }
+
+    #[test]
+    fn a_named_end_site_reads_as_an_unnamed_one() {
+        let named = SMALL.replacen("End Site", "End Site Tip", 1);
+        assert_eq!(parse(&named).unwrap(), parse(SMALL).unwrap());
+        let named_with_brace = SMALL.replacen("End Site\n    {", "End Site left toe {", 1);
+        assert_eq!(parse(&named_with_brace).unwrap(), parse(SMALL).unwrap());
+        let site_line = SMALL.lines().position(|l| l.contains("End Site")).unwrap() + 1;
+        assert_eq!(
+            error_of(&SMALL.replacen("End Site\n    {", "End Site Tip", 1)),
+            format!("test.bvh:{}: '{{', found 'OFFSET'", site_line + 1)
+        );
     }
 
     #[test]
