@@ -429,6 +429,9 @@ fn read_vec3(tokens: &mut Tokens, what: &str) -> Result<DVec3> {
     ))
 }
 
+/// Reads every frame line to the end of the file. More complete frames than `Frames:`
+/// declares are kept (a count one short is a common exporter slip, and Blender's
+/// importer reads them too); fewer are a truncated file.
 fn parse_frames(
     lines: &[&str],
     first_line: usize,
@@ -447,13 +450,6 @@ fn parse_frames(
         if line.trim().is_empty() {
             continue;
         }
-        if poses.len() == declared_frames {
-            return Err(MotionError::parse(
-                path,
-                Some(index),
-                format!("the end of the file after the {declared_frames} frames that 'Frames:' declares, found more"),
-            ));
-        }
         values.clear();
         for token in line.split_whitespace() {
             let value = parse_number(token).map_err(|problem| {
@@ -466,12 +462,17 @@ fn parse_frames(
             values.push(value);
         }
         if values.len() != channel_count {
+            let frame = poses.len() + 1;
+            let beyond = if frame > declared_frames {
+                format!("; a frame past the {declared_frames} that 'Frames:' declares")
+            } else {
+                String::new()
+            };
             return Err(MotionError::parse(
                 path,
                 Some(index),
                 format!(
-                    "{channel_count} values in frame {} (one per channel), found {}",
-                    poses.len() + 1,
+                    "{channel_count} values in frame {frame} (one per channel{beyond}), found {}",
                     values.len()
                 ),
             ));
@@ -831,6 +832,16 @@ Frame Time: 0.0333333
     }
 
     #[test]
+    fn complete_frames_beyond_the_declared_count_are_read() {
+        let clip = parse(&SMALL.replace("Frames: 2", "Frames: 1")).unwrap();
+        assert_eq!(clip, parse(SMALL).unwrap());
+        let last_frame = SMALL.lines().last().unwrap();
+        let clip = parse(&format!("{SMALL}\n{last_frame}\n\n")).unwrap();
+        assert_eq!(clip.frames(), 3);
+        assert_eq!(clip.poses[2], clip.poses[1]);
+    }
+
+    #[test]
     fn root_without_position_channels_sits_at_its_offset() {
         let text = "HIERARCHY\nROOT a\n{\nOFFSET 1 2 3\nCHANNELS 3 Zrotation Yrotation Xrotation\nEnd Site\n{\nOFFSET 0 1 0\n}\n}\nMOTION\nFrames: 1\nFrame Time: 0.01\n0 0 90\n";
         let clip = parse(text).unwrap();
@@ -926,7 +937,14 @@ Frame Time: 0.0333333
                 SMALL.replace("Frames: 2", "Frames: 5"),
                 "5 frames as 'Frames:' declares, found 2".into(),
             ),
-            (SMALL.replace("Frames: 2", "Frames: 1"), "found more".into()),
+            (
+                format!("{SMALL}1 91 2 10 20\n"),
+                format!(
+                    "test.bvh:{}: 16 values in frame 3 (one per channel; a frame past the 2 \
+                     that 'Frames:' declares), found 5",
+                    SMALL.lines().count() + 1
+                ),
+            ),
             (
                 SMALL.replace("Frames: 2", "Frames: 0"),
                 "at least one frame".into(),
