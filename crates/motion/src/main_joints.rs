@@ -81,6 +81,10 @@ mod tests {
             "LowerLeg_L",
             "LowerArm_L",
             "thigh.L",
+            "lcollar",
+            "lbuttock",
+            "leftfoot",
+            "lShldr",
         ] {
             assert_eq!(side_of(name), Side::Left, "{name}");
         }
@@ -92,6 +96,8 @@ mod tests {
             "RightFoot",
             "LowerLeg_R",
             "mixamorig:RightForeArm",
+            "rcollar",
+            "rShin",
         ] {
             assert_eq!(side_of(name), Side::Right, "{name}");
         }
@@ -103,6 +109,9 @@ mod tests {
             "head",
             "root",
             "thorax",
+            "hip",
+            "abdomen",
+            "lowerarm",
         ] {
             assert_eq!(side_of(name), Side::Centre, "{name}");
         }

@@ -10,7 +10,8 @@ use crate::skeleton::Skeleton;
 /// prefixes like `CC_Base_`, `mixamorig:`, `Bip01`, side markers and trailing
 /// numbers removed; camelCase split; lowercase): `CC_Base_L_Thigh` is (left,
 /// `thigh`), `mixamorig:LeftUpLeg` (left, `upleg`), `UpperLeg_L` (left, `upperleg`),
-/// `lfemur` (left, `femur`), `CC_Base_Spine01` (centre, `spine`).
+/// `lfemur` (left, `femur`), `lcollar` (left, `collar`), `CC_Base_Spine01` (centre,
+/// `spine`).
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct NormalisedName {
     pub side: Side,
@@ -35,12 +36,18 @@ const RIG_WORDS: [&str; 11] = [
 /// Words that may end a name without saying anything about the body part.
 const TRAILING_RIG_WORDS: [&str; 4] = ["jnt", "joint", "bone", "bn"];
 
-/// Body-part words that CMU's ASF prefixes with a bare `l` or `r` (`lfemur`).
-const BARE_SIDE_PARTS: [&str; 22] = [
-    "hip", "hipjoint", "femur", "tibia", "foot", "toes", "toe", "clavicle", "humerus", "radius",
-    "wrist", "hand", "fingers", "thumb", "shoulder", "knee", "ankle", "elbow", "arm", "leg",
-    "upleg", "forearm",
-];
+/// Paired body-part words that name no limb role. With the limb roles' synonyms
+/// ([`LEG`], [`ARM`]) they are the words a side may be glued to without a separator:
+/// CMU's ASF `lfemur`, MakeHuman's `lcollar` and `rbuttock`, all-lowercase `leftfoot`.
+const OTHER_PAIRED_PARTS: [&str; 4] = ["hipjoint", "buttock", "fingers", "thumb"];
+
+fn is_paired_part(word: &str) -> bool {
+    OTHER_PAIRED_PARTS.contains(&word)
+        || LEG
+            .iter()
+            .chain(&ARM)
+            .any(|(_, synonyms)| synonyms.iter().any(|&(synonym, _)| synonym == word))
+}
 
 /// Splits a name into lowercase words at separators, camelCase humps and
 /// letter-digit boundaries; namespaces (`mixamorig:`) and paths (`a|b`) are cut off.
@@ -112,14 +119,21 @@ pub fn normalise_name(name: &str) -> NormalisedName {
         kept.pop();
     }
     let mut part = kept.concat();
-    if side == Side::Centre && part.len() > 1 && BARE_SIDE_PARTS.contains(&&part[1..]) {
-        match part.as_bytes()[0] {
-            b'l' => side = Side::Left,
-            b'r' => side = Side::Right,
-            _ => {}
-        }
-        if side != Side::Centre {
-            part.remove(0);
+    if side == Side::Centre {
+        // A side glued to a paired body-part word: `lfemur`, `lcollar`, `leftfoot`;
+        // not `lowerback` or `leg`, whose rest is no such word.
+        let glued = [
+            ("left", Side::Left),
+            ("right", Side::Right),
+            ("l", Side::Left),
+            ("r", Side::Right),
+        ];
+        if let Some((rest, glued_side)) = glued.iter().find_map(|&(prefix, glued_side)| {
+            let rest = part.strip_prefix(prefix)?;
+            is_paired_part(rest).then(|| (rest.to_string(), glued_side))
+        }) {
+            side = glued_side;
+            part = rest;
         }
     }
     NormalisedName { side, part }
@@ -127,7 +141,8 @@ pub fn normalise_name(name: &str) -> NormalisedName {
 
 /// Part words of each limb role, with a preference (0 best): a name that could be
 /// two roles (`shoulder`: a clavicle in Mixamo and Bandai Namco, an upper arm in
-/// some rigs) is settled by the chain it sits in.
+/// some rigs, MakeHuman's `lshoulder` below `lcollar`) is settled by the chain it sits
+/// in.
 const LEG: [(&str, &[(&str, u32)]); 4] = [
     (
         "hip",

@@ -453,6 +453,29 @@ fn names_normalise_across_families() {
         ("l_knee", Side::Left, "knee"),
         ("spine1", Side::Centre, "spine"),
         ("thigh.R", Side::Right, "thigh"),
+        // A bare side glued to a paired part word (MakeHuman, MocapNET, lowercase).
+        ("lcollar", Side::Left, "collar"),
+        ("lshoulder", Side::Left, "shoulder"),
+        ("relbow", Side::Right, "elbow"),
+        ("rbuttock", Side::Right, "buttock"),
+        ("lhip", Side::Left, "hip"),
+        ("__lthumb", Side::Left, "thumb"),
+        ("toe1-1.l", Side::Left, "toe"),
+        ("finger2-1.r", Side::Right, "finger"),
+        ("leftfoot", Side::Left, "foot"),
+        ("rightupleg", Side::Right, "upleg"),
+        // Not a side and a part word.
+        ("lowerback", Side::Centre, "lowerback"),
+        ("lowerarm", Side::Centre, "lowerarm"),
+        ("leg", Side::Centre, "leg"),
+        ("hip", Side::Centre, "hip"),
+        ("abdomen", Side::Centre, "abdomen"),
+        ("Hips", Side::Centre, "hips"),
+        ("Spine", Side::Centre, "spine"),
+        ("LeftLeg", Side::Left, "leg"),
+        ("RightHand", Side::Right, "hand"),
+        ("lHand", Side::Left, "hand"),
+        ("l_hand", Side::Left, "hand"),
     ];
     for (name, side, part) in cases {
         let normalised = normalise_name(name);
@@ -908,6 +931,109 @@ fn maps_the_cmu_bvh_conversion_convention() {
     assert_eq!(get("l_wrist"), Some("LeftHand"));
     assert_eq!(map.len(), 22);
     let clip = random_clip(skeleton, 20, &[], 43);
+    assert_main_reduction_exact(&clip);
+}
+
+/// A skeleton from owned (name, parent, offset) triples, as the builders below make.
+fn owned_skeleton(spec: &[(String, Option<String>, [f64; 3])]) -> Skeleton {
+    let spec: Vec<(&str, Option<&str>, [f64; 3])> = spec
+        .iter()
+        .map(|(n, p, o)| (n.as_str(), p.as_deref(), *o))
+        .collect();
+    skeleton(&spec)
+}
+
+/// The `(role, joint)` pairs of both sides, left first: each limb role of `roles` with
+/// the joint `name(side, part)`, `side` being `l` or `r`.
+fn both_sides(
+    roles: &[(&str, &str)],
+    name: impl Fn(&str, &str) -> String,
+) -> Vec<(&'static str, String)> {
+    let mut out = Vec::new();
+    for side in ["l", "r"] {
+        for &(role, part) in roles {
+            let role = role_name(&format!("{side}_"), role).unwrap();
+            out.push((role, name(side, part)));
+        }
+    }
+    out
+}
+
+/// `expected` in role order, as [`main_joint_map`] returns it.
+fn assert_map_unordered(skeleton: &Skeleton, expected: &[(&'static str, String)]) {
+    let mut expected: Vec<(&str, &str)> = expected.iter().map(|(r, n)| (*r, n.as_str())).collect();
+    let order = |role: &str| MAIN_JOINTS.iter().position(|r| r.name == role).unwrap();
+    expected.sort_by_key(|(role, _)| order(role));
+    assert_map(skeleton, &expected);
+}
+
+/// MakeHuman's default BVH rig, as MocapNET writes it: lowercase names with a bare
+/// side letter (`lcollar > lshoulder > lelbow > lhand`, `lbuttock > lhip > lknee >
+/// lfoot`), `.l`/`.r` suffixes on fingers, toes and face, `__` helper joints.
+fn makehuman() -> Skeleton {
+    let mut spec: Vec<(String, Option<String>, [f64; 3])> = vec![
+        ("hip".into(), None, [0.0, 100.0, 0.0]),
+        ("abdomen".into(), Some("hip".into()), [0.0, 10.0, 0.0]),
+        ("chest".into(), Some("abdomen".into()), [0.0, 15.0, 0.0]),
+        ("neck".into(), Some("chest".into()), [0.0, 20.0, 0.0]),
+        ("neck1".into(), Some("neck".into()), [0.0, 4.0, 0.0]),
+        ("head".into(), Some("neck1".into()), [0.0, 6.0, 0.0]),
+        ("__jaw".into(), Some("head".into()), [0.0, -1.0, 2.0]),
+        ("jaw".into(), Some("__jaw".into()), [0.0, -2.0, 3.0]),
+        ("eye.l".into(), Some("head".into()), [3.0, 5.0, 8.0]),
+        ("eye.r".into(), Some("head".into()), [-3.0, 5.0, 8.0]),
+    ];
+    for (s, x) in [("l", 1.0), ("r", -1.0)] {
+        let j = |n: &str| format!("{s}{n}");
+        let d = |n: &str| format!("{n}.{s}");
+        let mut add =
+            |name: String, parent: String, o: [f64; 3]| spec.push((name, Some(parent), o));
+        add(j("collar"), "chest".into(), [2.0 * x, 18.0, 0.0]);
+        add(j("shoulder"), j("collar"), [12.0 * x, 0.0, 0.0]);
+        add(j("elbow"), j("shoulder"), [27.0 * x, 0.0, 0.0]);
+        add(j("hand"), j("elbow"), [25.0 * x, 0.0, 0.0]);
+        add(d("metacarpal1"), j("hand"), [3.0 * x, 0.0, 1.0]);
+        add(d("finger2-1"), d("metacarpal1"), [6.0 * x, 0.0, 1.0]);
+        add(format!("__{s}thumb"), j("hand"), [1.0 * x, 0.0, 2.0]);
+        add(j("thumb"), format!("__{s}thumb"), [2.0 * x, 0.0, 1.0]);
+        add(j("buttock"), "hip".into(), [8.0 * x, -2.0, 0.0]);
+        add(j("hip"), j("buttock"), [1.0 * x, -6.0, 0.0]);
+        add(j("knee"), j("hip"), [0.0, -42.0, 0.0]);
+        add(j("foot"), j("knee"), [0.0, -42.0, 0.0]);
+        add(d("toe1-1"), j("foot"), [0.0, -6.0, 12.0]);
+        add(d("toe1-2"), d("toe1-1"), [0.0, 0.0, 3.0]);
+        add(d("toe2-1"), j("foot"), [1.0 * x, -6.0, 12.0]);
+    }
+    owned_skeleton(&spec)
+}
+
+#[test]
+fn maps_makehuman_lowercase_bare_side_names() {
+    let mut expected: Vec<(&'static str, String)> = vec![
+        ("pelvis", "hip".into()),
+        ("spine", "abdomen".into()),
+        ("chest", "chest".into()),
+        ("neck", "neck".into()),
+        ("head", "head".into()),
+    ];
+    expected.extend(both_sides(
+        &[
+            ("clavicle", "collar"),
+            ("shoulder", "shoulder"),
+            ("elbow", "elbow"),
+            ("wrist", "hand"),
+            ("hip", "hip"),
+            ("knee", "knee"),
+            ("ankle", "foot"),
+        ],
+        |side, part| format!("{side}{part}"),
+    ));
+    expected.extend(both_sides(&[("toe", "toe1-1")], |side, part| {
+        format!("{part}.{side}")
+    }));
+    let skeleton = makehuman();
+    assert_map_unordered(&skeleton, &expected);
+    let clip = random_clip(skeleton, 10, &[], 47);
     assert_main_reduction_exact(&clip);
 }
 
