@@ -10,8 +10,8 @@ use crate::skeleton::Skeleton;
 /// prefixes like `CC_Base_`, `mixamorig:`, `Bip01`, side markers and trailing
 /// numbers removed; camelCase split; lowercase): `CC_Base_L_Thigh` is (left,
 /// `thigh`), `mixamorig:LeftUpLeg` (left, `upleg`), `UpperLeg_L` (left, `upperleg`),
-/// `lfemur` (left, `femur`), `lcollar` (left, `collar`), `CC_Base_Spine01` (centre,
-/// `spine`).
+/// `lfemur` (left, `femur`), `lcollar` (left, `collar`), `lShldr` (left, `shldr`),
+/// `CC_Base_Spine01` (centre, `spine`).
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct NormalisedName {
     pub side: Side,
@@ -142,12 +142,14 @@ pub fn normalise_name(name: &str) -> NormalisedName {
 /// Part words of each limb role, with a preference (0 best): a name that could be
 /// two roles (`shoulder`: a clavicle in Mixamo and Bandai Namco, an upper arm in
 /// some rigs, MakeHuman's `lshoulder` below `lcollar`) is settled by the chain it sits
-/// in.
+/// in. DAZ and Poser call the upper arm `Shldr`; DAZ Genesis splits upper arm, forearm
+/// and thigh into a `Bend` bone and a `Twist` bone below it (the bend plays the role).
 const LEG: [(&str, &[(&str, u32)]); 4] = [
     (
         "hip",
         &[
             ("thigh", 0),
+            ("thighbend", 0),
             ("upleg", 0),
             ("upperleg", 0),
             ("femur", 0),
@@ -196,6 +198,8 @@ const ARM: [(&str, &[(&str, u32)]); 4] = [
         &[
             ("upperarm", 0),
             ("uparm", 0),
+            ("shldr", 0),
+            ("shldrbend", 0),
             ("humerus", 0),
             ("arm", 1),
             ("shoulder", 2),
@@ -205,6 +209,7 @@ const ARM: [(&str, &[(&str, u32)]); 4] = [
         "elbow",
         &[
             ("forearm", 0),
+            ("forearmbend", 0),
             ("lowerarm", 0),
             ("lowarm", 0),
             ("loarm", 0),

@@ -476,6 +476,15 @@ fn names_normalise_across_families() {
         ("RightHand", Side::Right, "hand"),
         ("lHand", Side::Left, "hand"),
         ("l_hand", Side::Left, "hand"),
+        // DAZ and Poser.
+        ("lShldr", Side::Left, "shldr"),
+        ("rForeArm", Side::Right, "forearm"),
+        ("lShldrBend", Side::Left, "shldrbend"),
+        ("leftEye", Side::Left, "eye"),
+        ("lshldr", Side::Left, "shldr"),
+        ("rforearm", Side::Right, "forearm"),
+        ("lthigh", Side::Left, "thigh"),
+        ("rshin", Side::Right, "shin"),
     ];
     for (name, side, part) in cases {
         let normalised = normalise_name(name);
@@ -1035,6 +1044,195 @@ fn maps_makehuman_lowercase_bare_side_names() {
     assert_map_unordered(&skeleton, &expected);
     let clip = random_clip(skeleton, 10, &[], 47);
     assert_main_reduction_exact(&clip);
+}
+
+/// DAZ and Poser names, as in cgspeed's DAZ-friendly CMU release (`lButtock` above
+/// `lThigh`) and, all lowercase, three.js's `pirouette.bvh`: `lShldr` is the upper
+/// arm, `lThigh` and `lShin` the leg; no toes.
+fn daz(with_buttocks: bool, lowercase: bool) -> Skeleton {
+    let mut spec: Vec<(String, Option<String>, [f64; 3])> = vec![
+        ("hip".into(), None, [0.0, 100.0, 0.0]),
+        ("abdomen".into(), Some("hip".into()), [0.0, 8.0, 0.0]),
+        ("chest".into(), Some("abdomen".into()), [0.0, 18.0, 0.0]),
+        ("neck".into(), Some("chest".into()), [0.0, 22.0, 0.0]),
+        ("head".into(), Some("neck".into()), [0.0, 8.0, 0.0]),
+        ("leftEye".into(), Some("head".into()), [3.0, 6.0, 8.0]),
+        ("rightEye".into(), Some("head".into()), [-3.0, 6.0, 8.0]),
+    ];
+    for (s, x) in [("l", 1.0), ("r", -1.0)] {
+        let j = |n: &str| format!("{s}{n}");
+        let mut add =
+            |name: String, parent: String, o: [f64; 3]| spec.push((name, Some(parent), o));
+        add(j("Collar"), "chest".into(), [3.0 * x, 18.0, 0.0]);
+        add(j("Shldr"), j("Collar"), [12.0 * x, 0.0, 0.0]);
+        add(j("ForeArm"), j("Shldr"), [27.0 * x, 0.0, 0.0]);
+        add(j("Hand"), j("ForeArm"), [25.0 * x, 0.0, 0.0]);
+        add(j("Thumb1"), j("Hand"), [2.0 * x, 0.0, 3.0]);
+        add(j("Index1"), j("Hand"), [9.0 * x, 0.0, 2.0]);
+        if with_buttocks {
+            add(j("Buttock"), "hip".into(), [8.0 * x, 0.0, 0.0]);
+            add(j("Thigh"), j("Buttock"), [0.0, -6.0, 0.0]);
+        } else {
+            add(j("Thigh"), "hip".into(), [8.0 * x, -6.0, 0.0]);
+        }
+        add(j("Shin"), j("Thigh"), [0.0, -42.0, 0.0]);
+        add(j("Foot"), j("Shin"), [0.0, -42.0, 0.0]);
+    }
+    if lowercase {
+        for (name, parent, _) in &mut spec {
+            *name = name.to_lowercase();
+            *parent = parent.as_deref().map(str::to_lowercase);
+        }
+    }
+    owned_skeleton(&spec)
+}
+
+#[test]
+fn maps_daz_and_poser_names() {
+    let mut expected: Vec<(&'static str, String)> = vec![
+        ("pelvis", "hip".into()),
+        ("spine", "abdomen".into()),
+        ("chest", "chest".into()),
+        ("neck", "neck".into()),
+        ("head", "head".into()),
+    ];
+    expected.extend(both_sides(
+        &[
+            ("clavicle", "Collar"),
+            ("shoulder", "Shldr"),
+            ("elbow", "ForeArm"),
+            ("wrist", "Hand"),
+            ("hip", "Thigh"),
+            ("knee", "Shin"),
+            ("ankle", "Foot"),
+        ],
+        |side, part| format!("{side}{part}"),
+    ));
+    for (with_buttocks, lowercase) in [(false, false), (true, false), (true, true)] {
+        let skeleton = daz(with_buttocks, lowercase);
+        let expected: Vec<(&'static str, String)> = expected
+            .iter()
+            .map(|(role, name)| {
+                let name = if lowercase {
+                    name.to_lowercase()
+                } else {
+                    name.clone()
+                };
+                (*role, name)
+            })
+            .collect();
+        assert_map_unordered(&skeleton, &expected);
+        let clip = random_clip(skeleton, 10, &[], 53);
+        assert_main_reduction_exact(&clip);
+    }
+}
+
+#[test]
+fn maps_daz_genesis_bend_and_twist_bones() {
+    // Genesis 3 and 8: the legs hang from `pelvis` below `hip`; upper arm, forearm and
+    // thigh are a Bend bone with a Twist bone below it.
+    let mut spec: Vec<(String, Option<String>, [f64; 3])> = Vec::new();
+    let mut chain = |names: &[&str], parent: Option<&str>, offsets: &[[f64; 3]]| {
+        let mut parent = parent.map(String::from);
+        for (name, offset) in names.iter().zip(offsets) {
+            spec.push((name.to_string(), parent.clone(), *offset));
+            parent = Some(name.to_string());
+        }
+    };
+    let up = |y: f64| [0.0, y, 0.0];
+    chain(
+        &[
+            "hip",
+            "abdomenLower",
+            "abdomenUpper",
+            "chestLower",
+            "chestUpper",
+            "neckLower",
+            "neckUpper",
+            "head",
+        ],
+        None,
+        &[
+            up(105.0),
+            up(4.0),
+            up(8.0),
+            up(10.0),
+            up(10.0),
+            up(12.0),
+            up(4.0),
+            up(5.0),
+        ],
+    );
+    chain(&["pelvis"], Some("hip"), &[up(-2.0)]);
+    for (s, x) in [("l", 1.0), ("r", -1.0)] {
+        let arm = [
+            "Collar",
+            "ShldrBend",
+            "ShldrTwist",
+            "ForearmBend",
+            "ForearmTwist",
+            "Hand",
+        ]
+        .map(|n| format!("{s}{n}"));
+        let arm: Vec<&str> = arm.iter().map(String::as_str).collect();
+        let along = |length: f64| [length * x, 0.0, 0.0];
+        chain(
+            &arm,
+            Some("chestUpper"),
+            &[
+                [3.0 * x, 10.0, 0.0],
+                along(12.0),
+                along(13.0),
+                along(14.0),
+                along(12.0),
+                along(13.0),
+            ],
+        );
+        let leg = [
+            "ThighBend",
+            "ThighTwist",
+            "Shin",
+            "Foot",
+            "Metatarsals",
+            "Toe",
+        ]
+        .map(|n| format!("{s}{n}"));
+        let leg: Vec<&str> = leg.iter().map(String::as_str).collect();
+        chain(
+            &leg,
+            Some("pelvis"),
+            &[
+                [8.0 * x, -6.0, 0.0],
+                up(-20.0),
+                up(-22.0),
+                up(-42.0),
+                [0.0, -4.0, 5.0],
+                [0.0, -2.0, 8.0],
+            ],
+        );
+    }
+    let mut expected: Vec<(&'static str, String)> = vec![
+        ("pelvis", "hip".into()),
+        ("spine", "abdomenLower".into()),
+        ("spine1", "chestLower".into()),
+        ("chest", "chestUpper".into()),
+        ("neck", "neckLower".into()),
+        ("head", "head".into()),
+    ];
+    expected.extend(both_sides(
+        &[
+            ("clavicle", "Collar"),
+            ("shoulder", "ShldrBend"),
+            ("elbow", "ForearmBend"),
+            ("wrist", "Hand"),
+            ("hip", "ThighBend"),
+            ("knee", "Shin"),
+            ("ankle", "Foot"),
+            ("toe", "Toe"),
+        ],
+        |side, part| format!("{side}{part}"),
+    ));
+    assert_map_unordered(&owned_skeleton(&spec), &expected);
 }
 
 mod properties {
