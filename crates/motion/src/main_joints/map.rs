@@ -233,7 +233,7 @@ const HEAD: &[(&str, u32)] = &[("head", 0), ("skull", 1)];
 /// - The trunk by structure: the pelvis is the lowest common ancestor of the hips,
 ///   the head and the arms; the chest is that of the arms and the head; the joints
 ///   between pelvis and chest are the spine and spine1, those between chest and head
-///   the neck. Where there are more joints than roles, zero-length or rotation-free
+///   the neck (without a head, the topmost centre `neck` below the chest). Where there are more joints than roles, zero-length or rotation-free
 ///   joints are dropped first (their drop costs nothing), then the keeping order is
 ///   first, last, second, ...
 pub fn main_joint_map(skeleton: &Skeleton) -> Result<Vec<(&'static str, usize)>> {
@@ -304,7 +304,18 @@ pub fn main_joint_map(skeleton: &Skeleton) -> Result<Vec<(&'static str, usize)>>
         let between = skeleton.path_between(pelvis, top);
         let (spine_path, neck_path) = match (chest, head) {
             (Some(chest), Some(head)) => (between, skeleton.path_between(chest, head)),
-            (Some(_), None) => (between, Vec::new()),
+            // No head (a neck ending in an End Site, as in three.js's pirouette.bvh):
+            // the topmost centre `neck` below the chest is the neck.
+            (Some(chest), None) => {
+                let neck = (0..skeleton.len())
+                    .filter(|&j| {
+                        names[j].side == Side::Centre
+                            && names[j].part == "neck"
+                            && skeleton.is_ancestor(chest, j)
+                    })
+                    .min_by_key(|&j| (depth[j], j));
+                (between, neck.into_iter().collect())
+            }
             // No arms: the last joint below the head is the neck.
             (None, _) => {
                 let mut spine = between;

@@ -1050,6 +1050,10 @@ fn maps_makehuman_lowercase_bare_side_names() {
 /// `lThigh`) and, all lowercase, three.js's `pirouette.bvh`: `lShldr` is the upper
 /// arm, `lThigh` and `lShin` the leg; no toes.
 fn daz(with_buttocks: bool, lowercase: bool) -> Skeleton {
+    owned_skeleton(&daz_spec(with_buttocks, lowercase))
+}
+
+fn daz_spec(with_buttocks: bool, lowercase: bool) -> Vec<(String, Option<String>, [f64; 3])> {
     let mut spec: Vec<(String, Option<String>, [f64; 3])> = vec![
         ("hip".into(), None, [0.0, 100.0, 0.0]),
         ("abdomen".into(), Some("hip".into()), [0.0, 8.0, 0.0]),
@@ -1084,7 +1088,7 @@ fn daz(with_buttocks: bool, lowercase: bool) -> Skeleton {
             *parent = parent.as_deref().map(str::to_lowercase);
         }
     }
-    owned_skeleton(&spec)
+    spec
 }
 
 #[test]
@@ -1125,6 +1129,24 @@ fn maps_daz_and_poser_names() {
         let clip = random_clip(skeleton, 10, &[], 53);
         assert_main_reduction_exact(&clip);
     }
+}
+
+#[test]
+fn a_neck_without_a_head_is_found_by_name() {
+    // three.js's pirouette.bvh: the neck ends in an End Site; there is no head.
+    let mut spec = daz_spec(true, true);
+    spec.retain(|(name, _, _)| !["head", "lefteye", "righteye"].contains(&name.as_str()));
+    let skeleton = owned_skeleton(&spec);
+    let map = mapped(&main_joint_map(&skeleton).unwrap(), &skeleton);
+    let get = |role: &str| map.iter().find(|(r, _)| r == role).map(|(_, n)| n.as_str());
+    assert_eq!(get("chest"), Some("chest"));
+    assert_eq!(get("neck"), Some("neck"));
+    assert_eq!(get("head"), None);
+    assert_eq!(get("l_shoulder"), Some("lshldr"));
+    assert_eq!(map.len(), 18);
+    let reduced = assert_main_reduction_exact(&random_clip(skeleton, 10, &[], 59));
+    let neck = reduced.skeleton.index_of("neck").unwrap();
+    assert!(reduced.skeleton.joints()[neck].end_site.is_some());
 }
 
 #[test]
