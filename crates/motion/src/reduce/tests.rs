@@ -891,10 +891,9 @@ fn joint_selection_parses_and_applies() {
     assert_eq!(kept.skeleton.len(), 2);
 }
 
-#[test]
-fn maps_the_cmu_bvh_conversion_convention() {
-    // The widely used BVH conversion of the CMU database: LHipJoint at the pelvis,
-    // LowerBack/Spine/Spine1, Neck/Neck1, LeftShoulder as the clavicle.
+/// The widely used BVH conversion of the CMU database: LHipJoint at the pelvis,
+/// LowerBack/Spine/Spine1, Neck/Neck1, LeftShoulder as the clavicle.
+fn cmu_bvh() -> Skeleton {
     let mut spec: Vec<(String, Option<String>, [f64; 3])> = vec![
         ("Hips".into(), None, [0.0, 17.0, 0.0]),
         ("LowerBack".into(), Some("Hips".into()), [0.0, 0.0, 0.0]),
@@ -921,11 +920,12 @@ fn maps_the_cmu_bvh_conversion_convention() {
         add(j("FingerBase"), j("Hand"), [1.7 * x, 0.0, 0.0]);
         add(format!("{short}Thumb"), j("Hand"), [0.5 * x, 0.0, 0.5]);
     }
-    let spec: Vec<(&str, Option<&str>, [f64; 3])> = spec
-        .iter()
-        .map(|(n, p, o)| (n.as_str(), p.as_deref(), *o))
-        .collect();
-    let skeleton = skeleton(&spec);
+    owned_skeleton(&spec)
+}
+
+#[test]
+fn maps_the_cmu_bvh_conversion_convention() {
+    let skeleton = cmu_bvh();
     let map = mapped(&main_joint_map(&skeleton).unwrap(), &skeleton);
     let get = |role: &str| map.iter().find(|(r, _)| r == role).map(|(_, n)| n.as_str());
     assert_eq!(get("pelvis"), Some("Hips"));
@@ -1255,6 +1255,114 @@ fn maps_daz_genesis_bend_and_twist_bones() {
         |side, part| format!("{side}{part}"),
     ));
     assert_map_unordered(&owned_skeleton(&spec), &expected);
+}
+
+/// Blender's metarig names: `.L`/`.R` suffixes, `upper_arm`, numbered `spine.001`.
+fn blender() -> Skeleton {
+    let mut spec: Vec<(String, Option<String>, [f64; 3])> = vec![
+        ("hips".into(), None, [0.0, 100.0, 0.0]),
+        ("spine".into(), Some("hips".into()), [0.0, 10.0, 0.0]),
+        ("spine.001".into(), Some("spine".into()), [0.0, 12.0, 0.0]),
+        ("chest".into(), Some("spine.001".into()), [0.0, 13.0, 0.0]),
+        ("neck".into(), Some("chest".into()), [0.0, 15.0, 0.0]),
+        ("head".into(), Some("neck".into()), [0.0, 10.0, 0.0]),
+    ];
+    for (s, x) in [("L", 1.0), ("R", -1.0)] {
+        let j = |n: &str| format!("{n}.{s}");
+        let mut add =
+            |name: String, parent: String, o: [f64; 3]| spec.push((name, Some(parent), o));
+        add(j("shoulder"), "chest".into(), [6.0 * x, 12.0, 0.0]);
+        add(j("upper_arm"), j("shoulder"), [12.0 * x, 0.0, 0.0]);
+        add(j("forearm"), j("upper_arm"), [27.0 * x, 0.0, 0.0]);
+        add(j("hand"), j("forearm"), [26.0 * x, 0.0, 0.0]);
+        add(j("thigh"), "hips".into(), [9.0 * x, -6.0, 0.0]);
+        add(j("shin"), j("thigh"), [0.0, -42.0, 0.0]);
+        add(j("foot"), j("shin"), [0.0, -42.0, 0.0]);
+        add(j("toe"), j("foot"), [0.0, -6.0, 12.0]);
+    }
+    owned_skeleton(&spec)
+}
+
+/// The limb roles, proximal first: clavicle to wrist, then hip to toe.
+const LIMB_ROLES: [&str; 8] = [
+    "clavicle", "shoulder", "elbow", "wrist", "hip", "knee", "ankle", "toe",
+];
+
+/// Every role of a 22-role skeleton: the trunk's six joints in role order, then each
+/// limb role of [`LIMB_ROLES`] with the joint `limb(side, index)`.
+fn every_role(
+    trunk: [String; 6],
+    limb: impl Fn(&str, usize) -> String,
+) -> Vec<(&'static str, String)> {
+    let mut expected: Vec<(&'static str, String)> =
+        ["pelvis", "spine", "spine1", "chest", "neck", "head"]
+            .into_iter()
+            .zip(trunk)
+            .collect();
+    let parts: Vec<(&str, &str)> = LIMB_ROLES.iter().map(|&role| (role, role)).collect();
+    expected.extend(both_sides(&parts, |side, role| {
+        limb(side, LIMB_ROLES.iter().position(|r| *r == role).unwrap())
+    }));
+    expected
+}
+
+#[test]
+fn the_earlier_conventions_map_every_role_as_before() {
+    // Bandai Namco's full map is `maps_bandai_namco_by_name_and_structure`.
+    let cmu_asf_parts = [
+        "clavicle", "humerus", "radius", "wrist", "femur", "tibia", "foot", "toes",
+    ];
+    assert_map_unordered(
+        &cmu_asf(),
+        &every_role(
+            [
+                "root",
+                "lowerback",
+                "upperback",
+                "thorax",
+                "lowerneck",
+                "head",
+            ]
+            .map(String::from),
+            |side, i| format!("{side}{}", cmu_asf_parts[i]),
+        ),
+    );
+    let cmu_bvh_parts = [
+        "Shoulder", "Arm", "ForeArm", "Hand", "UpLeg", "Leg", "Foot", "ToeBase",
+    ];
+    let long_side = |side: &str| if side == "l" { "Left" } else { "Right" };
+    assert_map_unordered(
+        &cmu_bvh(),
+        &every_role(
+            ["Hips", "LowerBack", "Spine", "Spine1", "Neck", "Head"].map(String::from),
+            |side, i| format!("{}{}", long_side(side), cmu_bvh_parts[i]),
+        ),
+    );
+    assert_map_unordered(
+        &mixamo(),
+        &every_role(
+            ["Hips", "Spine", "Spine1", "Spine2", "Neck", "Head"]
+                .map(|name| format!("mixamorig:{name}")),
+            |side, i| format!("mixamorig:{}{}", long_side(side), cmu_bvh_parts[i]),
+        ),
+    );
+    let blender_parts = [
+        "shoulder",
+        "upper_arm",
+        "forearm",
+        "hand",
+        "thigh",
+        "shin",
+        "foot",
+        "toe",
+    ];
+    assert_map_unordered(
+        &blender(),
+        &every_role(
+            ["hips", "spine", "spine.001", "chest", "neck", "head"].map(String::from),
+            |side, i| format!("{}.{}", blender_parts[i], side.to_uppercase()),
+        ),
+    );
 }
 
 mod properties {
