@@ -171,6 +171,45 @@ fn truncated_bvh_and_unknown_amc_bone_on_real_files() {
 }
 
 #[test]
+fn real_bvh_variants_that_other_readers_accept_read_as_the_original() {
+    let dir = choreo_motion::require_mocap!();
+    let work = tempfile::tempdir().unwrap();
+    let original = dir.join("cmu-ballet-bvh/005_03.bvh");
+    let text = std::fs::read_to_string(&original).unwrap();
+    assert!(text.contains("\nFrames: 216\n"));
+    let variants = [
+        ("bom.bvh", format!("\u{feff}{text}")),
+        (
+            "named_end_sites.bvh",
+            text.replace("End Site", "End Site Tip"),
+        ),
+        // A count one short, as in assimp's Boxing_Toes.bvh: every frame line is read.
+        (
+            "one_short.bvh",
+            text.replace("\nFrames: 216\n", "\nFrames: 215\n"),
+        ),
+    ];
+    let describe = |path: &Path| {
+        let output = choreo(&["info", "--json", path.to_str().unwrap()]);
+        let stderr = String::from_utf8_lossy(&output.stderr).into_owned();
+        assert!(output.status.success(), "{}: {stderr}", path.display());
+        let clips: Vec<serde_json::Value> = serde_json::from_slice(&output.stdout).unwrap();
+        (
+            clips[0]["joints"].clone(),
+            clips[0]["frames"].clone(),
+            clips[0]["fps"].clone(),
+        )
+    };
+    let expected = describe(&original);
+    assert_eq!(expected.1, 216);
+    for (name, variant) in variants {
+        let path = work.path().join(name);
+        std::fs::write(&path, variant).unwrap();
+        assert_eq!(describe(&path), expected, "{name}");
+    }
+}
+
+#[test]
 fn a_reader_that_stops_early_ends_the_command_quietly() {
     use std::io::{BufRead, BufReader};
     let dir = choreo_motion::require_mocap!();
