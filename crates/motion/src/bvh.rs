@@ -1,10 +1,11 @@
 //! BVH (Biovision hierarchy) reading and writing.
 //!
 //! Reading accepts any rotation order per joint, any subset of the six channels on
-//! any joint (each channel at most once), `End Site` blocks, LF or CRLF line ends and
-//! tabs or spaces. Position channels replace the matching components of the joint's
-//! `OFFSET` (the root's included; a root without position channels stays at its
-//! offset). The `Frame Time` is kept exactly as written.
+//! any joint (each channel at most once), `End Site` blocks (named or not), LF or CRLF
+//! line ends, tabs or spaces, and a leading UTF-8 byte order mark. Position channels
+//! replace the matching components of the joint's `OFFSET` (the root's included; a
+//! root without position channels stays at its offset). The `Frame Time` is kept
+//! exactly as written.
 //!
 //! Writing keeps each joint's channels in their order, writes `End Site` blocks and
 //! the frame time with Rust's shortest round-trip formatting, and converts rotations
@@ -85,6 +86,12 @@ mod file_size_tests {
         );
         std::fs::remove_dir_all(&dir).unwrap();
     }
+}
+
+/// `text` without a leading UTF-8 byte order mark (U+FEFF, which some Windows tools
+/// write): it is invisible, and no format's first word.
+pub(crate) fn without_byte_order_mark(text: &str) -> &str {
+    text.strip_prefix('\u{feff}').unwrap_or(text)
 }
 
 /// Walks whitespace-separated tokens line by line, remembering 1-based line numbers.
@@ -173,6 +180,7 @@ pub(crate) fn parse_number(token: &str) -> std::result::Result<f64, String> {
 
 /// Parses BVH text; `path` names the file in errors and gives the clip its name (the stem).
 pub fn parse_bvh(text: &str, path: &Path) -> Result<Clip> {
+    let text = without_byte_order_mark(text);
     if text.trim().is_empty() {
         return Err(MotionError::parse(
             path,
@@ -354,7 +362,18 @@ fn parse_hierarchy(tokens: &mut Tokens) -> Result<Skeleton> {
             }
             "END" => {
                 tokens.expect_word("Site")?;
-                tokens.expect_word("{")?;
+                // Some exporters name the end site (`End Site Tip`): the name is the
+                // rest of the line before `{`, and is ignored, as Blender does.
+                let site_line = tokens.line;
+                loop {
+                    let token = tokens.expect_any("'{'")?;
+                    if token == "{" {
+                        break;
+                    }
+                    if tokens.line != site_line {
+                        return Err(tokens.error(format!("'{{', found '{token}'")));
+                    }
+                }
                 tokens.expect_word("OFFSET")?;
                 let offset = read_vec3(tokens, "an End Site OFFSET coordinate")?;
                 tokens.expect_word("}")?;
@@ -410,6 +429,9 @@ fn read_vec3(tokens: &mut Tokens, what: &str) -> Result<DVec3> {
     ))
 }
 
+/// Reads every frame line to the end of the file. More complete frames than `Frames:`
+/// declares are kept (a count one short is a common exporter slip, and Blender's
+/// importer reads them too); fewer are a truncated file.
 fn parse_frames(
     lines: &[&str],
     first_line: usize,
@@ -428,13 +450,6 @@ fn parse_frames(
         if line.trim().is_empty() {
             continue;
         }
-        if poses.len() == declared_frames {
-            return Err(MotionError::parse(
-                path,
-                Some(index),
-                format!("the end of the file after the {declared_frames} frames that 'Frames:' declares, found more"),
-            ));
-        }
         values.clear();
         for token in line.split_whitespace() {
             let value = parse_number(token).map_err(|problem| {
@@ -447,12 +462,17 @@ fn parse_frames(
             values.push(value);
         }
         if values.len() != channel_count {
+            let frame = poses.len() + 1;
+            let beyond = if frame > declared_frames {
+                format!("; a frame past the {declared_frames} that 'Frames:' declares")
+            } else {
+                String::new()
+            };
             return Err(MotionError::parse(
                 path,
                 Some(index),
                 format!(
-                    "{channel_count} values in frame {} (one per channel), found {}",
-                    poses.len() + 1,
+                    "{channel_count} values in frame {frame} (one per channel{beyond}), found {}",
                     values.len()
                 ),
             ));
@@ -777,9 +797,48 @@ Frame Time: 0.0333333
     }
 
     #[test]
+    fn a_named_end_site_reads_as_an_unnamed_one() {
+        let named = SMALL.replacen("End Site", "End Site Tip", 1);
+        assert_eq!(parse(&named).unwrap(), parse(SMALL).unwrap());
+        let named_with_brace = SMALL.replacen("End Site\n    {", "End Site left toe {", 1);
+        assert_eq!(parse(&named_with_brace).unwrap(), parse(SMALL).unwrap());
+        let site_line = SMALL.lines().position(|l| l.contains("End Site")).unwrap() + 1;
+        assert_eq!(
+            error_of(&SMALL.replacen("End Site\n    {", "End Site Tip", 1)),
+            format!("test.bvh:{}: '{{', found 'OFFSET'", site_line + 1)
+        );
+    }
+
+    #[test]
     fn crlf_and_tabs_read_the_same() {
         let crlf = SMALL.replace('\n', "\r\n").replace("  ", "\t");
         assert_eq!(parse(&crlf).unwrap(), parse(SMALL).unwrap());
+    }
+
+    #[test]
+    fn a_leading_byte_order_mark_is_skipped() {
+        let with_mark = format!("\u{feff}{SMALL}");
+        assert_eq!(parse(&with_mark).unwrap(), parse(SMALL).unwrap());
+        // Only at the start: elsewhere it is a character like any other.
+        let inside = SMALL.replace("ROOT hips", "ROOT \u{feff}hips");
+        assert_eq!(
+            parse(&inside).unwrap().skeleton.joints()[0].name,
+            "\u{feff}hips"
+        );
+        assert_eq!(
+            error_of("\u{feff}"),
+            "test.bvh:1: a BVH file starting with HIERARCHY (the file is empty)"
+        );
+    }
+
+    #[test]
+    fn complete_frames_beyond_the_declared_count_are_read() {
+        let clip = parse(&SMALL.replace("Frames: 2", "Frames: 1")).unwrap();
+        assert_eq!(clip, parse(SMALL).unwrap());
+        let last_frame = SMALL.lines().last().unwrap();
+        let clip = parse(&format!("{SMALL}\n{last_frame}\n\n")).unwrap();
+        assert_eq!(clip.frames(), 3);
+        assert_eq!(clip.poses[2], clip.poses[1]);
     }
 
     #[test]
@@ -878,7 +937,14 @@ Frame Time: 0.0333333
                 SMALL.replace("Frames: 2", "Frames: 5"),
                 "5 frames as 'Frames:' declares, found 2".into(),
             ),
-            (SMALL.replace("Frames: 2", "Frames: 1"), "found more".into()),
+            (
+                format!("{SMALL}1 91 2 10 20\n"),
+                format!(
+                    "test.bvh:{}: 16 values in frame 3 (one per channel; a frame past the 2 \
+                     that 'Frames:' declares), found 5",
+                    SMALL.lines().count() + 1
+                ),
+            ),
             (
                 SMALL.replace("Frames: 2", "Frames: 0"),
                 "at least one frame".into(),

@@ -453,6 +453,38 @@ fn names_normalise_across_families() {
         ("l_knee", Side::Left, "knee"),
         ("spine1", Side::Centre, "spine"),
         ("thigh.R", Side::Right, "thigh"),
+        // A bare side glued to a paired part word (MakeHuman, MocapNET, lowercase).
+        ("lcollar", Side::Left, "collar"),
+        ("lshoulder", Side::Left, "shoulder"),
+        ("relbow", Side::Right, "elbow"),
+        ("rbuttock", Side::Right, "buttock"),
+        ("lhip", Side::Left, "hip"),
+        ("__lthumb", Side::Left, "thumb"),
+        ("toe1-1.l", Side::Left, "toe"),
+        ("finger2-1.r", Side::Right, "finger"),
+        ("leftfoot", Side::Left, "foot"),
+        ("rightupleg", Side::Right, "upleg"),
+        // Not a side and a part word.
+        ("lowerback", Side::Centre, "lowerback"),
+        ("lowerarm", Side::Centre, "lowerarm"),
+        ("leg", Side::Centre, "leg"),
+        ("hip", Side::Centre, "hip"),
+        ("abdomen", Side::Centre, "abdomen"),
+        ("Hips", Side::Centre, "hips"),
+        ("Spine", Side::Centre, "spine"),
+        ("LeftLeg", Side::Left, "leg"),
+        ("RightHand", Side::Right, "hand"),
+        ("lHand", Side::Left, "hand"),
+        ("l_hand", Side::Left, "hand"),
+        // DAZ and Poser.
+        ("lShldr", Side::Left, "shldr"),
+        ("rForeArm", Side::Right, "forearm"),
+        ("lShldrBend", Side::Left, "shldrbend"),
+        ("leftEye", Side::Left, "eye"),
+        ("lshldr", Side::Left, "shldr"),
+        ("rforearm", Side::Right, "forearm"),
+        ("lthigh", Side::Left, "thigh"),
+        ("rshin", Side::Right, "shin"),
     ];
     for (name, side, part) in cases {
         let normalised = normalise_name(name);
@@ -859,10 +891,9 @@ fn joint_selection_parses_and_applies() {
     assert_eq!(kept.skeleton.len(), 2);
 }
 
-#[test]
-fn maps_the_cmu_bvh_conversion_convention() {
-    // The widely used BVH conversion of the CMU database: LHipJoint at the pelvis,
-    // LowerBack/Spine/Spine1, Neck/Neck1, LeftShoulder as the clavicle.
+/// The widely used BVH conversion of the CMU database: LHipJoint at the pelvis,
+/// LowerBack/Spine/Spine1, Neck/Neck1, LeftShoulder as the clavicle.
+fn cmu_bvh() -> Skeleton {
     let mut spec: Vec<(String, Option<String>, [f64; 3])> = vec![
         ("Hips".into(), None, [0.0, 17.0, 0.0]),
         ("LowerBack".into(), Some("Hips".into()), [0.0, 0.0, 0.0]),
@@ -889,11 +920,12 @@ fn maps_the_cmu_bvh_conversion_convention() {
         add(j("FingerBase"), j("Hand"), [1.7 * x, 0.0, 0.0]);
         add(format!("{short}Thumb"), j("Hand"), [0.5 * x, 0.0, 0.5]);
     }
-    let spec: Vec<(&str, Option<&str>, [f64; 3])> = spec
-        .iter()
-        .map(|(n, p, o)| (n.as_str(), p.as_deref(), *o))
-        .collect();
-    let skeleton = skeleton(&spec);
+    owned_skeleton(&spec)
+}
+
+#[test]
+fn maps_the_cmu_bvh_conversion_convention() {
+    let skeleton = cmu_bvh();
     let map = mapped(&main_joint_map(&skeleton).unwrap(), &skeleton);
     let get = |role: &str| map.iter().find(|(r, _)| r == role).map(|(_, n)| n.as_str());
     assert_eq!(get("pelvis"), Some("Hips"));
@@ -909,6 +941,428 @@ fn maps_the_cmu_bvh_conversion_convention() {
     assert_eq!(map.len(), 22);
     let clip = random_clip(skeleton, 20, &[], 43);
     assert_main_reduction_exact(&clip);
+}
+
+/// A skeleton from owned (name, parent, offset) triples, as the builders below make.
+fn owned_skeleton(spec: &[(String, Option<String>, [f64; 3])]) -> Skeleton {
+    let spec: Vec<(&str, Option<&str>, [f64; 3])> = spec
+        .iter()
+        .map(|(n, p, o)| (n.as_str(), p.as_deref(), *o))
+        .collect();
+    skeleton(&spec)
+}
+
+/// The `(role, joint)` pairs of both sides, left first: each limb role of `roles` with
+/// the joint `name(side, part)`, `side` being `l` or `r`.
+fn both_sides(
+    roles: &[(&str, &str)],
+    name: impl Fn(&str, &str) -> String,
+) -> Vec<(&'static str, String)> {
+    let mut out = Vec::new();
+    for side in ["l", "r"] {
+        for &(role, part) in roles {
+            let role = role_name(&format!("{side}_"), role).unwrap();
+            out.push((role, name(side, part)));
+        }
+    }
+    out
+}
+
+/// `expected` in role order, as [`main_joint_map`] returns it.
+fn assert_map_unordered(skeleton: &Skeleton, expected: &[(&'static str, String)]) {
+    let mut expected: Vec<(&str, &str)> = expected.iter().map(|(r, n)| (*r, n.as_str())).collect();
+    let order = |role: &str| MAIN_JOINTS.iter().position(|r| r.name == role).unwrap();
+    expected.sort_by_key(|(role, _)| order(role));
+    assert_map(skeleton, &expected);
+}
+
+/// MakeHuman's default BVH rig, as MocapNET writes it: lowercase names with a bare
+/// side letter (`lcollar > lshoulder > lelbow > lhand`, `lbuttock > lhip > lknee >
+/// lfoot`), `.l`/`.r` suffixes on fingers, toes and face, `__` helper joints.
+fn makehuman() -> Skeleton {
+    let mut spec: Vec<(String, Option<String>, [f64; 3])> = vec![
+        ("hip".into(), None, [0.0, 100.0, 0.0]),
+        ("abdomen".into(), Some("hip".into()), [0.0, 10.0, 0.0]),
+        ("chest".into(), Some("abdomen".into()), [0.0, 15.0, 0.0]),
+        ("neck".into(), Some("chest".into()), [0.0, 20.0, 0.0]),
+        ("neck1".into(), Some("neck".into()), [0.0, 4.0, 0.0]),
+        ("head".into(), Some("neck1".into()), [0.0, 6.0, 0.0]),
+        ("__jaw".into(), Some("head".into()), [0.0, -1.0, 2.0]),
+        ("jaw".into(), Some("__jaw".into()), [0.0, -2.0, 3.0]),
+        ("eye.l".into(), Some("head".into()), [3.0, 5.0, 8.0]),
+        ("eye.r".into(), Some("head".into()), [-3.0, 5.0, 8.0]),
+    ];
+    for (s, x) in [("l", 1.0), ("r", -1.0)] {
+        let j = |n: &str| format!("{s}{n}");
+        let d = |n: &str| format!("{n}.{s}");
+        let mut add =
+            |name: String, parent: String, o: [f64; 3]| spec.push((name, Some(parent), o));
+        add(j("collar"), "chest".into(), [2.0 * x, 18.0, 0.0]);
+        add(j("shoulder"), j("collar"), [12.0 * x, 0.0, 0.0]);
+        add(j("elbow"), j("shoulder"), [27.0 * x, 0.0, 0.0]);
+        add(j("hand"), j("elbow"), [25.0 * x, 0.0, 0.0]);
+        add(d("metacarpal1"), j("hand"), [3.0 * x, 0.0, 1.0]);
+        add(d("finger2-1"), d("metacarpal1"), [6.0 * x, 0.0, 1.0]);
+        add(format!("__{s}thumb"), j("hand"), [1.0 * x, 0.0, 2.0]);
+        add(j("thumb"), format!("__{s}thumb"), [2.0 * x, 0.0, 1.0]);
+        add(j("buttock"), "hip".into(), [8.0 * x, -2.0, 0.0]);
+        add(j("hip"), j("buttock"), [1.0 * x, -6.0, 0.0]);
+        add(j("knee"), j("hip"), [0.0, -42.0, 0.0]);
+        add(j("foot"), j("knee"), [0.0, -42.0, 0.0]);
+        add(d("toe1-1"), j("foot"), [0.0, -6.0, 12.0]);
+        add(d("toe1-2"), d("toe1-1"), [0.0, 0.0, 3.0]);
+        add(d("toe2-1"), j("foot"), [1.0 * x, -6.0, 12.0]);
+    }
+    owned_skeleton(&spec)
+}
+
+#[test]
+fn maps_makehuman_lowercase_bare_side_names() {
+    let mut expected: Vec<(&'static str, String)> = vec![
+        ("pelvis", "hip".into()),
+        ("spine", "abdomen".into()),
+        ("chest", "chest".into()),
+        ("neck", "neck".into()),
+        ("head", "head".into()),
+    ];
+    expected.extend(both_sides(
+        &[
+            ("clavicle", "collar"),
+            ("shoulder", "shoulder"),
+            ("elbow", "elbow"),
+            ("wrist", "hand"),
+            ("hip", "hip"),
+            ("knee", "knee"),
+            ("ankle", "foot"),
+        ],
+        |side, part| format!("{side}{part}"),
+    ));
+    expected.extend(both_sides(&[("toe", "toe1-1")], |side, part| {
+        format!("{part}.{side}")
+    }));
+    let skeleton = makehuman();
+    assert_map_unordered(&skeleton, &expected);
+    let clip = random_clip(skeleton, 10, &[], 47);
+    assert_main_reduction_exact(&clip);
+}
+
+/// DAZ and Poser names, as in cgspeed's DAZ-friendly CMU release (`lButtock` above
+/// `lThigh`) and, all lowercase, three.js's `pirouette.bvh`: `lShldr` is the upper
+/// arm, `lThigh` and `lShin` the leg; no toes.
+fn daz(with_buttocks: bool, lowercase: bool) -> Skeleton {
+    owned_skeleton(&daz_spec(with_buttocks, lowercase))
+}
+
+fn daz_spec(with_buttocks: bool, lowercase: bool) -> Vec<(String, Option<String>, [f64; 3])> {
+    let mut spec: Vec<(String, Option<String>, [f64; 3])> = vec![
+        ("hip".into(), None, [0.0, 100.0, 0.0]),
+        ("abdomen".into(), Some("hip".into()), [0.0, 8.0, 0.0]),
+        ("chest".into(), Some("abdomen".into()), [0.0, 18.0, 0.0]),
+        ("neck".into(), Some("chest".into()), [0.0, 22.0, 0.0]),
+        ("head".into(), Some("neck".into()), [0.0, 8.0, 0.0]),
+        ("leftEye".into(), Some("head".into()), [3.0, 6.0, 8.0]),
+        ("rightEye".into(), Some("head".into()), [-3.0, 6.0, 8.0]),
+    ];
+    for (s, x) in [("l", 1.0), ("r", -1.0)] {
+        let j = |n: &str| format!("{s}{n}");
+        let mut add =
+            |name: String, parent: String, o: [f64; 3]| spec.push((name, Some(parent), o));
+        add(j("Collar"), "chest".into(), [3.0 * x, 18.0, 0.0]);
+        add(j("Shldr"), j("Collar"), [12.0 * x, 0.0, 0.0]);
+        add(j("ForeArm"), j("Shldr"), [27.0 * x, 0.0, 0.0]);
+        add(j("Hand"), j("ForeArm"), [25.0 * x, 0.0, 0.0]);
+        add(j("Thumb1"), j("Hand"), [2.0 * x, 0.0, 3.0]);
+        add(j("Index1"), j("Hand"), [9.0 * x, 0.0, 2.0]);
+        if with_buttocks {
+            add(j("Buttock"), "hip".into(), [8.0 * x, 0.0, 0.0]);
+            add(j("Thigh"), j("Buttock"), [0.0, -6.0, 0.0]);
+        } else {
+            add(j("Thigh"), "hip".into(), [8.0 * x, -6.0, 0.0]);
+        }
+        add(j("Shin"), j("Thigh"), [0.0, -42.0, 0.0]);
+        add(j("Foot"), j("Shin"), [0.0, -42.0, 0.0]);
+    }
+    if lowercase {
+        for (name, parent, _) in &mut spec {
+            *name = name.to_lowercase();
+            *parent = parent.as_deref().map(str::to_lowercase);
+        }
+    }
+    spec
+}
+
+#[test]
+fn maps_daz_and_poser_names() {
+    let mut expected: Vec<(&'static str, String)> = vec![
+        ("pelvis", "hip".into()),
+        ("spine", "abdomen".into()),
+        ("chest", "chest".into()),
+        ("neck", "neck".into()),
+        ("head", "head".into()),
+    ];
+    expected.extend(both_sides(
+        &[
+            ("clavicle", "Collar"),
+            ("shoulder", "Shldr"),
+            ("elbow", "ForeArm"),
+            ("wrist", "Hand"),
+            ("hip", "Thigh"),
+            ("knee", "Shin"),
+            ("ankle", "Foot"),
+        ],
+        |side, part| format!("{side}{part}"),
+    ));
+    for (with_buttocks, lowercase) in [(false, false), (true, false), (true, true)] {
+        let skeleton = daz(with_buttocks, lowercase);
+        let expected: Vec<(&'static str, String)> = expected
+            .iter()
+            .map(|(role, name)| {
+                let name = if lowercase {
+                    name.to_lowercase()
+                } else {
+                    name.clone()
+                };
+                (*role, name)
+            })
+            .collect();
+        assert_map_unordered(&skeleton, &expected);
+        let clip = random_clip(skeleton, 10, &[], 53);
+        assert_main_reduction_exact(&clip);
+    }
+}
+
+#[test]
+fn a_neck_without_a_head_is_found_by_name() {
+    // three.js's pirouette.bvh: the neck ends in an End Site; there is no head.
+    let mut spec = daz_spec(true, true);
+    spec.retain(|(name, _, _)| !["head", "lefteye", "righteye"].contains(&name.as_str()));
+    let skeleton = owned_skeleton(&spec);
+    let map = mapped(&main_joint_map(&skeleton).unwrap(), &skeleton);
+    let get = |role: &str| map.iter().find(|(r, _)| r == role).map(|(_, n)| n.as_str());
+    assert_eq!(get("chest"), Some("chest"));
+    assert_eq!(get("neck"), Some("neck"));
+    assert_eq!(get("head"), None);
+    assert_eq!(get("l_shoulder"), Some("lshldr"));
+    assert_eq!(map.len(), 18);
+    let reduced = assert_main_reduction_exact(&random_clip(skeleton, 10, &[], 59));
+    let neck = reduced.skeleton.index_of("neck").unwrap();
+    assert!(reduced.skeleton.joints()[neck].end_site.is_some());
+}
+
+#[test]
+fn maps_daz_genesis_bend_and_twist_bones() {
+    // Genesis 3 and 8: the legs hang from `pelvis` below `hip`; upper arm, forearm and
+    // thigh are a Bend bone with a Twist bone below it.
+    let mut spec: Vec<(String, Option<String>, [f64; 3])> = Vec::new();
+    let mut chain = |names: &[&str], parent: Option<&str>, offsets: &[[f64; 3]]| {
+        let mut parent = parent.map(String::from);
+        for (name, offset) in names.iter().zip(offsets) {
+            spec.push((name.to_string(), parent.clone(), *offset));
+            parent = Some(name.to_string());
+        }
+    };
+    let up = |y: f64| [0.0, y, 0.0];
+    chain(
+        &[
+            "hip",
+            "abdomenLower",
+            "abdomenUpper",
+            "chestLower",
+            "chestUpper",
+            "neckLower",
+            "neckUpper",
+            "head",
+        ],
+        None,
+        &[
+            up(105.0),
+            up(4.0),
+            up(8.0),
+            up(10.0),
+            up(10.0),
+            up(12.0),
+            up(4.0),
+            up(5.0),
+        ],
+    );
+    chain(&["pelvis"], Some("hip"), &[up(-2.0)]);
+    for (s, x) in [("l", 1.0), ("r", -1.0)] {
+        let arm = [
+            "Collar",
+            "ShldrBend",
+            "ShldrTwist",
+            "ForearmBend",
+            "ForearmTwist",
+            "Hand",
+        ]
+        .map(|n| format!("{s}{n}"));
+        let arm: Vec<&str> = arm.iter().map(String::as_str).collect();
+        let along = |length: f64| [length * x, 0.0, 0.0];
+        chain(
+            &arm,
+            Some("chestUpper"),
+            &[
+                [3.0 * x, 10.0, 0.0],
+                along(12.0),
+                along(13.0),
+                along(14.0),
+                along(12.0),
+                along(13.0),
+            ],
+        );
+        let leg = [
+            "ThighBend",
+            "ThighTwist",
+            "Shin",
+            "Foot",
+            "Metatarsals",
+            "Toe",
+        ]
+        .map(|n| format!("{s}{n}"));
+        let leg: Vec<&str> = leg.iter().map(String::as_str).collect();
+        chain(
+            &leg,
+            Some("pelvis"),
+            &[
+                [8.0 * x, -6.0, 0.0],
+                up(-20.0),
+                up(-22.0),
+                up(-42.0),
+                [0.0, -4.0, 5.0],
+                [0.0, -2.0, 8.0],
+            ],
+        );
+    }
+    let mut expected: Vec<(&'static str, String)> = vec![
+        ("pelvis", "hip".into()),
+        ("spine", "abdomenLower".into()),
+        ("spine1", "chestLower".into()),
+        ("chest", "chestUpper".into()),
+        ("neck", "neckLower".into()),
+        ("head", "head".into()),
+    ];
+    expected.extend(both_sides(
+        &[
+            ("clavicle", "Collar"),
+            ("shoulder", "ShldrBend"),
+            ("elbow", "ForearmBend"),
+            ("wrist", "Hand"),
+            ("hip", "ThighBend"),
+            ("knee", "Shin"),
+            ("ankle", "Foot"),
+            ("toe", "Toe"),
+        ],
+        |side, part| format!("{side}{part}"),
+    ));
+    assert_map_unordered(&owned_skeleton(&spec), &expected);
+}
+
+/// Blender's metarig names: `.L`/`.R` suffixes, `upper_arm`, numbered `spine.001`.
+fn blender() -> Skeleton {
+    let mut spec: Vec<(String, Option<String>, [f64; 3])> = vec![
+        ("hips".into(), None, [0.0, 100.0, 0.0]),
+        ("spine".into(), Some("hips".into()), [0.0, 10.0, 0.0]),
+        ("spine.001".into(), Some("spine".into()), [0.0, 12.0, 0.0]),
+        ("chest".into(), Some("spine.001".into()), [0.0, 13.0, 0.0]),
+        ("neck".into(), Some("chest".into()), [0.0, 15.0, 0.0]),
+        ("head".into(), Some("neck".into()), [0.0, 10.0, 0.0]),
+    ];
+    for (s, x) in [("L", 1.0), ("R", -1.0)] {
+        let j = |n: &str| format!("{n}.{s}");
+        let mut add =
+            |name: String, parent: String, o: [f64; 3]| spec.push((name, Some(parent), o));
+        add(j("shoulder"), "chest".into(), [6.0 * x, 12.0, 0.0]);
+        add(j("upper_arm"), j("shoulder"), [12.0 * x, 0.0, 0.0]);
+        add(j("forearm"), j("upper_arm"), [27.0 * x, 0.0, 0.0]);
+        add(j("hand"), j("forearm"), [26.0 * x, 0.0, 0.0]);
+        add(j("thigh"), "hips".into(), [9.0 * x, -6.0, 0.0]);
+        add(j("shin"), j("thigh"), [0.0, -42.0, 0.0]);
+        add(j("foot"), j("shin"), [0.0, -42.0, 0.0]);
+        add(j("toe"), j("foot"), [0.0, -6.0, 12.0]);
+    }
+    owned_skeleton(&spec)
+}
+
+/// The limb roles, proximal first: clavicle to wrist, then hip to toe.
+const LIMB_ROLES: [&str; 8] = [
+    "clavicle", "shoulder", "elbow", "wrist", "hip", "knee", "ankle", "toe",
+];
+
+/// Every role of a 22-role skeleton: the trunk's six joints in role order, then each
+/// limb role of [`LIMB_ROLES`] with the joint `limb(side, index)`.
+fn every_role(
+    trunk: [String; 6],
+    limb: impl Fn(&str, usize) -> String,
+) -> Vec<(&'static str, String)> {
+    let mut expected: Vec<(&'static str, String)> =
+        ["pelvis", "spine", "spine1", "chest", "neck", "head"]
+            .into_iter()
+            .zip(trunk)
+            .collect();
+    let parts: Vec<(&str, &str)> = LIMB_ROLES.iter().map(|&role| (role, role)).collect();
+    expected.extend(both_sides(&parts, |side, role| {
+        limb(side, LIMB_ROLES.iter().position(|r| *r == role).unwrap())
+    }));
+    expected
+}
+
+#[test]
+fn the_earlier_conventions_map_every_role_as_before() {
+    // Bandai Namco's full map is `maps_bandai_namco_by_name_and_structure`.
+    let cmu_asf_parts = [
+        "clavicle", "humerus", "radius", "wrist", "femur", "tibia", "foot", "toes",
+    ];
+    assert_map_unordered(
+        &cmu_asf(),
+        &every_role(
+            [
+                "root",
+                "lowerback",
+                "upperback",
+                "thorax",
+                "lowerneck",
+                "head",
+            ]
+            .map(String::from),
+            |side, i| format!("{side}{}", cmu_asf_parts[i]),
+        ),
+    );
+    let cmu_bvh_parts = [
+        "Shoulder", "Arm", "ForeArm", "Hand", "UpLeg", "Leg", "Foot", "ToeBase",
+    ];
+    let long_side = |side: &str| if side == "l" { "Left" } else { "Right" };
+    assert_map_unordered(
+        &cmu_bvh(),
+        &every_role(
+            ["Hips", "LowerBack", "Spine", "Spine1", "Neck", "Head"].map(String::from),
+            |side, i| format!("{}{}", long_side(side), cmu_bvh_parts[i]),
+        ),
+    );
+    assert_map_unordered(
+        &mixamo(),
+        &every_role(
+            ["Hips", "Spine", "Spine1", "Spine2", "Neck", "Head"]
+                .map(|name| format!("mixamorig:{name}")),
+            |side, i| format!("mixamorig:{}{}", long_side(side), cmu_bvh_parts[i]),
+        ),
+    );
+    let blender_parts = [
+        "shoulder",
+        "upper_arm",
+        "forearm",
+        "hand",
+        "thigh",
+        "shin",
+        "foot",
+        "toe",
+    ];
+    assert_map_unordered(
+        &blender(),
+        &every_role(
+            ["hips", "spine", "spine.001", "chest", "neck", "head"].map(String::from),
+            |side, i| format!("{}.{}", blender_parts[i], side.to_uppercase()),
+        ),
+    );
 }
 
 mod properties {
