@@ -233,9 +233,10 @@ const HEAD: &[(&str, u32)] = &[("head", 0), ("skull", 1)];
 /// - The trunk by structure: the pelvis is the lowest common ancestor of the hips,
 ///   the head and the arms; the chest is that of the arms and the head; the joints
 ///   between pelvis and chest are the spine and spine1, those between chest and head
-///   the neck (without a head, the topmost centre `neck` below the chest). Where there are more joints than roles, zero-length or rotation-free
-///   joints are dropped first (their drop costs nothing), then the keeping order is
-///   first, last, second, ...
+///   the neck (without a head, the topmost centre `neck` below the chest). Where
+///   there are more joints than roles, zero-length or rotation-free joints are
+///   dropped first (their drop costs nothing), then the keeping order is first, last,
+///   second, ...
 pub fn main_joint_map(skeleton: &Skeleton) -> Result<Vec<(&'static str, usize)>> {
     let names: Vec<NormalisedName> = skeleton
         .joints()
