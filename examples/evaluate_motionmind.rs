@@ -19,6 +19,7 @@ fn prepared(list: &str) -> Vec<Clip> {
     let options = LoadOptions {
         asf: None,
         amc_fps: 120.0,
+        up: Default::default(),
     };
     load_clips(&paths, &options)
         .expect("clips load")

@@ -31,6 +31,7 @@ fn main() {
     let options = LoadOptions {
         asf: None,
         amc_fps: 120.0,
+        up: Default::default(),
     };
     let load = |list: &str| -> Vec<Clip> {
         list.split(',')

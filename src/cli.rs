@@ -357,6 +357,10 @@ pub struct AmcArgs {
     /// The frame rate AMC files are read at (they do not say; CMU recorded at 120).
     #[arg(long, value_name = "N", default_value_t = 120.0, value_parser = positive_rate, allow_negative_numbers = true)]
     pub amc_fps: f64,
+    /// Which way is up in the files: y, z (turned onto Y up as read), or auto (Y, unless
+    /// a rest pose stands along +Z, as some Blender and Max exports do).
+    #[arg(long, value_name = "auto|y|z", default_value = "auto")]
+    pub up: choreo_motion::up::UpAxis,
 }
 
 #[derive(Debug, Args)]
@@ -364,7 +368,7 @@ pub struct InfoArgs {
     /// Motion files (.bvh, .amc) or folders to search for them.
     #[arg(required = true, value_name = "FILE|DIR")]
     pub paths: Vec<PathBuf>,
-    /// Print a JSON array of {path, name, joints, frames, fps, duration_s}.
+    /// Print a JSON array of {path, name, joints, frames, fps, duration_s, up}.
     #[arg(long)]
     pub json: bool,
     #[command(flatten)]

@@ -4,6 +4,7 @@ use crate::cli::InfoArgs;
 use crate::counted::counted;
 use anyhow::Result;
 use choreo_motion::load::{find_clip_files, load_clip};
+use choreo_motion::up::{settle_up, UpAxis};
 use serde::Serialize;
 
 #[derive(Serialize)]
@@ -14,6 +15,8 @@ struct ClipInfo {
     frames: usize,
     fps: f64,
     duration_s: f64,
+    /// The file's vertical axis as read: "y", or "z" (turned onto Y up).
+    up: &'static str,
 }
 
 /// Describes every clip it can read (with --json, always one JSON array, empty where
@@ -22,6 +25,11 @@ struct ClipInfo {
 /// rest of a folder.
 pub fn run(args: &InfoArgs) -> Result<()> {
     let options = crate::load_options(&args.amc);
+    // Read as the file is, then turned as --up says, to say which it was.
+    let as_in_the_file = choreo_motion::load::LoadOptions {
+        up: UpAxis::Y,
+        ..options.clone()
+    };
     let mut infos = Vec::new();
     let mut errors: Vec<anyhow::Error> = Vec::new();
     for path in &args.paths {
@@ -33,8 +41,13 @@ pub fn run(args: &InfoArgs) -> Result<()> {
             }
         };
         for file in files {
-            match load_clip(&file, &options) {
-                Ok(clip) => infos.push(ClipInfo {
+            match load_clip(&file, &as_in_the_file) {
+                Ok(mut clip) => infos.push(ClipInfo {
+                    up: if settle_up(&mut clip, options.up) {
+                        "z"
+                    } else {
+                        "y"
+                    },
                     path: file.display().to_string(),
                     name: clip.name.clone(),
                     joints: clip.skeleton.len(),
@@ -50,8 +63,12 @@ pub fn run(args: &InfoArgs) -> Result<()> {
         println!("{}", serde_json::to_string_pretty(&infos)?);
     } else {
         for info in &infos {
+            let up = match info.up {
+                "z" => ", Z up in the file (read turned onto Y up; --up y keeps it)",
+                _ => "",
+            };
             println!(
-                "{}: {}, {} at {:.3} fps, {:.3} s",
+                "{}: {}, {} at {:.3} fps, {:.3} s{up}",
                 info.path,
                 counted(info.joints, "joint", "joints"),
                 counted(info.frames, "frame", "frames"),

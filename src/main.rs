@@ -94,11 +94,12 @@ fn run(cli: cli::Cli) -> anyhow::Result<()> {
     }
 }
 
-/// How to load clips, from the shared AMC flags.
+/// How to load clips, from the shared reading flags.
 fn load_options(args: &cli::AmcArgs) -> choreo_motion::load::LoadOptions {
     choreo_motion::load::LoadOptions {
         asf: args.asf.clone(),
         amc_fps: args.amc_fps,
+        up: args.up,
     }
 }
 

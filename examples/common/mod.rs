@@ -11,6 +11,7 @@ pub fn prepared(list: &str, protocol: &Protocol) -> Vec<Clip> {
     let options = LoadOptions {
         asf: None,
         amc_fps: 120.0,
+        up: Default::default(),
     };
     list.split(',')
         .map(|path| {

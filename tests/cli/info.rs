@@ -286,3 +286,58 @@ fn a_folder_with_bad_files_is_still_described_and_each_bad_file_named() {
     assert!(clips.is_empty());
     assert_eq!(String::from_utf8(output.stderr).unwrap().lines().count(), 1);
 }
+
+#[test]
+fn a_take_exported_with_z_up_is_read_turned_onto_y_up_and_said_so() {
+    use choreo_motion::bvh::{read_bvh, write_bvh};
+    use choreo_motion::global_positions;
+    use choreo_motion::up::turn_z_up_to_y_up;
+    let dir = choreo_motion::require_mocap!();
+    let take = read_bvh(&dir.join("cmu-ballet-bvh/005_03.bvh")).unwrap();
+    // The take as a Z-up exporter writes it: three quarter turns about X are the
+    // turn from Y up to Z up.
+    let mut z_up = take.clone();
+    for _ in 0..3 {
+        turn_z_up_to_y_up(&mut z_up);
+    }
+    let work = tempfile::tempdir().unwrap();
+    let (file, back) = (work.path().join("z_up.bvh"), work.path().join("back.bvh"));
+    std::fs::write(&file, write_bvh(&z_up)).unwrap();
+    let file_text = file.to_str().unwrap();
+    let said = String::from_utf8_lossy(&choreo(&["info", file_text]).stdout).into_owned();
+    assert!(
+        said.contains("Z up in the file (read turned onto Y up; --up y keeps it)"),
+        "{said}"
+    );
+    let kept = choreo(&["info", file_text, "--up", "y"]);
+    assert!(!String::from_utf8_lossy(&kept.stdout).contains("Z up"));
+    // Read turned: the take's own figure again, joint by joint.
+    let output = choreo(&["convert", file_text, "-o", back.to_str().unwrap()]);
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let turned = read_bvh(&back).unwrap();
+    let tolerance = 1e-6 * take.body_size();
+    for frame in [0, take.frames() / 2, take.frames() - 1] {
+        let (want, got) = (
+            global_positions(&take.skeleton, &take.poses[frame]),
+            global_positions(&turned.skeleton, &turned.poses[frame]),
+        );
+        for (w, g) in want.iter().zip(&got) {
+            assert!(
+                (*w - *g).length() < tolerance,
+                "frame {frame}: {w} against {g}"
+            );
+        }
+    }
+    // The shared takes themselves are Y up: none is turned.
+    for set in ["cmu-ballet", "cmu-ballet-bvh", "bandai-namco-1"] {
+        let said = choreo(&["info", dir.join(set).to_str().unwrap()]);
+        assert!(
+            !String::from_utf8_lossy(&said.stdout).contains("Z up"),
+            "{set}"
+        );
+    }
+}

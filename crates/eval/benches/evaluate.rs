@@ -17,6 +17,7 @@ fn load(
     let options = LoadOptions {
         asf: Some(dir.join("05.asf")),
         amc_fps: 120.0,
+        up: Default::default(),
     };
     takes
         .map(|take| {

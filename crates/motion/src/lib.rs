@@ -38,6 +38,7 @@ pub mod root;
 mod skeleton;
 pub mod stats;
 pub mod synthetic;
+pub mod up;
 
 pub use clip::{
     forward_kinematics, global_positions, largest_step, Clip, FrameRef, GlobalTransform, Pose,

@@ -4,6 +4,7 @@ use crate::asf::{read_amc, read_asf, DEFAULT_AMC_FPS};
 use crate::bvh::read_bvh;
 use crate::clip::Clip;
 use crate::error::{MotionError, Result};
+use crate::up::{settle_up, UpAxis};
 use std::path::{Path, PathBuf};
 
 /// How to load clips whose files do not say everything.
@@ -13,6 +14,9 @@ pub struct LoadOptions {
     pub asf: Option<PathBuf>,
     /// The frame rate AMC files are read at (`--amc-fps`; default 120, the CMU rate).
     pub amc_fps: f64,
+    /// Which way is up in the files (`--up`; default: Y, unless a rest pose stands
+    /// along +Z); a Z-up clip is turned onto Y up as it is read.
+    pub up: UpAxis,
 }
 
 impl Default for LoadOptions {
@@ -20,6 +24,7 @@ impl Default for LoadOptions {
         LoadOptions {
             asf: None,
             amc_fps: DEFAULT_AMC_FPS,
+            up: UpAxis::default(),
         }
     }
 }
@@ -55,6 +60,7 @@ pub fn load_clip(path: &Path, options: &LoadOptions) -> Result<Clip> {
         }
     };
     clip.name = clip_name(path);
+    settle_up(&mut clip, options.up);
     Ok(clip)
 }
 
@@ -73,6 +79,7 @@ pub fn load_amc(path: &Path, asf_path: &Path, options: &LoadOptions) -> Result<C
     let amc = read_amc(path, &asf)?;
     let mut clip = asf.clip(&amc, options.amc_fps, "")?;
     clip.name = clip_name(path);
+    settle_up(&mut clip, options.up);
     Ok(clip)
 }
 

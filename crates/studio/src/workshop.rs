@@ -501,6 +501,7 @@ impl Studio {
                 )))
             }
         };
+        choreo_motion::up::settle_up(&mut clip, self.load.up);
         if clip.frames() > MAX_UPLOAD_FRAMES {
             return Err(StudioError::TooLarge(format!(
                 "{name}: {} frames, expected at most {MAX_UPLOAD_FRAMES}",

@@ -21,6 +21,7 @@ fn takes() -> (&'static str, Vec<Clip>) {
         let options = choreo_motion::load::LoadOptions {
             asf: None,
             amc_fps: 120.0,
+            up: Default::default(),
         };
         let clips = choreo_motion::load::load_clips(&[dir.join("cmu-ballet")], &options).ok()?;
         clips

@@ -37,6 +37,7 @@ fn reduced_at_30_fps(paths: &[std::path::PathBuf]) -> Option<Vec<Clip>> {
     let options = choreo_motion::load::LoadOptions {
         asf: None,
         amc_fps: 120.0,
+        up: Default::default(),
     };
     let clips = choreo_motion::load::load_clips(paths, &options).ok()?;
     clips

@@ -21,6 +21,7 @@ fn takes(dir: &std::path::Path, numbers: std::ops::RangeInclusive<u32>, fps: f64
     let options = LoadOptions {
         asf: None,
         amc_fps: fps,
+        up: Default::default(),
     };
     let protocol = Protocol::default();
     numbers
@@ -179,6 +180,7 @@ fn a_free_length_tween_into_a_spin_keeps_spinning() {
             &LoadOptions {
                 asf: None,
                 amc_fps: 120.0,
+                up: Default::default(),
             },
         )
         .unwrap(),
@@ -500,6 +502,7 @@ fn a_walking_tweens_held_feet_roll_with_the_path_instead_of_snapping_at_toe_off(
     let options = LoadOptions {
         asf: None,
         amc_fps: 120.0,
+        up: Default::default(),
     };
     let mut walks: Vec<std::path::PathBuf> = std::fs::read_dir(&data)
         .unwrap()

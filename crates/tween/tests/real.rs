@@ -21,6 +21,7 @@ fn cmu_takes(dir: &std::path::Path) -> Vec<Clip> {
     let options = LoadOptions {
         asf: None,
         amc_fps: 120.0,
+        up: Default::default(),
     };
     load_clips(&[dir.join("cmu-ballet")], &options)
         .unwrap()
@@ -105,6 +106,7 @@ fn two_hundred_bandai_namco_pairs_and_reversed_all_tween_exactly_in_range() {
     let options = LoadOptions {
         asf: None,
         amc_fps: 120.0,
+        up: Default::default(),
     };
     let takes: Vec<Clip> = load_clips(&chosen, &options)
         .unwrap()
@@ -153,6 +155,7 @@ fn opened(dir: &std::path::Path, method: &str, except: Option<&str>, fps: f64) -
     let options = LoadOptions {
         asf: None,
         amc_fps: 120.0,
+        up: Default::default(),
     };
     tweening_from(&files, &options, method, fps, &mut |_| {}).unwrap()
 }
