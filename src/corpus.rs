@@ -48,11 +48,15 @@ fn learn_showing_progress(clips: &[Clip], options: &LearnOptions, show: bool) ->
 
 /// The tweening method `method` from a `--corpus` argument (a bar while a model learns);
 /// a motion graph is learned at `fps` (the clip's rate when smoothing or tweening).
+/// The corpus's tweening method for clips on `target` (their main joints), learned
+/// on `target`'s roles where it has fewer than the corpus
+/// ([`choreo_tween::corpus::tweening_for`]).
 pub fn tweening_from(
     paths: &[PathBuf],
     options: &LoadOptions,
     method: TweenMethodArgs,
     fps: f64,
+    target: &choreo_motion::Skeleton,
 ) -> Result<Tweening> {
     if method.path_weight.is_some() && method.method != TweenMethodName::MotionGraph {
         bail!(
@@ -61,11 +65,12 @@ pub fn tweening_from(
         );
     }
     let bar = crate::progress::bar("learning", true);
-    let tweening = choreo_tween::corpus::tweening_from(
+    let tweening = choreo_tween::corpus::tweening_for(
         paths,
         options,
         method.method.name(),
         fps,
+        target,
         &mut |p: LearnProgress| crate::progress::advance(&bar, p.done, p.total),
     );
     bar.finish_and_clear();

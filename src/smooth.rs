@@ -124,6 +124,7 @@ impl<'a> Smoother<'a> {
                 self.options,
                 self.method,
                 reduced.fps(),
+                &reduced.skeleton,
             )?;
             tweening.check_skeleton(&reduced.skeleton).with_context(|| {
                 let names: Vec<String> =

@@ -42,7 +42,13 @@ pub fn run(args: &TweenArgs) -> Result<()> {
     let mut inputs = args.corpus.clone();
     inputs.extend([from_path, to_path]);
     refuse_overwriting_inputs(&args.output, &inputs)?;
-    let tweening = crate::corpus::tweening_from(&args.corpus, &options, args.tweening, from.fps())?;
+    let tweening = crate::corpus::tweening_from(
+        &args.corpus,
+        &options,
+        args.tweening,
+        from.fps(),
+        &from.skeleton,
+    )?;
     let request = TweenRequest {
         sample_seed: if args.sample { args.seed } else { None },
         ..TweenRequest::from_frame(&from, a, &to.poses[b], args.frames)

@@ -1191,7 +1191,7 @@ fn a_corpus_whose_clips_have_different_skeletons() {
 }
 
 #[test]
-fn a_tween_between_bodies_or_against_a_corpus_of_another_skeleton_names_the_clips() {
+fn a_tween_between_bodies_or_against_a_model_of_fewer_roles_names_the_clips() {
     let mocap = choreo_motion::require_mocap!();
     let dir = tempfile::tempdir().expect("a temporary folder");
     let out = dir.path().join("tween.bvh");
@@ -1213,22 +1213,36 @@ fn a_tween_between_bodies_or_against_a_corpus_of_another_skeleton_names_the_clip
         stderr.contains("01_plies_first.bvh@10 are on different bodies: their rest poses differ"),
         "{stderr}"
     );
-    // A Bandai Namco clip (21 main joints) against the authored corpus (22): the
-    // message names both postures and the corpus.
+    // A Bandai Namco clip (21 main joints) against a model of the authored corpus (22):
+    // the message names both postures and the model. (Against the corpus's clips it
+    // tweens: they are learned on the clip's 21 roles.)
     let walk = mocap.join("bandai-namco-1/data/dataset-1_walk_normal_001.bvh");
     let (from, to) = (
         format!("{}@10", walk.display()),
         format!("{}@40", walk.display()),
     );
+    let model = dir.path().join("ballet.json");
+    let model = model.to_str().unwrap();
+    let learned = choreo(&["corpus", "learn", ballet, "-o", model]);
+    assert!(learned.status.success());
     let stderr = assert_refused(
         &choreo(&[
-            "tween", "--corpus", ballet, "--from", &from, "--to", &to, "-o", out,
+            "tween", "--corpus", model, "--from", &from, "--to", &to, "-o", out,
         ]),
-        &format!("cannot tween from {from} to {to} with the corpus {ballet}"),
+        &format!("cannot tween from {from} to {to} with the corpus {model}"),
         None,
     );
     assert!(stderr.contains("not the model's 22"), "{stderr}");
     assert!(!Path::new(out).exists());
+    let tweened = choreo(&[
+        "tween", "--corpus", ballet, "--from", &from, "--to", &to, "-o", out,
+    ]);
+    assert!(
+        tweened.status.success(),
+        "{}",
+        String::from_utf8_lossy(&tweened.stderr)
+    );
+    assert!(Path::new(out).exists());
 }
 
 #[test]

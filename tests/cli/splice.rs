@@ -173,42 +173,73 @@ fn splice_takes_seconds_and_refuses_bad_segments_in_one_line() {
 }
 
 #[test]
-fn smoothing_with_a_corpus_on_another_skeleton_names_the_clip_and_the_corpus() {
+fn a_clip_with_fewer_main_joints_smooths_with_a_fuller_corpus_and_a_model_of_it_names_both() {
     let mocap = choreo_motion::require_mocap!();
     let work = tempfile::tempdir().unwrap();
+    // A Bandai Namco walk has 21 of the 22 roles (no spine1); the authored ballet
+    // corpus has all 22.
     let walk = mocap.join("bandai-namco-1/data/dataset-1_walk_normal_001.bvh");
     let ballet = Path::new(env!("CARGO_MANIFEST_DIR")).join("corpus/ballet/bvh");
+    let model = work.path().join("ballet.json");
     let out = work.path().join("out.bvh");
     let (first, second) = (
         format!("{}@0..60", text(&walk)),
         format!("{}@100..160", text(&walk)),
     );
-    let spliced = [
-        "splice",
-        &first,
-        &second,
-        "--smooth",
-        "--corpus",
-        text(&ballet),
-        "-o",
-        text(&out),
-    ];
-    let varied = [
-        "vary",
-        text(&walk),
-        "--smooth",
-        "--corpus",
-        text(&ballet),
-        "-o",
-        text(&out),
-    ];
-    for args in [&spliced[..], &varied[..]] {
-        let stderr = one_line_error(args);
+    let spliced = |corpus: &Path| {
+        [
+            "splice",
+            &first,
+            &second,
+            "--smooth",
+            "--corpus",
+            text(corpus),
+            "-o",
+            text(&out),
+        ]
+        .map(String::from)
+    };
+    let varied = |corpus: &Path| {
+        [
+            "vary",
+            text(&walk),
+            "--smooth",
+            "--corpus",
+            text(corpus),
+            "-o",
+            text(&out),
+        ]
+        .map(String::from)
+    };
+    // The clips: the corpus is learned on the walk's 21 roles, and the walk smooths
+    // (on its own skeleton, or on the 21 main joints where that is not faithful, as the
+    // summary says).
+    for args in [spliced(&ballet).to_vec(), varied(&ballet).to_vec()] {
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let said = ok(&args);
+        assert!(
+            said.contains("smoothed by one tween each"),
+            "{args:?}: {said}"
+        );
+        let joints = read_bvh(&out).unwrap().skeleton.len();
+        let note = match joints {
+            22 => "kept the input's skeleton (22 joints)",
+            _ => "written on the 21 main joints",
+        };
+        assert!(said.contains(note), "{args:?}: {joints} joints; {said}");
+        std::fs::remove_file(&out).unwrap();
+    }
+    // A model learned on the 22 roles cannot drop one: the error names the clip, the
+    // model and what differs.
+    ok(&["corpus", "learn", text(&ballet), "-o", text(&model)]);
+    for args in [spliced(&model).to_vec(), varied(&model).to_vec()] {
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let stderr = one_line_error(&args);
         assert!(
             stderr.contains("dataset-1_walk_normal_001.bvh: cannot smooth: ")
                 && stderr.contains(&format!(
                     "the corpus {} is on another skeleton",
-                    ballet.display()
+                    model.display()
                 ))
                 && stderr.contains("pass --corpus with clips on this one's")
                 && stderr.contains("the clip's 21 joints are not the model's 22"),

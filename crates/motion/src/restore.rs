@@ -131,8 +131,16 @@ pub fn restore_main_joints(
                 spec.parent.map_or((DQuat::IDENTITY, DVec3::ZERO), |p| {
                     (world_rotation[p], world_position[p])
                 });
-            let position =
+            let mut position =
                 parent_position + parent_rotation * pose.local_translation(skeleton, joint);
+            // The edit's root below a rig's node (Bandai Namco's `Hips` under
+            // `joint_Root`, both translated): its own translation takes the edited place.
+            if joint != 0 && edited_joint[joint] == Some(0) && joint < pose.translations.len() {
+                let edited_position = edited_world[0].position;
+                pose.translations[joint] =
+                    parent_rotation.inverse() * (edited_position - parent_position);
+                position = edited_position;
+            }
             let global = match edited_joint[joint] {
                 Some(e) => edited_world[e].rotation,
                 None => {
@@ -224,4 +232,91 @@ pub fn on_original_skeleton(
             displacement,
         }
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::reduce::reduce_to_main_joints;
+    use crate::{global_positions, synthetic, Channel, Joint, Pose, Skeleton};
+
+    /// The synthetic walk under a rig's node on the floor, every joint translated, as
+    /// Bandai Namco's clips are (`joint_Root` above `Hips`).
+    fn under_a_rig_node() -> Clip {
+        let walk = synthetic::walking_clip(12, 0.3);
+        let position = [Channel::Xposition, Channel::Yposition, Channel::Zposition];
+        let mut joints = vec![Joint {
+            name: "joint_Root".into(),
+            parent: None,
+            offset: DVec3::ZERO,
+            channels: position
+                .iter()
+                .copied()
+                .chain(walk.skeleton.joints()[0].channels[3..].iter().copied())
+                .collect(),
+            end_site: None,
+        }];
+        for joint in walk.skeleton.joints() {
+            let mut joint = joint.clone();
+            joint.parent = Some(joint.parent.map_or(0, |p| p + 1));
+            if joint.channels.len() == 3 {
+                joint.channels.splice(0..0, position);
+            }
+            joints.push(joint);
+        }
+        let skeleton = Skeleton::new(joints).unwrap();
+        let poses = walk
+            .poses
+            .iter()
+            .map(|pose| {
+                let mut translations = vec![DVec3::ZERO];
+                translations.push(pose.root_position);
+                translations.extend(walk.skeleton.joints()[1..].iter().map(|j| j.offset));
+                Pose {
+                    root_position: DVec3::ZERO,
+                    rotations: std::iter::once(DQuat::IDENTITY)
+                        .chain(pose.rotations.iter().copied())
+                        .collect(),
+                    translations,
+                }
+            })
+            .collect();
+        Clip {
+            name: "rig".into(),
+            skeleton,
+            frame_time: walk.frame_time,
+            poses,
+        }
+    }
+
+    #[test]
+    fn a_pelvis_moved_under_a_rig_node_is_restored_to_where_the_edit_put_it() {
+        let clip = under_a_rig_node();
+        let mut edited = reduce_to_main_joints(&clip).unwrap();
+        assert_eq!(edited.skeleton.len(), 22);
+        // The edit carries the pelvis 30 units aside and turns the left knee over frames 4..8.
+        let knee = edited.skeleton.index_of("l_knee").unwrap();
+        for pose in &mut edited.poses[4..8] {
+            pose.root_position += DVec3::new(30.0, 0.0, 0.0);
+            pose.rotations[knee] = DQuat::from_rotation_x(0.6) * pose.rotations[knee];
+        }
+        let edited_frames = std::slice::from_ref(&(4..8));
+        let (restored, displacement) = restore_main_joints(&clip, &edited, edited_frames).unwrap();
+        assert!(
+            displacement < 1e-9,
+            "the main joints land where the edit put them: {displacement}"
+        );
+        assert!(is_faithful(&clip, displacement));
+        let hips = clip.skeleton.index_of("pelvis").unwrap();
+        for frame in 4..8 {
+            let want = global_positions(&edited.skeleton, &edited.poses[frame])[0];
+            let got = global_positions(&restored.skeleton, &restored.poses[frame])[hips];
+            assert!(
+                (want - got).length() < 1e-9,
+                "frame {frame}: {got} against {want}"
+            );
+        }
+        // The frames outside the edit are the clip's own.
+        assert_eq!(restored.poses[2], clip.poses[2]);
+    }
 }

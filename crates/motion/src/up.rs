@@ -85,7 +85,7 @@ const STANDING_COSINE: f64 = 0.8;
 const FRAMES_LOOKED_AT: usize = 64;
 
 /// Whether the clip's figure stands along +Z: in most of its frames (the median over
-/// up to [`FRAMES_LOOKED_AT`] evenly spaced ones, the rest pose where there are none),
+/// up to 64 evenly spaced ones, the rest pose where there are none),
 /// from the ankles (or the pelvis) up to the head (or the neck, or the chest), by the
 /// main joints' roles. A Z-up export may stand its rest pose along +Z, or along +Y and
 /// turn every frame's root by a quarter turn; both are found. A skeleton whose roles

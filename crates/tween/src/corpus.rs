@@ -12,9 +12,9 @@ use crate::model::Model;
 use crate::tween::{TweenOptions, TweenRequest, Tweener};
 use choreo_motion::inbetween::Inbetween;
 use choreo_motion::load::{find_clip_files, load_clip, LoadOptions};
-use choreo_motion::reduce::reduce_to_main_joints;
+use choreo_motion::reduce::{reduce_to_joints, reduce_to_main_joints};
 use choreo_motion::resample::resample;
-use choreo_motion::{Clip, Pose};
+use choreo_motion::{Clip, Pose, Skeleton};
 use std::path::{Path, PathBuf};
 
 /// Loads motion files (and the clips under folders) and reduces them to the main
@@ -347,6 +347,53 @@ pub fn tweening_from(
         || graph_from(paths, options, fps),
         || model_from(paths, options, progress),
     )
+}
+
+/// As [`tweening_from`], for clips on `target`'s main joints: where `target` has fewer
+/// roles than the corpus clips (a rig without toes or a third spine joint), the corpus
+/// is learned on `target`'s roles ([`onto_roles_of`]), so that a clip of such a rig
+/// can be tweened and smoothed with a corpus of a fuller one. A model file is used as
+/// it is.
+pub fn tweening_for(
+    paths: &[PathBuf],
+    options: &LoadOptions,
+    method: &str,
+    fps: f64,
+    target: &Skeleton,
+    progress: &mut dyn FnMut(LearnProgress),
+) -> Result<Tweening> {
+    if single_model_file(paths).is_some() {
+        return tweening_from(paths, options, method, fps, progress);
+    }
+    let clips = onto_roles_of(load_reduced(paths, options)?, target)?;
+    tweening_learned(method, &clips, fps, progress)
+}
+
+/// Corpus clips (on the main joints) on `target`'s main joints when `target` has a
+/// subset of their roles that reduces to its very joints and parents: each clip keeps
+/// the roles `target` has, the dropped joints' rotations folded into the kept ones
+/// ([`reduce_to_joints`]). Otherwise the clips as they are (a skeleton check then says
+/// what differs).
+pub fn onto_roles_of(clips: Vec<Clip>, target: &Skeleton) -> Result<Vec<Clip>> {
+    let Some(first) = clips.first() else {
+        return Ok(clips);
+    };
+    let names: Vec<&str> = target.joints().iter().map(|j| j.name.as_str()).collect();
+    let fewer = names.len() < first.skeleton.len()
+        && names.iter().all(|n| first.skeleton.index_of(n).is_some());
+    if !fewer {
+        return Ok(clips);
+    }
+    let fits = |clip: &Clip| clip.skeleton.same_topology(target);
+    let mut reduced = Vec::with_capacity(clips.len());
+    for clip in &clips {
+        let on_roles = reduce_to_joints(clip, &names)?;
+        if !fits(&on_roles) {
+            return Ok(clips);
+        }
+        reduced.push(on_roles);
+    }
+    Ok(reduced)
 }
 
 /// As [`tweening_from`], learned from clips already read and reduced to the main joints
