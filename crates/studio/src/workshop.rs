@@ -22,7 +22,7 @@ use choreo_motion::Clip;
 use choreo_render::attractor::AttractorFigure;
 use choreo_render::map::VariationMapFigure;
 use choreo_render::{render, Format};
-use choreo_tween::corpus::{learns_at_rate, tweening_from, Tweening};
+use choreo_tween::corpus::{learns_at_rate, tweening_for, tweening_from, Tweening};
 use choreo_tween::method::{DEFAULT_METHOD, USER_METHODS};
 use choreo_tween::smooth::{replaced_frames, skeleton_note, smooth_with, BoundaryReport};
 use choreo_tween::GraphTweenOptions;
@@ -88,8 +88,9 @@ struct Outcome {
     raw_file: String,
 }
 
-/// A learned method's name and, for a motion graph, its rate (the bits of its fps).
-type MethodKey = (String, Option<u64>);
+/// A learned method's name, for a motion graph its rate (the bits of its fps), and
+/// the roles it was learned on where they are a clip's fewer than the corpus's.
+type MethodKey = (String, Option<u64>, Option<String>);
 
 /// The studio: its corpus roots, its tweening methods and what the page has made.
 pub struct Studio {
@@ -377,9 +378,16 @@ impl Studio {
         })
     }
 
-    /// The tweening method `method` for clips at `fps`: the default, or one learned
-    /// from the corpus on first use and kept.
-    fn tweening(&self, method: Option<&str>, fps: f64) -> Result<Arc<Tweening>> {
+    /// The tweening method `method` for clips at `fps` on `skeleton` (their main
+    /// joints): the default, or one learned from the corpus on first use and kept; on
+    /// the roles of a skeleton that has fewer than the corpus, as the commands learn it
+    /// ([`choreo_tween::corpus::tweening_for`]).
+    fn tweening(
+        &self,
+        method: Option<&str>,
+        fps: f64,
+        skeleton: &choreo_motion::Skeleton,
+    ) -> Result<Arc<Tweening>> {
         let method = method.unwrap_or(DEFAULT_METHOD);
         let Some(&method) = USER_METHODS.iter().find(|&&m| m == method) else {
             return Err(StudioError::Invalid(format!(
@@ -389,18 +397,31 @@ impl Studio {
             )));
         };
         let rate = learns_at_rate(method).then_some(fps.to_bits());
-        if method == DEFAULT_METHOD && (rate.is_none() || fps == DEFAULT_RATE) {
+        let fits = self.default_tweening.check_skeleton(skeleton).is_ok();
+        if method == DEFAULT_METHOD && fits && (rate.is_none() || fps == DEFAULT_RATE) {
             return Ok(self.default_tweening.clone());
         }
-        let key = (method.to_string(), rate);
+        // The corpus's own roles, or the clip's where they do not fit.
+        let roles = (!fits).then(|| {
+            skeleton
+                .joints()
+                .iter()
+                .map(|j| j.name.as_str())
+                .collect::<Vec<_>>()
+                .join(",")
+        });
+        let key = (method.to_string(), rate, roles);
         if let Some(found) = self.tweenings.lock().expect("methods").get(&key) {
             return Ok(found.clone());
         }
-        let config = StudioConfig {
-            corpus: self.corpus_args.clone(),
-            load: self.load.clone(),
-        };
-        let learned = Arc::new(open_method(&config, method, fps)?);
+        let learned = Arc::new(tweening_for(
+            &self.corpus_args,
+            &self.load,
+            method,
+            fps,
+            skeleton,
+            &mut |_| {},
+        )?);
         self.tweenings
             .lock()
             .expect("methods")
@@ -775,7 +796,8 @@ impl Studio {
             )
         };
         let reduced = reduce_to_main_joints(&raw)?;
-        let tweening = self.tweening(request.method.as_deref(), reduced.fps())?;
+        let tweening =
+            self.tweening(request.method.as_deref(), reduced.fps(), &reduced.skeleton)?;
         let method = request.method.as_deref().unwrap_or(DEFAULT_METHOD);
         let mut considered = boundaries.clone();
         considered.sort_unstable();
@@ -858,7 +880,7 @@ impl Studio {
             )));
         }
         let a = request.from.frame;
-        let tweening = self.tweening(request.method.as_deref(), from.fps())?;
+        let tweening = self.tweening(request.method.as_deref(), from.fps(), &from.skeleton)?;
         let method = request.method.as_deref().unwrap_or(DEFAULT_METHOD);
         let tween_request =
             TweenRequest::from_frame(&from, a, &to.poses[request.to.frame], request.frames);

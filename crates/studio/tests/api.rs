@@ -618,6 +618,43 @@ fn a_variations_moves_as_cards_replay_it_frame_for_frame() {
 }
 
 #[test]
+fn a_piece_of_a_rig_without_toes_smooths_and_tweens_with_the_corpus_learned_on_its_roles() {
+    let piece = choreo_motion::bvh::read_bvh(&corpus_folder().join("10_degages.bvh")).unwrap();
+    let names: Vec<&str> = piece
+        .skeleton
+        .joints()
+        .iter()
+        .map(|j| j.name.as_str())
+        .filter(|name| !name.ends_with("_toe"))
+        .collect();
+    let no_toes = choreo_motion::reduce::reduce_to_joints(&piece, &names).unwrap();
+    assert_eq!(no_toes.skeleton.len(), 20);
+    let upload = ok(post(
+        "/api/upload",
+        json!({"name": "no_toes.bvh", "text": choreo_motion::bvh::write_bvh(&no_toes)}),
+    ));
+    let id = upload["id"].as_str().unwrap();
+    let varied = vary(id, [9.0, 10.0, 10.0], "move");
+    let result = varied["result"].as_str().unwrap();
+    let smoothed = ok(post("/api/smooth", json!({"result": result})));
+    let before = smoothed["measures"]["largest_jump_before_deg"]
+        .as_f64()
+        .unwrap();
+    let after = smoothed["measures"]["largest_jump_after_deg"]
+        .as_f64()
+        .unwrap();
+    assert!(after < before, "after {after} < before {before}");
+    let bvh = get(&format!("/api/export/{result}/smoothed.bvh"));
+    let clip = choreo_motion::bvh::parse_bvh(&bvh.text(), Path::new("smoothed.bvh")).unwrap();
+    assert_eq!(clip.skeleton.len(), 20, "on the rig's own 20 joints");
+    let tween = ok(post(
+        "/api/tween",
+        json!({"from": {"piece": id, "frame": 10}, "to": {"piece": id, "frame": 60}, "frames": 12}),
+    ));
+    assert_eq!(tween["clip"]["frames"], 14);
+}
+
+#[test]
 fn a_hand_shuffled_sequence_marks_a_boundary_where_a_card_does_not_continue() {
     let first = load("01_plies_first.bvh");
     let other = load("10_degages.bvh");
