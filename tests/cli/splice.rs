@@ -211,9 +211,9 @@ fn a_clip_with_fewer_main_joints_smooths_with_a_fuller_corpus_and_a_model_of_it_
         ]
         .map(String::from)
     };
-    // The clips: the corpus is learned on the walk's 21 roles, and the walk smooths
-    // (on its own skeleton, or on the 21 main joints where that is not faithful, as the
-    // summary says).
+    // The clips: the corpus is learned on the walk's 21 roles, and the smoothed walk
+    // keeps its own 22 joints (the tweens carry the corpus's rotations, not its bone
+    // lengths, so restoring them is faithful).
     for args in [spliced(&ballet).to_vec(), varied(&ballet).to_vec()] {
         let args: Vec<&str> = args.iter().map(String::as_str).collect();
         let said = ok(&args);
@@ -221,12 +221,14 @@ fn a_clip_with_fewer_main_joints_smooths_with_a_fuller_corpus_and_a_model_of_it_
             said.contains("smoothed by one tween each"),
             "{args:?}: {said}"
         );
-        let joints = read_bvh(&out).unwrap().skeleton.len();
-        let note = match joints {
-            22 => "kept the input's skeleton (22 joints)",
-            _ => "written on the 21 main joints",
-        };
-        assert!(said.contains(note), "{args:?}: {joints} joints; {said}");
+        assert!(
+            said.contains("kept the input's skeleton (22 joints)"),
+            "{args:?}: {said}"
+        );
+        assert_eq!(
+            read_bvh(&out).unwrap().skeleton,
+            read_bvh(&walk).unwrap().skeleton
+        );
         std::fs::remove_file(&out).unwrap();
     }
     // A model learned on the 22 roles cannot drop one: the error names the clip, the

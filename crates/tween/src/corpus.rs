@@ -387,9 +387,15 @@ pub fn onto_roles_of(clips: Vec<Clip>, target: &Skeleton) -> Result<Vec<Clip>> {
     let fits = |clip: &Clip| clip.skeleton.same_topology(target);
     let mut reduced = Vec::with_capacity(clips.len());
     for clip in &clips {
-        let on_roles = reduce_to_joints(clip, &names)?;
+        let mut on_roles = reduce_to_joints(clip, &names)?;
         if !fits(&on_roles) {
             return Ok(clips);
+        }
+        // A dropped joint with length leaves its child a per-frame translation: the
+        // corpus's bone geometry, which the tweens must not carry onto the clip's
+        // bones. The rotations hold the postures; each bone keeps its rest length.
+        for pose in &mut on_roles.poses {
+            pose.translations.clear();
         }
         reduced.push(on_roles);
     }
