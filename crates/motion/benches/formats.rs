@@ -1,5 +1,6 @@
 //! Reading and writing the shared motion capture: a Bandai Namco BVH (22 joints, six
-//! channels each), a CMU 100-joint BVH export, and a CMU ballet AMC take.
+//! channels each), a CMU 100-joint BVH export, and a CMU ballet AMC take; and the
+//! up-axis detection every read adds.
 //! Needs the shared folder (`$CHOREO_MOCAP` or `../shared/mocap`); skips without it.
 
 use choreo_motion::asf::{parse_amc, read_asf, DEFAULT_AMC_FPS};
@@ -24,6 +25,10 @@ fn formats(c: &mut Criterion) {
         group.throughput(Throughput::Bytes(text.len() as u64));
         group.bench_function("parse", |b| b.iter(|| parse_bvh(black_box(&text), &path)));
         group.bench_function("write", |b| b.iter(|| write_bvh(black_box(&clip))));
+        // What `--up auto` adds to every read: which way the figure stands.
+        group.bench_function("up detection", |b| {
+            b.iter(|| choreo_motion::up::stands_along_z(black_box(&clip)))
+        });
         group.finish();
     }
     let asf = read_asf(&dir.join("cmu-ballet/05.asf")).expect("05.asf reads");
