@@ -42,14 +42,17 @@ pub enum MotionError {
 
 impl MotionError {
     /// `expected` beyond [`MAX_MESSAGE_CHARS`] (a huge quoted token from a corrupt file)
-    /// is shortened in the middle, keeping what was expected and how it ends.
+    /// is shortened in the middle, keeping what was expected and how it ends; control
+    /// and invisible characters a file held (a terminal's escape sequence, a byte order
+    /// mark, a direction override) are shown escaped, `\u{1b}`, so that the one line
+    /// says what was found and cannot restyle or reorder the terminal's text.
     pub fn parse(path: &Path, line: Option<usize>, expected: impl Into<String>) -> Self {
         MotionError::Parse {
             location: Location {
                 path: path.to_path_buf(),
                 line,
             },
-            expected: shorten(expected.into()),
+            expected: shorten(escape_invisible(&expected.into())),
         }
     }
 
@@ -77,6 +80,27 @@ pub type Result<T> = std::result::Result<T, MotionError>;
 /// The longest "what was expected" part of a parse error, in characters.
 pub const MAX_MESSAGE_CHARS: usize = 300;
 
+/// `text` with its control characters and the invisible format characters (zero-width
+/// spaces and joiners, direction marks and overrides, the byte order mark) escaped.
+fn escape_invisible(text: &str) -> String {
+    let invisible = |c: char| {
+        c.is_control()
+            || matches!(c, '\u{200b}'..='\u{200f}' | '\u{2028}'..='\u{202e}' | '\u{2060}'..='\u{2069}' | '\u{feff}')
+    };
+    if !text.chars().any(invisible) {
+        return text.to_string();
+    }
+    text.chars()
+        .map(|c| {
+            if invisible(c) {
+                format!("\\u{{{:x}}}", c as u32)
+            } else {
+                c.to_string()
+            }
+        })
+        .collect()
+}
+
 fn shorten(text: String) -> String {
     let count = text.chars().count();
     if count <= MAX_MESSAGE_CHARS {
@@ -85,4 +109,26 @@ fn shorten(text: String) -> String {
     let head: String = text.chars().take(200).collect();
     let tail: String = text.chars().skip(count - 80).collect();
     format!("{head}[... {} characters ...]{tail}", count - 280)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_found_token_with_escape_sequences_or_invisible_characters_is_shown_escaped() {
+        let error = MotionError::parse(
+            Path::new("take.bvh"),
+            Some(1),
+            "'HIERARCHY', found '\u{1}\u{1b}[31mRED\u{202e}txt\u{feff}'",
+        );
+        assert_eq!(
+            error.to_string(),
+            r"take.bvh:1: 'HIERARCHY', found '\u{1}\u{1b}[31mRED\u{202e}txt\u{feff}'"
+        );
+        // Ordinary text, accents too, is left as it is.
+        let plain =
+            MotionError::parse(Path::new("pas.bvh"), Some(2), "a number, found 'développé'");
+        assert_eq!(plain.to_string(), "pas.bvh:2: a number, found 'développé'");
+    }
 }
