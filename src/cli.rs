@@ -358,7 +358,8 @@ pub struct AmcArgs {
     #[arg(long, value_name = "N", default_value_t = 120.0, value_parser = positive_rate, allow_negative_numbers = true)]
     pub amc_fps: f64,
     /// Which way is up in the files: y, z (turned onto Y up as read), or auto (Y, unless
-    /// a rest pose stands along +Z, as some Blender and Max exports do).
+    /// the figure stands along +Z in most of its frames, as in some Blender and Max
+    /// exports).
     #[arg(long, value_name = "auto|y|z", default_value = "auto")]
     pub up: choreo_motion::up::UpAxis,
 }

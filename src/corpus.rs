@@ -46,11 +46,10 @@ fn learn_showing_progress(clips: &[Clip], options: &LearnOptions, show: bool) ->
     Ok(model?)
 }
 
-/// The tweening method `method` from a `--corpus` argument (a bar while a model learns);
-/// a motion graph is learned at `fps` (the clip's rate when smoothing or tweening).
-/// The corpus's tweening method for clips on `target` (their main joints), learned
-/// on `target`'s roles where it has fewer than the corpus
-/// ([`choreo_tween::corpus::tweening_for`]).
+/// The tweening method `method` from a `--corpus` argument (a bar while a model learns)
+/// for clips on `target` (their main joints): a motion graph is learned at `fps` (the
+/// clip's rate when smoothing or tweening), and on `target`'s roles where it has fewer
+/// than the corpus ([`choreo_tween::corpus::tweening_for`]).
 pub fn tweening_from(
     paths: &[PathBuf],
     options: &LoadOptions,

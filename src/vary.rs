@@ -174,6 +174,7 @@ pub fn run(args: &VaryArgs) -> Result<()> {
         .enumerate()
     {
         let assembled = assemble_with_root(&clip, &units, variation, args.root.path)?;
+        let analysis = variation.analyse(source_units);
         let output_clip = match &mut smoother {
             Some(smoother) => smoother.smooth_at(
                 &args.source.display().to_string(),
@@ -187,7 +188,6 @@ pub fn run(args: &VaryArgs) -> Result<()> {
             write_atomically(path, write_bvh(&output_clip).as_bytes())?;
             if let Some(offsets) = &x_offsets {
                 // Which variation is which, to choose among them.
-                let analysis = variation.analyse(source_units);
                 println!(
                     "  x offset {}: {}, opening {} as the source, {} of {} units played",
                     offsets[k],
@@ -218,7 +218,6 @@ pub fn run(args: &VaryArgs) -> Result<()> {
         if args.report {
             let mut text = describe(&args.source, &wrapping, mapping, &unit_kind, source_units);
             text.push('\n');
-            let analysis = variation.analyse(source_units);
             let opening_frames = assembled
                 .unit_start_frames
                 .get(analysis.opening)

@@ -14,8 +14,8 @@ pub struct LoadOptions {
     pub asf: Option<PathBuf>,
     /// The frame rate AMC files are read at (`--amc-fps`; default 120, the CMU rate).
     pub amc_fps: f64,
-    /// Which way is up in the files (`--up`; default: Y, unless a rest pose stands
-    /// along +Z); a Z-up clip is turned onto Y up as it is read.
+    /// Which way is up in the files (`--up`; default: Y, unless the figure stands
+    /// along +Z in most of its frames); a Z-up clip is turned onto Y up as it is read.
     pub up: UpAxis,
 }
 

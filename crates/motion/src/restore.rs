@@ -194,13 +194,6 @@ pub enum OnSkeleton {
 }
 
 impl OnSkeleton {
-    pub fn clip(&self) -> &Clip {
-        match self {
-            OnSkeleton::MainJointsOnly(clip) | OnSkeleton::Original { restored: clip, .. } => clip,
-            OnSkeleton::Unfaithful { edited, .. } => edited,
-        }
-    }
-
     pub fn into_clip(self) -> Clip {
         match self {
             OnSkeleton::MainJointsOnly(clip) | OnSkeleton::Original { restored: clip, .. } => clip,

@@ -53,15 +53,8 @@ pub enum UpAxis {
 }
 
 impl UpAxis {
+    /// The names `--up` takes.
     pub const NAMES: [&'static str; 3] = ["auto", "y", "z"];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            UpAxis::Auto => "auto",
-            UpAxis::Y => "y",
-            UpAxis::Z => "z",
-        }
-    }
 }
 
 impl std::str::FromStr for UpAxis {

@@ -113,7 +113,7 @@ async function loadListed(key) {
 async function usePiece(piece) {
   state.piece = piece;
   state.result = null; state.smoothed = null; state.tween = null;
-  state.cards = piece.moves.map((_, k) => ({ piece: piece.id, move: k }));
+  state.cards = sourceCards(piece);
   $("piece-name").textContent = `${piece.name}: ${piece.clip.frames} frames at ${piece.clip.fps.toFixed(1)} fps, ${piece.moves.length} moves`;
   $("tween-from-piece").value = piece.id;
   $("tween-to-piece").value = piece.id;
@@ -208,6 +208,11 @@ const playSequence = coalesced(async () => {
   afterResult();
 });
 
+// Cards for the moves `moves` (indices) of `piece`, in that order; all of its moves in
+// its own order.
+function cardsOf(piece, moves) { return moves.map((k) => ({ piece: piece.id, move: k })); }
+function sourceCards(piece) { return cardsOf(piece, piece.moves.map((_, k) => k)); }
+
 // The variation's order as cards: with move units each output position is one of the
 // piece's moves (`FILE@move:K`), so the cards replay the variation (the same frames,
 // the same floor rule) and can then be reordered by hand.
@@ -217,14 +222,14 @@ function variationAsCards() {
   if (map.unit !== "move") throw new Error(`the variation's units are ${map.unit}: choose unit move to edit its order as cards`);
   const most = state.overview.limits.cards;
   if (map.chosen.length > most) throw new Error(`the variation has ${map.chosen.length} moves; the timeline holds at most ${most} cards`);
-  state.cards = map.chosen.map((k) => ({ piece: state.piece.id, move: k }));
+  state.cards = cardsOf(state.piece, map.chosen);
   renderCards();
   return playSequence();
 }
 
 function sourceAsCards() {
   if (!state.piece) throw new Error("choose a piece first");
-  state.cards = state.piece.moves.map((_, k) => ({ piece: state.piece.id, move: k }));
+  state.cards = sourceCards(state.piece);
   renderCards();
   return playSequence();
 }
