@@ -13,7 +13,7 @@ use choreo_chaos::{
     assemble, default_variation_ic, units_of, Mapping, System, UnitKind, Varier, Wrapping,
 };
 use choreo_corpus::vocabulary::corpus_from_sources;
-use choreo_corpus::{bvh_files, DEFAULT_SEED};
+use choreo_corpus::{bvh_files, BvhFile, DEFAULT_SEED};
 use choreo_motion::bvh::{parse_bvh, write_bvh};
 use choreo_motion::load::{clip_format, find_asf, find_clip_files, load_clip, ClipFormat};
 use choreo_motion::Clip;
@@ -100,6 +100,13 @@ const BALLET_PIECES: &str = include_str!("../corpus/ballet/pieces.toml");
 /// Where the repository keeps the built-in corpus expanded (the names in maps).
 const BALLET_FOLDER: &str = "corpus/ballet";
 
+/// The built-in ballet corpus's pieces as BVH files, the same text as the committed
+/// `corpus/ballet/bvh` files (`choreo corpus build` with the default seed).
+pub fn built_in_ballet_files() -> Result<Vec<BvhFile>> {
+    let corpus = corpus_from_sources(Path::new(BALLET_FOLDER), BALLET_VOCABULARY, BALLET_PIECES)?;
+    Ok(bvh_files(&corpus, DEFAULT_SEED)?)
+}
+
 /// The corpus's pieces (path, clip), the files read and the corpus's name.
 type Pieces = (Vec<(PathBuf, Clip)>, Vec<PathBuf>, String);
 
@@ -126,10 +133,8 @@ fn read_pieces(args: &DemoArgs) -> Result<Pieces> {
             Ok((pieces, inputs, folder.display().to_string()))
         }
         None => {
-            let folder = Path::new(BALLET_FOLDER);
-            let corpus = corpus_from_sources(folder, BALLET_VOCABULARY, BALLET_PIECES)?;
-            let bvh = folder.join("bvh");
-            let pieces = bvh_files(&corpus, DEFAULT_SEED)?
+            let bvh = Path::new(BALLET_FOLDER).join("bvh");
+            let pieces = built_in_ballet_files()?
                 .into_iter()
                 .map(|file| {
                     let path = bvh.join(&file.file_name);

@@ -56,6 +56,14 @@ fn canonical_or_absolute(path: &Path) -> PathBuf {
 /// renamed; then says `wrote PATH` on standard output (every command that writes a
 /// file says so, through here).
 pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<()> {
+    write_atomically_quietly(path, bytes)?;
+    println!("wrote {}", path.display());
+    Ok(())
+}
+
+/// [`write_atomically`] without the `wrote PATH` line (for files a command keeps for
+/// itself, such as a cache).
+pub fn write_atomically_quietly(path: &Path, bytes: &[u8]) -> Result<()> {
     refuse_a_folder(path)?;
     let folder = match path.parent() {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
@@ -81,7 +89,6 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<()> {
         let _ = std::fs::remove_file(&temporary);
         return Err(error).with_context(|| format!("{}: cannot write", path.display()));
     }
-    println!("wrote {}", path.display());
     Ok(())
 }
 

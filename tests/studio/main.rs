@@ -190,22 +190,75 @@ fn a_bad_corpus_is_one_line_and_exit_2() {
 }
 
 #[test]
-fn outside_the_repository_the_default_corpus_is_said_to_be_looked_for_here() {
+fn outside_the_repository_the_studio_serves_the_built_in_corpus_from_a_cache() {
     let elsewhere = tempfile::tempdir().unwrap();
-    let output = Command::new(env!("CARGO_BIN_EXE_choreo"))
-        .args(["studio", "--addr", "127.0.0.1:0"])
-        .current_dir(elsewhere.path())
-        .output()
-        .unwrap();
-    assert_eq!(output.status.code(), Some(2));
-    let stderr = String::from_utf8_lossy(&output.stderr);
-    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    let cache = tempfile::tempdir().unwrap();
+    let start = || {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_choreo"))
+            .args(["studio", "--port", "0"])
+            .current_dir(elsewhere.path())
+            .env("XDG_CACHE_HOME", cache.path())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("choreo studio starts");
+        let mut stdout = BufReader::new(child.stdout.take().unwrap());
+        let (mut notice, mut line) = (String::new(), String::new());
+        stdout.read_line(&mut notice).unwrap();
+        stdout.read_line(&mut line).unwrap();
+        let url = line
+            .split_whitespace()
+            .find(|w| w.starts_with("http://"))
+            .unwrap_or_else(|| panic!("expected the URL after the notice, got {line:?}"))
+            .to_string();
+        (Server { child, url, stdout }, notice)
+    };
+    let folder = cache
+        .path()
+        .join(format!("choreo/{}/ballet/bvh", env!("CARGO_PKG_VERSION")));
+    let (mut server, notice) = start();
     assert!(
-        stderr.starts_with("choreo: error: cannot open the studio's corpus: corpus/ballet/bvh: ")
-            && stderr.contains("relative to the current folder")
-            && stderr.contains("pass --corpus"),
-        "{stderr}"
+        notice.contains("no corpus/ballet/bvh in the current folder")
+            && notice.contains(&folder.display().to_string()),
+        "{notice}"
     );
+    let (status, body) = http_get(&format!("{}api/overview", server.url));
+    assert_eq!(status, 200);
+    assert!(String::from_utf8_lossy(&body).contains("01_plies_first.bvh"));
+    interrupt(&server.child);
+    assert!(wait_for_exit(&mut server.child, Duration::from_secs(10)).success());
+    // The cache holds the committed corpus, byte for byte, and a second start reuses it.
+    let committed = repository().join("corpus/ballet/bvh");
+    let mut names: Vec<_> = std::fs::read_dir(&committed)
+        .unwrap()
+        .map(|entry| entry.unwrap().file_name())
+        .collect();
+    names.sort();
+    let mut cached: Vec<_> = std::fs::read_dir(&folder)
+        .unwrap()
+        .map(|entry| entry.unwrap().file_name())
+        .collect();
+    cached.sort();
+    assert_eq!(cached, names);
+    for name in &names {
+        assert_eq!(
+            std::fs::read(folder.join(name)).unwrap(),
+            std::fs::read(committed.join(name)).unwrap(),
+            "{name:?}"
+        );
+    }
+    let written = std::fs::metadata(folder.join(&names[0]))
+        .unwrap()
+        .modified()
+        .unwrap();
+    let (mut again, _) = start();
+    interrupt(&again.child);
+    assert!(wait_for_exit(&mut again.child, Duration::from_secs(10)).success());
+    let after = std::fs::metadata(folder.join(&names[0]))
+        .unwrap()
+        .modified()
+        .unwrap();
+    assert_eq!(written, after, "an unchanged cached file is not rewritten");
 }
 
 // ---- the browser ----
