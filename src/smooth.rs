@@ -127,11 +127,9 @@ impl<'a> Smoother<'a> {
                 &reduced.skeleton,
             )?;
             tweening.check_skeleton(&reduced.skeleton).with_context(|| {
-                let names: Vec<String> =
-                    self.corpus.iter().map(|p| p.display().to_string()).collect();
                 format!(
                     "the corpus {} is on another skeleton; pass --corpus with clips on this one's (or a model learned from them)",
-                    names.join(" ")
+                    crate::corpus::shown_paths(self.corpus)
                 )
             })?;
             self.tweening = Some(tweening);

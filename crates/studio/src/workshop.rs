@@ -799,14 +799,12 @@ impl Studio {
         let tweening =
             self.tweening(request.method.as_deref(), reduced.fps(), &reduced.skeleton)?;
         let method = request.method.as_deref().unwrap_or(DEFAULT_METHOD);
-        let mut considered = boundaries.clone();
-        considered.sort_unstable();
-        considered.dedup();
+        // smooth_with sorts and merges the boundaries itself.
         let (smoothed, reports) = smooth_with(
             &tweening.smoothing_method_weighted(request.path_weight)?,
             tweening.change_p99(),
             &reduced,
-            &considered,
+            &boundaries,
             request.window,
         )?;
         // On the result's own skeleton where that is faithful, as `choreo smooth` writes it.
