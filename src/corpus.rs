@@ -108,7 +108,7 @@ fn run_learn(args: &CorpusLearnArgs) -> Result<()> {
         let fps = args.fps.unwrap_or(DEFAULT_GRAPH_FPS);
         let graph = graph_from(&args.paths, &options, fps)?;
         write_atomically(&args.output, graph.to_json()?.as_bytes())?;
-        println!(
+        say!(
             "{}: motion graph of {}, {} at {:.3} fps, {}",
             args.output.display(),
             counted(graph.clips.len(), "clip", "clips"),
@@ -135,7 +135,7 @@ fn run_learn(args: &CorpusLearnArgs) -> Result<()> {
     let model = learn_showing_progress(&clips, &learn_options, true)?;
     write_atomically(&args.output, model.to_json()?.as_bytes())?;
     let states: usize = model.joints.iter().map(|j| j.states.len()).sum();
-    println!(
+    say!(
         "{}: {}, {} at {} Hz, {}, {} ({} degree cells)",
         args.output.display(),
         counted(model.clips, "clip", "clips"),
@@ -163,10 +163,10 @@ fn graph_stats(graph: &MotionGraph, json: bool) -> Result<()> {
             "frame_change_p99_deg": graph.frame_change_p99.to_degrees(),
             "root_speed_p99": graph.root_speed_p99, "planted_fraction": planted, "edges": rows,
         });
-        println!("{}", serde_json::to_string_pretty(&value)?);
+        say!("{}", serde_json::to_string_pretty(&value)?);
         return Ok(());
     }
-    println!(
+    say!(
         "motion graph (format {} v{}): {}, {} at {:.3} fps; body height {:.1}; corpus p99 per-frame change {:.2} degrees at {} fps; root speed p99 {:.1}/s",
         graph.format,
         graph.format_version,
@@ -179,16 +179,19 @@ fn graph_stats(graph: &MotionGraph, json: bool) -> Result<()> {
         graph.root_speed_p99
     );
     let planted: Vec<String> = planted.iter().map(|p| format!("{:.2}", p)).collect();
-    println!(
+    say!(
         "feet planted in fractions {} of frames (left, right)",
         planted.join(", ")
     );
-    println!(
+    say!(
         "{:<11} {:>8} {:>10}  (costs in median successor steps, {:.4})",
-        "edges", "count", "mean cost", graph.successor_step
+        "edges",
+        "count",
+        "mean cost",
+        graph.successor_step
     );
     for row in rows {
-        println!(
+        say!(
             "{:<11} {:>8} {:>10.3}",
             row["kind"].as_str().unwrap_or(""),
             row["edges"],
@@ -233,10 +236,10 @@ fn run_stats(args: &CorpusStatsArgs) -> Result<()> {
             "fps": rate, "frame_change_p99_deg": (model.frame_change_p99 / rate).to_degrees(),
             "joints": stats,
         });
-        println!("{}", serde_json::to_string_pretty(&value)?);
+        say!("{}", serde_json::to_string_pretty(&value)?);
         return Ok(());
     }
-    println!(
+    say!(
         "{}, {} at {} Hz, {} degree cells; corpus p99 per-frame change {:.2} degrees at {} fps",
         counted(model.clips, "clip", "clips"),
         counted(model.postures, "posture", "postures"),
@@ -245,9 +248,15 @@ fn run_stats(args: &CorpusStatsArgs) -> Result<()> {
         (model.frame_change_p99 / rate).to_degrees(),
         choreo_render::tick(rate)
     );
-    println!(
+    say!(
         "{:<12} {:>6} {:>6} {:>5} {:>8} {:>9}  {:<24} components (sizes)",
-        "joint", "states", "edges", "sccs", "largest", "out-deg", "table P(joint|parent)",
+        "joint",
+        "states",
+        "edges",
+        "sccs",
+        "largest",
+        "out-deg",
+        "table P(joint|parent)",
     );
     for s in &stats {
         let table = s.table.as_ref().map_or("-".to_string(), |t| {
@@ -262,7 +271,7 @@ fn run_stats(args: &CorpusStatsArgs) -> Result<()> {
         } else {
             String::new()
         };
-        println!(
+        say!(
             "{:<12} {:>6} {:>6} {:>5} {:>8} {:>9.2}  {:<24} {}{}",
             s.name,
             s.states,
@@ -294,7 +303,7 @@ fn run_build(args: &CorpusBuildArgs) -> Result<()> {
         seconds += file.duration_s;
         postures += file.postures;
     }
-    println!(
+    say!(
         "{}: {}, {} at {} Hz, {seconds:.1} s at {} fps",
         args.output.display(),
         counted(files.len(), "clip", "clips"),

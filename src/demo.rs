@@ -247,7 +247,7 @@ pub fn run(args: &DemoArgs) -> Result<()> {
             &boundary_filmstrip(&raw, &smoothed, report.frame, piece),
         )?;
     } else {
-        println!("no boundaries in the variation: no filmstrip_boundary.png");
+        say!("no boundaries in the variation: no filmstrip_boundary.png");
     }
     timer.lap("filmstrip of a boundary");
     let middle = source.frames() / 2;
@@ -308,7 +308,7 @@ pub fn run(args: &DemoArgs) -> Result<()> {
     let after = reports.iter().map(|r| r.after).fold(0.0, f64::max);
     let within = reports.iter().filter(|r| r.after <= r.threshold).count();
     let outcomes = BoundaryOutcomes::of(boundaries.len(), &reports);
-    println!(
+    say!(
         "{}: {}, variation of {} ({:.1} s) with {} (as `choreo vary --report` counts them): {} smoothed by one tween each, {} merged into an earlier one's tween, {} left as they are (no jump a tween would soften)",
         piece,
         counted(units.len(), "move unit", "move units"),
@@ -320,14 +320,14 @@ pub fn run(args: &DemoArgs) -> Result<()> {
         outcomes.left,
     );
     let size = tweening.corpus_size();
-    println!(
+    say!(
         "model: {DEFAULT_METHOD}, {} from {} at {} Hz; corpus p99 per-frame change {:.2} degrees",
         counted(size.postures, "posture", "postures"),
         counted(size.clips, "other piece", "other pieces"),
         tick(size.rate),
         threshold.to_degrees()
     );
-    println!(
+    say!(
         "largest joint jump at a boundary: before smoothing {:.2} degrees ({:.2} x p99), after {:.2} degrees ({:.2} x p99); {within} of {} within p99",
         before.to_degrees(),
         before / threshold,
@@ -340,17 +340,17 @@ pub fn run(args: &DemoArgs) -> Result<()> {
         .iter()
         .map(|r| choreo_tween::smooth::fastest_root_speed(&smoothed, r))
         .fold(0.0, f64::max);
-    println!(
+    say!(
         "root's horizontal speed across the boundaries: at most {fastest:.3} units/s (corpus p99 {speed_p99:.3})"
     );
     let hold = |clip: &Clip| choreo_eval::dance::longest_hold_s(&clip.poses, clip.frame_time, 0.25);
-    println!(
+    say!(
         "longest held pose (no joint above 0.25 rad/s): smoothed {:.2} s, variation {:.2} s, source {:.2} s",
         hold(&smoothed),
         hold(&raw),
         hold(&source)
     );
-    println!(
+    say!(
         "{} files in {}",
         outputs.written.len(),
         outputs.folder.display()

@@ -87,18 +87,18 @@ fn inbetween(args: InbetweenArgs) -> Result<()> {
         .collect();
     report.protocol.test = test_files.iter().map(|p| p.display().to_string()).collect();
 
-    print!("{}", report.markdown());
+    say_text!("{}", report.markdown());
     if args.npss_by_joint {
-        print!("{}", report.npss_by_joint_markdown());
+        say_text!("{}", report.npss_by_joint_markdown());
     }
     if let Some(count) = args.worst_windows {
-        print!("{}", report.worst_windows_markdown(count));
+        say_text!("{}", report.worst_windows_markdown(count));
     }
     if args.by_clip {
-        print!("{}", report.by_clip_markdown());
+        say_text!("{}", report.by_clip_markdown());
     }
     if let Some(resamples) = args.bootstrap {
-        print!(
+        say_text!(
             "{}",
             intervals::intervals_markdown(
                 &report,
@@ -206,7 +206,7 @@ fn variation(args: VariationArgs) -> Result<()> {
         .map(|p| p.display().to_string())
         .collect();
 
-    print!("{}", report.markdown());
+    say_text!("{}", report.markdown());
     if let Some(json) = &args.json {
         output::write_json(json, &report)?;
     }

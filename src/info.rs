@@ -60,14 +60,14 @@ pub fn run(args: &InfoArgs) -> Result<()> {
         }
     }
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&infos)?);
+        say!("{}", serde_json::to_string_pretty(&infos)?);
     } else {
         for info in &infos {
             let up = match info.up {
                 "z" => ", Z up in the file (read turned onto Y up; --up y keeps it)",
                 _ => "",
             };
-            println!(
+            say!(
                 "{}: {}, {} at {:.3} fps, {:.3} s{up}",
                 info.path,
                 counted(info.joints, "joint", "joints"),

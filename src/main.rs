@@ -1,5 +1,8 @@
 //! The `choreo` command: parse, dispatch, report. All the work is in the crates.
 
+#[macro_use]
+mod stdout;
+
 mod cli;
 mod convert;
 mod corpus;
@@ -19,9 +22,8 @@ mod vary;
 use clap::Parser;
 
 fn main() {
-    exit_quietly_when_stdout_closes();
     let cli = parse_command_line();
-    if let Err(error) = run(cli) {
+    if let Err(error) = run(cli).and_then(|()| stdout::check()) {
         if error.downcast_ref::<Reported>().is_none() {
             report(&error);
         }
@@ -58,25 +60,6 @@ impl std::fmt::Display for Reported {
 }
 
 impl std::error::Error for Reported {}
-
-/// A reader that stops early (`choreo info DIR | head`) closes our stdout; `println!`
-/// then panics with a broken pipe. That is the reader's choice, not an error: end
-/// quietly, as command-line tools do.
-fn exit_quietly_when_stdout_closes() {
-    let default_hook = std::panic::take_hook();
-    std::panic::set_hook(Box::new(move |info| {
-        let payload = info.payload();
-        let message = payload
-            .downcast_ref::<String>()
-            .map(String::as_str)
-            .or_else(|| payload.downcast_ref::<&str>().copied())
-            .unwrap_or("");
-        if message.starts_with("failed printing to stdout") && message.contains("Broken pipe") {
-            std::process::exit(0);
-        }
-        default_hook(info);
-    }));
-}
 
 fn run(cli: cli::Cli) -> anyhow::Result<()> {
     match cli.command {

@@ -57,7 +57,7 @@ fn canonical_or_absolute(path: &Path) -> PathBuf {
 /// file says so, through here).
 pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<()> {
     write_atomically_quietly(path, bytes)?;
-    println!("wrote {}", path.display());
+    say!("wrote {}", path.display());
     Ok(())
 }
 

@@ -182,7 +182,7 @@ fn length_unit(
     let height = clip.body_size();
     let unit = LengthUnit::from_figure_height(height);
     if let LengthUnit::Metres(metres) = unit {
-        println!(
+        say!(
             "scale bar in {}: the figure stands {} units tall (--units to say otherwise)",
             if metres < 1.0 {
                 "centimetres"
@@ -394,7 +394,7 @@ fn angles(args: PlotAnglesArgs) -> Result<()> {
                         args.input.display()
                     );
                 }
-                println!(
+                say!(
                     "drawn on the {} main joints: {} has {raw_joints} joints, {} {smoothed_joints}",
                     clip.skeleton.len(),
                     args.input.display(),

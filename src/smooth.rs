@@ -45,7 +45,7 @@ pub fn run(args: &SmoothArgs) -> Result<()> {
     write_atomically(&args.output, write_bvh(&smoothed.clip).as_bytes())?;
     if let Some(raw) = &smoothed.raw_on_main_joints {
         write_atomically(&beside, write_bvh(raw).as_bytes())?;
-        println!(
+        say!(
             "({} is the input on the same {} main joints, to compare with)",
             beside.display(),
             raw.skeleton.len()
@@ -177,13 +177,13 @@ impl<'a> Smoother<'a> {
             window,
         )?;
         let threshold = change_p99 * reduced.frame_time;
-        print!(
+        say_text!(
             "{}",
             summary(&considered, &reports, threshold, boundaries.is_some())
         );
         let on_skeleton = on_original_skeleton(clip, smoothed, &replaced_frames(&reports))?;
         if let Some(note) = skeleton_note(clip, &on_skeleton) {
-            println!("{note}");
+            say!("{note}");
         }
         // Where the input's skeleton is not faithful, the input on the main joints is
         // written beside it, to compare with.

@@ -57,7 +57,7 @@ pub fn run(args: &SpliceArgs) -> Result<()> {
     let spliced = splice(&clips, &segments, args.root.path)?;
     let boundary_frames = spliced.boundary_frames.clone();
 
-    println!(
+    say!(
         "{}, {} ({:.3} s), {} at frames {:?}",
         counted(segments.len(), "segment", "segments"),
         counted(spliced.clip.frames(), "frame", "frames"),

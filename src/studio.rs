@@ -23,13 +23,13 @@ pub fn run(args: &StudioArgs) -> Result<()> {
     .context("cannot open the studio's corpus")?;
     run_until_ctrl_c(studio, addr, |addr| {
         let url = format!("http://{addr}/");
-        println!("choreo studio: {url} (Ctrl-C stops it)");
+        say!("choreo studio: {url} (Ctrl-C stops it)");
         if args.open {
             open_in_browser(&url);
         }
     })
     .with_context(|| format!("cannot serve on {addr}"))?;
-    println!("choreo studio: stopped");
+    say!("choreo studio: stopped");
     Ok(())
 }
 
@@ -64,7 +64,7 @@ fn corpus_or_built_in(given: &[PathBuf]) -> Result<Vec<PathBuf>> {
         }
     }
     let here = std::env::current_dir().unwrap_or_default();
-    println!(
+    say!(
         "choreo studio: no {} in the current folder ({}); the built-in ballet corpus, written to {}",
         default.display(),
         here.display(),

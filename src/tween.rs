@@ -68,11 +68,11 @@ pub fn run(args: &TweenArgs) -> Result<()> {
         );
     }
     if args.explain {
-        print!("{explained}");
+        say_text!("{explained}");
     }
     if args.frames.is_none() {
         let between = poses.len().saturating_sub(2);
-        println!(
+        say!(
             "free length: {} between A and B ({:.2} s at {:.3} fps), as long as the corpus takes between such postures; --frames N sets it",
             counted(between, "frame", "frames"),
             (between + 1) as f64 * from.frame_time,

@@ -139,7 +139,8 @@ pub fn run(args: &VaryArgs) -> Result<()> {
             )?;
         }
         // clap refuses --sweep with anything that writes or reports a variation.
-        return print_out(&text);
+        say_text!("{text}");
+        return Ok(());
     }
 
     // Every variation is checked before the first is written, so that a refusal
@@ -188,7 +189,7 @@ pub fn run(args: &VaryArgs) -> Result<()> {
             write_atomically(path, write_bvh(&output_clip).as_bytes())?;
             if let Some(offsets) = &x_offsets {
                 // Which variation is which, to choose among them.
-                println!(
+                say!(
                     "  x offset {}: {}, opening {} as the source, {} of {} units played",
                     offsets[k],
                     counted(analysis.boundaries, "boundary", "boundaries"),
@@ -231,7 +232,7 @@ pub fn run(args: &VaryArgs) -> Result<()> {
                 opening_frames,
                 clip.frame_time,
             )?;
-            print_out(&text)?;
+            say_text!("{text}");
         }
     }
     Ok(())
@@ -268,16 +269,6 @@ fn describe(
         source_units as f64 * sampling.sample_interval(),
         mapping.name()
     )
-}
-
-/// Writes `text` to standard output (an error, not a panic, if it is closed).
-fn print_out(text: &str) -> Result<()> {
-    use std::io::Write as _;
-    let mut stdout = std::io::stdout().lock();
-    stdout
-        .write_all(text.as_bytes())
-        .and_then(|()| stdout.flush())
-        .context("cannot write to standard output")
 }
 
 fn report(

@@ -336,3 +336,52 @@ fn learning_varying_and_tweening_are_deterministic_across_runs_and_threads() {
         });
     }
 }
+
+#[test]
+fn an_output_is_written_when_standard_output_is_closed_or_full() {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let piece = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/corpus/ballet/bvh/01_plies_first.bvh"
+    );
+    let figure = dir.path().join("pose.png");
+    let posture = format!("{piece}@10");
+    let args = [
+        OsStr::new("plot"),
+        OsStr::new("pose"),
+        OsStr::new(&posture),
+        OsStr::new("-o"),
+        figure.as_os_str(),
+    ];
+    // The reader went away (`choreo plot ... | head -0`): the figure is still written,
+    // and that is not an error.
+    let mut child = choreo_command(&args, 1)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the choreo binary runs");
+    drop(child.stdout.take());
+    let closed = child.wait_with_output().expect("choreo ends");
+    let stderr = String::from_utf8_lossy(&closed.stderr);
+    assert_eq!(closed.status.code(), Some(0), "{stderr}");
+    assert!(stderr.is_empty(), "{stderr}");
+    assert!(figure.is_file(), "the figure is written");
+    std::fs::remove_file(&figure).unwrap();
+    // A full disk under standard output: the figure is written, and the lines that
+    // could not be said are an error, one line, exit 2, not a panic.
+    let full = std::fs::OpenOptions::new()
+        .write(true)
+        .open("/dev/full")
+        .expect("/dev/full");
+    let result = choreo_command(&args, 1)
+        .stdout(full)
+        .output()
+        .expect("the choreo binary runs");
+    let stderr = String::from_utf8_lossy(&result.stderr);
+    assert_eq!(result.status.code(), Some(2), "{stderr}");
+    assert_eq!(
+        stderr.trim_end(),
+        "choreo: error: cannot write to standard output: No space left on device (os error 28)"
+    );
+    assert!(figure.is_file(), "the figure is written");
+}
