@@ -77,6 +77,7 @@ fn inbetween(args: InbetweenArgs) -> Result<()> {
     }
     let corpus = load_and_prepare(&corpus_files, &options, &protocol)?;
     let test = load_and_prepare(&test_files, &options, &protocol)?;
+    refuse_repeats_and_leaks(&corpus_files, &test_files)?;
 
     let methods = registry.learn_all(&args.methods, &corpus)?;
     let method_refs: Vec<&dyn Inbetween> = methods.iter().map(|m| m.as_ref()).collect();
@@ -110,6 +111,60 @@ fn inbetween(args: InbetweenArgs) -> Result<()> {
     }
     if let Some(json) = &args.json {
         output::write_json(json, &report)?;
+    }
+    Ok(())
+}
+
+/// Refuses a file given twice (in `--corpus` or in `--test`: its windows would count
+/// twice) and a test take that is also a corpus take, by path or by content (a copy):
+/// the protocol measures takes held out of the corpus, and a method that has learned
+/// the test take scores as if it had not.
+fn refuse_repeats_and_leaks(corpus_files: &[PathBuf], test_files: &[PathBuf]) -> Result<()> {
+    let identity = |path: &PathBuf| -> Result<(PathBuf, u64)> {
+        use std::hash::{Hash, Hasher};
+        let bytes =
+            std::fs::read(path).with_context(|| format!("{}: cannot read", path.display()))?;
+        let mut hasher = std::collections::hash_map::DefaultHasher::new();
+        bytes.hash(&mut hasher);
+        Ok((
+            path.canonicalize().unwrap_or_else(|_| path.clone()),
+            hasher.finish(),
+        ))
+    };
+    let corpus: Vec<(PathBuf, u64)> = corpus_files.iter().map(identity).collect::<Result<_>>()?;
+    let test: Vec<(PathBuf, u64)> = test_files.iter().map(identity).collect::<Result<_>>()?;
+    for (flag, files, identities) in [
+        ("--corpus", corpus_files, &corpus),
+        ("--test", test_files, &test),
+    ] {
+        for (k, (path, _)) in identities.iter().enumerate() {
+            if let Some(j) = identities[..k]
+                .iter()
+                .position(|(earlier, _)| earlier == path)
+            {
+                bail!(
+                    "{flag} names {} twice (also as {}): each take counts once; give it once",
+                    files[k].display(),
+                    files[j].display()
+                );
+            }
+        }
+    }
+    for (k, (path, content)) in test.iter().enumerate() {
+        if let Some(j) = corpus.iter().position(|(corpus_path, corpus_content)| {
+            corpus_path == path || corpus_content == content
+        }) {
+            let how = if &corpus[j].0 == path {
+                "is also in"
+            } else {
+                "has the same content as"
+            };
+            bail!(
+                "--test {} {how} --corpus ({}): the test takes must be held out of the corpus (a method that learned a take is not measured on it); remove it from one of them",
+                test_files[k].display(),
+                corpus_files[j].display()
+            );
+        }
     }
     Ok(())
 }

@@ -278,3 +278,69 @@ fn refuses_to_write_the_report_onto_an_input() {
         .contains("refusing to write the output onto an input file"));
     assert_eq!(std::fs::read(&copy).unwrap(), before);
 }
+
+#[test]
+fn a_test_take_in_the_corpus_or_a_take_given_twice_is_refused() {
+    let dir = choreo_motion::require_mocap!();
+    let ballet = dir.join("cmu-ballet");
+    let out = tempfile::tempdir().unwrap();
+    let copy = out.path().join("05_02_copy.amc");
+    std::fs::copy(ballet.join("05_02.amc"), &copy).unwrap();
+    let take = |name: &str| ballet.join(name).display().to_string();
+    let copy_name = copy.display().to_string();
+    let folder = ballet.display().to_string();
+    let respelled = ballet.join("../cmu-ballet/05_11.amc").display().to_string();
+    let asf = take("05.asf");
+    let cases: [(Vec<String>, Vec<String>, String); 4] = [
+        // The corpus folder holds the test take.
+        (
+            vec![folder.clone()],
+            vec![take("05_11.amc")],
+            format!("--test {} is also in --corpus", take("05_11.amc")),
+        ),
+        // A copy of a corpus take under another name.
+        (
+            vec![take("05_02.amc")],
+            vec![copy_name.clone()],
+            format!("--test {copy_name} has the same content as --corpus"),
+        ),
+        // The same test take by two spellings of its path.
+        (
+            vec![take("05_02.amc")],
+            vec![take("05_11.amc"), respelled.clone()],
+            format!("--test names {respelled} twice"),
+        ),
+        // A corpus take given as a file and inside its folder.
+        (
+            vec![take("05_02.amc"), folder.clone()],
+            vec![take("05_11.amc")],
+            "--corpus names".to_string(),
+        ),
+    ];
+    for (corpus, test, says) in cases {
+        let output = choreo()
+            .args([
+                "eval",
+                "inbetween",
+                "--lengths",
+                "30",
+                "--asf",
+                &asf,
+                "--corpus",
+            ])
+            .args(&corpus)
+            .arg("--test")
+            .args(&test)
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(
+            output.status.code(),
+            Some(2),
+            "{corpus:?} {test:?}: {stderr}"
+        );
+        assert_eq!(stderr.lines().count(), 1, "{stderr}");
+        assert!(stderr.contains(&says), "{says:?}: {stderr}");
+        assert!(output.stdout.is_empty(), "no table is printed");
+    }
+}
