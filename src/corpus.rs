@@ -5,7 +5,7 @@ use crate::cli::{
     TweenMethodName,
 };
 use crate::counted::counted;
-use crate::output::{refuse_overwriting_inputs, write_atomically};
+use crate::output::{expect_extension, refuse_overwriting_inputs, write_atomically};
 use anyhow::{bail, Context, Result};
 use choreo_motion::load::{find_clip_files, LoadOptions};
 use choreo_motion::Clip;
@@ -98,6 +98,11 @@ fn run_learn(args: &CorpusLearnArgs) -> Result<()> {
     let options = crate::load_options(&args.amc);
     let inputs = find_clip_files(&args.paths)?;
     refuse_overwriting_inputs(&args.output, &inputs)?;
+    expect_extension(
+        &args.output,
+        "json",
+        "the model file to write, which --corpus reads by its .json",
+    )?;
     if args.method == TweenMethodName::MotionGraph {
         if args.rate.is_some() || args.cell.is_some() {
             bail!(

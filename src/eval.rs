@@ -10,7 +10,7 @@ use choreo_eval::dance::Segmentation;
 use choreo_eval::variation::{
     evaluate_variations, VariationProgress, VariationProtocol, VariationReport, VariationRow,
 };
-use choreo_eval::{evaluate, intervals, prepare_clip, MethodRegistry, Protocol};
+use choreo_eval::{evaluate, intervals, prepare_clip, MethodRegistry, Protocol, ReportFile};
 use choreo_motion::inbetween::{Inbetween, InbetweenError};
 use choreo_motion::load::{find_clip_files, load_clip, LoadOptions};
 use choreo_motion::Clip;
@@ -74,6 +74,7 @@ fn inbetween(args: InbetweenArgs) -> Result<()> {
     if let Some(json) = &args.json {
         let inputs: Vec<PathBuf> = corpus_files.iter().chain(&test_files).cloned().collect();
         output::refuse_overwriting_inputs(json, &inputs)?;
+        output::expect_extension(json, "json", "the report to write")?;
     }
     let corpus = load_and_prepare(&corpus_files, &options, &protocol)?;
     let test = load_and_prepare(&test_files, &options, &protocol)?;
@@ -98,19 +99,19 @@ fn inbetween(args: InbetweenArgs) -> Result<()> {
     if args.by_clip {
         say_text!("{}", report.by_clip_markdown());
     }
-    if let Some(resamples) = args.bootstrap {
-        say_text!(
-            "{}",
-            intervals::intervals_markdown(
-                &report,
-                &args.relative_to,
-                resamples as usize,
-                BOOTSTRAP_SEED
-            )
-        );
+    let bootstrap = args.bootstrap.map(|resamples| {
+        intervals::Bootstrap::of(
+            &report,
+            &args.relative_to,
+            resamples as usize,
+            BOOTSTRAP_SEED,
+        )
+    });
+    if let Some(bootstrap) = &bootstrap {
+        say_text!("{}", bootstrap.markdown());
     }
     if let Some(json) = &args.json {
-        output::write_json(json, &report)?;
+        output::write_json(json, &ReportFile::new(&report, bootstrap.as_ref()))?;
     }
     Ok(())
 }
@@ -214,6 +215,9 @@ fn variation(args: VariationArgs) -> Result<()> {
     let inputs: Vec<PathBuf> = corpus_files.iter().chain(&source_files).cloned().collect();
     for output in args.json.iter().chain(&args.plot) {
         output::refuse_overwriting_inputs(output, &inputs)?;
+    }
+    if let Some(json) = &args.json {
+        output::expect_extension(json, "json", "the report to write")?;
     }
     let figure_format = args
         .plot

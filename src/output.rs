@@ -6,6 +6,21 @@ use anyhow::{bail, Context, Result};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
+/// Refuses an output path that does not end in `.EXTENSION` (any case): a BVH written
+/// as `out.png`, or a model as `model.txt` that `--corpus` would then not read as one.
+pub fn expect_extension(output: &Path, extension: &str, what: &str) -> Result<()> {
+    let matches = output
+        .extension()
+        .is_some_and(|e| e.to_string_lossy().eq_ignore_ascii_case(extension));
+    if !matches {
+        bail!(
+            "{}: expected a path ending in .{extension} ({what})",
+            output.display()
+        );
+    }
+    Ok(())
+}
+
 /// Refuses `output` if it is a folder (or ends in `/`), or names the same file as any
 /// of `inputs`.
 pub fn refuse_overwriting_inputs(output: &Path, inputs: &[PathBuf]) -> Result<()> {

@@ -2,7 +2,7 @@
 
 use crate::cli::SmoothArgs;
 use crate::counted::counted;
-use crate::output::{refuse_overwriting_inputs, write_atomically};
+use crate::output::{expect_extension, refuse_overwriting_inputs, write_atomically};
 use anyhow::{bail, Context, Result};
 use choreo_chaos::map::VariationMap;
 use choreo_motion::bvh::write_bvh;
@@ -22,6 +22,7 @@ pub fn run(args: &SmoothArgs) -> Result<()> {
     inputs.push(args.input.clone());
     inputs.extend(args.map.clone());
     refuse_overwriting_inputs(&args.output, &inputs)?;
+    expect_extension(&args.output, "bvh", "the BVH file to write")?;
     let beside = raw_beside(&args.output);
     refuse_overwriting_inputs(&beside, &inputs)?;
     let mut clip = load_clip(&args.input, &options)?;

@@ -2,7 +2,7 @@
 
 use crate::cli::SpliceArgs;
 use crate::counted::counted;
-use crate::output::{refuse_overwriting_inputs, write_atomically};
+use crate::output::{expect_extension, refuse_overwriting_inputs, write_atomically};
 use anyhow::{Context, Result};
 use choreo_chaos::map::VariationMap;
 use choreo_chaos::splice::{on_one_skeleton, splice, Segment, SegmentSpec};
@@ -33,8 +33,10 @@ pub fn run(args: &SpliceArgs) -> Result<()> {
     }
     inputs.extend(args.smoothing.corpus.iter().cloned());
     refuse_overwriting_inputs(&args.output, &inputs)?;
+    expect_extension(&args.output, "bvh", "the BVH file to write")?;
     if let Some(map) = &args.map {
         refuse_overwriting_inputs(map, &inputs)?;
+        expect_extension(map, "json", "the map to write")?;
         refuse_overwriting_inputs(map, std::slice::from_ref(&args.output))
             .context("--map and -o name the same file")?;
     }

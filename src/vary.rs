@@ -3,7 +3,7 @@
 
 use crate::cli::VaryArgs;
 use crate::counted::counted;
-use crate::output::{refuse_overwriting_inputs, write_atomically};
+use crate::output::{expect_extension, refuse_overwriting_inputs, write_atomically};
 use anyhow::{bail, Context, Result};
 use choreo_chaos::map::VariationMap;
 use choreo_chaos::{
@@ -64,6 +64,12 @@ pub fn run(args: &VaryArgs) -> Result<()> {
     if let (Some(bvh), Some(map)) = (&args.output, &args.map) {
         refuse_overwriting_inputs(map, std::slice::from_ref(bvh))
             .context("--map and -o name the same file")?;
+    }
+    if let Some(output) = &args.output {
+        expect_extension(output, "bvh", "the BVH file to write")?;
+    }
+    if let Some(map) = &args.map {
+        expect_extension(map, "json", "the map to write")?;
     }
 
     // Parse everything before the (possibly long) work.

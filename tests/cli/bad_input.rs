@@ -1253,6 +1253,8 @@ fn nonsense_parameters_of_the_working_commands() {
     let dir = tempfile::tempdir().expect("a temporary folder");
     let out = dir.path().join("out.bvh");
     let out = out.to_str().unwrap();
+    let model = dir.path().join("model.json");
+    let model = model.to_str().unwrap();
     let png = dir.path().join("out.png");
     let png = png.to_str().unwrap();
     let gif = dir.path().join("a.gif");
@@ -1287,19 +1289,19 @@ fn nonsense_parameters_of_the_working_commands() {
         (vec!["vary", clip, "--sweep", "a,b"], "a,b"),
         (
             vec![
-                "corpus", "learn", clip, "-o", out, "--method", "hermite", "--rate", "0",
+                "corpus", "learn", clip, "-o", model, "--method", "hermite", "--rate", "0",
             ],
             "rate",
         ),
         (
             vec![
-                "corpus", "learn", clip, "-o", out, "--method", "hermite", "--rate", "nan",
+                "corpus", "learn", clip, "-o", model, "--method", "hermite", "--rate", "nan",
             ],
             "rate",
         ),
         (
             vec![
-                "corpus", "learn", clip, "-o", out, "--method", "hermite", "--cell", "0",
+                "corpus", "learn", clip, "-o", model, "--method", "hermite", "--cell", "0",
             ],
             "cell",
         ),
@@ -1309,7 +1311,7 @@ fn nonsense_parameters_of_the_working_commands() {
                 "learn",
                 clip,
                 "-o",
-                out,
+                model,
                 "--method",
                 "hermite",
                 "--cell=-5",
@@ -1322,7 +1324,7 @@ fn nonsense_parameters_of_the_working_commands() {
                 "learn",
                 clip,
                 "-o",
-                out,
+                model,
                 "--method",
                 "motion-graph",
                 "--rate",
@@ -1332,7 +1334,7 @@ fn nonsense_parameters_of_the_working_commands() {
         ),
         (
             vec![
-                "corpus", "learn", clip, "-o", out, "--method", "hermite", "--fps", "30",
+                "corpus", "learn", clip, "-o", model, "--method", "hermite", "--fps", "30",
             ],
             "--fps is the working rate",
         ),
@@ -1342,7 +1344,7 @@ fn nonsense_parameters_of_the_working_commands() {
                 "learn",
                 clip,
                 "-o",
-                out,
+                model,
                 "--method",
                 "motion-graph",
                 "--fps",
@@ -1512,4 +1514,95 @@ fn a_missing_file_is_worded_the_same_by_every_command() {
         );
     }
     assert!(!Path::new(&out).exists());
+}
+
+#[test]
+fn an_output_named_for_another_format_is_refused_before_any_work() {
+    let piece = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/corpus/ballet/bvh/01_plies_first.bvh"
+    );
+    let other = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/corpus/ballet/bvh/02_plies_second.bvh"
+    );
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let path = |name: &str| dir.path().join(name).display().to_string();
+    let (png, txt, csv, bvh, bare) = (
+        path("out.png"),
+        path("model.txt"),
+        path("report.csv"),
+        path("out.bvh"),
+        path("out"),
+    );
+    let (from, to) = (format!("{piece}@10"), format!("{piece}@60"));
+    // Each case: the arguments, the path named and the extension expected.
+    let cases: Vec<(Vec<&str>, &str, &str)> = vec![
+        (vec!["convert", piece, "-o", &png], &png, ".bvh"),
+        (vec!["convert", piece, "-o", &bare], &bare, ".bvh"),
+        (vec!["corpus", "learn", piece, "-o", &txt], &txt, ".json"),
+        (vec!["vary", piece, "-o", &png], &png, ".bvh"),
+        (
+            vec!["vary", piece, "-o", &bvh, "--map", &txt],
+            &txt,
+            ".json",
+        ),
+        (
+            vec![
+                "tween", "--corpus", piece, "--from", &from, "--to", &to, "-o", &png,
+            ],
+            &png,
+            ".bvh",
+        ),
+        (
+            vec!["smooth", piece, "--corpus", other, "-o", &png],
+            &png,
+            ".bvh",
+        ),
+        (vec!["splice", piece, other, "-o", &png], &png, ".bvh"),
+        (
+            vec!["splice", piece, other, "-o", &bvh, "--map", &txt],
+            &txt,
+            ".json",
+        ),
+        (
+            vec![
+                "eval",
+                "inbetween",
+                "--corpus",
+                other,
+                "--test",
+                piece,
+                "--json",
+                &csv,
+            ],
+            &csv,
+            ".json",
+        ),
+        (
+            vec![
+                "eval",
+                "variation",
+                piece,
+                "--corpus",
+                other,
+                "--json",
+                &csv,
+            ],
+            &csv,
+            ".json",
+        ),
+    ];
+    for (args, named, extension) in cases {
+        let stderr = assert_refused(&choreo(&args), named, None);
+        assert!(
+            stderr.contains(&format!("expected a path ending in {extension}")),
+            "{args:?}: {stderr}"
+        );
+    }
+    assert_eq!(
+        std::fs::read_dir(dir.path()).unwrap().count(),
+        0,
+        "nothing is written"
+    );
 }

@@ -221,6 +221,41 @@ fn baselines_on_real_ballet_rank_as_on_lafan1() {
             );
         }
     }
+    // What each number measures, and the intervals printed above, are in the file too.
+    let units = report["units"].as_object().unwrap();
+    for key in [
+        "start",
+        "l2q",
+        "l2p",
+        "npss",
+        "foot_skate",
+        "foot_slide",
+        "ms_per_transition",
+    ] {
+        assert!(units[key].as_str().is_some_and(|u| !u.is_empty()), "{key}");
+    }
+    assert!(units["foot_slide"]
+        .as_str()
+        .unwrap()
+        .contains("percent of the body's height"));
+    let bootstrap = &report["bootstrap"];
+    assert_eq!(bootstrap["resamples"], 500);
+    let ratio = bootstrap["ratios"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|r| r["method"] == "zero" && r["reference"] == "interp" && r["length"] == 30)
+        .expect("zero's ratios to interp at 30");
+    let printed_low = format!("{:.3}", ratio["l2p"]["low"].as_f64().unwrap());
+    assert_eq!(
+        printed_low,
+        format!("{low_l2p:.3}"),
+        "the JSON's interval is the printed one"
+    );
+    let skating = bootstrap["skating"].as_array().unwrap();
+    assert!(skating
+        .iter()
+        .any(|r| r["method"] == "interp" && r["length"] == 30));
 }
 
 #[test]

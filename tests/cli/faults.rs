@@ -229,11 +229,14 @@ fn a_clip_of_a_million_frames_is_handled() {
 /// Runs `args` with 1 and 2 threads, twice each, and returns the output files' bytes,
 /// asserting all four are identical.
 #[track_caller]
-fn assert_deterministic(args_with_output: impl Fn(&Path) -> Vec<std::ffi::OsString>) {
+fn assert_deterministic(
+    extension: &str,
+    args_with_output: impl Fn(&Path) -> Vec<std::ffi::OsString>,
+) {
     let dir = tempfile::tempdir().expect("a temporary folder");
     let mut outputs = Vec::new();
     for (run, threads) in [1, 2, 1, 2].into_iter().enumerate() {
-        let output = dir.path().join(format!("run{run}.out"));
+        let output = dir.path().join(format!("run{run}.{extension}"));
         let result = choreo_command(&args_with_output(&output), threads)
             .output()
             .expect("the choreo binary runs");
@@ -265,7 +268,7 @@ fn convert_is_deterministic_across_runs_and_threads() {
     let bvh = dir.join("bandai-namco-1/data/dataset-1_dance-short_normal_001.bvh");
     let amc = dir.join("cmu-ballet/05_02.amc");
     for input in [bvh, amc] {
-        assert_deterministic(|output| {
+        assert_deterministic("bvh", |output| {
             vec![
                 "convert".into(),
                 input.clone().into_os_string(),
@@ -284,7 +287,7 @@ fn learning_varying_and_tweening_are_deterministic_across_runs_and_threads() {
     let dance = data.join("dataset-1_dance-short_normal_001.bvh");
     let os = |p: &Path| p.as_os_str().to_os_string();
     // A model learned with 1 and 2 threads, the same bytes.
-    assert_deterministic(|output| {
+    assert_deterministic("json", |output| {
         vec![
             "corpus".into(),
             "learn".into(),
@@ -294,7 +297,7 @@ fn learning_varying_and_tweening_are_deterministic_across_runs_and_threads() {
             os(output),
         ]
     });
-    assert_deterministic(|output| {
+    assert_deterministic("bvh", |output| {
         vec![
             "vary".into(),
             os(&dance),
@@ -317,7 +320,7 @@ fn learning_varying_and_tweening_are_deterministic_across_runs_and_threads() {
     ]);
     assert!(learned.status.success());
     for sample in [false, true] {
-        assert_deterministic(|output| {
+        assert_deterministic("bvh", |output| {
             let mut args: Vec<std::ffi::OsString> = vec![
                 "tween".into(),
                 "--corpus".into(),

@@ -13,10 +13,11 @@
 use crate::report::{paired_windows, Report, WindowScore};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use serde::Serialize;
 use std::fmt::Write;
 
 /// A ratio and its 95% percentile interval.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Interval {
     /// The ratio on the matched windows.
     pub ratio: f64,
@@ -25,7 +26,7 @@ pub struct Interval {
 }
 
 /// One method against a reference method at one length.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct RatioIntervals {
     pub method: String,
     pub reference: String,
@@ -81,7 +82,7 @@ pub fn ratio_intervals(
 }
 
 /// One method's foot skating over the ground truth's on the same windows, at one length.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SkatingInterval {
     pub method: String,
     pub length: usize,
@@ -142,56 +143,83 @@ fn bootstrap_ratio(pairs: &[(f64, f64)], resamples: usize, seed: u64, n: usize) 
     }
 }
 
-/// The intervals of [`skating_intervals`] and of [`ratio_intervals`] against each of
-/// `references`, as markdown tables (skating first, then one per reference).
-pub fn intervals_markdown(
-    report: &Report,
-    references: &[String],
-    resamples: usize,
-    seed: u64,
-) -> String {
-    let mut out = String::new();
-    let cell = |i: &Interval| format!("{:.3} [{:.3}, {:.3}]", i.ratio, i.low, i.high);
-    let skating = skating_intervals(report, resamples, seed);
-    if !skating.is_empty() {
-        let _ = writeln!(
-            out,
-            "\nFoot skating over the ground truth's on the same windows, with 95% intervals \
-             (paired bootstrap over the windows, {resamples} resamples):\n"
-        );
-        out.push_str("| method | n | windows | foot skate / truth |\n|---|---|---|---|\n");
-        for row in &skating {
-            let _ = writeln!(
-                out,
-                "| {} | {} | {} | {} |",
-                row.method,
-                row.length,
-                row.windows,
-                cell(&row.ratio)
-            );
+/// Every interval of a report: [`skating_intervals`] and [`ratio_intervals`] against
+/// each reference, from one seeded bootstrap (what `eval inbetween --bootstrap` prints
+/// and writes into its `--json`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Bootstrap {
+    pub resamples: usize,
+    pub seed: u64,
+    /// The methods the ratios are to.
+    pub references: Vec<String>,
+    /// Each method's foot skating over the ground truth's.
+    pub skating: Vec<SkatingInterval>,
+    /// Each method's ratios to each reference, reference by reference.
+    pub ratios: Vec<RatioIntervals>,
+}
+
+impl Bootstrap {
+    /// The intervals of `report` against each of `references`, from `resamples` draws.
+    pub fn of(report: &Report, references: &[String], resamples: usize, seed: u64) -> Self {
+        Bootstrap {
+            resamples,
+            seed,
+            references: references.to_vec(),
+            skating: skating_intervals(report, resamples, seed),
+            ratios: references
+                .iter()
+                .flat_map(|reference| ratio_intervals(report, reference, resamples, seed))
+                .collect(),
         }
     }
-    for reference in references {
-        let _ = writeln!(
-            out,
-            "\nRatios to {reference} on the same windows, with 95% intervals (paired \
-             bootstrap over the windows, {resamples} resamples):\n"
-        );
-        out.push_str("| method | n | windows | L2Q | L2P | NPSS |\n|---|---|---|---|---|---|\n");
-        for row in ratio_intervals(report, reference, resamples, seed) {
+
+    /// The intervals as markdown tables (skating first, then one per reference).
+    pub fn markdown(&self) -> String {
+        let mut out = String::new();
+        let resamples = self.resamples;
+        let cell = |i: &Interval| format!("{:.3} [{:.3}, {:.3}]", i.ratio, i.low, i.high);
+        if !self.skating.is_empty() {
             let _ = writeln!(
                 out,
-                "| {} | {} | {} | {} | {} | {} |",
-                row.method,
-                row.length,
-                row.windows,
-                cell(&row.l2q),
-                cell(&row.l2p),
-                cell(&row.npss)
+                "\nFoot skating over the ground truth's on the same windows, with 95% intervals \
+                 (paired bootstrap over the windows, {resamples} resamples):\n"
             );
+            out.push_str("| method | n | windows | foot skate / truth |\n|---|---|---|---|\n");
+            for row in &self.skating {
+                let _ = writeln!(
+                    out,
+                    "| {} | {} | {} | {} |",
+                    row.method,
+                    row.length,
+                    row.windows,
+                    cell(&row.ratio)
+                );
+            }
         }
+        for reference in &self.references {
+            let _ = writeln!(
+                out,
+                "\nRatios to {reference} on the same windows, with 95% intervals (paired \
+                 bootstrap over the windows, {resamples} resamples):\n"
+            );
+            out.push_str(
+                "| method | n | windows | L2Q | L2P | NPSS |\n|---|---|---|---|---|---|\n",
+            );
+            for row in self.ratios.iter().filter(|r| &r.reference == reference) {
+                let _ = writeln!(
+                    out,
+                    "| {} | {} | {} | {} | {} | {} |",
+                    row.method,
+                    row.length,
+                    row.windows,
+                    cell(&row.l2q),
+                    cell(&row.l2p),
+                    cell(&row.npss)
+                );
+            }
+        }
+        out
     }
-    out
 }
 
 #[cfg(test)]
@@ -324,7 +352,7 @@ mod tests {
                 && (i.high - 0.5).abs() < 1e-12,
             "{i:?}"
         );
-        let table = intervals_markdown(&r, &[], 300, 3);
+        let table = Bootstrap::of(&r, &[], 300, 3).markdown();
         assert!(
             table.contains("| half | 15 | 2 | 0.500 [0.500, 0.500] |"),
             "{table}"
@@ -347,7 +375,7 @@ mod tests {
         assert_eq!(rows[0].windows, 2);
         assert!((rows[0].l2p.ratio - 3.0 / 5.0).abs() < 1e-12);
         assert!(ratio_intervals(&r, "hermite", 100, 1).is_empty());
-        let table = intervals_markdown(&r, &["interp".into()], 100, 1);
+        let table = Bootstrap::of(&r, &["interp".into()], 100, 1).markdown();
         assert!(table.contains("| partial | 15 | 2 | 0.600 ["), "{table}");
     }
 }

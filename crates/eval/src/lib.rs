@@ -55,5 +55,6 @@ pub use protocol::{
     Protocol,
 };
 pub use report::{
-    MethodResult, ProtocolSummary, Published, Report, TruthReference, WindowScore, LAFAN1_PUBLISHED,
+    MethodResult, ProtocolSummary, Published, Report, ReportFile, TruthReference, WindowScore,
+    LAFAN1_PUBLISHED,
 };

@@ -221,6 +221,45 @@ fn ratio(a: Option<f64>, b: Option<f64>) -> Option<f64> {
     }
 }
 
+/// What each number of a report's JSON measures, and in which unit, by key (written
+/// into the file beside the numbers: [`ReportFile`]).
+pub const UNITS: [(&str, &str); 13] = [
+    ("start", "a window's first frame in its test clip, counted at the protocol's fps; the in-between's first frame is start + context"),
+    ("l2q", "LAFAN1 L2Q: per in-between frame, the L2 norm over every joint's global quaternion components (each put in the truth's hemisphere), mean over frames and windows; unitless"),
+    ("l2p", "LAFAN1 L2P: the same over global joint positions, each coordinate z-scored with the training windows' mean and deviation; unitless"),
+    ("npss", "normalised power spectrum similarity of the global quaternions over the in-between frames, weighted by the truth's power; unitless, 0 for the truth's own spectrum"),
+    ("npss_by_joint", "npss of each joint's quaternion alone, in protocol.joints order"),
+    ("foot_skate", "fraction (0 to 1) of in-between frames in which a foot joint (l_ankle, l_toe, r_ankle, r_toe) skates: within 0.02 body heights of its floor in both frames of a step and moving faster than 0.1 body heights per second horizontally"),
+    ("foot_slide", "horizontal distance slid by skating foot joints per in-between frame, in percent of the body's height"),
+    ("range_violations", "fraction (0 to 1) of (in-between frame, non-root joint) pairs whose local rotation is outside the training corpus's range"),
+    ("end_jump_ratio", "the larger end jump (the largest local rotation change from A to the first frame, or from the last to B) over the training corpus's 99th percentile of per-frame change at the protocol's fps, mean over windows; 1 is the p99"),
+    ("success", "fraction (0 to 1) of windows for which the method returned n finite frames"),
+    ("ms_per_transition", "mean wall time of one inbetween call, milliseconds, single-threaded"),
+    ("ms_median", "median wall time of one inbetween call, milliseconds"),
+    ("reference", "the ground truth scored on the same windows: its plausibility measures (its l2q, l2p and npss are 0, the truth against itself)"),
+];
+
+/// A report as `choreo eval inbetween --json` writes it: the report's fields, what each
+/// measures ([`UNITS`]), and the bootstrap's intervals when they were asked for.
+#[derive(Debug, Serialize)]
+pub struct ReportFile<'a> {
+    #[serde(flatten)]
+    pub report: &'a Report,
+    pub units: std::collections::BTreeMap<&'static str, &'static str>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub bootstrap: Option<&'a crate::intervals::Bootstrap>,
+}
+
+impl<'a> ReportFile<'a> {
+    pub fn new(report: &'a Report, bootstrap: Option<&'a crate::intervals::Bootstrap>) -> Self {
+        ReportFile {
+            report,
+            units: UNITS.into_iter().collect(),
+            bootstrap,
+        }
+    }
+}
+
 impl Report {
     /// The row of one method at one length.
     pub fn result(&self, method: &str, length: usize) -> Option<&MethodResult> {
