@@ -11,7 +11,7 @@
 //! rotation `C * M * C^-1` (C from the bone's `axis`, M from the frame's values). Lengths
 //! stay in the file's units (see [`Asf::meters_per_unit`]). See `docs/formats.md`.
 
-use crate::bvh::{parse_number, read_text, without_byte_order_mark, MAX_MAGNITUDE};
+use crate::bvh::{parse_number, read_bytes, without_byte_order_mark, MAX_MAGNITUDE};
 use crate::clip::{forward_kinematics, Clip, Pose};
 use crate::error::{MotionError, Result};
 use crate::quat::{self, Axis};
@@ -340,12 +340,41 @@ impl Asf {
 
 /// Reads an ASF file.
 pub fn read_asf(path: &Path) -> Result<Asf> {
-    parse_asf(&read_text(path, "an ASF text file")?, path)
+    parse_asf(&read_acclaim_text(path, "an ASF text file")?, path)
 }
 
 /// Reads an AMC file against its skeleton.
 pub fn read_amc(path: &Path, asf: &Asf) -> Result<Amc> {
-    parse_amc(&read_text(path, "an AMC text file")?, path, asf)
+    parse_amc(&read_acclaim_text(path, "an AMC text file")?, path, asf)
+}
+
+/// Reads an ASF or AMC file as text. Bytes that are not UTF-8 are allowed in a
+/// comment (after `#`: HDM05's AMC files begin with `#!OML:ASF` and a Windows path
+/// holding a Latin-1 `ü`), read there as U+FFFD; anywhere else they are an error
+/// naming the file and line.
+fn read_acclaim_text(path: &Path, kind: &str) -> Result<String> {
+    let bytes = read_bytes(path, kind)?;
+    let bytes = match String::from_utf8(bytes) {
+        Ok(text) => return Ok(text),
+        Err(error) => error.into_bytes(),
+    };
+    let mut text = String::with_capacity(bytes.len());
+    for (index, line) in bytes.split(|&b| b == b'\n').enumerate() {
+        if index > 0 {
+            text.push('\n');
+        }
+        let code_end = line.iter().position(|&b| b == b'#').unwrap_or(line.len());
+        let code = std::str::from_utf8(&line[..code_end]).map_err(|_| {
+            MotionError::parse(
+                path,
+                Some(index + 1),
+                format!("{kind} (found bytes that are not UTF-8 outside a comment)"),
+            )
+        })?;
+        text.push_str(code);
+        text.push_str(&String::from_utf8_lossy(&line[code_end..]));
+    }
+    Ok(text)
 }
 
 /// Reads an ASF and an AMC and converts them to a clip named after the AMC's stem.
@@ -1226,6 +1255,33 @@ shin 0
         let amc_with_mark =
             parse_amc(&format!("\u{feff}{AMC}"), Path::new("t_01.amc"), &asf()).unwrap();
         assert_eq!(amc_with_mark, amc);
+    }
+
+    #[test]
+    fn latin1_bytes_in_a_comment_are_read_elsewhere_refused() {
+        let dir = std::env::temp_dir().join(format!("choreo-latin1-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        // HDM05's AMC files begin so: a path with a Latin-1 `ü` (byte 0xfc).
+        let mut amc = b"#!OML:ASF X:\\f\xfcr Bonn\\Daniel.ASF\n".to_vec();
+        amc.extend_from_slice(AMC.as_bytes());
+        let path = dir.join("t_01.amc");
+        std::fs::write(&path, &amc).unwrap();
+        let read = read_amc(&path, &asf()).unwrap();
+        assert_eq!(read, parse_amc(AMC, &path, &asf()).unwrap());
+
+        let mut asf_bytes = ASF.as_bytes().to_vec();
+        let name_line = ASF.lines().position(|l| l.contains("name thigh")).unwrap();
+        let at = ASF.find("name thigh").unwrap() + "name thi".len();
+        asf_bytes[at] = 0xfc;
+        let path = dir.join("t.asf");
+        std::fs::write(&path, &asf_bytes).unwrap();
+        let message = read_asf(&path).unwrap_err().to_string();
+        let expected = format!(
+            "t.asf:{}: an ASF text file (found bytes that are not UTF-8 outside a comment)",
+            name_line + 1
+        );
+        assert!(message.ends_with(&expected), "{message}");
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]

@@ -41,6 +41,21 @@ pub(crate) fn read_text(path: &Path, kind: &str) -> Result<String> {
 }
 
 fn read_text_at_most(path: &Path, kind: &str, max_bytes: u64) -> Result<String> {
+    String::from_utf8(read_bytes_at_most(path, kind, max_bytes)?).map_err(|_| {
+        MotionError::parse(
+            path,
+            None,
+            format!("{kind} (found bytes that are not UTF-8)"),
+        )
+    })
+}
+
+/// Reads a file of at most [`MAX_FILE_BYTES`] bytes.
+pub(crate) fn read_bytes(path: &Path, kind: &str) -> Result<Vec<u8>> {
+    read_bytes_at_most(path, kind, MAX_FILE_BYTES)
+}
+
+fn read_bytes_at_most(path: &Path, kind: &str, max_bytes: u64) -> Result<Vec<u8>> {
     use std::io::Read as _;
     let file = std::fs::File::open(path).map_err(|e| MotionError::io(path, e))?;
     let mut bytes = Vec::new();
@@ -54,13 +69,7 @@ fn read_text_at_most(path: &Path, kind: &str, max_bytes: u64) -> Result<String> 
             format!("{kind} of at most {max_bytes} bytes (the file is larger)"),
         ));
     }
-    String::from_utf8(bytes).map_err(|_| {
-        MotionError::parse(
-            path,
-            None,
-            format!("{kind} (found bytes that are not UTF-8)"),
-        )
-    })
+    Ok(bytes)
 }
 
 #[cfg(test)]
