@@ -179,6 +179,9 @@ const LEG: [(&str, &[(&str, u32)]); 4] = [
             ("toes", 0),
             ("ball", 0),
             ("forefoot", 1),
+            // Kinect's `FootLeft` below `AnkleLeft`; a foot with no ankle above it
+            // stays the ankle (a toe role fills no more than an ankle role would).
+            ("foot", 2),
         ],
     ),
 ];
@@ -221,6 +224,13 @@ const ARM: [(&str, &[(&str, u32)]); 4] = [
     ("wrist", &[("wrist", 0), ("hand", 1)]),
 ];
 
+/// The role of each limb that not every body has (the toe; the clavicle): a chain
+/// that leaves it empty but fills the others beats one that fills it instead of one
+/// of them. So Kinect's `ShoulderLeft` directly above `ElbowLeft` is the upper arm,
+/// not a clavicle.
+const LEG_EXTRA: usize = 3;
+const ARM_EXTRA: usize = 0;
+
 const HEAD: &[(&str, u32)] = &[("head", 0), ("skull", 1)];
 
 /// Finds the main joints of a skeleton: each role of [`MAIN_JOINTS`] the skeleton
@@ -256,8 +266,8 @@ pub fn main_joint_map(skeleton: &Skeleton) -> Result<Vec<(&'static str, usize)>>
 
     let mut limbs = Vec::new();
     for (side, prefix) in [(Side::Left, "l_"), (Side::Right, "r_")] {
-        let leg = assign_chain(skeleton, &names, side, &LEG);
-        let arm = assign_chain(skeleton, &names, side, &ARM);
+        let leg = assign_chain(skeleton, &names, side, &LEG, LEG_EXTRA);
+        let arm = assign_chain(skeleton, &names, side, &ARM, ARM_EXTRA);
         limbs.push((prefix, leg, arm));
     }
     let arm_tops: Vec<usize> = limbs
@@ -379,13 +389,15 @@ fn preference_of(name: &NormalisedName, side: Side, synonyms: &[(&str, u32)]) ->
 }
 
 /// The best assignment of one limb's roles (proximal first) to joints on `side`:
-/// each assigned joint an ancestor of the next; most roles filled, then the best
-/// preferences, then the joints nearest the root.
+/// each assigned joint an ancestor of the next; most roles filled, then most roles
+/// filled other than `extra` (the toe, the clavicle), then the best preferences,
+/// then the joints nearest the root.
 fn assign_chain(
     skeleton: &Skeleton,
     names: &[NormalisedName],
     side: Side,
     roles: &[(&str, &[(&str, u32)])],
+    extra: usize,
 ) -> Vec<Option<usize>> {
     let candidates: Vec<Vec<(usize, u32)>> = roles
         .iter()
@@ -395,11 +407,14 @@ fn assign_chain(
                 .collect()
         })
         .collect();
-    // Score: (roles filled, -(sum of preferences), -(sum of indices)); larger is better.
-    type Score = (usize, i64, i64);
+    // Score: (roles filled, roles other than `extra` filled, -(sum of preferences),
+    // -(sum of indices)); larger is better.
+    type Score = (usize, usize, i64, i64);
+    #[allow(clippy::too_many_arguments)]
     fn search(
         skeleton: &Skeleton,
         candidates: &[Vec<(usize, u32)>],
+        extra: usize,
         role: usize,
         above: Option<usize>,
         chosen: &mut Vec<Option<usize>>,
@@ -413,7 +428,16 @@ fn assign_chain(
             return;
         }
         chosen.push(None);
-        search(skeleton, candidates, role + 1, above, chosen, best, score);
+        search(
+            skeleton,
+            candidates,
+            extra,
+            role + 1,
+            above,
+            chosen,
+            best,
+            score,
+        );
         chosen.pop();
         for &(joint, preference) in &candidates[role] {
             if above.is_some_and(|a| !skeleton.is_ancestor(a, joint)) {
@@ -422,12 +446,14 @@ fn assign_chain(
             chosen.push(Some(joint));
             let next = (
                 score.0 + 1,
-                score.1 - i64::from(preference),
-                score.2 - joint as i64,
+                score.1 + usize::from(role != extra),
+                score.2 - i64::from(preference),
+                score.3 - joint as i64,
             );
             search(
                 skeleton,
                 candidates,
+                extra,
                 role + 1,
                 Some(joint),
                 chosen,
@@ -441,11 +467,12 @@ fn assign_chain(
     search(
         skeleton,
         &candidates,
+        extra,
         0,
         None,
         &mut Vec::new(),
         &mut best,
-        (0, 0, 0),
+        (0, 0, 0, 0),
     );
     best.map_or_else(|| vec![None; roles.len()], |(_, chosen)| chosen)
 }

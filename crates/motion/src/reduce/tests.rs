@@ -640,6 +640,77 @@ fn shoulder_means_upper_arm_below_a_collar() {
     assert_eq!(get("neck"), None);
 }
 
+/// Kinect v2's joints, as Kinect-to-BVH exporters name them: no clavicle
+/// (`ShoulderLeft` is the upper arm, right below `SpineShoulder`), and `FootLeft`, the
+/// front of the foot, below `AnkleLeft`.
+fn kinect() -> Skeleton {
+    let mut spec: Vec<(String, Option<String>, [f64; 3])> = vec![
+        ("SpineBase".into(), None, [0.0, 90.0, 0.0]),
+        (
+            "SpineMid".into(),
+            Some("SpineBase".into()),
+            [0.0, 25.0, 0.0],
+        ),
+        (
+            "SpineShoulder".into(),
+            Some("SpineMid".into()),
+            [0.0, 25.0, 0.0],
+        ),
+        ("Neck".into(), Some("SpineShoulder".into()), [0.0, 5.0, 0.0]),
+        ("Head".into(), Some("Neck".into()), [0.0, 10.0, 0.0]),
+    ];
+    for (side, x) in [("Left", 1.0), ("Right", -1.0)] {
+        let limbs: [(&str, &str, [f64; 3]); 9] = [
+            ("Shoulder", "SpineShoulder", [18.0 * x, -3.0, 0.0]),
+            ("Elbow", "Shoulder", [0.0, -28.0, 0.0]),
+            ("Wrist", "Elbow", [0.0, -25.0, 0.0]),
+            ("Hand", "Wrist", [0.0, -8.0, 0.0]),
+            ("HandTip", "Hand", [0.0, -8.0, 0.0]),
+            ("Hip", "SpineBase", [8.0 * x, -5.0, 0.0]),
+            ("Knee", "Hip", [0.0, -40.0, 0.0]),
+            ("Ankle", "Knee", [0.0, -40.0, 0.0]),
+            ("Foot", "Ankle", [0.0, -5.0, 10.0]),
+        ];
+        for (part, parent, offset) in limbs {
+            let parent = if parent == "SpineShoulder" || parent == "SpineBase" {
+                parent.to_string()
+            } else {
+                format!("{parent}{side}")
+            };
+            spec.push((format!("{part}{side}"), Some(parent), offset));
+        }
+    }
+    owned_skeleton(&spec)
+}
+
+#[test]
+fn maps_kinect_names_a_shoulder_above_the_elbow_and_a_foot_below_the_ankle() {
+    let mut expected: Vec<(&'static str, String)> = [
+        ("pelvis", "SpineBase"),
+        ("spine", "SpineMid"),
+        ("chest", "SpineShoulder"),
+        ("neck", "Neck"),
+        ("head", "Head"),
+    ]
+    .iter()
+    .map(|&(role, name)| (role, name.to_string()))
+    .collect();
+    let roles = [
+        ("shoulder", "Shoulder"),
+        ("elbow", "Elbow"),
+        ("wrist", "Wrist"),
+        ("hip", "Hip"),
+        ("knee", "Knee"),
+        ("ankle", "Ankle"),
+        ("toe", "Foot"),
+    ];
+    expected.extend(both_sides(&roles, |side, part| {
+        let side = if side == "l" { "Left" } else { "Right" };
+        format!("{part}{side}")
+    }));
+    assert_map_unordered(&kinect(), &expected);
+}
+
 #[test]
 fn unrecognised_skeleton_is_a_clear_error() {
     let skeleton = skeleton(&[("a", None, [0.0; 3]), ("b", Some("a"), [1.0, 0.0, 0.0])]);
