@@ -94,6 +94,14 @@ fn clip_name(path: &Path) -> String {
 /// its folder (`05_01.amc` uses `05.asf`), else the only ASF in its folder, else
 /// `options.asf`.
 pub fn find_asf(amc: &Path, options: &LoadOptions) -> Result<PathBuf> {
+    // A mistyped --asf is an error even where an AMC does not need it.
+    if let Some(asf) = options.asf.as_ref().filter(|asf| !asf.is_file()) {
+        return Err(MotionError::parse(
+            asf,
+            None,
+            "the ASF skeleton given by --asf (no such file)",
+        ));
+    }
     let folder = match amc.parent() {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => PathBuf::from("."),
@@ -293,6 +301,18 @@ mod tests {
         assert_eq!(
             find_asf(&dir.join("take.amc"), &given).unwrap(),
             dir.join("other.asf")
+        );
+        // A mistyped --asf is refused even where the AMC has its own beside it.
+        let mistyped = LoadOptions {
+            asf: Some(dir.join("0.asf")),
+            ..LoadOptions::default()
+        };
+        let message = find_asf(&dir.join("07_02.amc"), &mistyped)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            message.contains("0.asf") && message.contains("--asf (no such file)"),
+            "{message}"
         );
         std::fs::remove_file(dir.join("07.asf")).unwrap();
         assert_eq!(
