@@ -720,8 +720,15 @@ pub struct VariationArgs {
     /// the smoothing methods learn from.
     #[arg(long, required = true, num_args = 1.., value_name = "FILES|DIRS")]
     pub corpus: Vec<PathBuf>,
-    /// Distances of the variation's initial condition from the reference's.
-    #[arg(long, default_value = "1e-4,1e-3,1e-2,1e-1,1", value_name = "X,X,...")]
+    /// Offsets of the variation's initial condition from the reference's, along each
+    /// seed's direction (seed 0's is -x, so 1e-3 lowers x by 1e-3, as `vary --offsets
+    /// -1e-3` does; a negative offset goes the other way).
+    #[arg(
+        long,
+        default_value = "1e-4,1e-3,1e-2,1e-1,1",
+        value_name = "X,X,...",
+        allow_hyphen_values = true
+    )]
     pub offsets: String,
     /// Chaotic systems (lorenz, rossler).
     #[arg(
@@ -765,7 +772,8 @@ pub struct VariationArgs {
         long,
         default_value_t = 5.0,
         value_name = "S",
-        allow_negative_numbers = true
+        allow_negative_numbers = true,
+        value_parser = positive_seconds
     )]
     pub segment: f64,
     /// Seconds between feature segments.
@@ -773,7 +781,8 @@ pub struct VariationArgs {
         long,
         default_value_t = 0.5,
         value_name = "S",
-        allow_negative_numbers = true
+        allow_negative_numbers = true,
+        value_parser = positive_seconds
     )]
     pub hop: f64,
     /// Frames replaced on each side of a boundary when smoothing (1 to 500, as `smooth
@@ -838,7 +847,7 @@ pub struct InbetweenArgs {
     /// Also print, per length and method, the K windows on which its NPSS most exceeds
     /// interpolation's on the same window (clip, second, NPSS and L2P beside interp's):
     /// which moves a method loses on. The JSON report always holds every window's.
-    #[arg(long, value_name = "K", allow_negative_numbers = true, value_parser = whole_number::<usize>)]
+    #[arg(long, value_name = "K", allow_negative_numbers = true, value_parser = one_or_more_windows)]
     pub worst_windows: Option<usize>,
     /// Also print, per length, each test clip's windows, its share of interpolation's
     /// NPSS, and each method's NPSS ratio to interp's on that clip and on all the
@@ -981,6 +990,19 @@ fn whole_number_within(
         Ok(n) if range.contains(&n) => Ok(n),
         _ => Err(expected.to_string()),
     }
+}
+
+/// A duration: a finite number of seconds above 0 (at most a day).
+fn positive_seconds(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(seconds) if seconds.is_finite() && seconds > 0.0 && seconds <= 86_400.0 => Ok(seconds),
+        _ => Err("expected a number of seconds above 0 (at most 86400)".into()),
+    }
+}
+
+/// `--worst-windows`: 1 or more (0 would print empty tables).
+fn one_or_more_windows(text: &str) -> Result<usize, String> {
+    whole_number_within(text, 1..=usize::MAX, "expected 1 or more windows")
 }
 
 /// A frame rate: a finite number above 0 and at most 10^6 frames per second.

@@ -54,6 +54,8 @@ pub fn methods(smoothing: bool) -> MethodRegistry {
 fn inbetween(args: InbetweenArgs) -> Result<()> {
     let registry = methods(false);
     registry.check(&args.methods)?;
+    refuse_repeated("--methods", &args.methods)?;
+    refuse_repeated("--lengths", &args.lengths)?;
     if args.bootstrap.is_some() {
         if let Some(missing) = args.relative_to.iter().find(|r| !args.methods.contains(r)) {
             bail!(
@@ -112,6 +114,16 @@ fn inbetween(args: InbetweenArgs) -> Result<()> {
     }
     if let Some(json) = &args.json {
         output::write_json(json, &ReportFile::new(&report, bootstrap.as_ref()))?;
+    }
+    Ok(())
+}
+
+/// Refuses a list that names one value twice (it would be measured twice).
+fn refuse_repeated<T: PartialEq + std::fmt::Display>(flag: &str, values: &[T]) -> Result<()> {
+    for (k, value) in values.iter().enumerate() {
+        if values[..k].contains(value) {
+            bail!("{flag} names {value} twice; expected each once");
+        }
     }
     Ok(())
 }
@@ -190,6 +202,7 @@ fn load_and_prepare(
 fn variation(args: VariationArgs) -> Result<()> {
     let registry = methods(true);
     registry.check(&args.smooth_methods)?;
+    refuse_repeated("--smooth-methods", &args.smooth_methods)?;
     let offsets = parse_offsets(&args.offsets)?;
     let protocol = VariationProtocol {
         offsets,

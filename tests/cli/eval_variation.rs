@@ -167,3 +167,53 @@ fn bad_requests_are_one_line_and_exit_2() {
         "unknown method 'magic'",
     );
 }
+
+#[test]
+fn too_few_segments_give_no_fid_and_a_note_says_when_the_corpus_is_thin() {
+    let pieces = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("corpus/ballet/bvh");
+    let out = tempfile::tempdir().unwrap();
+    // A 1.5 s source: one 5 s segment, so no spread to fit a Gaussian to.
+    let text = std::fs::read_to_string(pieces.join("01_plies_first.bvh")).unwrap();
+    let clip = choreo_motion::bvh::parse_bvh(&text, &pieces.join("01_plies_first.bvh")).unwrap();
+    let frames = (1.5 * clip.fps()).round() as usize;
+    let short = choreo_motion::Clip {
+        name: "short".into(),
+        poses: clip.poses[..frames].to_vec(),
+        ..clip
+    };
+    let source = out.path().join("short.bvh");
+    std::fs::write(&source, choreo_motion::bvh::write_bvh(&short)).unwrap();
+    let run = |corpus: &[std::path::PathBuf]| {
+        let mut args = vec![os(&source), os("--corpus")];
+        args.extend(corpus.iter().map(os));
+        args.extend([os("--offsets"), os("-1e-3"), os("--quiet")]);
+        let output = choreo(&args);
+        assert!(output.status.success(), "{output:?}");
+        String::from_utf8_lossy(&output.stdout).into_owned()
+    };
+    let thin = run(&[pieces.join("02_plies_second.bvh")]);
+    let source_row = thin.lines().find(|l| l.starts_with("| source |")).unwrap();
+    let cells: Vec<&str> = source_row.split('|').map(str::trim).collect();
+    assert_eq!(&cells[7..11], ["-", "-", "-", "-"], "{source_row}");
+    assert!(
+        thin.contains("note: the corpus's 31 segments are no more than its 66 kinetic"),
+        "{thin}"
+    );
+    // A negative offset is read as a number, not as a flag.
+    assert!(thin.lines().any(|l| l.contains("| -1e-3 |")), "{thin}");
+    let ample: Vec<_> = (1..=9)
+        .map(|k| {
+            std::fs::read_dir(&pieces)
+                .unwrap()
+                .map(|e| e.unwrap().path())
+                .find(|p| {
+                    p.file_name()
+                        .unwrap()
+                        .to_string_lossy()
+                        .starts_with(&format!("0{k}_"))
+                })
+                .unwrap()
+        })
+        .collect();
+    assert!(!run(&ample).contains("note:"), "153 segments, no note");
+}

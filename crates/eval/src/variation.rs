@@ -289,6 +289,12 @@ pub struct CorpusReference {
     pub div_g: Option<f64>,
     pub pfc: Option<f64>,
     pub foot_skate: f64,
+    /// The kinetic and geometric features' dimensions (0 in older reports): with fewer
+    /// corpus segments than features the corpus's covariance is singular.
+    #[serde(default)]
+    pub kinetic_features: usize,
+    #[serde(default)]
+    pub geometric_features: usize,
 }
 
 struct Corpus {
@@ -378,7 +384,7 @@ fn learn_corpus(corpus: &[Clip], protocol: &VariationProtocol) -> Result<Corpus>
     }
     if features.len() < 2 {
         return Err(EvalError::Invalid(format!(
-            "the corpus gives {} segment(s) of {} s; expected at least two to fit its Gaussians",
+            "the corpus gives {} segment(s) of {} s (a clip shorter than that is one segment); expected at least two to fit its Gaussians: more or longer corpus clips, or a shorter --segment",
             features.len(),
             protocol.segmentation.length_s
         )));
@@ -416,6 +422,8 @@ fn learn_corpus(corpus: &[Clip], protocol: &VariationProtocol) -> Result<Corpus>
             div_g: divs_g.first().copied(),
             pfc: features.mean_foot_contact(),
             foot_skate: skating.fraction(),
+            kinetic_features: zk[0].len(),
+            geometric_features: zg[0].len(),
         },
     })
 }
@@ -495,8 +503,11 @@ fn summarise(
     };
     let all_k: Vec<Vec<f64>> = takes.iter().flat_map(|m| zk(m)).collect();
     let all_g: Vec<Vec<f64>> = takes.iter().flat_map(|m| zg(m)).collect();
+    // One segment has no spread: no Gaussian to compare (as Div needs two).
     let fid = |features: &[Vec<f64>], reference: &Gaussian| {
-        Gaussian::fit(features).and_then(|g| frechet_distance(&g, reference))
+        (features.len() >= 2)
+            .then(|| Gaussian::fit(features).and_then(|g| frechet_distance(&g, reference)))
+            .flatten()
     };
     let mean_of = |values: Vec<f64>| {
         if values.is_empty() {
@@ -792,6 +803,13 @@ impl VariationReport {
             c.foot_skate,
             c.change_p99.to_degrees()
         );
+        if c.segments <= c.kinetic_features.max(c.geometric_features) {
+            let _ = writeln!(
+                text,
+                "note: the corpus's {} segments are no more than its {} kinetic and {} geometric features: its covariances are singular, and FID weighs directions the corpus barely varies; compare FID between rows, not with other corpora (more corpus, or a shorter --hop, gives more segments)\n",
+                c.segments, c.kinetic_features, c.geometric_features
+            );
+        }
         text.push_str("| kind | system | mapping | unit | offset | method | FID_k | FID_g | Div_k | Div_g | PFC | foot skate | range viol. | jump max/p99 | jump p99/p99 | boundaries | kept | opening s | hold s (source) |\n");
         text.push_str(
             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
