@@ -2,6 +2,7 @@
 //! `choreo eval variation`: whole variations measured with the dance-generation measures.
 
 use crate::cli::{EvalArgs, EvalCommand, InbetweenArgs, VariationArgs};
+use crate::counted::counted;
 use crate::output;
 use crate::progress;
 use anyhow::{bail, Context, Result};
@@ -250,13 +251,36 @@ fn parse_offsets(text: &str) -> Result<Vec<f64>> {
 /// measure, a curve per (chaos or shuffle, method); the source and the corpus as lines.
 fn measures_figure(report: &VariationReport) -> MeasuresFigure {
     type Pick = fn(&VariationRow) -> Option<f64>;
-    let measures: [(&str, Pick, Option<f64>); 6] = [
-        ("FID_k", |r| r.fid_k, None),
-        ("FID_g", |r| r.fid_g, None),
-        ("Div_k", |r| r.div_k, report.corpus.div_k),
-        ("Div_g", |r| r.div_g, report.corpus.div_g),
-        ("PFC", |r| r.pfc, report.corpus.pfc),
-        ("boundary jump p99 / corpus p99", |r| r.jump_p99_ratio, None),
+    // (caption, y axis: what and in which unit, the value, the corpus's own). FID and
+    // Div are of z-scored features (docs/evaluation.md), PFC of speeds in body heights
+    // a second, the jump a ratio of rotation changes.
+    let measures: [(&str, &str, Pick, Option<f64>); 6] = [
+        ("FID_k (kinetic)", "FID (z-score²)", |r| r.fid_k, None),
+        ("FID_g (geometric)", "FID (z-score²)", |r| r.fid_g, None),
+        (
+            "Div_k (kinetic)",
+            "mean pair distance (z-score)",
+            |r| r.div_k,
+            report.corpus.div_k,
+        ),
+        (
+            "Div_g (geometric)",
+            "mean pair distance (z-score)",
+            |r| r.div_g,
+            report.corpus.div_g,
+        ),
+        (
+            "PFC (foot contact)",
+            "PFC ((body heights/s)²)",
+            |r| r.pfc,
+            report.corpus.pfc,
+        ),
+        (
+            "boundary jump",
+            "p99 jump / corpus p99 (ratio)",
+            |r| r.jump_p99_ratio,
+            None,
+        ),
     ];
     let source = report.rows.iter().find(|r| r.kind == "source");
     let mut versions = vec!["raw".to_string()];
@@ -282,7 +306,7 @@ fn measures_figure(report: &VariationReport) -> MeasuresFigure {
             };
             let panels = measures
                 .iter()
-                .map(|(name, pick, corpus)| {
+                .map(|(name, y_label, pick, corpus)| {
                     let mut curves = Vec::new();
                     for kind in ["chaos", "shuffle"] {
                         for (colour, version) in versions.iter().enumerate() {
@@ -318,23 +342,24 @@ fn measures_figure(report: &VariationReport) -> MeasuresFigure {
                     }
                     MeasurePanel {
                         measure: name.to_string(),
+                        y_label: y_label.to_string(),
                         curves,
                         references,
                     }
                 })
                 .collect();
             MeasureRow {
-                label: format!("{system}, {unit}"),
+                label: format!("{system}, {mapping} mapping, {unit} units"),
                 panels,
             }
         })
         .collect();
     MeasuresFigure::new(
         format!(
-            "Variations of {} source(s) against a corpus of {} clips ({} seed(s))",
-            report.sources.len(),
-            report.corpus.clips,
-            report.protocol.seeds
+            "Variations of {} against a corpus of {} ({})",
+            counted(report.sources.len(), "source", "sources"),
+            counted(report.corpus.clips, "clip", "clips"),
+            counted(report.protocol.seeds, "seed", "seeds")
         ),
         "initial-condition offset",
         rows,
