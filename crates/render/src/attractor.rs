@@ -3,9 +3,11 @@
 
 use crate::common::*;
 use choreo_chaos::{sample_trajectory, ChaosError, DynamicalSystem, Sampling, StateAxis, Varier};
+use plotters::coord::ranged3d::Cartesian3d;
+use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use plotters::style::text_anchor::{HPos, VPos};
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 /// The most states of one trajectory a panel draws (every stride-th state).
 const MAX_DRAWN_STATES: usize = 20_000;
@@ -13,6 +15,11 @@ const MAX_DRAWN_STATES: usize = 20_000;
 /// The trajectories' lines: light tints of the reference's and the variation's colours.
 const REFERENCE_LINE: RGBColor = RGBColor(175, 175, 175);
 const VARIATION_LINE: RGBColor = RGBColor(236, 178, 51);
+/// The variation's samples: Okabe-Ito's reddish purple, which neither the orange
+/// variation line nor the viridis unit states come near.
+pub const SAMPLE_COLOUR: RGBColor = RGBColor(204, 121, 167);
+/// The 3-D panel's tick length in pixels.
+const TICK_3D: i32 = 8;
 
 /// At most [`MAX_DRAWN_STATES`] of `points`, evenly strided from the first.
 fn thinned(points: &[[f64; 3]]) -> impl Iterator<Item = &[f64; 3]> {
@@ -193,7 +200,7 @@ impl AttractorFigure {
         chart.draw_series(
             self.variation_samples
                 .iter()
-                .map(|s| Cross::new((a.of(s), b.of(s)), 2, VARIATION_COLOUR.stroke_width(1))),
+                .map(|s| Cross::new((a.of(s), b.of(s)), 3, SAMPLE_COLOUR.stroke_width(2))),
         )?;
         chart.draw_series(self.units.iter().map(|u| {
             Circle::new(
@@ -207,10 +214,7 @@ impl AttractorFigure {
             chart.draw_series(std::iter::once(Text::new(
                 format!("{}", u.unit),
                 (a.of(&u.state), b.of(&u.state)),
-                font(14.0).pos(plotters::style::text_anchor::Pos::new(
-                    HPos::Left,
-                    VPos::Bottom,
-                )),
+                font(14.0).pos(Pos::new(HPos::Left, VPos::Bottom)),
             )))?;
         }
         Ok(())
@@ -240,6 +244,7 @@ impl AttractorFigure {
             .light_grid_style(RGBColor(246, 246, 246))
             .bold_grid_style(RGBColor(215, 215, 215))
             .label_style(font(14.0))
+            .tick_size(TICK_3D)
             .max_light_lines(1)
             .x_formatter(&|v| tick(*v))
             .y_formatter(&|v| tick(*v))
@@ -269,6 +274,95 @@ impl AttractorFigure {
                 self.unit_colour(u.unit).filled(),
             )
         }))?;
+        self.name_3d_axes(&chart)
+    }
+
+    /// Each axis's name beside the 3-D box's edge that carries its tick labels (the
+    /// edge plotters chooses: on the back walls, nearest the viewer, then lowest on
+    /// the screen), beyond the labels, on the side they are drawn.
+    fn name_3d_axes<DB: DrawingBackend>(
+        &self,
+        chart: &ChartContext<DB, Cartesian3d<RangedCoordf64, RangedCoordf64, RangedCoordf64>>,
+    ) -> FigureResult<DB> {
+        let coord = chart.as_coord_spec();
+        // As the chart was built: state x, z (up) and y.
+        let ranges = [
+            self.axis_range(StateAxis::X),
+            self.axis_range(StateAxis::Z),
+            self.axis_range(StateAxis::Y),
+        ];
+        let depth = |p: [f64; 3]| coord.projected_depth(&p[0], &p[1], &p[2]);
+        let pixel = |p: [f64; 3]| coord.translate(&(p[0], p[1], p[2]));
+        let start = ranges.clone().map(|r| r.start);
+        // Each back wall's position along its axis.
+        let back: [f64; 3] = std::array::from_fn(|i| {
+            let mut other = start;
+            other[i] = ranges[i].end;
+            if depth(start) >= depth(other) {
+                ranges[i].start
+            } else {
+                ranges[i].end
+            }
+        });
+        let (x_pixels, y_pixels) = chart.plotting_area().get_pixel_range();
+        let middle = (
+            (x_pixels.start + x_pixels.end) / 2,
+            (y_pixels.start + y_pixels.end) / 2,
+        );
+        // Chart axes (x, y, z) are the state's (x, z, y): z is up.
+        let names = [
+            self.axis_names[StateAxis::X.index()].as_str(),
+            self.axis_names[StateAxis::Z.index()].as_str(),
+            self.axis_names[StateAxis::Y.index()].as_str(),
+        ];
+        for (axis, name) in names.iter().enumerate() {
+            let mut edges: Vec<([f64; 3], [f64; 3])> = Vec::new();
+            for i in (0..3).filter(|&i| i != axis) {
+                let j = 3 - axis - i;
+                for end in [ranges[j].start, ranges[j].end] {
+                    let mut a = [0.0; 3];
+                    a[i] = back[i];
+                    a[j] = end;
+                    a[axis] = ranges[axis].start;
+                    let mut b = a;
+                    b[axis] = ranges[axis].end;
+                    edges.push((a, b));
+                }
+            }
+            let Some((a, b)) = edges
+                .into_iter()
+                .min_by_key(|&(a, b)| (depth(a) + depth(b), pixel(a).1 + pixel(b).1))
+            else {
+                continue;
+            };
+            // The side plotters puts the tick labels on (as its draw_axis_ticks does).
+            let (begin, end) = (pixel(a), pixel(b));
+            let along = (end.0 - begin.0, end.1 - begin.1);
+            let x_dir = if begin.0 < middle.0 { -1 } else { 1 };
+            let y_dir = if begin.1 < middle.1 { -1 } else { 1 };
+            let sideways = (x_dir * along.0).abs() < (y_dir * along.1).abs();
+            let mid: [f64; 3] = std::array::from_fn(|k| (a[k] + b[k]) / 2.0);
+            let (offset, anchor) = if sideways {
+                (
+                    (x_dir * (3 * TICK_3D + 44), 0),
+                    Pos::new(
+                        if x_dir < 0 { HPos::Right } else { HPos::Left },
+                        VPos::Center,
+                    ),
+                )
+            } else {
+                (
+                    (0, y_dir * (3 * TICK_3D + 22)),
+                    Pos::new(
+                        HPos::Center,
+                        if y_dir < 0 { VPos::Bottom } else { VPos::Top },
+                    ),
+                )
+            };
+            let label = EmptyElement::at((mid[0], mid[1], mid[2]))
+                + Text::new(name.to_string(), offset, font(19.0).pos(anchor));
+            chart.plotting_area().draw(&label)?;
+        }
         Ok(())
     }
 
@@ -294,11 +388,7 @@ impl AttractorFigure {
             x += 300;
         }
         if !self.variation_samples.is_empty() {
-            area.draw(&Cross::new(
-                (x + 10, y),
-                5,
-                VARIATION_COLOUR.stroke_width(2),
-            ))?;
+            area.draw(&Cross::new((x + 10, y), 5, SAMPLE_COLOUR.stroke_width(2)))?;
             draw_text(
                 area,
                 "variation samples",
