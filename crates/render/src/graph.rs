@@ -108,12 +108,34 @@ impl TransitionGraphFigure {
         connected
     }
 
+    /// The side of the square the nodes are placed in, in pixels (as `draw` lays out
+    /// the figure: the title band, then the plot's margins).
+    fn plot_side(&self) -> f64 {
+        let (width, height) = self.size;
+        let title = if self.title.is_empty() { 0 } else { 49 };
+        (width.saturating_sub(80)).min(height.saturating_sub(title + 160)) as f64
+    }
+
+    /// A node's radius before it grows with its visits, in pixels.
+    fn base_radius(side: f64, shown_count: usize) -> f64 {
+        (side / (shown_count.max(1) as f64).sqrt() / 7.0).clamp(7.0, 20.0)
+    }
+
+    /// Whether the projection layout's states lie on one line (a hinge joint's states
+    /// differ by one angle): their second principal axis spreads them by less than 1%
+    /// of the first.
+    pub fn states_on_a_line(&self) -> bool {
+        self.layout == GraphLayout::Projection
+            && project_points(&self.nodes).is_some_and(|projection| projection.on_a_line)
+    }
+
     /// Node positions in the unit square [0, 1]^2.
     pub fn positions(&self) -> Vec<(f64, f64)> {
         let n = self.nodes.len();
         let projected = project_points(&self.nodes);
+        let on_a_line = projected.as_ref().is_some_and(|p| p.on_a_line);
         let start: Vec<(f64, f64)> = match projected {
-            Some(points) => points,
+            Some(projection) => projection.points,
             None => {
                 let seed = match self.layout {
                     GraphLayout::Force { seed, .. } => seed,
@@ -125,19 +147,94 @@ impl TransitionGraphFigure {
                     .collect()
             }
         };
-        let positions = match self.layout {
-            GraphLayout::Projection => start,
-            GraphLayout::Force { iterations, .. } => {
-                force_layout(start, &self.edges, &self.shown(), iterations)
+        let shown = self.shown();
+        match self.layout {
+            GraphLayout::Projection => {
+                // A projection keeps its metric, but no state may hide another: nodes
+                // closer than two of the largest radii (and a gap) are moved apart.
+                let count = shown.iter().filter(|s| **s).count();
+                let side = self.plot_side().max(1.0);
+                let apart = 2.0 * 1.3 * Self::base_radius(side, count) / side * 1.15;
+                let positions = normalise(start, &shown, true);
+                let positions = if on_a_line {
+                    staggered(positions, &shown, apart)
+                } else {
+                    pushed_apart(positions, &shown, apart)
+                };
+                normalise(positions, &shown, true)
             }
-        };
-        // A projection keeps its metric; a force layout fills the square.
-        normalise(
-            positions,
-            &self.shown(),
-            self.layout == GraphLayout::Projection,
-        )
+            // A force layout fills the square.
+            GraphLayout::Force { iterations, .. } => normalise(
+                force_layout(start, &self.edges, &shown, iterations),
+                &shown,
+                false,
+            ),
+        }
     }
+}
+
+/// States on one line, kept at their places along it (x), each lifted into the first
+/// lane (0, then 1, -1, 2, -2, ...) where it is `apart` from the last state placed
+/// there, so that neighbours closer than a node's width stagger rather than overlap.
+fn staggered(positions: Vec<(f64, f64)>, shown: &[bool], apart: f64) -> Vec<(f64, f64)> {
+    let mut order: Vec<usize> = (0..positions.len()).filter(|&i| shown[i]).collect();
+    order.sort_by(|&a, &b| positions[a].0.total_cmp(&positions[b].0));
+    let mut lanes: Vec<(i64, f64)> = Vec::new();
+    let mut placed = positions.clone();
+    for i in order {
+        let x = positions[i].0;
+        let lane = (0..)
+            .map(|k: i64| if k % 2 == 1 { (k + 1) / 2 } else { -(k / 2) })
+            .find(|lane| {
+                lanes
+                    .iter()
+                    .filter(|(l, _)| l == lane)
+                    .all(|(_, last)| x - last >= apart)
+            })
+            .unwrap_or(0);
+        lanes.push((lane, x));
+        // Lanes a little further apart than the nodes need, so that edges between
+        // them do not run flat along a line of nodes.
+        placed[i] = (x, 0.5 + lane as f64 * apart.max(0.09));
+    }
+    placed
+}
+
+/// Moves shown nodes closer than `apart` away from each other along the line between
+/// them (half each), a few rounds, leaving every other node where it is.
+fn pushed_apart(mut positions: Vec<(f64, f64)>, shown: &[bool], apart: f64) -> Vec<(f64, f64)> {
+    let chosen: Vec<usize> = (0..positions.len()).filter(|&i| shown[i]).collect();
+    for _ in 0..200 {
+        let mut moved = false;
+        for (k, &a) in chosen.iter().enumerate() {
+            for &b in &chosen[k + 1..] {
+                let (dx, dy) = (
+                    positions[b].0 - positions[a].0,
+                    positions[b].1 - positions[a].1,
+                );
+                let distance = (dx * dx + dy * dy).sqrt();
+                if distance >= apart {
+                    continue;
+                }
+                // Coinciding states part vertically.
+                let (ux, uy) = if distance > 1e-12 {
+                    (dx / distance, dy / distance)
+                } else {
+                    (0.0, 1.0)
+                };
+                let push = (apart - distance) / 2.0 + 1e-9;
+                positions[a].0 -= ux * push;
+                positions[a].1 -= uy * push;
+                positions[b].0 += ux * push;
+                positions[b].1 += uy * push;
+                moved = true;
+            }
+        }
+        if !moved {
+            break;
+        }
+    }
+    positions
 }
 
 /// splitmix64, in [0, 1).
@@ -149,12 +246,23 @@ fn unit_random(state: &mut u64) -> f64 {
     ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
 }
 
+/// The nodes' points on their two principal axes, and whether the second is empty.
+struct Projection {
+    points: Vec<(f64, f64)>,
+    /// The second axis's spread is under 1% of the first's: the points lie on a line
+    /// (or at one point).
+    on_a_line: bool,
+}
+
 /// The nodes' points on their two principal axes (power iteration on the 3x3
 /// covariance), or None if some node has no point.
-fn project_points(nodes: &[GraphNode]) -> Option<Vec<(f64, f64)>> {
+fn project_points(nodes: &[GraphNode]) -> Option<Projection> {
     let points: Vec<[f64; 3]> = nodes.iter().map(|n| n.point).collect::<Option<_>>()?;
     if points.is_empty() {
-        return Some(Vec::new());
+        return Some(Projection {
+            points: Vec::new(),
+            on_a_line: false,
+        });
     }
     let count = points.len() as f64;
     let mean: [f64; 3] = std::array::from_fn(|k| points.iter().map(|p| p[k]).sum::<f64>() / count);
@@ -197,12 +305,13 @@ fn project_points(nodes: &[GraphNode]) -> Option<Vec<(f64, f64)>> {
     let along: f64 = (0..3).map(|k| second[k] * first[k]).sum();
     second = std::array::from_fn(|k| second[k] - along * first[k]);
     let dot = |p: &[f64; 3], axis: &[f64; 3]| (0..3).map(|k| p[k] * axis[k]).sum::<f64>();
-    Some(
-        centred
-            .iter()
-            .map(|p| (dot(p, &first), dot(p, &second)))
-            .collect(),
-    )
+    let points: Vec<(f64, f64)> = centred
+        .iter()
+        .map(|p| (dot(p, &first), dot(p, &second)))
+        .collect();
+    let spread = |pick: fn(&(f64, f64)) -> f64| points.iter().map(|p| pick(p).powi(2)).sum::<f64>();
+    let on_a_line = spread(|p| p.1) <= 1e-4 * spread(|p| p.0);
+    Some(Projection { points, on_a_line })
 }
 
 /// Fruchterman-Reingold on the shown nodes, with a cooling schedule; deterministic.
@@ -341,6 +450,9 @@ impl Figure for TransitionGraphFigure {
         let shown_count = shown.iter().filter(|s| **s).count();
         let loops = self.edges.iter().filter(|e| e.from == e.to).count();
         let layout_name = match self.layout {
+            GraphLayout::Projection if self.states_on_a_line() => {
+                "states on one line (one axis of rotation): placed along it, staggered where they would overlap".to_string()
+            }
             GraphLayout::Projection => {
                 "nodes placed by the principal axes of their rotations' log maps".to_string()
             }
@@ -356,18 +468,21 @@ impl Figure for TransitionGraphFigure {
         } else {
             format!("; {}", self.note)
         };
+        // Two lines: what is drawn, then how it is placed.
         let subtitle = format!(
-            "{shown_count} states, {} transitions{loops_text}; {layout_name}{note}",
+            "{shown_count} states, {} transitions{loops_text}{note}",
             self.edges.len()
         );
         let (width, height) = body.dim_in_pixel();
-        draw_text(
-            &body,
-            &subtitle,
-            (width as i32 / 2, 14),
-            &font(18.0),
-            (HPos::Center, VPos::Center),
-        )?;
+        for (line, text) in [subtitle, layout_name].iter().enumerate() {
+            draw_text(
+                &body,
+                text,
+                (width as i32 / 2, 10 + 24 * line as i32),
+                &font(18.0),
+                (HPos::Center, VPos::Center),
+            )?;
+        }
         let plot = body.margin(64, 96, 40, 40);
         let (pw, ph) = plot.dim_in_pixel();
         let side = pw.min(ph) as f64;
@@ -386,8 +501,8 @@ impl Figure for TransitionGraphFigure {
             .fold(0.0f64, f64::max)
             .max(1e-12);
         let radius = |i: usize| -> f64 {
-            let base = (side / (shown_count as f64).sqrt() / 7.0).clamp(7.0, 20.0);
-            base * (0.7 + 0.6 * (self.nodes[i].visits / max_visits).sqrt())
+            Self::base_radius(side, shown_count)
+                * (0.7 + 0.6 * (self.nodes[i].visits / max_visits).sqrt())
         };
 
         // Edges, weakest first so that strong ones lie on top.
