@@ -38,6 +38,18 @@ impl AngleCurve {
     }
 }
 
+/// Shifts each of `degrees` by whole turns to lie within 180 degrees of `reference` at
+/// the same frame (frames beyond the reference's are left as they are): a smoothed
+/// trace drawn on the raw trace's turn, so that the two differ only by what smoothing
+/// changed, never by the whole turns two separate unwrappings can wind apart.
+pub fn unwrap_to(degrees: &mut [f64], reference: &[f64]) {
+    for (angle, &raw) in degrees.iter_mut().zip(reference) {
+        if angle.is_finite() && raw.is_finite() {
+            *angle += ((raw - *angle) / 360.0).round() * 360.0;
+        }
+    }
+}
+
 /// Whether a curve is the only version, or the raw or smoothed one of a pair.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum CurveKind {
@@ -80,6 +92,7 @@ pub const BOUNDARY_MARK_COLOUR: RGBColor = RGBColor(96, 96, 96);
 /// The curves of one joint.
 #[derive(Debug, Clone, PartialEq)]
 pub struct AnglePanel {
+    /// The panel's heading (the joint and what is measured), above its plot.
     pub joint: String,
     pub curves: Vec<AngleCurve>,
 }
@@ -95,10 +108,17 @@ pub struct AngleTracesFigure {
     pub boundaries_s: Vec<f64>,
     /// How they are marked (default: [`BoundaryMarks::for_count`] when drawn).
     pub boundary_marks: Option<BoundaryMarks>,
+    /// A line under the title saying how the angles are drawn (empty: none).
+    pub note: String,
     /// The width and one panel's height in pixels.
     pub width: u32,
     pub panel_height: u32,
 }
+
+/// A panel's heading band above its plot, in pixels.
+const HEADING_BAND: u32 = 30;
+/// The note's band under the title, in pixels.
+const NOTE_BAND: u32 = 26;
 
 impl AngleTracesFigure {
     pub fn new(
@@ -112,6 +132,7 @@ impl AngleTracesFigure {
             panels,
             boundaries_s: Vec::new(),
             boundary_marks: None,
+            note: String::new(),
             width: 1400,
             panel_height: 330,
         }
@@ -152,7 +173,7 @@ impl AngleTracesFigure {
     ) -> FigureResult<DB> {
         let (width, _) = region.dim_in_pixel();
         let x = width as i32 - LEGEND_WIDTH as i32 + 16;
-        let mut y = 18;
+        let mut y = HEADING_BAND as i32 + 16;
         let text = font(16.0);
         let left = (HPos::Left, VPos::Center);
         let marks = self.marks();
@@ -196,9 +217,10 @@ impl AngleTracesFigure {
 
 impl Figure for AngleTracesFigure {
     fn size(&self) -> (u32, u32) {
+        let note = if self.note.is_empty() { 0 } else { NOTE_BAND };
         (
             self.width,
-            56 + self.panel_height * self.panels.len().max(1) as u32,
+            56 + note + self.panel_height * self.panels.len().max(1) as u32,
         )
     }
 
@@ -221,6 +243,19 @@ impl Figure for AngleTracesFigure {
 
     fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> FigureResult<DB> {
         let body = titled(area, &self.title, 26.0)?;
+        let body = if self.note.is_empty() {
+            body
+        } else {
+            let (width, _) = body.dim_in_pixel();
+            draw_text(
+                &body,
+                &self.note,
+                (width as i32 / 2, (NOTE_BAND / 2) as i32 - 4),
+                &font(17.0),
+                (HPos::Center, VPos::Center),
+            )?;
+            body.margin(NOTE_BAND, 0, 0, 0)
+        };
         let rows = body.split_evenly((self.panels.len(), 1));
         let duration = self.duration();
         for (index, (panel, region)) in self.panels.iter().zip(&rows).enumerate() {
@@ -229,7 +264,7 @@ impl Figure for AngleTracesFigure {
             let mut chart = ChartBuilder::on(region)
                 .margin_left(14)
                 .margin_right(LEGEND_WIDTH)
-                .margin_top(8)
+                .margin_top(HEADING_BAND + 4)
                 .margin_bottom(4)
                 .x_label_area_size(if last { 52 } else { 26 })
                 .y_label_area_size(80)
@@ -239,7 +274,7 @@ impl Figure for AngleTracesFigure {
                 .bold_line_style(RGBColor(225, 225, 225))
                 .x_label_formatter(&|v| tick(*v))
                 .y_label_formatter(&|v| tick(*v))
-                .y_desc(format!("{} (degrees)", panel.joint))
+                .y_desc("angle (degrees)")
                 .label_style(font(16.0))
                 .axis_desc_style(font(19.0))
                 .y_labels(6);
@@ -247,6 +282,15 @@ impl Figure for AngleTracesFigure {
                 mesh.x_desc("time (s)");
             }
             mesh.draw()?;
+            // The heading above the plot, from its left edge: a joint's name of any
+            // length is never clipped as a rotated y label would be.
+            draw_text(
+                region,
+                &panel.joint,
+                (14 + 80, (HEADING_BAND / 2 + 6) as i32),
+                &bold(18.0),
+                (HPos::Left, VPos::Center),
+            )?;
             let range = padded(lo, hi, 0.08);
             let (bottom, boundary) = match self.marks() {
                 BoundaryMarks::None => (range.end, BOUNDARY_MARK_COLOUR.stroke_width(0)),

@@ -175,15 +175,20 @@ impl Filmstrip {
 
     /// Panels per line: each row wraps onto as few lines as the `columns` setting
     /// allows, with its panels spread evenly over them (12 panels at most 10 a line
-    /// are two lines of 6, not 10 and 2).
+    /// are two lines of 6, not 10 and 2). A spread start and end keep a panel's width
+    /// between them (for the arrow, and so that their captions never meet).
     pub fn columns_used(&self) -> usize {
-        let most = self.columns.max(2);
+        let most = self.columns.max(3);
         self.rows
             .iter()
             .map(|row| {
                 let count = row.panels.len().max(1);
                 if row.spread {
-                    count.min(most)
+                    if count == 2 {
+                        3
+                    } else {
+                        count.min(most)
+                    }
                 } else {
                     count.div_ceil(count.div_ceil(most))
                 }

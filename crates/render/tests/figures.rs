@@ -224,10 +224,26 @@ fn attractor_shows_both_trajectories_and_units() {
     let figure = AttractorFigure::new(
         "Lorenz attractor (σ=10, r=28, b=8/3)",
         reference,
-        variation,
+        variation.clone(),
         units,
     );
+    let mut figure = figure;
+    figure.variation_samples = variation.iter().step_by(60).copied().collect();
     let image = rendered(&figure, "attractor");
+    // The samples stand out from the orange line in their own colour.
+    let sample = rgb(choreo_render::attractor::SAMPLE_COLOUR);
+    assert!(
+        image.count_of(sample) > 200,
+        "samples: {}",
+        image.count_of(sample)
+    );
+    // Each state variable names its axis on the 3-D panel as on the planes: x on the
+    // x-y and x-z planes and the box, and so on.
+    let svg = render_svg(&figure).unwrap();
+    for name in ["x", "y", "z"] {
+        let labels = svg.matches(&format!(">\n{name}\n</text>")).count();
+        assert_eq!(labels, 3, "axis {name} is named {labels} times");
+    }
     let orange = image
         .pixels
         .chunks_exact(3)
@@ -398,6 +414,133 @@ fn transition_graph_places_every_state() {
         }],
     );
     assert!(render_png(&bad).unwrap_err().to_string().contains("99"));
+}
+
+#[test]
+fn a_hinge_joints_states_on_one_line_are_laid_out_apart() {
+    // A knee's states differ by one angle: their log maps lie on the X axis, some
+    // closer than a node's width.
+    let angles = [
+        0.0, 0.02, 0.2, 0.21, 0.22, 0.5, 0.9, 0.91, 1.3, 1.6, 1.61, 2.0,
+    ];
+    let nodes: Vec<GraphNode> = angles
+        .iter()
+        .enumerate()
+        .map(|(i, &a)| GraphNode {
+            label: format!("{i}"),
+            point: Some([a, 0.0, 0.0]),
+            visits: 1.0 + i as f64,
+        })
+        .collect();
+    let edges: Vec<GraphEdge> = (0..angles.len() - 1)
+        .map(|i| GraphEdge {
+            from: i,
+            to: i + 1,
+            probability: 0.5,
+        })
+        .collect();
+    let mut figure = TransitionGraphFigure::new("knee", nodes, edges);
+    figure.layout = GraphLayout::Projection;
+    assert!(figure.states_on_a_line());
+    let positions = figure.positions();
+    // Along the line in the states' order, and no two nodes on one another.
+    for pair in positions.windows(2) {
+        assert!(pair[0].0 <= pair[1].0 + 1e-12, "{positions:?}");
+    }
+    for a in 0..positions.len() {
+        for b in a + 1..positions.len() {
+            let d = ((positions[a].0 - positions[b].0).powi(2)
+                + (positions[a].1 - positions[b].1).powi(2))
+            .sqrt();
+            assert!(d > 0.05, "states {a} and {b} overlap: {d}");
+        }
+    }
+    rendered(&figure, "graph_on_a_line");
+}
+
+#[test]
+fn a_smoothed_trace_is_drawn_on_the_raw_traces_turn() {
+    let raw = vec![170.0, 179.0, 190.0, 540.0, 545.0];
+    let mut smoothed = vec![170.0, -179.0, -165.0, 175.0, -170.0];
+    choreo_render::angles::unwrap_to(&mut smoothed, &raw);
+    assert_eq!(smoothed, vec![170.0, 181.0, 195.0, 535.0, 550.0]);
+}
+
+#[test]
+fn one_frame_between_start_and_end_keeps_their_captions_apart() {
+    let skeleton = synthetic::skeleton();
+    let pose = StickPose::from_pose(&skeleton, &Pose::rest(&skeleton));
+    let panel = |caption: &str| FilmPanel {
+        pose: pose.clone(),
+        caption: caption.into(),
+    };
+    let strip = Filmstrip::tween(
+        "one between",
+        panel("start: frame 100 · 1.67 s"),
+        panel("end: frame 200 · 3.33 s"),
+        vec![panel("150 · 2.50 s")],
+    );
+    // Start and end with a panel's width between them.
+    assert_eq!(strip.columns_used(), 3);
+    let pixels = strip.joint_pixels();
+    let (start, end) = (&pixels[0][0].rect, &pixels[0][1].rect);
+    assert!(
+        end[0] - start[2] >= strip.panel.0 as i32,
+        "{start:?} {end:?}"
+    );
+    rendered(&strip, "filmstrip_one_between");
+}
+
+#[test]
+fn measures_are_a_grid_with_units_and_one_decade_format() {
+    use choreo_render::measures::*;
+    let panel = |measure: &str| MeasurePanel {
+        measure: measure.into(),
+        y_label: format!("{measure} (z-score)"),
+        curves: vec![MeasureCurve {
+            label: "chaos, raw".into(),
+            colour: 0,
+            dashed: false,
+            points: vec![(1e-3, 1.0), (3e-3, 2.0), (1e-2, 1.5), (1e-1, 3.0)],
+        }],
+        references: vec![],
+    };
+    let figure = MeasuresFigure::new(
+        "measures",
+        "initial-condition offset",
+        vec![MeasureRow {
+            label: "lorenz, move".into(),
+            panels: ["FID_k", "FID_g", "Div_k", "Div_g", "PFC", "jump"]
+                .map(panel)
+                .to_vec(),
+        }],
+    );
+    // Two lines of three panels: no wider than 1.9 times its height.
+    let (width, height) = figure.size();
+    assert!(
+        width < 1500 && (width as f64) < 1.9 * height as f64,
+        "{width}x{height}"
+    );
+    let svg = render_svg(&figure).unwrap();
+    // Each panel's y axis says its measure and unit.
+    for measure in ["FID_k", "PFC", "jump"] {
+        assert!(svg.contains(&format!("{measure} (z-score)")), "{measure}");
+    }
+    // Whole decades only, all written as powers of ten (no 0.003 beside 1e-2).
+    for label in ["10⁻³", "10⁻²", "10⁻¹"] {
+        assert_eq!(
+            svg.matches(&format!(">\n{label}\n</text>")).count(),
+            6,
+            "{label}"
+        );
+    }
+    assert!(
+        !svg.contains(">\n0.003\n<") && !svg.contains("\n1e-"),
+        "mixed formats"
+    );
+    assert_eq!(decade(-3.0), "10⁻³");
+    assert_eq!(decade(0.0), "1");
+    rendered(&figure, "measures");
 }
 
 #[test]
