@@ -449,7 +449,7 @@ pub struct PlotAttractorArgs {
 
 #[derive(Debug, Args)]
 pub struct FigureOutput {
-    /// The output file: .png or .svg (.gif for anim).
+    /// The output file: .png or .svg.
     #[arg(short, long, value_name = "OUT")]
     pub output: PathBuf,
     /// The figure's title (default: made from the input).
@@ -457,12 +457,23 @@ pub struct FigureOutput {
     pub title: Option<String>,
     /// Record this resolution in a PNG (dots per inch), so that a document places the
     /// figure at its width in pixels / DPI inches.
-    #[arg(long, value_name = "DPI", value_parser = clap::value_parser!(u32).range(1..=10000), allow_negative_numbers = true)]
+    #[arg(long, value_name = "DPI", value_parser = figure_dpi, allow_negative_numbers = true)]
     pub dpi: Option<u32>,
     /// The PNG's width in pixels: the figure is drawn at its own size and resampled to
     /// it, the height in proportion (text scales with it, as in a document).
-    #[arg(long, value_name = "PIXELS", value_parser = clap::value_parser!(u32).range(16..=20000), allow_negative_numbers = true)]
+    #[arg(long, value_name = "PIXELS", value_parser = figure_width, allow_negative_numbers = true)]
     pub width: Option<u32>,
+}
+
+/// `plot anim`'s output: a GIF, drawn at its own size (no --dpi or --width).
+#[derive(Debug, Args)]
+pub struct AnimOutput {
+    /// The output file: .gif.
+    #[arg(short, long, value_name = "OUT.gif")]
+    pub output: PathBuf,
+    /// The animation's title (default: made from the inputs).
+    #[arg(long)]
+    pub title: Option<String>,
 }
 
 #[derive(Debug, Args)]
@@ -505,23 +516,18 @@ pub struct PlotFilmstripArgs {
         allow_negative_numbers = true
     )]
     pub to: Option<FrameRef>,
-    /// At most this many frames between start and end (sampled evenly).
-    #[arg(long, default_value_t = 16, allow_negative_numbers = true, value_parser = whole_number::<usize>)]
+    /// At most this many frames between start and end (sampled evenly; 1 to 64).
+    #[arg(long, default_value_t = 16, allow_negative_numbers = true, value_parser = film_frames)]
     pub frames: usize,
     /// The first frame after a variation boundary (or its time, e.g. 1.5s): draws the
-    /// frames around it.
-    #[arg(
-        long,
-        value_name = "K",
-        required_unless_present = "from",
-        allow_negative_numbers = true
-    )]
+    /// frames around it. A filmstrip takes this or --from with --to.
+    #[arg(long, value_name = "K", allow_negative_numbers = true)]
     pub boundary: Option<FrameRef>,
     /// The smoothed clip, drawn below the raw one around the boundary.
     #[arg(long, value_name = "FILE2", requires = "boundary")]
     pub smoothed: Option<PathBuf>,
-    /// Frames drawn on each side of the boundary.
-    #[arg(long, default_value_t = 5, allow_negative_numbers = true, value_parser = whole_number::<usize>)]
+    /// Frames drawn on each side of the boundary (1 to 40).
+    #[arg(long, default_value_t = 5, allow_negative_numbers = true, value_parser = film_around)]
     pub around: usize,
     /// front, side, top, oblique, or AZIMUTH:ELEVATION in degrees (top: one floor frame
     /// for every panel, so that travel shows).
@@ -540,10 +546,14 @@ pub struct PlotFilmstripArgs {
 pub struct PlotAnglesArgs {
     /// The clip (.bvh or .amc).
     pub input: PathBuf,
-    /// The joints to trace, by name, comma-separated.
+    /// The joints to trace, comma-separated: the file's own names (rtibia) or main-joint
+    /// roles (r_knee), a file's own name first.
     #[arg(long, value_delimiter = ',', required = true)]
     pub joints: Vec<String>,
-    /// The same clip after smoothing, traced solid over the raw one (dashed).
+    /// The same clip after smoothing (same frame rate and frame count), traced solid
+    /// over the raw one (dashed); its Euler angles are shifted by whole turns to within
+    /// 180 degrees of the raw ones at each frame, so that the two differ only by what
+    /// smoothing changed.
     #[arg(long, value_name = "FILE2")]
     pub smoothed: Option<PathBuf>,
     /// A boundary's first frame (or time, e.g. 1.5s), marked on the traces; repeat or
@@ -564,7 +574,8 @@ pub struct PlotAnglesArgs {
     pub boundaries_as: Option<BoundaryMarksArg>,
     /// Which angles: flexion draws a hinge joint (knee, elbow) as the angle between its
     /// two bones (0 = straight, one trace) and the other joints as Euler angles; euler
-    /// draws every joint's Euler angles in its channel order.
+    /// draws every joint's Euler angles in its channel order. Euler traces are unwrapped
+    /// over time (no jump of a whole turn), each starting in (-180, 180] degrees.
     #[arg(long, value_enum, default_value_t = AngleKindArg::Flexion)]
     pub angles: AngleKindArg,
     #[command(flatten)]
@@ -607,7 +618,7 @@ pub struct PlotAnimArgs {
     #[arg(long, value_name = "G", allow_negative_numbers = true)]
     pub to: Option<FrameRef>,
     #[command(flatten)]
-    pub output: FigureOutput,
+    pub output: AnimOutput,
     #[command(flatten)]
     pub amc: AmcArgs,
 }
@@ -868,7 +879,8 @@ pub struct PlotGraphArgs {
     /// The tween model (JSON, from `choreo corpus learn`).
     #[arg(value_name = "MODEL.json")]
     pub model: PathBuf,
-    /// The joint whose transition graph is drawn.
+    /// The joint whose transition graph is drawn: a main-joint role (r_knee) or the
+    /// corpus's own name for it (rtibia).
     #[arg(long)]
     pub joint: String,
     /// Draw at most this many states, the most visited ones (edges among them).
@@ -905,6 +917,44 @@ pub enum LayoutArg {
     // The flag's help says what each placement is.
     Force,
     Projection,
+}
+
+/// `plot --dpi`: a whole number of dots per inch, 1 to 10000.
+fn figure_dpi(text: &str) -> Result<u32, String> {
+    whole_number_within(
+        text,
+        1..=10_000,
+        "expected a whole number of dots per inch, 1 to 10000",
+    )
+    .map(|dpi| dpi as u32)
+}
+
+/// `plot --width`: a whole number of pixels, 16 to 20000.
+fn figure_width(text: &str) -> Result<u32, String> {
+    whole_number_within(
+        text,
+        16..=20_000,
+        "expected a whole number of pixels, 16 to 20000",
+    )
+    .map(|width| width as u32)
+}
+
+/// `plot filmstrip --frames`: 1 to 64 frames between start and end (8 lines of 8).
+fn film_frames(text: &str) -> Result<usize, String> {
+    whole_number_within(
+        text,
+        1..=64,
+        "expected 1 to 64 frames between start and end (0 would show none; 64 are 8 lines of panels)",
+    )
+}
+
+/// `plot filmstrip --around`: 1 to 40 frames on each side of the boundary.
+fn film_around(text: &str) -> Result<usize, String> {
+    whole_number_within(
+        text,
+        1..=40,
+        "expected 1 to 40 frames on each side of the boundary (0 would show none; 40 a side are 8 lines of 10 panels a row)",
+    )
 }
 
 /// A weight from 0 to 1 (NaN and the infinities refused).

@@ -13,7 +13,9 @@ use choreo_motion::load::{clip_format, find_asf, ClipFormat};
 use choreo_motion::main_joint_map;
 use choreo_motion::reduce::reduce_to_main_joints;
 use choreo_motion::{Clip, FrameRef};
-use choreo_render::angles::{AngleCurve, AnglePanel, AngleTracesFigure, BoundaryMarks, CurveKind};
+use choreo_render::angles::{
+    unwrap_to, AngleCurve, AnglePanel, AngleTracesFigure, BoundaryMarks, CurveKind,
+};
 use choreo_render::anim::{AnimatedClip, Animation};
 use choreo_render::attractor::AttractorFigure;
 use choreo_render::filmstrip::{evenly_spaced, FilmPanel, Filmstrip};
@@ -121,15 +123,49 @@ fn clip_name(path: &Path) -> String {
 
 /// A frame (a number from 0, as everywhere in choreo, or a time) checked against the clip.
 fn frame_index(clip: &Clip, path: &Path, frame: FrameRef) -> Result<usize> {
-    let frame = frame.frame(clip.frame_time);
-    if frame >= clip.frames() {
+    let index = frame.frame(clip.frame_time);
+    if index >= clip.frames() {
+        let last = clip.frames() - 1;
+        match frame {
+            FrameRef::Frame(_) => bail!(
+                "{}: frame {index} is outside the clip's frames 0 to {last} (both included)",
+                path.display()
+            ),
+            FrameRef::Seconds(_) => bail!(
+                "{}: {frame} (frame {index}) is outside the clip's frames 0 to {last} (both included; 0 to {} s)",
+                path.display(),
+                tick(last as f64 * clip.frame_time)
+            ),
+        }
+    }
+    Ok(index)
+}
+
+/// A boundary's frame: the first frame of a new run, so after the clip's first.
+fn boundary_index(clip: &Clip, path: &Path, boundary: FrameRef) -> Result<usize> {
+    let k = frame_index(clip, path, boundary)?;
+    if k == 0 {
+        bail!("--boundary {boundary}: expected a frame after the first (the first frame of a new run)");
+    }
+    Ok(k)
+}
+
+/// A `--smoothed` clip is the clip after `choreo smooth`, which keeps its frame rate
+/// and frame count: another clip would be drawn on the wrong time base.
+fn check_smoothed(clip: &Clip, path: &Path, smoothed: &Clip, smoothed_path: &Path) -> Result<()> {
+    let same_rate = (smoothed.frame_time - clip.frame_time).abs() <= 1e-6 * clip.frame_time;
+    if !same_rate || smoothed.frames() != clip.frames() {
         bail!(
-            "{}: frame {frame} is outside the clip's frames 0 to {} (both included)",
+            "--smoothed {}: {} fps and {} frames, expected the same frame rate and frame count as {} ({} fps, {} frames): a smoothed clip keeps both",
+            smoothed_path.display(),
+            tick(smoothed.fps()),
+            smoothed.frames(),
             path.display(),
-            clip.frames() - 1
+            tick(clip.fps()),
+            clip.frames()
         );
     }
-    Ok(frame)
+    Ok(())
 }
 
 /// Checks the output's format, refuses to overwrite inputs, renders and writes.
@@ -283,13 +319,13 @@ fn filmstrip(args: PlotFilmstripArgs) -> Result<()> {
         };
         strip
     } else {
-        let boundary = args
-            .boundary
-            .context("expected --from F --to G, or --boundary K")?;
-        let k = frame_index(&clip, &args.input, boundary)?;
-        if k == 0 {
-            bail!("--boundary {boundary}: expected a frame after the first (the first frame of a new run)");
-        }
+        let boundary = args.boundary.with_context(|| {
+            format!(
+                "{}: expected which frames to draw: --from F --to G (the frames between two postures) or --boundary K (the frames around a boundary)",
+                args.input.display()
+            )
+        })?;
+        let k = boundary_index(&clip, &args.input, boundary)?;
         let row = |clip: &Clip, path: &Path| -> Result<(Vec<FilmPanel>, Option<usize>)> {
             if k >= clip.frames() {
                 bail!(
@@ -311,6 +347,7 @@ fn filmstrip(args: PlotFilmstripArgs) -> Result<()> {
         match &args.smoothed {
             Some(path) => {
                 let smoothed_clip = load(path, &args.amc)?;
+                check_smoothed(&clip, &args.input, &smoothed_clip, path)?;
                 inputs.push(path.clone());
                 let smoothed = row(&smoothed_clip, path)?;
                 Filmstrip::boundary(title, raw, smoothed)
@@ -350,6 +387,10 @@ fn joint_curves(
     }
 }
 
+/// How `plot angles` draws Euler angles (the figure's note, as its --angles help says).
+const EULER_NOTE: &str = "Euler angles unwrapped over time (no jumps of a whole turn), each trace starting in (-180°, 180°]";
+const EULER_NOTE_SMOOTHED: &str = "Euler angles unwrapped over time from a start in (-180°, 180°]; each smoothed angle shifted by whole turns to within 180° of the raw one at that frame";
+
 fn angles(args: PlotAnglesArgs) -> Result<()> {
     let mut all_inputs = vec![args.input.as_path()];
     all_inputs.extend(args.smoothed.as_deref());
@@ -359,12 +400,26 @@ fn angles(args: PlotAnglesArgs) -> Result<()> {
     let mut inputs = vec![args.input.clone()];
     inputs.extend(args.map.clone());
     let mut clip = clip;
-    // Joint names of the input, and the main-joint role each plays when the two clips
-    // are drawn on the main joints.
-    let mut roles: Vec<(String, &'static str)> = Vec::new();
+    // The input's own joint names and the main-joint role each plays (if its skeleton
+    // has them): --joints takes either, a file's own name first.
+    let file_names: Vec<String> = clip
+        .skeleton
+        .joints()
+        .iter()
+        .map(|j| j.name.clone())
+        .collect();
+    let roles: Vec<(String, &'static str)> = main_joint_map(&clip.skeleton)
+        .map(|map| {
+            map.into_iter()
+                .map(|(role, j)| (file_names[j].clone(), role))
+                .collect()
+        })
+        .unwrap_or_default();
+    let mut on_main_joints = false;
     let smoothed = match &args.smoothed {
         Some(path) => {
             let mut smoothed = load(path, &args.amc)?;
+            check_smoothed(&clip, &args.input, &smoothed, path)?;
             if !smoothed.skeleton.same_topology(&clip.skeleton) {
                 // `choreo smooth` may write the main joints only: compare on those.
                 let on_main = |clip: &Clip, path: &Path| {
@@ -377,13 +432,7 @@ fn angles(args: PlotAnglesArgs) -> Result<()> {
                         )
                     })
                 };
-                roles = main_joint_map(&clip.skeleton)
-                    .map(|map| {
-                        map.into_iter()
-                            .map(|(role, j)| (clip.skeleton.joints()[j].name.clone(), role))
-                            .collect()
-                    })
-                    .unwrap_or_default();
+                on_main_joints = true;
                 let (raw_joints, smoothed_joints) = (clip.skeleton.len(), smoothed.skeleton.len());
                 clip = on_main(&clip, &args.input)?;
                 smoothed = on_main(&smoothed, path)?;
@@ -408,16 +457,40 @@ fn angles(args: PlotAnglesArgs) -> Result<()> {
     };
     let mut panels = Vec::new();
     for name in &args.joints {
-        let role = roles.iter().find(|(n, _)| n == name).map(|(_, role)| *role);
-        let joint = clip
-            .skeleton
-            .index_of(role.unwrap_or(name))
+        // (the file's own name, its role): by the file's name first, else by role.
+        let (own, role) = if file_names.contains(name) {
+            let role = roles.iter().find(|(n, _)| n == name).map(|(_, role)| *role);
+            (name.clone(), role)
+        } else if let Some((own, role)) = roles.iter().find(|(_, role)| role == name) {
+            (own.clone(), Some(*role))
+        } else {
+            let listed: Vec<String> = roles
+                .iter()
+                .map(|(own, role)| format!("{role} ({own})"))
+                .collect();
+            let roles_text = if listed.is_empty() {
+                "no main-joint roles recognised".to_string()
+            } else {
+                format!("or the main-joint roles {}", listed.join(", "))
+            };
+            bail!(
+                "{}: no joint named '{name}' (expected one of the file's joints {}; {roles_text})",
+                args.input.display(),
+                file_names.join(", ")
+            );
+        };
+        let in_clip = if on_main_joints {
+            role.map(str::to_string)
+        } else {
+            Some(own.clone())
+        };
+        let joint = in_clip
+            .and_then(|n| clip.skeleton.index_of(&n))
             .with_context(|| {
-                let names: Vec<&str> = clip.skeleton.joint_names();
                 format!(
-                    "{}: no joint named '{name}' (the joints are {})",
+                    "{}: joint '{name}' is not one of the main joints the two clips are compared on ({})",
                     args.input.display(),
-                    names.join(", ")
+                    clip.skeleton.joint_names().join(", ")
                 )
             })?;
         let raw_kind = if smoothed.is_some() {
@@ -427,16 +500,18 @@ fn angles(args: PlotAnglesArgs) -> Result<()> {
         };
         let mut curves = joint_curves(&clip, joint, raw_kind, args.angles);
         if let Some(smoothed) = &smoothed {
-            curves.extend(joint_curves(
-                smoothed,
-                joint,
-                CurveKind::Smoothed,
-                args.angles,
-            ));
+            let mut after = joint_curves(smoothed, joint, CurveKind::Smoothed, args.angles);
+            // On the raw traces' turn: the two differ by what smoothing changed only.
+            for curve in &mut after {
+                if let Some(raw) = curves.iter().find(|c| c.label == curve.label) {
+                    unwrap_to(&mut curve.degrees, &raw.degrees);
+                }
+            }
+            curves.extend(after);
         }
         let named = match role {
-            Some(role) if role != name => format!("{name} ({role})"),
-            _ => name.clone(),
+            Some(role) if role != own => format!("{own} ({role})"),
+            _ => own.clone(),
         };
         let is_flexion = curves.iter().any(|c| c.label == "flexion");
         panels.push(AnglePanel {
@@ -456,14 +531,25 @@ fn angles(args: PlotAnglesArgs) -> Result<()> {
         };
         format!("{}: joint angles{what}", clip_name(&args.input))
     });
+    let euler = panels
+        .iter()
+        .flat_map(|p| &p.curves)
+        .any(|c| c.label != "flexion");
     let mut figure = AngleTracesFigure::new(title, clip.frame_time, panels);
+    if euler {
+        figure.note = if smoothed.is_some() {
+            EULER_NOTE_SMOOTHED.to_string()
+        } else {
+            EULER_NOTE.to_string()
+        };
+    }
     figure.boundary_marks = args.boundaries_as.map(|marks| match marks {
         BoundaryMarksArg::None => BoundaryMarks::None,
         BoundaryMarksArg::Lines => BoundaryMarks::Lines,
         BoundaryMarksArg::Ticks => BoundaryMarks::Ticks,
     });
     for &boundary in &args.boundaries {
-        let k = frame_index(&clip, &args.input, boundary)?;
+        let k = boundary_index(&clip, &args.input, boundary)?;
         figure.mark_boundary_before(k);
     }
     if let Some(path) = &args.map {
@@ -486,13 +572,12 @@ fn angles(args: PlotAnglesArgs) -> Result<()> {
 }
 
 fn anim(args: PlotAnimArgs) -> Result<()> {
-    if Format::from_path(&args.output.output)? != Format::Gif {
+    if !matches!(Format::from_path(&args.output.output), Ok(Format::Gif)) {
         bail!(
             "{}: expected an output ending in .gif",
             args.output.output.display()
         );
     }
-    refuse_png_options(&args.output, "a GIF is drawn at its own size")?;
     if !(args.fps.is_finite() && args.fps >= 1.0) {
         bail!("--fps {}: expected at least 1 frame per second", args.fps);
     }
@@ -527,11 +612,12 @@ fn anim(args: PlotAnimArgs) -> Result<()> {
             longest - 1
         );
     }
+    let labels = anim_labels(&inputs);
     let animated = clips
         .iter()
-        .zip(&inputs)
-        .map(|(clip, path)| AnimatedClip {
-            label: clip_name(path),
+        .zip(labels)
+        .map(|(clip, label)| AnimatedClip {
+            label,
             // A shorter clip gives the frames it has.
             frames: StickPose::from_poses(
                 &clip.skeleton,
@@ -555,6 +641,44 @@ fn anim(args: PlotAnimArgs) -> Result<()> {
     Ok(())
 }
 
+/// The main-joint role a joint named `name` would play in `skeleton` (a skeleton of
+/// roles, as a model keeps): the role whose joint, renamed `name`, main_joint_map still
+/// finds in that role, among the roles it finds by name (a trunk role it finds by the
+/// tree's structure whatever its name would take any name).
+fn role_read_from_name(skeleton: &choreo_motion::Skeleton, name: &str) -> Option<&'static str> {
+    let renamed = |joint: usize, to: &str| {
+        let mut joints = skeleton.joints().to_vec();
+        joints[joint].name = to.to_string();
+        choreo_motion::Skeleton::new(joints).ok()
+    };
+    let plays = |skeleton: Option<choreo_motion::Skeleton>, joint: usize, role: &str| {
+        skeleton
+            .and_then(|s| main_joint_map(&s).ok())
+            .is_some_and(|map| map.iter().any(|&(r, j)| r == role && j == joint))
+    };
+    let map = main_joint_map(skeleton).ok()?;
+    map.into_iter()
+        .filter(|&(role, joint)| !plays(renamed(joint, "zzzz"), joint, role))
+        .find(|&(role, joint)| plays(renamed(joint, name), joint, role))
+        .map(|(role, _)| role)
+}
+
+/// Each clip's panel label: its file's stem, and for `choreo smooth`'s pair (OUT.bvh
+/// and the input on the same joints, OUT.raw.bvh) which is raw and which smoothed.
+fn anim_labels(inputs: &[PathBuf]) -> Vec<String> {
+    let names: Vec<String> = inputs.iter().map(|p| clip_name(p)).collect();
+    if let [first, second] = names.as_slice() {
+        let raw_of = |raw: &str, smoothed: &str| raw.strip_suffix(".raw") == Some(smoothed);
+        if raw_of(first, second) {
+            return vec![format!("{first} (raw)"), format!("{second} (smoothed)")];
+        }
+        if raw_of(second, first) {
+            return vec![format!("{first} (smoothed)"), format!("{second} (raw)")];
+        }
+    }
+    names
+}
+
 fn graph(args: PlotGraphArgs) -> Result<()> {
     check_still_output(&args.output, &[&args.model])?;
     let layout = match args.layout {
@@ -574,14 +698,19 @@ fn graph(args: PlotGraphArgs) -> Result<()> {
         bail!("--max-states {}: expected at least 2", args.max_states);
     }
     let model = choreo_tween::model::Model::load(&args.model)?;
-    let joint = model
-        .joints
-        .iter()
-        .find(|j| j.name == args.joint)
+    // The model's joints are main-joint roles (r_knee); a corpus file's own name for
+    // one (CMU's rtibia) is read as the reduction to the main joints read it.
+    let wanted = if model.joints.iter().any(|j| j.name == args.joint) {
+        Some(args.joint.clone())
+    } else {
+        role_read_from_name(&model.skeleton, &args.joint).map(str::to_string)
+    };
+    let joint = wanted
+        .and_then(|name| model.joints.iter().find(|j| j.name == name))
         .with_context(|| {
             let names: Vec<&str> = model.joints.iter().map(|j| j.name.as_str()).collect();
             format!(
-                "{}: no joint named '{}' (the model's joints are {})",
+                "{}: no joint named '{}' (expected one of the model's main-joint roles {}, or a file's own name for one of them, e.g. rtibia or RightLeg for r_knee)",
                 args.model.display(),
                 args.joint,
                 names.join(", ")

@@ -697,7 +697,7 @@ fn a_negative_number_after_a_space_reaches_the_flags_own_check() {
         ),
         (
             vec!["plot", "pose", &at, "-o", &png, "--dpi", "-5"],
-            "'-5' for '--dpi <DPI>': -5 is not in 1..=10000",
+            "'-5' for '--dpi <DPI>': expected a whole number of dots per inch, 1 to 10000",
         ),
         (
             vec![
@@ -725,7 +725,7 @@ fn a_negative_number_after_a_space_reaches_the_flags_own_check() {
                 "-o",
                 &png,
             ],
-            "'-5' for '--around <AROUND>': expected a whole number",
+            "'-5' for '--around <AROUND>': expected 1 to 40 frames on each side of the boundary",
         ),
         (
             vec![

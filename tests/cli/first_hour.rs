@@ -614,12 +614,13 @@ fn knee_flexion_of_a_cmu_take_is_one_trace_within_0_to_180_that_never_wraps() {
         let texts = svg_texts(&std::fs::read_to_string(&out).unwrap());
         let count = |label: &str| texts.iter().filter(|t| t.2.contains(label)).count();
         (
-            count("rtibia flexion, 0 = straight"),
+            count("rtibia (r_knee) flexion, 0 = straight"),
             count("flexion"),
             count("rotation"),
         )
     };
-    // One flexion trace (its legend entry and the axis naming it), three Euler angles.
+    // One flexion trace (its legend entry and the panel's heading naming it, with the
+    // knee's main-joint role), three Euler angles.
     assert_eq!(figure("flexion"), (1, 2, 3));
     assert_eq!(figure("euler"), (0, 0, 6));
 }
@@ -687,7 +688,8 @@ fn every_png_figure_takes_a_width_beside_its_dpi() {
         "-o",
         &path(work.path(), "a.gif"),
     ]);
-    assert!(error.contains("--width 600"), "{error}");
+    // A GIF is drawn at its own size: anim has no --width to give.
+    assert!(error.contains("unexpected argument '--width'"), "{error}");
 }
 
 #[test]

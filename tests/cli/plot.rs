@@ -87,6 +87,30 @@ fn plot_pose_filmstrip_angles_and_anim_from_a_real_clip() {
             ],
             out(&dir, "angles.png"),
         ),
+        // Main-joint roles as docs/gallery.md names them, on the file's own joints.
+        (
+            vec![
+                "angles".into(),
+                clip.clone(),
+                "--joints".into(),
+                "r_knee,l_shoulder".into(),
+            ],
+            out(&dir, "angles_roles.png"),
+        ),
+        // One frame between start and end.
+        (
+            vec![
+                "filmstrip".into(),
+                clip.clone(),
+                "--from".into(),
+                "10".into(),
+                "--to".into(),
+                "40".into(),
+                "--frames".into(),
+                "1".into(),
+            ],
+            out(&dir, "film_one.png"),
+        ),
     ];
     for (args, output) in &runs {
         let mut all: Vec<&str> = vec!["plot"];
@@ -216,6 +240,121 @@ fn plot_errors_name_the_problem_and_exit_2() {
             ],
             "at least two frames after",
         ),
+        // A --smoothed clip that is not the clip smoothed: other frame count, or
+        // another frame rate (an AMC at 120 fps against a BVH at 60).
+        (
+            vec![
+                "filmstrip".into(),
+                clip.clone(),
+                "--boundary".into(),
+                "100".into(),
+                "--smoothed".into(),
+                ballet(&mocap, "005_02.bvh"),
+                "-o".into(),
+                png.into(),
+            ],
+            "562 frames, expected the same frame rate and frame count as",
+        ),
+        (
+            vec![
+                "angles".into(),
+                mocap.join("cmu-ballet/05_02.amc").display().to_string(),
+                "--joints".into(),
+                "rtibia".into(),
+                "--smoothed".into(),
+                ballet(&mocap, "005_02.bvh"),
+                "-o".into(),
+                png.into(),
+            ],
+            "fps and 562 frames, expected the same frame rate and frame count as",
+        ),
+        (
+            vec![
+                "filmstrip".into(),
+                clip.clone(),
+                "--from".into(),
+                "5".into(),
+                "--to".into(),
+                "60".into(),
+                "--frames".into(),
+                "0".into(),
+                "-o".into(),
+                png.into(),
+            ],
+            "expected 1 to 64 frames between start and end",
+        ),
+        (
+            vec![
+                "filmstrip".into(),
+                clip.clone(),
+                "--boundary".into(),
+                "100".into(),
+                "--around".into(),
+                "5000".into(),
+                "-o".into(),
+                png.into(),
+            ],
+            "expected 1 to 40 frames on each side of the boundary",
+        ),
+        (
+            vec!["filmstrip".into(), clip.clone(), "-o".into(), png.into()],
+            "--from F --to G (the frames between two postures) or --boundary K",
+        ),
+        (
+            vec![
+                "filmstrip".into(),
+                clip.clone(),
+                "--boundary".into(),
+                "99s".into(),
+                "-o".into(),
+                png.into(),
+            ],
+            "99s (frame 5940) is outside the clip's frames 0 to 215",
+        ),
+        (
+            vec![
+                "angles".into(),
+                clip.clone(),
+                "--joints".into(),
+                "r_knee".into(),
+                "--boundary".into(),
+                "0".into(),
+                "-o".into(),
+                png.into(),
+            ],
+            "--boundary 0: expected a frame after the first",
+        ),
+        (
+            vec![
+                "angles".into(),
+                clip.clone(),
+                "--joints".into(),
+                "tail".into(),
+                "-o".into(),
+                png.into(),
+            ],
+            "; or the main-joint roles pelvis (CC_Base_",
+        ),
+        (
+            vec![
+                "anim".into(),
+                clip.clone(),
+                "-o".into(),
+                out(&dir, "x.mp4").display().to_string(),
+            ],
+            "x.mp4: expected an output ending in .gif",
+        ),
+        (
+            vec![
+                "pose".into(),
+                format!("{clip}@1"),
+                "--dpi".into(),
+                "NaN".into(),
+                "-o".into(),
+                png.into(),
+            ],
+            "expected a whole number of dots per inch, 1 to 10000",
+        ),
         (
             vec![
                 "pose".into(),
@@ -248,6 +387,19 @@ fn plot_errors_name_the_problem_and_exit_2() {
         assert_eq!(stderr.trim_end().lines().count(), 1, "{stderr}");
     }
     assert!(!Path::new(png).exists());
+}
+
+#[test]
+fn anim_offers_no_png_options() {
+    let result = choreo(&["plot", "anim", "--help"]);
+    let help = String::from_utf8_lossy(&result.stdout);
+    assert!(help.contains("--fps"), "{help}");
+    assert!(
+        !help.contains("--dpi") && !help.contains("--width"),
+        "{help}"
+    );
+    let result = choreo(&["plot", "anim", "a.bvh", "--dpi", "300", "-o", "a.gif"]);
+    assert_eq!(result.status.code(), Some(2));
 }
 
 #[test]
@@ -415,6 +567,25 @@ fn plot_graph_of_a_model_learned_from_the_authored_corpus() {
             assert!(std::fs::read_to_string(&output).unwrap().contains("l_knee"));
         }
     }
+    // A file's own name for a main joint (CMU's, Bandai Namco's) is read as its role.
+    for own_name in ["ltibia", "LowerLeg_L"] {
+        let output = out(&dir, "own_name.svg");
+        let result = choreo(&[
+            "plot",
+            "graph",
+            model.to_str().unwrap(),
+            "--joint",
+            own_name,
+            "-o",
+            output.to_str().unwrap(),
+        ]);
+        assert!(
+            result.status.success(),
+            "{own_name}: {}",
+            String::from_utf8_lossy(&result.stderr)
+        );
+        assert!(std::fs::read_to_string(&output).unwrap().contains("l_knee"));
+    }
     let result = choreo(&[
         "plot",
         "graph",
@@ -427,7 +598,9 @@ fn plot_graph_of_a_model_learned_from_the_authored_corpus() {
     let stderr = String::from_utf8_lossy(&result.stderr);
     assert_eq!(result.status.code(), Some(2));
     assert!(
-        stderr.contains("no joint named 'tail'") && stderr.contains("l_knee"),
+        stderr.contains("no joint named 'tail'")
+            && stderr.contains("l_knee")
+            && stderr.contains("a file's own name"),
         "{stderr}"
     );
     // The default method's model, a motion graph, has no joint graphs: said so.
