@@ -200,8 +200,9 @@ fn refuse_png_options(output: &FigureOutput, why: &str) -> Result<()> {
 }
 
 /// The length unit of `clip`'s skeleton for scale bars: `--units` if given; an ASF's
-/// own unit for an AMC; for a BVH (which does not say), centimetres or metres when the
-/// figure's height reads as a person's in them (said on the terminal), else unknown.
+/// own unit for an AMC; for a BVH (which does not say), millimetres, centimetres or
+/// metres when the figure's height reads as a person's in them (said on the terminal),
+/// else unknown.
 fn length_unit(
     path: &Path,
     clip: &Clip,
@@ -220,10 +221,10 @@ fn length_unit(
     if let LengthUnit::Metres(metres) = unit {
         say!(
             "scale bar in {}: the figure stands {} units tall (--units to say otherwise)",
-            if metres < 1.0 {
-                "centimetres"
-            } else {
-                "metres"
+            match metres {
+                m if m < 0.005 => "millimetres",
+                m if m < 0.5 => "centimetres",
+                _ => "metres",
             },
             tick((height * 10.0).round() / 10.0)
         );

@@ -768,6 +768,26 @@ fn a_pose_figures_scale_bar_is_in_the_skeletons_own_units() {
         assert_eq!(label, expected, "{bvh}");
         assert!(said.contains("scale bar in centimetres"), "{said}");
     }
+    // The CMU take in millimetres (as Kinect and video exporters write): the same bar,
+    // and the terminal says millimetres.
+    let mut clip = choreo_motion::bvh::read_bvh(&mocap.join("cmu-ballet-bvh/005_02.bvh")).unwrap();
+    let mut joints = clip.skeleton.joints().to_vec();
+    for joint in &mut joints {
+        joint.offset *= 10.0;
+        joint.end_site = joint.end_site.map(|site| site * 10.0);
+    }
+    clip.skeleton = choreo_motion::Skeleton::new(joints).unwrap();
+    for pose in &mut clip.poses {
+        pose.root_position *= 10.0;
+        for translation in &mut pose.translations {
+            *translation *= 10.0;
+        }
+    }
+    let millimetres = work.path().join("take_mm.bvh");
+    std::fs::write(&millimetres, choreo_motion::bvh::write_bvh(&clip)).unwrap();
+    let (label, said) = bar(&format!("{}@10", millimetres.display()), &[]);
+    assert_eq!(label, "50 cm");
+    assert!(said.contains("scale bar in millimetres"), "{said}");
     // --units still names a unit of its own.
     let (label, _) = bar(&amc, &["--units", "hands"]);
     assert!(label.ends_with(" hands"), "{label}");
