@@ -1,5 +1,5 @@
 //! Standard output that never loses work: what a command says there (`wrote PATH`,
-//! tables, reports) is written with [`say!`], which does not panic when the reader has
+//! tables, reports) is written with `say!`, which does not panic when the reader has
 //! gone (`choreo plot ... | head -1`) or the output cannot be written (`> /dev/full`).
 //! The command carries on and writes its files; a reader that closed the pipe is its
 //! choice, but any other failure is reported when the command ends ([`check`]): exit 2.
@@ -40,7 +40,7 @@ pub fn check() -> anyhow::Result<()> {
     }
 }
 
-/// `println!` through [`write`].
+/// `println!` through [`write()`].
 macro_rules! say {
     () => {
         $crate::stdout::write(format_args!("\n"))
@@ -50,7 +50,7 @@ macro_rules! say {
     };
 }
 
-/// `print!` through [`write`].
+/// `print!` through [`write()`].
 macro_rules! say_text {
     ($($arg:tt)*) => {
         $crate::stdout::write(format_args!($($arg)*))

@@ -56,5 +56,5 @@ pub use protocol::{
 };
 pub use report::{
     MethodResult, ProtocolSummary, Published, Report, ReportFile, TruthReference, WindowScore,
-    LAFAN1_PUBLISHED,
+    LAFAN1_PUBLISHED, REPORT_UNITS,
 };

@@ -223,7 +223,7 @@ fn ratio(a: Option<f64>, b: Option<f64>) -> Option<f64> {
 
 /// What each number of a report's JSON measures, and in which unit, by key (written
 /// into the file beside the numbers: [`ReportFile`]).
-pub const UNITS: [(&str, &str); 13] = [
+pub const REPORT_UNITS: [(&str, &str); 13] = [
     ("start", "a window's first frame in its test clip, counted at the protocol's fps; the in-between's first frame is start + context"),
     ("l2q", "LAFAN1 L2Q: per in-between frame, the L2 norm over every joint's global quaternion components (each put in the truth's hemisphere), mean over frames and windows; unitless"),
     ("l2p", "LAFAN1 L2P: the same over global joint positions, each coordinate z-scored with the training windows' mean and deviation; unitless"),
@@ -240,7 +240,7 @@ pub const UNITS: [(&str, &str); 13] = [
 ];
 
 /// A report as `choreo eval inbetween --json` writes it: the report's fields, what each
-/// measures ([`UNITS`]), and the bootstrap's intervals when they were asked for.
+/// measures ([`REPORT_UNITS`]), and the bootstrap's intervals when they were asked for.
 #[derive(Debug, Serialize)]
 pub struct ReportFile<'a> {
     #[serde(flatten)]
@@ -254,7 +254,7 @@ impl<'a> ReportFile<'a> {
     pub fn new(report: &'a Report, bootstrap: Option<&'a crate::intervals::Bootstrap>) -> Self {
         ReportFile {
             report,
-            units: UNITS.into_iter().collect(),
+            units: REPORT_UNITS.into_iter().collect(),
             bootstrap,
         }
     }
