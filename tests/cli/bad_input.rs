@@ -751,7 +751,7 @@ fn a_negative_number_after_a_space_reaches_the_flags_own_check() {
                 "--segment",
                 "-1",
             ],
-            "segments need a positive length and hop",
+            "invalid value '-1' for '--segment <S>': expected a number of seconds above 0",
         ),
         (
             vec![

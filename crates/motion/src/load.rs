@@ -96,10 +96,9 @@ fn clip_name(path: &Path) -> String {
 pub fn find_asf(amc: &Path, options: &LoadOptions) -> Result<PathBuf> {
     // A mistyped --asf is an error even where an AMC does not need it.
     if let Some(asf) = options.asf.as_ref().filter(|asf| !asf.is_file()) {
-        return Err(MotionError::parse(
+        return Err(MotionError::io(
             asf,
-            None,
-            "the ASF skeleton given by --asf (no such file)",
+            std::io::Error::from(std::io::ErrorKind::NotFound),
         ));
     }
     let folder = match amc.parent() {
@@ -311,7 +310,7 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(
-            message.contains("0.asf") && message.contains("--asf (no such file)"),
+            message.contains("0.asf") && message.contains("no such file or folder"),
             "{message}"
         );
         std::fs::remove_file(dir.join("07.asf")).unwrap();
