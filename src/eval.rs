@@ -9,7 +9,8 @@ use anyhow::{bail, Context, Result};
 use choreo_chaos::System;
 use choreo_eval::dance::Segmentation;
 use choreo_eval::variation::{
-    evaluate_variations, VariationProgress, VariationProtocol, VariationReport, VariationRow,
+    evaluate_variations, VariationProgress, VariationProtocol, VariationReport,
+    VariationReportFile, VariationRow,
 };
 use choreo_eval::{evaluate, intervals, prepare_clip, MethodRegistry, Protocol, ReportFile};
 use choreo_motion::inbetween::{Inbetween, InbetweenError};
@@ -281,7 +282,7 @@ fn variation(args: VariationArgs) -> Result<()> {
 
     say_text!("{}", report.markdown());
     if let Some(json) = &args.json {
-        output::write_json(json, &report)?;
+        output::write_json(json, &VariationReportFile::new(&report))?;
     }
     if let (Some(path), Some(format)) = (&args.plot, figure_format) {
         let figure = measures_figure(&report);

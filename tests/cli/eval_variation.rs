@@ -55,6 +55,22 @@ fn a_real_take_varied_measured_and_drawn() {
         serde_json::json!([1e-3, 1.0])
     );
     assert_eq!(report["corpus"]["clips"], 14);
+    // What each number measures is in the file: change_p99 in radians, as written.
+    let units = report["units"].as_object().unwrap();
+    for key in [
+        "offset",
+        "fid_k",
+        "div_k",
+        "pfc",
+        "jump_max_ratio",
+        "change_p99",
+    ] {
+        assert!(units[key].as_str().is_some_and(|u| !u.is_empty()), "{key}");
+    }
+    assert!(units["change_p99"]
+        .as_str()
+        .unwrap()
+        .contains("radians a frame"));
     let rows = report["rows"].as_array().unwrap();
     // The source, then per offset chaos and shuffle, each raw and interpolated.
     assert_eq!(rows.len(), 1 + 2 * 2 * 2);

@@ -358,6 +358,43 @@ pub struct VariationReport {
     pub rows: Vec<VariationRow>,
 }
 
+/// What each number of a variation report's JSON measures, and in which unit, by key
+/// (written beside the numbers: [`VariationReportFile`]; docs/evaluation.md defines each).
+pub const VARIATION_UNITS: [(&str, &str); 14] = [
+    ("offset", "the variation's initial condition minus the reference's, along the seed's direction (seed 0's is -x)"),
+    ("segments", "feature segments of protocol.segmentation's length_s seconds every hop_s seconds, pooled over the row's takes"),
+    ("fid_k", "Frechet distance between Gaussians fitted to the row's and the corpus's kinetic segment features (66: each joint's mean horizontal and vertical kinetic energy and energy expenditure, in body heights per second), each z-scored with the corpus's mean and deviation; z-score squared; null with fewer than two segments"),
+    ("fid_g", "the same over the 27 geometric relations (the fraction of a segment's frames each holds)"),
+    ("div_k", "mean Euclidean distance over pairs of one source's takes' z-scored kinetic features, averaged over sources; z-score"),
+    ("div_g", "the same over the geometric features"),
+    ("pfc", "EDGE's physical foot contact score: mean over frames of (|root acceleration| / its largest) x left foot speed x right foot speed, feet in body heights per second, so (body heights per second) squared; lower is more physical"),
+    ("foot_skate", "fraction (0 to 1) of frames in which a foot joint skates (the in-betweening harness's thresholds)"),
+    ("range_violations", "fraction (0 to 1) of (frame, non-root joint) pairs whose local rotation is outside the corpus's range"),
+    ("jump_max_ratio", "the largest per-frame change of any joint's local rotation around a boundary (half_window frames each side), over the corpus's change_p99; 1 is the p99"),
+    ("jump_p99_ratio", "the 99th percentile of those boundary jumps over the corpus's change_p99"),
+    ("change_p99", "the corpus's 99th percentile of per-frame change of a joint's local rotation, pooled over joints, in radians a frame at the protocol's fps (the printed table shows degrees)"),
+    ("opening_s", "seconds of the variation's opening that play the source unchanged"),
+    ("longest_hold_s", "the longest run in which no joint's local rotation turns faster than protocol.hold_speed radians per second, in seconds"),
+];
+
+/// A variation report as `choreo eval variation --json` writes it: the report's fields
+/// and what each measures ([`VARIATION_UNITS`]).
+#[derive(Debug, Serialize)]
+pub struct VariationReportFile<'a> {
+    #[serde(flatten)]
+    pub report: &'a VariationReport,
+    pub units: std::collections::BTreeMap<&'static str, &'static str>,
+}
+
+impl<'a> VariationReportFile<'a> {
+    pub fn new(report: &'a VariationReport) -> Self {
+        VariationReportFile {
+            report,
+            units: VARIATION_UNITS.into_iter().collect(),
+        }
+    }
+}
+
 /// How far a run has got, for a progress bar: takes made and measured of all.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct VariationProgress {
