@@ -82,7 +82,7 @@ fn inbetween(args: InbetweenArgs) -> Result<()> {
     }
     let corpus = load_and_prepare(&corpus_files, &options, &protocol)?;
     let test = load_and_prepare(&test_files, &options, &protocol)?;
-    refuse_repeats_and_leaks(&corpus_files, &test_files)?;
+    refuse_repeats_and_leaks(&corpus_files, &corpus, &test_files, &test)?;
 
     let methods = registry.learn_all(&args.methods, &corpus)?;
     let method_refs: Vec<&dyn Inbetween> = methods.iter().map(|m| m.as_ref()).collect();
@@ -131,32 +131,28 @@ fn refuse_repeated<T: PartialEq + std::fmt::Display>(flag: &str, values: &[T]) -
 }
 
 /// Refuses a file given twice (in `--corpus` or in `--test`: its windows would count
-/// twice) and a test take that is also a corpus take, by path or by content (a copy):
-/// the protocol measures takes held out of the corpus, and a method that has learned
-/// the test take scores as if it had not.
-fn refuse_repeats_and_leaks(corpus_files: &[PathBuf], test_files: &[PathBuf]) -> Result<()> {
-    let identity = |path: &PathBuf| -> Result<(PathBuf, u64)> {
-        use std::hash::{Hash, Hasher};
-        let bytes =
-            std::fs::read(path).with_context(|| format!("{}: cannot read", path.display()))?;
-        let mut hasher = std::collections::hash_map::DefaultHasher::new();
-        bytes.hash(&mut hasher);
-        Ok((
-            path.canonicalize().unwrap_or_else(|_| path.clone()),
-            hasher.finish(),
-        ))
+/// twice) and a test take that is also a corpus take, by path or by content (a copy: the
+/// same motion, as loaded and prepared): the protocol measures takes held out of the
+/// corpus, and a method that has learned the test take scores as if it had not.
+fn refuse_repeats_and_leaks(
+    corpus_files: &[PathBuf],
+    corpus: &[Clip],
+    test_files: &[PathBuf],
+    test: &[Clip],
+) -> Result<()> {
+    let canonical = |files: &[PathBuf]| -> Vec<PathBuf> {
+        files
+            .iter()
+            .map(|path| path.canonicalize().unwrap_or_else(|_| path.clone()))
+            .collect()
     };
-    let corpus: Vec<(PathBuf, u64)> = corpus_files.iter().map(identity).collect::<Result<_>>()?;
-    let test: Vec<(PathBuf, u64)> = test_files.iter().map(identity).collect::<Result<_>>()?;
-    for (flag, files, identities) in [
-        ("--corpus", corpus_files, &corpus),
-        ("--test", test_files, &test),
+    let (corpus_paths, test_paths) = (canonical(corpus_files), canonical(test_files));
+    for (flag, files, paths) in [
+        ("--corpus", corpus_files, &corpus_paths),
+        ("--test", test_files, &test_paths),
     ] {
-        for (k, (path, _)) in identities.iter().enumerate() {
-            if let Some(j) = identities[..k]
-                .iter()
-                .position(|(earlier, _)| earlier == path)
-            {
+        for (k, path) in paths.iter().enumerate() {
+            if let Some(j) = paths[..k].iter().position(|earlier| earlier == path) {
                 bail!(
                     "{flag} names {} twice (also as {}): each take counts once; give it once",
                     files[k].display(),
@@ -165,11 +161,14 @@ fn refuse_repeats_and_leaks(corpus_files: &[PathBuf], test_files: &[PathBuf]) ->
             }
         }
     }
-    for (k, (path, content)) in test.iter().enumerate() {
-        if let Some(j) = corpus.iter().position(|(corpus_path, corpus_content)| {
-            corpus_path == path || corpus_content == content
-        }) {
-            let how = if &corpus[j].0 == path {
+    // The clips' names are their files' stems: compare what they hold.
+    let same_motion = |a: &Clip, b: &Clip| {
+        a.frame_time == b.frame_time && a.skeleton == b.skeleton && a.poses == b.poses
+    };
+    for (k, (path, clip)) in test_paths.iter().zip(test).enumerate() {
+        let in_corpus = |j: &usize| corpus_paths[*j] == *path || same_motion(&corpus[*j], clip);
+        if let Some(j) = (0..corpus.len()).find(in_corpus) {
+            let how = if corpus_paths[j] == *path {
                 "is also in"
             } else {
                 "has the same content as"
