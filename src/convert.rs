@@ -2,7 +2,7 @@
 //! (`--joints`) and resampled (`--fps`).
 
 use crate::cli::ConvertArgs;
-use crate::output::{expect_extension, refuse_overwriting_inputs, write_atomically};
+use crate::output::{check_output, write_atomically, BVH_FILE};
 use anyhow::{Context, Result};
 use choreo_motion::bvh::write_bvh;
 use choreo_motion::load::{clip_format, find_asf, load_clip, ClipFormat};
@@ -16,8 +16,7 @@ pub fn run(args: &ConvertArgs) -> Result<()> {
             inputs.push(asf);
         }
     }
-    refuse_overwriting_inputs(&args.output, &inputs)?;
-    expect_extension(&args.output, "bvh", "the BVH file to write")?;
+    check_output(&args.output, &BVH_FILE, &inputs)?;
     let clip = load_clip(&args.input, &options)?;
     let in_file = || args.input.display().to_string();
     let mut clip = args.joints.apply(&clip).with_context(in_file)?;

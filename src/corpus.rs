@@ -5,7 +5,7 @@ use crate::cli::{
     TweenMethodName,
 };
 use crate::counted::counted;
-use crate::output::{expect_extension, refuse_overwriting_inputs, write_atomically};
+use crate::output::{check_output, refuse_overwriting_inputs, write_atomically, MODEL_FILE};
 use anyhow::{bail, Context, Result};
 use choreo_motion::load::{find_clip_files, LoadOptions};
 use choreo_motion::Clip;
@@ -97,12 +97,7 @@ pub fn shown_paths(paths: &[PathBuf]) -> String {
 fn run_learn(args: &CorpusLearnArgs) -> Result<()> {
     let options = crate::load_options(&args.amc);
     let inputs = find_clip_files(&args.paths)?;
-    refuse_overwriting_inputs(&args.output, &inputs)?;
-    expect_extension(
-        &args.output,
-        "json",
-        "the model file to write, which --corpus reads by its .json",
-    )?;
+    check_output(&args.output, &MODEL_FILE, &inputs)?;
     if args.method == TweenMethodName::MotionGraph {
         if args.rate.is_some() || args.cell.is_some() {
             bail!(

@@ -9,8 +9,7 @@ use anyhow::{bail, Context, Result};
 use choreo_chaos::System;
 use choreo_eval::dance::Segmentation;
 use choreo_eval::variation::{
-    evaluate_variations, VariationProgress, VariationProtocol, VariationReport,
-    VariationReportFile, VariationRow,
+    evaluate_variations, VariationProgress, VariationProtocol, VariationReport, VariationRow,
 };
 use choreo_eval::{evaluate, intervals, prepare_clip, MethodRegistry, Protocol, ReportFile};
 use choreo_motion::inbetween::{Inbetween, InbetweenError};
@@ -77,8 +76,7 @@ fn inbetween(args: InbetweenArgs) -> Result<()> {
     let test_files = find_clip_files(&args.test)?;
     if let Some(json) = &args.json {
         let inputs: Vec<PathBuf> = corpus_files.iter().chain(&test_files).cloned().collect();
-        output::refuse_overwriting_inputs(json, &inputs)?;
-        output::expect_extension(json, "json", "the report to write")?;
+        output::check_output(json, &output::JSON_REPORT, &inputs)?;
     }
     let corpus = load_and_prepare(&corpus_files, &options, &protocol)?;
     let test = load_and_prepare(&test_files, &options, &protocol)?;
@@ -231,7 +229,7 @@ fn variation(args: VariationArgs) -> Result<()> {
         output::refuse_overwriting_inputs(output, &inputs)?;
     }
     if let Some(json) = &args.json {
-        output::expect_extension(json, "json", "the report to write")?;
+        output::expect_extension(json, &output::JSON_REPORT)?;
     }
     let figure_format = args
         .plot
@@ -281,7 +279,7 @@ fn variation(args: VariationArgs) -> Result<()> {
 
     say_text!("{}", report.markdown());
     if let Some(json) = &args.json {
-        output::write_json(json, &VariationReportFile::new(&report))?;
+        output::write_json(json, &ReportFile::new(&report, None))?;
     }
     if let (Some(path), Some(format)) = (&args.plot, figure_format) {
         let figure = measures_figure(&report);

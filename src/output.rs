@@ -6,9 +6,42 @@ use anyhow::{bail, Context, Result};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
+/// A kind of file a command writes: the extension its path must end in, and what the
+/// refusal calls it.
+pub struct OutputFormat {
+    pub extension: &'static str,
+    pub what: &'static str,
+}
+
+pub const BVH_FILE: OutputFormat = OutputFormat {
+    extension: "bvh",
+    what: "the BVH file to write",
+};
+pub const JSON_REPORT: OutputFormat = OutputFormat {
+    extension: "json",
+    what: "the report to write",
+};
+pub const JSON_MAP: OutputFormat = OutputFormat {
+    extension: "json",
+    what: "the map to write",
+};
+pub const MODEL_FILE: OutputFormat = OutputFormat {
+    extension: "json",
+    what: "the model file to write, which --corpus reads by its .json",
+};
+
+/// Refuses `output` unless it can be written as `format`: not a folder, not one of
+/// `inputs` ([`refuse_overwriting_inputs`]), ending in the format's extension
+/// ([`expect_extension`]).
+pub fn check_output(output: &Path, format: &OutputFormat, inputs: &[PathBuf]) -> Result<()> {
+    refuse_overwriting_inputs(output, inputs)?;
+    expect_extension(output, format)
+}
+
 /// Refuses an output path that does not end in `.EXTENSION` (any case): a BVH written
 /// as `out.png`, or a model as `model.txt` that `--corpus` would then not read as one.
-pub fn expect_extension(output: &Path, extension: &str, what: &str) -> Result<()> {
+pub fn expect_extension(output: &Path, format: &OutputFormat) -> Result<()> {
+    let OutputFormat { extension, what } = format;
     let matches = output
         .extension()
         .is_some_and(|e| e.to_string_lossy().eq_ignore_ascii_case(extension));

@@ -642,28 +642,6 @@ fn anim(args: PlotAnimArgs) -> Result<()> {
     Ok(())
 }
 
-/// The main-joint role a joint named `name` would play in `skeleton` (a skeleton of
-/// roles, as a model keeps): the role whose joint, renamed `name`, main_joint_map still
-/// finds in that role, among the roles it finds by name (a trunk role it finds by the
-/// tree's structure whatever its name would take any name).
-fn role_read_from_name(skeleton: &choreo_motion::Skeleton, name: &str) -> Option<&'static str> {
-    let renamed = |joint: usize, to: &str| {
-        let mut joints = skeleton.joints().to_vec();
-        joints[joint].name = to.to_string();
-        choreo_motion::Skeleton::new(joints).ok()
-    };
-    let plays = |skeleton: Option<choreo_motion::Skeleton>, joint: usize, role: &str| {
-        skeleton
-            .and_then(|s| main_joint_map(&s).ok())
-            .is_some_and(|map| map.iter().any(|&(r, j)| r == role && j == joint))
-    };
-    let map = main_joint_map(skeleton).ok()?;
-    map.into_iter()
-        .filter(|&(role, joint)| !plays(renamed(joint, "zzzz"), joint, role))
-        .find(|&(role, joint)| plays(renamed(joint, name), joint, role))
-        .map(|(role, _)| role)
-}
-
 /// Each clip's panel label: its file's stem, and for `choreo smooth`'s pair (OUT.bvh
 /// and the input on the same joints, OUT.raw.bvh) which is raw and which smoothed.
 fn anim_labels(inputs: &[PathBuf]) -> Vec<String> {
@@ -704,7 +682,7 @@ fn graph(args: PlotGraphArgs) -> Result<()> {
     let wanted = if model.joints.iter().any(|j| j.name == args.joint) {
         Some(args.joint.clone())
     } else {
-        role_read_from_name(&model.skeleton, &args.joint).map(str::to_string)
+        choreo_motion::role_of_name(&model.skeleton, &args.joint).map(str::to_string)
     };
     let joint = wanted
         .and_then(|name| model.joints.iter().find(|j| j.name == name))

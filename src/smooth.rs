@@ -2,7 +2,7 @@
 
 use crate::cli::SmoothArgs;
 use crate::counted::counted;
-use crate::output::{expect_extension, refuse_overwriting_inputs, write_atomically};
+use crate::output::{check_output, refuse_overwriting_inputs, write_atomically, BVH_FILE};
 use anyhow::{bail, Context, Result};
 use choreo_chaos::map::VariationMap;
 use choreo_motion::bvh::write_bvh;
@@ -21,8 +21,7 @@ pub fn run(args: &SmoothArgs) -> Result<()> {
     let mut inputs = args.corpus.clone();
     inputs.push(args.input.clone());
     inputs.extend(args.map.clone());
-    refuse_overwriting_inputs(&args.output, &inputs)?;
-    expect_extension(&args.output, "bvh", "the BVH file to write")?;
+    check_output(&args.output, &BVH_FILE, &inputs)?;
     let beside = raw_beside(&args.output);
     refuse_overwriting_inputs(&beside, &inputs)?;
     let mut clip = load_clip(&args.input, &options)?;

@@ -2,7 +2,9 @@
 
 use crate::cli::SpliceArgs;
 use crate::counted::counted;
-use crate::output::{expect_extension, refuse_overwriting_inputs, write_atomically};
+use crate::output::{
+    check_output, refuse_overwriting_inputs, write_atomically, BVH_FILE, JSON_MAP,
+};
 use anyhow::{Context, Result};
 use choreo_chaos::map::VariationMap;
 use choreo_chaos::splice::{on_one_skeleton, splice, Segment, SegmentSpec};
@@ -32,11 +34,9 @@ pub fn run(args: &SpliceArgs) -> Result<()> {
         }
     }
     inputs.extend(args.smoothing.corpus.iter().cloned());
-    refuse_overwriting_inputs(&args.output, &inputs)?;
-    expect_extension(&args.output, "bvh", "the BVH file to write")?;
+    check_output(&args.output, &BVH_FILE, &inputs)?;
     if let Some(map) = &args.map {
-        refuse_overwriting_inputs(map, &inputs)?;
-        expect_extension(map, "json", "the map to write")?;
+        check_output(map, &JSON_MAP, &inputs)?;
         refuse_overwriting_inputs(map, std::slice::from_ref(&args.output))
             .context("--map and -o name the same file")?;
     }

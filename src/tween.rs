@@ -2,7 +2,7 @@
 
 use crate::cli::TweenArgs;
 use crate::counted::counted;
-use crate::output::{expect_extension, refuse_overwriting_inputs, write_atomically};
+use crate::output::{check_output, write_atomically, BVH_FILE};
 use anyhow::{bail, Context, Result};
 use choreo_motion::bvh::write_bvh;
 use choreo_motion::load::{load_clip, LoadOptions};
@@ -41,8 +41,7 @@ pub fn run(args: &TweenArgs) -> Result<()> {
     TweenRequest::check_target_body((&args.from, &from), (&args.to, &to))?;
     let mut inputs = args.corpus.clone();
     inputs.extend([from_path, to_path]);
-    refuse_overwriting_inputs(&args.output, &inputs)?;
-    expect_extension(&args.output, "bvh", "the BVH file to write")?;
+    check_output(&args.output, &BVH_FILE, &inputs)?;
     let tweening = crate::corpus::tweening_from(
         &args.corpus,
         &options,

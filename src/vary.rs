@@ -3,7 +3,9 @@
 
 use crate::cli::VaryArgs;
 use crate::counted::counted;
-use crate::output::{expect_extension, refuse_overwriting_inputs, write_atomically};
+use crate::output::{
+    expect_extension, refuse_overwriting_inputs, write_atomically, BVH_FILE, JSON_MAP,
+};
 use anyhow::{bail, Context, Result};
 use choreo_chaos::map::VariationMap;
 use choreo_chaos::{
@@ -66,10 +68,10 @@ pub fn run(args: &VaryArgs) -> Result<()> {
             .context("--map and -o name the same file")?;
     }
     if let Some(output) = &args.output {
-        expect_extension(output, "bvh", "the BVH file to write")?;
+        expect_extension(output, &BVH_FILE)?;
     }
     if let Some(map) = &args.map {
-        expect_extension(map, "json", "the map to write")?;
+        expect_extension(map, &JSON_MAP)?;
     }
 
     // Parse everything before the (possibly long) work.

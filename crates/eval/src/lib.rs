@@ -55,6 +55,6 @@ pub use protocol::{
     Protocol,
 };
 pub use report::{
-    MethodResult, ProtocolSummary, Published, Report, ReportFile, TruthReference, WindowScore,
-    LAFAN1_PUBLISHED, REPORT_UNITS,
+    DescribedReport, MethodResult, ProtocolSummary, Published, Report, ReportFile, TruthReference,
+    WindowScore, LAFAN1_PUBLISHED, REPORT_UNITS,
 };

@@ -239,22 +239,35 @@ pub const REPORT_UNITS: [(&str, &str); 13] = [
     ("reference", "the ground truth scored on the same windows: its plausibility measures (its l2q, l2p and npss are 0, the truth against itself)"),
 ];
 
-/// A report as `choreo eval inbetween --json` writes it: the report's fields, what each
-/// measures ([`REPORT_UNITS`]), and the bootstrap's intervals when they were asked for.
+/// A report whose JSON says what each of its numbers measures: [`Report`] by
+/// [`REPORT_UNITS`], [`crate::variation::VariationReport`] by
+/// [`crate::variation::VARIATION_UNITS`].
+pub trait DescribedReport: Serialize {
+    /// (key, what it measures and in which unit), for every key the report writes.
+    const UNITS: &'static [(&'static str, &'static str)];
+}
+
+impl DescribedReport for Report {
+    const UNITS: &'static [(&'static str, &'static str)] = &REPORT_UNITS;
+}
+
+/// A report as `choreo eval inbetween --json` and `choreo eval variation --json` write
+/// it: the report's fields, what each measures (`units`), and the bootstrap's
+/// intervals when they were asked for.
 #[derive(Debug, Serialize)]
-pub struct ReportFile<'a> {
+pub struct ReportFile<'a, R: DescribedReport> {
     #[serde(flatten)]
-    pub report: &'a Report,
+    pub report: &'a R,
     pub units: std::collections::BTreeMap<&'static str, &'static str>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub bootstrap: Option<&'a crate::intervals::Bootstrap>,
 }
 
-impl<'a> ReportFile<'a> {
-    pub fn new(report: &'a Report, bootstrap: Option<&'a crate::intervals::Bootstrap>) -> Self {
+impl<'a, R: DescribedReport> ReportFile<'a, R> {
+    pub fn new(report: &'a R, bootstrap: Option<&'a crate::intervals::Bootstrap>) -> Self {
         ReportFile {
             report,
-            units: REPORT_UNITS.into_iter().collect(),
+            units: R::UNITS.iter().copied().collect(),
             bootstrap,
         }
     }

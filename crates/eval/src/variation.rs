@@ -359,7 +359,7 @@ pub struct VariationReport {
 }
 
 /// What each number of a variation report's JSON measures, and in which unit, by key
-/// (written beside the numbers: [`VariationReportFile`]; docs/evaluation.md defines each).
+/// (written beside the numbers: [`crate::ReportFile`]; docs/evaluation.md defines each).
 pub const VARIATION_UNITS: [(&str, &str); 14] = [
     ("offset", "the variation's initial condition minus the reference's, along the seed's direction (seed 0's is -x)"),
     ("segments", "feature segments of protocol.segmentation's length_s seconds every hop_s seconds, pooled over the row's takes"),
@@ -377,22 +377,8 @@ pub const VARIATION_UNITS: [(&str, &str); 14] = [
     ("longest_hold_s", "the longest run in which no joint's local rotation turns faster than protocol.hold_speed radians per second, in seconds"),
 ];
 
-/// A variation report as `choreo eval variation --json` writes it: the report's fields
-/// and what each measures ([`VARIATION_UNITS`]).
-#[derive(Debug, Serialize)]
-pub struct VariationReportFile<'a> {
-    #[serde(flatten)]
-    pub report: &'a VariationReport,
-    pub units: std::collections::BTreeMap<&'static str, &'static str>,
-}
-
-impl<'a> VariationReportFile<'a> {
-    pub fn new(report: &'a VariationReport) -> Self {
-        VariationReportFile {
-            report,
-            units: VARIATION_UNITS.into_iter().collect(),
-        }
-    }
+impl crate::report::DescribedReport for VariationReport {
+    const UNITS: &'static [(&'static str, &'static str)] = &VARIATION_UNITS;
 }
 
 /// How far a run has got, for a progress bar: takes made and measured of all.

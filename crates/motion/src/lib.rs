@@ -45,7 +45,8 @@ pub use clip::{
 };
 pub use error::{plain_io_error, Location, MotionError, Result, MAX_MESSAGE_CHARS};
 pub use main_joints::{
-    main_joint_map, normalise_name, side_of, MainJoint, NormalisedName, Side, MAIN_JOINTS,
+    main_joint_map, normalise_name, role_of_name, side_of, MainJoint, NormalisedName, Side,
+    MAIN_JOINTS,
 };
 pub use skeleton::{
     Channel, Joint, Skeleton, SkeletonError, SkeletonFileError, MAX_REST_DIFFERENCE_DEG,

@@ -11,7 +11,7 @@ mod map;
 
 #[cfg(test)]
 pub(crate) use map::role_name;
-pub use map::{main_joint_map, normalise_name, NormalisedName};
+pub use map::{main_joint_map, normalise_name, role_of_name, NormalisedName};
 
 /// One canonical role: its name and the role it hangs from in the full set.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -124,6 +124,26 @@ mod tests {
                 let parent_index = MAIN_JOINTS.iter().position(|j| j.name == parent).unwrap();
                 assert!(parent_index < index);
             }
+        }
+    }
+
+    #[test]
+    fn a_files_own_name_reads_as_the_role_it_plays() {
+        let roles = crate::synthetic::skeleton();
+        for (name, role) in [
+            ("rtibia", "r_knee"),
+            ("RightLeg", "r_knee"),
+            ("lfemur", "l_hip"),
+            ("mixamorig:LeftForeArm", "l_elbow"),
+            ("Head", "head"),
+            ("CC_Base_R_Clavicle", "r_clavicle"),
+        ] {
+            assert_eq!(role_of_name(&roles, name), Some(role), "{name}");
+        }
+        // Trunk roles are found by structure, so no name singles one out; an unknown
+        // word, or a limb word on the wrong side's chain, reads as nothing.
+        for name in ["Spine1", "lowerback", "tail", "xyzzy"] {
+            assert_eq!(role_of_name(&roles, name), None, "{name}");
         }
     }
 }

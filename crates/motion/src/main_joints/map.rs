@@ -369,6 +369,57 @@ pub fn main_joint_map(skeleton: &Skeleton) -> Result<Vec<(&'static str, usize)>>
     Ok(ordered)
 }
 
+/// The main-joint role a joint named `name` would play in `skeleton`, a skeleton
+/// whose joints go by their roles (as a model keeps them): CMU's `rtibia` and
+/// Mixamo's `RightLeg` read as `r_knee`. It is the role whose joint, renamed `name`,
+/// [`main_joint_map`] still finds in that role, among the roles it finds by name (a
+/// trunk role, found by the tree's structure, would take any name); of several (a
+/// bare `RightLeg` fits the thigh or the shin), the one whose synonym list ranks the
+/// name best (Mixamo's `RightLeg` is the shin). `None` when no role reads so, or
+/// when `skeleton` has no main joints.
+pub fn role_of_name(skeleton: &Skeleton, name: &str) -> Option<&'static str> {
+    let renamed = |joint: usize, to: &str| {
+        let mut joints = skeleton.joints().to_vec();
+        joints[joint].name = to.to_string();
+        Skeleton::new(joints).ok()
+    };
+    let plays = |skeleton: Option<Skeleton>, joint: usize, role: &str| {
+        skeleton
+            .and_then(|s| main_joint_map(&s).ok())
+            .is_some_and(|map| map.iter().any(|&(r, j)| r == role && j == joint))
+    };
+    // A name no rule reads: the roles that keep their joint under it are found by
+    // structure, not by name.
+    const NAMELESS: &str = "zzzz";
+    main_joint_map(skeleton)
+        .ok()?
+        .into_iter()
+        .filter(|&(role, joint)| !plays(renamed(joint, NAMELESS), joint, role))
+        .filter(|&(role, joint)| plays(renamed(joint, name), joint, role))
+        .min_by_key(|&(role, _)| synonym_rank(role, name))
+        .map(|(role, _)| role)
+}
+
+/// How well `name` reads as `role` (`l_knee`): its part word's preference among the
+/// role's synonyms (0 best), `u32::MAX` for a word the role does not list.
+fn synonym_rank(role: &str, name: &str) -> u32 {
+    let part = normalise_name(name).part;
+    let limb_role = role.strip_prefix("l_").or(role.strip_prefix("r_"));
+    let synonyms: &[(&str, u32)] = match limb_role {
+        Some(limb_role) => LEG
+            .iter()
+            .chain(&ARM)
+            .find(|(r, _)| *r == limb_role)
+            .map_or(&[], |(_, synonyms)| *synonyms),
+        None if role == "head" => HEAD,
+        None => &[],
+    };
+    synonyms
+        .iter()
+        .find(|(word, _)| *word == part)
+        .map_or(u32::MAX, |&(_, preference)| preference)
+}
+
 /// The canonical role `l_knee` for prefix `l_` and limb role `knee`.
 pub(crate) fn role_name(prefix: &str, role: &str) -> Option<&'static str> {
     let full = format!("{prefix}{role}");
