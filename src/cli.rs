@@ -30,7 +30,8 @@ pub enum Command {
     /// Make a chaotic variation of a clip: its units replayed in the order a chaotic
     /// trajectory picks them (see docs/variation.md).
     Vary(Box<VaryArgs>),
-    /// Measure methods under the LAFAN1 protocol.
+    /// Measure in-betweening methods (the LAFAN1 protocol) and whole variations (FID,
+    /// diversity, foot contact, boundary jumps).
     Eval(EvalArgs),
     /// Corpus-based in-betweening from one posture to another (MotionMind).
     Tween(TweenArgs),
@@ -56,8 +57,9 @@ pub const DEFAULT_STUDIO_CORPUS: &str = "corpus/ballet/bvh";
 pub struct StudioArgs {
     /// The corpus: a model file (.json) and/or motion files and folders. Its folders
     /// and files are the only ones the page can open; the model smooths and tweens.
-    /// Without it, outside the repository, the built-in ballet corpus (written to
-    /// ~/.cache/choreo).
+    /// Without it, where the current folder has no corpus/ballet/bvh, the built-in
+    /// ballet corpus (written to $XDG_CACHE_HOME, else ~/.cache, under
+    /// choreo/VERSION/ballet/bvh).
     #[arg(long, num_args = 1.., value_name = "MODEL|FILES|DIRS", default_value = DEFAULT_STUDIO_CORPUS)]
     pub corpus: Vec<PathBuf>,
     /// The address to listen on (loopback unless given; port 0 picks a free one).
@@ -424,7 +426,8 @@ pub enum PlotFigure {
     /// recomputed from the map's system, parameters and initial conditions, in 3-D and
     /// on the three planes, with the labelled unit states.
     Attractor(PlotAttractorArgs),
-    /// A joint transition graph of a tween model (`choreo corpus learn`): states as
+    /// A joint transition graph of a per-joint model (`choreo corpus learn --method
+    /// hermite`): states as
     /// numbered nodes, transitions shaded and widened by probability.
     Graph(PlotGraphArgs),
 }
@@ -679,7 +682,7 @@ pub struct VaryArgs {
     pub report: bool,
     /// Print the analysis for each of these offsets of the reference's x initial
     /// condition (comma-separated, e.g. 1e-4,1e-3,1e-2,0.1,1) instead of writing a
-    /// variation: it takes no -o, --map, --report, --smooth or --ic.
+    /// variation: it takes no -o, --map, --report, --smooth, --ic or --count.
     #[arg(
         long,
         value_name = "OFFSETS",
@@ -855,9 +858,10 @@ pub struct InbetweenArgs {
     /// interpolation's: which joints a method gains or loses on.
     #[arg(long)]
     pub npss_by_joint: bool,
-    /// Also print, per length and method, the K windows on which its NPSS most exceeds
-    /// interpolation's on the same window (clip, second, NPSS and L2P beside interp's):
-    /// which moves a method loses on. The JSON report always holds every window's.
+    /// Also print, per length and method, its K windows of highest NPSS, and the K on
+    /// which its NPSS most exceeds interpolation's on the same window (clip, second,
+    /// NPSS and L2P beside interp's): which moves a method loses on. The JSON report
+    /// always holds every window's.
     #[arg(long, value_name = "K", allow_negative_numbers = true, value_parser = one_or_more_windows)]
     pub worst_windows: Option<usize>,
     /// Also print, per length, each test clip's windows, its share of interpolation's
@@ -867,7 +871,8 @@ pub struct InbetweenArgs {
     pub by_clip: bool,
     /// Also print each method's L2Q, L2P and NPSS ratios to each `--relative-to`
     /// method with 95% intervals from a paired bootstrap over the test windows (this
-    /// many resamples, a fixed seed): which differences the test split can tell apart.
+    /// many resamples, a fixed seed), and foot skating over the ground truth's with its
+    /// interval: which differences the test split can tell apart.
     #[arg(long, value_name = "RESAMPLES", value_parser = clap::value_parser!(u32).range(1..=1_000_000), allow_negative_numbers = true)]
     pub bootstrap: Option<u32>,
     /// The methods the `--bootstrap` ratios are to (each one of `--methods`).
@@ -885,7 +890,8 @@ pub struct InbetweenArgs {
 
 #[derive(Debug, Args)]
 pub struct PlotGraphArgs {
-    /// The tween model (JSON, from `choreo corpus learn`).
+    /// The per-joint model (JSON, from `choreo corpus learn --method hermite`; a
+    /// motion graph has no per-joint graphs).
     #[arg(value_name = "MODEL.json")]
     pub model: PathBuf,
     /// The joint whose transition graph is drawn: a main-joint role (r_knee) or the
