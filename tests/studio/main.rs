@@ -752,6 +752,97 @@ async fn drive(url: &str, port: u16, chromium: &Path, profile: &Path) {
         }
     }
 
+    // A card dropped on the left half of the last card lands just before it.
+    let before =
+        eval("return [...document.querySelectorAll('#cards .card')].map(c => c.dataset.label);")
+            .await;
+    let card_elements = client.find_all(Locator::Css("#cards .card")).await.unwrap();
+    let last = card_elements.last().unwrap().clone();
+    let drag = MouseActions::new("mouse".into())
+        .then(PointerAction::MoveToElement {
+            element: card_elements[0].clone(),
+            duration: None,
+            x: 0.0,
+            y: 0.0,
+        })
+        .then(PointerAction::Down {
+            button: MOUSE_BUTTON_LEFT,
+        })
+        .then(PointerAction::MoveToElement {
+            element: last,
+            duration: Some(Duration::from_millis(200)),
+            x: -10.0,
+            y: 0.0,
+        })
+        .then(PointerAction::Up {
+            button: MOUSE_BUTTON_LEFT,
+        });
+    client.perform_actions(drag).await.unwrap();
+    wait_until("document.body.dataset.result === 'shuffle'", "the sequence").await;
+    let after =
+        eval("return [...document.querySelectorAll('#cards .card')].map(c => c.dataset.label);")
+            .await;
+    let (before, after) = (before.as_array().unwrap(), after.as_array().unwrap());
+    let n = after.len();
+    assert_eq!(
+        (&after[n - 2], &after[n - 1]),
+        (&before[0], &before[n - 1]),
+        "the first card sits just before the last: {after:?}"
+    );
+
+    // A refused length says which field and what it takes; a piece loaded then shows no
+    // panel of the previous result, and a valid length brings its variation.
+    eval("const l = document.getElementById('length'); l.value = '2.5'; l.dispatchEvent(new Event('change')); return 0;").await;
+    wait_until("!document.getElementById('error').hidden", "the refusal").await;
+    let refusal = eval("return document.getElementById('error').textContent;").await;
+    assert!(
+        refusal
+            .as_str()
+            .unwrap()
+            .contains("length \"2.5\": expected a whole number, 1 to 200000"),
+        "{refusal}"
+    );
+    client
+        .find(Locator::Id("piece-select"))
+        .await
+        .unwrap()
+        .select_by_value("0/10_degages.bvh")
+        .await
+        .unwrap();
+    click(Locator::Id("load-piece")).await;
+    wait_until(
+        "document.body.dataset.result === ''",
+        "the piece without a result",
+    )
+    .await;
+    let panels = eval(
+        "return [document.getElementById('measures').textContent, document.getElementById('analysis').textContent, document.querySelectorAll('#export-links a').length, document.getElementById('map').dataset.signature];",
+    )
+    .await;
+    assert_eq!(
+        panels,
+        json!(["", "", 0, ""]),
+        "stale panels after a refusal"
+    );
+    eval("const l = document.getElementById('length'); l.value = ''; l.dispatchEvent(new Event('change')); return 0;").await;
+    wait_until(
+        "document.body.dataset.result === 'variation'",
+        "the new piece's variation",
+    )
+    .await;
+    let analysis = eval("return document.getElementById('analysis').textContent;").await;
+    assert!(analysis.as_str().unwrap().contains("units"), "{analysis}");
+
+    // In a narrower window the right column goes below the player, still usable.
+    client.set_window_size(1024, 1200).await.unwrap();
+    let right =
+        eval("return document.getElementById('right').getBoundingClientRect().width;").await;
+    assert!(
+        right.as_f64().unwrap() >= 360.0,
+        "the right column: {right} px wide"
+    );
+    client.set_window_size(1500, 1200).await.unwrap();
+
     // No error in the browser's console, and none shown in the page.
     let page_error = eval("return document.getElementById('error').textContent;").await;
     assert_eq!(page_error, json!(""));

@@ -113,6 +113,7 @@ async function loadListed(key) {
 async function usePiece(piece) {
   state.piece = piece;
   state.result = null; state.smoothed = null; state.tween = null;
+  clearResult();
   state.cards = sourceCards(piece);
   $("piece-name").textContent = `${piece.name}: ${piece.clip.frames} frames at ${piece.clip.fps.toFixed(1)} fps, ${piece.moves.length} moves`;
   $("tween-from-piece").value = piece.id;
@@ -180,7 +181,7 @@ function systemDefaults() {
 
 const regenerate = coalesced(async () => {
   if (!state.piece) return;
-  const length = $("length").value ? Number($("length").value) : null;
+  const length = wholeField("length", 1, state.overview.limits.variation_units, "units (empty: as many as the source has)");
   const answer = await api("POST", "/api/vary", {
     piece: state.piece.id,
     system: $("system").value,
@@ -234,6 +235,16 @@ function sourceAsCards() {
   return playSequence();
 }
 
+// No result (a piece just chosen, before its variation, or its variation refused): no
+// panel may still show the previous piece's.
+function clearResult() {
+  document.body.dataset.result = "";
+  $("cards-from-variation").disabled = true;
+  $("analysis").textContent = ""; $("explain").textContent = "";
+  renderMeasures(); renderReports(); renderExports();
+  drawFigures(); drawTimeline(); drawStage();
+}
+
 function afterResult() {
   document.body.dataset.result = state.resultKind;
   $("cards-from-variation").disabled = !(state.resultKind === "variation" && state.result.map.unit === "move");
@@ -280,11 +291,28 @@ function pathWeightFollowsMethod(methodId, fieldId) {
   follow();
 }
 
+// A field's whole number within lo..=hi (null when empty), or an error that names the
+// field and the range.
+function wholeField(id, lo, hi, what) {
+  const text = $(id).value.trim();
+  if (text === "") return null;
+  const n = Number(text);
+  if (!Number.isInteger(n) || n < lo || n > hi) throw new Error(`${id} ${JSON.stringify(text)}: expected a whole number, ${lo} to ${hi} ${what}`);
+  return n;
+}
+
 async function tweenNow() {
-  const frames = $("tween-frames").value ? Number($("tween-frames").value) : null;
+  const frames = wholeField("tween-frames", 1, state.overview.limits.frames_between, "frames between A and B (empty: chosen from the corpus)");
+  const frameOfPiece = (end) => {
+    const piece = state.pieces.get($(`tween-${end}-piece`).value);
+    const last = piece && piece.clip ? piece.clip.frames - 1 : Number.MAX_SAFE_INTEGER;
+    const frame = wholeField(`tween-${end}-frame`, 0, last, "(a frame of the piece, counted from 0)");
+    if (frame == null) throw new Error(`tween-${end}-frame: expected a frame of the piece, counted from 0`);
+    return frame;
+  };
   state.tween = await api("POST", "/api/tween", {
-    from: { piece: $("tween-from-piece").value, frame: Number($("tween-from-frame").value) },
-    to: { piece: $("tween-to-piece").value, frame: Number($("tween-to-frame").value) },
+    from: { piece: $("tween-from-piece").value, frame: frameOfPiece("from") },
+    to: { piece: $("tween-to-piece").value, frame: frameOfPiece("to") },
     frames,
     method: $("tween-method").value,
     path_weight: pathWeight("tween-path-weight"),
@@ -406,15 +434,17 @@ function setupCards() {
 }
 
 // The position a card dropped at (x, y) takes: before the first card whose centre is past it.
+// Where card `from` goes when dropped at (x, y): before the first card whose left half
+// (or row) the point is before, else at the end; counted once `from` is taken out.
 function dropIndex(x, y, from) {
   const cards = [...$("cards").querySelectorAll(".card")];
-  let index = cards.length - 1;
+  let before = cards.length;
   for (let k = 0; k < cards.length; k++) {
     const r = cards[k].getBoundingClientRect();
     const sameRow = y >= r.top && y <= r.bottom;
-    if ((sameRow && x < r.left + r.width / 2) || y < r.top) { index = k; break; }
+    if ((sameRow && x < r.left + r.width / 2) || y < r.top) { before = k; break; }
   }
-  return index > from && index !== cards.length - 1 ? index - 1 : index;
+  return before > from ? before - 1 : before;
 }
 
 async function showPalette(key) {
@@ -623,6 +653,8 @@ function countPlayback(drawMs, now) {
 
 function togglePlay(play) {
   state.playing = play ?? !state.playing;
+  // Play at the end starts again from the beginning.
+  if (state.playing && state.time >= duration()) state.time = 0;
   state.lastTick = null;
   playback.lastFrame = null; playback.lastNow = null;
   $("play").textContent = state.playing ? "Pause" : "Play";

@@ -152,6 +152,10 @@ pub struct Limits {
     pub result_frames: usize,
     /// The most cards a hand-shuffled sequence holds.
     pub cards: usize,
+    /// The longest variation, in units (as `choreo vary --length`).
+    pub variation_units: usize,
+    /// The most frames a tween has between A and B (as `choreo tween --frames`).
+    pub frames_between: usize,
 }
 
 #[derive(Debug, Deserialize)]
@@ -465,6 +469,8 @@ impl Studio {
                 upload_frames: MAX_UPLOAD_FRAMES,
                 result_frames: MAX_RESULT_FRAMES,
                 cards: MAX_CARDS,
+                variation_units: MAX_VARIATION_UNITS,
+                frames_between: MAX_FRAMES_BETWEEN,
             },
         }
     }
