@@ -1,7 +1,6 @@
 //! `choreo smooth`: replace a clip's jarring boundaries by corpus-based tweens.
 
 use crate::cli::SmoothArgs;
-use crate::counted::counted;
 use crate::output::{check_output, refuse_overwriting_inputs, write_atomically, BVH_FILE};
 use anyhow::{bail, Context, Result};
 use choreo_chaos::map::VariationMap;
@@ -12,7 +11,7 @@ use choreo_motion::restore::{on_original_skeleton, OnSkeleton};
 use choreo_motion::Clip;
 use choreo_tween::smooth::{
     check_smoothable, detect_boundaries_at, replaced_frames, skeleton_note, smooth_with,
-    BoundaryOutcomes, BoundaryReport,
+    smoothing_summary,
 };
 use std::path::{Path, PathBuf};
 
@@ -179,7 +178,7 @@ impl<'a> Smoother<'a> {
         let threshold = change_p99 * reduced.frame_time;
         say_text!(
             "{}",
-            summary(&considered, &reports, threshold, boundaries.is_some())
+            smoothing_summary(&considered, &reports, threshold, boundaries.is_some())
         );
         let on_skeleton = on_original_skeleton(clip, smoothed, &replaced_frames(&reports))?;
         if let Some(note) = skeleton_note(clip, &on_skeleton) {
@@ -194,73 +193,4 @@ impl<'a> Smoother<'a> {
             raw_on_main_joints,
         })
     }
-}
-
-/// The smoothing summary: how many boundaries there were and what became of each,
-/// then one line per tween window.
-fn summary(
-    considered: &[usize],
-    reports: &[BoundaryReport],
-    threshold: f64,
-    from_map: bool,
-) -> String {
-    let BoundaryOutcomes {
-        smoothed,
-        merged,
-        left: unchanged,
-    } = BoundaryOutcomes::of(considered.len(), reports);
-    let mut text = if from_map {
-        format!(
-            "{} in the map (as `choreo vary --report` counts them)",
-            counted(considered.len(), "boundary", "boundaries")
-        )
-    } else {
-        format!(
-            "{} found (frames that put {} or more joints beyond the clip's own range of change at once, with a jump above the corpus p99)",
-            counted(considered.len(), "seam", "seams"),
-            choreo_tween::seams::MIN_JOINTS
-        )
-    };
-    text.push_str(&format!(": {smoothed} smoothed by one tween each"));
-    if merged > 0 {
-        text.push_str(&format!(
-            ", {merged} inside the window of an earlier one and smoothed by its tween"
-        ));
-    }
-    if unchanged > 0 {
-        text.push_str(&format!(
-            ", {unchanged} with no jump above the corpus p99 that a tween would soften, left as they are"
-        ));
-    }
-    text.push('\n');
-    text.push_str(&format!(
-        "jumps in degrees: the largest change between two frames of each window, before and after smoothing (corpus p99 {:.2})\n",
-        threshold.to_degrees()
-    ));
-    for r in reports {
-        let replaced = r.last + 1 - r.first;
-        text.push_str(&format!(
-            "frame {:>6}: before {:>7.2}  after {:>6.2}  ({}) frames {} to {} replaced ({})",
-            r.frame,
-            r.before.to_degrees(),
-            r.after.to_degrees(),
-            if r.after <= r.threshold {
-                "within p99"
-            } else {
-                "above p99"
-            },
-            r.first,
-            r.last,
-            counted(replaced, "frame", "frames")
-        ));
-        if !r.merged.is_empty() {
-            let list: Vec<String> = r.merged.iter().map(|b| b.to_string()).collect();
-            text.push_str(&format!(
-                "; also smooths the boundaries at {}",
-                list.join(", ")
-            ));
-        }
-        text.push('\n');
-    }
-    text
 }

@@ -163,6 +163,117 @@ fn the_studio_prints_its_loopback_url_serves_and_stops_cleanly_on_ctrl_c() {
     assert!(rest.contains("choreo studio: stopped"), "{rest}");
 }
 
+/// POST of a JSON body over plain HTTP/1.1, as the page sends it: the answer's JSON.
+fn http_post_json(url: &str, path: &str, body: &serde_json::Value) -> serde_json::Value {
+    let host = url.strip_prefix("http://").unwrap().trim_end_matches('/');
+    let body = body.to_string();
+    let mut stream = TcpStream::connect(host).unwrap();
+    write!(
+        stream,
+        "POST {path} HTTP/1.1\r\nHost: {host}\r\nContent-Type: application/json\r\nContent-Length: {}\r\nConnection: close\r\n\r\n{body}",
+        body.len()
+    )
+    .unwrap();
+    let mut raw = Vec::new();
+    stream.read_to_end(&mut raw).unwrap();
+    let split = raw.windows(4).position(|w| w == b"\r\n\r\n").unwrap();
+    let answer: serde_json::Value = serde_json::from_slice(&raw[split + 4..]).unwrap();
+    assert!(answer.get("error").is_none(), "{path}: {answer}");
+    answer
+}
+
+#[test]
+fn the_commands_the_studio_echoes_write_the_files_it_exports() {
+    // The studio on the authored corpus by its absolute path, so that the commands it
+    // echoes run from any folder.
+    let folder = tempfile::tempdir().unwrap();
+    let corpus = repository().join("corpus/ballet/bvh");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_choreo"))
+        .arg("studio")
+        .arg("--corpus")
+        .arg(&corpus)
+        .args(["--port", "0"])
+        .current_dir(folder.path())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("choreo studio starts");
+    let mut stdout = BufReader::new(child.stdout.take().unwrap());
+    let mut line = String::new();
+    stdout.read_line(&mut line).unwrap();
+    let url = line
+        .split_whitespace()
+        .find(|w| w.starts_with("http://"))
+        .unwrap()
+        .to_string();
+    use serde_json::json;
+    let piece = http_post_json(
+        &url,
+        "/api/piece",
+        &json!({"root": 0, "path": "41_enchainement_croise.bvh"}),
+    );
+    let varied = http_post_json(
+        &url,
+        "/api/vary",
+        &json!({"piece": piece["id"], "ic": [9.0, 10.0, 10.0], "unit": "move"}),
+    );
+    // A hand-shuffled sequence keeping the recorded stage positions, smoothed by the
+    // default method.
+    let cards: Vec<serde_json::Value> = [3, 0, 7, 1]
+        .iter()
+        .map(|&k| json!({"piece": piece["id"], "move": k}))
+        .collect();
+    let shuffled = http_post_json(
+        &url,
+        "/api/shuffle",
+        &json!({"cards": cards, "root": "recorded"}),
+    );
+    let mut made = Vec::new();
+    for (result, method) in [(&varied, "hermite"), (&shuffled, "motion-graph")] {
+        let result = result["result"].as_str().unwrap().to_string();
+        let smoothed = http_post_json(
+            &url,
+            "/api/smooth",
+            &json!({"result": result, "method": method}),
+        );
+        let commands = smoothed["command"].as_str().unwrap().to_string();
+        let (status, exported) = http_get(&format!("{url}api/export/{result}/smoothed.bvh"));
+        assert_eq!(status, 200);
+        made.push((commands, exported));
+    }
+    interrupt(&child);
+    wait_for_exit(&mut child, Duration::from_secs(10));
+
+    let binary = env!("CARGO_BIN_EXE_choreo");
+    for (commands, exported) in made {
+        let run = tempfile::tempdir().unwrap();
+        for command in commands.lines() {
+            let shell = command.replacen("choreo ", &format!("'{binary}' "), 1);
+            let output = Command::new("sh")
+                .args(["-c", &shell])
+                .current_dir(run.path())
+                .output()
+                .unwrap();
+            assert!(
+                output.status.success(),
+                "{command}: {}",
+                String::from_utf8_lossy(&output.stderr)
+            );
+        }
+        let written = commands
+            .rsplit(" -o ")
+            .next()
+            .unwrap()
+            .trim()
+            .trim_matches('\'');
+        let from_commands = std::fs::read(run.path().join(written)).unwrap();
+        assert!(
+            from_commands == exported,
+            "the smoothed BVH the studio exports differs from what `{commands}` writes"
+        );
+    }
+}
+
 #[test]
 fn the_studio_warns_when_it_listens_beyond_loopback() {
     let (mut server, stderr) = start_studio(["--addr", "0.0.0.0:0"]);
@@ -832,6 +943,27 @@ async fn drive(url: &str, port: u16, chromium: &Path, profile: &Path) {
     .await;
     let analysis = eval("return document.getElementById('analysis').textContent;").await;
     assert!(analysis.as_str().unwrap().contains("units"), "{analysis}");
+
+    // A varied x typed by hand moves the offset's label to the offset it makes, and the
+    // slider then keeps a typed y.
+    eval(
+        "const i = document.getElementById('i0'); i.value = String(Number(document.getElementById('r0').value) - 0.5); i.dispatchEvent(new Event('input')); document.getElementById('i1').value = '12'; const s = document.getElementById('offset'); s.value = '-2'; s.dispatchEvent(new Event('input')); return 0;",
+    )
+    .await;
+    // The slider's handler runs after the event's turn.
+    tokio::time::sleep(Duration::from_millis(100)).await;
+    let offset = eval(
+        "return [document.getElementById('offset-value').textContent, document.getElementById('i1').value];",
+    )
+    .await;
+    assert_eq!(offset, json!(["-1.00e-2", "12"]), "{offset}");
+    let typed = eval("const i = document.getElementById('i0'); i.value = String(Number(document.getElementById('r0').value) - 0.5); i.dispatchEvent(new Event('input')); return document.getElementById('offset-value').textContent;").await;
+    assert_eq!(typed, json!("-5.00e-1"));
+    wait_until(
+        "document.body.dataset.result === 'variation'",
+        "the variation",
+    )
+    .await;
 
     // In a narrower window the right column goes below the player, still usable.
     client.set_window_size(1024, 1200).await.unwrap();

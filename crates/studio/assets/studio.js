@@ -166,17 +166,30 @@ function showOffset() {
   $("offset-value").textContent = offsetValue().toExponential(2);
 }
 
-// The varied initial condition follows the slider: the reference's x plus the offset.
-function icFromOffset() {
+// The varied initial condition follows the slider: the reference's x plus the offset
+// (its y and z as typed; `all` resets them to the reference's too).
+function icFromOffset(all = false) {
   const ref = triple("r");
-  setTriple("i", [+(ref[0] + offsetValue()).toPrecision(12), ref[1], ref[2]]);
+  const typed = (k) => { const text = $(`i${k}`).value.trim(); return all || text === "" ? ref[k] : Number(text); };
+  setTriple("i", [+(ref[0] + offsetValue()).toPrecision(12), typed(1), typed(2)]);
+}
+
+// A varied x typed by hand moves the slider and its label to the offset it makes.
+function offsetFromIc() {
+  const d = triple("i")[0] - triple("r")[0];
+  if (!Number.isFinite(d)) return;
+  if (d === 0) { $("offset-value").textContent = "0"; return; }
+  const slider = $("offset");
+  $("offset-sign").value = d < 0 ? "-1" : "1";
+  slider.value = Math.min(Number(slider.max), Math.max(Number(slider.min), Math.log10(Math.abs(d))));
+  $("offset-value").textContent = d.toExponential(2);
 }
 
 function systemDefaults() {
   const info = state.overview.systems.find((s) => s.name === $("system").value);
   setTriple("p", info.params);
   setTriple("r", info.ref_ic);
-  icFromOffset();
+  icFromOffset(true);
 }
 
 const regenerate = coalesced(async () => {
@@ -338,11 +351,9 @@ function renderMeasures() {
 
 function renderReports() {
   const s = state.smoothed;
-  $("reports").textContent = s ? s.reports.map((r) =>
-    `frame ${r.frame}: before ${deg(r.before)} after ${deg(r.after)} (${r.after <= r.threshold ? "within p99" : "above p99"}) frames ${r.first}..=${r.last}`)
-    .concat(s.skeleton_note ? [s.skeleton_note] : []).join("\n") : "";
+  // As `choreo smooth --map` prints it: every boundary accounted for, then each window.
+  $("reports").textContent = s ? [s.summary.trimEnd()].concat(s.skeleton_note ? [s.skeleton_note] : []).join("\n") : "";
 }
-function deg(radians) { return (radians * 180 / Math.PI).toFixed(2); }
 
 function renderExports() {
   const links = [];
@@ -878,6 +889,7 @@ async function start() {
   for (const [id, event] of [["offset", "input"], ["offset-sign", "change"]]) {
     $(id).addEventListener(event, guard(() => { showOffset(); icFromOffset(); regenerate(); }));
   }
+  $("i0").addEventListener("input", offsetFromIc);
   for (const id of ["mapping", "unit", "length", "p0", "p1", "p2", "i0", "i1", "i2"]) $(id).addEventListener("change", () => regenerate());
   $("root").addEventListener("change", () => (state.resultKind === "shuffle" ? playSequence() : regenerate()));
   for (const id of ["r0", "r1", "r2"]) $(id).addEventListener("change", guard(() => { icFromOffset(); regenerate(); }));
@@ -895,17 +907,30 @@ async function start() {
   $("tween-from-now").addEventListener("click", () => { if (state.piece) $("tween-from-frame").value = frameOf(state.piece.clip); });
   $("tween-to-now").addEventListener("click", () => { if (state.piece) $("tween-to-frame").value = frameOf(state.piece.clip); });
   requestAnimationFrame(tick);
-  $("status").textContent = state.overview.pieces.length ? "ready: choose a piece" : "ready: upload a piece";
+  $("status").textContent = state.overview.pieces.length ? "ready: choose a piece and press Load" : "ready: upload a piece";
   // A link can name a piece, settings and a moment:
   // ?piece=0/NAME.bvh&unit=move&offset=-1&sign=plus&smooth=1&path_weight=1&camera=stage&t=2.5
   // (offset: the power of ten of the x offset's size; sign: minus, the default, or plus;
   // t: seconds)
   const query = new URLSearchParams(location.search);
-  if (query.get("unit")) $("unit").value = query.get("unit");
+  // A menu's value from the address, or an error naming it and what the menu offers.
+  const choose = (id, value) => {
+    const offered = [...$(id).options].map((o) => o.value);
+    if (!offered.includes(value)) throw new Error(`${id}=${JSON.stringify(value)} in the page's address: expected one of ${offered.join(", ")}`);
+    $(id).value = value;
+  };
+  if (query.get("unit")) choose("unit", query.get("unit"));
   if (query.get("path_weight")) { $("path-weight").value = query.get("path_weight"); $("tween-path-weight").value = query.get("path_weight"); }
   if (query.get("sign") === "plus") $("offset-sign").value = "1";
   if (query.get("offset") || query.get("sign")) {
-    if (query.get("offset")) $("offset").value = query.get("offset");
+    const offset = query.get("offset");
+    if (offset) {
+      const slider = $("offset"), exponent = Number(offset);
+      if (!Number.isFinite(exponent) || exponent < Number(slider.min) || exponent > Number(slider.max)) {
+        throw new Error(`offset=${JSON.stringify(offset)} in the page's address: expected the offset's power of ten, ${slider.min} to ${slider.max}`);
+      }
+      slider.value = offset;
+    }
     showOffset(); icFromOffset();
   }
   if (["follow", "stage"].includes(query.get("camera"))) $("camera").value = query.get("camera");

@@ -183,6 +183,11 @@ async fn guard(request: Request, next: Next) -> Response {
         ))
         .into_response();
     }
+    if request.method() == axum::http::Method::POST {
+        if let Some(refusal) = cross_site_refusal(&request, host) {
+            return refusal.into_response();
+        }
+    }
     // A body announced beyond the limit is refused before any of it is read.
     let announced = request
         .headers()
@@ -197,6 +202,45 @@ async fn guard(request: Request, next: Next) -> Response {
         .into_response();
     }
     next.run(request).await
+}
+
+/// Why a call (a POST) may have come from a page on another site, if it may: an
+/// `Origin` other than the studio's own address, or a body that is not JSON. A page
+/// elsewhere can post a form or plain text to a loopback address without the browser
+/// asking first, and so start heavy work here; a JSON post needs the browser's
+/// preflight, which the studio never grants, and carries the page's origin.
+fn cross_site_refusal(request: &Request, host: &str) -> Option<StudioError> {
+    let text = |name| {
+        request
+            .headers()
+            .get(name)
+            .map(|h| h.to_str().unwrap_or("(not text)"))
+    };
+    if let Some(origin) = text(header::ORIGIN) {
+        let origin_host = origin.split_once("://").map_or("", |(_, rest)| rest);
+        if !origin_host.eq_ignore_ascii_case(host) {
+            return Some(StudioError::Refused(format!(
+                "Origin {}: refused; the studio answers its own page, at {}",
+                echoed(origin),
+                echoed(host)
+            )));
+        }
+    }
+    let content_type = text(header::CONTENT_TYPE).unwrap_or("");
+    let is_json = content_type
+        .split(';')
+        .next()
+        .is_some_and(|t| t.trim().eq_ignore_ascii_case("application/json"));
+    (!is_json).then(|| {
+        StudioError::BadRequest(format!(
+            "Content-Type {}: expected application/json",
+            if content_type.is_empty() {
+                "(none)".to_string()
+            } else {
+                echoed(content_type)
+            }
+        ))
+    })
 }
 
 fn host_is_allowed(host: &str) -> bool {

@@ -24,7 +24,9 @@ use choreo_render::map::VariationMapFigure;
 use choreo_render::{render, Format};
 use choreo_tween::corpus::{learns_at_rate, tweening_for, tweening_from, Tweening};
 use choreo_tween::method::{DEFAULT_METHOD, USER_METHODS};
-use choreo_tween::smooth::{replaced_frames, skeleton_note, smooth_with, BoundaryReport};
+use choreo_tween::smooth::{
+    replaced_frames, skeleton_note, smooth_with, smoothing_summary, BoundaryReport,
+};
 use choreo_tween::GraphTweenOptions;
 use choreo_tween::{TweenRequest, MAX_FRAMES_BETWEEN};
 use serde::{Deserialize, Serialize};
@@ -78,6 +80,9 @@ struct Outcome {
     name: String,
     raw: Clip,
     boundaries: Vec<usize>,
+    /// The root across `boundaries` the raw clip was made with (`--root`), which the
+    /// echoed `choreo smooth --map` applies again.
+    root: RootPath,
     map: Option<VariationMap>,
     attractor: Option<AttractorFigure>,
     smoothed: Option<Clip>,
@@ -303,6 +308,9 @@ pub struct SmoothAnswer {
     pub result: String,
     pub clip: ClipView,
     pub reports: Vec<BoundaryReport>,
+    /// What `choreo smooth --map` prints of them: what became of every boundary (smoothed,
+    /// merged into an earlier one's tween, left as it is) and one line per window.
+    pub summary: String,
     pub measures: Measures,
     /// Which skeleton the smoothed clip is on, where it is not the main joints alone
     /// (as `choreo smooth` prints it).
@@ -669,6 +677,7 @@ impl Studio {
             name: format!("{stem}_variation"),
             raw: assembled.clip,
             boundaries: assembled.boundary_frames,
+            root,
             map: Some(map.clone()),
             attractor: Some(attractor),
             smoothed: None,
@@ -772,6 +781,7 @@ impl Studio {
             name: "shuffle".into(),
             raw: assembled.clip,
             boundaries: assembled.boundary_frames.clone(),
+            root,
             map: Some(map.clone()),
             attractor: None,
             smoothed: None,
@@ -793,14 +803,24 @@ impl Studio {
     /// Smooths a result's boundaries by corpus-based tweens, as `choreo smooth --map` does.
     pub fn smooth(&self, request: &SmoothRequest) -> Result<SmoothAnswer> {
         let outcome = self.outcome(&request.result)?;
-        let (raw, boundaries, raw_file) = {
+        let (raw, boundaries, root, from_map, raw_file) = {
             let outcome = outcome.lock().expect("result");
             (
                 outcome.raw.clone(),
                 outcome.boundaries.clone(),
+                outcome.root,
+                outcome.map.is_some(),
                 outcome.raw_file.clone(),
             )
         };
+        // Smoothed as the echoed `choreo smooth` smooths it, so that the smoothed export
+        // is the file that command writes: the raw BVH read back (its numbers as
+        // written), and with a map the root rule applied again at its boundaries (which
+        // leaves a continued clip as it is, to the last digits).
+        let mut raw = parse_bvh(&write_bvh(&raw), Path::new(&raw_file))?;
+        if from_map {
+            root.apply(&raw.skeleton, &mut raw.poses, &boundaries);
+        }
         let reduced = reduce_to_main_joints(&raw)?;
         let tweening =
             self.tweening(request.method.as_deref(), reduced.fps(), &reduced.skeleton)?;
@@ -814,6 +834,15 @@ impl Studio {
             request.window,
         )?;
         // On the result's own skeleton where that is faithful, as `choreo smooth` writes it.
+        let mut considered = boundaries.clone();
+        considered.sort_unstable();
+        considered.dedup();
+        let summary = smoothing_summary(
+            &considered,
+            &reports,
+            tweening.change_p99() * reduced.frame_time,
+            true,
+        );
         let smoothed = on_original_skeleton(&raw, smoothed, &replaced_frames(&reports))?;
         let skeleton_note = skeleton_note(&raw, &smoothed);
         let smoothed = smoothed.into_clip();
@@ -825,8 +854,8 @@ impl Studio {
             .map(|p| quote(&p.display().to_string()))
             .collect();
         let stem = raw_file.trim_end_matches(".bvh").to_string();
-        let map_flag = if outcome.lock().expect("result").map.is_some() {
-            format!(" --map {stem}.json")
+        let map_flag = if from_map {
+            format!(" --map {stem}.json --root {root}")
         } else {
             String::new()
         };
@@ -846,6 +875,7 @@ impl Studio {
             result: request.result.clone(),
             clip,
             reports,
+            summary,
             measures,
             skeleton_note,
             command,
@@ -922,6 +952,7 @@ impl Studio {
             name: "tween".into(),
             raw: clip,
             boundaries: Vec::new(),
+            root: RootPath::Recorded,
             map: None,
             attractor: None,
             smoothed: None,

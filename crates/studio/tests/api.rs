@@ -1064,6 +1064,57 @@ fn requests_addressed_to_another_host_are_refused() {
     );
 }
 
+/// A POST with the headers given (and no others but Host, Content-Length and
+/// Connection): its status and body.
+fn post_with(addr: SocketAddr, headers: &str, body: &str) -> (u16, String) {
+    let mut stream = TcpStream::connect(addr).unwrap();
+    write!(
+        stream,
+        "POST /api/piece HTTP/1.1\r\nHost: 127.0.0.1:{}\r\n{headers}Content-Length: {}\r\nConnection: close\r\n\r\n{body}",
+        addr.port(),
+        body.len()
+    )
+    .unwrap();
+    let mut raw = String::new();
+    stream.read_to_string(&mut raw).unwrap();
+    let status = raw.split(' ').nth(1).unwrap().parse().unwrap();
+    (status, raw)
+}
+
+#[test]
+fn a_page_on_another_site_cannot_start_work_here() {
+    let addr = server();
+    let body = r#"{"root": 0, "path": "03_plies_fifth.bvh"}"#;
+    let json = "Content-Type: application/json\r\n";
+    // What a form or a plain-text fetch from anywhere sends without a preflight.
+    for headers in [
+        "Content-Type: text/plain\r\n",
+        "Content-Type: application/x-www-form-urlencoded\r\n",
+        "",
+    ] {
+        let (status, reply) = post_with(addr, headers, body);
+        assert_eq!(status, 400, "{headers}: {reply}");
+        assert!(reply.contains("expected application/json"), "{reply}");
+    }
+    let (status, reply) = post_with(
+        addr,
+        &format!("Origin: http://evil.example\r\n{json}"),
+        body,
+    );
+    assert_eq!(status, 403, "{reply}");
+    assert!(
+        reply.contains("Origin \\\"http://evil.example\\\": refused"),
+        "{reply}"
+    );
+    let (status, _) = post_with(addr, &format!("Origin: null\r\n{json}"), body);
+    assert_eq!(status, 403);
+    // The studio's own page: its origin and JSON.
+    let own = format!("Origin: http://127.0.0.1:{}\r\n{json}", addr.port());
+    let (status, reply) = post_with(addr, &own, body);
+    assert_eq!(status, 200, "{reply}");
+    assert_eq!(post_with(addr, json, body).0, 200);
+}
+
 #[test]
 fn ten_clients_at_once_get_the_answers_one_client_gets() {
     let piece = load("03_plies_fifth.bvh");

@@ -322,7 +322,7 @@ impl Tweening {
 }
 
 /// `count` and the noun for that many (`1 frame`, `2 frames`), for what is printed.
-fn counted(count: usize, one: &str, many: &str) -> String {
+pub(crate) fn counted(count: usize, one: &str, many: &str) -> String {
     format!("{count} {}", if count == 1 { one } else { many })
 }
 

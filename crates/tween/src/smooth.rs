@@ -1,7 +1,7 @@
 //! Smoothing jarring boundaries: each is replaced by a tween between the frames on
 //! either side of a window around it.
 
-use crate::corpus::Tweening;
+use crate::corpus::{counted, Tweening};
 use crate::error::{Result, TweenError};
 use crate::graph_tween::GraphTweener;
 use crate::tween::{TweenRequest, Tweener};
@@ -120,6 +120,77 @@ impl BoundaryOutcomes {
             left: considered.saturating_sub(reports.len() + merged),
         }
     }
+}
+
+/// What `choreo smooth` prints (and the studio shows): how many boundaries there were
+/// (`considered`, from a map when `from_map`, else the seams found) and what became of
+/// each ([`BoundaryOutcomes`]), then one line per tween window with its jumps in
+/// degrees against the corpus's p99 (`threshold`, radians a frame).
+pub fn smoothing_summary(
+    considered: &[usize],
+    reports: &[BoundaryReport],
+    threshold: f64,
+    from_map: bool,
+) -> String {
+    let BoundaryOutcomes {
+        smoothed,
+        merged,
+        left: unchanged,
+    } = BoundaryOutcomes::of(considered.len(), reports);
+    let mut text = if from_map {
+        format!(
+            "{} in the map (as `choreo vary --report` counts them)",
+            counted(considered.len(), "boundary", "boundaries")
+        )
+    } else {
+        format!(
+            "{} found (frames that put {} or more joints beyond the clip's own range of change at once, with a jump above the corpus p99)",
+            counted(considered.len(), "seam", "seams"),
+            crate::seams::MIN_JOINTS
+        )
+    };
+    text.push_str(&format!(": {smoothed} smoothed by one tween each"));
+    if merged > 0 {
+        text.push_str(&format!(
+            ", {merged} inside the window of an earlier one and smoothed by its tween"
+        ));
+    }
+    if unchanged > 0 {
+        text.push_str(&format!(
+            ", {unchanged} with no jump above the corpus p99 that a tween would soften, left as they are"
+        ));
+    }
+    text.push('\n');
+    text.push_str(&format!(
+        "jumps in degrees: the largest change between two frames of each window, before and after smoothing (corpus p99 {:.2})\n",
+        threshold.to_degrees()
+    ));
+    for r in reports {
+        let replaced = r.last + 1 - r.first;
+        text.push_str(&format!(
+            "frame {:>6}: before {:>7.2}  after {:>6.2}  ({}) frames {} to {} replaced ({})",
+            r.frame,
+            r.before.to_degrees(),
+            r.after.to_degrees(),
+            if r.after <= r.threshold {
+                "within p99"
+            } else {
+                "above p99"
+            },
+            r.first,
+            r.last,
+            counted(replaced, "frame", "frames")
+        ));
+        if !r.merged.is_empty() {
+            let list: Vec<String> = r.merged.iter().map(|b| b.to_string()).collect();
+            text.push_str(&format!(
+                "; also smooths the boundaries at {}",
+                list.join(", ")
+            ));
+        }
+        text.push('\n');
+    }
+    text
 }
 
 /// The root's horizontal speed from frame `i - 1` to frame `i` (units a second).
