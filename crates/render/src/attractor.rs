@@ -27,6 +27,40 @@ fn thinned(points: &[[f64; 3]]) -> impl Iterator<Item = &[f64; 3]> {
     points.iter().step_by(stride)
 }
 
+/// The longest median step between consecutive drawn states, as a fraction of the
+/// states' bounding diagonal, that a line joins: past it (a long trajectory thinned to
+/// states further apart than a turn of the attractor) the chords would cut across the
+/// figure, so the states are drawn as dots.
+pub const MAX_JOINED_STEP: f64 = 0.05;
+
+/// Whether `states` (consecutive, as drawn) are close enough to join with a line
+/// ([`MAX_JOINED_STEP`]).
+pub fn joined_as_a_line(states: &[[f64; 3]]) -> bool {
+    if states.len() < 3 {
+        return true;
+    }
+    let axis = |k: usize| extent(states.iter().map(|s| s[k]));
+    let diagonal = (0..3)
+        .map(|k| {
+            let (lo, hi) = axis(k);
+            (hi - lo).powi(2)
+        })
+        .sum::<f64>()
+        .sqrt();
+    let mut steps: Vec<f64> = states
+        .windows(2)
+        .map(|w| {
+            (0..3)
+                .map(|k| (w[1][k] - w[0][k]).powi(2))
+                .sum::<f64>()
+                .sqrt()
+        })
+        .collect();
+    let middle = steps.len() / 2;
+    let (_, median, _) = steps.select_nth_unstable_by(middle, f64::total_cmp);
+    *median <= MAX_JOINED_STEP * diagonal
+}
+
 /// The most states of each trajectory [`AttractorFigure::of_variation`] draws.
 pub const MAX_TRAJECTORY_STATES: usize = 200_000;
 
@@ -184,19 +218,18 @@ impl AttractorFigure {
             .x_labels(6)
             .y_labels(6)
             .draw()?;
-        let thin = |points: &[[f64; 3]]| {
-            thinned(points)
-                .map(|p| (a.of(p), b.of(p)))
-                .collect::<Vec<_>>()
-        };
-        chart.draw_series(LineSeries::new(
-            thin(&self.reference),
-            REFERENCE_LINE.stroke_width(1),
-        ))?;
-        chart.draw_series(LineSeries::new(
-            thin(&self.variation),
-            VARIATION_LINE.stroke_width(1),
-        ))?;
+        for (states, colour) in [
+            (&self.reference, REFERENCE_LINE),
+            (&self.variation, VARIATION_LINE),
+        ] {
+            let drawn: Vec<[f64; 3]> = thinned(states).copied().collect();
+            let points = drawn.iter().map(|p| (a.of(p), b.of(p)));
+            if joined_as_a_line(&drawn) {
+                chart.draw_series(LineSeries::new(points, colour.stroke_width(1)))?;
+            } else {
+                chart.draw_series(points.map(|p| Circle::new(p, 1, colour.filled())))?;
+            }
+        }
         chart.draw_series(
             self.variation_samples
                 .iter()
@@ -250,19 +283,20 @@ impl AttractorFigure {
             .y_formatter(&|v| tick(*v))
             .z_formatter(&|v| tick(*v))
             .draw()?;
-        let thin = |points: &[[f64; 3]]| {
-            thinned(points)
-                .map(|p| (StateAxis::X.of(p), StateAxis::Z.of(p), StateAxis::Y.of(p)))
-                .collect::<Vec<_>>()
-        };
-        chart.draw_series(LineSeries::new(
-            thin(&self.reference),
-            REFERENCE_LINE.stroke_width(1),
-        ))?;
-        chart.draw_series(LineSeries::new(
-            thin(&self.variation),
-            VARIATION_LINE.stroke_width(1),
-        ))?;
+        for (states, colour) in [
+            (&self.reference, REFERENCE_LINE),
+            (&self.variation, VARIATION_LINE),
+        ] {
+            let drawn: Vec<[f64; 3]> = thinned(states).copied().collect();
+            let points = drawn
+                .iter()
+                .map(|p| (StateAxis::X.of(p), StateAxis::Z.of(p), StateAxis::Y.of(p)));
+            if joined_as_a_line(&drawn) {
+                chart.draw_series(LineSeries::new(points, colour.stroke_width(1)))?;
+            } else {
+                chart.draw_series(points.map(|p| Circle::new(p, 1, colour.filled())))?;
+            }
+        }
         chart.draw_series(self.units.iter().map(|u| {
             Circle::new(
                 (
@@ -459,5 +493,28 @@ impl Figure for AttractorFigure {
         self.draw_plane(&quarters[2], (StateAxis::X, StateAxis::Z))?;
         self.draw_plane(&quarters[3], (StateAxis::Y, StateAxis::Z))?;
         self.draw_key(&key)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use choreo_chaos::System;
+
+    #[test]
+    fn a_trajectory_thinned_past_its_turns_is_drawn_as_dots() {
+        let lorenz = System::default();
+        let fine = Sampling::default();
+        let states = sample_trajectory(&lorenz, [1.0, 1.0, 1.0], &fine, 4000).unwrap();
+        assert!(
+            joined_as_a_line(&states),
+            "every step of 0.01 time units joins"
+        );
+        let coarse: Vec<[f64; 3]> = states.iter().step_by(40).copied().collect();
+        assert!(
+            !joined_as_a_line(&coarse),
+            "every 0.4 time units cuts across"
+        );
+        assert!(joined_as_a_line(&states[..2]));
     }
 }

@@ -209,7 +209,7 @@ const regenerate = coalesced(async () => {
   state.result = answer; state.resultKind = "variation"; state.smoothed = null;
   const a = answer.analysis;
   $("analysis").textContent = `${a.units} units; opening ${a.opening} as the source, ${a.boundaries} boundaries, ` +
-    `fraction kept ${a.fraction_kept.toFixed(3)}, ${a.distinct_units} of ${a.source_units} units played, longest run ${a.longest_run}`;
+    `fraction kept (output positions that play the source's unit there) ${a.fraction_kept.toFixed(3)}, ${a.distinct_units} of ${a.source_units} units played, longest run ${a.longest_run}`;
   afterResult();
 });
 
@@ -343,8 +343,8 @@ function renderMeasures() {
   const mark = (v) => (v > m.corpus_p99_deg ? ' class="above"' : "");
   $("measures").innerHTML =
     `<tr><th>boundaries</th><td id="measure-boundaries">${m.boundaries}</td></tr>` +
-    `<tr><th>largest jump before</th><td id="measure-before"${mark(m.largest_jump_before_deg)}>${m.largest_jump_before_deg.toFixed(2)}&deg;</td></tr>` +
-    `<tr><th>largest jump after</th><td id="measure-after"${after == null ? "" : mark(after)}>${after == null ? "not smoothed" : after.toFixed(2) + "&deg;"}</td></tr>` +
+    `<tr><th title="the largest change of a joint's rotation between two frames at a boundary">largest jump before (per frame)</th><td id="measure-before"${mark(m.largest_jump_before_deg)}>${m.largest_jump_before_deg.toFixed(2)}&deg;</td></tr>` +
+    `<tr><th>largest jump after (per frame)</th><td id="measure-after"${after == null ? "" : mark(after)}>${after == null ? "not smoothed" : after.toFixed(2) + "&deg;"}</td></tr>` +
     `<tr><th>corpus p99 per frame</th><td>${m.corpus_p99_deg.toFixed(2)}&deg;</td></tr>` +
     `<tr><th>length</th><td>${m.frames} frames, ${m.duration_s.toFixed(2)} s</td></tr>`;
 }
@@ -396,7 +396,7 @@ function renderCards() {
     div.className = "card" + (cardContinues(k) ? "" : " boundary") + (k === playing ? " playing" : "");
     div.dataset.index = k;
     div.dataset.label = `${piece.name}@move:${card.move}`;
-    div.innerHTML = `${escapeHtml(piece.name)} <b>${card.move}</b> <span class="quiet">${range[0]}-${range[1]}</span>` +
+    div.innerHTML = `${escapeHtml(piece.name)} <b>${card.move}</b> <span class="quiet" title="the move's frames in its piece, counted from 0">frames ${range[0]}-${range[1]}</span>` +
       `<button data-act="dup" title="duplicate">+1</button><button data-act="del" title="delete">&times;</button>`;
     box.appendChild(div);
   });
@@ -789,13 +789,20 @@ function drawAttractor() {
   const s = Math.min((canvas.width - 20) / (maxX - minX || 1), (canvas.height - 30) / (maxZ - minZ || 1));
   const project = (p) => [10 + (p[0] - minX) * s, canvas.height - 10 - (p[2] - minZ) * s];
   attractorProjection = project;
-  const path = (points, colour, width) => {
-    g.strokeStyle = colour; g.lineWidth = width; g.beginPath();
+  // A line through the states, or dots where they were thinned too far apart to join
+  // (the chords would cut across the attractor; the server says which).
+  const path = (points, colour, joined) => {
+    if (!joined) {
+      g.fillStyle = colour;
+      for (const p of points) { const q = project(p); g.fillRect(q[0] - 0.75, q[1] - 0.75, 1.5, 1.5); }
+      return;
+    }
+    g.strokeStyle = colour; g.lineWidth = 1; g.beginPath();
     points.forEach((p, i) => { const q = project(p); if (i) g.lineTo(q[0], q[1]); else g.moveTo(q[0], q[1]); });
     g.stroke();
   };
-  path(a.reference, "rgba(120,120,120,0.7)", 1);
-  path(a.variation, "rgba(230,120,0,0.8)", 1);
+  path(a.reference, "rgba(120,120,120,0.7)", a.joined[0]);
+  path(a.variation, "rgba(230,120,0,0.8)", a.joined[1]);
   g.fillStyle = "#333"; g.font = "11px sans-serif";
   g.fillText(`${state.result.map.system}: reference (grey), variation (orange); x against z`, 10, 12);
   drawAttractorMarker();

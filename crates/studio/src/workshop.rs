@@ -19,7 +19,7 @@ use choreo_motion::reduce::reduce_to_main_joints;
 use choreo_motion::restore::on_original_skeleton;
 use choreo_motion::root::RootPath;
 use choreo_motion::Clip;
-use choreo_render::attractor::AttractorFigure;
+use choreo_render::attractor::{joined_as_a_line, AttractorFigure};
 use choreo_render::map::VariationMapFigure;
 use choreo_render::{render, Format};
 use choreo_tween::corpus::{learns_at_rate, tweening_for, tweening_from, Tweening};
@@ -239,6 +239,10 @@ pub struct VaryAnswer {
 pub struct AttractorView {
     pub reference: Vec<[f32; 3]>,
     pub variation: Vec<[f32; 3]>,
+    /// Whether each of `reference` and `variation` is drawn as a line: false where it
+    /// was thinned to states too far apart to join (drawn as dots, as `choreo plot
+    /// attractor` does: [`choreo_render::attractor::joined_as_a_line`]).
+    pub joined: [bool; 2],
     /// The variation's sample at each output position (the state that chose its unit).
     pub samples: Vec<[f32; 3]>,
     /// The reference state labelling each source unit.
@@ -662,9 +666,12 @@ impl Studio {
             self.default_tweening.change_p99(),
         );
         let clip = clip_view(&assembled.clip, &assembled.boundary_frames);
+        let (reference, reference_joined) = thin(&attractor.reference);
+        let (variation_states, variation_joined) = thin(&attractor.variation);
         let attractor_view = AttractorView {
-            reference: thin(&attractor.reference),
-            variation: thin(&attractor.variation),
+            reference,
+            variation: variation_states,
+            joined: [reference_joined, variation_joined],
             samples: attractor
                 .variation_samples
                 .iter()
@@ -1155,10 +1162,13 @@ fn to_f32(v: [f64; 3]) -> [f32; 3] {
     v.map(|x| x as f32)
 }
 
-/// At most [`MAX_DRAWN_POINTS`] evenly spaced points of a trajectory.
-fn thin(points: &[[f64; 3]]) -> Vec<[f32; 3]> {
+/// At most [`MAX_DRAWN_POINTS`] evenly spaced points of a trajectory, and whether they
+/// are close enough to join with a line.
+fn thin(points: &[[f64; 3]]) -> (Vec<[f32; 3]>, bool) {
     let step = points.len().div_ceil(MAX_DRAWN_POINTS).max(1);
-    points.iter().step_by(step).map(|p| to_f32(*p)).collect()
+    let kept: Vec<[f64; 3]> = points.iter().step_by(step).copied().collect();
+    let joined = joined_as_a_line(&kept);
+    (kept.into_iter().map(to_f32).collect(), joined)
 }
 
 fn file_stem_of(name: &str) -> String {

@@ -391,6 +391,13 @@ fn a_variation_opens_like_the_source_then_departs_and_its_exports_are_readable()
         varied["attractor"]["samples"].as_array().unwrap().len(),
         frames
     );
+    assert_eq!(varied["attractor"]["joined"], json!([true, true]));
+    // A variation long enough that the drawn states lie far apart is drawn as dots.
+    let long = ok(post(
+        "/api/vary",
+        json!({"piece": id, "ic": [9.99, 10.0, 10.0], "unit": "frame", "length": 20000}),
+    ));
+    assert_eq!(long["attractor"]["joined"], json!([true, false]));
     let command = varied["command"].as_str().unwrap();
     assert!(
         command.starts_with("choreo vary corpus/")
