@@ -526,6 +526,34 @@ async fn drive(url: &str, port: u16, chromium: &Path, profile: &Path) {
                 .unwrap()
         }
     };
+    // Drags the first move card with the pointer and drops it `x` pixels right of the
+    // middle of `target`.
+    let drag_first_card_onto = |target: fantoccini::elements::Element, x: f64| {
+        let client = client.clone();
+        async move {
+            let cards = client.find_all(Locator::Css("#cards .card")).await.unwrap();
+            let drag = MouseActions::new("mouse".into())
+                .then(PointerAction::MoveToElement {
+                    element: cards[0].clone(),
+                    duration: None,
+                    x: 0.0,
+                    y: 0.0,
+                })
+                .then(PointerAction::Down {
+                    button: MOUSE_BUTTON_LEFT,
+                })
+                .then(PointerAction::MoveToElement {
+                    element: target,
+                    duration: Some(Duration::from_millis(200)),
+                    x,
+                    y: 0.0,
+                })
+                .then(PointerAction::Up {
+                    button: MOUSE_BUTTON_LEFT,
+                });
+            client.perform_actions(drag).await.unwrap();
+        }
+    };
     // Waits until no call is in flight and `condition` (a JS expression) holds.
     let wait_until = |condition: &str, what: &'static str| {
         let client = client.clone();
@@ -628,26 +656,7 @@ async fn drive(url: &str, port: u16, chromium: &Path, profile: &Path) {
         eval("return [...document.querySelectorAll('#cards .card')].map(c => c.dataset.label);")
             .await;
     let card_elements = client.find_all(Locator::Css("#cards .card")).await.unwrap();
-    let drag = MouseActions::new("mouse".into())
-        .then(PointerAction::MoveToElement {
-            element: card_elements[0].clone(),
-            duration: None,
-            x: 0.0,
-            y: 0.0,
-        })
-        .then(PointerAction::Down {
-            button: MOUSE_BUTTON_LEFT,
-        })
-        .then(PointerAction::MoveToElement {
-            element: card_elements[2].clone(),
-            duration: Some(Duration::from_millis(200)),
-            x: 20.0,
-            y: 0.0,
-        })
-        .then(PointerAction::Up {
-            button: MOUSE_BUTTON_LEFT,
-        });
-    client.perform_actions(drag).await.unwrap();
+    drag_first_card_onto(card_elements[2].clone(), 20.0).await;
     wait_until("document.body.dataset.result === 'shuffle'", "the sequence").await;
     let after =
         eval("return [...document.querySelectorAll('#cards .card')].map(c => c.dataset.label);")
@@ -869,26 +878,7 @@ async fn drive(url: &str, port: u16, chromium: &Path, profile: &Path) {
             .await;
     let card_elements = client.find_all(Locator::Css("#cards .card")).await.unwrap();
     let last = card_elements.last().unwrap().clone();
-    let drag = MouseActions::new("mouse".into())
-        .then(PointerAction::MoveToElement {
-            element: card_elements[0].clone(),
-            duration: None,
-            x: 0.0,
-            y: 0.0,
-        })
-        .then(PointerAction::Down {
-            button: MOUSE_BUTTON_LEFT,
-        })
-        .then(PointerAction::MoveToElement {
-            element: last,
-            duration: Some(Duration::from_millis(200)),
-            x: -10.0,
-            y: 0.0,
-        })
-        .then(PointerAction::Up {
-            button: MOUSE_BUTTON_LEFT,
-        });
-    client.perform_actions(drag).await.unwrap();
+    drag_first_card_onto(last, -10.0).await;
     wait_until("document.body.dataset.result === 'shuffle'", "the sequence").await;
     let after =
         eval("return [...document.querySelectorAll('#cards .card')].map(c => c.dataset.label);")

@@ -338,8 +338,9 @@ fn the_exported_maps_are_the_commands_map_files() {
         .unwrap()
         .contains("--map shuffle.json"));
     let smoothed = ok(post("/api/smooth", json!({"result": result})));
+    // The smooth echoed applies the sequence's root rule, as the splice echoed did.
     assert!(smoothed["command"].as_str().unwrap().contains(&format!(
-        "--map shuffle.json --method {}",
+        "--map shuffle.json --root continue --method {}",
         choreo_tween::method::DEFAULT_METHOD
     )));
     // Another of the tween crate's methods, learned from the corpus on first use.
