@@ -903,6 +903,12 @@ async fn drive(url: &str, port: u16, chromium: &Path, profile: &Path) {
             .contains("length \"2.5\": expected a whole number, 1 to 200000"),
         "{refusal}"
     );
+    // A click on the error bar dismisses it.
+    click(Locator::Id("error")).await;
+    assert_eq!(
+        eval("return document.getElementById('error').hidden;").await,
+        json!(true)
+    );
     client
         .find(Locator::Id("piece-select"))
         .await
@@ -954,6 +960,15 @@ async fn drive(url: &str, port: u16, chromium: &Path, profile: &Path) {
         "the variation",
     )
     .await;
+
+    // "reset view" puts an orbited camera back where it started.
+    eval("window.choreoStudio.yaw = 1.2; window.choreoStudio.zoom = 3; return 0;").await;
+    click(Locator::Id("reset-view")).await;
+    let view = eval(
+        "return [window.choreoStudio.yaw, window.choreoStudio.pitch, window.choreoStudio.zoom];",
+    )
+    .await;
+    assert_eq!(view, json!([-0.6, 0.3, 1]));
 
     // In a narrower window the right column goes below the player, still usable.
     client.set_window_size(1024, 1200).await.unwrap();

@@ -3,6 +3,8 @@
 
 const LEFT = "#0072b2", RIGHT = "#d55e00", CENTRE = "#404040"; // the render crate's sides
 const $ = (id) => document.getElementById(id);
+// The player's camera as the page opens (and as "reset view" puts it back).
+const VIEW_AT_START = { yaw: -0.6, pitch: 0.3, zoom: 1 };
 
 const state = {
   overview: null,
@@ -14,7 +16,7 @@ const state = {
   tween: null,        // TweenAnswer
   cards: [],          // [{piece, move}]
   time: 0, playing: false, lastTick: null,
-  yaw: -0.6, pitch: 0.3, zoom: 1,
+  ...VIEW_AT_START,
   highlight: null,    // [startFrame, endFrame) of the run pointed at
 };
 
@@ -911,6 +913,8 @@ async function start() {
   $("cards-from-variation").addEventListener("click", guard(variationAsCards));
   $("cards-from-source").addEventListener("click", guard(sourceAsCards));
   $("tween").addEventListener("click", guard(tweenNow));
+  $("error").addEventListener("click", clearError);
+  $("reset-view").addEventListener("click", () => { Object.assign(state, VIEW_AT_START); drawStage(); });
   $("tween-from-now").addEventListener("click", () => { if (state.piece) $("tween-from-frame").value = frameOf(state.piece.clip); });
   $("tween-to-now").addEventListener("click", () => { if (state.piece) $("tween-to-frame").value = frameOf(state.piece.clip); });
   requestAnimationFrame(tick);
