@@ -11,6 +11,9 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 /// The most states of one trajectory a panel draws (every stride-th state).
 const MAX_DRAWN_STATES: usize = 20_000;
+/// The most of the variation's samples a plane draws (every stride-th): past it the
+/// crosses cover the plane (a 60 000-unit variation), and the legend says so.
+pub const MAX_DRAWN_SAMPLES: usize = 2_000;
 
 /// The trajectories' lines: light tints of the reference's and the variation's colours.
 const REFERENCE_LINE: RGBColor = RGBColor(175, 175, 175);
@@ -158,6 +161,14 @@ impl AttractorFigure {
         Ok(figure)
     }
 
+    /// Every how many of the variation's samples a plane draws ([`MAX_DRAWN_SAMPLES`]).
+    fn sample_stride(&self) -> usize {
+        self.variation_samples
+            .len()
+            .div_ceil(MAX_DRAWN_SAMPLES)
+            .max(1)
+    }
+
     fn axis_range(&self, axis: StateAxis) -> std::ops::Range<f64> {
         let (lo, hi) = extent(
             self.reference
@@ -230,9 +241,11 @@ impl AttractorFigure {
                 chart.draw_series(points.map(|p| Circle::new(p, 1, colour.filled())))?;
             }
         }
+        let stride = self.sample_stride();
         chart.draw_series(
             self.variation_samples
                 .iter()
+                .step_by(stride)
                 .map(|s| Cross::new((a.of(s), b.of(s)), 3, SAMPLE_COLOUR.stroke_width(2))),
         )?;
         chart.draw_series(self.units.iter().map(|u| {
@@ -430,6 +443,16 @@ impl AttractorFigure {
                 &font(19.0),
                 (HPos::Left, VPos::Center),
             )?;
+            let stride = self.sample_stride();
+            if stride > 1 {
+                draw_text(
+                    area,
+                    &format!("(every {} drawn)", ordinal(stride)),
+                    (x + 24, y + 20),
+                    &font(15.0),
+                    (HPos::Left, VPos::Center),
+                )?;
+            }
             x += 230;
         }
         draw_text(
@@ -496,10 +519,45 @@ impl Figure for AttractorFigure {
     }
 }
 
+/// `2nd`, `3rd`, `31st`, `12th`: how the legend counts a stride.
+fn ordinal(n: usize) -> String {
+    let suffix = match (n % 10, n % 100) {
+        (_, 11..=13) => "th",
+        (1, _) => "st",
+        (2, _) => "nd",
+        (3, _) => "rd",
+        _ => "th",
+    };
+    format!("{n}{suffix}")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use choreo_chaos::System;
+
+    #[test]
+    fn a_plane_draws_at_most_its_share_of_samples() {
+        let mut figure = AttractorFigure::new("t", Vec::new(), Vec::new(), Vec::new());
+        figure.variation_samples = vec![[0.0; 3]; MAX_DRAWN_SAMPLES];
+        assert_eq!(figure.sample_stride(), 1);
+        figure.variation_samples = vec![[0.0; 3]; 60_000];
+        assert_eq!(figure.sample_stride(), 30);
+    }
+
+    #[test]
+    fn strides_are_counted_as_ordinals() {
+        let said: Vec<String> = [2, 3, 4, 11, 12, 13, 21, 22, 23, 30, 101, 111]
+            .map(ordinal)
+            .to_vec();
+        assert_eq!(
+            said,
+            [
+                "2nd", "3rd", "4th", "11th", "12th", "13th", "21st", "22nd", "23rd", "30th",
+                "101st", "111th"
+            ]
+        );
+    }
 
     #[test]
     fn a_trajectory_thinned_past_its_turns_is_drawn_as_dots() {
