@@ -160,12 +160,7 @@ impl<'a> Smoother<'a> {
         let tweening = self.model(&reduced)?;
         let change_p99 = tweening.change_p99();
         let considered = match boundaries {
-            Some(b) => {
-                let mut given = b.to_vec();
-                given.sort_unstable();
-                given.dedup();
-                given
-            }
+            Some(given) => given.to_vec(),
             None => detect_boundaries_at(change_p99, &reduced),
         };
         let (smoothed, reports) = smooth_with(

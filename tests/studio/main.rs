@@ -513,6 +513,19 @@ async fn drive(url: &str, port: u16, chromium: &Path, profile: &Path) {
         let client = client.clone();
         async move { client.find(locator).await.unwrap().click().await.unwrap() }
     };
+    // Chooses the option `value` of the menu `id`, as a person would.
+    let choose = |id: &'static str, value: String| {
+        let client = client.clone();
+        async move {
+            client
+                .find(Locator::Id(id))
+                .await
+                .unwrap()
+                .select_by_value(&value)
+                .await
+                .unwrap()
+        }
+    };
     // Chooses `file` in the page's upload picker.
     let upload = |file: PathBuf| {
         let client = client.clone();
@@ -588,11 +601,7 @@ async fn drive(url: &str, port: u16, chromium: &Path, profile: &Path) {
     .await;
 
     // Load a corpus piece: its moves become cards and its variation is drawn.
-    let select = client.find(Locator::Id("piece-select")).await.unwrap();
-    select
-        .select_by_value("0/41_enchainement_croise.bvh")
-        .await
-        .unwrap();
+    choose("piece-select", "0/41_enchainement_croise.bvh".into()).await;
     click(Locator::Id("load-piece")).await;
     wait_until(
         "document.getElementById('map').dataset.signature",
@@ -678,13 +687,7 @@ async fn drive(url: &str, port: u16, chromium: &Path, profile: &Path) {
 
     // Add a move from another piece of the corpus from the palette: a new card at the end.
     let cards_before = eval("return document.querySelectorAll('#cards .card').length;").await;
-    client
-        .find(Locator::Id("palette-piece"))
-        .await
-        .unwrap()
-        .select_by_value("0/10_degages.bvh")
-        .await
-        .unwrap();
+    choose("palette-piece", "0/10_degages.bvh".into()).await;
     wait_until(
         "document.querySelector('#palette button')",
         "the palette's moves",
@@ -831,13 +834,7 @@ async fn drive(url: &str, port: u16, chromium: &Path, profile: &Path) {
     )
     .await;
     let crossing_id = eval("return document.getElementById('palette-piece').value;").await;
-    client
-        .find(Locator::Id("piece-select"))
-        .await
-        .unwrap()
-        .select_by_value(crossing_id.as_str().unwrap())
-        .await
-        .unwrap();
+    choose("piece-select", crossing_id.as_str().unwrap().into()).await;
     click(Locator::Id("load-piece")).await;
     wait_until(
         &format!(
@@ -847,13 +844,7 @@ async fn drive(url: &str, port: u16, chromium: &Path, profile: &Path) {
     )
     .await;
     for camera in ["follow", "stage"] {
-        client
-            .find(Locator::Id("camera"))
-            .await
-            .unwrap()
-            .select_by_value(camera)
-            .await
-            .unwrap();
+        choose("camera", camera.into()).await;
         for position in [0, 250, 500, 750, 999] {
             let drawn = client
                 .execute(
@@ -909,13 +900,7 @@ async fn drive(url: &str, port: u16, chromium: &Path, profile: &Path) {
         eval("return document.getElementById('error').hidden;").await,
         json!(true)
     );
-    client
-        .find(Locator::Id("piece-select"))
-        .await
-        .unwrap()
-        .select_by_value("0/10_degages.bvh")
-        .await
-        .unwrap();
+    choose("piece-select", "0/10_degages.bvh".into()).await;
     click(Locator::Id("load-piece")).await;
     wait_until(
         "document.body.dataset.result === ''",

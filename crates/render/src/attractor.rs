@@ -64,6 +64,14 @@ pub fn joined_as_a_line(states: &[[f64; 3]]) -> bool {
     *median <= MAX_JOINED_STEP * diagonal
 }
 
+/// A trajectory as the panels draw it ([`AttractorFigure::drawn_trajectories`]).
+struct DrawnTrajectory {
+    states: Vec<[f64; 3]>,
+    /// Whether `states` are joined with a line ([`joined_as_a_line`]), else dots.
+    joined: bool,
+    colour: RGBColor,
+}
+
 /// The most states of each trajectory [`AttractorFigure::of_variation`] draws.
 pub const MAX_TRAJECTORY_STATES: usize = 200_000;
 
@@ -203,10 +211,28 @@ impl AttractorFigure {
             .collect()
     }
 
+    /// The reference and the variation as every panel draws them: thinned, and joined as
+    /// a line or drawn as dots, worked out once for the four panels.
+    fn drawn_trajectories(&self) -> [DrawnTrajectory; 2] {
+        [
+            (&self.reference, REFERENCE_LINE),
+            (&self.variation, VARIATION_LINE),
+        ]
+        .map(|(states, colour)| {
+            let states: Vec<[f64; 3]> = thinned(states).copied().collect();
+            DrawnTrajectory {
+                joined: joined_as_a_line(&states),
+                states,
+                colour,
+            }
+        })
+    }
+
     fn draw_plane<DB: DrawingBackend>(
         &self,
         area: &DrawingArea<DB, Shift>,
         (a, b): (StateAxis, StateAxis),
+        trajectories: &[DrawnTrajectory],
     ) -> FigureResult<DB> {
         let name = |axis: StateAxis| self.axis_names[axis.index()].as_str();
         let caption = format!("{}–{} plane", name(a), name(b));
@@ -229,13 +255,10 @@ impl AttractorFigure {
             .x_labels(6)
             .y_labels(6)
             .draw()?;
-        for (states, colour) in [
-            (&self.reference, REFERENCE_LINE),
-            (&self.variation, VARIATION_LINE),
-        ] {
-            let drawn: Vec<[f64; 3]> = thinned(states).copied().collect();
-            let points = drawn.iter().map(|p| (a.of(p), b.of(p)));
-            if joined_as_a_line(&drawn) {
+        for trajectory in trajectories {
+            let points = trajectory.states.iter().map(|p| (a.of(p), b.of(p)));
+            let colour = trajectory.colour;
+            if trajectory.joined {
                 chart.draw_series(LineSeries::new(points, colour.stroke_width(1)))?;
             } else {
                 chart.draw_series(points.map(|p| Circle::new(p, 1, colour.filled())))?;
@@ -266,7 +289,11 @@ impl AttractorFigure {
         Ok(())
     }
 
-    fn draw_3d<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> FigureResult<DB> {
+    fn draw_3d<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        trajectories: &[DrawnTrajectory],
+    ) -> FigureResult<DB> {
         // Chart axes: (state x, state z, state y), so the third state variable is up.
         let mut chart = ChartBuilder::on(area)
             .caption(
@@ -296,15 +323,13 @@ impl AttractorFigure {
             .y_formatter(&|v| tick(*v))
             .z_formatter(&|v| tick(*v))
             .draw()?;
-        for (states, colour) in [
-            (&self.reference, REFERENCE_LINE),
-            (&self.variation, VARIATION_LINE),
-        ] {
-            let drawn: Vec<[f64; 3]> = thinned(states).copied().collect();
-            let points = drawn
+        for trajectory in trajectories {
+            let points = trajectory
+                .states
                 .iter()
                 .map(|p| (StateAxis::X.of(p), StateAxis::Z.of(p), StateAxis::Y.of(p)));
-            if joined_as_a_line(&drawn) {
+            let colour = trajectory.colour;
+            if trajectory.joined {
                 chart.draw_series(LineSeries::new(points, colour.stroke_width(1)))?;
             } else {
                 chart.draw_series(points.map(|p| Circle::new(p, 1, colour.filled())))?;
@@ -511,10 +536,11 @@ impl Figure for AttractorFigure {
         let (_, height) = body.dim_in_pixel();
         let (panels, key) = body.split_vertically(height - 50);
         let quarters = panels.split_evenly((2, 2));
-        self.draw_3d(&quarters[0])?;
-        self.draw_plane(&quarters[1], (StateAxis::X, StateAxis::Y))?;
-        self.draw_plane(&quarters[2], (StateAxis::X, StateAxis::Z))?;
-        self.draw_plane(&quarters[3], (StateAxis::Y, StateAxis::Z))?;
+        let trajectories = self.drawn_trajectories();
+        self.draw_3d(&quarters[0], &trajectories)?;
+        self.draw_plane(&quarters[1], (StateAxis::X, StateAxis::Y), &trajectories)?;
+        self.draw_plane(&quarters[2], (StateAxis::X, StateAxis::Z), &trajectories)?;
+        self.draw_plane(&quarters[3], (StateAxis::Y, StateAxis::Z), &trajectories)?;
         self.draw_key(&key)
     }
 }

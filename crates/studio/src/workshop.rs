@@ -840,16 +840,13 @@ impl Studio {
             &boundaries,
             request.window,
         )?;
-        // On the result's own skeleton where that is faithful, as `choreo smooth` writes it.
-        let mut considered = boundaries.clone();
-        considered.sort_unstable();
-        considered.dedup();
         let summary = smoothing_summary(
-            &considered,
+            &boundaries,
             &reports,
             tweening.change_p99() * reduced.frame_time,
-            true,
+            from_map,
         );
+        // On the result's own skeleton where that is faithful, as `choreo smooth` writes it.
         let smoothed = on_original_skeleton(&raw, smoothed, &replaced_frames(&reports))?;
         let skeleton_note = skeleton_note(&raw, &smoothed);
         let smoothed = smoothed.into_clip();

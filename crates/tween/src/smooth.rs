@@ -122,9 +122,17 @@ impl BoundaryOutcomes {
     }
 }
 
+/// Boundaries in order, each once.
+fn distinct(boundaries: &[usize]) -> Vec<usize> {
+    let mut boundaries = boundaries.to_vec();
+    boundaries.sort_unstable();
+    boundaries.dedup();
+    boundaries
+}
+
 /// What `choreo smooth` prints (and the studio shows): how many boundaries there were
-/// (`considered`, from a map when `from_map`, else the seams found) and what became of
-/// each ([`BoundaryOutcomes`]), then one line per tween window with its jumps in
+/// (`considered`, in any order and each counted once; from a map when `from_map`, else
+/// the seams found) and what became of each ([`BoundaryOutcomes`]), then one line per tween window with its jumps in
 /// degrees against the corpus's p99 (`threshold`, radians a frame).
 pub fn smoothing_summary(
     considered: &[usize],
@@ -132,6 +140,7 @@ pub fn smoothing_summary(
     threshold: f64,
     from_map: bool,
 ) -> String {
+    let considered = distinct(considered);
     let BoundaryOutcomes {
         smoothed,
         merged,
@@ -294,9 +303,7 @@ pub fn smooth_with(
             "window {k}: expected 1 to {MAX_FIXED_HALF_WINDOW} frames on each side of a boundary"
         )));
     }
-    let mut boundaries = boundaries.to_vec();
-    boundaries.sort_unstable();
-    boundaries.dedup();
+    let boundaries = distinct(boundaries);
     if let Some(&bad) = boundaries.iter().find(|&&b| b == 0 || b >= clip.frames()) {
         return Err(TweenError::InvalidParameter(format!(
             "boundary {bad} is not between two frames of {} (expected 1 to {}, both included)",
